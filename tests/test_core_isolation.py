@@ -1,0 +1,29 @@
+"""The core and the headless commands never import Textual."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+
+def test_importing_the_core_loads_no_textual_module():
+    code = (
+        "import sys, virbot_tui.core, virbot_tui.core.check, virbot_tui.core.plot, virbot_tui.core.workspace\n"
+        "loaded = sorted(m for m in sys.modules if m == 'textual' or m.startswith('textual.'))\n"
+        "print(loaded)\n"
+        "sys.exit(1 if loaded else 0)\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_the_core_sources_do_not_mention_textual_imports():
+    from pathlib import Path
+
+    import virbot_tui.core
+
+    core = Path(virbot_tui.core.__file__).parent
+    for source in core.glob("*.py"):
+        for line in source.read_text().splitlines():
+            stripped = line.strip()
+            assert not stripped.startswith(("import textual", "from textual")), f"{source.name}: {line}"

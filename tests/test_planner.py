@@ -1,0 +1,241 @@
+"""Planning programs into validated samples: approaches, joins, strategies, diagnostics (SPEC §3, §4)."""
+
+from __future__ import annotations
+
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, plan_stream
+from virbot_tui.core.language import parse_program
+from virbot_tui.core.planner import PathTooLong, check_control_points, count_samples
+from virbot_tui.core.statements import Approach
+
+ROBOT = ER4PC()
+HOME = ROBOT.home_pose
+
+POINTS = {
+    "P1": TaughtPoint("P1", xyz=(350.0, -100.0, 400.0), pitch=-30.0, roll=0.0),
+    "P2": TaughtPoint("P2", xyz=(400.0, -30.0, 380.0), pitch=-45.0, roll=20.0),
+    "P3": TaughtPoint("P3", xyz=(380.0, 60.0, 420.0), pitch=-20.0, roll=-30.0),
+    "P4": TaughtPoint("P4", xyz=(330.0, 130.0, 400.0), pitch=-10.0, roll=0.0),
+    "P5": TaughtPoint("P5", joints=(20.0, 80.0, -90.0, -20.0, 0.0)),
+    "HOMEISH": TaughtPoint("HOMEISH", xyz=tuple(HOME[:3]), pitch=float(HOME[3]), roll=0.0),
+    "FAR": TaughtPoint("FAR", xyz=(700.0, 0.0, 300.0), pitch=0.0, roll=0.0),
+}
+
+
+def planned(program: str, points=POINTS, **params) -> tuple:
+    statements, diagnostics = parse_program(program, known_points=points.keys())
+    assert not [d for d in diagnostics if d.is_error], diagnostics
+    return plan(statements, points, PlanParameters(**params)), statements
+
+
+def codes(result) -> list[str]:
+    return [d.code for d in result.diagnostics]
+
+
+MIXED = """GP P1;
+GS FRONT P1 P2 P3 P4;
+CLOSE;
+GP P5;
+GS FREE P5 P4 P3 P2 P1;
+OPEN;
+GS UP P1 P2 P3 P4;
+HOME;
+"""
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 1000, 65_536])
+def test_two_pass_and_fused_give_identical_samples(chunk):
+    statements, _ = parse_program(MIXED, known_points=POINTS.keys())
+    two_pass = plan(statements, POINTS, PlanParameters(granularity=23))
+    fused = plan(statements, POINTS, PlanParameters(granularity=23, strategy="fused"), chunk=chunk)
+    for name in Samples.__slots__:
+        np.testing.assert_array_equal(getattr(two_pass.samples, name), getattr(fused.samples, name), err_msg=name)
+    assert two_pass.diagnostics == fused.diagnostics
+
+
+def test_a_program_starts_at_home_and_each_statement_adds_its_samples_without_its_start():
+    program = "GS FREE HOMEISH P2 P3 P4;\nGP P5;\nOPEN;"
+    result, _ = planned(program, granularity=10)
+    s = result.samples
+    assert len(s) == 1 + 3 * 10 + 10 + 1 == count_samples(*_args(program, 10))
+    assert "implicit-move" not in codes(result)
+    np.testing.assert_allclose(s.joints[0], ROBOT.home_joints)
+    assert (s.statement[0], s.line[0], s.segment[0]) == (-1, 0, -1)
+    assert list(np.unique(s.line[1:])) == [1, 2, 3]
+    assert list(np.unique(s.statement[1:])) == [0, 1, 2]
+
+
+def _args(program: str, g: int):
+    statements, _ = parse_program(program, known_points=POINTS.keys())
+    return statements, POINTS, PlanParameters(granularity=g)
+
+
+def test_the_gs_path_passes_through_its_control_points_with_the_approach():
+    result, _ = planned("GP FRONT P1;\nGS FRONT P1 P2 P3 P4;", granularity=8, max_joint_step=30)
+    s = result.samples
+    gs = s.statement == 1
+    at_points = s.pose[gs][(s.u[gs] == 0) | (s.u[gs] == 1)]
+    expected = np.array([[*POINTS[n].xyz] for n in ("P2", "P3", "P4")])
+    np.testing.assert_allclose(at_points[:, :3], expected, atol=1e-9)
+    np.testing.assert_array_equal(s.pose[gs][:, 3], 0.0)  # FRONT: pitch 0 all along
+    # the points' roll is interpolated
+    np.testing.assert_allclose(at_points[:, 4], [20.0, -30.0, 0.0], atol=1e-9)
+    assert result.ok, result.diagnostics
+
+
+@pytest.mark.parametrize(("approach", "pitch"), [("UP", -90.0), ("BACK", 180.0)])
+def test_fixed_pitch_approaches_hold_their_pitch(approach, pitch):
+    x, z = (300.0, 200.0) if approach == "UP" else (120.0, 300.0)
+    points = {f"B{i}": TaughtPoint(f"B{i}", xyz=(x + 10 * i, 20.0 * i, z + 10 * i), roll=40.0 * i)
+              for i in range(4)}
+    statements, _ = parse_program(f"GS {approach} B0 B1 B2 B3;", known_points=points.keys())
+    result = plan(statements, points, PlanParameters(granularity=5, max_joint_step=90))
+    s = result.samples
+    curve = s.segment >= 0
+    np.testing.assert_allclose(s.pose[curve, 3], pitch)
+    np.testing.assert_allclose(s.pose[curve][s.u[curve] == 0, 4], [40.0, 80.0])  # the points' roll
+    assert result.ok, result.diagnostics
+
+
+def test_fixed_keeps_the_pitch_and_roll_the_arm_has_when_the_statement_starts():
+    result, _ = planned("GP P5;\nGS FIXED P5 P2 P3 P4;", granularity=6)
+    s = result.samples
+    start = s.pose[s.statement == 0][-1]
+    gs = s.pose[s.statement == 1]
+    np.testing.assert_allclose(gs[:, 3:], np.broadcast_to(start[3:], gs[:, 3:].shape), atol=1e-9)
+
+
+def test_free_interpolates_the_points_own_pitch_and_roll():
+    result, _ = planned("GP P1;\nGS FREE P1 P2 P3 P4;", granularity=4)
+    s = result.samples
+    gs = s.statement == 1
+    ends = s.pose[gs][s.u[gs] == 0]
+    np.testing.assert_allclose(ends[:, 3:], [[-45.0, 20.0], [-20.0, -30.0]], atol=1e-9)
+    assert np.ptp(s.pose[gs][:, 3]) > 20
+
+
+def test_gp_is_a_straight_line_ending_exactly_on_the_point():
+    result, _ = planned("GP P1;", granularity=10)
+    s = result.samples
+    np.testing.assert_array_equal(s.pose[-1], [350.0, -100.0, 400.0, -30.0, 0.0])
+    offsets = s.pose[:, :3] - HOME[:3]
+    direction = s.pose[-1, :3] - HOME[:3]
+    np.testing.assert_allclose(np.cross(offsets, direction), 0.0, atol=1e-9)
+    np.testing.assert_allclose(np.diff(s.u[1:]), 0.1)
+
+
+def test_a_gs_that_does_not_start_where_the_arm_is_gets_an_implicit_move_and_a_warning():
+    result, _ = planned("GS FRONT P1 P2 P3 P4;", granularity=10)
+    warning = next(d for d in result.diagnostics if d.code == "implicit-move")
+    assert warning.severity == "warning" and warning.line == 1 and "P1" in warning.message
+    s = result.samples
+    assert (s.segment[s.statement == 0] == -1).sum() == 10
+    assert len(s) == 1 + 10 + 30
+    result, _ = planned("GP FRONT P1;\nGS FRONT P1 P2 P3 P4;", granularity=10)
+    assert "implicit-move" not in codes(result)
+
+
+def test_home_is_a_straight_joint_move_back_to_home():
+    result, _ = planned("GP P5;\nHOME;", granularity=5)
+    s = result.samples
+    home = s.statement == 1
+    np.testing.assert_allclose(s.joints[-1], ROBOT.home_joints)
+    steps = np.diff(s.joints[home], axis=0)
+    np.testing.assert_allclose(steps, np.broadcast_to(steps[0], steps.shape), atol=1e-9)
+    np.testing.assert_allclose(s.pose[home], ROBOT.fk(s.joints[home]), atol=1e-9)
+
+
+def test_open_and_close_are_recorded_in_the_gripper_column():
+    result, _ = planned("CLOSE;\nGP P5;\nOPEN;\nGP P1;", granularity=3)
+    s = result.samples
+    assert s.gripper[0] == 1
+    assert list(s.gripper[s.line == 2]) == [0, 0, 0]
+    assert list(s.gripper[s.line == 4]) == [1, 1, 1]
+
+
+def test_an_unreachable_control_point_is_reported_at_the_point_with_the_distance():
+    result, _ = planned("GP P1;\nGS FRONT P1 FAR P3 P4;", granularity=5)
+    error = next(d for d in result.diagnostics if d.code == "unreachable-point" and d.message.startswith("FAR"))
+    assert (error.column, error.end_column) == (13, 16)
+    assert error.message.startswith("FAR is out of reach with approach FRONT, elbow up: ")
+    assert error.message.endswith("mm too far")
+    assert not result.ok
+    check = next(c for c in result.control_points if c.ref.name == "FAR")
+    assert not check.ok and check.status == "out_of_reach"
+
+
+def test_a_curve_that_bulges_out_of_reach_between_reachable_points_says_where():
+    points = {
+        "A": TaughtPoint("A", xyz=(300.0, -500.0, 349.0), pitch=0.0),
+        "B": TaughtPoint("B", xyz=(570.0, -80.0, 349.0), pitch=0.0),
+        "C": TaughtPoint("C", xyz=(570.0, 80.0, 349.0), pitch=0.0),
+        "D": TaughtPoint("D", xyz=(300.0, 500.0, 349.0), pitch=0.0),
+    }
+    statements, _ = parse_program("GP FRONT A;\nGS FRONT A B C D;", known_points=points.keys())
+    result = plan(statements, points, PlanParameters(granularity=20, tension=1.5, max_joint_step=90))
+    assert all(c.ok for c in result.control_points)
+    error = next(d for d in result.diagnostics if d.code == "unreachable-point")
+    assert error.line == 2
+    assert "between" in error.message and "u = " in error.message and "mm too far" in error.message
+
+
+def test_a_path_through_the_base_axis_reports_the_base_flip():
+    points = {
+        "A": TaughtPoint("A", xyz=(-150.0, -150.0, 600.0), pitch=0.0),
+        "B": TaughtPoint("B", xyz=(-50.0, -50.0, 600.0), pitch=0.0),
+        "C": TaughtPoint("C", xyz=(50.0, 50.0, 600.0), pitch=0.0),
+        "D": TaughtPoint("D", xyz=(150.0, 150.0, 600.0), pitch=0.0),
+    }
+    statements, _ = parse_program("GS FREE A B C D;", known_points=points.keys())
+    result = plan(statements, points, PlanParameters(granularity=50, max_joint_step=10))
+    jump = next(d for d in result.diagnostics if d.code == "joint-jump")
+    assert "joint 1 (base)" in jump.message and "between B and C" in jump.message
+
+
+def test_the_control_points_pane_validation_names_each_point():
+    checks = check_control_points(["P1", "FAR", "NOPE"], POINTS, Approach.FRONT, "up", ROBOT)
+    assert [(name, ok) for name, ok, _ in checks] == [("P1", True), ("FAR", False), ("NOPE", False)]
+    assert "mm too far" in checks[1][2]
+
+
+def test_fused_planning_streams_with_memory_that_does_not_grow_with_the_path():
+    statements, _ = parse_program("GP P1;\nGS FREE P1 P2 P3 P4 P3 P2 P1;", known_points=POINTS.keys())
+    params = PlanParameters(granularity=200_000 // 6 * 2, strategy="fused")
+    stream = plan_stream(statements, POINTS, params, chunk=16_384)
+    assert stream.total > 400_000
+    tracemalloc.start()
+    seen = sum(len(chunk) for chunk in stream)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert seen == stream.total
+    # Two-pass would hold ~100 bytes a sample (40 MB here); the stream holds a few chunks.
+    assert peak < 15 * 2**20, peak
+
+
+def test_a_two_pass_path_larger_than_memory_is_refused_with_a_hint_to_stream():
+    points = {f"Q{i}": TaughtPoint(f"Q{i}", xyz=(300.0 + i, 0.0, 300.0), pitch=-45.0) for i in range(2000)}
+    statements, _ = parse_program("GS FRONT " + " ".join(points) + ";", known_points=points.keys())
+    with pytest.raises(PathTooLong, match="--strategy fused"):
+        plan(statements, points, PlanParameters(granularity=100_000))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        (dict(granularity=0), ["granularity", "0"]),
+        (dict(granularity=-3), ["granularity", "-3"]),
+        (dict(elbow="sideways"), ["elbow", "sideways"]),
+        (dict(tension=float("inf")), ["tension", "inf"]),
+        (dict(max_joint_step=0), ["max_joint_step", "0"]),
+        (dict(strategy="three-pass"), ["strategy", "three-pass"]),
+    ],
+)
+def test_bad_parameters_raise_value_error_naming_the_parameter_and_value(kwargs, words):
+    with pytest.raises(ValueError) as info:
+        PlanParameters(**kwargs)
+    for word in words:
+        assert word in str(info.value)

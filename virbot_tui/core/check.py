@@ -1,0 +1,69 @@
+"""Checking a workspace end to end: file, program and path diagnostics, and the plan they came from."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .diagnostics import Diagnostic, Span, sort_key
+from .language import parse_program
+from .planner import PathTooLong, Plan, PlanParameters, plan
+from .robot import RobotModel
+from .statements import Statement
+from .workspace import Workspace, load_workspace
+
+
+@dataclass(slots=True)
+class CheckResult:
+    """What checking a workspace found. ``plan`` is None when the file or the program could not be planned."""
+
+    workspace: Workspace | None
+    diagnostics: list[Diagnostic]
+    statements: list[Statement] = field(default_factory=list)
+    plan: Plan | None = None
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.is_error]
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+
+def plan_parameters(workspace: Workspace, **overrides: object) -> PlanParameters:
+    """The planner's parameters from a workspace, with command-line overrides (None means keep)."""
+    p = workspace.parameters
+    values = dict(elbow=p.elbow, granularity=p.granularity, tension=p.tension, max_joint_step=p.max_joint_step,
+                  strategy=p.strategy)
+    values.update({k: v for k, v in overrides.items() if v is not None})
+    return PlanParameters(**values)
+
+
+def check_workspace(workspace: Workspace, load_diagnostics: list[Diagnostic] | None = None, *,
+                    params: PlanParameters | None = None, robot: RobotModel | None = None) -> CheckResult:
+    """Parse the program and plan it; every diagnostic of the file, sorted by position."""
+    statements, diagnostics = parse_program(
+        workspace.program, first_line=workspace.program_line, first_column=workspace.program_column,
+        known_points=workspace.points.keys())
+    diagnostics = list(load_diagnostics or []) + diagnostics
+    if not workspace.program.strip():
+        diagnostics.append(Diagnostic.at(
+            Span(workspace.program_line, 1, 2), "warning", "syntax", "the program is empty",
+            "write a statement such as 'GS FRONT P1 P2 P3 P4;'"))
+    params = params or plan_parameters(workspace)
+    try:
+        result = plan(statements, workspace.points, params, robot)
+    except PathTooLong as exc:
+        diagnostics.append(Diagnostic.at(Span(workspace.program_line, 1, 2), "error", "invalid-parameter",
+                                         str(exc), "run it with --strategy fused"))
+        return CheckResult(workspace, sorted(diagnostics, key=sort_key), statements)
+    return CheckResult(workspace, sorted(diagnostics + result.diagnostics, key=sort_key), statements, result)
+
+
+def check_file(path: Path | str, **overrides: object) -> CheckResult:
+    """Load and check a workspace file. Raises WorkspaceError when the file cannot be read at all."""
+    workspace, diagnostics = load_workspace(path)
+    if workspace is None:
+        return CheckResult(None, sorted(diagnostics, key=sort_key))
+    return check_workspace(workspace, diagnostics, params=plan_parameters(workspace, **overrides))

@@ -1,0 +1,77 @@
+"""Diagnostics: positioned, coded messages about a workspace, in the voice of SPEC §3."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass
+from typing import Literal
+
+Severity = Literal["error", "warning"]
+
+CODES = (
+    "syntax",
+    "missing-semicolon",
+    "unknown-command",
+    "unknown-approach",
+    "unknown-point",
+    "gs-too-few-points",
+    "unreachable-point",
+    "joint-limit",
+    "singular",
+    "joint-jump",
+    "implicit-move",
+    "invalid-parameter",
+    "invalid-file",
+)
+
+
+@dataclass(frozen=True, slots=True)
+class Span:
+    """A place in the workspace file: 1-based line, 1-based column, exclusive end column."""
+
+    line: int
+    column: int
+    end_column: int
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnostic:
+    severity: Severity
+    code: str
+    line: int
+    column: int
+    end_column: int
+    message: str
+    hint: str = ""
+
+    @classmethod
+    def at(cls, span: Span, severity: Severity, code: str, message: str, hint: str = "") -> Diagnostic:
+        return cls(severity, code, span.line, span.column, span.end_column, message, hint)
+
+    @property
+    def is_error(self) -> bool:
+        return self.severity == "error"
+
+    def format(self, filename: str) -> str:
+        """``file:line:col: severity[code]: message`` with the hint on an indented second line."""
+        head = f"{filename}:{self.line}:{self.column}: {self.severity}[{self.code}]: {self.message}"
+        return f"{head}\n    hint: {self.hint}" if self.hint else head
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def did_you_mean(word: str, candidates: Iterable[str], *, case_sensitive: bool = True) -> str | None:
+    """The closest candidate to a misspelt ``word``, or None when nothing is close."""
+    pool = list(candidates)
+    if case_sensitive:
+        match = difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+        return match[0] if match else None
+    folded = {c.upper(): c for c in pool}
+    match = difflib.get_close_matches(word.upper(), list(folded), n=1, cutoff=0.6)
+    return folded[match[0]] if match else None
+
+
+def sort_key(diagnostic: Diagnostic) -> tuple[int, int, int]:
+    return (diagnostic.line, diagnostic.column, 0 if diagnostic.is_error else 1)

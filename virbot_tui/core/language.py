@@ -1,0 +1,485 @@
+"""The program language of SPEC §3: ``GS``, ``GP``, ``HOME``, ``OPEN`` and ``CLOSE`` statements.
+
+``parse_program`` never raises and never stops at the first problem: it reports every problem it finds as a
+positioned :class:`Diagnostic` and returns only the statements that parsed without an error, so the planner
+sees valid statements only.
+
+Positions are those of the workspace file: the program text's first line is file line ``first_line`` and its
+first character is at file column ``first_column`` (only the first line is shifted). Lines are separated by
+``\\n``. For every diagnostic, with ``L`` the number of characters of its file line up to the end of the
+program text on that line: ``first_line <= line <= first_line + text.count("\\n")`` and
+``1 <= column < end_column <= L + 2`` (``L + 1`` is "just after the last character", where a missing ``;``
+is reported).
+
+Command keywords (``GS``, ``GP``, ``HOME``, ``OPEN``, ``CLOSE``, any case) are reserved: wherever one appears
+it starts a new statement, so it cannot be used as a point name. Approach keywords are not reserved.
+"""
+
+from __future__ import annotations
+
+import bisect
+import re
+from collections.abc import Collection
+from dataclasses import dataclass, field
+from typing import Literal, NamedTuple
+
+from .diagnostics import Diagnostic, Severity, Span, did_you_mean, sort_key
+from .statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
+
+KEYWORDS: tuple[str, ...] = ("GS", "GP", "HOME", "OPEN", "CLOSE")
+APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
+
+MIN_GS_POINTS = 4
+UNKNOWN_POINT_NAMES_SHOWN = 8
+
+HighlightKind = Literal["command", "approach", "point", "comment", "punctuation", "error"]
+
+_EXPECTED_COMMANDS = "GS, GP, HOME, OPEN or CLOSE"
+_EXPECTED_APPROACHES = "FRONT, UP, BACK, FIXED or FREE"
+_APPROACH_HINT = (
+    "FRONT (pitch 0°), UP (from above, pointing down), BACK (pitch 180°), "
+    "FIXED (keep the arm's pitch and roll) or FREE (the points' own pitch and roll)"
+)
+
+# Every character of any text matches exactly one alternative, so the tokens tile the text.
+_TOKEN = re.compile(
+    r"""
+    (?P<newline>\n)
+    |(?P<space>[^\S\n]+)
+    |(?P<comment>\#[^\n]*)
+    |(?P<semicolon>;)
+    |(?P<atom>[A-Za-z0-9_.+\-]+)
+    |(?P<stray>[^\sA-Za-z0-9_.+\-;\#]+)
+    """,
+    re.VERBOSE,
+)
+_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+_NUMBER = re.compile(r"[+\-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+\-]?[0-9]+)?\Z")
+_COMMAND_KEYWORDS = frozenset(KEYWORDS)
+_APPROACHES = {approach.value: approach for approach in Approach}
+
+TokenKind = Literal["word", "number", "malformed", "stray", "semicolon", "comment"]
+
+
+class _Token(NamedTuple):
+    kind: TokenKind
+    text: str
+    offset: int  # in the program text
+    line0: int  # 0-based line in the program text
+    col0: int  # 0-based column in that line
+
+    @property
+    def is_command(self) -> bool:
+        return self.kind == "word" and self.text.upper() in _COMMAND_KEYWORDS
+
+
+def _tokenize(text: str) -> list[_Token]:
+    """Comments and significant tokens; whitespace and newlines only move the position along."""
+    tokens: list[_Token] = []
+    line0 = 0
+    line_start = 0
+    for match in _TOKEN.finditer(text):
+        group = match.lastgroup
+        start = match.start()
+        if group == "newline":
+            line0 += 1
+            line_start = start + 1
+            continue
+        if group == "space":
+            continue
+        lexeme = match.group()
+        kind: TokenKind
+        if group == "atom":
+            if _NAME.match(lexeme):
+                kind = "word"
+            elif _NUMBER.match(lexeme):
+                kind = "number"
+            else:
+                kind = "malformed"
+        else:
+            kind = group  # type: ignore[assignment]
+        tokens.append(_Token(kind, lexeme, start, line0, start - line_start))
+    return tokens
+
+
+def _describe_misplaced(token: _Token) -> str:
+    if token.kind == "number":
+        return f"number {token.text}"
+    return f"'{token.text}'"
+
+
+@dataclass
+class _Parser:
+    text: str
+    first_line: int
+    first_column: int
+    known_points: Collection[str] | None
+    statements: list[Statement] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    # Token offset -> highlight kind, for the tokens whose role only the parser knows.
+    roles: dict[int, HighlightKind] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.tokens = _tokenize(self.text)
+        self.significant = [token for token in self.tokens if token.kind != "comment"]
+        self.known = frozenset(self.known_points) if self.known_points is not None else None
+        self._known_summary: str | None = None
+
+    # -- positions ---------------------------------------------------------------------------------
+
+    def _column(self, line0: int, col0: int) -> int:
+        return col0 + (self.first_column if line0 == 0 else 1)
+
+    def span_of(self, first: _Token, last: _Token | None = None) -> Span:
+        """From ``first`` through ``last`` (or through ``first``), clipped to ``first``'s line."""
+        last = first if last is None or last.line0 != first.line0 else last
+        return Span(
+            self.first_line + first.line0,
+            self._column(first.line0, first.col0),
+            self._column(last.line0, last.col0 + len(last.text)),
+        )
+
+    def span_after(self, token: _Token) -> Span:
+        column = self._column(token.line0, token.col0 + len(token.text))
+        return Span(self.first_line + token.line0, column, column + 1)
+
+    def report(self, span: Span, code: str, message: str, hint: str, severity: Severity = "error") -> None:
+        self.diagnostics.append(Diagnostic.at(span, severity, code, message, hint))
+
+    # -- the program ---------------------------------------------------------------------------------
+
+    def parse(self) -> None:
+        tokens = self.significant
+        index = 0
+        while index < len(tokens):
+            token = tokens[index]
+            if token.is_command:
+                index = self.statement(index)
+            elif token.kind == "semicolon":
+                self.roles[token.offset] = "error"
+                self.report(
+                    self.span_of(token),
+                    "syntax",
+                    "empty statement: ';' with no command before it",
+                    "remove the extra ';'",
+                    severity="warning",
+                )
+                index += 1
+            else:
+                self.not_a_command(token)
+                index = self.skip_to_next_statement(index + 1)
+        self.diagnostics.sort(key=sort_key)
+
+    def not_a_command(self, token: _Token) -> None:
+        self.roles[token.offset] = "error"
+        span = self.span_of(token)
+        if token.kind != "word":
+            self.report(
+                span,
+                "syntax",
+                f"expected a command ({_EXPECTED_COMMANDS}), got {_describe_misplaced(token)}",
+                f"every statement starts with {_EXPECTED_COMMANDS} and ends with ';'",
+            )
+            return
+        suggestion = did_you_mean(token.text, KEYWORDS, case_sensitive=False)
+        message = f"unknown command '{token.text}'; expected {_EXPECTED_COMMANDS}"
+        if suggestion:
+            message += f" (did you mean {suggestion}?)"
+        if self.known is not None and token.text in self.known:
+            hint = f"'{token.text}' is a point; to move to it write 'GP {token.text};'"
+        else:
+            hint = f"every statement starts with {_EXPECTED_COMMANDS} and ends with ';'"
+        self.report(span, "unknown-command", message, hint)
+
+    def skip_to_next_statement(self, index: int) -> int:
+        tokens = self.significant
+        while index < len(tokens):
+            token = tokens[index]
+            if token.kind == "semicolon":
+                return index + 1
+            if token.is_command:
+                return index
+            index += 1
+        return index
+
+    def statement(self, index: int) -> int:
+        """Parse the statement whose keyword is at ``index``; return the index after it."""
+        tokens = self.significant
+        keyword = tokens[index]
+        self.roles[keyword.offset] = "command"
+        end = index + 1
+        while end < len(tokens) and tokens[end].kind != "semicolon" and not tokens[end].is_command:
+            end += 1
+        arguments = tokens[index + 1 : end]
+        terminated = end < len(tokens) and tokens[end].kind == "semicolon"
+        last = tokens[end] if terminated else (arguments[-1] if arguments else keyword)
+        span = self.span_of(keyword, self._last_on_line(keyword, arguments, last))
+
+        errors_before = self._error_count()
+        command = keyword.text.upper()
+        built: Statement | None
+        if command == "GS":
+            built = self.go_smooth(keyword, arguments, span)
+        elif command == "GP":
+            built = self.go_position(keyword, arguments, span)
+        else:
+            built = self.no_arguments(command, arguments, span)
+        if not terminated:
+            self.report(
+                self.span_after(last),
+                "missing-semicolon",
+                f"missing ';' after {command} statement",
+                "end every statement with ';'",
+            )
+        if built is not None and self._error_count() == errors_before:
+            self.statements.append(built)
+        return end + 1 if terminated else end
+
+    @staticmethod
+    def _last_on_line(keyword: _Token, arguments: list[_Token], last: _Token) -> _Token:
+        if last.line0 == keyword.line0:
+            return last
+        on_keyword_line = [token for token in arguments if token.line0 == keyword.line0]
+        return on_keyword_line[-1] if on_keyword_line else keyword
+
+    def _error_count(self) -> int:
+        return sum(diagnostic.is_error for diagnostic in self.diagnostics)
+
+    # -- statements --------------------------------------------------------------------------------
+
+    def no_arguments(self, command: str, arguments: list[_Token], span: Span) -> Statement | None:
+        if arguments:
+            for token in arguments:
+                self.roles[token.offset] = "error"
+            self.report(
+                self.span_of(arguments[0]),
+                "syntax",
+                f"{command} takes no arguments, got {_describe_misplaced(arguments[0])}",
+                f"write '{command};'",
+            )
+            return None
+        if command == "HOME":
+            return Home(span)
+        return Gripper(open=command == "OPEN", span=span)
+
+    def go_smooth(self, keyword: _Token, arguments: list[_Token], span: Span) -> GoSmooth | None:
+        if not arguments:
+            self.report(
+                span,
+                "syntax",
+                f"GS needs an approach and at least {MIN_GS_POINTS} control points",
+                "write for example 'GS FRONT P1 P2 P3 P4;'",
+            )
+            return None
+        approach_token, point_tokens = arguments[0], arguments[1:]
+        approach = self.gs_approach(approach_token)
+        if approach is None and self._reads_as_point(approach_token):
+            point_tokens = arguments  # the approach was left out: count its word as the first point
+        points = self.point_refs(point_tokens)
+        names = [token.text for token in point_tokens if token.kind == "word"]
+        written = [token for token in point_tokens if token.kind != "stray"]
+        if len(written) < MIN_GS_POINTS:
+            listed = f" ({' '.join(names)})" if names else ""
+            self.report(
+                span,
+                "gs-too-few-points",
+                f"GS needs at least {MIN_GS_POINTS} control points, got {len(names)}{listed}",
+                "a smooth move needs 4 or more points; use GP for a straight move to one point",
+            )
+        if approach is None or points is None:
+            return None
+        return GoSmooth(approach, tuple(points), span)
+
+    def _reads_as_point(self, token: _Token) -> bool:
+        """A word after GS that is a point rather than a misspelt approach (approach names have no digits)."""
+        if token.kind != "word" or did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False):
+            return False
+        if self.known is not None:
+            return token.text in self.known
+        return any(character.isdigit() for character in token.text)
+
+    def gs_approach(self, token: _Token) -> Approach | None:
+        approach = _APPROACHES.get(token.text.upper()) if token.kind == "word" else None
+        if approach is not None:
+            self.roles[token.offset] = "approach"
+            return approach
+        self.roles[token.offset] = "error"
+        span = self.span_of(token)
+        if token.kind != "word":
+            self.report(
+                span,
+                "syntax",
+                f"expected an approach after GS, got {_describe_misplaced(token)}",
+                f"write the approach right after GS: {_APPROACH_HINT}",
+            )
+        elif self._reads_as_point(token):
+            self.roles[token.offset] = "point"
+            self.report(
+                span,
+                "unknown-approach",
+                f"GS needs an approach before its points, got point '{token.text}'; "
+                f"expected {_EXPECTED_APPROACHES}",
+                f"write for example 'GS FRONT {token.text} …;': {_APPROACH_HINT}",
+            )
+        else:
+            self.report_unknown_approach(token)
+        return None
+
+    def report_unknown_approach(self, token: _Token) -> None:
+        self.roles[token.offset] = "error"
+        message = f"unknown approach '{token.text}'; expected {_EXPECTED_APPROACHES}"
+        suggestion = did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False)
+        if suggestion:
+            message += f" (did you mean {suggestion}?)"
+        self.report(self.span_of(token), "unknown-approach", message, _APPROACH_HINT)
+
+    def go_position(self, keyword: _Token, arguments: list[_Token], span: Span) -> GoPosition | None:
+        approach: Approach | None = None
+        approach_ok = True
+        rest = arguments
+        first = arguments[0] if arguments else None
+        if first is not None and first.kind == "word" and len(arguments) >= 2:
+            approach = _APPROACHES.get(first.text.upper())
+            if approach is not None:
+                self.roles[first.offset] = "approach"
+                rest = arguments[1:]
+            elif (
+                arguments[1].kind == "word"
+                and not (self.known is not None and first.text in self.known)
+                and did_you_mean(first.text, APPROACH_NAMES, case_sensitive=False)
+            ):
+                self.report_unknown_approach(first)
+                approach_ok = False
+                rest = arguments[1:]
+        points = self.point_refs(rest)
+        words = [token for token in rest if token.kind == "word"]
+        if not rest:
+            self.report(span, "syntax", "GP needs a point", "write for example 'GP P1;' or 'GP UP P1;'")
+            return None
+        if len(words) > 1:
+            self.report(
+                self.span_of(words[1], words[-1]),
+                "syntax",
+                f"GP takes one point, got {len(words)} ({' '.join(token.text for token in words)})",
+                "use GS for a smooth move through several points, or one GP per point",
+            )
+            return None
+        if points is None or not approach_ok:
+            return None
+        return GoPosition(approach, points[0], span)
+
+    def point_refs(self, tokens: list[_Token]) -> list[PointRef] | None:
+        """The point references among ``tokens``, or None when one of them is an error."""
+        refs: list[PointRef] = []
+        failed = False
+        for token in tokens:
+            span = self.span_of(token)
+            if token.kind != "word":
+                self.roles[token.offset] = "error"
+                self.report_misplaced(token, span)
+                failed = True
+                continue
+            self.roles.setdefault(token.offset, "point")
+            if self.known is not None and token.text not in self.known:
+                self.report_unknown_point(token, span)
+                failed = True
+                continue
+            refs.append(PointRef(token.text, span))
+        return None if failed else refs
+
+    def report_misplaced(self, token: _Token, span: Span) -> None:
+        if token.kind == "number":
+            message = f"expected a point name, got number {token.text}"
+            hint = "refer to a taught point by its name, e.g. P1"
+        elif token.kind == "malformed":
+            message = f"'{token.text}' is not a point name"
+            hint = "a point name is a letter, then letters, digits or '_'"
+        else:
+            message = f"unexpected '{token.text}'"
+            hint = "separate point names with spaces and end the statement with ';'"
+        self.report(span, "syntax", message, hint)
+
+    def report_unknown_point(self, token: _Token, span: Span) -> None:
+        assert self.known_points is not None
+        message = f"unknown point '{token.text}'; {self._known_points_summary()}"
+        suggestion = did_you_mean(token.text, self.known_points, case_sensitive=False)
+        if suggestion:
+            message += f" (did you mean {suggestion}?)"
+        self.report(span, "unknown-point", message, f"teach a point named {token.text} or correct the name")
+
+    def _known_points_summary(self) -> str:
+        if self._known_summary is None:
+            assert self.known_points is not None
+            names = list(self.known_points)
+            if isinstance(self.known_points, (set, frozenset)):
+                names.sort()
+            if not names:
+                self._known_summary = "the workspace defines no points"
+            else:
+                shown = ", ".join(names[:UNKNOWN_POINT_NAMES_SHOWN])
+                more = ", …" if len(names) > UNKNOWN_POINT_NAMES_SHOWN else ""
+                self._known_summary = f"the workspace defines {shown}{more}"
+        return self._known_summary
+
+
+def parse_program(
+    text: str,
+    *,
+    first_line: int = 1,
+    first_column: int = 1,
+    known_points: Collection[str] | None = None,
+) -> tuple[list[Statement], list[Diagnostic]]:
+    """Parse a program: the statements without errors, and every diagnostic sorted by position.
+
+    ``known_points`` (when given) are the point names the workspace defines; a statement naming any other
+    point gets an ``unknown-point`` error and is left out.
+    """
+    parser = _Parser(text, first_line, first_column, known_points)
+    parser.parse()
+    return parser.statements, parser.diagnostics
+
+
+_LEXICAL_KIND: dict[str, HighlightKind] = {
+    "word": "point",
+    "number": "error",
+    "malformed": "error",
+    "stray": "error",
+    "semicolon": "punctuation",
+    "comment": "comment",
+}
+
+
+def tokenize_for_highlight(text: str) -> list[tuple[int, int, int, HighlightKind]]:
+    """``(line0, start_col0, end_col0, kind)`` for each token, 0-based, for syntax highlighting.
+
+    Lines are split like ``str.splitlines`` (as Textual's TextArea does); a token that runs over one of the
+    rarer line breaks it knows (form feed, U+2028, ...) is clipped to its first line.
+    """
+    parser = _Parser(text, 1, 1, None)
+    parser.parse()
+    line_starts = [0]
+    for line in text.splitlines(keepends=True):
+        line_starts.append(line_starts[-1] + len(line))
+    highlights: list[tuple[int, int, int, HighlightKind]] = []
+    for token in parser.tokens:
+        kind = parser.roles.get(token.offset, _LEXICAL_KIND[token.kind])
+        line0 = bisect.bisect_right(line_starts, token.offset) - 1
+        start = token.offset - line_starts[line0]
+        line_end = line_starts[line0 + 1] if line0 + 1 < len(line_starts) else len(text)
+        end = min(token.offset + len(token.text), line_end) - line_starts[line0]
+        highlights.append((line0, start, end, kind))
+    return highlights
+
+
+def rename_point_in_program(text: str, old: str, new: str) -> str:
+    """``text`` with every use of point ``old`` as a point renamed to ``new``; comments are left alone."""
+    parser = _Parser(text, 1, 1, None)
+    parser.parse()
+    pieces: list[str] = []
+    copied_to = 0
+    for token in parser.significant:
+        if token.text == old and parser.roles.get(token.offset, _LEXICAL_KIND[token.kind]) == "point":
+            pieces += [text[copied_to : token.offset], new]
+            copied_to = token.offset + len(old)
+    pieces.append(text[copied_to:])
+    return "".join(pieces)

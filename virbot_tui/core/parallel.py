@@ -1,0 +1,35 @@
+"""Split long array work over the machine's cores: numpy releases the GIL inside its ufuncs."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from functools import cache
+
+# Below this many rows the threads cost more than they save.
+MIN_ROWS_PER_THREAD = 100_000
+# Temporaries of this many float64 rows stay in the core's cache, which is where elementwise numpy is fast.
+BLOCK_ROWS = 16_384
+
+
+@cache
+def _pool() -> ThreadPoolExecutor:
+    return ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-array")
+
+
+def for_row_ranges(n: int, work: Callable[[int, int], None]) -> None:
+    """Call ``work(start, stop)`` over consecutive slices of ``range(n)``, in parallel when ``n`` is large."""
+    threads = min(os.cpu_count() or 1, max(1, n // MIN_ROWS_PER_THREAD))
+    if threads == 1:
+        _in_blocks(0, n, work)
+        return
+    bounds = [n * k // threads for k in range(threads + 1)]
+    futures = [_pool().submit(_in_blocks, a, b, work) for a, b in zip(bounds, bounds[1:], strict=False)]
+    for future in futures:
+        future.result()
+
+
+def _in_blocks(start: int, stop: int, work: Callable[[int, int], None]) -> None:
+    for a in range(start, stop, BLOCK_ROWS):
+        work(a, min(a + BLOCK_ROWS, stop))

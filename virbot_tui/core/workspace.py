@@ -1,0 +1,1047 @@
+"""The workspace file of SPEC §3: load and validate it, edit it in place, save it atomically.
+
+Values are read with :mod:`tomllib` (strict, standard) and the file is kept as a live :mod:`tomlkit` document,
+edited in place, so the user's comments, order and formatting survive a save; an unmodified workspace dumps
+to exactly the text it was loaded from.
+
+Every problem becomes one positioned :class:`Diagnostic`. tomllib keeps no positions, so keys are found by
+scanning the raw text (:class:`_SourceMap`); a problem whose place cannot be found is reported at 1:1.
+A file with a structural problem (not TOML, an unknown version, no program, ``points`` or ``parameters`` not
+tables) gives no workspace; other problems leave a usable workspace with the bad parts left out (points,
+control points) or at their defaults (parameters), and the errors listed.
+
+Positions inside the program string are exact when the string is written verbatim, which is always the case
+for ``'''`` strings and for ``\"\"\"`` strings without backslash escapes.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import stat
+import tempfile
+import tomllib
+from collections.abc import Iterable, Mapping
+from contextlib import suppress
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+
+import tomlkit
+import tomlkit.items
+
+from .diagnostics import Diagnostic, Severity, Span, did_you_mean
+from .language import KEYWORDS, rename_point_in_program
+from .points import POINT_NAME, TaughtPoint
+
+WORKSPACE_VERSION = 1
+ROBOT_NAME = "er4pc"
+TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "points")
+JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
+_RESERVED_POINT_NAMES = frozenset(KEYWORDS)
+_NOWHERE = Span(1, 1, 2)
+
+
+class WorkspaceError(Exception):
+    """A workspace file that cannot be read or written at all; the message is one line."""
+
+
+# -- parameters -------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class Parameters:
+    """The ``[parameters]`` table: how a program is planned and shown."""
+
+    elbow: str = "up"
+    granularity: int = 50
+    tension: float = 0.5
+    max_joint_step: float = 10.0
+    ghost_gripper: bool = True
+    show_tcp: bool = True
+    strategy: str = "two-pass"
+
+
+DEFAULT_PARAMETERS = Parameters()
+
+ParameterValue = str | int | float | bool
+
+
+@dataclass(frozen=True, slots=True)
+class ParameterSpec:
+    """One parameter: its type, allowed values and meaning, for validation and the Parameters pane."""
+
+    name: str
+    kind: type
+    description: str
+    choices: tuple[str, ...] = ()
+    minimum: float | None = None
+    maximum: float | None = None
+    minimum_exclusive: bool = False
+    usual_range: tuple[float, float] | None = None  # outside it a value is allowed but warned about
+
+    @property
+    def default(self) -> ParameterValue:
+        return getattr(DEFAULT_PARAMETERS, self.name)
+
+    @property
+    def expectation(self) -> str:
+        """What a valid value looks like, as in "granularity must be <expectation>"."""
+        if self.choices:
+            quoted = [f'"{choice}"' for choice in self.choices]
+            return " or ".join([", ".join(quoted[:-1]), quoted[-1]] if len(quoted) > 1 else quoted)
+        if self.kind is bool:
+            return "true or false"
+        noun = "an integer" if self.kind is int else "a number"
+        if self.minimum is not None and self.maximum is not None:
+            return f"{noun} from {_number_text(self.minimum)} to {_number_text(self.maximum)}"
+        if self.minimum is not None:
+            relation = "greater than" if self.minimum_exclusive else "at least"
+            return f"{noun} {relation} {_number_text(self.minimum)}"
+        return noun
+
+
+_PARAMETER_SPECS: dict[str, ParameterSpec] = {
+    spec.name: spec
+    for spec in (
+        ParameterSpec("elbow", str, "elbow up or down when solving Cartesian poses", choices=("up", "down")),
+        ParameterSpec("granularity", int, "samples per curve segment", minimum=1, maximum=100_000),
+        ParameterSpec(
+            "tension", float, "Catmull-Rom tension T (0.5 is the standard curve)", usual_range=(0, 1)
+        ),
+        ParameterSpec(
+            "max_joint_step",
+            float,
+            "degrees a joint may turn between two samples before a jump is reported",
+            minimum=0,
+            minimum_exclusive=True,
+        ),
+        ParameterSpec("ghost_gripper", bool, "draw the gripper's target pose as a ghost"),
+        ParameterSpec("show_tcp", bool, "mark the tool centre point in the views"),
+        ParameterSpec(
+            "strategy",
+            str,
+            "two-pass: validate the whole path first; fused: stream it in chunks",
+            choices=("two-pass", "fused"),
+        ),
+    )
+}
+assert tuple(_PARAMETER_SPECS) == tuple(field.name for field in fields(Parameters))
+
+
+def parameter_specs() -> tuple[ParameterSpec, ...]:
+    """Every parameter, in file order."""
+    return tuple(_PARAMETER_SPECS.values())
+
+
+def _number_text(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() else repr(float(value))
+
+
+def _spec(name: str) -> ParameterSpec:
+    spec = _PARAMETER_SPECS.get(name)
+    if spec is None:
+        suggestion = did_you_mean(name, _PARAMETER_SPECS)
+        also = f" (did you mean {suggestion}?)" if suggestion else ""
+        raise ValueError(f"unknown parameter '{name}'{also}; known: {', '.join(_PARAMETER_SPECS)}")
+    return spec
+
+
+_TRUE_WORDS = frozenset({"true", "yes", "on", "1"})
+_FALSE_WORDS = frozenset({"false", "no", "off", "0"})
+_INTEGER_TEXT = re.compile(r"[+\-]?[0-9]+\Z")
+
+
+def validate_parameter(name: str, raw_value: object) -> ParameterValue:
+    """The value of parameter ``name`` from a typed-in string or a TOML value, or ValueError saying why not.
+
+    Strings are read as a user types them ("50", "0.5", "true", "UP"); other values must already have
+    the right type (integers are accepted for numbers).
+    """
+    spec = _spec(name)
+    value = _from_text(spec, raw_value) if isinstance(raw_value, str) and spec.kind is not str else raw_value
+    return _checked(spec, value)
+
+
+def _from_text(spec: ParameterSpec, text: str) -> object:
+    """Read a typed-in string; a string that does not read is returned as is, for _checked to reject."""
+    word = text.strip().lower()
+    if spec.kind is bool:
+        return True if word in _TRUE_WORDS else False if word in _FALSE_WORDS else text
+    if spec.kind is int:
+        return int(word) if _INTEGER_TEXT.match(word) else text
+    try:
+        return float(word)
+    except ValueError:
+        return text
+
+
+def _checked(spec: ParameterSpec, value: object) -> ParameterValue:
+    problem = ValueError(f"{spec.name} must be {spec.expectation}, got {_show(value)}")
+    if spec.kind is str:
+        if not isinstance(value, str) or value.strip().lower() not in spec.choices:
+            raise problem
+        return value.strip().lower()
+    if spec.kind is bool:
+        if not isinstance(value, bool):
+            raise problem
+        return value
+    if spec.kind is int:
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise problem
+    elif not _is_number(value) or not math.isfinite(value):
+        raise problem
+    number = int(value) if spec.kind is int else float(value)
+    too_low = spec.minimum is not None and (
+        number <= spec.minimum if spec.minimum_exclusive else number < spec.minimum
+    )
+    if too_low or (spec.maximum is not None and number > spec.maximum):
+        raise problem
+    return number
+
+
+def parameter_warning(name: str, value: ParameterValue) -> str | None:
+    """A warning about a valid but unusual value (tension outside 0…1), or None."""
+    spec = _spec(name)
+    if spec.usual_range is None or not _is_number(value):
+        return None
+    low, high = spec.usual_range
+    if low <= value <= high:
+        return None
+    return (
+        f"{name} {_show(value)} is outside the usual {_number_text(low)}…{_number_text(high)}; "
+        "the curve may overshoot or loop between control points"
+    )
+
+
+# -- where things are in the raw text ------------------------------------------------------------------------
+
+_BARE_OR_QUOTED_KEY = r"""(?:[A-Za-z0-9_\-]+|"(?:[^"\\\n]|\\.)*"|'[^'\n]*')"""
+_KEY_LINE = re.compile(
+    rf"[ \t]*(?P<key>{_BARE_OR_QUOTED_KEY}(?:[ \t]*\.[ \t]*{_BARE_OR_QUOTED_KEY})*)[ \t]*="
+)
+_HEADER_LINE = re.compile(
+    rf"[ \t]*\[\[?[ \t]*(?P<key>{_BARE_OR_QUOTED_KEY}(?:[ \t]*\.[ \t]*{_BARE_OR_QUOTED_KEY})*)[ \t]*\]"
+)
+_KEY_PART = re.compile(_BARE_OR_QUOTED_KEY)
+_MULTILINE_OPEN = re.compile(r"[ \t]*(\"\"\"|''')")
+_STRING_OPEN = re.compile(r"[ \t]*(\"\"\"|'''|\"|')")
+_CLOSERS = {'"""': re.compile(r'(?<!\\)"""'), "'''": re.compile("'''")}
+
+
+def _key_parts(line: str, start: int, end: int) -> tuple[tuple[str, ...], int, int]:
+    """The parts of the dotted key in ``line[start:end]``, and the columns of the last part."""
+    parts = []
+    last_start = last_end = start
+    for match in _KEY_PART.finditer(line, start, end):
+        part = match.group()
+        if part[0] == '"':
+            with suppress(tomllib.TOMLDecodeError):
+                part = tomllib.loads(f"k = {part}")["k"]
+        elif part[0] == "'":
+            part = part[1:-1]
+        parts.append(part)
+        last_start, last_end = match.span()
+    return tuple(parts), last_start, last_end
+
+
+class _SourceMap:
+    """The line and columns of every key and table header of a TOML text, found by a line scan.
+
+    A dotted key's place is that of its last part: ``P1`` in ``[points.P1]``.
+
+    Best effort, for error positions: lines inside multi-line strings are skipped; a key defined twice
+    keeps its first place.
+    """
+
+    def __init__(self, text: str) -> None:
+        self.lines = text.split("\n")
+        self.places: dict[tuple[str, ...], tuple[int, int, int]] = {}  # path -> (line0, col0, end0)
+        self.key_lines: list[int] = []
+        table: tuple[str, ...] = ()
+        closer: re.Pattern[str] | None = None
+        for line0, line in enumerate(self.lines):
+            if closer is not None:
+                if closer.search(line):
+                    closer = None
+                continue
+            header = _HEADER_LINE.match(line)
+            if header:
+                table, start, end = _key_parts(line, *header.span("key"))
+                self._record(table, line0, start, end)
+                continue
+            key = _KEY_LINE.match(line)
+            if not key:
+                continue
+            parts, start, end = _key_parts(line, *key.span("key"))
+            self._record(table + parts, line0, start, end)
+            opening = _MULTILINE_OPEN.match(line, key.end())
+            if opening and not _CLOSERS[opening.group(1)].search(line, opening.end()):
+                closer = _CLOSERS[opening.group(1)]
+
+    def offset(self, line0: int, col0: int) -> int:
+        return sum(len(line) + 1 for line in self.lines[:line0]) + col0
+
+    def _record(self, path: tuple[str, ...], line0: int, col0: int, end0: int) -> None:
+        self.places.setdefault(path, (line0, col0, end0))
+        self.key_lines.append(line0)
+
+    def _span(self, line0: int, col0: int, end0: int) -> Span:
+        return Span(line0 + 1, col0 + 1, max(end0, col0 + 1) + 1)
+
+    def key(self, *path: str) -> Span:
+        """The key at ``path``; else the nearest enclosing key that has a place, or 1:1."""
+        for length in range(len(path), 0, -1):
+            place = self.places.get(path[:length])
+            if place is None:
+                continue
+            line0, col0, end0 = place
+            if length < len(path):
+                # An inline table's keys share the line of the table's own key.
+                inner = re.compile(rf"\b{re.escape(path[length])}[ \t]*=")
+                found = inner.search(self.lines[line0], end0)
+                if found:
+                    return self._span(line0, found.start(), found.start() + len(path[length]))
+            return self._span(line0, col0, end0)
+        return _NOWHERE
+
+    def text_in_value(self, path: tuple[str, ...], *needles: str) -> Span:
+        """The first of ``needles`` found in the value of the key at ``path``, else the key itself."""
+        place = self.places.get(path)
+        if place is None:
+            return self.key(*path)
+        line0, _, end0 = place
+        later = [line for line in self.key_lines if line > line0]
+        stop = later[0] if later else len(self.lines)
+        for needle in needles:
+            for index in range(line0, stop):
+                column = self.lines[index].find(needle, end0 if index == line0 else 0)
+                if column >= 0:
+                    return self._span(index, column, column + len(needle))
+        return self.key(*path)
+
+    def program_start(self) -> tuple[int, int]:
+        """File line and column (1-based) where the ``program`` string's content begins."""
+        place = self.places.get(("program",))
+        if place is None:
+            return 1, 1
+        line0, _, end0 = place
+        line = self.lines[line0]
+        opening = _STRING_OPEN.match(line, line.find("=", end0) + 1)
+        if opening is None:
+            return line0 + 1, 1
+        rest = line[opening.end() :]
+        if len(opening.group(1)) == 3 and rest in ("", "\r"):
+            return line0 + 2, 1  # TOML drops a newline right after the opening quotes
+        return line0 + 1, opening.end() + 1
+
+    def position(self, line: int, column: int) -> Span:
+        """A span of one character at a 1-based position, moved inside the text if it lies outside it."""
+        line = min(max(line, 1), len(self.lines))
+        column = min(max(column, 1), len(self.lines[line - 1]) + 1)
+        return Span(line, column, column + 1)
+
+
+# -- reading values --------------------------------------------------------------------------------------
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _has_non_finite(value: object) -> bool:
+    if isinstance(value, float):
+        return not math.isfinite(value)
+    if isinstance(value, list):
+        return any(_has_non_finite(item) for item in value)
+    if isinstance(value, dict):
+        return any(_has_non_finite(item) for item in value.values())
+    return False
+
+
+def _show(value: object) -> str:
+    """A value as TOML would write it, kept short."""
+    if isinstance(value, bool):
+        text = "true" if value else "false"
+    elif isinstance(value, float):
+        text = (
+            "nan"
+            if math.isnan(value)
+            else ("inf" if value > 0 else "-inf")
+            if math.isinf(value)
+            else repr(value)
+        )
+    elif isinstance(value, str):
+        text = f'"{value}"'
+    elif isinstance(value, list):
+        text = f"[{', '.join(_show(item) for item in value)}]"
+    elif isinstance(value, dict):
+        text = "{ " + ", ".join(f"{key} = {_show(item)}" for key, item in value.items()) + " }"
+    else:
+        text = str(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _names(names: Iterable[str], limit: int = 8) -> str:
+    listed = list(names)
+    shown = ", ".join(listed[:limit])
+    return shown + (", …" if len(listed) > limit else "")
+
+
+class _Checker:
+    """Validates the plain values of a workspace file, collecting diagnostics positioned via a _SourceMap."""
+
+    def __init__(self, source: _SourceMap) -> None:
+        self.source = source
+        self.diagnostics: list[Diagnostic] = []
+        self.structural = False
+
+    def report(
+        self,
+        span: Span,
+        code: str,
+        message: str,
+        hint: str,
+        severity: Severity = "error",
+        *,
+        fatal: bool = False,
+    ) -> None:
+        self.diagnostics.append(Diagnostic.at(span, severity, code, message, hint))
+        self.structural = self.structural or fatal
+
+    def unknown_key(self, path: tuple[str, ...], value: object, known: Iterable[str], code: str) -> None:
+        """An unexpected key: a warning (kept in the file), or an error when it holds nan/inf."""
+        name = path[-1]
+        where = f"'{name}'" if len(path) == 1 else f"'{name}' in {'.'.join(path[:-1])}"
+        span = self.source.key(*path)
+        if _has_non_finite(value):
+            self.report(span, "invalid-file", f"{where} holds {_show(value)}", "use finite numbers only")
+            return
+        suggestion = did_you_mean(name, known)
+        also = f" (did you mean {suggestion}?)" if suggestion else ""
+        self.report(
+            span,
+            code,
+            f"unknown key {where}{also}",
+            f"known keys here: {', '.join(known)}",
+            severity="warning",
+        )
+
+    def version(self, data: Mapping[str, object]) -> None:
+        if "version" not in data:
+            self.report(
+                _NOWHERE,
+                "invalid-file",
+                f"the workspace has no version; reading it as version {WORKSPACE_VERSION}",
+                f"add 'version = {WORKSPACE_VERSION}' at the top",
+                severity="warning",
+            )
+            return
+        version = data["version"]
+        if not (isinstance(version, int) and not isinstance(version, bool) and version == WORKSPACE_VERSION):
+            self.report(
+                self.source.key("version"),
+                "invalid-file",
+                f"unknown workspace version {_show(version)}; this virbot reads version {WORKSPACE_VERSION}",
+                f"write 'version = {WORKSPACE_VERSION}', or open the file with the virbot that wrote it",
+                fatal=True,
+            )
+
+    def robot(self, data: Mapping[str, object]) -> None:
+        robot = data.get("robot", ROBOT_NAME)
+        if robot != ROBOT_NAME:
+            self.report(
+                self.source.key("robot"),
+                "invalid-file",
+                f'unknown robot {_show(robot)}; this virbot knows only "{ROBOT_NAME}"',
+                f'write robot = "{ROBOT_NAME}" for the Scorbot ER-4PC',
+            )
+
+    def program(self, data: Mapping[str, object]) -> str:
+        program = data.get("program")
+        if isinstance(program, str):
+            return program
+        if program is None:
+            message, span = "the workspace has no program", _NOWHERE
+        else:
+            message, span = f"program must be a string, got {_show(program)}", self.source.key("program")
+        self.report(
+            span,
+            "invalid-file",
+            message,
+            'write the program as a multi-line string: program = """ … """ (it may be empty)',
+            fatal=True,
+        )
+        return ""
+
+    def table(self, data: Mapping[str, object], name: str) -> dict[str, object]:
+        value = data.get(name, {})
+        if isinstance(value, dict):
+            return value
+        self.report(
+            self.source.key(name),
+            "invalid-file",
+            f"{name} must be a table, got {_show(value)}",
+            f"write it as a [{name}] table",
+            fatal=True,
+        )
+        return {}
+
+    def parameters(self, table: Mapping[str, object]) -> Parameters:
+        values: dict[str, ParameterValue] = {}
+        for name, raw in table.items():
+            spec = _PARAMETER_SPECS.get(name)
+            if spec is None:
+                self.unknown_key(("parameters", name), raw, _PARAMETER_SPECS, "invalid-parameter")
+                continue
+            span = self.source.key("parameters", name)
+            try:
+                value = _checked(spec, raw)  # no reading of strings: in a file, 50 and "50" differ
+            except ValueError as error:
+                self.report(span, "invalid-parameter", str(error), f"{name}: {spec.description}")
+                continue
+            warning = parameter_warning(name, value)
+            if warning:
+                self.report(
+                    span, "invalid-parameter", warning, "0.5 is the standard curve", severity="warning"
+                )
+            values[name] = value
+        return replace(DEFAULT_PARAMETERS, **values)
+
+    def points(self, table: Mapping[str, object]) -> dict[str, TaughtPoint]:
+        points: dict[str, TaughtPoint] = {}
+        for name, raw in table.items():
+            point = self.point(name, raw)
+            if point is not None:
+                points[name] = point
+        return points
+
+    def point(self, name: str, raw: object) -> TaughtPoint | None:
+        span = self.source.key("points", name)
+        name_problem = _point_name_problem(name)
+        if name_problem:
+            self.report(span, "invalid-file", name_problem, "rename the point")
+            return None
+        forms = (
+            "{ joints = [base, shoulder, elbow, pitch, roll] } or { xyz = [x, y, z], pitch = …, roll = … }"
+        )
+        if not isinstance(raw, dict):
+            self.report(
+                span, "invalid-file", f"point {name} must be a table, got {_show(raw)}", f"write {forms}"
+            )
+            return None
+        known = ("joints", "xyz", "pitch", "roll")
+        unknown = [key for key in raw if key not in known]
+        if ("joints" in raw) == ("xyz" in raw):
+            problem = "has both joints and xyz" if "joints" in raw else "has neither joints nor xyz"
+            if unknown:
+                suggestions = [did_you_mean(key, known) for key in unknown]
+                problem += f" (it has {', '.join(unknown)}"
+                problem += "".join(f"; did you mean {s}?" for s in suggestions if s) + ")"
+            self.report(span, "invalid-file", f"point {name} {problem}", f"write {forms}")
+            return None
+        if "joints" in raw:
+            joints = self.numbers(
+                name, "joints", raw["joints"], len(JOINT_NAMES), ", ".join(JOINT_NAMES), "degrees"
+            )
+            if joints is None:
+                return None
+            for key in ("pitch", "roll"):
+                if key in raw:
+                    self.report(
+                        self.source.key("points", name, key),
+                        "invalid-file",
+                        f"point {name} is taught as joints, so its {key} {_show(raw[key])} is ignored",
+                        f"remove {key}, or teach the point as xyz",
+                        severity="warning",
+                    )
+            point = TaughtPoint(name, joints=joints)  # type: ignore[arg-type]
+        else:
+            xyz = self.numbers(name, "xyz", raw["xyz"], 3, "x, y, z", "mm")
+            angles = [self.angle(name, key, raw.get(key, 0.0)) for key in ("pitch", "roll")]
+            if xyz is None or None in angles:
+                return None
+            point = TaughtPoint(name, xyz=xyz, pitch=angles[0], roll=angles[1])  # type: ignore[arg-type]
+        for key in unknown:
+            self.unknown_key(("points", name, key), raw[key], known, "invalid-file")
+        return point
+
+    def numbers(
+        self, name: str, key: str, value: object, count: int, meaning: str, unit: str
+    ) -> tuple[float, ...] | None:
+        if (
+            isinstance(value, list)
+            and len(value) == count
+            and all(_is_number(item) and math.isfinite(item) for item in value)
+        ):
+            return tuple(float(item) for item in value)
+        if isinstance(value, list) and len(value) != count:
+            got = f"{len(value)} ({_show(value)})"
+        else:
+            got = _show(value)
+        self.report(
+            self.source.key("points", name, key),
+            "invalid-file",
+            f"point {name}: {key} must be {count} finite numbers ({meaning}), got {got}",
+            f"write {key} = [{', '.join(['0.0'] * count)}] ({meaning}, in {unit})",
+        )
+        return None
+
+    def angle(self, name: str, key: str, value: object) -> float | None:
+        if _is_number(value) and math.isfinite(value):
+            return float(value)
+        self.report(
+            self.source.key("points", name, key),
+            "invalid-file",
+            f"point {name}: {key} must be a finite number of degrees, got {_show(value)}",
+            f"write for example {key} = 0.0",
+        )
+        return None
+
+    def control_points(
+        self, data: Mapping[str, object], defined: Iterable[str], usable: Mapping
+    ) -> list[str]:
+        value = data.get("control_points", [])
+        if not isinstance(value, list):
+            self.report(
+                self.source.key("control_points"),
+                "invalid-file",
+                f"control_points must be a list of point names, got {_show(value)}",
+                'write for example control_points = ["P1", "P2", "P3", "P4"]',
+            )
+            return []
+        defined_names = list(defined)
+        names: list[str] = []
+        for entry in value:
+            if not isinstance(entry, str):
+                self.report(
+                    self.source.text_in_value(("control_points",), _show(entry)),
+                    "invalid-file",
+                    f"control_points must hold point names, got {_show(entry)}",
+                    'quote the names: ["P1", "P2"]',
+                )
+            elif entry not in defined_names:
+                listed = _names(defined_names) if defined_names else "no points"
+                suggestion = did_you_mean(entry, defined_names, case_sensitive=False)
+                also = f" (did you mean {suggestion}?)" if suggestion else ""
+                self.report(
+                    self.source.text_in_value(("control_points",), f'"{entry}"', f"'{entry}'"),
+                    "unknown-point",
+                    f"control_points names unknown point '{entry}'; the workspace defines {listed}{also}",
+                    f"teach a point named {entry} in [points] or remove it from control_points",
+                )
+            elif entry in usable:  # a defined but invalid point already has its own error
+                names.append(entry)
+        return names
+
+
+def _point_name_problem(name: str) -> str | None:
+    if not POINT_NAME.match(name):
+        return f"point name {_show(name)} must be a letter, then letters, digits or '_'"
+    if name.upper() in _RESERVED_POINT_NAMES:
+        return f"point name '{name}' is the command {name.upper()}, so a program could never name it"
+    return None
+
+
+# -- the workspace -------------------------------------------------------------------------------------
+
+
+@dataclass
+class Workspace:
+    """A loaded workspace. Change it only through its methods, which keep ``document`` in sync."""
+
+    path: Path | None
+    document: tomlkit.TOMLDocument
+    points: dict[str, TaughtPoint]
+    control_points: list[str]
+    program: str
+    parameters: Parameters
+    program_line: int
+    program_column: int
+
+    def dumps(self) -> str:
+        return self.document.as_string()
+
+    def set_program(self, text: str) -> None:
+        if text == self.program:
+            return
+        old = self.document.get("program")
+        literal = isinstance(old, tomlkit.items.String) and old.type == tomlkit.items.StringType.MLL
+        self.document["program"] = _program_item(text, prefer_literal=literal)
+        self.program = text
+        self._refresh_program_position()
+
+    def set_control_points(self, names: Iterable[str]) -> None:
+        names = list(names)
+        unknown = [name for name in names if name not in self.points]
+        if unknown:
+            raise ValueError(
+                f"unknown point {unknown[0]!r} in control points; defined: {_names(self.points)}"
+            )
+        self.document["control_points"] = names
+        self.control_points = names
+        self._refresh_program_position()
+
+    def set_point(self, point: TaughtPoint) -> None:
+        """Add or replace a point, written in its own form (joints or xyz); new points go last."""
+        problem = _point_name_problem(point.name)
+        if problem:
+            raise ValueError(problem)
+        values = (point.joints or ()) + (point.xyz or ()) + (point.pitch, point.roll)
+        if not all(math.isfinite(value) for value in values):
+            raise ValueError(f"point {point.name} has a value that is not a finite number: {values}")
+        table = self._points_table()
+        old = table.get(point.name)
+        table[point.name] = _point_item(point, as_table=isinstance(old, tomlkit.items.Table))
+        self.points[point.name] = point
+        self._refresh_program_position()
+
+    def rename_point(self, old: str, new: str) -> None:
+        """Rename a point in [points], control_points and the program's statements (not its comments)."""
+        if old not in self.points:
+            raise ValueError(f"no point named {old!r}")
+        if new == old:
+            return
+        problem = _point_name_problem(new)
+        if problem:
+            raise ValueError(problem)
+        if new in self._points_table():
+            raise ValueError(f"a point named {new!r} already exists")
+        self.document = _renamed_key(self.dumps(), ("points", old), new)
+        self.points = {new if name == old else name: point for name, point in self.points.items()}
+        self.points[new] = replace(self.points[new], name=new)
+        if old in self.control_points:
+            self.set_control_points(new if name == old else name for name in self.control_points)
+        self.set_program(rename_point_in_program(self.program, old, new))
+        self._refresh_program_position()
+
+    def delete_point(self, name: str) -> None:
+        """Remove a point and its entries in control_points; the program is left for the checker to flag."""
+        if name not in self.points:
+            raise ValueError(f"no point named {name!r}")
+        del self._points_table()[name]
+        del self.points[name]
+        if name in self.control_points:
+            self.set_control_points(entry for entry in self.control_points if entry != name)
+        self._refresh_program_position()
+
+    def set_parameter(self, name: str, value: object) -> ParameterValue:
+        """Validate (ValueError with the reason) and store a parameter; returns the stored value."""
+        checked = validate_parameter(name, value)
+        if "parameters" not in self.document:
+            self.document["parameters"] = tomlkit.table()
+        self.document["parameters"][name] = checked
+        self.parameters = replace(self.parameters, **{name: checked})
+        self._refresh_program_position()
+        return checked
+
+    def _points_table(self) -> tomlkit.items.Table:
+        if "points" not in self.document:
+            self.document["points"] = tomlkit.table()
+        return self.document["points"]
+
+    def _refresh_program_position(self) -> None:
+        self.program_line, self.program_column = _SourceMap(self.dumps()).program_start()
+
+
+def _renamed_key(text: str, path: tuple[str, ...], new: str) -> tomlkit.TOMLDocument:
+    """The document of ``text`` with the key at ``path`` renamed in place, everything else byte for byte.
+
+    Edited as text because tomlkit has no public rename that keeps a key's place (or a sub-table's header).
+    """
+    source = _SourceMap(text)
+    place = source.places.get(path)
+    if place is None:
+        raise ValueError(f"cannot find {'.'.join(path)} in the file to rename it")
+    line0, col0, end0 = place
+    start, end = source.offset(line0, col0), source.offset(line0, end0)
+    renamed = text[:start] + new + text[end:]
+    before, after = tomllib.loads(text), tomllib.loads(renamed)
+    *table_path, old = path
+    for key in table_path:
+        before, after = before[key], after[key]
+    expected = {new if key == old else key: value for key, value in before.items()}
+    if after != expected or list(after) != list(expected):
+        raise ValueError(f"cannot rename {'.'.join(path)} in place in this file")
+    return tomlkit.parse(renamed)
+
+
+def _program_item(text: str, *, prefer_literal: bool) -> tomlkit.items.String:
+    """A multi-line string item holding ``text``, starting on the line after its opening quotes."""
+    literal_ok = "'''" not in text and not text.endswith("'") and not _NEEDS_ESCAPE.search(text)
+    if prefer_literal and literal_ok:
+        source = f"'''\n{text}'''"
+    else:
+        escaped = _NEEDS_ESCAPE.sub(_escape_character, text.replace("\\", "\\\\"))
+        escaped = _QUOTE_RUN.sub(lambda run: '\\"' * len(run.group()), escaped)
+        if escaped.endswith('"'):
+            escaped = escaped[:-1] + '\\"'
+        source = f'"""\n{escaped}"""'
+    try:
+        stored = tomllib.loads(f"program = {source}")["program"]
+        source.encode("utf-8")
+    except (tomllib.TOMLDecodeError, UnicodeEncodeError):
+        stored = None
+    if stored != text:
+        raise ValueError("the program holds characters a TOML file cannot store")
+    return tomlkit.parse(f"program = {source}")["program"]
+
+
+_NEEDS_ESCAPE = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
+_QUOTE_RUN = re.compile(r'"{3,}')
+
+
+def _escape_character(match: re.Match[str]) -> str:
+    return f"\\u{ord(match.group()):04x}"
+
+
+def _point_item(point: TaughtPoint, *, as_table: bool) -> tomlkit.items.Item:
+    def numbers(values: Iterable[float]) -> str:
+        return "[" + ", ".join(repr(float(value)) for value in values) + "]"
+
+    if point.joints is not None:
+        entries = [("joints", numbers(point.joints))]
+    else:
+        assert point.xyz is not None
+        entries = [
+            ("xyz", numbers(point.xyz)),
+            ("pitch", repr(float(point.pitch))),
+            ("roll", repr(float(point.roll))),
+        ]
+    if as_table:
+        table = tomlkit.table()
+        for key, value in entries:
+            table[key] = tomlkit.parse(f"value = {value}")["value"]
+        return table
+    inline = "{ " + ", ".join(f"{key} = {value}" for key, value in entries) + " }"
+    return tomlkit.parse(f"point = {inline}")["point"]
+
+
+# -- loading and saving ------------------------------------------------------------------------------------
+
+_TOMLLIB_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
+_TOMLLIB_END = "(at end of document)"
+_DUPLICATE_VALUE = "Cannot overwrite a value"
+# tomllib's wording for the other ways of defining a name twice, and ours for each.
+_DEFINED_TWICE = [
+    (re.compile(r"Cannot declare \((.*)\) twice"), "table [{}] is declared twice"),
+    (re.compile(r"Duplicate inline table key '(.*)'"), "'{}' is defined twice in this inline table"),
+    (
+        re.compile(r"Cannot mutate immutable namespace \((.*)\)"),
+        "'{}' is already defined; an inline table cannot repeat or gain keys later",
+    ),
+]
+_DEFINED_TWICE_HINT = "a name may appear only once in a table: rename or delete one of them"
+
+
+def _dotted(namespace: str) -> str:
+    """tomllib's ``'a', 'b'`` namespace tuple text as ``a.b``."""
+    return ".".join(part.strip().strip("'\"") for part in namespace.split(",") if part.strip())
+
+
+def _toml_error(source: _SourceMap, message: str) -> Diagnostic:
+    """An ``invalid-file`` diagnostic for a tomllib error message, at the position it names."""
+    position = _TOMLLIB_POSITION.search(message)
+    if position:
+        span = source.position(int(position.group(1)), int(position.group(2)))
+    else:
+        span = source.position(len(source.lines), len(source.lines[-1]) + 1)
+    reason = _TOMLLIB_POSITION.sub("", message).replace(_TOMLLIB_END, "").strip()
+    if reason.startswith(_DUPLICATE_VALUE):
+        # tomllib points after the value; the key at the start of that line is the name defined twice.
+        key = _KEY_LINE.match(source.lines[span.line - 1])
+        if key:
+            key_span = Span(span.line, key.start("key") + 1, key.end("key") + 1)
+            return Diagnostic.at(
+                key_span,
+                "error",
+                "invalid-file",
+                f"'{key.group('key')}' is defined twice",
+                _DEFINED_TWICE_HINT,
+            )
+    for pattern, wording in _DEFINED_TWICE:
+        found = pattern.match(reason)
+        if found:
+            header = _HEADER_LINE.match(source.lines[span.line - 1])
+            if header:
+                span = Span(span.line, header.start("key") + 1, header.end("key") + 1)
+            return Diagnostic.at(
+                span, "error", "invalid-file", wording.format(_dotted(found.group(1))), _DEFINED_TWICE_HINT
+            )
+    return Diagnostic.at(
+        span,
+        "error",
+        "invalid-file",
+        f"not valid TOML: {reason}",
+        "fix the TOML syntax here (see https://toml.io)",
+    )
+
+
+def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspace | None, list[Diagnostic]]:
+    """Read a workspace from TOML text; None (with the reasons) when the text cannot be used at all."""
+    source = _SourceMap(text)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        return None, [_toml_error(source, str(error))]
+    except RecursionError:
+        return None, [_unusable("the file nests arrays or tables too deeply to read")]
+    try:
+        document = tomlkit.parse(text)
+        exact = document.as_string() == text
+    except Exception as error:  # tomlkit fails in assorted ways on input that tomllib accepts
+        return None, [_unusable(f"the file cannot be edited safely: {error}")]
+    if not exact:
+        return None, [_unusable("the file cannot be edited without changing its formatting")]
+
+    checker = _Checker(source)
+    checker.version(data)
+    checker.robot(data)
+    program = checker.program(data)
+    parameters = checker.parameters(checker.table(data, "parameters"))
+    point_table = checker.table(data, "points")
+    points = checker.points(point_table)
+    control_points = checker.control_points(data, point_table, points)
+    for key, value in data.items():
+        if key not in TOP_LEVEL_KEYS:
+            checker.unknown_key((key,), value, TOP_LEVEL_KEYS, "invalid-file")
+    if checker.structural:
+        return None, checker.diagnostics
+    program_line, program_column = source.program_start()
+    workspace = Workspace(
+        path=Path(path) if path is not None else None,
+        document=document,
+        points=points,
+        control_points=control_points,
+        program=program,
+        parameters=parameters,
+        program_line=program_line,
+        program_column=program_column,
+    )
+    return workspace, checker.diagnostics
+
+
+def _unusable(message: str) -> Diagnostic:
+    return Diagnostic.at(_NOWHERE, "error", "invalid-file", message, "check the file in a text editor")
+
+
+def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]]:
+    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used."""
+    path = Path(path)
+    raw = _read_bytes(path)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        raise WorkspaceError(
+            f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})"
+        ) from None
+    return loads_workspace(text.removeprefix("\ufeff"), path)
+
+
+def _read_bytes(path: Path) -> bytes:
+    reasons: list[tuple[type[OSError], str]] = [
+        (IsADirectoryError, "is a directory, not a workspace file"),
+        (FileNotFoundError, "no such file"),
+        (PermissionError, "permission denied"),
+    ]
+    try:
+        return path.read_bytes()
+    except OSError as error:
+        reason = next(
+            (text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error)
+        )
+        raise WorkspaceError(f"{path}: {reason}") from None
+
+
+def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path:
+    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+
+    The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
+    target, so the target is always either the old file or the complete new one. The target keeps its
+    permissions (a new file gets the usual ones) and a symlink stays a symlink. ValueError when there is
+    nothing valid to write; WorkspaceError when the file cannot be written.
+    """
+    if not isinstance(workspace, Workspace):
+        raise ValueError("refusing to save: the workspace did not load, so there is nothing valid to write")
+    target = Path(path) if path is not None else workspace.path
+    if target is None:
+        raise ValueError("the workspace has no file yet: give a path to save it to")
+    text = workspace.dumps()
+    try:
+        tomllib.loads(text)
+        encoded = text.encode("utf-8")
+    except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
+        raise ValueError(
+            f"refusing to save {target}: the edited document would not read back ({error})"
+        ) from None
+    try:
+        _write_atomically(Path(os.path.realpath(target)), encoded)
+    except OSError as error:
+        raise WorkspaceError(f"cannot save {target}: {error.strerror or error}") from None
+    workspace.path = target
+    return target
+
+
+def _write_atomically(real_path: Path, data: bytes) -> None:
+    try:
+        mode = stat.S_IMODE(real_path.stat().st_mode)
+    except FileNotFoundError:
+        mode = 0o666 & ~_current_umask()
+    descriptor, temporary = tempfile.mkstemp(
+        dir=real_path.parent, prefix=f".{real_path.name}.", suffix=".tmp"
+    )
+    try:
+        with os.fdopen(descriptor, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(temporary, mode)
+        os.replace(temporary, real_path)
+    except BaseException:
+        with suppress(FileNotFoundError):
+            os.unlink(temporary)
+        raise
+    _sync_directory(real_path.parent)
+
+
+def _current_umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _sync_directory(directory: Path) -> None:
+    """Make the rename itself durable; not every platform can open a directory."""
+    with suppress(OSError):
+        descriptor = os.open(directory, os.O_RDONLY)
+        try:
+            os.fsync(descriptor)
+        finally:
+            os.close(descriptor)
+
+
+_NEW_WORKSPACE = f'''version = {WORKSPACE_VERSION}
+robot = "{ROBOT_NAME}"
+control_points = []   # the Control Points list of the editor
+program = """
+"""
+
+[parameters]
+elbow = "up"            # "up" | "down"
+granularity = 50        # samples per segment, 1 … 100000
+tension = 0.5
+max_joint_step = 10.0   # degrees between two samples before a jump is reported
+ghost_gripper = true
+show_tcp = true
+strategy = "two-pass"   # "two-pass" | "fused"
+
+[points]
+'''
+
+
+def new_workspace() -> Workspace:
+    """An empty workspace with default parameters and no file yet."""
+    workspace, diagnostics = loads_workspace(_NEW_WORKSPACE)
+    assert workspace is not None and not diagnostics, diagnostics
+    return workspace

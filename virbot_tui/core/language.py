@@ -58,11 +58,11 @@ _NUMBER = re.compile(r"[+\-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+\-]?[0-9]+)?\Z
 _COMMAND_KEYWORDS = frozenset(KEYWORDS)
 _APPROACHES = {approach.value: approach for approach in Approach}
 
-TokenKind = Literal["word", "number", "malformed", "stray", "semicolon", "comment"]
+_TokenKind = Literal["word", "number", "malformed", "stray", "semicolon", "comment"]
 
 
 class _Token(NamedTuple):
-    kind: TokenKind
+    kind: _TokenKind
     text: str
     offset: int  # in the program text
     line0: int  # 0-based line in the program text
@@ -88,7 +88,7 @@ def _tokenize(text: str) -> list[_Token]:
         if group == "space":
             continue
         lexeme = match.group()
-        kind: TokenKind
+        kind: _TokenKind
         if group == "atom":
             if _NAME.match(lexeme):
                 kind = "word"
@@ -124,6 +124,7 @@ class _Parser:
         self.significant = [token for token in self.tokens if token.kind != "comment"]
         self.known = frozenset(self.known_points) if self.known_points is not None else None
         self._known_summary: str | None = None
+        self.error_count = 0
 
     # -- positions ---------------------------------------------------------------------------------
 
@@ -145,6 +146,7 @@ class _Parser:
 
     def report(self, span: Span, code: str, message: str, hint: str, severity: Severity = "error") -> None:
         self.diagnostics.append(Diagnostic.at(span, severity, code, message, hint))
+        self.error_count += severity == "error"
 
     # -- the program ---------------------------------------------------------------------------------
 
@@ -215,13 +217,13 @@ class _Parser:
         last = tokens[end] if terminated else (arguments[-1] if arguments else keyword)
         span = self.span_of(keyword, self._last_on_line(keyword, arguments, last))
 
-        errors_before = self._error_count()
+        errors_before = self.error_count
         command = keyword.text.upper()
         built: Statement | None
         if command == "GS":
-            built = self.go_smooth(keyword, arguments, span)
+            built = self.go_smooth(arguments, span)
         elif command == "GP":
-            built = self.go_position(keyword, arguments, span)
+            built = self.go_position(arguments, span)
         else:
             built = self.no_arguments(command, arguments, span)
         if not terminated:
@@ -231,7 +233,7 @@ class _Parser:
                 f"missing ';' after {command} statement",
                 "end every statement with ';'",
             )
-        if built is not None and self._error_count() == errors_before:
+        if built is not None and self.error_count == errors_before:
             self.statements.append(built)
         return end + 1 if terminated else end
 
@@ -241,9 +243,6 @@ class _Parser:
             return last
         on_keyword_line = [token for token in arguments if token.line0 == keyword.line0]
         return on_keyword_line[-1] if on_keyword_line else keyword
-
-    def _error_count(self) -> int:
-        return sum(diagnostic.is_error for diagnostic in self.diagnostics)
 
     # -- statements --------------------------------------------------------------------------------
 
@@ -262,7 +261,7 @@ class _Parser:
             return Home(span)
         return Gripper(open=command == "OPEN", span=span)
 
-    def go_smooth(self, keyword: _Token, arguments: list[_Token], span: Span) -> GoSmooth | None:
+    def go_smooth(self, arguments: list[_Token], span: Span) -> GoSmooth | None:
         if not arguments:
             self.report(
                 span,
@@ -333,7 +332,7 @@ class _Parser:
             message += f" (did you mean {suggestion}?)"
         self.report(self.span_of(token), "unknown-approach", message, _APPROACH_HINT)
 
-    def go_position(self, keyword: _Token, arguments: list[_Token], span: Span) -> GoPosition | None:
+    def go_position(self, arguments: list[_Token], span: Span) -> GoPosition | None:
         approach: Approach | None = None
         approach_ok = True
         rest = arguments

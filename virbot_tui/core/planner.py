@@ -226,8 +226,9 @@ def check_control_points(names: Sequence[str], points: Mapping[str, TaughtPoint]
     if known:
         targets = np.array([approach_pose(poses[n], approach, start) for n in known])
         sol = robot.ik(targets, elbow=elbow)
+        reachable = sol.ok
         for i, n in enumerate(known):
-            result[n] = (True, "reachable") if sol.ok[i] else (False, describe_point_failure(n, sol, i, approach, elbow)[1])
+            result[n] = (True, "reachable") if reachable[i] else (False, describe_point_failure(n, sol, i, approach, elbow)[1])
     return [(n, *result[n]) for n in names]
 
 
@@ -386,8 +387,9 @@ def _layout(statements: Sequence[Statement], poses: Mapping[str, np.ndarray], pa
     def check_points(index: int, statement: Statement, refs: Sequence[PointRef], targets: np.ndarray,
                      approach: Approach | None) -> None:
         sol = robot.ik(targets, elbow=params.elbow, seed_base=arm_joints[0])
+        reachable = sol.ok
         for i, ref in enumerate(refs):
-            if sol.ok[i]:
+            if reachable[i]:
                 checks.append(ControlPointCheck(index, ref, targets[i], "ok", "reachable"))
                 continue
             code, message, hint = describe_point_failure(ref.name, sol, i, approach, params.elbow)
@@ -598,11 +600,22 @@ def _starting_sample(layout: _Layout, robot: RobotModel) -> Samples:
 
 def _fill(layout: _Layout, start: int, stop: int, out: Samples, robot: RobotModel, move_starts: np.ndarray,
           move_index: np.ndarray) -> np.ndarray:
-    """Sample rows start … stop-1 of the path (after the HOME sample) into ``out``.
+    """Sample rows start … stop-1 of the path (after the HOME sample) into ``out``, block by block.
 
     Returns the ``(stop-start,)`` mask of rows whose joints the move set itself (no IK needed).
     """
     has_joints = np.zeros(stop - start, dtype=bool)
+
+    def fill_block(a: int, b: int) -> None:
+        _fill_rows(layout, start + a, start + b, _view(out, a, b), robot, move_starts, move_index[a:b],
+                   has_joints[a:b])
+
+    for_row_ranges(stop - start, fill_block)
+    return has_joints
+
+
+def _fill_rows(layout: _Layout, start: int, stop: int, out: Samples, robot: RobotModel, move_starts: np.ndarray,
+               move_index: np.ndarray, has_joints: np.ndarray) -> None:
     first = int(np.searchsorted(move_starts, start, side="right")) - 1
     row = start
     for m in range(first, len(layout.moves)):  # a loop over statements, each sampled whole-array
@@ -619,7 +632,9 @@ def _fill(layout: _Layout, start: int, stop: int, out: Samples, robot: RobotMode
         view.gripper[:] = layout.gripper_after[m]
         move_index[row - start: row - start + (b - a)] = m
         row += b - a
-    return has_joints
+    pitch = out.pose.T[3]
+    if len(pitch) and (pitch.min() <= -180.0 or pitch.max() > 180.0):  # unwrapped FREE angles, mostly
+        pitch[:] = wrap_degrees(pitch)
 
 
 def _view(s: Samples, a: int, b: int) -> Samples:
@@ -630,14 +645,13 @@ def _solve(chunk: Samples, has_joints: np.ndarray, robot: RobotModel, params: Pl
            seed_base: float) -> IKSolution:
     keep = np.flatnonzero(has_joints)
     known = chunk.joints[keep].copy()
-    sol = robot.ik(chunk.pose, elbow=params.elbow, seed_base=seed_base, out=chunk.joints)
+    sol = robot.solve_trusted(chunk.pose, params.elbow == "up", seed_base, chunk.joints)
     if len(keep):
         # Joint-space moves keep their joints; their status is that of the joints themselves.
         chunk.joints[keep] = known
         outside = (known < robot.limits[:, 0] - 1e-9) | (known > robot.limits[:, 1] + 1e-9)
         sol.code[keep] = np.where(outside.any(axis=1), JOINT_LIMIT, OK)
     chunk.status[:] = sol.code
-    chunk.pose[:, 3] = wrap_degrees(chunk.pose[:, 3])
     return sol
 
 
@@ -665,8 +679,7 @@ def plan(statements: Sequence[Statement], points: Mapping[str, TaughtPoint], par
         return _finish(stream.layout, stream.validator, statements, Samples.concatenate(parts))
     layout, move_starts = _prepare(statements, points, params, robot)
     total = layout.total
-    available = _available_memory()
-    if total * BYTES_PER_SAMPLE > available:
+    if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
         raise PathTooLong(
             f"the path has {total:,} samples, about {total * BYTES_PER_SAMPLE / 2**30:.1f} GiB for two-pass "
             f"planning, more than the {available / 2**30:.1f} GiB this machine has free; "

@@ -156,6 +156,10 @@ class RobotModel:
             raise ValueError(f"out must be a column-major float64 array of shape {p.shape}")
         return _solve(self, p, elbow == "up", np.radians(seed), out)
 
+    def solve_trusted(self, poses: np.ndarray, elbow_up: bool, seed_base: float, out: np.ndarray) -> IKSolution:
+        """:meth:`ik` without argument checks, for poses the planner made itself (finite, ``(N, 5)``)."""
+        return _solve(self, poses, elbow_up, np.radians(seed_base), out)
+
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r})"
 
@@ -220,22 +224,39 @@ class _IKArrays:
     limit_joint: np.ndarray  # (n,) int8
     too_close: np.ndarray  # (n,) bool
 
+    @classmethod
+    def empty(cls, n: int) -> _IKArrays:
+        return cls(np.empty((5, n)), np.empty(n, dtype=np.uint8), np.empty(n), np.empty(n, dtype=np.int8),
+                   np.empty(n, dtype=bool))
+
+    def rows(self, part: slice) -> _IKArrays:
+        return _IKArrays(self.joints_t[:, part], self.code[part], self.reach_distance[part], self.limit_joint[part],
+                         self.too_close[part])
+
+    def scatter(self, rows: np.ndarray, part: _IKArrays) -> None:
+        self.joints_t[:, rows] = part.joints_t
+        self.code[rows] = part.code
+        self.reach_distance[rows] = part.reach_distance
+        self.limit_joint[rows] = part.limit_joint
+        self.too_close[rows] = part.too_close
+
 
 def _solve(robot: RobotModel, p: np.ndarray, elbow_up: bool, seed: float, joints: np.ndarray | None) -> IKSolution:
     n = len(p)
     # Column-major: every step below reads and writes contiguous memory.
     pose_t = p.T if p.strides[0] == p.itemsize else np.asfortranarray(p).T
-    joints_t = np.empty((5, n)) if joints is None else joints.T
-    out = _IKArrays(joints_t, np.empty(n, dtype=np.uint8), np.empty(n), np.empty(n, dtype=np.int8),
-                    np.empty(n, dtype=bool))
+    out = _IKArrays(np.empty((5, n)) if joints is None else joints.T, np.empty(n, dtype=np.uint8), np.empty(n),
+                    np.empty(n, dtype=np.int8), np.empty(n, dtype=bool))
     singular = np.empty(n, dtype=bool)
 
     def solve_rows(a: int, b: int) -> None:
         x, y = pose_t[0, a:b], pose_t[1, a:b]
-        rxy = np.sqrt(x * x + y * y)
+        rxy = x * x
+        rxy += y * y
+        np.sqrt(rxy, out=rxy)
         np.less(rxy, SINGULAR_RADIUS_MM, out=singular[a:b])
-        base = np.arctan2(y, x)
-        _solve_rows(robot, pose_t[:, a:b], base, rxy - robot.a1, elbow_up, out, slice(a, b))
+        rxy -= robot.a1
+        _solve_rows(robot, pose_t[:, a:b], np.arctan2(y, x), rxy, elbow_up, out.rows(slice(a, b)))
 
     for_row_ranges(n, solve_rows)
     if singular.any():
@@ -244,32 +265,38 @@ def _solve(robot: RobotModel, p: np.ndarray, elbow_up: bool, seed: float, joints
         held = _hold_previous(out.joints_t[0] * _RAD, singular, seed)[rows]
         c, s = cos_sin(held)
         r = pose_t[0, rows] * c + pose_t[1, rows] * s - robot.a1
-        _solve_rows(robot, pose_t[:, rows], held, r, elbow_up, out, rows)
-        out.code[rows] = np.where(out.code[rows] == OK, SINGULAR, out.code[rows])
+        part = _IKArrays.empty(len(rows))
+        _solve_rows(robot, pose_t[:, rows], held, r, elbow_up, part)
+        part.code[part.code == OK] = SINGULAR
+        out.scatter(rows, part)
     return IKSolution(robot, out.joints_t.T, out.code, out.reach_distance, out.limit_joint, out.too_close)
 
 
 def _solve_rows(robot: RobotModel, pose_t: np.ndarray, base: np.ndarray, r: np.ndarray, elbow_up: bool,
-                out: _IKArrays, rows: slice | np.ndarray) -> None:
-    """Joints of ``(5, b)`` poses given their base angle (radians) and reach ``r`` (mm) along it."""
+                out: _IKArrays) -> None:
+    """Joints of ``(5, b)`` poses into ``out``, given their base angle (radians) and reach ``r`` (mm) along it."""
     z, pitch_deg, roll = pose_t[2], pose_t[3], pose_t[4]
-    cos_pitch, sin_pitch = cos_sin(pitch_deg * _RAD)
-    wrist_r = r - robot.d5 * cos_pitch
-    wrist_z = z - robot.d1
-    wrist_z -= robot.d5 * sin_pitch
+    cos_pitch, sin_pitch = cos_sin_degrees(pitch_deg)
+    wrist_r = cos_pitch
+    wrist_r *= -robot.d5
+    wrist_r += r
+    wrist_z = sin_pitch
+    wrist_z *= -robot.d5
+    wrist_z += z
+    wrist_z -= robot.d1
     m2 = wrist_r * wrist_r
     m2 += wrist_z * wrist_z
     m = np.sqrt(m2)
 
     a2, a3 = robot.a2, robot.a3
-    too_far = m - (a2 + a3)
-    too_close = abs(a2 - a3) - m
-    reach_distance = np.maximum(too_far, too_close)
-    np.maximum(reach_distance, 0.0, out=reach_distance)
-    out_of_reach = reach_distance > _REACH_TOLERANCE_MM
+    reach = out.reach_distance
+    np.maximum(m - (a2 + a3), abs(a2 - a3) - m, out=reach)
+    np.maximum(reach, 0.0, out=reach)
+    out_of_reach = reach > _REACH_TOLERANCE_MM
 
     # Clipping keeps unreachable poses finite: they get the nearest stretched or folded arm, and a status.
-    cos_beta = (a2 * a2 - a3 * a3) + m2
+    cos_beta = m2
+    cos_beta += a2 * a2 - a3 * a3
     cos_beta /= np.maximum(m, 1e-12)
     cos_beta *= 1.0 / (2.0 * a2)
     np.clip(cos_beta, -1.0, 1.0, out=cos_beta)
@@ -277,16 +304,21 @@ def _solve_rows(robot: RobotModel, pose_t: np.ndarray, base: np.ndarray, r: np.n
     beta = np.arccos(cos_beta)  # the triangle's angle at the shoulder
     # The angle at the wrist comes from the elbow's place, not from a second arccos: the forearm then points
     # exactly at the wrist even where a stretched arm makes the angles ill-conditioned.
-    sin_beta = np.sqrt((1.0 - cos_beta) * (1.0 + cos_beta))
-    at_wrist = np.arctan2(a2 * sin_beta, m - a2 * cos_beta)
-    elbow = np.add(beta, at_wrist, out=at_wrist)
+    sin_beta = 1.0 - cos_beta
+    sin_beta *= 1.0 + cos_beta
+    np.sqrt(sin_beta, out=sin_beta)
+    sin_beta *= a2
+    cos_beta *= -a2
+    cos_beta += m
+    elbow = np.arctan2(sin_beta, cos_beta)
+    elbow += beta
     if elbow_up:
         shoulder += beta
         np.negative(elbow, out=elbow)
     else:
         shoulder -= beta
 
-    joints = np.empty((5, len(z)))
+    joints = out.joints_t
     np.multiply(base, _DEG, out=joints[0])
     np.multiply(shoulder, _DEG, out=joints[1])
     np.multiply(elbow, _DEG, out=joints[2])
@@ -294,21 +326,18 @@ def _solve_rows(robot: RobotModel, pose_t: np.ndarray, base: np.ndarray, r: np.n
     joints[3] -= joints[2]
     joints[4] = roll
 
-    code = np.zeros(len(z), dtype=np.uint8)
-    limit_joint = np.full(len(z), -1, dtype=np.int8)
+    out.code.fill(OK)
+    out.limit_joint.fill(-1)
     for j in reversed(range(5)):  # the lowest joint over its limit is the one reported
         outside = _shift_into_limits(joints[j], robot.limits[j])
         if outside is not None:
-            limit_joint[outside] = j
-            code[outside] = JOINT_LIMIT
+            out.limit_joint[outside] = j
+            out.code[outside] = JOINT_LIMIT
     if out_of_reach.any():
-        code[out_of_reach] = OUT_OF_REACH
-
-    out.joints_t[:, rows] = joints
-    out.code[rows] = code
-    out.reach_distance[rows] = reach_distance
-    out.limit_joint[rows] = limit_joint
-    out.too_close[rows] = (too_close > 0) & out_of_reach
+        out.code[out_of_reach] = OUT_OF_REACH
+        np.logical_and(m < a2 + a3, out_of_reach, out=out.too_close)
+    else:
+        out.too_close.fill(False)
 
 
 def cos_sin(radians: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -321,6 +350,21 @@ def cos_sin(radians: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     t2 = t * t
     inverse = 1.0 / (1.0 + t2)
     return (1.0 - t2) * inverse, 2.0 * t * inverse
+
+
+def cos_sin_degrees(degrees: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`cos_sin` of angles in degrees."""
+    t = np.multiply(degrees, 0.5 * _RAD)
+    np.tan(t, out=t)
+    t2 = t * t
+    inverse = 1.0 + t2
+    np.reciprocal(inverse, out=inverse)
+    t2 *= -1.0
+    t2 += 1.0
+    t2 *= inverse
+    t *= 2.0
+    t *= inverse
+    return t2, t
 
 
 def _hold_previous(base: np.ndarray, singular: np.ndarray, seed: float) -> np.ndarray:

@@ -149,7 +149,7 @@ def _spec(name: str) -> ParameterSpec:
 
 _TRUE_WORDS = frozenset({"true", "yes", "on", "1"})
 _FALSE_WORDS = frozenset({"false", "no", "off", "0"})
-_INTEGER_TEXT = re.compile(r"[+\-]?[0-9]+\Z")
+_INTEGER_TEXT = re.compile(r"[+\-]?[0-9]{1,18}\Z")  # longer is out of range anyway
 
 
 def validate_parameter(name: str, raw_value: object) -> ParameterValue:
@@ -811,10 +811,10 @@ def _point_item(point: TaughtPoint, *, as_table: bool) -> tomlkit.items.Item:
     if as_table:
         table = tomlkit.table()
         for key, value in entries:
-            table[key] = tomlkit.parse(f"value = {value}")["value"]
+            table[key] = tomlkit.parse(f"value = {value}\n")["value"]
         return table
     inline = "{ " + ", ".join(f"{key} = {value}" for key, value in entries) + " }"
-    return tomlkit.parse(f"point = {inline}")["point"]
+    return tomlkit.parse(f"point = {inline}\n")["point"]
 
 
 # -- loading and saving ------------------------------------------------------------------------------------
@@ -886,6 +886,8 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
         return None, [_toml_error(source, str(error))]
     except RecursionError:
         return None, [_unusable("the file nests arrays or tables too deeply to read")]
+    except ValueError as error:  # tomllib lets Python's own limits through, e.g. on integers of 5000 digits
+        return None, [_unusable(f"the file cannot be read: {str(error).split(';')[0]}")]
     try:
         document = tomlkit.parse(text)
         exact = document.as_string() == text

@@ -1,0 +1,42 @@
+"""The benchmark runs end to end on a small grid and reports every figure."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+
+from virbot_tui.bench import reachable_control_points
+from virbot_tui.core import ER4PC
+
+
+def test_benchmark_control_points_are_reproducible_and_reachable():
+    a, b = reachable_control_points(300), reachable_control_points(300)
+    np.testing.assert_array_equal(a, b)
+    assert ER4PC().ik(a).ok.all()
+
+
+def test_bench_json_on_a_small_grid_has_every_case_and_column():
+    out = subprocess.run([sys.executable, "-m", "virbot_tui.bench", "--sizes", "8,16", "--json"],
+                         capture_output=True, text=True, timeout=300, check=True)
+    report = json.loads(out.stdout)
+    cases = report["cases"]
+    assert [(c["control_points"], c["granularity"]) for c in cases] == [(8, 8), (8, 16), (16, 8), (16, 16)]
+    for c in cases:
+        assert c["samples"] == (c["control_points"] - 1) * c["granularity"] + 1
+        assert all(c[k] > 0 for k in ("t1_ms", "t2_ms", "t1_t2_ms", "t3_ms"))
+    assert report["paper_ms"]["T1 1000x1000"] == 7773.0
+    for reference in ("scipy", "rtb"):
+        assert report[reference]["available"] in (True, False)
+        if not report[reference]["available"]:
+            assert "not installed" in report[reference]["reason"]
+    if report["scipy"]["available"]:
+        assert report["scipy"]["max_difference_mm"] < 1e-9
+
+
+def test_bench_rejects_a_bad_grid_with_a_usage_error():
+    out = subprocess.run([sys.executable, "-m", "virbot_tui.bench", "--sizes", "ten"], capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 2 and "sizes must be whole numbers" in out.stderr

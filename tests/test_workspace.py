@@ -1,0 +1,783 @@
+"""The workspace file: loading with positioned diagnostics, editing in place, saving atomically."""
+
+from __future__ import annotations
+
+import os
+import stat
+import tomllib
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from virbot_tui.core.diagnostics import Diagnostic
+from virbot_tui.core.language import parse_program
+from virbot_tui.core.points import TaughtPoint
+from virbot_tui.core.workspace import (
+    DEFAULT_PARAMETERS,
+    Parameters,
+    Workspace,
+    WorkspaceError,
+    load_workspace,
+    loads_workspace,
+    new_workspace,
+    parameter_specs,
+    parameter_warning,
+    save_workspace,
+    validate_parameter,
+)
+
+# SPEC §3, verbatim: its control_points name P3 and P4, which its [points] does not define.
+SPEC_EXAMPLE = '''version = 1
+robot = "er4pc"
+control_points = ["P1", "P2", "P3", "P4"]   # the Control Points list of the editor
+program = """
+GS FRONT P1 P2 P3 P4;
+GP P5;
+"""
+
+[parameters]
+elbow = "up"            # "up" | "down"
+granularity = 50        # samples per segment, 1 … 100000
+tension = 0.5
+max_joint_step = 10.0   # degrees between two samples before a jump is reported
+ghost_gripper = true
+show_tcp = true
+strategy = "two-pass"   # "two-pass" | "fused"
+
+[points]
+P1 = { joints = [0.0, 120.2, -95.0, -88.8, 0.0] }                 # base, shoulder, elbow, pitch, roll
+P2 = { xyz = [300.0, 100.0, 200.0], pitch = -90.0, roll = 0.0 }   # taught in Cartesian space
+'''
+
+# The SPEC example with every point it names defined, so that it loads without a diagnostic.
+COMPLETE_EXAMPLE = SPEC_EXAMPLE + (
+    "P3 = { xyz = [350.0, 0.0, 300.0] }\n"
+    "P4 = { joints = [10, 100, -90, -80, 0] }   # integers are fine\n"
+    "# the end of the points\n"
+    "P5 = { xyz = [300.0, -100.0, 250.0], pitch = 0.0, roll = 45.0 }\n"
+)
+
+
+def load_text(text: str) -> tuple[Workspace | None, list[Diagnostic]]:
+    return loads_workspace(text, "example.toml")
+
+
+def loaded(text: str = COMPLETE_EXAMPLE) -> Workspace:
+    workspace, diagnostics = load_text(text)
+    assert workspace is not None and diagnostics == [], diagnostics
+    return workspace
+
+
+def only(diagnostics: list[Diagnostic]) -> Diagnostic:
+    assert len(diagnostics) == 1, diagnostics
+    return diagnostics[0]
+
+
+def covered(text: str, diagnostic: Diagnostic) -> str:
+    line = text.split("\n")[diagnostic.line - 1]
+    return line[diagnostic.column - 1 : diagnostic.end_column - 1]
+
+
+def assert_inside(text: str, diagnostics: list[Diagnostic]) -> None:
+    lines = text.split("\n")
+    for diagnostic in diagnostics:
+        assert 1 <= diagnostic.line <= len(lines), diagnostic
+        assert 1 <= diagnostic.column < diagnostic.end_column <= len(lines[diagnostic.line - 1]) + 2, (
+            diagnostic
+        )
+
+
+def write(tmp_path: Path, text: str, name: str = "workspace.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8", newline="")
+    return path
+
+
+# -- loading ------------------------------------------------------------------------------------------
+
+
+def test_the_complete_example_loads_points_in_file_order_and_in_their_own_form():
+    workspace = loaded()
+    assert list(workspace.points) == ["P1", "P2", "P3", "P4", "P5"]
+    assert workspace.points["P1"] == TaughtPoint("P1", joints=(0.0, 120.2, -95.0, -88.8, 0.0))
+    assert workspace.points["P2"] == TaughtPoint("P2", xyz=(300.0, 100.0, 200.0), pitch=-90.0, roll=0.0)
+    assert workspace.points["P3"] == TaughtPoint("P3", xyz=(350.0, 0.0, 300.0))
+    assert workspace.points["P4"].joints == (10.0, 100.0, -90.0, -80.0, 0.0)
+    assert workspace.control_points == ["P1", "P2", "P3", "P4"]
+    assert workspace.program == "GS FRONT P1 P2 P3 P4;\nGP P5;\n"
+    assert workspace.parameters == DEFAULT_PARAMETERS
+    assert workspace.path == Path("example.toml")
+
+
+def test_the_spec_example_flags_the_control_points_it_does_not_define():
+    workspace, diagnostics = load_text(SPEC_EXAMPLE)
+    assert workspace is not None
+    assert [(d.code, d.line, covered(SPEC_EXAMPLE, d)) for d in diagnostics] == [
+        ("unknown-point", 3, '"P3"'),
+        ("unknown-point", 3, '"P4"'),
+    ]
+    assert diagnostics[0].message == "control_points names unknown point 'P3'; the workspace defines P1, P2"
+    assert workspace.control_points == ["P1", "P2"]
+
+
+@pytest.mark.parametrize("text", [SPEC_EXAMPLE, COMPLETE_EXAMPLE])
+def test_an_unmodified_workspace_dumps_byte_for_byte(text: str):
+    workspace, _ = load_text(text)
+    assert workspace is not None
+    assert workspace.dumps() == text
+
+
+def test_a_parser_diagnostic_lands_on_the_file_line_of_the_spec_example():
+    workspace, _ = load_text(SPEC_EXAMPLE)
+    assert workspace is not None
+    assert (workspace.program_line, workspace.program_column) == (5, 1)
+    _, diagnostics = parse_program(
+        workspace.program,
+        first_line=workspace.program_line,
+        first_column=workspace.program_column,
+        known_points=workspace.points,
+    )
+    assert [(d.line, covered(SPEC_EXAMPLE, d)) for d in diagnostics] == [(5, "P3"), (5, "P4"), (6, "P5")]
+
+
+@pytest.mark.parametrize(
+    ("program_source", "line", "column"),
+    [
+        ('"""\nHOME;\n"""', 5, 1),
+        ('"""\r\nHOME;\r\n"""', 5, 1),
+        ("'''\nHOME;\n'''", 5, 1),
+        ('"""HOME;\nOPEN;"""', 4, 14),
+        ('"HOME;"', 4, 12),
+        ("  'HOME;'", 4, 14),
+    ],
+)
+def test_program_position_is_where_the_string_content_starts(program_source: str, line: int, column: int):
+    text = f'version = 1\nrobot = "er4pc"\ncontrol_points = []\nprogram = {program_source}\n'
+    workspace = loaded(text)
+    assert (workspace.program_line, workspace.program_column) == (line, column)
+    _, diagnostics = parse_program(
+        "GP Q;", first_line=workspace.program_line, first_column=workspace.program_column, known_points=[]
+    )
+    assert diagnostics[0].line == line
+
+
+def test_a_diagnostic_in_a_one_line_program_points_at_the_word_in_the_file():
+    text = 'version = 1\nprogram = "GS FRONT P1 P2 P3 P9;"\n[points]\n' + "".join(
+        f"P{n} = {{ joints = [0, 90, 0, 0, 0] }}\n" for n in range(1, 5)
+    )
+    workspace = loaded(text)
+    _, diagnostics = parse_program(
+        workspace.program,
+        first_line=workspace.program_line,
+        first_column=workspace.program_column,
+        known_points=workspace.points,
+    )
+    assert covered(text, only(diagnostics)) == "P9"
+
+
+def test_an_empty_program_loads():
+    workspace = loaded('version = 1\nprogram = """\n"""\n')
+    assert workspace.program == ""
+    assert workspace.points == {} and workspace.control_points == []
+
+
+def test_a_missing_version_is_read_as_version_1_with_a_warning():
+    workspace, diagnostics = load_text('program = ""\n')
+    assert workspace is not None
+    diagnostic = only(diagnostics)
+    assert (diagnostic.severity, diagnostic.code) == ("warning", "invalid-file")
+
+
+def test_points_may_be_written_as_sub_tables():
+    workspace = loaded('version = 1\nprogram = ""\n[points.P1]\njoints = [1, 2, 3, 4, 5]\n')
+    assert workspace.points["P1"].joints == (1.0, 2.0, 3.0, 4.0, 5.0)
+
+
+P1_LINE = "P1 = { joints = [0.0, 120.2, -95.0, -88.8, 0.0] }"
+CONTROL = '["P1", "P2", "P3", "P4"]'
+PARAMETER, FILE = "invalid-parameter", "invalid-file"
+
+# Each bad input: (text in COMPLETE_EXAMPLE, its replacement, code, severity, what the diagnostic covers,
+# a part of its message).
+# fmt: off
+BAD_INPUTS = [
+    ("granularity = 50", "granularity = 0", PARAMETER, "error", "granularity",
+     "granularity must be an integer from 1 to 100000, got 0"),
+    ("granularity = 50", "granularity = 100001", PARAMETER, "error", "granularity", "got 100001"),
+    ("granularity = 50", "granularity = 50.0", PARAMETER, "error", "granularity", "got 50.0"),
+    ("granularity = 50", 'granularity = "50"', PARAMETER, "error", "granularity", 'got "50"'),
+    ("tension = 0.5", "tension = 1.5", PARAMETER, "warning", "tension", "outside the usual 0…1"),
+    ("tension = 0.5", 'tension = "tight"', PARAMETER, "error", "tension",
+     'tension must be a number, got "tight"'),
+    ("tension = 0.5", "tension = nan", PARAMETER, "error", "tension", "got nan"),
+    ('elbow = "up"', 'elbow = "sideways"', PARAMETER, "error", "elbow",
+     'elbow must be "up" or "down", got "sideways"'),
+    ('strategy = "two-pass"', 'strategy = "fast"', PARAMETER, "error", "strategy",
+     'strategy must be "two-pass" or "fused", got "fast"'),
+    ("max_joint_step = 10.0", "max_joint_step = 0", PARAMETER, "error", "max_joint_step",
+     "max_joint_step must be a number greater than 0, got 0"),
+    ("max_joint_step = 10.0", "max_joint_step = inf", PARAMETER, "error", "max_joint_step", "got inf"),
+    ("ghost_gripper = true", "ghost_gripper = 1", PARAMETER, "error", "ghost_gripper",
+     "ghost_gripper must be true or false, got 1"),
+    ("show_tcp = true", 'show_tcp = "yes"', PARAMETER, "error", "show_tcp", 'got "yes"'),
+    ("tension = 0.5", "tension = 0.5\ntenshun = 2", PARAMETER, "warning", "tenshun",
+     "unknown key 'tenshun' in parameters (did you mean tension?)"),
+    ('robot = "er4pc"', 'robot = "er5"', FILE, "error", "robot", 'unknown robot "er5"'),
+    ('robot = "er4pc"', 'robot = "er4pc"\nauthor = nan', FILE, "error", "author", "holds nan"),
+    ('robot = "er4pc"', 'robot = "er4pc"\nauther = "me"', FILE, "warning", "auther", "unknown key 'auther'"),
+    ("P5 = { xyz", "5P = { xyz", FILE, "error", "5P", 'point name "5P" must be a letter'),
+    ("P5 = { xyz", "Home = { xyz", FILE, "error", "Home", "is the command HOME"),
+    (P1_LINE, "P1 = { joints = [0.0, 120.2, -95.0, -88.8] }", FILE, "error", "joints",
+     "joints must be 5 finite numbers (base, shoulder, elbow, pitch, roll), got 4"),
+    (P1_LINE, "P1 = { joints = [0.0, 120.2, -95.0, -88.8, inf] }", FILE, "error", "joints", "inf"),
+    (P1_LINE, 'P1 = { joints = [0.0, "a", -95.0, -88.8, 0.0] }', FILE, "error", "joints", '"a"'),
+    (P1_LINE, "P1 = { joints = [0.0, 120.2, -95.0, -88.8, 0.0], xyz = [1, 2, 3] }", FILE, "error", "P1",
+     "point P1 has both joints and xyz"),
+    (P1_LINE, "P1 = { jionts = [0.0, 120.2, -95.0, -88.8, 0.0] }", FILE, "error", "P1",
+     "point P1 has neither joints nor xyz (it has jionts; did you mean joints?)"),
+    (P1_LINE, "P1 = 5", FILE, "error", "P1", "point P1 must be a table, got 5"),
+    (P1_LINE, "P1 = { joints = [0.0, 120.2, -95.0, -88.8, 0.0], pitch = 3 }", FILE, "warning", "pitch",
+     "taught as joints, so its pitch 3 is ignored"),
+    ("xyz = [300.0, 100.0, 200.0]", "xyz = [300.0, 100.0]", FILE, "error", "xyz",
+     "point P2: xyz must be 3 finite numbers (x, y, z), got 2"),
+    ("pitch = -90.0", 'pitch = "down"', FILE, "error", "pitch",
+     'point P2: pitch must be a finite number of degrees, got "down"'),
+    ("roll = 0.0", "roll = -inf", FILE, "error", "roll", "got -inf"),
+    ("roll = 0.0", "roll = 0.0, colour = 1", FILE, "warning", "colour", "unknown key 'colour'"),
+    (CONTROL, '["P1", "P10", "P3", "P4"]', "unknown-point", "error", '"P10"',
+     "control_points names unknown point 'P10'; the workspace defines P1, P2, P3, P4, P5 (did you mean P1?)"),
+    (CONTROL, '["P1", 2, "P3", "P4"]', FILE, "error", "2", "control_points must hold point names, got 2"),
+    (CONTROL, '"P1 P2"', FILE, "error", "control_points",
+     'control_points must be a list of point names, got "P1 P2"'),
+]
+# fmt: on
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "code", "severity", "covers", "message"),
+    BAD_INPUTS,
+    ids=[new.split("\n")[-1][:40] for _, new, *_ in BAD_INPUTS],
+)
+def test_each_bad_value_gives_one_positioned_diagnostic(old, new, code, severity, covers, message):
+    assert old in COMPLETE_EXAMPLE
+    text = COMPLETE_EXAMPLE.replace(old, new, 1)
+    workspace, diagnostics = load_text(text)
+    diagnostic = only(diagnostics)
+    assert (diagnostic.code, diagnostic.severity) == (code, severity)
+    assert covered(text, diagnostic) == covers
+    assert message in diagnostic.message
+    assert diagnostic.hint
+    assert workspace is not None
+    assert workspace.dumps() == text
+
+
+def test_a_bad_parameter_falls_back_to_its_default_and_the_rest_is_still_read():
+    text = COMPLETE_EXAMPLE.replace("granularity = 50", "granularity = -3").replace(
+        "tension = 0.5", "tension = 0.3"
+    )
+    workspace, diagnostics = load_text(text)
+    assert workspace is not None
+    assert workspace.parameters.granularity == DEFAULT_PARAMETERS.granularity
+    assert workspace.parameters.tension == 0.3
+    assert [d.code for d in diagnostics] == ["invalid-parameter"]
+
+
+def test_a_bad_point_is_left_out_and_its_control_point_entry_too():
+    text = COMPLETE_EXAMPLE.replace("xyz = [300.0, 100.0, 200.0]", "xyz = [300.0]")
+    workspace, diagnostics = load_text(text)
+    assert workspace is not None
+    assert "P2" not in workspace.points
+    assert workspace.control_points == ["P1", "P3", "P4"]
+    assert len(diagnostics) == 1
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "covers", "message"),
+    [
+        ("tension = 0.5", "tension = = 0.5", "=", "not valid TOML: Invalid value"),
+        ("P2 = { xyz", "P1 = { xyz", "P1", "'P1' is defined twice"),
+        ("[points]", "[points]\n[points]", "points", "table [points] is declared twice"),
+        ("pitch = -90.0", "pitch = -90.0, pitch = 0.0", "", "'pitch' is defined twice in this inline table"),
+        ("version = 1", "version = 2", "version", "unknown workspace version 2; this virbot reads version 1"),
+        ("version = 1", 'version = "1"', "version", 'unknown workspace version "1"'),
+        ('program = """', 'programme = """', "", "the workspace has no program"),
+        (
+            'program = """\nGS FRONT P1 P2 P3 P4;\nGP P5;\n"""',
+            "program = 5",
+            "program",
+            "program must be a string",
+        ),
+    ],
+)
+def test_a_structural_problem_gives_no_workspace_and_a_positioned_error(old, new, covers, message):
+    text = COMPLETE_EXAMPLE.replace(old, new, 1)
+    workspace, diagnostics = load_text(text)
+    assert workspace is None
+    errors = [d for d in diagnostics if d.is_error]
+    assert len(errors) == 1, diagnostics
+    assert errors[0].code == "invalid-file"
+    assert message in errors[0].message
+    if covers:
+        assert covered(text, errors[0]) == covers
+    assert_inside(text, diagnostics)
+
+
+@pytest.mark.parametrize("table", ["points", "parameters"])
+def test_points_or_parameters_that_are_not_tables_give_no_workspace(table: str):
+    text = f'version = 1\nprogram = ""\n{table} = 3\n'
+    workspace, diagnostics = load_text(text)
+    diagnostic = only(diagnostics)
+    assert workspace is None
+    assert diagnostic.message == f"{table} must be a table, got 3"
+    assert covered(text, diagnostic) == table
+
+
+def test_not_toml_is_reported_where_tomllib_found_it():
+    text = "version = 1\nprogram = ''\n[parameters\n"
+    workspace, diagnostics = load_text(text)
+    diagnostic = only(diagnostics)
+    assert workspace is None
+    assert (diagnostic.code, diagnostic.line) == ("invalid-file", 3)
+    assert diagnostic.message.startswith("not valid TOML: ")
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("a = " + "9" * 5000 + "\n", "the file cannot be read: Exceeds the limit"),
+        ("a = " + "[" * 5000 + "]" * 5000 + "\n", "too deeply"),
+    ],
+)
+def test_toml_that_python_cannot_hold_gives_no_workspace(text: str, message: str):
+    workspace, diagnostics = load_text(text)
+    assert workspace is None
+    assert message in only(diagnostics).message
+
+
+def test_an_unterminated_string_is_reported_inside_the_file():
+    text = 'version = 1\nprogram = """\nGS'
+    workspace, diagnostics = load_text(text)
+    assert workspace is None
+    assert_inside(text, diagnostics)
+
+
+def test_load_workspace_reads_a_real_file_and_strips_a_byte_order_mark(tmp_path: Path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.encode())
+    workspace, diagnostics = load_workspace(path)
+    assert workspace is not None and diagnostics == []
+    assert workspace.path == path
+
+
+def test_a_directory_raises_workspace_error_with_one_line(tmp_path: Path):
+    with pytest.raises(WorkspaceError) as raised:
+        load_workspace(tmp_path)
+    assert str(raised.value) == f"{tmp_path}: is a directory, not a workspace file"
+
+
+def test_a_missing_file_raises_workspace_error(tmp_path: Path):
+    with pytest.raises(WorkspaceError, match="no such file"):
+        load_workspace(tmp_path / "absent.toml")
+
+
+def test_a_file_that_is_not_utf8_raises_workspace_error_naming_the_line(tmp_path: Path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(b'version = 1\nprogram = "caf\xe9"\n')
+    with pytest.raises(WorkspaceError) as raised:
+        load_workspace(path)
+    assert str(raised.value) == f"{path}: not UTF-8 text (byte 0xe9 on line 2)"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads files whatever their permissions")
+def test_an_unreadable_file_raises_workspace_error(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    path.chmod(0)
+    with pytest.raises(WorkspaceError, match="permission denied"):
+        load_workspace(path)
+
+
+# -- parameters --------------------------------------------------------------------------------------------
+
+
+def test_parameter_specs_describe_every_parameter_in_file_order():
+    specs = parameter_specs()
+    assert [spec.name for spec in specs] == list(Parameters.__dataclass_fields__)
+    assert all(spec.description for spec in specs)
+    assert {spec.name: spec.default for spec in specs} == {
+        "elbow": "up",
+        "granularity": 50,
+        "tension": 0.5,
+        "max_joint_step": 10.0,
+        "ghost_gripper": True,
+        "show_tcp": True,
+        "strategy": "two-pass",
+    }
+    granularity = next(spec for spec in specs if spec.name == "granularity")
+    assert (granularity.kind, granularity.minimum, granularity.maximum) == (int, 1, 100_000)
+
+
+@pytest.mark.parametrize(
+    ("name", "typed", "value"),
+    [
+        ("granularity", "70", 70),
+        ("granularity", 100_000, 100_000),
+        ("tension", "0.25", 0.25),
+        ("tension", 2, 2.0),
+        ("tension", "-1", -1.0),
+        ("max_joint_step", "5", 5.0),
+        ("elbow", " DOWN ", "down"),
+        ("strategy", "fused", "fused"),
+        ("ghost_gripper", "off", False),
+        ("show_tcp", True, True),
+    ],
+)
+def test_validate_parameter_reads_typed_values(name: str, typed: object, value: object):
+    result = validate_parameter(name, typed)
+    assert result == value and type(result) is type(value)
+
+
+@pytest.mark.parametrize(
+    ("name", "typed", "message"),
+    [
+        ("granularity", 0, "granularity must be an integer from 1 to 100000, got 0"),
+        ("granularity", "0", "granularity must be an integer from 1 to 100000, got 0"),
+        ("granularity", "12.5", 'granularity must be an integer from 1 to 100000, got "12.5"'),
+        ("granularity", True, "granularity must be an integer from 1 to 100000, got true"),
+        ("granularity", "9" * 5000, 'granularity must be an integer from 1 to 100000, got "999'),
+        ("tension", "nan", "tension must be a number, got nan"),
+        ("tension", "loose", 'tension must be a number, got "loose"'),
+        ("max_joint_step", -1, "max_joint_step must be a number greater than 0, got -1"),
+        ("elbow", "left", 'elbow must be "up" or "down", got "left"'),
+        ("ghost_gripper", "maybe", 'ghost_gripper must be true or false, got "maybe"'),
+        ("granularty", 5, "unknown parameter 'granularty' (did you mean granularity?)"),
+    ],
+)
+def test_validate_parameter_rejects_bad_values_with_a_clear_message(name: str, typed: object, message: str):
+    with pytest.raises(ValueError) as raised:
+        validate_parameter(name, typed)
+    assert str(raised.value).startswith(message)
+
+
+def test_parameter_warning_flags_tension_outside_zero_to_one():
+    assert parameter_warning("tension", 0.5) is None
+    assert "outside the usual 0…1" in (parameter_warning("tension", 1.2) or "")
+    assert parameter_warning("granularity", 10) is None
+
+
+# -- editing -------------------------------------------------------------------------------------------------
+
+
+def test_set_parameter_edits_the_value_and_keeps_the_comment():
+    workspace = loaded()
+    assert workspace.set_parameter("granularity", "200") == 200
+    assert workspace.parameters.granularity == 200
+    assert "granularity = 200        # samples per segment, 1 … 100000\n" in workspace.dumps()
+    with pytest.raises(ValueError, match="got 0"):
+        workspace.set_parameter("granularity", 0)
+    assert workspace.parameters.granularity == 200
+
+
+def test_set_parameter_creates_the_table_when_the_file_has_none():
+    workspace = loaded('version = 1\nprogram = ""\n')
+    workspace.set_parameter("elbow", "down")
+    assert tomllib.loads(workspace.dumps())["parameters"] == {"elbow": "down"}
+
+
+def test_set_point_keeps_the_inline_form_and_the_comment():
+    workspace = loaded()
+    workspace.set_point(TaughtPoint("P1", joints=(1, 2, 3, 4, 5)))
+    assert (
+        "P1 = { joints = [1.0, 2.0, 3.0, 4.0, 5.0] }                 # base, shoulder, elbow, pitch, roll\n"
+        in workspace.dumps()
+    )
+    workspace.set_point(TaughtPoint("P1", xyz=(1, 2, 3), pitch=-45))
+    assert "P1 = { xyz = [1.0, 2.0, 3.0], pitch = -45.0, roll = 0.0 }" in workspace.dumps()
+    assert workspace.points["P1"].is_cartesian
+
+
+def test_a_new_point_goes_at_the_end_of_points():
+    workspace = loaded()
+    workspace.set_point(TaughtPoint("P6", xyz=(0, 300, 300)))
+    assert list(tomllib.loads(workspace.dumps())["points"]) == ["P1", "P2", "P3", "P4", "P5", "P6"]
+    assert list(workspace.points)[-1] == "P6"
+    assert workspace.dumps().endswith("P6 = { xyz = [0.0, 300.0, 300.0], pitch = 0.0, roll = 0.0 }\n")
+
+
+def test_a_new_point_stays_in_points_when_another_table_follows():
+    text = 'version = 1\nprogram = ""\n\n[points]\nP1 = { joints = [0, 0, 0, 0, 0] }\n\n[parameters]\n'
+    text += 'elbow = "up"\n'
+    workspace = loaded(text)
+    workspace.set_point(TaughtPoint("P2", joints=(1, 1, 1, 1, 1)))
+    reread = tomllib.loads(workspace.dumps())
+    assert list(reread["points"]) == ["P1", "P2"]
+    assert reread["parameters"] == {"elbow": "up"}
+
+
+def test_a_point_written_as_a_sub_table_stays_a_sub_table():
+    workspace = loaded('version = 1\nprogram = ""\n[points.P1]\njoints = [1, 2, 3, 4, 5]  # taught\n')
+    workspace.set_point(TaughtPoint("P1", joints=(5, 4, 3, 2, 1)))
+    assert "[points.P1]\njoints = [5.0, 4.0, 3.0, 2.0, 1.0]\n" in workspace.dumps()
+    assert loaded(workspace.dumps()).points["P1"].joints == (5.0, 4.0, 3.0, 2.0, 1.0)
+
+
+@pytest.mark.parametrize(
+    ("point", "message"),
+    [
+        (TaughtPoint("close", joints=(0, 0, 0, 0, 0)), "is the command CLOSE"),
+        (TaughtPoint("P1", xyz=(float("nan"), 0, 0)), "not a finite number"),
+    ],
+)
+def test_set_point_refuses_what_the_file_could_not_hold(point: TaughtPoint, message: str):
+    workspace = loaded()
+    with pytest.raises(ValueError, match=message):
+        workspace.set_point(point)
+    assert workspace.dumps() == COMPLETE_EXAMPLE
+
+
+def test_rename_point_keeps_its_place_and_renames_its_uses():
+    text = COMPLETE_EXAMPLE.replace("GP P5;", "GP P5; # P1 in a comment stays\nGP UP P1;")
+    workspace = loaded(text)
+    workspace.rename_point("P1", "Pick")
+    expected = (
+        text.replace('["P1",', '["Pick",')
+        .replace("GS FRONT P1", "GS FRONT Pick")
+        .replace("GP UP P1;", "GP UP Pick;")
+        .replace("P1 = { joints", "Pick = { joints")
+    )
+    assert workspace.dumps() == expected
+    assert list(workspace.points) == ["Pick", "P2", "P3", "P4", "P5"]
+    assert workspace.points["Pick"].name == "Pick"
+    assert workspace.control_points == ["Pick", "P2", "P3", "P4"]
+    assert workspace.program.startswith("GS FRONT Pick P2")
+    assert loaded(expected).points["Pick"] == workspace.points["Pick"]
+
+
+def test_rename_point_renames_a_sub_table_header():
+    workspace = loaded('version = 1\nprogram = ""\n[points.P1]\njoints = [1, 2, 3, 4, 5]\n')
+    workspace.rename_point("P1", "Start")
+    assert workspace.dumps() == 'version = 1\nprogram = ""\n[points.Start]\njoints = [1, 2, 3, 4, 5]\n'
+    assert list(workspace.points) == ["Start"]
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [("P9", "P10", "no point named 'P9'"), ("P1", "P2", "already exists"), ("P1", "2x", "must be a letter")],
+)
+def test_rename_point_refuses_bad_names(old: str, new: str, message: str):
+    workspace = loaded()
+    with pytest.raises(ValueError, match=message):
+        workspace.rename_point(old, new)
+    assert workspace.dumps() == COMPLETE_EXAMPLE
+
+
+def test_delete_point_removes_it_and_its_control_point_entries():
+    workspace = loaded()
+    workspace.delete_point("P2")
+    assert "P2 =" not in workspace.dumps()
+    assert workspace.control_points == ["P1", "P3", "P4"]
+    assert "P2" not in workspace.points
+    reloaded, diagnostics = load_text(workspace.dumps())
+    assert reloaded is not None and diagnostics == []
+
+
+def test_set_control_points_writes_the_list_and_refuses_unknown_points():
+    workspace = loaded()
+    workspace.set_control_points(["P5", "P4", "P3", "P2", "P1"])
+    assert 'control_points = ["P5", "P4", "P3", "P2", "P1"]   # the Control Points list' in workspace.dumps()
+    with pytest.raises(ValueError, match="unknown point 'P9'"):
+        workspace.set_control_points(["P1", "P9"])
+    assert workspace.control_points == ["P5", "P4", "P3", "P2", "P1"]
+
+
+def test_set_program_writes_a_multi_line_string():
+    workspace = loaded()
+    workspace.set_program("HOME;\nGS UP P1 P2 P3 P4;\nOPEN;\n")
+    assert 'program = """\nHOME;\nGS UP P1 P2 P3 P4;\nOPEN;\n"""\n' in workspace.dumps()
+    assert (workspace.program_line, workspace.program_column) == (5, 1)
+    assert loaded(workspace.dumps()).program == workspace.program
+
+
+def test_set_program_moves_a_one_line_program_to_its_own_lines():
+    workspace = loaded('version = 1\nprogram = "HOME;"\n')
+    assert (workspace.program_line, workspace.program_column) == (2, 12)
+    workspace.set_program("OPEN;")
+    assert workspace.dumps() == 'version = 1\nprogram = """\nOPEN;"""\n'
+    assert (workspace.program_line, workspace.program_column) == (3, 1)
+
+
+def test_set_program_keeps_a_literal_string_literal():
+    workspace = loaded("version = 1\nprogram = '''\nHOME;\n'''\n")
+    workspace.set_program("OPEN; # a \\ backslash\n")
+    assert workspace.dumps() == "version = 1\nprogram = '''\nOPEN; # a \\ backslash\n'''\n"
+
+
+def test_set_program_escapes_what_a_basic_string_cannot_hold():
+    workspace = loaded('version = 1\nprogram = """\n"""\n')
+    text = 'HOME; # say """hi""" \\ "\n'
+    workspace.set_program(text)
+    assert loaded(workspace.dumps()).program == text
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.text(st.characters(exclude_categories=["Cs"])))
+def test_any_program_text_survives_a_dump_and_reload(text: str):
+    workspace = new_workspace()
+    workspace.set_program(text)
+    assert loaded(workspace.dumps()).program == text
+
+
+def test_a_program_that_cannot_be_stored_is_refused():
+    workspace = new_workspace()
+    with pytest.raises(ValueError, match="cannot store"):
+        workspace.set_program("HOME; \ud800")
+    assert workspace.program == ""
+
+
+def test_new_workspace_is_empty_and_valid():
+    workspace = new_workspace()
+    assert workspace.path is None
+    assert (workspace.points, workspace.control_points, workspace.program) == ({}, [], "")
+    assert workspace.parameters == DEFAULT_PARAMETERS
+    assert loaded(workspace.dumps()).parameters == DEFAULT_PARAMETERS
+
+
+# -- saving ------------------------------------------------------------------------------------------------
+
+
+def test_save_writes_the_edited_document_and_keeps_comments(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    workspace.set_parameter("tension", 0.4)
+    assert save_workspace(workspace) == path
+    assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.4")
+    assert list(tmp_path.iterdir()) == [path]
+
+
+def test_save_of_an_unmodified_workspace_gives_the_same_bytes(tmp_path: Path):
+    data = COMPLETE_EXAMPLE.replace("\n", "\r\n").encode()
+    path = tmp_path / "crlf.toml"
+    path.write_bytes(data)
+    workspace, diagnostics = load_workspace(path)
+    assert workspace is not None and diagnostics == []
+    save_workspace(workspace)
+    assert path.read_bytes() == data
+
+
+def test_save_keeps_the_file_mode(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    path.chmod(0o640)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    save_workspace(workspace)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o640
+
+
+def test_save_through_a_symlink_keeps_the_link(tmp_path: Path):
+    target = write(tmp_path, COMPLETE_EXAMPLE, "real.toml")
+    link = tmp_path / "link.toml"
+    link.symlink_to(target)
+    workspace, _ = load_workspace(link)
+    assert workspace is not None
+    workspace.set_parameter("elbow", "down")
+    save_workspace(workspace)
+    assert link.is_symlink()
+    assert 'elbow = "down"' in target.read_text(encoding="utf-8")
+
+
+def test_save_as_writes_a_new_file_and_remembers_it(tmp_path: Path):
+    workspace = new_workspace()
+    with pytest.raises(ValueError, match="give a path"):
+        save_workspace(workspace)
+    path = tmp_path / "new.toml"
+    assert save_workspace(workspace, path) == path
+    assert workspace.path == path
+    reloaded, diagnostics = load_workspace(path)
+    assert reloaded is not None and diagnostics == []
+
+
+def test_a_file_that_failed_to_load_is_never_written_over(tmp_path: Path):
+    broken = COMPLETE_EXAMPLE.replace("version = 1", "version = 7")
+    path = write(tmp_path, broken)
+    workspace, diagnostics = load_workspace(path)
+    assert workspace is None and diagnostics
+    with pytest.raises(ValueError, match="did not load"):
+        save_workspace(workspace, path)  # type: ignore[arg-type]
+    assert path.read_text(encoding="utf-8") == broken
+    assert list(tmp_path.iterdir()) == [path]
+
+
+def test_a_failed_save_leaves_no_temporary_file_and_the_target_untouched(tmp_path: Path):
+    target = tmp_path / "occupied.toml"
+    target.mkdir()
+    (target / "inside").write_text("keep", encoding="utf-8")
+    workspace = loaded()
+    with pytest.raises(WorkspaceError, match="cannot save"):
+        save_workspace(workspace, target)
+    assert [path.name for path in tmp_path.iterdir()] == ["occupied.toml"]
+    assert (target / "inside").read_text(encoding="utf-8") == "keep"
+    assert workspace.path == Path("example.toml")
+
+
+def test_saving_into_a_missing_folder_raises_workspace_error(tmp_path: Path):
+    with pytest.raises(WorkspaceError, match="cannot save"):
+        save_workspace(loaded(), tmp_path / "missing" / "w.toml")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_saving_into_a_read_only_folder_raises_and_leaves_the_file(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    workspace.set_parameter("granularity", 10)
+    tmp_path.chmod(0o555)
+    try:
+        with pytest.raises(WorkspaceError, match="cannot save"):
+            save_workspace(workspace)
+    finally:
+        tmp_path.chmod(0o755)
+    assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+    assert list(tmp_path.iterdir()) == [path]
+
+
+# -- robustness ------------------------------------------------------------------------------------------
+
+TOML_CHARACTERS = st.sampled_from(list("\"'[]{}=,.#\n ;xP0123456789-+eaintrufls\\")) | st.characters()
+
+
+@st.composite
+def mutated_example(draw: st.DrawFn) -> str:
+    characters = list(COMPLETE_EXAMPLE)
+    for _ in range(draw(st.integers(1, 6))):
+        index = draw(st.integers(0, len(characters)))
+        operation = draw(st.sampled_from(["delete", "insert", "replace"]))
+        character = draw(TOML_CHARACTERS)
+        if operation == "insert":
+            characters.insert(index, character)
+        elif index < len(characters):
+            if operation == "delete":
+                del characters[index]
+            else:
+                characters[index] = character
+    return "".join(characters)
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.text() | mutated_example())
+def test_no_text_makes_the_loader_raise_and_every_position_lies_inside_the_file(text: str):
+    workspace, diagnostics = load_text(text)
+    assert_inside(text, diagnostics)
+    if workspace is not None:
+        assert workspace.dumps() == text
+        assert 1 <= workspace.program_line <= len(text.split("\n"))
+        _, program_diagnostics = parse_program(
+            workspace.program,
+            first_line=workspace.program_line,
+            first_column=workspace.program_column,
+            known_points=workspace.points,
+        )
+        if '"""\n' in text and "\\" not in text:  # a verbatim program: its positions are exact
+            assert_inside(text, program_diagnostics)

@@ -1,0 +1,295 @@
+"""The paper's performance grid (control points × granularity), side by side with reference libraries.
+
+Run ``virbot bench`` (or ``python -m virbot_tui.bench``); ``--quick`` for a smaller grid, ``--json`` for figures
+a script can read. Per case: T1 interpolates the whole path, T2 solves IK over it and validates it (statuses
+and joint jumps), T1+T2 is the two-pass planner end to end and T3 the fused planner end to end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan, plan_stream
+from .core.diagnostics import Span
+from .core.planner import joint_jumps
+from .core.statements import Approach, GoSmooth, PointRef
+
+GRID = (200, 400, 600, 800, 1000)
+QUICK_GRID = (200, 1000)
+# The paper's figures (Core 2 Duo 2.3 GHz, Java), in ms.
+PAPER = {"T1 1000x1000": 7773.0, "T1+T2 800x1000": 6555.0, "T3 800x1000": 4925.0}
+RTB_POSES = 2000
+
+
+@dataclass
+class Case:
+    control_points: int
+    granularity: int
+    samples: int
+    t1_ms: float
+    t2_ms: float
+    t1_t2_ms: float
+    t3_ms: float
+    valid: bool
+
+
+def reachable_control_points(n: int, seed: int = 2024) -> np.ndarray:
+    """``(n, 5)`` reproducible random reachable poses: a random walk in joint space inside a safe box, as FK."""
+    robot = ER4PC()
+    rng = np.random.default_rng(seed)
+    low, high = np.array([-120, 20, -110, -90, -180.0]), np.array([120, 100, -30, 0, 180.0])
+    steps = rng.normal(0.0, [4.0, 2.0, 2.0, 3.0, 10.0], (n, 5))
+    joints = np.empty((n, 5))
+    joints[0] = (low + high) / 2
+    for i in range(1, n):  # a walk reflected at the box's walls (n <= a few thousand)
+        step = joints[i - 1] + steps[i]
+        joints[i] = np.where(step < low, 2 * low - step, np.where(step > high, 2 * high - step, step))
+    poses = robot.fk(joints)
+    assert robot.ik(poses).ok.all()
+    return poses
+
+
+def program_for(poses: np.ndarray) -> tuple[list[GoSmooth], dict[str, TaughtPoint]]:
+    """One ``GS FREE`` through all the poses, starting where the arm is told to be (no implicit move)."""
+    names = [f"P{i + 1}" for i in range(len(poses))]
+    points = {n: TaughtPoint(n, xyz=tuple(p[:3]), pitch=float(p[3]), roll=float(p[4])) for n, p in zip(names, poses)}
+    refs = tuple(PointRef(n, Span(1, 1, 2)) for n in names)
+    return [GoSmooth(Approach.FREE, refs, Span(1, 1, 2))], points
+
+
+def median_ms(work: Callable[[], object], runs: int) -> float:
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        work()
+        times.append((time.perf_counter() - start) * 1e3)
+    return statistics.median(times)
+
+
+def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
+    robot = ER4PC()
+    statements, points = program_for(poses)
+    params = PlanParameters(granularity=g, max_joint_step=180.0)
+    curve_input = poses.copy()
+    curve_input[:, 3:] = np.degrees(np.unwrap(np.radians(curve_input[:, 3:]), axis=0))
+    path = catmull_rom(curve_input, g)
+
+    def t2() -> None:
+        sol = robot.ik(path)
+        joint_jumps(sol.joints, robot.home_joints, params.max_joint_step)
+        sol.ok.all()
+
+    def t3() -> None:
+        for _ in plan_stream(statements, points, PlanParameters(granularity=g, max_joint_step=180.0,
+                                                                strategy="fused")):
+            pass
+
+    result = plan(statements, points, params)
+    return Case(
+        control_points=len(poses), granularity=g, samples=len(path),
+        t1_ms=median_ms(lambda: catmull_rom(curve_input, g), runs),
+        t2_ms=median_ms(t2, runs),
+        t1_t2_ms=median_ms(lambda: plan(statements, points, params), runs),
+        t3_ms=median_ms(t3, runs),
+        valid=bool(result.samples.status[1:].max() == 0),
+    )
+
+
+def scipy_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
+    """The identical curve from SciPy's CubicHermiteSpline: agreement and speed against ours."""
+    try:
+        from scipy.interpolate import CubicHermiteSpline
+    except ImportError:
+        return {"available": False, "reason": "scipy is not installed (pip install 'virbot-tui[bench]')"}
+    positions = poses[:, :3]
+    padded = np.concatenate([positions[:1], positions, positions[-1:]])
+    tangents = 0.5 * (padded[2:] - padded[:-2])  # T·(p(i+1) − p(i−1)) with T = 0.5 and repeated ends
+    knots = np.arange(len(positions), dtype=float)
+    u = np.arange((len(positions) - 1) * g + 1) / g
+
+    def theirs() -> np.ndarray:
+        return CubicHermiteSpline(knots, positions, tangents)(u)
+
+    ours = catmull_rom(positions, g, 0.5)
+    difference = float(np.abs(theirs() - ours).max())
+    assert difference < 1e-9, f"SciPy's curve differs from ours by {difference} mm"
+    ours_ms = median_ms(lambda: catmull_rom(positions, g, 0.5), runs)
+    theirs_ms = median_ms(theirs, runs)
+    return {"available": True, "samples": len(u), "max_difference_mm": difference, "ours_ms": ours_ms,
+            "scipy_ms": theirs_ms, "speedup": theirs_ms / ours_ms}
+
+
+def rtb_comparison(poses: np.ndarray, g: int) -> dict:
+    """Robotics Toolbox's numerical ik_LM (seeded with the previous solution) against our analytic IK."""
+    try:
+        import roboticstoolbox as rtb
+    except ImportError:
+        return {"available": False,
+                "reason": "roboticstoolbox-python is not installed (pip install 'virbot-tui[bench]')"}
+    robot = ER4PC()
+    path = catmull_rom(poses[: max(4, RTB_POSES // g + 2)], g)[:RTB_POSES]
+    reference = rtb.DHRobot([
+        rtb.RevoluteDH(d=row.d / 1000, a=row.a / 1000, alpha=np.radians(row.alpha),
+                       offset=np.radians(row.theta_offset), qlim=np.radians(limit))
+        for row, limit in zip(robot.dh, robot.limits, strict=True)
+    ], name="ER-4PC")
+    ours = robot.ik(path)
+    targets = [reference.fkine(np.radians(q)).A for q in ours.joints]
+    q = np.radians(robot.ik(path[0]).joints[0])
+    solved = 0
+    start = time.perf_counter()
+    for target in targets:  # the reference solves one pose at a time, each seeded with the last answer
+        answer = reference.ik_LM(target, q0=q)
+        if answer.success:
+            solved += 1
+            q = answer.q
+    theirs_s = time.perf_counter() - start
+    ours_ms = median_ms(lambda: robot.ik(path), 5)
+    many = np.tile(path, (max(1, 1_000_000 // len(path)), 1))
+    ours_per_pose_ns = median_ms(lambda: robot.ik(many), 5) * 1e6 / len(many)
+    theirs_per_pose_ns = theirs_s * 1e9 / len(targets)
+    return {"available": True, "poses": len(targets), "solved": solved, "ik_lm_per_pose_us": theirs_per_pose_ns / 1e3,
+            "ours_per_pose_ns": ours_per_pose_ns, "ours_ms_for_the_same_poses": ours_ms,
+            "speedup": theirs_per_pose_ns / ours_per_pose_ns}
+
+
+_MEMORY_PROBE = """
+import resource, sys
+import numpy as np
+from virbot_tui.bench import reachable_control_points, program_for
+from virbot_tui.core import PlanParameters, plan_stream
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+statements, points = program_for(reachable_control_points(201))
+samples = 0
+for chunk in plan_stream(statements, points, PlanParameters(granularity=100_000, max_joint_step=180.0,
+                                                            strategy="fused")):
+    samples += len(chunk)
+print(samples, before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def fused_memory() -> dict:
+    """Peak resident memory of a process that streams a 20 M-sample path with the fused strategy."""
+    start = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", _MEMORY_PROBE], capture_output=True, text=True, check=True)
+    samples, before_kb, peak_kb = (int(v) for v in out.stdout.split())
+    return {"samples": samples, "peak_rss_mb": peak_kb / 1024, "rss_before_planning_mb": before_kb / 1024,
+            "seconds": time.perf_counter() - start}
+
+
+def machine() -> dict:
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__}
+
+
+def run(grid: tuple[int, ...], progress: Callable[[int, int], None] | None, *, memory: bool = True,
+        runs: int = 5) -> dict:
+    all_poses = reachable_control_points(max(grid))
+    cases = []
+    total = len(grid) ** 2
+    for n in grid:
+        for g in grid:
+            cases.append(measure_case(all_poses[:n], g, runs))
+            if progress:
+                progress(len(cases), total)
+    largest = all_poses[: max(grid)]
+    report = {
+        "machine": machine(),
+        "runs_per_case": runs,
+        "cases": [asdict(c) for c in cases],
+        "paper_ms": PAPER,
+        "scipy": scipy_comparison(largest, max(grid), runs),
+        "rtb": rtb_comparison(largest, max(grid)),
+    }
+    if memory:
+        report["fused_memory"] = fused_memory()
+    return report
+
+
+def render(report: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    m = report["machine"]
+    table = Table(title=f"virbot bench — {m['cpu']}, {m['cores']} cores, numpy {m['numpy']} "
+                        f"(median of {report['runs_per_case']} runs, ms)")
+    for name in ("control points", "granularity", "samples", "T1 interpolate", "T2 IK+validate", "T1+T2 two-pass",
+                 "T3 fused", "paper (Java, Core 2 Duo)"):
+        table.add_column(name, justify="right")
+    for c in report["cases"]:
+        key = (c["control_points"], c["granularity"])
+        paper = {(1000, 1000): "T1 7773", (800, 1000): "T1+T2 6555, T3 4925"}.get(key, "")
+        table.add_row(str(c["control_points"]), str(c["granularity"]), f"{c['samples']:,}", f"{c['t1_ms']:.1f}",
+                      f"{c['t2_ms']:.1f}", f"{c['t1_t2_ms']:.1f}", f"{c['t3_ms']:.1f}", paper)
+    console.print(table)
+    scipy, rtb = report["scipy"], report["rtb"]
+    if scipy["available"]:
+        console.print(f"SciPy CubicHermiteSpline, same curve ({scipy['samples']:,} samples, max difference "
+                      f"{scipy['max_difference_mm']:.1e} mm): {scipy['scipy_ms']:.1f} ms vs ours "
+                      f"{scipy['ours_ms']:.1f} ms — {scipy['speedup']:.1f}× faster")
+    else:
+        console.print(f"SciPy: not measured — {scipy['reason']}")
+    if rtb["available"]:
+        console.print(f"Robotics Toolbox ik_LM, {rtb['poses']:,} poses of the same path ({rtb['solved']} solved): "
+                      f"{rtb['ik_lm_per_pose_us']:.1f} µs a pose vs ours {rtb['ours_per_pose_ns']:.1f} ns — "
+                      f"{rtb['speedup']:,.0f}× faster")
+    else:
+        console.print(f"Robotics Toolbox: not measured — {rtb['reason']}")
+    if "fused_memory" in report:
+        fm = report["fused_memory"]
+        console.print(f"Fused strategy on a {fm['samples']:,}-sample path: peak resident memory "
+                      f"{fm['peak_rss_mb']:.0f} MB ({fm['rss_before_planning_mb']:.0f} MB before planning), "
+                      f"{fm['seconds']:.1f} s")
+
+
+def _sizes(text: str) -> tuple[int, ...]:
+    try:
+        sizes = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"sizes must be whole numbers separated by commas, got {text!r}") from None
+    if not sizes or min(sizes) < 4 or max(sizes) > 100_000:
+        raise argparse.ArgumentTypeError(f"each size must be from 4 to 100000, got {text!r}")
+    return sizes
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="virbot bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="a 2×2 grid (200 and 1000) instead of the paper's 5×5, without the memory probe")
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    parser.add_argument("--sizes", type=_sizes, metavar="N,N,…",
+                        help="control point counts and granularities of the grid (default: the paper's 200 … 1000)")
+    args = parser.parse_args(argv)
+    grid = args.sizes or (QUICK_GRID if args.quick else GRID)
+    memory = not (args.quick or args.sizes)
+    if args.json:
+        print(json.dumps(run(grid, None, memory=memory), indent=2))
+        return 0
+    from rich.progress import Progress
+
+    with Progress(transient=True) as bar:
+        task = bar.add_task("measuring", total=len(grid) ** 2)
+        report = run(grid, lambda done, total: bar.update(task, completed=done), memory=memory)
+    render(report)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

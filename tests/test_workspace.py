@@ -403,7 +403,9 @@ def test_an_unreadable_file_raises_workspace_error(tmp_path: Path):
 
 def test_parameter_specs_describe_every_parameter_in_file_order():
     specs = parameter_specs()
-    assert [spec.name for spec in specs] == list(Parameters.__dataclass_fields__)
+    assert [spec.name for spec in specs] == [
+        "elbow", "granularity", "tension", "max_joint_step", "ghost_gripper", "show_tcp", "strategy"]
+    assert {spec.name for spec in specs} == set(Parameters.__dataclass_fields__)
     assert all(spec.description for spec in specs)
     assert {spec.name: spec.default for spec in specs} == {
         "elbow": "up",

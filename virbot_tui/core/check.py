@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from .diagnostics import Diagnostic, Span, sort_key
@@ -33,19 +34,19 @@ class CheckResult:
 
 def plan_parameters(workspace: Workspace, **overrides: object) -> PlanParameters:
     """The planner's parameters from a workspace, with command-line overrides (None means keep)."""
-    p = workspace.parameters
-    values = dict(elbow=p.elbow, granularity=p.granularity, tension=p.tension, max_joint_step=p.max_joint_step,
-                  strategy=p.strategy)
-    values.update({k: v for k, v in overrides.items() if v is not None})
-    return PlanParameters(**values)
+    return replace(workspace.parameters, **{k: v for k, v in overrides.items() if v is not None})
 
 
 def check_workspace(workspace: Workspace, load_diagnostics: list[Diagnostic] | None = None, *,
                     params: PlanParameters | None = None, robot: RobotModel | None = None) -> CheckResult:
     """Parse the program and plan it; every diagnostic of the file, sorted by position."""
+    # A point the loader rejected is still defined: its own diagnostic says what is wrong with it, so the
+    # program's uses of it are not "unknown" (the planner skips the statements that use it).
+    table = workspace.document.get("points")
+    defined = set(workspace.points) | (set(table.keys()) if isinstance(table, Mapping) else set())
     statements, diagnostics = parse_program(
         workspace.program, first_line=workspace.program_line, first_column=workspace.program_column,
-        known_points=workspace.points.keys())
+        known_points=defined)
     diagnostics = list(load_diagnostics or []) + diagnostics
     if not workspace.program.strip():
         diagnostics.append(Diagnostic.at(

@@ -43,15 +43,16 @@ def powers(granularity: int) -> np.ndarray:
 def evaluate_segments(coefficients: np.ndarray, u_powers: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """Sample segments: ``(s, 4, d)`` coefficients and ``(g, 4)`` powers -> ``(s*g, d)`` samples.
 
-    Each dimension is one matrix product over all segments at once. ``out`` may be a ``(s*g, d)`` array
-    (any memory order) to write into.
+    Each dimension is one matrix product over all segments at once, written straight into ``out`` (a
+    ``(s*g, d)`` array whose columns are contiguous, made when not given).
     """
     s, _, d = coefficients.shape
     g = len(u_powers)
     if out is None:
-        out = np.empty((d, s * g)).T  # column-major: each dimension's samples are contiguous
+        out = np.empty((d, s * g)).T
+    powers_t = np.ascontiguousarray(u_powers.T)
     for j in range(d):  # a handful of dimensions, never a loop over samples or segments
-        out[:, j] = (coefficients[:, :, j] @ u_powers.T).ravel()
+        np.matmul(np.ascontiguousarray(coefficients[:, :, j]), powers_t, out=out[:, j].reshape(s, g))
     return out
 
 

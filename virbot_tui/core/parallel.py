@@ -10,7 +10,7 @@ from functools import cache
 # Below this many rows the threads cost more than they save.
 MIN_ROWS_PER_THREAD = 100_000
 # Temporaries of this many float64 rows stay in the core's cache, which is where elementwise numpy is fast.
-BLOCK_ROWS = 16_384
+BLOCK_ROWS = 32_768
 
 
 @cache

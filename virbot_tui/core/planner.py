@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .curves import MAX_GRANULARITY, catmull_rom_coefficients, unwrap_degrees
+from .curves import MAX_GRANULARITY, catmull_rom_coefficients, powers, unwrap_degrees
 from .diagnostics import Diagnostic, Span, sort_key
 from .parallel import for_row_ranges
 from .points import TaughtPoint
@@ -38,6 +38,8 @@ CSV_COLUMNS = ("sample", "line", "statement", "segment", "u", "x", "y", "z", "pi
 BYTES_PER_SAMPLE = 200
 DEFAULT_CHUNK = 65_536
 GRIPPER_OPEN, GRIPPER_CLOSED = 1, 0
+# Samples of one piece of curve evaluated by one matrix product: small enough to stay in cache.
+_TILE_SAMPLES = 8192
 # A statement starts "where the arm is" when its first pose is this close to the arm's.
 _SAME_PLACE_MM = 1e-6
 _SAME_ANGLE_DEG = 1e-6
@@ -264,6 +266,12 @@ class _SplineMove(_Move):
     granularity: int = 1
     end_pose: np.ndarray = field(default=None)
     refs: tuple[PointRef, ...] = ()
+    coefficients_t: list[np.ndarray] = field(default_factory=list)  # per varying column, (segments, 4)
+    powers_t: np.ndarray = field(default=None)  # (4, g): 1, u, u², u³ at u = j/g
+
+    def __post_init__(self) -> None:
+        self.coefficients_t = [np.ascontiguousarray(self.coefficients[:, :, k]) for k in range(len(self.columns))]
+        self.powers_t = np.ascontiguousarray(powers(self.granularity).T)
 
     def segment_label(self, segment: int) -> str:
         return f"{self.label} between {self.refs[segment].name} and {self.refs[segment + 1].name}"
@@ -275,37 +283,54 @@ class _SplineMove(_Move):
 
     def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
         g = self.granularity
-        last = len(self.coefficients) * g  # curve sample k sits at u = (k mod g)/g of segment k // g
-        first, stop = a + 1, min(b + 1, last)
-        n = stop - first
-        if n > 0:
-            s0, s1 = first // g, -(-stop // g)
-            if s1 - s0 == 1:  # inside one segment: only the u it needs
-                u = np.arange(first - s0 * g, stop - s0 * g) / g
-                grid = slice(None)
-            else:  # whole segments on a (segments, g) grid, trimmed at both ends
-                u = np.arange(g) / g
-                grid = slice(first - s0 * g, first - s0 * g + n)
-            c = self.coefficients[s0:s1]
+        segments = len(self.coefficients)
+        first, stop = a + 1, min(b + 1, segments * g)  # curve sample k sits at u = (k mod g)/g of segment k // g
+        if stop > first:
             pose_t = out.pose.T
-            # Horner on the grid: the same elementwise arithmetic for a sample, whatever chunk it falls in.
-            for k, column in enumerate(self.columns):
-                value = c[:, 3, k, None] * u
-                value += c[:, 2, k, None]
-                value *= u
-                value += c[:, 1, k, None]
-                value *= u
-                value += c[:, 0, k, None]
-                pose_t[column, :n] = value.reshape(-1)[grid]
-            out.segment[:n] = np.repeat(np.arange(s0, s1, dtype=np.int32), len(u))[grid]
-            out.u[:n] = np.tile(u, s1 - s0)[grid]
+            for lo, hi, values in self._tiles(first, stop):
+                for k, column in enumerate(self.columns):
+                    pose_t[column, lo - first:hi - first] = values[k]
+            index = np.arange(first, stop)
+            segment = index // g
+            out.segment[:stop - first] = segment
+            index -= segment * g
+            out.u[:stop - first] = index / g
         if b == self.count:  # the curve ends exactly on its last control point
             out.pose[-1] = self.end_pose
-            out.segment[-1] = len(self.coefficients) - 1
+            out.segment[-1] = segments - 1
             out.u[-1] = 1.0
         for column, constant in self.constants.items():
             out.pose[:, column] = constant
         return False
+
+    def _tiles(self, first: int, stop: int) -> Iterator[tuple[int, int, list[np.ndarray]]]:
+        """The curve's samples first … stop-1, tile by tile: (lo, hi, one (hi-lo,) array per varying column).
+
+        Tiles are fixed pieces of the curve, each one matrix product a column, so a sample comes out of the
+        same product whichever chunk asks for it: two-pass and fused agree to the bit.
+        """
+        g = self.granularity
+        segments = len(self.coefficients)
+        if g <= _TILE_SAMPLES:
+            per_tile = _TILE_SAMPLES // g
+            tiles = range(first // (per_tile * g), (stop - 1) // (per_tile * g) + 1)
+            spans = ((t * per_tile, min((t + 1) * per_tile, segments), 0, g) for t in tiles)
+        else:
+            per_segment = -(-g // _TILE_SAMPLES)
+
+            def tile_of(k: int) -> int:
+                return (k // g) * per_segment + (k % g) // _TILE_SAMPLES
+
+            spans = ((t // per_segment, t // per_segment + 1, (t % per_segment) * _TILE_SAMPLES,
+                      min((t % per_segment + 1) * _TILE_SAMPLES, g))
+                     for t in range(tile_of(first), tile_of(stop - 1) + 1))
+        for s0, s1, j0, j1 in spans:
+            start = s0 * g + j0
+            lo, hi = max(first, start), min(stop, (s1 - 1) * g + j1)
+            powers = self.powers_t[:, j0:j1]
+            values = [(self.coefficients_t[k][s0:s1] @ powers).ravel()[lo - start:hi - start]
+                      for k in range(len(self.columns))]
+            yield lo, hi, values
 
 
 @dataclass(slots=True)

@@ -32,6 +32,7 @@ import tomlkit.items
 
 from .diagnostics import Diagnostic, Severity, Span, did_you_mean
 from .language import KEYWORDS, rename_point_in_program
+from .planner import PlanParameters
 from .points import POINT_NAME, TaughtPoint
 
 WORKSPACE_VERSION = 1
@@ -50,16 +51,11 @@ class WorkspaceError(Exception):
 
 
 @dataclass(frozen=True, slots=True)
-class Parameters:
-    """The ``[parameters]`` table: how a program is planned and shown."""
+class Parameters(PlanParameters):
+    """The ``[parameters]`` table: how a program is planned (the planner's own parameters) and shown."""
 
-    elbow: str = "up"
-    granularity: int = 50
-    tension: float = 0.5
-    max_joint_step: float = 10.0
     ghost_gripper: bool = True
     show_tcp: bool = True
-    strategy: str = "two-pass"
 
 
 DEFAULT_PARAMETERS = Parameters()
@@ -126,7 +122,7 @@ _PARAMETER_SPECS: dict[str, ParameterSpec] = {
         ),
     )
 }
-assert tuple(_PARAMETER_SPECS) == tuple(field.name for field in fields(Parameters))
+assert set(_PARAMETER_SPECS) == {field.name for field in fields(Parameters)}
 
 
 def parameter_specs() -> tuple[ParameterSpec, ...]:

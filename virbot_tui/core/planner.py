@@ -497,6 +497,9 @@ def joint_jumps(joints: np.ndarray, previous: np.ndarray, max_step: float) -> np
     return jumps
 
 
+_KIND_OF_STATUS = {"out_of_reach": "unreachable-point", "joint_limit": "joint-limit", "singular": "singular"}
+
+
 class _Validator:
     """Finds, chunk by chunk, the first sample of each statement that fails, per kind of failure."""
 
@@ -509,17 +512,19 @@ class _Validator:
         self.first: dict[tuple[int, str], tuple[int, dict]] = {}  # (statement, code) -> (move, details)
         self.counts: dict[tuple[int, str], int] = {}
         self.previous_joints = layout.start_joints.copy()
-        # Failing control points are reported already: their own samples need not be reported again.
-        self.failed_points = {(c.statement, c.ref.name) for c in layout.control_points if not c.ok}
+        # A statement whose control point fails is reported at that point; its path is checked again once the
+        # point is fixed, so the same failure is not also reported along the path.
+        self.failed_kinds = {(c.statement, _KIND_OF_STATUS[c.status]) for c in layout.control_points if not c.ok}
 
     def observe(self, chunk: Samples, move_index: np.ndarray, sol: IKSolution | None) -> None:
         if len(chunk) == 0:
             return
         status = chunk.status
-        for code, kind in () if not status.any() else ((OUT_OF_REACH, "unreachable-point"), (JOINT_LIMIT, "joint-limit"), (SINGULAR, "singular")):
-            bad = np.flatnonzero(status == code)
-            if len(bad):
-                self._record(bad, chunk, move_index, kind, sol)
+        if status.any():
+            for code, kind in ((OUT_OF_REACH, "unreachable-point"), (JOINT_LIMIT, "joint-limit"), (SINGULAR, "singular")):
+                bad = np.flatnonzero(status == code)
+                if len(bad):
+                    self._record(bad, chunk, move_index, kind, sol)
         jumps = np.flatnonzero(joint_jumps(chunk.joints, self.previous_joints, self.params.max_joint_step))
         if len(jumps):
             self._record(jumps, chunk, move_index, "joint-jump", sol)
@@ -556,26 +561,15 @@ class _Validator:
         for (statement_index, kind), (move_index, d) in self.first.items():
             move = self.layout.moves[move_index]
             statement = self.statements[statement_index]
+            if (statement_index, kind) in self.failed_kinds:
+                continue
             segment, u = d["segment"], d["u"]
-            at_point = self._control_point_at(move, segment, u)
-            if at_point is not None and (statement_index, at_point) in self.failed_points and kind != "joint-jump":
-                if self.counts[(statement_index, kind)] <= 1:
-                    continue
             where = f"{move.segment_label(segment) if isinstance(move, _SplineMove) else move.label} at u = {u:.2f}"
             more = self.counts[(statement_index, kind)] - 1
             tail = f" (and {more} more sample{'s' if more > 1 else ''} of this statement)" if more > 0 else ""
             span = move.segment_span(statement, segment) if isinstance(move, _SplineMove) else statement.span
             out.append(self._diagnostic(kind, span, where, tail, d))
         return out
-
-    def _control_point_at(self, move: _Move, segment: int, u: float) -> str | None:
-        if not isinstance(move, _SplineMove):
-            return None
-        if u == 0.0:
-            return move.refs[segment].name
-        if u == 1.0:
-            return move.refs[segment + 1].name
-        return None
 
     def _diagnostic(self, kind: str, span: Span, where: str, tail: str, d: dict) -> Diagnostic:
         x, y, z = d["pose"][:3]

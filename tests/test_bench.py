@@ -19,8 +19,13 @@ def test_benchmark_control_points_are_reproducible_and_reachable():
 
 
 def test_bench_json_on_a_small_grid_has_every_case_and_column():
-    out = subprocess.run([sys.executable, "-m", "virbot_tui.bench", "--sizes", "8,16", "--json"],
-                         capture_output=True, text=True, timeout=300, check=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "virbot_tui.bench", "--sizes", "8,16", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    )
     report = json.loads(out.stdout)
     cases = report["cases"]
     assert [(c["control_points"], c["granularity"]) for c in cases] == [(8, 8), (8, 16), (16, 8), (16, 16)]
@@ -37,6 +42,7 @@ def test_bench_json_on_a_small_grid_has_every_case_and_column():
 
 
 def test_bench_rejects_a_bad_grid_with_a_usage_error():
-    out = subprocess.run([sys.executable, "-m", "virbot_tui.bench", "--sizes", "ten"], capture_output=True,
-                         text=True, timeout=60)
+    out = subprocess.run(
+        [sys.executable, "-m", "virbot_tui.bench", "--sizes", "ten"], capture_output=True, text=True, timeout=60
+    )
     assert out.returncode == 2 and "sizes must be whole numbers" in out.stderr

@@ -44,9 +44,13 @@ def test_tension_one_half_is_the_cubic_hermite_with_central_tangents():
     u = np.arange(g) / g
     h00, h10, h01, h11 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2, u**3 - u**2
     for k in range(len(points) - 1):
-        expected = (np.outer(h00, points[k]) + np.outer(h10, tangents[k]) + np.outer(h01, points[k + 1])
-                    + np.outer(h11, tangents[k + 1]))
-        np.testing.assert_allclose(samples[k * g:(k + 1) * g], expected, atol=1e-9)
+        expected = (
+            np.outer(h00, points[k])
+            + np.outer(h10, tangents[k])
+            + np.outer(h01, points[k + 1])
+            + np.outer(h11, tangents[k + 1])
+        )
+        np.testing.assert_allclose(samples[k * g : (k + 1) * g], expected, atol=1e-9)
 
 
 def test_evenly_spaced_collinear_points_give_evenly_spaced_samples():
@@ -63,7 +67,7 @@ def test_tension_zero_gives_the_straight_polygon():
     points = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 50.0], [0.0, 80.0]])
     samples = catmull_rom(points, granularity=10, tension=0.0)
     for k in range(3):
-        segment = samples[k * 10:(k + 1) * 10 + 1]
+        segment = samples[k * 10 : (k + 1) * 10 + 1]
         direction = points[k + 1] - points[k]
         offsets = segment - points[k]
         cross = offsets[:, 0] * direction[1] - offsets[:, 1] * direction[0]

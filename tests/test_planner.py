@@ -90,8 +90,7 @@ def test_the_gs_path_passes_through_its_control_points_with_the_approach():
 @pytest.mark.parametrize(("approach", "pitch"), [("UP", -90.0), ("BACK", 180.0)])
 def test_fixed_pitch_approaches_hold_their_pitch(approach, pitch):
     x, z = (300.0, 200.0) if approach == "UP" else (120.0, 300.0)
-    points = {f"B{i}": TaughtPoint(f"B{i}", xyz=(x + 10 * i, 20.0 * i, z + 10 * i), roll=40.0 * i)
-              for i in range(4)}
+    points = {f"B{i}": TaughtPoint(f"B{i}", xyz=(x + 10 * i, 20.0 * i, z + 10 * i), roll=40.0 * i) for i in range(4)}
     statements, _ = parse_program(f"GS {approach} B0 B1 B2 B3;", known_points=points.keys())
     result = plan(statements, points, PlanParameters(granularity=5, max_joint_step=90))
     s = result.samples

@@ -783,3 +783,14 @@ def test_no_text_makes_the_loader_raise_and_every_position_lies_inside_the_file(
         )
         if '"""\n' in text and "\\" not in text:  # a verbatim program: its positions are exact
             assert_inside(text, program_diagnostics)
+
+
+def test_a_coordinate_too_large_for_an_arm_is_refused_with_its_value():
+    text = (
+        'version = 1\nprogram = """\nGP UP P1;\n"""\n[points]\n'
+        "P1 = { xyz = [1e300, 0.0, 150.0], pitch = -90.0, roll = 0.0 }\n"
+    )
+    workspace, diagnostics = loads_workspace(text)
+    assert workspace is not None and "P1" not in workspace.points
+    (diagnostic,) = diagnostics
+    assert diagnostic.line == 6 and "1e+300 is too large" in diagnostic.message

@@ -63,7 +63,10 @@ def reachable_control_points(n: int, seed: int = 2024) -> np.ndarray:
 def program_for(poses: np.ndarray) -> tuple[list[GoSmooth], dict[str, TaughtPoint]]:
     """One ``GS FREE`` through all the poses, starting where the arm is told to be (no implicit move)."""
     names = [f"P{i + 1}" for i in range(len(poses))]
-    points = {n: TaughtPoint(n, xyz=tuple(p[:3]), pitch=float(p[3]), roll=float(p[4])) for n, p in zip(names, poses)}
+    points = {
+        n: TaughtPoint(n, xyz=tuple(p[:3]), pitch=float(p[3]), roll=float(p[4]))
+        for n, p in zip(names, poses, strict=True)
+    }
     refs = tuple(PointRef(n, Span(1, 1, 2)) for n in names)
     return [GoSmooth(Approach.FREE, refs, Span(1, 1, 2))], points
 
@@ -91,13 +94,14 @@ def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
         sol.ok.all()
 
     def t3() -> None:
-        for _ in plan_stream(statements, points, PlanParameters(granularity=g, max_joint_step=180.0,
-                                                                strategy="fused")):
+        for _ in plan_stream(statements, points, PlanParameters(granularity=g, max_joint_step=180.0, strategy="fused")):
             pass
 
     result = plan(statements, points, params)
     return Case(
-        control_points=len(poses), granularity=g, samples=len(path),
+        control_points=len(poses),
+        granularity=g,
+        samples=len(path),
         t1_ms=median_ms(lambda: catmull_rom(curve_input, g), runs),
         t2_ms=median_ms(t2, runs),
         t1_t2_ms=median_ms(lambda: plan(statements, points, params), runs),
@@ -126,8 +130,14 @@ def scipy_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
     assert difference < 1e-9, f"SciPy's curve differs from ours by {difference} mm"
     ours_ms = median_ms(lambda: catmull_rom(positions, g, 0.5), runs)
     theirs_ms = median_ms(theirs, runs)
-    return {"available": True, "samples": len(u), "max_difference_mm": difference, "ours_ms": ours_ms,
-            "scipy_ms": theirs_ms, "speedup": theirs_ms / ours_ms}
+    return {
+        "available": True,
+        "samples": len(u),
+        "max_difference_mm": difference,
+        "ours_ms": ours_ms,
+        "scipy_ms": theirs_ms,
+        "speedup": theirs_ms / ours_ms,
+    }
 
 
 def rtb_comparison(poses: np.ndarray, g: int) -> dict:
@@ -135,15 +145,25 @@ def rtb_comparison(poses: np.ndarray, g: int) -> dict:
     try:
         import roboticstoolbox as rtb
     except ImportError:
-        return {"available": False,
-                "reason": "roboticstoolbox-python is not installed (pip install 'virbot-tui[bench]')"}
+        return {
+            "available": False,
+            "reason": "roboticstoolbox-python is not installed (pip install 'virbot-tui[bench]')",
+        }
     robot = ER4PC()
     path = catmull_rom(poses[: max(4, RTB_POSES // g + 2)], g)[:RTB_POSES]
-    reference = rtb.DHRobot([
-        rtb.RevoluteDH(d=row.d / 1000, a=row.a / 1000, alpha=np.radians(row.alpha),
-                       offset=np.radians(row.theta_offset), qlim=np.radians(limit))
-        for row, limit in zip(robot.dh, robot.limits, strict=True)
-    ], name="ER-4PC")
+    reference = rtb.DHRobot(
+        [
+            rtb.RevoluteDH(
+                d=row.d / 1000,
+                a=row.a / 1000,
+                alpha=np.radians(row.alpha),
+                offset=np.radians(row.theta_offset),
+                qlim=np.radians(limit),
+            )
+            for row, limit in zip(robot.dh, robot.limits, strict=True)
+        ],
+        name="ER-4PC",
+    )
     ours = robot.ik(path)
     targets = [reference.fkine(np.radians(q)).A for q in ours.joints]
     q = np.radians(robot.ik(path[0]).joints[0])
@@ -159,9 +179,15 @@ def rtb_comparison(poses: np.ndarray, g: int) -> dict:
     many = np.tile(path, (max(1, 1_000_000 // len(path)), 1))
     ours_per_pose_ns = median_ms(lambda: robot.ik(many), 5) * 1e6 / len(many)
     theirs_per_pose_ns = theirs_s * 1e9 / len(targets)
-    return {"available": True, "poses": len(targets), "solved": solved, "ik_lm_per_pose_us": theirs_per_pose_ns / 1e3,
-            "ours_per_pose_ns": ours_per_pose_ns, "ours_ms_for_the_same_poses": ours_ms,
-            "speedup": theirs_per_pose_ns / ours_per_pose_ns}
+    return {
+        "available": True,
+        "poses": len(targets),
+        "solved": solved,
+        "ik_lm_per_pose_us": theirs_per_pose_ns / 1e3,
+        "ours_per_pose_ns": ours_per_pose_ns,
+        "ours_ms_for_the_same_poses": ours_ms,
+        "speedup": theirs_per_pose_ns / ours_per_pose_ns,
+    }
 
 
 _MEMORY_PROBE = """
@@ -184,8 +210,12 @@ def fused_memory() -> dict:
     start = time.perf_counter()
     out = subprocess.run([sys.executable, "-c", _MEMORY_PROBE], capture_output=True, text=True, check=True)
     samples, before_kb, peak_kb = (int(v) for v in out.stdout.split())
-    return {"samples": samples, "peak_rss_mb": peak_kb / 1024, "rss_before_planning_mb": before_kb / 1024,
-            "seconds": time.perf_counter() - start}
+    return {
+        "samples": samples,
+        "peak_rss_mb": peak_kb / 1024,
+        "rss_before_planning_mb": before_kb / 1024,
+        "seconds": time.perf_counter() - start,
+    }
 
 
 def machine() -> dict:
@@ -198,8 +228,9 @@ def machine() -> dict:
     return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__}
 
 
-def run(grid: tuple[int, ...], progress: Callable[[int, int], None] | None, *, memory: bool = True,
-        runs: int = 5) -> dict:
+def run(
+    grid: tuple[int, ...], progress: Callable[[int, int], None] | None, *, memory: bool = True, runs: int = 5
+) -> dict:
     all_poses = reachable_control_points(max(grid))
     cases = []
     total = len(grid) ** 2
@@ -228,35 +259,59 @@ def render(report: dict) -> None:
 
     console = Console()
     m = report["machine"]
-    table = Table(title=f"virbot bench — {m['cpu']}, {m['cores']} cores, numpy {m['numpy']} "
-                        f"(median of {report['runs_per_case']} runs, ms)")
-    for name in ("control points", "granularity", "samples", "T1 interpolate", "T2 IK+validate", "T1+T2 two-pass",
-                 "T3 fused", "paper (Java, Core 2 Duo)"):
+    table = Table(
+        title=f"virbot bench — {m['cpu']}, {m['cores']} cores, numpy {m['numpy']} "
+        f"(median of {report['runs_per_case']} runs, ms)"
+    )
+    for name in (
+        "control points",
+        "granularity",
+        "samples",
+        "T1 interpolate",
+        "T2 IK+validate",
+        "T1+T2 two-pass",
+        "T3 fused",
+        "paper (Java, Core 2 Duo)",
+    ):
         table.add_column(name, justify="right")
     for c in report["cases"]:
         key = (c["control_points"], c["granularity"])
         paper = {(1000, 1000): "T1 7773", (800, 1000): "T1+T2 6555, T3 4925"}.get(key, "")
-        table.add_row(str(c["control_points"]), str(c["granularity"]), f"{c['samples']:,}", f"{c['t1_ms']:.1f}",
-                      f"{c['t2_ms']:.1f}", f"{c['t1_t2_ms']:.1f}", f"{c['t3_ms']:.1f}", paper)
+        table.add_row(
+            str(c["control_points"]),
+            str(c["granularity"]),
+            f"{c['samples']:,}",
+            f"{c['t1_ms']:.1f}",
+            f"{c['t2_ms']:.1f}",
+            f"{c['t1_t2_ms']:.1f}",
+            f"{c['t3_ms']:.1f}",
+            paper,
+        )
     console.print(table)
     scipy, rtb = report["scipy"], report["rtb"]
     if scipy["available"]:
-        console.print(f"SciPy CubicHermiteSpline, same curve ({scipy['samples']:,} samples, max difference "
-                      f"{scipy['max_difference_mm']:.1e} mm): {scipy['scipy_ms']:.1f} ms vs ours "
-                      f"{scipy['ours_ms']:.1f} ms — {scipy['speedup']:.1f}× faster")
+        console.print(
+            f"SciPy CubicHermiteSpline, same curve ({scipy['samples']:,} samples, max difference "
+            f"{scipy['max_difference_mm']:.1e} mm): {scipy['scipy_ms']:.1f} ms vs ours "
+            f"{scipy['ours_ms']:.1f} ms — {scipy['speedup']:.1f}× faster"
+        )
     else:
         console.print(f"SciPy: not measured — {scipy['reason']}")
     if rtb["available"]:
-        console.print(f"Robotics Toolbox ik_LM, {rtb['poses']:,} poses of the same path ({rtb['solved']} solved): "
-                      f"{rtb['ik_lm_per_pose_us']:.1f} µs a pose vs ours {rtb['ours_per_pose_ns']:.1f} ns — "
-                      f"{rtb['speedup']:,.0f}× faster")
+        console.print(
+            f"Robotics Toolbox ik_LM, {rtb['poses']:,} poses of the same path ({rtb['solved']} solved): "
+            f"{rtb['ik_lm_per_pose_us']:.1f} µs a pose vs ours {rtb['ours_per_pose_ns']:.1f} ns — "
+            f"{rtb['speedup']:,.0f}× faster"
+        )
     else:
         console.print(f"Robotics Toolbox: not measured — {rtb['reason']}")
     if "fused_memory" in report:
         fm = report["fused_memory"]
-        console.print(f"Fused strategy on a {fm['samples']:,}-sample path: peak resident memory "
-                      f"{fm['peak_rss_mb']:.0f} MB ({fm['rss_before_planning_mb']:.0f} MB before planning), "
-                      f"{fm['seconds']:.1f} s")
+        console.print(
+            f"Fused strategy on a {fm['samples']:,}-sample path: peak resident memory "
+            f"{fm['peak_rss_mb']:.0f} MB ({fm['rss_before_planning_mb']:.0f} MB before planning), "
+            f"{fm['seconds']:.1f} s"
+        )
 
 
 def _sizes(text: str) -> tuple[int, ...]:
@@ -271,11 +326,18 @@ def _sizes(text: str) -> tuple[int, ...]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="virbot bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="a 2×2 grid (200 and 1000) instead of the paper's 5×5, without the memory probe")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="a 2×2 grid (200 and 1000) instead of the paper's 5×5, without the memory probe",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-    parser.add_argument("--sizes", type=_sizes, metavar="N,N,…",
-                        help="control point counts and granularities of the grid (default: the paper's 200 … 1000)")
+    parser.add_argument(
+        "--sizes",
+        type=_sizes,
+        metavar="N,N,…",
+        help="control point counts and granularities of the grid (default: the paper's 200 … 1000)",
+    )
     args = parser.parse_args(argv)
     grid = args.sizes or (QUICK_GRID if args.quick else GRID)
     memory = not (args.quick or args.sizes)

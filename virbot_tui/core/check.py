@@ -37,27 +37,54 @@ def plan_parameters(workspace: Workspace, **overrides: object) -> PlanParameters
     return replace(workspace.parameters, **{k: v for k, v in overrides.items() if v is not None})
 
 
-def check_workspace(workspace: Workspace, load_diagnostics: list[Diagnostic] | None = None, *,
-                    params: PlanParameters | None = None, robot: RobotModel | None = None) -> CheckResult:
-    """Parse the program and plan it; every diagnostic of the file, sorted by position."""
+def parse_workspace(workspace: Workspace) -> tuple[list[Statement], list[Diagnostic]]:
+    """The program's statements and its diagnostics (the language's, and a warning for an empty program)."""
     # A point the loader rejected is still defined: its own diagnostic says what is wrong with it, so the
     # program's uses of it are not "unknown" (the planner skips the statements that use it).
     table = workspace.document.get("points")
     defined = set(workspace.points) | (set(table.keys()) if isinstance(table, Mapping) else set())
     statements, diagnostics = parse_program(
-        workspace.program, first_line=workspace.program_line, first_column=workspace.program_column,
-        known_points=defined)
-    diagnostics = list(load_diagnostics or []) + diagnostics
+        workspace.program,
+        first_line=workspace.program_line,
+        first_column=workspace.program_column,
+        known_points=defined,
+    )
     if not workspace.program.strip():
-        diagnostics.append(Diagnostic.at(
-            Span(workspace.program_line, 1, 2), "warning", "syntax", "the program is empty",
-            "write a statement such as 'GS FRONT P1 P2 P3 P4;'"))
+        diagnostics.append(
+            Diagnostic.at(
+                Span(workspace.program_line, 1, 2),
+                "warning",
+                "syntax",
+                "the program is empty",
+                "write a statement such as 'GS FRONT P1 P2 P3 P4;'",
+            )
+        )
+    return statements, diagnostics
+
+
+def check_workspace(
+    workspace: Workspace,
+    load_diagnostics: list[Diagnostic] | None = None,
+    *,
+    params: PlanParameters | None = None,
+    robot: RobotModel | None = None,
+) -> CheckResult:
+    """Parse the program and plan it; every diagnostic of the file, sorted by position."""
+    statements, parsed = parse_workspace(workspace)
+    diagnostics = list(load_diagnostics or []) + parsed
     params = params or plan_parameters(workspace)
     try:
         result = plan(statements, workspace.points, params, robot)
     except PathTooLong as exc:
-        diagnostics.append(Diagnostic.at(Span(workspace.program_line, 1, 2), "error", "invalid-parameter",
-                                         str(exc), "run it with --strategy fused"))
+        diagnostics.append(
+            Diagnostic.at(
+                Span(workspace.program_line, 1, 2),
+                "error",
+                "invalid-parameter",
+                str(exc),
+                "run it with --strategy fused",
+            )
+        )
         return CheckResult(workspace, sorted(diagnostics, key=sort_key), statements)
     return CheckResult(workspace, sorted(diagnostics + result.diagnostics, key=sort_key), statements, result)
 

@@ -9,8 +9,9 @@ from functools import cache
 
 # Below this many rows the threads cost more than they save.
 MIN_ROWS_PER_THREAD = 100_000
-# Temporaries of this many float64 rows stay in the core's cache, which is where elementwise numpy is fast.
-BLOCK_ROWS = 32_768
+# Blocks this long keep temporaries in the core's 4 MiB cache yet make each numpy call long enough that
+# the two threads rarely wait for the GIL between calls (measured: 65536 beat 16384 and 262144 here).
+BLOCK_ROWS = 65_536
 
 
 @cache

@@ -32,8 +32,24 @@ from .robot import (
 from .statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
 
 STRATEGIES = ("two-pass", "fused")
-CSV_COLUMNS = ("sample", "line", "statement", "segment", "u", "x", "y", "z", "pitch", "roll",
-               "j1", "j2", "j3", "j4", "j5", "gripper")
+CSV_COLUMNS = (
+    "sample",
+    "line",
+    "statement",
+    "segment",
+    "u",
+    "x",
+    "y",
+    "z",
+    "pitch",
+    "roll",
+    "j1",
+    "j2",
+    "j3",
+    "j4",
+    "j5",
+    "gripper",
+)
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
 BYTES_PER_SAMPLE = 200
 DEFAULT_CHUNK = 65_536
@@ -60,16 +76,24 @@ class PlanParameters:
     def __post_init__(self) -> None:
         if self.elbow not in ("up", "down"):
             raise ValueError(f"elbow must be 'up' or 'down', got {self.elbow!r}")
-        if isinstance(self.granularity, bool) or not isinstance(self.granularity, (int, np.integer)) or not (
-            1 <= self.granularity <= MAX_GRANULARITY
+        if (
+            isinstance(self.granularity, bool)
+            or not isinstance(self.granularity, (int, np.integer))
+            or not (1 <= self.granularity <= MAX_GRANULARITY)
         ):
             raise ValueError(f"granularity must be an integer from 1 to {MAX_GRANULARITY}, got {self.granularity!r}")
-        if not isinstance(self.tension, (int, float)) or isinstance(self.tension, bool) or not np.isfinite(
-            self.tension
+        if (
+            not isinstance(self.tension, (int, float))
+            or isinstance(self.tension, bool)
+            or not np.isfinite(self.tension)
         ):
             raise ValueError(f"tension must be a finite number, got {self.tension!r}")
-        if (not isinstance(self.max_joint_step, (int, float)) or isinstance(self.max_joint_step, bool)
-                or not np.isfinite(self.max_joint_step) or self.max_joint_step <= 0):
+        if (
+            not isinstance(self.max_joint_step, (int, float))
+            or isinstance(self.max_joint_step, bool)
+            or not np.isfinite(self.max_joint_step)
+            or self.max_joint_step <= 0
+        ):
             raise ValueError(f"max_joint_step must be a positive number of degrees, got {self.max_joint_step!r}")
         if self.strategy not in STRATEGIES:
             raise ValueError(f"strategy must be 'two-pass' or 'fused', got {self.strategy!r}")
@@ -195,28 +219,46 @@ def approach_pose(pose: np.ndarray, approach: Approach | None, arm_pose: np.ndar
     return target
 
 
-def describe_point_failure(name: str, sol: IKSolution, i: int, approach: Approach | None, elbow: str) -> tuple[str, str, str]:
+def describe_point_failure(
+    name: str, sol: IKSolution, i: int, approach: Approach | None, elbow: str
+) -> tuple[str, str, str]:
     """(code, message, hint) for control point ``name`` whose IK ``sol[i]`` failed."""
-    how = f"with approach {approach.value}, elbow {elbow}" if approach else f"with its own pitch and roll, elbow {elbow}"
+    how = (
+        f"with approach {approach.value}, elbow {elbow}" if approach else f"with its own pitch and roll, elbow {elbow}"
+    )
     code = int(sol.code[i])
     if code == OUT_OF_REACH:
         side = "too close to the shoulder" if sol.too_close[i] else "too far"
-        return ("unreachable-point", f"{name} is out of reach {how}: {sol.reach_distance[i]:.1f} mm {side}",
-                "move the point toward the arm's working range, or choose another approach")
+        return (
+            "unreachable-point",
+            f"{name} is out of reach {how}: {sol.reach_distance[i]:.1f} mm {side}",
+            "move the point toward the arm's working range, or choose another approach",
+        )
     if code == JOINT_LIMIT:
         j = int(sol.limit_joint[i])
         lo, hi = sol.robot.limits[j]
         value = sol.joints[i, j]
         bound = hi if value > hi else lo
-        return ("joint-limit",
-                f"{name} needs joint {j + 1} ({JOINT_NAMES[j]}) at {value:.1f}° {how}, beyond its limit of {bound:+.0f}°",
-                "try another approach or elbow, or teach the point again")
-    return ("singular", f"{name} lies on the base axis {how}, where the base angle is undefined",
-            "move the point at least 1 mm away from the base axis")
+        return (
+            "joint-limit",
+            f"{name} needs joint {j + 1} ({JOINT_NAMES[j]}) at {value:.1f}° {how}, beyond its limit of {bound:+.0f}°",
+            "try another approach or elbow, or teach the point again",
+        )
+    return (
+        "singular",
+        f"{name} lies on the base axis {how}, where the base angle is undefined",
+        "move the point at least 1 mm away from the base axis",
+    )
 
 
-def check_control_points(names: Sequence[str], points: Mapping[str, TaughtPoint], approach: Approach | None,
-                         elbow: str, robot: RobotModel, arm_pose: np.ndarray | None = None) -> list[tuple[str, bool, str]]:
+def check_control_points(
+    names: Sequence[str],
+    points: Mapping[str, TaughtPoint],
+    approach: Approach | None,
+    elbow: str,
+    robot: RobotModel,
+    arm_pose: np.ndarray | None = None,
+) -> list[tuple[str, bool, str]]:
     """The Control Points pane's validation: (name, reachable, reason) for each name, in order.
 
     ``arm_pose`` is where the arm is for FIXED (HOME by default). Unknown names are reported, not raised.
@@ -230,7 +272,9 @@ def check_control_points(names: Sequence[str], points: Mapping[str, TaughtPoint]
         sol = robot.ik(targets, elbow=elbow)
         reachable = sol.ok
         for i, n in enumerate(known):
-            result[n] = (True, "reachable") if reachable[i] else (False, describe_point_failure(n, sol, i, approach, elbow)[1])
+            result[n] = (
+                (True, "reachable") if reachable[i] else (False, describe_point_failure(n, sol, i, approach, elbow)[1])
+            )
     return [(n, *result[n]) for n in names]
 
 
@@ -289,12 +333,12 @@ class _SplineMove(_Move):
             pose_t = out.pose.T
             for lo, hi, values in self._tiles(first, stop):
                 for k, column in enumerate(self.columns):
-                    pose_t[column, lo - first:hi - first] = values[k]
+                    pose_t[column, lo - first : hi - first] = values[k]
             index = np.arange(first, stop)
             segment = index // g
-            out.segment[:stop - first] = segment
+            out.segment[: stop - first] = segment
             index -= segment * g
-            out.u[:stop - first] = index / g
+            out.u[: stop - first] = index / g
         if b == self.count:  # the curve ends exactly on its last control point
             out.pose[-1] = self.end_pose
             out.segment[-1] = segments - 1
@@ -321,15 +365,23 @@ class _SplineMove(_Move):
             def tile_of(k: int) -> int:
                 return (k // g) * per_segment + (k % g) // _TILE_SAMPLES
 
-            spans = ((t // per_segment, t // per_segment + 1, (t % per_segment) * _TILE_SAMPLES,
-                      min((t % per_segment + 1) * _TILE_SAMPLES, g))
-                     for t in range(tile_of(first), tile_of(stop - 1) + 1))
+            spans = (
+                (
+                    t // per_segment,
+                    t // per_segment + 1,
+                    (t % per_segment) * _TILE_SAMPLES,
+                    min((t % per_segment + 1) * _TILE_SAMPLES, g),
+                )
+                for t in range(tile_of(first), tile_of(stop - 1) + 1)
+            )
         for s0, s1, j0, j1 in spans:
             start = s0 * g + j0
             lo, hi = max(first, start), min(stop, (s1 - 1) * g + j1)
             powers = self.powers_t[:, j0:j1]
-            values = [(self.coefficients_t[k][s0:s1] @ powers).ravel()[lo - start:hi - start]
-                      for k in range(len(self.columns))]
+            values = [
+                (self.coefficients_t[k][s0:s1] @ powers).ravel()[lo - start : hi - start]
+                for k in range(len(self.columns))
+            ]
             yield lo, hi, values
 
 
@@ -391,8 +443,9 @@ def _nearest_turn(angle: np.ndarray, reference: np.ndarray) -> np.ndarray:
     return angle - 360.0 * np.round((angle - reference) / 360.0)
 
 
-def _layout(statements: Sequence[Statement], poses: Mapping[str, np.ndarray], params: PlanParameters,
-            robot: RobotModel) -> _Layout:
+def _layout(
+    statements: Sequence[Statement], poses: Mapping[str, np.ndarray], params: PlanParameters, robot: RobotModel
+) -> _Layout:
     g = params.granularity
     arm_pose = robot.home_pose.copy()
     arm_joints = robot.home_joints.copy()
@@ -409,8 +462,9 @@ def _layout(statements: Sequence[Statement], poses: Mapping[str, np.ndarray], pa
         moves.append(move)
         gripper_during.append(gripper)
 
-    def check_points(index: int, statement: Statement, refs: Sequence[PointRef], targets: np.ndarray,
-                     approach: Approach | None) -> None:
+    def check_points(
+        index: int, statement: Statement, refs: Sequence[PointRef], targets: np.ndarray, approach: Approach | None
+    ) -> None:
         sol = robot.ik(targets, elbow=params.elbow, seed_base=arm_joints[0])
         reachable = sol.ok
         for i, ref in enumerate(refs):
@@ -437,18 +491,42 @@ def _layout(statements: Sequence[Statement], poses: Mapping[str, np.ndarray], pa
                 distance = float(np.linalg.norm(targets[0, :3] - arm_pose[:3]))
                 turn = float(np.abs(targets[0, 3:] - arm_pose[3:]).max())
                 what = f"{distance:.1f} mm" if distance > _SAME_PLACE_MM else f"turning the gripper {turn:.1f}°"
-                diagnostics.append(Diagnostic.at(
-                    statement.span, "warning", "implicit-move",
-                    f"the arm is not at {refs[0].name}: a straight move to it is added first ({what})",
-                    f"add 'GP {statement.approach.value} {refs[0].name};' before this line to make the move explicit"))
-                add(_LineMove(index, line, g, f"on the implicit move to {refs[0].name}",
-                              start=arm_pose.copy(), end=targets[0].copy(), segment_index=-1))
+                diagnostics.append(
+                    Diagnostic.at(
+                        statement.span,
+                        "warning",
+                        "implicit-move",
+                        f"the arm is not at {refs[0].name}: a straight move to it is added first ({what})",
+                        f"add 'GP {statement.approach.value} {refs[0].name};' before this line to make the "
+                        "move explicit",
+                    )
+                )
+                add(
+                    _LineMove(
+                        index,
+                        line,
+                        g,
+                        f"on the implicit move to {refs[0].name}",
+                        start=arm_pose.copy(),
+                        end=targets[0].copy(),
+                        segment_index=-1,
+                    )
+                )
             varying = (0, 1, 2) + tuple(c for c in (3, 4) if np.ptp(targets[:, c]) > 0)
-            add(_SplineMove(
-                index, line, (len(refs) - 1) * g, f"on the {keyword} path",
-                coefficients=catmull_rom_coefficients(targets[:, varying], params.tension),
-                columns=varying, constants={c: float(targets[0, c]) for c in (3, 4) if c not in varying},
-                granularity=g, end_pose=targets[-1].copy(), refs=tuple(refs)))
+            add(
+                _SplineMove(
+                    index,
+                    line,
+                    (len(refs) - 1) * g,
+                    f"on the {keyword} path",
+                    coefficients=catmull_rom_coefficients(targets[:, varying], params.tension),
+                    columns=varying,
+                    constants={c: float(targets[0, c]) for c in (3, 4) if c not in varying},
+                    granularity=g,
+                    end_pose=targets[-1].copy(),
+                    refs=tuple(refs),
+                )
+            )
             arm_pose = targets[-1].copy()
             arm_joints = solve_end(arm_pose)
         elif isinstance(statement, GoPosition):
@@ -457,18 +535,38 @@ def _layout(statements: Sequence[Statement], poses: Mapping[str, np.ndarray], pa
             target = approach_pose(poses[statement.point.name], statement.approach, arm_pose)
             target[3:] = _nearest_turn(target[3:], arm_pose[3:])
             check_points(index, statement, [statement.point], target[None], statement.approach)
-            add(_LineMove(index, line, g, f"on the GP line to {statement.point.name}", start=arm_pose.copy(),
-                          end=target))
+            add(
+                _LineMove(
+                    index, line, g, f"on the GP line to {statement.point.name}", start=arm_pose.copy(), end=target
+                )
+            )
             arm_pose = target.copy()
             arm_joints = solve_end(arm_pose)
         elif isinstance(statement, Home):
-            add(_LineMove(index, line, g, "on the HOME move", start=arm_joints.copy(),
-                          end=robot.home_joints.copy(), joint_space=True))
+            add(
+                _LineMove(
+                    index,
+                    line,
+                    g,
+                    "on the HOME move",
+                    start=arm_joints.copy(),
+                    end=robot.home_joints.copy(),
+                    joint_space=True,
+                )
+            )
             arm_pose, arm_joints = robot.home_pose.copy(), robot.home_joints.copy()
         elif isinstance(statement, Gripper):
             gripper = GRIPPER_OPEN if statement.open else GRIPPER_CLOSED
-            add(_HoldMove(index, line, 1, "at OPEN" if statement.open else "at CLOSE",
-                          pose=arm_pose.copy(), joints=arm_joints.copy()))
+            add(
+                _HoldMove(
+                    index,
+                    line,
+                    1,
+                    "at OPEN" if statement.open else "at CLOSE",
+                    pose=arm_pose.copy(),
+                    joints=arm_joints.copy(),
+                )
+            )
     return _Layout(robot.home_pose.copy(), robot.home_joints.copy(), moves, gripper_during, diagnostics, checks)
 
 
@@ -503,8 +601,9 @@ _KIND_OF_STATUS = {"out_of_reach": "unreachable-point", "joint_limit": "joint-li
 class _Validator:
     """Finds, chunk by chunk, the first sample of each statement that fails, per kind of failure."""
 
-    def __init__(self, layout: _Layout, statements: Sequence[Statement], params: PlanParameters,
-                 robot: RobotModel) -> None:
+    def __init__(
+        self, layout: _Layout, statements: Sequence[Statement], params: PlanParameters, robot: RobotModel
+    ) -> None:
         self.layout = layout
         self.statements = statements
         self.params = params
@@ -521,7 +620,11 @@ class _Validator:
             return
         status = chunk.status
         if status.any():
-            for code, kind in ((OUT_OF_REACH, "unreachable-point"), (JOINT_LIMIT, "joint-limit"), (SINGULAR, "singular")):
+            for code, kind in (
+                (OUT_OF_REACH, "unreachable-point"),
+                (JOINT_LIMIT, "joint-limit"),
+                (SINGULAR, "singular"),
+            ):
                 bad = np.flatnonzero(status == code)
                 if len(bad):
                     self._record(bad, chunk, move_index, kind, sol)
@@ -530,8 +633,9 @@ class _Validator:
             self._record(jumps, chunk, move_index, "joint-jump", sol)
         self.previous_joints = chunk.joints[-1].copy()
 
-    def _record(self, rows: np.ndarray, chunk: Samples, move_index: np.ndarray, kind: str,
-                sol: IKSolution | None) -> None:
+    def _record(
+        self, rows: np.ndarray, chunk: Samples, move_index: np.ndarray, kind: str, sol: IKSolution | None
+    ) -> None:
         statement = chunk.statement[rows]
         firsts = np.flatnonzero(np.r_[True, statement[1:] != statement[:-1]])
         counts = np.diff(np.r_[firsts, len(rows)])
@@ -541,14 +645,21 @@ class _Validator:
             self.counts[key] = self.counts.get(key, 0) + int(count)
             if key in self.first:
                 continue
-            details = {"segment": int(chunk.segment[row]), "u": float(chunk.u[row]), "pose": chunk.pose[row].copy(),
-                       "joints": chunk.joints[row].copy()}
+            details = {
+                "segment": int(chunk.segment[row]),
+                "u": float(chunk.u[row]),
+                "pose": chunk.pose[row].copy(),
+                "joints": chunk.joints[row].copy(),
+            }
             if kind == "unreachable-point" and sol is not None:
                 details["distance"] = float(sol.reach_distance[row])
                 details["too_close"] = bool(sol.too_close[row])
             if kind == "joint-limit":
-                details["joint"] = int(np.flatnonzero(
-                    (chunk.joints[row] < self.robot.limits[:, 0]) | (chunk.joints[row] > self.robot.limits[:, 1]))[0])
+                details["joint"] = int(
+                    np.flatnonzero(
+                        (chunk.joints[row] < self.robot.limits[:, 0]) | (chunk.joints[row] > self.robot.limits[:, 1])
+                    )[0]
+                )
             if kind == "joint-jump":
                 before = chunk.joints[row - 1] if row > 0 else self.previous_joints
                 steps = np.abs(chunk.joints[row] - before)
@@ -577,34 +688,53 @@ class _Validator:
         if kind == "unreachable-point":
             side = "too close to the shoulder" if d.get("too_close") else "too far"
             distance = d.get("distance", 0.0)
-            return Diagnostic.at(span, "error", kind,
-                                 f"the path leaves the arm's reach {where} {at}: {distance:.1f} mm {side}{tail}",
-                                 "move the control points so the curve between them stays within reach; a lower "
-                                 "tension keeps the curve closer to the straight lines between the points")
+            return Diagnostic.at(
+                span,
+                "error",
+                kind,
+                f"the path leaves the arm's reach {where} {at}: {distance:.1f} mm {side}{tail}",
+                "move the control points so the curve between them stays within reach; a lower "
+                "tension keeps the curve closer to the straight lines between the points",
+            )
         if kind == "joint-limit":
             j = d["joint"]
             lo, hi = self.robot.limits[j]
             value = d["joints"][j]
             bound = hi if value > hi else lo
-            return Diagnostic.at(span, "error", kind,
-                                 f"joint {j + 1} ({JOINT_NAMES[j]}) reaches {value:.1f}° {where} {at}, beyond its "
-                                 f"limit of {bound:+.0f}°{tail}",
-                                 "choose another approach or elbow, or move the control points")
+            return Diagnostic.at(
+                span,
+                "error",
+                kind,
+                f"joint {j + 1} ({JOINT_NAMES[j]}) reaches {value:.1f}° {where} {at}, beyond its "
+                f"limit of {bound:+.0f}°{tail}",
+                "choose another approach or elbow, or move the control points",
+            )
         if kind == "singular":
-            return Diagnostic.at(span, "error", kind,
-                                 f"the path crosses the base axis {where} {at}, where the base angle is undefined{tail}",
-                                 "move the control points so the path passes at least 1 mm from the base axis")
+            return Diagnostic.at(
+                span,
+                "error",
+                kind,
+                f"the path crosses the base axis {where} {at}, where the base angle is undefined{tail}",
+                "move the control points so the path passes at least 1 mm from the base axis",
+            )
         j = d["joint"]
         if d["step"] >= 90.0:
-            cause = {0: "a base flip: the path passes close to the base axis", 2: "an elbow flip",
-                     3: "a wrist flip"}.get(j, "a flip")
+            cause = {
+                0: "a base flip: the path passes close to the base axis",
+                2: "an elbow flip",
+                3: "a wrist flip",
+            }.get(j, "a flip")
         else:
             cause = "the samples are far apart for this motion"
-        return Diagnostic.at(span, "error", kind,
-                             f"joint {j + 1} ({JOINT_NAMES[j]}) jumps {d['step']:.1f}° between two samples {where}, "
-                             f"more than max_joint_step {self.params.max_joint_step:g}° ({cause}){tail}",
-                             "raise granularity for smaller steps, move the control points, or raise "
-                             "max_joint_step if the motion is intended")
+        return Diagnostic.at(
+            span,
+            "error",
+            kind,
+            f"joint {j + 1} ({JOINT_NAMES[j]}) jumps {d['step']:.1f}° between two samples {where}, "
+            f"more than max_joint_step {self.params.max_joint_step:g}° ({cause}){tail}",
+            "raise granularity for smaller steps, move the control points, or raise "
+            "max_joint_step if the motion is intended",
+        )
 
 
 def _starting_sample(layout: _Layout, robot: RobotModel) -> Samples:
@@ -617,8 +747,15 @@ def _starting_sample(layout: _Layout, robot: RobotModel) -> Samples:
     return s
 
 
-def _fill(layout: _Layout, start: int, stop: int, out: Samples, robot: RobotModel, move_starts: np.ndarray,
-          move_index: np.ndarray) -> np.ndarray:
+def _fill(
+    layout: _Layout,
+    start: int,
+    stop: int,
+    out: Samples,
+    robot: RobotModel,
+    move_starts: np.ndarray,
+    move_index: np.ndarray,
+) -> np.ndarray:
     """Sample rows start … stop-1 of the path (after the HOME sample) into ``out``, block by block.
 
     Returns the ``(stop-start,)`` mask of rows whose joints the move set itself (no IK needed).
@@ -626,15 +763,22 @@ def _fill(layout: _Layout, start: int, stop: int, out: Samples, robot: RobotMode
     has_joints = np.zeros(stop - start, dtype=bool)
 
     def fill_block(a: int, b: int) -> None:
-        _fill_rows(layout, start + a, start + b, _view(out, a, b), robot, move_starts, move_index[a:b],
-                   has_joints[a:b])
+        _fill_rows(layout, start + a, start + b, _view(out, a, b), robot, move_starts, move_index[a:b], has_joints[a:b])
 
     for_row_ranges(stop - start, fill_block)
     return has_joints
 
 
-def _fill_rows(layout: _Layout, start: int, stop: int, out: Samples, robot: RobotModel, move_starts: np.ndarray,
-               move_index: np.ndarray, has_joints: np.ndarray) -> None:
+def _fill_rows(
+    layout: _Layout,
+    start: int,
+    stop: int,
+    out: Samples,
+    robot: RobotModel,
+    move_starts: np.ndarray,
+    move_index: np.ndarray,
+    has_joints: np.ndarray,
+) -> None:
     first = int(np.searchsorted(move_starts, start, side="right")) - 1
     row = start
     for m in range(first, len(layout.moves)):  # a loop over statements, each sampled whole-array
@@ -645,11 +789,11 @@ def _fill_rows(layout: _Layout, start: int, stop: int, out: Samples, robot: Robo
         b = min(move.count, stop - move_starts[m])
         view = _view(out, row - start, row - start + (b - a))
         if move.fill(a, b, view, robot):
-            has_joints[row - start: row - start + (b - a)] = True
+            has_joints[row - start : row - start + (b - a)] = True
         view.line[:] = move.line
         view.statement[:] = move.statement
         view.gripper[:] = layout.gripper_after[m]
-        move_index[row - start: row - start + (b - a)] = m
+        move_index[row - start : row - start + (b - a)] = m
         row += b - a
     pitch = out.pose.T[3]
     if len(pitch) and (pitch.min() <= -180.0 or pitch.max() > 180.0):  # unwrapped FREE angles, mostly
@@ -660,8 +804,9 @@ def _view(s: Samples, a: int, b: int) -> Samples:
     return Samples(*(getattr(s, name)[a:b] for name in Samples.__slots__))
 
 
-def _solve(chunk: Samples, has_joints: np.ndarray, robot: RobotModel, params: PlanParameters,
-           seed_base: float) -> IKSolution:
+def _solve(
+    chunk: Samples, has_joints: np.ndarray, robot: RobotModel, params: PlanParameters, seed_base: float
+) -> IKSolution:
     keep = np.flatnonzero(has_joints)
     known = chunk.joints[keep].copy()
     sol = robot.solve_trusted(chunk.pose, params.elbow == "up", seed_base, chunk.joints)
@@ -674,8 +819,9 @@ def _solve(chunk: Samples, has_joints: np.ndarray, robot: RobotModel, params: Pl
     return sol
 
 
-def _prepare(statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters,
-             robot: RobotModel) -> tuple[_Layout, np.ndarray]:
+def _prepare(
+    statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters, robot: RobotModel
+) -> tuple[_Layout, np.ndarray]:
     layout = _layout(statements, resolve_poses(points, robot), params, robot)
     move_starts = np.cumsum([0] + [m.count for m in layout.moves])[:-1]
     return layout, move_starts
@@ -686,8 +832,14 @@ def _finish(layout: _Layout, validator: _Validator, statements: Sequence[Stateme
     return Plan(samples, diagnostics, layout.control_points, list(statements))
 
 
-def plan(statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters = PlanParameters(),
-         robot: RobotModel | None = None, *, chunk: int = DEFAULT_CHUNK) -> Plan:
+def plan(
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters = PlanParameters(),
+    robot: RobotModel | None = None,
+    *,
+    chunk: int = DEFAULT_CHUNK,
+) -> Plan:
     """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined)."""
     from .robot import ER4PC
 
@@ -702,7 +854,8 @@ def plan(statements: Sequence[Statement], points: Mapping[str, TaughtPoint], par
         raise PathTooLong(
             f"the path has {total:,} samples, about {total * BYTES_PER_SAMPLE / 2**30:.1f} GiB for two-pass "
             f"planning, more than the {available / 2**30:.1f} GiB this machine has free; "
-            f"use --strategy fused, which streams the path in chunks, or lower the granularity")
+            f"use --strategy fused, which streams the path in chunks, or lower the granularity"
+        )
     samples = Samples.empty(total)
     first = _view(samples, 0, 1)
     start = _starting_sample(layout, robot)
@@ -725,8 +878,14 @@ class PlanStream:
     After the iteration ends, ``diagnostics`` holds the layout's and the path's diagnostics.
     """
 
-    def __init__(self, statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters,
-                 robot: RobotModel, chunk: int) -> None:
+    def __init__(
+        self,
+        statements: Sequence[Statement],
+        points: Mapping[str, TaughtPoint],
+        params: PlanParameters,
+        robot: RobotModel,
+        chunk: int,
+    ) -> None:
         if chunk < 1:
             raise ValueError(f"chunk must be a positive number of samples, got {chunk}")
         self.statements = list(statements)
@@ -762,17 +921,26 @@ class PlanStream:
         return self.layout.control_points
 
 
-def plan_stream(statements: Sequence[Statement], points: Mapping[str, TaughtPoint],
-                params: PlanParameters = PlanParameters(), robot: RobotModel | None = None, *,
-                chunk: int = DEFAULT_CHUNK) -> PlanStream:
+def plan_stream(
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters = PlanParameters(),
+    robot: RobotModel | None = None,
+    *,
+    chunk: int = DEFAULT_CHUNK,
+) -> PlanStream:
     """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows."""
     from .robot import ER4PC
 
     return PlanStream(statements, points, params, robot or ER4PC(), chunk)
 
 
-def count_samples(statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters,
-                  robot: RobotModel | None = None) -> int:
+def count_samples(
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters,
+    robot: RobotModel | None = None,
+) -> int:
     """How many samples a plan of these statements will have (cheap: no path is sampled)."""
     from .robot import ER4PC
 
@@ -792,6 +960,18 @@ def _available_memory() -> int:
 
 
 __all__ = [
-    "CSV_COLUMNS", "STRATEGIES", "ControlPointCheck", "PathTooLong", "Plan", "PlanParameters", "PlanStream",
-    "Samples", "approach_pose", "check_control_points", "count_samples", "plan", "plan_stream", "resolve_poses",
+    "CSV_COLUMNS",
+    "STRATEGIES",
+    "ControlPointCheck",
+    "PathTooLong",
+    "Plan",
+    "PlanParameters",
+    "PlanStream",
+    "Samples",
+    "approach_pose",
+    "check_control_points",
+    "count_samples",
+    "plan",
+    "plan_stream",
+    "resolve_poses",
 ]

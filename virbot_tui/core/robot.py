@@ -138,8 +138,9 @@ class RobotModel:
         return poses[0] if single else poses
 
     # -- inverse kinematics ---------------------------------------------------------------------------------
-    def ik(self, poses: np.ndarray, elbow: str = "up", seed_base: float | None = None,
-           out: np.ndarray | None = None) -> IKSolution:
+    def ik(
+        self, poses: np.ndarray, elbow: str = "up", seed_base: float | None = None, out: np.ndarray | None = None
+    ) -> IKSolution:
         """Analytic IK of SPEC §1 for ``(N, 5)`` poses -> :class:`IKSolution` with ``(N, 5)`` degrees.
 
         ``seed_base`` (degrees) is the base angle held on the base axis before any defined one; by default
@@ -203,8 +204,10 @@ class IKSolution:
             value = self.joints[i, j]
             lo, hi = self.robot.limits[j]
             bound = hi if value > hi else lo
-            return (f"joint {j + 1} ({JOINT_NAMES[j]}) at {value:.1f}° is beyond its limit of {bound:+.0f}° "
-                    f"({lo:+.0f}° … {hi:+.0f}°)")
+            return (
+                f"joint {j + 1} ({JOINT_NAMES[j]}) at {value:.1f}° is beyond its limit of {bound:+.0f}° "
+                f"({lo:+.0f}° … {hi:+.0f}°)"
+            )
         if code == SINGULAR:
             return f"on the base axis (within {SINGULAR_RADIUS_MM:g} mm): base angle held at {self.joints[i, 0]:.1f}°"
         return "reachable"
@@ -226,12 +229,22 @@ class _IKArrays:
 
     @classmethod
     def empty(cls, n: int) -> _IKArrays:
-        return cls(np.empty((5, n)), np.empty(n, dtype=np.uint8), np.empty(n), np.empty(n, dtype=np.int8),
-                   np.empty(n, dtype=bool))
+        return cls(
+            np.empty((5, n)),
+            np.empty(n, dtype=np.uint8),
+            np.empty(n),
+            np.empty(n, dtype=np.int8),
+            np.empty(n, dtype=bool),
+        )
 
     def rows(self, part: slice) -> _IKArrays:
-        return _IKArrays(self.joints_t[:, part], self.code[part], self.reach_distance[part], self.limit_joint[part],
-                         self.too_close[part])
+        return _IKArrays(
+            self.joints_t[:, part],
+            self.code[part],
+            self.reach_distance[part],
+            self.limit_joint[part],
+            self.too_close[part],
+        )
 
     def scatter(self, rows: np.ndarray, part: _IKArrays) -> None:
         self.joints_t[:, rows] = part.joints_t
@@ -245,8 +258,13 @@ def _solve(robot: RobotModel, p: np.ndarray, elbow_up: bool, seed: float, joints
     n = len(p)
     # Column-major: every step below reads and writes contiguous memory.
     pose_t = p.T if p.strides[0] == p.itemsize else np.asfortranarray(p).T
-    out = _IKArrays(np.empty((5, n)) if joints is None else joints.T, np.empty(n, dtype=np.uint8), np.empty(n),
-                    np.empty(n, dtype=np.int8), np.empty(n, dtype=bool))
+    out = _IKArrays(
+        np.empty((5, n)) if joints is None else joints.T,
+        np.empty(n, dtype=np.uint8),
+        np.empty(n),
+        np.empty(n, dtype=np.int8),
+        np.empty(n, dtype=bool),
+    )
     singular = np.empty(n, dtype=bool)
 
     def solve_rows(a: int, b: int) -> None:
@@ -272,8 +290,9 @@ def _solve(robot: RobotModel, p: np.ndarray, elbow_up: bool, seed: float, joints
     return IKSolution(robot, out.joints_t.T, out.code, out.reach_distance, out.limit_joint, out.too_close)
 
 
-def _solve_rows(robot: RobotModel, pose_t: np.ndarray, base: np.ndarray, r: np.ndarray, elbow_up: bool,
-                out: _IKArrays) -> None:
+def _solve_rows(
+    robot: RobotModel, pose_t: np.ndarray, base: np.ndarray, r: np.ndarray, elbow_up: bool, out: _IKArrays
+) -> None:
     """Joints of ``(5, b)`` poses into ``out``, given their base angle (radians) and reach ``r`` (mm) along it."""
     z, pitch_deg, roll = pose_t[2], pose_t[3], pose_t[4]
     cos_pitch, sin_pitch = cos_sin_degrees(pitch_deg)
@@ -385,8 +404,9 @@ def _shift_into_limits(values: np.ndarray, limits: np.ndarray) -> np.ndarray | N
     if inside.all():
         return None
     # The whole turn of the value nearest to it that lands inside, from whichever side it is out.
-    turned = np.where(values < lo, values + 360.0 * np.ceil((lo - values) / 360.0),
-                      values - 360.0 * np.ceil((values - hi) / 360.0))
+    turned = np.where(
+        values < lo, values + 360.0 * np.ceil((lo - values) / 360.0), values - 360.0 * np.ceil((values - hi) / 360.0)
+    )
     outside = (turned < lo) | (turned > hi)
     outside |= inside  # values already inside stay as they are
     np.copyto(values, turned, where=~outside)

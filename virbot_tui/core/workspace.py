@@ -41,6 +41,8 @@ TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters",
 JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
 _RESERVED_POINT_NAMES = frozenset(KEYWORDS)
 _NOWHERE = Span(1, 1, 2)
+# Largest coordinate (mm) or angle (degrees) a point may have.
+LARGEST_VALUE = 1e6
 
 
 class WorkspaceError(Exception):
@@ -570,11 +572,18 @@ class _Checker:
             and len(value) == count
             and all(_is_number(item) and math.isfinite(item) for item in value)
         ):
-            return tuple(float(item) for item in value)
-        if isinstance(value, list) and len(value) != count:
-            got = f"{len(value)} ({_show(value)})"
-        else:
-            got = _show(value)
+            too_large = [item for item in value if abs(item) > LARGEST_VALUE]
+            if not too_large:
+                return tuple(float(item) for item in value)
+            self.report(
+                self.source.key("points", name, key),
+                "invalid-file",
+                f"point {name}: {key} value {too_large[0]:g} is too large (at most ±{LARGEST_VALUE:g} {unit})",
+                f"check the {key} of {name}: the ER-4PC reaches about 600 mm from its base",
+            )
+            return None
+        wrong_length = isinstance(value, list) and len(value) != count
+        got = f"{len(value)} ({_show(value)})" if wrong_length else _show(value)
         self.report(
             self.source.key("points", name, key),
             "invalid-file",
@@ -584,12 +593,14 @@ class _Checker:
         return None
 
     def angle(self, name: str, key: str, value: object) -> float | None:
-        if _is_number(value) and math.isfinite(value):
+        if _is_number(value) and math.isfinite(value) and abs(value) <= LARGEST_VALUE:
             return float(value)
         self.report(
             self.source.key("points", name, key),
             "invalid-file",
-            f"point {name}: {key} must be a finite number of degrees, got {_show(value)}",
+            f"point {name}: {key} must be a finite number of degrees"
+            + (f" of at most ±{LARGEST_VALUE:g}" if _is_number(value) and math.isfinite(value) else "")
+            + f", got {_show(value)}",
             f"write for example {key} = 0.0",
         )
         return None
@@ -770,7 +781,8 @@ def _program_item(text: str, *, prefer_literal: bool) -> tomlkit.items.String:
     else:
         escaped = _NEEDS_ESCAPE.sub(_escape_character, text.replace("\\", "\\\\"))
         escaped = _QUOTE_RUN.sub(lambda run: '\\"' * len(run.group()), escaped)
-        if escaped.endswith('"'):
+        backslashes = len(escaped[:-1]) - len(escaped[:-1].rstrip("\\"))
+        if escaped.endswith('"') and backslashes % 2 == 0:  # a raw quote would close the string early
             escaped = escaped[:-1] + '\\"'
         source = f'"""\n{escaped}"""'
     try:

@@ -1,0 +1,300 @@
+"""The ``virbot`` command, run for real in a subprocess on real files."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import virbot_tui
+from virbot_tui.core.diagnostics import CODES
+from virbot_tui.core.planner import CSV_COLUMNS
+
+REPOSITORY = Path(__file__).resolve().parents[1]
+# file:line:col: severity[code]: message (SPEC §3)
+DIAGNOSTIC_LINE = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<column>\d+): (?P<severity>error|warning)"
+                             r"\[(?P<code>[a-z-]+)\]: \S.*$")
+DIAGNOSTIC_FIELDS = {"file", "severity", "code", "line", "column", "end_column", "message", "hint"}
+INTEGER_COLUMNS = ("sample", "line", "statement", "segment", "gripper")
+
+POINTS = """
+[points]
+P1 = { joints = [-18.4, 35.3, -88.3, 53.1, 0.0] }
+P2 = { joints = [-6.1, 50.6, -89.8, 39.2, 0.0] }
+P3 = { xyz = [470.0, 50.0, 380.0], pitch = 0.0, roll = 0.0 }
+P4 = { xyz = [450.0, 150.0, 300.0], pitch = 0.0, roll = 0.0 }
+far = { xyz = [700.0, 0.0, 300.0], pitch = 0.0, roll = 0.0 }
+# both reachable, but the straight line between them passes too close to the base for the wrist
+table_right = { xyz = [200.0, -150.0, 120.0], pitch = 0.0, roll = 0.0 }
+table_left = { xyz = [200.0, 150.0, 120.0], pitch = 0.0, roll = 0.0 }
+"""
+
+
+def workspace(program: str, granularity: int = 50) -> str:
+    return (f'version = 1\nrobot = "er4pc"\ncontrol_points = ["P1", "P2", "P3", "P4"]\n'
+            f'program = """\n{program}\n"""\n\n[parameters]\ngranularity = {granularity}\n{POINTS}')
+
+
+# 1 HOME sample, g for the GP, (4 - 1)·g for the GS and 1 for CLOSE
+CLEAN = workspace("GP FRONT P1;\nGS FRONT P1 P2 P3 P4;\nCLOSE;")
+WARNING_ONLY = workspace("GS FRONT P1 P2 P3 P4;")  # implicit-move: the arm starts at HOME
+WITH_ERRORS = workspace("GP FRONT P1;\nGS FRONT P1 P2 P3;\nGP FRONT far;")
+# every control point reachable: only the path, found while streaming, is in error
+LATE_PATH_ERROR = workspace("GP FRONT P1;\nGP FRONT table_right;\nGP FRONT table_left;")
+
+
+def samples_of(granularity: int) -> int:
+    return 1 + granularity + 3 * granularity + 1
+
+
+def virbot(*args: object, cwd: Path | None = None, env: dict | None = None) -> subprocess.CompletedProcess:
+    # colour only when a test asks for it
+    environment = {key: value for key, value in os.environ.items() if key not in ("FORCE_COLOR", "NO_COLOR")}
+    environment.update(PYTHONPATH=str(REPOSITORY), **(env or {}))
+    return subprocess.run([sys.executable, "-m", "virbot_tui", *map(str, args)], capture_output=True,
+                          cwd=cwd, env=environment, timeout=120)
+
+
+def text(result: subprocess.CompletedProcess, stream: str = "stdout") -> str:
+    return getattr(result, stream).decode()
+
+
+def assert_no_traceback(result: subprocess.CompletedProcess) -> None:
+    assert "Traceback" not in text(result, "stderr"), text(result, "stderr")
+
+
+@pytest.fixture
+def files(tmp_path: Path) -> Path:
+    for name, content in (("clean.toml", CLEAN), ("warning.toml", WARNING_ONLY), ("errors.toml", WITH_ERRORS),
+                          ("late.toml", LATE_PATH_ERROR)):
+        (tmp_path / name).write_text(content)
+    return tmp_path
+
+
+def read_csv(data: bytes) -> tuple[list[str], np.ndarray]:
+    rows = list(csv.reader(io.StringIO(data.decode())))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# check
+
+
+def test_check_speaks_the_spec_voice_and_exits_by_severity(files: Path) -> None:
+    result = virbot("check", "errors.toml", cwd=files)
+    assert result.returncode == 1
+    reported = [line for line in text(result).splitlines() if not line.startswith("    hint: ")]
+    assert reported and all(DIAGNOSTIC_LINE.match(line) for line in reported), reported
+    assert {DIAGNOSTIC_LINE.match(line)["file"] for line in reported} == {"errors.toml"}  # as typed
+    codes = {DIAGNOSTIC_LINE.match(line)["code"] for line in reported}
+    assert {"gs-too-few-points", "unreachable-point"} <= codes
+    errors = sum(" error[" in line for line in reported)
+    assert text(result, "stderr").splitlines()[-1] == f"{errors} errors, 0 warnings in 1 file"
+
+    # warnings alone still pass
+    result = virbot("check", "clean.toml", "warning.toml", cwd=files)
+    assert result.returncode == 0
+    assert DIAGNOSTIC_LINE.match(text(result).splitlines()[0])["code"] == "implicit-move"
+    assert text(result, "stderr").splitlines()[-1] == "0 errors, 1 warning in 2 files"
+
+
+def test_check_json_gives_every_field_of_every_diagnostic(files: Path) -> None:
+    result = virbot("check", "--format", "json", "errors.toml", "clean.toml", cwd=files)
+    assert result.returncode == 1
+    reports = json.loads(result.stdout)
+    assert [report["file"] for report in reports] == ["errors.toml", "clean.toml"]
+    with_errors, clean = reports
+    assert clean["diagnostics"] == [] and clean["errors"] == 0
+    assert with_errors["errors"] == len(with_errors["diagnostics"]) > 0
+    for diagnostic in with_errors["diagnostics"]:
+        assert set(diagnostic) == DIAGNOSTIC_FIELDS
+        assert diagnostic["file"] == "errors.toml" and diagnostic["code"] in CODES
+        assert diagnostic["severity"] in ("error", "warning") and diagnostic["message"] and diagnostic["hint"]
+        assert 1 <= diagnostic["column"] < diagnostic["end_column"] and diagnostic["line"] >= 1
+
+
+def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
+    (files / "latin1.toml").write_bytes("program = 'caf\xe9'".encode("latin-1"))
+    result = virbot("check", "missing.toml", ".", "latin1.toml", "clean.toml", cwd=files)
+    assert result.returncode == 2
+    assert_no_traceback(result)
+    assert text(result, "stderr").splitlines() == [
+        "virbot: missing.toml: no such file",
+        "virbot: .: is a directory, not a workspace file",
+        "virbot: latin1.toml: not UTF-8 text (byte 0xe9 on line 1)",
+        "0 errors, 0 warnings in 1 file; 3 files could not be read",
+    ]
+    for command in ("run", "plot"):
+        result = virbot(command, "missing.toml", cwd=files)
+        assert (result.returncode, text(result, "stderr")) == (2, "virbot: missing.toml: no such file\n")
+
+
+# ---------------------------------------------------------------------------------------------------------
+# run
+
+
+def test_run_writes_the_csv_columns_and_every_sample(files: Path) -> None:
+    result = virbot("run", "clean.toml", "--out", "samples.csv", cwd=files)
+    assert result.returncode == 0, text(result, "stderr")
+    assert result.stdout == b""
+    assert f"{samples_of(50)} samples" in text(result, "stderr")
+    data = (files / "samples.csv").read_bytes()
+    header, table = read_csv(data)
+    assert header == list(CSV_COLUMNS)
+    assert len(table) == samples_of(50)
+    first_row = data.decode().splitlines()[1].split(",")
+    for name in INTEGER_COLUMNS:
+        assert re.fullmatch(r"-?\d+", first_row[CSV_COLUMNS.index(name)])
+    assert np.array_equal(table[:, 0], np.arange(len(table)))
+    gs = table[table[:, CSV_COLUMNS.index("statement")] == 1]
+    assert len(gs) == 3 * 50 and np.allclose(gs[:49, CSV_COLUMNS.index("u")], np.arange(1, 50) / 50)
+    assert table[-1, CSV_COLUMNS.index("gripper")] == 0  # CLOSE
+
+    result = virbot("run", "clean.toml", "--granularity", "20", cwd=files)  # to stdout
+    assert result.returncode == 0
+    assert len(read_csv(result.stdout)[1]) == samples_of(20)
+
+
+def test_json_and_npz_agree_with_the_csv(files: Path) -> None:
+    for name in ("samples.csv", "samples.json", "samples.npz"):  # the format follows the suffix
+        assert virbot("run", "clean.toml", "--out", name, cwd=files).returncode == 0
+    _, table = read_csv((files / "samples.csv").read_bytes())
+
+    document = json.loads((files / "samples.json").read_text())
+    assert set(document) == {"columns", "samples", "diagnostics", "summary"}
+    assert document["columns"] == list(CSV_COLUMNS)
+    assert np.array_equal(np.array(document["samples"], dtype=float), table)
+    assert document["diagnostics"] == []
+    assert document["summary"]["samples"] == len(table) and document["summary"]["statements"] == 3
+    assert document["summary"]["path_length_mm"] > 0
+
+    arrays = np.load(files / "samples.npz")
+    assert set(arrays.files) == {"pose", "joints", "line", "statement", "segment", "u", "gripper", "status"}
+    columns = {name: table[:, i] for i, name in enumerate(CSV_COLUMNS)}
+    assert np.allclose(arrays["pose"], table[:, 5:10], atol=1e-6)
+    assert np.allclose(arrays["joints"], table[:, 10:15], atol=1e-6)
+    assert np.allclose(arrays["u"], columns["u"], rtol=1e-5, atol=1e-9)
+    for name in ("line", "statement", "segment", "gripper"):
+        assert np.array_equal(arrays[name], columns[name])
+    assert (arrays["status"] == 0).all()
+
+
+def test_fused_and_two_pass_write_identical_samples(files: Path) -> None:
+    outputs = {}
+    for strategy in ("two-pass", "fused"):
+        result = virbot("run", "clean.toml", "--strategy", strategy, "--granularity", "2000", cwd=files)
+        assert result.returncode == 0, text(result, "stderr")
+        outputs[strategy] = result.stdout
+    assert outputs["two-pass"] == outputs["fused"]
+    assert len(outputs["fused"].splitlines()) == 1 + samples_of(2000)  # more than one fused chunk
+
+    result = virbot("run", "clean.toml", "--strategy", "fused", "--format", "npz", cwd=files)
+    assert np.load(io.BytesIO(result.stdout))["pose"].shape == (samples_of(50), 5)
+
+
+def test_a_program_with_errors_writes_no_samples(files: Path) -> None:
+    previous = files / "previous.csv"
+    previous.write_text("the previous run\n")
+    for program in ("errors.toml", "late.toml"):
+        for strategy in ("two-pass", "fused"):
+            result = virbot("run", program, "--strategy", strategy, "--out", "previous.csv", cwd=files)
+            assert result.returncode == 1
+            assert " error[" in text(result, "stderr")
+    assert previous.read_text() == "the previous run\n"
+    # streamed into a temporary file, which goes when the error turns up at the end
+    result = virbot("run", "late.toml", "--strategy", "fused", "--out", "new.npz", cwd=files)
+    assert result.returncode == 1
+    assert sorted(path.name for path in files.iterdir()) == [
+        "clean.toml", "errors.toml", "late.toml", "previous.csv", "warning.toml"]  # no temporary file left
+
+    result = virbot("run", "errors.toml", cwd=files)  # two-pass to stdout: nothing before validation ends
+    assert (result.returncode, result.stdout) == (1, b"")
+
+
+def test_bad_options_are_usage_errors(files: Path) -> None:
+    for arguments, complaint in (
+        (["run", "clean.toml", "--granularity", "0"], "granularity must be an integer from 1 to 100000"),
+        (["run", "clean.toml", "--tension", "nan"], "tension must be a number, got nan"),
+        (["run", "clean.toml", "--out", "no/such/folder/x.csv"], "cannot write no/such/folder/x.csv"),
+        (["run", "clean.toml", "--out", "clean.toml"], "refusing to write samples over the workspace"),
+        (["plot", "clean.toml", "--width", "12"], "width must be at least"),
+        (["clean.toml", "extra"], "unrecognized arguments: extra"),
+    ):
+        result = virbot(*arguments, cwd=files)
+        assert result.returncode == 2, arguments
+        assert complaint in text(result, "stderr"), text(result, "stderr")
+        assert_no_traceback(result)
+    assert (files / "clean.toml").read_text() == CLEAN
+
+
+def test_a_closed_pipe_ends_the_run_quietly(files: Path) -> None:
+    command = [sys.executable, "-m", "virbot_tui", "run", "clean.toml", "--granularity", "5000"]
+    process = subprocess.Popen(command, cwd=files, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               env={**os.environ, "PYTHONPATH": str(REPOSITORY)})
+    assert process.stdout.readline().decode().strip() == ",".join(CSV_COLUMNS)
+    process.stdout.close()  # as `head -1` does
+    assert process.wait(timeout=120) == 1
+    assert process.stderr.read() == b""
+    process.stderr.close()
+
+
+# ---------------------------------------------------------------------------------------------------------
+# plot
+
+
+@pytest.mark.parametrize("view", ["top", "front", "side", "all"])
+def test_plot_draws_each_view_in_braille(files: Path, view: str) -> None:
+    result = virbot("plot", "clean.toml", "--view", view, "--width", "90", cwd=files)
+    assert result.returncode == 0, text(result, "stderr")
+    drawing = text(result)
+    assert any(0x2801 <= ord(character) <= 0x28FF for character in drawing)
+    assert "\x1b[" not in drawing  # not a terminal: no colour codes
+    lines = drawing.splitlines()
+    assert max(len(line) for line in lines) <= 90
+    titles = ("top", "front", "side") if view == "all" else (view,)
+    assert all(f"{title} (" in lines[0] for title in titles)
+
+
+def test_plot_colours_when_forced_and_reports_errors(files: Path) -> None:
+    colour = {"FORCE_COLOR": "1", "TERM": "xterm-256color"}
+    result = virbot("plot", "errors.toml", "--width", "100", cwd=files, env=colour)
+    assert result.returncode == 1  # drawn, with the unreachable point in red, and the errors listed
+    assert "\x1b[" in text(result) and "●" in text(result)
+    assert "error[unreachable-point]" in text(result, "stderr")
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the command itself
+
+
+def test_version_and_help() -> None:
+    result = virbot("--version")
+    assert (result.returncode, text(result)) == (0, f"virbot {virbot_tui.__version__}\n")
+    result = virbot("--help")
+    assert result.returncode == 0
+    assert all(command in text(result) for command in ("check", "run", "plot", "bench"))
+    for command in ("check", "run", "plot"):
+        result = virbot(command, "--help")
+        assert result.returncode == 0 and f"usage: virbot {command}" in text(result)
+
+
+def test_headless_commands_never_import_textual(files: Path) -> None:
+    script = (
+        "import sys\n"
+        "from virbot_tui.cli import main\n"
+        "codes = [main(['check', 'clean.toml']), main(['run', 'clean.toml', '--out', 'x.csv']),\n"
+        "         main(['plot', 'clean.toml', '--width', '60'])]\n"
+        "loaded = [m for m in sys.modules if m.split('.')[0] == 'textual']\n"
+        "print(codes, loaded, file=sys.stderr)\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, cwd=files, timeout=120,
+                            env={**os.environ, "PYTHONPATH": str(REPOSITORY)})
+    assert text(result, "stderr").splitlines()[-1] == "[0, 0, 0] []"

@@ -1,0 +1,50 @@
+"""The example programs in programs/: the clean ones check clean, the teaching ones show every code."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from virbot_tui.core.diagnostics import CODES
+from virbot_tui.demo import demo_path
+
+REPOSITORY = Path(__file__).resolve().parents[1]
+PROGRAMS = REPOSITORY / "programs"
+
+
+def check(name: str) -> tuple[int, list[dict]]:
+    command = [sys.executable, "-m", "virbot_tui", "check", "--format", "json", f"programs/{name}"]
+    result = subprocess.run(command, capture_output=True, cwd=REPOSITORY, timeout=60,
+                            env={**os.environ, "PYTHONPATH": str(REPOSITORY)})
+    assert "Traceback" not in result.stderr.decode()
+    (report,) = json.loads(result.stdout)
+    return result.returncode, report["diagnostics"]
+
+
+@pytest.mark.parametrize("name", ["demo.toml", "mixed.toml", "pick_place.toml"])
+def test_the_examples_check_clean(name: str) -> None:
+    assert check(name) == (0, [])
+
+
+def test_errors_toml_shows_every_code_on_the_line_that_names_it() -> None:
+    status, diagnostics = check("errors.toml")
+    assert status == 1
+    assert {d["code"] for d in diagnostics} == set(CODES) - {"invalid-file"}
+    lines = (PROGRAMS / "errors.toml").read_text().splitlines()
+    for diagnostic in diagnostics:
+        assert f"# {diagnostic['code']}" in lines[diagnostic["line"] - 1], diagnostic
+
+
+def test_broken_toml_is_an_invalid_file() -> None:
+    status, diagnostics = check("broken.toml")
+    assert status == 1
+    assert [d["code"] for d in diagnostics] == ["invalid-file"]
+
+
+def test_the_bundled_demo_is_programs_demo_toml() -> None:
+    assert demo_path().resolve() == (PROGRAMS / "demo.toml").resolve()

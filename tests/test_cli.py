@@ -222,10 +222,11 @@ def test_a_program_with_errors_writes_no_samples(files: Path) -> None:
 def test_bad_options_are_usage_errors(files: Path) -> None:
     for arguments, complaint in (
         (["run", "clean.toml", "--granularity", "0"], "granularity must be an integer from 1 to 100000"),
-        (["run", "clean.toml", "--tension", "nan"], "tension must be a number, got nan"),
+        (["run", "clean.toml", "--tension", "nan"], "tension must be a finite number, got nan"),
         (["run", "clean.toml", "--out", "no/such/folder/x.csv"], "cannot write no/such/folder/x.csv"),
         (["run", "clean.toml", "--out", "clean.toml"], "refusing to write samples over the workspace"),
-        (["plot", "clean.toml", "--width", "12"], "width must be at least"),
+        (["plot", "clean.toml", "--width", "12"],
+         "--width 12 is too narrow for three views side by side: give --width 34"),
         (["clean.toml", "extra"], "unrecognized arguments: extra"),
     ):
         result = virbot(*arguments, cwd=files)

@@ -301,7 +301,7 @@ def test_a_bad_point_is_left_out_and_its_control_point_entry_too():
         ("[points]", "[points]\n[points]", "points", "table [points] is declared twice"),
         ("pitch = -90.0", "pitch = -90.0, pitch = 0.0", "", "'pitch' is defined twice in this inline table"),
         ("version = 1", "version = 2", "version", "unknown workspace version 2; this virbot reads version 1"),
-        ("version = 1", 'version = "1"', "version", 'unknown workspace version "1"'),
+        ("version = 1", 'version = "1"', "version", 'version must be a whole number, got "1"'),
         ('program = """', 'programme = """', "", "the workspace has no program"),
         (
             'program = """\nGS FRONT P1 P2 P3 P4;\nGP P5;\n"""',
@@ -448,7 +448,7 @@ def test_validate_parameter_reads_typed_values(name: str, typed: object, value: 
         ("granularity", "12.5", 'granularity must be an integer from 1 to 100000, got "12.5"'),
         ("granularity", True, "granularity must be an integer from 1 to 100000, got true"),
         ("granularity", "9" * 5000, 'granularity must be an integer from 1 to 100000, got "999'),
-        ("tension", "nan", "tension must be a number, got nan"),
+        ("tension", "nan", "tension must be a finite number, got nan"),
         ("tension", "loose", 'tension must be a number, got "loose"'),
         ("max_joint_step", -1, "max_joint_step must be a number greater than 0, got -1"),
         ("elbow", "left", 'elbow must be "up" or "down", got "left"'),

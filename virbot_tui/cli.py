@@ -39,6 +39,7 @@ _CSV_ROW = ",".join(["%d"] * 4 + ["%.6g"] + ["%.6f"] * 10 + ["%d"])
 _CSV_LINE = _CSV_ROW + "\n"
 _JSON_ROW = "[" + _CSV_ROW + "]"
 PLOT_FALLBACK_WIDTH = 100
+PLOT_VIEW_GAP = 2  # the blank columns render_views leaves between views side by side
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -125,8 +126,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--out", metavar="PATH",
                      help="where to write the samples; '-' or none: stdout")
     run.add_argument("--format", choices=SAMPLE_FORMATS,
-                     help="csv (columns sample,line,statement,segment,u,x,y,z,pitch,roll,j1…j5,gripper), "
-                          "json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
+                     help="csv (columns sample, line, statement, segment, u, x, y, z, pitch, roll, j1…j5, "
+                          "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
                           "status); default: from the --out suffix, else csv")
     run.add_argument("--strategy", choices=("two-pass", "fused"),
                      help="two-pass: validate the whole path first; fused: stream it in chunks")
@@ -260,6 +261,7 @@ def _print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None
 
 def _run(options: argparse.Namespace) -> int:
     from .core.check import plan_parameters
+    from .core.diagnostics import sort_key
     from .core.workspace import WorkspaceError, load_workspace, parameter_warning
 
     started = time.perf_counter()
@@ -274,7 +276,7 @@ def _run(options: argparse.Namespace) -> int:
         _say(str(error))
         return EXIT_USAGE
     if workspace is None:
-        _print_diagnostics(diagnostics, options.file)
+        _print_diagnostics(sorted(diagnostics, key=sort_key), options.file)
         return EXIT_ERRORS
     overrides = {name: getattr(options, name) for name in ("elbow", "granularity", "tension", "strategy")}
     for name, value in overrides.items():
@@ -322,7 +324,7 @@ def _plan_two_pass(workspace: Workspace, diagnostics: list[Diagnostic], params: 
     """Validate the whole path, then write it."""
     from .core.check import check_workspace
 
-    result = check_workspace(workspace, diagnostics, params=params)
+    result = check_workspace(workspace, diagnostics, params=params, file_positions=True)
     if result.ok:
         writer.write(result.plan.samples)
     return result.diagnostics, result.statements
@@ -331,19 +333,21 @@ def _plan_two_pass(workspace: Workspace, diagnostics: list[Diagnostic], params: 
 def _plan_fused(workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters,
                 writer: _SampleWriter) -> tuple[list[Diagnostic], list[Statement]]:
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
-    from .core.check import parse_workspace
+    from .core.check import in_file, parse_workspace
     from .core.diagnostics import sort_key
     from .core.planner import plan_stream
 
     statements, parsed = parse_workspace(workspace)
     stream = plan_stream(statements, workspace.points, params)
-    known = diagnostics + parsed
     # the file's, the program's and the control points' errors: all found before a single sample
-    if any(d.is_error for d in known + stream.diagnostics):
-        return sorted(known + stream.diagnostics, key=sort_key), statements
+    known_errors = any(d.is_error for d in diagnostics + parsed + stream.diagnostics)
     for chunk in stream:
-        writer.write(chunk)
-    return sorted(known + stream.diagnostics, key=sort_key), statements
+        # With errors the path is still planned, unwritten, so that its own errors are reported as two-pass
+        # reports them.
+        if not known_errors:
+            writer.write(chunk)
+    program_diagnostics = in_file(workspace, parsed + stream.diagnostics)
+    return sorted(diagnostics + program_diagnostics, key=sort_key), statements
 
 
 class _Destination:
@@ -537,7 +541,7 @@ def _plot(options: argparse.Namespace) -> int:
     from rich.console import Console
 
     from .core.check import check_file
-    from .core.plot import render_views
+    from .core.plot import MIN_HEIGHT, MIN_WIDTH, render_views
     from .core.workspace import WorkspaceError
 
     try:
@@ -551,12 +555,17 @@ def _plot(options: argparse.Namespace) -> int:
     width = options.width or shutil.get_terminal_size((PLOT_FALLBACK_WIDTH, 24)).columns
     views = 3 if options.view == "all" else 1
     height = options.height or _plot_height(width, views)
-    try:
-        text = render_views(_scene(result), options.view, width, height)
-    except ValueError as error:  # the size is too small for the views
-        _say(f"plot: {error} (with --width {width}, --height {height}, --view {options.view})")
+    narrowest = views * MIN_WIDTH + PLOT_VIEW_GAP * (views - 1)
+    if width < narrowest:
+        given = f"--width {width}" if options.width else f"the terminal ({width} columns)"
+        what = "three views side by side" if views == 3 else "a view"
+        instead = ", or one view with --view top, front or side" if views == 3 else ""
+        _say(f"plot: {given} is too narrow for {what}: give --width {narrowest} or more{instead}")
         return EXIT_USAGE
-    Console(width=width, highlight=False).print(text)
+    if height < MIN_HEIGHT:
+        _say(f"plot: --height {height} is too low for a view: give --height {MIN_HEIGHT} or more")
+        return EXIT_USAGE
+    Console(width=width, highlight=False).print(render_views(_scene(result), options.view, width, height))
     return EXIT_ERRORS if result.errors else EXIT_OK
 
 

@@ -42,7 +42,8 @@ def parse_workspace(workspace: Workspace) -> tuple[list[Statement], list[Diagnos
     # A point the loader rejected is still defined: its own diagnostic says what is wrong with it, so the
     # program's uses of it are not "unknown" (the planner skips the statements that use it).
     table = workspace.document.get("points")
-    defined = set(workspace.points) | (set(table.keys()) if isinstance(table, Mapping) else set())
+    # in file order, as the messages list them
+    defined = list(dict.fromkeys([*(table.keys() if isinstance(table, Mapping) else ()), *workspace.points]))
     statements, diagnostics = parse_program(
         workspace.program,
         first_line=workspace.program_line,
@@ -62,21 +63,42 @@ def parse_workspace(workspace: Workspace) -> tuple[list[Statement], list[Diagnos
     return statements, diagnostics
 
 
+def in_file(workspace: Workspace, program_diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    """The program's diagnostics moved from their place in the program text to their place in the file.
+
+    The two differ only when the program is a basic string with escapes (``program = "GP P1;\\nHOME;"``, as
+    TOML libraries write it): the app's editor shows the program text, a text editor opening the file needs
+    the file's place.
+    """
+    positions = workspace.program_positions()
+    moved = []
+    for diagnostic in program_diagnostics:
+        span = positions.in_file(Span(diagnostic.line, diagnostic.column, diagnostic.end_column))
+        moved.append(replace(diagnostic, line=span.line, column=span.column, end_column=span.end_column))
+    return moved
+
+
 def check_workspace(
     workspace: Workspace,
     load_diagnostics: list[Diagnostic] | None = None,
     *,
     params: PlanParameters | None = None,
     robot: RobotModel | None = None,
+    file_positions: bool = False,
 ) -> CheckResult:
-    """Parse the program and plan it; every diagnostic of the file, sorted by position."""
-    statements, parsed = parse_workspace(workspace)
-    diagnostics = list(load_diagnostics or []) + parsed
+    """Parse the program and plan it; every diagnostic of the file, sorted by position.
+
+    The program's diagnostics are placed in the program text as the app's editor shows it, or, with
+    ``file_positions``, in the file (see ``in_file``).
+    """
+    statements, program_diagnostics = parse_workspace(workspace)
     params = params or plan_parameters(workspace)
+    result = None
     try:
         result = plan(statements, workspace.points, params, robot)
+        program_diagnostics += result.diagnostics
     except PathTooLong as exc:
-        diagnostics.append(
+        program_diagnostics.append(
             Diagnostic.at(
                 Span(workspace.program_line, 1, 2),
                 "error",
@@ -85,13 +107,18 @@ def check_workspace(
                 "run it with --strategy fused",
             )
         )
-        return CheckResult(workspace, sorted(diagnostics, key=sort_key), statements)
-    return CheckResult(workspace, sorted(diagnostics + result.diagnostics, key=sort_key), statements, result)
+    if file_positions:
+        program_diagnostics = in_file(workspace, program_diagnostics)
+    diagnostics = sorted(list(load_diagnostics or []) + program_diagnostics, key=sort_key)
+    return CheckResult(workspace, diagnostics, statements, result)
 
 
 def check_file(path: Path | str, **overrides: object) -> CheckResult:
-    """Load and check a workspace file. Raises WorkspaceError when the file cannot be read at all."""
+    """Load and check a workspace file, every diagnostic at its place in the file. Raises WorkspaceError
+    when the file cannot be read at all."""
     workspace, diagnostics = load_workspace(path)
     if workspace is None:
         return CheckResult(None, sorted(diagnostics, key=sort_key))
-    return check_workspace(workspace, diagnostics, params=plan_parameters(workspace, **overrides))
+    return check_workspace(
+        workspace, diagnostics, params=plan_parameters(workspace, **overrides), file_positions=True
+    )

@@ -48,8 +48,8 @@ _TOKEN = re.compile(
     |(?P<space>[^\S\n]+)
     |(?P<comment>\#[^\n]*)
     |(?P<semicolon>;)
-    |(?P<atom>[A-Za-z0-9_.+\-]+)
-    |(?P<stray>[^\sA-Za-z0-9_.+\-;\#]+)
+    |(?P<atom>[\w.+\-]+)
+    |(?P<stray>[^\s\w.+\-;\#]+)
     """,
     re.VERBOSE,
 )
@@ -350,6 +350,21 @@ class _Parser:
                 self.report_unknown_approach(first)
                 approach_ok = False
                 rest = arguments[1:]
+        elif (
+            first is not None
+            and len(arguments) == 1
+            and first.text.upper() in _APPROACHES
+            and self.known is not None
+            and first.text not in self.known
+        ):
+            self.roles[first.offset] = "approach"
+            self.report(
+                span,
+                "syntax",
+                f"GP {first.text} needs a point after the approach",
+                f"write for example 'GP {first.text} P1;'",
+            )
+            return None
         points = self.point_refs(rest)
         words = [token for token in rest if token.kind == "word"]
         if not rest:
@@ -393,6 +408,8 @@ class _Parser:
         elif token.kind == "malformed":
             message = f"'{token.text}' is not a point name"
             hint = "a point name is a letter, then letters, digits or '_'"
+            if not token.text.isascii():  # é is a letter to a student, not to the file format
+                hint = "a point name is a letter A–Z or a–z, then such letters, digits 0–9 or '_'"
         else:
             message = f"unexpected '{token.text}'"
             hint = "separate point names with spaces and end the statement with ';'"

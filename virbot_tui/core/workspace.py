@@ -10,12 +10,14 @@ A file with a structural problem (not TOML, an unknown version, no program, ``po
 tables) gives no workspace; other problems leave a usable workspace with the bad parts left out (points,
 control points) or at their defaults (parameters), and the errors listed.
 
-Positions inside the program string are exact when the string is written verbatim, which is always the case
-for ``'''`` strings and for ``\"\"\"`` strings without backslash escapes.
+The program is parsed at the places its characters would have if its string were written verbatim, which
+they have in ``'''`` strings and in ``\"\"\"`` strings without backslash escapes, and which the app's editor
+shows; :class:`ProgramPositions` moves a place to where an escaped string really has the character.
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 import os
 import re
@@ -187,8 +189,10 @@ def _checked(spec: ParameterSpec, value: object) -> ParameterValue:
     if spec.kind is int:
         if not isinstance(value, int) or isinstance(value, bool):
             raise problem
-    elif not _is_number(value) or not math.isfinite(value):
+    elif not _is_number(value):
         raise problem
+    elif not math.isfinite(value):
+        raise ValueError(f"{spec.name} must be a finite number, got {_show(value)}")
     number = int(value) if spec.kind is int else float(value)
     too_low = spec.minimum is not None and (
         number <= spec.minimum if spec.minimum_exclusive else number < spec.minimum
@@ -256,12 +260,14 @@ class _SourceMap:
         self.lines = text.split("\n")
         self.places: dict[tuple[str, ...], tuple[int, int, int]] = {}  # path -> (line0, col0, end0)
         self.key_lines: list[int] = []
+        # (line0, col0, quotes) of a multi-line string still open at the end of the text
+        self.unclosed: tuple[int, int, str] | None = None
         table: tuple[str, ...] = ()
         closer: re.Pattern[str] | None = None
         for line0, line in enumerate(self.lines):
             if closer is not None:
                 if closer.search(line):
-                    closer = None
+                    closer = self.unclosed = None
                 continue
             header = _HEADER_LINE.match(line)
             if header:
@@ -276,6 +282,7 @@ class _SourceMap:
             opening = _MULTILINE_OPEN.match(line, key.end())
             if opening and not _CLOSERS[opening.group(1)].search(line, opening.end()):
                 closer = _CLOSERS[opening.group(1)]
+                self.unclosed = (line0, opening.start(1), opening.group(1))
 
     def offset(self, line0: int, col0: int) -> int:
         return sum(len(line) + 1 for line in self.lines[:line0]) + col0
@@ -320,24 +327,135 @@ class _SourceMap:
 
     def program_start(self) -> tuple[int, int]:
         """File line and column (1-based) where the ``program`` string's content begins."""
+        line0, col0, _ = self._program_string()
+        return line0 + 1, col0 + 1
+
+    def _program_string(self) -> tuple[int, int, str]:
+        """Where the ``program`` string's content begins (0-based line and column) and its opening quotes."""
         place = self.places.get(("program",))
         if place is None:
-            return 1, 1
+            return 0, 0, ""
         line0, _, end0 = place
         line = self.lines[line0]
         opening = _STRING_OPEN.match(line, line.find("=", end0) + 1)
         if opening is None:
-            return line0 + 1, 1
+            return line0, 0, ""
+        quotes = opening.group(1)
         rest = line[opening.end() :]
-        if len(opening.group(1)) == 3 and rest in ("", "\r"):
-            return line0 + 2, 1  # TOML drops a newline right after the opening quotes
-        return line0 + 1, opening.end() + 1
+        if len(quotes) == 3 and rest in ("", "\r"):
+            return line0 + 1, 0, quotes  # TOML drops a newline right after the opening quotes
+        return line0, opening.end(), quotes
+
+    def program_positions(self, program: str) -> ProgramPositions:
+        """Where the characters of ``program``, the value of the file's program string, are in the file."""
+        line0, col0, quotes = self._program_string()
+        runs = None
+        if quotes in ('"', '"""'):  # only a basic string has escapes
+            runs = _escaped_string_runs(self.lines, line0, col0, len(quotes) == 3, program)
+        return ProgramPositions(line0 + 1, col0 + 1, runs)
 
     def position(self, line: int, column: int) -> Span:
         """A span of one character at a 1-based position, moved inside the text if it lies outside it."""
         line = min(max(line, 1), len(self.lines))
         column = min(max(column, 1), len(self.lines[line - 1]) + 1)
         return Span(line, column, column + 1)
+
+
+class ProgramPositions:
+    """Where the characters of the program are in the workspace file.
+
+    The parser places the program's characters as if its string were written verbatim from ``program_line``,
+    ``program_column`` on, which is where they are in a literal string or a basic string without backslashes,
+    and where the app's editor shows them. Escapes move them: in ``"GP P1;\\nGP P2;"`` the second statement
+    is on the same file line as the first, and a ``\\`` at the end of a line joins two file lines into one
+    program line. ``in_file`` moves a span from the program's place to the file's.
+    """
+
+    def __init__(
+        self, program_line: int, program_column: int, runs: list[list[tuple[int, int, int]]] | None = None
+    ) -> None:
+        self.program_line = program_line
+        self.program_column = program_column
+        # Per program line: (program column, file line, file column), 0-based, where a run of characters that
+        # sit side by side in the file begins; None when the program is written verbatim.
+        self._runs = runs
+
+    def in_file(self, span: Span) -> Span:
+        line0 = span.line - self.program_line
+        if self._runs is None or not 0 <= line0 < len(self._runs) or not self._runs[line0]:
+            return span
+        first_column = self.program_column if line0 == 0 else 1
+        line, column = self._locate(line0, span.column - first_column)
+        end_line, last = self._locate(line0, span.end_column - 1 - first_column)
+        # a span that an escape splits over two file lines keeps only its first character
+        return Span(line, column, last + 1 if end_line == line and last >= column else column + 1)
+
+    def _locate(self, line0: int, column0: int) -> tuple[int, int]:
+        runs = self._runs[line0]
+        index = max(bisect.bisect_right(runs, column0, key=lambda run: run[0]) - 1, 0)
+        start, file_line0, file_column0 = runs[index]
+        return file_line0 + 1, file_column0 + max(column0 - start, 0) + 1
+
+
+_BASIC_STRING_PIECE = re.compile(
+    r"""
+    (?P<plain>[^\\"\r\n]+)
+    |(?P<newline>\r?\n)
+    |(?P<continuation>\\[ \t]*\r?\n[ \t\r\n]*)
+    |(?P<escape>\\(?:u[0-9A-Fa-f]{4}|U[0-9A-Fa-f]{8}|x[0-9A-Fa-f]{2}|.))
+    |(?P<quotes>"+)
+    |(?P<other>.)
+    """,
+    re.VERBOSE | re.DOTALL,
+)
+_SIMPLE_ESCAPES = {"b": "\b", "t": "\t", "n": "\n", "f": "\f", "r": "\r", "e": "\x1b", '"': '"', "\\": "\\"}
+
+
+def _escaped_string_runs(
+    lines: list[str], line0: int, col0: int, multiline: bool, value: str
+) -> list[list[tuple[int, int, int]]] | None:
+    """The runs of ProgramPositions for the basic string whose content begins at ``lines[line0][col0]``.
+
+    None when the string has no escapes (its characters are where the parser puts them) or when decoding it
+    does not give back ``value``, the string as tomllib read it (then the parser's places are kept).
+    """
+    text = "\n".join(lines[line0:])
+    if "\\" not in text:  # the usual case, told cheaply
+        return None
+    closing = 3 if multiline else 1
+    runs: list[list[tuple[int, int, int]]] = [[]]
+    decoded: list[str] = []
+    escaped = False
+    column0 = 0
+    file_line0, file_column0 = line0, col0
+    position = col0
+    while position < len(text):
+        match = _BASIC_STRING_PIECE.match(text, position)
+        kind, raw = match.lastgroup, match.group()
+        ends = kind == "quotes" and len(raw) >= closing
+        piece = raw[: len(raw) - closing] if ends else raw  # a """ string may end with two quotes of its own
+        if kind == "escape":
+            piece = chr(int(raw[2:], 16)) if raw[1] in "uUx" else _SIMPLE_ESCAPES.get(raw[1], "")
+        elif kind == "newline":
+            piece = "\n"
+        elif kind == "continuation":
+            piece = ""  # a backslash at the end of a line joins it to the next non-blank character
+        escaped = escaped or kind in ("escape", "continuation")
+        if piece:
+            runs[-1].append((column0, file_line0, file_column0))
+            decoded.append(piece)
+            if piece == "\n":
+                runs.append([])
+                column0 = 0
+            else:
+                column0 += len(piece)
+        if ends:
+            break
+        newlines = raw.count("\n")
+        file_line0 += newlines
+        file_column0 = len(raw) - raw.rfind("\n") - 1 if newlines else file_column0 + len(raw)
+        position = match.end()
+    return runs if escaped and "".join(decoded) == value else None
 
 
 # -- reading values --------------------------------------------------------------------------------------
@@ -407,8 +525,18 @@ class _Checker:
         self.diagnostics.append(Diagnostic.at(span, severity, code, message, hint))
         self.structural = self.structural or fatal
 
-    def unknown_key(self, path: tuple[str, ...], value: object, known: Iterable[str], code: str) -> None:
-        """An unexpected key: a warning (kept in the file), or an error when it holds nan/inf."""
+    def unknown_key(
+        self,
+        path: tuple[str, ...],
+        value: object,
+        known: Iterable[str],
+        code: str,
+        defaults: Mapping[str, str] | None = None,
+    ) -> None:
+        """An unexpected key: a warning (kept in the file), or an error when it holds nan/inf.
+
+        ``defaults``: what a known key left out stands for, said when the unknown key looks like it.
+        """
         name = path[-1]
         where = f"'{name}'" if len(path) == 1 else f"'{name}' in {'.'.join(path[:-1])}"
         span = self.source.key(*path)
@@ -417,6 +545,8 @@ class _Checker:
             return
         suggestion = did_you_mean(name, known)
         also = f" (did you mean {suggestion}?)" if suggestion else ""
+        if suggestion in (defaults or {}):
+            also += f", so {defaults[suggestion]}"
         self.report(
             span,
             code,
@@ -436,7 +566,15 @@ class _Checker:
             )
             return
         version = data["version"]
-        if not (isinstance(version, int) and not isinstance(version, bool) and version == WORKSPACE_VERSION):
+        if not isinstance(version, int) or isinstance(version, bool):
+            self.report(
+                self.source.key("version"),
+                "invalid-file",
+                f"version must be a whole number, got {_show(version)}",
+                f"write 'version = {WORKSPACE_VERSION}' (no quotes, no decimal point)",
+                fatal=True,
+            )
+        elif version != WORKSPACE_VERSION:
             self.report(
                 self.source.key("version"),
                 "invalid-file",
@@ -496,7 +634,7 @@ class _Checker:
             try:
                 value = _checked(spec, raw)  # no reading of strings: in a file, 50 and "50" differ
             except ValueError as error:
-                self.report(span, "invalid-parameter", str(error), f"{name}: {spec.description}")
+                self.report(span, "invalid-parameter", str(error), _parameter_hint(spec, raw))
                 continue
             warning = parameter_warning(name, value)
             if warning:
@@ -560,8 +698,9 @@ class _Checker:
             if xyz is None or None in angles:
                 return None
             point = TaughtPoint(name, xyz=xyz, pitch=angles[0], roll=angles[1])  # type: ignore[arg-type]
+        left_out = {} if point.joints else {key: f"{name}'s {key} is 0°" for key in ("pitch", "roll") if key not in raw}
         for key in unknown:
-            self.unknown_key(("points", name, key), raw[key], known, "invalid-file")
+            self.unknown_key(("points", name, key), raw[key], known, "invalid-file", left_out)
         return point
 
     def numbers(
@@ -642,6 +781,15 @@ class _Checker:
         return names
 
 
+def _parameter_hint(spec: ParameterSpec, raw: object) -> str:
+    """What to write instead of an invalid parameter value: the value unquoted, when that is what it lacks."""
+    if isinstance(raw, str) and spec.kind is not str:
+        with suppress(ValueError):
+            value = validate_parameter(spec.name, raw)  # read as typed in: "50" -> 50
+            return f"write it without quotes: {spec.name} = {_show(value)}"
+    return f"{spec.name}: {spec.description}"
+
+
 def _point_name_problem(name: str) -> str | None:
     if not POINT_NAME.match(name):
         return f"point name {_show(name)} must be a letter, then letters, digits or '_'"
@@ -668,6 +816,10 @@ class Workspace:
 
     def dumps(self) -> str:
         return self.document.as_string()
+
+    def program_positions(self) -> ProgramPositions:
+        """Where the program's characters are in the file: see ProgramPositions."""
+        return _SourceMap(self.dumps()).program_positions(self.program)
 
     def set_program(self, text: str) -> None:
         if text == self.program:
@@ -876,13 +1028,46 @@ def _toml_error(source: _SourceMap, message: str) -> Diagnostic:
             return Diagnostic.at(
                 span, "error", "invalid-file", wording.format(_dotted(found.group(1))), _DEFINED_TWICE_HINT
             )
+    if reason.startswith("Unterminated string") and source.unclosed and span.line > source.unclosed[0]:
+        # tomllib stops at the end of the file; the mistake is where the string opened
+        line0, col0, quotes = source.unclosed
+        return Diagnostic.at(
+            Span(line0 + 1, col0 + 1, col0 + 1 + len(quotes)),
+            "error",
+            "invalid-file",
+            f"the string opened here with {quotes} is never closed",
+            f"close it with {quotes} after its last line",
+        )
     return Diagnostic.at(
         span,
         "error",
         "invalid-file",
         f"not valid TOML: {reason}",
-        "fix the TOML syntax here (see https://toml.io)",
+        _toml_syntax_hint(reason, source.lines[span.line - 1], span.column - 1),
     )
+
+
+_BARE_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
+_FIRST_WORD = re.compile(r"[ \t]*([A-Za-z]+)\b")
+
+
+def _toml_syntax_hint(reason: str, line: str, column0: int) -> str:
+    """A hint for the usual slips at a TOML syntax error at ``line[column0]``."""
+    statement = _FIRST_WORD.match(line)
+    if statement and statement.group(1).upper() in KEYWORDS and "=" not in line[:column0]:
+        return 'this line is a statement of a program: a workspace holds its program in program = """ … """'
+    value = line[column0:].split("#")[0].strip()
+    if reason == "Invalid value":
+        if value in ("True", "False", "TRUE", "FALSE"):
+            return f"TOML writes true and false in lower case: {value.lower()}"
+        if re.match(r"[+\-]?\.[0-9]", value):
+            return f"write a digit before the decimal point: {value.replace('.', '0.', 1)}"
+        word = _BARE_WORD.match(value)
+        if word:
+            return f'text needs quotes: "{word.group()}"'
+    if reason.startswith("Expected newline") and value.startswith(","):
+        return "a key holds one value: remove the ','; decimals are written with a point, as in 0.5"
+    return "fix the TOML syntax here (see https://toml.io)"
 
 
 def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspace | None, list[Diagnostic]]:
@@ -904,6 +1089,17 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
     if not exact:
         return None, [_unusable("the file cannot be edited without changing its formatting")]
 
+    if not data:
+        what = "the file is empty" if not text.strip() else "the file holds only comments"
+        return None, [
+            Diagnostic.at(
+                _NOWHERE,
+                "error",
+                "invalid-file",
+                f"{what}: a workspace needs at least a version and a program",
+                'write version = 1, then program = """ with the statements, one a line, and """ after them',
+            )
+        ]
     checker = _Checker(source)
     checker.version(data)
     checker.robot(data)
@@ -939,6 +1135,10 @@ def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]
     """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used."""
     path = Path(path)
     raw = _read_bytes(path)
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise WorkspaceError(
+            f"{path}: UTF-16 text, not UTF-8: save it as UTF-8 (on Windows, PowerShell's '>' writes UTF-16)"
+        )
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:

@@ -238,3 +238,34 @@ def test_bad_parameters_raise_value_error_naming_the_parameter_and_value(kwargs,
         PlanParameters(**kwargs)
     for word in words:
         assert word in str(info.value)
+
+
+def test_an_elbow_down_program_leaves_home_in_joint_space_with_a_warning():
+    points = {f"E{i}": TaughtPoint(f"E{i}", xyz=(350.0 - 10 * i, 40.0 * i, 500.0 - 10 * i)) for i in range(4)}
+    statements, _ = parse_program("GP E0;\nGS FREE E0 E1 E2 E3;\nHOME;", known_points=points.keys())
+    result = plan(statements, points, PlanParameters(elbow="down", granularity=50))
+    assert result.ok, result.diagnostics
+    warning = next(d for d in result.diagnostics if d.code == "implicit-move")
+    assert warning.line == 1 and "elbow up" in warning.message and "joint space" in warning.message
+    s = result.samples
+    first = s.statement == 0
+    steps = np.diff(s.joints[first], axis=0)
+    np.testing.assert_allclose(steps, np.broadcast_to(steps[0], steps.shape), atol=1e-9)  # a joint move
+    assert (s.joints[1:, 2][s.statement[1:] == 1] > 0).all()  # the curve runs elbow down
+
+
+def test_a_slow_sweep_is_not_called_a_flip_but_a_jump_of_one_sample_is():
+    coarse = plan(*_args("GP P5;", 1)[:2], PlanParameters(granularity=2)).diagnostics
+    jump = next(d for d in coarse if d.code == "joint-jump")
+    assert "far apart" in jump.message and "raise granularity" in jump.hint
+    points = {
+        "A": TaughtPoint("A", xyz=(-150.0, -150.0, 600.0), pitch=0.0),
+        "B": TaughtPoint("B", xyz=(-50.0, -50.0, 600.0), pitch=0.0),
+        "C": TaughtPoint("C", xyz=(50.0, 50.0, 600.0), pitch=0.0),
+        "D": TaughtPoint("D", xyz=(150.0, 150.0, 600.0), pitch=0.0),
+    }
+    statements, _ = parse_program("GS FREE A B C D;", known_points=points.keys())
+    flip = next(
+        d for d in plan(statements, points, PlanParameters(granularity=50)).diagnostics if d.code == "joint-jump"
+    )
+    assert "a base flip" in flip.message and "more samples do not help" in flip.hint

@@ -263,17 +263,12 @@ def render(report: dict) -> None:
         title=f"virbot bench — {m['cpu']}, {m['cores']} cores, numpy {m['numpy']} "
         f"(median of {report['runs_per_case']} runs, ms)"
     )
-    for name in (
-        "control points",
-        "granularity",
-        "samples",
-        "T1 interpolate",
-        "T2 IK+validate",
-        "T1+T2 two-pass",
-        "T3 fused",
-        "paper (Java, Core 2 Duo)",
-    ):
+    for name in ("points", "g", "samples", "T1", "T2", "T1+T2", "T3", "paper"):
         table.add_column(name, justify="right")
+    table.caption = (
+        "T1 interpolate · T2 IK + validation · T1+T2 the two-pass planner · T3 the fused planner · "
+        "paper: the VirBot4u figures (Java, Core 2 Duo 2.3 GHz)"
+    )
     for c in report["cases"]:
         key = (c["control_points"], c["granularity"])
         paper = {(1000, 1000): "T1 7773", (800, 1000): "T1+T2 6555, T3 4925"}.get(key, "")
@@ -293,7 +288,7 @@ def render(report: dict) -> None:
         console.print(
             f"SciPy CubicHermiteSpline, same curve ({scipy['samples']:,} samples, max difference "
             f"{scipy['max_difference_mm']:.1e} mm): {scipy['scipy_ms']:.1f} ms vs ours "
-            f"{scipy['ours_ms']:.1f} ms — {scipy['speedup']:.1f}× faster"
+            f"{scipy['ours_ms']:.1f} ms — ours is {_ratio(scipy['speedup'])}"
         )
     else:
         console.print(f"SciPy: not measured — {scipy['reason']}")
@@ -312,6 +307,10 @@ def render(report: dict) -> None:
             f"{fm['peak_rss_mb']:.0f} MB ({fm['rss_before_planning_mb']:.0f} MB before planning), "
             f"{fm['seconds']:.1f} s"
         )
+
+
+def _ratio(speedup: float) -> str:
+    return f"{speedup:.1f}× faster" if speedup >= 1 else f"{1 / speedup:.1f}× slower"
 
 
 def _sizes(text: str) -> tuple[int, ...]:

@@ -35,7 +35,7 @@ NPZ_ARRAYS = ("pose", "joints", "line", "statement", "segment", "u", "gripper", 
 # Rows formatted at once: bounds the memory the Python objects of a row take, whatever the path's length.
 ROWS_PER_BATCH = 65_536
 # In the order of planner.CSV_COLUMNS: integers as integers, mm and degrees to the micrometre/microdegree.
-_CSV_ROW = ",".join(["%d"] * 4 + ["%.6g"] + ["%.6f"] * 10 + ["%d"])
+_CSV_ROW = ",".join(["%d"] * 4 + ["%.10g"] + ["%.6f"] * 10 + ["%d"])  # u = k/g needs 10 digits at g = 100000
 _CSV_LINE = _CSV_ROW + "\n"
 _JSON_ROW = "[" + _CSV_ROW + "]"
 PLOT_FALLBACK_WIDTH = 100

@@ -438,6 +438,18 @@ def _same_place(a: np.ndarray, b: np.ndarray) -> bool:
     return bool(np.all(np.abs(a[:3] - b[:3]) <= _SAME_PLACE_MM) and np.all(np.abs(a[3:] - b[3:]) <= _SAME_ANGLE_DEG))
 
 
+def _finer_than(value: float, limit: float) -> str:
+    """``value`` with enough decimals to show it is more than ``limit`` (10.04 is not "10.0")."""
+    digits = 1
+    while round(value, digits) <= limit and digits < 6:
+        digits += 1
+    return f"{value:.{digits}f}"
+
+
+def _elbow_of(joints: np.ndarray) -> str:
+    return "up" if joints[2] <= 0 else "down"
+
+
 def _nearest_turn(angle: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """``angle`` shifted by whole turns to lie within 180° of ``reference`` (degrees)."""
     return angle - 360.0 * np.round((angle - reference) / 360.0)
@@ -457,6 +469,23 @@ def _layout(
 
     def solve_end(pose: np.ndarray) -> np.ndarray:
         return robot.ik(pose, elbow=params.elbow, seed_base=arm_joints[0]).joints[0]
+
+    def elbow_change(target: np.ndarray) -> np.ndarray | None:
+        """The joints of ``target`` when reaching it means changing the elbow first (HOME is elbow up)."""
+        if _elbow_of(arm_joints) == params.elbow:
+            return None
+        return solve_end(target)
+
+    def elbow_warning(statement: Statement, name: str) -> Diagnostic:
+        return Diagnostic.at(
+            statement.span,
+            "warning",
+            "implicit-move",
+            f"the arm is elbow {_elbow_of(arm_joints)} and the program runs elbow {params.elbow}: "
+            f"it moves to {name} in joint space first, to change its elbow",
+            f"the path from HOME to {name} is a joint move, not a straight line; set elbow = "
+            f'"{_elbow_of(arm_joints)}" to keep it straight',
+        )
 
     def add(move: _Move) -> None:
         moves.append(move)
@@ -487,7 +516,21 @@ def _layout(
             targets[0, 3:] = _nearest_turn(targets[0, 3:], arm_pose[3:])
             targets[:, 3:] = unwrap_degrees(targets[:, 3:], axis=0)
             check_points(index, statement, refs, targets, statement.approach)
-            if not _same_place(arm_pose, targets[0]):
+            if (joints := elbow_change(targets[0])) is not None:
+                diagnostics.append(elbow_warning(statement, refs[0].name))
+                add(
+                    _LineMove(
+                        index,
+                        line,
+                        g,
+                        f"on the joint move to {refs[0].name}",
+                        start=arm_joints.copy(),
+                        end=joints,
+                        joint_space=True,
+                        segment_index=-1,
+                    )
+                )
+            elif not _same_place(arm_pose, targets[0]):
                 distance = float(np.linalg.norm(targets[0, :3] - arm_pose[:3]))
                 turn = float(np.abs(targets[0, 3:] - arm_pose[3:]).max())
                 what = f"{distance:.1f} mm" if distance > _SAME_PLACE_MM else f"turning the gripper {turn:.1f}°"
@@ -535,11 +578,25 @@ def _layout(
             target = approach_pose(poses[statement.point.name], statement.approach, arm_pose)
             target[3:] = _nearest_turn(target[3:], arm_pose[3:])
             check_points(index, statement, [statement.point], target[None], statement.approach)
-            add(
-                _LineMove(
-                    index, line, g, f"on the GP line to {statement.point.name}", start=arm_pose.copy(), end=target
+            if (joints := elbow_change(target)) is not None:
+                diagnostics.append(elbow_warning(statement, statement.point.name))
+                add(
+                    _LineMove(
+                        index,
+                        line,
+                        g,
+                        f"on the joint move to {statement.point.name}",
+                        start=arm_joints.copy(),
+                        end=joints,
+                        joint_space=True,
+                    )
                 )
-            )
+            else:
+                add(
+                    _LineMove(
+                        index, line, g, f"on the GP line to {statement.point.name}", start=arm_pose.copy(), end=target
+                    )
+                )
             arm_pose = target.copy()
             arm_joints = solve_end(arm_pose)
         elif isinstance(statement, Home):
@@ -663,8 +720,15 @@ class _Validator:
             if kind == "joint-jump":
                 before = chunk.joints[row - 1] if row > 0 else self.previous_joints
                 steps = np.abs(chunk.joints[row] - before)
-                details["joint"] = int(np.argmax(steps))
-                details["step"] = float(steps.max())
+                j = int(np.argmax(steps))
+                details["joint"] = j
+                details["step"] = float(steps[j])
+                # A flip is one step much larger than its neighbours; coarse sampling makes them all large.
+                column = chunk.joints[:, j]
+                neighbours = [abs(column[row - 1] - column[row - 2])] if row >= 2 else []
+                if row + 1 < len(column):
+                    neighbours.append(abs(column[row + 1] - column[row]))
+                details["flip"] = bool(neighbours) and steps[j] > 4 * max(neighbours)
             self.first[key] = (int(move_index[row]), details)
 
     def diagnostics(self) -> list[Diagnostic]:
@@ -717,23 +781,24 @@ class _Validator:
                 f"the path crosses the base axis {where} {at}, where the base angle is undefined{tail}",
                 "move the control points so the path passes at least 1 mm from the base axis",
             )
-        j = d["joint"]
-        if d["step"] >= 90.0:
+        j, limit = d["joint"], self.params.max_joint_step
+        step = _finer_than(d["step"], limit)
+        if d["flip"]:
             cause = {
                 0: "a base flip: the path passes close to the base axis",
-                2: "an elbow flip",
-                3: "a wrist flip",
-            }.get(j, "a flip")
+                2: "an elbow flip: the arm passes through its stretched position",
+            }.get(j, "a wrist flip")
+            hint = "more samples do not help a flip: move the control points away from where it happens"
         else:
             cause = "the samples are far apart for this motion"
+            hint = "raise granularity for smaller steps, or raise max_joint_step if the motion is intended"
         return Diagnostic.at(
             span,
             "error",
             kind,
-            f"joint {j + 1} ({JOINT_NAMES[j]}) jumps {d['step']:.1f}° between two samples {where}, "
-            f"more than max_joint_step {self.params.max_joint_step:g}° ({cause}){tail}",
-            "raise granularity for smaller steps, move the control points, or raise "
-            "max_joint_step if the motion is intended",
+            f"joint {j + 1} ({JOINT_NAMES[j]}) jumps {step}° between two samples {where}, "
+            f"more than max_joint_step {limit:g}° ({cause}){tail}",
+            hint,
         )
 
 

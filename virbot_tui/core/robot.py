@@ -285,7 +285,8 @@ def _solve(robot: RobotModel, p: np.ndarray, elbow_up: bool, seed: float, joints
         r = pose_t[0, rows] * c + pose_t[1, rows] * s - robot.a1
         part = _IKArrays.empty(len(rows))
         _solve_rows(robot, pose_t[:, rows], held, r, elbow_up, part)
-        part.code[part.code == OK] = SINGULAR
+        # With the base angle made up, a joint limit there means nothing: the base axis is the problem.
+        part.code[part.code != OUT_OF_REACH] = SINGULAR
         out.scatter(rows, part)
     return IKSolution(robot, out.joints_t.T, out.code, out.reach_distance, out.limit_joint, out.too_close)
 

@@ -1,0 +1,67 @@
+"""What the app looks like at 120×40 and 80×24, against the SVG baselines in the top-level snapshots/ folder.
+
+The workspace is the fixed one in tests/data (not programs/, which may change); cursors do not blink and
+the screenshot is taken once planning is done, so the pictures do not depend on timing.
+Update the baselines with ``pytest tests/test_snapshots.py --snapshot-update`` and look at them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from virbot_tui.tui.app import VirbotApp
+
+TUI_WORKSPACE = Path(__file__).parent / "data" / "tui_workspace.toml"
+
+
+@pytest.fixture
+def still(settle):
+    """A run_before that stops the cursors blinking and waits for the plan."""
+
+    async def run_before(pilot) -> None:
+        for widget in pilot.app.query("TextArea, Input"):
+            widget.cursor_blink = False
+        await settle(pilot)
+
+    return run_before
+
+
+def then(first, *more):
+    async def run_before(pilot) -> None:
+        await first(pilot)
+        for step in more:
+            await step(pilot)
+            await first(pilot)
+
+    return run_before
+
+
+async def type_a_bad_statement(pilot) -> None:
+    await pilot.press("f4")
+    editor = pilot.app.query_one("#editor")
+    editor.move_cursor((8, 0))
+    editor.insert("GS FRONT P1 P2 FAR;")
+
+
+async def add_the_far_point(pilot) -> None:
+    await pilot.press(*["down"] * 6, "c", "f3", "end")
+
+
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)], ids=["120x40", "80x24"])
+def test_start(snap_compare, still, size):
+    assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=size, run_before=still)
+
+
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)], ids=["120x40", "80x24"])
+def test_a_bad_statement_and_its_diagnostic(snap_compare, still, size):
+    assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=size, run_before=then(still, type_a_bad_statement))
+
+
+def test_an_unreachable_control_point_in_red(snap_compare, still):
+    assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=(120, 40), run_before=then(still, add_the_far_point))
+
+
+def test_the_help(snap_compare, still):
+    assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=(80, 24), press=["f1"], run_before=still)

@@ -1,0 +1,179 @@
+"""Files: save (atomic, comments kept), save as, open, the unsaved marker, quitting, the bundled demo."""
+
+from __future__ import annotations
+
+import shutil
+
+from virbot_tui.core.workspace import load_workspace
+from virbot_tui.tui.app import VirbotApp
+from virbot_tui.tui.screens import ConfirmScreen, FormScreen
+
+BROKEN = 'version = 1\nprogram = """\nGS FRONT P1 P2 P3 P4;\n"""\n[points\n'
+
+
+async def test_save_then_reload_gives_the_same_file(workspace_file, settle):
+    original = workspace_file.read_text()
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+        assert workspace_file.read_text() == original  # nothing changed, nothing lost: comments too
+        await pilot.press("2", "plus", "r", "f3", "x")
+        await settle(pilot)
+        assert app.sub_title == "cell.toml ●"
+        await pilot.press("ctrl+s")
+        await pilot.pause()
+        assert app.sub_title == "cell.toml"
+        saved = workspace_file.read_text()
+        assert "# A fixed workspace for the app's tests" in saved and "# out of reach on purpose" in saved
+        reloaded, diagnostics = load_workspace(workspace_file)
+        assert not diagnostics
+        assert reloaded.dumps() == saved == app.session.workspace.dumps()
+        assert reloaded.points == app.session.workspace.points
+        assert reloaded.control_points == ["P2", "P3", "P4"]
+
+
+async def test_the_program_typed_in_the_editor_is_saved(workspace_file, settle):
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f4", *"# edited", "enter", "ctrl+s")
+        await pilot.pause()
+        reloaded, _ = load_workspace(workspace_file)
+        assert reloaded.program.startswith("# edited\n# in from the front")
+
+
+async def test_the_bundled_demo_is_never_modified(workspace_file, tmp_path, settle, monkeypatch):
+    demo = tmp_path / "demo.toml"
+    shutil.copyfile(workspace_file, demo)
+    original = demo.read_text()
+    monkeypatch.chdir(tmp_path)
+    app = VirbotApp(demo, bundled_demo=True)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        assert "bundled demo" in app.sub_title
+        await pilot.press("r", "ctrl+s")
+        await pilot.pause()
+        form = app.screen
+        assert isinstance(form, FormScreen)
+        assert form.query_one("#field-0").value == str(demo)
+        await pilot.press("enter")
+        await pilot.pause()
+        assert "the bundled demo is read-only" in str(form.query_one("#form-error").render())
+        form.query_one("#field-0").value = "mine"
+        await pilot.press("enter")
+        await pilot.pause()
+        assert demo.read_text() == original
+        mine = tmp_path / "mine.toml"
+        assert "P7 = { joints" in mine.read_text()
+        assert app.sub_title == "mine.toml"
+        await pilot.press("r", "ctrl+s")  # no longer the demo: saves in place
+        await pilot.pause()
+        assert "P8 = { joints" in mine.read_text()
+
+
+async def test_save_as_asks_before_replacing_a_file(workspace_file, tmp_path, settle):
+    other = tmp_path / "other.toml"
+    other.write_text("keep me")
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f12")
+        await pilot.pause()
+        app.screen.query_one("#field-0").value = str(other)
+        await pilot.press("enter")
+        await pilot.pause()
+        assert "other.toml exists: press enter again to replace it" in str(app.screen.query_one("#form-error").render())
+        assert other.read_text() == "keep me"
+        await pilot.press("enter")
+        await pilot.pause()
+        assert other.read_text() == workspace_file.read_text()
+
+
+async def test_quitting_with_unsaved_changes_asks(workspace_file, settle):
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("r", "ctrl+q")
+        await pilot.pause()
+        assert isinstance(app.screen, ConfirmScreen)
+        await pilot.press("escape")
+        await pilot.pause()
+        assert app.is_running and not isinstance(app.screen, ConfirmScreen)
+        await pilot.press("ctrl+q")
+        await pilot.pause()
+        await pilot.click("#choice-1")  # Discard
+        await pilot.pause()
+    assert app.return_code == 0
+    assert "P7" not in workspace_file.read_text()
+
+
+async def test_quit_and_save(workspace_file, settle):
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("r", "ctrl+q")
+        await pilot.pause()
+        await pilot.click("#choice-0")  # Save
+        await pilot.pause()
+    assert "P7 = { joints" in workspace_file.read_text()
+
+
+async def test_open_another_workspace_and_refuse_a_broken_one(workspace_file, tmp_path, settle):
+    broken = tmp_path / "broken.toml"
+    broken.write_text(BROKEN)
+    second = tmp_path / "second.toml"
+    shutil.copyfile(workspace_file, second)
+    second.write_text(second.read_text().replace("granularity = 50", "granularity = 7"))
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("ctrl+o")
+        await pilot.pause()
+        form = app.screen
+        form.query_one("#field-0").value = str(broken)
+        await pilot.press("enter")
+        await pilot.pause()
+        error = str(form.query_one("#form-error").render())
+        assert "broken.toml cannot be used as a workspace" in error and "nothing was changed" in error
+        assert app.session.workspace.path == workspace_file
+        form.query_one("#field-0").value = str(second)
+        await pilot.press("enter")
+        await settle(pilot)
+        assert app.session.workspace.path == second
+        assert app.sub_title == "second.toml"
+        assert app.result.workspace.parameters.granularity == 7
+        assert app.query_one("#parameter-granularity").value == "7"
+    assert broken.read_text() == BROKEN
+
+
+async def test_a_file_that_does_not_load_opens_nothing_destructive(tmp_path, settle):
+    broken = tmp_path / "broken.toml"
+    broken.write_text(BROKEN)
+    app = VirbotApp(broken)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        assert isinstance(app.screen, ConfirmScreen)
+        assert "broken.toml cannot be used as a workspace" in app.screen.message
+        await pilot.press("enter")
+        await pilot.pause()
+        assert app.sub_title == "untitled.toml"
+        assert any(d.code == "invalid-file" for d in app.result.diagnostics)
+        await pilot.press("r", "ctrl+s")
+        await pilot.pause()
+        assert isinstance(app.screen, FormScreen)  # asks for a name: never the broken file by default
+        assert "broken" not in app.screen.query_one("#field-0").value
+    assert broken.read_text() == BROKEN
+
+
+async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path, settle):
+    path = tmp_path / "new.toml"
+    app = VirbotApp(path)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        assert app.sub_title == "new.toml"
+        await pilot.press("r", "ctrl+s")
+        await pilot.pause()
+    workspace, diagnostics = load_workspace(path)
+    assert list(workspace.points) == ["P1"] and not diagnostics

@@ -1,0 +1,118 @@
+"""Running the program: the arm along the path, the running line, the progress, pause, stop, failures."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from virbot_tui.core.check import check_file
+from virbot_tui.tui.app import VirbotApp
+from virbot_tui.tui.editor_pane import ProgramEditor
+from virbot_tui.tui.run_controller import RunController, first_failure, refusal
+
+QUICK = (0.3, 0.3)  # seconds a run lasts in these tests
+
+
+def with_program(path, program: str):
+    text = path.read_text()
+    start = text.index('program = """') + len('program = """\n')
+    path.write_text(text[:start] + program + text[text.index('"""', start):])
+    return path
+
+
+async def wait_for_phase(pilot, app, *phases: str) -> None:
+    for _ in range(300):
+        await pilot.pause(0.02)
+        if app.runner is not None and app.runner.state.phase in phases:
+            return
+    raise AssertionError(f"the run never got to {phases}")
+
+
+async def test_a_run_moves_the_arm_along_the_path_to_its_end(workspace_file, settle):
+    app = VirbotApp(workspace_file, run_seconds=QUICK)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f7")  # the pilot waits for the app to go idle: the run is over by then
+        await wait_for_phase(pilot, app, "done")
+        samples = app.result.plan.samples
+        assert np.allclose(app.session.posture, samples.joints[-1])
+        assert app.query_one(ProgramEditor).running_row is None
+        assert app.query_one("#run-progress").percentage == 1
+        assert "done" in str(app.query_one("#status-text").render())
+
+
+async def test_pause_resume_and_stop(workspace_file, settle):
+    app = VirbotApp(workspace_file, run_seconds=(20.0, 20.0))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f7", "f7")  # run, pause
+        paused = app.runner.state
+        assert paused.phase == "paused" and paused.index > 0
+        editor = app.query_one(ProgramEditor)
+        assert editor.running_row == paused.line - 6
+        await pilot.press("2", "plus")  # no jogging while a program runs
+        assert app.runner.state.index == paused.index
+        assert np.allclose(app.session.posture, paused.joints)
+        assert any("stop it first" in n.message for n in app._notifications)
+        app.action_run()  # resume
+        await pilot.pause(0.2)
+        await pilot.press("f8")
+        stopped = app.runner.state
+        assert stopped.phase == "stopped" and stopped.index > paused.index
+        await pilot.pause(0.1)
+        assert app.runner.state.index == stopped.index
+        assert editor.running_row is None
+
+
+async def test_a_path_error_stops_the_run_there_and_says_why(workspace_file, settle):
+    with_program(workspace_file, "GP P6;\nGP FRONT P1;\nGS FRONT P1 P2 FAR P4;\n")
+    app = VirbotApp(workspace_file, run_seconds=QUICK)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f7")
+        await wait_for_phase(pilot, app, "failed", "done")
+        state = app.runner.state
+        assert state.phase == "failed"
+        assert state.line == 8
+        assert state.index == first_failure(app.result.plan.samples, 10.0)
+        assert "between P2 and FAR" in state.message  # the first sample it cannot take
+        assert state.message in [d.message for d in app.result.errors if d.line == 8]
+        assert any(state.message in n.message for n in app._notifications)
+        assert app.query_one(ProgramEditor).cursor_location == (2, 0)
+
+
+async def test_a_program_with_syntax_errors_does_not_start(workspace_file, settle):
+    with_program(workspace_file, "GP P6;\nGS FRONT P1 P2;\n")
+    app = VirbotApp(workspace_file, run_seconds=QUICK)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f7")
+        await pilot.pause()
+        assert app.runner is None
+        assert any(n.message.startswith("fix the program first: line 7: GS needs at least 4")
+                   for n in app._notifications)
+
+
+async def test_run_waits_for_the_plan_of_what_was_just_typed(workspace_file, settle):
+    app = VirbotApp(workspace_file, run_seconds=QUICK)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f4")
+        app.query_one(ProgramEditor).insert("GP P5;\n")
+        await pilot.press("f7")  # while the edit is still waiting to be planned
+        await settle(pilot)
+        await wait_for_phase(pilot, app, "running", "done")
+        assert app.runner.result.workspace.program.startswith("GP P5;\n")
+        assert app.runner.state.phase in ("running", "done")  # not stopped by the plan it waited for
+
+
+def test_refusal_and_first_failure_without_the_app(workspace_file):
+    result = check_file(workspace_file)
+    assert refusal(result) is None
+    assert refusal(None).startswith("the program is still being planned")
+    controller = RunController(result, 10.0, frames_per_second=10, seconds=(1.0, 1.0))
+    assert controller.stop_at is None
+    states = [controller.advance() for _ in range(10)]
+    assert states[-1].phase == "done" and states[-1].index == len(result.plan.samples) - 1
+    samples = result.plan.samples
+    samples.joints[5, 2] += 45.0  # a jump
+    assert first_failure(samples, 10.0) == 5

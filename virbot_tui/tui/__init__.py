@@ -1,0 +1,1 @@
+"""The Textual app. Importing this package imports Textual; the headless commands never do."""

@@ -1,0 +1,90 @@
+"""Every action of the app in one list, read from the bindings: the command palette and the help show it.
+
+The bindings are the only place an action is declared, so a key, its footer label, its palette entry and
+its help line cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from textual.binding import Binding
+from textual.command import DiscoveryHit, Hit, Hits, Provider
+
+from .control_points_pane import ControlPointsPane
+from .editor_pane import EditorPane
+from .pane import Pane
+from .parameters_pane import ParametersPane
+from .points_pane import PointsPane
+from .preview_pane import PreviewPane
+from .screens import HelpGroup
+
+if TYPE_CHECKING:
+    from .app import VirbotApp
+
+PANES: tuple[type[Pane], ...] = (PointsPane, ControlPointsPane, EditorPane, PreviewPane, ParametersPane)
+
+
+@dataclass(frozen=True)
+class Action:
+    scope: str  # "Global" or a pane's title
+    pane: type[Pane] | None
+    binding: Binding
+
+    @property
+    def title(self) -> str:
+        return f"{self.scope}: {self.binding.description}"
+
+
+def all_actions(app_class: type[VirbotApp]) -> list[Action]:
+    """The app's own actions, then each pane's, one entry per action."""
+    actions = [Action("Global", None, binding) for binding in _bindings(app_class.BINDINGS)]
+    for pane in PANES:
+        actions += [Action(pane.PANE_TITLE, pane, binding) for binding in _bindings(pane.BINDINGS)]
+    return actions
+
+
+def _bindings(declared) -> list[Binding]:
+    seen: set[str] = set()
+    unique = []
+    for binding in declared:
+        if isinstance(binding, Binding) and binding.description and binding.action not in seen:
+            seen.add(binding.action)
+            unique.append(binding)
+    return unique
+
+
+def help_groups(app: VirbotApp) -> list[HelpGroup]:
+    groups: dict[str, list[tuple[str, str, str]]] = {}
+    for action in all_actions(type(app)):
+        binding = action.binding
+        keys = binding.key_display or ", ".join(app.get_key_display(Binding(key, binding.action))
+                                                for key in binding.key.split(","))
+        groups.setdefault(action.scope, []).append((keys, binding.description, binding.tooltip))
+    return [HelpGroup(scope, rows) for scope, rows in groups.items()]
+
+
+class ActionsProvider(Provider):
+    """Offers every action of the app and its panes in the command palette."""
+
+    def _actions(self) -> list[Action]:
+        return all_actions(type(self.app))  # type: ignore[arg-type]
+
+    async def discover(self) -> Hits:
+        for action in self._actions():
+            yield DiscoveryHit(action.title, self._runner(action), help=action.binding.tooltip or None)
+
+    async def search(self, query: str) -> Hits:
+        matcher = self.matcher(query)
+        for action in self._actions():
+            score = matcher.match(action.title)
+            if score > 0:
+                yield Hit(score, matcher.highlight(action.title), self._runner(action),
+                          help=action.binding.tooltip or None)
+
+    def _runner(self, action: Action):
+        async def run() -> None:
+            await self.app.run_palette_action(action)  # type: ignore[attr-defined]
+
+        return run

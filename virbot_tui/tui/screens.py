@@ -1,0 +1,150 @@
+"""Modal dialogs: a question with a few answers, a small form that explains what it refuses, the help."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from rich.table import Table
+from rich.text import Text
+from textual import on
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.screen import ModalScreen
+from textual.suggester import Suggester
+from textual.widgets import Button, Input, Label, Static
+
+ButtonVariant = str  # "default" | "primary" | "success" | "warning" | "error"
+
+
+@dataclass(frozen=True)
+class Choice:
+    label: str
+    value: Any
+    variant: ButtonVariant = "default"
+
+
+class ConfirmScreen(ModalScreen[Any]):
+    """A question and its answers as buttons; escape gives ``cancel``."""
+
+    BINDINGS = [Binding("escape", "cancel", "Cancel", id="dialog.cancel")]
+
+    def __init__(self, title: str, message: str, choices: Sequence[Choice], cancel: Any = None) -> None:
+        super().__init__(classes="dialog")
+        self.dialog_title = title
+        self.message = message
+        self.choices = choices
+        self.cancel_value = cancel
+
+    def compose(self) -> ComposeResult:
+        with Vertical(classes="dialog-box") as box:
+            box.border_title = self.dialog_title
+            yield Static(self.message, classes="dialog-message")
+            with Horizontal(classes="dialog-buttons"):
+                for index, choice in enumerate(self.choices):
+                    yield Button(choice.label, variant=choice.variant, id=f"choice-{index}")  # type: ignore[arg-type]
+
+    @on(Button.Pressed)
+    def choose(self, event: Button.Pressed) -> None:
+        index = int(str(event.button.id).removeprefix("choice-"))
+        self.dismiss(self.choices[index].value)
+
+    def action_cancel(self) -> None:
+        self.dismiss(self.cancel_value)
+
+
+@dataclass(frozen=True)
+class Field:
+    label: str
+    value: str = ""
+    suggester: Suggester | None = None
+    placeholder: str = ""
+
+
+Submit = Callable[[list[str]], str | None]
+
+
+class FormScreen(ModalScreen[list[str] | None]):
+    """Inputs and an OK button. ``submit`` applies the values or says what is wrong (the form stays open).
+
+    Enter in any input submits; escape cancels.
+    """
+
+    BINDINGS = [Binding("escape", "cancel", "Cancel", id="dialog.cancel")]
+
+    def __init__(self, title: str, fields: Sequence[Field], submit: Submit, note: str = "") -> None:
+        super().__init__(classes="dialog")
+        self.dialog_title = title
+        self.fields = fields
+        self.submit = submit
+        self.note = note
+
+    def compose(self) -> ComposeResult:
+        with Vertical(classes="dialog-box") as box:
+            box.border_title = self.dialog_title
+            if self.note:
+                yield Static(self.note, classes="dialog-message")
+            for index, field in enumerate(self.fields):
+                with Horizontal(classes="form-row"):
+                    yield Label(field.label, classes="form-label")
+                    yield Input(field.value, placeholder=field.placeholder, suggester=field.suggester,
+                                compact=True, id=f"field-{index}")
+            yield Static("", id="form-error", classes="dialog-error")
+            with Horizontal(classes="dialog-buttons"):
+                yield Button("OK", variant="primary", id="ok")
+                yield Button("Cancel", id="cancel")
+
+    @on(Input.Submitted)
+    @on(Button.Pressed, "#ok")
+    def apply(self) -> None:
+        values = [self.query_one(f"#field-{index}", Input).value for index in range(len(self.fields))]
+        problem = self.submit(values)
+        if problem is None:
+            self.dismiss(values)
+        else:
+            self.query_one("#form-error", Static).update(Text(problem))
+
+    @on(Button.Pressed, "#cancel")
+    def action_cancel(self) -> None:
+        self.dismiss(None)
+
+
+def prompt(title: str, label: str, value: str, submit: Callable[[str], str | None], *,
+           suggester: Suggester | None = None, note: str = "") -> FormScreen:
+    """A one-field form."""
+    return FormScreen(title, [Field(label, value, suggester)], lambda values: submit(values[0]), note)
+
+
+@dataclass(frozen=True)
+class HelpGroup:
+    title: str
+    rows: Sequence[tuple[str, str, str]]  # keys, what, more
+
+
+class HelpScreen(ModalScreen[None]):
+    BINDINGS = [
+        Binding("escape,f1,q", "close", "Close", id="help.close"),
+    ]
+
+    def __init__(self, introduction: str, groups: Sequence[HelpGroup]) -> None:
+        super().__init__(classes="dialog")
+        self.introduction = introduction
+        self.groups = groups
+
+    def compose(self) -> ComposeResult:
+        with VerticalScroll(classes="dialog-box help-box") as box:
+            box.border_title = "Help — escape closes"
+            yield Static(self.introduction, classes="help-introduction")
+            for group in self.groups:
+                table = Table(title=group.title, title_justify="left", title_style="bold", show_header=False,
+                              box=None, expand=True, padding=(0, 1))
+                table.add_column("keys", style="bold", no_wrap=True, min_width=12)
+                table.add_column("what", ratio=1)
+                for keys, what, more in group.rows:
+                    table.add_row(keys, f"{what} — {more}" if more else what)
+                yield Static(table, classes="help-group")
+
+    def action_close(self) -> None:
+        self.dismiss(None)

@@ -154,6 +154,10 @@ def _finite_extremes(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None
     # column by column: numpy reduces a long (n, 3) array along axis 0 many times slower
     low = np.array([points[:, axis].min() for axis in range(3)])
     high = np.array([points[:, axis].max() for axis in range(3)])
+    if not (np.isfinite(low).all() and np.isfinite(high).all()):
+        # fmin/fmax pass over NaN, the rows that break a path, without copying the array.
+        low = np.array([np.fmin.reduce(points[:, axis]) for axis in range(3)])
+        high = np.array([np.fmax.reduce(points[:, axis]) for axis in range(3)])
     if np.isfinite(low).all() and np.isfinite(high).all():
         return low, high
     finite = points[np.isfinite(points).all(axis=1)]

@@ -794,3 +794,31 @@ def test_a_coordinate_too_large_for_an_arm_is_refused_with_its_value():
     assert workspace is not None and "P1" not in workspace.points
     (diagnostic,) = diagnostics
     assert diagnostic.line == 6 and "1e+300 is too large" in diagnostic.message
+
+
+def test_the_program_position_stays_right_through_every_kind_of_edit():
+    from virbot_tui.core.workspace import _SourceMap
+
+    text = (
+        'version = 1\ncontrol_points = ["P1"]\nprogram = "GP P1;"\n[parameters]\ngranularity = 50\n'
+        "[points]\nP1 = { xyz = [300.0, 0.0, 300.0] }\n"
+    )
+    workspace, _ = loads_workspace(text)
+
+    def assert_position_is_current():
+        assert (workspace.program_line, workspace.program_column) == _SourceMap(workspace.dumps()).program_start()
+
+    assert_position_is_current()
+    workspace.set_program("GP P1;\nHOME;\n")  # a one-line string becomes a multi-line one
+    assert_position_is_current()
+    workspace.set_program("GP P1;\n")
+    assert_position_is_current()
+    workspace.set_point(TaughtPoint("P2", joints=(0.0, 90.0, -90.0, 0.0, 0.0)))
+    workspace.set_control_points(["P1", "P2"])
+    workspace.set_parameter("granularity", 20)
+    workspace.rename_point("P2", "Q2")
+    workspace.delete_point("Q2")
+    assert_position_is_current()
+    workspace.document["control_points"].multiline(True)  # a list spread over lines moves the program down
+    workspace.set_control_points(["P1"])
+    assert_position_is_current()

@@ -826,9 +826,12 @@ class Workspace:
             return
         old = self.document.get("program")
         literal = isinstance(old, tomlkit.items.String) and old.type == tomlkit.items.StringType.MLL
+        # The new string always opens with its quotes and a line break, like most programs already do.
+        opened_on_own_line = isinstance(old, tomlkit.items.String) and old.as_string()[3:4] in ("\n", "\r")
         self.document["program"] = _program_item(text, prefer_literal=literal)
         self.program = text
-        self._refresh_program_position()
+        if not opened_on_own_line:
+            self._refresh_program_position()
 
     def set_control_points(self, names: Iterable[str]) -> None:
         names = list(names)
@@ -837,9 +840,11 @@ class Workspace:
             raise ValueError(
                 f"unknown point {unknown[0]!r} in control points; defined: {_names(self.points)}"
             )
+        old_lines = _line_count(self.document.get("control_points"))
         self.document["control_points"] = names
         self.control_points = names
-        self._refresh_program_position()
+        if old_lines != _line_count(self.document["control_points"]):
+            self._refresh_program_position("control_points")
 
     def set_point(self, point: TaughtPoint) -> None:
         """Add or replace a point, written in its own form (joints or xyz); new points go last."""
@@ -853,7 +858,7 @@ class Workspace:
         old = table.get(point.name)
         table[point.name] = _point_item(point, as_table=isinstance(old, tomlkit.items.Table))
         self.points[point.name] = point
-        self._refresh_program_position()
+        self._refresh_program_position("points")
 
     def rename_point(self, old: str, new: str) -> None:
         """Rename a point in [points], control_points and the program's statements (not its comments)."""
@@ -882,7 +887,7 @@ class Workspace:
         del self.points[name]
         if name in self.control_points:
             self.set_control_points(entry for entry in self.control_points if entry != name)
-        self._refresh_program_position()
+        self._refresh_program_position("points")
 
     def set_parameter(self, name: str, value: object) -> ParameterValue:
         """Validate (ValueError with the reason) and store a parameter; returns the stored value."""
@@ -891,7 +896,7 @@ class Workspace:
             self.document["parameters"] = tomlkit.table()
         self.document["parameters"][name] = checked
         self.parameters = replace(self.parameters, **{name: checked})
-        self._refresh_program_position()
+        self._refresh_program_position("parameters")
         return checked
 
     def _points_table(self) -> tomlkit.items.Table:
@@ -899,8 +904,20 @@ class Workspace:
             self.document["points"] = tomlkit.table()
         return self.document["points"]
 
-    def _refresh_program_position(self) -> None:
+    def _refresh_program_position(self, edited: str | None = None) -> None:
+        """Find where the program starts again, unless the ``edited`` top-level key lies after it.
+
+        Dumping a large document costs tens of milliseconds, and most edits (points, parameters) are below
+        the program, where they cannot move it.
+        """
+        keys = list(self.document.keys())
+        if edited in keys and "program" in keys and keys.index(edited) > keys.index("program"):
+            return
         self.program_line, self.program_column = _SourceMap(self.dumps()).program_start()
+
+
+def _line_count(item: object) -> int | None:
+    return item.as_string().count("\n") if isinstance(item, tomlkit.items.Item) else None
 
 
 def _renamed_key(text: str, path: tuple[str, ...], new: str) -> tomlkit.TOMLDocument:

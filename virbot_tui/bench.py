@@ -191,17 +191,20 @@ def rtb_comparison(poses: np.ndarray, g: int) -> dict:
 
 
 _MEMORY_PROBE = """
-import resource, sys
-import numpy as np
 from virbot_tui.bench import reachable_control_points, program_for
 from virbot_tui.core import PlanParameters, plan_stream
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+def high_water_kb():  # this process's own peak (ru_maxrss would count the parent's, from before exec)
+    with open("/proc/self/status") as status:
+        return next(int(line.split()[1]) for line in status if line.startswith("VmHWM:"))
+
 statements, points = program_for(reachable_control_points(201))
+before = high_water_kb()
 samples = 0
-for chunk in plan_stream(statements, points, PlanParameters(granularity=100_000, max_joint_step=180.0,
-                                                            strategy="fused")):
+params = PlanParameters(granularity=100_000, max_joint_step=180.0, strategy="fused")
+for chunk in plan_stream(statements, points, params):
     samples += len(chunk)
-print(samples, before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(samples, before, high_water_kb())
 """
 
 

@@ -19,6 +19,7 @@ from .diagnostics import Diagnostic, Span, sort_key
 from .parallel import for_row_ranges
 from .points import TaughtPoint
 from .robot import (
+    ER4PC,
     JOINT_LIMIT,
     JOINT_NAMES,
     OK,
@@ -892,6 +893,25 @@ def _prepare(
     return layout, move_starts
 
 
+def _plan_rows(
+    layout: _Layout,
+    move_starts: np.ndarray,
+    a: int,
+    b: int,
+    out: Samples,
+    params: PlanParameters,
+    robot: RobotModel,
+    validator: _Validator,
+    seed_base: float,
+) -> None:
+    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved and
+    validated (T2). Two-pass calls it once for the whole path, fused once a chunk."""
+    move_index = np.empty(b - a, dtype=np.int32)
+    has_joints = _fill(layout, a, b, out, robot, move_starts, move_index)
+    sol = _solve(out, has_joints, robot, params, seed_base)
+    validator.observe(out, move_index, sol)
+
+
 def _finish(layout: _Layout, validator: _Validator, statements: Sequence[Statement], samples: Samples) -> Plan:
     diagnostics = sorted(layout.diagnostics + validator.diagnostics(), key=sort_key)
     return Plan(samples, diagnostics, layout.control_points, list(statements))
@@ -906,8 +926,6 @@ def plan(
     chunk: int = DEFAULT_CHUNK,
 ) -> Plan:
     """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined)."""
-    from .robot import ER4PC
-
     robot = robot or ER4PC()
     if params.strategy == "fused":
         stream = plan_stream(statements, points, params, robot, chunk=chunk)
@@ -926,14 +944,18 @@ def plan(
     start = _starting_sample(layout, robot)
     for name in Samples.__slots__:
         getattr(first, name)[:] = getattr(start, name)
-    body = _view(samples, 1, total)
-    move_index = np.empty(total - 1, dtype=np.int32)
-    # Pass 1 (the paper's T1): the whole path.
-    has_joints = _fill(layout, 0, total - 1, body, robot, move_starts, move_index)
-    # Pass 2 (T2): IK and validation over all of it.
-    sol = _solve(body, has_joints, robot, params, float(layout.start_joints[0]))
     validator = _Validator(layout, statements, params, robot)
-    validator.observe(body, move_index, sol)
+    _plan_rows(
+        layout,
+        move_starts,
+        0,
+        total - 1,
+        _view(samples, 1, total),
+        params,
+        robot,
+        validator,
+        float(layout.start_joints[0]),
+    )
     return _finish(layout, validator, statements, samples)
 
 
@@ -970,10 +992,7 @@ class PlanStream:
         for a in range(0, body_total, self.chunk):
             b = min(a + self.chunk, body_total)
             out = Samples.empty(b - a)
-            move_index = np.empty(b - a, dtype=np.int32)
-            has_joints = _fill(self.layout, a, b, out, self.robot, self._move_starts, move_index)
-            sol = _solve(out, has_joints, self.robot, self.params, seed)
-            self.validator.observe(out, move_index, sol)
+            _plan_rows(self.layout, self._move_starts, a, b, out, self.params, self.robot, self.validator, seed)
             seed = float(out.joints[-1, 0])
             yield out
 
@@ -995,8 +1014,6 @@ def plan_stream(
     chunk: int = DEFAULT_CHUNK,
 ) -> PlanStream:
     """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows."""
-    from .robot import ER4PC
-
     return PlanStream(statements, points, params, robot or ER4PC(), chunk)
 
 
@@ -1007,8 +1024,6 @@ def count_samples(
     robot: RobotModel | None = None,
 ) -> int:
     """How many samples a plan of these statements will have (cheap: no path is sampled)."""
-    from .robot import ER4PC
-
     robot = robot or ER4PC()
     return _prepare(statements, points, params, robot)[0].total
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from fuzzing import mutations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -416,21 +417,8 @@ HOME;
 PROGRAM_CHARACTERS = st.sampled_from(list("GSPHOMEFRNTUBCKXDL12345 ;#\n\t_-.,@=\"'")) | st.characters()
 
 
-@st.composite
-def mutated_program(draw: st.DrawFn) -> str:
-    characters = list(VALID_PROGRAM)
-    for _ in range(draw(st.integers(1, 8))):
-        index = draw(st.integers(0, len(characters)))
-        operation = draw(st.sampled_from(["delete", "insert", "replace"]))
-        character = draw(PROGRAM_CHARACTERS)
-        if operation == "insert":
-            characters.insert(index, character)
-        elif index < len(characters):
-            if operation == "delete":
-                del characters[index]
-            else:
-                characters[index] = character
-    return "".join(characters)
+def mutated_program() -> st.SearchStrategy[str]:
+    return mutations(VALID_PROGRAM, PROGRAM_CHARACTERS, max_edits=8)
 
 
 @settings(max_examples=400, deadline=None)

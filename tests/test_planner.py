@@ -36,6 +36,12 @@ def codes(result) -> list[str]:
     return [d.code for d in result.diagnostics]
 
 
+# Four points on a straight line over the base, from one side of it to the other.
+ACROSS_THE_BASE_AXIS = {
+    name: TaughtPoint(name, xyz=(d, d, 600.0), pitch=0.0)
+    for name, d in zip("ABCD", (-150.0, -50.0, 50.0, 150.0), strict=True)
+}
+
 MIXED = """GP P1;
 GS FRONT P1 P2 P3 P4;
 CLOSE;
@@ -183,12 +189,7 @@ def test_a_curve_that_bulges_out_of_reach_between_reachable_points_says_where():
 
 
 def test_a_path_through_the_base_axis_reports_the_base_flip():
-    points = {
-        "A": TaughtPoint("A", xyz=(-150.0, -150.0, 600.0), pitch=0.0),
-        "B": TaughtPoint("B", xyz=(-50.0, -50.0, 600.0), pitch=0.0),
-        "C": TaughtPoint("C", xyz=(50.0, 50.0, 600.0), pitch=0.0),
-        "D": TaughtPoint("D", xyz=(150.0, 150.0, 600.0), pitch=0.0),
-    }
+    points = ACROSS_THE_BASE_AXIS
     statements, _ = parse_program("GS FREE A B C D;", known_points=points.keys())
     result = plan(statements, points, PlanParameters(granularity=50, max_joint_step=10))
     jump = next(d for d in result.diagnostics if d.code == "joint-jump")
@@ -258,12 +259,7 @@ def test_a_slow_sweep_is_not_called_a_flip_but_a_jump_of_one_sample_is():
     coarse = plan(*_args("GP P5;", 1)[:2], PlanParameters(granularity=2)).diagnostics
     jump = next(d for d in coarse if d.code == "joint-jump")
     assert "far apart" in jump.message and "raise granularity" in jump.hint
-    points = {
-        "A": TaughtPoint("A", xyz=(-150.0, -150.0, 600.0), pitch=0.0),
-        "B": TaughtPoint("B", xyz=(-50.0, -50.0, 600.0), pitch=0.0),
-        "C": TaughtPoint("C", xyz=(50.0, 50.0, 600.0), pitch=0.0),
-        "D": TaughtPoint("D", xyz=(150.0, 150.0, 600.0), pitch=0.0),
-    }
+    points = ACROSS_THE_BASE_AXIS
     statements, _ = parse_program("GS FREE A B C D;", known_points=points.keys())
     flip = next(
         d for d in plan(statements, points, PlanParameters(granularity=50)).diagnostics if d.code == "joint-jump"

@@ -8,6 +8,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from fuzzing import mutations
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -750,21 +751,8 @@ def test_saving_into_a_read_only_folder_raises_and_leaves_the_file(tmp_path: Pat
 TOML_CHARACTERS = st.sampled_from(list("\"'[]{}=,.#\n ;xP0123456789-+eaintrufls\\")) | st.characters()
 
 
-@st.composite
-def mutated_example(draw: st.DrawFn) -> str:
-    characters = list(COMPLETE_EXAMPLE)
-    for _ in range(draw(st.integers(1, 6))):
-        index = draw(st.integers(0, len(characters)))
-        operation = draw(st.sampled_from(["delete", "insert", "replace"]))
-        character = draw(TOML_CHARACTERS)
-        if operation == "insert":
-            characters.insert(index, character)
-        elif index < len(characters):
-            if operation == "delete":
-                del characters[index]
-            else:
-                characters[index] = character
-    return "".join(characters)
+def mutated_example() -> st.SearchStrategy[str]:
+    return mutations(COMPLETE_EXAMPLE, TOML_CHARACTERS, max_edits=6)
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -135,6 +135,12 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
     for command in ("run", "plot"):
         result = virbot(command, "missing.toml", cwd=files)
         assert (result.returncode, text(result, "stderr")) == (2, "virbot: missing.toml: no such file\n")
+    result = virbot("check", "", "missing.toml", "--format", "json", cwd=files)
+    assert result.returncode == 2
+    assert "virbot: an empty file name" in text(result, "stderr")
+    reports = json.loads(text(result, "stdout"))
+    assert [(r["file"], r["errors"], r["warnings"], r["diagnostics"]) for r in reports] == [
+        ("", 1, 0, []), ("missing.toml", 1, 0, [])]
 
 
 # ---------------------------------------------------------------------------------------------------------

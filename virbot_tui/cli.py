@@ -221,7 +221,7 @@ def _check(options: argparse.Namespace) -> int:
             result = check_file(name)
         except WorkspaceError as error:
             _say(str(error))
-            reports.append({"file": name, "error": str(error), "diagnostics": []})
+            reports.append({"file": name, "error": str(error), "errors": 1, "warnings": 0, "diagnostics": []})
             unreadable += 1
             continue
         if options.format == "text":

@@ -1150,6 +1150,8 @@ def _unusable(message: str) -> Diagnostic:
 
 def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]]:
     """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used."""
+    if str(path) == "":
+        raise WorkspaceError("an empty file name: give the path of a workspace file")
     path = Path(path)
     raw = _read_bytes(path)
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):

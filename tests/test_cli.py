@@ -305,3 +305,11 @@ def test_headless_commands_never_import_textual(files: Path) -> None:
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, cwd=files, timeout=120,
                             env={**os.environ, "PYTHONPATH": str(REPOSITORY)})
     assert text(result, "stderr").splitlines()[-1] == "[0, 0, 0] []"
+
+
+def test_the_check_summary_comes_last_when_both_streams_go_to_one_pipe() -> None:
+    result = subprocess.run([sys.executable, "-m", "virbot_tui", "check", str(REPOSITORY / "programs" / "errors.toml")],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
+    lines = result.stdout.splitlines()
+    assert lines[-1].endswith("in 1 file") and "error[" not in lines[-1]
+    assert lines[-2].startswith("    hint: ")

@@ -32,6 +32,9 @@ async def test_everything_is_visible_at_120_by_40(workspace_file, settle):
         assert visible_panes(app) == set(PANE_KEYS.values())
         for pane in app.query(Pane):
             assert pane.region.right <= 120 and pane.region.bottom <= 40
+        for pane in app.query(Pane):  # the key is on screen: in a str title "[F2]" would be markup, and vanish
+            top = pane.render_lines(pane.region.reset_offset)[0].text
+            assert f"{pane.PANE_TITLE} [{pane.PANE_KEY.upper()}]" in top
 
 
 async def test_one_pane_at_a_time_at_80_by_24_and_the_keys_switch(workspace_file, settle):

@@ -127,3 +127,21 @@ async def test_gs_needs_four_control_points(workspace_file, settle):
         await settle(pilot)
         assert any("GS needs at least 4 control points, the list has 3" in n.message for n in app._notifications)
         assert app.query_one("#editor").text == app.session.workspace.program  # untouched
+
+
+async def test_a_long_reason_is_shown_whole_under_the_list(workspace_file, settle):
+    workspace_file.write_text(workspace_file.read_text().replace(
+        "[points]\n", "[points]\nHIGH = { joints = [0.0, 127.2, -100.0, -88.8, 0.0] }\n"))
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        pane = await open_control_points(app, pilot, settle)
+        await pilot.press("i")
+        await pilot.pause()
+        app.screen.query_one("#field-0").value = "HIGH"
+        await pilot.press("enter")
+        await settle(pilot)
+        await pilot.pause()
+        summary = pane.query_one("#control-points-summary")
+        text = str(summary.render())
+        assert text.startswith("HIGH: ") and text.endswith("with approach FRONT, elbow up")
+        assert summary.size.height >= len(summary.render_lines(summary.region.reset_offset)) > 2

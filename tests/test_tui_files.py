@@ -177,3 +177,61 @@ async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path, s
         await pilot.pause()
     workspace, diagnostics = load_workspace(path)
     assert list(workspace.points) == ["P1"] and not diagnostics
+
+
+async def test_opening_a_file_clears_what_was_said_about_the_old_one(workspace_file, tmp_path, settle):
+    second = tmp_path / "second.toml"
+    second.write_text(workspace_file.read_text().replace("granularity = 50", "granularity = 7"))
+    app = VirbotApp(workspace_file, run_seconds=(20.0, 20.0))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        field = app.query_one("#parameter-granularity")
+        field.focus()
+        field.value = ""
+        await pilot.press("4", "0", "enter")
+        await settle(pilot)
+        assert "granularity = 40" in str(app.query_one("#parameter-message").render())
+        await pilot.press("f7", "f7", "f8")  # a run stopped part of the way: the bar shows how far
+        assert app.query_one("#run-progress").percentage > 0
+        await pilot.press("ctrl+s", "ctrl+o")
+        await pilot.pause()
+        app.screen.query_one("#field-0").value = str(second)
+        await pilot.press("enter")
+        await settle(pilot)
+        assert app.query_one("#parameter-granularity").value == "7"
+        assert str(app.query_one("#parameter-message").render()) == ""  # not "granularity = 40"
+        assert app.query_one("#run-progress").percentage == 0
+        assert "stopped" not in str(app.query_one("#status-text").render())
+
+
+async def test_the_file_name_is_completed_from_its_folder(workspace_file, tmp_path, settle):
+    (tmp_path / "second.toml").write_text(workspace_file.read_text())
+    (tmp_path / "notes.txt").write_text("not a workspace")
+    (tmp_path / "sub").mkdir()
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("ctrl+o")
+        await pilot.pause()
+        field = app.screen.query_one("#field-0")
+        assert field.value == f"{tmp_path}/"
+        await pilot.press("s")
+        await pilot.pause(0.1)
+        await pilot.press("right")  # → takes the suggestion
+        assert field.value == f"{tmp_path}/second.toml"
+        for _ in "second.toml":
+            await pilot.press("backspace")
+        await pilot.press("s", "u")
+        await pilot.pause(0.1)
+        await pilot.press("right")
+        assert field.value == f"{tmp_path}/sub/"
+        for _ in "sub/":
+            await pilot.press("backspace")
+        await pilot.press("n")
+        await pilot.pause(0.1)
+        await pilot.press("right")
+        assert field.value == f"{tmp_path}/n"  # only folders and workspaces are offered
+        field.value = f"{tmp_path}/second.toml"
+        await pilot.press("enter")
+        await settle(pilot)
+        assert app.session.workspace.path == tmp_path / "second.toml"

@@ -192,3 +192,16 @@ async def test_the_unreachable_point_says_why(workspace_file, settle, size):
         await pilot.press(*["down"] * 6)
         await pilot.pause()
         assert "FAR: out of reach: 298.5 mm too far" in str(app.query_one("#readout").render())
+
+
+async def test_reachability_is_on_screen_at_80_columns(workspace_file, settle):
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await settle(pilot)
+        table = app.query_one(PointsPane).table
+        lines = [strip.text for strip in table.render_lines(table.region.reset_offset)]
+        assert lines[0].startswith("name ok")
+        far = next(line for line in lines if line.startswith(" FAR"))
+        assert far.split()[:2] == ["FAR", "✗"]  # next to the name, not off the right edge
+        assert sum(line.split()[1:2] == ["✓"] for line in lines) == 6
+        assert table.max_scroll_x == 0  # every column fits

@@ -116,3 +116,19 @@ def test_refusal_and_first_failure_without_the_app(workspace_file):
     samples = result.plan.samples
     samples.joints[5, 2] += 45.0  # a jump
     assert first_failure(samples, 10.0) == 5
+
+
+async def test_the_status_says_stopped_once_and_a_paused_run_keeps_its_status(workspace_file, settle):
+    app = VirbotApp(workspace_file, run_seconds=(20.0, 20.0))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("f7", "f7")  # run, pause
+        status = app.query_one("#status-text")
+        assert "paused" in str(status.render())
+        app.program_planner.request()  # planned again (as after typing and undoing): the same path
+        await settle(pilot)
+        assert app.runner.state.phase == "paused"
+        assert "paused" in str(status.render())
+        await pilot.press("f8")
+        text = str(status.render())
+        assert text.startswith("■ stopped · line") and text.count("stopped") == 1

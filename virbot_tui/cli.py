@@ -242,6 +242,7 @@ def _check(options: argparse.Namespace) -> int:
         summary.append(f"{found} in {_count(checked, 'file')}")
     if unreadable:
         summary.append(f"{_count(unreadable, 'file')} could not be read")
+    sys.stdout.flush()  # the summary comes after the diagnostics when both streams go to one place
     print("; ".join(summary), file=sys.stderr)
     return EXIT_USAGE if unreadable else EXIT_ERRORS if errors else EXIT_OK
 

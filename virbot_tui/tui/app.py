@@ -37,7 +37,7 @@ from .planning import Draft, LatestOnly, check_program, compute_draft
 from .points_pane import PointsPane
 from .preview_pane import PreviewPane
 from .run_controller import FRAMES_PER_SECOND, RUN_SECONDS, RunController, RunState, refusal
-from .screens import Choice, ConfirmScreen, HelpScreen, prompt
+from .screens import Choice, ConfirmScreen, HelpScreen, path_prompt
 from .session import OpenFailed, Part, Session, empty_session, open_session
 from .status_bar import StatusBar
 
@@ -228,7 +228,10 @@ class VirbotApp(App[int]):
             self._finish_run(self.runner.stop(), "the program changed, so the run stopped")
         self.result = result
         self.broadcast(lambda: PlanUpdated(result))
-        self.query_one(StatusBar).show_plan(result)
+        if self.runner is not None and self.runner.active:
+            self.query_one(StatusBar).show_run(self.runner.state)  # a paused run has no frame to repaint it
+        else:
+            self.query_one(StatusBar).show_plan(result)
         if self._run_when_planned:
             self._run_when_planned = False
             self.start_run()
@@ -387,7 +390,7 @@ class VirbotApp(App[int]):
             return problem
 
         note = "The bundled demo is never changed: save your work under a new name." if session.bundled_demo else ""
-        self.push_screen(prompt("Save as", "file", str(suggestion), save_as, note=note))
+        self.push_screen(path_prompt("Save as", str(suggestion), save_as, note))
 
     def action_open(self) -> None:
         self.unless_unsaved("Open another workspace", self._ask_for_file)
@@ -407,7 +410,7 @@ class VirbotApp(App[int]):
             self.replace_session(session)
             return None
 
-        self.push_screen(prompt("Open a workspace", "file", f"{folder}/", open_file))
+        self.push_screen(path_prompt("Open a workspace", f"{folder}/", open_file))
 
     def replace_session(self, session: Session) -> None:
         self.action_stop()

@@ -154,7 +154,10 @@ class ControlPointsPane(Pane):
             text = Text(f"{count - bad} of {count} reachable with {draft.approach.value}, elbow {draft.elbow}")
             if count < MIN_GS_POINTS:
                 text.append(f" · GS needs at least {MIN_GS_POINTS}")
-        self.query_one("#control-points-summary", Static).update(text, layout=False)
+        summary = self.query_one("#control-points-summary", Static)
+        # A new layout only when the text needs another number of lines (a reason can take three or four).
+        lines = min(max(len(text.wrap(self.app.console, max(summary.content_region.width, 1))), 2), 5)
+        summary.update(text, layout=lines != summary.content_region.height)
 
     # -- actions ---------------------------------------------------------------------------------------------
 

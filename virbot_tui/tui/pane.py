@@ -8,6 +8,7 @@ from typing import ClassVar
 from rich.cells import cell_len
 from rich.text import Text
 from textual.containers import Vertical
+from textual.content import Content
 from textual.widget import Widget
 from textual.widgets import DataTable
 
@@ -24,7 +25,8 @@ class Pane(Vertical):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(id=self.PANE_ID, **kwargs)
-        self.border_title = f"{self.PANE_TITLE} [{self.PANE_KEY.upper()}]"
+        # A Content, not a str: a str is markup, where "[F2]" would be taken for a style and vanish.
+        self.border_title = Content(f"{self.PANE_TITLE} [{self.PANE_KEY.upper()}]")
 
     @property
     def session(self) -> Session:

@@ -82,6 +82,8 @@ class ParametersPane(Pane):
         if event.parts & {"parameters", "file"}:
             for spec in parameter_specs():
                 self.show_stored(spec.name)
+        if "file" in event.parts:
+            self.say("")  # what it said was about the other file's values
 
     def show_stored(self, name: str) -> None:
         widget = self.query_one(f"#{field_id(name)}")

@@ -136,9 +136,10 @@ class PointsPane(Pane):
     def compose(self) -> ComposeResult:
         table = RowTable(cursor_type="row", cell_padding=0, id="points-table")
         table.add_column("name", key="name")
+        # Reachability next to the name: at 80 columns the last columns are off the edge.
+        table.add_column(Text("ok"), key="status", width=3)
         for label in ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll"):
             table.add_column(Text(label, justify="right"), key=label, width=7)
-        table.add_column(Text(" ok"), key="status", width=3)
         yield table
         yield Static(id="readout")
 
@@ -204,9 +205,9 @@ class PointsPane(Pane):
         joints = [_number(value, derived if cartesian else "") for value in info.joints] if info.joints is not None \
             else [Text("—", justify="right", style=derived)] * 5
         pose = [_number(value, derived if not cartesian else "") for value in info.pose]
-        status = Text(" ✓" if info.ok else " ✗", style=self.component_style("points--ok" if info.ok else "points--bad"))
+        status = Text("✓" if info.ok else "✗", style=self.component_style("points--ok" if info.ok else "points--bad"))
         marker = "•" if info.point.name in self.marked else " "
-        return [Text(f"{marker}{info.point.name} ", style=name_style), *joints, *pose, status]
+        return [Text(f"{marker}{info.point.name} ", style=name_style), status, *joints, *pose]
 
     def show_readout(self) -> None:
         robot = self.session.robot

@@ -120,7 +120,7 @@ class RunController:
 
     def stop(self) -> RunState:
         if self.active:
-            self.state = self._state_at(self.state.index, "stopped", "stopped")
+            self.state = self._state_at(self.state.index, "stopped")  # the phase says it all
         return self.state
 
     def _state_at(self, index: int, phase: Phase, message: str = "") -> RunState:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from rich.table import Table
@@ -61,6 +62,7 @@ class Field:
     value: str = ""
     suggester: Suggester | None = None
     placeholder: str = ""
+    select_on_focus: bool = True  # False: the cursor waits at the end (a folder to go on typing in)
 
 
 Submit = Callable[[list[str]], str | None]
@@ -90,7 +92,7 @@ class FormScreen(ModalScreen[list[str] | None]):
                 with Horizontal(classes="form-row"):
                     yield Label(field.label, classes="form-label")
                     yield Input(field.value, placeholder=field.placeholder, suggester=field.suggester,
-                                compact=True, id=f"field-{index}")
+                                select_on_focus=field.select_on_focus, compact=True, id=f"field-{index}")
             yield Static("", id="form-error", classes="dialog-error")
             with Horizontal(classes="dialog-buttons"):
                 yield Button("OK", variant="primary", id="ok")
@@ -111,10 +113,42 @@ class FormScreen(ModalScreen[list[str] | None]):
         self.dismiss(None)
 
 
+class PathSuggester(Suggester):
+    """Completes a typed path from its folder: the first folder or workspace (``.toml``) file it starts."""
+
+    def __init__(self) -> None:
+        super().__init__(use_cache=False, case_sensitive=True)  # the folder changes: no cache
+
+    async def get_suggestion(self, value: str) -> str | None:
+        folder, _, start = value.rpartition("/")
+        base = Path(folder).expanduser() if folder else Path("/" if value.startswith("/") else ".")
+        try:
+            entries = sorted(base.iterdir())
+        except OSError:
+            return None
+        for entry in entries:
+            if entry.name.startswith(start) and not entry.name.startswith(".") and entry.name != start:
+                try:
+                    if entry.is_dir():
+                        return f"{value}{entry.name[len(start):]}/"
+                except OSError:
+                    continue
+                if entry.suffix == ".toml":
+                    return f"{value}{entry.name[len(start):]}"
+        return None
+
+
 def prompt(title: str, label: str, value: str, submit: Callable[[str], str | None], *,
-           suggester: Suggester | None = None, note: str = "") -> FormScreen:
+           suggester: Suggester | None = None, note: str = "", select_on_focus: bool = True) -> FormScreen:
     """A one-field form."""
-    return FormScreen(title, [Field(label, value, suggester)], lambda values: submit(values[0]), note)
+    field = Field(label, value, suggester, select_on_focus=select_on_focus)
+    return FormScreen(title, [field], lambda values: submit(values[0]), note)
+
+
+def path_prompt(title: str, value: str, submit: Callable[[str], str | None], note: str = "") -> FormScreen:
+    """A file name, completed from its folder, with the cursor at its end."""
+    return prompt(title, "file", value, submit, suggester=PathSuggester(), select_on_focus=False,
+                  note=f"{note}\n→ completes a folder or file name.".lstrip())
 
 
 @dataclass(frozen=True)

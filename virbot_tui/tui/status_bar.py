@@ -28,6 +28,8 @@ class StatusBar(Horizontal):
         self.say("planning…")
 
     def show_plan(self, result: CheckResult) -> None:
+        """What the plan found; the bar of the last run goes back to empty, as it is not about this plan."""
+        self.query_one("#run-progress", ProgressBar).update(total=1, progress=0)
         samples = len(result.plan.samples) if result.plan else 0
         errors = len(result.errors)
         warnings = len(result.diagnostics) - errors

@@ -205,3 +205,16 @@ async def test_reachability_is_on_screen_at_80_columns(workspace_file, settle):
         assert far.split()[:2] == ["FAR", "✗"]  # next to the name, not off the right edge
         assert sum(line.split()[1:2] == ["✓"] for line in lines) == 6
         assert table.max_scroll_x == 0  # every column fits
+
+
+async def test_values_that_round_to_zero_never_show_as_minus_zero(workspace_file, settle):
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        app.session.posture = np.array([-0.001, 90.0, -0.002, 0.0, -0.0004])
+        pane = app.query_one(PointsPane)
+        pane.show_readout()
+        await pilot.pause()
+        readout = str(app.query_one("#readout").render())
+        assert "J1 0.00°" in readout and "J3 0.00°" in readout and "roll 0.00°" in readout
+        assert "-0.00" not in readout

@@ -216,10 +216,10 @@ class PointsPane(Pane):
         line = Text()
         for index, value in enumerate(joints):
             style = self.component_style("points--joint") if index == self.joint else ""
-            line.append(f"J{index + 1} {value:.2f}°", style=style)
+            line.append(f"J{index + 1} {_fixed(value, 2)}°", style=style)
             line.append("  " if index < 4 else "\n")
-        line.append(f"TCP x {pose[0]:.2f}  y {pose[1]:.2f}  z {pose[2]:.2f} mm  "
-                    f"pitch {pose[3]:.2f}°  roll {pose[4]:.2f}°\n")
+        x, y, z, pitch, roll = (_fixed(value, 2) for value in pose)
+        line.append(f"TCP x {x}  y {y}  z {z} mm  pitch {pitch}°  roll {roll}°\n")
         line.append(f"jog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{self.step:g}° · ")
         info = self.highlighted
         if info is not None and not info.ok:
@@ -276,7 +276,7 @@ class PointsPane(Pane):
             self.post_message(ArmMoved(solution.joints[0]))
             return None
 
-        fields = [Field(label, f"{value:.2f}") for label, value in zip(POSE_FIELDS, pose, strict=True)]
+        fields = [Field(label, _fixed(value, 2)) for label, value in zip(POSE_FIELDS, pose, strict=True)]
         self.app.push_screen(FormScreen("Go to a Cartesian pose", fields, solve,
                                         note=f"Solved by inverse kinematics with elbow {elbow}."))
 
@@ -383,4 +383,9 @@ class PointsPane(Pane):
 
 
 def _number(value: float, style) -> Text:
-    return Text(f"{value:7.1f}", style=style, justify="right")
+    return Text(f"{_fixed(value, 1):>7}", style=style, justify="right")
+
+
+def _fixed(value: float, digits: int) -> str:
+    """``value`` with ``digits`` decimals, never "-0.00" for a value that rounds to zero."""
+    return f"{round(float(value), digits) + 0.0:.{digits}f}"

@@ -280,11 +280,11 @@ def _solve(robot: RobotModel, p: np.ndarray, elbow_up: bool, seed: float, joints
     if singular.any():
         # On the base axis atan2 means nothing: keep the base angle of the pose before (or the seed) instead.
         rows = np.flatnonzero(singular)
-        held = _hold_previous(out.joints_t[0] * _RAD, singular, seed)[rows]
-        c, s = cos_sin(held)
+        held = _hold_previous(out.joints_t[0], singular, seed * _DEG)[rows]
+        c, s = cos_sin_degrees(held)
         r = pose_t[0, rows] * c + pose_t[1, rows] * s - robot.a1
         part = _IKArrays.empty(len(rows))
-        _solve_rows(robot, pose_t[:, rows], held, r, elbow_up, part)
+        _solve_rows(robot, pose_t[:, rows], held * _RAD, r, elbow_up, part)
         # With the base angle made up, a joint limit there means nothing: the base axis is the problem.
         part.code[part.code != OUT_OF_REACH] = SINGULAR
         out.scatter(rows, part)
@@ -360,20 +360,12 @@ def _solve_rows(
         out.too_close.fill(False)
 
 
-def cos_sin(radians: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Cosine and sine of ``(n,)`` radians through the half-angle tangent.
+def cos_sin_degrees(degrees: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cosine and sine of ``(n,)`` degrees through the half-angle tangent.
 
     numpy's float64 tangent is vectorised while its sine and cosine are not: this is several times faster and
     as exact (a few ulp) for any angle.
     """
-    t = np.tan(0.5 * radians)
-    t2 = t * t
-    inverse = 1.0 / (1.0 + t2)
-    return (1.0 - t2) * inverse, 2.0 * t * inverse
-
-
-def cos_sin_degrees(degrees: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`cos_sin` of angles in degrees."""
     t = np.multiply(degrees, 0.5 * _RAD)
     np.tan(t, out=t)
     t2 = t * t

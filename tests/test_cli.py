@@ -20,8 +20,10 @@ from virbot_tui.core.planner import CSV_COLUMNS
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 # file:line:col: severity[code]: message (SPEC §3)
-DIAGNOSTIC_LINE = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<column>\d+): (?P<severity>error|warning)"
-                             r"\[(?P<code>[a-z-]+)\]: \S.*$")
+DIAGNOSTIC_LINE = re.compile(
+    r"^(?P<file>[^:]+):(?P<line>\d+):(?P<column>\d+): (?P<severity>error|warning)"
+    r"\[(?P<code>[a-z-]+)\]: \S.*$"
+)
 DIAGNOSTIC_FIELDS = {"file", "severity", "code", "line", "column", "end_column", "message", "hint"}
 INTEGER_COLUMNS = ("sample", "line", "statement", "segment", "gripper")
 
@@ -39,8 +41,10 @@ table_left = { xyz = [200.0, 150.0, 120.0], pitch = 0.0, roll = 0.0 }
 
 
 def workspace(program: str, granularity: int = 50) -> str:
-    return (f'version = 1\nrobot = "er4pc"\ncontrol_points = ["P1", "P2", "P3", "P4"]\n'
-            f'program = """\n{program}\n"""\n\n[parameters]\ngranularity = {granularity}\n{POINTS}')
+    return (
+        f'version = 1\nrobot = "er4pc"\ncontrol_points = ["P1", "P2", "P3", "P4"]\n'
+        f'program = """\n{program}\n"""\n\n[parameters]\ngranularity = {granularity}\n{POINTS}'
+    )
 
 
 # 1 HOME sample, g for the GP, (4 - 1)·g for the GS and 1 for CLOSE
@@ -59,8 +63,13 @@ def virbot(*args: object, cwd: Path | None = None, env: dict | None = None) -> s
     # colour only when a test asks for it
     environment = {key: value for key, value in os.environ.items() if key not in ("FORCE_COLOR", "NO_COLOR")}
     environment.update(PYTHONPATH=str(REPOSITORY), **(env or {}))
-    return subprocess.run([sys.executable, "-m", "virbot_tui", *map(str, args)], capture_output=True,
-                          cwd=cwd, env=environment, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "virbot_tui", *map(str, args)],
+        capture_output=True,
+        cwd=cwd,
+        env=environment,
+        timeout=120,
+    )
 
 
 def text(result: subprocess.CompletedProcess, stream: str = "stdout") -> str:
@@ -73,8 +82,12 @@ def assert_no_traceback(result: subprocess.CompletedProcess) -> None:
 
 @pytest.fixture
 def files(tmp_path: Path) -> Path:
-    for name, content in (("clean.toml", CLEAN), ("warning.toml", WARNING_ONLY), ("errors.toml", WITH_ERRORS),
-                          ("late.toml", LATE_PATH_ERROR)):
+    for name, content in (
+        ("clean.toml", CLEAN),
+        ("warning.toml", WARNING_ONLY),
+        ("errors.toml", WITH_ERRORS),
+        ("late.toml", LATE_PATH_ERROR),
+    ):
         (tmp_path / name).write_text(content)
     return tmp_path
 
@@ -140,7 +153,9 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
     assert "virbot: an empty file name" in text(result, "stderr")
     reports = json.loads(text(result, "stdout"))
     assert [(r["file"], r["errors"], r["warnings"], r["diagnostics"]) for r in reports] == [
-        ("", 1, 0, []), ("missing.toml", 1, 0, [])]
+        ("", 1, 0, []),
+        ("missing.toml", 1, 0, []),
+    ]
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -219,7 +234,12 @@ def test_a_program_with_errors_writes_no_samples(files: Path) -> None:
     result = virbot("run", "late.toml", "--strategy", "fused", "--out", "new.npz", cwd=files)
     assert result.returncode == 1
     assert sorted(path.name for path in files.iterdir()) == [
-        "clean.toml", "errors.toml", "late.toml", "previous.csv", "warning.toml"]  # no temporary file left
+        "clean.toml",
+        "errors.toml",
+        "late.toml",
+        "previous.csv",
+        "warning.toml",
+    ]  # no temporary file left
 
     result = virbot("run", "errors.toml", cwd=files)  # two-pass to stdout: nothing before validation ends
     assert (result.returncode, result.stdout) == (1, b"")
@@ -231,8 +251,10 @@ def test_bad_options_are_usage_errors(files: Path) -> None:
         (["run", "clean.toml", "--tension", "nan"], "tension must be a finite number, got nan"),
         (["run", "clean.toml", "--out", "no/such/folder/x.csv"], "cannot write no/such/folder/x.csv"),
         (["run", "clean.toml", "--out", "clean.toml"], "refusing to write samples over the workspace"),
-        (["plot", "clean.toml", "--width", "12"],
-         "--width 12 is too narrow for three views side by side: give --width 34"),
+        (
+            ["plot", "clean.toml", "--width", "12"],
+            "--width 12 is too narrow for three views side by side: give --width 34",
+        ),
         (["clean.toml", "extra"], "unrecognized arguments: extra"),
     ):
         result = virbot(*arguments, cwd=files)
@@ -244,8 +266,13 @@ def test_bad_options_are_usage_errors(files: Path) -> None:
 
 def test_a_closed_pipe_ends_the_run_quietly(files: Path) -> None:
     command = [sys.executable, "-m", "virbot_tui", "run", "clean.toml", "--granularity", "5000"]
-    process = subprocess.Popen(command, cwd=files, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               env={**os.environ, "PYTHONPATH": str(REPOSITORY)})
+    process = subprocess.Popen(
+        command,
+        cwd=files,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env={**os.environ, "PYTHONPATH": str(REPOSITORY)},
+    )
     assert process.stdout.readline().decode().strip() == ",".join(CSV_COLUMNS)
     process.stdout.close()  # as `head -1` does
     assert process.wait(timeout=120) == 1
@@ -302,14 +329,24 @@ def test_headless_commands_never_import_textual(files: Path) -> None:
         "loaded = [m for m in sys.modules if m.split('.')[0] == 'textual']\n"
         "print(codes, loaded, file=sys.stderr)\n"
     )
-    result = subprocess.run([sys.executable, "-c", script], capture_output=True, cwd=files, timeout=120,
-                            env={**os.environ, "PYTHONPATH": str(REPOSITORY)})
+    result = subprocess.run(
+        [sys.executable, "-c", script],
+        capture_output=True,
+        cwd=files,
+        timeout=120,
+        env={**os.environ, "PYTHONPATH": str(REPOSITORY)},
+    )
     assert text(result, "stderr").splitlines()[-1] == "[0, 0, 0] []"
 
 
 def test_the_check_summary_comes_last_when_both_streams_go_to_one_pipe() -> None:
-    result = subprocess.run([sys.executable, "-m", "virbot_tui", "check", str(REPOSITORY / "programs" / "errors.toml")],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
+    result = subprocess.run(
+        [sys.executable, "-m", "virbot_tui", "check", str(REPOSITORY / "programs" / "errors.toml")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        timeout=60,
+    )
     lines = result.stdout.splitlines()
     assert lines[-1].endswith("in 1 file") and "error[" not in lines[-1]
     assert lines[-2].startswith("    hint: ")

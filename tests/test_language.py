@@ -31,9 +31,7 @@ def covered(text: str, diagnostic: Diagnostic) -> str:
     return line[diagnostic.column - 1 : diagnostic.end_column - 1]
 
 
-def assert_inside(
-    text: str, diagnostics: list[Diagnostic], first_line: int = 1, first_column: int = 1
-) -> None:
+def assert_inside(text: str, diagnostics: list[Diagnostic], first_line: int = 1, first_column: int = 1) -> None:
     lines = text.split("\n")
     for diagnostic in diagnostics:
         index = diagnostic.line - first_line
@@ -193,9 +191,7 @@ def test_unknown_command_suggests_the_closest_keyword():
     text = "GOS FRONT P1 P2 P3 P4;"
     diagnostic = only(parse_program(text)[1])
     assert diagnostic.code == "unknown-command"
-    assert diagnostic.message == (
-        "unknown command 'GOS'; expected GS, GP, HOME, OPEN or CLOSE (did you mean GS?)"
-    )
+    assert diagnostic.message == ("unknown command 'GOS'; expected GS, GP, HOME, OPEN or CLOSE (did you mean GS?)")
     assert covered(text, diagnostic) == "GOS"
 
 
@@ -213,9 +209,7 @@ def test_a_statement_starting_with_a_point_hints_at_gp():
 def test_unknown_point_lists_the_workspace_points_and_suggests_one():
     text = "GP UP Pick1;"
     diagnostic = only(parse_program(text, known_points=["Pick", "Place"])[1])
-    assert (
-        diagnostic.message == "unknown point 'Pick1'; the workspace defines Pick, Place (did you mean Pick?)"
-    )
+    assert diagnostic.message == "unknown point 'Pick1'; the workspace defines Pick, Place (did you mean Pick?)"
     assert covered(text, diagnostic) == "Pick1"
 
 
@@ -394,9 +388,7 @@ def test_highlight_lines_follow_str_splitlines_like_textual():
 
 def test_rename_changes_point_uses_but_not_comments_or_keywords():
     text = "GS FRONT P1 P2 P1 P10; # P1 stays\nGP P1;\nP1;"
-    assert rename_point_in_program(text, "P1", "Pick") == (
-        "GS FRONT Pick P2 Pick P10; # P1 stays\nGP Pick;\nP1;"
-    )
+    assert rename_point_in_program(text, "P1", "Pick") == ("GS FRONT Pick P2 Pick P10; # P1 stays\nGP Pick;\nP1;")
 
 
 def test_exported_word_lists():
@@ -429,17 +421,13 @@ def mutated_program() -> st.SearchStrategy[str]:
     known=st.none() | st.lists(st.sampled_from(POINTS)),
 )
 def test_no_text_raises_and_every_position_lies_inside_it(text, first_line, first_column, known):
-    statements, diagnostics = parse_program(
-        text, first_line=first_line, first_column=first_column, known_points=known
-    )
+    statements, diagnostics = parse_program(text, first_line=first_line, first_column=first_column, known_points=known)
     assert_inside(text, diagnostics, first_line, first_column)
     for statement in statements:
         assert_inside(text, [Diagnostic.at(statement.span, "error", "span", "")], first_line, first_column)
     if known is not None:
         for statement in statements:
-            refs = (
-                statement.points if isinstance(statement, GoSmooth) else [getattr(statement, "point", None)]
-            )
+            refs = statement.points if isinstance(statement, GoSmooth) else [getattr(statement, "point", None)]
             assert {ref.name for ref in refs if ref} <= set(known)
     for line, start, end, kind in tokenize_for_highlight(text):
         assert line >= 0 and 0 <= start <= end

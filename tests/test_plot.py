@@ -152,9 +152,7 @@ def test_a_million_sample_diagonal_renders_every_pixel_it_crosses() -> None:
 
 @pytest.mark.parametrize("view", VIEWS)
 @pytest.mark.parametrize(("width", "height"), [(10, 4), (37, 11), (120, 40)])
-def test_every_line_has_the_requested_width_and_there_are_height_lines(
-    view: str, width: int, height: int
-) -> None:
+def test_every_line_has_the_requested_width_and_there_are_height_lines(view: str, width: int, height: int) -> None:
     scene = square_scene()
     text = render_view(scene, view, width, height)
     assert [len(line) for line in lines_of(text)] == [width] * height
@@ -288,9 +286,7 @@ def test_an_unknown_view_raises_value_error_naming_it() -> None:
 
 
 @pytest.mark.parametrize(("width", "height", "argument"), [(9, 10, "width"), (40, 3, "height")])
-def test_a_too_small_view_raises_value_error_naming_the_argument(
-    width: int, height: int, argument: str
-) -> None:
+def test_a_too_small_view_raises_value_error_naming_the_argument(width: int, height: int, argument: str) -> None:
     with pytest.raises(ValueError, match=f"{argument} .* got {min(width, height)}"):
         render_view(square_scene(), "top", width, height)
 

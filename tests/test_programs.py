@@ -19,8 +19,9 @@ PROGRAMS = REPOSITORY / "programs"
 
 def check(name: str) -> tuple[int, list[dict]]:
     command = [sys.executable, "-m", "virbot_tui", "check", "--format", "json", f"programs/{name}"]
-    result = subprocess.run(command, capture_output=True, cwd=REPOSITORY, timeout=60,
-                            env={**os.environ, "PYTHONPATH": str(REPOSITORY)})
+    result = subprocess.run(
+        command, capture_output=True, cwd=REPOSITORY, timeout=60, env={**os.environ, "PYTHONPATH": str(REPOSITORY)}
+    )
     assert "Traceback" not in result.stderr.decode()
     (report,) = json.loads(result.stdout)
     return result.returncode, report["diagnostics"]

@@ -81,8 +81,9 @@ async def test_the_help_lists_every_pane_s_keys(workspace_file, settle):
 
 
 def test_every_binding_with_a_description_is_a_palette_action():
-    actions = {(action.pane.__name__ if action.pane else "App", action.binding.action) for action in
-               all_actions(VirbotApp)}
+    actions = {
+        (action.pane.__name__ if action.pane else "App", action.binding.action) for action in all_actions(VirbotApp)
+    }
     assert ("App", "save") in actions and ("PointsPane", "record") in actions
     assert ("ControlPointsPane", "write_gs") in actions and ("PreviewPane", "cycle_views") in actions
     assert len(actions) >= 30

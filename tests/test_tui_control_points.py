@@ -86,8 +86,11 @@ async def test_validation_colours_rows_green_and_red_with_the_reason(workspace_f
         await pilot.press("v")
         await pilot.pause()
         latest = app._notifications
-        assert any("1 of 5 control points cannot be reached with approach FRONT, elbow up" in n.message
-                   and "FAR: out of reach" in n.message for n in latest)
+        assert any(
+            "1 of 5 control points cannot be reached with approach FRONT, elbow up" in n.message
+            and "FAR: out of reach" in n.message
+            for n in latest
+        )
         summary = str(pane.query_one("#control-points-summary").render())
         assert "FAR: out of reach: 298.5 mm too far with approach FRONT, elbow up" in summary
 
@@ -130,8 +133,11 @@ async def test_gs_needs_four_control_points(workspace_file, settle):
 
 
 async def test_a_long_reason_is_shown_whole_under_the_list(workspace_file, settle):
-    workspace_file.write_text(workspace_file.read_text().replace(
-        "[points]\n", "[points]\nHIGH = { joints = [0.0, 127.2, -100.0, -88.8, 0.0] }\n"))
+    workspace_file.write_text(
+        workspace_file.read_text().replace(
+            "[points]\n", "[points]\nHIGH = { joints = [0.0, 127.2, -100.0, -88.8, 0.0] }\n"
+        )
+    )
     app = VirbotApp(workspace_file)
     async with app.run_test(size=(120, 40)) as pilot:
         pane = await open_control_points(app, pilot, settle)

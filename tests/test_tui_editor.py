@@ -83,7 +83,7 @@ async def test_keywords_approaches_and_points_are_highlighted(workspace_file, se
         await settle(pilot)
         editor = app.query_one(ProgramEditor)
         line = editor.get_line(3)  # GS FRONT P1 P2 P3 P4;
-        styles = {line.plain[span.start:span.end]: span.style for span in line.spans}
+        styles = {line.plain[span.start : span.end]: span.style for span in line.spans}
         assert styles["GS"] == editor.get_component_rich_style("program-editor--command", partial=True)
         assert styles["FRONT"] == editor.get_component_rich_style("program-editor--approach", partial=True)
         assert styles["P1"] == editor.get_component_rich_style("program-editor--point", partial=True)

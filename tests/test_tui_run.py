@@ -15,7 +15,7 @@ QUICK = (0.3, 0.3)  # seconds a run lasts in these tests
 def with_program(path, program: str):
     text = path.read_text()
     start = text.index('program = """') + len('program = """\n')
-    path.write_text(text[:start] + program + text[text.index('"""', start):])
+    path.write_text(text[:start] + program + text[text.index('"""', start) :])
     return path
 
 
@@ -88,8 +88,9 @@ async def test_a_program_with_syntax_errors_does_not_start(workspace_file, settl
         await pilot.press("f7")
         await pilot.pause()
         assert app.runner is None
-        assert any(n.message.startswith("fix the program first: line 7: GS needs at least 4")
-                   for n in app._notifications)
+        assert any(
+            n.message.startswith("fix the program first: line 7: GS needs at least 4") for n in app._notifications
+        )
 
 
 async def test_run_waits_for_the_plan_of_what_was_just_typed(workspace_file, settle):

@@ -36,15 +36,24 @@ ESCAPED_PROGRAM = (
     'version = 1\nprogram = """\nGP FRONT P1; \\\n  GP FRNT P2;\nGP\\tFRONT P9;   # caf\\u00e9\n'
     'GS FRONT P2 P3 P4 P1;\nGP FRONT P1\n"""\n' + POINTS
 )
-ESCAPED_FINDINGS = {"unknown-approach": "FRNT", "unknown-point": "P9", "implicit-move": "GS FRONT P2 P3 P4 P1;",
-                    "missing-semicolon": ""}
+ESCAPED_FINDINGS = {
+    "unknown-approach": "FRNT",
+    "unknown-point": "P9",
+    "implicit-move": "GS FRONT P2 P3 P4 P1;",
+    "missing-semicolon": "",
+}
 
 
 def virbot(*args: object, cwd: Path, env: dict | None = None) -> subprocess.CompletedProcess:
     environment = {key: value for key, value in os.environ.items() if key not in ("FORCE_COLOR", "NO_COLOR")}
     environment.update(PYTHONPATH=str(REPOSITORY), **(env or {}))
-    return subprocess.run([sys.executable, "-m", "virbot_tui", *map(str, args)], capture_output=True,
-                          cwd=cwd, env=environment, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "virbot_tui", *map(str, args)],
+        capture_output=True,
+        cwd=cwd,
+        env=environment,
+        timeout=120,
+    )
 
 
 def text(result: subprocess.CompletedProcess, stream: str = "stdout") -> str:
@@ -59,9 +68,16 @@ def written_at(file_text: str, diagnostic: Diagnostic) -> str:
 
 def test_diagnostics_of_a_program_with_escapes_point_at_the_file(tmp_path: Path) -> None:
     for name, content, expected in (
-        ("one_line.toml", ONE_LINE_PROGRAM,
-         {"unknown-approach": "FRNT", "unknown-point": "P9", "unreachable-point": "far",
-          "joint-jump": "GP FRONT far;"}),  # near the edge of its reach, the elbow turns fast
+        (
+            "one_line.toml",
+            ONE_LINE_PROGRAM,
+            {
+                "unknown-approach": "FRNT",
+                "unknown-point": "P9",
+                "unreachable-point": "far",
+                "joint-jump": "GP FRONT far;",
+            },
+        ),  # near the edge of its reach, the elbow turns fast
         ("escaped.toml", ESCAPED_PROGRAM, ESCAPED_FINDINGS),
         # as a Windows editor saves it: a byte order mark (not a column), and \r\n line ends
         ("windows.toml", "\ufeff" + ESCAPED_PROGRAM.replace("\n", "\r\n"), ESCAPED_FINDINGS),
@@ -87,16 +103,17 @@ def test_the_apps_editor_still_gets_the_program_texts_positions() -> None:
     workspace, _ = loads_workspace(ONE_LINE_PROGRAM)
     (approach,) = [d for d in check_workspace(workspace).diagnostics if d.code == "unknown-approach"]
     assert (approach.line, approach.column) == (workspace.program_line + 1, len("GP ") + 1)
-    (approach,) = [d for d in check_workspace(workspace, file_positions=True).diagnostics
-                   if d.code == "unknown-approach"]
+    (approach,) = [
+        d for d in check_workspace(workspace, file_positions=True).diagnostics if d.code == "unknown-approach"
+    ]
     assert written_at(ONE_LINE_PROGRAM, approach) == "FRNT"
 
 
 def test_fused_reports_what_two_pass_reports_and_writes_nothing_on_errors(tmp_path: Path) -> None:
     # a program error found before the first sample, and a path error found only by planning the path
     (tmp_path / "both.toml").write_text(
-        'version = 1\nprogram = """\nWAIT 2;\nGP FRONT P1;\nGP FRONT table_right;\nGP FRONT table_left;\n"""\n'
-        + POINTS)
+        'version = 1\nprogram = """\nWAIT 2;\nGP FRONT P1;\nGP FRONT table_right;\nGP FRONT table_left;\n"""\n' + POINTS
+    )
     (tmp_path / "one_line.toml").write_text(ONE_LINE_PROGRAM)
     reports = {}
     for strategy in ("two-pass", "fused"):
@@ -104,15 +121,20 @@ def test_fused_reports_what_two_pass_reports_and_writes_nothing_on_errors(tmp_pa
             result = virbot("run", name, "--strategy", strategy, "--out", "samples.csv", cwd=tmp_path)
             assert result.returncode == 1, text(result, "stderr")
             assert not (tmp_path / "samples.csv").exists()
-            reports[strategy, name] = [line for line in text(result, "stderr").splitlines()
-                                       if DIAGNOSTIC_LINE.match(line)]
+            reports[strategy, name] = [
+                line for line in text(result, "stderr").splitlines() if DIAGNOSTIC_LINE.match(line)
+            ]
     for name in ("both.toml", "one_line.toml"):
         assert reports["two-pass", name] == reports["fused", name]
     assert [line.split(": ")[1] for line in reports["fused", "both.toml"]] == [
-        "error[unknown-command]", "error[joint-limit]"]
+        "error[unknown-command]",
+        "error[joint-limit]",
+    ]
     frnt = ONE_LINE_PROGRAM.split("\n")[1].index("FRNT") + 1
-    assert any(line.startswith(f"one_line.toml:2:{frnt}: error[unknown-approach]")
-               for line in reports["fused", "one_line.toml"])
+    assert any(
+        line.startswith(f"one_line.toml:2:{frnt}: error[unknown-approach]")
+        for line in reports["fused", "one_line.toml"]
+    )
     # to stdout too, nothing at all leaves before the errors are reported
     streamed = virbot("run", "both.toml", "--strategy", "fused", cwd=tmp_path)
     assert (streamed.returncode, streamed.stdout) == (1, b"")
@@ -134,11 +156,14 @@ def test_plot_says_how_wide_the_views_need_to_be(tmp_path: Path) -> None:
     assert narrow.returncode == 2
     assert text(narrow, "stderr") == (
         "virbot: plot: the terminal (20 columns) is too narrow for three views side by side: give --width 34 or "
-        "more, or one view with --view top, front or side\n")
+        "more, or one view with --view top, front or side\n"
+    )
     assert virbot("plot", "clean.toml", "--width", "34", cwd=tmp_path).returncode == 0
     low = virbot("plot", "clean.toml", "--view", "top", "--height", "3", cwd=tmp_path)
     assert (low.returncode, text(low, "stderr")) == (
-        2, "virbot: plot: --height 3 is too low for a view: give --height 4 or more\n")
+        2,
+        "virbot: plot: --height 3 is too low for a view: give --height 4 or more\n",
+    )
 
 
 PROGRAM_OUTSIDE = 'this line is a statement of a program: a workspace holds its program in program = """ … """'
@@ -155,8 +180,11 @@ def only(diagnostics: list[Diagnostic]) -> Diagnostic:
     [
         ('version = "1"', 'version must be a whole number, got "1"', WRITE_VERSION_1),
         ("version = 1.0", "version must be a whole number, got 1.0", WRITE_VERSION_1),
-        ("version = 3", "unknown workspace version 3; this virbot reads version 1",
-         "write 'version = 1', or open the file with the virbot that wrote it"),
+        (
+            "version = 3",
+            "unknown workspace version 3; this virbot reads version 1",
+            "write 'version = 1', or open the file with the virbot that wrote it",
+        ),
     ],
 )
 def test_a_version_written_as_text_is_not_an_unknown_version(line: str, message: str, hint: str) -> None:
@@ -166,14 +194,19 @@ def test_a_version_written_as_text_is_not_an_unknown_version(line: str, message:
 
 
 def test_a_quoted_parameter_is_told_to_lose_its_quotes() -> None:
-    _, diagnostics = loads_workspace('version = 1\nprogram = ""\n[parameters]\ngranularity = "50"\ntension = "0.5"\n'
-                                     'show_tcp = "yes"\nmax_joint_step = "lots"\n')
+    _, diagnostics = loads_workspace(
+        'version = 1\nprogram = ""\n[parameters]\ngranularity = "50"\ntension = "0.5"\n'
+        'show_tcp = "yes"\nmax_joint_step = "lots"\n'
+    )
     assert [(d.line, d.message, d.hint) for d in diagnostics] == [
         (4, 'granularity must be an integer from 1 to 100000, got "50"', "write it without quotes: granularity = 50"),
         (5, 'tension must be a number, got "0.5"', "write it without quotes: tension = 0.5"),
         (6, 'show_tcp must be true or false, got "yes"', "write it without quotes: show_tcp = true"),
-        (7, 'max_joint_step must be a number greater than 0, got "lots"',
-         "max_joint_step: degrees a joint may turn between two samples before a jump is reported"),
+        (
+            7,
+            'max_joint_step must be a number greater than 0, got "lots"',
+            "max_joint_step: degrees a joint may turn between two samples before a jump is reported",
+        ),
     ]
 
 
@@ -208,8 +241,11 @@ def test_an_unclosed_program_string_is_reported_where_it_opens() -> None:
 
 
 def test_an_empty_file_is_one_problem_not_two() -> None:
-    for content, what in (("", "the file is empty"), ("\n\n", "the file is empty"),
-                          ("# to do\n", "the file holds only comments")):
+    for content, what in (
+        ("", "the file is empty"),
+        ("\n\n", "the file is empty"),
+        ("# to do\n", "the file holds only comments"),
+    ):
         workspace, diagnostics = loads_workspace(content)
         assert workspace is None
         assert only(diagnostics).message == f"{what}: a workspace needs at least a version and a program"
@@ -220,14 +256,16 @@ def test_a_utf16_file_is_named_for_what_it_is(tmp_path: Path) -> None:
     path.write_bytes('version = 1\nprogram = ""\n'.encode("utf-16"))
     with pytest.raises(WorkspaceError) as raised:
         load_workspace(path)
-    assert str(raised.value) == (f"{path}: UTF-16 text, not UTF-8: save it as UTF-8 (on Windows, PowerShell's '>' "
-                                 "writes UTF-16)")
+    assert str(raised.value) == (
+        f"{path}: UTF-16 text, not UTF-8: save it as UTF-8 (on Windows, PowerShell's '>' writes UTF-16)"
+    )
 
 
 def test_a_misspelt_pitch_says_what_the_point_gets_instead() -> None:
     workspace, diagnostics = loads_workspace(
         'version = 1\nprogram = ""\n[points]\nP5 = { xyz = [300.0, 100.0, 200.0], pich = -90.0, rol = 5 }\n'
-        'J1 = { joints = [0, 90, 0, 0, 0], rol = 5 }\n')
+        "J1 = { joints = [0, 90, 0, 0, 0], rol = 5 }\n"
+    )
     assert [d.message for d in diagnostics] == [
         "unknown key 'pich' in points.P5 (did you mean pitch?), so P5's pitch is 0°",
         "unknown key 'rol' in points.P5 (did you mean roll?), so P5's roll is 0°",
@@ -237,9 +275,11 @@ def test_a_misspelt_pitch_says_what_the_point_gets_instead() -> None:
 
 
 def test_program_mistakes_get_one_diagnostic_each_in_words_a_student_follows(tmp_path: Path) -> None:
-    content = ('version = 1\nprogram = """\nGP FRONT;\nGP Pé;\nGP too_far;\n"""\n[points]\n'
-               "P1 = { joints = [0, 90, 0, 0, 0] }\nzeta = { joints = [0, 90, 0, 0, 0] }\n"
-               "alpha = { joints = [0, 90, 0, 0, 0] }\n")
+    content = (
+        'version = 1\nprogram = """\nGP FRONT;\nGP Pé;\nGP too_far;\n"""\n[points]\n'
+        "P1 = { joints = [0, 90, 0, 0, 0] }\nzeta = { joints = [0, 90, 0, 0, 0] }\n"
+        "alpha = { joints = [0, 90, 0, 0, 0] }\n"
+    )
     path = tmp_path / "mistakes.toml"
     path.write_text(content, encoding="utf-8")
     front, accented, unknown = check_file(path).diagnostics

@@ -85,9 +85,7 @@ def assert_inside(text: str, diagnostics: list[Diagnostic]) -> None:
     lines = text.split("\n")
     for diagnostic in diagnostics:
         assert 1 <= diagnostic.line <= len(lines), diagnostic
-        assert 1 <= diagnostic.column < diagnostic.end_column <= len(lines[diagnostic.line - 1]) + 2, (
-            diagnostic
-        )
+        assert 1 <= diagnostic.column < diagnostic.end_column <= len(lines[diagnostic.line - 1]) + 2, diagnostic
 
 
 def write(tmp_path: Path, text: str, name: str = "workspace.toml") -> Path:
@@ -275,9 +273,7 @@ def test_each_bad_value_gives_one_positioned_diagnostic(old, new, code, severity
 
 
 def test_a_bad_parameter_falls_back_to_its_default_and_the_rest_is_still_read():
-    text = COMPLETE_EXAMPLE.replace("granularity = 50", "granularity = -3").replace(
-        "tension = 0.5", "tension = 0.3"
-    )
+    text = COMPLETE_EXAMPLE.replace("granularity = 50", "granularity = -3").replace("tension = 0.5", "tension = 0.3")
     workspace, diagnostics = load_text(text)
     assert workspace is not None
     assert workspace.parameters.granularity == DEFAULT_PARAMETERS.granularity
@@ -405,7 +401,14 @@ def test_an_unreadable_file_raises_workspace_error(tmp_path: Path):
 def test_parameter_specs_describe_every_parameter_in_file_order():
     specs = parameter_specs()
     assert [spec.name for spec in specs] == [
-        "elbow", "granularity", "tension", "max_joint_step", "ghost_gripper", "show_tcp", "strategy"]
+        "elbow",
+        "granularity",
+        "tension",
+        "max_joint_step",
+        "ghost_gripper",
+        "show_tcp",
+        "strategy",
+    ]
     assert {spec.name for spec in specs} == set(Parameters.__dataclass_fields__)
     assert all(spec.description for spec in specs)
     assert {spec.name: spec.default for spec in specs} == {

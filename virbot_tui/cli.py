@@ -59,8 +59,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if os.environ.get("VIRBOT_TRACEBACK"):
             raise
         reason = " ".join(str(error).split())
-        _say(f"internal error: {type(error).__name__}: {reason} (a bug in virbot {__version__}: please "
-             "report it with the file that caused it; VIRBOT_TRACEBACK=1 shows where it happened)")
+        _say(
+            f"internal error: {type(error).__name__}: {reason} (a bug in virbot {__version__}: please "
+            "report it with the file that caused it; VIRBOT_TRACEBACK=1 shows where it happened)"
+        )
         return EXIT_USAGE
 
 
@@ -98,59 +100,88 @@ def _parser() -> argparse.ArgumentParser:
         prog="virbot",
         usage="virbot [FILE]\n       virbot COMMAND [options]",
         description="Offline programming for the Scorbot ER-4PC. With no COMMAND, open the app on the "
-                    "workspace FILE, or on the bundled demo when no FILE is given.",
+        "workspace FILE, or on the bundled demo when no FILE is given.",
         epilog="'virbot COMMAND --help' describes a command. To open a file named like a command, give a "
-               "path: virbot ./check",
+        "path: virbot ./check",
     )
     parser.add_argument("--version", action="version", version=f"virbot {__version__}")
     commands = parser.add_subparsers(title="commands", metavar="COMMAND", required=True, prog="virbot")
 
     check = commands.add_parser(
-        "check", help="report the problems of workspace files",
+        "check",
+        help="report the problems of workspace files",
         description="Report every diagnostic of each workspace FILE as "
-                    "file:line:col: severity[code]: message. Exit status: 0 no errors (warnings allowed), "
-                    "1 errors, 2 a file could not be read.")
+        "file:line:col: severity[code]: message. Exit status: 0 no errors (warnings allowed), "
+        "1 errors, 2 a file could not be read.",
+    )
     check.add_argument("files", nargs="+", metavar="FILE", help="workspace files (.toml)")
-    check.add_argument("--format", choices=("text", "json"), default="text",
-                       help="text (default) or json: a list with an object per file")
+    check.add_argument(
+        "--format",
+        choices=("text", "json"),
+        default="text",
+        help="text (default) or json: a list with an object per file",
+    )
     check.set_defaults(handler=_check)
 
     run = commands.add_parser(
-        "run", help="plan a program and write its samples",
+        "run",
+        help="plan a program and write its samples",
         description="Plan and validate the program of FILE and write its samples. On errors nothing is "
-                    "written and an existing output file is left as it was (exit 1). With --strategy fused "
-                    "the samples are streamed in chunks, so memory stays bounded however long the path; "
-                    "to stdout they leave as they are planned, so an error found late along the path is "
-                    "reported after them (still exit 1).")
+        "written and an existing output file is left as it was (exit 1). With --strategy fused "
+        "the samples are streamed in chunks, so memory stays bounded however long the path; "
+        "to stdout they leave as they are planned, so an error found late along the path is "
+        "reported after them (still exit 1).",
+    )
     run.add_argument("file", metavar="FILE", help="workspace file (.toml)")
-    run.add_argument("--out", metavar="PATH",
-                     help="where to write the samples; '-' or none: stdout")
-    run.add_argument("--format", choices=SAMPLE_FORMATS,
-                     help="csv (columns sample, line, statement, segment, u, x, y, z, pitch, roll, j1…j5, "
-                          "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
-                          "status); default: from the --out suffix, else csv")
-    run.add_argument("--strategy", choices=("two-pass", "fused"),
-                     help="two-pass: validate the whole path first; fused: stream it in chunks")
-    run.add_argument("--granularity", type=_parameter("granularity"), metavar="N",
-                     help="samples per segment, 1 … 100000 (overrides the file's)")
-    run.add_argument("--tension", type=_parameter("tension"), metavar="T",
-                     help="Catmull-Rom tension, 0.5 the standard curve (overrides the file's)")
-    run.add_argument("--elbow", choices=("up", "down"),
-                     help="elbow for Cartesian poses (overrides the file's)")
+    run.add_argument("--out", metavar="PATH", help="where to write the samples; '-' or none: stdout")
+    run.add_argument(
+        "--format",
+        choices=SAMPLE_FORMATS,
+        help="csv (columns sample, line, statement, segment, u, x, y, z, pitch, roll, j1…j5, "
+        "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
+        "status); default: from the --out suffix, else csv",
+    )
+    run.add_argument(
+        "--strategy",
+        choices=("two-pass", "fused"),
+        help="two-pass: validate the whole path first; fused: stream it in chunks",
+    )
+    run.add_argument(
+        "--granularity",
+        type=_parameter("granularity"),
+        metavar="N",
+        help="samples per segment, 1 … 100000 (overrides the file's)",
+    )
+    run.add_argument(
+        "--tension",
+        type=_parameter("tension"),
+        metavar="T",
+        help="Catmull-Rom tension, 0.5 the standard curve (overrides the file's)",
+    )
+    run.add_argument("--elbow", choices=("up", "down"), help="elbow for Cartesian poses (overrides the file's)")
     run.set_defaults(handler=_run)
 
     plot = commands.add_parser(
-        "plot", help="draw the path in braille",
+        "plot",
+        help="draw the path in braille",
         description="Draw the path of FILE's program, its control points (green reachable, red not), the "
-                    "arm where the program leaves it and, as the file's parameters ask, the ghost grippers "
-                    "at the control points and the TCP. Colours only on a terminal or with FORCE_COLOR.")
+        "arm where the program leaves it and, as the file's parameters ask, the ghost grippers "
+        "at the control points and the TCP. Colours only on a terminal or with FORCE_COLOR.",
+    )
     plot.add_argument("file", metavar="FILE", help="workspace file (.toml)")
-    plot.add_argument("--view", choices=("top", "front", "side", "all"), default="all",
-                      help="top (x-y), front (x-z), side (y-z) or all three side by side (default)")
-    plot.add_argument("--width", type=_positive_integer, metavar="W",
-                      help=f"width in characters (default: the terminal's, else {PLOT_FALLBACK_WIDTH})")
-    plot.add_argument("--height", type=_positive_integer, metavar="H",
-                      help="height in lines (default: from the width)")
+    plot.add_argument(
+        "--view",
+        choices=("top", "front", "side", "all"),
+        default="all",
+        help="top (x-y), front (x-z), side (y-z) or all three side by side (default)",
+    )
+    plot.add_argument(
+        "--width",
+        type=_positive_integer,
+        metavar="W",
+        help=f"width in characters (default: the terminal's, else {PLOT_FALLBACK_WIDTH})",
+    )
+    plot.add_argument("--height", type=_positive_integer, metavar="H", help="height in lines (default: from the width)")
     plot.set_defaults(handler=_plot)
 
     # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
@@ -231,8 +262,14 @@ def _check(options: argparse.Namespace) -> int:
         file_warnings = len(result.diagnostics) - file_errors
         errors += file_errors
         warnings += file_warnings
-        reports.append({"file": name, "errors": file_errors, "warnings": file_warnings,
-                        "diagnostics": [{"file": name, **d.to_dict()} for d in result.diagnostics]})
+        reports.append(
+            {
+                "file": name,
+                "errors": file_errors,
+                "warnings": file_warnings,
+                "diagnostics": [{"file": name, **d.to_dict()} for d in result.diagnostics],
+            }
+        )
     if options.format == "json":
         print(json.dumps(reports, indent=2, ensure_ascii=False))
     checked = len(options.files) - unreadable
@@ -300,18 +337,28 @@ def _run(options: argparse.Namespace) -> int:
             _print_diagnostics(diagnostics, options.file)
             if any(d.is_error for d in diagnostics):
                 return EXIT_ERRORS
-            summary = {"file": options.file, "samples": writer.count, "path_length_mm": writer.path_length,
-                       "statements": len(statements), "strategy": params.strategy, "elbow": params.elbow,
-                       "granularity": params.granularity, "tension": params.tension,
-                       "seconds": round(time.perf_counter() - started, 3)}
+            summary = {
+                "file": options.file,
+                "samples": writer.count,
+                "path_length_mm": writer.path_length,
+                "statements": len(statements),
+                "strategy": params.strategy,
+                "elbow": params.elbow,
+                "granularity": params.granularity,
+                "tension": params.tension,
+                "seconds": round(time.perf_counter() - started, 3),
+            }
             writer.finish([{"file": options.file, **d.to_dict()} for d in diagnostics], summary)
         destination.commit()
     finally:
         destination.discard()
     where = "stdout" if destination.target is None else str(destination.target)
-    print(f"{options.file}: {writer.count:,} samples, {writer.path_length:.1f} mm path, "
-          f"{_count(len(statements), 'statement')}, {params.strategy}, "
-          f"{time.perf_counter() - started:.2f} s -> {where}", file=sys.stderr)
+    print(
+        f"{options.file}: {writer.count:,} samples, {writer.path_length:.1f} mm path, "
+        f"{_count(len(statements), 'statement')}, {params.strategy}, "
+        f"{time.perf_counter() - started:.2f} s -> {where}",
+        file=sys.stderr,
+    )
     return EXIT_OK
 
 
@@ -320,8 +367,9 @@ def _format_for(out: str | None) -> str:
     return suffix if suffix in SAMPLE_FORMATS else "csv"
 
 
-def _plan_two_pass(workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters,
-                   writer: _SampleWriter) -> tuple[list[Diagnostic], list[Statement]]:
+def _plan_two_pass(
+    workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: _SampleWriter
+) -> tuple[list[Diagnostic], list[Statement]]:
     """Validate the whole path, then write it."""
     from .core.check import check_workspace
 
@@ -331,8 +379,9 @@ def _plan_two_pass(workspace: Workspace, diagnostics: list[Diagnostic], params: 
     return result.diagnostics, result.statements
 
 
-def _plan_fused(workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters,
-                writer: _SampleWriter) -> tuple[list[Diagnostic], list[Statement]]:
+def _plan_fused(
+    workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: _SampleWriter
+) -> tuple[list[Diagnostic], list[Statement]]:
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
     from .core.diagnostics import sort_key
@@ -362,8 +411,7 @@ class _Destination:
             return
         if self.target.is_dir():
             raise IsADirectoryError(errno.EISDIR, "is a directory")
-        descriptor, name = tempfile.mkstemp(dir=self.target.parent, prefix=f".{self.target.name}.",
-                                            suffix=".tmp")
+        descriptor, name = tempfile.mkstemp(dir=self.target.parent, prefix=f".{self.target.name}.", suffix=".tmp")
         self.handle = os.fdopen(descriptor, "wb")
         self.temporary = Path(name)
 
@@ -451,9 +499,16 @@ def _rows(samples: Samples, start: int, stop: int) -> Samples:
 
 def _row_values(samples: Samples, first_number: int) -> zip:
     """Each sample's values in CSV column order, as Python numbers (what %-formatting is fastest on)."""
-    columns = [range(first_number, first_number + len(samples)), samples.line.tolist(),
-               samples.statement.tolist(), samples.segment.tolist(), samples.u.tolist(),
-               *samples.pose.T.tolist(), *samples.joints.T.tolist(), samples.gripper.tolist()]
+    columns = [
+        range(first_number, first_number + len(samples)),
+        samples.line.tolist(),
+        samples.statement.tolist(),
+        samples.segment.tolist(),
+        samples.u.tolist(),
+        *samples.pose.T.tolist(),
+        *samples.joints.T.tolist(),
+        samples.gripper.tolist(),
+    ]
     return zip(*columns, strict=True)
 
 
@@ -481,8 +536,9 @@ class _JsonWriter(_SampleWriter):
         self.handle.write((separator + rows).encode())
 
     def finish(self, diagnostics: list[dict], summary: dict) -> None:
-        tail = (f'\n],\n"diagnostics": {json.dumps(diagnostics, ensure_ascii=False)},\n'
-                f'"summary": {json.dumps(summary)}}}\n')
+        tail = (
+            f'\n],\n"diagnostics": {json.dumps(diagnostics, ensure_ascii=False)},\n"summary": {json.dumps(summary)}}}\n'
+        )
         self.handle.write(tail.encode())
         super().finish(diagnostics, summary)
 
@@ -520,8 +576,11 @@ class _NpzWriter(_SampleWriter):
             for name, part in self._parts.items():
                 part.close()
                 template = getattr(layout, name)
-                header = {"descr": np.lib.format.dtype_to_descr(template.dtype), "fortran_order": False,
-                          "shape": (self.count, *template.shape[1:])}
+                header = {
+                    "descr": np.lib.format.dtype_to_descr(template.dtype),
+                    "fortran_order": False,
+                    "shape": (self.count, *template.shape[1:]),
+                }
                 entry_name = f"{name}.npy"
                 with archive.open(entry_name, "w", force_zip64=True) as entry, open(part.name, "rb") as data:
                     np.lib.format.write_array_header_1_0(entry, header)

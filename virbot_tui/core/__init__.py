@@ -1,9 +1,9 @@
 """The Textual-free core: the arm, curves, planning, validation, the language, workspace files, the plot.
 
-    >>> from virbot_tui.core import ER4PC, catmull_rom
-    >>> robot = ER4PC()
-    >>> robot.fk([0, 0, 0, 0, 0]).round(3).tolist()
-    [603.125, 0.0, 349.0, 0.0, 0.0]
+>>> from virbot_tui.core import ER4PC, catmull_rom
+>>> robot = ER4PC()
+>>> robot.fk([0, 0, 0, 0, 0]).round(3).tolist()
+[603.125, 0.0, 349.0, 0.0, 0.0]
 """
 
 from .curves import catmull_rom, line, unwrap_degrees

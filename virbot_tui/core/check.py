@@ -119,6 +119,4 @@ def check_file(path: Path | str, **overrides: object) -> CheckResult:
     workspace, diagnostics = load_workspace(path)
     if workspace is None:
         return CheckResult(None, sorted(diagnostics, key=sort_key))
-    return check_workspace(
-        workspace, diagnostics, params=plan_parameters(workspace, **overrides), file_positions=True
-    )
+    return check_workspace(workspace, diagnostics, params=plan_parameters(workspace, **overrides), file_positions=True)

@@ -316,8 +316,7 @@ class _Parser:
             self.report(
                 span,
                 "unknown-approach",
-                f"GS needs an approach before its points, got point '{token.text}'; "
-                f"expected {_EXPECTED_APPROACHES}",
+                f"GS needs an approach before its points, got point '{token.text}'; expected {_EXPECTED_APPROACHES}",
                 f"write for example 'GS FRONT {token.text} …;': {_APPROACH_HINT}",
             )
         else:

@@ -277,9 +277,7 @@ def _draw_polyline(grid: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
     """Set the pixels of a padded grid that a polyline through (N,) columns x and (N,) rows y crosses."""
     height_px, width_px = grid.shape[0] - 1, grid.shape[1] - 1
     # four reductions settle the usual case (NaN fails them too) without a per-sample mask
-    everything_inside = (
-        len(x) > 0 and x.min() >= 0 and y.min() >= 0 and x.max() <= width_px and y.max() <= height_px
-    )
+    everything_inside = len(x) > 0 and x.min() >= 0 and y.min() >= 0 and x.max() <= width_px and y.max() <= height_px
     if everything_inside:
         inside = None
         columns, rows = x.astype(np.int32), y.astype(np.int32)
@@ -411,9 +409,7 @@ def _validate_view(view: str) -> None:
 def _validated_bounds(bounds: np.ndarray) -> np.ndarray:
     box = np.asarray(bounds, dtype=float)
     if box.shape != (2, 3) or not np.isfinite(box).all() or (box[0] > box[1]).any():
-        raise ValueError(
-            f"bounds must be a finite (2, 3) mm box [[x, y, z min], [x, y, z max]], got {bounds!r}"
-        )
+        raise ValueError(f"bounds must be a finite (2, 3) mm box [[x, y, z min], [x, y, z max]], got {bounds!r}")
     return box
 
 
@@ -537,9 +533,7 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
 
     if scene.labels is not None:
         # a handful of control points: a loop over them is cheap, and each label must see the ones before
-        for name, row, col, seen, ok in zip(
-            scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True
-        ):
+        for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
             cells = slice(col + 1, col + 1 + len(name))
             if seen and name and col + len(name) < cols and (glyphs[row, cells] == ord(" ")).all():
                 glyphs[row, cells] = [ord(c) for c in name]
@@ -595,8 +589,7 @@ def render_views(
     usable = width - gap * (count - 1)
     widths = [usable // count + (i < usable % count) for i in range(count)]
     columns = [
-        render_view(scene, v, w, height, box).split("\n", allow_blank=True)
-        for v, w in zip(views, widths, strict=True)
+        render_view(scene, v, w, height, box).split("\n", allow_blank=True) for v, w in zip(views, widths, strict=True)
     ]
     text = Text(no_wrap=True, overflow="crop")
     for row in range(height):

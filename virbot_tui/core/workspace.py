@@ -106,9 +106,7 @@ _PARAMETER_SPECS: dict[str, ParameterSpec] = {
     for spec in (
         ParameterSpec("elbow", str, "elbow up or down when solving Cartesian poses", choices=("up", "down")),
         ParameterSpec("granularity", int, "samples per curve segment", minimum=1, maximum=100_000),
-        ParameterSpec(
-            "tension", float, "Catmull-Rom tension T (0.5 is the standard curve)", usual_range=(0, 1)
-        ),
+        ParameterSpec("tension", float, "Catmull-Rom tension T (0.5 is the standard curve)", usual_range=(0, 1)),
         ParameterSpec(
             "max_joint_step",
             float,
@@ -194,9 +192,7 @@ def _checked(spec: ParameterSpec, value: object) -> ParameterValue:
     elif not math.isfinite(value):
         raise ValueError(f"{spec.name} must be a finite number, got {_show(value)}")
     number = int(value) if spec.kind is int else float(value)
-    too_low = spec.minimum is not None and (
-        number <= spec.minimum if spec.minimum_exclusive else number < spec.minimum
-    )
+    too_low = spec.minimum is not None and (number <= spec.minimum if spec.minimum_exclusive else number < spec.minimum)
     if too_low or (spec.maximum is not None and number > spec.maximum):
         raise problem
     return number
@@ -219,9 +215,7 @@ def parameter_warning(name: str, value: ParameterValue) -> str | None:
 # -- where things are in the raw text ------------------------------------------------------------------------
 
 _BARE_OR_QUOTED_KEY = r"""(?:[A-Za-z0-9_\-]+|"(?:[^"\\\n]|\\.)*"|'[^'\n]*')"""
-_KEY_LINE = re.compile(
-    rf"[ \t]*(?P<key>{_BARE_OR_QUOTED_KEY}(?:[ \t]*\.[ \t]*{_BARE_OR_QUOTED_KEY})*)[ \t]*="
-)
+_KEY_LINE = re.compile(rf"[ \t]*(?P<key>{_BARE_OR_QUOTED_KEY}(?:[ \t]*\.[ \t]*{_BARE_OR_QUOTED_KEY})*)[ \t]*=")
 _HEADER_LINE = re.compile(
     rf"[ \t]*\[\[?[ \t]*(?P<key>{_BARE_OR_QUOTED_KEY}(?:[ \t]*\.[ \t]*{_BARE_OR_QUOTED_KEY})*)[ \t]*\]"
 )
@@ -480,13 +474,7 @@ def _show(value: object) -> str:
     if isinstance(value, bool):
         text = "true" if value else "false"
     elif isinstance(value, float):
-        text = (
-            "nan"
-            if math.isnan(value)
-            else ("inf" if value > 0 else "-inf")
-            if math.isinf(value)
-            else repr(value)
-        )
+        text = "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf") if math.isinf(value) else repr(value)
     elif isinstance(value, str):
         text = f'"{value}"'
     elif isinstance(value, list):
@@ -638,9 +626,7 @@ class _Checker:
                 continue
             warning = parameter_warning(name, value)
             if warning:
-                self.report(
-                    span, "invalid-parameter", warning, "0.5 is the standard curve", severity="warning"
-                )
+                self.report(span, "invalid-parameter", warning, "0.5 is the standard curve", severity="warning")
             values[name] = value
         return replace(DEFAULT_PARAMETERS, **values)
 
@@ -658,13 +644,9 @@ class _Checker:
         if name_problem:
             self.report(span, "invalid-file", name_problem, "rename the point")
             return None
-        forms = (
-            "{ joints = [base, shoulder, elbow, pitch, roll] } or { xyz = [x, y, z], pitch = …, roll = … }"
-        )
+        forms = "{ joints = [base, shoulder, elbow, pitch, roll] } or { xyz = [x, y, z], pitch = …, roll = … }"
         if not isinstance(raw, dict):
-            self.report(
-                span, "invalid-file", f"point {name} must be a table, got {_show(raw)}", f"write {forms}"
-            )
+            self.report(span, "invalid-file", f"point {name} must be a table, got {_show(raw)}", f"write {forms}")
             return None
         known = ("joints", "xyz", "pitch", "roll")
         unknown = [key for key in raw if key not in known]
@@ -677,9 +659,7 @@ class _Checker:
             self.report(span, "invalid-file", f"point {name} {problem}", f"write {forms}")
             return None
         if "joints" in raw:
-            joints = self.numbers(
-                name, "joints", raw["joints"], len(JOINT_NAMES), ", ".join(JOINT_NAMES), "degrees"
-            )
+            joints = self.numbers(name, "joints", raw["joints"], len(JOINT_NAMES), ", ".join(JOINT_NAMES), "degrees")
             if joints is None:
                 return None
             for key in ("pitch", "roll"):
@@ -744,9 +724,7 @@ class _Checker:
         )
         return None
 
-    def control_points(
-        self, data: Mapping[str, object], defined: Iterable[str], usable: Mapping
-    ) -> list[str]:
+    def control_points(self, data: Mapping[str, object], defined: Iterable[str], usable: Mapping) -> list[str]:
         value = data.get("control_points", [])
         if not isinstance(value, list):
             self.report(
@@ -837,9 +815,7 @@ class Workspace:
         names = list(names)
         unknown = [name for name in names if name not in self.points]
         if unknown:
-            raise ValueError(
-                f"unknown point {unknown[0]!r} in control points; defined: {_names(self.points)}"
-            )
+            raise ValueError(f"unknown point {unknown[0]!r} in control points; defined: {_names(self.points)}")
         old_lines = _line_count(self.document.get("control_points"))
         self.document["control_points"] = names
         self.control_points = names
@@ -1162,9 +1138,7 @@ def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
-        raise WorkspaceError(
-            f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})"
-        ) from None
+        raise WorkspaceError(f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})") from None
     return loads_workspace(text.removeprefix("\ufeff"), path)
 
 
@@ -1177,9 +1151,7 @@ def _read_bytes(path: Path) -> bytes:
     try:
         return path.read_bytes()
     except OSError as error:
-        reason = next(
-            (text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error)
-        )
+        reason = next((text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error))
         raise WorkspaceError(f"{path}: {reason}") from None
 
 
@@ -1201,9 +1173,7 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path
         tomllib.loads(text)
         encoded = text.encode("utf-8")
     except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
-        raise ValueError(
-            f"refusing to save {target}: the edited document would not read back ({error})"
-        ) from None
+        raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
     try:
         _write_atomically(Path(os.path.realpath(target)), encoded)
     except OSError as error:
@@ -1217,9 +1187,7 @@ def _write_atomically(real_path: Path, data: bytes) -> None:
         mode = stat.S_IMODE(real_path.stat().st_mode)
     except FileNotFoundError:
         mode = 0o666 & ~_current_umask()
-    descriptor, temporary = tempfile.mkstemp(
-        dir=real_path.parent, prefix=f".{real_path.name}.", suffix=".tmp"
-    )
+    descriptor, temporary = tempfile.mkstemp(dir=real_path.parent, prefix=f".{real_path.name}.", suffix=".tmp")
     try:
         with os.fdopen(descriptor, "wb") as handle:
             handle.write(data)

@@ -70,23 +70,59 @@ class VirbotApp(App[int]):
     COMMANDS = App.COMMANDS | {ActionsProvider}
     BINDINGS = [
         # Function keys are the app's own: priority keeps the editor (which binds F6 and F7) from taking them.
-        Binding("f1", "help", "Help", id="app.help", priority=True,
-                tooltip="the keys of every pane and a word on the language"),
+        Binding(
+            "f1",
+            "help",
+            "Help",
+            id="app.help",
+            priority=True,
+            tooltip="the keys of every pane and a word on the language",
+        ),
         Binding("question_mark", "help", "Help", show=False),
-        *(Binding(pane.PANE_KEY, f"show_pane('{pane.PANE_ID}')", f"Show {pane.PANE_TITLE}", show=False,
-                  priority=True, id=f"app.show_{pane.PANE_ID}") for pane in PANES),
-        Binding("f7", "run", "Run/pause", id="app.run", priority=True,
-                tooltip="run the program in the preview; pause and resume it"),
+        *(
+            Binding(
+                pane.PANE_KEY,
+                f"show_pane('{pane.PANE_ID}')",
+                f"Show {pane.PANE_TITLE}",
+                show=False,
+                priority=True,
+                id=f"app.show_{pane.PANE_ID}",
+            )
+            for pane in PANES
+        ),
+        Binding(
+            "f7",
+            "run",
+            "Run/pause",
+            id="app.run",
+            priority=True,
+            tooltip="run the program in the preview; pause and resume it",
+        ),
         Binding("f8", "stop", "Stop", id="app.stop", priority=True, tooltip="stop the run where the arm is"),
         Binding("ctrl+s", "save", "Save", id="app.save", tooltip="save the workspace (comments are kept)"),
-        Binding("f12", "save_as", "Save as", show=False, id="app.save_as", priority=True,
-                tooltip="save the workspace under another file name"),
+        Binding(
+            "f12",
+            "save_as",
+            "Save as",
+            show=False,
+            id="app.save_as",
+            priority=True,
+            tooltip="save the workspace under another file name",
+        ),
         Binding("ctrl+o", "open", "Open", show=False, id="app.open", tooltip="open another workspace file"),
-        Binding("ctrl+q", "quit", "Quit", id="app.quit", priority=True,
-                tooltip="quit (asks first when there are unsaved changes)"),
+        Binding(
+            "ctrl+q",
+            "quit",
+            "Quit",
+            id="app.quit",
+            priority=True,
+            tooltip="quit (asks first when there are unsaved changes)",
+        ),
     ]
-    def __init__(self, path: Path | None = None, *, bundled_demo: bool = False,
-                 run_seconds: tuple[float, float] = RUN_SECONDS) -> None:
+
+    def __init__(
+        self, path: Path | None = None, *, bundled_demo: bool = False, run_seconds: tuple[float, float] = RUN_SECONDS
+    ) -> None:
         super().__init__()
         self.open_problem: OpenFailed | None = None
         self.failed_path = path
@@ -103,9 +139,11 @@ class VirbotApp(App[int]):
         self._run_when_planned = False
         self.shown_pane = PointsPane.PANE_ID
         self.program_planner: LatestOnly[CheckResult] = LatestOnly(
-            self, "program", self._prepare_program, self._program_planned, self._planning_failed)
+            self, "program", self._prepare_program, self._program_planned, self._planning_failed
+        )
         self.draft_planner: LatestOnly[Draft] = LatestOnly(
-            self, "draft", self._prepare_draft, self._draft_planned, self._planning_failed, self._draft_is_small)
+            self, "draft", self._prepare_draft, self._draft_planned, self._planning_failed, self._draft_is_small
+        )
 
     @property
     def session(self) -> Session:
@@ -118,8 +156,10 @@ class VirbotApp(App[int]):
 
     def compose(self) -> ComposeResult:
         yield Header(show_clock=False)
-        yield Tabs(*(Tab(f"{pane.PANE_KEY.upper()} {pane.PANE_TITLE}", id=f"tab-{pane.PANE_ID}") for pane in PANES),
-                   id="pane-tabs")
+        yield Tabs(
+            *(Tab(f"{pane.PANE_KEY.upper()} {pane.PANE_TITLE}", id=f"tab-{pane.PANE_ID}") for pane in PANES),
+            id="pane-tabs",
+        )
         with Horizontal(id="panes"):
             with Vertical(id="work"):
                 yield PointsPane()
@@ -148,10 +188,14 @@ class VirbotApp(App[int]):
         problem = self.open_problem
         assert problem is not None
         listed = "\n".join(d.format(self.failed_path.name) for d in problem.diagnostics[:5])
-        self.push_screen(ConfirmScreen(
-            "The file could not be opened",
-            f"{problem}\n{listed}\n\nThe file was left as it is. This is a new, empty workspace; its problems "
-            "are listed under the program.", [Choice("OK", None, "primary")]))
+        self.push_screen(
+            ConfirmScreen(
+                "The file could not be opened",
+                f"{problem}\n{listed}\n\nThe file was left as it is. This is a new, empty workspace; its problems "
+                "are listed under the program.",
+                [Choice("OK", None, "primary")],
+            )
+        )
 
     # -- layout ----------------------------------------------------------------------------------------------
 
@@ -242,8 +286,9 @@ class VirbotApp(App[int]):
         points = dict(session.workspace.points)
         parameters = session.workspace.parameters
         approach, robot = session.approach, session.robot
-        return lambda: compute_draft(names, points, approach, parameters.elbow, parameters.granularity,
-                                     parameters.tension, robot)
+        return lambda: compute_draft(
+            names, points, approach, parameters.elbow, parameters.granularity, parameters.tension, robot
+        )
 
     def _draft_is_small(self) -> bool:
         workspace = self.session.workspace
@@ -315,8 +360,9 @@ class VirbotApp(App[int]):
             self.notify(problem, severity="error", title="cannot run")
             return
         assert self.result is not None and self.result.workspace is not None
-        self.runner = RunController(self.result, self.result.workspace.parameters.max_joint_step,
-                                 seconds=self.run_seconds)
+        self.runner = RunController(
+            self.result, self.result.workspace.parameters.max_joint_step, seconds=self.run_seconds
+        )
         self.show_run(self.runner.state)
         self._run_timer = self.set_interval(1 / FRAMES_PER_SECOND, self._run_frame, name="run")
 
@@ -440,10 +486,14 @@ class VirbotApp(App[int]):
                 else:
                     self.notify(problem, severity="error", title="not saved")
 
-        self.push_screen(ConfirmScreen(
-            title, f"{self.session.display_name} has unsaved changes.",
-            [Choice("Save", "save", "primary"), Choice("Discard", "discard", "error"), Choice("Cancel", None)]),
-            answered)
+        self.push_screen(
+            ConfirmScreen(
+                title,
+                f"{self.session.display_name} has unsaved changes.",
+                [Choice("Save", "save", "primary"), Choice("Discard", "discard", "error"), Choice("Cancel", None)],
+            ),
+            answered,
+        )
 
     async def action_quit(self) -> None:
         self.unless_unsaved("Quit", lambda: self.exit(0))

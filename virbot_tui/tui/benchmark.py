@@ -43,8 +43,11 @@ def build_workspace(path: Path, control_points: int, granularity: int) -> Path:
     workspace = new_workspace()
     for index in range(control_points):
         angle = 2 * math.pi * index / control_points
-        workspace.set_point(TaughtPoint(f"P{index + 1}", xyz=(400 + 40 * math.cos(angle), 80 * math.sin(angle),
-                                                              330 + 20 * math.sin(3 * angle))))
+        workspace.set_point(
+            TaughtPoint(
+                f"P{index + 1}", xyz=(400 + 40 * math.cos(angle), 80 * math.sin(angle), 330 + 20 * math.sin(3 * angle))
+            )
+        )
     names = list(workspace.points)
     workspace.set_control_points(names)
     workspace.set_program(f"GS FRONT {' '.join(names)};\n")
@@ -98,8 +101,13 @@ def time_start_up(path: Path, runs: int = 3) -> list[float]:
         fcntl.ioctl(secondary, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))
         os.set_blocking(primary, False)
         start = time.perf_counter()
-        process = subprocess.Popen([sys.executable, "-m", "virbot_tui.tui.app", str(path)], stdin=secondary,
-                                   stdout=secondary, stderr=secondary, env={**os.environ, "TERM": "xterm-256color"})
+        process = subprocess.Popen(
+            [sys.executable, "-m", "virbot_tui.tui.app", str(path)],
+            stdin=secondary,
+            stdout=secondary,
+            stderr=secondary,
+            env={**os.environ, "TERM": "xterm-256color"},
+        )
         output = b""
         while b"Parameters" not in output and process.poll() is None and time.perf_counter() - start < 30:
             select.select([primary], [], [], 0.05)
@@ -120,15 +128,18 @@ def main(argv: list[str] | None = None) -> int:
     grid = GRID[:1] if arguments.quick else GRID
     with tempfile.TemporaryDirectory() as folder:
         for control_points, granularity in grid:
-            path = build_workspace(Path(folder) / f"bench-{control_points}x{granularity}.toml", control_points,
-                                   granularity)
+            path = build_workspace(
+                Path(folder) / f"bench-{control_points}x{granularity}.toml", control_points, granularity
+            )
             start_up = time_start_up(path)
             edits = asyncio.run(time_edits(path))
             samples = (control_points - 1) * granularity + 1
-            print(f"{control_points:>5} control points × granularity {granularity:<5} ({samples:>9,} samples): "
-                  f"start-up to first frame median {statistics.median(start_up) * 1000:4.0f} ms; "
-                  f"control-point edit to redrawn preview median {statistics.median(edits) * 1000:5.1f} ms "
-                  f"(best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f})")
+            print(
+                f"{control_points:>5} control points × granularity {granularity:<5} ({samples:>9,} samples): "
+                f"start-up to first frame median {statistics.median(start_up) * 1000:4.0f} ms; "
+                f"control-point edit to redrawn preview median {statistics.median(edits) * 1000:5.1f} ms "
+                f"(best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f})"
+            )
     return 0
 
 

@@ -59,8 +59,9 @@ def help_groups(app: VirbotApp) -> list[HelpGroup]:
     groups: dict[str, list[tuple[str, str, str]]] = {}
     for action in all_actions(type(app)):
         binding = action.binding
-        keys = binding.key_display or ", ".join(app.get_key_display(Binding(key, binding.action))
-                                                for key in binding.key.split(","))
+        keys = binding.key_display or ", ".join(
+            app.get_key_display(Binding(key, binding.action)) for key in binding.key.split(",")
+        )
         groups.setdefault(action.scope, []).append((keys, binding.description, binding.tooltip))
     return [HelpGroup(scope, rows) for scope, rows in groups.items()]
 
@@ -80,8 +81,9 @@ class ActionsProvider(Provider):
         for action in self._actions():
             score = matcher.match(action.title)
             if score > 0:
-                yield Hit(score, matcher.highlight(action.title), self._runner(action),
-                          help=action.binding.tooltip or None)
+                yield Hit(
+                    score, matcher.highlight(action.title), self._runner(action), help=action.binding.tooltip or None
+                )
 
     def _runner(self, action: Action):
         async def run() -> None:

@@ -31,19 +31,52 @@ class ControlPointsPane(Pane):
     PANE_KEY = "f3"
     COMPONENT_CLASSES = {"control-points--ok", "control-points--bad"}
     BINDINGS = [
-        Binding("shift+up", "move(-1)", "Move up", key_display="⇧↑", id="control_points.up",
-                tooltip="move the highlighted control point up the list"),
-        Binding("shift+down", "move(1)", "Move down", key_display="⇧↓", id="control_points.down",
-                tooltip="move the highlighted control point down the list"),
+        Binding(
+            "shift+up",
+            "move(-1)",
+            "Move up",
+            key_display="⇧↑",
+            id="control_points.up",
+            tooltip="move the highlighted control point up the list",
+        ),
+        Binding(
+            "shift+down",
+            "move(1)",
+            "Move down",
+            key_display="⇧↓",
+            id="control_points.down",
+            tooltip="move the highlighted control point down the list",
+        ),
         Binding("i,insert", "add", "Add", id="control_points.add", tooltip="add a point after the highlighted one"),
-        Binding("x,delete", "remove", "Remove", key_display="x", id="control_points.remove",
-                tooltip="remove the highlighted control point from the list (the point stays)"),
-        Binding("a", "cycle_approach", "Approach", id="control_points.approach",
-                tooltip="the approach to validate with and to write in GS: FRONT, UP, BACK, FIXED, FREE"),
-        Binding("v", "validate", "Validate", id="control_points.validate",
-                tooltip="say which control points the arm can reach, and why not"),
-        Binding("g", "write_gs", "GS → program", id="control_points.gs",
-                tooltip="write 'GS <approach> <points>;' into the program at the cursor"),
+        Binding(
+            "x,delete",
+            "remove",
+            "Remove",
+            key_display="x",
+            id="control_points.remove",
+            tooltip="remove the highlighted control point from the list (the point stays)",
+        ),
+        Binding(
+            "a",
+            "cycle_approach",
+            "Approach",
+            id="control_points.approach",
+            tooltip="the approach to validate with and to write in GS: FRONT, UP, BACK, FIXED, FREE",
+        ),
+        Binding(
+            "v",
+            "validate",
+            "Validate",
+            id="control_points.validate",
+            tooltip="say which control points the arm can reach, and why not",
+        ),
+        Binding(
+            "g",
+            "write_gs",
+            "GS → program",
+            id="control_points.gs",
+            tooltip="write 'GS <approach> <points>;' into the program at the cursor",
+        ),
     ]
 
     def __init__(self, **kwargs) -> None:
@@ -53,8 +86,13 @@ class ControlPointsPane(Pane):
     def compose(self) -> ComposeResult:
         with Horizontal(id="approach-row"):
             yield Label("approach ", id="approach-label")
-            yield Select([(approach.value, approach) for approach in APPROACHES], value=self.session.approach,
-                         allow_blank=False, compact=True, id="approach")
+            yield Select(
+                [(approach.value, approach) for approach in APPROACHES],
+                value=self.session.approach,
+                allow_blank=False,
+                compact=True,
+                id="approach",
+            )
         table = RowTable(cursor_type="row", id="control-points-table")
         table.add_column(Text("#", justify="right"), key="index")
         table.add_column("point", key="name")
@@ -112,11 +150,16 @@ class ControlPointsPane(Pane):
         It does not depend on the order, so a reordered list keeps its colours until the new draft comes.
         """
         draft = self.draft
-        if draft is None or draft.approach is not self.session.approach or \
-                draft.elbow != self.session.workspace.parameters.elbow:
+        if (
+            draft is None
+            or draft.approach is not self.session.approach
+            or draft.elbow != self.session.workspace.parameters.elbow
+        ):
             return {}
-        return {name: (bool(ok), reason) for name, ok, reason in zip(draft.names, draft.reachable, draft.reasons,
-                                                                        strict=True)}
+        return {
+            name: (bool(ok), reason)
+            for name, ok, reason in zip(draft.names, draft.reachable, draft.reasons, strict=True)
+        }
 
     def show_rows(self) -> None:
         statuses = self.statuses()
@@ -131,8 +174,11 @@ class ControlPointsPane(Pane):
             else:
                 ok, reason = status
                 style, text = (ok_style, "✓ reachable") if ok else (bad_style, f"✗ {reason}")
-            return [Text(str(index + 1), style=style, justify="right"), Text(name, style=style),
-                    Text(text, style=style)]
+            return [
+                Text(str(index + 1), style=style, justify="right"),
+                Text(name, style=style),
+                Text(text, style=style),
+            ]
 
         self.table.show(keys, render)
         self.show_summary()
@@ -147,8 +193,10 @@ class ControlPointsPane(Pane):
         elif draft is None:
             text = Text("checking…")
         elif 0 <= row < count and not draft.reachable[row]:
-            text = Text(f"{self.names[row]}: {draft.reasons[row]} with approach {draft.approach.value}, "
-                        f"elbow {draft.elbow}", style=self.component_style("control-points--bad"))
+            text = Text(
+                f"{self.names[row]}: {draft.reasons[row]} with approach {draft.approach.value}, elbow {draft.elbow}",
+                style=self.component_style("control-points--bad"),
+            )
         else:
             bad = len(draft.unreachable)
             text = Text(f"{count - bad} of {count} reachable with {draft.approach.value}, elbow {draft.elbow}")
@@ -182,7 +230,8 @@ class ControlPointsPane(Pane):
             name = name.strip()
             if name not in self.session.workspace.points:
                 return f"no point named {name!r}; the workspace has {', '.join(points[:12])}" + (
-                    ", …" if len(points) > 12 else "")
+                    ", …" if len(points) > 12 else ""
+                )
             names = list(self.names)
             names.insert(position, name)
             problem = self.edit_workspace(lambda workspace: workspace.set_control_points(names), "control_points")
@@ -191,14 +240,21 @@ class ControlPointsPane(Pane):
                 self.table.move_cursor(row=position)
             return problem
 
-        self.app.push_screen(prompt("Add a control point", "point", "", add,
-                                    suggester=SuggestFromList(points, case_sensitive=True),
-                                    note="Type a point name (→ completes it)."))
+        self.app.push_screen(
+            prompt(
+                "Add a control point",
+                "point",
+                "",
+                add,
+                suggester=SuggestFromList(points, case_sensitive=True),
+                note="Type a point name (→ completes it).",
+            )
+        )
 
     def action_remove(self) -> None:
         row = self.table.cursor_row
         if 0 <= row < len(self.names):
-            self._set(self.names[:row] + self.names[row + 1:])
+            self._set(self.names[:row] + self.names[row + 1 :])
 
     def action_cycle_approach(self) -> None:
         index = APPROACHES.index(self.session.approach)
@@ -212,16 +268,22 @@ class ControlPointsPane(Pane):
             self.notify("still checking: try again in a moment")
         elif draft.unreachable:
             details = "\n".join(f"{name}: {reason}" for name, reason in draft.unreachable[:6])
-            self.notify(f"{len(draft.unreachable)} of {len(self.names)} control points cannot be reached with "
-                        f"approach {draft.approach.value}, elbow {draft.elbow}:\n{details}", severity="error")
+            self.notify(
+                f"{len(draft.unreachable)} of {len(self.names)} control points cannot be reached with "
+                f"approach {draft.approach.value}, elbow {draft.elbow}:\n{details}",
+                severity="error",
+            )
         else:
-            self.notify(f"all {len(self.names)} control points are reachable with approach "
-                        f"{draft.approach.value}, elbow {draft.elbow}")
+            self.notify(
+                f"all {len(self.names)} control points are reachable with approach "
+                f"{draft.approach.value}, elbow {draft.elbow}"
+            )
 
     def action_write_gs(self) -> None:
         if len(self.names) < MIN_GS_POINTS:
-            self.notify(f"GS needs at least {MIN_GS_POINTS} control points, the list has {len(self.names)}",
-                        severity="error")
+            self.notify(
+                f"GS needs at least {MIN_GS_POINTS} control points, the list has {len(self.names)}", severity="error"
+            )
             return
         self.post_message(InsertStatement(f"GS {self.session.approach.value} {' '.join(self.names)};"))
 

@@ -33,10 +33,17 @@ class ProgramEditor(TextArea):
     """A TextArea that highlights the program language and marks the lines diagnostics point at."""
 
     COMPONENT_CLASSES = TextArea.COMPONENT_CLASSES | {
-        "program-editor--command", "program-editor--approach", "program-editor--point",
-        "program-editor--comment", "program-editor--punctuation", "program-editor--error-token",
-        "program-editor--error", "program-editor--warning", "program-editor--gutter-error",
-        "program-editor--gutter-warning", "program-editor--running",
+        "program-editor--command",
+        "program-editor--approach",
+        "program-editor--point",
+        "program-editor--comment",
+        "program-editor--punctuation",
+        "program-editor--error-token",
+        "program-editor--error",
+        "program-editor--warning",
+        "program-editor--gutter-error",
+        "program-editor--gutter-warning",
+        "program-editor--running",
     }
 
     BINDINGS = [
@@ -48,8 +55,15 @@ class ProgramEditor(TextArea):
         self.marks: dict[int, list[Mark]] = {}
         self.running_row: int | None = None
         self._tokens: dict[int, list[tuple[int, int, str]]] = {}
-        super().__init__(text, soft_wrap=False, show_line_numbers=True, tab_behavior="focus",
-                         line_number_start=first_line, highlight_cursor_line=True, **kwargs)
+        super().__init__(
+            text,
+            soft_wrap=False,
+            show_line_numbers=True,
+            tab_behavior="focus",
+            line_number_start=first_line,
+            highlight_cursor_line=True,
+            **kwargs,
+        )
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)
@@ -142,8 +156,13 @@ class EditorPane(Pane):
     PANE_TITLE = "Program"
     PANE_KEY = "f4"
     BINDINGS = [
-        Binding("ctrl+n", "next_problem", "Next problem", id="editor.next_problem",
-                tooltip="move the cursor to the next line with a diagnostic"),
+        Binding(
+            "ctrl+n",
+            "next_problem",
+            "Next problem",
+            id="editor.next_problem",
+            tooltip="move the cursor to the next line with a diagnostic",
+        ),
     ]
 
     def __init__(self, **kwargs) -> None:
@@ -237,8 +256,9 @@ class EditorPane(Pane):
         """Put the cursor where the diagnostic points, if that is in the program."""
         position = editor_position(diagnostic, self.planned_workspace, self.editor.document.line_count)
         if position is None:
-            self.notify(f"line {diagnostic.line} is in the file outside the program: {diagnostic.message}",
-                        severity="warning")
+            self.notify(
+                f"line {diagnostic.line} is in the file outside the program: {diagnostic.message}", severity="warning"
+            )
             return
         self.editor.move_cursor(position, center=True)
         self.editor.focus()
@@ -246,8 +266,11 @@ class EditorPane(Pane):
     def action_next_problem(self) -> None:
         row = self.editor.cursor_location[0]
         count = self.editor.document.line_count
-        inside = [(position, d) for d in self.diagnostics
-                  if (position := editor_position(d, self.planned_workspace, count)) is not None]
+        inside = [
+            (position, d)
+            for d in self.diagnostics
+            if (position := editor_position(d, self.planned_workspace, count)) is not None
+        ]
         if not inside:
             self.notify("no problems in the program")
             return

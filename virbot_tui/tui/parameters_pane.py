@@ -60,13 +60,24 @@ class ParametersPane(Pane):
         value = getattr(self.session.workspace.parameters, spec.name)
         widget: Widget
         if spec.choices:
-            widget = Select([(choice, choice) for choice in spec.choices], value=value, allow_blank=False,
-                            compact=True, id=field_id(spec.name))
+            widget = Select(
+                [(choice, choice) for choice in spec.choices],
+                value=value,
+                allow_blank=False,
+                compact=True,
+                id=field_id(spec.name),
+            )
         elif spec.kind is bool:
             widget = Checkbox(_truth(value), value=value, compact=True, id=field_id(spec.name))
         else:
-            widget = Input(str(value), compact=True, validators=[ParameterValidator(spec.name)],
-                           validate_on=["changed"], id=field_id(spec.name), select_on_focus=True)
+            widget = Input(
+                str(value),
+                compact=True,
+                validators=[ParameterValidator(spec.name)],
+                validate_on=["changed"],
+                id=field_id(spec.name),
+                select_on_focus=True,
+            )
         widget.tooltip = f"{spec.description} ({spec.expectation})"
         return widget
 
@@ -146,7 +157,8 @@ class ParametersPane(Pane):
 
     def say(self, message: str, style: str = "") -> None:
         self.query_one("#parameter-message", Static).update(
-            Text(message, style=self.component_style(style) if style else ""))
+            Text(message, style=self.component_style(style) if style else "")
+        )
 
 
 def _truth(value: bool) -> str:

@@ -44,8 +44,13 @@ class Layer:
         poses = np.asarray(poses, dtype=float).reshape(-1, 5)
         path = np.asarray(path, dtype=float).reshape(-1, 3)
         empty = not len(path) and not len(poses)
-        bounds = None if empty else scene_bounds(
-            Scene(path=path, control_points=poses[:, :3], ghosts=ghost_strokes(poses) if len(poses) else None))
+        bounds = (
+            None
+            if empty
+            else scene_bounds(
+                Scene(path=path, control_points=poses[:, :3], ghosts=ghost_strokes(poses) if len(poses) else None)
+            )
+        )
         return cls(path, poses, np.asarray(ok, dtype=bool), names, bounds)
 
     @classmethod
@@ -53,8 +58,12 @@ class Layer:
         if result.plan is None:
             return EMPTY
         checks = result.plan.control_points
-        return cls.of(result.plan.samples.pose[:, :3], np.array([check.pose for check in checks]),
-                      np.array([check.ok for check in checks]), [check.ref.name for check in checks])
+        return cls.of(
+            result.plan.samples.pose[:, :3],
+            np.array([check.pose for check in checks]),
+            np.array([check.ok for check in checks]),
+            [check.ref.name for check in checks],
+        )
 
 
 EMPTY = Layer(np.empty((0, 3)), np.empty((0, 5)), np.zeros(0, dtype=bool), [], None)
@@ -73,12 +82,20 @@ class Draft:
 
     @property
     def unreachable(self) -> list[tuple[str, str]]:
-        return [(name, reason) for name, ok, reason in zip(self.names, self.reachable, self.reasons, strict=True)
-                if not ok]
+        return [
+            (name, reason) for name, ok, reason in zip(self.names, self.reachable, self.reasons, strict=True) if not ok
+        ]
 
 
-def compute_draft(names: Sequence[str], points: Mapping[str, TaughtPoint], approach: Approach, elbow: str,
-                  granularity: int, tension: float, robot: RobotModel) -> Draft:
+def compute_draft(
+    names: Sequence[str],
+    points: Mapping[str, TaughtPoint],
+    approach: Approach,
+    elbow: str,
+    granularity: int,
+    tension: float,
+    robot: RobotModel,
+) -> Draft:
     """Validate each listed point as the GS would ask for it (from HOME), and sample the curve through them."""
     poses = resolve_poses({name: points[name] for name in set(names)}, robot)
     targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in names]).reshape(-1, 5)
@@ -89,8 +106,11 @@ def compute_draft(names: Sequence[str], points: Mapping[str, TaughtPoint], appro
     else:
         reachable, reasons = np.zeros(0, dtype=bool), ()
     # Only the path's shape is drawn here: the program's plan validates the samples themselves.
-    curve = (catmull_rom(targets[:, :3], granularity=granularity, tension=tension)
-             if len(names) >= MIN_GS_POINTS else np.empty((0, 3)))
+    curve = (
+        catmull_rom(targets[:, :3], granularity=granularity, tension=tension)
+        if len(names) >= MIN_GS_POINTS
+        else np.empty((0, 3))
+    )
     return Draft(tuple(names), approach, elbow, reachable, reasons, Layer.of(curve, targets, reachable, list(names)))
 
 
@@ -100,8 +120,9 @@ def check_program(snapshot: Workspace, file_diagnostics: list[Diagnostic], robot
     The app keeps the whole path for the preview and the run, so it always plans in two passes, which
     also refuses a path too long for memory; fused planning gives the same samples.
     """
-    return check_workspace(snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"),
-                           robot=robot)
+    return check_workspace(
+        snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"), robot=robot
+    )
 
 
 class LatestOnly(Generic[Output]):
@@ -112,9 +133,15 @@ class LatestOnly(Generic[Output]):
     When ``small`` says the job is cheap it runs on the UI thread at once.
     """
 
-    def __init__(self, app: App, name: str, prepare: Callable[[], Callable[[], Output]],
-                 deliver: Callable[[Output], None], failed: Callable[[str], None],
-                 small: Callable[[], bool] = lambda: False) -> None:
+    def __init__(
+        self,
+        app: App,
+        name: str,
+        prepare: Callable[[], Callable[[], Output]],
+        deliver: Callable[[Output], None],
+        failed: Callable[[str], None],
+        small: Callable[[], bool] = lambda: False,
+    ) -> None:
         self._app = app
         self._name = name
         self._prepare = prepare
@@ -151,8 +178,13 @@ class LatestOnly(Generic[Output]):
             # Quicker than a thread's round trip: the result makes it into the frame that shows the edit.
             self._finish(*self._outcome(work))
             return
-        self._app.run_worker(lambda: self._app.call_from_thread(self._finish, *self._outcome(work)),
-                             name=self._name, group=self._name, thread=True, exit_on_error=False)
+        self._app.run_worker(
+            lambda: self._app.call_from_thread(self._finish, *self._outcome(work)),
+            name=self._name,
+            group=self._name,
+            thread=True,
+            exit_on_error=False,
+        )
 
     @staticmethod
     def _outcome(work: Callable[[], Output]) -> tuple[Output | None, str | None]:

@@ -63,8 +63,9 @@ def describe_points(points: Mapping[str, TaughtPoint], robot: RobotModel, elbow:
 def limit_problem(joints: np.ndarray, robot: RobotModel) -> str | None:
     for index, (value, (low, high)) in enumerate(zip(joints, robot.limits, strict=True)):
         if not low <= value <= high:
-            return (f"J{index + 1} ({JOINT_NAMES[index]}) at {value:.1f}° is beyond its limits "
-                    f"{low:+.0f}° … {high:+.0f}°")
+            return (
+                f"J{index + 1} ({JOINT_NAMES[index]}) at {value:.1f}° is beyond its limits {low:+.0f}° … {high:+.0f}°"
+            )
     return None
 
 
@@ -78,8 +79,13 @@ def first_free_name(points: Mapping[str, TaughtPoint]) -> str:
 def lines_using(program: str, name: str, first_line: int) -> list[int]:
     """File lines where the program names point ``name`` (comments do not count)."""
     lines = program.splitlines()
-    return sorted({first_line + line0 for line0, start, end, kind in tokenize_for_highlight(program)
-                   if kind == "point" and lines[line0][start:end] == name})
+    return sorted(
+        {
+            first_line + line0
+            for line0, start, end, kind in tokenize_for_highlight(program)
+            if kind == "point" and lines[line0][start:end] == name
+        }
+    )
 
 
 def parse_numbers(values: list[str], labels: tuple[str, ...]) -> tuple[float, ...] | str:
@@ -102,28 +108,72 @@ class PointsPane(Pane):
     PANE_KEY = "f2"
     COMPONENT_CLASSES = {"points--ok", "points--bad", "points--derived", "points--marked", "points--joint"}
     BINDINGS = [
-        *(Binding(str(index + 1), f"choose_joint({index})", f"Choose joint {index + 1} ({name})", show=False,
-                  id=f"points.joint{index + 1}") for index, name in enumerate(JOINT_NAMES)),
-        Binding("minus", "jog(-1)", "Jog −", key_display="-", id="points.jog_down",
-                tooltip="turn the chosen joint down by the step"),
-        Binding("plus,equals_sign", "jog(1)", "Jog +", key_display="+", id="points.jog_up",
-                tooltip="turn the chosen joint up by the step"),
-        Binding("left_square_bracket", "step_size(-1)", "Smaller step", key_display="[", show=False,
-                id="points.step_down"),
-        Binding("right_square_bracket", "step_size(1)", "Larger step", key_display="]", show=False,
-                id="points.step_up"),
+        *(
+            Binding(
+                str(index + 1),
+                f"choose_joint({index})",
+                f"Choose joint {index + 1} ({name})",
+                show=False,
+                id=f"points.joint{index + 1}",
+            )
+            for index, name in enumerate(JOINT_NAMES)
+        ),
+        Binding(
+            "minus",
+            "jog(-1)",
+            "Jog −",
+            key_display="-",
+            id="points.jog_down",
+            tooltip="turn the chosen joint down by the step",
+        ),
+        Binding(
+            "plus,equals_sign",
+            "jog(1)",
+            "Jog +",
+            key_display="+",
+            id="points.jog_up",
+            tooltip="turn the chosen joint up by the step",
+        ),
+        Binding(
+            "left_square_bracket", "step_size(-1)", "Smaller step", key_display="[", show=False, id="points.step_down"
+        ),
+        Binding(
+            "right_square_bracket", "step_size(1)", "Larger step", key_display="]", show=False, id="points.step_up"
+        ),
         Binding("r", "record", "Record", id="points.record", tooltip="record the posture as a new point P<n>"),
         Binding("g", "go_to", "Go to xyz", id="points.go_to", tooltip="move the arm to a Cartesian pose (IK)"),
         Binding("h", "home", "Home", show=False, id="points.home", tooltip="move the arm to HOME"),
-        Binding("space", "mark", "Mark", show=False, id="points.mark",
-                tooltip="mark or unmark the point, to send several to Control points"),
-        Binding("c", "send", "To control pts", id="points.send",
-                tooltip="append the marked points (or the highlighted one) to the Control Points list"),
+        Binding(
+            "space",
+            "mark",
+            "Mark",
+            show=False,
+            id="points.mark",
+            tooltip="mark or unmark the point, to send several to Control points",
+        ),
+        Binding(
+            "c",
+            "send",
+            "To control pts",
+            id="points.send",
+            tooltip="append the marked points (or the highlighted one) to the Control Points list",
+        ),
         Binding("e", "edit", "Edit", id="points.edit", tooltip="edit the highlighted point's values"),
-        Binding("n", "rename", "Rename", id="points.rename",
-                tooltip="rename the point everywhere: the program, the control points"),
-        Binding("delete,d", "delete", "Delete", key_display="del", id="points.delete",
-                tooltip="delete the highlighted point (asks first when it is in use)"),
+        Binding(
+            "n",
+            "rename",
+            "Rename",
+            id="points.rename",
+            tooltip="rename the point everywhere: the program, the control points",
+        ),
+        Binding(
+            "delete,d",
+            "delete",
+            "Delete",
+            key_display="del",
+            id="points.delete",
+            tooltip="delete the highlighted point (asks first when it is in use)",
+        ),
     ]
 
     def __init__(self, **kwargs) -> None:
@@ -202,8 +252,11 @@ class PointsPane(Pane):
         derived = self.component_style("points--derived")
         name_style = self.component_style("points--marked") if info.point.name in self.marked else ""
         cartesian = info.point.joints is None
-        joints = [_number(value, derived if cartesian else "") for value in info.joints] if info.joints is not None \
+        joints = (
+            [_number(value, derived if cartesian else "") for value in info.joints]
+            if info.joints is not None
             else [Text("—", justify="right", style=derived)] * 5
+        )
         pose = [_number(value, derived if not cartesian else "") for value in info.pose]
         status = Text("✓" if info.ok else "✗", style=self.component_style("points--ok" if info.ok else "points--bad"))
         marker = "•" if info.point.name in self.marked else " "
@@ -252,8 +305,9 @@ class PointsPane(Pane):
         target = joints[self.joint] + direction * self.step
         limit = high if direction > 0 else low
         if joints[self.joint] == limit:
-            self.notify(f"J{self.joint + 1} ({JOINT_NAMES[self.joint]}) is at its limit {limit:+.0f}°",
-                        severity="warning")
+            self.notify(
+                f"J{self.joint + 1} ({JOINT_NAMES[self.joint]}) is at its limit {limit:+.0f}°", severity="warning"
+            )
             return
         joints[self.joint] = min(max(target, low), high)
         self.post_message(ArmMoved(joints))
@@ -277,8 +331,11 @@ class PointsPane(Pane):
             return None
 
         fields = [Field(label, _fixed(value, 2)) for label, value in zip(POSE_FIELDS, pose, strict=True)]
-        self.app.push_screen(FormScreen("Go to a Cartesian pose", fields, solve,
-                                        note=f"Solved by inverse kinematics with elbow {elbow}."))
+        self.app.push_screen(
+            FormScreen(
+                "Go to a Cartesian pose", fields, solve, note=f"Solved by inverse kinematics with elbow {elbow}."
+            )
+        )
 
     # -- points ----------------------------------------------------------------------------------------------
 
@@ -304,8 +361,9 @@ class PointsPane(Pane):
         if not names:
             self.notify("there are no points to send: record one with r", severity="warning")
             return
-        if self.edit_or_notify(lambda workspace: workspace.set_control_points([*workspace.control_points, *names]),
-                               "control_points"):
+        if self.edit_or_notify(
+            lambda workspace: workspace.set_control_points([*workspace.control_points, *names]), "control_points"
+        ):
             self.marked.clear()
             self.refresh_points()
             self.notify(f"added {' '.join(names)} to the control points")
@@ -345,14 +403,16 @@ class PointsPane(Pane):
 
         def rename(new: str) -> str | None:
             new = new.strip()
-            problem = self.edit_workspace(lambda workspace: workspace.rename_point(old, new),
-                                          "points", "control_points", "program")
+            problem = self.edit_workspace(
+                lambda workspace: workspace.rename_point(old, new), "points", "control_points", "program"
+            )
             if problem is None:
                 self.marked = {new if name == old else name for name in self.marked}
             return problem
 
-        self.app.push_screen(prompt(f"Rename {old}", "new name", old, rename,
-                                    note="The program and the control points are renamed too."))
+        self.app.push_screen(
+            prompt(f"Rename {old}", "new name", old, rename, note="The program and the control points are renamed too.")
+        )
 
     def action_delete(self) -> None:
         info = self.highlighted
@@ -369,11 +429,15 @@ class PointsPane(Pane):
         if not uses:
             self._delete(name)
             return
-        message = (f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? It leaves the Control Points "
-                   "list; the program keeps its name and shows where it is missing.")
+        message = (
+            f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? It leaves the Control Points "
+            "list; the program keeps its name and shows where it is missing."
+        )
         choices = [Choice("Delete", True, "error"), Choice("Cancel", False)]
-        self.app.push_screen(ConfirmScreen(f"Delete {name}?", message, choices, False),
-                             lambda confirmed: self._delete(name) if confirmed else None)
+        self.app.push_screen(
+            ConfirmScreen(f"Delete {name}?", message, choices, False),
+            lambda confirmed: self._delete(name) if confirmed else None,
+        )
 
     def _delete(self, name: str) -> None:
         if self.edit_or_notify(lambda workspace: workspace.delete_point(name), "points", "control_points"):

@@ -67,8 +67,13 @@ class PreviewPane(Pane):
     PANE_KEY = "f5"
     can_focus = True
     BINDINGS = [
-        Binding("v", "cycle_views", "Views", id="preview.views",
-                tooltip="show top+side, top+front, front+side or all three views"),
+        Binding(
+            "v",
+            "cycle_views",
+            "Views",
+            id="preview.views",
+            tooltip="show top+side, top+front, front+side or all three views",
+        ),
     ]
 
     def __init__(self, **kwargs) -> None:
@@ -143,10 +148,10 @@ class PreviewPane(Pane):
         size = len(program) + 1 + len(draft)
         if self._joined is None or len(self._joined) != size or self._joined_program is not program:
             self._joined = np.empty((size, 3))
-            self._joined[:len(program)] = program
+            self._joined[: len(program)] = program
             self._joined[len(program)] = _BREAK
             self._joined_program = program
-        self._joined[len(program) + 1:] = draft
+        self._joined[len(program) + 1 :] = draft
         return self._joined
 
     def redraw(self) -> None:

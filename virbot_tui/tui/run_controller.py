@@ -26,8 +26,14 @@ TCP_SPEED_MM_S = 250.0
 RUN_SECONDS = (2.0, 10.0)
 _STATUS_OK = STATUS_NAMES.index("ok")
 # The diagnostic code that explains a sample's IK status.
-_STATUS_CODES = {STATUS_NAMES.index(status): code for status, code in
-                 (("out_of_reach", "unreachable-point"), ("joint_limit", "joint-limit"), ("singular", "singular"))}
+_STATUS_CODES = {
+    STATUS_NAMES.index(status): code
+    for status, code in (
+        ("out_of_reach", "unreachable-point"),
+        ("joint_limit", "joint-limit"),
+        ("singular", "singular"),
+    )
+}
 
 
 @dataclass(frozen=True)
@@ -81,8 +87,13 @@ def failure_reason(samples: Samples, index: int, diagnostics: list[Diagnostic]) 
 class RunController:
     """Where a run is along the samples. ``advance`` is called once a frame."""
 
-    def __init__(self, result: CheckResult, max_joint_step: float,
-                 frames_per_second: float = FRAMES_PER_SECOND, seconds: tuple[float, float] = RUN_SECONDS) -> None:
+    def __init__(
+        self,
+        result: CheckResult,
+        max_joint_step: float,
+        frames_per_second: float = FRAMES_PER_SECOND,
+        seconds: tuple[float, float] = RUN_SECONDS,
+    ) -> None:
         assert result.plan is not None
         self.result = result
         self.samples = result.plan.samples
@@ -124,5 +135,6 @@ class RunController:
         return self.state
 
     def _state_at(self, index: int, phase: Phase, message: str = "") -> RunState:
-        return RunState(phase, index, len(self.samples), int(self.samples.line[index]),
-                        self.samples.joints[index].copy(), message)
+        return RunState(
+            phase, index, len(self.samples), int(self.samples.line[index]), self.samples.joints[index].copy(), message
+        )

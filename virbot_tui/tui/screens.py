@@ -91,8 +91,14 @@ class FormScreen(ModalScreen[list[str] | None]):
             for index, field in enumerate(self.fields):
                 with Horizontal(classes="form-row"):
                     yield Label(field.label, classes="form-label")
-                    yield Input(field.value, placeholder=field.placeholder, suggester=field.suggester,
-                                select_on_focus=field.select_on_focus, compact=True, id=f"field-{index}")
+                    yield Input(
+                        field.value,
+                        placeholder=field.placeholder,
+                        suggester=field.suggester,
+                        select_on_focus=field.select_on_focus,
+                        compact=True,
+                        id=f"field-{index}",
+                    )
             yield Static("", id="form-error", classes="dialog-error")
             with Horizontal(classes="dialog-buttons"):
                 yield Button("OK", variant="primary", id="ok")
@@ -130,16 +136,24 @@ class PathSuggester(Suggester):
             if entry.name.startswith(start) and not entry.name.startswith(".") and entry.name != start:
                 try:
                     if entry.is_dir():
-                        return f"{value}{entry.name[len(start):]}/"
+                        return f"{value}{entry.name[len(start) :]}/"
                 except OSError:
                     continue
                 if entry.suffix == ".toml":
-                    return f"{value}{entry.name[len(start):]}"
+                    return f"{value}{entry.name[len(start) :]}"
         return None
 
 
-def prompt(title: str, label: str, value: str, submit: Callable[[str], str | None], *,
-           suggester: Suggester | None = None, note: str = "", select_on_focus: bool = True) -> FormScreen:
+def prompt(
+    title: str,
+    label: str,
+    value: str,
+    submit: Callable[[str], str | None],
+    *,
+    suggester: Suggester | None = None,
+    note: str = "",
+    select_on_focus: bool = True,
+) -> FormScreen:
     """A one-field form."""
     field = Field(label, value, suggester, select_on_focus=select_on_focus)
     return FormScreen(title, [field], lambda values: submit(values[0]), note)
@@ -147,8 +161,15 @@ def prompt(title: str, label: str, value: str, submit: Callable[[str], str | Non
 
 def path_prompt(title: str, value: str, submit: Callable[[str], str | None], note: str = "") -> FormScreen:
     """A file name, completed from its folder, with the cursor at its end."""
-    return prompt(title, "file", value, submit, suggester=PathSuggester(), select_on_focus=False,
-                  note=f"{note}\n→ completes a folder or file name.".lstrip())
+    return prompt(
+        title,
+        "file",
+        value,
+        submit,
+        suggester=PathSuggester(),
+        select_on_focus=False,
+        note=f"{note}\n→ completes a folder or file name.".lstrip(),
+    )
 
 
 @dataclass(frozen=True)
@@ -172,8 +193,15 @@ class HelpScreen(ModalScreen[None]):
             box.border_title = "Help — escape closes"
             yield Static(self.introduction, classes="help-introduction")
             for group in self.groups:
-                table = Table(title=group.title, title_justify="left", title_style="bold", show_header=False,
-                              box=None, expand=True, padding=(0, 1))
+                table = Table(
+                    title=group.title,
+                    title_justify="left",
+                    title_style="bold",
+                    show_header=False,
+                    box=None,
+                    expand=True,
+                    padding=(0, 1),
+                )
                 table.add_column("keys", style="bold", no_wrap=True, min_width=12)
                 table.add_column("what", ratio=1)
                 for keys, what, more in group.rows:

@@ -22,7 +22,8 @@ class StatusBar(Horizontal):
 
     def say(self, message: str, style: str = "") -> None:
         self.query_one("#status-text", Static).update(
-            Text(message, style=self.get_component_rich_style(style, partial=True) if style else ""), layout=False)
+            Text(message, style=self.get_component_rich_style(style, partial=True) if style else ""), layout=False
+        )
 
     def show_planning(self) -> None:
         self.say("planning…")

@@ -249,6 +249,9 @@ def test_bad_options_are_usage_errors(files: Path) -> None:
     for arguments, complaint in (
         (["run", "clean.toml", "--granularity", "0"], "granularity must be an integer from 1 to 100000"),
         (["run", "clean.toml", "--tension", "nan"], "tension must be a finite number, got nan"),
+        # the NaN samples of 1e308 (issue 10): bounded where the arithmetic stays exact
+        (["run", "clean.toml", "--tension=1e308"], "tension must be a number from -10 to 10, got 1e+308"),
+        (["run", "clean.toml", "--tension=-1e308"], "got -1e+308"),
         (["run", "clean.toml", "--out", "no/such/folder/x.csv"], "cannot write no/such/folder/x.csv"),
         (["run", "clean.toml", "--out", "clean.toml"], "refusing to write samples over the workspace"),
         (

@@ -69,7 +69,7 @@ async def test_not_a_number_is_refused(workspace_file, settle):
         await type_into(pilot, app.query_one("#parameter-max_joint_step", Input), "lots")
         await settle(pilot)
         assert app.query_one("#parameter-max_joint_step", Input).value == "10.0"
-        assert 'max_joint_step must be a number greater than 0, got "lots"; kept 10.0' in message(app)
+        assert 'max_joint_step must be a number greater than 0 and at most 360, got "lots"; kept 10.0' in message(app)
 
 
 async def test_choices_and_switches_apply_at_once(workspace_file, settle):

@@ -200,11 +200,11 @@ def test_a_quoted_parameter_is_told_to_lose_its_quotes() -> None:
     )
     assert [(d.line, d.message, d.hint) for d in diagnostics] == [
         (4, 'granularity must be an integer from 1 to 100000, got "50"', "write it without quotes: granularity = 50"),
-        (5, 'tension must be a number, got "0.5"', "write it without quotes: tension = 0.5"),
+        (5, 'tension must be a number from -10 to 10, got "0.5"', "write it without quotes: tension = 0.5"),
         (6, 'show_tcp must be true or false, got "yes"', "write it without quotes: show_tcp = true"),
         (
             7,
-            'max_joint_step must be a number greater than 0, got "lots"',
+            'max_joint_step must be a number greater than 0 and at most 360, got "lots"',
             "max_joint_step: degrees a joint may turn between two samples before a jump is reported",
         ),
     ]

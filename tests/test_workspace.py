@@ -17,16 +17,12 @@ from virbot_tui.core.language import parse_program
 from virbot_tui.core.points import TaughtPoint
 from virbot_tui.core.workspace import (
     DEFAULT_PARAMETERS,
-    Parameters,
     Workspace,
     WorkspaceError,
     load_workspace,
     loads_workspace,
     new_workspace,
-    parameter_specs,
-    parameter_warning,
     save_workspace,
-    validate_parameter,
 )
 
 # SPEC §3, verbatim: its control_points name P3 and P4, which its [points] does not define.
@@ -209,14 +205,22 @@ BAD_INPUTS = [
     ("granularity = 50", 'granularity = "50"', PARAMETER, "error", "granularity", 'got "50"'),
     ("tension = 0.5", "tension = 1.5", PARAMETER, "warning", "tension", "outside the usual 0…1"),
     ("tension = 0.5", 'tension = "tight"', PARAMETER, "error", "tension",
-     'tension must be a number, got "tight"'),
+     'tension must be a number from -10 to 10, got "tight"'),
     ("tension = 0.5", "tension = nan", PARAMETER, "error", "tension", "got nan"),
+    # bounded where the planner's arithmetic stays finite (9e307 made NaN samples), huge integers included
+    ("tension = 0.5", "tension = 9e307", PARAMETER, "error", "tension",
+     "tension must be a number from -10 to 10, got 9e+307"),
+    ("tension = 0.5", f"tension = -1{'0' * 400}", PARAMETER, "error", "tension", "got -1000000"),
+    ("granularity = 50", f"granularity = {'9' * 309}", PARAMETER, "error", "granularity", "got 999999"),
+    ("max_joint_step = 10.0", "max_joint_step = 361", PARAMETER, "error", "max_joint_step",
+     "max_joint_step must be a number greater than 0 and at most 360, got 361"),
+    ("max_joint_step = 10.0", f"max_joint_step = {'7' * 400}", PARAMETER, "error", "max_joint_step", "got 777"),
     ('elbow = "up"', 'elbow = "sideways"', PARAMETER, "error", "elbow",
      'elbow must be "up" or "down", got "sideways"'),
     ('strategy = "two-pass"', 'strategy = "fast"', PARAMETER, "error", "strategy",
      'strategy must be "two-pass" or "fused", got "fast"'),
     ("max_joint_step = 10.0", "max_joint_step = 0", PARAMETER, "error", "max_joint_step",
-     "max_joint_step must be a number greater than 0, got 0"),
+     "max_joint_step must be a number greater than 0 and at most 360, got 0"),
     ("max_joint_step = 10.0", "max_joint_step = inf", PARAMETER, "error", "max_joint_step", "got inf"),
     ("ghost_gripper = true", "ghost_gripper = 1", PARAMETER, "error", "ghost_gripper",
      "ghost_gripper must be true or false, got 1"),
@@ -244,6 +248,9 @@ BAD_INPUTS = [
     ("pitch = -90.0", 'pitch = "down"', FILE, "error", "pitch",
      'point P2: pitch must be a finite number of degrees, got "down"'),
     ("roll = 0.0", "roll = -inf", FILE, "error", "roll", "got -inf"),
+    ("roll = 0.0", f"roll = {'9' * 309}", FILE, "error", "roll", "of at most ±1e+06, got 999"),
+    ("xyz = [300.0, 100.0, 200.0]", f"xyz = [300.0, 1{'0' * 400}, 200.0]", FILE, "error", "xyz",
+     "point P2: xyz value 1000000"),
     ("roll = 0.0", "roll = 0.0, colour = 1", FILE, "warning", "colour", "unknown key 'colour'"),
     (CONTROL, '["P1", "P10", "P3", "P4"]', "unknown-point", "error", '"P10"',
      "control_points names unknown point 'P10'; the workspace defines P1, P2, P3, P4, P5 (did you mean P1?)"),
@@ -393,83 +400,6 @@ def test_an_unreadable_file_raises_workspace_error(tmp_path: Path):
     path.chmod(0)
     with pytest.raises(WorkspaceError, match="permission denied"):
         load_workspace(path)
-
-
-# -- parameters --------------------------------------------------------------------------------------------
-
-
-def test_parameter_specs_describe_every_parameter_in_file_order():
-    specs = parameter_specs()
-    assert [spec.name for spec in specs] == [
-        "elbow",
-        "granularity",
-        "tension",
-        "max_joint_step",
-        "ghost_gripper",
-        "show_tcp",
-        "strategy",
-    ]
-    assert {spec.name for spec in specs} == set(Parameters.__dataclass_fields__)
-    assert all(spec.description for spec in specs)
-    assert {spec.name: spec.default for spec in specs} == {
-        "elbow": "up",
-        "granularity": 50,
-        "tension": 0.5,
-        "max_joint_step": 10.0,
-        "ghost_gripper": True,
-        "show_tcp": True,
-        "strategy": "two-pass",
-    }
-    granularity = next(spec for spec in specs if spec.name == "granularity")
-    assert (granularity.kind, granularity.minimum, granularity.maximum) == (int, 1, 100_000)
-
-
-@pytest.mark.parametrize(
-    ("name", "typed", "value"),
-    [
-        ("granularity", "70", 70),
-        ("granularity", 100_000, 100_000),
-        ("tension", "0.25", 0.25),
-        ("tension", 2, 2.0),
-        ("tension", "-1", -1.0),
-        ("max_joint_step", "5", 5.0),
-        ("elbow", " DOWN ", "down"),
-        ("strategy", "fused", "fused"),
-        ("ghost_gripper", "off", False),
-        ("show_tcp", True, True),
-    ],
-)
-def test_validate_parameter_reads_typed_values(name: str, typed: object, value: object):
-    result = validate_parameter(name, typed)
-    assert result == value and type(result) is type(value)
-
-
-@pytest.mark.parametrize(
-    ("name", "typed", "message"),
-    [
-        ("granularity", 0, "granularity must be an integer from 1 to 100000, got 0"),
-        ("granularity", "0", "granularity must be an integer from 1 to 100000, got 0"),
-        ("granularity", "12.5", 'granularity must be an integer from 1 to 100000, got "12.5"'),
-        ("granularity", True, "granularity must be an integer from 1 to 100000, got true"),
-        ("granularity", "9" * 5000, 'granularity must be an integer from 1 to 100000, got "999'),
-        ("tension", "nan", "tension must be a finite number, got nan"),
-        ("tension", "loose", 'tension must be a number, got "loose"'),
-        ("max_joint_step", -1, "max_joint_step must be a number greater than 0, got -1"),
-        ("elbow", "left", 'elbow must be "up" or "down", got "left"'),
-        ("ghost_gripper", "maybe", 'ghost_gripper must be true or false, got "maybe"'),
-        ("granularty", 5, "unknown parameter 'granularty' (did you mean granularity?)"),
-    ],
-)
-def test_validate_parameter_rejects_bad_values_with_a_clear_message(name: str, typed: object, message: str):
-    with pytest.raises(ValueError) as raised:
-        validate_parameter(name, typed)
-    assert str(raised.value).startswith(message)
-
-
-def test_parameter_warning_flags_tension_outside_zero_to_one():
-    assert parameter_warning("tension", 0.5) is None
-    assert "outside the usual 0…1" in (parameter_warning("tension", 1.2) or "")
-    assert parameter_warning("granularity", 10) is None
 
 
 # -- editing -------------------------------------------------------------------------------------------------

@@ -96,6 +96,8 @@ def _dispatch_to_parser(args: list[str]) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .core.parameters import PARAMETERS
+
     parser = argparse.ArgumentParser(
         prog="virbot",
         usage="virbot [FILE]\n       virbot COMMAND [options]",
@@ -141,24 +143,17 @@ def _parser() -> argparse.ArgumentParser:
         "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
         "status); default: from the --out suffix, else csv",
     )
-    run.add_argument(
-        "--strategy",
-        choices=("two-pass", "fused"),
-        help="two-pass: validate the whole path first; fused: stream it in chunks",
-    )
-    run.add_argument(
-        "--granularity",
-        type=_parameter("granularity"),
-        metavar="N",
-        help="samples per segment, 1 … 100000 (overrides the file's)",
-    )
-    run.add_argument(
-        "--tension",
-        type=_parameter("tension"),
-        metavar="T",
-        help="Catmull-Rom tension, 0.5 the standard curve (overrides the file's)",
-    )
-    run.add_argument("--elbow", choices=("up", "down"), help="elbow for Cartesian poses (overrides the file's)")
+    for name, metavar in (("strategy", None), ("granularity", "N"), ("tension", "T"), ("elbow", None)):
+        spec = PARAMETERS[name]
+        if spec.choices:
+            run.add_argument(f"--{name}", choices=spec.choices, help=f"{spec.description} (overrides the file's)")
+        else:
+            run.add_argument(
+                f"--{name}",
+                type=_parameter(name),
+                metavar=metavar,
+                help=f"{spec.description}: {spec.expectation} (overrides the file's)",
+            )
     run.set_defaults(handler=_run)
 
     plot = commands.add_parser(
@@ -193,7 +188,7 @@ def _parameter(name: str) -> Callable[[str], object]:
     """An argparse type reading a workspace parameter as the app does, with the core's message if invalid."""
 
     def read(text: str) -> object:
-        from .core.workspace import validate_parameter
+        from .core.parameters import validate_parameter
 
         try:
             return validate_parameter(name, text)
@@ -300,7 +295,8 @@ def _print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None
 def _run(options: argparse.Namespace) -> int:
     from .core.check import plan_parameters
     from .core.diagnostics import sort_key
-    from .core.workspace import WorkspaceError, load_workspace, parameter_warning
+    from .core.parameters import parameter_warning
+    from .core.workspace import WorkspaceError, load_workspace
 
     started = time.perf_counter()
     output_format = options.format or _format_for(options.out)

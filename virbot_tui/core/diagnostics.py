@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from typing import Literal
@@ -71,6 +72,30 @@ def did_you_mean(word: str, candidates: Iterable[str], *, case_sensitive: bool =
     folded = {c.upper(): c for c in pool}
     match = difflib.get_close_matches(word.upper(), list(folded), n=1, cutoff=0.6)
     return folded[match[0]] if match else None
+
+
+def show_value(value: object) -> str:
+    """A value as TOML would write it, kept short, for messages."""
+    if isinstance(value, bool):
+        text = "true" if value else "false"
+    elif isinstance(value, float):
+        text = "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf") if math.isinf(value) else repr(value)
+    elif isinstance(value, int) and value.bit_length() > _LONGEST_INTEGER_BITS:
+        text = f"{'a negative' if value < 0 else 'an'} integer of over {_LONGEST_INTEGER_DIGITS} digits"
+    elif isinstance(value, str):
+        text = f'"{value}"'
+    elif isinstance(value, list):
+        text = f"[{', '.join(show_value(item) for item in value)}]"
+    elif isinstance(value, dict):
+        text = "{ " + ", ".join(f"{key} = {show_value(item)}" for key, item in value.items()) + " }"
+    else:
+        text = str(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+# Python refuses str() of integers above 4300 digits; such a value is shown by its size.
+_LONGEST_INTEGER_DIGITS = 4000
+_LONGEST_INTEGER_BITS = int(_LONGEST_INTEGER_DIGITS / math.log10(2))
 
 
 def sort_key(diagnostic: Diagnostic) -> tuple[int, int, int]:

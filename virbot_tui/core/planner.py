@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from .curves import MAX_GRANULARITY, catmull_rom_coefficients, powers, unwrap_degrees
+from .curves import catmull_rom_coefficients, powers, unwrap_degrees
 from .diagnostics import Diagnostic, Span, sort_key
 from .parallel import for_row_ranges
+from .parameters import PARAMETERS, check_parameter
 from .points import TaughtPoint
 from .robot import (
     ER4PC,
@@ -32,7 +33,6 @@ from .robot import (
 )
 from .statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
 
-STRATEGIES = ("two-pass", "fused")
 CSV_COLUMNS = (
     "sample",
     "line",
@@ -68,36 +68,17 @@ class PathTooLong(ValueError):
 
 @dataclass(frozen=True, slots=True)
 class PlanParameters:
-    elbow: str = "up"
-    granularity: int = 50
-    tension: float = 0.5
-    max_joint_step: float = 10.0
-    strategy: str = "two-pass"
+    """How a program is planned: the planner's own parameters of the one table, checked as it checks them."""
+
+    elbow: str = PARAMETERS["elbow"].default
+    granularity: int = PARAMETERS["granularity"].default
+    tension: float = PARAMETERS["tension"].default
+    max_joint_step: float = PARAMETERS["max_joint_step"].default
+    strategy: str = PARAMETERS["strategy"].default
 
     def __post_init__(self) -> None:
-        if self.elbow not in ("up", "down"):
-            raise ValueError(f"elbow must be 'up' or 'down', got {self.elbow!r}")
-        if (
-            isinstance(self.granularity, bool)
-            or not isinstance(self.granularity, (int, np.integer))
-            or not (1 <= self.granularity <= MAX_GRANULARITY)
-        ):
-            raise ValueError(f"granularity must be an integer from 1 to {MAX_GRANULARITY}, got {self.granularity!r}")
-        if (
-            not isinstance(self.tension, (int, float))
-            or isinstance(self.tension, bool)
-            or not np.isfinite(self.tension)
-        ):
-            raise ValueError(f"tension must be a finite number, got {self.tension!r}")
-        if (
-            not isinstance(self.max_joint_step, (int, float))
-            or isinstance(self.max_joint_step, bool)
-            or not np.isfinite(self.max_joint_step)
-            or self.max_joint_step <= 0
-        ):
-            raise ValueError(f"max_joint_step must be a positive number of degrees, got {self.max_joint_step!r}")
-        if self.strategy not in STRATEGIES:
-            raise ValueError(f"strategy must be 'two-pass' or 'fused', got {self.strategy!r}")
+        for name in (f.name for f in fields(self)):
+            object.__setattr__(self, name, check_parameter(name, getattr(self, name)))
 
 
 @dataclass(slots=True)
@@ -1041,7 +1022,6 @@ def _available_memory() -> int:
 
 __all__ = [
     "CSV_COLUMNS",
-    "STRATEGIES",
     "ControlPointCheck",
     "PathTooLong",
     "Plan",

@@ -32,8 +32,16 @@ from pathlib import Path
 import tomlkit
 import tomlkit.items
 
-from .diagnostics import Diagnostic, Severity, Span, did_you_mean
+from .diagnostics import Diagnostic, Severity, Span, did_you_mean, show_value
 from .language import KEYWORDS, rename_point_in_program
+from .parameters import (
+    PARAMETERS,
+    ParameterSpec,
+    ParameterValue,
+    parameter_specs,
+    parameter_warning,
+    validate_parameter,
+)
 from .planner import PlanParameters
 from .points import POINT_NAME, TaughtPoint
 
@@ -63,153 +71,7 @@ class Parameters(PlanParameters):
 
 
 DEFAULT_PARAMETERS = Parameters()
-
-ParameterValue = str | int | float | bool
-
-
-@dataclass(frozen=True, slots=True)
-class ParameterSpec:
-    """One parameter: its type, allowed values and meaning, for validation and the Parameters pane."""
-
-    name: str
-    kind: type
-    description: str
-    choices: tuple[str, ...] = ()
-    minimum: float | None = None
-    maximum: float | None = None
-    minimum_exclusive: bool = False
-    usual_range: tuple[float, float] | None = None  # outside it a value is allowed but warned about
-
-    @property
-    def default(self) -> ParameterValue:
-        return getattr(DEFAULT_PARAMETERS, self.name)
-
-    @property
-    def expectation(self) -> str:
-        """What a valid value looks like, as in "granularity must be <expectation>"."""
-        if self.choices:
-            quoted = [f'"{choice}"' for choice in self.choices]
-            return " or ".join([", ".join(quoted[:-1]), quoted[-1]] if len(quoted) > 1 else quoted)
-        if self.kind is bool:
-            return "true or false"
-        noun = "an integer" if self.kind is int else "a number"
-        if self.minimum is not None and self.maximum is not None:
-            return f"{noun} from {_number_text(self.minimum)} to {_number_text(self.maximum)}"
-        if self.minimum is not None:
-            relation = "greater than" if self.minimum_exclusive else "at least"
-            return f"{noun} {relation} {_number_text(self.minimum)}"
-        return noun
-
-
-_PARAMETER_SPECS: dict[str, ParameterSpec] = {
-    spec.name: spec
-    for spec in (
-        ParameterSpec("elbow", str, "elbow up or down when solving Cartesian poses", choices=("up", "down")),
-        ParameterSpec("granularity", int, "samples per curve segment", minimum=1, maximum=100_000),
-        ParameterSpec("tension", float, "Catmull-Rom tension T (0.5 is the standard curve)", usual_range=(0, 1)),
-        ParameterSpec(
-            "max_joint_step",
-            float,
-            "degrees a joint may turn between two samples before a jump is reported",
-            minimum=0,
-            minimum_exclusive=True,
-        ),
-        ParameterSpec("ghost_gripper", bool, "draw the gripper's target pose as a ghost"),
-        ParameterSpec("show_tcp", bool, "mark the tool centre point in the views"),
-        ParameterSpec(
-            "strategy",
-            str,
-            "two-pass: validate the whole path first; fused: stream it in chunks",
-            choices=("two-pass", "fused"),
-        ),
-    )
-}
-assert set(_PARAMETER_SPECS) == {field.name for field in fields(Parameters)}
-
-
-def parameter_specs() -> tuple[ParameterSpec, ...]:
-    """Every parameter, in file order."""
-    return tuple(_PARAMETER_SPECS.values())
-
-
-def _number_text(value: float) -> str:
-    return str(int(value)) if float(value).is_integer() else repr(float(value))
-
-
-def _spec(name: str) -> ParameterSpec:
-    spec = _PARAMETER_SPECS.get(name)
-    if spec is None:
-        suggestion = did_you_mean(name, _PARAMETER_SPECS)
-        also = f" (did you mean {suggestion}?)" if suggestion else ""
-        raise ValueError(f"unknown parameter '{name}'{also}; known: {', '.join(_PARAMETER_SPECS)}")
-    return spec
-
-
-_TRUE_WORDS = frozenset({"true", "yes", "on", "1"})
-_FALSE_WORDS = frozenset({"false", "no", "off", "0"})
-_INTEGER_TEXT = re.compile(r"[+\-]?[0-9]{1,18}\Z")  # longer is out of range anyway
-
-
-def validate_parameter(name: str, raw_value: object) -> ParameterValue:
-    """The value of parameter ``name`` from a typed-in string or a TOML value, or ValueError saying why not.
-
-    Strings are read as a user types them ("50", "0.5", "true", "UP"); other values must already have
-    the right type (integers are accepted for numbers).
-    """
-    spec = _spec(name)
-    value = _from_text(spec, raw_value) if isinstance(raw_value, str) and spec.kind is not str else raw_value
-    return _checked(spec, value)
-
-
-def _from_text(spec: ParameterSpec, text: str) -> object:
-    """Read a typed-in string; a string that does not read is returned as is, for _checked to reject."""
-    word = text.strip().lower()
-    if spec.kind is bool:
-        return True if word in _TRUE_WORDS else False if word in _FALSE_WORDS else text
-    if spec.kind is int:
-        return int(word) if _INTEGER_TEXT.match(word) else text
-    try:
-        return float(word)
-    except ValueError:
-        return text
-
-
-def _checked(spec: ParameterSpec, value: object) -> ParameterValue:
-    problem = ValueError(f"{spec.name} must be {spec.expectation}, got {_show(value)}")
-    if spec.kind is str:
-        if not isinstance(value, str) or value.strip().lower() not in spec.choices:
-            raise problem
-        return value.strip().lower()
-    if spec.kind is bool:
-        if not isinstance(value, bool):
-            raise problem
-        return value
-    if spec.kind is int:
-        if not isinstance(value, int) or isinstance(value, bool):
-            raise problem
-    elif not _is_number(value):
-        raise problem
-    elif not math.isfinite(value):
-        raise ValueError(f"{spec.name} must be a finite number, got {_show(value)}")
-    number = int(value) if spec.kind is int else float(value)
-    too_low = spec.minimum is not None and (number <= spec.minimum if spec.minimum_exclusive else number < spec.minimum)
-    if too_low or (spec.maximum is not None and number > spec.maximum):
-        raise problem
-    return number
-
-
-def parameter_warning(name: str, value: ParameterValue) -> str | None:
-    """A warning about a valid but unusual value (tension outside 0…1), or None."""
-    spec = _spec(name)
-    if spec.usual_range is None or not _is_number(value):
-        return None
-    low, high = spec.usual_range
-    if low <= value <= high:
-        return None
-    return (
-        f"{name} {_show(value)} is outside the usual {_number_text(low)}…{_number_text(high)}; "
-        "the curve may overshoot or loop between control points"
-    )
+assert set(PARAMETERS) == {field.name for field in fields(Parameters)}
 
 
 # -- where things are in the raw text ------------------------------------------------------------------------
@@ -459,6 +321,11 @@ def _is_number(value: object) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+def _is_finite_number(value: object) -> bool:
+    """A number that is not nan or inf; integers always are (math.isfinite overflows on 10**400)."""
+    return _is_number(value) and (isinstance(value, int) or math.isfinite(value))
+
+
 def _has_non_finite(value: object) -> bool:
     if isinstance(value, float):
         return not math.isfinite(value)
@@ -467,23 +334,6 @@ def _has_non_finite(value: object) -> bool:
     if isinstance(value, dict):
         return any(_has_non_finite(item) for item in value.values())
     return False
-
-
-def _show(value: object) -> str:
-    """A value as TOML would write it, kept short."""
-    if isinstance(value, bool):
-        text = "true" if value else "false"
-    elif isinstance(value, float):
-        text = "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf") if math.isinf(value) else repr(value)
-    elif isinstance(value, str):
-        text = f'"{value}"'
-    elif isinstance(value, list):
-        text = f"[{', '.join(_show(item) for item in value)}]"
-    elif isinstance(value, dict):
-        text = "{ " + ", ".join(f"{key} = {_show(item)}" for key, item in value.items()) + " }"
-    else:
-        text = str(value)
-    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _names(names: Iterable[str], limit: int = 8) -> str:
@@ -529,7 +379,7 @@ class _Checker:
         where = f"'{name}'" if len(path) == 1 else f"'{name}' in {'.'.join(path[:-1])}"
         span = self.source.key(*path)
         if _has_non_finite(value):
-            self.report(span, "invalid-file", f"{where} holds {_show(value)}", "use finite numbers only")
+            self.report(span, "invalid-file", f"{where} holds {show_value(value)}", "use finite numbers only")
             return
         suggestion = did_you_mean(name, known)
         also = f" (did you mean {suggestion}?)" if suggestion else ""
@@ -558,7 +408,7 @@ class _Checker:
             self.report(
                 self.source.key("version"),
                 "invalid-file",
-                f"version must be a whole number, got {_show(version)}",
+                f"version must be a whole number, got {show_value(version)}",
                 f"write 'version = {WORKSPACE_VERSION}' (no quotes, no decimal point)",
                 fatal=True,
             )
@@ -566,7 +416,7 @@ class _Checker:
             self.report(
                 self.source.key("version"),
                 "invalid-file",
-                f"unknown workspace version {_show(version)}; this virbot reads version {WORKSPACE_VERSION}",
+                f"unknown workspace version {show_value(version)}; this virbot reads version {WORKSPACE_VERSION}",
                 f"write 'version = {WORKSPACE_VERSION}', or open the file with the virbot that wrote it",
                 fatal=True,
             )
@@ -577,7 +427,7 @@ class _Checker:
             self.report(
                 self.source.key("robot"),
                 "invalid-file",
-                f'unknown robot {_show(robot)}; this virbot knows only "{ROBOT_NAME}"',
+                f'unknown robot {show_value(robot)}; this virbot knows only "{ROBOT_NAME}"',
                 f'write robot = "{ROBOT_NAME}" for the Scorbot ER-4PC',
             )
 
@@ -588,7 +438,7 @@ class _Checker:
         if program is None:
             message, span = "the workspace has no program", _NOWHERE
         else:
-            message, span = f"program must be a string, got {_show(program)}", self.source.key("program")
+            message, span = f"program must be a string, got {show_value(program)}", self.source.key("program")
         self.report(
             span,
             "invalid-file",
@@ -605,7 +455,7 @@ class _Checker:
         self.report(
             self.source.key(name),
             "invalid-file",
-            f"{name} must be a table, got {_show(value)}",
+            f"{name} must be a table, got {show_value(value)}",
             f"write it as a [{name}] table",
             fatal=True,
         )
@@ -614,19 +464,19 @@ class _Checker:
     def parameters(self, table: Mapping[str, object]) -> Parameters:
         values: dict[str, ParameterValue] = {}
         for name, raw in table.items():
-            spec = _PARAMETER_SPECS.get(name)
+            spec = PARAMETERS.get(name)
             if spec is None:
-                self.unknown_key(("parameters", name), raw, _PARAMETER_SPECS, "invalid-parameter")
+                self.unknown_key(("parameters", name), raw, PARAMETERS, "invalid-parameter")
                 continue
             span = self.source.key("parameters", name)
             try:
-                value = _checked(spec, raw)  # no reading of strings: in a file, 50 and "50" differ
+                value = spec.check(raw)  # no reading of strings: in a file, 50 and "50" differ
             except ValueError as error:
                 self.report(span, "invalid-parameter", str(error), _parameter_hint(spec, raw))
                 continue
             warning = parameter_warning(name, value)
             if warning:
-                self.report(span, "invalid-parameter", warning, "0.5 is the standard curve", severity="warning")
+                self.report(span, "invalid-parameter", warning, spec.unusual_hint, severity="warning")
             values[name] = value
         return replace(DEFAULT_PARAMETERS, **values)
 
@@ -646,7 +496,7 @@ class _Checker:
             return None
         forms = "{ joints = [base, shoulder, elbow, pitch, roll] } or { xyz = [x, y, z], pitch = …, roll = … }"
         if not isinstance(raw, dict):
-            self.report(span, "invalid-file", f"point {name} must be a table, got {_show(raw)}", f"write {forms}")
+            self.report(span, "invalid-file", f"point {name} must be a table, got {show_value(raw)}", f"write {forms}")
             return None
         known = ("joints", "xyz", "pitch", "roll")
         unknown = [key for key in raw if key not in known]
@@ -667,7 +517,7 @@ class _Checker:
                     self.report(
                         self.source.key("points", name, key),
                         "invalid-file",
-                        f"point {name} is taught as joints, so its {key} {_show(raw[key])} is ignored",
+                        f"point {name} is taught as joints, so its {key} {show_value(raw[key])} is ignored",
                         f"remove {key}, or teach the point as xyz",
                         severity="warning",
                     )
@@ -686,23 +536,20 @@ class _Checker:
     def numbers(
         self, name: str, key: str, value: object, count: int, meaning: str, unit: str
     ) -> tuple[float, ...] | None:
-        if (
-            isinstance(value, list)
-            and len(value) == count
-            and all(_is_number(item) and math.isfinite(item) for item in value)
-        ):
+        if isinstance(value, list) and len(value) == count and all(_is_finite_number(item) for item in value):
             too_large = [item for item in value if abs(item) > LARGEST_VALUE]
             if not too_large:
                 return tuple(float(item) for item in value)
             self.report(
                 self.source.key("points", name, key),
                 "invalid-file",
-                f"point {name}: {key} value {too_large[0]:g} is too large (at most ±{LARGEST_VALUE:g} {unit})",
+                f"point {name}: {key} value {show_value(too_large[0])} is too large "
+                f"(at most ±{LARGEST_VALUE:g} {unit})",
                 f"check the {key} of {name}: the ER-4PC reaches about 600 mm from its base",
             )
             return None
         wrong_length = isinstance(value, list) and len(value) != count
-        got = f"{len(value)} ({_show(value)})" if wrong_length else _show(value)
+        got = f"{len(value)} ({show_value(value)})" if wrong_length else show_value(value)
         self.report(
             self.source.key("points", name, key),
             "invalid-file",
@@ -712,14 +559,14 @@ class _Checker:
         return None
 
     def angle(self, name: str, key: str, value: object) -> float | None:
-        if _is_number(value) and math.isfinite(value) and abs(value) <= LARGEST_VALUE:
+        if _is_finite_number(value) and abs(value) <= LARGEST_VALUE:
             return float(value)
         self.report(
             self.source.key("points", name, key),
             "invalid-file",
             f"point {name}: {key} must be a finite number of degrees"
-            + (f" of at most ±{LARGEST_VALUE:g}" if _is_number(value) and math.isfinite(value) else "")
-            + f", got {_show(value)}",
+            + (f" of at most ±{LARGEST_VALUE:g}" if _is_finite_number(value) else "")
+            + f", got {show_value(value)}",
             f"write for example {key} = 0.0",
         )
         return None
@@ -730,7 +577,7 @@ class _Checker:
             self.report(
                 self.source.key("control_points"),
                 "invalid-file",
-                f"control_points must be a list of point names, got {_show(value)}",
+                f"control_points must be a list of point names, got {show_value(value)}",
                 'write for example control_points = ["P1", "P2", "P3", "P4"]',
             )
             return []
@@ -739,9 +586,9 @@ class _Checker:
         for entry in value:
             if not isinstance(entry, str):
                 self.report(
-                    self.source.text_in_value(("control_points",), _show(entry)),
+                    self.source.text_in_value(("control_points",), show_value(entry)),
                     "invalid-file",
-                    f"control_points must hold point names, got {_show(entry)}",
+                    f"control_points must hold point names, got {show_value(entry)}",
                     'quote the names: ["P1", "P2"]',
                 )
             elif entry not in defined_names:
@@ -764,13 +611,13 @@ def _parameter_hint(spec: ParameterSpec, raw: object) -> str:
     if isinstance(raw, str) and spec.kind is not str:
         with suppress(ValueError):
             value = validate_parameter(spec.name, raw)  # read as typed in: "50" -> 50
-            return f"write it without quotes: {spec.name} = {_show(value)}"
+            return f"write it without quotes: {spec.name} = {show_value(value)}"
     return f"{spec.name}: {spec.description}"
 
 
 def _point_name_problem(name: str) -> str | None:
     if not POINT_NAME.match(name):
-        return f"point name {_show(name)} must be a letter, then letters, digits or '_'"
+        return f"point name {show_value(name)} must be a letter, then letters, digits or '_'"
     if name.upper() in _RESERVED_POINT_NAMES:
         return f"point name '{name}' is the command {name.upper()}, so a program could never name it"
     return None
@@ -1218,6 +1065,13 @@ def _sync_directory(directory: Path) -> None:
             os.close(descriptor)
 
 
+def _parameter_line(spec: ParameterSpec) -> str:
+    """``name = default   # meaning: allowed values``, as a new workspace lists its parameters."""
+    assignment = f"{spec.name} = {show_value(spec.default)}"
+    comment = spec.description if spec.kind is bool else f"{spec.description} ({spec.expectation})"
+    return f"{assignment:<23} # {comment}\n"
+
+
 _NEW_WORKSPACE = f'''version = {WORKSPACE_VERSION}
 robot = "{ROBOT_NAME}"
 control_points = []   # the Control Points list of the editor
@@ -1225,14 +1079,7 @@ program = """
 """
 
 [parameters]
-elbow = "up"            # "up" | "down"
-granularity = 50        # samples per segment, 1 … 100000
-tension = 0.5
-max_joint_step = 10.0   # degrees between two samples before a jump is reported
-ghost_gripper = true
-show_tcp = true
-strategy = "two-pass"   # "two-pass" | "fused"
-
+{"".join(_parameter_line(spec) for spec in parameter_specs())}
 [points]
 '''
 

@@ -15,7 +15,7 @@ from textual.validation import ValidationResult, Validator
 from textual.widget import Widget
 from textual.widgets import Checkbox, Input, Label, Select, Static
 
-from ..core.workspace import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
+from ..core.parameters import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
 from .messages import WorkspaceUpdated
 from .pane import Pane
 

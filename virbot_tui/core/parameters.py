@@ -1,0 +1,219 @@
+"""Every workspace parameter in one table (SPEC §3): name, type, meaning, default, allowed values.
+
+The planner (:class:`~virbot_tui.core.planning.PlanParameters`), the workspace loader, the command line and
+the app's Parameters pane all read :data:`PARAMETERS` and validate with the functions here, so a value is
+accepted, refused and explained in the same words everywhere.
+
+Every number is bounded, so that the planner's arithmetic stays exact and finite: tension within −10…10
+(warned about outside the usual 0…1, where the curve overshoots or loops), max_joint_step above 0 and at
+most a full turn.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+from .curves import MAX_GRANULARITY
+from .diagnostics import did_you_mean, show_value
+from .robot import ELBOWS
+
+STRATEGIES = ("two-pass", "fused")
+
+ParameterValue = str | int | float | bool
+
+
+@dataclass(frozen=True, slots=True)
+class ParameterSpec:
+    """One parameter: its type, default, allowed values and meaning.
+
+    ``kind`` is str (one of ``choices``), bool, int or float. A number lies within ``minimum`` …
+    ``maximum`` (each bound excluded when its ``*_exclusive`` flag is set); outside ``usual_range`` it is
+    allowed with a warning that says what it risks (``unusual``) and what to write (``unusual_hint``).
+    """
+
+    name: str
+    kind: type
+    default: ParameterValue
+    description: str
+    choices: tuple[str, ...] = ()
+    minimum: float | None = None
+    maximum: float | None = None
+    minimum_exclusive: bool = False
+    maximum_exclusive: bool = False
+    usual_range: tuple[float, float] | None = None
+    unusual: str = ""
+    unusual_hint: str = ""
+
+    def __post_init__(self) -> None:
+        if self.kind in (int, float) and (self.minimum is None or self.maximum is None):
+            raise ValueError(f"parameter {self.name}: a number needs both bounds, so its arithmetic stays finite")
+        if (self.kind is str) != bool(self.choices):
+            raise ValueError(f"parameter {self.name}: text parameters, and only they, have choices")
+
+    @property
+    def expectation(self) -> str:
+        """What a valid value looks like, as in "granularity must be <expectation>"."""
+        if self.choices:
+            quoted = [f'"{choice}"' for choice in self.choices]
+            return " or ".join([", ".join(quoted[:-1]), quoted[-1]] if len(quoted) > 1 else quoted)
+        if self.kind is bool:
+            return "true or false"
+        noun = "an integer" if self.kind is int else "a number"
+        low, high = _number_text(self.minimum), _number_text(self.maximum)
+        if not self.minimum_exclusive and not self.maximum_exclusive:
+            return f"{noun} from {low} to {high}"
+        lower = f"greater than {low}" if self.minimum_exclusive else f"at least {low}"
+        upper = f"below {high}" if self.maximum_exclusive else f"at most {high}"
+        return f"{noun} {lower} and {upper}"
+
+    def check(self, value: object) -> ParameterValue:
+        """``value`` as the parameter stores it, or ValueError saying why it is not valid.
+
+        No reading of text: ``"50"`` is not a granularity (see :func:`validate_parameter` for typed-in text).
+        """
+        problem = ValueError(f"{self.name} must be {self.expectation}, got {show_value(value)}")
+        if self.kind is str:
+            if not isinstance(value, str) or value.strip().lower() not in self.choices:
+                raise problem
+            return value.strip().lower()
+        if self.kind is bool:
+            if not isinstance(value, bool):
+                raise problem
+            return value
+        wanted = numbers.Integral if self.kind is int else numbers.Real
+        if not isinstance(value, wanted) or isinstance(value, bool):
+            raise problem
+        # Compared, never converted, until known to be in range: math.isfinite(10**400) overflows.
+        if not isinstance(value, numbers.Integral) and not -math.inf < value < math.inf:
+            raise ValueError(f"{self.name} must be a finite number, got {show_value(value)}")
+        if not self._within(value):
+            raise problem
+        return int(value) if self.kind is int else float(value)
+
+    def _within(self, value: numbers.Real) -> bool:
+        above = value > self.minimum if self.minimum_exclusive else value >= self.minimum
+        below = value < self.maximum if self.maximum_exclusive else value <= self.maximum
+        return above and below
+
+    def read(self, text: str) -> object:
+        """A typed-in string read as this parameter's type ("50", "0.5", "true", "UP"); a string that does
+        not read is returned as it is, for :meth:`check` to refuse."""
+        if self.kind is str:
+            return text
+        word = text.strip().lower()
+        if self.kind is bool:
+            return True if word in _TRUE_WORDS else False if word in _FALSE_WORDS else text
+        if self.kind is int:
+            return int(word) if _INTEGER_TEXT.match(word) else text
+        try:
+            return float(word)
+        except ValueError:
+            return text
+
+
+_TRUE_WORDS = frozenset({"true", "yes", "on", "1"})
+_FALSE_WORDS = frozenset({"false", "no", "off", "0"})
+_INTEGER_TEXT = re.compile(r"[+\-]?[0-9]{1,18}\Z")  # longer is out of range anyway
+
+
+PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
+    {
+        spec.name: spec
+        for spec in (
+            ParameterSpec("elbow", str, "up", "elbow up or down when solving Cartesian poses", choices=ELBOWS),
+            ParameterSpec("granularity", int, 50, "samples per curve segment", minimum=1, maximum=MAX_GRANULARITY),
+            ParameterSpec(
+                "tension",
+                float,
+                0.5,
+                "Catmull-Rom tension T; 0.5 is the standard curve",
+                minimum=-10,
+                maximum=10,
+                usual_range=(0, 1),
+                unusual="the curve may overshoot or loop between control points",
+                unusual_hint="0.5 is the standard curve",
+            ),
+            ParameterSpec(
+                "max_joint_step",
+                float,
+                10.0,
+                "degrees a joint may turn between two samples before a jump is reported",
+                minimum=0,
+                minimum_exclusive=True,
+                maximum=360,
+            ),
+            ParameterSpec("ghost_gripper", bool, True, "draw the gripper's target pose as a ghost"),
+            ParameterSpec("show_tcp", bool, True, "mark the tool centre point in the views"),
+            ParameterSpec(
+                "strategy",
+                str,
+                "two-pass",
+                "two-pass: validate the whole path first; fused: stream it in chunks",
+                choices=STRATEGIES,
+            ),
+        )
+    }
+)
+
+
+def parameter_specs() -> tuple[ParameterSpec, ...]:
+    """Every parameter, in file order."""
+    return tuple(PARAMETERS.values())
+
+
+def parameter_spec(name: str) -> ParameterSpec:
+    """The parameter called ``name``, or ValueError naming the parameters there are."""
+    spec = PARAMETERS.get(name)
+    if spec is None:
+        suggestion = did_you_mean(name, PARAMETERS)
+        also = f" (did you mean {suggestion}?)" if suggestion else ""
+        raise ValueError(f"unknown parameter '{name}'{also}; known: {', '.join(PARAMETERS)}")
+    return spec
+
+
+def check_parameter(name: str, value: object) -> ParameterValue:
+    """A value from a file or the API, as parameter ``name`` stores it, or ValueError saying why not."""
+    return parameter_spec(name).check(value)
+
+
+def validate_parameter(name: str, raw_value: object) -> ParameterValue:
+    """The value of parameter ``name`` from a typed-in string or a value, or ValueError saying why not.
+
+    Strings are read as a user types them ("50", "0.5", "true", "UP"); other values must already have
+    the right type (integers are accepted for numbers).
+    """
+    spec = parameter_spec(name)
+    return spec.check(spec.read(raw_value) if isinstance(raw_value, str) else raw_value)
+
+
+def parameter_warning(name: str, value: ParameterValue) -> str | None:
+    """A warning about a valid but unusual value (tension outside 0…1), or None."""
+    spec = parameter_spec(name)
+    if spec.usual_range is None or not isinstance(value, numbers.Real) or isinstance(value, bool):
+        return None
+    low, high = spec.usual_range
+    if low <= value <= high:
+        return None
+    return f"{name} {show_value(value)} is outside the usual {_number_text(low)}…{_number_text(high)}; {spec.unusual}"
+
+
+def _number_text(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() else repr(float(value))
+
+
+__all__ = [
+    "PARAMETERS",
+    "STRATEGIES",
+    "ParameterSpec",
+    "ParameterValue",
+    "check_parameter",
+    "parameter_spec",
+    "parameter_specs",
+    "parameter_warning",
+    "validate_parameter",
+]

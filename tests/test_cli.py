@@ -16,7 +16,7 @@ import pytest
 
 import virbot_tui
 from virbot_tui.core.diagnostics import CODES
-from virbot_tui.core.planner import CSV_COLUMNS
+from virbot_tui.core.planning import CSV_COLUMNS
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 # file:line:col: severity[code]: message (SPEC §3)

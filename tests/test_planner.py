@@ -9,7 +9,7 @@ import pytest
 
 from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, plan_stream
 from virbot_tui.core.language import parse_program
-from virbot_tui.core.planner import PathTooLong, check_control_points, count_samples
+from virbot_tui.core.planning import PathTooLong, check_control_points, count_samples
 from virbot_tui.core.statements import Approach
 
 ROBOT = ER4PC()

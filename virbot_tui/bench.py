@@ -22,7 +22,7 @@ import numpy as np
 
 from .core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan, plan_stream
 from .core.diagnostics import Span
-from .core.planner import joint_jumps
+from .core.planning import joint_jumps
 from .core.statements import Approach, GoSmooth, PointRef
 
 GRID = (200, 400, 600, 800, 1000)

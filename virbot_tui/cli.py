@@ -22,7 +22,7 @@ from . import __version__
 if TYPE_CHECKING:
     from .core.check import CheckResult
     from .core.diagnostics import Diagnostic
-    from .core.planner import PlanParameters, Samples
+    from .core.planning import PlanParameters, Samples
     from .core.plot import Scene
     from .core.statements import Statement
     from .core.workspace import Workspace
@@ -381,7 +381,7 @@ def _plan_fused(
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
     from .core.diagnostics import sort_key
-    from .core.planner import plan_stream
+    from .core.planning import plan_stream
 
     statements, parsed = parse_workspace(workspace)
     stream = plan_stream(statements, workspace.points, params)
@@ -510,7 +510,7 @@ def _row_values(samples: Samples, first_number: int) -> zip:
 
 class _CsvWriter(_SampleWriter):
     def _begin(self) -> None:
-        from .core.planner import CSV_COLUMNS
+        from .core.planning import CSV_COLUMNS
 
         self.handle.write((",".join(CSV_COLUMNS) + "\n").encode())
 
@@ -522,7 +522,7 @@ class _JsonWriter(_SampleWriter):
     """``{"columns": […], "samples": [[…], …], "diagnostics": […], "summary": {…}}``, streamed row by row."""
 
     def _begin(self) -> None:
-        from .core.planner import CSV_COLUMNS
+        from .core.planning import CSV_COLUMNS
 
         self.handle.write(f'{{"columns": {json.dumps(list(CSV_COLUMNS))},\n"samples": [\n'.encode())
 
@@ -565,7 +565,7 @@ class _NpzWriter(_SampleWriter):
 
         import numpy as np
 
-        from .core.planner import Samples
+        from .core.planning import Samples
 
         layout = Samples.empty(0)  # the dtype and the per-sample shape of each array
         with zipfile.ZipFile(self.handle, "w", zipfile.ZIP_STORED, allowZip64=True) as archive:

@@ -8,7 +8,7 @@
 
 from .curves import catmull_rom, line, unwrap_degrees
 from .diagnostics import Diagnostic, Span
-from .planner import (
+from .planning import (
     CSV_COLUMNS,
     ControlPointCheck,
     PathTooLong,

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .diagnostics import Diagnostic, Span, sort_key
 from .language import parse_program
-from .planner import PathTooLong, Plan, PlanParameters, plan
+from .planning import PathTooLong, Plan, PlanParameters, plan
 from .robot import RobotModel
 from .statements import Statement
 from .workspace import Workspace, load_workspace

@@ -42,7 +42,7 @@ from .parameters import (
     parameter_warning,
     validate_parameter,
 )
-from .planner import PlanParameters
+from .planning import PlanParameters
 from .points import POINT_NAME, TaughtPoint
 
 WORKSPACE_VERSION = 1

@@ -19,7 +19,7 @@ from ..core import Approach, RobotModel, TaughtPoint, catmull_rom, resolve_poses
 from ..core.check import CheckResult, check_workspace, plan_parameters
 from ..core.diagnostics import Diagnostic
 from ..core.language import MIN_GS_POINTS
-from ..core.planner import approach_pose
+from ..core.planning import approach_pose
 from ..core.plot import Scene, ghost_strokes, scene_bounds
 from ..core.workspace import Workspace
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..core.check import CheckResult
 from ..core.diagnostics import Diagnostic
-from ..core.planner import Samples
+from ..core.planning import Samples
 from ..core.robot import STATUS_NAMES
 
 Phase = Literal["idle", "running", "paused", "done", "failed", "stopped"]

@@ -1,0 +1,264 @@
+"""The layout: a program laid out statement by statement into moves, solving only its control points.
+
+:class:`_LayoutBuilder` follows the arm through the program, one method per kind of statement, as the
+language's parser reads one; the sampling of the moves comes later (``sampling``). A new statement is a new
+method and a new ``case`` in :meth:`_LayoutBuilder.lay_out`; what it needs to know about the arm (its pose,
+joints, gripper) is the builder's state.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..curves import catmull_rom_coefficients, unwrap_degrees
+from ..diagnostics import Diagnostic
+from ..robot import RobotModel
+from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
+from .control_points import approach_pose, describe_point_failure
+from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters
+from .sampling import HoldMove, LineMove, Move, SplineMove
+
+# A statement starts "where the arm is" when its first pose is this close to the arm's.
+_SAME_PLACE_MM = 1e-6
+_SAME_ANGLE_DEG = 1e-6
+
+
+@dataclass(slots=True)
+class Layout:
+    start_pose: np.ndarray
+    start_joints: np.ndarray
+    moves: list[Move]
+    gripper_after: list[int]  # gripper state during each move
+    diagnostics: list[Diagnostic]
+    control_points: list[ControlPointCheck]
+
+    @property
+    def total(self) -> int:
+        return 1 + sum(m.count for m in self.moves)
+
+
+def lay_out(
+    statements: Sequence[Statement], poses: Mapping[str, np.ndarray], params: PlanParameters, robot: RobotModel
+) -> Layout:
+    """The moves of ``statements``, whose points have the ``poses`` of ``resolve_poses``."""
+    builder = _LayoutBuilder(poses, params, robot)
+    builder.lay_out(statements)
+    return Layout(
+        robot.home_pose.copy(),
+        robot.home_joints.copy(),
+        builder.moves,
+        builder.gripper_during,
+        builder.diagnostics,
+        builder.checks,
+    )
+
+
+@dataclass(slots=True)
+class _LayoutBuilder:
+    """The arm followed through a program: where it is, how it stands, its gripper, and the moves so far."""
+
+    poses: Mapping[str, np.ndarray]
+    params: PlanParameters
+    robot: RobotModel
+    pose: np.ndarray = field(init=False)
+    joints: np.ndarray = field(init=False)
+    gripper: int = GRIPPER_OPEN
+    moves: list[Move] = field(default_factory=list)
+    gripper_during: list[int] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    checks: list[ControlPointCheck] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.pose = self.robot.home_pose.copy()
+        self.joints = self.robot.home_joints.copy()
+
+    def lay_out(self, statements: Sequence[Statement]) -> None:
+        for index, statement in enumerate(statements):
+            match statement:
+                case GoSmooth():
+                    self.go_smooth(index, statement)
+                case GoPosition():
+                    self.go_position(index, statement)
+                case Home():
+                    self.home(index, statement)
+                case Gripper():
+                    self.set_gripper(index, statement)
+
+    # -- statements -----------------------------------------------------------------------------------
+
+    def go_smooth(self, index: int, statement: GoSmooth) -> None:
+        refs = [r for r in statement.points if r.name in self.poses]
+        if len(refs) != len(statement.points) or len(refs) < 4:
+            return  # the parser has reported it; nothing to plan
+        targets = np.array([approach_pose(self.poses[r.name], statement.approach, self.pose) for r in refs])
+        # Angles turn the short way: from the arm to the first point, then from point to point.
+        targets[0, 3:] = _nearest_turn(targets[0, 3:], self.pose[3:])
+        targets[:, 3:] = unwrap_degrees(targets[:, 3:], axis=0)
+        self.check_points(index, refs, targets, statement.approach)
+        first = refs[0].name
+        moved = self.change_elbow(index, statement, first, targets[0], segment=-1)
+        if not moved and not _same_place(self.pose, targets[0]):
+            self.implicit_move(index, statement, first, targets[0])
+        g = self.params.granularity
+        varying = (0, 1, 2) + tuple(c for c in (3, 4) if np.ptp(targets[:, c]) > 0)
+        self.add(
+            SplineMove(
+                index,
+                statement.span.line,
+                (len(refs) - 1) * g,
+                f"on the GS {statement.approach.value} path",
+                coefficients=catmull_rom_coefficients(targets[:, varying], self.params.tension),
+                columns=varying,
+                constants={c: float(targets[0, c]) for c in (3, 4) if c not in varying},
+                granularity=g,
+                end_pose=targets[-1].copy(),
+                refs=tuple(refs),
+            )
+        )
+        self.arrive(targets[-1])
+
+    def go_position(self, index: int, statement: GoPosition) -> None:
+        name = statement.point.name
+        if name not in self.poses:
+            return
+        target = approach_pose(self.poses[name], statement.approach, self.pose)
+        target[3:] = _nearest_turn(target[3:], self.pose[3:])
+        self.check_points(index, [statement.point], target[None], statement.approach)
+        if not self.change_elbow(index, statement, name, target, segment=0):
+            self.add(
+                LineMove(
+                    index,
+                    statement.span.line,
+                    self.params.granularity,
+                    f"on the GP line to {name}",
+                    start=self.pose.copy(),
+                    end=target,
+                )
+            )
+        self.arrive(target)
+
+    def home(self, index: int, statement: Home) -> None:
+        self.add(
+            LineMove(
+                index,
+                statement.span.line,
+                self.params.granularity,
+                "on the HOME move",
+                start=self.joints.copy(),
+                end=self.robot.home_joints.copy(),
+                joint_space=True,
+            )
+        )
+        self.pose, self.joints = self.robot.home_pose.copy(), self.robot.home_joints.copy()
+
+    def set_gripper(self, index: int, statement: Gripper) -> None:
+        self.gripper = GRIPPER_OPEN if statement.open else GRIPPER_CLOSED
+        self.add(
+            HoldMove(
+                index,
+                statement.span.line,
+                1,
+                "at OPEN" if statement.open else "at CLOSE",
+                pose=self.pose.copy(),
+                joints=self.joints.copy(),
+            )
+        )
+
+    # -- the pieces of a motion -------------------------------------------------------------------------
+
+    def add(self, move: Move) -> None:
+        self.moves.append(move)
+        self.gripper_during.append(self.gripper)
+
+    def arrive(self, pose: np.ndarray) -> None:
+        """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
+        self.pose = pose.copy()
+        self.joints = self.solve(self.pose)
+
+    def solve(self, pose: np.ndarray) -> np.ndarray:
+        return self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0]).joints[0]
+
+    def check_points(
+        self, index: int, refs: Sequence[PointRef], targets: np.ndarray, approach: Approach | None
+    ) -> None:
+        sol = self.robot.ik(targets, elbow=self.params.elbow, seed_base=self.joints[0])
+        reachable = sol.ok
+        for i, ref in enumerate(refs):
+            if reachable[i]:
+                self.checks.append(ControlPointCheck(index, ref, targets[i], "ok", "reachable"))
+                continue
+            code, message, hint = describe_point_failure(ref.name, sol, i, approach, self.params.elbow)
+            self.checks.append(ControlPointCheck(index, ref, targets[i], str(sol.status[i]), message))
+            self.diagnostics.append(Diagnostic.at(ref.span, "error", code, message, hint))
+
+    def change_elbow(self, index: int, statement: Statement, name: str, target: np.ndarray, segment: int) -> bool:
+        """A joint move to ``target`` when reaching it means changing the elbow first (HOME is elbow up)."""
+        elbow = _elbow_of(self.joints)
+        if elbow == self.params.elbow:
+            return False
+        self.diagnostics.append(
+            Diagnostic.at(
+                statement.span,
+                "warning",
+                "implicit-move",
+                f"the arm is elbow {elbow} and the program runs elbow {self.params.elbow}: "
+                f"it moves to {name} in joint space first, to change its elbow",
+                f"the path from HOME to {name} is a joint move, not a straight line; set elbow = "
+                f'"{elbow}" to keep it straight',
+            )
+        )
+        self.add(
+            LineMove(
+                index,
+                statement.span.line,
+                self.params.granularity,
+                f"on the joint move to {name}",
+                start=self.joints.copy(),
+                end=self.solve(target),
+                joint_space=True,
+                segment_index=segment,
+            )
+        )
+        return True
+
+    def implicit_move(self, index: int, statement: GoSmooth, name: str, target: np.ndarray) -> None:
+        """The straight move a GS gets to its first point when it does not start where the arm is."""
+        distance = float(np.linalg.norm(target[:3] - self.pose[:3]))
+        turn = float(np.abs(target[3:] - self.pose[3:]).max())
+        what = f"{distance:.1f} mm" if distance > _SAME_PLACE_MM else f"turning the gripper {turn:.1f}°"
+        self.diagnostics.append(
+            Diagnostic.at(
+                statement.span,
+                "warning",
+                "implicit-move",
+                f"the arm is not at {name}: a straight move to it is added first ({what})",
+                f"add 'GP {statement.approach.value} {name};' before this line to make the move explicit",
+            )
+        )
+        self.add(
+            LineMove(
+                index,
+                statement.span.line,
+                self.params.granularity,
+                f"on the implicit move to {name}",
+                start=self.pose.copy(),
+                end=target.copy(),
+                segment_index=-1,
+            )
+        )
+
+
+def _same_place(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(np.all(np.abs(a[:3] - b[:3]) <= _SAME_PLACE_MM) and np.all(np.abs(a[3:] - b[3:]) <= _SAME_ANGLE_DEG))
+
+
+def _elbow_of(joints: np.ndarray) -> str:
+    return "up" if joints[2] <= 0 else "down"
+
+
+def _nearest_turn(angle: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """``angle`` shifted by whole turns to lie within 180° of ``reference`` (degrees)."""
+    return angle - 360.0 * np.round((angle - reference) / 360.0)

@@ -1,0 +1,147 @@
+"""What the planner takes and gives: its parameters, the sampled trajectory and the plan around it."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from ..diagnostics import Diagnostic
+from ..parameters import PARAMETERS, check_parameter
+from ..robot import STATUS_NAMES
+from ..statements import PointRef, Statement
+
+CSV_COLUMNS = (
+    "sample",
+    "line",
+    "statement",
+    "segment",
+    "u",
+    "x",
+    "y",
+    "z",
+    "pitch",
+    "roll",
+    "j1",
+    "j2",
+    "j3",
+    "j4",
+    "j5",
+    "gripper",
+)
+GRIPPER_OPEN, GRIPPER_CLOSED = 1, 0
+
+
+class PathTooLong(ValueError):
+    """A two-pass plan would not fit in memory."""
+
+
+@dataclass(frozen=True, slots=True)
+class PlanParameters:
+    """How a program is planned: the planner's own parameters of the one table, checked as it checks them."""
+
+    elbow: str = PARAMETERS["elbow"].default
+    granularity: int = PARAMETERS["granularity"].default
+    tension: float = PARAMETERS["tension"].default
+    max_joint_step: float = PARAMETERS["max_joint_step"].default
+    strategy: str = PARAMETERS["strategy"].default
+
+    def __post_init__(self) -> None:
+        for name in (f.name for f in fields(self)):
+            object.__setattr__(self, name, check_parameter(name, getattr(self, name)))
+
+
+@dataclass(slots=True)
+class Samples:
+    """Columns of a sampled trajectory, one row per sample.
+
+    pose ``(N, 5)`` x, y, z mm, pitch, roll degrees; joints ``(N, 5)`` degrees; line, statement, segment
+    ``(N,)`` int32 (line 0 and statement -1 for the starting HOME sample, segment -1 for implicit moves);
+    u ``(N,)`` float64 in [0, 1]; gripper ``(N,)`` int8 (1 open, 0 closed); status ``(N,)`` uint8 index into
+    STATUS_NAMES.
+    """
+
+    pose: np.ndarray
+    joints: np.ndarray
+    line: np.ndarray
+    statement: np.ndarray
+    segment: np.ndarray
+    u: np.ndarray
+    gripper: np.ndarray
+    status: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.u)
+
+    @classmethod
+    def empty(cls, n: int) -> Samples:
+        return cls(
+            pose=np.empty((5, n)).T,
+            joints=np.empty((5, n)).T,
+            line=np.empty(n, dtype=np.int32),
+            statement=np.empty(n, dtype=np.int32),
+            segment=np.empty(n, dtype=np.int32),
+            u=np.empty(n),
+            gripper=np.empty(n, dtype=np.int8),
+            status=np.empty(n, dtype=np.uint8),
+        )
+
+    @classmethod
+    def concatenate(cls, parts: Sequence[Samples]) -> Samples:
+        if not parts:
+            return cls.empty(0)
+        return cls(*(np.concatenate([getattr(p, name) for p in parts]) for name in cls.__slots__))
+
+    def view(self, a: int, b: int) -> Samples:
+        """Rows a … b-1, sharing this one's memory: writing to the view writes here."""
+        return Samples(*(getattr(self, name)[a:b] for name in Samples.__slots__))
+
+    def status_names(self) -> np.ndarray:
+        return np.asarray(STATUS_NAMES)[self.status]
+
+    def path_length(self) -> float:
+        """Length of the TCP path in mm."""
+        if len(self) < 2:
+            return 0.0
+        return float(np.linalg.norm(np.diff(self.pose[:, :3], axis=0), axis=1).sum())
+
+    def table(self, offset: int = 0) -> np.ndarray:
+        """``(N, 16)`` float64 in the order of CSV_COLUMNS; ``offset`` numbers the first sample."""
+        out = np.empty((len(self), len(CSV_COLUMNS)))
+        out[:, 0] = np.arange(offset, offset + len(self))
+        out[:, 1] = self.line
+        out[:, 2] = self.statement
+        out[:, 3] = self.segment
+        out[:, 4] = self.u
+        out[:, 5:10] = self.pose
+        out[:, 10:15] = self.joints
+        out[:, 15] = self.gripper
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class ControlPointCheck:
+    """One control point of a statement, solved with that statement's approach and the elbow."""
+
+    statement: int
+    ref: PointRef
+    pose: np.ndarray  # (5,) the pose the gripper must reach there
+    status: str
+    reason: str
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+@dataclass(slots=True)
+class Plan:
+    samples: Samples
+    diagnostics: list[Diagnostic]
+    control_points: list[ControlPointCheck]
+    statements: list[Statement]
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.is_error for d in self.diagnostics)

@@ -1,0 +1,234 @@
+"""Sampling: the moves a program is laid out into, each sampled over any range of its rows identically,
+and the filling of a block of rows from them, then solved by IK.
+
+A move writes its samples 1 … count (its sample 0 is the previous move's end). Whichever block of rows is
+asked for, a sample comes out of the same arithmetic, so two-pass and fused plans agree to the bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..curves import powers
+from ..diagnostics import Span
+from ..parallel import for_row_ranges
+from ..robot import JOINT_LIMIT, OK, IKSolution, RobotModel, wrap_degrees
+from ..statements import PointRef, Statement
+from .samples import PlanParameters, Samples
+
+if TYPE_CHECKING:
+    from .layout import Layout
+
+# Samples of one piece of curve evaluated by one matrix product: small enough to stay in cache.
+_TILE_SAMPLES = 8192
+
+
+@dataclass(slots=True)
+class Move:
+    """Samples 1 … count of a move (its start, sample 0, is the previous move's end)."""
+
+    statement: int
+    line: int
+    count: int
+    label: str  # "on the GS FRONT path", "on the GP line to P5", …
+
+    def segment_label(self, segment: int) -> str:
+        return self.label
+
+    def segment_span(self, statement: Statement, segment: int) -> Span:
+        return statement.span
+
+    def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
+        """Write samples a … b-1 (0-based, i.e. move samples a+1 … b) into ``out``; True when joints are set."""
+        raise NotImplementedError
+
+
+@dataclass(slots=True)
+class SplineMove(Move):
+    coefficients: np.ndarray = field(default=None)  # (segments, 4, d) of the varying pose columns
+    columns: tuple[int, ...] = ()  # which pose columns vary
+    constants: dict[int, float] = field(default_factory=dict)
+    granularity: int = 1
+    end_pose: np.ndarray = field(default=None)
+    refs: tuple[PointRef, ...] = ()
+    coefficients_t: list[np.ndarray] = field(default_factory=list)  # per varying column, (segments, 4)
+    powers_t: np.ndarray = field(default=None)  # (4, g): 1, u, u², u³ at u = j/g
+
+    def __post_init__(self) -> None:
+        self.coefficients_t = [np.ascontiguousarray(self.coefficients[:, :, k]) for k in range(len(self.columns))]
+        self.powers_t = np.ascontiguousarray(powers(self.granularity).T)
+
+    def segment_label(self, segment: int) -> str:
+        return f"{self.label} between {self.refs[segment].name} and {self.refs[segment + 1].name}"
+
+    def segment_span(self, statement: Statement, segment: int) -> Span:
+        first, second = self.refs[segment].span, self.refs[segment + 1].span
+        end = second.end_column if second.line == first.line else first.end_column
+        return Span(first.line, first.column, end)
+
+    def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
+        g = self.granularity
+        segments = len(self.coefficients)
+        first, stop = a + 1, min(b + 1, segments * g)  # curve sample k sits at u = (k mod g)/g of segment k // g
+        if stop > first:
+            pose_t = out.pose.T
+            for lo, hi, values in self._tiles(first, stop):
+                for k, column in enumerate(self.columns):
+                    pose_t[column, lo - first : hi - first] = values[k]
+            index = np.arange(first, stop)
+            segment = index // g
+            out.segment[: stop - first] = segment
+            index -= segment * g
+            out.u[: stop - first] = index / g
+        if b == self.count:  # the curve ends exactly on its last control point
+            out.pose[-1] = self.end_pose
+            out.segment[-1] = segments - 1
+            out.u[-1] = 1.0
+        for column, constant in self.constants.items():
+            out.pose[:, column] = constant
+        return False
+
+    def _tiles(self, first: int, stop: int) -> Iterator[tuple[int, int, list[np.ndarray]]]:
+        """The curve's samples first … stop-1, tile by tile: (lo, hi, one (hi-lo,) array per varying column).
+
+        Tiles are fixed pieces of the curve, each one matrix product a column, so a sample comes out of the
+        same product whichever chunk asks for it: two-pass and fused agree to the bit.
+        """
+        g = self.granularity
+        segments = len(self.coefficients)
+        if g <= _TILE_SAMPLES:
+            per_tile = _TILE_SAMPLES // g
+            tiles = range(first // (per_tile * g), (stop - 1) // (per_tile * g) + 1)
+            spans = ((t * per_tile, min((t + 1) * per_tile, segments), 0, g) for t in tiles)
+        else:
+            per_segment = -(-g // _TILE_SAMPLES)
+
+            def tile_of(k: int) -> int:
+                return (k // g) * per_segment + (k % g) // _TILE_SAMPLES
+
+            spans = (
+                (
+                    t // per_segment,
+                    t // per_segment + 1,
+                    (t % per_segment) * _TILE_SAMPLES,
+                    min((t % per_segment + 1) * _TILE_SAMPLES, g),
+                )
+                for t in range(tile_of(first), tile_of(stop - 1) + 1)
+            )
+        for s0, s1, j0, j1 in spans:
+            start = s0 * g + j0
+            lo, hi = max(first, start), min(stop, (s1 - 1) * g + j1)
+            powers = self.powers_t[:, j0:j1]
+            values = [
+                (self.coefficients_t[k][s0:s1] @ powers).ravel()[lo - start : hi - start]
+                for k in range(len(self.columns))
+            ]
+            yield lo, hi, values
+
+
+@dataclass(slots=True)
+class LineMove(Move):
+    start: np.ndarray = field(default=None)  # (5,) pose, or joints for a joint-space move
+    end: np.ndarray = field(default=None)
+    joint_space: bool = False
+    segment_index: int = 0
+
+    def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
+        u = np.arange(a + 1, b + 1) / self.count
+        out.segment[:] = self.segment_index
+        out.u[:] = u
+        values = (out.joints if self.joint_space else out.pose).T
+        delta = self.end - self.start
+        for column in range(5):
+            values[column] = self.start[column] + u * delta[column]
+        if b == self.count:
+            values[:, -1] = self.end
+        if self.joint_space:
+            out.pose[:] = robot.fk(out.joints)
+        return self.joint_space
+
+
+@dataclass(slots=True)
+class HoldMove(Move):
+    pose: np.ndarray = field(default=None)
+    joints: np.ndarray = field(default=None)
+
+    def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
+        out.segment[:] = 0
+        out.u[:] = 1.0
+        out.pose[:] = self.pose
+        out.joints[:] = self.joints
+        return True
+
+
+def fill(
+    layout: Layout,
+    start: int,
+    stop: int,
+    out: Samples,
+    robot: RobotModel,
+    move_starts: np.ndarray,
+    move_index: np.ndarray,
+) -> np.ndarray:
+    """Sample rows start … stop-1 of the path (after the HOME sample) into ``out``, block by block.
+
+    Returns the ``(stop-start,)`` mask of rows whose joints the move set itself (no IK needed).
+    """
+    has_joints = np.zeros(stop - start, dtype=bool)
+
+    def fill_block(a: int, b: int) -> None:
+        _fill_rows(layout, start + a, start + b, out.view(a, b), robot, move_starts, move_index[a:b], has_joints[a:b])
+
+    for_row_ranges(stop - start, fill_block)
+    return has_joints
+
+
+def _fill_rows(
+    layout: Layout,
+    start: int,
+    stop: int,
+    out: Samples,
+    robot: RobotModel,
+    move_starts: np.ndarray,
+    move_index: np.ndarray,
+    has_joints: np.ndarray,
+) -> None:
+    first = int(np.searchsorted(move_starts, start, side="right")) - 1
+    row = start
+    for m in range(first, len(layout.moves)):  # a loop over statements, each sampled whole-array
+        if row >= stop:
+            break
+        move = layout.moves[m]
+        a = row - move_starts[m]
+        b = min(move.count, stop - move_starts[m])
+        view = out.view(row - start, row - start + (b - a))
+        if move.fill(a, b, view, robot):
+            has_joints[row - start : row - start + (b - a)] = True
+        view.line[:] = move.line
+        view.statement[:] = move.statement
+        view.gripper[:] = layout.gripper_after[m]
+        move_index[row - start : row - start + (b - a)] = m
+        row += b - a
+    pitch = out.pose.T[3]
+    if len(pitch) and (pitch.min() <= -180.0 or pitch.max() > 180.0):  # unwrapped FREE angles, mostly
+        pitch[:] = wrap_degrees(pitch)
+
+
+def solve(
+    chunk: Samples, has_joints: np.ndarray, robot: RobotModel, params: PlanParameters, seed_base: float
+) -> IKSolution:
+    """IK of the chunk's poses into its joints and status; rows in ``has_joints`` keep the joints they have."""
+    keep = np.flatnonzero(has_joints)
+    known = chunk.joints[keep].copy()
+    sol = robot.solve_trusted(chunk.pose, params.elbow == "up", seed_base, chunk.joints)
+    if len(keep):
+        # Joint-space moves keep their joints; their status is that of the joints themselves.
+        chunk.joints[keep] = known
+        outside = (known < robot.limits[:, 0] - 1e-9) | (known > robot.limits[:, 1] + 1e-9)
+        sol.code[keep] = np.where(outside.any(axis=1), JOINT_LIMIT, OK)
+    chunk.status[:] = sol.code
+    return sol

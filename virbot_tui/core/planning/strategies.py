@@ -1,0 +1,188 @@
+"""The two strategies of SPEC §4: ``two-pass`` samples the whole path, then solves and validates all of it
+(the paper's T1 then T2); ``fused`` does both chunk by chunk and streams the chunks out (T3)."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Mapping, Sequence
+
+import numpy as np
+
+from ..diagnostics import Diagnostic, sort_key
+from ..points import TaughtPoint
+from ..robot import ER4PC, RobotModel
+from ..statements import Statement
+from .control_points import resolve_poses
+from .layout import Layout, lay_out
+from .samples import GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
+from .sampling import fill, solve
+from .validation import Validator
+
+# What one sample of a two-pass plan holds in memory, with the IK's temporaries.
+BYTES_PER_SAMPLE = 200
+DEFAULT_CHUNK = 65_536
+_DEFAULTS = PlanParameters()
+
+
+def plan(
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters = _DEFAULTS,
+    robot: RobotModel | None = None,
+    *,
+    chunk: int = DEFAULT_CHUNK,
+) -> Plan:
+    """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined)."""
+    robot = robot or ER4PC()
+    if params.strategy == "fused":
+        stream = plan_stream(statements, points, params, robot, chunk=chunk)
+        parts = list(stream)
+        return _finish(stream.layout, stream.validator, statements, Samples.concatenate(parts))
+    layout, move_starts = _prepare(statements, points, params, robot)
+    total = layout.total
+    if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
+        raise PathTooLong(
+            f"the path has {total:,} samples, about {total * BYTES_PER_SAMPLE / 2**30:.1f} GiB for two-pass "
+            f"planning, more than the {available / 2**30:.1f} GiB this machine has free; "
+            f"use --strategy fused, which streams the path in chunks, or lower the granularity"
+        )
+    samples = Samples.empty(total)
+    first = samples.view(0, 1)
+    start = _starting_sample(layout, robot)
+    for name in Samples.__slots__:
+        getattr(first, name)[:] = getattr(start, name)
+    validator = Validator(layout, statements, params, robot)
+    _plan_rows(
+        layout,
+        move_starts,
+        0,
+        total - 1,
+        samples.view(1, total),
+        params,
+        robot,
+        validator,
+        float(layout.start_joints[0]),
+    )
+    return _finish(layout, validator, statements, samples)
+
+
+class PlanStream:
+    """The fused strategy: an iterator of Samples chunks with bounded memory; ``plan()`` gives the result.
+
+    After the iteration ends, ``diagnostics`` holds the layout's and the path's diagnostics.
+    """
+
+    def __init__(
+        self,
+        statements: Sequence[Statement],
+        points: Mapping[str, TaughtPoint],
+        params: PlanParameters,
+        robot: RobotModel,
+        chunk: int,
+    ) -> None:
+        if chunk < 1:
+            raise ValueError(f"chunk must be a positive number of samples, got {chunk}")
+        self.statements = list(statements)
+        self.params = params
+        self.robot = robot
+        self.chunk = chunk
+        self.layout, self._move_starts = _prepare(statements, points, params, robot)
+        self.validator = Validator(self.layout, statements, params, robot)
+        self.total = self.layout.total
+
+    def __iter__(self) -> Iterator[Samples]:
+        start = _starting_sample(self.layout, self.robot)
+        self.validator.previous_joints = start.joints[0].copy()
+        yield start
+        body_total = self.total - 1
+        seed = float(start.joints[0, 0])
+        for a in range(0, body_total, self.chunk):
+            b = min(a + self.chunk, body_total)
+            out = Samples.empty(b - a)
+            _plan_rows(self.layout, self._move_starts, a, b, out, self.params, self.robot, self.validator, seed)
+            seed = float(out.joints[-1, 0])
+            yield out
+
+    @property
+    def diagnostics(self) -> list[Diagnostic]:
+        return sorted(self.layout.diagnostics + self.validator.diagnostics(), key=sort_key)
+
+    @property
+    def control_points(self) -> list[ControlPointCheck]:
+        return self.layout.control_points
+
+
+def plan_stream(
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters = _DEFAULTS,
+    robot: RobotModel | None = None,
+    *,
+    chunk: int = DEFAULT_CHUNK,
+) -> PlanStream:
+    """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows."""
+    return PlanStream(statements, points, params, robot or ER4PC(), chunk)
+
+
+def count_samples(
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters,
+    robot: RobotModel | None = None,
+) -> int:
+    """How many samples a plan of these statements will have (cheap: no path is sampled)."""
+    robot = robot or ER4PC()
+    return _prepare(statements, points, params, robot)[0].total
+
+
+def _prepare(
+    statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters, robot: RobotModel
+) -> tuple[Layout, np.ndarray]:
+    layout = lay_out(statements, resolve_poses(points, robot), params, robot)
+    move_starts = np.cumsum([0] + [m.count for m in layout.moves])[:-1]
+    return layout, move_starts
+
+
+def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
+    s = Samples.empty(1)
+    s.pose[0] = layout.start_pose
+    s.joints[0] = layout.start_joints
+    s.line[0], s.statement[0], s.segment[0], s.u[0] = 0, -1, -1, 0.0
+    s.gripper[0] = GRIPPER_OPEN
+    s.status[0] = robot.ik(layout.start_pose).code[0]
+    return s
+
+
+def _plan_rows(
+    layout: Layout,
+    move_starts: np.ndarray,
+    a: int,
+    b: int,
+    out: Samples,
+    params: PlanParameters,
+    robot: RobotModel,
+    validator: Validator,
+    seed_base: float,
+) -> None:
+    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved and
+    validated (T2). Two-pass calls it once for the whole path, fused once a chunk."""
+    move_index = np.empty(b - a, dtype=np.int32)
+    has_joints = fill(layout, a, b, out, robot, move_starts, move_index)
+    sol = solve(out, has_joints, robot, params, seed_base)
+    validator.observe(out, move_index, sol)
+
+
+def _finish(layout: Layout, validator: Validator, statements: Sequence[Statement], samples: Samples) -> Plan:
+    diagnostics = sorted(layout.diagnostics + validator.diagnostics(), key=sort_key)
+    return Plan(samples, diagnostics, layout.control_points, list(statements))
+
+
+def _available_memory() -> int:
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_AVPHYS_PAGES"))

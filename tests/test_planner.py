@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, plan_stream
+from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.language import parse_program
-from virbot_tui.core.planning import PathTooLong, check_control_points, count_samples
+from virbot_tui.core.planning import DIAGNOSTIC_CODE_OF_STATUS, PathTooLong, check_control_points, count_samples
+from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
 from virbot_tui.core.statements import Approach
 
 ROBOT = ER4PC()
@@ -171,6 +173,30 @@ def test_an_unreachable_control_point_is_reported_at_the_point_with_the_distance
     assert not result.ok
     check = next(c for c in result.control_points if c.ref.name == "FAR")
     assert not check.ok and check.status == "out_of_reach"
+
+
+def test_every_failing_ik_status_has_one_diagnostic_code():
+    assert set(DIAGNOSTIC_CODE_OF_STATUS) == set(range(len(STATUS_NAMES))) - {OK}
+    assert set(DIAGNOSTIC_CODE_OF_STATUS.values()) <= set(CODES)
+
+
+@pytest.mark.parametrize(
+    ("point", "status"),
+    [
+        (TaughtPoint("FAR", xyz=(700.0, 0.0, 300.0), pitch=0.0), OUT_OF_REACH),
+        (TaughtPoint("BEHIND", xyz=(-300.0, 0.0, 300.0), pitch=0.0), JOINT_LIMIT),
+        (TaughtPoint("AXIS", xyz=(0.0, 0.0, 700.0), pitch=90.0), SINGULAR),
+    ],
+)
+def test_a_failing_control_point_is_reported_once_with_the_code_of_its_status(point: TaughtPoint, status: int):
+    points = {point.name: point}
+    statements, _ = parse_program(f"GP FRONT {point.name};", known_points=points.keys())
+    result = plan(statements, points, PlanParameters(granularity=10, max_joint_step=360))
+    code = DIAGNOSTIC_CODE_OF_STATUS[status]
+    (check,) = result.control_points
+    assert check.status == STATUS_NAMES[status]
+    (at_point,) = (d for d in result.diagnostics if d.code == code)
+    assert (at_point.column, at_point.message.split()[0]) == (10, point.name)  # not again along the path
 
 
 def test_a_curve_that_bulges_out_of_reach_between_reachable_points_says_where():

@@ -19,12 +19,13 @@ from .samples import (
     Samples,
 )
 from .strategies import BYTES_PER_SAMPLE, DEFAULT_CHUNK, PlanStream, count_samples, plan, plan_stream
-from .validation import joint_jumps
+from .validation import DIAGNOSTIC_CODE_OF_STATUS, joint_jumps
 
 __all__ = [
     "BYTES_PER_SAMPLE",
     "CSV_COLUMNS",
     "DEFAULT_CHUNK",
+    "DIAGNOSTIC_CODE_OF_STATUS",
     "GRIPPER_CLOSED",
     "GRIPPER_OPEN",
     "ControlPointCheck",

@@ -8,8 +8,9 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ..points import TaughtPoint
-from ..robot import JOINT_LIMIT, JOINT_NAMES, OUT_OF_REACH, IKSolution, RobotModel
+from ..robot import JOINT_NAMES, IKSolution, RobotModel
 from ..statements import Approach
+from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 
 def resolve_poses(points: Mapping[str, TaughtPoint], robot: RobotModel) -> dict[str, np.ndarray]:
@@ -44,26 +45,26 @@ def describe_point_failure(
     how = (
         f"with approach {approach.value}, elbow {elbow}" if approach else f"with its own pitch and roll, elbow {elbow}"
     )
-    code = int(sol.code[i])
-    if code == OUT_OF_REACH:
+    code = DIAGNOSTIC_CODE_OF_STATUS[int(sol.code[i])]
+    if code == "unreachable-point":
         side = "too close to the shoulder" if sol.too_close[i] else "too far"
         return (
-            "unreachable-point",
+            code,
             f"{name} is out of reach {how}: {sol.reach_distance[i]:.1f} mm {side}",
             "move the point toward the arm's working range, or choose another approach",
         )
-    if code == JOINT_LIMIT:
+    if code == "joint-limit":
         j = int(sol.limit_joint[i])
         lo, hi = sol.robot.limits[j]
         value = sol.joints[i, j]
         bound = hi if value > hi else lo
         return (
-            "joint-limit",
+            code,
             f"{name} needs joint {j + 1} ({JOINT_NAMES[j]}) at {value:.1f}° {how}, beyond its limit of {bound:+.0f}°",
             "try another approach or elbow, or teach the point again",
         )
     return (
-        "singular",
+        code,
         f"{name} lies on the base axis {how}, where the base angle is undefined",
         "move the point at least 1 mm away from the base axis",
     )

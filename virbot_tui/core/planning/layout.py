@@ -34,6 +34,9 @@ class Layout:
     gripper_after: list[int]  # gripper state during each move
     diagnostics: list[Diagnostic]
     control_points: list[ControlPointCheck]
+    # (statement, diagnostic code) of the failures reported at a control point: the path is checked again
+    # once the point is fixed, so the same failure is not also reported along the path.
+    reported: set[tuple[int, str]]
 
     @property
     def total(self) -> int:
@@ -53,6 +56,7 @@ def lay_out(
         builder.gripper_during,
         builder.diagnostics,
         builder.checks,
+        builder.reported,
     )
 
 
@@ -70,6 +74,7 @@ class _LayoutBuilder:
     gripper_during: list[int] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     checks: list[ControlPointCheck] = field(default_factory=list)
+    reported: set[tuple[int, str]] = field(default_factory=set)
 
     def __post_init__(self) -> None:
         self.pose = self.robot.home_pose.copy()
@@ -193,6 +198,7 @@ class _LayoutBuilder:
             code, message, hint = describe_point_failure(ref.name, sol, i, approach, self.params.elbow)
             self.checks.append(ControlPointCheck(index, ref, targets[i], str(sol.status[i]), message))
             self.diagnostics.append(Diagnostic.at(ref.span, "error", code, message, hint))
+            self.reported.add((index, code))
 
     def change_elbow(self, index: int, statement: Statement, name: str, target: np.ndarray, segment: int) -> bool:
         """A joint move to ``target`` when reaching it means changing the elbow first (HOME is elbow up)."""

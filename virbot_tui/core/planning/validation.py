@@ -3,7 +3,8 @@ chunk by chunk, and the diagnostics that say where it is and why."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -39,7 +40,10 @@ def joint_jumps(joints: np.ndarray, previous: np.ndarray, max_step: float) -> np
     return jumps
 
 
-_KIND_OF_STATUS = {"out_of_reach": "unreachable-point", "joint_limit": "joint-limit", "singular": "singular"}
+# The diagnostic code of each IK status that fails, at a control point and along the path.
+DIAGNOSTIC_CODE_OF_STATUS: Mapping[int, str] = MappingProxyType(
+    {OUT_OF_REACH: "unreachable-point", JOINT_LIMIT: "joint-limit", SINGULAR: "singular"}
+)
 
 
 class Validator:
@@ -55,21 +59,14 @@ class Validator:
         self.first: dict[tuple[int, str], tuple[int, dict]] = {}  # (statement, code) -> (move, details)
         self.counts: dict[tuple[int, str], int] = {}
         self.previous_joints = layout.start_joints.copy()
-        # A statement whose control point fails is reported at that point; its path is checked again once the
-        # point is fixed, so the same failure is not also reported along the path.
-        self.failed_kinds = {(c.statement, _KIND_OF_STATUS[c.status]) for c in layout.control_points if not c.ok}
 
     def observe(self, chunk: Samples, move_index: np.ndarray, sol: IKSolution | None) -> None:
         if len(chunk) == 0:
             return
         status = chunk.status
         if status.any():
-            for code, kind in (
-                (OUT_OF_REACH, "unreachable-point"),
-                (JOINT_LIMIT, "joint-limit"),
-                (SINGULAR, "singular"),
-            ):
-                bad = np.flatnonzero(status == code)
+            for failure, kind in DIAGNOSTIC_CODE_OF_STATUS.items():
+                bad = np.flatnonzero(status == failure)
                 if len(bad):
                     self._record(bad, chunk, move_index, kind, sol)
         jumps = np.flatnonzero(joint_jumps(chunk.joints, self.previous_joints, self.params.max_joint_step))
@@ -123,7 +120,7 @@ class Validator:
         for (statement_index, kind), (move_index, d) in self.first.items():
             move = self.layout.moves[move_index]
             statement = self.statements[statement_index]
-            if (statement_index, kind) in self.failed_kinds:
+            if (statement_index, kind) in self.layout.reported:
                 continue
             segment, u = d["segment"], d["u"]
             where = f"{move.segment_label(segment)} at u = {u:.2f}"

@@ -718,7 +718,7 @@ def test_a_coordinate_too_large_for_an_arm_is_refused_with_its_value():
 
 
 def test_the_program_position_stays_right_through_every_kind_of_edit():
-    from virbot_tui.core.workspace import _SourceMap
+    from virbot_tui.core.workspace.source_map import SourceMap
 
     text = (
         'version = 1\ncontrol_points = ["P1"]\nprogram = "GP P1;"\n[parameters]\ngranularity = 50\n'
@@ -727,7 +727,7 @@ def test_the_program_position_stays_right_through_every_kind_of_edit():
     workspace, _ = loads_workspace(text)
 
     def assert_position_is_current():
-        assert (workspace.program_line, workspace.program_column) == _SourceMap(workspace.dumps()).program_start()
+        assert (workspace.program_line, workspace.program_column) == SourceMap(workspace.dumps()).program_start()
 
     assert_position_is_current()
     workspace.set_program("GP P1;\nHOME;\n")  # a one-line string becomes a multi-line one

@@ -1,0 +1,342 @@
+"""The value checks of a workspace file: every plain value read by tomllib, checked against what SPEC §3
+allows, each problem a diagnostic positioned through the :class:`SourceMap`."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from contextlib import suppress
+from dataclasses import dataclass, fields, replace
+
+from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, show_value
+from ..language import KEYWORDS
+from ..parameters import PARAMETERS, ParameterSpec, ParameterValue, parameter_warning, validate_parameter
+from ..planning import PlanParameters
+from ..points import POINT_NAME, TaughtPoint
+from .source_map import NOWHERE, SourceMap
+
+WORKSPACE_VERSION = 1
+ROBOT_NAME = "er4pc"
+TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "points")
+JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
+_RESERVED_POINT_NAMES = frozenset(KEYWORDS)
+# Largest coordinate (mm) or angle (degrees) a point may have.
+LARGEST_VALUE = 1e6
+
+
+@dataclass(frozen=True, slots=True)
+class Parameters(PlanParameters):
+    """The ``[parameters]`` table: how a program is planned (the planner's own parameters) and shown."""
+
+    ghost_gripper: bool = PARAMETERS["ghost_gripper"].default
+    show_tcp: bool = PARAMETERS["show_tcp"].default
+
+
+DEFAULT_PARAMETERS = Parameters()
+assert set(PARAMETERS) == {field.name for field in fields(Parameters)}
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _is_finite_number(value: object) -> bool:
+    """A number that is not nan or inf; integers always are (math.isfinite overflows on 10**400)."""
+    return _is_number(value) and (isinstance(value, int) or math.isfinite(value))
+
+
+def _has_non_finite(value: object) -> bool:
+    if isinstance(value, float):
+        return not math.isfinite(value)
+    if isinstance(value, list):
+        return any(_has_non_finite(item) for item in value)
+    if isinstance(value, dict):
+        return any(_has_non_finite(item) for item in value.values())
+    return False
+
+
+def listed_names(names: Iterable[str], limit: int = 8) -> str:
+    listed = list(names)
+    shown = ", ".join(listed[:limit])
+    return shown + (", …" if len(listed) > limit else "")
+
+
+class Checker:
+    """Validates the plain values of a workspace file, collecting diagnostics positioned via a SourceMap."""
+
+    def __init__(self, source: SourceMap) -> None:
+        self.source = source
+        self.diagnostics: list[Diagnostic] = []
+        self.structural = False
+
+    def report(
+        self,
+        span: Span,
+        code: str,
+        message: str,
+        hint: str,
+        severity: Severity = "error",
+        *,
+        fatal: bool = False,
+    ) -> None:
+        self.diagnostics.append(Diagnostic.at(span, severity, code, message, hint))
+        self.structural = self.structural or fatal
+
+    def unknown_key(
+        self,
+        path: tuple[str, ...],
+        value: object,
+        known: Iterable[str],
+        code: str,
+        defaults: Mapping[str, str] | None = None,
+    ) -> None:
+        """An unexpected key: a warning (kept in the file), or an error when it holds nan/inf.
+
+        ``defaults``: what a known key left out stands for, said when the unknown key looks like it.
+        """
+        name = path[-1]
+        where = f"'{name}'" if len(path) == 1 else f"'{name}' in {'.'.join(path[:-1])}"
+        span = self.source.key(*path)
+        if _has_non_finite(value):
+            self.report(span, "invalid-file", f"{where} holds {show_value(value)}", "use finite numbers only")
+            return
+        suggestion = did_you_mean(name, known)
+        also = f" (did you mean {suggestion}?)" if suggestion else ""
+        if suggestion in (defaults or {}):
+            also += f", so {defaults[suggestion]}"
+        self.report(
+            span,
+            code,
+            f"unknown key {where}{also}",
+            f"known keys here: {', '.join(known)}",
+            severity="warning",
+        )
+
+    def version(self, data: Mapping[str, object]) -> None:
+        if "version" not in data:
+            self.report(
+                NOWHERE,
+                "invalid-file",
+                f"the workspace has no version; reading it as version {WORKSPACE_VERSION}",
+                f"add 'version = {WORKSPACE_VERSION}' at the top",
+                severity="warning",
+            )
+            return
+        version = data["version"]
+        if not isinstance(version, int) or isinstance(version, bool):
+            self.report(
+                self.source.key("version"),
+                "invalid-file",
+                f"version must be a whole number, got {show_value(version)}",
+                f"write 'version = {WORKSPACE_VERSION}' (no quotes, no decimal point)",
+                fatal=True,
+            )
+        elif version != WORKSPACE_VERSION:
+            self.report(
+                self.source.key("version"),
+                "invalid-file",
+                f"unknown workspace version {show_value(version)}; this virbot reads version {WORKSPACE_VERSION}",
+                f"write 'version = {WORKSPACE_VERSION}', or open the file with the virbot that wrote it",
+                fatal=True,
+            )
+
+    def robot(self, data: Mapping[str, object]) -> None:
+        robot = data.get("robot", ROBOT_NAME)
+        if robot != ROBOT_NAME:
+            self.report(
+                self.source.key("robot"),
+                "invalid-file",
+                f'unknown robot {show_value(robot)}; this virbot knows only "{ROBOT_NAME}"',
+                f'write robot = "{ROBOT_NAME}" for the Scorbot ER-4PC',
+            )
+
+    def program(self, data: Mapping[str, object]) -> str:
+        program = data.get("program")
+        if isinstance(program, str):
+            return program
+        if program is None:
+            message, span = "the workspace has no program", NOWHERE
+        else:
+            message, span = f"program must be a string, got {show_value(program)}", self.source.key("program")
+        self.report(
+            span,
+            "invalid-file",
+            message,
+            'write the program as a multi-line string: program = """ … """ (it may be empty)',
+            fatal=True,
+        )
+        return ""
+
+    def table(self, data: Mapping[str, object], name: str) -> dict[str, object]:
+        value = data.get(name, {})
+        if isinstance(value, dict):
+            return value
+        self.report(
+            self.source.key(name),
+            "invalid-file",
+            f"{name} must be a table, got {show_value(value)}",
+            f"write it as a [{name}] table",
+            fatal=True,
+        )
+        return {}
+
+    def parameters(self, table: Mapping[str, object]) -> Parameters:
+        values: dict[str, ParameterValue] = {}
+        for name, raw in table.items():
+            spec = PARAMETERS.get(name)
+            if spec is None:
+                self.unknown_key(("parameters", name), raw, PARAMETERS, "invalid-parameter")
+                continue
+            span = self.source.key("parameters", name)
+            try:
+                value = spec.check(raw)  # no reading of strings: in a file, 50 and "50" differ
+            except ValueError as error:
+                self.report(span, "invalid-parameter", str(error), _parameter_hint(spec, raw))
+                continue
+            warning = parameter_warning(name, value)
+            if warning:
+                self.report(span, "invalid-parameter", warning, spec.unusual_hint, severity="warning")
+            values[name] = value
+        return replace(DEFAULT_PARAMETERS, **values)
+
+    def points(self, table: Mapping[str, object]) -> dict[str, TaughtPoint]:
+        points: dict[str, TaughtPoint] = {}
+        for name, raw in table.items():
+            point = self.point(name, raw)
+            if point is not None:
+                points[name] = point
+        return points
+
+    def point(self, name: str, raw: object) -> TaughtPoint | None:
+        span = self.source.key("points", name)
+        name_problem = point_name_problem(name)
+        if name_problem:
+            self.report(span, "invalid-file", name_problem, "rename the point")
+            return None
+        forms = "{ joints = [base, shoulder, elbow, pitch, roll] } or { xyz = [x, y, z], pitch = …, roll = … }"
+        if not isinstance(raw, dict):
+            self.report(span, "invalid-file", f"point {name} must be a table, got {show_value(raw)}", f"write {forms}")
+            return None
+        known = ("joints", "xyz", "pitch", "roll")
+        unknown = [key for key in raw if key not in known]
+        if ("joints" in raw) == ("xyz" in raw):
+            problem = "has both joints and xyz" if "joints" in raw else "has neither joints nor xyz"
+            if unknown:
+                suggestions = [did_you_mean(key, known) for key in unknown]
+                problem += f" (it has {', '.join(unknown)}"
+                problem += "".join(f"; did you mean {s}?" for s in suggestions if s) + ")"
+            self.report(span, "invalid-file", f"point {name} {problem}", f"write {forms}")
+            return None
+        if "joints" in raw:
+            joints = self.numbers(name, "joints", raw["joints"], len(JOINT_NAMES), ", ".join(JOINT_NAMES), "degrees")
+            if joints is None:
+                return None
+            for key in ("pitch", "roll"):
+                if key in raw:
+                    self.report(
+                        self.source.key("points", name, key),
+                        "invalid-file",
+                        f"point {name} is taught as joints, so its {key} {show_value(raw[key])} is ignored",
+                        f"remove {key}, or teach the point as xyz",
+                        severity="warning",
+                    )
+            point = TaughtPoint(name, joints=joints)  # type: ignore[arg-type]
+        else:
+            xyz = self.numbers(name, "xyz", raw["xyz"], 3, "x, y, z", "mm")
+            angles = [self.angle(name, key, raw.get(key, 0.0)) for key in ("pitch", "roll")]
+            if xyz is None or None in angles:
+                return None
+            point = TaughtPoint(name, xyz=xyz, pitch=angles[0], roll=angles[1])  # type: ignore[arg-type]
+        left_out = {} if point.joints else {key: f"{name}'s {key} is 0°" for key in ("pitch", "roll") if key not in raw}
+        for key in unknown:
+            self.unknown_key(("points", name, key), raw[key], known, "invalid-file", left_out)
+        return point
+
+    def numbers(
+        self, name: str, key: str, value: object, count: int, meaning: str, unit: str
+    ) -> tuple[float, ...] | None:
+        if isinstance(value, list) and len(value) == count and all(_is_finite_number(item) for item in value):
+            too_large = [item for item in value if abs(item) > LARGEST_VALUE]
+            if not too_large:
+                return tuple(float(item) for item in value)
+            self.report(
+                self.source.key("points", name, key),
+                "invalid-file",
+                f"point {name}: {key} value {show_value(too_large[0])} is too large "
+                f"(at most ±{LARGEST_VALUE:g} {unit})",
+                f"check the {key} of {name}: the ER-4PC reaches about 600 mm from its base",
+            )
+            return None
+        wrong_length = isinstance(value, list) and len(value) != count
+        got = f"{len(value)} ({show_value(value)})" if wrong_length else show_value(value)
+        self.report(
+            self.source.key("points", name, key),
+            "invalid-file",
+            f"point {name}: {key} must be {count} finite numbers ({meaning}), got {got}",
+            f"write {key} = [{', '.join(['0.0'] * count)}] ({meaning}, in {unit})",
+        )
+        return None
+
+    def angle(self, name: str, key: str, value: object) -> float | None:
+        if _is_finite_number(value) and abs(value) <= LARGEST_VALUE:
+            return float(value)
+        self.report(
+            self.source.key("points", name, key),
+            "invalid-file",
+            f"point {name}: {key} must be a finite number of degrees"
+            + (f" of at most ±{LARGEST_VALUE:g}" if _is_finite_number(value) else "")
+            + f", got {show_value(value)}",
+            f"write for example {key} = 0.0",
+        )
+        return None
+
+    def control_points(self, data: Mapping[str, object], defined: Iterable[str], usable: Mapping) -> list[str]:
+        value = data.get("control_points", [])
+        if not isinstance(value, list):
+            self.report(
+                self.source.key("control_points"),
+                "invalid-file",
+                f"control_points must be a list of point names, got {show_value(value)}",
+                'write for example control_points = ["P1", "P2", "P3", "P4"]',
+            )
+            return []
+        defined_names = list(defined)
+        names: list[str] = []
+        for entry in value:
+            if not isinstance(entry, str):
+                self.report(
+                    self.source.text_in_value(("control_points",), show_value(entry)),
+                    "invalid-file",
+                    f"control_points must hold point names, got {show_value(entry)}",
+                    'quote the names: ["P1", "P2"]',
+                )
+            elif entry not in defined_names:
+                listed = listed_names(defined_names) if defined_names else "no points"
+                suggestion = did_you_mean(entry, defined_names, case_sensitive=False)
+                also = f" (did you mean {suggestion}?)" if suggestion else ""
+                self.report(
+                    self.source.text_in_value(("control_points",), f'"{entry}"', f"'{entry}'"),
+                    "unknown-point",
+                    f"control_points names unknown point '{entry}'; the workspace defines {listed}{also}",
+                    f"teach a point named {entry} in [points] or remove it from control_points",
+                )
+            elif entry in usable:  # a defined but invalid point already has its own error
+                names.append(entry)
+        return names
+
+
+def _parameter_hint(spec: ParameterSpec, raw: object) -> str:
+    """What to write instead of an invalid parameter value: the value unquoted, when that is what it lacks."""
+    if isinstance(raw, str) and spec.kind is not str:
+        with suppress(ValueError):
+            value = validate_parameter(spec.name, raw)  # read as typed in: "50" -> 50
+            return f"write it without quotes: {spec.name} = {show_value(value)}"
+    return f"{spec.name}: {spec.description}"
+
+
+def point_name_problem(name: str) -> str | None:
+    if not POINT_NAME.match(name):
+        return f"point name {show_value(name)} must be a letter, then letters, digits or '_'"
+    if name.upper() in _RESERVED_POINT_NAMES:
+        return f"point name '{name}' is the command {name.upper()}, so a program could never name it"
+    return None

@@ -1,0 +1,205 @@
+"""Reading a workspace file into a :class:`Workspace` (or the reasons it cannot be used), and saving one
+atomically."""
+
+from __future__ import annotations
+
+import os
+import stat
+import tempfile
+import tomllib
+from contextlib import suppress
+from pathlib import Path
+
+import tomlkit
+
+from ..diagnostics import Diagnostic, show_value
+from ..parameters import ParameterSpec, parameter_specs
+from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
+from .document import Workspace
+from .source_map import NOWHERE, SourceMap
+from .toml_errors import toml_error
+
+
+class WorkspaceError(Exception):
+    """A workspace file that cannot be read or written at all; the message is one line."""
+
+
+def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspace | None, list[Diagnostic]]:
+    """Read a workspace from TOML text; None (with the reasons) when the text cannot be used at all."""
+    source = SourceMap(text)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        return None, [toml_error(source, str(error))]
+    except RecursionError:
+        return None, [_unusable("the file nests arrays or tables too deeply to read")]
+    except ValueError as error:  # tomllib lets Python's own limits through, e.g. on integers of 5000 digits
+        return None, [_unusable(f"the file cannot be read: {str(error).split(';')[0]}")]
+    try:
+        document = tomlkit.parse(text)
+        exact = document.as_string() == text
+    except Exception as error:  # tomlkit fails in assorted ways on input that tomllib accepts
+        return None, [_unusable(f"the file cannot be edited safely: {error}")]
+    if not exact:
+        return None, [_unusable("the file cannot be edited without changing its formatting")]
+
+    if not data:
+        what = "the file is empty" if not text.strip() else "the file holds only comments"
+        return None, [
+            Diagnostic.at(
+                NOWHERE,
+                "error",
+                "invalid-file",
+                f"{what}: a workspace needs at least a version and a program",
+                'write version = 1, then program = """ with the statements, one a line, and """ after them',
+            )
+        ]
+    checker = Checker(source)
+    checker.version(data)
+    checker.robot(data)
+    program = checker.program(data)
+    parameters = checker.parameters(checker.table(data, "parameters"))
+    point_table = checker.table(data, "points")
+    points = checker.points(point_table)
+    control_points = checker.control_points(data, point_table, points)
+    for key, value in data.items():
+        if key not in TOP_LEVEL_KEYS:
+            checker.unknown_key((key,), value, TOP_LEVEL_KEYS, "invalid-file")
+    if checker.structural:
+        return None, checker.diagnostics
+    program_line, program_column = source.program_start()
+    workspace = Workspace(
+        path=Path(path) if path is not None else None,
+        document=document,
+        points=points,
+        control_points=control_points,
+        program=program,
+        parameters=parameters,
+        program_line=program_line,
+        program_column=program_column,
+    )
+    return workspace, checker.diagnostics
+
+
+def _unusable(message: str) -> Diagnostic:
+    return Diagnostic.at(NOWHERE, "error", "invalid-file", message, "check the file in a text editor")
+
+
+def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]]:
+    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used."""
+    if str(path) == "":
+        raise WorkspaceError("an empty file name: give the path of a workspace file")
+    path = Path(path)
+    raw = _read_bytes(path)
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise WorkspaceError(
+            f"{path}: UTF-16 text, not UTF-8: save it as UTF-8 (on Windows, PowerShell's '>' writes UTF-16)"
+        )
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        raise WorkspaceError(f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})") from None
+    return loads_workspace(text.removeprefix("\ufeff"), path)
+
+
+def _read_bytes(path: Path) -> bytes:
+    reasons: list[tuple[type[OSError], str]] = [
+        (IsADirectoryError, "is a directory, not a workspace file"),
+        (FileNotFoundError, "no such file"),
+        (PermissionError, "permission denied"),
+    ]
+    try:
+        return path.read_bytes()
+    except OSError as error:
+        reason = next((text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error))
+        raise WorkspaceError(f"{path}: {reason}") from None
+
+
+def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path:
+    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+
+    The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
+    target, so the target is always either the old file or the complete new one. The target keeps its
+    permissions (a new file gets the usual ones) and a symlink stays a symlink. ValueError when there is
+    nothing valid to write; WorkspaceError when the file cannot be written.
+    """
+    if not isinstance(workspace, Workspace):
+        raise ValueError("refusing to save: the workspace did not load, so there is nothing valid to write")
+    target = Path(path) if path is not None else workspace.path
+    if target is None:
+        raise ValueError("the workspace has no file yet: give a path to save it to")
+    text = workspace.dumps()
+    try:
+        tomllib.loads(text)
+        encoded = text.encode("utf-8")
+    except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
+        raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
+    try:
+        _write_atomically(Path(os.path.realpath(target)), encoded)
+    except OSError as error:
+        raise WorkspaceError(f"cannot save {target}: {error.strerror or error}") from None
+    workspace.path = target
+    return target
+
+
+def _write_atomically(real_path: Path, data: bytes) -> None:
+    try:
+        mode = stat.S_IMODE(real_path.stat().st_mode)
+    except FileNotFoundError:
+        mode = 0o666 & ~_current_umask()
+    descriptor, temporary = tempfile.mkstemp(dir=real_path.parent, prefix=f".{real_path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(descriptor, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(temporary, mode)
+        os.replace(temporary, real_path)
+    except BaseException:
+        with suppress(FileNotFoundError):
+            os.unlink(temporary)
+        raise
+    _sync_directory(real_path.parent)
+
+
+def _current_umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _sync_directory(directory: Path) -> None:
+    """Make the rename itself durable; not every platform can open a directory."""
+    with suppress(OSError):
+        descriptor = os.open(directory, os.O_RDONLY)
+        try:
+            os.fsync(descriptor)
+        finally:
+            os.close(descriptor)
+
+
+def _parameter_line(spec: ParameterSpec) -> str:
+    """``name = default   # meaning: allowed values``, as a new workspace lists its parameters."""
+    assignment = f"{spec.name} = {show_value(spec.default)}"
+    comment = spec.description if spec.kind is bool else f"{spec.description} ({spec.expectation})"
+    return f"{assignment:<23} # {comment}\n"
+
+
+_NEW_WORKSPACE = f'''version = {WORKSPACE_VERSION}
+robot = "{ROBOT_NAME}"
+control_points = []   # the Control Points list of the editor
+program = """
+"""
+
+[parameters]
+{"".join(_parameter_line(spec) for spec in parameter_specs())}
+[points]
+'''
+
+
+def new_workspace() -> Workspace:
+    """An empty workspace with default parameters and no file yet."""
+    workspace, diagnostics = loads_workspace(_NEW_WORKSPACE)
+    assert workspace is not None and not diagnostics, diagnostics
+    return workspace

@@ -199,6 +199,20 @@ def test_a_failing_control_point_is_reported_once_with_the_code_of_its_status(po
     assert (at_point.column, at_point.message.split()[0]) == (10, point.name)  # not again along the path
 
 
+def test_open_and_close_where_a_motion_left_the_arm_beyond_a_limit_add_no_error_of_their_own():
+    # issue 11 #8: elbow down, the feeder of pick_place.toml needs the shoulder beyond -35°
+    points = {
+        "above": TaughtPoint("above", xyz=(350.0, -200.0, 180.0), pitch=-90.0),
+        "pick": TaughtPoint("pick", xyz=(350.0, -200.0, 80.0), pitch=-90.0),
+    }
+    statements, _ = parse_program("GP UP above;\nGP UP pick;\nCLOSE;\nOPEN;\nHOME;\nCLOSE;", known_points=points)
+    result = plan(statements, points, PlanParameters(elbow="down", granularity=10, max_joint_step=360))
+    errors = [(d.line, d.code, d.message.split()[0]) for d in result.diagnostics if d.is_error]
+    assert errors == [(2, "joint-limit", "pick")]
+    gripper_rows = np.isin(result.samples.line, (3, 4))
+    assert (result.samples.status_names()[gripper_rows] == "joint_limit").all()  # the samples still say so
+
+
 def test_a_curve_that_bulges_out_of_reach_between_reachable_points_says_where():
     points = {
         "A": TaughtPoint("A", xyz=(300.0, -500.0, 349.0), pitch=0.0),

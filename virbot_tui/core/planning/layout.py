@@ -15,11 +15,12 @@ import numpy as np
 
 from ..curves import catmull_rom_coefficients, unwrap_degrees
 from ..diagnostics import Diagnostic
-from ..robot import RobotModel
+from ..robot import OK, RobotModel
 from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
 from .control_points import approach_pose, describe_point_failure
 from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters
 from .sampling import HoldMove, LineMove, Move, SplineMove
+from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.
 _SAME_PLACE_MM = 1e-6
@@ -34,8 +35,9 @@ class Layout:
     gripper_after: list[int]  # gripper state during each move
     diagnostics: list[Diagnostic]
     control_points: list[ControlPointCheck]
-    # (statement, diagnostic code) of the failures reported at a control point: the path is checked again
-    # once the point is fixed, so the same failure is not also reported along the path.
+    # (statement, diagnostic code) of the failures already reported at a control point: of the statement, or
+    # for OPEN/CLOSE the one where the motion before left the arm. The path is checked again once the point
+    # is fixed, so the same failure is not also reported along the path.
     reported: set[tuple[int, str]]
 
     @property
@@ -69,6 +71,9 @@ class _LayoutBuilder:
     robot: RobotModel
     pose: np.ndarray = field(init=False)
     joints: np.ndarray = field(init=False)
+    # The IK status of the arm's posture: not OK when the last motion ended at a control point it cannot
+    # reach, which was reported there.
+    standing: int = OK
     gripper: int = GRIPPER_OPEN
     moves: list[Move] = field(default_factory=list)
     gripper_during: list[int] = field(default_factory=list)
@@ -158,9 +163,12 @@ class _LayoutBuilder:
             )
         )
         self.pose, self.joints = self.robot.home_pose.copy(), self.robot.home_joints.copy()
+        self.standing = OK
 
     def set_gripper(self, index: int, statement: Gripper) -> None:
         self.gripper = GRIPPER_OPEN if statement.open else GRIPPER_CLOSED
+        if self.standing != OK:  # the gripper works where the motion left the arm: its failure is that one's
+            self.reported.add((index, DIAGNOSTIC_CODE_OF_STATUS[self.standing]))
         self.add(
             HoldMove(
                 index,
@@ -180,8 +188,8 @@ class _LayoutBuilder:
 
     def arrive(self, pose: np.ndarray) -> None:
         """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
-        self.pose = pose.copy()
-        self.joints = self.solve(self.pose)
+        sol = self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0])
+        self.pose, self.joints, self.standing = pose.copy(), sol.joints[0], int(sol.code[0])
 
     def solve(self, pose: np.ndarray) -> np.ndarray:
         return self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0]).joints[0]

@@ -41,10 +41,15 @@ def test_errors_toml_shows_every_code_on_the_line_that_names_it() -> None:
         assert f"# {diagnostic['code']}" in lines[diagnostic["line"] - 1], diagnostic
 
 
-def test_broken_toml_is_an_invalid_file() -> None:
+def test_broken_toml_is_an_invalid_file_reported_at_its_unclosed_list() -> None:
     status, diagnostics = check("broken.toml")
     assert status == 1
-    assert [d["code"] for d in diagnostics] == ["invalid-file"]
+    (diagnostic,) = diagnostics
+    assert diagnostic["code"] == "invalid-file"
+    line = (PROGRAMS / "broken.toml").read_text().splitlines()[diagnostic["line"] - 1]
+    assert line[diagnostic["column"] - 1 :].startswith("[350.0, 0.0, 150.0, pitch")  # not at "pitch" (issue 11 #6)
+    assert diagnostic["message"] == "the list opened here with '[' is never closed"
+    assert diagnostic["hint"] == "close it with ']' after its last value: [350.0, 0.0, 150.0]"
 
 
 def test_the_bundled_demo_is_programs_demo_toml() -> None:

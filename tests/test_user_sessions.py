@@ -240,6 +240,32 @@ def test_an_unclosed_program_string_is_reported_where_it_opens() -> None:
     assert diagnostic.hint == 'close it with """ after its last line'
 
 
+@pytest.mark.parametrize(
+    ("text", "line", "column", "message", "example"),
+    [
+        ("P1 = { xyz = [350.0, 0.0, 150.0, pitch = -90.0 }", 5, 14, "list", ": [350.0, 0.0, 150.0]"),
+        ("P1 = { xyz = [350.0, 0.0, 150.0 }", 5, 14, "list", ": [350.0, 0.0, 150.0]"),
+        ("P1 = { xyz = [1.0, 2.0,\n  3.0\n# [ not a bracket ]\nP2 = 1", 5, 14, "list", ""),
+        ("P1 = { xyz = [1.0, 2.0, 3.0]\nP2 = 1", 5, 6, "inline table", ": { xyz = [1.0, 2.0, 3.0] }"),
+    ],
+)
+def test_an_unclosed_list_or_inline_table_is_reported_where_it_opens(
+    text: str, line: int, column: int, message: str, example: str
+) -> None:
+    _, diagnostics = loads_workspace(f'version = 1\nprogram = """\n[HOME;\n"""\n{text}\n')
+    diagnostic = only(diagnostics)
+    assert (diagnostic.line, diagnostic.column, diagnostic.end_column) == (line, column, column + 1)
+    bracket, closer = ("[", "]") if message == "list" else ("{", "}")
+    assert diagnostic.message == f"the {message} opened here with '{bracket}' is never closed"
+    assert diagnostic.hint == f"close it with '{closer}' after its last value{example}"
+
+
+def test_a_bad_value_in_a_closed_list_is_still_reported_at_the_value() -> None:
+    _, diagnostics = loads_workspace('version = 1\nprogram = ""\n[points]\nP1 = { xyz = [1.0, up, 3.0] }\n')
+    diagnostic = only(diagnostics)
+    assert (diagnostic.line, diagnostic.column, diagnostic.hint) == (4, 20, 'text needs quotes: "up"')
+
+
 def test_an_empty_file_is_one_problem_not_two() -> None:
     for content, what in (
         ("", "the file is empty"),

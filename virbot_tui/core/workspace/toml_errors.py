@@ -68,6 +68,9 @@ def toml_error(source: SourceMap, message: str) -> Diagnostic:
             f"the string opened here with {quotes} is never closed",
             f"close it with {quotes} after its last line",
         )
+    unclosed = _unclosed_bracket(source, span, reason, at_end=position is None)
+    if unclosed is not None:
+        return unclosed
     return Diagnostic.at(
         span,
         "error",
@@ -75,6 +78,68 @@ def toml_error(source: SourceMap, message: str) -> Diagnostic:
         f"not valid TOML: {reason}",
         _toml_syntax_hint(reason, source.lines[span.line - 1], span.column - 1),
     )
+
+
+# What a scan for brackets must see: strings and comments (skipped whole, brackets in them do not count),
+# brackets, the '=' before a value, and line ends.
+_BRACKET_TOKEN = re.compile(
+    r'''"""(?:\\.|[^\\])*?"""|\'\'\'[\s\S]*?\'\'\'|"(?:\\.|[^"\\\n])*"|'[^'\n]*'|#[^\n]*|[\[\]{}=\n]'''
+)
+_KEY_ASSIGNMENT = re.compile(r"[A-Za-z0-9_\-]+[ \t]*=")
+_CLOSERS = {"[": ("list", "]"), "{": ("inline table", " }")}
+
+
+def _unclosed_bracket(source: SourceMap, span: Span, reason: str, *, at_end: bool) -> Diagnostic | None:
+    """The error at the '[' or '{' still open where tomllib stopped, when not closing it is the mistake.
+
+    tomllib says "Unclosed array" where it noticed, often lines later, and "Invalid value" at the next key
+    when a list lacks its ']' (``xyz = [1, 2, 3, pitch = 0``): the mistake is where the bracket opened.
+    """
+    if reason not in ("Unclosed array", "Unclosed inline table", "Invalid value"):
+        return None
+    text = "\n".join(source.lines)
+    stop = source.offset(span.line - 1, span.column - 1)
+    opened = _innermost_open_bracket(text, stop)
+    if opened is None:
+        return None
+    if reason == "Invalid value" and not (at_end or (opened[1] == "[" and _KEY_ASSIGNMENT.match(text, stop))):
+        return None  # a bad value inside a list that is closed later: the plain TOML error says it
+    offset, bracket = opened
+    line0 = text.count("\n", 0, offset)
+    col0 = offset - (text.rfind("\n", 0, offset) + 1)
+    what, closer = _CLOSERS[bracket]
+    so_far = text[offset:stop].rstrip().rstrip(",").rstrip()
+    example = f": {so_far}{closer}" if "\n" not in so_far and len(so_far) <= 60 else ""
+    return Diagnostic.at(
+        Span(line0 + 1, col0 + 1, col0 + 2),
+        "error",
+        "invalid-file",
+        f"the {what} opened here with '{bracket}' is never closed",
+        f"close it with '{closer.strip()}' after its last value{example}",
+    )
+
+
+def _innermost_open_bracket(text: str, stop: int) -> tuple[int, str] | None:
+    """(offset, bracket) of the innermost '[' or '{' of a value still open at ``text[stop]``, if any."""
+    stack: list[tuple[int, str]] = []
+    in_value = in_header = False
+    for token in _BRACKET_TOKEN.finditer(text, 0, stop):
+        kind = token.group()
+        if kind == "\n":
+            in_value = in_value and bool(stack)
+            in_header = False
+        elif in_header or kind[0] in "#\"'":
+            continue
+        elif kind == "=":
+            in_value = True
+        elif kind in "[{":
+            if stack or in_value:
+                stack.append((token.start(), kind))
+            else:
+                in_header = True  # [table] or [[array of tables]]
+        elif stack:
+            stack.pop()
+    return stack[-1] if stack else None
 
 
 _BARE_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")

@@ -39,6 +39,10 @@ class Layout:
     # for OPEN/CLOSE the one where the motion before left the arm. The path is checked again once the point
     # is fixed, so the same failure is not also reported along the path.
     reported: set[tuple[int, str]]
+    move_starts: np.ndarray = field(init=False)  # (moves,) the row of the path (after HOME) each move starts at
+
+    def __post_init__(self) -> None:
+        self.move_starts = np.cumsum([0] + [m.count for m in self.moves])[:-1]
 
     @property
     def total(self) -> int:

@@ -165,38 +165,26 @@ class HoldMove(Move):
         return True
 
 
-def fill(
-    layout: Layout,
-    start: int,
-    stop: int,
-    out: Samples,
-    robot: RobotModel,
-    move_starts: np.ndarray,
-    move_index: np.ndarray,
-) -> np.ndarray:
-    """Sample rows start … stop-1 of the path (after the HOME sample) into ``out``, block by block.
+def fill(layout: Layout, start: int, stop: int, out: Samples, robot: RobotModel, move_index: np.ndarray) -> np.ndarray:
+    """Sample rows start … stop-1 of the path (after the HOME sample) into ``out``, block by block, and the
+    index of each row's move into ``move_index``.
 
     Returns the ``(stop-start,)`` mask of rows whose joints the move set itself (no IK needed).
     """
     has_joints = np.zeros(stop - start, dtype=bool)
 
     def fill_block(a: int, b: int) -> None:
-        _fill_rows(layout, start + a, start + b, out.view(a, b), robot, move_starts, move_index[a:b], has_joints[a:b])
+        _fill_rows(layout, start + a, out.view(a, b), robot, move_index[a:b], has_joints[a:b])
 
     for_row_ranges(stop - start, fill_block)
     return has_joints
 
 
 def _fill_rows(
-    layout: Layout,
-    start: int,
-    stop: int,
-    out: Samples,
-    robot: RobotModel,
-    move_starts: np.ndarray,
-    move_index: np.ndarray,
-    has_joints: np.ndarray,
+    layout: Layout, start: int, out: Samples, robot: RobotModel, move_index: np.ndarray, has_joints: np.ndarray
 ) -> None:
+    move_starts = layout.move_starts
+    stop = start + len(out)
     first = int(np.searchsorted(move_starts, start, side="right")) - 1
     row = start
     for m in range(first, len(layout.moves)):  # a loop over statements, each sampled whole-array

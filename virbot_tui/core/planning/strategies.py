@@ -38,7 +38,7 @@ def plan(
         stream = plan_stream(statements, points, params, robot, chunk=chunk)
         parts = list(stream)
         return _finish(stream.layout, stream.validator, statements, Samples.concatenate(parts))
-    layout, move_starts = _prepare(statements, points, params, robot)
+    layout = _prepare(statements, points, params, robot)
     total = layout.total
     if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
         raise PathTooLong(
@@ -52,17 +52,7 @@ def plan(
     for name in Samples.__slots__:
         getattr(first, name)[:] = getattr(start, name)
     validator = Validator(layout, statements, params, robot)
-    _plan_rows(
-        layout,
-        move_starts,
-        0,
-        total - 1,
-        samples.view(1, total),
-        params,
-        robot,
-        validator,
-        float(layout.start_joints[0]),
-    )
+    _plan_rows(layout, 0, total - 1, samples.view(1, total), params, robot, validator, float(layout.start_joints[0]))
     return _finish(layout, validator, statements, samples)
 
 
@@ -86,7 +76,7 @@ class PlanStream:
         self.params = params
         self.robot = robot
         self.chunk = chunk
-        self.layout, self._move_starts = _prepare(statements, points, params, robot)
+        self.layout = _prepare(statements, points, params, robot)
         self.validator = Validator(self.layout, statements, params, robot)
         self.total = self.layout.total
 
@@ -99,7 +89,7 @@ class PlanStream:
         for a in range(0, body_total, self.chunk):
             b = min(a + self.chunk, body_total)
             out = Samples.empty(b - a)
-            _plan_rows(self.layout, self._move_starts, a, b, out, self.params, self.robot, self.validator, seed)
+            _plan_rows(self.layout, a, b, out, self.params, self.robot, self.validator, seed)
             seed = float(out.joints[-1, 0])
             yield out
 
@@ -132,15 +122,13 @@ def count_samples(
 ) -> int:
     """How many samples a plan of these statements will have (cheap: no path is sampled)."""
     robot = robot or ER4PC()
-    return _prepare(statements, points, params, robot)[0].total
+    return _prepare(statements, points, params, robot).total
 
 
 def _prepare(
     statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters, robot: RobotModel
-) -> tuple[Layout, np.ndarray]:
-    layout = lay_out(statements, resolve_poses(points, robot), params, robot)
-    move_starts = np.cumsum([0] + [m.count for m in layout.moves])[:-1]
-    return layout, move_starts
+) -> Layout:
+    return lay_out(statements, resolve_poses(points, robot), params, robot)
 
 
 def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
@@ -155,7 +143,6 @@ def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
 
 def _plan_rows(
     layout: Layout,
-    move_starts: np.ndarray,
     a: int,
     b: int,
     out: Samples,
@@ -167,7 +154,7 @@ def _plan_rows(
     """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved and
     validated (T2). Two-pass calls it once for the whole path, fused once a chunk."""
     move_index = np.empty(b - a, dtype=np.int32)
-    has_joints = fill(layout, a, b, out, robot, move_starts, move_index)
+    has_joints = fill(layout, a, b, out, robot, move_index)
     sol = solve(out, has_joints, robot, params, seed_base)
     validator.observe(out, move_index, sol)
 

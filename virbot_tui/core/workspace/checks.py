@@ -124,21 +124,14 @@ class Checker:
             return
         version = data["version"]
         if not isinstance(version, int) or isinstance(version, bool):
-            self.report(
-                self.source.key("version"),
-                "invalid-file",
-                f"version must be a whole number, got {show_value(version)}",
-                f"write 'version = {WORKSPACE_VERSION}' (no quotes, no decimal point)",
-                fatal=True,
-            )
+            message = f"version must be a whole number, got {show_value(version)}"
+            hint = f"write 'version = {WORKSPACE_VERSION}' (no quotes, no decimal point)"
         elif version != WORKSPACE_VERSION:
-            self.report(
-                self.source.key("version"),
-                "invalid-file",
-                f"unknown workspace version {show_value(version)}; this virbot reads version {WORKSPACE_VERSION}",
-                f"write 'version = {WORKSPACE_VERSION}', or open the file with the virbot that wrote it",
-                fatal=True,
-            )
+            message = f"unknown workspace version {show_value(version)}; this virbot reads version {WORKSPACE_VERSION}"
+            hint = f"write 'version = {WORKSPACE_VERSION}', or open the file with the virbot that wrote it"
+        else:
+            return
+        self.report(self.source.key("version"), "invalid-file", message, hint, fatal=True)
 
     def robot(self, data: Mapping[str, object]) -> None:
         robot = data.get("robot", ROBOT_NAME)

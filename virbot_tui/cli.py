@@ -31,6 +31,8 @@ EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
 SUBCOMMANDS = ("check", "run", "plot", "bench")
 SAMPLE_FORMATS = ("csv", "json", "npz")
+# The workspace parameters `virbot run` overrides, each an option --NAME (with its metavar for numbers).
+RUN_PARAMETERS = {"strategy": None, "granularity": "N", "tension": "T", "elbow": None}
 NPZ_ARRAYS = ("pose", "joints", "line", "statement", "segment", "u", "gripper", "status")
 # Rows formatted at once: bounds the memory the Python objects of a row take, whatever the path's length.
 ROWS_PER_BATCH = 65_536
@@ -143,7 +145,7 @@ def _parser() -> argparse.ArgumentParser:
         "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
         "status); default: from the --out suffix, else csv",
     )
-    for name, metavar in (("strategy", None), ("granularity", "N"), ("tension", "T"), ("elbow", None)):
+    for name, metavar in RUN_PARAMETERS.items():
         spec = PARAMETERS[name]
         if spec.choices:
             run.add_argument(f"--{name}", choices=spec.choices, help=f"{spec.description} (overrides the file's)")
@@ -312,7 +314,7 @@ def _run(options: argparse.Namespace) -> int:
     if workspace is None:
         _print_diagnostics(sorted(diagnostics, key=sort_key), options.file)
         return EXIT_ERRORS
-    overrides = {name: getattr(options, name) for name in ("elbow", "granularity", "tension", "strategy")}
+    overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
     for name, value in overrides.items():
         warning = parameter_warning(name, value) if value is not None else None
         if warning:

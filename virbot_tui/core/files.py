@@ -1,0 +1,163 @@
+"""Writing users' files so that they come out as they went in, except for the bytes written.
+
+A regular file is replaced atomically: the bytes go to a temporary file beside it, are flushed to disk, and
+the temporary file is renamed over it, so the file is always either the old one or the complete new one; it
+keeps its mode, and its owner and group where the system permits. A symlink is followed and its target is
+replaced (the link stays a link). Anything that is not a regular file — a character or block device such as
+``/dev/null``, a FIFO, ``/proc/self/fd/N`` — is written through directly: renaming over it would destroy it.
+"""
+
+from __future__ import annotations
+
+import errno
+import os
+import stat
+import tempfile
+from contextlib import suppress
+from pathlib import Path
+from typing import BinaryIO
+
+# Every write bit: a regular file with none of them is read-only, even to root (which os.access lets write).
+_ANY_WRITE = stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH
+
+
+class Target:
+    """An open output file: ``handle`` takes the bytes, ``commit()`` makes them the file's, ``discard()``
+    leaves the file as it was (for a written-through file: what was written is out).
+
+    Made by ``open_target``. As a context manager it discards on leaving unless committed.
+    """
+
+    def __init__(self, path: str, handle: BinaryIO, real: Path | None = None, temporary: Path | None = None):
+        self.path = path  # as given, for messages
+        self.handle = handle
+        self.real = real  # the regular file replaced on commit; None when written through
+        self._temporary = temporary
+
+    @property
+    def atomic(self) -> bool:
+        """True when the file is replaced on commit; False when it is written through as the bytes come."""
+        return self.real is not None
+
+    def __enter__(self) -> Target:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.discard()
+
+    def commit(self) -> None:
+        """Make what was written the file's content (data and directory entry on disk). OSError if not."""
+        if self._temporary is None:
+            self.handle.close()  # written through: the bytes are out once flushed
+            return
+        self.handle.flush()
+        os.fsync(self.handle.fileno())
+        self.handle.close()
+        os.replace(self._temporary, self.real)
+        self._temporary = None
+        _sync_directory(self.real.parent)
+
+    def discard(self) -> None:
+        """Remove the temporary file, whatever closing it raises; the target is left as it was."""
+        if self._temporary is None:
+            with suppress(OSError):  # a written-through reader that left, say: nothing more to tell it
+                self.handle.close()
+            return
+        try:
+            self._temporary.unlink(missing_ok=True)  # first: the buffered rest need not reach the disk
+        finally:
+            self._temporary = None
+            with suppress(OSError):  # ENOSPC flushing bytes that are thrown away
+                self.handle.close()
+
+
+def open_target(path: str | os.PathLike[str]) -> Target:
+    """Open ``path`` for writing as this module's docstring says, or raise OSError whose ``strerror`` says
+    why in a few words (see ``reason``): an empty name, a name ending in '/', a folder, a missing folder, a
+    read-only file, or what the system refused (permission denied, ...)."""
+    text = os.fspath(path)
+    if text == "":
+        raise FileNotFoundError(errno.ENOENT, "an empty file name: give a path")
+    if text.endswith(("/", os.sep)):
+        raise IsADirectoryError(errno.EISDIR, "the name ends with '/', so it names a folder: give a file name")
+    try:
+        info = os.stat(text)  # of what a symlink points to
+    except FileNotFoundError:
+        info = None
+    if info is not None and stat.S_ISDIR(info.st_mode):
+        raise IsADirectoryError(errno.EISDIR, "it is a folder, not a file")
+    if info is not None and not stat.S_ISREG(info.st_mode):
+        return _written_through(text)
+    real = Path(os.path.realpath(text))
+    if info is None:
+        if not real.parent.is_dir():
+            folder = os.path.dirname(text) or "."
+            raise FileNotFoundError(errno.ENOENT, f"the folder {folder} does not exist")
+        mode, owner = 0o666 & ~_current_umask(), None
+    else:
+        if not _same_file(real, info):  # /proc/self/fd/N of a deleted file, say: only the descriptor leads there
+            return _written_through(text)
+        if not info.st_mode & _ANY_WRITE or not os.access(real, os.W_OK):
+            raise PermissionError(errno.EACCES, "it is read-only: make it writable or choose another file")
+        mode, owner = stat.S_IMODE(info.st_mode), (info.st_uid, info.st_gid)
+    descriptor, temporary = tempfile.mkstemp(dir=real.parent, prefix=f".{real.name}.", suffix=".tmp")
+    try:
+        if owner is not None:
+            _keep_owner(descriptor, *owner)
+        os.fchmod(descriptor, mode)  # after the owner: chown clears the set-id bits
+        handle = os.fdopen(descriptor, "wb")
+    except BaseException:
+        os.close(descriptor)
+        os.unlink(temporary)
+        raise
+    return Target(text, handle, real, Path(temporary))
+
+
+def write_atomically(path: str | os.PathLike[str], data: bytes) -> None:
+    """Write ``data`` as the whole content of ``path`` (see ``open_target``); OSError when it cannot be,
+    and then the file is left as it was."""
+    with open_target(path) as target:
+        target.handle.write(data)
+        target.commit()
+
+
+def reason(error: OSError) -> str:
+    """Why an OSError happened, in the lower-case voice of a message: 'no space left on device'."""
+    text = error.strerror or str(error) or type(error).__name__
+    return text[:1].lower() + text[1:]
+
+
+def _written_through(path: str) -> Target:
+    return Target(path, open(path, "wb"))  # noqa: SIM115 - closed by the Target
+
+
+def _same_file(real: Path, info: os.stat_result) -> bool:
+    try:
+        found = os.stat(real)
+    except OSError:
+        return False
+    return (found.st_dev, found.st_ino) == (info.st_dev, info.st_ino)
+
+
+def _keep_owner(descriptor: int, uid: int, gid: int) -> None:
+    """Give the new file the old one's owner and group, or at least its group, where permitted."""
+    for wanted in ((uid, gid), (-1, gid)):
+        with suppress(PermissionError):
+            os.fchown(descriptor, *wanted)
+            return
+
+
+def _current_umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _sync_directory(directory: Path) -> None:
+    """Make the rename itself durable; not every platform can open a directory."""
+    with suppress(OSError):
+        descriptor = os.open(directory, os.O_RDONLY)
+        try:
+            os.fsync(descriptor)
+        finally:
+            os.close(descriptor)

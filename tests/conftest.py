@@ -61,3 +61,24 @@ async def _settle(pilot) -> None:
 def settle():
     """``await settle(pilot)``: wait until the app has no planning left to do and has shown the results."""
     return _settle
+
+
+@pytest.fixture
+def small_filesystem(tmp_path: Path):
+    """A 16 KiB tmpfs mounted on a temporary folder, to fill up; skipped where mounting is not permitted."""
+    import subprocess
+
+    folder = tmp_path / "small"
+    folder.mkdir()
+    try:
+        mounted = subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", "size=16k", "tmpfs", str(folder)], capture_output=True, timeout=30
+        )
+    except FileNotFoundError:
+        pytest.skip("no mount command here to make a small file system")
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a small tmpfs here: {mounted.stderr.decode().strip()}")
+    try:
+        yield folder
+    finally:
+        subprocess.run(["umount", "-l", str(folder)], capture_output=True, timeout=30)

@@ -1,43 +1,35 @@
 """The ``virbot`` command (SPEC §6): the app, and the headless ``check``, ``run``, ``plot`` and ``bench``.
 
-Only argument parsing and output formats live here; the work is the core's. The headless commands never
+Only argument parsing and the handlers live here; the work is the core's, the output formats are
+``virbot_tui.output``'s. The headless commands never
 import Textual, and each imports only what it uses (rich only for ``plot``), so ``virbot check`` answers fast.
 """
 
 from __future__ import annotations
 
 import argparse
-import errno
 import json
 import os
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, BinaryIO
+from typing import TYPE_CHECKING
 
 from . import __version__
 
 if TYPE_CHECKING:
     from .core.check import CheckResult
     from .core.diagnostics import Diagnostic
-    from .core.planner import PlanParameters, Samples
+    from .core.planner import PlanParameters
     from .core.plot import Scene
     from .core.statements import Statement
     from .core.workspace import Workspace
+    from .output import Writer
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
 SUBCOMMANDS = ("check", "run", "plot", "bench")
-SAMPLE_FORMATS = ("csv", "json", "npz")
-NPZ_ARRAYS = ("pose", "joints", "line", "statement", "segment", "u", "gripper", "status")
-# Rows formatted at once: bounds the memory the Python objects of a row take, whatever the path's length.
-ROWS_PER_BATCH = 65_536
-# In the order of planner.CSV_COLUMNS: integers as integers, mm and degrees to the micrometre/microdegree.
-_CSV_ROW = ",".join(["%d"] * 4 + ["%.10g"] + ["%.6f"] * 10 + ["%d"])  # u = k/g needs 10 digits at g = 100000
-_CSV_LINE = _CSV_ROW + "\n"
-_JSON_ROW = "[" + _CSV_ROW + "]"
 PLOT_FALLBACK_WIDTH = 100
 PLOT_VIEW_GAP = 2  # the blank columns render_views leaves between views side by side
 
@@ -96,6 +88,8 @@ def _dispatch_to_parser(args: list[str]) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .output import SAMPLE_FORMATS
+
     parser = argparse.ArgumentParser(
         prog="virbot",
         usage="virbot [FILE]\n       virbot COMMAND [options]",
@@ -136,7 +130,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--out", metavar="PATH", help="where to write the samples; '-' or none: stdout")
     run.add_argument(
         "--format",
-        choices=SAMPLE_FORMATS,
+        choices=tuple(SAMPLE_FORMATS),
         help="csv (columns sample, line, statement, segment, u, x, y, z, pitch, roll, j1…j5, "
         "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
         "status); default: from the --out suffix, else csv",
@@ -300,13 +294,15 @@ def _print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None
 def _run(options: argparse.Namespace) -> int:
     from .core.check import plan_parameters
     from .core.diagnostics import sort_key
+    from .core.files import reason
     from .core.workspace import WorkspaceError, load_workspace, parameter_warning
+    from .output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
 
     started = time.perf_counter()
-    output_format = options.format or _format_for(options.out)
-    to_stdout = options.out in (None, "-")
-    if output_format == "npz" and to_stdout and sys.stdout.isatty():
-        _say("npz is binary: give --out PATH, or redirect stdout to a file")
+    writer_class = SAMPLE_FORMATS[options.format or sample_format_for(options.out)]
+    to_stdout = options.out in (None, STDOUT)
+    if writer_class.binary and to_stdout and sys.stdout.isatty():
+        _say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
         return EXIT_USAGE
     try:
         workspace, diagnostics = load_workspace(options.file)
@@ -322,16 +318,17 @@ def _run(options: argparse.Namespace) -> int:
         if warning:
             _say(f"warning: --{name}: {warning}")
     params = plan_parameters(workspace, **overrides)
-    if not to_stdout and Path(options.out).resolve() == Path(options.file).resolve():
+    if not to_stdout and options.out and Path(options.out).resolve() == Path(options.file).resolve():
         _say(f"refusing to write samples over the workspace {options.file}: choose another --out")
         return EXIT_USAGE
     try:
-        destination = _Destination(options.out)
+        output = Output(options.out, writer_class)
     except OSError as error:
-        _say(f"cannot write {options.out}: {error.strerror or error}")
+        _say(f"cannot write {options.out or repr(options.out)}: {reason(error)}")
         return EXIT_USAGE
+    writer = output.writer
     try:
-        with _WRITERS[output_format](destination.handle) as writer:
+        with output:
             planner = _plan_fused if params.strategy == "fused" else _plan_two_pass
             diagnostics, statements = planner(workspace, diagnostics, params, writer)
             _print_diagnostics(diagnostics, options.file)
@@ -349,26 +346,25 @@ def _run(options: argparse.Namespace) -> int:
                 "seconds": round(time.perf_counter() - started, 3),
             }
             writer.finish([{"file": options.file, **d.to_dict()} for d in diagnostics], summary)
-        destination.commit()
-    finally:
-        destination.discard()
-    where = "stdout" if destination.target is None else str(destination.target)
+    except OutputRefused as refusal:
+        _say(str(refusal))
+        return EXIT_ERRORS
+    except OSError as error:
+        if isinstance(error, BrokenPipeError):  # the reader left: as `| head` does, quietly
+            raise
+        _say(f"cannot write {output.destination.name}: {reason(error)}")
+        return EXIT_ERRORS
     print(
         f"{options.file}: {writer.count:,} samples, {writer.path_length:.1f} mm path, "
         f"{_count(len(statements), 'statement')}, {params.strategy}, "
-        f"{time.perf_counter() - started:.2f} s -> {where}",
+        f"{time.perf_counter() - started:.2f} s -> {output.destination.name}",
         file=sys.stderr,
     )
     return EXIT_OK
 
 
-def _format_for(out: str | None) -> str:
-    suffix = Path(out).suffix.lower().lstrip(".") if out and out != "-" else ""
-    return suffix if suffix in SAMPLE_FORMATS else "csv"
-
-
 def _plan_two_pass(
-    workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: _SampleWriter
+    workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
 ) -> tuple[list[Diagnostic], list[Statement]]:
     """Validate the whole path, then write it."""
     from .core.check import check_workspace
@@ -380,7 +376,7 @@ def _plan_two_pass(
 
 
 def _plan_fused(
-    workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: _SampleWriter
+    workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
 ) -> tuple[list[Diagnostic], list[Statement]]:
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
@@ -398,197 +394,6 @@ def _plan_fused(
             writer.write(chunk)
     program_diagnostics = in_file(workspace, parsed + stream.diagnostics)
     return sorted(diagnostics + program_diagnostics, key=sort_key), statements
-
-
-class _Destination:
-    """Stdout, or a temporary file beside the target that replaces the target only on ``commit``."""
-
-    def __init__(self, out: str | None) -> None:
-        self.target = None if out in (None, "-") else Path(out)
-        self.temporary: Path | None = None
-        if self.target is None:
-            self.handle: BinaryIO = _buffered_stdout()
-            return
-        if self.target.is_dir():
-            raise IsADirectoryError(errno.EISDIR, "is a directory")
-        descriptor, name = tempfile.mkstemp(dir=self.target.parent, prefix=f".{self.target.name}.", suffix=".tmp")
-        self.handle = os.fdopen(descriptor, "wb")
-        self.temporary = Path(name)
-
-    def commit(self) -> None:
-        if self.temporary is None:
-            self.handle.flush()
-            return
-        self.handle.close()
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(self.temporary, 0o666 & ~umask)  # mkstemp's file is private; an output file is not
-        os.replace(self.temporary, self.target)
-        self.temporary = None
-
-    def discard(self) -> None:
-        """Remove the temporary file unless it was committed; the target is left as it was."""
-        if self.target is None:
-            self.handle.flush()  # what was streamed out before an error was found is out
-        elif self.temporary is not None:
-            self.handle.close()
-            self.temporary.unlink(missing_ok=True)
-            self.temporary = None
-
-
-def _buffered_stdout() -> BinaryIO:
-    """Stdout as a buffered binary file. Under ``python -u`` sys.stdout.buffer is a raw file, whose partial
-    write to a pipe whose reader has left would silently drop the rest instead of failing."""
-    sys.stdout.flush()
-    try:
-        descriptor = sys.stdout.fileno()
-    except (AttributeError, OSError):  # replaced in-process (a capture): not a pipe, no partial writes
-        return sys.stdout.buffer
-    return open(descriptor, "wb", closefd=False)  # noqa: SIM115 - lives as long as the command
-
-
-class _SampleWriter:
-    """Writes samples as they come, in batches, counting them and measuring the TCP path.
-
-    Nothing reaches the handle before the first sample: a plan rejected before its first sample leaves
-    stdout empty.
-    """
-
-    def __init__(self, handle: BinaryIO) -> None:
-        self.handle = handle
-        self.count = 0
-        self.path_length = 0.0
-        self._last_position = None
-
-    def __enter__(self) -> _SampleWriter:
-        return self
-
-    def __exit__(self, *exc_info: object) -> None:
-        return None
-
-    def write(self, samples: Samples) -> None:
-        import numpy as np
-
-        if len(samples) == 0:
-            return
-        if self._last_position is not None:  # the step from the previous chunk's last sample
-            self.path_length += float(np.linalg.norm(samples.pose[0, :3] - self._last_position))
-        self.path_length += samples.path_length()
-        self._last_position = samples.pose[-1, :3].copy()
-        if self.count == 0:
-            self._begin()
-        for start in range(0, len(samples), ROWS_PER_BATCH):
-            batch = _rows(samples, start, start + ROWS_PER_BATCH)
-            self._write_batch(batch, self.count)
-            self.count += len(batch)
-
-    def _begin(self) -> None:
-        """Write what comes before the first sample."""
-
-    def _write_batch(self, samples: Samples, first_number: int) -> None:
-        raise NotImplementedError
-
-    def finish(self, diagnostics: list[dict], summary: dict) -> None:
-        """Called once after the last sample, only when the plan has no errors."""
-        self.handle.flush()
-
-
-def _rows(samples: Samples, start: int, stop: int) -> Samples:
-    return type(samples)(*(getattr(samples, name)[start:stop] for name in type(samples).__slots__))
-
-
-def _row_values(samples: Samples, first_number: int) -> zip:
-    """Each sample's values in CSV column order, as Python numbers (what %-formatting is fastest on)."""
-    columns = [
-        range(first_number, first_number + len(samples)),
-        samples.line.tolist(),
-        samples.statement.tolist(),
-        samples.segment.tolist(),
-        samples.u.tolist(),
-        *samples.pose.T.tolist(),
-        *samples.joints.T.tolist(),
-        samples.gripper.tolist(),
-    ]
-    return zip(*columns, strict=True)
-
-
-class _CsvWriter(_SampleWriter):
-    def _begin(self) -> None:
-        from .core.planner import CSV_COLUMNS
-
-        self.handle.write((",".join(CSV_COLUMNS) + "\n").encode())
-
-    def _write_batch(self, samples: Samples, first_number: int) -> None:
-        self.handle.write("".join(map(_CSV_LINE.__mod__, _row_values(samples, first_number))).encode())
-
-
-class _JsonWriter(_SampleWriter):
-    """``{"columns": […], "samples": [[…], …], "diagnostics": […], "summary": {…}}``, streamed row by row."""
-
-    def _begin(self) -> None:
-        from .core.planner import CSV_COLUMNS
-
-        self.handle.write(f'{{"columns": {json.dumps(list(CSV_COLUMNS))},\n"samples": [\n'.encode())
-
-    def _write_batch(self, samples: Samples, first_number: int) -> None:
-        separator = ",\n" if first_number else ""
-        rows = ",\n".join(map(_JSON_ROW.__mod__, _row_values(samples, first_number)))
-        self.handle.write((separator + rows).encode())
-
-    def finish(self, diagnostics: list[dict], summary: dict) -> None:
-        tail = (
-            f'\n],\n"diagnostics": {json.dumps(diagnostics, ensure_ascii=False)},\n"summary": {json.dumps(summary)}}}\n'
-        )
-        self.handle.write(tail.encode())
-        super().finish(diagnostics, summary)
-
-
-class _NpzWriter(_SampleWriter):
-    """numpy's ``.npz``: one ``.npy`` per array. Each array is spooled to its own temporary file as the
-    chunks come (a zip entry must be written in one go), then the archive is assembled from them."""
-
-    def __init__(self, handle: BinaryIO) -> None:
-        super().__init__(handle)
-        self._spool = tempfile.TemporaryDirectory(prefix="virbot-npz-")
-        self._parts = {name: open(Path(self._spool.name, name), "wb") for name in NPZ_ARRAYS}  # noqa: SIM115
-
-    def __exit__(self, *exc_info: object) -> None:
-        for part in self._parts.values():
-            part.close()
-        self._spool.cleanup()
-
-    def _write_batch(self, samples: Samples, first_number: int) -> None:
-        import numpy as np
-
-        for name, part in self._parts.items():
-            part.write(np.ascontiguousarray(getattr(samples, name)).tobytes())
-
-    def finish(self, diagnostics: list[dict], summary: dict) -> None:
-        import shutil
-        import zipfile
-
-        import numpy as np
-
-        from .core.planner import Samples
-
-        layout = Samples.empty(0)  # the dtype and the per-sample shape of each array
-        with zipfile.ZipFile(self.handle, "w", zipfile.ZIP_STORED, allowZip64=True) as archive:
-            for name, part in self._parts.items():
-                part.close()
-                template = getattr(layout, name)
-                header = {
-                    "descr": np.lib.format.dtype_to_descr(template.dtype),
-                    "fortran_order": False,
-                    "shape": (self.count, *template.shape[1:]),
-                }
-                entry_name = f"{name}.npy"
-                with archive.open(entry_name, "w", force_zip64=True) as entry, open(part.name, "rb") as data:
-                    np.lib.format.write_array_header_1_0(entry, header)
-                    shutil.copyfileobj(data, entry, 1 << 20)
-        super().finish(diagnostics, summary)
-
-
-_WRITERS: dict[str, type[_SampleWriter]] = {"csv": _CsvWriter, "json": _JsonWriter, "npz": _NpzWriter}
 
 
 # ---------------------------------------------------------------------------------------------------------

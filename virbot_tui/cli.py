@@ -10,9 +10,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -47,6 +49,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         _say("interrupted")
         return EXIT_INTERRUPTED
+    except _Terminated as stop:
+        _say(signal.strsignal(stop.signum).lower())  # "terminated", "hangup"
+        return 128 + stop.signum
     except Exception as error:  # a bug, not bad input: still one line, unless asked for the traceback
         if os.environ.get("VIRBOT_TRACEBACK"):
             raise
@@ -80,7 +85,40 @@ def _dispatch_to_parser(args: list[str]) -> int:
     if not args:
         return _open_app(None)
     options = parser.parse_args(args)
-    return options.handler(options)
+    with _terminating_signals():
+        return options.handler(options)
+
+
+class _Terminated(BaseException):
+    """SIGTERM or SIGHUP, raised where the command is, so that it unwinds and cleans up as on ctrl+c."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+@contextmanager
+def _terminating_signals() -> Iterator[None]:
+    """Turn SIGTERM and SIGHUP into _Terminated while a headless command runs (a signal ignored when it
+    started, as under nohup, stays ignored)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():  # only the main thread takes signals
+        yield
+        return
+    watched = [s for s in (signal.SIGTERM, signal.SIGHUP) if signal.getsignal(s) is not signal.SIG_IGN]
+
+    def terminate(signum: int, _frame: object) -> None:
+        for other in watched:  # one is enough: a second must not cut the cleanup short
+            signal.signal(other, signal.SIG_IGN)
+        raise _Terminated(signum)
+
+    previous = {s: signal.signal(s, terminate) for s in watched}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
 
 
 # ---------------------------------------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""The core and the headless commands never import Textual."""
+"""The core, the output formats and the headless commands never import Textual."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import sys
 def test_importing_the_core_loads_no_textual_module():
     code = (
         "import sys, virbot_tui.core, virbot_tui.core.check, virbot_tui.core.plot, virbot_tui.core.workspace\n"
+        "import virbot_tui.core.files, virbot_tui.output\n"
         "loaded = sorted(m for m in sys.modules if m == 'textual' or m.startswith('textual.'))\n"
         "print(loaded)\n"
         "sys.exit(1 if loaded else 0)\n"
@@ -23,7 +24,7 @@ def test_the_core_sources_do_not_mention_textual_imports():
     import virbot_tui.core
 
     core = Path(virbot_tui.core.__file__).parent
-    for source in core.glob("*.py"):
+    for source in [*core.rglob("*.py"), *(core.parent / "output").rglob("*.py")]:
         for line in source.read_text().splitlines():
             stripped = line.strip()
             assert not stripped.startswith(("import textual", "from textual")), f"{source.name}: {line}"

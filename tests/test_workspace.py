@@ -623,6 +623,24 @@ def test_save_through_a_symlink_keeps_the_link(tmp_path: Path):
     assert 'elbow = "down"' in target.read_text(encoding="utf-8")
 
 
+def test_save_writes_through_the_one_atomic_writer_that_keeps_owner_and_refuses_read_only(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    if os.geteuid() == 0:
+        os.chown(path, 1234, 5678)
+    path.chmod(0o444)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    workspace.set_parameter("elbow", "down")
+    with pytest.raises(WorkspaceError, match="read-only"):
+        save_workspace(workspace)
+    assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+    path.chmod(0o644)
+    save_workspace(workspace)
+    assert 'elbow = "down"' in path.read_text(encoding="utf-8")
+    if os.geteuid() == 0:
+        assert (path.stat().st_uid, path.stat().st_gid) == (1234, 5678)
+
+
 def test_save_as_writes_a_new_file_and_remembers_it(tmp_path: Path):
     workspace = new_workspace()
     with pytest.raises(ValueError, match="give a path"):

@@ -14,7 +14,8 @@ The program is parsed at the places its characters would have if its string were
 they have in ``'''`` strings and in ``\"\"\"`` strings without backslash escapes, and which the app's editor
 shows; :class:`ProgramPositions` moves a place to where an escaped string really has the character.
 
-Loading and saving (atomically) is ``files``; the parameters' schema is :mod:`virbot_tui.core.parameters`.
+Loading and saving (atomically, through :mod:`virbot_tui.core.files`) is ``storage``; the parameters'
+schema is :mod:`virbot_tui.core.parameters`.
 """
 
 from ..parameters import ParameterSpec, ParameterValue, parameter_specs, parameter_warning, validate_parameter
@@ -28,8 +29,8 @@ from .checks import (
     Parameters,
 )
 from .document import Workspace
-from .files import WorkspaceError, load_workspace, loads_workspace, new_workspace, save_workspace
 from .source_map import ProgramPositions
+from .storage import WorkspaceError, load_workspace, loads_workspace, new_workspace, save_workspace
 
 __all__ = [
     "DEFAULT_PARAMETERS",

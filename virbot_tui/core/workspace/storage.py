@@ -3,16 +3,13 @@ atomically."""
 
 from __future__ import annotations
 
-import os
-import stat
-import tempfile
 import tomllib
-from contextlib import suppress
 from pathlib import Path
 
 import tomlkit
 
 from ..diagnostics import Diagnostic, show_value
+from ..files import reason, write_atomically
 from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
 from .document import Workspace
@@ -120,9 +117,9 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path
     """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
 
     The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
-    target, so the target is always either the old file or the complete new one. The target keeps its
-    permissions (a new file gets the usual ones) and a symlink stays a symlink. ValueError when there is
-    nothing valid to write; WorkspaceError when the file cannot be written.
+    target, so the target is always either the old file or the complete new one (``core.files``). The target
+    keeps its permissions (a new file gets the usual ones) and a symlink stays a symlink. ValueError when
+    there is nothing valid to write; WorkspaceError when the file cannot be written.
     """
     if not isinstance(workspace, Workspace):
         raise ValueError("refusing to save: the workspace did not load, so there is nothing valid to write")
@@ -136,47 +133,11 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path
     except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
         raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
     try:
-        _write_atomically(Path(os.path.realpath(target)), encoded)
+        write_atomically(target, encoded)
     except OSError as error:
-        raise WorkspaceError(f"cannot save {target}: {error.strerror or error}") from None
+        raise WorkspaceError(f"cannot save {target}: {reason(error)}") from None
     workspace.path = target
     return target
-
-
-def _write_atomically(real_path: Path, data: bytes) -> None:
-    try:
-        mode = stat.S_IMODE(real_path.stat().st_mode)
-    except FileNotFoundError:
-        mode = 0o666 & ~_current_umask()
-    descriptor, temporary = tempfile.mkstemp(dir=real_path.parent, prefix=f".{real_path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(descriptor, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(temporary, mode)
-        os.replace(temporary, real_path)
-    except BaseException:
-        with suppress(FileNotFoundError):
-            os.unlink(temporary)
-        raise
-    _sync_directory(real_path.parent)
-
-
-def _current_umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def _sync_directory(directory: Path) -> None:
-    """Make the rename itself durable; not every platform can open a directory."""
-    with suppress(OSError):
-        descriptor = os.open(directory, os.O_RDONLY)
-        try:
-            os.fsync(descriptor)
-        finally:
-            os.close(descriptor)
 
 
 def _parameter_line(spec: ParameterSpec) -> str:

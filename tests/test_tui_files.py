@@ -73,22 +73,71 @@ async def test_the_bundled_demo_is_never_modified(workspace_file, tmp_path, sett
         assert "P8 = { joints" in mine.read_text()
 
 
-async def test_save_as_asks_before_replacing_a_file(workspace_file, tmp_path, settle):
+async def test_save_as_asks_before_replacing_a_workspace_and_refuses_a_file_that_is_not_one(
+    workspace_file, tmp_path, settle
+):
     other = tmp_path / "other.toml"
-    other.write_text("keep me")
+    other.write_text(workspace_file.read_text().replace("granularity = 50", "granularity = 7"))
+    notes = tmp_path / "notes.toml"
+    notes.write_text("keep me")
     app = VirbotApp(workspace_file)
     async with app.run_test(size=(120, 40)) as pilot:
         await settle(pilot)
         await pilot.press("f12")
         await pilot.pause()
+        app.screen.query_one("#field-0").value = str(notes)
+        await pilot.press("enter", "enter")
+        await pilot.pause()
+        error = str(app.screen.query_one("#form-error").render())
+        assert "refusing to save over" in error and "it is not a workspace" in error
+        assert notes.read_text() == "keep me"
         app.screen.query_one("#field-0").value = str(other)
         await pilot.press("enter")
         await pilot.pause()
         assert "other.toml exists: press enter again to replace it" in str(app.screen.query_one("#form-error").render())
-        assert other.read_text() == "keep me"
+        assert "granularity = 7" in other.read_text()
         await pilot.press("enter")
         await pilot.pause()
         assert other.read_text() == workspace_file.read_text()
+
+
+async def test_a_broken_file_is_never_saved_over_even_when_its_name_is_typed_in(tmp_path, settle):
+    broken = tmp_path / "broken.toml"
+    broken.write_text(BROKEN)
+    app = VirbotApp(broken)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        await pilot.press("enter", "ctrl+s")  # the steps: OK, save, its own name, enter, enter
+        await pilot.pause()
+        app.screen.query_one("#field-0").value = str(broken)
+        await pilot.press("enter", "enter")
+        await pilot.pause()
+        assert isinstance(app.screen, FormScreen)
+        assert "it is not a workspace (5:8: not valid TOML" in str(app.screen.query_one("#form-error").render())
+    assert broken.read_text() == BROKEN
+
+
+async def test_a_file_changed_on_disk_is_overwritten_only_when_the_user_says_so(workspace_file, settle):
+    app = VirbotApp(workspace_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await settle(pilot)
+        theirs = workspace_file.read_text().replace("granularity = 50", "granularity = 7")
+        workspace_file.write_text(theirs)
+        await pilot.press("r", "ctrl+s")
+        await pilot.pause()
+        assert isinstance(app.screen, ConfirmScreen) and "changed on disk" in app.screen.message
+        await pilot.press("escape")
+        await pilot.pause()
+        assert workspace_file.read_text() == theirs and app.sub_title == "cell.toml ●"
+        await pilot.press("ctrl+q")  # quit, save: asked again, and quits once overwritten
+        await pilot.pause()
+        await pilot.click("#choice-0")
+        await pilot.pause()
+        assert isinstance(app.screen, ConfirmScreen) and "changed on disk" in app.screen.message
+        await pilot.click("#choice-0")  # Overwrite
+        await pilot.pause()
+    assert app.return_code == 0
+    assert "P7 = { joints" in workspace_file.read_text() and "granularity = 50" in workspace_file.read_text()
 
 
 async def test_quitting_with_unsaved_changes_asks(workspace_file, settle):

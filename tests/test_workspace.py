@@ -17,8 +17,10 @@ from virbot_tui.core.language import parse_program
 from virbot_tui.core.points import TaughtPoint
 from virbot_tui.core.workspace import (
     DEFAULT_PARAMETERS,
+    SaveRefused,
     Workspace,
     WorkspaceError,
+    check_save_target,
     load_workspace,
     loads_workspace,
     new_workspace,
@@ -661,6 +663,127 @@ def test_a_file_that_failed_to_load_is_never_written_over(tmp_path: Path):
         save_workspace(workspace, path)  # type: ignore[arg-type]
     assert path.read_text(encoding="utf-8") == broken
     assert list(tmp_path.iterdir()) == [path]
+
+
+@pytest.mark.parametrize(
+    ("content", "why"),
+    [
+        (COMPLETE_EXAMPLE.replace("version = 1", "version = 7"), "1:1: unknown workspace version 7"),
+        ("keep me\n", "1:6: not valid TOML: Expected '='"),
+        (b"\xff\x00 binary", "not UTF-8 text"),
+    ],
+    ids=["another-version", "text", "binary"],
+)
+def test_a_save_onto_a_file_that_does_not_load_is_refused_unless_told_to_overwrite(
+    tmp_path: Path, content: str | bytes, why: str
+):
+    path = tmp_path / "broken.toml"
+    data = content if isinstance(content, bytes) else content.encode()
+    path.write_bytes(data)
+    other = loaded()
+    with pytest.raises(SaveRefused, match=f"refusing to save over {path}: it is not a workspace .*{why}") as refusal:
+        save_workspace(other, path)
+    assert refusal.value.kind == "not-a-workspace"
+    assert path.read_bytes() == data and list(tmp_path.iterdir()) == [path]
+    assert other.path == Path("example.toml")
+    save_workspace(other, path, overwrite=True)
+    assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+
+
+def test_a_save_onto_another_workspace_an_empty_file_or_a_device_is_not_refused(tmp_path: Path):
+    other = write(tmp_path, COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.25"), "other.toml")
+    empty = write(tmp_path, "", "empty.toml")
+    workspace = loaded()
+    for path in (other, empty):
+        check_save_target(workspace, path)
+        save_workspace(workspace, path)
+        assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    check_save_target(workspace, fifo)  # never read: a FIFO would block
+
+
+def test_a_file_changed_on_disk_since_it_was_loaded_is_not_saved_over_unless_told(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    theirs = COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.9")
+    path.write_text(theirs, encoding="utf-8")
+    workspace.set_parameter("granularity", 10)
+    with pytest.raises(SaveRefused, match="has changed on disk since it was loaded or saved here") as refusal:
+        save_workspace(workspace)
+    assert refusal.value.kind == "changed-on-disk"
+    assert path.read_text(encoding="utf-8") == theirs
+    save_workspace(workspace, overwrite=True)
+    assert "granularity = 10" in path.read_text(encoding="utf-8")
+    workspace.set_parameter("granularity", 20)
+    save_workspace(workspace)  # what it saved itself is no change on disk
+    assert "granularity = 20" in path.read_text(encoding="utf-8")
+
+
+def test_a_file_rewritten_with_the_same_bytes_or_removed_since_loading_saves_normally(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    path.unlink()
+    path.write_text(COMPLETE_EXAMPLE, encoding="utf-8")  # a new inode and time, the same content
+    save_workspace(workspace)
+    path.unlink()
+    save_workspace(workspace)
+    assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+
+
+def test_a_change_on_disk_is_noticed_through_a_symlink_too(tmp_path: Path):
+    real = write(tmp_path, COMPLETE_EXAMPLE, "real.toml")
+    link = tmp_path / "link.toml"
+    link.symlink_to(real)
+    workspace, _ = load_workspace(link)
+    assert workspace is not None
+    real.write_text(COMPLETE_EXAMPLE + "# theirs\n", encoding="utf-8")
+    with pytest.raises(SaveRefused, match="changed on disk"):
+        save_workspace(workspace, real)
+
+
+def test_a_byte_order_mark_is_kept_on_save(tmp_path: Path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.encode())
+    workspace, diagnostics = load_workspace(path)
+    assert workspace is not None and diagnostics == []
+    workspace.set_parameter("tension", 0.4)
+    save_workspace(workspace)
+    assert path.read_bytes() == b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.4").encode()
+
+
+def test_the_lines_an_edit_adds_to_a_crlf_file_end_in_crlf(tmp_path: Path):
+    path = tmp_path / "crlf.toml"
+    path.write_bytes(COMPLETE_EXAMPLE.replace("\n", "\r\n").encode())
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    workspace.set_point(TaughtPoint("P9", joints=(0.0, 90.0, -90.0, 0.0, 0.0)))
+    workspace.set_program("GS FRONT P1 P2 P3 P4;\nGP P9;\n")
+    save_workspace(workspace)
+    data = path.read_bytes()
+    assert b"P9 = { joints = [0.0, 90.0, -90.0, 0.0, 0.0] }\r\n" in data and b"GP P9;\r\n" in data
+    assert data.count(b"\n") == data.count(b"\r\n")
+    reloaded, _ = load_workspace(path)
+    assert reloaded.program == "GS FRONT P1 P2 P3 P4;\nGP P9;\n"
+
+
+def test_a_file_with_mixed_endings_keeps_each_line_s_and_adds_lines_with_the_dominant_one(tmp_path: Path):
+    lines = COMPLETE_EXAMPLE.splitlines(keepends=True)
+    mixed = "".join(line if index % 4 == 1 else line.replace("\n", "\r\n") for index, line in enumerate(lines))
+    path = tmp_path / "mixed.toml"
+    path.write_bytes(mixed.encode())
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    workspace.set_point(TaughtPoint("P9", joints=(0.0, 90.0, -90.0, 0.0, 0.0)))
+    save_workspace(workspace)
+    assert path.read_bytes() == (mixed + "P9 = { joints = [0.0, 90.0, -90.0, 0.0, 0.0] }\r\n").encode()
+    lf_file = write(tmp_path, mixed.replace("\r\n", "\n").replace("version = 1\n", "version = 1\r\n"), "lf.toml")
+    workspace, _ = load_workspace(lf_file)
+    workspace.set_point(TaughtPoint("P9", joints=(0.0, 90.0, -90.0, 0.0, 0.0)))
+    save_workspace(workspace)
+    assert lf_file.read_bytes().endswith(b"0.0] }\n") and lf_file.read_bytes().startswith(b"version = 1\r\n")
 
 
 def test_a_failed_save_leaves_no_temporary_file_and_the_target_untouched(tmp_path: Path):

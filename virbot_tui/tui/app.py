@@ -26,7 +26,7 @@ from textual.timer import Timer
 from textual.widgets import Footer, Header, Tab, Tabs
 
 from ..core.check import CheckResult
-from ..core.workspace import WorkspaceError
+from ..core.workspace import SaveRefused, WorkspaceError, check_save_target
 from .commands import PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
@@ -404,14 +404,40 @@ class VirbotApp(App[int]):
         if problem is not None:
             self.notify(problem, severity="error", title="not saved")
 
-    def save(self, path: Path | None) -> str | None:
+    def save(self, path: Path | None, then: Callable[[], None] | None = None, *, overwrite: bool = False) -> str | None:
+        """Save, then run ``then``; the reason when it cannot. A file changed on disk is overwritten (and
+        ``then`` run) only once the user says so."""
         try:
-            written = self.session.save(path)
+            written = self.session.save(path, overwrite=overwrite)
+        except SaveRefused as refused:
+            if refused.kind != "changed-on-disk":
+                return str(refused)
+            self.call_later(self._ask_to_overwrite, path, then)
+            return None
         except (ValueError, WorkspaceError) as error:
             return str(error)
         self.notify(f"saved {written.name}")
         self.update_title()
+        if then is not None:
+            self.call_later(then)
         return None
+
+    def _ask_to_overwrite(self, path: Path | None, then: Callable[[], None] | None) -> None:
+        def answered(choice: str | None) -> None:
+            if choice == "overwrite":
+                problem = self.save(path, then, overwrite=True)
+                if problem is not None:
+                    self.notify(problem, severity="error", title="not saved")
+
+        name = (path or self.session.workspace.path or Path(self.session.display_name)).name
+        self.push_screen(
+            ConfirmScreen(
+                "Changed on disk",
+                f"{name} has changed on disk since it was opened or saved here. Overwrite it with this workspace?",
+                [Choice("Overwrite", "overwrite", "error"), Choice("Cancel", None, "primary")],
+            ),
+            answered,
+        )
 
     def action_save_as(self, then: Callable[[], None] | None = None) -> None:
         session = self.session
@@ -427,13 +453,15 @@ class VirbotApp(App[int]):
                 path = path.with_suffix(".toml")
             if path.is_dir():
                 return f"{path} is a folder: add a file name"
+            try:
+                check_save_target(session.workspace, path)
+            except SaveRefused as refused:
+                if refused.kind == "not-a-workspace":
+                    return str(refused)
             if path.exists() and path != current and path not in replacing:
                 replacing.append(path)
                 return f"{path.name} exists: press enter again to replace it"
-            problem = self.save(path)
-            if problem is None and then is not None:
-                self.call_later(then)
-            return problem
+            return self.save(path, then)
 
         note = "The bundled demo is never changed: save your work under a new name." if session.bundled_demo else ""
         self.push_screen(path_prompt("Save as", str(suggestion), save_as, note))
@@ -480,10 +508,8 @@ class VirbotApp(App[int]):
             elif choice == "save" and self.session.must_save_as:
                 self.action_save_as(then=proceed)
             elif choice == "save":
-                problem = self.save(None)
-                if problem is None:
-                    proceed()
-                else:
+                problem = self.save(None, proceed)
+                if problem is not None:
                     self.notify(problem, severity="error", title="not saved")
 
         self.push_screen(

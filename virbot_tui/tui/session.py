@@ -108,14 +108,15 @@ class Session:
         """The bundled demo is never overwritten, and a new workspace has no file yet."""
         return self.bundled_demo or self.workspace.path is None
 
-    def save(self, path: Path | None = None) -> Path:
-        """Save atomically (to ``path``: save as); ValueError or WorkspaceError with the reason."""
+    def save(self, path: Path | None = None, *, overwrite: bool = False) -> Path:
+        """Save atomically (to ``path``: save as); ValueError or WorkspaceError with the reason, SaveRefused
+        when the save would lose what is on disk and ``overwrite`` is not given (see ``save_workspace``)."""
         if path is None and self.must_save_as:
             raise ValueError("choose a file name to save to")
         if path is not None and self.bundled_demo and _same_file(path, self.workspace.path):
             raise ValueError("the bundled demo is read-only: choose another file name")
         self.store_program()
-        written = save_workspace(self.workspace, path)
+        written = save_workspace(self.workspace, path, overwrite=overwrite)
         self._edited = False
         self._saved_program = self.workspace.program
         if path is not None:

@@ -14,8 +14,9 @@ The program is parsed at the places its characters would have if its string were
 they have in ``'''`` strings and in ``\"\"\"`` strings without backslash escapes, and which the app's editor
 shows; :class:`ProgramPositions` moves a place to where an escaped string really has the character.
 
-Loading and saving (atomically, through :mod:`virbot_tui.core.files`) is ``storage``; the parameters'
-schema is :mod:`virbot_tui.core.parameters`.
+Loading and saving (atomically, through :mod:`virbot_tui.core.files`) is ``storage``; what a workspace
+remembers of its file (its byte-order mark and line endings, and the file as read, to notice a change on
+disk) is ``origin``; the parameters' schema is :mod:`virbot_tui.core.parameters`.
 """
 
 from ..parameters import ParameterSpec, ParameterValue, parameter_specs, parameter_warning, validate_parameter
@@ -29,8 +30,17 @@ from .checks import (
     Parameters,
 )
 from .document import Workspace
+from .origin import DiskState, TextForm
 from .source_map import ProgramPositions
-from .storage import WorkspaceError, load_workspace, loads_workspace, new_workspace, save_workspace
+from .storage import (
+    SaveRefused,
+    WorkspaceError,
+    check_save_target,
+    load_workspace,
+    loads_workspace,
+    new_workspace,
+    save_workspace,
+)
 
 __all__ = [
     "DEFAULT_PARAMETERS",
@@ -42,9 +52,13 @@ __all__ = [
     "ParameterSpec",
     "ParameterValue",
     "Parameters",
+    "DiskState",
     "ProgramPositions",
+    "SaveRefused",
+    "TextForm",
     "Workspace",
     "WorkspaceError",
+    "check_save_target",
     "load_workspace",
     "loads_workspace",
     "new_workspace",

@@ -7,7 +7,7 @@ import math
 import re
 import tomllib
 from collections.abc import Iterable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import tomlkit
@@ -17,6 +17,7 @@ from ..language import rename_point_in_program
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
 from .checks import Parameters, listed_names, point_name_problem
+from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
 
 
@@ -32,6 +33,8 @@ class Workspace:
     parameters: Parameters
     program_line: int
     program_column: int
+    form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
+    disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
 
     def dumps(self) -> str:
         return self.document.as_string()

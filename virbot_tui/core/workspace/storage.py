@@ -3,8 +3,10 @@ atomically."""
 
 from __future__ import annotations
 
+import stat
 import tomllib
 from pathlib import Path
+from typing import Literal
 
 import tomlkit
 
@@ -13,6 +15,7 @@ from ..files import reason, write_atomically
 from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
 from .document import Workspace
+from .origin import BYTE_ORDER_MARK, DiskState, TextForm
 from .source_map import NOWHERE, SourceMap
 from .toml_errors import toml_error
 
@@ -83,11 +86,25 @@ def _unusable(message: str) -> Diagnostic:
 
 
 def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]]:
-    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used."""
+    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used.
+
+    The workspace remembers the file's byte-order mark and line endings (``form``) and the file as it was
+    read (``disk``), so that a save writes them back and notices a change made on disk since.
+    """
     if str(path) == "":
         raise WorkspaceError("an empty file name: give the path of a workspace file")
     path = Path(path)
     raw = _read_bytes(path)
+    text = _decoded(path, raw)
+    workspace, diagnostics = loads_workspace(text, path)
+    if workspace is not None:
+        workspace.form = TextForm.of(text, byte_order_mark=raw.startswith(BYTE_ORDER_MARK))
+        workspace.disk = DiskState.of(path, raw)
+    return workspace, diagnostics
+
+
+def _decoded(path: Path, raw: bytes) -> str:
+    """The text of a workspace file's bytes, without its byte-order mark; WorkspaceError if not UTF-8."""
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise WorkspaceError(
             f"{path}: UTF-16 text, not UTF-8: save it as UTF-8 (on Windows, PowerShell's '>' writes UTF-16)"
@@ -97,7 +114,7 @@ def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
         raise WorkspaceError(f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})") from None
-    return loads_workspace(text.removeprefix("\ufeff"), path)
+    return text.removeprefix("\ufeff")
 
 
 def _read_bytes(path: Path) -> bytes:
@@ -113,23 +130,87 @@ def _read_bytes(path: Path) -> bytes:
         raise WorkspaceError(f"{path}: {reason}") from None
 
 
-def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path:
-    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+class SaveRefused(WorkspaceError):
+    """A save that would lose what is on disk; ``save_workspace(..., overwrite=True)`` saves anyway.
 
-    The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
-    target, so the target is always either the old file or the complete new one (``core.files``). The target
-    keeps its permissions (a new file gets the usual ones) and a symlink stays a symlink. ValueError when
-    there is nothing valid to write; WorkspaceError when the file cannot be written.
+    ``kind``: "changed-on-disk" (the file this workspace was read from or last saved to changed there
+    since) or "not-a-workspace" (the target holds something that does not load as a workspace).
     """
+
+    def __init__(self, message: str, kind: Literal["changed-on-disk", "not-a-workspace"]) -> None:
+        super().__init__(message)
+        self.kind = kind
+
+
+def check_save_target(workspace: Workspace, path: Path | str | None = None) -> None:
+    """Raise SaveRefused when saving ``workspace`` to ``path`` (default: its own file) would lose something.
+
+    The workspace's own file may be saved over unless it changed on disk since it was read or last saved.
+    Any other existing regular file must load as a workspace (a save-as over another workspace is the
+    caller's to confirm); an empty one, a missing one and one that is not a regular file are fine.
+    """
+    target = _save_target(workspace, path)
+    if workspace.disk is not None and workspace.disk.is_at(target):
+        if workspace.disk.changed():
+            raise SaveRefused(
+                f"{target} has changed on disk since it was loaded or saved here: saving would lose that change",
+                "changed-on-disk",
+            )
+        return
+    problem = _why_not_a_workspace(target)
+    if problem is not None:
+        raise SaveRefused(
+            f"refusing to save over {target}: it is not a workspace ({problem}), and saving would lose it",
+            "not-a-workspace",
+        )
+
+
+def _why_not_a_workspace(path: Path) -> str | None:
+    """Why the regular file at ``path`` does not load as a workspace; None when it does, is empty or is not
+    a regular file (a device, a FIFO: written through, never read here)."""
+    try:
+        info = path.stat()
+    except OSError:
+        return None
+    if not stat.S_ISREG(info.st_mode) or info.st_size == 0:
+        return None
+    try:
+        workspace, diagnostics = loads_workspace(_decoded(path, _read_bytes(path)), path)
+    except WorkspaceError as error:
+        return str(error).removeprefix(f"{path}: ")
+    if workspace is not None:
+        return None
+    first = next(d for d in diagnostics if d.is_error)
+    return f"{first.line}:{first.column}: {first.message}"
+
+
+def _save_target(workspace: Workspace, path: Path | str | None) -> Path:
     if not isinstance(workspace, Workspace):
         raise ValueError("refusing to save: the workspace did not load, so there is nothing valid to write")
     target = Path(path) if path is not None else workspace.path
     if target is None:
         raise ValueError("the workspace has no file yet: give a path to save it to")
+    return target
+
+
+def save_workspace(workspace: Workspace, path: Path | str | None = None, *, overwrite: bool = False) -> Path:
+    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+
+    The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
+    target, so the target is always either the old file or the complete new one (``core.files``). The target
+    keeps its permissions, owner and group (a new file gets the usual ones), a symlink stays a symlink, and
+    the text keeps the byte-order mark and line endings it was read with (``Workspace.form``).
+
+    Unless ``overwrite``, a save that would lose something on disk raises SaveRefused (``check_save_target``).
+    ValueError when there is nothing valid to write; WorkspaceError when the file cannot be written.
+    """
+    target = _save_target(workspace, path)
+    if not overwrite:
+        check_save_target(workspace, target)
     text = workspace.dumps()
     try:
-        tomllib.loads(text)
-        encoded = text.encode("utf-8")
+        encoded = workspace.form.encode(text)
+        tomllib.loads(encoded.removeprefix(BYTE_ORDER_MARK).decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
         raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
     try:
@@ -137,6 +218,7 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path
     except OSError as error:
         raise WorkspaceError(f"cannot save {target}: {reason(error)}") from None
     workspace.path = target
+    workspace.disk = DiskState.of(target, encoded)
     return target
 
 

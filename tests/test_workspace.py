@@ -17,6 +17,7 @@ from virbot_tui.core.language import parse_program
 from virbot_tui.core.points import TaughtPoint
 from virbot_tui.core.workspace import (
     DEFAULT_PARAMETERS,
+    NotEditable,
     SaveRefused,
     Workspace,
     WorkspaceError,
@@ -579,6 +580,20 @@ def test_new_workspace_is_empty_and_valid():
     assert (workspace.points, workspace.control_points, workspace.program) == ({}, [], "")
     assert workspace.parameters == DEFAULT_PARAMETERS
     assert loaded(workspace.dumps()).parameters == DEFAULT_PARAMETERS
+
+
+def test_reading_without_editing_skips_tomlkit_until_the_first_edit():
+    nested = COMPLETE_EXAMPLE.replace("version = 1\n", "version = 1\nextra = " + "[" * 200 + "]" * 200 + "\n")
+    workspace, diagnostics = loads_workspace(nested, editable=False)  # tomlkit refuses 200 nested arrays
+    assert workspace is not None and [d.code for d in diagnostics] == ["invalid-file"]  # the unknown key's warning
+    assert workspace.dumps() == nested and workspace.point_names() == ["P1", "P2", "P3", "P4", "P5"]
+    with pytest.raises(NotEditable, match="the file cannot be edited safely: TOML value nested more than 100"):
+        workspace.set_parameter("tension", 0.4)
+    refused, diagnostics = loads_workspace(nested)
+    assert refused is None and "cannot be edited safely" in only(diagnostics).message
+    workspace = loaded()
+    workspace.set_parameter("tension", 0.4)
+    assert workspace.dumps() == COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.4")
 
 
 # -- saving ------------------------------------------------------------------------------------------------

@@ -57,12 +57,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as error:  # a bug, not bad input: still one line, unless asked for the traceback
         if os.environ.get("VIRBOT_TRACEBACK"):
             raise
-        reason = " ".join(str(error).split())
-        _say(
-            f"internal error: {type(error).__name__}: {reason} (a bug in virbot {__version__}: please "
-            "report it with the file that caused it; VIRBOT_TRACEBACK=1 shows where it happened)"
-        )
-        return EXIT_USAGE
+        from .core.memory import is_out_of_memory
+
+        if not is_out_of_memory(error):
+            reason = " ".join(str(error).split())
+            _say(
+                f"internal error: {type(error).__name__}: {reason} (a bug in virbot {__version__}: please "
+                "report it with the file that caused it; VIRBOT_TRACEBACK=1 shows where it happened)"
+            )
+            return EXIT_USAGE
+    # Out of memory: said once the error and the frames holding what filled the memory are gone.
+    from .core.memory import memory_limits
+
+    _say(
+        f"out of memory: {args[0] if args else 'virbot'} needed more than it may have ({memory_limits()}); a "
+        "smaller file or granularity needs less, and virbot run --strategy fused holds only a chunk of the "
+        "path at a time"
+    )
+    return EXIT_ERRORS
 
 
 def _dispatch(args: list[str]) -> int:
@@ -340,7 +352,7 @@ def _run(options: argparse.Namespace) -> int:
         _say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
         return EXIT_USAGE
     try:
-        workspace, diagnostics = load_workspace(options.file)
+        workspace, diagnostics = load_workspace(options.file, editable=False)
     except WorkspaceError as error:
         _say(str(error))
         return EXIT_USAGE

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -41,9 +40,7 @@ def parse_workspace(workspace: Workspace) -> tuple[list[Statement], list[Diagnos
     """The program's statements and its diagnostics (the language's, and a warning for an empty program)."""
     # A point the loader rejected is still defined: its own diagnostic says what is wrong with it, so the
     # program's uses of it are not "unknown" (the planner skips the statements that use it).
-    table = workspace.document.get("points")
-    # in file order, as the messages list them
-    defined = list(dict.fromkeys([*(table.keys() if isinstance(table, Mapping) else ()), *workspace.points]))
+    defined = workspace.point_names()  # in file order, as the messages list them
     statements, diagnostics = parse_program(
         workspace.program,
         first_line=workspace.program_line,
@@ -104,7 +101,7 @@ def check_workspace(
                 "error",
                 "invalid-parameter",
                 str(exc),
-                "run it with --strategy fused",
+                "virbot run --strategy fused holds only a chunk of the path at a time",
             )
         )
     if file_positions:
@@ -115,8 +112,9 @@ def check_workspace(
 
 def check_file(path: Path | str, **overrides: object) -> CheckResult:
     """Load and check a workspace file, every diagnostic at its place in the file. Raises WorkspaceError
-    when the file cannot be read at all."""
-    workspace, diagnostics = load_workspace(path)
+    when the file cannot be read at all. The workspace is read, not parsed for editing (see
+    ``load_workspace``)."""
+    workspace, diagnostics = load_workspace(path, editable=False)
     if workspace is None:
         return CheckResult(None, sorted(diagnostics, key=sort_key))
     return check_workspace(workspace, diagnostics, params=plan_parameters(workspace, **overrides), file_positions=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from functools import cache
@@ -12,16 +13,33 @@ MIN_ROWS_PER_THREAD = 100_000
 # Blocks this long keep temporaries in the core's 4 MiB cache yet make each numpy call long enough that
 # the two threads rarely wait for the GIL between calls (measured: 65536 beat 16384 and 262144 here).
 BLOCK_ROWS = 65_536
+# Address space a worker thread reserves when it starts, touched or not: a glibc malloc arena (64 MiB) and
+# its stack (8 MiB). It counts against an address-space limit (ulimit -v), not against free memory.
+THREAD_ADDRESS_SPACE = 72 * 2**20
+_THREAD_PREFIX = "virbot-array"
 
 
 @cache
 def _pool() -> ThreadPoolExecutor:
-    return ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-array")
+    return ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix=_THREAD_PREFIX)
+
+
+def _threads_for(n: int) -> int:
+    return min(os.cpu_count() or 1, max(1, n // MIN_ROWS_PER_THREAD))
+
+
+def thread_address_space(n: int) -> int:
+    """The address space ``for_row_ranges(n, ...)`` would reserve for threads not yet started (bytes)."""
+    threads = _threads_for(n)
+    if threads == 1:
+        return 0
+    started = sum(thread.name.startswith(_THREAD_PREFIX) for thread in threading.enumerate())
+    return max(0, threads - started) * THREAD_ADDRESS_SPACE
 
 
 def for_row_ranges(n: int, work: Callable[[int, int], None]) -> None:
     """Call ``work(start, stop)`` over consecutive slices of ``range(n)``, in parallel when ``n`` is large."""
-    threads = min(os.cpu_count() or 1, max(1, n // MIN_ROWS_PER_THREAD))
+    threads = _threads_for(n)
     if threads == 1:
         _in_blocks(0, n, work)
         return

@@ -3,12 +3,13 @@
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterator, Mapping, Sequence
 
 import numpy as np
 
 from ..diagnostics import Diagnostic, sort_key
+from ..memory import memory_shortfall
+from ..parallel import thread_address_space
 from ..points import TaughtPoint
 from ..robot import ER4PC, RobotModel
 from ..statements import Statement
@@ -20,6 +21,8 @@ from .validation import Validator
 
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
 BYTES_PER_SAMPLE = 200
+# Smaller plans are not worth the look at the memory left (a few /proc reads).
+MEMORY_CHECKED_ABOVE = 16 * 2**20
 DEFAULT_CHUNK = 65_536
 _DEFAULTS = PlanParameters()
 
@@ -40,11 +43,11 @@ def plan(
         return _finish(stream.layout, stream.validator, statements, Samples.concatenate(parts))
     layout = _prepare(statements, points, params, robot)
     total = layout.total
-    if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
+    need = total * BYTES_PER_SAMPLE
+    if need > MEMORY_CHECKED_ABOVE and (shortfall := memory_shortfall(need, need + thread_address_space(total))):
         raise PathTooLong(
-            f"the path has {total:,} samples, about {total * BYTES_PER_SAMPLE / 2**30:.1f} GiB for two-pass "
-            f"planning, more than the {available / 2**30:.1f} GiB this machine has free; "
-            f"use --strategy fused, which streams the path in chunks, or lower the granularity"
+            f"the path has {total:,} samples, about {need / 2**30:.1f} GiB for two-pass planning, more than "
+            f"{shortfall}: use --strategy fused, or lower the granularity"
         )
     samples = Samples.empty(total)
     first = samples.view(0, 1)
@@ -162,14 +165,3 @@ def _plan_rows(
 def _finish(layout: Layout, validator: Validator, statements: Sequence[Statement], samples: Samples) -> Plan:
     diagnostics = sorted(layout.diagnostics + validator.diagnostics(), key=sort_key)
     return Plan(samples, diagnostics, layout.control_points, list(statements))
-
-
-def _available_memory() -> int:
-    try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_AVPHYS_PAGES"))

@@ -29,7 +29,7 @@ from .checks import (
     WORKSPACE_VERSION,
     Parameters,
 )
-from .document import Workspace
+from .document import NotEditable, Workspace
 from .origin import DiskState, TextForm
 from .source_map import ProgramPositions
 from .storage import (
@@ -46,6 +46,7 @@ __all__ = [
     "DEFAULT_PARAMETERS",
     "JOINT_NAMES",
     "LARGEST_VALUE",
+    "NotEditable",
     "ROBOT_NAME",
     "TOP_LEVEL_KEYS",
     "WORKSPACE_VERSION",

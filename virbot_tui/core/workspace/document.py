@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 import re
 import tomllib
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -14,6 +14,7 @@ import tomlkit
 import tomlkit.items
 
 from ..language import rename_point_in_program
+from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
 from .checks import Parameters, listed_names, point_name_problem
@@ -21,23 +22,78 @@ from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
 
 
+class NotEditable(ValueError):
+    """A file tomlkit cannot parse, or cannot write back byte for byte: it can be read, not edited."""
+
+
+def editable_document(text: str) -> tomlkit.TOMLDocument:
+    """The live tomlkit document of ``text``; NotEditable when tomlkit cannot keep it exactly as it is.
+
+    Out of memory (MemoryError, or the SystemError CPython raises for it) goes through: the caller says so.
+    """
+    try:
+        document = tomlkit.parse(text)
+        exact = document.as_string() == text
+    except Exception as error:  # tomlkit fails in assorted ways on input that tomllib accepts
+        if is_out_of_memory(error):
+            raise
+        raise NotEditable(f"the file cannot be edited safely: {error}") from None
+    if not exact:
+        raise NotEditable("the file cannot be edited without changing its formatting")
+    return document
+
+
+# What tomlkit's document takes in memory per character of the text (measured: 150 bytes outside the
+# program, where every key and number is an object; 5 in the program, one string).
+_DOCUMENT_BYTES_PER_CHARACTER = 200
+_DOCUMENT_BYTES_PER_PROGRAM_CHARACTER = 8
+
+
+def editing_memory(text: str, program: str) -> int:
+    """About how many bytes the editable document of ``text`` (whose program is ``program``) takes."""
+    rest = max(0, len(text) - len(program))
+    return _DOCUMENT_BYTES_PER_CHARACTER * rest + _DOCUMENT_BYTES_PER_PROGRAM_CHARACTER * len(program)
+
+
 @dataclass
 class Workspace:
-    """A loaded workspace. Change it only through its methods, which keep ``document`` in sync."""
+    """A loaded workspace. Change it only through its methods, which keep ``document`` in sync.
+
+    The text is parsed for editing (``document``, with tomlkit: ten times the cost of reading it) only
+    when an edit first needs it; until then the workspace dumps the text it was read from.
+    """
 
     path: Path | None
-    document: tomlkit.TOMLDocument
     points: dict[str, TaughtPoint]
     control_points: list[str]
     program: str
     parameters: Parameters
     program_line: int
     program_column: int
+    text: str | None  # the text read, until the document is parsed from it
+    file_point_names: tuple[str, ...] = ()  # every key of [points] in the text read, valid or not
     form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
     disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
+    _document: tomlkit.TOMLDocument | None = field(default=None, repr=False)
+
+    @property
+    def document(self) -> tomlkit.TOMLDocument:
+        """The live tomlkit document, edited in place; NotEditable when the text cannot be edited safely."""
+        if self._document is None:
+            assert self.text is not None
+            self._document = editable_document(self.text)
+            self.text = None
+        return self._document
 
     def dumps(self) -> str:
-        return self.document.as_string()
+        return self.text if self._document is None else self._document.as_string()
+
+    def point_names(self) -> list[str]:
+        """Every point the file defines, in file order: the valid ones and those the loader refused."""
+        if self._document is None:
+            return list(dict.fromkeys([*self.file_point_names, *self.points]))
+        table = self._document.get("points")
+        return list(dict.fromkeys([*(table.keys() if isinstance(table, Mapping) else ()), *self.points]))
 
     def program_positions(self) -> ProgramPositions:
         """Where the program's characters are in the file: see ProgramPositions."""
@@ -91,7 +147,7 @@ class Workspace:
             raise ValueError(problem)
         if new in self._points_table():
             raise ValueError(f"a point named {new!r} already exists")
-        self.document = _renamed_key(self.dumps(), ("points", old), new)
+        self._document = _renamed_key(self.dumps(), ("points", old), new)
         self.points = {new if name == old else name: point for name, point in self.points.items()}
         self.points[new] = replace(self.points[new], name=new)
         if old in self.control_points:

@@ -5,16 +5,16 @@ from __future__ import annotations
 
 import stat
 import tomllib
+from dataclasses import replace
 from pathlib import Path
 from typing import Literal
 
-import tomlkit
-
 from ..diagnostics import Diagnostic, show_value
 from ..files import reason, write_atomically
+from ..memory import is_out_of_memory, memory_limits, memory_shortfall
 from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
-from .document import Workspace
+from .document import NotEditable, Workspace, editing_memory
 from .origin import BYTE_ORDER_MARK, DiskState, TextForm
 from .source_map import NOWHERE, SourceMap
 from .toml_errors import toml_error
@@ -24,8 +24,25 @@ class WorkspaceError(Exception):
     """A workspace file that cannot be read or written at all; the message is one line."""
 
 
-def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspace | None, list[Diagnostic]]:
-    """Read a workspace from TOML text; None (with the reasons) when the text cannot be used at all."""
+def loads_workspace(
+    text: str, path: Path | str | None = None, *, editable: bool = True
+) -> tuple[Workspace | None, list[Diagnostic]]:
+    """Read a workspace from TOML text; None (with the reasons) when the text cannot be used at all.
+
+    ``editable``: parse it for editing now (tomlkit, ten times the cost of reading it), so that a file that
+    cannot be edited safely gives no workspace here rather than a NotEditable at its first edit. Reading
+    alone (``virbot check``, ``run``, ``plot``) needs no editing.
+    """
+    try:
+        return _loads(text, path, editable)
+    except Exception as error:
+        if not is_out_of_memory(error):
+            raise
+    # Said here, once the error and the partial document its frames hold are gone.
+    return None, [_too_large(text)]
+
+
+def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspace | None, list[Diagnostic]]:
     source = SourceMap(text)
     try:
         data = tomllib.loads(text)
@@ -35,14 +52,6 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
         return None, [_unusable("the file nests arrays or tables too deeply to read")]
     except ValueError as error:  # tomllib lets Python's own limits through, e.g. on integers of 5000 digits
         return None, [_unusable(f"the file cannot be read: {str(error).split(';')[0]}")]
-    try:
-        document = tomlkit.parse(text)
-        exact = document.as_string() == text
-    except Exception as error:  # tomlkit fails in assorted ways on input that tomllib accepts
-        return None, [_unusable(f"the file cannot be edited safely: {error}")]
-    if not exact:
-        return None, [_unusable("the file cannot be edited without changing its formatting")]
-
     if not data:
         what = "the file is empty" if not text.strip() else "the file holds only comments"
         return None, [
@@ -70,23 +79,45 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
     program_line, program_column = source.program_start()
     workspace = Workspace(
         path=Path(path) if path is not None else None,
-        document=document,
         points=points,
         control_points=control_points,
         program=program,
         parameters=parameters,
         program_line=program_line,
         program_column=program_column,
+        text=text,
+        file_point_names=tuple(point_table),
+        form=TextForm.of(text),
     )
+    if editable:
+        need = editing_memory(text, program)
+        if shortfall := memory_shortfall(need):
+            return None, [_too_large(text, f"editing it takes about {need / 2**30:.1f} GiB, more than {shortfall}")]
+        try:
+            workspace.document  # noqa: B018 - parsed now, for its NotEditable
+        except NotEditable as error:
+            return None, [_unusable(str(error))]
     return workspace, checker.diagnostics
+
+
+def _too_large(text: str, why: str | None = None) -> Diagnostic:
+    return Diagnostic.at(
+        NOWHERE,
+        "error",
+        "invalid-file",
+        f"the file ({len(text) / 2**20:.1f} MiB) is too large to read in the memory available "
+        f"({why or memory_limits()})",
+        "split the workspace, or give virbot more memory",
+    )
 
 
 def _unusable(message: str) -> Diagnostic:
     return Diagnostic.at(NOWHERE, "error", "invalid-file", message, "check the file in a text editor")
 
 
-def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]]:
+def load_workspace(path: Path | str, *, editable: bool = True) -> tuple[Workspace | None, list[Diagnostic]]:
     """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used.
+    ``editable`` as for ``loads_workspace``.
 
     The workspace remembers the file's byte-order mark and line endings (``form``) and the file as it was
     read (``disk``), so that a save writes them back and notices a change made on disk since.
@@ -96,9 +127,9 @@ def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]
     path = Path(path)
     raw = _read_bytes(path)
     text = _decoded(path, raw)
-    workspace, diagnostics = loads_workspace(text, path)
+    workspace, diagnostics = loads_workspace(text, path, editable=editable)
     if workspace is not None:
-        workspace.form = TextForm.of(text, byte_order_mark=raw.startswith(BYTE_ORDER_MARK))
+        workspace.form = replace(workspace.form, byte_order_mark=raw.startswith(BYTE_ORDER_MARK))
         workspace.disk = DiskState.of(path, raw)
     return workspace, diagnostics
 
@@ -175,7 +206,7 @@ def _why_not_a_workspace(path: Path) -> str | None:
     if not stat.S_ISREG(info.st_mode) or info.st_size == 0:
         return None
     try:
-        workspace, diagnostics = loads_workspace(_decoded(path, _read_bytes(path)), path)
+        workspace, diagnostics = loads_workspace(_decoded(path, _read_bytes(path)), path, editable=False)
     except WorkspaceError as error:
         return str(error).removeprefix(f"{path}: ")
     if workspace is not None:

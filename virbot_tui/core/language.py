@@ -30,6 +30,8 @@ KEYWORDS: tuple[str, ...] = ("GS", "GP", "HOME", "OPEN", "CLOSE")
 APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
+# The most statements a program may have; beyond, parsing stops with an error (see the README's limits).
+MAX_STATEMENTS = 1_000_000
 UNKNOWN_POINT_NAMES_SHOWN = 8
 
 HighlightKind = Literal["command", "approach", "point", "comment", "punctuation", "error"]
@@ -125,6 +127,7 @@ class _Parser:
         self.known = frozenset(self.known_points) if self.known_points is not None else None
         self._known_summary: str | None = None
         self.error_count = 0
+        self.command_count = 0
 
     # -- positions ---------------------------------------------------------------------------------
 
@@ -155,7 +158,11 @@ class _Parser:
         index = 0
         while index < len(tokens):
             token = tokens[index]
+            if token.is_command and self.command_count == MAX_STATEMENTS:
+                self.too_many_statements(token)
+                break
             if token.is_command:
+                self.command_count += 1
                 index = self.statement(index)
             elif token.kind == "semicolon":
                 self.roles[token.offset] = "error"
@@ -171,6 +178,17 @@ class _Parser:
                 self.not_a_command(token)
                 index = self.skip_to_next_statement(index + 1)
         self.diagnostics.sort(key=sort_key)
+
+    def too_many_statements(self, token: _Token) -> None:
+        """Stop at the statement past the limit, with nothing to plan: a partial program would mislead."""
+        self.report(
+            self.span_of(token),
+            "syntax",
+            f"the program has more than {MAX_STATEMENTS:,} statements, the most virbot plans; this is the first "
+            "one past that",
+            "split the program over several workspaces",
+        )
+        self.statements.clear()
 
     def not_a_command(self, token: _Token) -> None:
         self.roles[token.offset] = "error"

@@ -19,6 +19,9 @@ from .origin import BYTE_ORDER_MARK, DiskState, TextForm
 from .source_map import NOWHERE, SourceMap
 from .toml_errors import toml_error
 
+# The largest workspace file read (bytes): some 150,000 points or 1,000,000 statements, read in seconds.
+LARGEST_FILE = 8 * 2**20
+
 
 class WorkspaceError(Exception):
     """A workspace file that cannot be read or written at all; the message is one line."""
@@ -43,6 +46,8 @@ def loads_workspace(
 
 
 def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspace | None, list[Diagnostic]]:
+    if len(text) > LARGEST_FILE:
+        return None, [_unusable(f"the text is {_too_long()}", hint="split the workspace")]
     source = SourceMap(text)
     try:
         data = tomllib.loads(text)
@@ -111,8 +116,8 @@ def _too_large(text: str, why: str | None = None) -> Diagnostic:
     )
 
 
-def _unusable(message: str) -> Diagnostic:
-    return Diagnostic.at(NOWHERE, "error", "invalid-file", message, "check the file in a text editor")
+def _unusable(message: str, hint: str = "check the file in a text editor") -> Diagnostic:
+    return Diagnostic.at(NOWHERE, "error", "invalid-file", message, hint)
 
 
 def load_workspace(path: Path | str, *, editable: bool = True) -> tuple[Workspace | None, list[Diagnostic]]:
@@ -155,10 +160,18 @@ def _read_bytes(path: Path) -> bytes:
         (PermissionError, "permission denied"),
     ]
     try:
-        return path.read_bytes()
+        with path.open("rb") as file:
+            data = file.read(LARGEST_FILE + 1)  # never more: /dev/zero has no end
     except OSError as error:
         reason = next((text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error))
         raise WorkspaceError(f"{path}: {reason}") from None
+    if len(data) > LARGEST_FILE:
+        raise WorkspaceError(f"{path}: {_too_long()}")
+    return data
+
+
+def _too_long() -> str:
+    return f"larger than {LARGEST_FILE // 2**20} MiB, the most a workspace file may have (see the README's limits)"
 
 
 class SaveRefused(WorkspaceError):

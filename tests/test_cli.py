@@ -158,6 +158,39 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
     ]
 
 
+@pytest.mark.parametrize(
+    ("content", "reported"),
+    [
+        (
+            'version = 1\nprogram = """\nHOME;\n"""\nprogram = """\nOPEN;\n"""\n',
+            "bad.toml:5:1: error[invalid-file]: 'program' is defined twice",
+        ),
+        (
+            'robot = "er4pc"\nversion = ' + "9" * 5000 + '\nprogram = ""\n',
+            "bad.toml:2:11: error[invalid-file]: 'version' holds an integer of 5,000 digits, more than the 4,300 "
+            "Python reads",
+        ),
+        (
+            'version = 1\nprogram = "HOME;"\n[parameters]\n' + ".".join(["a"] * 5000) + " = 1\n",
+            "bad.toml:4:1: warning[invalid-parameter]: unknown key 'a' in parameters",
+        ),
+        (
+            'version = 1\nprogram = """\nGP ' + "P" * 5_000_000 + ';\n"""\n',
+            "bad.toml:3:4: error[unknown-point]: unknown point 'PPPPPPPPPPPPPPPPPPPPPPPP…' (5,000,000 characters); "
+            "the workspace defines no points",
+        ),
+    ],
+    ids=["program-twice", "5000-digit-version", "5000-part-key", "5-MB-point-name"],
+)
+def test_check_reports_a_value_python_or_tomllib_balks_at_where_it_is_and_briefly(
+    tmp_path: Path, content: str, reported: str
+) -> None:
+    (tmp_path / "bad.toml").write_text(content)
+    result = virbot("check", "bad.toml", cwd=tmp_path)
+    assert text(result).splitlines()[0] == reported
+    assert len(result.stdout) + len(result.stderr) < 1000
+
+
 # ---------------------------------------------------------------------------------------------------------
 # run
 

@@ -350,17 +350,55 @@ def test_not_toml_is_reported_where_tomllib_found_it():
     assert diagnostic.message.startswith("not valid TOML: ")
 
 
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("a = " + "9" * 5000 + "\n", "the file cannot be read: Exceeds the limit"),
-        ("a = " + "[" * 5000 + "]" * 5000 + "\n", "too deeply"),
-    ],
-)
-def test_toml_that_python_cannot_hold_gives_no_workspace(text: str, message: str):
+def test_arrays_nested_deeper_than_python_reads_give_no_workspace():
+    workspace, diagnostics = load_text("a = " + "[" * 5000 + "]" * 5000 + "\n")
+    assert workspace is None and "too deeply" in only(diagnostics).message
+
+
+def test_an_integer_too_long_for_python_is_reported_at_the_integer():
+    digits = "9" * 5000
+    text = f'# {digits}\nrobot = "er4pc {digits}"\nnote = """\n{digits}\n"""\nversion = {digits}\nprogram = ""\n'
     workspace, diagnostics = load_text(text)
+    diagnostic = only(diagnostics)
     assert workspace is None
-    assert message in only(diagnostics).message
+    assert (diagnostic.line, diagnostic.column, diagnostic.end_column) == (6, 11, 5011)
+    assert diagnostic.message == "'version' holds an integer of 5,000 digits, more than the 4,300 Python reads"
+
+
+def test_a_key_defined_twice_is_reported_at_its_second_definition_even_after_a_long_string():
+    text = 'version = 1\nprogram = """\nHOME;\n"""\nprogram = """\nOPEN;\n"""\n'
+    diagnostic = only(load_text(text)[1])
+    assert (diagnostic.line, diagnostic.column, diagnostic.end_column) == (5, 1, 8)
+    assert diagnostic.message == "'program' is defined twice"
+
+
+def test_a_key_of_five_thousand_parts_is_reported_at_the_key_when_read_and_when_edited():
+    text = 'version = 1\nprogram = """\nHOME;\n"""\n[parameters]\n' + ".".join(["a"] * 5000) + " = 1\n"
+    workspace, diagnostics = loads_workspace(text, editable=False)
+    assert workspace is not None
+    assert [(d.line, d.column, d.message) for d in diagnostics] == [(6, 1, "unknown key 'a' in parameters")]
+    workspace, diagnostics = loads_workspace(text)
+    assert workspace is None
+    assert [(d.line, d.column, d.message) for d in diagnostics] == [
+        (6, 1, "the file cannot be edited safely: TOML key nested more than 100 levels deep")
+    ]
+
+
+def test_a_long_name_is_shortened_in_every_message_about_it():
+    name = "Q" * 100_000
+    text = (
+        f'version = 1\ncontrol_points = ["{name}"]\nprogram = "GP {name};"\n'
+        f"[points]\n{name} = {{ joints = [0, 0, 0, 0, 0] }}\n"
+    )
+    workspace, diagnostics = load_text(text)
+    shown = "'QQQQQQQQQQQQQQQQQQQQQQQQ…' (100,000 characters)"
+    messages = [d.message for d in diagnostics]
+    assert messages == [f"point name {shown} is too long: a name has at most 64 characters"]
+    assert all(len(d.message) + len(d.hint) < 300 for d in diagnostics)
+    with pytest.raises(ValueError, match="no point named 'QQQQQQQQQQQQQQQQQQQQQQQQ…' \\(100,000 characters\\)$"):
+        workspace.delete_point(name)
+    with pytest.raises(ValueError, match="is too long: a name has at most 64 characters$"):
+        TaughtPoint(name, joints=(0.0, 0.0, 0.0, 0.0, 0.0))
 
 
 def test_an_unterminated_string_is_reported_inside_the_file():

@@ -74,8 +74,31 @@ def did_you_mean(word: str, candidates: Iterable[str], *, case_sensitive: bool =
     return folded[match[0]] if match else None
 
 
-def show_value(value: object) -> str:
-    """A value as TOML would write it, kept short, for messages."""
+# The longest point name; a longer word is shown by its start and its length.
+LONGEST_NAME = 64
+_SHOWN_START = 24
+
+
+def shown_name(word: str, quote: str = "'") -> str:
+    """A name (or any word of the user's) as a message quotes it: whole, or when it is longer than any point
+    name may be, its start and its length, so that a 5 MB word does not make a 5 MB message."""
+    if len(word) <= LONGEST_NAME:
+        return f"{quote}{word}{quote}"
+    return f"{quote}{word[:_SHOWN_START]}…{quote} ({len(word):,} characters)"
+
+
+def listed_names(names: Iterable[str], limit: int = 8) -> str:
+    """Names for a message: the first ``limit``, each shown as ``shown_name`` does, then "…"."""
+    listed = list(names)
+    shown = ", ".join(shown_name(name, quote="") for name in listed[:limit])
+    return shown + (", …" if len(listed) > limit else "")
+
+
+def show_value(value: object, _depth: int = 0) -> str:
+    """A value as TOML would write it, kept short, for messages (tables and lists nested deeper than a
+    message could show are "…")."""
+    if _depth > _DEEPEST_SHOWN:
+        return "…"
     if isinstance(value, bool):
         text = "true" if value else "false"
     elif isinstance(value, float):
@@ -85,14 +108,18 @@ def show_value(value: object) -> str:
     elif isinstance(value, str):
         text = f'"{value}"'
     elif isinstance(value, list):
-        text = f"[{', '.join(show_value(item) for item in value)}]"
+        text = f"[{', '.join(show_value(item, _depth + 1) for item in value[:_LONGEST_SHOWN])}]"
     elif isinstance(value, dict):
-        text = "{ " + ", ".join(f"{key} = {show_value(item)}" for key, item in value.items()) + " }"
+        items = list(value.items())[:_LONGEST_SHOWN]
+        text = "{ " + ", ".join(f"{shown_name(key, '')} = {show_value(item, _depth + 1)}" for key, item in items) + " }"
     else:
         text = str(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+# A message shows at most 60 characters of a value: no more items or levels than these can appear in it.
+_LONGEST_SHOWN = 30
+_DEEPEST_SHOWN = 30
 # Python refuses str() of integers above 4300 digits; such a value is shown by its size.
 _LONGEST_INTEGER_DIGITS = 4000
 _LONGEST_INTEGER_BITS = int(_LONGEST_INTEGER_DIGITS / math.log10(2))

@@ -23,7 +23,7 @@ from collections.abc import Collection
 from dataclasses import dataclass, field
 from typing import Literal, NamedTuple
 
-from .diagnostics import Diagnostic, Severity, Span, did_you_mean, sort_key
+from .diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, shown_name, sort_key
 from .statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
 
 KEYWORDS: tuple[str, ...] = ("GS", "GP", "HOME", "OPEN", "CLOSE")
@@ -106,8 +106,8 @@ def _tokenize(text: str) -> list[_Token]:
 
 def _describe_misplaced(token: _Token) -> str:
     if token.kind == "number":
-        return f"number {token.text}"
-    return f"'{token.text}'"
+        return f"number {shown_name(token.text, quote='')}"
+    return shown_name(token.text)
 
 
 @dataclass
@@ -202,11 +202,12 @@ class _Parser:
             )
             return
         suggestion = did_you_mean(token.text, KEYWORDS, case_sensitive=False)
-        message = f"unknown command '{token.text}'; expected {_EXPECTED_COMMANDS}"
+        message = f"unknown command {shown_name(token.text)}; expected {_EXPECTED_COMMANDS}"
         if suggestion:
             message += f" (did you mean {suggestion}?)"
         if self.known is not None and token.text in self.known:
-            hint = f"'{token.text}' is a point; to move to it write 'GP {token.text};'"
+            point = shown_name(token.text, quote="")
+            hint = f"{shown_name(token.text)} is a point; to move to it write 'GP {point};'"
         else:
             hint = f"every statement starts with {_EXPECTED_COMMANDS} and ends with ';'"
         self.report(span, "unknown-command", message, hint)
@@ -296,7 +297,7 @@ class _Parser:
         names = [token.text for token in point_tokens if token.kind == "word"]
         written = [token for token in point_tokens if token.kind != "stray"]
         if len(written) < MIN_GS_POINTS:
-            listed = f" ({' '.join(names)})" if names else ""
+            listed = f" ({' '.join(shown_name(name, quote='') for name in names)})" if names else ""
             self.report(
                 span,
                 "gs-too-few-points",
@@ -334,8 +335,9 @@ class _Parser:
             self.report(
                 span,
                 "unknown-approach",
-                f"GS needs an approach before its points, got point '{token.text}'; expected {_EXPECTED_APPROACHES}",
-                f"write for example 'GS FRONT {token.text} …;': {_APPROACH_HINT}",
+                f"GS needs an approach before its points, got point {shown_name(token.text)}; "
+                f"expected {_EXPECTED_APPROACHES}",
+                f"write for example 'GS FRONT {shown_name(token.text, quote='')} …;': {_APPROACH_HINT}",
             )
         else:
             self.report_unknown_approach(token)
@@ -343,7 +345,7 @@ class _Parser:
 
     def report_unknown_approach(self, token: _Token) -> None:
         self.roles[token.offset] = "error"
-        message = f"unknown approach '{token.text}'; expected {_EXPECTED_APPROACHES}"
+        message = f"unknown approach {shown_name(token.text)}; expected {_EXPECTED_APPROACHES}"
         suggestion = did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False)
         if suggestion:
             message += f" (did you mean {suggestion}?)"
@@ -391,7 +393,7 @@ class _Parser:
             self.report(
                 self.span_of(words[1], words[-1]),
                 "syntax",
-                f"GP takes one point, got {len(words)} ({' '.join(token.text for token in words)})",
+                f"GP takes one point, got {len(words)} ({listed_names(token.text for token in words)})",
                 "use GS for a smooth move through several points, or one GP per point",
             )
             return None
@@ -420,25 +422,26 @@ class _Parser:
 
     def report_misplaced(self, token: _Token, span: Span) -> None:
         if token.kind == "number":
-            message = f"expected a point name, got number {token.text}"
+            message = f"expected a point name, got number {shown_name(token.text, quote='')}"
             hint = "refer to a taught point by its name, e.g. P1"
         elif token.kind == "malformed":
-            message = f"'{token.text}' is not a point name"
+            message = f"{shown_name(token.text)} is not a point name"
             hint = "a point name is a letter, then letters, digits or '_'"
             if not token.text.isascii():  # é is a letter to a student, not to the file format
                 hint = "a point name is a letter A–Z or a–z, then such letters, digits 0–9 or '_'"
         else:
-            message = f"unexpected '{token.text}'"
+            message = f"unexpected {shown_name(token.text)}"
             hint = "separate point names with spaces and end the statement with ';'"
         self.report(span, "syntax", message, hint)
 
     def report_unknown_point(self, token: _Token, span: Span) -> None:
         assert self.known_points is not None
-        message = f"unknown point '{token.text}'; {self._known_points_summary()}"
+        message = f"unknown point {shown_name(token.text)}; {self._known_points_summary()}"
         suggestion = did_you_mean(token.text, self.known_points, case_sensitive=False)
         if suggestion:
             message += f" (did you mean {suggestion}?)"
-        self.report(span, "unknown-point", message, f"teach a point named {token.text} or correct the name")
+        hint = f"teach a point named {shown_name(token.text, quote='')} or correct the name"
+        self.report(span, "unknown-point", message, hint)
 
     def _known_points_summary(self) -> str:
         if self._known_summary is None:
@@ -449,9 +452,7 @@ class _Parser:
             if not names:
                 self._known_summary = "the workspace defines no points"
             else:
-                shown = ", ".join(names[:UNKNOWN_POINT_NAMES_SHOWN])
-                more = ", …" if len(names) > UNKNOWN_POINT_NAMES_SHOWN else ""
-                self._known_summary = f"the workspace defines {shown}{more}"
+                self._known_summary = f"the workspace defines {listed_names(names, UNKNOWN_POINT_NAMES_SHOWN)}"
         return self._known_summary
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 from .curves import MAX_GRANULARITY
-from .diagnostics import did_you_mean, show_value
+from .diagnostics import did_you_mean, show_value, shown_name
 from .robot import ELBOWS
 
 STRATEGIES = ("two-pass", "fused")
@@ -172,7 +172,7 @@ def parameter_spec(name: str) -> ParameterSpec:
     if spec is None:
         suggestion = did_you_mean(name, PARAMETERS)
         also = f" (did you mean {suggestion}?)" if suggestion else ""
-        raise ValueError(f"unknown parameter '{name}'{also}; known: {', '.join(PARAMETERS)}")
+        raise ValueError(f"unknown parameter {shown_name(str(name))}{also}; known: {', '.join(PARAMETERS)}")
     return spec
 
 

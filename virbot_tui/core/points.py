@@ -5,7 +5,20 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from .diagnostics import LONGEST_NAME, shown_name
+
 POINT_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+
+
+def point_name_form_problem(name: str) -> str | None:
+    """Why ``name`` cannot be a point's name by its form (a letter, then letters, digits or '_'; at most
+    LONGEST_NAME characters), or None."""
+    if not POINT_NAME.match(name):
+        quoted = shown_name(name, quote='"')
+        return f"point name {quoted} must be a letter, then letters, digits or '_'"
+    if len(name) > LONGEST_NAME:
+        return f"point name {shown_name(name)} is too long: a name has at most {LONGEST_NAME} characters"
+    return None
 
 
 @dataclass(frozen=True, slots=True)
@@ -19,8 +32,9 @@ class TaughtPoint:
     roll: float = 0.0
 
     def __post_init__(self) -> None:
-        if not POINT_NAME.match(self.name):
-            raise ValueError(f"point name {self.name!r} must be a letter, then letters, digits or '_'")
+        problem = point_name_form_problem(self.name) if isinstance(self.name, str) else "a point name is text"
+        if problem:
+            raise ValueError(problem)
         if (self.joints is None) == (self.xyz is None):
             raise ValueError(f"point {self.name} needs exactly one of joints or xyz")
         if self.joints is not None and len(self.joints) != 5:

@@ -8,11 +8,11 @@ from collections.abc import Iterable, Mapping
 from contextlib import suppress
 from dataclasses import dataclass, fields, replace
 
-from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, show_value
+from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, show_value, shown_name
 from ..language import KEYWORDS
 from ..parameters import PARAMETERS, ParameterSpec, ParameterValue, parameter_warning, validate_parameter
 from ..planning import PlanParameters
-from ..points import POINT_NAME, TaughtPoint
+from ..points import TaughtPoint, point_name_form_problem
 from .source_map import NOWHERE, SourceMap
 
 WORKSPACE_VERSION = 1
@@ -46,19 +46,18 @@ def _is_finite_number(value: object) -> bool:
 
 
 def _has_non_finite(value: object) -> bool:
-    if isinstance(value, float):
-        return not math.isfinite(value)
-    if isinstance(value, list):
-        return any(_has_non_finite(item) for item in value)
-    if isinstance(value, dict):
-        return any(_has_non_finite(item) for item in value.values())
+    """Whether nan or inf is anywhere in ``value``, however deep (walked without recursion: a key may have
+    thousands of dotted parts)."""
+    pending = [value]
+    while pending:
+        item = pending.pop()
+        if isinstance(item, float) and not math.isfinite(item):
+            return True
+        if isinstance(item, list):
+            pending.extend(item)
+        elif isinstance(item, dict):
+            pending.extend(item.values())
     return False
-
-
-def listed_names(names: Iterable[str], limit: int = 8) -> str:
-    listed = list(names)
-    shown = ", ".join(listed[:limit])
-    return shown + (", …" if len(listed) > limit else "")
 
 
 class Checker:
@@ -95,7 +94,8 @@ class Checker:
         ``defaults``: what a known key left out stands for, said when the unknown key looks like it.
         """
         name = path[-1]
-        where = f"'{name}'" if len(path) == 1 else f"'{name}' in {'.'.join(path[:-1])}"
+        table = ".".join(shown_name(part, quote="") for part in path[:-1])
+        where = shown_name(name) if len(path) == 1 else f"{shown_name(name)} in {table}"
         span = self.source.key(*path)
         if _has_non_finite(value):
             self.report(span, "invalid-file", f"{where} holds {show_value(value)}", "use finite numbers only")
@@ -216,7 +216,7 @@ class Checker:
             problem = "has both joints and xyz" if "joints" in raw else "has neither joints nor xyz"
             if unknown:
                 suggestions = [did_you_mean(key, known) for key in unknown]
-                problem += f" (it has {', '.join(unknown)}"
+                problem += f" (it has {listed_names(unknown)}"
                 problem += "".join(f"; did you mean {s}?" for s in suggestions if s) + ")"
             self.report(span, "invalid-file", f"point {name} {problem}", f"write {forms}")
             return None
@@ -310,8 +310,8 @@ class Checker:
                 self.report(
                     self.source.text_in_value(("control_points",), f'"{entry}"', f"'{entry}'"),
                     "unknown-point",
-                    f"control_points names unknown point '{entry}'; the workspace defines {listed}{also}",
-                    f"teach a point named {entry} in [points] or remove it from control_points",
+                    f"control_points names unknown point {shown_name(entry)}; the workspace defines {listed}{also}",
+                    f"teach a point named {shown_name(entry, quote='')} in [points] or remove it from control_points",
                 )
             elif entry in usable:  # a defined but invalid point already has its own error
                 names.append(entry)
@@ -328,8 +328,9 @@ def _parameter_hint(spec: ParameterSpec, raw: object) -> str:
 
 
 def point_name_problem(name: str) -> str | None:
-    if not POINT_NAME.match(name):
-        return f"point name {show_value(name)} must be a letter, then letters, digits or '_'"
+    problem = point_name_form_problem(name)
+    if problem:
+        return problem
     if name.upper() in _RESERVED_POINT_NAMES:
         return f"point name '{name}' is the command {name.upper()}, so a program could never name it"
     return None

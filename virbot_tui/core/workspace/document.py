@@ -11,19 +11,28 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import tomlkit
+import tomlkit.exceptions
 import tomlkit.items
 
+from ..diagnostics import listed_names, shown_name
 from ..language import rename_point_in_program
 from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
-from .checks import Parameters, listed_names, point_name_problem
+from .checks import Parameters, point_name_problem
 from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
 
 
 class NotEditable(ValueError):
-    """A file tomlkit cannot parse, or cannot write back byte for byte: it can be read, not edited."""
+    """A file tomlkit cannot parse, or cannot write back byte for byte: it can be read, not edited.
+
+    ``line`` (1-based) is where tomlkit stopped, when it says.
+    """
+
+    def __init__(self, message: str, line: int | None = None) -> None:
+        super().__init__(message)
+        self.line = line
 
 
 def editable_document(text: str) -> tomlkit.TOMLDocument:
@@ -34,6 +43,9 @@ def editable_document(text: str) -> tomlkit.TOMLDocument:
     try:
         document = tomlkit.parse(text)
         exact = document.as_string() == text
+    except tomlkit.exceptions.ParseError as error:
+        reason = str(error).removesuffix(f" at line {error.line} col {error.col}")
+        raise NotEditable(f"the file cannot be edited safely: {reason}", error.line) from None
     except Exception as error:  # tomlkit fails in assorted ways on input that tomllib accepts
         if is_out_of_memory(error):
             raise
@@ -115,7 +127,9 @@ class Workspace:
         names = list(names)
         unknown = [name for name in names if name not in self.points]
         if unknown:
-            raise ValueError(f"unknown point {unknown[0]!r} in control points; defined: {listed_names(self.points)}")
+            raise ValueError(
+                f"unknown point {shown_name(unknown[0])} in control points; defined: {listed_names(self.points)}"
+            )
         old_lines = _line_count(self.document.get("control_points"))
         self.document["control_points"] = names
         self.control_points = names
@@ -139,14 +153,14 @@ class Workspace:
     def rename_point(self, old: str, new: str) -> None:
         """Rename a point in [points], control_points and the program's statements (not its comments)."""
         if old not in self.points:
-            raise ValueError(f"no point named {old!r}")
+            raise ValueError(f"no point named {shown_name(old)}")
         if new == old:
             return
         problem = point_name_problem(new)
         if problem:
             raise ValueError(problem)
         if new in self._points_table():
-            raise ValueError(f"a point named {new!r} already exists")
+            raise ValueError(f"a point named {shown_name(new)} already exists")
         self._document = _renamed_key(self.dumps(), ("points", old), new)
         self.points = {new if name == old else name: point for name, point in self.points.items()}
         self.points[new] = replace(self.points[new], name=new)
@@ -158,7 +172,7 @@ class Workspace:
     def delete_point(self, name: str) -> None:
         """Remove a point and its entries in control_points; the program is left for the checker to flag."""
         if name not in self.points:
-            raise ValueError(f"no point named {name!r}")
+            raise ValueError(f"no point named {shown_name(name)}")
         del self._points_table()[name]
         del self.points[name]
         if name in self.control_points:

@@ -25,6 +25,7 @@ _KEY_PART = re.compile(_BARE_OR_QUOTED_KEY)
 _MULTILINE_OPEN = re.compile(r"[ \t]*(\"\"\"|''')")
 _STRING_OPEN = re.compile(r"[ \t]*(\"\"\"|'''|\"|')")
 _CLOSERS = {'"""': re.compile(r'(?<!\\)"""'), "'''": re.compile("'''")}
+_QUOTED = re.compile(r""""(?:\\.|[^"\\])*"|'[^']*'""")
 
 
 def _key_parts(line: str, start: int, end: int) -> tuple[tuple[str, ...], int, int]:
@@ -56,6 +57,8 @@ class SourceMap:
         self.lines = text.split("\n")
         self.places: dict[tuple[str, ...], tuple[int, int, int]] = {}  # path -> (line0, col0, end0)
         self.key_lines: list[int] = []
+        self.string_lines: list[tuple[int, int]] = []  # (first, last) 0-based lines of each multi-line string
+        self._prefix_places: dict[tuple[str, ...], tuple[int, int, int]] | None = None
         # (line0, col0, quotes) of a multi-line string still open at the end of the text
         self.unclosed: tuple[int, int, str] | None = None
         table: tuple[str, ...] = ()
@@ -63,6 +66,7 @@ class SourceMap:
         for line0, line in enumerate(self.lines):
             if closer is not None:
                 if closer.search(line):
+                    self.string_lines.append((self.unclosed[0], line0))
                     closer = self.unclosed = None
                 continue
             header = HEADER_LINE.match(line)
@@ -91,7 +95,10 @@ class SourceMap:
         return Span(line0 + 1, col0 + 1, max(end0, col0 + 1) + 1)
 
     def key(self, *path: str) -> Span:
-        """The key at ``path``; else the nearest enclosing key that has a place, or 1:1."""
+        """The key at ``path``; else the dotted key that defines it (``a`` of ``a.b.c = 1``); else the nearest
+        enclosing key that has a place, or 1:1."""
+        if path and path not in self.places and path in self._prefixes():
+            return self.line_key(self._prefixes()[path][0])
         for length in range(len(path), 0, -1):
             place = self.places.get(path[:length])
             if place is None:
@@ -105,6 +112,29 @@ class SourceMap:
                     return self._span(line0, found.start(), found.start() + len(path[length]))
             return self._span(line0, col0, end0)
         return NOWHERE
+
+    def line_key(self, line0: int) -> Span:
+        """The first part of the key or table header that starts line ``line0``, else the line's start."""
+        line = self.lines[line0]
+        found = KEY_LINE.match(line) or HEADER_LINE.match(line)
+        if found is None:
+            return self._span(line0, 0, 0)
+        first = _KEY_PART.match(line, found.start("key"))
+        return self._span(line0, first.start(), first.end())
+
+    def _prefixes(self) -> dict[tuple[str, ...], tuple[int, int, int]]:
+        """The place of the first dotted key under each path that has no place of its own (built once)."""
+        if self._prefix_places is None:
+            self._prefix_places = {}
+            for key, place in self.places.items():
+                for length in range(1, len(key)):
+                    self._prefix_places.setdefault(key[:length], place)
+        return self._prefix_places
+
+    def key_line_at_or_before(self, line0: int) -> int | None:
+        """The last line, ``line0`` or before it, on which a key or a table header starts (0-based)."""
+        index = bisect.bisect_right(self.key_lines, line0)
+        return self.key_lines[index - 1] if index else None
 
     def text_in_value(self, path: tuple[str, ...], *needles: str) -> Span:
         """The first of ``needles`` found in the value of the key at ``path``, else the key itself."""
@@ -120,6 +150,23 @@ class SourceMap:
                 if column >= 0:
                     return self._span(index, column, column + len(needle))
         return self.key(*path)
+
+    def long_integer(self, digits: int) -> Span | None:
+        """Where the first integer of more than ``digits`` digits is written as a value (not in a string or a
+        comment), or None."""
+        number = re.compile(rf"(?<![\w.])[+\-]?[0-9](?:_?[0-9]){{{digits},}}(?![\w.])")
+        strings = iter(self.string_lines)
+        string = next(strings, None)
+        for line0, line in enumerate(self.lines):
+            while string is not None and string[1] < line0:
+                string = next(strings, None)
+            if string is not None and string[0] <= line0:
+                continue
+            for found in number.finditer(line):
+                before = _QUOTED.sub("", line[: found.start()])
+                if "#" not in before and '"' not in before and "'" not in before:
+                    return self._span(line0, found.start(), found.end())
+        return None
 
     def program_start(self) -> tuple[int, int]:
         """File line and column (1-based) where the ``program`` string's content begins."""

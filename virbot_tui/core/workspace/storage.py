@@ -4,19 +4,20 @@ atomically."""
 from __future__ import annotations
 
 import stat
+import sys
 import tomllib
 from dataclasses import replace
 from pathlib import Path
 from typing import Literal
 
-from ..diagnostics import Diagnostic, show_value
+from ..diagnostics import Diagnostic, show_value, shown_name
 from ..files import reason, write_atomically
 from ..memory import is_out_of_memory, memory_limits, memory_shortfall
 from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
 from .document import NotEditable, Workspace, editing_memory
 from .origin import BYTE_ORDER_MARK, DiskState, TextForm
-from .source_map import NOWHERE, SourceMap
+from .source_map import KEY_LINE, NOWHERE, SourceMap
 from .toml_errors import toml_error
 
 # The largest workspace file read (bytes): some 150,000 points or 1,000,000 statements, read in seconds.
@@ -56,7 +57,7 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
     except RecursionError:
         return None, [_unusable("the file nests arrays or tables too deeply to read")]
     except ValueError as error:  # tomllib lets Python's own limits through, e.g. on integers of 5000 digits
-        return None, [_unusable(f"the file cannot be read: {str(error).split(';')[0]}")]
+        return None, [_unreadable_value(source, str(error))]
     if not data:
         what = "the file is empty" if not text.strip() else "the file holds only comments"
         return None, [
@@ -101,8 +102,28 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
         try:
             workspace.document  # noqa: B018 - parsed now, for its NotEditable
         except NotEditable as error:
-            return None, [_unusable(str(error))]
+            span = source.line_key(error.line - 1) if error.line and error.line <= len(source.lines) else NOWHERE
+            return None, [Diagnostic.at(span, "error", "invalid-file", str(error), "check the file in a text editor")]
     return workspace, checker.diagnostics
+
+
+def _unreadable_value(source: SourceMap, reason: str) -> Diagnostic:
+    """tomllib's ValueError, which has no position: an integer too long for Python, found where it is."""
+    limit = sys.get_int_max_str_digits()
+    span = source.long_integer(limit) if limit else None
+    if span is None:
+        return _unusable(f"the file cannot be read: {reason.split(';')[0]}")
+    line = source.lines[span.line - 1]
+    digits = sum(character.isdigit() for character in line[span.column - 1 : span.end_column - 1])
+    key = KEY_LINE.match(line)
+    where = f"{shown_name(key.group('key'))} holds" if key and key.end() <= span.column else "here is"
+    return Diagnostic.at(
+        span,
+        "error",
+        "invalid-file",
+        f"{where} an integer of {digits:,} digits, more than the {limit:,} Python reads",
+        "no value of a workspace needs more than a few digits",
+    )
 
 
 def _too_large(text: str, why: str | None = None) -> Diagnostic:

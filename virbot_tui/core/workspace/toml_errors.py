@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import re
 
-from ..diagnostics import Diagnostic, Span
+from ..diagnostics import Diagnostic, Span, shown_name
 from ..language import KEYWORDS
 from .source_map import HEADER_LINE, KEY_LINE, SourceMap
 
@@ -26,7 +26,7 @@ _DEFINED_TWICE_HINT = "a name may appear only once in a table: rename or delete 
 
 def _dotted(namespace: str) -> str:
     """tomllib's ``'a', 'b'`` namespace tuple text as ``a.b``."""
-    return ".".join(part.strip().strip("'\"") for part in namespace.split(",") if part.strip())
+    return ".".join(shown_name(part.strip().strip("'\""), quote="") for part in namespace.split(",") if part.strip())
 
 
 def toml_error(source: SourceMap, message: str) -> Diagnostic:
@@ -38,15 +38,17 @@ def toml_error(source: SourceMap, message: str) -> Diagnostic:
         span = source.position(len(source.lines), len(source.lines[-1]) + 1)
     reason = _TOMLLIB_POSITION.sub("", message).replace(_TOMLLIB_END, "").strip()
     if reason.startswith(_DUPLICATE_VALUE):
-        # tomllib points after the value; the key at the start of that line is the name defined twice.
-        key = KEY_LINE.match(source.lines[span.line - 1])
+        # tomllib points after the value, which may end lines later (a program): the name defined twice is
+        # the last key that starts on or before that line.
+        line0 = source.key_line_at_or_before(span.line - 1)
+        key = KEY_LINE.match(source.lines[line0]) if line0 is not None else None
         if key:
-            key_span = Span(span.line, key.start("key") + 1, key.end("key") + 1)
+            key_span = Span(line0 + 1, key.start("key") + 1, key.end("key") + 1)
             return Diagnostic.at(
                 key_span,
                 "error",
                 "invalid-file",
-                f"'{key.group('key')}' is defined twice",
+                f"{shown_name(key.group('key'))} is defined twice",
                 _DEFINED_TWICE_HINT,
             )
     for pattern, wording in _DEFINED_TWICE:

@@ -5,8 +5,10 @@ from __future__ import annotations
 import os
 import stat
 import tomllib
+import warnings
 from pathlib import Path
 
+import numpy as np
 import pytest
 from fuzzing import mutations
 from hypothesis import HealthCheck, given, settings
@@ -499,17 +501,59 @@ def test_a_point_written_as_a_sub_table_stays_a_sub_table():
     assert loaded(workspace.dumps()).points["P1"].joints == (5.0, 4.0, 3.0, 2.0, 1.0)
 
 
+def test_set_point_refuses_a_name_the_program_could_never_use():
+    workspace = loaded()
+    with pytest.raises(ValueError, match="is the command CLOSE"):
+        workspace.set_point(TaughtPoint("close", joints=(0, 0, 0, 0, 0)))
+    assert workspace.dumps() == COMPLETE_EXAMPLE
+
+
+BAD_NUMBERS = [10**400, -(10**400), float("nan"), float("-inf"), 1e300, np.float32(1e38), 1 + 2j, "1", None, True]
+
+
+@pytest.mark.parametrize("value", BAD_NUMBERS, ids=repr)
+@pytest.mark.parametrize("field", ["joints", "xyz", "pitch", "roll"])
+def test_a_point_refuses_any_value_a_file_could_not_hold_naming_the_field_and_the_value(field: str, value):
+    fields = {"joints": dict(joints=(value, 0, 0, 0, 0)), "xyz": dict(xyz=(value, 0, 0))}
+    given = fields.get(field, {"xyz": (300, 0, 300), field: value})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # and no numpy warning on the way
+        with pytest.raises(ValueError, match=rf"point P1: {field}(\[0\])? must be a finite number .* got "):
+            TaughtPoint("P1", **given)
+
+
+def test_a_point_keeps_what_it_is_given_as_floats():
+    point = TaughtPoint("P1", joints=np.array([1, 2, 3, 4, 5], dtype=np.int64), pitch=np.float32(0.5))
+    assert point.joints == (1.0, 2.0, 3.0, 4.0, 5.0) and all(type(value) is float for value in point.joints)
+    assert TaughtPoint("P2", xyz=(10**6, -(10**6), 0)).xyz == (1e6, -1e6, 0.0)
+
+
 @pytest.mark.parametrize(
-    ("point", "message"),
+    ("edit", "message"),
     [
-        (TaughtPoint("close", joints=(0, 0, 0, 0, 0)), "is the command CLOSE"),
-        (TaughtPoint("P1", xyz=(float("nan"), 0, 0)), "not a finite number"),
+        (lambda w: w.set_point("P1"), 'set_point takes a TaughtPoint, got "P1"'),
+        (lambda w: w.set_parameter(5, 50), "a parameter name is text, got 5"),
+        (
+            lambda w: w.set_parameter("granularity", 10**400),
+            "granularity must be an integer from 1 to 100000, got 1000",
+        ),
+        (lambda w: w.set_parameter("tension", 1 + 2j), r"tension must be a number from -10 to 10, got \(1\+2j\)"),
+        (lambda w: w.set_parameter("tension", np.float64("nan")), "tension must be a finite number, got nan"),
+        (lambda w: w.set_program(None), "the program must be text, got None"),
+        (lambda w: w.set_program(b"GP P1;"), "the program must be text, got b'GP P1;'"),
+        (lambda w: w.set_control_points("P1"), 'control points are a list of point names, got "P1"'),
+        (lambda w: w.set_control_points(["P1", 5]), "a control point must be text, got 5"),
+        (lambda w: w.rename_point(None, "Q1"), "the point to rename must be text, got None"),
+        (lambda w: w.rename_point("P1", 7), "the new name must be text, got 7"),
+        (lambda w: w.delete_point(["P1"]), r'the point to delete must be text, got \["P1"\]'),
     ],
 )
-def test_set_point_refuses_what_the_file_could_not_hold(point: TaughtPoint, message: str):
+def test_every_edit_of_the_api_refuses_bad_input_with_a_value_error_naming_it(edit, message: str):
     workspace = loaded()
-    with pytest.raises(ValueError, match=message):
-        workspace.set_point(point)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=message):
+            edit(workspace)
     assert workspace.dumps() == COMPLETE_EXAMPLE
 
 

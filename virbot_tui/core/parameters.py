@@ -168,6 +168,8 @@ def parameter_specs() -> tuple[ParameterSpec, ...]:
 
 def parameter_spec(name: str) -> ParameterSpec:
     """The parameter called ``name``, or ValueError naming the parameters there are."""
+    if not isinstance(name, str):
+        raise ValueError(f"a parameter name is text, got {show_value(name)}; known: {', '.join(PARAMETERS)}")
     spec = PARAMETERS.get(name)
     if spec is None:
         suggestion = did_you_mean(name, PARAMETERS)

@@ -12,7 +12,7 @@ from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names
 from ..language import KEYWORDS
 from ..parameters import PARAMETERS, ParameterSpec, ParameterValue, parameter_warning, validate_parameter
 from ..planning import PlanParameters
-from ..points import TaughtPoint, point_name_form_problem
+from ..points import LARGEST_VALUE, TaughtPoint, point_name_form_problem
 from .source_map import NOWHERE, SourceMap
 
 WORKSPACE_VERSION = 1
@@ -20,8 +20,6 @@ ROBOT_NAME = "er4pc"
 TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "points")
 JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
 _RESERVED_POINT_NAMES = frozenset(KEYWORDS)
-# Largest coordinate (mm) or angle (degrees) a point may have.
-LARGEST_VALUE = 1e6
 
 
 @dataclass(frozen=True, slots=True)

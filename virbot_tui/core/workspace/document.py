@@ -3,7 +3,6 @@ place so the user's comments, order and formatting survive a save."""
 
 from __future__ import annotations
 
-import math
 import re
 import tomllib
 from collections.abc import Iterable, Mapping
@@ -14,7 +13,7 @@ import tomlkit
 import tomlkit.exceptions
 import tomlkit.items
 
-from ..diagnostics import listed_names, shown_name
+from ..diagnostics import listed_names, show_value, shown_name
 from ..language import rename_point_in_program
 from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
@@ -112,6 +111,7 @@ class Workspace:
         return SourceMap(self.dumps()).program_positions(self.program)
 
     def set_program(self, text: str) -> None:
+        _require_text("the program", text)
         if text == self.program:
             return
         old = self.document.get("program")
@@ -124,7 +124,11 @@ class Workspace:
             self._refresh_program_position()
 
     def set_control_points(self, names: Iterable[str]) -> None:
+        if isinstance(names, (str, bytes)) or not isinstance(names, Iterable):
+            raise ValueError(f"control points are a list of point names, got {show_value(names)}")
         names = list(names)
+        for name in names:
+            _require_text("a control point", name)
         unknown = [name for name in names if name not in self.points]
         if unknown:
             raise ValueError(
@@ -138,12 +142,11 @@ class Workspace:
 
     def set_point(self, point: TaughtPoint) -> None:
         """Add or replace a point, written in its own form (joints or xyz); new points go last."""
+        if not isinstance(point, TaughtPoint):
+            raise ValueError(f"set_point takes a TaughtPoint, got {show_value(point)}")
         problem = point_name_problem(point.name)
         if problem:
             raise ValueError(problem)
-        values = (point.joints or ()) + (point.xyz or ()) + (point.pitch, point.roll)
-        if not all(math.isfinite(value) for value in values):
-            raise ValueError(f"point {point.name} has a value that is not a finite number: {values}")
         table = self._points_table()
         old = table.get(point.name)
         table[point.name] = _point_item(point, as_table=isinstance(old, tomlkit.items.Table))
@@ -152,6 +155,8 @@ class Workspace:
 
     def rename_point(self, old: str, new: str) -> None:
         """Rename a point in [points], control_points and the program's statements (not its comments)."""
+        _require_text("the point to rename", old)
+        _require_text("the new name", new)
         if old not in self.points:
             raise ValueError(f"no point named {shown_name(old)}")
         if new == old:
@@ -171,6 +176,7 @@ class Workspace:
 
     def delete_point(self, name: str) -> None:
         """Remove a point and its entries in control_points; the program is left for the checker to flag."""
+        _require_text("the point to delete", name)
         if name not in self.points:
             raise ValueError(f"no point named {shown_name(name)}")
         del self._points_table()[name]
@@ -204,6 +210,11 @@ class Workspace:
         if edited in keys and "program" in keys and keys.index(edited) > keys.index("program"):
             return
         self.program_line, self.program_column = SourceMap(self.dumps()).program_start()
+
+
+def _require_text(what: str, value: object) -> None:
+    if not isinstance(value, str):
+        raise ValueError(f"{what} must be text, got {show_value(value)}")
 
 
 def _line_count(item: object) -> int | None:

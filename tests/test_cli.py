@@ -9,12 +9,18 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fuzzing import EXTREME_NUMBERS, with_extreme_numbers
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import virbot_tui
+from virbot_tui.cli import main
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.planning import CSV_COLUMNS
 
@@ -386,3 +392,33 @@ def test_the_check_summary_comes_last_when_both_streams_go_to_one_pipe() -> None
     lines = result.stdout.splitlines()
     assert lines[-1].endswith("in 1 file") and "error[" not in lines[-1]
     assert lines[-2].startswith("    hint: ")
+
+
+# Every numeric field of a workspace: the parameters, and the points' joints, xyz, pitch and roll.
+NUMBERS_TEMPLATE = workspace("GP FRONT P1;\nGS FRONT P1 P2 P3 P4;\nCLOSE;", granularity=5).replace(
+    "granularity = 5\n", "granularity = 5\ntension = 0.5\nmax_joint_step = 90.0\n"
+)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    content=with_extreme_numbers(NUMBERS_TEMPLATE),
+    options=st.lists(st.tuples(st.sampled_from(["--tension", "--granularity"]), EXTREME_NUMBERS), max_size=2),
+)
+def test_no_run_that_exits_0_writes_a_non_finite_value(content: str, options, capsys) -> None:
+    """Issue 10 #1, #6: huge integers and huge or tiny floats in any field end in a refusal or in finite
+    samples, never in NaN written with exit 0 or in an internal error."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "extreme.toml"
+        path.write_text(content)
+        out = Path(folder) / "samples.npz"
+        arguments = ["run", str(path), "--out", str(out), *(word for option in options for word in option)]
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no numpy warning reaches the user either
+            status = main(arguments)
+        errors = capsys.readouterr().err
+        assert status in (0, 1, 2) and "internal error" not in errors, errors
+        assert (status == 0) == out.exists(), errors
+        if status == 0:
+            with np.load(out) as samples:
+                assert all(np.isfinite(samples[name]).all() for name in ("pose", "joints", "u")), errors

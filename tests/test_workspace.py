@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fuzzing import mutations
+from fuzzing import mutations, with_extreme_numbers
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -927,7 +927,7 @@ def mutated_example() -> st.SearchStrategy[str]:
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.text() | mutated_example())
+@given(st.text() | mutated_example() | with_extreme_numbers(COMPLETE_EXAMPLE))
 def test_no_text_makes_the_loader_raise_and_every_position_lies_inside_the_file(text: str):
     workspace, diagnostics = load_text(text)
     assert_inside(text, diagnostics)

@@ -11,18 +11,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .parallel import for_row_ranges
+from .arrays import LARGEST_MAGNITUDE, check_range, real_array, real_scalar, show
+from .ik import (  # noqa: F401 - the statuses are the arm's vocabulary: importable from here
+    JOINT_LIMIT,
+    JOINT_NAMES,
+    OK,
+    OUT_OF_REACH,
+    SINGULAR,
+    SINGULAR_RADIUS_MM,
+    STATUS_NAMES,
+    IKSolution,
+    cos_sin_degrees,
+    solve,
+)
 
-STATUS_NAMES = ("ok", "out_of_reach", "joint_limit", "singular")
-OK, OUT_OF_REACH, JOINT_LIMIT, SINGULAR = range(4)
 ELBOWS = ("up", "down")
-JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
-
-# The TCP closer than this to the base axis leaves the base angle undefined (SPEC §1).
-SINGULAR_RADIUS_MM = 1.0
-# Room for rounding when a value sits exactly on a limit or on the edge of the reach.
-_LIMIT_TOLERANCE_DEG = 1e-9
-_REACH_TOLERANCE_MM = 1e-9
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,10 +56,26 @@ class RobotModel:
     home_pose: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        if len(self.dh) != 5 or len(self.limits_deg) != 5 or len(self.home_joints_deg) != 5:
-            raise ValueError(f"robot {self.name!r}: a 5R model needs 5 DH rows, 5 limits and 5 home joints")
-        object.__setattr__(self, "limits", np.array(self.limits_deg, dtype=float))
-        object.__setattr__(self, "home_joints", np.array(self.home_joints_deg, dtype=float))
+        who = f"robot {show(self.name)}"
+        if len(self.dh) != 5 or not all(isinstance(row, DHRow) for row in self.dh):
+            raise ValueError(f"{who}: a 5R model needs 5 DHRow rows, got {show(self.dh)}")
+        table = real_array([[row.d, row.a, row.alpha, row.theta_offset] for row in self.dh], f"{who}: dh")
+        check_range(table, f"{who}: dh (columns d, a, alpha, theta_offset)")
+        if not (self.a2 > 0 and self.a3 > 0):
+            raise ValueError(f"{who}: the arm links need lengths a2, a3 > 0, got {self.a2:g} and {self.a3:g}")
+        limits = real_array(self.limits_deg, f"{who}: limits_deg")
+        if limits.shape != (5, 2):
+            raise ValueError(f"{who}: limits_deg must be 5 (low, high) pairs, got shape {limits.shape}")
+        check_range(limits, f"{who}: limits_deg", unit=" degrees")
+        if not (limits[:, 0] < limits[:, 1]).all():
+            j = int(np.argmin(limits[:, 0] < limits[:, 1]))
+            raise ValueError(f"{who}: joint {j + 1}'s limits must be low < high, got {limits[j].tolist()}")
+        home = real_array(self.home_joints_deg, f"{who}: home_joints_deg")
+        if home.shape != (5,):
+            raise ValueError(f"{who}: home_joints_deg must be 5 angles, got shape {home.shape}")
+        check_range(home, f"{who}: home_joints_deg", unit=" degrees")
+        object.__setattr__(self, "limits", limits.copy())
+        object.__setattr__(self, "home_joints", home.copy())
         object.__setattr__(self, "home_pose", self.fk(self.home_joints))
 
     # -- geometry named after the analytic IK --------------------------------------------------------------
@@ -83,7 +102,38 @@ class RobotModel:
     # -- forward kinematics ---------------------------------------------------------------------------------
     def link_transforms(self, joints: np.ndarray) -> np.ndarray:
         """``(N, 5)`` degrees -> ``(N, 5, 4, 4)``: each link's DH matrix, straight from the table."""
-        q = np.radians(_as_rows(joints, "joints") + [row.theta_offset for row in self.dh])
+        return self._link_transforms(_as_rows(joints, "joints")[0])
+
+    def frames(self, joints: np.ndarray) -> np.ndarray:
+        """``(N, 5)`` degrees -> ``(N, 6, 4, 4)``: the base frame, then each link's frame in world coordinates."""
+        return self._frames(_as_rows(joints, "joints")[0])
+
+    def fk_frames(self, joints: np.ndarray) -> np.ndarray:
+        """Joint positions for drawing the arm.
+
+        ``(N, 5)`` degrees -> ``(N, 6, 3)`` mm: floor under the base, shoulder, elbow, wrist, wrist (roll
+        frame, same point) and TCP. A ``(5,)`` input gives ``(6, 3)``.
+        """
+        q, single = _as_rows(joints, "joints")
+        points = self._frames(q)[:, :, :3, 3].copy()
+        points[:, 0] = 0.0  # the base column stands on the floor below the shoulder's frame
+        return points[0] if single else points
+
+    def fk(self, joints: np.ndarray) -> np.ndarray:
+        """``(N, 5)`` joints, degrees -> ``(N, 5)`` poses: x, y, z mm, pitch (wrapped to (-180, 180]), roll degrees."""
+        q, single = _as_rows(joints, "joints")
+        tool = self._frames(q)[:, 5]
+        base = np.radians(q[:, 0])
+        approach = tool[:, :3, 2]  # the tool's z axis points out of the gripper
+        radial = approach[:, 0] * np.cos(base) + approach[:, 1] * np.sin(base)
+        poses = np.empty((len(q), 5))
+        poses[:, :3] = tool[:, :3, 3]
+        poses[:, 3] = wrap_degrees(np.degrees(np.arctan2(approach[:, 2], radial)))
+        poses[:, 4] = q[:, 4]
+        return poses[0] if single else poses
+
+    def _link_transforms(self, q_deg: np.ndarray) -> np.ndarray:
+        q = np.radians(q_deg + [row.theta_offset for row in self.dh])
         ct, st = np.cos(q), np.sin(q)
         alpha = np.radians([row.alpha for row in self.dh])
         ca, sa = np.cos(alpha), np.sin(alpha)
@@ -102,40 +152,13 @@ class RobotModel:
         h[..., 3, 3] = 1.0
         return h
 
-    def frames(self, joints: np.ndarray) -> np.ndarray:
-        """``(N, 5)`` degrees -> ``(N, 6, 4, 4)``: the base frame, then each link's frame in world coordinates."""
-        links = self.link_transforms(joints)
+    def _frames(self, q_deg: np.ndarray) -> np.ndarray:
+        links = self._link_transforms(q_deg)
         out = np.empty(links.shape[:1] + (6, 4, 4))
         out[:, 0] = np.eye(4)
         for i in range(5):  # five matrix products along the chain, each over all N poses at once
             out[:, i + 1] = out[:, i] @ links[:, i]
         return out
-
-    def fk_frames(self, joints: np.ndarray) -> np.ndarray:
-        """Joint positions for drawing the arm.
-
-        ``(N, 5)`` degrees -> ``(N, 6, 3)`` mm: floor under the base, shoulder, elbow, wrist, wrist (roll
-        frame, same point) and TCP. A ``(5,)`` input gives ``(6, 3)``.
-        """
-        single = np.ndim(joints) == 1
-        f = self.frames(joints)
-        points = f[:, :, :3, 3].copy()
-        points[:, 0] = 0.0  # the base column stands on the floor below the shoulder's frame
-        return points[0] if single else points
-
-    def fk(self, joints: np.ndarray) -> np.ndarray:
-        """``(N, 5)`` joints, degrees -> ``(N, 5)`` poses: x, y, z mm, pitch (wrapped to (-180, 180]), roll degrees."""
-        single = np.ndim(joints) == 1
-        q = _as_rows(joints, "joints")
-        tool = self.frames(q)[:, 5]
-        base = np.radians(q[:, 0])
-        approach = tool[:, :3, 2]  # the tool's z axis points out of the gripper
-        radial = approach[:, 0] * np.cos(base) + approach[:, 1] * np.sin(base)
-        poses = np.empty((len(q), 5))
-        poses[:, :3] = tool[:, :3, 3]
-        poses[:, 3] = wrap_degrees(np.degrees(np.arctan2(approach[:, 2], radial)))
-        poses[:, 4] = q[:, 4]
-        return poses[0] if single else poses
 
     # -- inverse kinematics ---------------------------------------------------------------------------------
     def ik(
@@ -143,268 +166,33 @@ class RobotModel:
     ) -> IKSolution:
         """Analytic IK of SPEC §1 for ``(N, 5)`` poses -> :class:`IKSolution` with ``(N, 5)`` degrees.
 
-        ``seed_base`` (degrees) is the base angle held on the base axis before any defined one; by default
-        HOME's. Singular poses keep the previous pose's base angle. ``out``, an ``(N, 5)`` float64 array whose
-        columns are contiguous (column-major), receives the joints.
+        Every value of ``poses`` must be finite and within ±1e9 (mm, degrees), else ValueError naming it and
+        its row and column. ``seed_base`` (degrees) is the base angle held on the base axis before any
+        defined one; by default HOME's. Singular poses keep the previous pose's base angle. ``out``, an
+        ``(N, 5)`` float64 array of any memory layout, receives the joints (else they are a new C-ordered
+        array).
         """
-        if elbow not in ELBOWS:
-            raise ValueError(f"elbow must be 'up' or 'down', got {elbow!r}")
-        p = _as_rows(poses, "poses")
-        seed = float(self.home_joints[0] if seed_base is None else seed_base)
-        if not np.isfinite(seed):
-            raise ValueError(f"seed_base must be a finite angle in degrees, got {seed_base!r}")
-        if out is not None and (out.shape != p.shape or out.dtype != np.float64 or out.strides[0] != 8):
-            raise ValueError(f"out must be a column-major float64 array of shape {p.shape}")
-        return _solve(self, p, elbow == "up", np.radians(seed), out)
+        if not isinstance(elbow, str) or elbow not in ELBOWS:
+            raise ValueError(f"elbow must be 'up' or 'down', got {show(elbow)}")
+        p, _ = _as_rows(poses, "poses")
+        seed = self.home_joints[0] if seed_base is None else real_scalar(seed_base, "seed_base", LARGEST_MAGNITUDE)
+        if out is not None and not (
+            isinstance(out, np.ndarray) and out.shape == p.shape and out.dtype == np.float64 and out.flags.writeable
+        ):
+            got = f"{out.dtype} {out.shape}" if isinstance(out, np.ndarray) else show(out)
+            raise ValueError(f"out must be a writeable float64 array of shape {p.shape}, got {got}")
+        return solve(self, p, elbow == "up", float(seed), out, screen=False)
 
     def solve_trusted(self, poses: np.ndarray, elbow_up: bool, seed_base: float, out: np.ndarray) -> IKSolution:
-        """:meth:`ik` without argument checks, for poses the planner made itself (finite, ``(N, 5)``)."""
-        return _solve(self, poses, elbow_up, np.radians(seed_base), out)
+        """:meth:`ik` without argument checks, for the planner's own ``(N, 5)`` float64 poses and ``out``.
+
+        A pose with a value that is not finite or beyond ±1e9 gets no error here but a status: out of reach,
+        at an infinite distance (its joints are those of HOME's pose).
+        """
+        return solve(self, poses, elbow_up, seed_base, out, screen=True)
 
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r})"
-
-
-@dataclass(frozen=True, slots=True)
-class IKSolution:
-    """Joints for each pose, with a status per pose (never a silent NaN).
-
-    joints ``(N, 5)`` degrees; code ``(N,)`` uint8 index into STATUS_NAMES; reach_distance ``(N,)`` mm, how far
-    the wrist centre lies outside the reachable shell (0 inside); limit_joint ``(N,)`` int8, the first joint
-    outside its limits (0-based, -1 none).
-    """
-
-    robot: RobotModel
-    joints: np.ndarray
-    code: np.ndarray
-    reach_distance: np.ndarray
-    limit_joint: np.ndarray
-    too_close: np.ndarray
-
-    @property
-    def ok(self) -> np.ndarray:
-        return self.code == OK
-
-    @property
-    def status(self) -> np.ndarray:
-        """``(N,)`` str status codes: "ok", "out_of_reach", "joint_limit" or "singular"."""
-        return np.asarray(STATUS_NAMES)[self.code]
-
-    def __len__(self) -> int:
-        return len(self.code)
-
-    def describe(self, i: int) -> str:
-        """Why pose ``i`` has its status, in words with the values involved."""
-        code = int(self.code[i])
-        if code == OUT_OF_REACH:
-            side = "too close to the shoulder" if self.too_close[i] else "too far"
-            return f"out of reach: {self.reach_distance[i]:.1f} mm {side}"
-        if code == JOINT_LIMIT:
-            j = int(self.limit_joint[i])
-            value = self.joints[i, j]
-            lo, hi = self.robot.limits[j]
-            bound = hi if value > hi else lo
-            return (
-                f"joint {j + 1} ({JOINT_NAMES[j]}) at {value:.1f}° is beyond its limit of {bound:+.0f}° "
-                f"({lo:+.0f}° … {hi:+.0f}°)"
-            )
-        if code == SINGULAR:
-            return f"on the base axis (within {SINGULAR_RADIUS_MM:g} mm): base angle held at {self.joints[i, 0]:.1f}°"
-        return "reachable"
-
-
-_DEG = 180.0 / np.pi
-_RAD = np.pi / 180.0
-
-
-@dataclass(slots=True)
-class _IKArrays:
-    """The output columns of one IK call, written block by block."""
-
-    joints_t: np.ndarray  # (5, n) degrees
-    code: np.ndarray  # (n,) uint8
-    reach_distance: np.ndarray  # (n,) mm
-    limit_joint: np.ndarray  # (n,) int8
-    too_close: np.ndarray  # (n,) bool
-
-    @classmethod
-    def empty(cls, n: int) -> _IKArrays:
-        return cls(
-            np.empty((5, n)),
-            np.empty(n, dtype=np.uint8),
-            np.empty(n),
-            np.empty(n, dtype=np.int8),
-            np.empty(n, dtype=bool),
-        )
-
-    def rows(self, part: slice) -> _IKArrays:
-        return _IKArrays(
-            self.joints_t[:, part],
-            self.code[part],
-            self.reach_distance[part],
-            self.limit_joint[part],
-            self.too_close[part],
-        )
-
-    def scatter(self, rows: np.ndarray, part: _IKArrays) -> None:
-        self.joints_t[:, rows] = part.joints_t
-        self.code[rows] = part.code
-        self.reach_distance[rows] = part.reach_distance
-        self.limit_joint[rows] = part.limit_joint
-        self.too_close[rows] = part.too_close
-
-
-def _solve(robot: RobotModel, p: np.ndarray, elbow_up: bool, seed: float, joints: np.ndarray | None) -> IKSolution:
-    n = len(p)
-    # Column-major: every step below reads and writes contiguous memory.
-    pose_t = p.T if p.strides[0] == p.itemsize else np.asfortranarray(p).T
-    out = _IKArrays(
-        np.empty((5, n)) if joints is None else joints.T,
-        np.empty(n, dtype=np.uint8),
-        np.empty(n),
-        np.empty(n, dtype=np.int8),
-        np.empty(n, dtype=bool),
-    )
-    singular = np.empty(n, dtype=bool)
-
-    def solve_rows(a: int, b: int) -> None:
-        x, y = pose_t[0, a:b], pose_t[1, a:b]
-        rxy = x * x
-        rxy += y * y
-        np.sqrt(rxy, out=rxy)
-        np.less(rxy, SINGULAR_RADIUS_MM, out=singular[a:b])
-        rxy -= robot.a1
-        _solve_rows(robot, pose_t[:, a:b], np.arctan2(y, x), rxy, elbow_up, out.rows(slice(a, b)))
-
-    for_row_ranges(n, solve_rows)
-    if singular.any():
-        # On the base axis atan2 means nothing: keep the base angle of the pose before (or the seed) instead.
-        rows = np.flatnonzero(singular)
-        held = _hold_previous(out.joints_t[0], singular, seed * _DEG)[rows]
-        c, s = cos_sin_degrees(held)
-        r = pose_t[0, rows] * c + pose_t[1, rows] * s - robot.a1
-        part = _IKArrays.empty(len(rows))
-        _solve_rows(robot, pose_t[:, rows], held * _RAD, r, elbow_up, part)
-        # With the base angle made up, a joint limit there means nothing: the base axis is the problem.
-        part.code[part.code != OUT_OF_REACH] = SINGULAR
-        out.scatter(rows, part)
-    return IKSolution(robot, out.joints_t.T, out.code, out.reach_distance, out.limit_joint, out.too_close)
-
-
-def _solve_rows(
-    robot: RobotModel, pose_t: np.ndarray, base: np.ndarray, r: np.ndarray, elbow_up: bool, out: _IKArrays
-) -> None:
-    """Joints of ``(5, b)`` poses into ``out``, given their base angle (radians) and reach ``r`` (mm) along it."""
-    z, pitch_deg, roll = pose_t[2], pose_t[3], pose_t[4]
-    cos_pitch, sin_pitch = cos_sin_degrees(pitch_deg)
-    wrist_r = cos_pitch
-    wrist_r *= -robot.d5
-    wrist_r += r
-    wrist_z = sin_pitch
-    wrist_z *= -robot.d5
-    wrist_z += z
-    wrist_z -= robot.d1
-    m2 = wrist_r * wrist_r
-    m2 += wrist_z * wrist_z
-    m = np.sqrt(m2)
-
-    a2, a3 = robot.a2, robot.a3
-    reach = out.reach_distance
-    np.maximum(m - (a2 + a3), abs(a2 - a3) - m, out=reach)
-    np.maximum(reach, 0.0, out=reach)
-    out_of_reach = reach > _REACH_TOLERANCE_MM
-
-    # Clipping keeps unreachable poses finite: they get the nearest stretched or folded arm, and a status.
-    cos_beta = m2
-    cos_beta += a2 * a2 - a3 * a3
-    cos_beta /= np.maximum(m, 1e-12)
-    cos_beta *= 1.0 / (2.0 * a2)
-    np.clip(cos_beta, -1.0, 1.0, out=cos_beta)
-    shoulder = np.arctan2(wrist_z, wrist_r)
-    beta = np.arccos(cos_beta)  # the triangle's angle at the shoulder
-    # The angle at the wrist comes from the elbow's place, not from a second arccos: the forearm then points
-    # exactly at the wrist even where a stretched arm makes the angles ill-conditioned.
-    sin_beta = 1.0 - cos_beta
-    sin_beta *= 1.0 + cos_beta
-    np.sqrt(sin_beta, out=sin_beta)
-    sin_beta *= a2
-    cos_beta *= -a2
-    cos_beta += m
-    elbow = np.arctan2(sin_beta, cos_beta)
-    elbow += beta
-    if elbow_up:
-        shoulder += beta
-        np.negative(elbow, out=elbow)
-    else:
-        shoulder -= beta
-
-    joints = out.joints_t
-    np.multiply(base, _DEG, out=joints[0])
-    np.multiply(shoulder, _DEG, out=joints[1])
-    np.multiply(elbow, _DEG, out=joints[2])
-    np.subtract(pitch_deg, joints[1], out=joints[3])
-    joints[3] -= joints[2]
-    joints[4] = roll
-
-    out.code.fill(OK)
-    out.limit_joint.fill(-1)
-    for j in reversed(range(5)):  # the lowest joint over its limit is the one reported
-        outside = _shift_into_limits(joints[j], robot.limits[j])
-        if outside is not None:
-            out.limit_joint[outside] = j
-            out.code[outside] = JOINT_LIMIT
-    if out_of_reach.any():
-        out.code[out_of_reach] = OUT_OF_REACH
-        np.logical_and(m < a2 + a3, out_of_reach, out=out.too_close)
-    else:
-        out.too_close.fill(False)
-
-
-def cos_sin_degrees(degrees: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Cosine and sine of ``(n,)`` degrees through the half-angle tangent.
-
-    numpy's float64 tangent is vectorised while its sine and cosine are not: this is several times faster and
-    as exact (a few ulp) for any angle.
-    """
-    t = np.multiply(degrees, 0.5 * _RAD)
-    np.tan(t, out=t)
-    t2 = t * t
-    inverse = 1.0 + t2
-    np.reciprocal(inverse, out=inverse)
-    t2 *= -1.0
-    t2 += 1.0
-    t2 *= inverse
-    t *= 2.0
-    t *= inverse
-    return t2, t
-
-
-def _hold_previous(base: np.ndarray, singular: np.ndarray, seed: float) -> np.ndarray:
-    """Replace the base angle of singular poses by the last defined one before them (or ``seed``)."""
-    index = np.where(singular, -1, np.arange(len(base)))
-    np.maximum.accumulate(index, out=index)
-    return np.where(index < 0, seed, base[np.maximum(index, 0)])
-
-
-def _shift_into_limits(values: np.ndarray, limits: np.ndarray) -> np.ndarray | None:
-    """Move one joint's ``(n,)`` degrees by a multiple of 360° into its limits where one exists (in place).
-
-    Returns the mask of values still outside the limits, or None when all are inside.
-    """
-    lo, hi = limits[0] - _LIMIT_TOLERANCE_DEG, limits[1] + _LIMIT_TOLERANCE_DEG
-    inside = values >= lo
-    inside &= values <= hi
-    if inside.all():
-        return None
-    # The whole turn of the value nearest to it that lands inside, from whichever side it is out.
-    turned = np.where(
-        values < lo, values + 360.0 * np.ceil((lo - values) / 360.0), values - 360.0 * np.ceil((values - hi) / 360.0)
-    )
-    outside = (turned < lo) | (turned > hi)
-    outside |= inside  # values already inside stay as they are
-    np.copyto(values, turned, where=~outside)
-    outside &= ~inside
-    return outside if outside.any() else None
 
 
 def wrap_degrees(angles: np.ndarray) -> np.ndarray:
@@ -412,20 +200,16 @@ def wrap_degrees(angles: np.ndarray) -> np.ndarray:
     return angles - 360.0 * np.ceil((np.asarray(angles) - 180.0) / 360.0)
 
 
-def _as_rows(values: np.ndarray, name: str) -> np.ndarray:
-    """Validate a ``(5,)`` or ``(N, 5)`` finite array and return it as ``(N, 5)`` float64."""
-    try:
-        a = np.asarray(values, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be numbers, got {values!r:.80}") from exc
-    if a.ndim == 1:
-        a = a[None, :]
-    if a.ndim != 2 or a.shape[1] != 5:
-        raise ValueError(f"{name} must have shape (N, 5) or (5,), got {np.shape(values)}")
-    if not np.isfinite(a).all():
-        bad = np.argwhere(~np.isfinite(a))[0]
-        raise ValueError(f"{name} must be finite, got {a[bad[0], bad[1]]} at row {bad[0]}, column {bad[1]}")
-    return a
+def _as_rows(values: object, name: str) -> tuple[np.ndarray, bool]:
+    """A ``(5,)`` or ``(N, 5)`` array of finite numbers within ±1e9 as ``(N, 5)`` float64, and whether it was
+    a single row; ValueError naming ``name``, the value and its place otherwise."""
+    a = real_array(values, name)
+    single = a.ndim == 1
+    rows = a[None, :] if single else a
+    if rows.ndim != 2 or rows.shape[1] != 5:
+        raise ValueError(f"{name} must have shape (N, 5) or (5,), got {a.shape}")
+    check_range(rows, name)
+    return rows, single
 
 
 ER4PC_TABLE = dict(

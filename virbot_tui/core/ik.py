@@ -1,0 +1,369 @@
+"""The analytic IK of SPEC §1 over many poses at once, block by block, and its per-pose statuses.
+
+Each block of poses is solved in a few dozen whole-array numpy operations on ``(b,)`` columns that stay in
+the core's cache. Three arctangents and one tangent per pose are the whole transcendental cost: each angle
+is the direction of a vector that is built without another angle (the upper arm is the wrist direction
+turned by the shoulder's triangle angle, the forearm the wrist direction turned by the wrist's), which also
+makes the forearm point exactly at the wrist where a stretched arm leaves the angles ill-conditioned.
+
+Every result of one pose depends on that pose alone (and, on the base axis, on the base angle before it),
+never on the block it was solved in: chunked and whole-path solutions agree to the bit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .arrays import LARGEST_MAGNITUDE, bound, show
+from .parallel import for_row_ranges
+
+if TYPE_CHECKING:
+    from .robot import RobotModel
+
+STATUS_NAMES = ("ok", "out_of_reach", "joint_limit", "singular")
+OK, OUT_OF_REACH, JOINT_LIMIT, SINGULAR = range(4)
+JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
+
+# The TCP closer than this to the base axis leaves the base angle undefined (SPEC §1).
+SINGULAR_RADIUS_MM = 1.0
+# Room for rounding when a value sits exactly on a limit or on the edge of the reach.
+_LIMIT_TOLERANCE_DEG = 1e-9
+_REACH_TOLERANCE_MM = 1e-9
+# A wrist centre exactly on the shoulder has no direction: it is taken this far in front of it.
+_NEAREST_WRIST_MM = 1e-9
+# Poses solved at once: 8 columns of this many floats stay in a core's 512 KiB L2 cache, and each numpy call
+# is still long enough that its overhead is small (measured: 16384 beat 4096, 65536 and the whole array).
+_BLOCK_POSES = 16_384
+
+_DEG = 180.0 / np.pi
+_RAD = np.pi / 180.0
+
+
+@dataclass(frozen=True, slots=True)
+class IKSolution:
+    """Joints for each pose, with a status per pose (never a silent NaN).
+
+    joints ``(N, 5)`` degrees; code ``(N,)`` uint8 index into STATUS_NAMES; reach_distance ``(N,)`` mm, how far
+    the wrist centre lies outside the reachable shell (0 inside; infinite for a pose that is not a finite
+    number within ±1e9, which only :meth:`RobotModel.solve_trusted` lets through); limit_joint ``(N,)``
+    int8, the first joint outside its limits (0-based, -1 none).
+    """
+
+    robot: RobotModel
+    joints: np.ndarray
+    code: np.ndarray
+    reach_distance: np.ndarray
+    limit_joint: np.ndarray
+    too_close: np.ndarray
+
+    @property
+    def ok(self) -> np.ndarray:
+        return self.code == OK
+
+    @property
+    def status(self) -> np.ndarray:
+        """``(N,)`` str status codes: "ok", "out_of_reach", "joint_limit" or "singular"."""
+        return np.asarray(STATUS_NAMES)[self.code]
+
+    def __len__(self) -> int:
+        return len(self.code)
+
+    def describe(self, i: int) -> str:
+        """Why pose ``i`` has its status, in words with the values involved."""
+        if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)) or not -len(self) <= i < len(self):
+            raise ValueError(f"i must be a pose index from 0 to {len(self) - 1}, got {show(i)}")
+        code = int(self.code[i])
+        if code == OUT_OF_REACH:
+            if np.isinf(self.reach_distance[i]):
+                return f"out of reach: the pose is not a finite number within ±{bound(LARGEST_MAGNITUDE)}"
+            side = "too close to the shoulder" if self.too_close[i] else "too far"
+            return f"out of reach: {self.reach_distance[i]:.1f} mm {side}"
+        if code == JOINT_LIMIT:
+            j = int(self.limit_joint[i])
+            value = self.joints[i, j]
+            lo, hi = self.robot.limits[j]
+            limit = hi if value > hi else lo
+            return (
+                f"joint {j + 1} ({JOINT_NAMES[j]}) at {value:.1f}° is beyond its limit of {limit:+.0f}° "
+                f"({lo:+.0f}° … {hi:+.0f}°)"
+            )
+        if code == SINGULAR:
+            return f"on the base axis (within {SINGULAR_RADIUS_MM:g} mm): base angle held at {self.joints[i, 0]:.1f}°"
+        return "reachable"
+
+
+@dataclass(slots=True)
+class _Columns:
+    """The outputs of some poses: joints as ``(5, b)`` rows of degrees, and the per-pose status arrays."""
+
+    joints_t: np.ndarray
+    code: np.ndarray  # (b,) uint8
+    reach_distance: np.ndarray  # (b,) mm
+    limit_joint: np.ndarray  # (b,) int8
+    too_close: np.ndarray  # (b,) bool
+
+    @classmethod
+    def empty(cls, n: int) -> _Columns:
+        return cls(np.empty((5, n)), np.empty(n, np.uint8), np.empty(n), np.empty(n, np.int8), np.empty(n, bool))
+
+
+def solve(
+    robot: RobotModel, poses: np.ndarray, elbow_up: bool, seed_deg: float, joints: np.ndarray | None, screen: bool
+) -> IKSolution:
+    """IK of ``(N, 5)`` float64 poses (any memory layout) into ``joints`` (``(N, 5)``, any layout, or new).
+
+    With ``screen``, poses that are not finite numbers within ±1e9 are answered out of reach at an infinite
+    distance instead of being computed with (callers that validated their poses skip the look).
+    """
+    n = len(poses)
+    joints = np.empty((n, 5)) if joints is None else joints
+    out = _Columns(joints.T, np.empty(n, np.uint8), np.empty(n), np.empty(n, np.int8), np.empty(n, bool))
+    poses_by_column = poses.strides[0] == poses.itemsize  # column-major input is read in place
+    joints_by_column = joints.strides[0] == joints.itemsize
+    singular_blocks: list[tuple[int, np.ndarray]] = []
+
+    def solve_range(start: int, stop: int) -> None:
+        pose_scratch = None if poses_by_column else np.empty((5, _BLOCK_POSES))
+        joint_scratch = None if joints_by_column else np.empty((5, _BLOCK_POSES))
+        for a in range(start, stop, _BLOCK_POSES):
+            b = min(a + _BLOCK_POSES, stop)
+            if poses_by_column:
+                pose_t = poses.T[:, a:b]
+            else:
+                pose_t = pose_scratch[:, : b - a]
+                for j in range(5):  # five long strided copies beat one transposing copy three times over
+                    pose_t[j] = poses[a:b, j]
+            unusable = _unusable_rows(pose_t) if screen else None
+            if unusable is not None:
+                pose_t = pose_t.copy() if poses_by_column else pose_t
+                pose_t[:, unusable] = robot.home_pose[:, None]
+            part = _Columns(
+                out.joints_t[:, a:b] if joints_by_column else joint_scratch[:, : b - a],
+                out.code[a:b],
+                out.reach_distance[a:b],
+                out.limit_joint[a:b],
+                out.too_close[a:b],
+            )
+            singular = _solve_block(robot, pose_t, elbow_up, part)
+            if unusable is not None:
+                part.code[unusable] = OUT_OF_REACH
+                part.reach_distance[unusable] = np.inf
+                part.too_close[unusable] = False
+                part.limit_joint[unusable] = -1
+            if not joints_by_column:
+                for j in range(5):
+                    joints[a:b, j] = part.joints_t[j]
+            if singular is not None:
+                singular_blocks.append((a, singular))
+
+    for_row_ranges(n, solve_range)
+    if singular_blocks:
+        _solve_singular(robot, poses, elbow_up, seed_deg, singular_blocks, joints, out)
+    return IKSolution(robot, joints, out.code, out.reach_distance, out.limit_joint, out.too_close)
+
+
+def _unusable_rows(pose_t: np.ndarray) -> np.ndarray | None:
+    """The columns of ``(5, b)`` poses holding a value that is not finite or beyond ±1e9, or None (two
+    reductions settle the usual case: NaN fails them too)."""
+    if pose_t.min() >= -LARGEST_MAGNITUDE and pose_t.max() <= LARGEST_MAGNITUDE:
+        return None
+    return ~(np.abs(pose_t) <= LARGEST_MAGNITUDE).all(axis=0)
+
+
+def _solve_singular(
+    robot: RobotModel,
+    poses: np.ndarray,
+    elbow_up: bool,
+    seed_deg: float,
+    blocks: list[tuple[int, np.ndarray]],
+    joints: np.ndarray,
+    out: _Columns,
+) -> None:
+    """On the base axis atan2 means nothing: solve those poses again with the base angle of the pose before
+    them (or the seed)."""
+    singular = np.zeros(len(poses), dtype=bool)
+    for start, mask in blocks:
+        singular[start : start + len(mask)] = mask
+    rows = np.flatnonzero(singular)
+    held = _hold_previous(out.joints_t[0], singular, seed_deg)[rows]
+    pose_t = np.ascontiguousarray(poses[rows].T)
+    c, s = cos_sin_degrees(held)
+    r = pose_t[0] * c + pose_t[1] * s - robot.a1
+    part = _Columns.empty(len(rows))
+    part.joints_t[0] = held
+    _solve_arm(robot, r, pose_t, elbow_up, part)
+    # With the base angle made up, a joint limit there means nothing: the base axis is the problem.
+    part.code[part.code != OUT_OF_REACH] = SINGULAR
+    joints[rows] = part.joints_t.T
+    out.code[rows] = part.code
+    out.reach_distance[rows] = part.reach_distance
+    out.limit_joint[rows] = part.limit_joint
+    out.too_close[rows] = part.too_close
+
+
+def _solve_block(robot: RobotModel, pose_t: np.ndarray, elbow_up: bool, out: _Columns) -> np.ndarray | None:
+    """Joints of ``(5, b)`` finite poses into ``out``; returns the mask of poses on the base axis, or None."""
+    x, y = pose_t[0], pose_t[1]
+    r = x * x
+    r += y * y
+    np.sqrt(r, out=r)
+    singular = r < SINGULAR_RADIUS_MM if r.min() < SINGULAR_RADIUS_MM else None
+    _direction_degrees(x, y, out.joints_t[0])  # NaN on the axis itself: those poses are solved again
+    r -= robot.a1
+    _solve_arm(robot, r, pose_t, elbow_up, out)
+    return singular
+
+
+def _solve_arm(robot: RobotModel, r: np.ndarray, pose_t: np.ndarray, elbow_up: bool, out: _Columns) -> None:
+    """Joints 2–5 and the statuses of ``(5, b)`` poses, given joint 1 in ``out`` and each TCP's reach ``r``
+    (mm) along the base direction (``r`` is used up)."""
+    z, pitch, roll = pose_t[2], pose_t[3], pose_t[4]
+    a2, a3, d5 = robot.a2, robot.a3, robot.d5
+    wrist_r, wrist_z = cos_sin_degrees(pitch)
+    wrist_r *= -d5
+    wrist_r += r
+    wrist_z *= -d5
+    wrist_z += z
+    wrist_z -= robot.d1
+    m2 = np.multiply(wrist_r, wrist_r, out=r)
+    m2 += wrist_z * wrist_z
+    m = np.sqrt(m2)
+    nearest, farthest = m.min(), m.max()
+    if nearest < _NEAREST_WRIST_MM:
+        on_shoulder = m < _NEAREST_WRIST_MM
+        wrist_r[on_shoulder], wrist_z[on_shoulder] = _NEAREST_WRIST_MM, 0.0
+        m2[on_shoulder], m[on_shoulder] = _NEAREST_WRIST_MM**2, _NEAREST_WRIST_MM
+    _reach(m, a2, a3, nearest >= abs(a2 - a3) and farthest <= a2 + a3, out)
+
+    # The shoulder's angle β of the triangle shoulder–elbow–wrist; clipping keeps unreachable poses finite:
+    # they get the nearest stretched or folded arm, and a status.
+    cos_beta = m2
+    cos_beta += a2 * a2 - a3 * a3
+    cos_beta /= m
+    cos_beta *= 1.0 / (2.0 * a2)
+    np.clip(cos_beta, -1.0, 1.0, out=cos_beta)
+    sin_beta = 1.0 - cos_beta
+    sin_beta *= 1.0 + cos_beta
+    np.sqrt(sin_beta, out=sin_beta)
+    turn = 1.0 if elbow_up else -1.0  # elbow up turns the upper arm above the wrist direction
+    # The upper arm: the wrist direction turned by ±β.
+    _turned_direction(wrist_r, wrist_z, cos_beta, turn * sin_beta, out.joints_t[1])
+    # The forearm, from the elbow to the wrist: (m − a2·cos β, a2·sin β) is (cos γ, sin γ) times the forearm's
+    # length, γ the wrist's angle; the wrist direction turned by ∓γ.
+    cos_beta *= -a2
+    cos_beta += m
+    sin_beta *= -turn * a2
+    forearm = out.joints_t[2]
+    _turned_direction(wrist_r, wrist_z, cos_beta, sin_beta, forearm)
+    np.subtract(pitch, forearm, out=out.joints_t[3])
+    forearm -= out.joints_t[1]
+    if not (forearm.min() > -180.0 and forearm.max() <= 180.0):  # the difference of two directions
+        forearm[forearm > 180.0] -= 360.0
+        forearm[forearm <= -180.0] += 360.0
+    out.joints_t[4] = roll
+    _check_limits(robot.limits, out)
+    if out.reach_distance.max() > _REACH_TOLERANCE_MM:
+        out_of_reach = out.reach_distance > _REACH_TOLERANCE_MM
+        out.code[out_of_reach] = OUT_OF_REACH
+        np.logical_and(m < a2 + a3, out_of_reach, out=out.too_close)
+
+
+def _reach(m: np.ndarray, a2: float, a3: float, all_inside: bool, out: _Columns) -> None:
+    """How far each wrist distance ``m`` from the shoulder lies outside the shell the two links reach (mm)."""
+    if all_inside:
+        out.reach_distance.fill(0.0)
+        out.too_close.fill(False)
+        return
+    reach = out.reach_distance
+    np.subtract(m, a2 + a3, out=reach)
+    np.maximum(reach, abs(a2 - a3) - m, out=reach)
+    np.maximum(reach, 0.0, out=reach)
+    out.too_close.fill(False)
+
+
+def _turned_direction(x: np.ndarray, y: np.ndarray, c: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+    """The direction (degrees) of the vectors (x, y) turned by the angles whose cosine and sine are
+    proportional to (c, s), which must not all be zero."""
+    turned_x = x * c
+    turned_y = y * s
+    turned_x -= turned_y
+    np.multiply(y, c, out=turned_y)
+    turned_y += x * s
+    _direction_degrees(turned_x, turned_y, out)
+
+
+def _direction_degrees(c: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+    """atan2(s, c) in degrees into ``out``, from a single arctangent: atan(s / c), half a turn added behind.
+
+    The quotient costs nothing in accuracy (the arctangent's slope is at most 1), and one arctangent is half
+    the price of numpy's arctan2. c = ±0 gives ±inf and ±90°; c = s = 0 gives NaN.
+    """
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        np.divide(s, c, out=out)
+    np.arctan(out, out=out)
+    out *= _DEG
+    if not c.min() > 0.0:
+        np.add(out, np.copysign(180.0, s), out=out, where=np.signbit(c))  # signbit: -0.0 is behind too
+
+
+def _check_limits(limits: np.ndarray, out: _Columns) -> None:
+    """Joint codes: OK, or JOINT_LIMIT with the lowest joint outside its limits after whole turns."""
+    out.code.fill(OK)
+    out.limit_joint.fill(-1)
+    for j in reversed(range(5)):  # the lowest joint over its limit is the one reported
+        values = out.joints_t[j]
+        lo, hi = limits[j, 0] - _LIMIT_TOLERANCE_DEG, limits[j, 1] + _LIMIT_TOLERANCE_DEG
+        if values.min() >= lo and values.max() <= hi:
+            continue
+        outside = _shift_into_limits(values, lo, hi)
+        if outside is not None:
+            out.limit_joint[outside] = j
+            out.code[outside] = JOINT_LIMIT
+
+
+def cos_sin_degrees(degrees: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cosine and sine of ``(n,)`` degrees through the half-angle tangent.
+
+    numpy's float64 tangent costs less than its sine and cosine together, and this is as exact (a few ulp)
+    for any angle.
+    """
+    t = np.multiply(degrees, 0.5 * _RAD)
+    np.tan(t, out=t)
+    t2 = t * t
+    inverse = 1.0 + t2
+    np.reciprocal(inverse, out=inverse)
+    np.subtract(1.0, t2, out=t2)
+    t2 *= inverse
+    t *= 2.0
+    t *= inverse
+    return t2, t
+
+
+def _hold_previous(base: np.ndarray, singular: np.ndarray, seed: float) -> np.ndarray:
+    """Replace the base angle of singular poses by the last defined one before them (or ``seed``)."""
+    index = np.where(singular, -1, np.arange(len(base)))
+    np.maximum.accumulate(index, out=index)
+    return np.where(index < 0, seed, base[np.maximum(index, 0)])
+
+
+def _shift_into_limits(values: np.ndarray, lo: float, hi: float) -> np.ndarray | None:
+    """Move one joint's ``(n,)`` degrees by a multiple of 360° into [lo, hi] where one exists (in place).
+
+    Returns the mask of values still outside the limits, or None when all are inside.
+    """
+    inside = values >= lo
+    inside &= values <= hi
+    if inside.all():
+        return None
+    # The whole turn of the value nearest to it that lands inside, from whichever side it is out.
+    turned = np.where(
+        values < lo, values + 360.0 * np.ceil((lo - values) / 360.0), values - 360.0 * np.ceil((values - hi) / 360.0)
+    )
+    outside = (turned < lo) | (turned > hi)
+    outside |= inside  # values already inside stay as they are
+    np.copyto(values, turned, where=~outside)
+    outside &= ~inside
+    return outside if outside.any() else None

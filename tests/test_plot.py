@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +14,9 @@ from rich.text import Text
 from virbot_tui.core.plot import (
     BRAILLE_BASE,
     CONTROL_POINT_GLYPH,
+    MAX_HEIGHT,
+    MAX_WIDTH,
+    MIN_HEIGHT,
     NOT_OK_STYLE,
     OK_STYLE,
     TCP_GLYPH,
@@ -22,6 +26,7 @@ from virbot_tui.core.plot import (
     braille_cells,
     ghost_strokes,
     rasterise_polyline,
+    render_segments,
     render_view,
     render_views,
     scene_bounds,
@@ -306,3 +311,92 @@ def test_the_plot_module_does_not_import_textual() -> None:
     code = "import virbot_tui.core.plot, sys; assert not any(m.startswith('textual') for m in sys.modules)"
     result = subprocess.run([sys.executable, "-c", code], cwd=REPOSITORY, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
+
+
+# -- size limits and the cost of a line (issue 10 #8) ---------------------------------------------------------
+
+
+def plot_command(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    environment = {k: v for k, v in os.environ.items() if k not in ("FORCE_COLOR", "NO_COLOR", "COLUMNS")}
+    environment.update(PYTHONPATH=str(REPOSITORY), **(env or {}))
+    return subprocess.run(
+        [sys.executable, "-m", "virbot_tui", "plot", str(REPOSITORY / "programs" / "demo.toml"), *args],
+        capture_output=True,
+        text=True,
+        env=environment,
+        timeout=120,
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "complaint"),
+    [
+        (
+            ["--width", "9223372036854775808"],
+            f"--width 9223372036854775808 is too wide: give --width {MAX_WIDTH} or less",
+        ),
+        (["--width", str(MAX_WIDTH + 1)], "too wide"),
+        (["--height", str(MAX_HEIGHT + 1)], f"give --height {MIN_HEIGHT} … {MAX_HEIGHT}"),
+        (["--height", "3"], f"give --height {MIN_HEIGHT} … {MAX_HEIGHT}"),
+        (["--width", "9" * 5000], "a positive whole number, got one of 5000 digits"),
+    ],
+)
+def test_a_plot_size_beyond_the_limits_is_refused_with_exit_2(args: list[str], complaint: str) -> None:
+    result = plot_command(*args)
+    assert result.returncode == 2, result.stderr
+    assert complaint in result.stderr and "internal error" not in result.stderr
+    assert len(result.stderr) < 500 and result.stdout == ""
+
+
+def test_the_largest_plot_is_drawn_at_exactly_its_size_and_a_wider_terminal_gets_it() -> None:
+    result = plot_command("--width", str(MAX_WIDTH), "--height", str(MAX_HEIGHT))
+    assert result.returncode == 0, result.stderr
+    assert [len(line) for line in result.stdout.splitlines()] == [MAX_WIDTH] * MAX_HEIGHT
+    wide = plot_command("--height", "20", env={"COLUMNS": "100000"})
+    assert wide.returncode == 0 and {len(line) for line in wide.stdout.splitlines()} == {MAX_WIDTH}
+
+
+def test_the_plot_help_states_the_limits() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "virbot_tui", "plot", "--help"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(REPOSITORY)},
+    )
+    assert f"at most {MAX_WIDTH}" in result.stdout and f"{MIN_HEIGHT} … {MAX_HEIGHT}" in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("width", "height", "words"),
+    [
+        (MAX_WIDTH + 1, 10, ["width", "at most"]),
+        (40, MAX_HEIGHT + 1, ["height", "at most"]),
+        (40.0, 10, ["width", "whole number"]),
+        (True, 10, ["width", "whole number"]),
+    ],
+)
+def test_render_refuses_sizes_beyond_the_limits(width: object, height: object, words: list[str]) -> None:
+    for render in (render_view, render_views):
+        with pytest.raises(ValueError) as info:
+            render(square_scene(), "top", width, height)
+        assert all(word in str(info.value) for word in words)
+
+
+@pytest.mark.parametrize("stacked", [False, True])
+def test_segments_print_exactly_the_text_of_the_views(stacked: bool) -> None:
+    scene = Scene(
+        path=np.array([[0, 0, 0], [100, 50, 80], [200, 0, 40]], float),
+        control_points=np.array([[0, 0, 0], [200, 0, 40]], float),
+        control_ok=np.array([True, False]),
+        labels=["A", "B"],
+        tcp=np.array([100.0, 50.0, 80.0]),
+    )
+    text = render_views(scene, "all", 120, 30, stacked=stacked)
+    segments = render_segments(scene, "all", 120, 30, stacked=stacked)
+    assert "".join(segment.text for segment in segments) == text.plain + "\n"
+    position = 0
+    for segment in segments:
+        for offset, character in enumerate(segment.text):
+            if character.strip():
+                assert style_at(text, position + offset) == (str(segment.style) if segment.style else None)
+        position += len(segment.text)

@@ -39,7 +39,6 @@ _CSV_ROW = ",".join(["%d"] * 4 + ["%.10g"] + ["%.6f"] * 10 + ["%d"])  # u = k/g 
 _CSV_LINE = _CSV_ROW + "\n"
 _JSON_ROW = "[" + _CSV_ROW + "]"
 PLOT_FALLBACK_WIDTH = 100
-PLOT_VIEW_GAP = 2  # the blank columns render_views leaves between views side by side
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -179,9 +178,11 @@ def _parser() -> argparse.ArgumentParser:
         "--width",
         type=_positive_integer,
         metavar="W",
-        help=f"width in characters (default: the terminal's, else {PLOT_FALLBACK_WIDTH})",
+        help=f"width in characters, at most 1000 (default: the terminal's, else {PLOT_FALLBACK_WIDTH})",
     )
-    plot.add_argument("--height", type=_positive_integer, metavar="H", help="height in lines (default: from the width)")
+    plot.add_argument(
+        "--height", type=_positive_integer, metavar="H", help="height in lines, 4 … 1000 (default: from the width)"
+    )
     plot.set_defaults(handler=_plot)
 
     # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
@@ -204,9 +205,12 @@ def _parameter(name: str) -> Callable[[str], object]:
 
 
 def _positive_integer(text: str) -> int:
-    if not text.strip().isdigit() or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text!r}")
-    return int(text)
+    digits = text.strip()
+    if not (digits.isascii() and digits.isdigit()) or int(digits[:30]) < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text[:30]!r}")
+    if len(digits) > 30:  # far beyond any limit, and never printed whole
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, got one of {len(digits)} digits")
+    return int(digits)
 
 
 def _usage_error(parser: argparse.ArgumentParser, message: str) -> int:
@@ -599,11 +603,29 @@ def _plot(options: argparse.Namespace) -> int:
     import shutil
 
     from rich.console import Console
+    from rich.segment import Segments
 
     from .core.check import check_file
-    from .core.plot import MIN_HEIGHT, MIN_WIDTH, render_views
+    from .core.plot import MAX_HEIGHT, MAX_WIDTH, MIN_HEIGHT, MIN_WIDTH, VIEW_GAP, render_segments
     from .core.workspace import WorkspaceError
 
+    views = 3 if options.view == "all" else 1
+    narrowest = views * MIN_WIDTH + VIEW_GAP * (views - 1)
+    # Sizes are checked before the file is read: a refused size costs nothing.
+    if options.width is not None and options.width > MAX_WIDTH:
+        _say(f"plot: --width {options.width} is too wide: give --width {MAX_WIDTH} or less")
+        return EXIT_USAGE
+    if options.height is not None and not MIN_HEIGHT <= options.height <= MAX_HEIGHT:
+        _say(f"plot: --height {options.height} is out of range: give --height {MIN_HEIGHT} … {MAX_HEIGHT}")
+        return EXIT_USAGE
+    # A terminal wider than the largest plot gets the largest plot.
+    width = options.width or min(shutil.get_terminal_size((PLOT_FALLBACK_WIDTH, 24)).columns, MAX_WIDTH)
+    if width < narrowest:
+        given = f"--width {width}" if options.width else f"the terminal ({width} columns)"
+        what = "three views side by side" if views == 3 else "a view"
+        instead = ", or one view with --view top, front or side" if views == 3 else ""
+        _say(f"plot: {given} is too narrow for {what}: give --width {narrowest} or more{instead}")
+        return EXIT_USAGE
     try:
         result = check_file(options.file)
     except WorkspaceError as error:
@@ -612,20 +634,11 @@ def _plot(options: argparse.Namespace) -> int:
     _print_diagnostics(result.diagnostics, options.file)
     if result.plan is None:  # not a workspace, or a path too long to hold: nothing to draw
         return EXIT_ERRORS
-    width = options.width or shutil.get_terminal_size((PLOT_FALLBACK_WIDTH, 24)).columns
-    views = 3 if options.view == "all" else 1
     height = options.height or _plot_height(width, views)
-    narrowest = views * MIN_WIDTH + PLOT_VIEW_GAP * (views - 1)
-    if width < narrowest:
-        given = f"--width {width}" if options.width else f"the terminal ({width} columns)"
-        what = "three views side by side" if views == 3 else "a view"
-        instead = ", or one view with --view top, front or side" if views == 3 else ""
-        _say(f"plot: {given} is too narrow for {what}: give --width {narrowest} or more{instead}")
-        return EXIT_USAGE
-    if height < MIN_HEIGHT:
-        _say(f"plot: --height {height} is too low for a view: give --height {MIN_HEIGHT} or more")
-        return EXIT_USAGE
-    Console(width=width, highlight=False).print(render_views(_scene(result), options.view, width, height))
+    # Segments are printed as they are: a Text would cost rich about 100 µs a line to sanitise and wrap.
+    Console(width=width, highlight=False).print(
+        Segments(render_segments(_scene(result), options.view, width, height)), end=""
+    )
     return EXIT_ERRORS if result.errors else EXIT_OK
 
 

@@ -1,9 +1,9 @@
 """Braille projection plots of a robot path: top (x–y), front (x–z) and side (y–z) views.
 
-Everything is rasterised with numpy onto a dot grid of ``2 * cols`` × ``4 * rows`` pixels (one braille cell is
-2 × 4 dots) and packed into braille characters, so a million samples cost a few array operations: samples
-are never dropped, the pixel grid itself decimates them. The result is a rich ``Text`` that the CLI prints and
-the Textual app shows as is. This module never imports Textual.
+Everything is rasterised with numpy (:mod:`raster`) onto a dot grid of ``2 * cols`` × ``4 * rows`` pixels (one
+braille cell is 2 × 4 dots) and packed into braille characters, so a million samples cost a few array
+operations. The result is a rich ``Text`` that the CLI prints and the Textual app shows as is, built in one
+piece from its lines and styled runs (a few microseconds a line). This module never imports Textual.
 
 Layers, lowest priority first: path, ghost grippers, arm, control points, TCP. The dots of all line layers
 are merged into each cell's character; the cell takes the colour of the highest-priority layer present.
@@ -21,7 +21,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from rich.text import Text
+from rich.segment import Segment
+from rich.style import Style
+from rich.text import Span, Text
+
+from .raster import BRAILLE_BASE, braille_cells, polyline_cells, rasterise_polyline  # noqa: F401 - re-exported
 
 VIEWS = ("top", "front", "side")
 
@@ -31,6 +35,10 @@ _AXIS_NAMES = "xyz"
 
 MIN_WIDTH = 10
 MIN_HEIGHT = 4
+# The largest plot: a screen is rarely a quarter as wide, and a plot this size renders in well under a second.
+MAX_WIDTH = 1000
+MAX_HEIGHT = 1000
+VIEW_GAP = 2  # blank columns between views side by side
 _MIN_PLOT_COLUMNS = 4  # vertical tick labels that would leave less than this are left out
 
 PATH_STYLE = "cyan"
@@ -56,14 +64,6 @@ _STYLES: tuple[str | None, ...] = (
     TCP_STYLE,
 )
 _PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP = range(1, 7)
-
-# bit of each dot in a braille cell, indexed [row within cell, column within cell]
-BRAILLE_DOT_BITS = np.array([[0x01, 0x08], [0x02, 0x10], [0x04, 0x20], [0x40, 0x80]], dtype=np.uint32)
-BRAILLE_BASE = 0x2800
-
-# caps the interpolated dots held at once, so pathological input (a million full-width jumps) stays bounded
-_MAX_DOTS_PER_BATCH = 1 << 22
-_CHUNK_SAMPLES = 1 << 16
 
 
 def _as_points(value: object, name: str) -> np.ndarray:
@@ -182,157 +182,6 @@ def scene_bounds(scene: Scene, padding: float = 0.05, minimum_span_mm: float = 1
     return np.stack([centre - half, centre + half])
 
 
-def braille_cells(pixels: np.ndarray) -> np.ndarray:
-    """Pack a (4·rows, 2·cols) bool dot grid into (rows, cols) uint32 braille bit patterns (0 = no dots).
-
-    Add ``BRAILLE_BASE`` to a non-zero pattern to get its character.
-    """
-    rows, cols = pixels.shape[0] // 4, pixels.shape[1] // 2
-    blocks = pixels[: rows * 4, : cols * 2].reshape(rows, 4, cols, 2)
-    return np.einsum("rich,ih->rc", blocks.astype(np.uint32), BRAILLE_DOT_BITS)
-
-
-def _clip_to_rectangle(
-    start: np.ndarray, delta: np.ndarray, width: float, height: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Liang–Barsky: the parameter range [enter, exit] of each segment start + t·delta inside the rectangle.
-
-    start, delta: (S, 2) pixels. The segment is invisible where enter > exit.
-    """
-    enter = np.zeros(len(start))
-    leave = np.ones(len(start))
-    for axis, limit in ((0, width), (1, height)):
-        origin, step = start[:, axis], delta[:, axis]
-        parallel = step == 0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            at_low, at_high = -origin / step, (limit - origin) / step
-        inside = (origin >= 0) & (origin <= limit)
-        near = np.where(parallel, np.where(inside, -np.inf, np.inf), np.minimum(at_low, at_high))
-        far = np.where(parallel, np.where(inside, np.inf, -np.inf), np.maximum(at_low, at_high))
-        enter, leave = np.maximum(enter, near), np.minimum(leave, far)
-    return enter, leave
-
-
-def _interpolated_dots(start: np.ndarray, delta: np.ndarray, steps: np.ndarray) -> np.ndarray:
-    """The dots strictly inside each segment start + t·delta, at t = k / steps: (D, 2) pixels.
-
-    start, delta: (S, 2) pixels; steps: (S,) int >= 1, at least the segment's length in pixels on either
-    axis, so that neighbouring dots are at most a pixel apart.
-    """
-    inner = steps - 1
-    segment = np.repeat(np.arange(len(steps)), inner)
-    first_dot = np.cumsum(inner) - inner
-    index_in_segment = np.arange(len(segment)) - first_dot[segment] + 1
-    fraction = index_in_segment / steps[segment]
-    return start[segment] + delta[segment] * fraction[:, None]
-
-
-def _batches(dot_counts: np.ndarray) -> list[slice]:
-    """Contiguous slices of segments holding about ``_MAX_DOTS_PER_BATCH`` interpolated dots each.
-
-    A segment is clipped to the grid, so it holds at most width + height dots and no batch grows much past
-    the cap.
-    """
-    batch_of_segment = (np.cumsum(dot_counts) - dot_counts) // _MAX_DOTS_PER_BATCH
-    edges = [0, *(np.flatnonzero(np.diff(batch_of_segment)) + 1).tolist(), len(dot_counts)]
-    return [slice(start, end) for start, end in zip(edges[:-1], edges[1:], strict=True)]
-
-
-def rasterise_polyline(points: np.ndarray, width_px: int, height_px: int) -> np.ndarray:
-    """The (height_px, width_px) bool grid of pixels a polyline crosses.
-
-    points: (N, 2) [column, row] in continuous pixel coordinates (pixel (c, r) covers [c, c+1) × [r, r+1));
-    rows grow downward. A non-finite row breaks the line; parts outside the grid are clipped. Consecutive
-    dots along a segment are at most one pixel apart on either axis, so lines have no gaps.
-    """
-    points = np.asarray(points, dtype=float).reshape(-1, 2)
-    grid = _padded_grid(width_px, height_px)
-    for chunk in _overlapping_chunks(len(points)):
-        _draw_polyline(grid, points[chunk, 0], points[chunk, 1])
-    return _without_padding(grid)
-
-
-def _padded_grid(width_px: int, height_px: int) -> np.ndarray:
-    """A (height_px + 1, width_px + 1) bool grid: the spare row and column catch dots on the far edges."""
-    return np.zeros((height_px + 1, width_px + 1), dtype=bool)
-
-
-def _without_padding(grid: np.ndarray) -> np.ndarray:
-    """Fold the spare row and column of a padded grid into the last ones: (height_px, width_px) bool."""
-    grid[:, -2] |= grid[:, -1]
-    grid[-2] |= grid[-1]
-    return np.ascontiguousarray(grid[:-1, :-1])
-
-
-def _overlapping_chunks(count: int) -> list[slice]:
-    """Slices of ``_CHUNK_SAMPLES`` + 1 samples, each sharing its last sample with the next chunk's first.
-
-    Working chunk by chunk keeps the temporaries in cache, which is several times faster than whole-array
-    passes over a million samples.
-    """
-    return [slice(start, start + _CHUNK_SAMPLES + 1) for start in range(0, max(count - 1, 1), _CHUNK_SAMPLES)]
-
-
-def _draw_polyline(grid: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
-    """Set the pixels of a padded grid that a polyline through (N,) columns x and (N,) rows y crosses."""
-    height_px, width_px = grid.shape[0] - 1, grid.shape[1] - 1
-    # four reductions settle the usual case (NaN fails them too) without a per-sample mask
-    everything_inside = len(x) > 0 and x.min() >= 0 and y.min() >= 0 and x.max() <= width_px and y.max() <= height_px
-    if everything_inside:
-        inside = None
-        columns, rows = x.astype(np.int32), y.astype(np.int32)
-    else:
-        inside = (x >= 0) & (x <= width_px) & (y >= 0) & (y <= height_px)  # False for NaN
-        columns = np.where(inside, x, 0).astype(np.int32)
-        rows = np.where(inside, y, 0).astype(np.int32)
-    flat = rows * (width_px + 1)
-    flat += columns
-    grid.ravel()[flat if inside is None else flat[inside]] = True
-
-    # only a segment whose end pixels are not neighbours needs dots in between
-    gap = _not_neighbours(columns) | _not_neighbours(rows)
-    if inside is not None:
-        both_inside = inside[:-1] & inside[1:]
-        gap &= both_inside
-    long_inside = np.flatnonzero(gap)
-    starts = [np.stack([x[long_inside], y[long_inside]], axis=1)]
-    deltas = [np.stack([x[long_inside + 1], y[long_inside + 1]], axis=1) - starts[0]]
-
-    if inside is not None:
-        crossing = np.flatnonzero(~both_inside)
-        origin = np.stack([x[crossing], y[crossing]], axis=1)
-        delta = np.stack([x[crossing + 1], y[crossing + 1]], axis=1) - origin
-        finite = np.isfinite(origin).all(axis=1) & np.isfinite(delta).all(axis=1)
-        origin, delta = origin[finite], delta[finite]
-        enter, leave = _clip_to_rectangle(origin, delta, width_px, height_px)
-        visible = enter <= leave
-        clipped_start = origin[visible] + delta[visible] * enter[visible, None]
-        clipped_end = origin[visible] + delta[visible] * leave[visible, None]
-        for end in (clipped_start, clipped_end):
-            _set_pixels(grid, end[:, 0], end[:, 1])
-        starts.append(clipped_start)
-        deltas.append(clipped_end - clipped_start)
-
-    start, delta = np.concatenate(starts), np.concatenate(deltas)
-    steps = np.maximum(np.ceil(np.abs(delta).max(axis=1, initial=0)), 1).astype(np.int64)
-    for batch in _batches(steps - 1):
-        dots = _interpolated_dots(start[batch], delta[batch], steps[batch])
-        _set_pixels(grid, dots[:, 0], dots[:, 1])
-
-
-def _not_neighbours(pixel: np.ndarray) -> np.ndarray:
-    """(N-1,) True where consecutive (N,) int32 pixel coordinates differ by more than one."""
-    step = np.diff(pixel)
-    step += 1
-    return step.view(np.uint32) > 2  # -1, 0 and 1 map to 0..2; everything else wraps above
-
-
-def _set_pixels(grid: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
-    """Set the pixels of a padded grid under (D,) dots at columns x, rows y in [0, width] × [0, height]."""
-    # truncation is floor here: coordinates are >= 0, give or take rounding
-    grid[y.astype(np.intp), x.astype(np.intp)] = True
-
-
 @dataclass(frozen=True)
 class _Projection:
     """Maps mm in one view to continuous pixel coordinates, with the same mm per pixel on both axes."""
@@ -395,10 +244,13 @@ def _format_mm(value: float, step: float) -> str:
 
 
 def _validate_size(width: int, height: int) -> None:
-    if width < MIN_WIDTH:
-        raise ValueError(f"width must be at least {MIN_WIDTH} cells, got {width}")
-    if height < MIN_HEIGHT:
-        raise ValueError(f"height must be at least {MIN_HEIGHT} cells, got {height}")
+    for name, value, low, high in (("width", width, MIN_WIDTH, MAX_WIDTH), ("height", height, MIN_HEIGHT, MAX_HEIGHT)):
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+            raise ValueError(f"{name} must be a whole number of cells, got {value!r:.40}")
+        if value < low:
+            raise ValueError(f"{name} must be at least {low} cells, got {value}")
+        if value > high:
+            raise ValueError(f"{name} must be at most {high} cells, got {value}")
 
 
 def _validate_view(view: str) -> None:
@@ -417,13 +269,17 @@ def render_view(scene: Scene, view: str, width: int, height: int, bounds: np.nda
     """One view as exactly ``height`` lines of exactly ``width`` cells, axes and title included.
 
     view: "top" (x right, y up), "front" (x right, z up) or "side" (y right, z up).
-    width >= 10, height >= 4 terminal cells, else ValueError naming the argument.
-    bounds: (2, 3) mm box from ``scene_bounds``; None fits the scene. 1 mm is the same on both axes.
+    width 10 … 1000 (MIN_WIDTH … MAX_WIDTH), height 4 … 1000 terminal cells, else ValueError naming the
+    argument. bounds: (2, 3) mm box from ``scene_bounds``; None fits the scene. 1 mm is the same on both axes.
     Layout: title line, plot rows with the vertical ticks on the left, axis line, horizontal tick labels.
     """
     _validate_view(view)
     _validate_size(width, height)
     box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
+    return _view_lines(scene, view, width, height, box).text()
+
+
+def _view_lines(scene: Scene, view: str, width: int, height: int, box: np.ndarray) -> _Lines:
     plot_rows = height - 3
     h_name, v_name = (_AXIS_NAMES[axis] for axis in _VIEW_AXES[view])
 
@@ -440,22 +296,103 @@ def render_view(scene: Scene, view: str, width: int, height: int, bounds: np.nda
         label_width = needed
     glyphs, styles = _plot_cells(scene, projection, plot_cols, plot_rows)
 
-    text = Text(no_wrap=True, overflow="crop")
-    text.append(_title_line(f"{view} ({h_name}–{v_name})", f"{v_name} mm", width), style=TITLE_STYLE)
+    lines = [_title_line(f"{view} ({h_name}–{v_name})", f"{v_name} mm", width)]
+    runs = [(0, 0, width, TITLE_STYLE)]
+    cells = glyphs.astype("<u4").tobytes().decode("utf-32-le")
     for row in range(plot_rows):
         label = v_labels.get(row, "")
         fits = 0 < len(label) <= label_width
-        text.append("\n")
-        text.append(label.rjust(label_width) if fits else " " * label_width)
-        text.append("┤" if fits else "│", style=AXIS_STYLE)
-        _append_cells(text, glyphs[row], styles[row])
-
+        gutter = (label.rjust(label_width) if fits else " " * label_width) + ("┤" if fits else "│")
+        lines.append(gutter + cells[row * plot_cols : (row + 1) * plot_cols])
+        runs.append((row + 1, label_width, label_width + 1, AXIS_STYLE))
+    runs.extend(_cell_runs(styles, glyphs != ord(" "), first_line=1, first_column=label_width + 1))
     axis, labels = _horizontal_axis(projection, plot_cols, label_width, width, f"{h_name} mm")
-    text.append("\n")
-    text.append(axis, style=AXIS_STYLE)
-    text.append("\n")
-    text.append(labels)
-    return text
+    runs.append((len(lines), 0, width, AXIS_STYLE))
+    lines += [axis, labels]
+    return _Lines(width, lines, runs)
+
+
+@dataclass
+class _Lines:
+    """Rendered lines before they become one ``Text``: each exactly ``width`` cells, with the styled runs
+    (line, start, end, style) over them."""
+
+    width: int
+    lines: list[str]
+    runs: list[tuple[int, int, int, str]]
+
+    @classmethod
+    def beside(cls, parts: Sequence[_Lines], gap: int) -> _Lines:
+        offsets = np.cumsum([0] + [part.width + gap for part in parts])
+        runs = [
+            (line, start + o, end + o, style)
+            for part, o in zip(parts, offsets, strict=False)
+            for line, start, end, style in part.runs
+        ]
+        lines = [(" " * gap).join(row) for row in zip(*(part.lines for part in parts), strict=True)]
+        return cls(int(offsets[-1]) - gap, lines, runs)
+
+    @classmethod
+    def below(cls, parts: Sequence[_Lines]) -> _Lines:
+        offsets = np.cumsum([0] + [len(part.lines) for part in parts])
+        runs = [
+            (line + o, start, end, style)
+            for part, o in zip(parts, offsets, strict=False)
+            for line, start, end, style in part.runs
+        ]
+        return cls(parts[0].width, [line for part in parts for line in part.lines], runs)
+
+    def segments(self) -> list[Segment]:
+        """The lines as rich Segments, each ended by a newline."""
+        runs_of_line: list[list[tuple[int, int, str]]] = [[] for _ in self.lines]
+        for line, start, end, style in self.runs:
+            runs_of_line[line].append((start, end, style))
+        out = []
+        for line, runs in zip(self.lines, runs_of_line, strict=True):
+            done = 0
+            for start, end, style in sorted(runs):  # runs never overlap
+                if start > done:
+                    out.append(Segment(line[done:start]))
+                out.append(Segment(line[start:end], Style.parse(style)))
+                done = end
+            out.append(Segment(line[done:] + "\n"))
+        return out
+
+    def text(self) -> Text:
+        stride = self.width + 1  # every line and its newline
+        spans = [Span(line * stride + start, line * stride + end, style) for line, start, end, style in self.runs]
+        return Text("\n".join(self.lines), spans=spans, no_wrap=True, overflow="crop")
+
+
+def _cell_runs(
+    styles: np.ndarray, drawn: np.ndarray, first_line: int, first_column: int
+) -> list[tuple[int, int, int, str]]:
+    """The styled runs of a (rows, cols) grid of ``_STYLES`` indexes, one per group of equally styled cells.
+
+    A blank looks the same in any colour: it joins the run before it, so a row has few runs. All rows at once,
+    with numpy: a run starts at each row's first cell and wherever the style changes.
+    """
+    rows, cols = styles.shape
+    if not styles.size:
+        return []
+    carried = np.maximum.accumulate(np.where(drawn, np.arange(cols), 0), axis=1)
+    styles = np.take_along_axis(styles, carried, axis=1)
+    starts = np.ones((rows, cols), dtype=bool)
+    starts[:, 1:] = styles[:, 1:] != styles[:, :-1]
+    first = np.flatnonzero(starts)
+    stop = np.append(first[1:], rows * cols)
+    row = first // cols
+    styled = styles.ravel()[first] != 0
+    return [
+        (line + first_line, start + first_column, end + first_column, _STYLES[style])
+        for line, start, end, style in zip(
+            row[styled].tolist(),
+            (first - row * cols)[styled].tolist(),
+            (stop - row * cols)[styled].tolist(),
+            styles.ravel()[first][styled].tolist(),
+            strict=True,
+        )
+    ]
 
 
 def _vertical_labels(projection: _Projection, plot_rows: int) -> dict[int, str]:
@@ -504,7 +441,6 @@ def _horizontal_axis(
 
 def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> tuple[np.ndarray, np.ndarray]:
     """(rows, cols) uint32 code points and (rows, cols) indexes into ``_STYLES`` for the plot area."""
-    width_px, height_px = 2 * cols, 4 * rows
     ghost_polyline = None
     if scene.ghosts is not None:
         # a NaN row after each stroke keeps the strokes apart in one polyline
@@ -516,10 +452,7 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
     for style, points in ((_PATH, scene.path), (_GHOST, ghost_polyline), (_ARM, scene.arm)):
         if points is None or len(points) == 0:
             continue
-        grid = _padded_grid(width_px, height_px)
-        for chunk in _overlapping_chunks(len(points)):
-            _draw_polyline(grid, *projection.to_pixels(points[chunk]))
-        layer = braille_cells(_without_padding(grid))
+        layer = polyline_cells(points, projection.to_pixels, cols, rows)
         bits |= layer
         styles[layer != 0] = style
     glyphs = np.where(bits == 0, ord(" "), BRAILLE_BASE + bits).astype(np.uint32)
@@ -547,17 +480,6 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
     return glyphs, styles
 
 
-def _append_cells(text: Text, glyphs: np.ndarray, styles: np.ndarray) -> None:
-    """Append one plot row, one style run per group of equally styled cells."""
-    line = glyphs.astype("<u4").tobytes().decode("utf-32-le")
-    # a blank looks the same in any colour: it joins the run before it, so a row has few runs
-    drawn = glyphs != ord(" ")
-    styles = styles[np.maximum.accumulate(np.where(drawn, np.arange(len(glyphs)), 0))]
-    run_starts = [0, *(np.flatnonzero(np.diff(styles)) + 1).tolist(), len(line)]
-    for start, end in zip(run_starts[:-1], run_starts[1:], strict=True):
-        text.append(line[start:end], style=_STYLES[styles[start]])
-
-
 def render_views(
     scene: Scene,
     views: Sequence[str] | str,
@@ -569,34 +491,45 @@ def render_views(
     """Several views sharing one bounding box, as exactly ``height`` lines of exactly ``width`` cells.
 
     views: view names, or one name, or "all" for top, front and side.
-    Side by side (two blank columns between views) unless ``stacked``, which splits the height instead;
-    each view must still be at least 10 × 4 cells.
+    Side by side (VIEW_GAP blank columns between views) unless ``stacked``, which splits the height instead;
+    each view must still be at least 10 × 4 cells, and the whole at most 1000 × 1000.
     """
+    return _render(scene, views, width, height, bounds, stacked).text()
+
+
+def render_segments(
+    scene: Scene,
+    views: Sequence[str] | str,
+    width: int,
+    height: int,
+    bounds: np.ndarray | None = None,
+    stacked: bool = False,
+) -> list[Segment]:
+    """:func:`render_views` as rich Segments, every line ended by a newline, to print with
+    ``Console.print(Segments(...))``: a long plot prints several times faster than as a ``Text``, whose every
+    character rich looks through for control codes (this plot has none)."""
+    return _render(scene, views, width, height, bounds, stacked).segments()
+
+
+def _render(
+    scene: Scene, views: Sequence[str] | str, width: int, height: int, bounds: np.ndarray | None, stacked: bool
+) -> _Lines:
     if isinstance(views, str):
         views = VIEWS if views == "all" else (views,)
     if not views:
         raise ValueError("views must name at least one view")
     for view in views:
         _validate_view(view)
+    _validate_size(width, height)
     box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
     count = len(views)
     if stacked:
         heights = [height // count + (i < height % count) for i in range(count)]
-        parts = [render_view(scene, v, width, h, box) for v, h in zip(views, heights, strict=True)]
-        return Text("\n", no_wrap=True, overflow="crop").join(parts)
-
-    gap = 2
-    usable = width - gap * (count - 1)
-    widths = [usable // count + (i < usable % count) for i in range(count)]
-    columns = [
-        render_view(scene, v, w, height, box).split("\n", allow_blank=True) for v, w in zip(views, widths, strict=True)
-    ]
-    text = Text(no_wrap=True, overflow="crop")
-    for row in range(height):
-        if row:
-            text.append("\n")
-        for index, column in enumerate(columns):
-            if index:
-                text.append(" " * gap)
-            text.append_text(column[row])
-    return text
+        sizes = [(width, h) for h in heights]
+    else:
+        usable = width - VIEW_GAP * (count - 1)
+        sizes = [(usable // count + (i < usable % count), height) for i in range(count)]
+    for w, h in sizes:
+        _validate_size(w, h)
+    parts = [_view_lines(scene, view, w, h, box) for view, (w, h) in zip(views, sizes, strict=True)]
+    return _Lines.below(parts) if stacked else _Lines.beside(parts, VIEW_GAP)

@@ -39,6 +39,12 @@ def test_bench_json_on_a_small_grid_has_every_case_and_column():
             assert "not installed" in report[reference]["reason"]
     if report["scipy"]["available"]:
         assert report["scipy"]["max_difference_mm"] < 1e-9
+    api = report["public_api"]
+    assert api["samples"] == 15 * 16 + 1 and api["runs"] >= 5
+    assert {"copy_results", "catmull_rom", "ik", "interpolate_ik", "catmull_rom_xyz"} <= set(api["median_ms"])
+    assert all(ms > 0 for ms in api["median_ms"].values())
+    ratios = {"interpolate_ik_vs_copy", "ik_vs_copy", "catmull_rom_vs_copy_of_its_result"}
+    assert ratios | ({"catmull_rom_vs_scipy"} if report["scipy"]["available"] else set()) == set(api["ratios"])
 
 
 def test_bench_rejects_a_bad_grid_with_a_usage_error():

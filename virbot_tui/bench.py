@@ -110,34 +110,67 @@ def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
     )
 
 
-def scipy_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
-    """The identical curve from SciPy's CubicHermiteSpline: agreement and speed against ours."""
+def interleaved_medians(cases: dict[str, Callable[[], object]], runs: int) -> dict[str, float]:
+    """Median ms of each case over ``runs`` rounds that run every case once in turn, so that the machine's
+    load changes every case alike and their ratios hold (the machine is shared and noisy)."""
+    times: dict[str, list[float]] = {name: [] for name in cases}
+    for _ in range(runs):
+        for name, work in cases.items():
+            start = time.perf_counter()
+            work()
+            times[name].append((time.perf_counter() - start) * 1e3)
+    return {name: statistics.median(values) for name, values in times.items()}
+
+
+def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
+    """The public API on a long path, beside copying its results and beside SciPy's spline on the same curve.
+
+    Interpolate + IK is ``robot.ik(catmull_rom(curve, g))``; copying its results copies the poses and every
+    array of the solution, the least any code that makes them must write. SciPy's ``CubicHermiteSpline``
+    with the tangents T·(p(i+1) − p(i−1)), T = 0.5 and the ends repeated, is the same curve as ours.
+    """
+    robot = ER4PC()
+    curve = poses.copy()
+    curve[:, 3:] = np.degrees(np.unwrap(np.radians(curve[:, 3:]), axis=0))
+    positions = np.ascontiguousarray(curve[:, :3])
+    path = catmull_rom(curve, g)
+    solution = robot.ik(path)
+    results = (path, solution.joints, solution.code, solution.reach_distance, solution.limit_joint, solution.too_close)
+    cases: dict[str, Callable[[], object]] = {
+        "copy_results": lambda: [a.copy() for a in results],
+        "catmull_rom": lambda: catmull_rom(curve, g),
+        "ik": lambda: robot.ik(path),
+        "interpolate_ik": lambda: robot.ik(catmull_rom(curve, g)),
+        "catmull_rom_xyz": lambda: catmull_rom(positions, g),
+    }
+    report: dict = {"samples": len(path), "runs": runs}
+    scipy: dict = {"available": False, "reason": "scipy is not installed (pip install 'virbot-tui[bench]')"}
     try:
         from scipy.interpolate import CubicHermiteSpline
     except ImportError:
-        return {"available": False, "reason": "scipy is not installed (pip install 'virbot-tui[bench]')"}
-    positions = poses[:, :3]
-    padded = np.concatenate([positions[:1], positions, positions[-1:]])
-    tangents = 0.5 * (padded[2:] - padded[:-2])  # T·(p(i+1) − p(i−1)) with T = 0.5 and repeated ends
-    knots = np.arange(len(positions), dtype=float)
-    u = np.arange((len(positions) - 1) * g + 1) / g
-
-    def theirs() -> np.ndarray:
-        return CubicHermiteSpline(knots, positions, tangents)(u)
-
-    ours = catmull_rom(positions, g, 0.5)
-    difference = float(np.abs(theirs() - ours).max())
-    assert difference < 1e-9, f"SciPy's curve differs from ours by {difference} mm"
-    ours_ms = median_ms(lambda: catmull_rom(positions, g, 0.5), runs)
-    theirs_ms = median_ms(theirs, runs)
-    return {
-        "available": True,
-        "samples": len(u),
-        "max_difference_mm": difference,
-        "ours_ms": ours_ms,
-        "scipy_ms": theirs_ms,
-        "speedup": theirs_ms / ours_ms,
+        CubicHermiteSpline = None  # noqa: N806 - the class, when SciPy is there
+    if CubicHermiteSpline is not None:
+        padded = np.concatenate([positions[:1], positions, positions[-1:]])
+        tangents = 0.5 * (padded[2:] - padded[:-2])
+        knots = np.arange(len(positions), dtype=float)
+        u = np.arange((len(positions) - 1) * g + 1) / g
+        cases["scipy_xyz"] = lambda: CubicHermiteSpline(knots, positions, tangents)(u)
+        difference = float(np.abs(cases["scipy_xyz"]() - catmull_rom(positions, g)).max())
+        assert difference < 1e-9, f"SciPy's curve differs from ours by {difference} mm"
+        scipy = {"available": True, "max_difference_mm": difference}
+    ms = interleaved_medians(cases, runs)
+    report["median_ms"] = ms
+    report["ratios"] = {
+        "interpolate_ik_vs_copy": ms["interpolate_ik"] / ms["copy_results"],
+        "ik_vs_copy": ms["ik"] / ms["copy_results"],
+        "catmull_rom_vs_copy_of_its_result": ms["catmull_rom"] / ms["copy_results"],
     }
+    if scipy["available"]:
+        report["ratios"]["catmull_rom_vs_scipy"] = ms["catmull_rom_xyz"] / ms["scipy_xyz"]
+        scipy.update(samples=len(path), ours_ms=ms["catmull_rom_xyz"], scipy_ms=ms["scipy_xyz"])
+        scipy["speedup"] = scipy["scipy_ms"] / scipy["ours_ms"]
+    report["scipy"] = scipy
+    return report
 
 
 def rtb_comparison(poses: np.ndarray, g: int) -> dict:
@@ -248,9 +281,10 @@ def run(
         "runs_per_case": runs,
         "cases": [asdict(c) for c in cases],
         "paper_ms": PAPER,
-        "scipy": scipy_comparison(largest, max(grid), runs),
+        "public_api": public_api(largest, max(grid), max(runs, 9)),
         "rtb": rtb_comparison(largest, max(grid)),
     }
+    report["scipy"] = report["public_api"].pop("scipy")
     if memory:
         report["fused_memory"] = fused_memory()
     return report
@@ -286,14 +320,9 @@ def render(report: dict) -> None:
             paper,
         )
     console.print(table)
+    _render_public_api(console, report["public_api"], report["scipy"])
     scipy, rtb = report["scipy"], report["rtb"]
-    if scipy["available"]:
-        console.print(
-            f"SciPy CubicHermiteSpline, same curve ({scipy['samples']:,} samples, max difference "
-            f"{scipy['max_difference_mm']:.1e} mm): {scipy['scipy_ms']:.1f} ms vs ours "
-            f"{scipy['ours_ms']:.1f} ms — ours is {_ratio(scipy['speedup'])}"
-        )
-    else:
+    if not scipy["available"]:
         console.print(f"SciPy: not measured — {scipy['reason']}")
     if rtb["available"]:
         console.print(
@@ -312,8 +341,38 @@ def render(report: dict) -> None:
         )
 
 
-def _ratio(speedup: float) -> str:
-    return f"{speedup:.1f}× faster" if speedup >= 1 else f"{1 / speedup:.1f}× slower"
+def _render_public_api(console, api: dict, scipy: dict) -> None:
+    from rich.table import Table
+
+    ms, ratios = api["median_ms"], api["ratios"]
+    table = Table(
+        title=f"The public API on {api['samples']:,} samples (median of {api['runs']} interleaved runs)",
+        caption="interpolate + IK is robot.ik(catmull_rom(curve, g)); copying its results copies the poses and "
+        "every array of the IK solution",
+    )
+    for name, justify in (("", "left"), ("ms", "right"), ("ratio", "right"), ("to", "left")):
+        table.add_column(name, justify=justify)
+    table.add_row("copy the results of interpolate + IK", f"{ms['copy_results']:.1f}", "", "")
+    for label, key, ratio in (
+        ("catmull_rom, 5 columns", "catmull_rom", "catmull_rom_vs_copy_of_its_result"),
+        ("robot.ik", "ik", "ik_vs_copy"),
+        ("interpolate + IK", "interpolate_ik", "interpolate_ik_vs_copy"),
+    ):
+        table.add_row(label, f"{ms[key]:.1f}", f"{ratios[ratio]:.2f}", "the copy")
+    if scipy["available"]:
+        table.add_row(
+            f"SciPy CubicHermiteSpline, x y z (max difference {scipy['max_difference_mm']:.1e} mm)",
+            f"{ms['scipy_xyz']:.1f}",
+            "",
+            "",
+        )
+        table.add_row(
+            "catmull_rom, the same x y z",
+            f"{ms['catmull_rom_xyz']:.1f}",
+            f"{ratios['catmull_rom_vs_scipy']:.2f}",
+            "SciPy",
+        )
+    console.print(table)
 
 
 def _sizes(text: str) -> tuple[int, ...]:

@@ -197,3 +197,34 @@ def test_bad_input_raises_value_error_naming_argument_and_value(call, words):
         call()
     for word in words:
         assert word in str(info.value)
+
+
+def test_ik_of_any_split_of_the_poses_gives_the_same_bits():
+    rng = np.random.default_rng(11)
+    poses = ROBOT.fk(random_joints(rng, 70_000))
+    poses[::7, 3] = -90.0  # runs of one pitch and of many, on and off the base axis
+    poses[30_000:40_000, 3] = 0.0
+    poses[100:110, :2] = 0.2
+    whole = ROBOT.ik(poses)
+    for cut in (1, 4_097, 33_333, 69_999):
+        parts = [ROBOT.ik(poses[:cut]), ROBOT.ik(poses[cut:], seed_base=ROBOT.ik(poses[:cut]).joints[-1, 0])]
+        joints = np.concatenate([part.joints for part in parts])
+        codes = np.concatenate([part.code for part in parts])
+        # the base angle held on the base axis depends on the pose before: compare everything else exactly
+        np.testing.assert_array_equal(codes, whole.code)
+        np.testing.assert_array_equal(joints[100:110, 1:], whole.joints[100:110, 1:])
+        np.testing.assert_array_equal(
+            np.delete(joints, range(100, 110), axis=0), np.delete(whole.joints, range(100, 110), axis=0)
+        )
+
+
+def test_ik_writes_any_layout_of_out_and_reads_any_layout_of_poses():
+    rng = np.random.default_rng(12)
+    poses = ROBOT.fk(random_joints(rng, 500))
+    expected = ROBOT.ik(poses).joints
+    assert expected.flags.c_contiguous
+    for layout in (poses, np.asfortranarray(poses), np.repeat(poses, 2, axis=0)[::2]):
+        for out in (np.empty((500, 5)), np.empty((5, 500)).T, np.empty((500, 10))[:, ::2]):
+            sol = ROBOT.ik(layout, out=out)
+            assert sol.joints is out
+            np.testing.assert_array_equal(out, expected)

@@ -36,7 +36,7 @@ _REACH_TOLERANCE_MM = 1e-9
 _NEAREST_WRIST_MM = 1e-9
 # Poses solved at once: 8 columns of this many floats stay in a core's 512 KiB L2 cache, and each numpy call
 # is still long enough that its overhead is small (measured: 16384 beat 4096, 65536 and the whole array).
-_BLOCK_POSES = 16_384
+_BLOCK_POSES = 32_768
 
 _DEG = 180.0 / np.pi
 _RAD = np.pi / 180.0
@@ -121,24 +121,19 @@ def solve(
     n = len(poses)
     joints = np.empty((n, 5)) if joints is None else joints
     out = _Columns(joints.T, np.empty(n, np.uint8), np.empty(n), np.empty(n, np.int8), np.empty(n, bool))
-    poses_by_column = poses.strides[0] == poses.itemsize  # column-major input is read in place
     joints_by_column = joints.strides[0] == joints.itemsize
     singular_blocks: list[tuple[int, np.ndarray]] = []
 
     def solve_range(start: int, stop: int) -> None:
-        pose_scratch = None if poses_by_column else np.empty((5, _BLOCK_POSES))
-        joint_scratch = None if joints_by_column else np.empty((5, _BLOCK_POSES))
+        size = min(_BLOCK_POSES, stop - start)
+        work = _Scratch(size)
+        joint_scratch = None if joints_by_column else np.empty((5, size))
         for a in range(start, stop, _BLOCK_POSES):
             b = min(a + _BLOCK_POSES, stop)
-            if poses_by_column:
-                pose_t = poses.T[:, a:b]
-            else:
-                pose_t = pose_scratch[:, : b - a]
-                for j in range(5):  # five long strided copies beat one transposing copy three times over
-                    pose_t[j] = poses[a:b, j]
+            pose_t = poses[a:b].T  # read in place, whatever the layout: copying the columns first costs more
             unusable = _unusable_rows(pose_t) if screen else None
             if unusable is not None:
-                pose_t = pose_t.copy() if poses_by_column else pose_t
+                pose_t = pose_t.copy()
                 pose_t[:, unusable] = robot.home_pose[:, None]
             part = _Columns(
                 out.joints_t[:, a:b] if joints_by_column else joint_scratch[:, : b - a],
@@ -147,7 +142,7 @@ def solve(
                 out.limit_joint[a:b],
                 out.too_close[a:b],
             )
-            singular = _solve_block(robot, pose_t, elbow_up, part)
+            singular = _solve_block(robot, pose_t, elbow_up, part, work if b - a == size else work.rows(b - a))
             if unusable is not None:
                 part.code[unusable] = OUT_OF_REACH
                 part.reach_distance[unusable] = np.inf
@@ -191,10 +186,11 @@ def _solve_singular(
     held = _hold_previous(out.joints_t[0], singular, seed_deg)[rows]
     pose_t = np.ascontiguousarray(poses[rows].T)
     c, s = cos_sin_degrees(held)
-    r = pose_t[0] * c + pose_t[1] * s - robot.a1
+    work = _Scratch(len(rows))
+    np.copyto(work.a, pose_t[0] * c + pose_t[1] * s - robot.a1)  # the reach along the held base direction
     part = _Columns.empty(len(rows))
     part.joints_t[0] = held
-    _solve_arm(robot, r, pose_t, elbow_up, part)
+    _solve_arm(robot, pose_t, elbow_up, part, work)
     # With the base angle made up, a joint limit there means nothing: the base axis is the problem.
     part.code[part.code != OUT_OF_REACH] = SINGULAR
     joints[rows] = part.joints_t.T
@@ -204,39 +200,72 @@ def _solve_singular(
     out.too_close[rows] = part.too_close
 
 
-def _solve_block(robot: RobotModel, pose_t: np.ndarray, elbow_up: bool, out: _Columns) -> np.ndarray | None:
+class _Scratch:
+    """Work arrays for solving up to ``n`` poses at once, made once per call and thread and used for every
+    block: numpy temporaries this large would each be fresh memory from the allocator, and cost page faults."""
+
+    __slots__ = ("a", "b", "c", "d", "e", "f", "g", "h", "mask")
+
+    def __init__(self, n: int) -> None:
+        for name in self.__slots__[:-1]:
+            setattr(self, name, np.empty(n))
+        self.mask = np.empty(n, dtype=bool)
+
+    def rows(self, count: int) -> _Scratch:
+        part = object.__new__(_Scratch)
+        for name in self.__slots__:
+            setattr(part, name, getattr(self, name)[:count])
+        return part
+
+
+def _solve_block(
+    robot: RobotModel, pose_t: np.ndarray, elbow_up: bool, out: _Columns, w: _Scratch
+) -> np.ndarray | None:
     """Joints of ``(5, b)`` finite poses into ``out``; returns the mask of poses on the base axis, or None."""
     x, y = pose_t[0], pose_t[1]
-    r = x * x
-    r += y * y
+    r = np.multiply(x, x, out=w.a)
+    r += np.multiply(y, y, out=w.b)
     np.sqrt(r, out=r)
     singular = r < SINGULAR_RADIUS_MM if r.min() < SINGULAR_RADIUS_MM else None
-    _direction_degrees(x, y, out.joints_t[0])  # NaN on the axis itself: those poses are solved again
+    _direction_degrees(x, y, out.joints_t[0], w.b, w.mask)  # NaN on the axis itself: solved again after
     r -= robot.a1
-    _solve_arm(robot, r, pose_t, elbow_up, out)
+    _solve_arm(robot, pose_t, elbow_up, out, w)
     return singular
 
 
-def _solve_arm(robot: RobotModel, r: np.ndarray, pose_t: np.ndarray, elbow_up: bool, out: _Columns) -> None:
-    """Joints 2–5 and the statuses of ``(5, b)`` poses, given joint 1 in ``out`` and each TCP's reach ``r``
-    (mm) along the base direction (``r`` is used up)."""
+def _solve_arm(robot: RobotModel, pose_t: np.ndarray, elbow_up: bool, out: _Columns, w: _Scratch) -> None:
+    """Joints 2–5 and the statuses of ``(5, b)`` poses, given joint 1 in ``out`` and in ``w.a`` each TCP's
+    reach (mm) along the base direction. Every step writes into the work arrays ``w`` (their roles below)."""
     z, pitch, roll = pose_t[2], pose_t[3], pose_t[4]
     a2, a3, d5 = robot.a2, robot.a3, robot.d5
-    wrist_r, wrist_z = cos_sin_degrees(pitch)
-    wrist_r *= -d5
-    wrist_r += r
-    wrist_z *= -d5
-    wrist_z += z
+    # The wrist centre, d5 back from the TCP along the pitch: reach r − d5·cos, height z − d1 − d5·sin, with the
+    # cosine and sine from the half-angle tangent t: cos = (1 − t²)/(1 + t²), sin = 2t/(1 + t²).
+    one_pitch = len(pitch) > 0 and pitch.min() == pitch.max()  # FRONT, UP, BACK, FIXED: one tangent a block
+    angles = pitch[:1] if one_pitch else pitch
+    t = np.multiply(angles, 0.5 * _RAD, out=w.b[: len(angles)])
+    np.tan(t, out=t)
+    t2 = np.multiply(t, t, out=w.c[: len(angles)])
+    inverse = np.add(t2, 1.0, out=w.d[: len(angles)])
+    np.divide(-d5, inverse, out=inverse)  # -d5 / (1 + t²)
+    along = np.subtract(1.0, t2, out=t2)
+    along *= inverse
+    across = t
+    across *= inverse
+    across *= 2.0
+    if one_pitch:  # the same operations on the one value: the same bits as in a block of many pitches
+        along, across = along[0], across[0]
+    wrist_r = np.add(w.a, along, out=w.c)
+    wrist_z = np.add(z, across, out=w.b)
     wrist_z -= robot.d1
-    m2 = np.multiply(wrist_r, wrist_r, out=r)
-    m2 += wrist_z * wrist_z
-    m = np.sqrt(m2)
+    m2 = np.multiply(wrist_r, wrist_r, out=w.a)
+    m2 += np.multiply(wrist_z, wrist_z, out=w.d)
+    m = np.sqrt(m2, out=w.e)
     nearest, farthest = m.min(), m.max()
     if nearest < _NEAREST_WRIST_MM:
         on_shoulder = m < _NEAREST_WRIST_MM
         wrist_r[on_shoulder], wrist_z[on_shoulder] = _NEAREST_WRIST_MM, 0.0
         m2[on_shoulder], m[on_shoulder] = _NEAREST_WRIST_MM**2, _NEAREST_WRIST_MM
-    _reach(m, a2, a3, nearest >= abs(a2 - a3) and farthest <= a2 + a3, out)
+    outside = _reach(m, a2, a3, nearest >= abs(a2 - a3) and farthest <= a2 + a3, out)
 
     # The shoulder's angle β of the triangle shoulder–elbow–wrist; clipping keeps unreachable poses finite:
     # they get the nearest stretched or folded arm, and a status.
@@ -245,19 +274,20 @@ def _solve_arm(robot: RobotModel, r: np.ndarray, pose_t: np.ndarray, elbow_up: b
     cos_beta /= m
     cos_beta *= 1.0 / (2.0 * a2)
     np.clip(cos_beta, -1.0, 1.0, out=cos_beta)
-    sin_beta = 1.0 - cos_beta
-    sin_beta *= 1.0 + cos_beta
+    sin_beta = np.subtract(1.0, cos_beta, out=w.d)
+    sin_beta *= np.add(cos_beta, 1.0, out=w.f)
     np.sqrt(sin_beta, out=sin_beta)
-    turn = 1.0 if elbow_up else -1.0  # elbow up turns the upper arm above the wrist direction
+    if not elbow_up:  # elbow up turns the upper arm above the wrist direction, elbow down below it
+        np.negative(sin_beta, out=sin_beta)
     # The upper arm: the wrist direction turned by ±β.
-    _turned_direction(wrist_r, wrist_z, cos_beta, turn * sin_beta, out.joints_t[1])
+    _turned_direction(wrist_r, wrist_z, cos_beta, sin_beta, out.joints_t[1], w)
     # The forearm, from the elbow to the wrist: (m − a2·cos β, a2·sin β) is (cos γ, sin γ) times the forearm's
     # length, γ the wrist's angle; the wrist direction turned by ∓γ.
     cos_beta *= -a2
     cos_beta += m
-    sin_beta *= -turn * a2
+    sin_beta *= -a2
     forearm = out.joints_t[2]
-    _turned_direction(wrist_r, wrist_z, cos_beta, sin_beta, forearm)
+    _turned_direction(wrist_r, wrist_z, cos_beta, sin_beta, forearm, w)
     np.subtract(pitch, forearm, out=out.joints_t[3])
     forearm -= out.joints_t[1]
     if not (forearm.min() > -180.0 and forearm.max() <= 180.0):  # the difference of two directions
@@ -265,37 +295,37 @@ def _solve_arm(robot: RobotModel, r: np.ndarray, pose_t: np.ndarray, elbow_up: b
         forearm[forearm <= -180.0] += 360.0
     out.joints_t[4] = roll
     _check_limits(robot.limits, out)
-    if out.reach_distance.max() > _REACH_TOLERANCE_MM:
+    if outside:
         out_of_reach = out.reach_distance > _REACH_TOLERANCE_MM
         out.code[out_of_reach] = OUT_OF_REACH
         np.logical_and(m < a2 + a3, out_of_reach, out=out.too_close)
 
 
-def _reach(m: np.ndarray, a2: float, a3: float, all_inside: bool, out: _Columns) -> None:
-    """How far each wrist distance ``m`` from the shoulder lies outside the shell the two links reach (mm)."""
-    if all_inside:
-        out.reach_distance.fill(0.0)
-        out.too_close.fill(False)
-        return
+def _reach(m: np.ndarray, a2: float, a3: float, all_inside: bool, out: _Columns) -> bool:
+    """How far each wrist distance ``m`` from the shoulder lies outside the shell the two links reach (mm),
+    into ``out``; True when any is out of reach."""
+    out.too_close.fill(False)
     reach = out.reach_distance
+    if all_inside:
+        reach.fill(0.0)
+        return False
     np.subtract(m, a2 + a3, out=reach)
     np.maximum(reach, abs(a2 - a3) - m, out=reach)
     np.maximum(reach, 0.0, out=reach)
-    out.too_close.fill(False)
+    return bool(reach.max() > _REACH_TOLERANCE_MM)
 
 
-def _turned_direction(x: np.ndarray, y: np.ndarray, c: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+def _turned_direction(x: np.ndarray, y: np.ndarray, c: np.ndarray, s: np.ndarray, out: np.ndarray, w: _Scratch) -> None:
     """The direction (degrees) of the vectors (x, y) turned by the angles whose cosine and sine are
-    proportional to (c, s), which must not all be zero."""
-    turned_x = x * c
-    turned_y = y * s
-    turned_x -= turned_y
-    np.multiply(y, c, out=turned_y)
-    turned_y += x * s
-    _direction_degrees(turned_x, turned_y, out)
+    proportional to (c, s), which must not all be zero (work arrays: ``w.f``, ``w.g``, ``w.h``)."""
+    turned_x = np.multiply(x, c, out=w.f)
+    turned_x -= np.multiply(y, s, out=w.g)
+    turned_y = np.multiply(y, c, out=w.g)
+    turned_y += np.multiply(x, s, out=w.h)
+    _direction_degrees(turned_x, turned_y, out, w.h, w.mask)
 
 
-def _direction_degrees(c: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+def _direction_degrees(c: np.ndarray, s: np.ndarray, out: np.ndarray, work: np.ndarray, mask: np.ndarray) -> None:
     """atan2(s, c) in degrees into ``out``, from a single arctangent: atan(s / c), half a turn added behind.
 
     The quotient costs nothing in accuracy (the arctangent's slope is at most 1), and one arctangent is half
@@ -306,7 +336,8 @@ def _direction_degrees(c: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
     np.arctan(out, out=out)
     out *= _DEG
     if not c.min() > 0.0:
-        np.add(out, np.copysign(180.0, s), out=out, where=np.signbit(c))  # signbit: -0.0 is behind too
+        np.signbit(c, out=mask)  # -0.0 is behind too
+        np.add(out, np.copysign(180.0, s, out=work), out=out, where=mask)
 
 
 def _check_limits(limits: np.ndarray, out: _Columns) -> None:

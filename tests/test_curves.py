@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from virbot_tui.core import catmull_rom, line, unwrap_degrees
-from virbot_tui.core.curves import catmull_rom_coefficients
+from virbot_tui.core.curves import CurveSampler, catmull_rom_coefficients
 
 finite = st.floats(-1000, 1000, allow_nan=False, allow_infinity=False)
 point_sets = st.integers(2, 12).flatmap(lambda n: arrays(np.float64, (n, 3), elements=finite))
@@ -111,3 +111,63 @@ def test_bad_input_raises_value_error_naming_argument_and_value(kwargs, words):
         catmull_rom(**kwargs)
     for word in words:
         assert word in str(info.value)
+
+
+def reference_samples(coefficients: np.ndarray, g: int) -> np.ndarray:
+    """Each sample from its own polynomial, the plain way: (s·g, d)."""
+    u = np.arange(g) / g
+    return np.concatenate([np.polynomial.polynomial.polyval(u, c).T for c in coefficients])
+
+
+@pytest.mark.parametrize(
+    ("segments", "g", "d"),
+    [(40, 1, 3), (30, 7, 5), (9, 1000, 3), (3, 2500, 2), (2, 100_000, 5), (5, 33, 12)],
+    ids=["g=1", "g=7", "g=1000", "pieces", "longest", "dimension-groups"],
+)
+def test_the_sampler_gives_the_same_bits_for_any_range_and_layout(segments, g, d):
+    rng = np.random.default_rng(segments * g + d)
+    coefficients = catmull_rom_coefficients(rng.uniform(-500, 500, (segments + 1, d)))
+    sampler = CurveSampler(coefficients, g)
+    whole = np.empty((sampler.count, d))
+    sampler.sample(0, sampler.count, whole)
+    np.testing.assert_allclose(whole, reference_samples(coefficients, g), rtol=0, atol=1e-9)
+    for first, stop in [
+        (0, 1),
+        (g - 1, g + 2),
+        (sampler.count // 3, sampler.count // 2 + 7),
+        (sampler.count - 5, sampler.count),
+    ]:
+        stop = min(stop, sampler.count)
+        rows = np.empty((stop - first, d))
+        sampler.sample(first, stop, rows)
+        columns = [np.empty(stop - first) for _ in range(d)]
+        sampler.sample(first, stop, columns)
+        np.testing.assert_array_equal(rows, whole[first:stop])
+        np.testing.assert_array_equal(np.stack(columns, axis=1), whole[first:stop])
+
+
+def test_catmull_rom_is_row_major_and_the_samplers_bits_split_into_tiles_or_not():
+    rng = np.random.default_rng(5)
+    points = rng.uniform(-300, 300, (400, 5))
+    samples = catmull_rom(points, granularity=1000)  # long enough to be split over the threads
+    assert samples.flags.c_contiguous and samples.shape == (399_001, 5)
+    sampler = CurveSampler(catmull_rom_coefficients(points), 1000)
+    for start in range(0, sampler.count, 77_777):
+        stop = min(start + 77_777, sampler.count)
+        part = np.empty((stop - start, 5))
+        sampler.sample(start, stop, part)
+        np.testing.assert_array_equal(part, samples[start:stop])
+    assert [sampler.tile_start(k) for k in (0, 1, 32_000, 32_001, sampler.count)] == [
+        0,
+        0,
+        32_000,
+        32_000,
+        sampler.count,
+    ]
+
+
+def test_the_sampler_refuses_ranges_and_widths_it_does_not_have():
+    sampler = CurveSampler(catmull_rom_coefficients(np.zeros((3, 2))), 4)
+    for first, stop, out in ((0, 9, np.empty((9, 2))), (2, 1, np.empty((0, 2))), (0, 2, np.empty((2, 3)))):
+        with pytest.raises(ValueError, match="the curve has 8 samples of 2 dimensions"):
+            sampler.sample(first, stop, out)

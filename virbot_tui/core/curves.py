@@ -15,8 +15,12 @@ from .arrays import check_range, real_array, real_scalar, show
 from .parallel import for_row_ranges
 
 MAX_GRANULARITY = 100_000
-# Samples one matrix product yields: its rows and the copies out of it stay in a core's L1 and L2 caches.
-TILE_SAMPLES = 8192
+# Samples one matrix product yields (measured here: 32768 beat 8192 and 16384 by a quarter, the products
+# being more efficient, and the tile still sits in a core's L2 cache).
+TILE_SAMPLES = 32_768
+# Samples of a segment that share one row of powers: the powers matrix, 4·d × L·d, stays under 1 MB.
+PIECE_SAMPLES = 1024
+GROUP_DIMENSIONS = 5
 
 
 def catmull_rom_matrix(tension: float) -> np.ndarray:
@@ -59,59 +63,102 @@ class CurveSampler:
 
     ``coefficients`` ``(s, 4, d)`` as :func:`catmull_rom_coefficients` gives them; sample k, for
     0 <= k < ``count`` = s·g, lies at u = (k mod g)/g of segment k // g (the curve's end, u = 1 of the last
-    segment, is not one of them). A tile is a fixed piece of that range — TILE_SAMPLES // g whole segments
-    when g <= TILE_SAMPLES, else TILE_SAMPLES samples of one segment — computed as one matrix product per
-    dimension, so a sample has the same bits whichever range asks for it and however a job is split.
+    segment, is not one of them).
+
+    A segment is sampled in pieces of at most PIECE_SAMPLES samples (the whole segment when g is no larger),
+    each piece's polynomial shifted to start at the piece's first u, so that every piece shares one row of
+    powers. A tile is a fixed run of pieces — whole segments, or pieces of one long segment — of about
+    TILE_SAMPLES samples, computed as one matrix product (pieces × 4·d) @ (4·d × L·d) with the Kronecker
+    product of the powers and the identity: it yields the tile's samples row by row, (sample, dimension) in
+    C order, at full BLAS speed. Up to GROUP_DIMENSIONS dimensions share a product (its cost grows with their
+    number). A sample therefore has the same bits whichever range asks for it, however a job is split.
     """
 
     def __init__(self, coefficients: np.ndarray, granularity: int) -> None:
         segments, _, dimensions = coefficients.shape
-        self.granularity = granularity
-        self.count = segments * granularity
+        g = granularity
+        self.granularity = g
+        self.count = segments * g
         self.dimensions = dimensions
-        self._segments = segments
-        self._coefficients_t = [np.ascontiguousarray(coefficients[:, :, k]) for k in range(dimensions)]
-        self._powers_t = np.ascontiguousarray(powers(granularity).T)  # (4, g)
         self._finite = bool(np.isfinite(coefficients).all())
+        pieces = -(-g // PIECE_SAMPLES)
+        length = -(-g // pieces)  # samples of a piece; the last piece of a segment may be shorter
+        self._pieces, self._length = pieces, length
+        self._per_tile = max(1, TILE_SAMPLES // length)  # pieces of a tile
+        self._tiles_per_segment = -(-pieces // self._per_tile)
+        shifted = coefficients if pieces == 1 else _shifted(coefficients, np.arange(pieces) * (length / g))
+        powers_t = (np.arange(length) / g)[None, :] ** np.arange(4)[:, None]  # (4, L): u^i at u = j/g
+        self._groups = []
+        for k0 in range(0, dimensions, GROUP_DIMENSIONS):
+            k1 = min(k0 + GROUP_DIMENSIONS, dimensions)
+            rows = np.ascontiguousarray(shifted[:, :, k0:k1].reshape(len(shifted), 4 * (k1 - k0)))
+            self._groups.append((k0, k1, rows, np.kron(powers_t, np.eye(k1 - k0))))
 
-    def sample(self, first: int, stop: int, columns: Sequence[np.ndarray]) -> None:
-        """Write samples ``first`` … ``stop - 1`` into ``columns``: one writable 1-D float64 array (any
-        stride) of ``stop - first`` values per dimension, e.g. ``out[:, k]`` of a row-major ``(n, d)`` array
-        or rows of a column-major one. Safe to call from several threads at once on disjoint columns."""
-        if not 0 <= first <= stop <= self.count or len(columns) != self.dimensions:
+    def tile_start(self, k: int) -> int:
+        """The first sample of the tile holding sample ``k`` (``count`` for k = count): ranges that start and
+        stop there share no tile, so split work computes every tile once."""
+        if k >= self.count:
+            return self.count
+        return self._tile(self._tile_of(k))[2]
+
+    def sample(self, first: int, stop: int, out: np.ndarray | Sequence[np.ndarray]) -> None:
+        """Write samples ``first`` … ``stop - 1`` into ``out``: a ``(stop - first, d)`` float64 array of any
+        layout, or one writable 1-D array (any stride) of ``stop - first`` values per dimension, e.g. chosen
+        columns of a wider array. Safe to call from several threads at once on disjoint parts of ``out``."""
+        width = out.shape[1] if isinstance(out, np.ndarray) and out.ndim == 2 else len(out)
+        if not 0 <= first <= stop <= self.count or width != self.dimensions:
             raise ValueError(
-                f"samples {first} … {stop} into {len(columns)} columns: the curve has {self.count} samples "
+                f"samples {first} … {stop} into {width} columns: the curve has {self.count} samples "
                 f"of {self.dimensions} dimensions"
             )
-        scratch = np.empty(min(TILE_SAMPLES, self.count) or 1)
+        if stop == first:
+            return
+        scratch = np.empty(self._per_tile * self._length * min(self.dimensions, GROUP_DIMENSIONS))
         with nullcontext() if self._finite else np.errstate(all="ignore"):  # infinite coefficients: NaN, quietly
-            for s0, s1, j0, j1 in self._tiles(first, stop):
-                start = s0 * self.granularity + j0
-                lo, hi = max(first, start), min(stop, (s1 - 1) * self.granularity + j1)
-                product = scratch[: (s1 - s0) * (j1 - j0)]
-                for column, coefficients_t in zip(columns, self._coefficients_t, strict=True):
-                    np.matmul(coefficients_t[s0:s1], self._powers_t[:, j0:j1], out=product.reshape(s1 - s0, -1))
-                    column[lo - first : hi - first] = product[lo - start : hi - start]
+            for tile in range(self._tile_of(first), self._tile_of(stop - 1) + 1):
+                row0, row1, start, end = self._tile(tile)
+                lo, hi = max(first, start), min(stop, end)
+                for k0, k1, rows, powers_kron in self._groups:
+                    product = scratch[: (row1 - row0) * powers_kron.shape[1]].reshape(row1 - row0, -1)
+                    np.matmul(rows[row0:row1], powers_kron, out=product)
+                    values = product.reshape(-1, k1 - k0)[lo - start : hi - start]
+                    if isinstance(out, np.ndarray) and out.ndim == 2:
+                        out[lo - first : hi - first, k0:k1] = values
+                    else:
+                        for k in range(k0, k1):
+                            out[k][lo - first : hi - first] = values[:, k - k0]
 
-    def _tiles(self, first: int, stop: int) -> list[tuple[int, int, int, int]]:
-        """The tiles holding samples first … stop-1: (first segment, stop segment, first u step, stop u step)."""
-        if stop <= first:
-            return []
-        g, segments = self.granularity, self._segments
-        if g <= TILE_SAMPLES:
-            per_tile = TILE_SAMPLES // g
-            tiles = range(first // (per_tile * g), (stop - 1) // (per_tile * g) + 1)
-            return [(t * per_tile, min((t + 1) * per_tile, segments), 0, g) for t in tiles]
-        per_segment = -(-g // TILE_SAMPLES)
+    def _tile_of(self, k: int) -> int:
+        segment, j = divmod(k, self.granularity)
+        if self._pieces == 1:
+            return segment // self._per_tile
+        return segment * self._tiles_per_segment + (j // self._length) // self._per_tile
 
-        def tile_of(k: int) -> int:
-            return (k // g) * per_segment + (k % g) // TILE_SAMPLES
+    def _tile(self, tile: int) -> tuple[int, int, int, int]:
+        """Tile ``tile``: its rows of shifted coefficients [row0, row1) and its samples [start, end)."""
+        g = self.granularity
+        if self._pieces == 1:  # whole segments
+            row0 = tile * self._per_tile
+            row1 = min(row0 + self._per_tile, self.count // g)
+            return row0, row1, row0 * g, row1 * g
+        segment, part = divmod(tile, self._tiles_per_segment)
+        p0 = part * self._per_tile
+        p1 = min(p0 + self._per_tile, self._pieces)
+        base = segment * self._pieces
+        return base + p0, base + p1, segment * g + p0 * self._length, segment * g + min(p1 * self._length, g)
 
-        return [
-            (t // per_segment, t // per_segment + 1, piece * TILE_SAMPLES, min((piece + 1) * TILE_SAMPLES, g))
-            for t in range(tile_of(first), tile_of(stop - 1) + 1)
-            for piece in (t % per_segment,)
-        ]
+
+def _shifted(coefficients: np.ndarray, u0: np.ndarray) -> np.ndarray:
+    """``(s, 4, d)`` cubic coefficients re-expanded about each of ``(n,)`` u0: ``(s·n, 4, d)``, row
+    (segment, piece) giving p(u0 + v) as a cubic in v. At u0 = 0 they are the coefficients themselves."""
+    c0, c1, c2, c3 = (coefficients[:, None, i, :] for i in range(4))  # (s, 1, d)
+    u = u0[None, :, None]
+    shifted = np.empty((len(coefficients), len(u0), 4, coefficients.shape[2]))
+    shifted[:, :, 0] = c0 + (c1 + (c2 + c3 * u) * u) * u
+    shifted[:, :, 1] = c1 + (2.0 * c2 + 3.0 * c3 * u) * u
+    shifted[:, :, 2] = c2 + 3.0 * c3 * u
+    shifted[:, :, 3] = c3
+    return shifted.reshape(-1, 4, coefficients.shape[2])
 
 
 def catmull_rom(points: np.ndarray, granularity: int = 50, tension: float = 0.5) -> np.ndarray:
@@ -136,8 +183,12 @@ def catmull_rom(points: np.ndarray, granularity: int = 50, tension: float = 0.5)
         )
     sampler = CurveSampler(coefficients, g)
     out = np.empty((sampler.count + 1, p.shape[1]))
-    columns = [out[:-1, k] for k in range(p.shape[1])]
-    for_row_ranges(sampler.count, lambda a, b: sampler.sample(a, b, [column[a:b] for column in columns]))
+
+    def sample_range(a: int, b: int) -> None:
+        first, stop = sampler.tile_start(a), sampler.tile_start(b)  # whole tiles, each computed once
+        sampler.sample(first, stop, out[first:stop])
+
+    for_row_ranges(sampler.count, sample_range)
     out[-1] = p[-1]
     return out
 

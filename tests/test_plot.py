@@ -336,8 +336,11 @@ def plot_command(*args: str, env: dict | None = None) -> subprocess.CompletedPro
             f"--width 9223372036854775808 is too wide: give --width {MAX_WIDTH} or less",
         ),
         (["--width", str(MAX_WIDTH + 1)], "too wide"),
-        (["--height", str(MAX_HEIGHT + 1)], f"give --height {MIN_HEIGHT} … {MAX_HEIGHT}"),
-        (["--height", "3"], f"give --height {MIN_HEIGHT} … {MAX_HEIGHT}"),
+        (
+            ["--height", str(MAX_HEIGHT + 1)],
+            f"--height {MAX_HEIGHT + 1} is too high: give --height {MAX_HEIGHT} or less",
+        ),
+        (["--height", "3"], f"--height 3 is too low for a view: give --height {MIN_HEIGHT} or more"),
         (["--width", "9" * 5000], "a positive whole number, got one of 5000 digits"),
     ],
 )

@@ -455,8 +455,11 @@ def _plot(options: argparse.Namespace) -> int:
     if options.width is not None and options.width > MAX_WIDTH:
         _say(f"plot: --width {options.width} is too wide: give --width {MAX_WIDTH} or less")
         return EXIT_USAGE
-    if options.height is not None and not MIN_HEIGHT <= options.height <= MAX_HEIGHT:
-        _say(f"plot: --height {options.height} is out of range: give --height {MIN_HEIGHT} … {MAX_HEIGHT}")
+    if options.height is not None and options.height > MAX_HEIGHT:
+        _say(f"plot: --height {options.height} is too high: give --height {MAX_HEIGHT} or less")
+        return EXIT_USAGE
+    if options.height is not None and options.height < MIN_HEIGHT:
+        _say(f"plot: --height {options.height} is too low for a view: give --height {MIN_HEIGHT} or more")
         return EXIT_USAGE
     # A terminal wider than the largest plot gets the largest plot.
     width = options.width or min(shutil.get_terminal_size((PLOT_FALLBACK_WIDTH, 24)).columns, MAX_WIDTH)

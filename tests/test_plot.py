@@ -385,8 +385,8 @@ def test_render_refuses_sizes_beyond_the_limits(width: object, height: object, w
         assert all(word in str(info.value) for word in words)
 
 
-@pytest.mark.parametrize("stacked", [False, True])
-def test_segments_print_exactly_the_text_of_the_views(stacked: bool) -> None:
+@pytest.mark.parametrize("views", ["all", "front"])
+def test_segments_print_exactly_the_text_of_the_views(views: str) -> None:
     scene = Scene(
         path=np.array([[0, 0, 0], [100, 50, 80], [200, 0, 40]], float),
         control_points=np.array([[0, 0, 0], [200, 0, 40]], float),
@@ -394,8 +394,8 @@ def test_segments_print_exactly_the_text_of_the_views(stacked: bool) -> None:
         labels=["A", "B"],
         tcp=np.array([100.0, 50.0, 80.0]),
     )
-    text = render_views(scene, "all", 120, 30, stacked=stacked)
-    segments = render_segments(scene, "all", 120, 30, stacked=stacked)
+    text = render_views(scene, views, 120, 30)
+    segments = render_segments(scene, views, 120, 30)
     assert "".join(segment.text for segment in segments) == text.plain + "\n"
     position = 0
     for segment in segments:

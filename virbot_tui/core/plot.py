@@ -497,18 +497,11 @@ def render_views(
     return _render(scene, views, width, height, bounds, stacked).text()
 
 
-def render_segments(
-    scene: Scene,
-    views: Sequence[str] | str,
-    width: int,
-    height: int,
-    bounds: np.ndarray | None = None,
-    stacked: bool = False,
-) -> list[Segment]:
-    """:func:`render_views` as rich Segments, every line ended by a newline, to print with
-    ``Console.print(Segments(...))``: a long plot prints several times faster than as a ``Text``, whose every
-    character rich looks through for control codes (this plot has none)."""
-    return _render(scene, views, width, height, bounds, stacked).segments()
+def render_segments(scene: Scene, views: Sequence[str] | str, width: int, height: int) -> list[Segment]:
+    """:func:`render_views` side by side and fitted to the scene, as rich Segments, every line ended by a
+    newline, to print with ``Console.print(Segments(...))``: a long plot prints several times faster than as
+    a ``Text``, whose every character rich looks through for control codes (this plot has none)."""
+    return _render(scene, views, width, height, None, stacked=False).segments()
 
 
 def _render(

@@ -122,7 +122,7 @@ def reference_samples(coefficients: np.ndarray, g: int) -> np.ndarray:
 @pytest.mark.parametrize(
     ("segments", "g", "d"),
     [(40, 1, 3), (30, 7, 5), (9, 1000, 3), (3, 2500, 2), (2, 100_000, 5), (5, 33, 12)],
-    ids=["g=1", "g=7", "g=1000", "pieces", "longest", "dimension-groups"],
+    ids=["g=1", "g=7", "g=1000", "g=2500", "g=100000", "12-dimensions"],
 )
 def test_the_sampler_gives_the_same_bits_for_any_range_and_layout(segments, g, d):
     rng = np.random.default_rng(segments * g + d)

@@ -15,12 +15,9 @@ from .arrays import check_range, real_array, real_scalar, show
 from .parallel import for_row_ranges
 
 MAX_GRANULARITY = 100_000
-# Samples one matrix product yields (measured here: 32768 beat 8192 and 16384 by a quarter, the products
-# being more efficient, and the tile still sits in a core's L2 cache).
+# Samples one matrix product yields: 32768 beat 8192 and 16384 here (fewer, longer products), and a tile of
+# one dimension (256 KiB) stays in a core's L2 cache.
 TILE_SAMPLES = 32_768
-# Samples of a segment that share one row of powers: the powers matrix, 4·d × L·d, stays under 1 MB.
-PIECE_SAMPLES = 1024
-GROUP_DIMENSIONS = 5
 
 
 def catmull_rom_matrix(tension: float) -> np.ndarray:
@@ -63,15 +60,12 @@ class CurveSampler:
 
     ``coefficients`` ``(s, 4, d)`` as :func:`catmull_rom_coefficients` gives them; sample k, for
     0 <= k < ``count`` = s·g, lies at u = (k mod g)/g of segment k // g (the curve's end, u = 1 of the last
-    segment, is not one of them).
-
-    A segment is sampled in pieces of at most PIECE_SAMPLES samples (the whole segment when g is no larger),
-    each piece's polynomial shifted to start at the piece's first u, so that every piece shares one row of
-    powers. A tile is a fixed run of pieces — whole segments, or pieces of one long segment — of about
-    TILE_SAMPLES samples, computed as one matrix product (pieces × 4·d) @ (4·d × L·d) with the Kronecker
-    product of the powers and the identity: it yields the tile's samples row by row, (sample, dimension) in
-    C order, at full BLAS speed. Up to GROUP_DIMENSIONS dimensions share a product (its cost grows with their
-    number). A sample therefore has the same bits whichever range asks for it, however a job is split.
+    segment, is not one of them). A tile is a fixed piece of that range — TILE_SAMPLES // g whole segments
+    when g <= TILE_SAMPLES, else TILE_SAMPLES samples of one segment — computed as one matrix product
+    (segments × 4) @ (4 × samples) per dimension, so a sample has the same bits whichever range asks for it
+    and however a job is split. A product's M·N·K, 4·TILE_SAMPLES, stays under OpenBLAS's threshold for
+    threading (4·65536): BLAS runs on the calling thread, the only predictable choice when that thread is one
+    of several already (measured: letting BLAS thread made some calls ten times slower on a busy machine).
     """
 
     def __init__(self, coefficients: np.ndarray, granularity: int) -> None:
@@ -80,85 +74,53 @@ class CurveSampler:
         self.granularity = g
         self.count = segments * g
         self.dimensions = dimensions
+        self._segments = segments
+        self._coefficients_t = [np.ascontiguousarray(coefficients[:, :, k]) for k in range(dimensions)]
+        self._powers_t = np.ascontiguousarray(powers(g).T)  # (4, g)
         self._finite = bool(np.isfinite(coefficients).all())
-        pieces = -(-g // PIECE_SAMPLES)
-        length = -(-g // pieces)  # samples of a piece; the last piece of a segment may be shorter
-        self._pieces, self._length = pieces, length
-        self._per_tile = max(1, TILE_SAMPLES // length)  # pieces of a tile
-        self._tiles_per_segment = -(-pieces // self._per_tile)
-        shifted = coefficients if pieces == 1 else _shifted(coefficients, np.arange(pieces) * (length / g))
-        powers_t = (np.arange(length) / g)[None, :] ** np.arange(4)[:, None]  # (4, L): u^i at u = j/g
-        self._groups = []
-        for k0 in range(0, dimensions, GROUP_DIMENSIONS):
-            k1 = min(k0 + GROUP_DIMENSIONS, dimensions)
-            rows = np.ascontiguousarray(shifted[:, :, k0:k1].reshape(len(shifted), 4 * (k1 - k0)))
-            self._groups.append((k0, k1, rows, np.kron(powers_t, np.eye(k1 - k0))))
+        self._per_tile = max(1, TILE_SAMPLES // g)  # whole segments of a tile, when g <= TILE_SAMPLES
+        self._pieces = -(-g // TILE_SAMPLES)  # tiles of one segment, when g > TILE_SAMPLES
 
     def tile_start(self, k: int) -> int:
         """The first sample of the tile holding sample ``k`` (``count`` for k = count): ranges that start and
         stop there share no tile, so split work computes every tile once."""
-        if k >= self.count:
-            return self.count
-        return self._tile(self._tile_of(k))[2]
+        return self.count if k >= self.count else self._tile(self._tile_of(k))[4]
 
     def sample(self, first: int, stop: int, out: np.ndarray | Sequence[np.ndarray]) -> None:
         """Write samples ``first`` … ``stop - 1`` into ``out``: a ``(stop - first, d)`` float64 array of any
         layout, or one writable 1-D array (any stride) of ``stop - first`` values per dimension, e.g. chosen
         columns of a wider array. Safe to call from several threads at once on disjoint parts of ``out``."""
-        width = out.shape[1] if isinstance(out, np.ndarray) and out.ndim == 2 else len(out)
-        if not 0 <= first <= stop <= self.count or width != self.dimensions:
+        columns = [out[:, k] for k in range(out.shape[1])] if isinstance(out, np.ndarray) and out.ndim == 2 else out
+        if not 0 <= first <= stop <= self.count or len(columns) != self.dimensions:
             raise ValueError(
-                f"samples {first} … {stop} into {width} columns: the curve has {self.count} samples "
+                f"samples {first} … {stop} into {len(columns)} columns: the curve has {self.count} samples "
                 f"of {self.dimensions} dimensions"
             )
         if stop == first:
             return
-        scratch = np.empty(self._per_tile * self._length * min(self.dimensions, GROUP_DIMENSIONS))
+        scratch = np.empty(min(TILE_SAMPLES, self.count))
         with nullcontext() if self._finite else np.errstate(all="ignore"):  # infinite coefficients: NaN, quietly
             for tile in range(self._tile_of(first), self._tile_of(stop - 1) + 1):
-                row0, row1, start, end = self._tile(tile)
-                lo, hi = max(first, start), min(stop, end)
-                for k0, k1, rows, powers_kron in self._groups:
-                    product = scratch[: (row1 - row0) * powers_kron.shape[1]].reshape(row1 - row0, -1)
-                    np.matmul(rows[row0:row1], powers_kron, out=product)
-                    values = product.reshape(-1, k1 - k0)[lo - start : hi - start]
-                    if isinstance(out, np.ndarray) and out.ndim == 2:
-                        out[lo - first : hi - first, k0:k1] = values
-                    else:
-                        for k in range(k0, k1):
-                            out[k][lo - first : hi - first] = values[:, k - k0]
+                s0, s1, j0, j1, start = self._tile(tile)
+                lo, hi = max(first, start), min(stop, (s1 - 1) * self.granularity + j1)
+                product = scratch[: (s1 - s0) * (j1 - j0)]
+                for column, coefficients_t in zip(columns, self._coefficients_t, strict=True):
+                    np.matmul(coefficients_t[s0:s1], self._powers_t[:, j0:j1], out=product.reshape(s1 - s0, -1))
+                    column[lo - first : hi - first] = product[lo - start : hi - start]
 
     def _tile_of(self, k: int) -> int:
         segment, j = divmod(k, self.granularity)
-        if self._pieces == 1:
-            return segment // self._per_tile
-        return segment * self._tiles_per_segment + (j // self._length) // self._per_tile
+        return segment // self._per_tile if self._pieces == 1 else segment * self._pieces + j // TILE_SAMPLES
 
-    def _tile(self, tile: int) -> tuple[int, int, int, int]:
-        """Tile ``tile``: its rows of shifted coefficients [row0, row1) and its samples [start, end)."""
+    def _tile(self, tile: int) -> tuple[int, int, int, int, int]:
+        """Tile ``tile``: segments [s0, s1), u steps [j0, j1) of each, and its first sample."""
         g = self.granularity
         if self._pieces == 1:  # whole segments
-            row0 = tile * self._per_tile
-            row1 = min(row0 + self._per_tile, self.count // g)
-            return row0, row1, row0 * g, row1 * g
-        segment, part = divmod(tile, self._tiles_per_segment)
-        p0 = part * self._per_tile
-        p1 = min(p0 + self._per_tile, self._pieces)
-        base = segment * self._pieces
-        return base + p0, base + p1, segment * g + p0 * self._length, segment * g + min(p1 * self._length, g)
-
-
-def _shifted(coefficients: np.ndarray, u0: np.ndarray) -> np.ndarray:
-    """``(s, 4, d)`` cubic coefficients re-expanded about each of ``(n,)`` u0: ``(s·n, 4, d)``, row
-    (segment, piece) giving p(u0 + v) as a cubic in v. At u0 = 0 they are the coefficients themselves."""
-    c0, c1, c2, c3 = (coefficients[:, None, i, :] for i in range(4))  # (s, 1, d)
-    u = u0[None, :, None]
-    shifted = np.empty((len(coefficients), len(u0), 4, coefficients.shape[2]))
-    shifted[:, :, 0] = c0 + (c1 + (c2 + c3 * u) * u) * u
-    shifted[:, :, 1] = c1 + (2.0 * c2 + 3.0 * c3 * u) * u
-    shifted[:, :, 2] = c2 + 3.0 * c3 * u
-    shifted[:, :, 3] = c3
-    return shifted.reshape(-1, 4, coefficients.shape[2])
+            s0 = tile * self._per_tile
+            return s0, min(s0 + self._per_tile, self._segments), 0, g, s0 * g
+        segment, piece = divmod(tile, self._pieces)
+        j0 = piece * TILE_SAMPLES
+        return segment, segment + 1, j0, min(j0 + TILE_SAMPLES, g), segment * g + j0
 
 
 def catmull_rom(points: np.ndarray, granularity: int = 50, tension: float = 0.5) -> np.ndarray:

@@ -3,8 +3,12 @@ never a NaN, an OverflowError or TypeError, a dropped imaginary part or a numpy 
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +18,7 @@ from hypothesis import strategies as st
 from virbot_tui.core import ER4PC, RobotModel, catmull_rom, line, unwrap_degrees
 from virbot_tui.core.robot import ER4PC_TABLE, DHRow
 
+REPOSITORY = Path(__file__).resolve().parents[1]
 ROBOT = ER4PC()
 GOOD_POSE = [300.0, 50.0, 400.0, -30.0, 10.0]
 GOOD_JOINTS = [10.0, 60.0, -60.0, -20.0, 5.0]
@@ -233,3 +238,44 @@ def test_the_planners_ik_answers_a_pose_that_is_not_a_finite_number_out_of_reach
     fine = np.setdiff1d(np.arange(40), broken)
     np.testing.assert_array_equal(sol.code[fine], clean.code[fine])
     np.testing.assert_array_equal(sol.joints[fine], clean.joints[fine])
+
+
+# -- the command line on extreme but valid workspace values: no warning reaches stderr -----------------------
+
+EXTREME_WORKSPACE = """version = 1
+robot = "er4pc"
+program = \"\"\"
+GS FREE P1 P2 P3 P4;
+GP FRONT P5;
+GS UP P1 P6 P5 P2;
+\"\"\"
+
+[parameters]
+tension = 10
+granularity = 200
+
+[points]
+P1 = { xyz = [1000000.0, -1000000.0, 1000000.0], pitch = 1000000.0, roll = -1000000.0 }
+P2 = { xyz = [-1000000.0, 1000000.0, -1000000.0], pitch = -1000000.0, roll = 1000000.0 }
+P3 = { xyz = [0.0, 0.0, 0.0], pitch = 0.0, roll = 0.0 }
+P4 = { xyz = [0.0, 0.0, 1e-300], pitch = 1e-300, roll = 5e-324 }
+P5 = { joints = [1000000.0, -1000000.0, 1000000.0, -1000000.0, 1000000.0] }
+P6 = { xyz = [1e-320, 300.0, 300.0], pitch = 0.0, roll = 0.0 }
+"""
+
+
+@pytest.mark.parametrize("command", [["check"], ["run", "--strategy", "fused"], ["run"], ["plot", "--width", "90"]])
+def test_extreme_workspace_values_give_diagnostics_and_no_numpy_warning(tmp_path, command):
+    (tmp_path / "extreme.toml").write_text(EXTREME_WORKSPACE)
+    name, *options = command
+    result = subprocess.run(
+        [sys.executable, "-m", "virbot_tui", name, "extreme.toml", *options],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(REPOSITORY), "PYTHONWARNINGS": "error"},
+        timeout=120,
+    )
+    assert result.returncode == 1, result.stderr
+    assert "Warning" not in result.stderr and "internal error" not in result.stderr
+    assert "error[unreachable-point]" in result.stderr + result.stdout

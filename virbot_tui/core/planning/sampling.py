@@ -7,13 +7,12 @@ asked for, a sample comes out of the same arithmetic, so two-pass and fused plan
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..curves import powers
+from ..curves import CurveSampler
 from ..diagnostics import Span
 from ..parallel import for_row_ranges
 from ..robot import JOINT_LIMIT, OK, IKSolution, RobotModel, wrap_degrees
@@ -22,9 +21,6 @@ from .samples import PlanParameters, Samples
 
 if TYPE_CHECKING:
     from .layout import Layout
-
-# Samples of one piece of curve evaluated by one matrix product: small enough to stay in cache.
-_TILE_SAMPLES = 8192
 
 
 @dataclass(slots=True)
@@ -55,12 +51,10 @@ class SplineMove(Move):
     granularity: int = 1
     end_pose: np.ndarray = field(default=None)
     refs: tuple[PointRef, ...] = ()
-    coefficients_t: list[np.ndarray] = field(default_factory=list)  # per varying column, (segments, 4)
-    powers_t: np.ndarray = field(default=None)  # (4, g): 1, u, u², u³ at u = j/g
+    sampler: CurveSampler = field(default=None)
 
     def __post_init__(self) -> None:
-        self.coefficients_t = [np.ascontiguousarray(self.coefficients[:, :, k]) for k in range(len(self.columns))]
-        self.powers_t = np.ascontiguousarray(powers(self.granularity).T)
+        self.sampler = CurveSampler(self.coefficients, self.granularity)
 
     def segment_label(self, segment: int) -> str:
         return f"{self.label} between {self.refs[segment].name} and {self.refs[segment + 1].name}"
@@ -75,10 +69,7 @@ class SplineMove(Move):
         segments = len(self.coefficients)
         first, stop = a + 1, min(b + 1, segments * g)  # curve sample k sits at u = (k mod g)/g of segment k // g
         if stop > first:
-            pose_t = out.pose.T
-            for lo, hi, values in self._tiles(first, stop):
-                for k, column in enumerate(self.columns):
-                    pose_t[column, lo - first : hi - first] = values[k]
+            self.sampler.sample(first, stop, [out.pose[: stop - first, column] for column in self.columns])
             index = np.arange(first, stop)
             segment = index // g
             out.segment[: stop - first] = segment
@@ -91,43 +82,6 @@ class SplineMove(Move):
         for column, constant in self.constants.items():
             out.pose[:, column] = constant
         return False
-
-    def _tiles(self, first: int, stop: int) -> Iterator[tuple[int, int, list[np.ndarray]]]:
-        """The curve's samples first … stop-1, tile by tile: (lo, hi, one (hi-lo,) array per varying column).
-
-        Tiles are fixed pieces of the curve, each one matrix product a column, so a sample comes out of the
-        same product whichever chunk asks for it: two-pass and fused agree to the bit.
-        """
-        g = self.granularity
-        segments = len(self.coefficients)
-        if g <= _TILE_SAMPLES:
-            per_tile = _TILE_SAMPLES // g
-            tiles = range(first // (per_tile * g), (stop - 1) // (per_tile * g) + 1)
-            spans = ((t * per_tile, min((t + 1) * per_tile, segments), 0, g) for t in tiles)
-        else:
-            per_segment = -(-g // _TILE_SAMPLES)
-
-            def tile_of(k: int) -> int:
-                return (k // g) * per_segment + (k % g) // _TILE_SAMPLES
-
-            spans = (
-                (
-                    t // per_segment,
-                    t // per_segment + 1,
-                    (t % per_segment) * _TILE_SAMPLES,
-                    min((t % per_segment + 1) * _TILE_SAMPLES, g),
-                )
-                for t in range(tile_of(first), tile_of(stop - 1) + 1)
-            )
-        for s0, s1, j0, j1 in spans:
-            start = s0 * g + j0
-            lo, hi = max(first, start), min(stop, (s1 - 1) * g + j1)
-            powers = self.powers_t[:, j0:j1]
-            values = [
-                (self.coefficients_t[k][s0:s1] @ powers).ravel()[lo - start : hi - start]
-                for k in range(len(self.columns))
-            ]
-            yield lo, hi, values
 
 
 @dataclass(slots=True)

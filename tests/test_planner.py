@@ -11,6 +11,8 @@ from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, p
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import DIAGNOSTIC_CODE_OF_STATUS, PathTooLong, check_control_points, count_samples
+from virbot_tui.core.planning.control_points import resolve_poses
+from virbot_tui.core.planning.layout import lay_out
 from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
 from virbot_tui.core.statements import Approach
 
@@ -55,14 +57,32 @@ HOME;
 """
 
 
+# Many short statements: blocks of rows that cross dozens of moves, filled together.
+SHORT_STATEMENTS = "GP P1;\nHOME;\nOPEN;\nGP FRONT P2;\nCLOSE;\nGS FRONT P1 P2 P3 P4;\nGP P5;\n" * 20
+
+
+@pytest.mark.parametrize("program", [MIXED, SHORT_STATEMENTS], ids=["mixed", "short-statements"])
 @pytest.mark.parametrize("chunk", [1, 7, 1000, 65_536])
-def test_two_pass_and_fused_give_identical_samples(chunk):
-    statements, _ = parse_program(MIXED, known_points=POINTS.keys())
+def test_two_pass_and_fused_give_identical_samples(chunk, program):
+    statements, _ = parse_program(program, known_points=POINTS.keys())
     two_pass = plan(statements, POINTS, PlanParameters(granularity=23))
     fused = plan(statements, POINTS, PlanParameters(granularity=23, strategy="fused"), chunk=chunk)
     for name in Samples.__slots__:
         np.testing.assert_array_equal(getattr(two_pass.samples, name), getattr(fused.samples, name), err_msg=name)
     assert two_pass.diagnostics == fused.diagnostics
+
+
+def test_rows_filled_together_are_those_each_move_fills_alone():
+    statements, _ = parse_program(SHORT_STATEMENTS, known_points=POINTS.keys())
+    params = PlanParameters(granularity=3)
+    layout = lay_out(statements, resolve_poses(POINTS, ER4PC()), params, ER4PC())
+    together = plan(statements, POINTS, params).samples.view(1, layout.total)
+    for move, first in zip(layout.moves, layout.move_starts, strict=True):
+        alone = Samples.empty(move.count)
+        joints_set = move.fill(0, move.count, alone, ER4PC())
+        rows = together.view(first, first + move.count)
+        for name in ("pose", "u", "segment") + (("joints",) if joints_set else ()):
+            np.testing.assert_array_equal(getattr(alone, name), getattr(rows, name), err_msg=f"{move.label}: {name}")
 
 
 def test_a_program_starts_at_home_and_each_statement_adds_its_samples_without_its_start():

@@ -19,7 +19,7 @@ from ..robot import OK, RobotModel
 from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
 from .control_points import approach_pose, describe_point_failure
 from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters
-from .sampling import HoldMove, LineMove, Move, SplineMove
+from .sampling import HoldMove, LineMove, Move, MoveColumns, SplineMove
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.
@@ -40,9 +40,11 @@ class Layout:
     # is fixed, so the same failure is not also reported along the path.
     reported: set[tuple[int, str]]
     move_starts: np.ndarray = field(init=False)  # (moves,) the row of the path (after HOME) each move starts at
+    columns: MoveColumns = field(init=False)  # what the filling of rows reads of every move, as arrays
 
     def __post_init__(self) -> None:
-        self.move_starts = np.cumsum([0] + [m.count for m in self.moves])[:-1]
+        self.columns = MoveColumns.of(self.moves, self.gripper_after)
+        self.move_starts = np.cumsum(np.r_[0, self.columns.rows])[:-1]
 
     @property
     def total(self) -> int:

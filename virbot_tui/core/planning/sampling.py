@@ -7,6 +7,7 @@ asked for, a sample comes out of the same arithmetic, so two-pass and fused plan
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -92,18 +93,7 @@ class LineMove(Move):
     segment_index: int = 0
 
     def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
-        u = np.arange(a + 1, b + 1) / self.count
-        out.segment[:] = self.segment_index
-        out.u[:] = u
-        values = (out.joints if self.joint_space else out.pose).T
-        delta = self.end - self.start
-        for column in range(5):
-            values[column] = self.start[column] + u * delta[column]
-        if b == self.count:
-            values[:, -1] = self.end
-        if self.joint_space:
-            out.pose[:] = robot.fk(out.joints)
-        return self.joint_space
+        return _fill_one(self, a, b, out, robot)
 
 
 @dataclass(slots=True)
@@ -112,11 +102,106 @@ class HoldMove(Move):
     joints: np.ndarray = field(default=None)
 
     def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
-        out.segment[:] = 0
-        out.u[:] = 1.0
-        out.pose[:] = self.pose
-        out.joints[:] = self.joints
-        return True
+        return _fill_one(self, a, b, out, robot)
+
+
+@dataclass(slots=True)
+class MoveColumns:
+    """What filling rows reads of every move, as arrays: a program of a hundred thousand statements is then
+    filled in a few whole-array steps per block, not in a loop over its moves (tens of µs each).
+
+    Per move ``(moves,)``: line, statement, gripper, rows (its count of samples) and straight (its row in
+    the straight-move columns, -1 for the others: curves). The straight moves are the lines (LineMove) and
+    the stands (HoldMove); per straight move ``(K, 5)``: start (a line's start pose, or joints in joint
+    space; a stand's pose), delta (end − start; 0 for a stand) and end (a line's end; a stand's joints), and
+    ``(K,)``: count, joint_space (bool, a stand's too), hold (bool) and segment.
+    """
+
+    line: np.ndarray
+    statement: np.ndarray
+    gripper: np.ndarray
+    rows: np.ndarray
+    straight: np.ndarray
+    start: np.ndarray
+    delta: np.ndarray
+    end: np.ndarray
+    count: np.ndarray
+    joint_space: np.ndarray
+    hold: np.ndarray
+    segment: np.ndarray
+
+    @classmethod
+    def of(cls, moves: Sequence[Move], gripper: Sequence[int]) -> MoveColumns:
+        straight = [m for m in moves if isinstance(m, (LineMove, HoldMove))]
+        lines = [m for m in straight if isinstance(m, LineMove)]
+        hold = np.array([isinstance(m, HoldMove) for m in straight], dtype=bool)
+        start = np.empty((len(straight), 5))
+        end = np.empty((len(straight), 5))
+        stands = [m for m in straight if isinstance(m, HoldMove)]
+        start[~hold] = _poses([m.start for m in lines])
+        end[~hold] = _poses([m.end for m in lines])
+        start[hold] = _poses([m.pose for m in stands])
+        end[hold] = _poses([m.joints for m in stands])
+        joint_space = hold.copy()
+        joint_space[~hold] = [m.joint_space for m in lines]
+        segment = np.zeros(len(straight), dtype=np.int32)
+        segment[~hold] = [m.segment_index for m in lines]
+        row_of_move = np.full(len(moves), -1)
+        row_of_move[[i for i, m in enumerate(moves) if isinstance(m, (LineMove, HoldMove))]] = range(len(straight))
+        return cls(
+            line=np.array([m.line for m in moves], dtype=np.int32),
+            statement=np.array([m.statement for m in moves], dtype=np.int32),
+            gripper=np.array(gripper, dtype=np.int8),
+            rows=np.array([m.count for m in moves], dtype=np.int64),
+            straight=row_of_move,
+            start=start,
+            delta=np.where(hold[:, None], 0.0, end - start),
+            end=end,
+            count=np.array([m.count for m in straight], dtype=np.int64),
+            joint_space=joint_space,
+            hold=hold,
+            segment=segment,
+        )
+
+    def fill_straight(self, rows: np.ndarray, k: np.ndarray, out: Samples, robot: RobotModel) -> np.ndarray:
+        """Fill ``out`` (``len(rows)`` samples) with sample ``k`` (1-based) of straight move ``rows`` each;
+        returns the mask of samples whose joints are set (joint moves and stands).
+
+        A line's sample k is ``start + (k / count) · delta``, column by column, and its last exactly ``end``;
+        a joint move's pose is the FK of its joints. Each sample comes out of the same arithmetic, whichever
+        block it is filled in.
+        """
+        count = self.count[rows]
+        u = k / count
+        start = self.start[rows]
+        delta = self.delta[rows]
+        values = np.empty((5, len(rows)))
+        for column in range(5):
+            values[column] = start[:, column] + u * delta[:, column]
+        last = k == count
+        values[:, last] = self.end[rows[last]].T
+        values = values.T
+        hold, joint_space = self.hold[rows], self.joint_space[rows]
+        out.u[:] = np.where(hold, 1.0, u)
+        out.segment[:] = self.segment[rows]
+        out.pose[:] = values
+        out.joints[joint_space] = values[joint_space]
+        moving = joint_space & ~hold
+        if moving.any():
+            out.pose[moving] = robot.fk(values[moving])
+        out.pose[hold] = start[hold]
+        return joint_space
+
+
+def _poses(values: list[np.ndarray]) -> np.ndarray:
+    return np.array(values, dtype=float).reshape(-1, 5)
+
+
+def _fill_one(move: LineMove | HoldMove, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
+    """Samples a+1 … b of one straight move, by the arithmetic that fills many."""
+    columns = MoveColumns.of([move], [0])
+    joints_set = columns.fill_straight(np.zeros(b - a, dtype=int), np.arange(a + 1, b + 1), out, robot)
+    return bool(joints_set.all()) and b > a
 
 
 def fill(layout: Layout, start: int, stop: int, out: Samples, robot: RobotModel, move_index: np.ndarray) -> np.ndarray:
@@ -137,24 +222,36 @@ def fill(layout: Layout, start: int, stop: int, out: Samples, robot: RobotModel,
 def _fill_rows(
     layout: Layout, start: int, out: Samples, robot: RobotModel, move_index: np.ndarray, has_joints: np.ndarray
 ) -> None:
+    columns = layout.columns
     move_starts = layout.move_starts
     stop = start + len(out)
     first = int(np.searchsorted(move_starts, start, side="right")) - 1
-    row = start
-    for m in range(first, len(layout.moves)):  # a loop over statements, each sampled whole-array
-        if row >= stop:
-            break
-        move = layout.moves[m]
-        a = row - move_starts[m]
-        b = min(move.count, stop - move_starts[m])
-        view = out.view(row - start, row - start + (b - a))
-        if move.fill(a, b, view, robot):
-            has_joints[row - start : row - start + (b - a)] = True
-        view.line[:] = move.line
-        view.statement[:] = move.statement
-        view.gripper[:] = layout.gripper_after[m]
-        move_index[row - start : row - start + (b - a)] = m
-        row += b - a
+    last = int(np.searchsorted(move_starts, stop - 1, side="right")) - 1
+    moves = np.arange(first, last + 1)
+    begins = np.maximum(move_starts[moves], start)
+    ends = np.minimum(move_starts[moves] + columns.rows[moves], stop)
+    move_index[:] = np.repeat(moves, ends - begins)
+    out.line[:] = columns.line[move_index]
+    out.statement[:] = columns.statement[move_index]
+    out.gripper[:] = columns.gripper[move_index]
+    straight = columns.straight[move_index]
+    at = np.flatnonzero(straight >= 0)
+    if len(at) == len(out):  # lines and stands only, as in a program of many short statements
+        k = np.arange(start, stop) - move_starts[move_index] + 1
+        has_joints[:] = columns.fill_straight(straight, k, out, robot)
+    elif len(at):
+        part = Samples.empty(len(at))
+        k = start + at - move_starts[move_index[at]] + 1
+        has_joints[at] = columns.fill_straight(straight[at], k, part, robot)
+        for name in ("pose", "joints", "u", "segment"):
+            getattr(out, name)[at] = getattr(part, name)
+    for m, begin, end in zip(moves, begins, ends, strict=True):
+        if columns.straight[m] >= 0:
+            continue
+        # a curve: one array step over all its rows here
+        view = out.view(begin - start, end - start)
+        if layout.moves[m].fill(begin - move_starts[m], end - move_starts[m], view, robot):
+            has_joints[begin - start : end - start] = True
     pitch = out.pose.T[3]
     if len(pitch) and (pitch.min() <= -180.0 or pitch.max() > 180.0):  # unwrapped FREE angles, mostly
         pitch[:] = wrap_degrees(pitch)

@@ -12,7 +12,7 @@ from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import DIAGNOSTIC_CODE_OF_STATUS, PathTooLong, check_control_points, count_samples
 from virbot_tui.core.planning.control_points import resolve_poses
-from virbot_tui.core.planning.layout import lay_out
+from virbot_tui.core.planning.layout import Layout, lay_out
 from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
 from virbot_tui.core.statements import Approach
 
@@ -83,6 +83,56 @@ def test_rows_filled_together_are_those_each_move_fills_alone():
         rows = together.view(first, first + move.count)
         for name in ("pose", "u", "segment") + (("joints",) if joints_set else ()):
             np.testing.assert_array_equal(getattr(alone, name), getattr(rows, name), err_msg=f"{move.label}: {name}")
+
+
+def _layout_fields(layout) -> list:
+    moves = [
+        (
+            type(m).__name__,
+            m.statement,
+            m.count,
+            m.label,
+            *(getattr(m, name, None) for name in ("start", "end", "pose")),
+        )
+        for m in layout.moves
+    ]
+    checks = [(c.statement, c.ref.name, c.pose.tobytes(), c.status, c.reason) for c in layout.control_points]
+    return [moves, checks, layout.diagnostics, layout.reported, layout.gripper_after]
+
+
+@pytest.mark.parametrize("elbow", ["up", "down"])
+@pytest.mark.parametrize(
+    ("program", "points"),
+    [
+        (SHORT_STATEMENTS, POINTS),
+        (MIXED + "GP FAR;\nOPEN;\nGP FRONT P1;\n", POINTS),
+        (
+            "GP A;\nGP UP TOP;\nHOME;\nGS FRONT A B C D;\nGP UP TOP;\nCLOSE;\nHOME;\n",
+            {**ACROSS_THE_BASE_AXIS, "TOP": TaughtPoint("TOP", xyz=(0.3, 0.0, 700.0), pitch=-90.0)},
+        ),
+    ],
+    ids=["short-statements", "unreachable", "base-axis"],
+)
+def test_a_layout_with_its_targets_solved_ahead_is_the_one_solved_statement_by_statement(program, points, elbow):
+    from virbot_tui.core.planning.layout import _LayoutBuilder
+
+    statements, _ = parse_program(program, known_points=points.keys())
+    params, robot = PlanParameters(granularity=4, elbow=elbow), ER4PC()
+    poses = resolve_poses(points, robot)
+    one_by_one = _LayoutBuilder(poses, params, robot)
+    one_by_one.lay_out(statements)  # every pose solved when asked, as before the look-ahead
+    expected = Layout(
+        robot.home_pose.copy(),
+        robot.home_joints.copy(),
+        one_by_one.moves,
+        one_by_one.gripper_during,
+        one_by_one.diagnostics,
+        one_by_one.checks,
+        one_by_one.reported,
+    )
+    ahead = lay_out(statements, poses, params, robot)
+    for got, want in zip(_layout_fields(ahead), _layout_fields(expected), strict=True):
+        np.testing.assert_equal(got, want)
 
 
 def test_a_program_starts_at_home_and_each_statement_adds_its_samples_without_its_start():

@@ -17,15 +17,16 @@ BLOCK_ROWS = 65_536
 # its stack (8 MiB). It counts against an address-space limit (ulimit -v), not against free memory.
 THREAD_ADDRESS_SPACE = 72 * 2**20
 _THREAD_PREFIX = "virbot-array"
+_CORES = os.cpu_count() or 1  # asked once: os.cpu_count() costs 15 µs, more than a small array's work
 
 
 @cache
 def _pool() -> ThreadPoolExecutor:
-    return ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix=_THREAD_PREFIX)
+    return ThreadPoolExecutor(max_workers=_CORES, thread_name_prefix=_THREAD_PREFIX)
 
 
 def _threads_for(n: int) -> int:
-    return min(os.cpu_count() or 1, max(1, n // MIN_ROWS_PER_THREAD))
+    return min(_CORES, max(1, n // MIN_ROWS_PER_THREAD))
 
 
 def thread_address_space(n: int) -> int:

@@ -20,6 +20,7 @@ from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef
 from .control_points import approach_pose, describe_point_failure
 from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters
 from .sampling import HoldMove, LineMove, Move, MoveColumns, SplineMove
+from .solved_poses import SolvedPoses
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.
@@ -56,6 +57,7 @@ def lay_out(
 ) -> Layout:
     """The moves of ``statements``, whose points have the ``poses`` of ``resolve_poses``."""
     builder = _LayoutBuilder(poses, params, robot)
+    builder.solve_targets_at_once(statements)
     builder.lay_out(statements)
     return Layout(
         robot.home_pose.copy(),
@@ -75,6 +77,9 @@ class _LayoutBuilder:
     poses: Mapping[str, np.ndarray]
     params: PlanParameters
     robot: RobotModel
+    ik: SolvedPoses = field(init=False)
+    # statement -> (the arm's pose before it, its targets), found by solve_targets_at_once
+    ahead: dict[int, tuple[bytes, np.ndarray]] = field(default_factory=dict)
     pose: np.ndarray = field(init=False)
     joints: np.ndarray = field(init=False)
     # The IK status of the arm's posture: not OK when the last motion ended at a control point it cannot
@@ -88,8 +93,40 @@ class _LayoutBuilder:
     reported: set[tuple[int, str]] = field(default_factory=set)
 
     def __post_init__(self) -> None:
+        self.ik = SolvedPoses(self.robot, self.params.elbow)
         self.pose = self.robot.home_pose.copy()
         self.joints = self.robot.home_joints.copy()
+
+    def solve_targets_at_once(self, statements: Sequence[Statement]) -> None:
+        """Solve every pose the motions will go to in one IK call, for ``lay_out`` to look up: solved one
+        statement at a time, a program of 100,000 statements spends half a minute in the IK's set-up.
+
+        A target depends on where the arm is, never on how it stands, so they are all known beforehand. A
+        statement kind left out here is still laid out right, its poses solved when it asks for them.
+        """
+        for index, statement in enumerate(statements):
+            match statement:
+                case GoSmooth():
+                    found = self.smooth_targets(statement)
+                case GoPosition():
+                    found = self.position_target(statement)
+                case Home():
+                    found, self.pose = None, self.robot.home_pose.copy()
+                case _:
+                    found = None
+            if found is not None:
+                self.ahead[index] = (self.pose.tobytes(), found)
+                self.pose = found.reshape(-1, 5)[-1]
+        targets = [found.reshape(-1, 5) for _, found in self.ahead.values()]
+        self.ik.solve_ahead(np.concatenate(targets) if targets else np.empty((0, 5)))
+        self.pose = self.robot.home_pose.copy()
+
+    def targets(self, index: int, statement: GoSmooth | GoPosition) -> np.ndarray | None:
+        """The statement's targets: found ahead when the arm stands where it did then, else now."""
+        before, found = self.ahead.pop(index, (None, None))
+        if before == self.pose.tobytes():
+            return found
+        return self.smooth_targets(statement) if isinstance(statement, GoSmooth) else self.position_target(statement)
 
     def lay_out(self, statements: Sequence[Statement]) -> None:
         for index, statement in enumerate(statements):
@@ -105,14 +142,29 @@ class _LayoutBuilder:
 
     # -- statements -----------------------------------------------------------------------------------
 
-    def go_smooth(self, index: int, statement: GoSmooth) -> None:
-        refs = [r for r in statement.points if r.name in self.poses]
-        if len(refs) != len(statement.points) or len(refs) < 4:
-            return  # the parser has reported it; nothing to plan
-        targets = np.array([approach_pose(self.poses[r.name], statement.approach, self.pose) for r in refs])
+    def smooth_targets(self, statement: GoSmooth) -> np.ndarray | None:
+        """The ``(n, 5)`` poses a GS goes through from where the arm is, or None when it is not planned."""
+        if len(statement.points) < 4 or any(r.name not in self.poses for r in statement.points):
+            return None  # the parser has reported it; nothing to plan
+        targets = np.array([approach_pose(self.poses[r.name], statement.approach, self.pose) for r in statement.points])
         # Angles turn the short way: from the arm to the first point, then from point to point.
         targets[0, 3:] = _nearest_turn(targets[0, 3:], self.pose[3:])
         targets[:, 3:] = unwrap_degrees(targets[:, 3:], axis=0)
+        return targets
+
+    def position_target(self, statement: GoPosition) -> np.ndarray | None:
+        """The ``(5,)`` pose a GP goes to from where the arm is, or None when it is not planned."""
+        if statement.point.name not in self.poses:
+            return None
+        target = approach_pose(self.poses[statement.point.name], statement.approach, self.pose)
+        target[3:] = _nearest_turn(target[3:], self.pose[3:])
+        return target
+
+    def go_smooth(self, index: int, statement: GoSmooth) -> None:
+        targets = self.targets(index, statement)
+        if targets is None:
+            return
+        refs = list(statement.points)
         self.check_points(index, refs, targets, statement.approach)
         first = refs[0].name
         moved = self.change_elbow(index, statement, first, targets[0], segment=-1)
@@ -138,10 +190,9 @@ class _LayoutBuilder:
 
     def go_position(self, index: int, statement: GoPosition) -> None:
         name = statement.point.name
-        if name not in self.poses:
+        target = self.targets(index, statement)
+        if target is None:
             return
-        target = approach_pose(self.poses[name], statement.approach, self.pose)
-        target[3:] = _nearest_turn(target[3:], self.pose[3:])
         self.check_points(index, [statement.point], target[None], statement.approach)
         if not self.change_elbow(index, statement, name, target, segment=0):
             self.add(
@@ -194,16 +245,16 @@ class _LayoutBuilder:
 
     def arrive(self, pose: np.ndarray) -> None:
         """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
-        sol = self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0])
+        sol = self.ik.solve(pose[None], self.joints[0])
         self.pose, self.joints, self.standing = pose.copy(), sol.joints[0], int(sol.code[0])
 
     def solve(self, pose: np.ndarray) -> np.ndarray:
-        return self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0]).joints[0]
+        return self.ik.solve(pose[None], self.joints[0]).joints[0]
 
     def check_points(
         self, index: int, refs: Sequence[PointRef], targets: np.ndarray, approach: Approach | None
     ) -> None:
-        sol = self.robot.ik(targets, elbow=self.params.elbow, seed_base=self.joints[0])
+        sol = self.ik.solve(targets, self.joints[0])
         reachable = sol.ok
         for i, ref in enumerate(refs):
             if reachable[i]:

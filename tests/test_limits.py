@@ -46,7 +46,7 @@ def test_check_of_a_file_without_end_is_refused_at_the_size_limit(tmp_path: Path
 def test_a_program_past_the_statement_limit_is_refused_at_the_first_statement_past_it(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ):
-    monkeypatch.setattr(language, "MAX_STATEMENTS", 3)  # a million statements take seconds to parse
+    monkeypatch.setattr(language, "MAX_STATEMENTS", 3)  # 200,000 statements take seconds to parse
     (tmp_path / "long.toml").write_text('version = 1\nprogram = """\nHOME;\nOPEN;\nCLOSE; HOME;\nOPEN;\n"""\n')
     monkeypatch.chdir(tmp_path)
     assert main(["check", "long.toml"]) == 1

@@ -31,7 +31,7 @@ APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
 # The most statements a program may have; beyond, parsing stops with an error (see the README's limits).
-MAX_STATEMENTS = 1_000_000
+MAX_STATEMENTS = 200_000
 UNKNOWN_POINT_NAMES_SHOWN = 8
 
 HighlightKind = Literal["command", "approach", "point", "comment", "punctuation", "error"]

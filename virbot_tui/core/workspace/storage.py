@@ -20,7 +20,7 @@ from .origin import BYTE_ORDER_MARK, DiskState, TextForm
 from .source_map import KEY_LINE, NOWHERE, SourceMap
 from .toml_errors import toml_error
 
-# The largest workspace file read (bytes): some 150,000 points or 1,000,000 statements, read in seconds.
+# The largest workspace file read (bytes): some 150,000 points, or a program of a million short lines.
 LARGEST_FILE = 8 * 2**20
 
 

@@ -1,4 +1,4 @@
-"""Shared fixtures. The app's: a fixed workspace file, waiting for the app to settle, and the top-level
+"""Shared fixtures. The app's: a fixed workspace file, the app running on it (``app_pilot``), and the top-level
 ``snapshots/`` folder for the SVG baselines of pytest-textual-snapshot."""
 
 from __future__ import annotations
@@ -48,16 +48,23 @@ def workspace_file(tmp_path: Path) -> Path:
     return path
 
 
-async def _settle(pilot) -> None:
-    for _ in range(500):
-        await pilot.pause(0.01)
-        if not pilot.app.planning:
-            await pilot.pause()
-            return
-    raise AssertionError("the app kept planning")
-
-
 @pytest.fixture
-def settle():
-    """``await settle(pilot)``: wait until the app has no planning left to do and has shown the results."""
-    return _settle
+async def app_pilot(request: pytest.FixtureRequest, workspace_file: Path):
+    """The app on ``workspace_file``, planned and drawn, at 120×40.
+
+    ``@pytest.mark.app(size=(80, 24), run_seconds=(0.3, 0.3), program="GP P6;\n", points=["X = {…}"])``
+    changes the size, how long a run lasts, the program, or adds points, before the app starts.
+    """
+    from tui_helpers import SIZE, running, with_points, with_program
+
+    from virbot_tui.tui.app import VirbotApp
+
+    marker = request.node.get_closest_marker("app")
+    options = dict(marker.kwargs) if marker else {}
+    if "program" in options:
+        with_program(workspace_file, options.pop("program"))
+    if "points" in options:
+        with_points(workspace_file, *options.pop("points"))
+    size = options.pop("size", SIZE)
+    async with running(VirbotApp(workspace_file, **options), size) as pilot:
+        yield pilot

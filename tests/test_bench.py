@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import subprocess
 import sys
@@ -33,10 +34,12 @@ def test_bench_json_on_a_small_grid_has_every_case_and_column():
         assert c["samples"] == (c["control_points"] - 1) * c["granularity"] + 1
         assert all(c[k] > 0 for k in ("t1_ms", "t2_ms", "t1_t2_ms", "t3_ms"))
     assert report["paper_ms"]["T1 1000x1000"] == 7773.0
-    for reference in ("scipy", "rtb"):
-        assert report[reference]["available"] in (True, False)
-        if not report[reference]["available"]:
-            assert "not installed" in report[reference]["reason"]
+    # a reference library is measured exactly when it is installed here, and named with the fix when not
+    for reference, module in (("scipy", "scipy"), ("rtb", "roboticstoolbox")):
+        installed = importlib.util.find_spec(module) is not None
+        assert report[reference]["available"] is installed
+        if not installed:
+            assert "not installed" in report[reference]["reason"] and "[bench]" in report[reference]["reason"]
     if report["scipy"]["available"]:
         assert report["scipy"]["max_difference_mm"] < 1e-9
 

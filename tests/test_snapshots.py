@@ -10,22 +10,19 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from tui_helpers import settle
 
 from virbot_tui.tui.app import VirbotApp
 
+pytestmark = pytest.mark.tui
 TUI_WORKSPACE = Path(__file__).parent / "data" / "tui_workspace.toml"
 
 
-@pytest.fixture
-def still(settle):
+async def still(pilot) -> None:
     """A run_before that stops the cursors blinking and waits for the plan."""
-
-    async def run_before(pilot) -> None:
-        for widget in pilot.app.query("TextArea, Input"):
-            widget.cursor_blink = False
-        await settle(pilot)
-
-    return run_before
+    for widget in pilot.app.query("TextArea, Input"):
+        widget.cursor_blink = False
+    await settle(pilot)
 
 
 def then(first, *more):
@@ -46,22 +43,22 @@ async def type_a_bad_statement(pilot) -> None:
 
 
 async def add_the_far_point(pilot) -> None:
-    await pilot.press(*["down"] * 6, "c", "f3", "end")
+    await pilot.press("end", "c", "f3", "end")
 
 
 @pytest.mark.parametrize("size", [(120, 40), (80, 24)], ids=["120x40", "80x24"])
-def test_start(snap_compare, still, size):
+def test_start(snap_compare, size):
     assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=size, run_before=still)
 
 
 @pytest.mark.parametrize("size", [(120, 40), (80, 24)], ids=["120x40", "80x24"])
-def test_a_bad_statement_and_its_diagnostic(snap_compare, still, size):
+def test_a_bad_statement_and_its_diagnostic(snap_compare, size):
     assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=size, run_before=then(still, type_a_bad_statement))
 
 
-def test_an_unreachable_control_point_in_red(snap_compare, still):
+def test_an_unreachable_control_point_in_red(snap_compare):
     assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=(120, 40), run_before=then(still, add_the_far_point))
 
 
-def test_the_help(snap_compare, still):
+def test_the_help(snap_compare):
     assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=(80, 24), press=["f1"], run_before=still)

@@ -1,22 +1,25 @@
-"""The app as a whole: the layout at both sizes, pane keys, the help, the command palette, run_app."""
+"""The app as a whole: the layout at both sizes, pane keys, the help, the command palette, how it is started."""
 
 from __future__ import annotations
 
-import inspect
 import io
-from pathlib import Path
 
+import pytest
 from textual.command import CommandPalette
+from tui_helpers import messages, screen_lines, settle
 
+from virbot_tui import cli
 from virbot_tui.core import Approach
+from virbot_tui.demo import demo_path
 from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
-from virbot_tui.tui.benchmark import build_workspace, time_edits
 from virbot_tui.tui.commands import ActionsProvider, all_actions
+from virbot_tui.tui.editor_pane import ProgramEditor
 from virbot_tui.tui.pane import Pane
 from virbot_tui.tui.screens import HelpScreen
 from virbot_tui.tui.session import open_session
 
+pytestmark = pytest.mark.tui
 PANE_KEYS = {"f2": "points", "f3": "control_points", "f4": "program", "f5": "preview", "f6": "parameters"}
 
 
@@ -24,60 +27,56 @@ def visible_panes(app) -> set[str]:
     return {pane.id for pane in app.query(Pane) if pane.region.area}
 
 
-async def test_everything_is_visible_at_120_by_40(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        assert not app.narrow
-        assert visible_panes(app) == set(PANE_KEYS.values())
-        for pane in app.query(Pane):
-            assert pane.region.right <= 120 and pane.region.bottom <= 40
-        for pane in app.query(Pane):  # the key is on screen: in a str title "[F2]" would be markup, and vanish
-            top = pane.render_lines(pane.region.reset_offset)[0].text
-            assert f"{pane.PANE_TITLE} [{pane.PANE_KEY.upper()}]" in top
+async def test_everything_is_visible_at_120_by_40_and_the_editor_has_the_width(app_pilot):
+    app = app_pilot.app
+    assert not app.narrow
+    assert visible_panes(app) == set(PANE_KEYS.values())
+    for pane in app.query(Pane):
+        assert pane.region.right <= 120 and pane.region.bottom <= 40
+        # the key is on screen: in a str title "[F2]" would be markup, and vanish
+        assert f"{pane.PANE_TITLE} [{pane.PANE_KEY.upper()}]" in screen_lines(pane)[0]
+    editor = app.query_one(ProgramEditor)
+    assert editor.size.width >= 80 and editor.size.height >= 8
+    line = "GP FRONT P1;   # a comment that a student writes to say where the arm goes"
+    editor.insert(line + "\n", (0, 0))
+    await app_pilot.pause()
+    assert line in screen_lines(editor)[0]
 
 
-async def test_one_pane_at_a_time_at_80_by_24_and_the_keys_switch(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(80, 24)) as pilot:
-        await settle(pilot)
-        assert app.narrow
-        assert visible_panes(app) == {"points"}
-        for key, pane_id in PANE_KEYS.items():
-            await pilot.press(key)
-            await pilot.pause()
-            assert visible_panes(app) == {pane_id}
-            assert app.pane(pane_id).region.height >= 18
-            focused = app.focused
-            assert focused is not None and (focused is app.pane(pane_id) or app.pane(pane_id) in focused.ancestors)
-        await pilot.resize_terminal(120, 40)
-        await pilot.pause()
-        assert not app.narrow and visible_panes(app) == set(PANE_KEYS.values())
+@pytest.mark.app(size=(80, 24))
+async def test_one_pane_at_a_time_at_80_by_24_and_the_keys_switch(app_pilot):
+    app = app_pilot.app
+    assert app.narrow
+    assert visible_panes(app) == {"points"}
+    for key, pane_id in PANE_KEYS.items():
+        await app_pilot.press(key)
+        assert visible_panes(app) == {pane_id}
+        assert app.pane(pane_id).region.height >= 18
+        focused = app.focused
+        assert focused is not None and (focused is app.pane(pane_id) or app.pane(pane_id) in focused.ancestors)
+    await app_pilot.resize_terminal(120, 40)
+    assert not app.narrow and visible_panes(app) == set(PANE_KEYS.values())
 
 
-async def test_the_tabs_switch_panes_with_the_mouse(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(80, 24)) as pilot:
-        await settle(pilot)
-        await pilot.click("#tab-preview")
-        await pilot.pause()
-        assert visible_panes(app) == {"preview"}
+@pytest.mark.app(size=(80, 24))
+async def test_the_tabs_switch_panes_with_the_mouse(app_pilot):
+    await app_pilot.click("#tab-preview")
+    assert visible_panes(app_pilot.app) == {"preview"}
 
 
-async def test_the_help_lists_every_pane_s_keys(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("f1")
-        await pilot.pause()
-        assert isinstance(app.screen, HelpScreen)
-        titles = [group.title for group in app.screen.groups]
-        assert titles == ["Global", "Points", "Control points", "Program", "Preview"]
-        keys = {keys for group in app.screen.groups for keys, _, _ in group.rows}
-        assert {"F7", "^s", "r", "⇧↑", "^n"} <= keys
-        await pilot.press("escape")
-        await pilot.pause()
-        assert not isinstance(app.screen, HelpScreen)
+async def test_the_help_lists_every_pane_s_keys_as_the_readme_does(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("f1")
+    assert isinstance(app.screen, HelpScreen)
+    titles = [group.title for group in app.screen.groups]
+    assert titles == ["Global", "Points", "Control points", "Program", "Preview"]
+    rows = {group.title: {keys: what for keys, what, _ in group.rows} for group in app.screen.groups}
+    assert {"F7", "^s"} <= set(rows["Global"])
+    assert rows["Points"]["enter"] == "Move to the point" and rows["Points"]["d"] == "Delete"
+    assert rows["Program"]["enter"] == "Go to the problem" and "^n" in rows["Program"]
+    assert "⇧↑" in rows["Control points"]
+    await app_pilot.press("escape")
+    assert not isinstance(app.screen, HelpScreen)
 
 
 def test_every_binding_with_a_description_is_a_palette_action():
@@ -89,34 +88,38 @@ def test_every_binding_with_a_description_is_a_palette_action():
     assert len(actions) >= 30
 
 
-async def test_the_palette_runs_a_pane_action(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        assert ActionsProvider in app.COMMANDS
-        await pilot.press("ctrl+p")
-        await pilot.pause()
-        assert isinstance(app.screen, CommandPalette)
-        await pilot.press(*"points: record")
-        await pilot.pause(0.3)
-        await pilot.press("enter")
-        await settle(pilot)
-        assert "P7" in app.session.workspace.points
+async def palette(pilot, query: str) -> None:
+    await pilot.press("ctrl+p")
+    assert isinstance(pilot.app.screen, CommandPalette)
+    await pilot.press(*query)
+    await pilot.pause(0.3)
+    await pilot.press("enter")
+    await settle(pilot)
 
 
-def test_run_app_has_the_signature_the_cli_calls():
-    parameters = inspect.signature(run_app).parameters
-    assert list(parameters) == ["path", "bundled_demo"]
-    assert parameters["bundled_demo"].kind is inspect.Parameter.KEYWORD_ONLY
-    assert app_module.run_app is run_app
+async def test_the_palette_runs_a_pane_action(app_pilot):
+    assert ActionsProvider in app_pilot.app.COMMANDS
+    await palette(app_pilot, "points: record")
+    assert "P7" in app_pilot.app.session.workspace.points
 
 
-async def test_the_title_shows_only_the_file_name(workspace_file: Path, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        assert app.sub_title == "cell.toml"
-        assert str(workspace_file.parent) not in app.sub_title
+async def test_validate_from_the_palette_says_what_it_found_from_any_pane(app_pilot):
+    app = app_pilot.app
+    assert app.focused.id == "points-table"
+    await palette(app_pilot, "control points: validate")
+    assert "all 4 control points are reachable with approach FRONT, elbow up" in messages(app)
+
+
+async def test_the_title_shows_only_the_file_name(app_pilot, workspace_file):
+    assert app_pilot.app.sub_title == "cell.toml"
+
+
+def test_the_command_line_opens_the_app_on_the_file_or_on_the_bundled_demo(monkeypatch, workspace_file):
+    opened = []
+    monkeypatch.setattr(app_module, "run_app", lambda path, *, bundled_demo: opened.append((path, bundled_demo)) or 0)
+    assert cli.main([str(workspace_file)]) == 0
+    assert cli.main([]) == 0
+    assert opened == [(workspace_file, False), (demo_path(), True)]
 
 
 def test_run_app_without_a_terminal_says_so(monkeypatch, capsys, workspace_file):
@@ -138,9 +141,3 @@ def test_the_control_points_start_with_the_program_s_first_approach(workspace_fi
     text = workspace_file.read_text().replace("GS FRONT P1 P2 P3 P4;", "GS BACK P1 P2 P3 P4;")
     workspace_file.write_text(text)
     assert open_session(workspace_file).approach is Approach.BACK
-
-
-async def test_the_benchmark_measures_an_edit(tmp_path):
-    path = build_workspace(tmp_path / "bench.toml", 6, 5)
-    [seconds] = await time_edits(path, edits=1)
-    assert 0 < seconds < 30

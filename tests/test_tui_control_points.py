@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import pytest
+from tui_helpers import messages, settle, shown
+
 from virbot_tui.core import Approach
-from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.control_points_pane import ControlPointsPane
 from virbot_tui.tui.preview_pane import PreviewPane
 from virbot_tui.tui.screens import FormScreen
+
+pytestmark = pytest.mark.tui
+FAR_REASON = "FAR is out of reach with approach FRONT, elbow up: 298.5 mm too far"
 
 
 def rows(pane: ControlPointsPane) -> list[tuple[str, str, object]]:
@@ -15,139 +20,130 @@ def rows(pane: ControlPointsPane) -> list[tuple[str, str, object]]:
     return [(cells[1].plain, cells[2].plain, cells[1].style) for cells in map(table.get_row_at, range(table.row_count))]
 
 
-async def open_control_points(app, pilot, settle) -> ControlPointsPane:
+@pytest.fixture
+async def pane(app_pilot) -> ControlPointsPane:
+    await app_pilot.press("f3")
+    return app_pilot.app.query_one(ControlPointsPane)
+
+
+async def add(pilot, name: str) -> None:
+    await pilot.press("i")
+    pilot.app.screen.query_one("#field-0").value = name
+    await pilot.press("enter")
     await settle(pilot)
-    await pilot.press("f3")
-    await pilot.pause()
-    return app.query_one(ControlPointsPane)
 
 
-async def test_move_down_and_up_reorders_the_list_and_the_preview_follows(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        pane = await open_control_points(app, pilot, settle)
-        await pilot.press("shift+down")
-        await settle(pilot)
-        assert app.session.workspace.control_points == ["P2", "P1", "P3", "P4"]
-        assert pane.table.cursor_row == 1
-        assert [name for name, _, _ in rows(pane)] == ["P2", "P1", "P3", "P4"]
-        assert app.query_one(PreviewPane).draft.names == ("P2", "P1", "P3", "P4")
-        await pilot.press("shift+down", "shift+down", "shift+down", "shift+up")
-        await settle(pilot)
-        assert app.session.workspace.control_points == ["P2", "P3", "P1", "P4"]
-        assert 'control_points = ["P2", "P3", "P1", "P4"]' in app.session.workspace.dumps()
+async def test_move_down_and_up_reorders_the_list_and_the_preview_follows(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("shift+down")
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P2", "P1", "P3", "P4"]
+    assert pane.table.cursor_row == 1
+    assert [name for name, _, _ in rows(pane)] == ["P2", "P1", "P3", "P4"]
+    assert app.query_one(PreviewPane).draft.names == ("P2", "P1", "P3", "P4")
+    await app_pilot.press("shift+down", "shift+down", "shift+down", "shift+up")
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P2", "P3", "P1", "P4"]
+    assert 'control_points = ["P2", "P3", "P1", "P4"]' in app.session.workspace.dumps()
 
 
-async def test_add_inserts_after_the_highlighted_point_and_refuses_unknown_names(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        pane = await open_control_points(app, pilot, settle)
-        await pilot.press("down", "i")
-        await pilot.pause()
-        assert isinstance(app.screen, FormScreen)
-        app.screen.query_one("#field-0").value = "P9"
-        await pilot.press("enter")
-        await pilot.pause()
-        assert "no point named 'P9'" in str(app.screen.query_one("#form-error").render())
-        app.screen.query_one("#field-0").value = "P5"
-        await pilot.press("enter")
-        await settle(pilot)
-        assert app.session.workspace.control_points == ["P1", "P2", "P5", "P3", "P4"]
-        assert pane.table.cursor_row == 2
+async def test_a_reorder_redraws_only_the_two_rows_it_swaps(app_pilot, pane):
+    drawn = []
+    update = pane.table.update_cell
+    pane.table.update_cell = lambda row, *args, **kwargs: drawn.append(row) or update(row, *args, **kwargs)
+    await app_pilot.press("shift+down")
+    await settle(app_pilot)
+    assert sorted(drawn) == ["0", "0", "0", "1", "1", "1"]  # three cells in each of the two rows, once
 
 
-async def test_remove_takes_the_highlighted_point_out_of_the_list_only(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        pane = await open_control_points(app, pilot, settle)
-        await pilot.press("down", "x")
-        await settle(pilot)
-        assert app.session.workspace.control_points == ["P1", "P3", "P4"]
-        assert "P2" in app.session.workspace.points
-        assert pane.table.row_count == 3
+async def test_add_inserts_after_the_highlighted_point_and_refuses_unknown_names(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("down", "i")
+    assert isinstance(app.screen, FormScreen)
+    app.screen.query_one("#field-0").value = "P9"
+    await app_pilot.press("enter")
+    assert "no point named 'P9'" in str(app.screen.query_one("#form-error").render())
+    app.screen.query_one("#field-0").value = "P5"
+    await app_pilot.press("enter")
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P1", "P2", "P5", "P3", "P4"]
+    assert pane.table.cursor_row == 2
 
 
-async def test_validation_colours_rows_green_and_red_with_the_reason(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        pane = await open_control_points(app, pilot, settle)
-        await pilot.press("down", "down", "down", "i")
-        await pilot.pause()
-        app.screen.query_one("#field-0").value = "FAR"
-        await pilot.press("enter")
-        await settle(pilot)
-        green = pane.component_style("control-points--ok")
-        red = pane.component_style("control-points--bad")
-        shown = rows(pane)
-        assert [style for _, _, style in shown] == [green] * 4 + [red]
-        assert shown[0][1] == "✓ reachable"
-        assert shown[4][1] == "✗ out of reach: 298.5 mm too far"
-        assert green.color != red.color
-        await pilot.press("v")
-        await pilot.pause()
-        latest = app._notifications
-        assert any(
-            "1 of 5 control points cannot be reached with approach FRONT, elbow up" in n.message
-            and "FAR: out of reach" in n.message
-            for n in latest
-        )
-        summary = str(pane.query_one("#control-points-summary").render())
-        assert "FAR: out of reach: 298.5 mm too far with approach FRONT, elbow up" in summary
+async def test_remove_takes_the_highlighted_point_out_of_the_list_only(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("down", "x")
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P1", "P3", "P4"]
+    assert "P2" in app.session.workspace.points
+    assert pane.table.row_count == 3
 
 
-async def test_the_approach_changes_the_validation(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        pane = await open_control_points(app, pilot, settle)
-        await pilot.press("a", "a", "a")  # FRONT -> UP -> BACK -> FIXED
-        await settle(pilot)
-        assert app.session.approach is Approach.FIXED
-        assert pane.draft.approach is Approach.FIXED
-        assert not app.session.dirty  # the approach is the pane's, not the file's
-        await pilot.press("a")
-        await settle(pilot)
-        assert pane.current_draft().approach is Approach.FREE
+async def test_home_and_end_go_to_the_first_and_the_last_row(app_pilot, pane):
+    await app_pilot.press("end")
+    assert pane.table.cursor_row == 3
+    await app_pilot.press("home")
+    assert pane.table.cursor_row == 0
 
 
-async def test_gs_writes_the_statement_into_the_editor_at_the_cursor(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await open_control_points(app, pilot, settle)
-        await pilot.press("a", "g")
-        await settle(pilot)
-        editor = app.query_one("#editor")
-        assert editor.has_focus
-        assert editor.text.startswith("GS UP P1 P2 P3 P4;\n# in from the front")
-        assert app.session.program_text == editor.text
-        assert [d.line for d in app.result.diagnostics if d.code == "implicit-move"] == [6]
-
-
-async def test_gs_needs_four_control_points(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await open_control_points(app, pilot, settle)
-        await pilot.press("x", "g")
-        await settle(pilot)
-        assert any("GS needs at least 4 control points, the list has 3" in n.message for n in app._notifications)
-        assert app.query_one("#editor").text == app.session.workspace.program  # untouched
-
-
-async def test_a_long_reason_is_shown_whole_under_the_list(workspace_file, settle):
-    workspace_file.write_text(
-        workspace_file.read_text().replace(
-            "[points]\n", "[points]\nHIGH = { joints = [0.0, 127.2, -100.0, -88.8, 0.0] }\n"
-        )
+async def test_validation_colours_rows_green_and_red_with_the_reason(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("end")
+    await add(app_pilot, "FAR")
+    green = pane.component_style("control-points--ok")
+    red = pane.component_style("control-points--bad")
+    listed = rows(pane)
+    assert [style for _, _, style in listed] == [green] * 4 + [red]
+    assert listed[0][1] == "✓ reachable"
+    assert listed[4][1] == "✗ out of reach"  # short enough for the column; the reason in full is below
+    assert green.color != red.color
+    await app_pilot.press("v")
+    assert any(
+        "1 of 5 control points cannot be reached with approach FRONT, elbow up" in message and FAR_REASON in message
+        for message in messages(app)
     )
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        pane = await open_control_points(app, pilot, settle)
-        await pilot.press("i")
-        await pilot.pause()
-        app.screen.query_one("#field-0").value = "HIGH"
-        await pilot.press("enter")
-        await settle(pilot)
-        await pilot.pause()
-        summary = pane.query_one("#control-points-summary")
-        text = str(summary.render())
-        assert text.startswith("HIGH: ") and text.endswith("with approach FRONT, elbow up")
-        assert summary.size.height >= len(summary.render_lines(summary.region.reset_offset)) > 2
+    assert " ".join(shown(app, "#control-points-summary").split()) == FAR_REASON
+
+
+async def test_the_approach_changes_the_validation(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("a", "a", "a")  # FRONT -> UP -> BACK -> FIXED
+    await settle(app_pilot)
+    assert app.session.approach is Approach.FIXED
+    assert pane.draft.approach is Approach.FIXED
+    assert str(pane.query_one("#approach").value) == "Approach.FIXED"
+    assert not app.session.dirty  # the approach is the pane's, not the file's
+    await app_pilot.press("a")
+    await settle(app_pilot)
+    assert pane.current_draft().approach is Approach.FREE
+
+
+async def test_gs_writes_the_statement_on_a_line_of_its_own(app_pilot, pane):
+    app = app_pilot.app
+    editor = app.query_one("#editor")
+    await app_pilot.press("a", "g")
+    assert editor.has_focus
+    assert editor.text.startswith("GS UP P1 P2 P3 P4;\n# in from the front")  # at a line's start: above it
+    editor.move_cursor((4, 3))  # after "GS " on "GS FRONT P1 P2 P3 P4;"
+    await app_pilot.press("f3", "g")
+    lines = editor.text.splitlines()
+    assert lines[4:6] == ["GS FRONT P1 P2 P3 P4;", "GS UP P1 P2 P3 P4;"]  # the line it was on stays whole
+    await settle(app_pilot)
+    assert app.session.program_text == editor.text
+    assert [d.line for d in app.plan.diagnostics if d.code == "implicit-move"] == [6, 11]  # GS UP: turn first
+
+
+async def test_gs_needs_four_control_points(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("x", "g")
+    assert any("GS needs at least 4 control points, the list has 3" in message for message in messages(app))
+    assert app.query_one("#editor").text == app.session.workspace.program  # untouched
+
+
+@pytest.mark.app(points=["HIGH = { joints = [0.0, 127.2, -100.0, -88.8, 0.0] }"])
+async def test_a_long_reason_is_shown_under_the_list_in_at_most_three_lines(app_pilot, pane):
+    await add(app_pilot, "HIGH")
+    summary = pane.query_one("#control-points-summary")
+    assert shown(app_pilot.app, "#control-points-summary").startswith("HIGH ")
+    assert 2 <= summary.size.height <= 3
+    assert pane.table.size.height >= 5  # the list keeps its room

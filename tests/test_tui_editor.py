@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import pytest
 from textual.widgets import OptionList
+from tui_helpers import settle
 
-from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.editor_pane import EditorPane, ProgramEditor
+
+pytestmark = pytest.mark.tui
 
 FIRST_LINE = 6  # the fixture's program starts on file line 6
 LAST_ROW = 8  # its last editor row, empty, is file line 14
@@ -20,98 +23,108 @@ async def type_at_end(pilot, app, text: str) -> ProgramEditor:
     return editor
 
 
-async def test_the_gutter_counts_file_lines(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        editor = app.query_one(ProgramEditor)
-        assert editor.line_number_start == FIRST_LINE == app.session.workspace.program_line
+async def test_the_gutter_counts_file_lines(app_pilot):
+    app = app_pilot.app
+    editor = app.query_one(ProgramEditor)
+    assert editor.line_number_start == FIRST_LINE == app.session.workspace.program_line
 
 
-async def test_a_bad_gs_line_shows_its_diagnostic_and_marks_the_line(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        editor = await type_at_end(pilot, app, "GS FRONT P1 P2 P3;")
-        await settle(pilot)
-        assert app.session.program_text.endswith("HOME;\nGS FRONT P1 P2 P3;")
-        [problem] = [d for d in app.result.diagnostics if d.code == "gs-too-few-points"]
-        assert (problem.line, problem.column) == (14, 1)
-        assert "GS needs at least 4 control points, got 3 (P1 P2 P3)" in problem.message
-        listing = app.query_one("#diagnostics", OptionList)
-        assert "14:1 ✗ GS needs at least 4 control points" in str(listing.get_option_at_index(0).prompt)
-        assert [severity for _, _, severity in editor.marks[LAST_ROW]] == ["error"]
-        gutter = "".join(segment.text for segment in editor.render_line(LAST_ROW))
-        assert gutter.startswith("14●")
-        assert app.query_one(EditorPane).border_subtitle == "1 error · 0 warnings"
-        assert app.session.dirty and app.sub_title.endswith("●")
+async def test_a_bad_gs_line_shows_its_diagnostic_and_marks_the_line(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    editor = await type_at_end(pilot, app, "GS FRONT P1 P2 P3;")
+    await settle(pilot)
+    assert app.session.program_text.endswith("HOME;\nGS FRONT P1 P2 P3;")
+    [problem] = [d for d in app.plan.diagnostics if d.code == "gs-too-few-points"]
+    assert (problem.line, problem.column) == (14, 1)
+    assert "GS needs at least 4 control points, got 3 (P1 P2 P3)" in problem.message
+    listing = app.query_one("#diagnostics", OptionList)
+    assert "14:1 ✗ GS needs at least 4 control points" in str(listing.get_option_at_index(0).prompt)
+    assert [severity for _, _, severity in editor.marks[LAST_ROW]] == ["error"]
+    gutter = "".join(segment.text for segment in editor.render_line(LAST_ROW - editor.scroll_offset.y))
+    assert gutter.startswith("14●")
+    assert app.query_one(EditorPane).border_subtitle == "1 error · 0 warnings"
+    assert app.session.dirty and app.sub_title.endswith("●")
 
 
-async def test_choosing_a_diagnostic_moves_the_cursor_there(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        editor = await type_at_end(pilot, app, "GP P1;\nGP FRNT P9;")
-        await settle(pilot)
-        codes = [d.code for d in app.result.diagnostics]
-        assert "unknown-point" in codes or "unknown-approach" in codes
-        editor.move_cursor((0, 0))
-        listing = app.query_one("#diagnostics", OptionList)
-        listing.focus()
-        listing.highlighted = 0
-        await pilot.press("enter")
-        await pilot.pause()
-        first = app.result.diagnostics[0]
-        assert editor.has_focus
-        assert editor.cursor_location == (first.line - FIRST_LINE, first.column - 1)
+async def test_choosing_a_diagnostic_moves_the_cursor_there(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    editor = await type_at_end(pilot, app, "GP P1;\nGP FRNT P9;")
+    await settle(pilot)
+    codes = [d.code for d in app.plan.diagnostics]
+    assert "unknown-point" in codes or "unknown-approach" in codes
+    editor.move_cursor((0, 0))
+    listing = app.query_one("#diagnostics", OptionList)
+    listing.focus()
+    listing.highlighted = 0
+    await pilot.press("enter")
+    await pilot.pause()
+    first = app.plan.diagnostics[0]
+    assert editor.has_focus
+    assert editor.cursor_location == (first.line - FIRST_LINE, first.column - 1)
 
 
-async def test_next_problem_walks_through_the_program(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        editor = await type_at_end(pilot, app, "GP P9;")
-        await settle(pilot)
-        editor.move_cursor((0, 0))
-        await pilot.press("ctrl+n")
-        assert editor.cursor_location[0] == LAST_ROW
+async def test_next_problem_walks_through_the_program(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    editor = await type_at_end(pilot, app, "GP P9;")
+    await settle(pilot)
+    editor.move_cursor((0, 0))
+    await pilot.press("ctrl+n")
+    assert editor.cursor_location[0] == LAST_ROW
 
 
-async def test_keywords_approaches_and_points_are_highlighted(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        editor = app.query_one(ProgramEditor)
-        line = editor.get_line(3)  # GS FRONT P1 P2 P3 P4;
-        styles = {line.plain[span.start : span.end]: span.style for span in line.spans}
-        assert styles["GS"] == editor.get_component_rich_style("program-editor--command", partial=True)
-        assert styles["FRONT"] == editor.get_component_rich_style("program-editor--approach", partial=True)
-        assert styles["P1"] == editor.get_component_rich_style("program-editor--point", partial=True)
-        assert len({styles["GS"], styles["FRONT"], styles["P1"]}) == 3
-        comment = editor.get_line(0)
-        assert comment.spans[0].style == editor.get_component_rich_style("program-editor--comment", partial=True)
+async def test_keywords_approaches_and_points_are_highlighted(app_pilot):
+    app = app_pilot.app
+    editor = app.query_one(ProgramEditor)
+    line = editor.get_line(3)  # GS FRONT P1 P2 P3 P4;
+    styles = {line.plain[span.start : span.end]: span.style for span in line.spans}
+    assert styles["GS"] == editor.get_component_rich_style("program-editor--command", partial=True)
+    assert styles["FRONT"] == editor.get_component_rich_style("program-editor--approach", partial=True)
+    assert styles["P1"] == editor.get_component_rich_style("program-editor--point", partial=True)
+    assert len({styles["GS"], styles["FRONT"], styles["P1"]}) == 3
+    comment = editor.get_line(0)
+    assert comment.spans[0].style == editor.get_component_rich_style("program-editor--comment", partial=True)
 
 
-async def test_a_rename_elsewhere_reloads_the_editor_and_keeps_typing(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        editor = await type_at_end(pilot, app, "GP P1;")
-        await pilot.press("f2", "n")
-        await pilot.pause()
-        app.screen.query_one("#field-0").value = "start"
-        await pilot.press("enter")
-        await settle(pilot)
-        assert editor.text.endswith("HOME;\nGP start;")
-        assert app.session.workspace.program == editor.text
+async def test_a_rename_elsewhere_reloads_the_editor_and_keeps_typing(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    editor = await type_at_end(pilot, app, "GP P1;")
+    await pilot.press("f2", "n")
+    await pilot.pause()
+    app.screen.query_one("#field-0").value = "start"
+    await pilot.press("enter")
+    await settle(pilot)
+    assert editor.text.endswith("HOME;\nGP start;")
+    assert app.session.workspace.program == editor.text
 
 
-async def test_ctrl_end_goes_to_the_end_of_the_program(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("f4", "ctrl+end")
-        editor = app.query_one(ProgramEditor)
-        assert editor.cursor_location == (LAST_ROW, 0)
-        await pilot.press("ctrl+home")
-        assert editor.cursor_location == (0, 0)
+async def test_ctrl_end_goes_to_the_end_of_the_program(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("f4", "ctrl+end")
+    editor = app.query_one(ProgramEditor)
+    assert editor.cursor_location == (LAST_ROW, 0)
+    await pilot.press("ctrl+home")
+    assert editor.cursor_location == (0, 0)
+
+
+@pytest.mark.app(size=(80, 24))
+async def test_the_list_of_problems_takes_only_the_room_it_needs(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("f4")
+    editor, listing = app.query_one(ProgramEditor), app.query_one("#diagnostics", OptionList)
+    assert not app.plan.diagnostics and listing.outer_size.height == 0
+    assert editor.size.height >= 15
+    await type_at_end(app_pilot, app, "GP P9;")
+    await settle(app_pilot)
+    assert len(app.plan.diagnostics) == 1 and listing.outer_size.height == 3  # a rule, and the problem in two lines
+    assert editor.size.height >= 12
+
+
+async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("f4", "ctrl+end")
+    planned = []
+    prepare = app.program_planner._prepare
+    app.program_planner._prepare = lambda: planned.append(app.session.program_text) or prepare()
+    await app_pilot.press(*"GP P5;")
+    await settle(app_pilot)
+    assert planned == [app.query_one(ProgramEditor).text] and planned[0].endswith("HOME;\nGP P5;")

@@ -4,54 +4,54 @@ from __future__ import annotations
 
 import shutil
 
+import pytest
+from tui_helpers import running, settle
+
 from virbot_tui.core.workspace import load_workspace
 from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.screens import ConfirmScreen, FormScreen
 
+pytestmark = pytest.mark.tui
+
 BROKEN = 'version = 1\nprogram = """\nGS FRONT P1 P2 P3 P4;\n"""\n[points\n'
 
 
-async def test_save_then_reload_gives_the_same_file(workspace_file, settle):
+async def test_save_then_reload_gives_the_same_file(app_pilot, workspace_file):
+    app, pilot = app_pilot.app, app_pilot
     original = workspace_file.read_text()
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("ctrl+s")
-        await pilot.pause()
-        assert workspace_file.read_text() == original  # nothing changed, nothing lost: comments too
-        await pilot.press("2", "plus", "r", "f3", "x")
-        await settle(pilot)
-        assert app.sub_title == "cell.toml ●"
-        await pilot.press("ctrl+s")
-        await pilot.pause()
-        assert app.sub_title == "cell.toml"
-        saved = workspace_file.read_text()
-        assert "# A fixed workspace for the app's tests" in saved and "# out of reach on purpose" in saved
-        reloaded, diagnostics = load_workspace(workspace_file)
-        assert not diagnostics
-        assert reloaded.dumps() == saved == app.session.workspace.dumps()
-        assert reloaded.points == app.session.workspace.points
-        assert reloaded.control_points == ["P2", "P3", "P4"]
+    await pilot.press("ctrl+s")
+    await pilot.pause()
+    assert workspace_file.read_text() == original  # nothing changed, nothing lost: comments too
+    await pilot.press("2", "plus", "r", "f3", "x")
+    await settle(pilot)
+    assert app.sub_title == "cell.toml ●"
+    await pilot.press("ctrl+s")
+    await pilot.pause()
+    assert app.sub_title == "cell.toml"
+    saved = workspace_file.read_text()
+    assert "# A fixed workspace for the app's tests" in saved and "# out of reach on purpose" in saved
+    reloaded, diagnostics = load_workspace(workspace_file)
+    assert not diagnostics
+    assert reloaded.dumps() == saved == app.session.workspace.dumps()
+    assert reloaded.points == app.session.workspace.points
+    assert reloaded.control_points == ["P2", "P3", "P4"]
 
 
-async def test_the_program_typed_in_the_editor_is_saved(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("f4", *"# edited", "enter", "ctrl+s")
-        await pilot.pause()
-        reloaded, _ = load_workspace(workspace_file)
-        assert reloaded.program.startswith("# edited\n# in from the front")
+async def test_the_program_typed_in_the_editor_is_saved(app_pilot, workspace_file):
+    pilot = app_pilot
+    await pilot.press("f4", *"# edited", "enter", "ctrl+s")
+    await pilot.pause()
+    reloaded, _ = load_workspace(workspace_file)
+    assert reloaded.program.startswith("# edited\n# in from the front")
 
 
-async def test_the_bundled_demo_is_never_modified(workspace_file, tmp_path, settle, monkeypatch):
+async def test_the_bundled_demo_is_never_modified(workspace_file, tmp_path, monkeypatch):
     demo = tmp_path / "demo.toml"
     shutil.copyfile(workspace_file, demo)
     original = demo.read_text()
     monkeypatch.chdir(tmp_path)
     app = VirbotApp(demo, bundled_demo=True)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
+    async with running(app) as pilot:
         assert "bundled demo" in app.sub_title
         await pilot.press("r", "ctrl+s")
         await pilot.pause()
@@ -73,93 +73,85 @@ async def test_the_bundled_demo_is_never_modified(workspace_file, tmp_path, sett
         assert "P8 = { joints" in mine.read_text()
 
 
-async def test_save_as_asks_before_replacing_a_file(workspace_file, tmp_path, settle):
+async def test_save_as_asks_before_replacing_a_file(app_pilot, workspace_file, tmp_path):
+    app, pilot = app_pilot.app, app_pilot
     other = tmp_path / "other.toml"
     other.write_text("keep me")
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("f12")
-        await pilot.pause()
-        app.screen.query_one("#field-0").value = str(other)
-        await pilot.press("enter")
-        await pilot.pause()
-        assert "other.toml exists: press enter again to replace it" in str(app.screen.query_one("#form-error").render())
-        assert other.read_text() == "keep me"
-        await pilot.press("enter")
-        await pilot.pause()
-        assert other.read_text() == workspace_file.read_text()
+    await pilot.press("f12")
+    await pilot.pause()
+    app.screen.query_one("#field-0").value = str(other)
+    await pilot.press("enter")
+    await pilot.pause()
+    assert "other.toml exists: press enter again to replace it" in str(app.screen.query_one("#form-error").render())
+    assert other.read_text() == "keep me"
+    await pilot.press("enter")
+    await pilot.pause()
+    assert other.read_text() == workspace_file.read_text()
 
 
-async def test_quitting_with_unsaved_changes_asks(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("r", "ctrl+q")
-        await pilot.pause()
-        assert isinstance(app.screen, ConfirmScreen)
-        await pilot.press("escape")
-        await pilot.pause()
-        assert app.is_running and not isinstance(app.screen, ConfirmScreen)
-        await pilot.press("ctrl+q")
-        await pilot.pause()
-        await pilot.click("#choice-1")  # Discard
-        await pilot.pause()
+async def test_quitting_with_unsaved_changes_asks(app_pilot, workspace_file):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("r", "ctrl+q")
+    await pilot.pause()
+    assert isinstance(app.screen, ConfirmScreen)
+    await pilot.press("escape")
+    await pilot.pause()
+    assert app.is_running and not isinstance(app.screen, ConfirmScreen)
+    await pilot.press("ctrl+q", "right", "enter")  # → from Save is Discard
+    await pilot.pause()
     assert app.return_code == 0
     assert "P7" not in workspace_file.read_text()
 
 
-async def test_quit_and_save(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("r", "ctrl+q")
-        await pilot.pause()
-        await pilot.click("#choice-0")  # Save
-        await pilot.pause()
+async def test_quit_and_save(app_pilot, workspace_file):
+    pilot = app_pilot
+    await pilot.press("r", "ctrl+q")
+    await pilot.pause()
+    await pilot.click("#choice-0")  # Save
+    await pilot.pause()
     assert "P7 = { joints" in workspace_file.read_text()
 
 
-async def test_open_another_workspace_and_refuse_a_broken_one(workspace_file, tmp_path, settle):
+async def test_open_another_workspace_and_refuse_a_broken_one(app_pilot, workspace_file, tmp_path):
+    app, pilot = app_pilot.app, app_pilot
     broken = tmp_path / "broken.toml"
     broken.write_text(BROKEN)
     second = tmp_path / "second.toml"
     shutil.copyfile(workspace_file, second)
     second.write_text(second.read_text().replace("granularity = 50", "granularity = 7"))
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("ctrl+o")
-        await pilot.pause()
-        form = app.screen
-        form.query_one("#field-0").value = str(broken)
-        await pilot.press("enter")
-        await pilot.pause()
-        error = str(form.query_one("#form-error").render())
-        assert "broken.toml cannot be used as a workspace" in error and "nothing was changed" in error
-        assert app.session.workspace.path == workspace_file
-        form.query_one("#field-0").value = str(second)
-        await pilot.press("enter")
-        await settle(pilot)
-        assert app.session.workspace.path == second
-        assert app.sub_title == "second.toml"
-        assert app.result.workspace.parameters.granularity == 7
-        assert app.query_one("#parameter-granularity").value == "7"
+    await pilot.press("ctrl+o")
+    await pilot.pause()
+    form = app.screen
+    form.query_one("#field-0").value = str(broken)
+    await pilot.press("enter")
+    await pilot.pause()
+    error = str(form.query_one("#form-error").render())
+    assert "broken.toml cannot be used as a workspace" in error and "nothing was changed" in error
+    assert app.session.workspace.path == workspace_file
+    form.query_one("#field-0").value = str(second)
+    await pilot.press("enter")
+    await settle(pilot)
+    assert app.session.workspace.path == second
+    assert app.sub_title == "second.toml"
+    assert app.plan.workspace.parameters.granularity == 7
+    assert app.query_one("#parameter-granularity").value == "7"
     assert broken.read_text() == BROKEN
 
 
-async def test_a_file_that_does_not_load_opens_nothing_destructive(tmp_path, settle):
+async def test_a_file_that_does_not_load_opens_nothing_destructive(tmp_path):
     broken = tmp_path / "broken.toml"
     broken.write_text(BROKEN)
     app = VirbotApp(broken)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
+    async with running(app) as pilot:
         assert isinstance(app.screen, ConfirmScreen)
         assert "broken.toml cannot be used as a workspace" in app.screen.message
         await pilot.press("enter")
         await pilot.pause()
         assert app.sub_title == "untitled.toml"
-        assert any(d.code == "invalid-file" for d in app.result.diagnostics)
+        # the broken file's problems, named for it; nothing about the empty untitled program
+        assert [d.code for d in app.plan.diagnostics] == ["invalid-file"]
+        listed = str(app.query_one("#diagnostics").get_option_at_index(0).prompt)
+        assert listed.startswith("broken.toml:5:")
         await pilot.press("r", "ctrl+s")
         await pilot.pause()
         assert isinstance(app.screen, FormScreen)  # asks for a name: never the broken file by default
@@ -167,11 +159,10 @@ async def test_a_file_that_does_not_load_opens_nothing_destructive(tmp_path, set
     assert broken.read_text() == BROKEN
 
 
-async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path, settle):
+async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path):
     path = tmp_path / "new.toml"
     app = VirbotApp(path)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
+    async with running(app) as pilot:
         assert app.sub_title == "new.toml"
         await pilot.press("r", "ctrl+s")
         await pilot.pause()
@@ -179,59 +170,56 @@ async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path, s
     assert list(workspace.points) == ["P1"] and not diagnostics
 
 
-async def test_opening_a_file_clears_what_was_said_about_the_old_one(workspace_file, tmp_path, settle):
+@pytest.mark.app(run_seconds=(20.0, 20.0))
+async def test_opening_a_file_clears_what_was_said_about_the_old_one(app_pilot, workspace_file, tmp_path):
+    app, pilot = app_pilot.app, app_pilot
     second = tmp_path / "second.toml"
     second.write_text(workspace_file.read_text().replace("granularity = 50", "granularity = 7"))
-    app = VirbotApp(workspace_file, run_seconds=(20.0, 20.0))
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        field = app.query_one("#parameter-granularity")
-        field.focus()
-        field.value = ""
-        await pilot.press("4", "0", "enter")
-        await settle(pilot)
-        assert "granularity = 40" in str(app.query_one("#parameter-message").render())
-        await pilot.press("f7", "f7", "f8")  # a run stopped part of the way: the bar shows how far
-        assert app.query_one("#run-progress").percentage > 0
-        await pilot.press("ctrl+s", "ctrl+o")
-        await pilot.pause()
-        app.screen.query_one("#field-0").value = str(second)
-        await pilot.press("enter")
-        await settle(pilot)
-        assert app.query_one("#parameter-granularity").value == "7"
-        assert str(app.query_one("#parameter-message").render()) == ""  # not "granularity = 40"
-        assert app.query_one("#run-progress").percentage == 0
-        assert "stopped" not in str(app.query_one("#status-text").render())
+    field = app.query_one("#parameter-granularity")
+    field.focus()
+    field.value = ""
+    await pilot.press("4", "0", "enter")
+    await settle(pilot)
+    assert "granularity = 40" in str(app.query_one("#parameter-message").render())
+    await pilot.press("f7", "f7", "f8")  # a run stopped part of the way: the bar shows how far
+    assert app.query_one("#run-progress").percentage > 0
+    await pilot.press("ctrl+s", "ctrl+o")
+    await pilot.pause()
+    app.screen.query_one("#field-0").value = str(second)
+    await pilot.press("enter")
+    await settle(pilot)
+    assert app.query_one("#parameter-granularity").value == "7"
+    assert str(app.query_one("#parameter-message").render()) == ""  # not "granularity = 40"
+    assert app.query_one("#run-progress").percentage == 0
+    assert "stopped" not in str(app.query_one("#status-text").render())
 
 
-async def test_the_file_name_is_completed_from_its_folder(workspace_file, tmp_path, settle):
+async def test_the_file_name_is_completed_from_its_folder(app_pilot, workspace_file, tmp_path):
+    app, pilot = app_pilot.app, app_pilot
     (tmp_path / "second.toml").write_text(workspace_file.read_text())
     (tmp_path / "notes.txt").write_text("not a workspace")
     (tmp_path / "sub").mkdir()
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("ctrl+o")
-        await pilot.pause()
-        field = app.screen.query_one("#field-0")
-        assert field.value == f"{tmp_path}/"
-        await pilot.press("s")
-        await pilot.pause(0.1)
-        await pilot.press("right")  # → takes the suggestion
-        assert field.value == f"{tmp_path}/second.toml"
-        for _ in "second.toml":
-            await pilot.press("backspace")
-        await pilot.press("s", "u")
-        await pilot.pause(0.1)
-        await pilot.press("right")
-        assert field.value == f"{tmp_path}/sub/"
-        for _ in "sub/":
-            await pilot.press("backspace")
-        await pilot.press("n")
-        await pilot.pause(0.1)
-        await pilot.press("right")
-        assert field.value == f"{tmp_path}/n"  # only folders and workspaces are offered
-        field.value = f"{tmp_path}/second.toml"
-        await pilot.press("enter")
-        await settle(pilot)
-        assert app.session.workspace.path == tmp_path / "second.toml"
+    await pilot.press("ctrl+o")
+    await pilot.pause()
+    field = app.screen.query_one("#field-0")
+    assert field.value == f"{tmp_path}/"
+    await pilot.press("s")
+    await pilot.pause(0.1)
+    await pilot.press("right")  # → takes the suggestion
+    assert field.value == f"{tmp_path}/second.toml"
+    for _ in "second.toml":
+        await pilot.press("backspace")
+    await pilot.press("s", "u")
+    await pilot.pause(0.1)
+    await pilot.press("right")
+    assert field.value == f"{tmp_path}/sub/"
+    for _ in "sub/":
+        await pilot.press("backspace")
+    await pilot.press("n")
+    await pilot.pause(0.1)
+    await pilot.press("right")
+    assert field.value == f"{tmp_path}/n"  # only folders and workspaces are offered
+    field.value = f"{tmp_path}/second.toml"
+    await pilot.press("enter")
+    await settle(pilot)
+    assert app.session.workspace.path == tmp_path / "second.toml"

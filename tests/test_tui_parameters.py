@@ -1,90 +1,87 @@
-"""The Parameters pane: a bad value is refused where it is typed and the previous one kept."""
+"""The Parameters pane: a bad value stays where it was typed, marked, until it is fixed; good ones apply."""
 
 from __future__ import annotations
 
+import pytest
 from textual.widgets import Checkbox, Input, Select
+from tui_helpers import settle, shown
 
-from virbot_tui.tui.app import VirbotApp
+pytestmark = pytest.mark.tui
 
 
 def message(app) -> str:
-    return str(app.query_one("#parameter-message").render())
+    return shown(app, "#parameter-message")
 
 
 async def type_into(pilot, field: Input, text: str) -> None:
     field.focus()
     field.value = ""
     await pilot.press(*text, "enter")
+    await settle(pilot)
 
 
-async def test_a_bad_value_is_refused_and_the_previous_one_kept(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        field = app.query_one("#parameter-granularity", Input)
-        field.focus()
-        field.value = ""
-        await pilot.press("0")
-        await pilot.pause()
-        assert field.has_class("-invalid")
-        assert "granularity must be an integer from 1 to 100000" in message(app)
-        await pilot.press("enter")
-        await settle(pilot)
-        assert field.value == "50"
-        assert app.session.workspace.parameters.granularity == 50
-        assert "kept 50" in message(app)
-        assert not app.session.dirty
+async def test_a_bad_value_stays_as_typed_marked_with_the_reason_until_it_is_fixed(app_pilot):
+    app = app_pilot.app
+    field = app.query_one("#parameter-granularity", Input)
+    await type_into(app_pilot, field, "-5")
+    assert field.value == "-5" and field.has_class("-invalid")
+    assert "granularity must be an integer from 1 to 100000" in message(app)
+    assert "granularity stays 50 until it is fixed" in message(app)
+    assert app.session.workspace.parameters.granularity == 50
+    assert not app.session.dirty
+    await app_pilot.press("home", "delete")  # the typo corrected: "5"
+    await app_pilot.press("enter")
+    await settle(app_pilot)
+    assert app.session.workspace.parameters.granularity == 5
+    assert not field.has_class("-invalid")
+    assert message(app) == "granularity = 5"
 
 
-async def test_leaving_a_field_takes_its_value(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        samples = len(app.result.plan.samples)
-        field = app.query_one("#parameter-granularity", Input)
-        field.focus()
-        field.value = "20"
-        await pilot.press("tab")
-        await settle(pilot)
-        assert app.session.workspace.parameters.granularity == 20
-        assert len(app.result.plan.samples) < samples
-        assert "granularity = 20" in app.session.workspace.dumps()
-        assert app.session.dirty
+async def test_leaving_a_field_takes_its_value(app_pilot):
+    app = app_pilot.app
+    samples = len(app.plan.plan.samples)
+    field = app.query_one("#parameter-granularity", Input)
+    field.focus()
+    field.value = "20"
+    await app_pilot.press("tab")
+    await settle(app_pilot)
+    assert app.session.workspace.parameters.granularity == 20
+    assert len(app.plan.plan.samples) < samples
+    assert "granularity = 20" in app.session.workspace.dumps()
+    assert app.session.dirty
 
 
-async def test_an_unusual_tension_is_taken_with_a_warning(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await type_into(pilot, app.query_one("#parameter-tension", Input), "1.5")
-        await settle(pilot)
-        assert app.session.workspace.parameters.tension == 1.5
-        assert "outside the usual 0…1" in message(app)
+async def test_an_unusual_tension_is_taken_with_a_warning(app_pilot):
+    app = app_pilot.app
+    await type_into(app_pilot, app.query_one("#parameter-tension", Input), "1.5")
+    assert app.session.workspace.parameters.tension == 1.5
+    assert "outside the usual 0…1" in message(app)
 
 
-async def test_not_a_number_is_refused(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await type_into(pilot, app.query_one("#parameter-max_joint_step", Input), "lots")
-        await settle(pilot)
-        assert app.query_one("#parameter-max_joint_step", Input).value == "10.0"
-        assert 'max_joint_step must be a number greater than 0, got "lots"; kept 10.0' in message(app)
+async def test_not_a_number_is_kept_and_refused(app_pilot):
+    app = app_pilot.app
+    await type_into(app_pilot, app.query_one("#parameter-max_joint_step", Input), "lots")
+    assert app.query_one("#parameter-max_joint_step", Input).value == "lots"
+    assert message(app) == (
+        'max_joint_step must be a number greater than 0, got "lots"; max_joint_step stays 10.0 until it is fixed'
+    )
 
 
-async def test_choices_and_switches_apply_at_once(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        app.query_one("#parameter-elbow", Select).value = "down"
-        await settle(pilot)
-        assert app.session.workspace.parameters.elbow == "down"
-        assert app.result.workspace.parameters.elbow == "down"
-        assert app.query_one("#control_points").draft.elbow == "down"
-        ghost = app.query_one("#parameter-ghost_gripper", Checkbox)
-        ghost.focus()
-        await pilot.press("space")
-        await settle(pilot)
-        assert app.session.workspace.parameters.ghost_gripper is False
-        assert str(ghost.label) == "false"
-        assert app.query_one("#preview")._static.ghosts is None
+async def test_choices_and_switches_apply_at_once_and_speak_as_the_file_does(app_pilot):
+    app = app_pilot.app
+    elbow = app.query_one("#parameter-elbow", Select)
+    elbow.focus()
+    await app_pilot.press("enter", "down", "enter")  # open the list, the next choice, take it
+    await settle(app_pilot)
+    assert app.session.workspace.parameters.elbow == "down"
+    assert app.plan.workspace.parameters.elbow == "down"
+    assert app.query_one("#control_points").draft.elbow == "down"
+    assert message(app) == 'elbow = "down"'
+    ghost = app.query_one("#parameter-ghost_gripper", Checkbox)
+    ghost.focus()
+    await app_pilot.press("space")
+    await settle(app_pilot)
+    assert app.session.workspace.parameters.ghost_gripper is False
+    assert str(ghost.label) == "false"
+    assert message(app) == "ghost_gripper = false"
+    assert app.query_one("#preview")._static.ghosts is None

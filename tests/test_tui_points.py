@@ -4,61 +4,64 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from textual import events
+from tui_helpers import messages, screen_lines, shown
 
 from virbot_tui.core import ER4PC
-from virbot_tui.tui.app import VirbotApp
-from virbot_tui.tui.points_pane import PointsPane, first_free_name, lines_using
+from virbot_tui.tui.edits import first_free_name
+from virbot_tui.tui.points_pane import PointsPane, lines_using
 from virbot_tui.tui.screens import ConfirmScreen, FormScreen
 
+pytestmark = pytest.mark.tui
 ROBOT = ER4PC()
 
 
-def messages(app) -> list[str]:
-    return [notification.message for notification in app._notifications]
+async def test_jog_steps_the_chosen_joint_and_changes_the_step_size(app_pilot):
+    app = app_pilot.app
+    home = np.array(app.posture)
+    await app_pilot.press("2", "plus", "plus", "right_square_bracket", "plus", "minus", "3", "minus")
+    await app_pilot.pause()
+    expected = home + [0, 2.0, -5.0, 0, 0]
+    assert np.allclose(app.session.posture, expected)
+    readout = shown(app, "#readout")
+    assert f"J2 {expected[1]:.2f}°" in readout
+    assert "jog J3 elbow ±5°" in readout
+    pose = ROBOT.fk(expected)
+    assert f"x {pose[0]:.2f}" in readout
 
 
-async def test_jog_steps_the_chosen_joint_and_changes_the_step_size(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        home = app.session.posture.copy()
-        await pilot.press("2", "plus", "plus", "right_square_bracket", "plus", "minus", "3", "minus")
-        await pilot.pause()
-        expected = home + [0, 2.0, -5.0, 0, 0]
-        assert np.allclose(app.session.posture, expected)
-        readout = str(app.query_one("#readout").render())
-        assert f"J2 {expected[1]:.2f}°" in readout
-        assert "jog J3 elbow ±5°" in readout
-        pose = ROBOT.fk(expected)
-        assert f"x {pose[0]:.2f}" in readout
+async def test_every_jog_press_counts_however_fast_they_come(app_pilot):
+    app = app_pilot.app
+    start = app.session.posture[0]
+    for _ in range(10):  # one burst, as a held key's repeat arrives in a single read
+        app._driver.send_message(events.Key("plus", "+"))
+    await app_pilot.pause()
+    await app_pilot.press(*["plus"] * 10)
+    assert app.session.posture[0] == pytest.approx(start + 20.0)
+    assert "J1 20.00°" in shown(app, "#readout")
 
 
-async def test_jog_stops_at_a_joint_limit_and_says_so(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("2", *["right_square_bracket"] * 3)  # 10° steps
-        await pilot.press(*["plus"] * 3)
-        await pilot.pause()
-        assert app.session.posture[1] == 130.0  # clamped at the shoulder's limit
-        await pilot.press("plus")
-        await pilot.pause()
-        assert app.session.posture[1] == 130.0
-        assert any("at its limit +130°" in message for message in messages(app))
+async def test_jog_stops_at_a_joint_limit_and_says_so(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("2", *["right_square_bracket"] * 3)  # 10° steps
+    await app_pilot.press(*["plus"] * 3)
+    assert app.session.posture[1] == 130.0  # clamped at the shoulder's limit
+    await app_pilot.press("plus")
+    assert app.session.posture[1] == 130.0
+    assert any("at its limit +130°" in message for message in messages(app))
 
 
-async def test_record_adds_the_posture_as_the_first_free_point_in_joints(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("1", "plus", "r")
-        await settle(pilot)
-        point = app.session.workspace.points["P7"]
-        assert point.joints == tuple(round(float(v), 3) for v in app.session.posture)
-        pane = app.query_one(PointsPane)
-        assert pane.table.row_count == 8 and pane.table.cursor_row == 7
-        assert app.sub_title.endswith("●")
-        assert "P7 = { joints = [1.0," in app.session.workspace.dumps()
+async def test_record_adds_the_posture_as_the_first_free_point_in_joints(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("1", "plus", "r", "r")
+    point = app.session.workspace.points["P7"]
+    assert point.joints == tuple(round(float(v), 3) for v in app.session.posture)
+    assert "P8" in app.session.workspace.points  # two quick presses, two points
+    pane = app.query_one(PointsPane)
+    assert pane.table.row_count == 9 and pane.table.cursor_row == 8
+    assert app.sub_title.endswith("●")
+    assert "P7 = { joints = [1.0," in app.session.workspace.dumps()
+    assert "recorded P7" in messages(app)
 
 
 def test_first_free_name_fills_gaps():
@@ -66,118 +69,115 @@ def test_first_free_name_fills_gaps():
     assert first_free_name({}) == "P1"
 
 
-async def test_go_to_a_cartesian_pose_solves_ik_and_refuses_unreachable_ones(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("g")
-        await pilot.pause()
-        form = app.screen
-        assert isinstance(form, FormScreen)
-        for index, value in enumerate(["900", "0", "300", "0", "0"]):
-            form.query_one(f"#field-{index}").value = value
-        await pilot.press("enter")
-        await pilot.pause()
-        assert app.screen is form
-        assert "out of reach" in str(form.query_one("#form-error").render())
-        form.query_one("#field-0").value = "350"
-        await pilot.press("enter")
-        await pilot.pause()
-        assert not isinstance(app.screen, FormScreen)
-        assert np.allclose(ROBOT.fk(app.session.posture), [350, 0, 300, 0, 0], atol=1e-6)
+async def test_go_to_a_cartesian_pose_solves_ik_and_refuses_unreachable_ones(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("g")
+    form = app.screen
+    assert isinstance(form, FormScreen)
+    for index, value in enumerate(["900", "0", "300", "0", "0"]):
+        form.query_one(f"#field-{index}").value = value
+    await app_pilot.press("enter")
+    assert app.screen is form
+    assert "out of reach" in str(form.query_one("#form-error").render())
+    form.query_one("#field-0").value = "350"
+    await app_pilot.press("enter")
+    assert not isinstance(app.screen, FormScreen)
+    assert np.allclose(ROBOT.fk(app.session.posture), [350, 0, 300, 0, 0], atol=1e-6)
 
 
-async def test_enter_on_a_point_moves_the_arm_there(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("down", "enter")  # P2
-        await pilot.pause()
-        assert np.allclose(ROBOT.fk(app.session.posture)[:3], [420, -40, 360])
+async def test_enter_on_a_point_moves_the_arm_there(app_pilot):
+    await app_pilot.press("down", "enter")  # P2
+    assert np.allclose(ROBOT.fk(app_pilot.app.session.posture)[:3], [420, -40, 360])
 
 
-async def test_edit_a_point_and_refuse_a_bad_value(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press(*["down"] * 5, "e")  # P6, taught in joints
-        await pilot.pause()
-        form = app.screen
-        assert isinstance(form, FormScreen)
-        form.query_one("#field-1").value = "140"
-        await pilot.press("enter")
-        await pilot.pause()
-        assert "beyond its limits" in str(form.query_one("#form-error").render())
-        form.query_one("#field-1").value = "abc"
-        await pilot.press("enter")
-        await pilot.pause()
-        assert "J2 must be a number" in str(form.query_one("#form-error").render())
-        form.query_one("#field-1").value = "70"
-        await pilot.press("enter")
-        await settle(pilot)
-        assert app.session.workspace.points["P6"].joints == (0.0, 70.0, -30.0, -30.0, 0.0)
+async def test_home_and_end_go_to_the_first_and_the_last_point(app_pilot):
+    table = app_pilot.app.query_one(PointsPane).table
+    await app_pilot.press("end")
+    assert table.cursor_row == 6 and table.scroll_x == 0
+    await app_pilot.press("home")
+    assert table.cursor_row == 0
 
 
-async def test_rename_renames_in_the_program_and_the_control_points(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("n")
-        await pilot.pause()
-        app.screen.query_one("#field-0").value = "GS"
-        await pilot.press("enter")
-        await pilot.pause()
-        assert isinstance(app.screen, FormScreen)  # a command's name is refused, the dialog stays
-        app.screen.query_one("#field-0").value = "pick"
-        await pilot.press("enter")
-        await settle(pilot)
-        workspace = app.session.workspace
-        assert "pick" in workspace.points and "P1" not in workspace.points
-        assert workspace.control_points[0] == "pick"
-        assert "GP FRONT pick;" in app.query_one("#editor").text
+async def test_edit_a_point_and_refuse_a_bad_value(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press(*["down"] * 5, "e")  # P6, taught in joints
+    form = app.screen
+    assert isinstance(form, FormScreen)
+    form.query_one("#field-1").value = "140"
+    await app_pilot.press("enter")
+    assert "beyond its limits" in str(form.query_one("#form-error").render())
+    form.query_one("#field-1").value = "abc"
+    await app_pilot.press("enter")
+    assert "J2 must be a number" in str(form.query_one("#form-error").render())
+    form.query_one("#field-1").value = "70"
+    await app_pilot.press("enter")
+    assert not isinstance(app.screen, FormScreen)
+    assert app.session.workspace.points["P6"].joints == (0.0, 70.0, -30.0, -30.0, 0.0)
 
 
-async def test_delete_asks_first_when_the_point_is_in_use(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press("delete")
-        await pilot.pause()
-        assert isinstance(app.screen, ConfirmScreen)
-        assert "line 8, 9" in app.screen.message or "lines 8, 9" in app.screen.message
-        await pilot.press("escape")
-        await pilot.pause()
-        assert "P1" in app.session.workspace.points
-        await pilot.press("delete")
-        await pilot.pause()
-        await pilot.click("#choice-0")
-        await settle(pilot)
-        assert "P1" not in app.session.workspace.points
-        assert app.session.workspace.control_points == ["P2", "P3", "P4"]
-        assert any(d.code == "unknown-point" for d in app.result.diagnostics)
+async def test_rename_renames_in_the_program_and_the_control_points(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("n")
+    app.screen.query_one("#field-0").value = "GS"
+    await app_pilot.press("enter")
+    assert isinstance(app.screen, FormScreen)  # a command's name is refused, the dialog stays
+    assert "is the command GS" in str(app.screen.query_one("#form-error").render())
+    app.screen.query_one("#field-0").value = "pick"
+    await app_pilot.press("enter")
+    workspace = app.session.workspace
+    assert "pick" in workspace.points and "P1" not in workspace.points
+    assert workspace.control_points[0] == "pick"
+    assert "GP FRONT pick;" in app.query_one("#editor").text
 
 
-async def test_delete_an_unused_point_at_once(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press(*["down"] * 6, "delete")  # FAR
-        await settle(pilot)
-        assert not isinstance(app.screen, ConfirmScreen)
-        assert "FAR" not in app.session.workspace.points
+async def test_a_long_name_keeps_every_column_on_screen_and_no_scrollbar(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("end", "n")
+    app.screen.query_one("#field-0").value = "far_away_point"
+    await app_pilot.press("enter")
+    table = app.query_one(PointsPane).table
+    lines = screen_lines(table)
+    assert lines[0].split() == ["name", "ok", "J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll"]
+    last = next(line for line in lines if "far_a…" in line)  # cut short: the readout names it whole
+    assert last.split()[-1] == "0.0"  # its roll, on screen
+    assert table.cursor_row == 6 and table.max_scroll_x == 0 and not table.show_horizontal_scrollbar
+    assert "far_away_point (Cartesian)" in shown(app, "#readout") or "far_away_point:" in shown(app, "#readout")
 
 
-async def test_send_marked_points_to_the_control_points(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        await pilot.press(*["down"] * 4, "space", "down", "space", "c")
-        await settle(pilot)
-        assert app.session.workspace.control_points == ["P1", "P2", "P3", "P4", "P5", "P6"]
-        assert app.query_one(PointsPane).marked == set()
-        await pilot.press("c")  # nothing marked: the highlighted point
-        await settle(pilot)
-        assert app.session.workspace.control_points[-1] == "P6"
+async def test_delete_asks_first_with_cancel_chosen_and_says_where_the_point_is_used(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("d")
+    assert isinstance(app.screen, ConfirmScreen)
+    assert "lines 8, 9" in app.screen.message and "Control Points list" in app.screen.message
+    await app_pilot.press("enter")  # enter gives the safe answer
+    assert "P1" in app.session.workspace.points and not isinstance(app.screen, ConfirmScreen)
+    await app_pilot.press("d", "left", "enter")  # ← goes to Delete
+    assert "P1" not in app.session.workspace.points
+    assert app.session.workspace.control_points == ["P2", "P3", "P4"]
+    await app_pilot.pause(0.3)
+    assert any(d.code == "unknown-point" for d in app.plan.diagnostics)
+
+
+async def test_delete_asks_for_an_unused_point_too(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("end", "d")  # FAR
+    assert isinstance(app.screen, ConfirmScreen)
+    assert app.screen.message == "FAR is not used by the program or the Control Points list."
+    await app_pilot.press("right", "enter")  # → is Cancel still
+    assert "FAR" in app.session.workspace.points
+    await app_pilot.press("d", "left", "enter")
+    assert "FAR" not in app.session.workspace.points
+    assert "deleted FAR" in messages(app)
+
+
+async def test_send_marked_points_to_the_control_points(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press(*["down"] * 4, "space", "down", "space", "c")
+    assert app.session.workspace.control_points == ["P1", "P2", "P3", "P4", "P5", "P6"]
+    assert app.query_one(PointsPane).marked == set()
+    await app_pilot.press("c")  # nothing marked: the highlighted point
+    assert app.session.workspace.control_points[-1] == "P6"
+    assert "added P6 to the control points" in messages(app)
 
 
 def test_lines_using_ignores_comments():
@@ -185,36 +185,26 @@ def test_lines_using_ignores_comments():
 
 
 @pytest.mark.parametrize("size", [(120, 40), (80, 24)])
-async def test_the_unreachable_point_says_why(workspace_file, settle, size):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=size) as pilot:
-        await settle(pilot)
-        await pilot.press(*["down"] * 6)
-        await pilot.pause()
-        assert "FAR: out of reach: 298.5 mm too far" in str(app.query_one("#readout").render())
+async def test_the_unreachable_point_says_why(app_pilot, size):
+    await app_pilot.press("end")
+    assert "FAR: out of reach: 298.5 mm too far" in shown(app_pilot.app, "#readout")
 
 
-async def test_reachability_is_on_screen_at_80_columns(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(80, 24)) as pilot:
-        await settle(pilot)
-        table = app.query_one(PointsPane).table
-        lines = [strip.text for strip in table.render_lines(table.region.reset_offset)]
-        assert lines[0].startswith("name ok")
-        far = next(line for line in lines if line.startswith(" FAR"))
-        assert far.split()[:2] == ["FAR", "✗"]  # next to the name, not off the right edge
-        assert sum(line.split()[1:2] == ["✓"] for line in lines) == 6
-        assert table.max_scroll_x == 0  # every column fits
+@pytest.mark.app(size=(80, 24))
+async def test_reachability_is_on_screen_at_80_columns(app_pilot):
+    table = app_pilot.app.query_one(PointsPane).table
+    lines = screen_lines(table)
+    assert lines[0].startswith("name ok")
+    far = next(line for line in lines if line.startswith(" FAR"))
+    assert far.split()[:2] == ["FAR", "✗"]  # next to the name, not off the right edge
+    assert sum(line.split()[1:2] == ["✓"] for line in lines) == 6
+    assert table.max_scroll_x == 0  # every column fits
 
 
-async def test_values_that_round_to_zero_never_show_as_minus_zero(workspace_file, settle):
-    app = VirbotApp(workspace_file)
-    async with app.run_test(size=(120, 40)) as pilot:
-        await settle(pilot)
-        app.session.posture = np.array([-0.001, 90.0, -0.002, 0.0, -0.0004])
-        pane = app.query_one(PointsPane)
-        pane.show_readout()
-        await pilot.pause()
-        readout = str(app.query_one("#readout").render())
-        assert "J1 0.00°" in readout and "J3 0.00°" in readout and "roll 0.00°" in readout
-        assert "-0.00" not in readout
+async def test_values_that_round_to_zero_never_show_as_minus_zero(app_pilot):
+    app = app_pilot.app
+    app.move_arm(np.array([-0.001, 90.0, -0.002, 0.0, -0.0004]))
+    await app_pilot.pause()
+    readout = shown(app, "#readout")
+    assert "J1 0.00°" in readout and "J3 0.00°" in readout and "roll 0.00°" in readout
+    assert "-0.00" not in readout

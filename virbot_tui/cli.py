@@ -601,7 +601,7 @@ def _plot(options: argparse.Namespace) -> int:
     from rich.console import Console
 
     from .core.check import check_file
-    from .core.plot import MIN_HEIGHT, MIN_WIDTH, render_views
+    from .core.plot import MIN_HEIGHT, MIN_WIDTH, legend, render_views
     from .core.workspace import WorkspaceError
 
     try:
@@ -625,7 +625,10 @@ def _plot(options: argparse.Namespace) -> int:
     if height < MIN_HEIGHT:
         _say(f"plot: --height {height} is too low for a view: give --height {MIN_HEIGHT} or more")
         return EXIT_USAGE
-    Console(width=width, highlight=False).print(render_views(_scene(result), options.view, width, height))
+    scene = _scene(result)
+    console = Console(width=width, highlight=False)
+    console.print(render_views(scene, options.view, width, height))
+    console.print(legend(scene, width))
     return EXIT_ERRORS if result.errors else EXIT_OK
 
 

@@ -600,3 +600,29 @@ def render_views(
                 text.append(" " * gap)
             text.append_text(column[row])
     return text
+
+
+def legend(scene: Scene, width: int | None = None) -> Text:
+    """One line naming the marks and colours ``scene`` uses, at most ``width`` cells (the last names go first).
+
+    ● a control point (green reachable, red not), ◆ the TCP, then the colours of the path, the ghost grippers
+    and the arm.
+    """
+    ok = scene.control_ok
+    entries = [
+        (CONTROL_POINT_GLYPH, OK_STYLE, "reachable", bool(ok.any())),
+        (CONTROL_POINT_GLYPH, NOT_OK_STYLE, "not reachable", not ok.all()),
+        (TCP_GLYPH, TCP_STYLE, "TCP", scene.tcp is not None),
+        ("⠤", PATH_STYLE, "path", len(scene.path) > 0),
+        ("⠤", GHOST_STYLE, "gripper", scene.ghosts is not None and len(scene.ghosts) > 0),
+        ("⠤", ARM_STYLE, "arm", scene.arm is not None),
+    ]
+    text = Text(no_wrap=True, overflow="crop")
+    for glyph, style, name, shown in entries:
+        gap = "  " if text else ""
+        if not shown or (width is not None and len(text) + len(gap) + len(glyph) + 1 + len(name) > width):
+            continue
+        text.append(gap)
+        text.append(glyph, style=style)
+        text.append(f" {name}")
+    return text

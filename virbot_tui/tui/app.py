@@ -1,9 +1,9 @@
 """The virbot app: Points, Control Points, Parameters, the program editor and the preview, in a terminal.
 
-The app owns the session (the central state) and the panes. Panes change the session, which tells the app
-at once; the app re-plans off the UI thread (a small draft inline) and tells every pane with a message what
-changed and which plan or draft is new. Panes ask the app for the rest (move the arm, insert a statement)
-with messages too, so they never reach into one another.
+The app owns the state: the session (the workspace, the typed program, the arm) and what planning made of it.
+It sends that state down as reactive attributes bound to the panes (``data_bind``), which draw only from
+what they are given; panes send messages up to ask for changes. Every workspace edit is applied in one
+place, :meth:`VirbotApp.apply_edit`; planning runs in worker threads, after the first frame is on screen.
 
 At 120×40 or more every pane is on screen; below that one pane shows at a time, chosen with F2–F6 or the
 tabs. Run with ``python -m virbot_tui.tui.app FILE``, or through ``virbot FILE``.
@@ -14,6 +14,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from textual import on
@@ -21,32 +22,36 @@ from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.events import Resize
-from textual.message import Message
+from textual.reactive import var
 from textual.timer import Timer
 from textual.widgets import Footer, Header, Tab, Tabs
 
-from ..core.check import CheckResult
-from ..core.workspace import WorkspaceError
+from ..core import Approach, TaughtPoint
+from ..core.robot import JOINT_NAMES
+from ..core.workspace import Parameters
 from .commands import PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
-from .messages import ArmMoved, DraftUpdated, InsertStatement, PlanUpdated, PostureChanged, RunUpdated, WorkspaceUpdated
+from .edits import Edit, Part
+from .files import FileActions
 from .pane import Pane
 from .parameters_pane import ParametersPane
 from .planning import Draft, LatestOnly, check_program, compute_draft
 from .points_pane import PointsPane
 from .preview_pane import PreviewPane
-from .run_controller import FRAMES_PER_SECOND, RUN_SECONDS, RunController, RunState, refusal
-from .screens import Choice, ConfirmScreen, HelpScreen, path_prompt
-from .session import OpenFailed, Part, Session, empty_session, open_session
+from .run_controller import FRAMES_PER_SECOND, IDLE, RUN_SECONDS, RunController, RunState, refusal
+from .screens import Choice, ConfirmScreen, HelpScreen
+from .session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
 from .status_bar import StatusBar
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
 
 # Below this size the panes take turns on the screen.
 WIDE_LAYOUT = (118, 34)
 TYPING_PAUSE_S = 0.15
-INLINE_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
-DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "file"})
+DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 INTRODUCTION = """\
@@ -64,7 +69,7 @@ Approaches: FRONT (pitch 0°), UP (from above), BACK (pitch 180°), FIXED (keep 
 Every action is also in the command palette (ctrl+p)."""
 
 
-class VirbotApp(App[int]):
+class VirbotApp(FileActions, App[int]):
     CSS_PATH = ["app.tcss", "screens.tcss"]
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
@@ -120,41 +125,46 @@ class VirbotApp(App[int]):
         ),
     ]
 
+    # The state the panes draw from, bound to theirs in compose. ``var``: the app itself has nothing to repaint.
+    points: var[dict[str, TaughtPoint]] = var(dict)
+    control_points: var[tuple[str, ...]] = var(tuple)
+    parameters: var[Parameters] = var(Parameters)
+    approach = var(Approach.FRONT)
+    program = var(ProgramText("", 1, 1))
+    posture: var[tuple[float, ...]] = var(tuple)  # the arm's joints, degrees
+    failed: var[FailedFile | None] = var(None)  # the file that could not be opened, and why
+    plan: var[CheckResult | None] = var(None, always_update=True)  # the newest check of the program
+    draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
+    planning = var(False)
+    run_state: var[RunState] = var(IDLE)
+
     def __init__(
         self, path: Path | None = None, *, bundled_demo: bool = False, run_seconds: tuple[float, float] = RUN_SECONDS
     ) -> None:
         super().__init__()
         self.open_problem: OpenFailed | None = None
-        self.failed_path = path
         try:
             self.session = open_session(path, bundled_demo=bundled_demo) if path else empty_session()
         except OpenFailed as problem:
             self.open_problem = problem
-            self.session = empty_session()
-            self.session.file_diagnostics = problem.diagnostics
+            self.session = empty_session(path, problem)
         self.run_seconds = run_seconds
-        self.result: CheckResult | None = None
         self.runner: RunController | None = None
         self._run_timer: Timer | None = None
         self._run_when_planned = False
         self.shown_pane = PointsPane.PANE_ID
         self.program_planner: LatestOnly[CheckResult] = LatestOnly(
-            self, "program", self._prepare_program, self._program_planned, self._planning_failed
+            self, "program", self._prepare_program, self._program_planned, self._planning_failed, self._busy_changed
         )
         self.draft_planner: LatestOnly[Draft] = LatestOnly(
-            self, "draft", self._prepare_draft, self._draft_planned, self._planning_failed, self._draft_is_small
+            self, "draft", self._prepare_draft, self._draft_planned, self._planning_failed, self._busy_changed
         )
-
-    @property
-    def session(self) -> Session:
-        return self._session
-
-    @session.setter
-    def session(self, session: Session) -> None:
-        session.listener = self.session_changed
-        self._session = session
+        self.publish(EVERYTHING)
+        self.move_arm(self.session.posture)
 
     def compose(self) -> ComposeResult:
+        robot = self.session.robot
+        app = VirbotApp
         yield Header(show_clock=False)
         yield Tabs(
             *(Tab(f"{pane.PANE_KEY.upper()} {pane.PANE_TITLE}", id=f"tab-{pane.PANE_ID}") for pane in PANES),
@@ -162,14 +172,17 @@ class VirbotApp(App[int]):
         )
         with Horizontal(id="panes"):
             with Vertical(id="work"):
-                yield PointsPane()
+                yield PointsPane(robot).data_bind(
+                    app.points, app.parameters, app.posture, app.control_points, app.program
+                )
+                yield EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
                 with Horizontal(id="lower"):
-                    with Vertical(id="side"):
-                        yield ControlPointsPane()
-                        yield ParametersPane()
-                    yield EditorPane()
-            yield PreviewPane()
-        yield StatusBar(id="status")
+                    yield ControlPointsPane(self.approach).data_bind(
+                        app.control_points, app.approach, app.draft, app.parameters, app.points
+                    )
+                    yield ParametersPane(self.parameters).data_bind(app.parameters)
+            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.posture, app.parameters)
+        yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state)
         yield Footer()
 
     def get_key_display(self, binding: Binding) -> str:
@@ -180,22 +193,116 @@ class VirbotApp(App[int]):
         self.update_title()
         self.fit_layout(self.size.width, self.size.height)
         self.show_pane(PointsPane.PANE_ID)
-        self.plan_everything()
+        self.call_after_refresh(self.plan_everything)  # the first frame does not wait for planning
         if self.open_problem is not None:
             self.tell_open_problem()
 
     def tell_open_problem(self) -> None:
         problem = self.open_problem
-        assert problem is not None
-        listed = "\n".join(d.format(self.failed_path.name) for d in problem.diagnostics[:5])
+        failed = self.session.failed_file
+        assert problem is not None and failed is not None
+        listed = "\n".join(d.format(failed.name) for d in problem.diagnostics[:5])
         self.push_screen(
             ConfirmScreen(
                 "The file could not be opened",
-                f"{problem}\n{listed}\n\nThe file was left as it is. This is a new, empty workspace; its problems "
-                "are listed under the program.",
+                f"{problem}\n{listed}\n\nThe file was left as it is. This is a new, empty workspace; the file's "
+                "problems are listed under the program.",
                 [Choice("OK", None, "primary")],
             )
         )
+
+    # -- the state sent down -----------------------------------------------------------------------------------
+
+    def publish(self, parts: frozenset[Part]) -> None:
+        """Send the session's state down: a reactive attribute that did not change tells no pane."""
+        session, workspace = self.session, self.session.workspace
+        if parts & {"points", "file"}:
+            self.points = dict(workspace.points)
+        if parts & {"control_points", "file"}:
+            self.control_points = tuple(workspace.control_points)
+        if parts & {"parameters", "file"}:
+            self.parameters = workspace.parameters
+        if "file" in parts:
+            self.failed = session.failed
+            self.approach = session.approach
+        self.program = session.program  # an edit anywhere above the program moves its first line
+        self.update_title()
+
+    def move_arm(self, joints: np.ndarray) -> None:
+        self.session.posture = np.array(joints, dtype=float)
+        self.posture = tuple(self.session.posture.tolist())
+
+    def update_title(self) -> None:
+        session = self.session
+        marker = " ●" if session.dirty else ""
+        demo = " (bundled demo: save as to keep changes)" if session.bundled_demo else ""
+        self.sub_title = f"{session.display_name}{marker}{demo}"
+
+    # -- what panes ask for ----------------------------------------------------------------------------------
+
+    @on(Pane.EditRequested)
+    def edit_requested(self, message: Pane.EditRequested) -> None:
+        problem = self.apply_edit(message.edit)
+        if message.outcome is not None:
+            message.outcome.set_result(problem)
+        elif problem is not None:
+            self.notify(problem, severity="error")
+
+    def apply_edit(self, edit: Edit) -> str | None:
+        """Change the workspace: every edit comes here, in the order asked. The reason it is refused, or None."""
+        try:
+            done = self.session.apply(edit)
+        except ValueError as error:
+            return str(error)
+        if done is not None:
+            self.publish(edit.parts)
+            self.replan(edit.parts)
+            if done.announce:
+                self.notify(done.announce)
+        return None
+
+    @on(EditorPane.ProgramTyped)
+    def program_typed(self, message: EditorPane.ProgramTyped) -> None:
+        if self.session.type_program(message.text):
+            self.program = self.session.program
+            self.replan(frozenset(), typing=True)
+            self.update_title()
+
+    @on(ControlPointsPane.ApproachChosen)
+    def approach_chosen(self, message: ControlPointsPane.ApproachChosen) -> None:
+        if message.approach is not self.session.approach:
+            self.session.approach = self.approach = message.approach
+            self.draft_planner.request()
+
+    @on(ControlPointsPane.StatementWritten)
+    def statement_written(self, message: ControlPointsPane.StatementWritten) -> None:
+        self.show_pane(EditorPane.PANE_ID)
+        self.query_one(EditorPane).insert_statement(message.statement)
+
+    @on(PointsPane.Jogged)
+    def jogged(self, message: PointsPane.Jogged) -> None:
+        if self.refuse_while_running():
+            return
+        joints = self.session.posture.copy()
+        low, high = self.session.robot.limits[message.joint]
+        limit = high if message.degrees > 0 else low
+        if joints[message.joint] == limit:
+            name = JOINT_NAMES[message.joint]
+            self.notify(f"J{message.joint + 1} ({name}) is at its limit {limit:+.0f}°", severity="warning")
+            return
+        joints[message.joint] = min(max(joints[message.joint] + message.degrees, low), high)
+        self.move_arm(joints)
+
+    @on(PointsPane.MoveRequested)
+    def move_requested(self, message: PointsPane.MoveRequested) -> None:
+        if not self.refuse_while_running():
+            self.move_arm(np.array(message.joints))
+
+    def refuse_while_running(self) -> bool:
+        running = self.runner is not None and self.runner.active
+        if running:
+            self.notify("the arm is running the program: stop it first (F8)", severity="warning")
+        return running
 
     # -- layout ----------------------------------------------------------------------------------------------
 
@@ -244,38 +351,36 @@ class VirbotApp(App[int]):
     def tab_chosen(self, event: Tabs.TabActivated) -> None:
         self.show_pane(str(event.tab.id).removeprefix("tab-"), focus=False)
 
-    def update_title(self) -> None:
-        session = self.session
-        marker = " ●" if session.dirty else ""
-        demo = " (bundled demo: save as to keep changes)" if session.bundled_demo else ""
-        self.sub_title = f"{session.display_name}{marker}{demo}"
-
     # -- planning --------------------------------------------------------------------------------------------
 
     def plan_everything(self) -> None:
         self.program_planner.request()
         self.draft_planner.request()
 
-    @property
-    def planning(self) -> bool:
-        return self.program_planner.busy or self.draft_planner.busy
+    def replan(self, parts: frozenset[Part], *, typing: bool = False) -> None:
+        """Plan what these changes touch again (the program after a pause, while typing)."""
+        if typing:
+            self.program_planner.request(delay=TYPING_PAUSE_S)
+        elif parts & PROGRAM_PARTS:
+            self.program_planner.request()
+        if parts & DRAFT_PARTS:
+            self.draft_planner.request()
+        if (typing or parts & PROGRAM_PARTS) and not (self.runner and self.runner.active):
+            self.run_state = IDLE  # the last run was of another program
+
+    def _busy_changed(self) -> None:
+        self.planning = self.program_planner.busy or self.draft_planner.busy
 
     def _prepare_program(self) -> Callable[[], CheckResult]:
-        snapshot = self.session.planning_snapshot()
-        diagnostics = list(self.session.file_diagnostics)
-        robot = self.session.robot
-        self.query_one(StatusBar).show_planning()
-        return lambda: check_program(snapshot, diagnostics, robot)
+        session = self.session
+        snapshot, diagnostics, robot = session.planning_snapshot(), list(session.file_diagnostics), session.robot
+        standing_in = session.failed_file is not None
+        return lambda: check_program(snapshot, diagnostics, robot, standing_in=standing_in)
 
     def _program_planned(self, result: CheckResult) -> None:
         if self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result):
             self._finish_run(self.runner.stop(), "the program changed, so the run stopped")
-        self.result = result
-        self.broadcast(lambda: PlanUpdated(result))
-        if self.runner is not None and self.runner.active:
-            self.query_one(StatusBar).show_run(self.runner.state)  # a paused run has no frame to repaint it
-        else:
-            self.query_one(StatusBar).show_plan(result)
+        self.plan = result
         if self._run_when_planned:
             self._run_when_planned = False
             self.start_run()
@@ -290,50 +395,11 @@ class VirbotApp(App[int]):
             names, points, approach, parameters.elbow, parameters.granularity, parameters.tension, robot
         )
 
-    def _draft_is_small(self) -> bool:
-        workspace = self.session.workspace
-        return len(workspace.control_points) * workspace.parameters.granularity <= INLINE_DRAFT_SAMPLES
-
     def _draft_planned(self, draft: Draft) -> None:
-        self.broadcast(lambda: DraftUpdated(draft))
+        self.draft = draft
 
     def _planning_failed(self, reason: str) -> None:
         self.notify(f"planning failed: {reason}", severity="error", title="internal error")
-
-    def broadcast(self, make: Callable[[], Message]) -> None:
-        """Tell every pane, each with a message of its own (a message is handled once)."""
-        for pane in self.query(Pane):
-            pane.post_message(make())
-
-    # -- what panes tell the app -----------------------------------------------------------------------------
-
-    def session_changed(self, parts: frozenset[Part]) -> None:
-        """The session's listener: plan again at once (after a pause in typing) and tell the panes."""
-        if "typing" in parts:
-            self.program_planner.request(delay=TYPING_PAUSE_S)
-        elif parts & PROGRAM_PARTS:
-            self.program_planner.request()
-        if parts & DRAFT_PARTS:
-            self.draft_planner.request()
-        if parts - {"typing"}:
-            self.broadcast(lambda: WorkspaceUpdated(parts))
-        self.update_title()
-
-    @on(ArmMoved)
-    def arm_moved(self, event: ArmMoved) -> None:
-        if self.runner is not None and self.runner.active:
-            self.notify("the arm is running the program: stop it first (F8)", severity="warning")
-            return
-        self.move_arm(event.joints)
-
-    def move_arm(self, joints: np.ndarray) -> None:
-        self.session.posture = np.array(joints, dtype=float)
-        self.broadcast(lambda: PostureChanged(self.session.posture))
-
-    @on(InsertStatement)
-    def insert_statement(self, event: InsertStatement) -> None:
-        self.show_pane(EditorPane.PANE_ID)
-        self.query_one(EditorPane).insert_statement(event.statement)
 
     # -- running -----------------------------------------------------------------------------------------------
 
@@ -351,18 +417,16 @@ class VirbotApp(App[int]):
             self.start_run()
 
     def _typed_since_planned(self) -> bool:
-        planned = self.result.workspace if self.result is not None else None
+        planned = self.plan.workspace if self.plan is not None else None
         return planned is not None and planned.program != self.session.program_text
 
     def start_run(self) -> None:
-        problem = refusal(self.result)
+        problem = refusal(self.plan)
         if problem is not None:
             self.notify(problem, severity="error", title="cannot run")
             return
-        assert self.result is not None and self.result.workspace is not None
-        self.runner = RunController(
-            self.result, self.result.workspace.parameters.max_joint_step, seconds=self.run_seconds
-        )
+        assert self.plan is not None and self.plan.workspace is not None
+        self.runner = RunController(self.plan, self.plan.workspace.parameters.max_joint_step, seconds=self.run_seconds)
         self.show_run(self.runner.state)
         self._run_timer = self.set_interval(1 / FRAMES_PER_SECOND, self._run_frame, name="run")
 
@@ -391,112 +455,20 @@ class VirbotApp(App[int]):
     def show_run(self, state: RunState) -> None:
         assert state.joints is not None
         self.move_arm(state.joints)
-        self.broadcast(lambda: RunUpdated(state))
-        self.query_one(StatusBar).show_run(state)
+        self.run_state = state
 
     # -- files -----------------------------------------------------------------------------------------------
-
-    def action_save(self) -> None:
-        if self.session.must_save_as:
-            self.action_save_as()
-            return
-        problem = self.save(None)
-        if problem is not None:
-            self.notify(problem, severity="error", title="not saved")
-
-    def save(self, path: Path | None) -> str | None:
-        try:
-            written = self.session.save(path)
-        except (ValueError, WorkspaceError) as error:
-            return str(error)
-        self.notify(f"saved {written.name}")
-        self.update_title()
-        return None
-
-    def action_save_as(self, then: Callable[[], None] | None = None) -> None:
-        session = self.session
-        current = session.workspace.path
-        suggestion = Path.cwd() / session.display_name if session.bundled_demo or current is None else current
-        replacing: list[Path] = []
-
-        def save_as(typed: str) -> str | None:
-            if not typed.strip():
-                return "type a file name"
-            path = Path(typed.strip()).expanduser()
-            if not path.suffix:
-                path = path.with_suffix(".toml")
-            if path.is_dir():
-                return f"{path} is a folder: add a file name"
-            if path.exists() and path != current and path not in replacing:
-                replacing.append(path)
-                return f"{path.name} exists: press enter again to replace it"
-            problem = self.save(path)
-            if problem is None and then is not None:
-                self.call_later(then)
-            return problem
-
-        note = "The bundled demo is never changed: save your work under a new name." if session.bundled_demo else ""
-        self.push_screen(path_prompt("Save as", str(suggestion), save_as, note))
-
-    def action_open(self) -> None:
-        self.unless_unsaved("Open another workspace", self._ask_for_file)
-
-    def _ask_for_file(self) -> None:
-        folder = self.session.workspace.path.parent if self.session.workspace.path else Path.cwd()
-
-        def open_file(typed: str) -> str | None:
-            path = Path(typed.strip()).expanduser()
-            if not path.is_file():
-                return f"no such file: {path}"
-            try:
-                session = open_session(path)
-            except OpenFailed as problem:
-                listed = "\n".join(d.format(path.name) for d in problem.diagnostics[:4])
-                return f"{problem}; nothing was changed\n{listed}".rstrip()
-            self.replace_session(session)
-            return None
-
-        self.push_screen(path_prompt("Open a workspace", f"{folder}/", open_file))
 
     def replace_session(self, session: Session) -> None:
         self.action_stop()
         self.session = session
-        self.result = None
-        self.broadcast(lambda: WorkspaceUpdated(EVERYTHING))
+        self.plan = None
+        self.draft = None
+        self.run_state = IDLE
+        self.publish(EVERYTHING)
         self.move_arm(session.posture)
         self.plan_everything()
-        self.update_title()
         self.notify(f"opened {session.display_name}")
-
-    def unless_unsaved(self, title: str, proceed: Callable[[], None]) -> None:
-        """Run ``proceed`` now, or after the user saved or chose to discard the unsaved changes."""
-        if not self.session.dirty:
-            proceed()
-            return
-
-        def answered(choice: str | None) -> None:
-            if choice == "discard":
-                proceed()
-            elif choice == "save" and self.session.must_save_as:
-                self.action_save_as(then=proceed)
-            elif choice == "save":
-                problem = self.save(None)
-                if problem is None:
-                    proceed()
-                else:
-                    self.notify(problem, severity="error", title="not saved")
-
-        self.push_screen(
-            ConfirmScreen(
-                title,
-                f"{self.session.display_name} has unsaved changes.",
-                [Choice("Save", "save", "primary"), Choice("Discard", "discard", "error"), Choice("Cancel", None)],
-            ),
-            answered,
-        )
-
-    async def action_quit(self) -> None:
-        self.unless_unsaved("Quit", lambda: self.exit(0))
 
     # -- help and the palette ----------------------------------------------------------------------------------
 

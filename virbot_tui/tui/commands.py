@@ -56,14 +56,17 @@ def _bindings(declared) -> list[Binding]:
 
 
 def help_groups(app: VirbotApp) -> list[HelpGroup]:
+    """The keys of the app and of each pane, with those of the widgets inside the pane (enter in a list)."""
     groups: dict[str, list[tuple[str, str, str]]] = {}
-    for action in all_actions(type(app)):
-        binding = action.binding
+    shown = [(action.scope, action.binding) for action in all_actions(type(app))]
+    shown += [(pane.PANE_TITLE, binding) for pane in PANES for binding in _bindings(pane.HELP_ALSO)]
+    for scope, binding in shown:
         keys = binding.key_display or ", ".join(
             app.get_key_display(Binding(key, binding.action)) for key in binding.key.split(",")
         )
-        groups.setdefault(action.scope, []).append((keys, binding.description, binding.tooltip))
-    return [HelpGroup(scope, rows) for scope, rows in groups.items()]
+        groups.setdefault(scope, []).append((keys, binding.description, binding.tooltip))
+    order = ["Global", *(pane.PANE_TITLE for pane in PANES)]
+    return [HelpGroup(scope, groups[scope]) for scope in order if scope in groups]
 
 
 class ActionsProvider(Provider):

@@ -7,22 +7,59 @@ list would follow, and GS writes that statement into the program.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal
+from textual.geometry import Size
+from textual.message import Message
+from textual.reactive import var
 from textual.suggester import SuggestFromList
-from textual.widgets import DataTable, Label, Select, Static
+from textual.widget import Widget
+from textual.widgets import DataTable, Label, Select
 
-from ..core import Approach
+from ..core import Approach, TaughtPoint
 from ..core.language import MIN_GS_POINTS
-from .messages import DraftUpdated, InsertStatement, WorkspaceUpdated
+from ..core.workspace import Parameters
+from . import edits
 from .pane import Pane, RowTable
 from .planning import Draft
 from .screens import prompt
 
 APPROACHES = tuple(Approach)
+SUMMARY_LINES = 3
+
+
+class Summary(Widget):
+    """Under the list: how many points are reachable, or why the highlighted one is not, in at most three
+    lines (the list keeps its room; v tells every reason in full)."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.text = Text()
+
+    def say(self, text: Text) -> None:
+        width = self.size.width
+        relayout = not width or len(self.lines(width)) != len(self.lines(width, text))
+        self.text = text
+        self.refresh(layout=relayout)
+
+    def lines(self, width: int, text: Text | None = None) -> list[Text]:
+        lines = list((self.text if text is None else text).wrap(self.app.console, max(width, 1)))
+        if len(lines) > SUMMARY_LINES:
+            lines = lines[:SUMMARY_LINES]
+            lines[-1].truncate(max(width - 1, 1))
+            lines[-1].append("…")
+        return lines
+
+    def render(self) -> Text:
+        return Text("\n").join(self.lines(self.size.width))
+
+    def get_content_height(self, container: Size, viewport: Size, width: int) -> int:
+        return max(len(self.lines(width)), 2)
 
 
 class ControlPointsPane(Pane):
@@ -79,16 +116,34 @@ class ControlPointsPane(Pane):
         ),
     ]
 
-    def __init__(self, **kwargs) -> None:
+    @dataclass
+    class ApproachChosen(Message):
+        approach: Approach
+
+    @dataclass
+    class StatementWritten(Message):
+        """Put this statement into the program, on a line of its own at the editor's cursor."""
+
+        statement: str
+
+    # From the app:
+    control_points: var[tuple[str, ...]] = var(tuple, init=False)
+    approach = var(Approach.FRONT, init=False)
+    draft: var[Draft | None] = var(None, init=False)
+    parameters: var[Parameters] = var(Parameters, init=False)
+    points: var[dict[str, TaughtPoint]] = var(dict, init=False)  # to add a point by name
+
+    def __init__(self, approach: Approach, **kwargs) -> None:
         super().__init__(**kwargs)
-        self.draft: Draft | None = None
+        self._composed_approach = approach  # the Select starts with it (it says so when it mounts)
+        self._follow: int | None = None  # the row the cursor goes to once the list has changed
 
     def compose(self) -> ComposeResult:
         with Horizontal(id="approach-row"):
             yield Label("approach ", id="approach-label")
             yield Select(
                 [(approach.value, approach) for approach in APPROACHES],
-                value=self.session.approach,
+                value=self._composed_approach,
                 allow_blank=False,
                 compact=True,
                 id="approach",
@@ -98,7 +153,7 @@ class ControlPointsPane(Pane):
         table.add_column("point", key="name")
         table.add_column("status", key="status")
         yield table
-        yield Static(id="control-points-summary")
+        yield Summary(id="control-points-summary")
 
     @property
     def table(self) -> RowTable:
@@ -108,62 +163,59 @@ class ControlPointsPane(Pane):
     def main_widget(self) -> RowTable:
         return self.table
 
-    @property
-    def names(self) -> list[str]:
-        return self.session.workspace.control_points
+    # -- drawing what the app sends ----------------------------------------------------------------------
 
-    def on_mount(self) -> None:
-        self.show_rows()
+    def watch_control_points(self) -> None:
+        self.draw_rows()
+        if self._follow is not None:
+            self.table.move_cursor(row=min(self._follow, len(self.control_points) - 1))
+            self._follow = None
 
-    @on(WorkspaceUpdated)
-    def workspace_updated(self, event: WorkspaceUpdated) -> None:
-        if event.parts & {"control_points", "points", "file", "approach"}:
-            self.query_one("#approach", Select).value = self.session.approach
-            self.show_rows()
+    def watch_draft(self) -> None:
+        self.draw_rows()
 
-    @on(DraftUpdated)
-    def draft_updated(self, event: DraftUpdated) -> None:
-        self.draft = event.draft
-        self.show_rows()
+    def watch_parameters(self, old: Parameters, new: Parameters) -> None:
+        if old.elbow != new.elbow:
+            self.draw_rows()
+
+    def watch_approach(self, approach: Approach) -> None:
+        select = self.query_one("#approach", Select)
+        with select.prevent(Select.Changed):  # showing the approach is not choosing one
+            select.value = approach
+        self.draw_rows()
 
     @on(DataTable.RowHighlighted)
     def row_highlighted(self) -> None:
-        self.show_summary()
+        self.draw_summary()
 
     @on(Select.Changed, "#approach")
     def approach_chosen(self, event: Select.Changed) -> None:
-        if isinstance(event.value, Approach):
-            self.session.set_approach(event.value)
-
-    # -- drawing ---------------------------------------------------------------------------------------------
+        if isinstance(event.value, Approach) and event.value is not self.approach:
+            self.post_message(self.ApproachChosen(event.value))
 
     def current_draft(self) -> Draft | None:
         """The draft, if it is about the list as it is now (a new one is on its way otherwise)."""
         draft = self.draft
-        if draft is None or list(draft.names) != self.names or draft.approach is not self.session.approach:
+        if draft is None or draft.names != self.control_points or draft.approach is not self.approach:
             return None
         return draft
 
     def statuses(self) -> dict[str, tuple[bool, str]]:
-        """Each point's reachability in the latest draft with this approach and elbow.
+        """Each point's reachability and its few words in the latest draft with this approach and elbow.
 
         It does not depend on the order, so a reordered list keeps its colours until the new draft comes.
         """
         draft = self.draft
-        if (
-            draft is None
-            or draft.approach is not self.session.approach
-            or draft.elbow != self.session.workspace.parameters.elbow
-        ):
+        if draft is None or draft.approach is not self.approach or draft.elbow != self.parameters.elbow:
             return {}
         return {
-            name: (bool(ok), reason)
-            for name, ok, reason in zip(draft.names, draft.reachable, draft.reasons, strict=True)
+            name: (bool(ok), words)
+            for name, ok, words in zip(draft.names, draft.reachable, draft.statuses, strict=True)
         }
 
-    def show_rows(self) -> None:
+    def draw_rows(self) -> None:
         statuses = self.statuses()
-        keys = [(index, name, statuses.get(name)) for index, name in enumerate(self.names)]
+        keys = [(index, name, statuses.get(name)) for index, name in enumerate(self.control_points)]
         ok_style = self.component_style("control-points--ok")
         bad_style = self.component_style("control-points--bad")
 
@@ -172,8 +224,8 @@ class ControlPointsPane(Pane):
             if status is None:
                 style, text = "", "…"
             else:
-                ok, reason = status
-                style, text = (ok_style, "✓ reachable") if ok else (bad_style, f"✗ {reason}")
+                ok, words = status
+                style, text = (ok_style, f"✓ {words}") if ok else (bad_style, f"✗ {words}")
             return [
                 Text(str(index + 1), style=style, justify="right"),
                 Text(name, style=style),
@@ -181,64 +233,52 @@ class ControlPointsPane(Pane):
             ]
 
         self.table.show(keys, render)
-        self.show_summary()
+        self.draw_summary()
 
-    def show_summary(self) -> None:
+    def draw_summary(self) -> None:
         draft = self.current_draft()
-        count = len(self.names)
-        self.set_subtitle(f"{count} point{'s' if count != 1 else ''} · {self.session.approach.value}")
+        names = self.control_points
+        count = len(names)
+        self.set_subtitle(f"{count} point{'s' if count != 1 else ''} · {self.approach.value}")
         row = self.table.cursor_row
         if count == 0:
             text = Text("empty: press c on a point in Points, or i here, to add control points")
         elif draft is None:
             text = Text("checking…")
         elif 0 <= row < count and not draft.reachable[row]:
-            text = Text(
-                f"{self.names[row]}: {draft.reasons[row]} with approach {draft.approach.value}, elbow {draft.elbow}",
-                style=self.component_style("control-points--bad"),
-            )
+            text = Text(draft.reasons[row], style=self.component_style("control-points--bad"))
         else:
             bad = len(draft.unreachable)
             text = Text(f"{count - bad} of {count} reachable with {draft.approach.value}, elbow {draft.elbow}")
             if count < MIN_GS_POINTS:
                 text.append(f" · GS needs at least {MIN_GS_POINTS}")
-        summary = self.query_one("#control-points-summary", Static)
-        # A new layout only when the text needs another number of lines (a reason can take three or four).
-        lines = min(max(len(text.wrap(self.app.console, max(summary.content_region.width, 1))), 2), 5)
-        summary.update(text, layout=lines != summary.content_region.height)
+        self.query_one("#control-points-summary", Summary).say(text)
 
     # -- actions ---------------------------------------------------------------------------------------------
 
     def action_move(self, offset: int) -> None:
         row = self.table.cursor_row
-        target = row + offset
-        if not (0 <= row < len(self.names) and 0 <= target < len(self.names)):
+        if not (0 <= row < len(self.control_points) and 0 <= row + offset < len(self.control_points)):
             return
-        names = list(self.names)
-        names[row], names[target] = names[target], names[row]
-        if self._set(names):
-            self.table.move_cursor(row=target)
+        self.request_edit(edits.move_control_point(row, offset))
+        # The cursor goes with the point at once, so a second quick press moves it again.
+        self.table.move_cursor(row=row + offset)
 
     def action_add(self) -> None:
-        points = list(self.session.workspace.points)
+        points = list(self.points)
         if not points:
             self.notify("there are no points yet: record one in Points (F2) with r", severity="warning")
             return
-        position = min(self.table.cursor_row + 1, len(self.names)) if self.names else 0
+        position = min(self.table.cursor_row + 1, len(self.control_points)) if self.control_points else 0
 
-        def add(name: str) -> str | None:
+        async def add(name: str) -> str | None:
             name = name.strip()
-            if name not in self.session.workspace.points:
+            if name not in self.points:
                 return f"no point named {name!r}; the workspace has {', '.join(points[:12])}" + (
                     ", …" if len(points) > 12 else ""
                 )
-            names = list(self.names)
-            names.insert(position, name)
-            problem = self.edit_workspace(lambda workspace: workspace.set_control_points(names), "control_points")
-            if problem is None:
-                self.show_rows()
-                self.table.move_cursor(row=position)
-            return problem
+            self._follow = position
+            return await self.edit_outcome(edits.insert_control_point(position, name))
 
         self.app.push_screen(
             prompt(
@@ -253,42 +293,35 @@ class ControlPointsPane(Pane):
 
     def action_remove(self) -> None:
         row = self.table.cursor_row
-        if 0 <= row < len(self.names):
-            self._set(self.names[:row] + self.names[row + 1 :])
+        if 0 <= row < len(self.control_points):
+            self.request_edit(edits.remove_control_point(row))
 
     def action_cycle_approach(self) -> None:
-        index = APPROACHES.index(self.session.approach)
-        self.query_one("#approach", Select).value = APPROACHES[(index + 1) % len(APPROACHES)]
+        index = APPROACHES.index(self.approach)
+        self.post_message(self.ApproachChosen(APPROACHES[(index + 1) % len(APPROACHES)]))
 
     def action_validate(self) -> None:
         draft = self.current_draft()
-        if not self.names:
+        count = len(self.control_points)
+        if not count:
             self.notify("the Control Points list is empty", severity="warning")
         elif draft is None:
             self.notify("still checking: try again in a moment")
         elif draft.unreachable:
-            details = "\n".join(f"{name}: {reason}" for name, reason in draft.unreachable[:6])
+            details = "\n".join(reason for _, reason in draft.unreachable[:6])
             self.notify(
-                f"{len(draft.unreachable)} of {len(self.names)} control points cannot be reached with "
+                f"{len(draft.unreachable)} of {count} control points cannot be reached with "
                 f"approach {draft.approach.value}, elbow {draft.elbow}:\n{details}",
                 severity="error",
             )
         else:
             self.notify(
-                f"all {len(self.names)} control points are reachable with approach "
-                f"{draft.approach.value}, elbow {draft.elbow}"
+                f"all {count} control points are reachable with approach {draft.approach.value}, elbow {draft.elbow}"
             )
 
     def action_write_gs(self) -> None:
-        if len(self.names) < MIN_GS_POINTS:
-            self.notify(
-                f"GS needs at least {MIN_GS_POINTS} control points, the list has {len(self.names)}", severity="error"
-            )
+        count = len(self.control_points)
+        if count < MIN_GS_POINTS:
+            self.notify(f"GS needs at least {MIN_GS_POINTS} control points, the list has {count}", severity="error")
             return
-        self.post_message(InsertStatement(f"GS {self.session.approach.value} {' '.join(self.names)};"))
-
-    def _set(self, names: list[str]) -> bool:
-        if not self.edit_or_notify(lambda workspace: workspace.set_control_points(names), "control_points"):
-            return False
-        self.show_rows()
-        return True
+        self.post_message(self.StatementWritten(f"GS {self.approach.value} {' '.join(self.control_points)};"))

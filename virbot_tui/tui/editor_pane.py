@@ -9,22 +9,28 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from rich.segment import Segment
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
+from textual.message import Message
+from textual.reactive import var
 from textual.strip import Strip
 from textual.widgets import OptionList, Static, TextArea
 from textual.widgets.option_list import Option
 
-from ..core.check import CheckResult
 from ..core.diagnostics import Diagnostic
 from ..core.language import tokenize_for_highlight
-from ..core.workspace import Workspace
-from .messages import PlanUpdated, RunUpdated, WorkspaceUpdated
 from .pane import Pane
+from .run_controller import IDLE, RunState
+from .session import FailedFile, ProgramText
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
 
 Mark = tuple[int, int, str]  # start and end column in the editor's line, severity
 
@@ -118,11 +124,11 @@ class ProgramEditor(TextArea):
         return Strip.join([gutter, text])
 
 
-def editor_marks(diagnostics: list[Diagnostic], workspace: Workspace, lines: Sequence[str]) -> dict[int, list[Mark]]:
+def editor_marks(diagnostics: list[Diagnostic], program: ProgramText, lines: Sequence[str]) -> dict[int, list[Mark]]:
     """Each diagnostic inside the program as a mark on its editor line (file line - first program line)."""
     marks: dict[int, list[Mark]] = defaultdict(list)
     for diagnostic in diagnostics:
-        position = editor_position(diagnostic, workspace, len(lines))
+        position = editor_position(diagnostic, program, len(lines))
         if position is None:
             continue
         row, start = position
@@ -133,22 +139,39 @@ def editor_marks(diagnostics: list[Diagnostic], workspace: Workspace, lines: Seq
     return dict(marks)
 
 
-def editor_position(diagnostic: Diagnostic, workspace: Workspace, line_count: int) -> tuple[int, int] | None:
+def editor_position(diagnostic: Diagnostic, program: ProgramText, line_count: int) -> tuple[int, int] | None:
     """The editor's (row, column) for a diagnostic's file position, or None outside the program."""
-    row = diagnostic.line - workspace.program_line
+    row = diagnostic.line - program.line
     if not 0 <= row < line_count:
         return None
-    first_column = workspace.program_column if row == 0 else 1
+    first_column = program.column if row == 0 else 1
     return row, max(diagnostic.column - first_column, 0)
 
 
-def diagnostic_prompt(diagnostic: Diagnostic) -> Text:
+def diagnostic_prompt(diagnostic: Diagnostic, file_name: str = "") -> Text:
+    """``file_name``: the diagnostic is about another file (one that could not be opened)."""
     error = diagnostic.is_error
-    text = Text(f"{diagnostic.line}:{diagnostic.column} ", style="dim")
+    text = Text(f"{file_name}:" if file_name else "", style="dim")
+    text.append(f"{diagnostic.line}:{diagnostic.column} ", style="dim")
     text.append("✗ " if error else "▲ ", style="bold red" if error else "bold yellow")
     text.append(diagnostic.message)
     text.append(f" [{diagnostic.code}]", style="dim")
     return text
+
+
+class DiagnosticsList(OptionList):
+    """The program's problems; enter puts the cursor on the chosen one."""
+
+    BINDINGS = [
+        Binding(
+            "enter",
+            "select",
+            "Go to the problem",
+            key_display="enter",
+            id="program.go_to_problem",
+            tooltip="in the list of problems: put the cursor where the chosen one is",
+        )
+    ]
 
 
 class EditorPane(Pane):
@@ -160,20 +183,30 @@ class EditorPane(Pane):
             "ctrl+n",
             "next_problem",
             "Next problem",
-            id="editor.next_problem",
+            id="program.next_problem",
             tooltip="move the cursor to the next line with a diagnostic",
         ),
     ]
+    HELP_ALSO = tuple(DiagnosticsList.BINDINGS)
 
-    def __init__(self, **kwargs) -> None:
-        super().__init__(**kwargs)
-        self.result: CheckResult | None = None
-        self.diagnostics: list[Diagnostic] = []
+    @dataclass
+    class ProgramTyped(Message):
+        """The editor's text changed. Only the newest text matters: a newer one replaces it in the queue."""
+
+        text: str
+
+        def can_replace(self, message: Message) -> bool:
+            return isinstance(message, EditorPane.ProgramTyped)
+
+    # From the app:
+    program: var[ProgramText] = var(ProgramText("", 1, 1), init=False)
+    plan: var[CheckResult | None] = var(None, init=False)
+    run_state: var[RunState] = var(IDLE, init=False)
+    failed: var[FailedFile | None] = var(None, init=False)
 
     def compose(self) -> ComposeResult:
-        workspace = self.session.workspace
-        yield ProgramEditor(self.session.program_text, workspace.program_line, id="editor")
-        yield OptionList(id="diagnostics")
+        yield ProgramEditor("", 1, id="editor")
+        yield DiagnosticsList(id="diagnostics")
         yield Static(id="diagnostic-hint")
 
     @property
@@ -184,46 +217,47 @@ class EditorPane(Pane):
     def main_widget(self) -> ProgramEditor:
         return self.editor
 
-    # -- what the app tells the pane ------------------------------------------------------------------------
+    @property
+    def diagnostics(self) -> list[Diagnostic]:
+        return self.plan.diagnostics if self.plan is not None else []
 
-    @on(WorkspaceUpdated)
-    def workspace_updated(self, event: WorkspaceUpdated) -> None:
+    # -- drawing what the app sends ------------------------------------------------------------------------
+
+    def watch_program(self, program: ProgramText) -> None:
         editor = self.editor
-        editor.line_number_start = self.session.workspace.program_line
-        if event.parts & {"program", "file"} and editor.text != self.session.program_text:
+        editor.line_number_start = program.line
+        if editor.text != program.text:  # changed elsewhere (a rename, another file): typing is already here
             location = editor.cursor_location
-            editor.load_text(self.session.program_text)
+            editor.load_text(program.text)
             editor.move_cursor(location)
 
     @on(TextArea.Changed, "#editor")
     def text_changed(self) -> None:
-        self.session.type_program(self.editor.text)
+        self.post_message(self.ProgramTyped(self.editor.text))
 
-    @on(PlanUpdated)
-    def plan_updated(self, event: PlanUpdated) -> None:
-        result = event.result
-        self.result = result
-        self.diagnostics = result.diagnostics
+    def watch_plan(self, result: CheckResult | None) -> None:
         editor = self.editor
-        assert result.workspace is not None
-        editor.set_marks(editor_marks(result.diagnostics, result.workspace, editor.document.lines))
-        listing = self.query_one("#diagnostics", OptionList)
+        listing = self.query_one("#diagnostics", DiagnosticsList)
+        diagnostics = self.diagnostics
+        planned = self.planned_program
+        editor.set_marks(editor_marks(diagnostics, planned, editor.document.lines) if result else {})
         highlighted = listing.highlighted
         listing.clear_options()
-        listing.add_options([Option(diagnostic_prompt(d)) for d in result.diagnostics])
-        if highlighted is not None and result.diagnostics:
-            listing.highlighted = min(highlighted, len(result.diagnostics) - 1)
-        errors = len(result.errors)
-        warnings = len(result.diagnostics) - errors
+        others = set(map(id, self.failed.diagnostics)) if self.failed else set()
+        name = self.failed.name if self.failed else ""
+        listing.add_options([Option(diagnostic_prompt(d, name if id(d) in others else "")) for d in diagnostics])
+        if highlighted is not None and diagnostics:
+            listing.highlighted = min(highlighted, len(diagnostics) - 1)
+        listing.display = bool(diagnostics)  # no room taken by an empty list
+        errors = len([d for d in diagnostics if d.is_error])
+        warnings = len(diagnostics) - errors
         counts = f"{errors} error{'s' if errors != 1 else ''} · {warnings} warning{'s' if warnings != 1 else ''}"
-        self.set_subtitle(counts if result.diagnostics else "no problems")
+        self.set_subtitle(counts if diagnostics else "no problems" if result else "")
         self.show_hint()
 
-    @on(RunUpdated)
-    def run_updated(self, event: RunUpdated) -> None:
-        state = event.state
+    def watch_run_state(self, state: RunState) -> None:
         editor = self.editor
-        row = state.line - self.session.workspace.program_line
+        row = state.line - self.program.line
         inside = 0 <= row < editor.document.line_count
         editor.set_running_row(row if state.phase in ("running", "paused") and inside else None)
         if state.phase == "failed" and inside:
@@ -233,11 +267,12 @@ class EditorPane(Pane):
 
     @on(OptionList.OptionHighlighted, "#diagnostics")
     def show_hint(self) -> None:
-        index = self.query_one("#diagnostics", OptionList).highlighted
-        if not self.diagnostics:
-            text = Text("✓ no problems" if self.result else "checking…")
-        elif index is not None and index < len(self.diagnostics) and self.diagnostics[index].hint:
-            text = Text(f"hint: {self.diagnostics[index].hint}", style="italic")
+        index = self.query_one("#diagnostics", DiagnosticsList).highlighted
+        diagnostics = self.diagnostics
+        if not diagnostics:
+            text = Text("✓ no problems" if self.plan else "checking…")
+        elif index is not None and index < len(diagnostics) and diagnostics[index].hint:
+            text = Text(f"hint: {diagnostics[index].hint}", style="italic")
         else:
             text = Text("enter: go to the problem · ctrl+n: the next one")
         self.query_one("#diagnostic-hint", Static).update(text, layout=False)
@@ -247,14 +282,19 @@ class EditorPane(Pane):
         self.go_to(self.diagnostics[event.option_index])
 
     @property
-    def planned_workspace(self) -> Workspace:
-        """The workspace the diagnostics were found in: their lines are counted in it."""
-        planned = self.result.workspace if self.result else None
-        return planned or self.session.workspace
+    def planned_program(self) -> ProgramText:
+        """Where the program was when the diagnostics were found: their lines are counted from there."""
+        planned = self.plan.workspace if self.plan is not None else None
+        if planned is None:
+            return self.program
+        return ProgramText(planned.program, planned.program_line, planned.program_column)
 
     def go_to(self, diagnostic: Diagnostic) -> None:
         """Put the cursor where the diagnostic points, if that is in the program."""
-        position = editor_position(diagnostic, self.planned_workspace, self.editor.document.line_count)
+        if self.failed and any(diagnostic is other for other in self.failed.diagnostics):
+            self.notify(f"{self.failed.name} could not be opened; fix it in another editor: {diagnostic.message}")
+            return
+        position = editor_position(diagnostic, self.planned_program, self.editor.document.line_count)
         if position is None:
             self.notify(
                 f"line {diagnostic.line} is in the file outside the program: {diagnostic.message}", severity="warning"
@@ -266,10 +306,9 @@ class EditorPane(Pane):
     def action_next_problem(self) -> None:
         row = self.editor.cursor_location[0]
         count = self.editor.document.line_count
+        planned = self.planned_program
         inside = [
-            (position, d)
-            for d in self.diagnostics
-            if (position := editor_position(d, self.planned_workspace, count)) is not None
+            (position, d) for d in self.diagnostics if (position := editor_position(d, planned, count)) is not None
         ]
         if not inside:
             self.notify("no problems in the program")
@@ -280,11 +319,15 @@ class EditorPane(Pane):
     # -- the Control Points pane's GS ------------------------------------------------------------------------
 
     def insert_statement(self, statement: str) -> None:
-        """Insert at the cursor, on a line of its own."""
+        """Insert on a line of its own: above the cursor's line when the cursor is at its start, else below."""
         editor = self.editor
         row, column = editor.cursor_location
         line = editor.document.get_line(row)
-        before = "\n" if line[:column].strip() else ""
-        after = "\n" if line[column:].strip() else ""
-        editor.insert(f"{before}{statement}{after}")
+        if not line.strip():
+            editor.replace(statement, (row, 0), (row, len(line)))
+        elif not line[:column].strip():
+            editor.insert(f"{statement}\n", (row, 0))
+            editor.move_cursor((row, len(statement)))
+        else:
+            editor.insert(f"\n{statement}", (row, len(line)))
         editor.focus()

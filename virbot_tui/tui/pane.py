@@ -1,19 +1,26 @@
-"""What every pane shares: its place in the layout, its key, the session, and fast table updates."""
+"""What every pane shares: its place in the layout, its key, asking the app for edits, fast table updates.
+
+Panes draw only from the reactive attributes the app binds to them (``data_bind``) and ask the app for every
+change with a message; they never reach into the app's state or into one another.
+"""
 
 from __future__ import annotations
 
+import asyncio
 from collections.abc import Callable, Hashable, Sequence
+from dataclasses import dataclass
 from typing import ClassVar
 
 from rich.cells import cell_len
 from rich.text import Text
+from textual.binding import Binding
 from textual.containers import Vertical
 from textual.content import Content
+from textual.message import Message
 from textual.widget import Widget
 from textual.widgets import DataTable
 
-from ..core.workspace import Workspace
-from .session import Part, Session
+from .edits import Edit
 
 
 class Pane(Vertical):
@@ -22,16 +29,19 @@ class Pane(Vertical):
     PANE_ID: ClassVar[str] = ""  # its id in the layout
     PANE_TITLE: ClassVar[str] = ""
     PANE_KEY: ClassVar[str] = ""  # the function key that shows and focuses it
+    HELP_ALSO: ClassVar[tuple[Binding, ...]] = ()  # the keys of widgets inside it, for the help
+
+    @dataclass
+    class EditRequested(Message):
+        """Apply ``edit`` to the workspace. ``outcome``, when given, gets the refusal's reason or None."""
+
+        edit: Edit
+        outcome: asyncio.Future[str | None] | None = None
 
     def __init__(self, **kwargs) -> None:
         super().__init__(id=self.PANE_ID, **kwargs)
         # A Content, not a str: a str is markup, where "[F2]" would be taken for a style and vanish.
         self.border_title = Content(f"{self.PANE_TITLE} [{self.PANE_KEY.upper()}]")
-
-    @property
-    def session(self) -> Session:
-        """The app's session: opening a file replaces it, so it is looked up each time."""
-        return self.app.session  # type: ignore[attr-defined]
 
     @property
     def main_widget(self) -> Widget:
@@ -47,20 +57,15 @@ class Pane(Vertical):
         """A rich Style from the app's stylesheet, so colours follow the theme."""
         return self.get_component_rich_style(name, partial=True)
 
-    def edit_workspace(self, change: Callable[[Workspace], object], *parts: Part) -> str | None:
-        """Change these parts of the workspace; the workspace's reason when it refuses."""
-        try:
-            self.session.edit(change, *parts)
-        except ValueError as error:
-            return str(error)
-        return None
+    def request_edit(self, edit: Edit) -> None:
+        """Ask for an edit from a key press: the app tells the user if it is refused."""
+        self.post_message(self.EditRequested(edit))
 
-    def edit_or_notify(self, change: Callable[[Workspace], object], *parts: Part) -> bool:
-        """Like edit_workspace, for a key press: a refusal becomes a notification. True when done."""
-        problem = self.edit_workspace(change, *parts)
-        if problem is not None:
-            self.notify(problem, severity="error")
-        return problem is None
+    async def edit_outcome(self, edit: Edit) -> str | None:
+        """Ask for an edit and wait for the answer (a form stays open with the reason it was refused)."""
+        outcome: asyncio.Future[str | None] = asyncio.get_running_loop().create_future()
+        self.post_message(self.EditRequested(edit, outcome))
+        return await outcome
 
 
 Row = Sequence[Text | str]
@@ -70,12 +75,29 @@ class RowTable(DataTable):
     """A DataTable whose row i shows item i of a list, redrawing only the rows whose item changed.
 
     Rebuilding a DataTable measures every cell: a reorder in a list of a thousand points changes two
-    rows, and adding or removing one adds or removes only the last row.
+    rows, and adding or removing one adds or removes only the last row. Home and End go to the first and
+    the last row (a DataTable scrolls sideways with them).
     """
+
+    BINDINGS = [
+        Binding("home", "first_row", "First row", show=False, id="table.first_row"),
+        Binding("end", "last_row", "Last row", show=False, id="table.last_row"),
+    ]
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         self._shown: list[Hashable] = []
+
+    def action_first_row(self) -> None:
+        self.move_cursor(row=0)
+
+    def action_last_row(self) -> None:
+        self.move_cursor(row=self.row_count - 1)
+
+    def clear(self, columns: bool = False) -> RowTable:
+        self._shown = []
+        super().clear(columns)
+        return self
 
     def show(self, keys: Sequence[Hashable], render: Callable[[int], Row]) -> None:
         """``keys[i]`` identifies what row i shows (equal keys: nothing to redraw); ``render(i)`` draws it."""

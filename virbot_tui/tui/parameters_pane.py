@@ -1,7 +1,8 @@
 """The Parameters pane: how programs are planned and shown, validated where they are typed.
 
-A number is taken when the user presses enter or leaves the field; a value the workspace refuses is
-undone on the spot, with the reason, and the previous value stays in force.
+A number is taken when the user presses enter or leaves the field. A value the workspace would refuse stays
+in the field as typed, marked invalid with the reason, so it can be corrected; the previous value stays in
+force until then. Values are shown as the file spells them (``false``, ``"up"``).
 """
 
 from __future__ import annotations
@@ -11,12 +12,14 @@ from textual import on
 from textual.app import ComposeResult
 from textual.containers import Horizontal
 from textual.events import DescendantFocus
+from textual.reactive import var
 from textual.validation import ValidationResult, Validator
 from textual.widget import Widget
 from textual.widgets import Checkbox, Input, Label, Select, Static
 
-from ..core.workspace import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
-from .messages import WorkspaceUpdated
+from ..core.workspace import Parameters, ParameterSpec, parameter_specs, parameter_warning, validate_parameter
+from . import edits
+from .edits import spelled
 from .pane import Pane
 
 
@@ -40,7 +43,11 @@ def field_id(name: str) -> str:
 
 
 def parameter_of(widget: Widget) -> str:
-    return str(widget.id).removeprefix("parameter-")
+    """The parameter of a field, or of the widget inside a field (a Select's list); "" outside them."""
+    for node in (widget, *widget.ancestors):
+        if str(node.id).startswith("parameter-"):
+            return str(node.id).removeprefix("parameter-")
+    return ""
 
 
 class ParametersPane(Pane):
@@ -48,6 +55,16 @@ class ParametersPane(Pane):
     PANE_TITLE = "Parameters"
     PANE_KEY = "f6"
     COMPONENT_CLASSES = {"parameters--error", "parameters--warning"}
+
+    parameters: var[Parameters] = var(Parameters, init=False)  # from the app
+
+    def __init__(self, parameters: Parameters, **kwargs) -> None:
+        super().__init__(**kwargs)
+        # The fields start with these: a Select says which value it has when it mounts, which must not be
+        # taken for a choice of another one.
+        self._composed = parameters
+        self._focused = ""  # the parameter whose field (or its list of choices) has the focus
+        self._asked: tuple[str, object] | None = None  # the change this pane asked for last
 
     def compose(self) -> ComposeResult:
         for spec in parameter_specs():
@@ -57,7 +74,7 @@ class ParametersPane(Pane):
         yield Static(id="parameter-message")
 
     def field_for(self, spec: ParameterSpec) -> Widget:
-        value = getattr(self.session.workspace.parameters, spec.name)
+        value = getattr(self._composed, spec.name)
         widget: Widget
         if spec.choices:
             widget = Select(
@@ -68,13 +85,13 @@ class ParametersPane(Pane):
                 id=field_id(spec.name),
             )
         elif spec.kind is bool:
-            widget = Checkbox(_truth(value), value=value, compact=True, id=field_id(spec.name))
+            widget = Checkbox(spelled(value), value=value, compact=True, id=field_id(spec.name))
         else:
             widget = Input(
-                str(value),
+                spelled(value),
                 compact=True,
                 validators=[ParameterValidator(spec.name)],
-                validate_on=["changed"],
+                validate_on=["changed", "submitted", "blur"],
                 id=field_id(spec.name),
                 select_on_focus=True,
             )
@@ -85,34 +102,36 @@ class ParametersPane(Pane):
     def main_widget(self) -> Widget:
         return self.query_one(f"#{field_id(parameter_specs()[0].name)}")
 
-    def stored(self, name: str):
-        return getattr(self.session.workspace.parameters, name)
+    def watch_parameters(self, old: Parameters, new: Parameters) -> None:
+        """Show the values in force; a field whose value did not change keeps what was typed in it."""
+        changed = [spec.name for spec in parameter_specs() if getattr(old, spec.name) != getattr(new, spec.name)]
+        for name in changed:
+            self.show_value(name)
+        asked, self._asked = self._asked, None
+        if changed and [(name, getattr(new, name)) for name in changed] != [asked]:
+            self.say("")  # changed elsewhere (another file): what it said was about the old values
 
-    @on(WorkspaceUpdated)
-    def workspace_updated(self, event: WorkspaceUpdated) -> None:
-        if event.parts & {"parameters", "file"}:
-            for spec in parameter_specs():
-                self.show_stored(spec.name)
-        if "file" in event.parts:
-            self.say("")  # what it said was about the other file's values
-
-    def show_stored(self, name: str) -> None:
+    def show_value(self, name: str) -> None:
         widget = self.query_one(f"#{field_id(name)}")
-        value = self.stored(name)
+        value = getattr(self.parameters, name)
         # Showing a value is not choosing one: no Changed messages.
         with widget.prevent(Input.Changed, Select.Changed, Checkbox.Changed):
             if isinstance(widget, Input):
-                widget.value = str(value)
+                widget.value = spelled(value)
+                widget.remove_class("-invalid")
             elif isinstance(widget, Select | Checkbox):
                 widget.value = value
         if isinstance(widget, Checkbox):
-            widget.label = _truth(value)
+            widget.label = spelled(value)
 
     def on_descendant_focus(self, event: DescendantFocus) -> None:
-        """Say what the field is for (a tooltip needs a mouse)."""
-        spec = {spec.name: spec for spec in parameter_specs()}.get(parameter_of(event.widget))
-        if spec is not None:
+        """Say what a field is for when the focus comes to it (a tooltip needs a mouse)."""
+        name = parameter_of(event.widget)
+        spec = {spec.name: spec for spec in parameter_specs()}.get(name)
+        # Not when it comes back from the field's own list of choices, over what was just said about it.
+        if spec is not None and name != self._focused and not event.widget.has_class("-invalid"):
             self.say(f"{spec.name}: {spec.description} ({spec.expectation})")
+        self._focused = name
 
     # -- taking values -------------------------------------------------------------------------------------
 
@@ -130,37 +149,31 @@ class ParametersPane(Pane):
     def number_typed(self, event: Input.Changed) -> None:
         result = event.validation_result
         if result is not None and not result.is_valid:
-            kept = self.stored(parameter_of(event.input))
-            self.say(f"{result.failure_descriptions[0]} (enter keeps {kept})", "parameters--error")
+            self.refuse(parameter_of(event.input), result.failure_descriptions[0])
         else:
             self.say("")
 
     def take(self, name: str, typed: object) -> None:
-        old = self.stored(name)
         try:
             value = validate_parameter(name, typed)
         except ValueError as error:
-            self.show_stored(name)
-            self.say(f"{error}; kept {old}", "parameters--error")
+            self.refuse(name, str(error))
             return
-        if value == old and type(value) is type(old):
-            self.show_stored(name)
+        if value == getattr(self.parameters, name) and type(value) is type(getattr(self.parameters, name)):
+            self.show_value(name)  # "50 " or "5e1" back as the file has it
             return
-        problem = self.edit_workspace(lambda workspace: workspace.set_parameter(name, value), "parameters")
-        if problem is not None:
-            self.show_stored(name)
-            self.say(f"{problem}; kept {old}", "parameters--error")
-            return
-        self.show_stored(name)
+        self._asked = (name, value)
+        self.request_edit(edits.set_parameter(name, value))
         warning = parameter_warning(name, value)
-        self.say(warning or f"{name} = {self.stored(name)}", "parameters--warning" if warning else "")
+        self.say(warning or f"{name} = {spelled(value)}", "parameters--warning" if warning else "")
+
+    def refuse(self, name: str, reason: str) -> None:
+        """Keep the typed text, marked invalid, and say why and what stays in force meanwhile."""
+        self.say(
+            f"{reason}; {name} stays {spelled(getattr(self.parameters, name))} until it is fixed", "parameters--error"
+        )
 
     def say(self, message: str, style: str = "") -> None:
         self.query_one("#parameter-message", Static).update(
             Text(message, style=self.component_style(style) if style else "")
         )
-
-
-def _truth(value: bool) -> str:
-    """As the file spells it."""
-    return "true" if value else "false"

@@ -9,19 +9,21 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Generic, TypeVar
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 import numpy as np
 from textual.app import App
 from textual.timer import Timer
 
-from ..core import Approach, RobotModel, TaughtPoint, catmull_rom, resolve_poses
-from ..core.check import CheckResult, check_workspace, plan_parameters
+from ..core import Approach, RobotModel, TaughtPoint, catmull_rom, check_control_points, resolve_poses
 from ..core.diagnostics import Diagnostic
 from ..core.language import MIN_GS_POINTS
 from ..core.planner import approach_pose
 from ..core.plot import Scene, ghost_strokes, scene_bounds
 from ..core.workspace import Workspace
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
 
 Output = TypeVar("Output")
 
@@ -69,15 +71,29 @@ class Layer:
 EMPTY = Layer(np.empty((0, 3)), np.empty((0, 5)), np.zeros(0, dtype=bool), [], None)
 
 
-@dataclass(frozen=True)
+# The Control Points column's words for an IK status (the reason in full is the core's, under the list).
+SHORT_STATUS = {
+    "ok": "reachable",
+    "out_of_reach": "out of reach",
+    "joint_limit": "joint limit",
+    "singular": "on the base axis",
+}
+NO_SUCH_POINT = "no such point"
+
+
+@dataclass(frozen=True, eq=False)
 class Draft:
-    """The Control Points list checked for one approach and elbow, and the GS curve through it."""
+    """The Control Points list checked for one approach and elbow, and the GS curve through it.
+
+    Compared by identity: each draft is news.
+    """
 
     names: tuple[str, ...]
     approach: Approach
     elbow: str
     reachable: np.ndarray  # (M,) bool
-    reasons: tuple[str, ...]  # "reachable", or why not, without the point's name
+    reasons: tuple[str, ...]  # "reachable", or the core's reason, which names the point
+    statuses: tuple[str, ...]  # a few words: "reachable", "out of reach", …
     layer: Layer  # the GS curve (empty below MIN_GS_POINTS points) and the pose each point asks for
 
     @property
@@ -96,41 +112,59 @@ def compute_draft(
     tension: float,
     robot: RobotModel,
 ) -> Draft:
-    """Validate each listed point as the GS would ask for it (from HOME), and sample the curve through them."""
-    poses = resolve_poses({name: points[name] for name in set(names)}, robot)
-    targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in names]).reshape(-1, 5)
-    if len(names):
-        solution = robot.ik(targets, elbow=elbow)
-        reachable = solution.ok.copy()
-        reasons = tuple(solution.describe(i) for i in range(len(names)))
-    else:
-        reachable, reasons = np.zeros(0, dtype=bool), ()
+    """Validate each listed point as a GS from HOME would ask for it, and sample the curve through them."""
+    checks = check_control_points(names, points, approach, elbow, robot)
+    listed = {name: points[name] for name in dict.fromkeys(names) if name in points}
+    poses = resolve_poses(listed, robot)
+    known = [name for name in names if name in poses]
+    targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in known]).reshape(-1, 5)
+    words = dict(zip(known, robot.ik(targets, elbow=elbow).status, strict=True)) if known else {}
+    statuses = tuple(SHORT_STATUS[words[name]] if name in words else NO_SUCH_POINT for name in names)
+    reachable = np.array([ok for _, ok, _ in checks], dtype=bool)
     # Only the path's shape is drawn here: the program's plan validates the samples themselves.
     curve = (
         catmull_rom(targets[:, :3], granularity=granularity, tension=tension)
-        if len(names) >= MIN_GS_POINTS
+        if len(known) >= MIN_GS_POINTS and len(known) == len(names)
         else np.empty((0, 3))
     )
-    return Draft(tuple(names), approach, elbow, reachable, reasons, Layer.of(curve, targets, reachable, list(names)))
+    return Draft(
+        tuple(names),
+        approach,
+        elbow,
+        reachable,
+        tuple(reason for _, _, reason in checks),
+        statuses,
+        Layer.of(curve, targets, reachable[[name in poses for name in names]], known),
+    )
 
 
-def check_program(snapshot: Workspace, file_diagnostics: list[Diagnostic], robot: RobotModel) -> CheckResult:
+def check_program(
+    snapshot: Workspace, file_diagnostics: list[Diagnostic], robot: RobotModel, *, standing_in: bool = False
+) -> CheckResult:
     """Every diagnostic of the workspace and the whole plan at full granularity.
 
     The app keeps the whole path for the preview and the run, so it always plans in two passes, which
-    also refuses a path too long for memory; fused planning gives the same samples.
+    also refuses a path too long for memory; fused planning gives the same samples. ``standing_in``: the
+    workspace stands in for a file that could not be opened, whose problems ``file_diagnostics`` are; its
+    own empty program is not one of them.
     """
-    return check_workspace(
+    from ..core.check import check_workspace, plan_parameters  # planning starts after the first frame
+
+    result = check_workspace(
         snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"), robot=robot
     )
+    if standing_in and not snapshot.program.strip():
+        result.diagnostics = list(file_diagnostics)
+    return result
 
 
 class LatestOnly(Generic[Output]):
     """Runs jobs in a worker thread one at a time, delivering only the newest request's result.
 
     ``prepare`` runs on the UI thread and captures the inputs, returning the work for the thread;
-    ``deliver`` gets the output back on the UI thread; ``failed`` gets an unexpected exception's text.
-    When ``small`` says the job is cheap it runs on the UI thread at once.
+    ``deliver`` gets the output back on the UI thread; ``failed`` gets an unexpected exception's text;
+    ``busy_changed`` is told when :attr:`busy` may have changed. Nothing is planned on the UI thread, so a key
+    press that asks for a plan returns at once and its own change is drawn before the plan comes.
     """
 
     def __init__(
@@ -140,14 +174,14 @@ class LatestOnly(Generic[Output]):
         prepare: Callable[[], Callable[[], Output]],
         deliver: Callable[[Output], None],
         failed: Callable[[str], None],
-        small: Callable[[], bool] = lambda: False,
+        busy_changed: Callable[[], None],
     ) -> None:
         self._app = app
         self._name = name
         self._prepare = prepare
-        self._small = small
         self._deliver = deliver
         self._failed = failed
+        self._busy_changed = busy_changed
         self._running = False
         self._rerun = False
         self._timer: Timer | None = None
@@ -164,6 +198,7 @@ class LatestOnly(Generic[Output]):
             self._timer = None
         if delay > 0:
             self._timer = self._app.set_timer(delay, self._start, name=f"{self._name}-debounce")
+            self._busy_changed()
         else:
             self._start()
 
@@ -173,11 +208,8 @@ class LatestOnly(Generic[Output]):
             self._rerun = True
             return
         self._running = True
+        self._busy_changed()
         work = self._prepare()
-        if self._small():
-            # Quicker than a thread's round trip: the result makes it into the frame that shows the edit.
-            self._finish(*self._outcome(work))
-            return
         self._app.run_worker(
             lambda: self._app.call_from_thread(self._finish, *self._outcome(work)),
             name=self._name,
@@ -198,7 +230,9 @@ class LatestOnly(Generic[Output]):
         if self._rerun:
             self._rerun = False
             self._start()
-        elif error is not None:
+            return
+        if error is not None:
             self._failed(error)
         else:
             self._deliver(output)  # type: ignore[arg-type]
+        self._busy_changed()

@@ -1,7 +1,8 @@
 """The Points pane: the taught points, and jogging the arm like a teach pendant.
 
-The arm's posture lives in the session; the pane changes it by posting ArmMoved and shows it when the app
-says it changed, so a run, a jog and a "go to" all drive the same readout.
+The arm's posture is the app's: the pane asks for moves (a jog is a step, applied to wherever the arm is by
+then, so no press is lost) and shows the posture it is given, so a run, a jog and a "go to" all drive the
+same readout.
 """
 
 from __future__ import annotations
@@ -14,24 +15,35 @@ from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
-from textual.widgets import DataTable, Static
+from textual.events import Resize
+from textual.message import Message
+from textual.reactive import reactive, var
+from textual.widget import Widget
+from textual.widgets import DataTable
 
 from ..core import RobotModel, TaughtPoint, resolve_poses
 from ..core.language import tokenize_for_highlight
 from ..core.robot import JOINT_NAMES
-from .messages import ArmMoved, PostureChanged, WorkspaceUpdated
+from ..core.workspace import Parameters
+from . import edits
 from .pane import Pane, RowTable
 from .screens import Choice, ConfirmScreen, Field, FormScreen, prompt
+from .session import ProgramText
 
 STEP_SIZES = (0.1, 1.0, 5.0, 10.0)
 POSE_FIELDS = ("x mm", "y mm", "z mm", "pitch °", "roll °")
 JOINT_FIELDS = tuple(f"J{index + 1} {name} °" for index, name in enumerate(JOINT_NAMES))
-RECORDED_DECIMALS = 3  # a thousandth of a degree: finer than the arm, short in the file
+NUMBER_COLUMNS = ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll")
+NUMBER_WIDTH = 7  # "-155.0" and a space
+STATUS_WIDTH = 2  # "✓ "
+NAME_WIDTH = (5, 12)  # "name " at least; longer names are cut short (the readout names the point in full)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PointInfo:
-    """A point as the table shows it: the values it was taught with and the ones derived from them."""
+    """A point as the table shows it: the values it was taught with and the ones derived from them.
+
+    Compared by identity (it holds arrays): each one worked out is news."""
 
     point: TaughtPoint
     joints: np.ndarray | None  # None for a Cartesian point the arm cannot reach
@@ -69,13 +81,6 @@ def limit_problem(joints: np.ndarray, robot: RobotModel) -> str | None:
     return None
 
 
-def first_free_name(points: Mapping[str, TaughtPoint]) -> str:
-    number = 1
-    while f"P{number}" in points:
-        number += 1
-    return f"P{number}"
-
-
 def lines_using(program: str, name: str, first_line: int) -> list[int]:
     """File lines where the program names point ``name`` (comments do not count)."""
     lines = program.splitlines()
@@ -102,11 +107,45 @@ def parse_numbers(values: list[str], labels: tuple[str, ...]) -> tuple[float, ..
     return tuple(numbers)
 
 
+class Readout(Widget):
+    """Under the table: the arm's joints and TCP, what a jog does, and what the highlighted point is."""
+
+    COMPONENT_CLASSES = {"readout--joint", "readout--bad"}
+    posture: reactive[tuple[float, ...]] = reactive(tuple, init=False)
+    joint = reactive(0, init=False)
+    step_index = reactive(1, init=False)
+    highlighted: reactive[PointInfo | None] = reactive(None, init=False)
+
+    def __init__(self, robot: RobotModel, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.robot = robot
+
+    def render(self) -> Text:
+        joints = np.array(self.posture) if self.posture else self.robot.home_joints
+        line = Text()
+        for index, value in enumerate(joints):
+            style = self.get_component_rich_style("readout--joint") if index == self.joint else ""
+            line.append(f"J{index + 1} {_fixed(value, 2)}°", style=style)
+            line.append("  " if index < 4 else "\n")
+        x, y, z, pitch, roll = (_fixed(value, 2) for value in self.robot.fk(joints))
+        line.append(f"TCP x {x}  y {y}  z {z} mm  pitch {pitch}°  roll {roll}°\n")
+        line.append(f"jog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{STEP_SIZES[self.step_index]:g}° · ")
+        info = self.highlighted
+        if info is not None and not info.ok:
+            line.append(f"{info.point.name}: {info.reason}", style=self.get_component_rich_style("readout--bad"))
+        elif info is not None:
+            form = "joints" if info.point.joints is not None else "Cartesian"
+            line.append(f"{info.point.name} ({form}) is reachable: enter goes there")
+        else:
+            line.append("r records the posture as a new point")
+        return line
+
+
 class PointsPane(Pane):
     PANE_ID = "points"
     PANE_TITLE = "Points"
     PANE_KEY = "f2"
-    COMPONENT_CLASSES = {"points--ok", "points--bad", "points--derived", "points--marked", "points--joint"}
+    COMPONENT_CLASSES = {"points--ok", "points--bad", "points--derived", "points--marked"}
     BINDINGS = [
         *(
             Binding(
@@ -140,6 +179,17 @@ class PointsPane(Pane):
         Binding(
             "right_square_bracket", "step_size(1)", "Larger step", key_display="]", show=False, id="points.step_up"
         ),
+        # Priority: the table would take enter for itself.
+        Binding(
+            "enter",
+            "move_to_point",
+            "Move to the point",
+            show=False,
+            key_display="enter",
+            priority=True,
+            id="points.move_to",
+            tooltip="move the arm to the highlighted point",
+        ),
         Binding("r", "record", "Record", id="points.record", tooltip="record the posture as a new point P<n>"),
         Binding("g", "go_to", "Go to xyz", id="points.go_to", tooltip="move the arm to a Cartesian pose (IK)"),
         Binding("h", "home", "Home", show=False, id="points.home", tooltip="move the arm to HOME"),
@@ -167,31 +217,51 @@ class PointsPane(Pane):
             tooltip="rename the point everywhere: the program, the control points",
         ),
         Binding(
-            "delete,d",
+            "d,delete",
             "delete",
             "Delete",
-            key_display="del",
+            key_display="d",
             id="points.delete",
-            tooltip="delete the highlighted point (asks first when it is in use)",
+            tooltip="delete the highlighted point (asks first, and says where it is used)",
         ),
     ]
 
-    def __init__(self, **kwargs) -> None:
+    @dataclass
+    class Jogged(Message):
+        """Turn ``joint`` (0-based) by ``degrees`` from wherever the arm is when the app applies it."""
+
+        joint: int
+        degrees: float
+
+    @dataclass
+    class MoveRequested(Message):
+        """Move the arm to these joints (degrees)."""
+
+        joints: tuple[float, ...]
+
+    # From the app:
+    points: var[dict[str, TaughtPoint]] = var(dict, init=False)
+    parameters: var[Parameters] = var(Parameters, init=False)
+    posture: var[tuple[float, ...]] = var(tuple, init=False)
+    control_points: var[tuple[str, ...]] = var(tuple, init=False)  # these two say where a point is used
+    program: var[ProgramText | None] = var(None, init=False)
+    # The pane's own:
+    joint = var(0)
+    step_index = var(1)
+    marked: var[frozenset[str]] = var(frozenset, init=False)
+    highlighted: var[PointInfo | None] = var(None)
+
+    def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
-        self.joint = 0
-        self.step_index = 1
-        self.marked: set[str] = set()
+        self.robot = robot
         self.infos: list[PointInfo] = []
+        self.name_width = NAME_WIDTH[0]
 
     def compose(self) -> ComposeResult:
-        table = RowTable(cursor_type="row", cell_padding=0, id="points-table")
-        table.add_column("name", key="name")
-        # Reachability next to the name: at 80 columns the last columns are off the edge.
-        table.add_column(Text("ok"), key="status", width=3)
-        for label in ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll"):
-            table.add_column(Text(label, justify="right"), key=label, width=7)
-        yield table
-        yield Static(id="readout")
+        yield RowTable(cursor_type="row", cell_padding=0, id="points-table")
+        yield Readout(self.robot, id="readout").data_bind(
+            PointsPane.posture, PointsPane.joint, PointsPane.step_index, PointsPane.highlighted
+        )
 
     @property
     def table(self) -> RowTable:
@@ -206,51 +276,63 @@ class PointsPane(Pane):
         return STEP_SIZES[self.step_index]
 
     def on_mount(self) -> None:
-        self.refresh_points()
-        self.show_readout()
+        self.add_columns()
 
-    # -- what the app tells the pane ----------------------------------------------------------------------
+    # -- drawing what the app sends ----------------------------------------------------------------------
 
-    @on(WorkspaceUpdated)
-    def workspace_updated(self, event: WorkspaceUpdated) -> None:
-        if event.parts & {"points", "parameters", "file"}:
-            self.marked &= set(self.session.workspace.points)
-            self.refresh_points()
+    def watch_points(self, old: dict[str, TaughtPoint], new: dict[str, TaughtPoint]) -> None:
+        self.marked &= set(new)
+        self.describe()
+        added = [row for row, name in enumerate(new) if name not in old]
+        if added and old:  # a recorded, renamed or restored point: show it
+            self.table.move_cursor(row=added[0])
 
-    @on(PostureChanged)
-    def posture_changed(self) -> None:
-        self.show_readout()
+    def watch_parameters(self, old: Parameters, new: Parameters) -> None:
+        if old.elbow != new.elbow or not self.infos:
+            self.describe()
 
-    @on(DataTable.RowHighlighted)
-    def row_highlighted(self) -> None:
-        self.show_readout()
+    def watch_marked(self) -> None:
+        self.draw_rows()
 
-    @on(DataTable.RowSelected)
-    def row_selected(self) -> None:
-        """Enter on a point moves the arm there."""
-        info = self.highlighted
-        if info is None:
-            return
-        if info.joints is None:
-            self.notify(f"{info.point.name} is {info.reason}; the arm stays where it is", severity="warning")
-            return
-        self.post_message(ArmMoved(info.joints))
+    def describe(self) -> None:
+        """Work out each point's joints, pose and reachability, then draw them."""
+        self.infos = describe_points(self.points, self.robot, self.parameters.elbow)
+        self.draw_rows()
 
-    # -- drawing ---------------------------------------------------------------------------------------------
-
-    def refresh_points(self) -> None:
-        workspace = self.session.workspace
-        elbow = workspace.parameters.elbow
-        self.infos = describe_points(workspace.points, self.session.robot, elbow)
-        keys = [(info.point, info.point.name in self.marked, elbow) for info in self.infos]
+    def draw_rows(self) -> None:
+        width = self.fitted_name_width()
+        if width != self.name_width:
+            self.name_width = width
+            self.add_columns()
+        keys = [(info.point, info.point.name in self.marked, info.ok) for info in self.infos]
         self.table.show(keys, lambda row: self.row(self.infos[row]))
+        count = len(self.infos)
         marked = f" · {len(self.marked)} marked (c sends them)" if self.marked else ""
-        self.set_subtitle(f"{len(self.infos)} point{'s' if len(self.infos) != 1 else ''}{marked}")
-        self.show_readout()
+        self.set_subtitle(f"{count} point{'s' if count != 1 else ''}{marked}")
+        self.highlighted = self.highlighted_info()
+
+    def fitted_name_width(self) -> int:
+        longest = max((len(info.point.name) for info in self.infos), default=0) + 2  # the mark and a space
+        room = self.table.size.width - STATUS_WIDTH - NUMBER_WIDTH * len(NUMBER_COLUMNS)
+        return max(NAME_WIDTH[0], min(longest, NAME_WIDTH[1], room))
+
+    def add_columns(self) -> None:
+        """(Re)build the columns for the name width; the rows are drawn again after."""
+        table = self.table
+        table.clear(columns=True)
+        table.add_column(Text("name"), key="name", width=self.name_width)
+        # Reachability next to the name: at 80 columns the last columns are off the edge.
+        table.add_column(Text("ok"), key="status", width=STATUS_WIDTH)
+        for label in NUMBER_COLUMNS:
+            table.add_column(Text(label, justify="right"), key=label, width=NUMBER_WIDTH)
+
+    def on_resize(self, event: Resize) -> None:
+        if self.fitted_name_width() != self.name_width:
+            self.draw_rows()
 
     def row(self, info: PointInfo) -> list[Text]:
         derived = self.component_style("points--derived")
-        name_style = self.component_style("points--marked") if info.point.name in self.marked else ""
+        marked = info.point.name in self.marked
         cartesian = info.point.joints is None
         joints = (
             [_number(value, derived if cartesian else "") for value in info.joints]
@@ -259,78 +341,58 @@ class PointsPane(Pane):
         )
         pose = [_number(value, derived if not cartesian else "") for value in info.pose]
         status = Text("✓" if info.ok else "✗", style=self.component_style("points--ok" if info.ok else "points--bad"))
-        marker = "•" if info.point.name in self.marked else " "
-        return [Text(f"{marker}{info.point.name} ", style=name_style), status, *joints, *pose]
+        name = f"{'•' if marked else ' '}{info.point.name}"
+        if len(name) >= self.name_width:
+            name = name[: self.name_width - 2] + "…"
+        return [Text(name, style=self.component_style("points--marked") if marked else ""), status, *joints, *pose]
 
-    def show_readout(self) -> None:
-        robot = self.session.robot
-        joints = self.session.posture
-        pose = robot.fk(joints)
-        line = Text()
-        for index, value in enumerate(joints):
-            style = self.component_style("points--joint") if index == self.joint else ""
-            line.append(f"J{index + 1} {_fixed(value, 2)}°", style=style)
-            line.append("  " if index < 4 else "\n")
-        x, y, z, pitch, roll = (_fixed(value, 2) for value in pose)
-        line.append(f"TCP x {x}  y {y}  z {z} mm  pitch {pitch}°  roll {roll}°\n")
-        line.append(f"jog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{self.step:g}° · ")
-        info = self.highlighted
-        if info is not None and not info.ok:
-            line.append(f"{info.point.name}: {info.reason}", style=self.component_style("points--bad"))
-        elif info is not None:
-            form = "joints" if info.point.joints is not None else "Cartesian"
-            line.append(f"{info.point.name} ({form}) is reachable: enter goes there")
-        else:
-            line.append("r records the posture as a new point")
-        self.query_one("#readout", Static).update(line, layout=False)  # a fixed size: no reflow
+    @on(DataTable.RowHighlighted)
+    def row_highlighted(self) -> None:
+        self.highlighted = self.highlighted_info()
 
-    @property
-    def highlighted(self) -> PointInfo | None:
+    def highlighted_info(self) -> PointInfo | None:
         row = self.table.cursor_row
         return self.infos[row] if 0 <= row < len(self.infos) and self.table.row_count else None
 
-    # -- jogging ---------------------------------------------------------------------------------------------
+    # -- moving the arm --------------------------------------------------------------------------------------
 
     def action_choose_joint(self, joint: int) -> None:
         self.joint = joint
-        self.show_readout()
 
     def action_step_size(self, direction: int) -> None:
         self.step_index = min(max(self.step_index + direction, 0), len(STEP_SIZES) - 1)
-        self.show_readout()
 
     def action_jog(self, direction: int) -> None:
-        joints = self.session.posture.copy()
-        low, high = self.session.robot.limits[self.joint]
-        target = joints[self.joint] + direction * self.step
-        limit = high if direction > 0 else low
-        if joints[self.joint] == limit:
-            self.notify(
-                f"J{self.joint + 1} ({JOINT_NAMES[self.joint]}) is at its limit {limit:+.0f}°", severity="warning"
-            )
-            return
-        joints[self.joint] = min(max(target, low), high)
-        self.post_message(ArmMoved(joints))
+        self.post_message(self.Jogged(self.joint, direction * self.step))
 
     def action_home(self) -> None:
-        self.post_message(ArmMoved(self.session.robot.home_joints))
+        self.post_message(self.MoveRequested(tuple(self.robot.home_joints.tolist())))
+
+    def action_move_to_point(self) -> None:
+        info = self.highlighted
+        if info is None:
+            return
+        if info.joints is None:
+            self.notify(f"{info.point.name} is {info.reason}; the arm stays where it is", severity="warning")
+            return
+        self.post_message(self.MoveRequested(tuple(info.joints.tolist())))
 
     def action_go_to(self) -> None:
-        robot = self.session.robot
-        pose = robot.fk(self.session.posture)
-        elbow = self.session.workspace.parameters.elbow
+        robot = self.robot
+        posture = np.array(self.posture) if self.posture else robot.home_joints
+        elbow = self.parameters.elbow
 
         def solve(values: list[str]) -> str | None:
             numbers = parse_numbers(values, POSE_FIELDS)
             if isinstance(numbers, str):
                 return numbers
-            solution = robot.ik(np.array(numbers), elbow=elbow, seed_base=float(self.session.posture[0]))
+            solution = robot.ik(np.array(numbers), elbow=elbow, seed_base=float(posture[0]))
             if not solution.ok[0]:
                 return f"the arm cannot go there with elbow {elbow}: {solution.describe(0)}"
-            self.post_message(ArmMoved(solution.joints[0]))
+            self.post_message(self.MoveRequested(tuple(solution.joints[0].tolist())))
             return None
 
-        fields = [Field(label, _fixed(value, 2)) for label, value in zip(POSE_FIELDS, pose, strict=True)]
+        fields = [Field(label, _fixed(value, 2)) for label, value in zip(POSE_FIELDS, robot.fk(posture), strict=True)]
         self.app.push_screen(
             FormScreen(
                 "Go to a Cartesian pose", fields, solve, note=f"Solved by inverse kinematics with elbow {elbow}."
@@ -340,19 +402,12 @@ class PointsPane(Pane):
     # -- points ----------------------------------------------------------------------------------------------
 
     def action_record(self) -> None:
-        name = first_free_name(self.session.workspace.points)
-        joints = tuple(round(float(value), RECORDED_DECIMALS) for value in self.session.posture)
-        if not self.edit_or_notify(lambda workspace: workspace.set_point(TaughtPoint(name, joints=joints)), "points"):
-            return
-        self.refresh_points()
-        self.table.move_cursor(row=len(self.infos) - 1)
-        self.notify(f"recorded {name}")
+        self.request_edit(edits.record_point())
 
     def action_mark(self) -> None:
         info = self.highlighted
         if info is not None:
             self.marked ^= {info.point.name}
-            self.refresh_points()
 
     def action_send(self) -> None:
         names = [info.point.name for info in self.infos if info.point.name in self.marked]
@@ -361,12 +416,8 @@ class PointsPane(Pane):
         if not names:
             self.notify("there are no points to send: record one with r", severity="warning")
             return
-        if self.edit_or_notify(
-            lambda workspace: workspace.set_control_points([*workspace.control_points, *names]), "control_points"
-        ):
-            self.marked.clear()
-            self.refresh_points()
-            self.notify(f"added {' '.join(names)} to the control points")
+        self.request_edit(edits.append_control_points(names))
+        self.marked = frozenset()
 
     def action_edit(self) -> None:
         info = self.highlighted
@@ -378,18 +429,18 @@ class PointsPane(Pane):
         else:
             labels, values = POSE_FIELDS, (*point.xyz, point.pitch, point.roll)  # type: ignore[misc]
 
-        def apply(typed: list[str]) -> str | None:
+        async def apply(typed: list[str]) -> str | None:
             numbers = parse_numbers(typed, labels)
             if isinstance(numbers, str):
                 return numbers
             if point.joints is not None:
-                problem = limit_problem(np.array(numbers), self.session.robot)
+                problem = limit_problem(np.array(numbers), self.robot)
                 if problem:
                     return problem
                 edited = TaughtPoint(point.name, joints=numbers)  # type: ignore[arg-type]
             else:
                 edited = TaughtPoint(point.name, xyz=numbers[:3], pitch=numbers[3], roll=numbers[4])  # type: ignore[arg-type]
-            return self.edit_workspace(lambda workspace: workspace.set_point(edited), "points")
+            return await self.edit_outcome(edits.set_point(edited))
 
         form = "joints, in degrees" if point.joints is not None else "a Cartesian pose, in mm and degrees"
         fields = [Field(label, f"{value:g}") for label, value in zip(labels, values, strict=True)]
@@ -401,13 +452,11 @@ class PointsPane(Pane):
             return
         old = info.point.name
 
-        def rename(new: str) -> str | None:
+        async def rename(new: str) -> str | None:
             new = new.strip()
-            problem = self.edit_workspace(
-                lambda workspace: workspace.rename_point(old, new), "points", "control_points", "program"
-            )
-            if problem is None:
-                self.marked = {new if name == old else name for name in self.marked}
+            problem = await self.edit_outcome(edits.rename_point(old, new))
+            if problem is None and old in self.marked:
+                self.marked = (self.marked - {old}) | {new}
             return problem
 
         self.app.push_screen(
@@ -419,31 +468,31 @@ class PointsPane(Pane):
         if info is None:
             return
         name = info.point.name
-        workspace = self.session.workspace
+        self.app.push_screen(
+            ConfirmScreen(
+                f"Delete {name}?",
+                self.delete_question(name),
+                [Choice("Delete", True, "error"), Choice("Cancel", False)],
+                cancel=False,
+                focus=1,
+            ),
+            lambda confirmed: self.request_edit(edits.delete_point(name)) if confirmed else None,
+        )
+
+    def delete_question(self, name: str) -> str:
         uses = []
-        lines = lines_using(self.session.program_text, name, workspace.program_line)
+        program = self.program
+        lines = lines_using(program.text, name, program.line) if program else []
         if lines:
             uses.append(f"the program (line{'s' if len(lines) > 1 else ''} {', '.join(map(str, lines))})")
-        if name in workspace.control_points:
+        if name in self.control_points:
             uses.append("the Control Points list")
         if not uses:
-            self._delete(name)
-            return
-        message = (
+            return f"{name} is not used by the program or the Control Points list."
+        return (
             f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? It leaves the Control Points "
             "list; the program keeps its name and shows where it is missing."
         )
-        choices = [Choice("Delete", True, "error"), Choice("Cancel", False)]
-        self.app.push_screen(
-            ConfirmScreen(f"Delete {name}?", message, choices, False),
-            lambda confirmed: self._delete(name) if confirmed else None,
-        )
-
-    def _delete(self, name: str) -> None:
-        if self.edit_or_notify(lambda workspace: workspace.delete_point(name), "points", "control_points"):
-            self.marked.discard(name)
-            self.refresh_points()
-            self.notify(f"deleted {name}")
 
 
 def _number(value: float, style) -> Text:

@@ -8,18 +8,24 @@ them and only grow when it leaves them, so jogging does not make the picture jum
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from rich.text import Text
-from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
+from textual.reactive import var
 from textual.widget import Widget
+from textual.widgets import Static
 
-from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, render_views, scene_bounds
-from .messages import DraftUpdated, PlanUpdated, PostureChanged, WorkspaceUpdated
+from ..core import RobotModel
+from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, legend, render_views, scene_bounds
+from ..core.workspace import Parameters
 from .pane import Pane
 from .planning import EMPTY, Draft, Layer
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
 
 VIEW_SETS = (("top", "side"), ("top", "front"), ("front", "side"), ("top", "front", "side"))
 _BREAK = np.full((1, 3), np.nan)  # a NaN row keeps two polylines apart
@@ -76,48 +82,55 @@ class PreviewPane(Pane):
         ),
     ]
 
-    def __init__(self, **kwargs) -> None:
+    # From the app:
+    plan: var[CheckResult | None] = var(None, init=False)
+    draft: var[Draft | None] = var(None, init=False)
+    posture: var[tuple[float, ...]] = var(tuple, init=False)
+    parameters: var[Parameters] = var(Parameters, init=False)
+
+    def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
+        self.robot = robot
         self.program = EMPTY
         self.draft_layer = EMPTY
-        self.draft: Draft | None = None
         self.samples = 0
         self._static: Scene | None = None
         self._static_bounds: np.ndarray | None = None
         self._joined: np.ndarray | None = None
         self._joined_program: np.ndarray | None = None
         self._bounds: np.ndarray | None = None
+        self._legend = ""
 
     def compose(self) -> ComposeResult:
         yield PathView(id="path-view")
+        yield Static(id="legend")
 
     @property
     def view(self) -> PathView:
         return self.query_one("#path-view", PathView)
 
     def on_mount(self) -> None:
-        self.redraw()
-
-    @on(PlanUpdated)
-    def plan_updated(self, event: PlanUpdated) -> None:
-        self.program = Layer.of_plan(event.result)
-        self.samples = len(event.result.plan.samples) if event.result.plan else 0
         self.content_changed()
 
-    @on(DraftUpdated)
-    def draft_updated(self, event: DraftUpdated) -> None:
-        self.draft = event.draft
-        self.draft_layer = event.draft.layer
+    def watch_plan(self, result: CheckResult | None) -> None:
+        self.program = Layer.of_plan(result) if result is not None else EMPTY
+        self.samples = len(result.plan.samples) if result is not None and result.plan else 0
         self.content_changed()
 
-    @on(WorkspaceUpdated)
-    def workspace_updated(self, event: WorkspaceUpdated) -> None:
-        if event.parts & {"parameters", "file"}:
+    def watch_draft(self, draft: Draft | None) -> None:
+        self.draft_layer = draft.layer if draft is not None else EMPTY
+        self.content_changed()
+
+    def watch_parameters(self, old: Parameters, new: Parameters) -> None:
+        if (old.ghost_gripper, old.show_tcp) != (new.ghost_gripper, new.show_tcp):
             self.content_changed()
 
-    @on(PostureChanged)
-    def posture_changed(self) -> None:
+    def watch_posture(self) -> None:
         self.redraw()
+
+    def on_resize(self) -> None:
+        if self._static is not None:
+            self.redraw()  # the key below the views fits itself to the width
 
     def action_cycle_views(self) -> None:
         self.view.views = VIEW_SETS[(VIEW_SETS.index(self.view.views) + 1) % len(VIEW_SETS)]
@@ -127,7 +140,7 @@ class PreviewPane(Pane):
         """The path or the control points changed: build the still part of the scene and fit the views."""
         program, draft = self.program, self.draft_layer
         poses = np.concatenate([draft.poses, program.poses])
-        ghosts = ghost_strokes(poses) if self.session.workspace.parameters.ghost_gripper and len(poses) else None
+        ghosts = ghost_strokes(poses) if self.parameters.ghost_gripper and len(poses) else None
         self._static = Scene(
             path=self._joined_path(),
             control_points=poses[:, :3],
@@ -155,17 +168,21 @@ class PreviewPane(Pane):
         return self._joined
 
     def redraw(self) -> None:
-        if self._static is None:
-            self.content_changed()
-            return
-        arm = self.session.robot.fk_frames(self.session.posture)
-        show_tcp = self.session.workspace.parameters.show_tcp
-        scene = replace(self._static, arm=arm, tcp=arm[-1] if show_tcp else None)
+        """Put the arm where it is into the still scene, growing the views only when it leaves them."""
+        assert self._static is not None
+        joints = np.array(self.posture) if self.posture else self.robot.home_joints
+        arm = self.robot.fk_frames(joints)
+        scene = replace(self._static, arm=arm, tcp=arm[-1] if self.parameters.show_tcp else None)
         if self._bounds is None or not _inside(arm, self._bounds):
             self._bounds = _union(self._static_bounds, scene_bounds(Scene(path=arm)))
         self.view.show(scene, self._bounds)
+        key = legend(scene, self.view.size.width or None)
+        if key.plain != self._legend:  # the arm moves thirty times a second while running: the key rarely changes
+            self._legend = key.plain
+            self.query_one("#legend", Static).update(key, layout=False)
         views = "+".join(self.view.views)
-        self.set_subtitle(f"{views} · {self.samples:,} samples" if self.samples else views)
+        samples = f" · {self.samples:,} sample{'s' if self.samples != 1 else ''}" if self.samples else ""
+        self.set_subtitle(views + samples)
 
 
 def _union(bounds: np.ndarray | None, other: np.ndarray | None) -> np.ndarray | None:

@@ -9,14 +9,16 @@ failing sample and stops there with the reason, so the user sees where and why.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from ..core.check import CheckResult
 from ..core.diagnostics import Diagnostic
 from ..core.planner import Samples
 from ..core.robot import STATUS_NAMES
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
 
 Phase = Literal["idle", "running", "paused", "done", "failed", "stopped"]
 PATH_ERROR_CODES = frozenset({"unreachable-point", "joint-limit", "singular", "joint-jump"})
@@ -36,8 +38,10 @@ _STATUS_CODES = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class RunState:
+    """Where a run is. Compared by identity: each frame's state is news."""
+
     phase: Phase
     index: int = 0
     total: int = 0

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import inspect
+from collections.abc import Awaitable, Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -28,16 +29,22 @@ class Choice:
 
 
 class ConfirmScreen(ModalScreen[Any]):
-    """A question and its answers as buttons; escape gives ``cancel``."""
+    """A question and its answers as buttons; ``focus`` is the answer enter gives at first (make it the safe
+    one), ← and → move between the answers, escape gives ``cancel``."""
 
-    BINDINGS = [Binding("escape", "cancel", "Cancel", id="dialog.cancel")]
+    BINDINGS = [
+        Binding("escape", "cancel", "Cancel", id="dialog.cancel"),
+        Binding("left", "next_answer(-1)", "Previous answer", show=False, id="dialog.previous"),
+        Binding("right", "next_answer(1)", "Next answer", show=False, id="dialog.next"),
+    ]
 
-    def __init__(self, title: str, message: str, choices: Sequence[Choice], cancel: Any = None) -> None:
+    def __init__(self, title: str, message: str, choices: Sequence[Choice], cancel: Any = None, focus: int = 0) -> None:
         super().__init__(classes="dialog")
         self.dialog_title = title
         self.message = message
         self.choices = choices
         self.cancel_value = cancel
+        self.first_focus = focus
 
     def compose(self) -> ComposeResult:
         with Vertical(classes="dialog-box") as box:
@@ -46,6 +53,15 @@ class ConfirmScreen(ModalScreen[Any]):
             with Horizontal(classes="dialog-buttons"):
                 for index, choice in enumerate(self.choices):
                     yield Button(choice.label, variant=choice.variant, id=f"choice-{index}")  # type: ignore[arg-type]
+
+    def on_mount(self) -> None:
+        self.query_one(f"#choice-{self.first_focus}", Button).focus()
+
+    def action_next_answer(self, step: int) -> None:
+        """The answer beside the focused one, as the buttons are laid out (no wrapping round)."""
+        buttons = list(self.query(Button))
+        focused = buttons.index(self.focused) if self.focused in buttons else self.first_focus
+        buttons[min(max(focused + step, 0), len(buttons) - 1)].focus()
 
     @on(Button.Pressed)
     def choose(self, event: Button.Pressed) -> None:
@@ -65,7 +81,8 @@ class Field:
     select_on_focus: bool = True  # False: the cursor waits at the end (a folder to go on typing in)
 
 
-Submit = Callable[[list[str]], str | None]
+# Applies the values, or says what is wrong with them; it may wait for the app's answer.
+Submit = Callable[[list[str]], str | None | Awaitable[str | None]]
 
 
 class FormScreen(ModalScreen[list[str] | None]):
@@ -106,9 +123,11 @@ class FormScreen(ModalScreen[list[str] | None]):
 
     @on(Input.Submitted)
     @on(Button.Pressed, "#ok")
-    def apply(self) -> None:
+    async def apply(self) -> None:
         values = [self.query_one(f"#field-{index}", Input).value for index in range(len(self.fields))]
         problem = self.submit(values)
+        if inspect.isawaitable(problem):
+            problem = await problem
         if problem is None:
             self.dismiss(values)
         else:
@@ -148,7 +167,7 @@ def prompt(
     title: str,
     label: str,
     value: str,
-    submit: Callable[[str], str | None],
+    submit: Callable[[str], str | None | Awaitable[str | None]],
     *,
     suggester: Suggester | None = None,
     note: str = "",

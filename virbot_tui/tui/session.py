@@ -1,28 +1,40 @@
 """The app's central state, free of Textual: the open workspace, the typed program, the arm, unsaved changes.
 
-Panes change the workspace only through :meth:`Session.edit`, which first stores what was typed in the
-editor (the editor keeps its text here while the user types and the workspace gets it before any other
-change or a save), so that an edit never loses or overwrites typing.
+The workspace changes only through :meth:`Session.apply`, which first stores what was typed in the editor
+(the editor keeps its text here while the user types, and the workspace gets it before any other change or
+a save), so that an edit never loses or overwrites typing.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Literal, TypeVar
 
 import numpy as np
 
 from ..core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
 from ..core.language import parse_program
 from ..core.workspace import Workspace, WorkspaceError, load_workspace, new_workspace, save_workspace
+from .edits import Done, Edit
 
-Result = TypeVar("Result")
 UNTITLED = "untitled.toml"
-# What can change: parts of the workspace, the pane's approach, what was typed, or the whole file.
-Part = Literal["points", "control_points", "parameters", "program", "approach", "typing", "file"]
-Listener = Callable[[frozenset[Part]], None]
+
+
+@dataclass(frozen=True)
+class ProgramText:
+    """The program as the editor shows it, and where its first character is in the file (1-based)."""
+
+    text: str
+    line: int
+    column: int
+
+
+@dataclass(frozen=True)
+class FailedFile:
+    """A file that could not be opened, shown in an untitled workspace: its name and its problems."""
+
+    name: str
+    diagnostics: tuple[Diagnostic, ...]
 
 
 class OpenFailed(Exception):
@@ -41,9 +53,10 @@ class Session:
     robot: RobotModel = field(default_factory=ER4PC)
     posture: np.ndarray = field(init=False)  # the arm's joints, degrees; it starts at HOME
     approach: Approach = Approach.FRONT  # the Control Points pane's approach, for validation and GS
-    listener: Listener | None = None  # told at once of every change, so planning starts without a frame's delay
+    # A file that could not be opened: ``file_diagnostics`` are its problems, not this (untitled) workspace's.
+    failed_file: Path | None = None
     _typed_program: str | None = None
-    _edited: bool = False  # changed through edit() since the last save
+    _edited: bool = False  # changed through apply() since the last save
     _saved_program: str = field(init=False)
 
     def __post_init__(self) -> None:
@@ -64,11 +77,22 @@ class Session:
         """The program as the editor has it, typed but maybe not yet stored in the workspace."""
         return self.workspace.program if self._typed_program is None else self._typed_program
 
-    def type_program(self, text: str) -> None:
-        """Remember the editor's text (a change of it is a "typing" change)."""
-        if text != self.program_text:
-            self._typed_program = text
-            self.changed("typing")
+    @property
+    def failed(self) -> FailedFile | None:
+        if self.failed_file is None:
+            return None
+        return FailedFile(self.failed_file.name, tuple(self.file_diagnostics))
+
+    @property
+    def program(self) -> ProgramText:
+        return ProgramText(self.program_text, self.workspace.program_line, self.workspace.program_column)
+
+    def type_program(self, text: str) -> bool:
+        """Remember the editor's text; whether it changed."""
+        if text == self.program_text:
+            return False
+        self._typed_program = text
+        return True
 
     def store_program(self) -> None:
         """Write the typed program into the workspace; ValueError when TOML cannot hold it."""
@@ -76,22 +100,12 @@ class Session:
             self.workspace.set_program(self._typed_program)
             self._typed_program = None
 
-    def edit(self, change: Callable[[Workspace], Result], *parts: Part) -> Result:
-        """Apply ``change``, which changes these parts of the workspace; its ValueError (the reason) propagates."""
+    def apply(self, edit: Edit) -> Done | None:
+        """Make the change (None: there was nothing to change); its ValueError, the refusal, propagates."""
         self.store_program()
-        result = change(self.workspace)
-        self._edited = True
-        self.changed(*parts)
-        return result
-
-    def set_approach(self, approach: Approach) -> None:
-        if approach is not self.approach:
-            self.approach = approach
-            self.changed("approach")
-
-    def changed(self, *parts: Part) -> None:
-        if self.listener is not None:
-            self.listener(frozenset(parts))
+        done = edit.change(self.workspace, self.posture)
+        self._edited |= done is not None
+        return done
 
     def planning_snapshot(self) -> Workspace:
         """A copy of what planning reads, safe to hand to a worker thread while the user keeps editing."""
@@ -156,6 +170,6 @@ def first_gs_approach(workspace: Workspace) -> Approach:
     return next((s.approach for s in statements if isinstance(s, GoSmooth)), Approach.FRONT)
 
 
-def empty_session() -> Session:
-    """A new workspace without a file: what the app shows when the file it was given cannot be used."""
-    return Session(new_workspace())
+def empty_session(failed: Path | None = None, problem: OpenFailed | None = None) -> Session:
+    """A new workspace without a file; with ``failed``, shown in place of that file, which could not be used."""
+    return Session(new_workspace(), list(problem.diagnostics) if problem else [], failed_file=failed)

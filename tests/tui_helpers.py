@@ -1,0 +1,60 @@
+"""What the app's tests share: starting the app, waiting for it to settle, reading what it shows and says."""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from pathlib import Path
+
+from textual.pilot import Pilot
+
+from virbot_tui.tui.app import VirbotApp
+
+SIZE = (120, 40)
+
+
+async def settle(pilot: Pilot) -> None:
+    """Wait until the app has no planning left to do and has shown the results."""
+    for _ in range(500):
+        await pilot.pause(0.01)
+        if not pilot.app.planning:
+            await pilot.pause()
+            return
+    raise AssertionError("the app kept planning")
+
+
+@asynccontextmanager
+async def running(app: VirbotApp, size: tuple[int, int] = SIZE) -> AsyncIterator[Pilot]:
+    """The app running headless at ``size``, planned and drawn."""
+    async with app.run_test(size=size) as pilot:
+        await settle(pilot)
+        yield pilot
+
+
+def with_program(path: Path, program: str) -> Path:
+    """Replace the program of the workspace file at ``path``."""
+    text = path.read_text()
+    start = text.index('program = """') + len('program = """\n')
+    path.write_text(text[:start] + program + text[text.index('"""', start) :])
+    return path
+
+
+def with_points(path: Path, *lines: str) -> Path:
+    """Add points (``NAME = { … }`` lines) at the top of the workspace file's [points] table."""
+    path.write_text(path.read_text().replace("[points]\n", "[points]\n" + "".join(f"{line}\n" for line in lines)))
+    return path
+
+
+def messages(app: VirbotApp) -> list[str]:
+    """What the app has told the user in notifications, oldest first."""
+    return [notification.message for notification in app._notifications]
+
+
+def shown(app: VirbotApp, selector: str) -> str:
+    """The text a widget shows."""
+    return str(app.query_one(selector).render())
+
+
+def screen_lines(widget) -> list[str]:
+    """The widget as it is on screen, line by line."""
+    return [strip.text for strip in widget.render_lines(widget.region.reset_offset)]

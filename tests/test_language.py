@@ -457,3 +457,11 @@ def test_any_valid_program_parses_without_diagnostics(parts):
     statements, diagnostics = parse_program(text)
     assert diagnostics == []
     assert [type(statement) for statement in statements] == [kind for (_, kind), _ in parts]
+
+
+@pytest.mark.parametrize(("text", "approach"), [("GP FRONT;", "FRONT"), ("  GP UP ;", "UP"), ("GP BACK # P1\n;", "BACK")])
+def test_a_gp_without_its_point_is_reported_where_the_point_is_missing(text: str, approach: str):
+    diagnostic = only(parse_program(text, known_points=POINTS)[1])
+    assert diagnostic.message == f"GP {approach} needs a point after the approach"
+    assert diagnostic.line == 1 and diagnostic.column == text.index(approach) + len(approach) + 1
+    assert covered(text, diagnostic) == text[text.index(approach) + len(approach)]  # the ';' or blank after it

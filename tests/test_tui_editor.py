@@ -128,3 +128,12 @@ async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot):
     await app_pilot.press(*"GP P5;")
     await settle(app_pilot)
     assert planned == [app.query_one(ProgramEditor).text] and planned[0].endswith("HOME;\nGP P5;")
+
+
+async def test_a_gp_without_its_point_is_marked_where_the_point_is_missing(app_pilot):
+    app = app_pilot.app
+    editor = await type_at_end(app_pilot, app, "GP FRONT;")
+    await settle(app_pilot)
+    [problem] = app.plan.diagnostics
+    assert (problem.line, problem.column, problem.message) == (14, 9, "GP FRONT needs a point after the approach")
+    assert editor.marks[LAST_ROW] == [(8, 9, "error")]  # under the ';', not the whole line from column 1

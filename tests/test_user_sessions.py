@@ -283,7 +283,7 @@ def test_program_mistakes_get_one_diagnostic_each_in_words_a_student_follows(tmp
     path = tmp_path / "mistakes.toml"
     path.write_text(content, encoding="utf-8")
     front, accented, unknown = check_file(path).diagnostics
-    assert (front.line, front.column, front.code) == (3, 1, "syntax")
+    assert (front.line, front.column, front.code) == (3, len("GP FRONT") + 1, "syntax")  # where the point is missing
     assert front.message == "GP FRONT needs a point after the approach"
     assert front.hint == "write for example 'GP FRONT P1;'"
     assert (accented.line, written_at(content, accented), accented.message) == (4, "Pé", "'Pé' is not a point name")

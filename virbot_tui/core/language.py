@@ -358,7 +358,7 @@ class _Parser:
         ):
             self.roles[first.offset] = "approach"
             self.report(
-                span,
+                self.span_after(first),  # where the point is missing
                 "syntax",
                 f"GP {first.text} needs a point after the approach",
                 f"write for example 'GP {first.text} P1;'",

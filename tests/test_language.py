@@ -459,7 +459,9 @@ def test_any_valid_program_parses_without_diagnostics(parts):
     assert [type(statement) for statement in statements] == [kind for (_, kind), _ in parts]
 
 
-@pytest.mark.parametrize(("text", "approach"), [("GP FRONT;", "FRONT"), ("  GP UP ;", "UP"), ("GP BACK # P1\n;", "BACK")])
+@pytest.mark.parametrize(
+    ("text", "approach"), [("GP FRONT;", "FRONT"), ("  GP UP ;", "UP"), ("GP BACK # P1\n;", "BACK")]
+)
 def test_a_gp_without_its_point_is_reported_where_the_point_is_missing(text: str, approach: str):
     diagnostic = only(parse_program(text, known_points=POINTS)[1])
     assert diagnostic.message == f"GP {approach} needs a point after the approach"

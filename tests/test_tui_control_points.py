@@ -111,7 +111,7 @@ async def test_the_approach_changes_the_validation(app_pilot, pane):
     await settle(app_pilot)
     assert app.session.approach is Approach.FIXED
     assert pane.draft.approach is Approach.FIXED
-    assert str(pane.query_one("#approach").value) == "Approach.FIXED"
+    assert pane.query_one("#approach").value is Approach.FIXED
     assert not app.session.dirty  # the approach is the pane's, not the file's
     await app_pilot.press("a")
     await settle(app_pilot)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import shutil
 
 import pytest
-from tui_helpers import running, settle
+from tui_helpers import progress, running, settle, status
 
 from virbot_tui.core.workspace import load_workspace
 from virbot_tui.tui.app import VirbotApp
@@ -182,7 +182,7 @@ async def test_opening_a_file_clears_what_was_said_about_the_old_one(app_pilot, 
     await settle(pilot)
     assert "granularity = 40" in str(app.query_one("#parameter-message").render())
     await pilot.press("f7", "f7", "f8")  # a run stopped part of the way: the bar shows how far
-    assert app.query_one("#run-progress").percentage > 0
+    assert progress(app) > 0
     await pilot.press("ctrl+s", "ctrl+o")
     await pilot.pause()
     app.screen.query_one("#field-0").value = str(second)
@@ -190,8 +190,8 @@ async def test_opening_a_file_clears_what_was_said_about_the_old_one(app_pilot, 
     await settle(pilot)
     assert app.query_one("#parameter-granularity").value == "7"
     assert str(app.query_one("#parameter-message").render()) == ""  # not "granularity = 40"
-    assert app.query_one("#run-progress").percentage == 0
-    assert "stopped" not in str(app.query_one("#status-text").render())
+    assert progress(app) == 0
+    assert "stopped" not in status(app)
 
 
 async def test_the_file_name_is_completed_from_its_folder(app_pilot, workspace_file, tmp_path):

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from textual.widgets import Checkbox, Input, Select
+from textual.widgets import Checkbox, Input
 from tui_helpers import settle, shown
 
 pytestmark = pytest.mark.tui
@@ -69,9 +69,8 @@ async def test_not_a_number_is_kept_and_refused(app_pilot):
 
 async def test_choices_and_switches_apply_at_once_and_speak_as_the_file_does(app_pilot):
     app = app_pilot.app
-    elbow = app.query_one("#parameter-elbow", Select)
-    elbow.focus()
-    await app_pilot.press("enter", "down", "enter")  # open the list, the next choice, take it
+    app.query_one("#parameter-elbow").focus()
+    await app_pilot.press("right")  # the next choice
     await settle(app_pilot)
     assert app.session.workspace.parameters.elbow == "down"
     assert app.plan.workspace.parameters.elbow == "down"

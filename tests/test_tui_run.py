@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from tui_helpers import messages, settle, shown
+from tui_helpers import messages, progress, settle, status
 
 from virbot_tui.core.check import check_file
 from virbot_tui.tui.editor_pane import ProgramEditor
@@ -31,8 +31,8 @@ async def test_a_run_moves_the_arm_along_the_path_to_its_end(app_pilot):
     samples = app.plan.plan.samples
     assert np.allclose(app.session.posture, samples.joints[-1])
     assert app.query_one(ProgramEditor).running_row is None
-    assert app.query_one("#run-progress").percentage == 1
-    assert "done" in shown(app, "#status-text")
+    assert progress(app) == 1
+    assert "done" in status(app)
 
 
 @pytest.mark.app(run_seconds=SLOW)
@@ -112,24 +112,23 @@ def test_refusal_and_first_failure_without_the_app(workspace_file):
 async def test_the_status_says_stopped_once_and_a_paused_run_keeps_its_status(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f7", "f7")  # run, pause
-    status = app.query_one("#status-text")
-    assert "paused" in str(status.render())
+    assert "paused" in status(app)
     app.program_planner.request()  # planned again (as after typing and undoing): the same path
     await settle(pilot)
     assert app.runner.state.phase == "paused"
-    assert "paused" in str(status.render())
+    assert "paused" in status(app)
     await pilot.press("f8")
-    text = str(status.render())
+    text = status(app)
     assert text.startswith("■ stopped · line") and text.count("stopped") == 1
 
 
 @pytest.mark.app(program="GP P6;\nGS FRONT P1 P2;\n")
 async def test_the_status_of_a_program_that_cannot_run_counts_no_samples(app_pilot):
-    assert shown(app_pilot.app, "#status-text") == "1 error, 0 warnings"
+    assert status(app_pilot.app) == "1 error, 0 warnings"
 
 
 @pytest.mark.app(program="")
 async def test_counts_of_one_are_singular(app_pilot):
     app = app_pilot.app
-    assert shown(app, "#status-text") == "0 errors, 1 warning"  # the program is empty: nothing to run
+    assert status(app) == "0 errors, 1 warning"  # the program is empty: nothing to run
     assert app.query_one("#preview").border_subtitle.endswith(" · 1 sample")

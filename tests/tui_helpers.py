@@ -55,6 +55,16 @@ def shown(app: VirbotApp, selector: str) -> str:
     return str(app.query_one(selector).render())
 
 
+def status(app: VirbotApp) -> str:
+    """What the status line says (its words, without the run's progress bar)."""
+    return app.query_one("#status").message[0]
+
+
+def progress(app: VirbotApp) -> float:
+    """How far the status line's bar says the last run got, 0 … 1."""
+    return app.query_one("#status").progress
+
+
 def screen_lines(widget) -> list[str]:
     """The widget as it is on screen, line by line."""
     return [strip.text for strip in widget.render_lines(widget.region.reset_offset)]

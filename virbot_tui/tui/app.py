@@ -24,7 +24,7 @@ from textual.containers import Horizontal, Vertical
 from textual.events import Resize
 from textual.reactive import var
 from textual.timer import Timer
-from textual.widgets import Footer, Header, Tab, Tabs
+from textual.widgets import Footer, Tab, Tabs
 
 from ..core import Approach, TaughtPoint
 from ..core.robot import JOINT_NAMES
@@ -42,7 +42,7 @@ from .preview_pane import PreviewPane
 from .run_controller import FRAMES_PER_SECOND, IDLE, RUN_SECONDS, RunController, RunState, refusal
 from .screens import Choice, ConfirmScreen, HelpScreen
 from .session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
-from .status_bar import StatusBar
+from .status_bar import StatusBar, TitleBar
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
@@ -50,6 +50,7 @@ if TYPE_CHECKING:
 # Below this size the panes take turns on the screen.
 WIDE_LAYOUT = (118, 34)
 TYPING_PAUSE_S = 0.15
+SMALL_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
 DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
@@ -157,7 +158,13 @@ class VirbotApp(FileActions, App[int]):
             self, "program", self._prepare_program, self._program_planned, self._planning_failed, self._busy_changed
         )
         self.draft_planner: LatestOnly[Draft] = LatestOnly(
-            self, "draft", self._prepare_draft, self._draft_planned, self._planning_failed, self._busy_changed
+            self,
+            "draft",
+            self._prepare_draft,
+            self._draft_planned,
+            self._planning_failed,
+            self._busy_changed,
+            self._draft_is_small,
         )
         self.publish(EVERYTHING)
         self.move_arm(self.session.posture)
@@ -165,11 +172,7 @@ class VirbotApp(FileActions, App[int]):
     def compose(self) -> ComposeResult:
         robot = self.session.robot
         app = VirbotApp
-        yield Header(show_clock=False)
-        yield Tabs(
-            *(Tab(f"{pane.PANE_KEY.upper()} {pane.PANE_TITLE}", id=f"tab-{pane.PANE_ID}") for pane in PANES),
-            id="pane-tabs",
-        )
+        yield TitleBar(id="title").data_bind(App.sub_title)
         with Horizontal(id="panes"):
             with Vertical(id="work"):
                 yield PointsPane(robot).data_bind(
@@ -314,7 +317,19 @@ class VirbotApp(FileActions, App[int]):
         if narrow != self.narrow:
             self.set_class(narrow, "-narrow")
             if narrow:
+                self._add_tabs()
                 self._mark_shown()
+
+    def _add_tabs(self) -> None:
+        """The tabs that choose the pane at small sizes, made the first time they are needed."""
+        if not self.query("#pane-tabs"):
+            tabs = Tabs(
+                *(Tab(f"{pane.PANE_KEY.upper()} {pane.PANE_TITLE}", id=f"tab-{pane.PANE_ID}") for pane in PANES),
+                id="pane-tabs",
+            )
+            tabs.can_focus = False  # for the mouse: the keys are F2–F6
+            self.screen.mount(tabs, before="#panes")
+            self.call_after_refresh(lambda: self.show_pane(self.shown_pane, focus=False))
 
     @property
     def narrow(self) -> bool:
@@ -328,9 +343,10 @@ class VirbotApp(FileActions, App[int]):
         self.shown_pane = pane_id
         if self.narrow:
             self._mark_shown()
-        tabs = self.query_one("#pane-tabs", Tabs)
-        with tabs.prevent(Tabs.TabActivated):
-            tabs.active = f"tab-{pane_id}"
+        for tabs in self.query("#pane-tabs").results(Tabs):
+            if tabs.query(f"#tab-{pane_id}"):  # the tabs are made at the first small size, and mount after
+                with tabs.prevent(Tabs.TabActivated):
+                    tabs.active = f"tab-{pane_id}"
         if focus:
             self.pane(pane_id).main_widget.focus()
 
@@ -394,6 +410,10 @@ class VirbotApp(FileActions, App[int]):
         return lambda: compute_draft(
             names, points, approach, parameters.elbow, parameters.granularity, parameters.tension, robot
         )
+
+    def _draft_is_small(self) -> bool:
+        workspace = self.session.workspace
+        return len(workspace.control_points) * workspace.parameters.granularity <= SMALL_DRAFT_SAMPLES
 
     def _draft_planned(self, draft: Draft) -> None:
         self.draft = draft

@@ -1,12 +1,13 @@
 """How fast the app answers: start-up to the first frame, and a control-point edit to the redrawn preview.
 
-    python -m virbot_tui.tui.benchmark [--quick]
+    python -m virbot_tui.tui.benchmark [--quick] [--runs N]
 
 Builds workspaces of n control points (a GS through all of them, the same list in Control Points) at
-granularity g, runs the real app headless, moves one control point down the list as the Control Points
-pane's key does, and times until the preview has drawn the new curve: the edit, the re-plan in the worker
-thread and the redraw of both views at full granularity. Start-up is timed in a pseudo-terminal, from
-launching the app to its first frame on screen.
+granularity g. Start-up is timed in a pseudo-terminal, from launching the app to its first frame with the
+workspace on screen, side by side with a minimal Textual app (a DataTable, a TextArea and a Footer) started
+the same way in the same run, runs interleaved. The edit runs the real app headless, moves one control point
+down the list as the Control Points pane's key does, and times until the preview has drawn the new curve,
+beside the re-plan's own time (the draft's computation in its worker thread) for the same edits.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import contextlib
 import fcntl
 import math
 import os
+import platform
 import pty
 import select
 import statistics
@@ -30,12 +32,34 @@ from pathlib import Path
 
 from ..core import TaughtPoint
 from ..core.workspace import new_workspace, save_workspace
+from . import app as app_module
 from .app import VirbotApp
 from .control_points_pane import ControlPointsPane
 from .preview_pane import PathView, PreviewPane
 
 GRID = ((100, 50), (1000, 1000))
-EDITS = 5
+EDITS = 7
+START_UPS = 7
+SIZE = (120, 40)
+
+# The yardstick: what any Textual app with a table, an editor and a footer costs to show its first frame.
+MINIMAL_APP = """
+from textual.app import App
+from textual.widgets import DataTable, Footer, TextArea
+
+class Minimal(App):
+    BINDINGS = [("ctrl+q", "quit", "Quit")]
+
+    def compose(self):
+        table = DataTable()
+        table.add_columns("name", "x", "y", "z")
+        table.add_rows((f"P{i}", 1.0, 2.0, 3.0) for i in range(100))
+        yield table
+        yield TextArea("GS FRONT P1 P2 P3 P4;\\n")
+        yield Footer()
+
+Minimal().run()
+"""
 
 
 def build_workspace(path: Path, control_points: int, granularity: int) -> Path:
@@ -55,12 +79,14 @@ def build_workspace(path: Path, control_points: int, granularity: int) -> Path:
     return save_workspace(workspace, path)
 
 
-async def time_edits(path: Path, edits: int = EDITS) -> list[float]:
-    """Seconds from a control-point move to the preview drawn with the moved list, for each edit."""
+async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[float]]:
+    """Seconds from a control-point move to the preview drawn with the moved list, and the seconds the
+    re-plan of each of those edits took in its thread."""
     app = VirbotApp(path)
     drawn: dict[tuple[str, ...], float] = {}  # the list a drawn draft was of -> when it was drawn
+    planned: dict[tuple[str, ...], float] = {}  # the list a draft was of -> how long computing it took
     arrived = asyncio.Event()  # no polling: a busy loop here would slow the app it measures
-    render = PathView.render
+    render, compute = PathView.render, app_module.compute_draft
 
     def timed_render(view: PathView):
         text = render(view)
@@ -70,75 +96,103 @@ async def time_edits(path: Path, edits: int = EDITS) -> list[float]:
             arrived.set()
         return text
 
+    def timed_compute(names, *args):
+        start = time.perf_counter()
+        draft = compute(names, *args)
+        planned[tuple(names)] = time.perf_counter() - start
+        return draft
+
     PathView.render = timed_render  # type: ignore[method-assign]
+    app_module.compute_draft = timed_compute
     try:
-        async with app.run_test(size=(120, 40)) as pilot:
-            while app.planning or app.result is None:
+        async with app.run_test(size=SIZE) as pilot:
+            while app.planning or app.plan is None:
                 await pilot.pause(0.05)
             pane = app.query_one(ControlPointsPane)
             pane.table.move_cursor(row=1)
-            times = []
+            times, replans = [], []
             for _ in range(edits):
                 await pilot.pause(0.2)
                 drawn.clear()
+                row = pane.table.cursor_row
+                moved = list(app.control_points)
+                moved[row], moved[row + 1] = moved[row + 1], moved[row]
+                wanted = tuple(moved)
                 start = time.perf_counter()
                 pane.action_move(1)
-                wanted = tuple(app.session.workspace.control_points)
                 while wanted not in drawn:
                     arrived.clear()
                     await asyncio.wait_for(arrived.wait(), timeout=120)
                 times.append(drawn[wanted] - start)
-            return times
+                replans.append(planned[wanted])
+            return times, replans
     finally:
         PathView.render = render  # type: ignore[method-assign]
+        app_module.compute_draft = compute
 
 
-def time_start_up(path: Path, runs: int = 3) -> list[float]:
-    """Seconds from launching the app in a pseudo-terminal to its first full frame."""
-    times = []
-    for _ in range(runs):
-        primary, secondary = pty.openpty()
-        fcntl.ioctl(secondary, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))
-        os.set_blocking(primary, False)
-        start = time.perf_counter()
-        process = subprocess.Popen(
-            [sys.executable, "-m", "virbot_tui.tui.app", str(path)],
-            stdin=secondary,
-            stdout=secondary,
-            stderr=secondary,
-            env={**os.environ, "TERM": "xterm-256color"},
-        )
-        output = b""
-        while b"Parameters" not in output and process.poll() is None and time.perf_counter() - start < 30:
+def time_first_frame(command: list[str], marker: bytes) -> float:
+    """Seconds from launching ``command`` in a 120×40 pseudo-terminal to ``marker`` appearing on it."""
+    primary, secondary = pty.openpty()
+    fcntl.ioctl(secondary, termios.TIOCSWINSZ, struct.pack("HHHH", SIZE[1], SIZE[0], 0, 0))
+    os.set_blocking(primary, False)
+    start = time.perf_counter()
+    process = subprocess.Popen(
+        command, stdin=secondary, stdout=secondary, stderr=secondary, env={**os.environ, "TERM": "xterm-256color"}
+    )
+    output = b""
+    try:
+        while marker not in output and process.poll() is None and time.perf_counter() - start < 60:
             select.select([primary], [], [], 0.05)
-            with contextlib.suppress(BlockingIOError):
+            with contextlib.suppress(BlockingIOError, OSError):
                 output += os.read(primary, 1 << 16)
-        times.append(time.perf_counter() - start)
+        if marker not in output:
+            raise RuntimeError(f"{' '.join(command)} never showed {marker!r}")
+        return time.perf_counter() - start
+    finally:
         process.terminate()
         process.wait()
         os.close(primary)
         os.close(secondary)
-    return times
+
+
+def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[float], list[float]]:
+    """First frames of the app on ``path`` (its Points pane counting the points) and of the minimal app,
+    interleaved so that both see the same load on the machine."""
+    ours, minimal = [], []
+    app = [sys.executable, "-m", "virbot_tui.tui.app", str(path)]
+    for _ in range(runs):
+        ours.append(time_first_frame(app, f"{points} points".encode()))
+        minimal.append(time_first_frame([sys.executable, "-c", MINIMAL_APP], b"Quit"))
+    return ours, minimal
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="only the 100 × 50 workspace")
+    parser.add_argument("--runs", type=int, default=START_UPS, help="start-ups of each app per workspace")
     arguments = parser.parse_args(argv)
     grid = GRID[:1] if arguments.quick else GRID
+    print(f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; medians")
     with tempfile.TemporaryDirectory() as folder:
         for control_points, granularity in grid:
             path = build_workspace(
                 Path(folder) / f"bench-{control_points}x{granularity}.toml", control_points, granularity
             )
-            start_up = time_start_up(path)
-            edits = asyncio.run(time_edits(path))
+            ours, minimal = time_start_ups(path, control_points, arguments.runs)
+            edits, replans = asyncio.run(time_edits(path))
             samples = (control_points - 1) * granularity + 1
+            start_up, yardstick = statistics.median(ours), statistics.median(minimal)
+            edit, replan = statistics.median(edits), statistics.median(replans)
+            print(f"{control_points:>5} control points × granularity {granularity:<5} ({samples:>9,} samples)")
             print(
-                f"{control_points:>5} control points × granularity {granularity:<5} ({samples:>9,} samples): "
-                f"start-up to first frame median {statistics.median(start_up) * 1000:4.0f} ms; "
-                f"control-point edit to redrawn preview median {statistics.median(edits) * 1000:5.1f} ms "
-                f"(best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f})"
+                f"    start-up to first frame {start_up * 1000:5.0f} ms, "
+                f"minimal Textual app {yardstick * 1000:4.0f} ms: {start_up / yardstick:.2f}×"
+            )
+            print(
+                f"    control-point edit to redrawn preview {edit * 1000:6.1f} ms, "
+                f"its re-plan {replan * 1000:6.1f} ms: "
+                f"{edit / replan:.2f}× (edits: best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f} ms)"
             )
     return 0
 

@@ -19,12 +19,13 @@ from textual.message import Message
 from textual.reactive import var
 from textual.suggester import SuggestFromList
 from textual.widget import Widget
-from textual.widgets import DataTable, Label, Select
+from textual.widgets import DataTable, Label
 
 from ..core import Approach, TaughtPoint
 from ..core.language import MIN_GS_POINTS
 from ..core.workspace import Parameters
 from . import edits
+from .choice import Choice
 from .pane import Pane, RowTable
 from .planning import Draft
 from .screens import prompt
@@ -135,18 +136,14 @@ class ControlPointsPane(Pane):
 
     def __init__(self, approach: Approach, **kwargs) -> None:
         super().__init__(**kwargs)
-        self._composed_approach = approach  # the Select starts with it (it says so when it mounts)
+        self._composed_approach = approach  # the field starts with it, before the app's is bound
         self._follow: int | None = None  # the row the cursor goes to once the list has changed
 
     def compose(self) -> ComposeResult:
         with Horizontal(id="approach-row"):
             yield Label("approach ", id="approach-label")
-            yield Select(
-                [(approach.value, approach) for approach in APPROACHES],
-                value=self._composed_approach,
-                allow_blank=False,
-                compact=True,
-                id="approach",
+            yield Choice(
+                [(approach.value, approach) for approach in APPROACHES], self._composed_approach, id="approach"
             )
         table = RowTable(cursor_type="row", id="control-points-table")
         table.add_column(Text("#", justify="right"), key="index")
@@ -179,19 +176,17 @@ class ControlPointsPane(Pane):
             self.draw_rows()
 
     def watch_approach(self, approach: Approach) -> None:
-        select = self.query_one("#approach", Select)
-        with select.prevent(Select.Changed):  # showing the approach is not choosing one
-            select.value = approach
+        self.query_one("#approach", Choice).value = approach
         self.draw_rows()
 
     @on(DataTable.RowHighlighted)
     def row_highlighted(self) -> None:
         self.draw_summary()
 
-    @on(Select.Changed, "#approach")
-    def approach_chosen(self, event: Select.Changed) -> None:
+    @on(Choice.Changed, "#approach")
+    def approach_chosen(self, event: Choice.Changed) -> None:
         if isinstance(event.value, Approach) and event.value is not self.approach:
-            self.post_message(self.ApproachChosen(event.value))
+            self.ask(self.ApproachChosen(event.value))
 
     def current_draft(self) -> Draft | None:
         """The draft, if it is about the list as it is now (a new one is on its way otherwise)."""
@@ -298,7 +293,7 @@ class ControlPointsPane(Pane):
 
     def action_cycle_approach(self) -> None:
         index = APPROACHES.index(self.approach)
-        self.post_message(self.ApproachChosen(APPROACHES[(index + 1) % len(APPROACHES)]))
+        self.ask(self.ApproachChosen(APPROACHES[(index + 1) % len(APPROACHES)]))
 
     def action_validate(self) -> None:
         draft = self.current_draft()
@@ -324,4 +319,4 @@ class ControlPointsPane(Pane):
         if count < MIN_GS_POINTS:
             self.notify(f"GS needs at least {MIN_GS_POINTS} control points, the list has {count}", severity="error")
             return
-        self.post_message(self.StatementWritten(f"GS {self.approach.value} {' '.join(self.control_points)};"))
+        self.ask(self.StatementWritten(f"GS {self.approach.value} {' '.join(self.control_points)};"))

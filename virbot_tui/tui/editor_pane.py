@@ -233,7 +233,7 @@ class EditorPane(Pane):
 
     @on(TextArea.Changed, "#editor")
     def text_changed(self) -> None:
-        self.post_message(self.ProgramTyped(self.editor.text))
+        self.ask(self.ProgramTyped(self.editor.text))
 
     def watch_plan(self, result: CheckResult | None) -> None:
         editor = self.editor

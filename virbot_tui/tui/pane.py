@@ -57,14 +57,23 @@ class Pane(Vertical):
         """A rich Style from the app's stylesheet, so colours follow the theme."""
         return self.get_component_rich_style(name, partial=True)
 
+    def ask(self, message: Message) -> None:
+        """Send a message up to the app, the one that handles what panes ask for.
+
+        Straight to it rather than bubbling through the containers in between, none of which handles it:
+        each hop waits its turn behind whatever the screen is drawing, and the app gets the messages of all
+        panes in the order they were sent (typing, then the save that follows it).
+        """
+        self.app.post_message(message)
+
     def request_edit(self, edit: Edit) -> None:
         """Ask for an edit from a key press: the app tells the user if it is refused."""
-        self.post_message(self.EditRequested(edit))
+        self.ask(self.EditRequested(edit))
 
     async def edit_outcome(self, edit: Edit) -> str | None:
         """Ask for an edit and wait for the answer (a form stays open with the reason it was refused)."""
         outcome: asyncio.Future[str | None] = asyncio.get_running_loop().create_future()
-        self.post_message(self.EditRequested(edit, outcome))
+        self.ask(self.EditRequested(edit, outcome))
         return await outcome
 
 

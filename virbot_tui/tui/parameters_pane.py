@@ -10,15 +10,16 @@ from __future__ import annotations
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
-from textual.containers import Horizontal
+from textual.containers import Grid
 from textual.events import DescendantFocus
 from textual.reactive import var
 from textual.validation import ValidationResult, Validator
 from textual.widget import Widget
-from textual.widgets import Checkbox, Input, Label, Select, Static
+from textual.widgets import Checkbox, Input, Label, Static
 
 from ..core.workspace import Parameters, ParameterSpec, parameter_specs, parameter_warning, validate_parameter
 from . import edits
+from .choice import Choice
 from .edits import spelled
 from .pane import Pane
 
@@ -43,11 +44,7 @@ def field_id(name: str) -> str:
 
 
 def parameter_of(widget: Widget) -> str:
-    """The parameter of a field, or of the widget inside a field (a Select's list); "" outside them."""
-    for node in (widget, *widget.ancestors):
-        if str(node.id).startswith("parameter-"):
-            return str(node.id).removeprefix("parameter-")
-    return ""
+    return str(widget.id).removeprefix("parameter-")
 
 
 class ParametersPane(Pane):
@@ -60,15 +57,12 @@ class ParametersPane(Pane):
 
     def __init__(self, parameters: Parameters, **kwargs) -> None:
         super().__init__(**kwargs)
-        # The fields start with these: a Select says which value it has when it mounts, which must not be
-        # taken for a choice of another one.
-        self._composed = parameters
-        self._focused = ""  # the parameter whose field (or its list of choices) has the focus
+        self._composed = parameters  # the fields start with these, before the app's are bound
         self._asked: tuple[str, object] | None = None  # the change this pane asked for last
 
     def compose(self) -> ComposeResult:
-        for spec in parameter_specs():
-            with Horizontal(classes="parameter-row"):
+        with Grid(id="parameter-fields"):
+            for spec in parameter_specs():
                 yield Label(spec.name, classes="parameter-label").with_tooltip(spec.description)
                 yield self.field_for(spec)
         yield Static(id="parameter-message")
@@ -77,13 +71,7 @@ class ParametersPane(Pane):
         value = getattr(self._composed, spec.name)
         widget: Widget
         if spec.choices:
-            widget = Select(
-                [(choice, choice) for choice in spec.choices],
-                value=value,
-                allow_blank=False,
-                compact=True,
-                id=field_id(spec.name),
-            )
+            widget = Choice([(choice, choice) for choice in spec.choices], value, id=field_id(spec.name))
         elif spec.kind is bool:
             widget = Checkbox(spelled(value), value=value, compact=True, id=field_id(spec.name))
         else:
@@ -115,29 +103,26 @@ class ParametersPane(Pane):
         widget = self.query_one(f"#{field_id(name)}")
         value = getattr(self.parameters, name)
         # Showing a value is not choosing one: no Changed messages.
-        with widget.prevent(Input.Changed, Select.Changed, Checkbox.Changed):
+        with widget.prevent(Input.Changed, Checkbox.Changed):
             if isinstance(widget, Input):
                 widget.value = spelled(value)
                 widget.remove_class("-invalid")
-            elif isinstance(widget, Select | Checkbox):
+            elif isinstance(widget, Choice | Checkbox):
                 widget.value = value
         if isinstance(widget, Checkbox):
             widget.label = spelled(value)
 
     def on_descendant_focus(self, event: DescendantFocus) -> None:
         """Say what a field is for when the focus comes to it (a tooltip needs a mouse)."""
-        name = parameter_of(event.widget)
-        spec = {spec.name: spec for spec in parameter_specs()}.get(name)
-        # Not when it comes back from the field's own list of choices, over what was just said about it.
-        if spec is not None and name != self._focused and not event.widget.has_class("-invalid"):
+        spec = {spec.name: spec for spec in parameter_specs()}.get(parameter_of(event.widget))
+        if spec is not None and not event.widget.has_class("-invalid"):
             self.say(f"{spec.name}: {spec.description} ({spec.expectation})")
-        self._focused = name
 
     # -- taking values -------------------------------------------------------------------------------------
 
-    @on(Select.Changed)
+    @on(Choice.Changed)
     @on(Checkbox.Changed)
-    def choice_made(self, event: Select.Changed | Checkbox.Changed) -> None:
+    def choice_made(self, event: Choice.Changed | Checkbox.Changed) -> None:
         self.take(parameter_of(event.control), event.value)
 
     @on(Input.Submitted)

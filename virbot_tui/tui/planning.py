@@ -28,11 +28,12 @@ if TYPE_CHECKING:
 Output = TypeVar("Output")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Layer:
     """What one source puts in the views: a path and the poses its control points ask for, with their state.
 
-    The bounds are worked out once per layer, not at every frame.
+    The bounds and the distance along the path are worked out once per layer (in the planning thread for a
+    draft), not at every frame.
     """
 
     path: np.ndarray  # (N, 3) mm
@@ -40,6 +41,7 @@ class Layer:
     ok: np.ndarray  # (M,) bool
     names: list[str]
     bounds: np.ndarray | None  # (2, 3) mm, None when empty
+    along: np.ndarray  # (N,) mm from the path's first sample to each sample
 
     @classmethod
     def of(cls, path: np.ndarray, poses: np.ndarray, ok: np.ndarray, names: list[str]) -> Layer:
@@ -53,7 +55,24 @@ class Layer:
                 Scene(path=path, control_points=poses[:, :3], ghosts=ghost_strokes(poses) if len(poses) else None)
             )
         )
-        return cls(path, poses, np.asarray(ok, dtype=bool), names, bounds)
+        along = np.zeros(len(path))
+        if len(path) > 1:
+            steps = path[1:] - path[:-1]
+            lengths = np.einsum("ij,ij->i", steps, steps)  # half the time of np.linalg.norm on a million rows
+            np.cumsum(np.sqrt(lengths, out=lengths), out=along[1:])
+        return cls(path, poses, np.asarray(ok, dtype=bool), names, bounds, along)
+
+    def path_thinned(self, step_mm: float) -> np.ndarray:
+        """The path through samples at most about ``step_mm`` apart along it, ``(K, 3)`` mm, both ends kept.
+
+        Drawn with a step under half a dot the picture is the one of every sample, and a million-sample path
+        costs what a few thousand do. A path whose samples are farther apart than that keeps them all.
+        """
+        count = len(self.path)
+        if count <= 2 or not step_mm > 0 or self.along[-1] / step_mm >= count:
+            return self.path
+        kept = np.searchsorted(self.along, np.arange(0.0, self.along[-1], step_mm))
+        return self.path[np.unique(np.append(kept, count - 1))]
 
     @classmethod
     def of_plan(cls, result: CheckResult) -> Layer:
@@ -68,7 +87,7 @@ class Layer:
         )
 
 
-EMPTY = Layer(np.empty((0, 3)), np.empty((0, 5)), np.zeros(0, dtype=bool), [], None)
+EMPTY = Layer(np.empty((0, 3)), np.empty((0, 5)), np.zeros(0, dtype=bool), [], None, np.zeros(0))
 
 
 # The Control Points column's words for an IK status (the reason in full is the core's, under the list).
@@ -163,8 +182,9 @@ class LatestOnly(Generic[Output]):
 
     ``prepare`` runs on the UI thread and captures the inputs, returning the work for the thread;
     ``deliver`` gets the output back on the UI thread; ``failed`` gets an unexpected exception's text;
-    ``busy_changed`` is told when :attr:`busy` may have changed. Nothing is planned on the UI thread, so a key
-    press that asks for a plan returns at once and its own change is drawn before the plan comes.
+    ``busy_changed`` is told when :attr:`busy` may have changed. Nothing is planned inside the handler that
+    asks: a job that ``small`` says is quick runs on the UI thread right after it (a thread's start and its
+    wait for the interpreter would cost more than the job), any other in a worker thread.
     """
 
     def __init__(
@@ -175,6 +195,7 @@ class LatestOnly(Generic[Output]):
         deliver: Callable[[Output], None],
         failed: Callable[[str], None],
         busy_changed: Callable[[], None],
+        small: Callable[[], bool] = lambda: False,
     ) -> None:
         self._app = app
         self._name = name
@@ -182,6 +203,7 @@ class LatestOnly(Generic[Output]):
         self._deliver = deliver
         self._failed = failed
         self._busy_changed = busy_changed
+        self._small = small
         self._running = False
         self._rerun = False
         self._timer: Timer | None = None
@@ -210,6 +232,9 @@ class LatestOnly(Generic[Output]):
         self._running = True
         self._busy_changed()
         work = self._prepare()
+        if self._small():
+            self._app.call_later(lambda: self._finish(*self._outcome(work)))
+            return
         self._app.run_worker(
             lambda: self._app.call_from_thread(self._finish, *self._outcome(work)),
             name=self._name,

@@ -363,10 +363,10 @@ class PointsPane(Pane):
         self.step_index = min(max(self.step_index + direction, 0), len(STEP_SIZES) - 1)
 
     def action_jog(self, direction: int) -> None:
-        self.post_message(self.Jogged(self.joint, direction * self.step))
+        self.ask(self.Jogged(self.joint, direction * self.step))
 
     def action_home(self) -> None:
-        self.post_message(self.MoveRequested(tuple(self.robot.home_joints.tolist())))
+        self.ask(self.MoveRequested(tuple(self.robot.home_joints.tolist())))
 
     def action_move_to_point(self) -> None:
         info = self.highlighted
@@ -375,7 +375,7 @@ class PointsPane(Pane):
         if info.joints is None:
             self.notify(f"{info.point.name} is {info.reason}; the arm stays where it is", severity="warning")
             return
-        self.post_message(self.MoveRequested(tuple(info.joints.tolist())))
+        self.ask(self.MoveRequested(tuple(info.joints.tolist())))
 
     def action_go_to(self) -> None:
         robot = self.robot
@@ -389,7 +389,7 @@ class PointsPane(Pane):
             solution = robot.ik(np.array(numbers), elbow=elbow, seed_base=float(posture[0]))
             if not solution.ok[0]:
                 return f"the arm cannot go there with elbow {elbow}: {solution.describe(0)}"
-            self.post_message(self.MoveRequested(tuple(solution.joints[0].tolist())))
+            self.ask(self.MoveRequested(tuple(solution.joints[0].tolist())))
             return None
 
         fields = [Field(label, _fixed(value, 2)) for label, value in zip(POSE_FIELDS, robot.fk(posture), strict=True)]

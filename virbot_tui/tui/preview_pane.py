@@ -1,7 +1,8 @@
 """The Preview pane: the core's braille projection of the program's path, the draft curve, the arm.
 
-Everything is drawn at full granularity (the plot rasterises a million samples in a few array operations,
-so unlike the paper's preview there is no cap). The views keep their scale while the arm moves inside
+Paths are drawn through their samples under half a dot apart at the views' scale: the picture every sample
+would give, at the cost of a few thousand samples however long the path (unlike the paper's preview, which
+caps the samples it draws). The views keep their scale while the arm moves inside
 them and only grow when it leaves them, so jogging does not make the picture jump.
 """
 
@@ -96,9 +97,8 @@ class PreviewPane(Pane):
         self.samples = 0
         self._static: Scene | None = None
         self._static_bounds: np.ndarray | None = None
-        self._joined: np.ndarray | None = None
-        self._joined_program: np.ndarray | None = None
         self._bounds: np.ndarray | None = None
+        self._thinned_for: tuple[Layer, Layer, float] | None = None  # what the scene's path was thinned for
         self._legend = ""
 
     def compose(self) -> ComposeResult:
@@ -142,7 +142,6 @@ class PreviewPane(Pane):
         poses = np.concatenate([draft.poses, program.poses])
         ghosts = ghost_strokes(poses) if self.parameters.ghost_gripper and len(poses) else None
         self._static = Scene(
-            path=self._joined_path(),
             control_points=poses[:, :3],
             control_ok=np.concatenate([draft.ok, program.ok]),
             ghosts=ghosts,
@@ -150,31 +149,18 @@ class PreviewPane(Pane):
         )
         self._static_bounds = _union(program.bounds, draft.bounds)
         self._bounds = None
+        self._thinned_for = None
         self.redraw()
-
-    def _joined_path(self) -> np.ndarray:
-        """The program's path, a break, the draft curve: in one buffer that a new draft of the same length
-        overwrites in place (a fresh array of a million rows costs more to allocate than to fill)."""
-        program, draft = self.program.path, self.draft_layer.path
-        if not len(draft):
-            return program
-        size = len(program) + 1 + len(draft)
-        if self._joined is None or len(self._joined) != size or self._joined_program is not program:
-            self._joined = np.empty((size, 3))
-            self._joined[: len(program)] = program
-            self._joined[len(program)] = _BREAK
-            self._joined_program = program
-        self._joined[len(program) + 1 :] = draft
-        return self._joined
 
     def redraw(self) -> None:
         """Put the arm where it is into the still scene, growing the views only when it leaves them."""
         assert self._static is not None
         joints = np.array(self.posture) if self.posture else self.robot.home_joints
         arm = self.robot.fk_frames(joints)
-        scene = replace(self._static, arm=arm, tcp=arm[-1] if self.parameters.show_tcp else None)
         if self._bounds is None or not _inside(arm, self._bounds):
             self._bounds = _union(self._static_bounds, scene_bounds(Scene(path=arm)))
+        self._thin_paths()
+        scene = replace(self._static, arm=arm, tcp=arm[-1] if self.parameters.show_tcp else None)
         self.view.show(scene, self._bounds)
         key = legend(scene, self.view.size.width or None)
         if key.plain != self._legend:  # the arm moves thirty times a second while running: the key rarely changes
@@ -183,6 +169,21 @@ class PreviewPane(Pane):
         views = "+".join(self.view.views)
         samples = f" · {self.samples:,} sample{'s' if self.samples != 1 else ''}" if self.samples else ""
         self.set_subtitle(views + samples)
+
+    def _thin_paths(self) -> None:
+        """The program's path and the draft curve, a break between them, each through samples under half a
+        dot apart at the scale of the views: only when that scale or the paths changed."""
+        assert self._static is not None and self._bounds is not None
+        width, height = self.view.content_size
+        spans = np.sort(self._bounds[1] - self._bounds[0])
+        # Every view shows two of the three axes, so at least the middle span, on at most this many dots.
+        step = spans[1] / max(2 * width, 4 * height, 1) / 2
+        done = self._thinned_for
+        if done is not None and done[0] is self.program and done[1] is self.draft_layer and done[2] <= step:
+            return  # the same paths, thinned for this scale or a finer one
+        program, draft = (layer.path_thinned(step) for layer in (self.program, self.draft_layer))
+        self._static = replace(self._static, path=np.concatenate([program, _BREAK, draft]) if len(draft) else program)
+        self._thinned_for = (self.program, self.draft_layer, step)
 
 
 def _union(bounds: np.ndarray | None, other: np.ndarray | None) -> np.ndarray | None:

@@ -1,14 +1,12 @@
-"""The line above the footer: what the plan found while editing, where the run is while running."""
+"""The line above the footer: what the plan found while editing, where the run is while running, its progress."""
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
 from rich.text import Text
-from textual.app import ComposeResult
-from textual.containers import Horizontal
 from textual.reactive import var
-from textual.widgets import ProgressBar, Static
+from textual.widget import Widget
 
 from .run_controller import IDLE, RunState, refusal
 
@@ -16,6 +14,7 @@ if TYPE_CHECKING:
     from ..core.check import CheckResult
 
 _RUN_SYMBOLS = {"running": "▶", "paused": "⏸", "done": "■", "stopped": "■", "failed": "✗"}
+BAR_WIDTH = 20
 
 
 def counted(count: int, noun: str) -> str:
@@ -32,47 +31,62 @@ def plan_summary(result: CheckResult) -> str:
     return f"{counted(samples, 'sample')} · {counts}" + ("" if errors else " · F7 runs it")
 
 
-class StatusBar(Horizontal):
-    COMPONENT_CLASSES = {"status-bar--error", "status-bar--ok"}
+class TitleBar(Widget):
+    """The top line: the app, the workspace's file name, whether it has unsaved changes."""
+
+    sub_title = var("")  # from the app
+
+    def watch_sub_title(self) -> None:
+        self.refresh()
+
+    def render(self) -> Text:
+        return Text(f"virbot — {self.sub_title}")
+
+
+class StatusBar(Widget):
+    COMPONENT_CLASSES = {"status-bar--error", "status-bar--ok", "status-bar--bar", "status-bar--bar-done"}
 
     # From the app:
     plan: var[CheckResult | None] = var(None, init=False)
     planning = var(False, init=False)
     run_state: var[RunState] = var(IDLE, init=False)
 
-    def compose(self) -> ComposeResult:
-        yield Static(id="status-text")
-        yield ProgressBar(total=1, show_eta=False, id="run-progress")
-
     def watch_plan(self) -> None:
-        self.draw()
+        self.refresh()
 
     def watch_planning(self) -> None:
-        self.draw()
+        self.refresh()
 
-    def watch_run_state(self, state: RunState) -> None:
-        progress = self.query_one("#run-progress", ProgressBar)
-        if state.phase == "idle":
-            progress.update(total=1, progress=0)  # the bar of the last run is not about this plan
-        else:
-            progress.update(total=max(state.total - 1, 1), progress=state.index)
-        self.draw()
+    def watch_run_state(self) -> None:
+        self.refresh()
 
-    def draw(self) -> None:
+    @property
+    def progress(self) -> float:
+        """How far the last run got, 0 … 1 (0 once the program changed)."""
+        state = self.run_state
+        return 0.0 if state.phase == "idle" else state.index / max(state.total - 1, 1)
+
+    @property
+    def message(self) -> tuple[str, str]:
+        """What the line says, and its style's component class."""
         state, result = self.run_state, self.plan
         if state.phase != "idle":
             where = f"line {state.line}" if state.line else "HOME"
             text = f"{_RUN_SYMBOLS[state.phase]} {state.phase} · {where} · sample {state.index + 1:,}/{state.total:,}"
-            self.say(
-                text + (f" · {state.message}" if state.message else ""),
-                "status-bar--error" if state.phase == "failed" else "",
-            )
-        elif self.planning or result is None:
-            self.say("planning…")
-        else:
-            self.say(plan_summary(result), "status-bar--error" if result.errors else "status-bar--ok")
+            text += f" · {state.message}" if state.message else ""
+            return text, "status-bar--error" if state.phase == "failed" else ""
+        if self.planning or result is None:
+            return "planning…", ""
+        return plan_summary(result), "status-bar--error" if result.errors else "status-bar--ok"
 
-    def say(self, message: str, style: str = "") -> None:
-        self.query_one("#status-text", Static).update(
-            Text(message, style=self.get_component_rich_style(style, partial=True) if style else ""), layout=False
+    def render(self) -> Text:
+        words, style = self.message
+        done = round(self.progress * BAR_WIDTH)
+        bar = Text.assemble(
+            ("━" * done, self.get_component_rich_style("status-bar--bar-done")),
+            ("━" * (BAR_WIDTH - done), self.get_component_rich_style("status-bar--bar")),
+            f" {self.progress:4.0%}",
         )
+        room = max(self.size.width - len(bar) - 1, 0)
+        line = Text(words[:room].ljust(room), style=self.get_component_rich_style(style) if style else "")
+        return line + " " + bar

@@ -9,7 +9,8 @@ from tui_helpers import messages, screen_lines, shown
 
 from virbot_tui.core import ER4PC
 from virbot_tui.tui.edits import first_free_name
-from virbot_tui.tui.points_pane import PointsPane, lines_using
+from virbot_tui.tui.point_facts import lines_using
+from virbot_tui.tui.points_pane import PointsPane
 from virbot_tui.tui.screens import ConfirmScreen, FormScreen
 
 pytestmark = pytest.mark.tui

@@ -21,19 +21,19 @@ from textual import on
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
-from textual.events import Resize
 from textual.reactive import var
 from textual.timer import Timer
-from textual.widgets import Footer, Tab, Tabs
+from textual.widgets import Footer
 
 from ..core import Approach, TaughtPoint
 from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
-from .commands import PANES, ActionsProvider, help_groups
+from .commands import INTRODUCTION, PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
 from .edits import Edit, Part
 from .files import FileActions
+from .layout import PaneLayout
 from .pane import Pane
 from .parameters_pane import ParametersPane
 from .planning import Draft, LatestOnly, check_program, compute_draft
@@ -47,30 +47,14 @@ from .status_bar import StatusBar, TitleBar
 if TYPE_CHECKING:
     from ..core.check import CheckResult
 
-# Below this size the panes take turns on the screen.
-WIDE_LAYOUT = (118, 34)
 TYPING_PAUSE_S = 0.15
 SMALL_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
 DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
-INTRODUCTION = """\
-[b]virbot[/b] programs the Scorbot ER-4PC offline. Teach postures in [b]Points[/b] (jog the joints or go to a \
-Cartesian pose, then record), send them to [b]Control points[/b], check they are reachable with an approach, \
-and press g there to write a GS line into the [b]Program[/b]. The [b]Preview[/b] shows the whole path, the \
-draft curve through the control points and the arm. F7 runs the program: a path the arm cannot follow runs to \
-the first sample it cannot take and stops there, saying why; a program with other errors does not start.
 
-Program statements end with ';' and # starts a comment:
-  GS <approach> P1 P2 P3 P4 …;   smooth Catmull-Rom curve through 4 or more points
-  GP [<approach>] P5;            straight line to a point
-  HOME;  OPEN;  CLOSE;
-Approaches: FRONT (pitch 0°), UP (from above), BACK (pitch 180°), FIXED (keep the arm's), FREE (the points' own).
-Every action is also in the command palette (ctrl+p)."""
-
-
-class VirbotApp(FileActions, App[int]):
+class VirbotApp(FileActions, PaneLayout, App[int]):
     CSS_PATH = ["app.tcss", "screens.tcss"]
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
@@ -306,66 +290,6 @@ class VirbotApp(FileActions, App[int]):
         if running:
             self.notify("the arm is running the program: stop it first (F8)", severity="warning")
         return running
-
-    # -- layout ----------------------------------------------------------------------------------------------
-
-    def on_resize(self, event: Resize) -> None:
-        self.fit_layout(event.size.width, event.size.height)
-
-    def fit_layout(self, width: int, height: int) -> None:
-        narrow = width < WIDE_LAYOUT[0] or height < WIDE_LAYOUT[1]
-        if narrow != self.narrow:
-            self.set_class(narrow, "-narrow")
-            if narrow:
-                self._add_tabs()
-                self._mark_shown()
-
-    def _add_tabs(self) -> None:
-        """The tabs that choose the pane at small sizes, made the first time they are needed."""
-        if not self.query("#pane-tabs"):
-            tabs = Tabs(
-                *(Tab(f"{pane.PANE_KEY.upper()} {pane.PANE_TITLE}", id=f"tab-{pane.PANE_ID}") for pane in PANES),
-                id="pane-tabs",
-            )
-            tabs.can_focus = False  # for the mouse: the keys are F2–F6
-            self.screen.mount(tabs, before="#panes")
-            self.call_after_refresh(lambda: self.show_pane(self.shown_pane, focus=False))
-
-    @property
-    def narrow(self) -> bool:
-        return self.has_class("-narrow")
-
-    def pane(self, pane_id: str) -> Pane:
-        return self.query_one(f"#{pane_id}", Pane)
-
-    def show_pane(self, pane_id: str, focus: bool = True) -> None:
-        """Bring a pane forward (the only one shown at small sizes) and focus it."""
-        self.shown_pane = pane_id
-        if self.narrow:
-            self._mark_shown()
-        for tabs in self.query("#pane-tabs").results(Tabs):
-            if tabs.query(f"#tab-{pane_id}"):  # the tabs are made at the first small size, and mount after
-                with tabs.prevent(Tabs.TabActivated):
-                    tabs.active = f"tab-{pane_id}"
-        if focus:
-            self.pane(pane_id).main_widget.focus()
-
-    def _mark_shown(self) -> None:
-        """Mark the shown pane and its containers for the one-pane layout (restyling is not free: only then)."""
-        panes = self.query_one("#panes")
-        for shown in panes.query(".-shown"):
-            shown.remove_class("-shown")
-        node = self.pane(self.shown_pane)
-        while node is not panes:
-            node.add_class("-shown")
-            node = node.parent  # type: ignore[assignment]
-
-    def action_show_pane(self, pane_id: str) -> None:
-        self.show_pane(pane_id)
-
-    @on(Tabs.TabActivated, "#pane-tabs")
-    def tab_chosen(self, event: Tabs.TabActivated) -> None:
-        self.show_pane(str(event.tab.id).removeprefix("tab-"), focus=False)
 
     # -- planning --------------------------------------------------------------------------------------------
 

@@ -93,54 +93,57 @@ def delete_point(name: str) -> Edit:
     return delete
 
 
-def append_control_points(names: Sequence[str]) -> Edit:
+def _list_edit(change: Callable[[list[str]], Done | None]) -> Edit:
+    """An edit of the Control Points list: ``change`` rearranges a copy of it and says what it did."""
+
     @_edit("control_points")
-    def append(workspace: Workspace, posture: np.ndarray) -> Done:
-        workspace.set_control_points([*workspace.control_points, *names])
-        listed = " ".join(names)
+    def edit(workspace: Workspace, posture: np.ndarray) -> Done | None:
+        names = list(workspace.control_points)
+        done = change(names)
+        if done is not None:
+            workspace.set_control_points(names)
+        return done
+
+    return edit
+
+
+def append_control_points(added: Sequence[str]) -> Edit:
+    def append(names: list[str]) -> Done:
+        names.extend(added)
+        listed = " ".join(added)
         return Done(f"add {listed} to the control points", f"added {listed} to the control points")
 
-    return append
+    return _list_edit(append)
 
 
 def insert_control_point(index: int, name: str) -> Edit:
-    @_edit("control_points")
-    def insert(workspace: Workspace, posture: np.ndarray) -> Done:
-        names = list(workspace.control_points)
+    def insert(names: list[str]) -> Done:
         names.insert(index, name)
-        workspace.set_control_points(names)
         return Done(f"add {name} to the control points")
 
-    return insert
+    return _list_edit(insert)
 
 
 def remove_control_point(index: int) -> Edit:
-    @_edit("control_points")
-    def remove(workspace: Workspace, posture: np.ndarray) -> Done | None:
-        names = list(workspace.control_points)
+    def remove(names: list[str]) -> Done | None:
         if not 0 <= index < len(names):
             return None
-        name = names.pop(index)
-        workspace.set_control_points(names)
-        return Done(f"remove {name} from the control points")
+        return Done(f"remove {names.pop(index)} from the control points")
 
-    return remove
+    return _list_edit(remove)
 
 
 def move_control_point(index: int, offset: int) -> Edit:
     """Swap entry ``index`` with the one ``offset`` (±1) away; nothing past either end of the list."""
 
-    @_edit("control_points")
-    def move(workspace: Workspace, posture: np.ndarray) -> Done | None:
-        names = list(workspace.control_points)
+    def move(names: list[str]) -> Done | None:
         target = index + offset
         if not (0 <= index < len(names) and 0 <= target < len(names)):
             return None
         names[index], names[target] = names[target], names[index]
-        workspace.set_control_points(names)
         return Done(f"move {names[target]} {'down' if offset > 0 else 'up'}")
 
-    return move
+    return _list_edit(move)
 
 
 def set_parameter(name: str, value: object) -> Edit:

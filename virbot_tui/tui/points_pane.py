@@ -7,7 +7,6 @@ same readout.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,12 +20,12 @@ from textual.reactive import reactive, var
 from textual.widget import Widget
 from textual.widgets import DataTable
 
-from ..core import RobotModel, TaughtPoint, resolve_poses
-from ..core.language import tokenize_for_highlight
+from ..core import RobotModel, TaughtPoint
 from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
 from . import edits
 from .pane import Pane, RowTable
+from .point_facts import PointInfo, describe_points, fixed, limit_problem, lines_using, parse_numbers
 from .screens import Choice, ConfirmScreen, Field, FormScreen, prompt
 from .session import ProgramText
 
@@ -37,74 +36,6 @@ NUMBER_COLUMNS = ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll")
 NUMBER_WIDTH = 7  # "-155.0" and a space
 STATUS_WIDTH = 2  # "✓ "
 NAME_WIDTH = (5, 12)  # "name " at least; longer names are cut short (the readout names the point in full)
-
-
-@dataclass(frozen=True, eq=False)
-class PointInfo:
-    """A point as the table shows it: the values it was taught with and the ones derived from them.
-
-    Compared by identity (it holds arrays): each one worked out is news."""
-
-    point: TaughtPoint
-    joints: np.ndarray | None  # None for a Cartesian point the arm cannot reach
-    pose: np.ndarray
-    ok: bool
-    reason: str
-
-
-def describe_points(points: Mapping[str, TaughtPoint], robot: RobotModel, elbow: str) -> list[PointInfo]:
-    """Joints and pose of every point (IK for Cartesian ones with ``elbow``, FK for joint ones)."""
-    if not points:
-        return []
-    poses = resolve_poses(points, robot)
-    solution = robot.ik(np.array([poses[name] for name in points]), elbow=elbow)
-    infos = []
-    for index, (name, point) in enumerate(points.items()):
-        if point.joints is None:
-            ok = bool(solution.ok[index])
-            joints = solution.joints[index] if ok else None
-            reason = solution.describe(index)
-        else:
-            joints = np.array(point.joints)
-            reason = limit_problem(joints, robot) or "reachable"
-            ok = reason == "reachable"
-        infos.append(PointInfo(point, joints, poses[name], ok, reason))
-    return infos
-
-
-def limit_problem(joints: np.ndarray, robot: RobotModel) -> str | None:
-    for index, (value, (low, high)) in enumerate(zip(joints, robot.limits, strict=True)):
-        if not low <= value <= high:
-            return (
-                f"J{index + 1} ({JOINT_NAMES[index]}) at {value:.1f}° is beyond its limits {low:+.0f}° … {high:+.0f}°"
-            )
-    return None
-
-
-def lines_using(program: str, name: str, first_line: int) -> list[int]:
-    """File lines where the program names point ``name`` (comments do not count)."""
-    lines = program.splitlines()
-    return sorted(
-        {
-            first_line + line0
-            for line0, start, end, kind in tokenize_for_highlight(program)
-            if kind == "point" and lines[line0][start:end] == name
-        }
-    )
-
-
-def parse_numbers(values: list[str], labels: tuple[str, ...]) -> tuple[float, ...] | str:
-    """The typed numbers, or what is wrong with the first one that is not a finite number."""
-    numbers = []
-    for label, value in zip(labels, values, strict=True):
-        try:
-            number = float(value)
-        except ValueError:
-            return f"{label.split()[0]} must be a number, got {value!r}"
-        if not np.isfinite(number):
-            return f"{label.split()[0]} must be a finite number, got {value!r}"
-        numbers.append(number)
-    return tuple(numbers)
 
 
 class Readout(Widget):
@@ -125,9 +56,9 @@ class Readout(Widget):
         line = Text()
         for index, value in enumerate(joints):
             style = self.get_component_rich_style("readout--joint") if index == self.joint else ""
-            line.append(f"J{index + 1} {_fixed(value, 2)}°", style=style)
+            line.append(f"J{index + 1} {fixed(value, 2)}°", style=style)
             line.append("  " if index < 4 else "\n")
-        x, y, z, pitch, roll = (_fixed(value, 2) for value in self.robot.fk(joints))
+        x, y, z, pitch, roll = (fixed(value, 2) for value in self.robot.fk(joints))
         line.append(f"TCP x {x}  y {y}  z {z} mm  pitch {pitch}°  roll {roll}°\n")
         line.append(f"jog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{STEP_SIZES[self.step_index]:g}° · ")
         info = self.highlighted
@@ -392,7 +323,7 @@ class PointsPane(Pane):
             self.ask(self.MoveRequested(tuple(solution.joints[0].tolist())))
             return None
 
-        fields = [Field(label, _fixed(value, 2)) for label, value in zip(POSE_FIELDS, robot.fk(posture), strict=True)]
+        fields = [Field(label, fixed(value, 2)) for label, value in zip(POSE_FIELDS, robot.fk(posture), strict=True)]
         self.app.push_screen(
             FormScreen(
                 "Go to a Cartesian pose", fields, solve, note=f"Solved by inverse kinematics with elbow {elbow}."
@@ -496,9 +427,4 @@ class PointsPane(Pane):
 
 
 def _number(value: float, style) -> Text:
-    return Text(f"{_fixed(value, 1):>7}", style=style, justify="right")
-
-
-def _fixed(value: float, digits: int) -> str:
-    """``value`` with ``digits`` decimals, never "-0.00" for a value that rounds to zero."""
-    return f"{round(float(value), digits) + 0.0:.{digits}f}"
+    return Text(f"{fixed(value, 1):>7}", style=style, justify="right")

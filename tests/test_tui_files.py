@@ -5,6 +5,7 @@ from __future__ import annotations
 import shutil
 
 import pytest
+from textual import events
 from tui_helpers import progress, running, settle, status
 
 from virbot_tui.core.workspace import load_workspace
@@ -97,7 +98,9 @@ async def test_quitting_with_unsaved_changes_asks(app_pilot, workspace_file):
     await pilot.press("escape")
     await pilot.pause()
     assert app.is_running and not isinstance(app.screen, ConfirmScreen)
-    await pilot.press("ctrl+q", "right", "enter")  # → from Save is Discard
+    await pilot.press("ctrl+q")
+    for key in ("right", "enter"):  # → from Save is Discard, even when enter comes right behind it
+        app._driver.send_message(events.Key(key, "\r" if key == "enter" else None))
     await pilot.pause()
     assert app.return_code == 0
     assert "P7" not in workspace_file.read_text()

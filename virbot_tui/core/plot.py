@@ -613,7 +613,7 @@ def legend(scene: Scene, width: int | None = None) -> Text:
         (CONTROL_POINT_GLYPH, OK_STYLE, "reachable", bool(ok.any())),
         (CONTROL_POINT_GLYPH, NOT_OK_STYLE, "not reachable", not ok.all()),
         (TCP_GLYPH, TCP_STYLE, "TCP", scene.tcp is not None),
-        ("⠤", PATH_STYLE, "path", len(scene.path) > 0),
+        ("⠤", PATH_STYLE, "path", len(scene.path) > 1),
         ("⠤", GHOST_STYLE, "gripper", scene.ghosts is not None and len(scene.ghosts) > 0),
         ("⠤", ARM_STYLE, "arm", scene.arm is not None),
     ]

@@ -45,6 +45,7 @@ class ConfirmScreen(ModalScreen[Any]):
         self.choices = choices
         self.cancel_value = cancel
         self.first_focus = focus
+        self.AUTO_FOCUS = f"#choice-{focus}"  # focused as the screen opens, before it takes any key
 
     def compose(self) -> ComposeResult:
         with Vertical(classes="dialog-box") as box:
@@ -54,14 +55,12 @@ class ConfirmScreen(ModalScreen[Any]):
                 for index, choice in enumerate(self.choices):
                     yield Button(choice.label, variant=choice.variant, id=f"choice-{index}")  # type: ignore[arg-type]
 
-    def on_mount(self) -> None:
-        self.query_one(f"#choice-{self.first_focus}", Button).focus()
-
     def action_next_answer(self, step: int) -> None:
         """The answer beside the focused one, as the buttons are laid out (no wrapping round)."""
         buttons = list(self.query(Button))
         focused = buttons.index(self.focused) if self.focused in buttons else self.first_focus
-        buttons[min(max(focused + step, 0), len(buttons) - 1)].focus()
+        # At once, not after this event (as Widget.focus does): an enter right behind the arrow presses it.
+        self.set_focus(buttons[min(max(focused + step, 0), len(buttons) - 1)])
 
     @on(Button.Pressed)
     def choose(self, event: Button.Pressed) -> None:

@@ -55,7 +55,7 @@ EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 
 class VirbotApp(FileActions, PaneLayout, App[int]):
-    CSS_PATH = ["app.tcss", "screens.tcss"]
+    CSS_PATH = "app.tcss"
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
     BINDINGS = [

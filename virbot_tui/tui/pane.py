@@ -84,10 +84,12 @@ class RowTable(DataTable):
     """A DataTable whose row i shows item i of a list, redrawing only the rows whose item changed.
 
     Rebuilding a DataTable measures every cell: a reorder in a list of a thousand points changes two
-    rows, and adding or removing one adds or removes only the last row. Home and End go to the first and
-    the last row (a DataTable scrolls sideways with them).
+    rows, and adding or removing one adds or removes only the last row. A long list is added a screenful
+    at a time, each after the frame that shows the one before, so the first rows are on screen at once.
+    Home and End go to the first and the last row (a DataTable scrolls sideways with them).
     """
 
+    ROWS_AT_ONCE = 60
     BINDINGS = [
         Binding("home", "first_row", "First row", show=False, id="table.first_row"),
         Binding("end", "last_row", "Last row", show=False, id="table.last_row"),
@@ -95,13 +97,16 @@ class RowTable(DataTable):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        self._shown: list[Hashable] = []
+        self._shown: list[Hashable] = []  # the key of each row in the table
+        self._wanted: list[Hashable] = []  # the key of each row it is to have
+        self._render: Callable[[int], Row] = lambda row: []
+        self._adding = False
 
     def action_first_row(self) -> None:
         self.move_cursor(row=0)
 
     def action_last_row(self) -> None:
-        self.move_cursor(row=self.row_count - 1)
+        self.move_cursor(row=len(self._wanted) - 1)
 
     def clear(self, columns: bool = False) -> RowTable:
         self._shown = []
@@ -110,6 +115,7 @@ class RowTable(DataTable):
 
     def show(self, keys: Sequence[Hashable], render: Callable[[int], Row]) -> None:
         """``keys[i]`` identifies what row i shows (equal keys: nothing to redraw); ``render(i)`` draws it."""
+        self._wanted, self._render = list(keys), render
         columns = list(self.columns.values())
         for index, (old, new) in enumerate(zip(self._shown, keys, strict=False)):
             if old != new:
@@ -118,8 +124,21 @@ class RowTable(DataTable):
                     plain = value.plain if isinstance(value, Text) else value
                     wider = column.auto_width and cell_len(plain) > column.content_width
                     self.update_cell(str(index), column.key, value, update_width=wider)
-        for index in range(len(self._shown), len(keys)):
-            self.add_row(*render(index), key=str(index))
         for index in range(len(self._shown) - 1, len(keys) - 1, -1):
             self.remove_row(str(index))
-        self._shown = list(keys)
+        self._shown = self._wanted[: min(len(self._shown), len(keys))]
+        self._add_rows()
+
+    def _add_rows(self) -> None:
+        start = len(self._shown)
+        stop = min(len(self._wanted), start + self.ROWS_AT_ONCE)
+        for index in range(start, stop):
+            self.add_row(*self._render(index), key=str(index))
+        self._shown = self._wanted[:stop]
+        if stop < len(self._wanted) and not self._adding:
+            self._adding = True
+            self.call_after_refresh(self._add_more)
+
+    def _add_more(self) -> None:
+        self._adding = False
+        self._add_rows()

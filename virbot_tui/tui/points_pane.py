@@ -244,7 +244,8 @@ class PointsPane(Pane):
 
     def fitted_name_width(self) -> int:
         longest = max((len(info.point.name) for info in self.infos), default=0) + 2  # the mark and a space
-        room = self.table.size.width - STATUS_WIDTH - NUMBER_WIDTH * len(NUMBER_COLUMNS)
+        width = self.table.size.width or self.app.size.width - 2  # before the first layout: the screen's
+        room = width - STATUS_WIDTH - NUMBER_WIDTH * len(NUMBER_COLUMNS)
         return max(NAME_WIDTH[0], min(longest, NAME_WIDTH[1], room))
 
     def add_columns(self) -> None:

@@ -28,7 +28,13 @@ class Choice:
     variant: ButtonVariant = "default"
 
 
-class ConfirmScreen(ModalScreen[Any]):
+class Dialog(ModalScreen[Any]):
+    """A modal screen of the app's. Its styles are read when the first dialog opens, not before the first frame."""
+
+    CSS_PATH = "screens.tcss"
+
+
+class ConfirmScreen(Dialog):
     """A question and its answers as buttons; ``focus`` is the answer enter gives at first (make it the safe
     one), ← and → move between the answers, escape gives ``cancel``."""
 
@@ -84,7 +90,7 @@ class Field:
 Submit = Callable[[list[str]], str | None | Awaitable[str | None]]
 
 
-class FormScreen(ModalScreen[list[str] | None]):
+class FormScreen(Dialog):
     """Inputs and an OK button. ``submit`` applies the values or says what is wrong (the form stays open).
 
     Enter in any input submits; escape cancels.
@@ -196,7 +202,7 @@ class HelpGroup:
     rows: Sequence[tuple[str, str, str]]  # keys, what, more
 
 
-class HelpScreen(ModalScreen[None]):
+class HelpScreen(Dialog):
     BINDINGS = [
         Binding("escape,f1,q", "close", "Close", id="help.close"),
     ]

@@ -63,7 +63,8 @@ async def test_not_a_number_is_kept_and_refused(app_pilot):
     await type_into(app_pilot, app.query_one("#parameter-max_joint_step", Input), "lots")
     assert app.query_one("#parameter-max_joint_step", Input).value == "lots"
     assert message(app) == (
-        'max_joint_step must be a number greater than 0, got "lots"; max_joint_step stays 10.0 until it is fixed'
+        'max_joint_step must be a number greater than 0 and at most 360, got "lots"; '
+        "max_joint_step stays 10.0 until it is fixed"
     )
 
 

@@ -200,11 +200,11 @@ def test_a_quoted_parameter_is_told_to_lose_its_quotes() -> None:
     )
     assert [(d.line, d.message, d.hint) for d in diagnostics] == [
         (4, 'granularity must be an integer from 1 to 100000, got "50"', "write it without quotes: granularity = 50"),
-        (5, 'tension must be a number, got "0.5"', "write it without quotes: tension = 0.5"),
+        (5, 'tension must be a number from -10 to 10, got "0.5"', "write it without quotes: tension = 0.5"),
         (6, 'show_tcp must be true or false, got "yes"', "write it without quotes: show_tcp = true"),
         (
             7,
-            'max_joint_step must be a number greater than 0, got "lots"',
+            'max_joint_step must be a number greater than 0 and at most 360, got "lots"',
             "max_joint_step: degrees a joint may turn between two samples before a jump is reported",
         ),
     ]
@@ -238,6 +238,32 @@ def test_an_unclosed_program_string_is_reported_where_it_opens() -> None:
     assert (diagnostic.line, diagnostic.column, diagnostic.end_column) == (2, 11, 14)
     assert diagnostic.message == 'the string opened here with """ is never closed'
     assert diagnostic.hint == 'close it with """ after its last line'
+
+
+@pytest.mark.parametrize(
+    ("text", "line", "column", "message", "example"),
+    [
+        ("P1 = { xyz = [350.0, 0.0, 150.0, pitch = -90.0 }", 5, 14, "list", ": [350.0, 0.0, 150.0]"),
+        ("P1 = { xyz = [350.0, 0.0, 150.0 }", 5, 14, "list", ": [350.0, 0.0, 150.0]"),
+        ("P1 = { xyz = [1.0, 2.0,\n  3.0\n# [ not a bracket ]\nP2 = 1", 5, 14, "list", ""),
+        ("P1 = { xyz = [1.0, 2.0, 3.0]\nP2 = 1", 5, 6, "inline table", ": { xyz = [1.0, 2.0, 3.0] }"),
+    ],
+)
+def test_an_unclosed_list_or_inline_table_is_reported_where_it_opens(
+    text: str, line: int, column: int, message: str, example: str
+) -> None:
+    _, diagnostics = loads_workspace(f'version = 1\nprogram = """\n[HOME;\n"""\n{text}\n')
+    diagnostic = only(diagnostics)
+    assert (diagnostic.line, diagnostic.column, diagnostic.end_column) == (line, column, column + 1)
+    bracket, closer = ("[", "]") if message == "list" else ("{", "}")
+    assert diagnostic.message == f"the {message} opened here with '{bracket}' is never closed"
+    assert diagnostic.hint == f"close it with '{closer}' after its last value{example}"
+
+
+def test_a_bad_value_in_a_closed_list_is_still_reported_at_the_value() -> None:
+    _, diagnostics = loads_workspace('version = 1\nprogram = ""\n[points]\nP1 = { xyz = [1.0, up, 3.0] }\n')
+    diagnostic = only(diagnostics)
+    assert (diagnostic.line, diagnostic.column, diagnostic.hint) == (4, 20, 'text needs quotes: "up"')
 
 
 def test_an_empty_file_is_one_problem_not_two() -> None:

@@ -17,7 +17,8 @@ from textual.validation import ValidationResult, Validator
 from textual.widget import Widget
 from textual.widgets import Checkbox, Input, Label, Static
 
-from ..core.workspace import Parameters, ParameterSpec, parameter_specs, parameter_warning, validate_parameter
+from ..core.parameters import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
+from ..core.workspace import Parameters
 from . import edits
 from .choice import Choice
 from .edits import spelled

@@ -18,7 +18,7 @@ from textual.timer import Timer
 from ..core import Approach, RobotModel, TaughtPoint, catmull_rom, check_control_points, resolve_poses
 from ..core.diagnostics import Diagnostic
 from ..core.language import MIN_GS_POINTS
-from ..core.planner import approach_pose
+from ..core.planning import approach_pose
 from ..core.plot import Scene, ghost_strokes, scene_bounds
 from ..core.workspace import Workspace
 

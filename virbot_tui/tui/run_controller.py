@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from ..core.diagnostics import Diagnostic
-from ..core.planner import Samples
+from ..core.planning import Samples
 from ..core.robot import STATUS_NAMES
 
 if TYPE_CHECKING:

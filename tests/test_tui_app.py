@@ -13,6 +13,7 @@ from virbot_tui.core import Approach
 from virbot_tui.demo import demo_path
 from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
+from virbot_tui.tui.benchmark import build_workspace, time_edits
 from virbot_tui.tui.commands import ActionsProvider, all_actions
 from virbot_tui.tui.editor_pane import ProgramEditor
 from virbot_tui.tui.pane import Pane
@@ -141,3 +142,9 @@ def test_the_control_points_start_with_the_program_s_first_approach(workspace_fi
     text = workspace_file.read_text().replace("GS FRONT P1 P2 P3 P4;", "GS BACK P1 P2 P3 P4;")
     workspace_file.write_text(text)
     assert open_session(workspace_file).approach is Approach.BACK
+
+
+async def test_the_benchmark_times_an_edit_with_its_re_plan_inside_it(tmp_path):
+    path = build_workspace(tmp_path / "bench.toml", 6, 5)
+    [edit], [replan] = await time_edits(path, edits=1)
+    assert 0 < replan <= edit < 30  # the redrawn preview comes after the re-plan it shows

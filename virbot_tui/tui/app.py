@@ -68,7 +68,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             priority=True,
             tooltip="the keys of every pane and a word on the language",
         ),
-        Binding("question_mark", "help", "Help", show=False),
+        Binding("question_mark", "help", "Help", show=False, id="app.help_question_mark"),
         *(
             Binding(
                 pane.PANE_KEY,

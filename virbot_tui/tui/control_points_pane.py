@@ -117,6 +117,8 @@ class ControlPointsPane(Pane):
         ),
     ]
 
+    HELP_ALSO = tuple(RowTable.BINDINGS)  # home and end in the table
+
     @dataclass
     class ApproachChosen(Message):
         approach: Approach

@@ -53,8 +53,8 @@ class ProgramEditor(TextArea):
     }
 
     BINDINGS = [
-        Binding("ctrl+home", "document_edge(False)", "Start of the program", show=False),
-        Binding("ctrl+end", "document_edge(True)", "End of the program", show=False),
+        Binding("ctrl+home", "document_edge(False)", "Start of the program", show=False, id="program.start"),
+        Binding("ctrl+end", "document_edge(True)", "End of the program", show=False, id="program.end"),
     ]
 
     def __init__(self, text: str, first_line: int, **kwargs) -> None:

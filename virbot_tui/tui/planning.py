@@ -1,8 +1,9 @@
-"""Planning off the UI thread: the program's full check, and the draft curve of the Control Points list.
+"""Planning outside the key handlers: the program's full check, and the draft curve of the Control Points list.
 
-Each kind of job runs in a worker thread, one at a time: requests made while one runs collapse into a
-single rerun with the newest inputs, and the result of a job overtaken by a newer request is dropped,
-so the screen only ever shows the latest state and a slow plan never queues up behind itself.
+Each kind of job runs one at a time, in a worker thread (a small draft right after the handler that asks):
+requests made while one runs collapse into a single rerun with the newest inputs, and the result of a job
+overtaken by a newer request is dropped, so the screen only ever shows the latest state and a slow plan
+never queues up behind itself.
 """
 
 from __future__ import annotations

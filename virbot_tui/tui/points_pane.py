@@ -157,6 +157,8 @@ class PointsPane(Pane):
         ),
     ]
 
+    HELP_ALSO = tuple(RowTable.BINDINGS)  # home and end in the table
+
     @dataclass
     class Jogged(Message):
         """Turn ``joint`` (0-based) by ``degrees`` from wherever the arm is when the app applies it."""

@@ -35,8 +35,8 @@ P3 = { xyz = [470.0, 50.0, 380.0], pitch = 0.0, roll = 0.0 }
 P4 = { xyz = [450.0, 150.0, 300.0], pitch = 0.0, roll = 0.0 }
 far = { xyz = [700.0, 0.0, 300.0], pitch = 0.0, roll = 0.0 }
 # both reachable, but the straight line between them passes too close to the base for the wrist
-table_right = { xyz = [200.0, -150.0, 120.0], pitch = 0.0, roll = 0.0 }
-table_left = { xyz = [200.0, 150.0, 120.0], pitch = 0.0, roll = 0.0 }
+table_right = { xyz = [240.0, -150.0, 200.0], pitch = 0.0, roll = 0.0 }
+table_left = { xyz = [240.0, 150.0, 200.0], pitch = 0.0, roll = 0.0 }
 """
 
 

@@ -31,6 +31,7 @@ def test_parameter_specs_describe_every_parameter_in_file_order():
         "elbow",
         "granularity",
         "tension",
+        "parameterization",
         "max_joint_step",
         "ghost_gripper",
         "show_tcp",
@@ -42,6 +43,7 @@ def test_parameter_specs_describe_every_parameter_in_file_order():
         "elbow": "up",
         "granularity": 50,
         "tension": 0.5,
+        "parameterization": "uniform",
         "max_joint_step": 10.0,
         "ghost_gripper": True,
         "show_tcp": True,
@@ -100,12 +102,12 @@ def test_parameter_warning_flags_tension_outside_zero_to_one():
 
 
 def test_the_planner_the_workspace_and_the_command_line_read_the_one_table():
-    planner = ("elbow", "granularity", "tension", "max_joint_step", "strategy")
+    planner = ("elbow", "granularity", "tension", "parameterization", "max_joint_step", "strategy")
     assert {f.name: f.default for f in fields(PlanParameters)} == {name: PARAMETERS[name].default for name in planner}
     assert [f.name for f in fields(Parameters)] == [*planner, "ghost_gripper", "show_tcp"]
     (commands,) = (action for action in _parser()._actions if isinstance(action, argparse._SubParsersAction))
     run_options = {action.dest: action for action in commands.choices["run"]._actions}
-    for name in ("elbow", "strategy"):
+    for name in ("elbow", "strategy", "parameterization"):
         assert tuple(run_options[name].choices) == PARAMETERS[name].choices
     new = new_workspace()
     assert tomllib.loads(new.dumps())["parameters"] == {spec.name: spec.default for spec in parameter_specs()}

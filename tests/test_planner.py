@@ -10,7 +10,13 @@ import pytest
 from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, plan_stream
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.language import parse_program
-from virbot_tui.core.planning import DIAGNOSTIC_CODE_OF_STATUS, PathTooLong, check_control_points, count_samples
+from virbot_tui.core.planning import (
+    DIAGNOSTIC_CODE_OF_STATUS,
+    SAMPLE_STATUS_NAMES,
+    PathTooLong,
+    check_control_points,
+    count_samples,
+)
 from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
 from virbot_tui.core.statements import Approach
 
@@ -175,8 +181,8 @@ def test_an_unreachable_control_point_is_reported_at_the_point_with_the_distance
     assert not check.ok and check.status == "out_of_reach"
 
 
-def test_every_failing_ik_status_has_one_diagnostic_code():
-    assert set(DIAGNOSTIC_CODE_OF_STATUS) == set(range(len(STATUS_NAMES))) - {OK}
+def test_every_failing_sample_status_has_one_diagnostic_code():
+    assert set(DIAGNOSTIC_CODE_OF_STATUS) == set(range(len(SAMPLE_STATUS_NAMES))) - {OK}
     assert set(DIAGNOSTIC_CODE_OF_STATUS.values()) <= set(CODES)
 
 

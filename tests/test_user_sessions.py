@@ -26,8 +26,8 @@ P2 = { xyz = [420.0, -30.0, 320.0], pitch = 0.0, roll = 0.0 }
 P3 = { xyz = [420.0, 30.0, 320.0], pitch = 0.0, roll = 0.0 }
 P4 = { xyz = [400.0, 100.0, 300.0], pitch = 0.0, roll = 0.0 }
 far = { xyz = [700.0, 0.0, 300.0], pitch = 0.0, roll = 0.0 }
-table_right = { xyz = [200.0, -150.0, 120.0], pitch = 0.0, roll = 0.0 }
-table_left = { xyz = [200.0, 150.0, 120.0], pitch = 0.0, roll = 0.0 }
+table_right = { xyz = [240.0, -150.0, 200.0], pitch = 0.0, roll = 0.0 }
+table_left = { xyz = [240.0, 150.0, 200.0], pitch = 0.0, roll = 0.0 }
 """
 # What tomlkit.dumps or tomli_w write for a program: one basic string, its lines joined by \n escapes.
 ONE_LINE_PROGRAM = 'version = 1\nprogram = "GP FRONT P1;\\nGP FRNT P2;\\n\\tGP FRONT P9;\\nGP FRONT far;"\n' + POINTS

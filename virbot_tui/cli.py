@@ -33,7 +33,7 @@ EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
 SUBCOMMANDS = ("check", "run", "plot", "bench")
 # The workspace parameters `virbot run` overrides, each an option --NAME (with its metavar for numbers).
-RUN_PARAMETERS = {"strategy": None, "granularity": "N", "tension": "T", "elbow": None}
+RUN_PARAMETERS = {"strategy": None, "granularity": "N", "tension": "T", "parameterization": None, "elbow": None}
 PLOT_FALLBACK_WIDTH = 100
 PLOT_VIEW_GAP = 2  # the blank columns render_views leaves between views side by side
 
@@ -193,8 +193,9 @@ def _parser() -> argparse.ArgumentParser:
         "plot",
         help="draw the path in braille",
         description="Draw the path of FILE's program, its control points (green reachable, red not), the "
-        "arm where the program leaves it and, as the file's parameters ask, the ghost grippers "
-        "at the control points and the TCP. Colours only on a terminal or with FORCE_COLOR.",
+        "arm where the program leaves it, the file's obstacles and the table top (z = 0) and, as the file's "
+        "parameters ask, the ghost grippers at the control points and the TCP. Colours only on a terminal "
+        "or with FORCE_COLOR.",
     )
     plot.add_argument("file", metavar="FILE", help="workspace file (.toml)")
     plot.add_argument(
@@ -329,7 +330,7 @@ def _run(options: argparse.Namespace) -> int:
     from .core.check import plan_parameters
     from .core.diagnostics import sort_key
     from .core.files import reason
-    from .core.parameters import parameter_warning
+    from .core.parameters import ignored_parameter_warning, parameter_warning
     from .core.workspace import WorkspaceError, load_workspace
     from .output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
 
@@ -353,6 +354,9 @@ def _run(options: argparse.Namespace) -> int:
         if warning:
             _say(f"warning: --{name}: {warning}")
     params = plan_parameters(workspace, **overrides)
+    ignored = ignored_parameter_warning({name: getattr(params, name) for name in RUN_PARAMETERS})
+    if ignored and any(overrides[name] is not None for name in ("tension", "parameterization")):
+        _say(f"warning: --{ignored[0]}: {ignored[1]}")
     if not to_stdout and options.out and Path(options.out).resolve() == Path(options.file).resolve():
         _say(f"refusing to write samples over the workspace {options.file}: choose another --out")
         return EXIT_USAGE
@@ -378,6 +382,7 @@ def _run(options: argparse.Namespace) -> int:
                 "elbow": params.elbow,
                 "granularity": params.granularity,
                 "tension": params.tension,
+                "parameterization": params.parameterization,
                 "seconds": round(time.perf_counter() - started, 3),
             }
             writer.finish([{"file": options.file, **d.to_dict()} for d in diagnostics], summary)
@@ -415,11 +420,12 @@ def _plan_fused(
 ) -> tuple[list[Diagnostic], list[Statement]]:
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
+    from .core.collision import World
     from .core.diagnostics import sort_key
     from .core.planning import plan_stream
 
     statements, parsed = parse_workspace(workspace)
-    stream = plan_stream(statements, workspace.points, params)
+    stream = plan_stream(statements, workspace.points, params, world=World(workspace.obstacles))
     # the file's, the program's and the control points' errors: all found before a single sample
     known_errors = any(d.is_error for d in diagnostics + parsed + stream.diagnostics)
     for chunk in stream:
@@ -477,7 +483,8 @@ def _plot_height(width: int, views: int) -> int:
 
 
 def _scene(result: CheckResult) -> Scene:
-    """The plot of a checked workspace: the path, its control points, the arm at the path's end."""
+    """The plot of a checked workspace: the path, its control points, the arm at the path's end, the
+    obstacles and the table."""
     import numpy as np
 
     from .core.plot import Scene, ghost_strokes
@@ -501,4 +508,6 @@ def _scene(result: CheckResult) -> Scene:
         arm=arm,
         ghosts=ghost_strokes(poses) if parameters.ghost_gripper and len(poses) else None,
         tcp=arm[-1] if parameters.show_tcp else None,
+        obstacles=[(box.low, box.high) for box in result.workspace.obstacles],
+        table=True,
     )

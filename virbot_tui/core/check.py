@@ -6,6 +6,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from .collision import World
 from .diagnostics import Diagnostic, Span, sort_key
 from .language import parse_program
 from .planning import PathTooLong, Plan, PlanParameters, plan
@@ -95,7 +96,7 @@ def check_workspace(
     params = params or plan_parameters(workspace)
     result = None
     try:
-        result = plan(statements, workspace.points, params, robot)
+        result = plan(statements, workspace.points, params, robot, world=World(workspace.obstacles))
         program_diagnostics += result.diagnostics
     except PathTooLong as exc:
         program_diagnostics.append(

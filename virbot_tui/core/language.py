@@ -1,4 +1,4 @@
-"""The program language of SPEC §3: ``GS``, ``GP``, ``HOME``, ``OPEN`` and ``CLOSE`` statements.
+"""The program language of SPEC §3 and §9: ``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN`` and ``CLOSE`` statements.
 
 ``parse_program`` never raises and never stops at the first problem: it reports every problem it finds as a
 positioned :class:`Diagnostic` and returns only the statements that parsed without an error, so the planner
@@ -11,7 +11,7 @@ program text on that line: ``first_line <= line <= first_line + text.count("\\n"
 ``1 <= column < end_column <= L + 2`` (``L + 1`` is "just after the last character", where a missing ``;``
 is reported).
 
-Command keywords (``GS``, ``GP``, ``HOME``, ``OPEN``, ``CLOSE``, any case) are reserved: wherever one appears
+Command keywords (``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN``, ``CLOSE``, any case) are reserved: wherever one appears
 it starts a new statement, so it cannot be used as a point name. Approach keywords are not reserved.
 """
 
@@ -24,9 +24,9 @@ from dataclasses import dataclass, field
 from typing import Literal, NamedTuple
 
 from .diagnostics import Diagnostic, Severity, Span, did_you_mean, sort_key
-from .statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
+from .statements import Approach, GoCircular, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
 
-KEYWORDS: tuple[str, ...] = ("GS", "GP", "HOME", "OPEN", "CLOSE")
+KEYWORDS: tuple[str, ...] = ("GS", "GP", "GC", "HOME", "OPEN", "CLOSE")
 APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
@@ -34,7 +34,7 @@ UNKNOWN_POINT_NAMES_SHOWN = 8
 
 HighlightKind = Literal["command", "approach", "point", "comment", "punctuation", "error"]
 
-_EXPECTED_COMMANDS = "GS, GP, HOME, OPEN or CLOSE"
+_EXPECTED_COMMANDS = f"{', '.join(KEYWORDS[:-1])} or {KEYWORDS[-1]}"
 _EXPECTED_APPROACHES = "FRONT, UP, BACK, FIXED or FREE"
 _APPROACH_HINT = (
     "FRONT (pitch 0°), UP (from above, pointing down), BACK (pitch 180°), "
@@ -224,6 +224,8 @@ class _Parser:
             built = self.go_smooth(arguments, span)
         elif command == "GP":
             built = self.go_position(arguments, span)
+        elif command == "GC":
+            built = self.go_circular(arguments, span)
         else:
             built = self.no_arguments(command, arguments, span)
         if not terminated:
@@ -380,6 +382,37 @@ class _Parser:
         if points is None or not approach_ok:
             return None
         return GoPosition(approach, points[0], span)
+
+    def go_circular(self, arguments: list[_Token], span: Span) -> GoCircular | None:
+        """``GC [<approach>] END VIA;``: an approach is a leading approach word followed by two more words."""
+        approach: Approach | None = None
+        rest = arguments
+        first = arguments[0] if arguments else None
+        if first is not None and first.kind == "word" and len(arguments) >= 3:
+            approach = _APPROACHES.get(first.text.upper())
+            if approach is not None:
+                self.roles[first.offset] = "approach"
+                rest = arguments[1:]
+            elif not (self.known is not None and first.text in self.known) and did_you_mean(
+                first.text, APPROACH_NAMES, case_sensitive=False
+            ):
+                self.report_unknown_approach(first)
+                self.point_refs(arguments[1:])  # still checked, so every mistake is reported at once
+                return None
+        points = self.point_refs(rest)
+        if len(rest) != 2:
+            words = " ".join(token.text for token in rest)
+            got = f"got {len(rest)} ({words})" if rest else "got none"
+            self.report(
+                span if not rest else self.span_of(rest[0], rest[-1]),
+                "syntax",
+                f"GC needs an end point and a point to pass through, {got}",
+                "write 'GC P2 P1;' for the arc from where the arm is through P1 to P2, or 'GC UP P2 P1;'",
+            )
+            return None
+        if points is None:
+            return None
+        return GoCircular(approach, points[0], points[1], span)
 
     def point_refs(self, tokens: list[_Token]) -> list[PointRef] | None:
         """The point references among ``tokens``, or None when one of them is an error."""

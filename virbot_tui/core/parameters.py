@@ -23,6 +23,8 @@ from .diagnostics import did_you_mean, show_value
 from .robot import ELBOWS
 
 STRATEGIES = ("two-pass", "fused")
+# Catmull-Rom knot spacing (SPEC §9): the paper's uniform curve, or knots from the distances between points.
+PARAMETERIZATIONS = ("uniform", "centripetal", "chordal")
 
 ParameterValue = str | int | float | bool
 
@@ -139,6 +141,13 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 unusual_hint="0.5 is the standard curve",
             ),
             ParameterSpec(
+                "parameterization",
+                str,
+                "uniform",
+                "knot spacing of GS curves: uniform (the paper's), centripetal (never loops) or chordal",
+                choices=PARAMETERIZATIONS,
+            ),
+            ParameterSpec(
                 "max_joint_step",
                 float,
                 10.0,
@@ -202,16 +211,32 @@ def parameter_warning(name: str, value: ParameterValue) -> str | None:
     return f"{name} {show_value(value)} is outside the usual {_number_text(low)}…{_number_text(high)}; {spec.unusual}"
 
 
+def ignored_parameter_warning(values: Mapping[str, ParameterValue]) -> tuple[str, str] | None:
+    """(name, warning) for a parameter that the others make meaningless, or None: a tension other than the
+    standard 0.5 does not shape a centripetal or chordal curve (SPEC §9)."""
+    parameterization = values.get("parameterization", PARAMETERS["parameterization"].default)
+    tension = values.get("tension", PARAMETERS["tension"].default)
+    if parameterization == "uniform" or tension == PARAMETERS["tension"].default:
+        return None
+    return (
+        "tension",
+        f"tension {show_value(tension)} is ignored: it shapes only the uniform curve, and parameterization is "
+        f'"{parameterization}"',
+    )
+
+
 def _number_text(value: float) -> str:
     return str(int(value)) if float(value).is_integer() else repr(float(value))
 
 
 __all__ = [
+    "PARAMETERIZATIONS",
     "PARAMETERS",
     "STRATEGIES",
     "ParameterSpec",
     "ParameterValue",
     "check_parameter",
+    "ignored_parameter_warning",
     "parameter_spec",
     "parameter_specs",
     "parameter_warning",

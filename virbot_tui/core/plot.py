@@ -5,7 +5,8 @@ Everything is rasterised with numpy onto a dot grid of ``2 * cols`` × ``4 * row
 are never dropped, the pixel grid itself decimates them. The result is a rich ``Text`` that the CLI prints and
 the Textual app shows as is. This module never imports Textual.
 
-Layers, lowest priority first: path, ghost grippers, arm, control points, TCP. The dots of all line layers
+Layers, lowest priority first: the table line and the obstacles' outlines, path, ghost grippers, arm,
+control points, TCP. The dots of all line layers
 are merged into each cell's character; the cell takes the colour of the highest-priority layer present.
 Control points and the TCP are one-cell markers that replace the character.
 
@@ -39,6 +40,8 @@ ARM_STYLE = "yellow"
 OK_STYLE = "green"
 NOT_OK_STYLE = "red"
 TCP_STYLE = "bold white"
+TABLE_STYLE = "bright_black"
+OBSTACLE_STYLE = "blue"
 AXIS_STYLE = "bright_black"
 TITLE_STYLE = "bold"
 
@@ -54,8 +57,10 @@ _STYLES: tuple[str | None, ...] = (
     OK_STYLE,
     NOT_OK_STYLE,
     TCP_STYLE,
+    TABLE_STYLE,
+    OBSTACLE_STYLE,
 )
-_PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP = range(1, 7)
+_PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP, _TABLE, _OBSTACLE = range(1, 9)
 
 # bit of each dot in a braille cell, indexed [row within cell, column within cell]
 BRAILLE_DOT_BITS = np.array([[0x01, 0x08], [0x02, 0x10], [0x04, 0x20], [0x40, 0x80]], dtype=np.uint32)
@@ -86,6 +91,8 @@ class Scene:
     ghosts:         (G, 2, 3) start and end of each ghost-gripper stroke (see ``ghost_strokes``), or None.
     tcp:            (3,) the current TCP, or None.
     labels:         M names drawn right of their control point where the cells are free, or None.
+    obstacles:      (B, 2, 3) boxes, each [[x, y, z min], [x, y, z max]], outlined in every view, or None.
+    table:          draw the table top (z = 0) as a line in the front and side views.
     """
 
     path: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
@@ -95,6 +102,8 @@ class Scene:
     ghosts: np.ndarray | None = None
     tcp: np.ndarray | None = None
     labels: Sequence[str] | None = None
+    obstacles: np.ndarray | None = None
+    table: bool = False
 
     def __post_init__(self) -> None:
         self.path = _as_points(self.path, "path")
@@ -119,6 +128,12 @@ class Scene:
                 raise ValueError(f"tcp must have shape (3,) in mm, got {self.tcp.shape}")
         if self.labels is not None and len(self.labels) != count:
             raise ValueError(f"labels must name the {count} control points, got {len(self.labels)}")
+        if self.obstacles is not None:
+            self.obstacles = np.asarray(self.obstacles, dtype=float)
+            if self.obstacles.size == 0:
+                self.obstacles = self.obstacles.reshape(0, 2, 3)
+            if self.obstacles.ndim != 3 or self.obstacles.shape[1:] != (2, 3):
+                raise ValueError(f"obstacles must have shape (B, 2, 3) in mm, got {self.obstacles.shape}")
 
     def _point_sets(self) -> list[np.ndarray]:
         """Every (n, 3) mm array the plot draws."""
@@ -129,6 +144,8 @@ class Scene:
             sets.append(self.ghosts.reshape(-1, 3))
         if self.tcp is not None:
             sets.append(self.tcp[None, :])
+        if self.obstacles is not None:
+            sets.append(self.obstacles.reshape(-1, 3))
         return sets
 
 
@@ -513,7 +530,8 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
 
     bits = np.zeros((rows, cols), dtype=np.uint32)
     styles = np.zeros((rows, cols), dtype=np.int8)
-    for style, points in ((_PATH, scene.path), (_GHOST, ghost_polyline), (_ARM, scene.arm)):
+    layers = (*_world_layers(scene, projection, cols), (_PATH, scene.path), (_GHOST, ghost_polyline), (_ARM, scene.arm))
+    for style, points in layers:
         if points is None or len(points) == 0:
             continue
         grid = _padded_grid(width_px, height_px)
@@ -545,6 +563,28 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
             glyphs[row[0], col[0]] = ord(TCP_GLYPH)
             styles[row[0], col[0]] = _TCP
     return glyphs, styles
+
+
+def _world_layers(scene: Scene, projection: _Projection, cols: int) -> list[tuple[int, np.ndarray]]:
+    """The table line (front and side views) and each box's outline in this view, as NaN-broken polylines
+    (mm), under everything else."""
+    layers = []
+    if scene.table and projection.vertical_axis == 2:
+        left = projection.left_mm
+        right = left + 2 * cols * projection.mm_per_pixel
+        line = np.zeros((2, 3))
+        line[:, projection.horizontal_axis] = (left, right)
+        layers.append((_TABLE, line))
+    if scene.obstacles is not None and len(scene.obstacles):
+        h, v = projection.horizontal_axis, projection.vertical_axis
+        low, high = scene.obstacles[:, 0], scene.obstacles[:, 1]
+        outline = np.full((len(low), 6, 3), np.nan)  # four corners, back to the first, a break
+        outline[:, :5] = low[:, None, :]
+        for corner, (use_high_h, use_high_v) in enumerate(((0, 0), (1, 0), (1, 1), (0, 1), (0, 0))):
+            outline[:, corner, h] = np.where(use_high_h, high[:, h], low[:, h])
+            outline[:, corner, v] = np.where(use_high_v, high[:, v], low[:, v])
+        layers.append((_OBSTACLE, outline.reshape(-1, 3)))
+    return layers
 
 
 def _append_cells(text: Text, glyphs: np.ndarray, styles: np.ndarray) -> None:

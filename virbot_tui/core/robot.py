@@ -36,6 +36,29 @@ class DHRow:
     theta_offset: float = 0.0  # degrees
 
 
+@dataclass(frozen=True, slots=True)
+class CollisionModel:
+    """The arm's volume for collision checks (mm): a capsule (a segment with a radius) along each moving link,
+    and the base column standing on the table.
+
+    The capsules run shoulder → elbow (upper arm), elbow → wrist (forearm) and wrist → TCP (gripper); the
+    gripper's is shortened by its radius so that its rounded end is the fingertips, at the TCP. The base
+    column is a vertical capsule on the base axis from the table (z = 0) up to ``base_height``, rounded end
+    included.
+    """
+
+    upper_arm_radius: float
+    forearm_radius: float
+    gripper_radius: float
+    base_radius: float
+    base_height: float
+
+    @property
+    def link_radii(self) -> tuple[float, float, float]:
+        """Upper arm, forearm, gripper."""
+        return (self.upper_arm_radius, self.forearm_radius, self.gripper_radius)
+
+
 @dataclass(frozen=True)
 class RobotModel:
     """A 5R arm of the Scorbot family: a base joint, three parallel pitch joints, a wrist roll.
@@ -48,6 +71,7 @@ class RobotModel:
     dh: tuple[DHRow, ...]
     limits_deg: tuple[tuple[float, float], ...]
     home_joints_deg: tuple[float, ...]
+    collision: CollisionModel | None = None  # None: the arm is not checked against the world
     limits: np.ndarray = field(init=False, repr=False)
     home_joints: np.ndarray = field(init=False, repr=False)
     home_pose: np.ndarray = field(init=False, repr=False)
@@ -439,6 +463,18 @@ ER4PC_TABLE = dict(
     ),
     # ER-4PC user manual
     limits_deg=((-155.0, 155.0), (-35.0, 130.0), (-130.0, 130.0), (-130.0, 130.0), (-570.0, 570.0)),
+    # Estimated from the ER-4u/ER-4PC manual's photographs and overall drawing (no drawing gives the link
+    # widths), each rounded up, so the checks err on the side of a collision:
+    collision=CollisionModel(
+        upper_arm_radius=45.0,  # the upper arm's casing, about 80 mm across
+        forearm_radius=40.0,  # the forearm, about 70 mm across
+        # the gripper body and its open fingers: the manual gives a 75 mm opening without the pads
+        gripper_radius=40.0,
+        # The base housing under the shoulder, about 160 mm across; it stops well below the shoulder axis
+        # (349 mm), where the turning upper body is narrower and the upper arm's own capsule begins.
+        base_radius=80.0,
+        base_height=220.0,
+    ),
 )
 
 

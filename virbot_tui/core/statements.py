@@ -53,6 +53,16 @@ class GoPosition:
 
 
 @dataclass(frozen=True, slots=True)
+class GoCircular:
+    """``GC [<approach>] END VIA;``: the circular arc from where the arm is through VIA to END."""
+
+    approach: Approach | None
+    end: PointRef
+    via: PointRef
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class Home:
     """``HOME;``: a straight joint-space move to HOME."""
 
@@ -67,4 +77,4 @@ class Gripper:
     span: Span
 
 
-Statement = GoSmooth | GoPosition | Home | Gripper
+Statement = GoSmooth | GoPosition | GoCircular | Home | Gripper

@@ -26,6 +26,7 @@ from textual.timer import Timer
 from textual.widgets import Footer, Header, Tab, Tabs
 
 from ..core.check import CheckResult
+from ..core.collision import World
 from ..core.workspace import WorkspaceError
 from .commands import PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
@@ -286,8 +287,17 @@ class VirbotApp(App[int]):
         points = dict(session.workspace.points)
         parameters = session.workspace.parameters
         approach, robot = session.approach, session.robot
+        world = World(session.workspace.obstacles)
         return lambda: compute_draft(
-            names, points, approach, parameters.elbow, parameters.granularity, parameters.tension, robot
+            names,
+            points,
+            approach,
+            parameters.elbow,
+            parameters.granularity,
+            parameters.tension,
+            robot,
+            parameters.parameterization,
+            world,
         )
 
     def _draft_is_small(self) -> bool:

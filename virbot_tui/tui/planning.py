@@ -15,11 +15,13 @@ import numpy as np
 from textual.app import App
 from textual.timer import Timer
 
-from ..core import Approach, RobotModel, TaughtPoint, catmull_rom, resolve_poses
+from ..core import Approach, RobotModel, TaughtPoint, resolve_poses
 from ..core.check import CheckResult, check_workspace, plan_parameters
+from ..core.collision import World
+from ..core.curves import smooth_curve
 from ..core.diagnostics import Diagnostic
 from ..core.language import MIN_GS_POINTS
-from ..core.planning import approach_pose
+from ..core.planning import Postures, approach_pose
 from ..core.plot import Scene, ghost_strokes, scene_bounds
 from ..core.workspace import Workspace
 
@@ -95,22 +97,26 @@ def compute_draft(
     granularity: int,
     tension: float,
     robot: RobotModel,
+    parameterization: str = "uniform",
+    world: World | None = None,
 ) -> Draft:
-    """Validate each listed point as the GS would ask for it (from HOME), and sample the curve through them."""
+    """Validate each listed point as the GS would ask for it (from HOME), in ``world`` (the table alone by
+    default), and sample the curve through them."""
     poses = resolve_poses({name: points[name] for name in set(names)}, robot)
     targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in names]).reshape(-1, 5)
     if len(names):
-        solution = robot.ik(targets, elbow=elbow)
-        reachable = solution.ok.copy()
-        reasons = tuple(solution.describe(i) for i in range(len(names)))
+        postures = Postures.of(targets, robot, elbow, world or World())
+        reachable = postures.ok
+        reasons = tuple(postures.reason(i) for i in range(len(names)))
     else:
         reachable, reasons = np.zeros(0, dtype=bool), ()
     # Only the path's shape is drawn here: the program's plan validates the samples themselves.
-    curve = (
-        catmull_rom(targets[:, :3], granularity=granularity, tension=tension)
-        if len(names) >= MIN_GS_POINTS
-        else np.empty((0, 3))
-    )
+    curve = np.empty((0, 3))
+    if len(names) >= MIN_GS_POINTS:
+        try:
+            curve = smooth_curve(targets[:, :3], granularity, tension, parameterization)
+        except ValueError:  # two points at one place leave no knots: the program's check says so
+            curve = smooth_curve(targets[:, :3], granularity, tension)
     return Draft(tuple(names), approach, elbow, reachable, reasons, Layer.of(curve, targets, reachable, list(names)))
 
 

@@ -17,7 +17,9 @@ from textual.binding import Binding
 from textual.widgets import DataTable, Static
 
 from ..core import RobotModel, TaughtPoint, resolve_poses
+from ..core.collision import World
 from ..core.language import tokenize_for_highlight
+from ..core.planning import Postures
 from ..core.robot import JOINT_NAMES
 from .messages import ArmMoved, PostureChanged, WorkspaceUpdated
 from .pane import Pane, RowTable
@@ -324,10 +326,11 @@ class PointsPane(Pane):
             numbers = parse_numbers(values, POSE_FIELDS)
             if isinstance(numbers, str):
                 return numbers
-            solution = robot.ik(np.array(numbers), elbow=elbow, seed_base=float(self.session.posture[0]))
-            if not solution.ok[0]:
-                return f"the arm cannot go there with elbow {elbow}: {solution.describe(0)}"
-            self.post_message(ArmMoved(solution.joints[0]))
+            world = World(self.session.workspace.obstacles)
+            postures = Postures.of(np.array(numbers), robot, elbow, world, seed_base=float(self.session.posture[0]))
+            if not postures.ok[0]:
+                return f"the arm cannot go there with elbow {elbow}: {postures.reason(0)}"
+            self.post_message(ArmMoved(postures.solution.joints[0]))
             return None
 
         fields = [Field(label, _fixed(value, 2)) for label, value in zip(POSE_FIELDS, pose, strict=True)]

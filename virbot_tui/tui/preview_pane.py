@@ -134,6 +134,8 @@ class PreviewPane(Pane):
             control_ok=np.concatenate([draft.ok, program.ok]),
             ghosts=ghosts,
             labels=draft.names + program.names,
+            obstacles=[(box.low, box.high) for box in self.session.workspace.obstacles],
+            table=True,
         )
         self._static_bounds = _union(program.bounds, draft.bounds)
         self._bounds = None

@@ -2,8 +2,8 @@
 
 A program with errors the planner could not turn into motion (syntax, unknown points, too few control
 points, …) does not start: running what is left would not be the program on the screen. A program whose
-path fails validation (out of reach, a joint limit, the base axis, a joint jump) runs up to the first
-failing sample and stops there with the reason, so the user sees where and why.
+path fails validation (out of reach, a joint limit, the base axis, a collision, a joint jump) runs up to the
+first failing sample and stops there with the reason, so the user sees where and why.
 """
 
 from __future__ import annotations
@@ -15,25 +15,15 @@ import numpy as np
 
 from ..core.check import CheckResult
 from ..core.diagnostics import Diagnostic
-from ..core.planning import Samples
-from ..core.robot import STATUS_NAMES
+from ..core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples
+from ..core.robot import OK
 
 Phase = Literal["idle", "running", "paused", "done", "failed", "stopped"]
-PATH_ERROR_CODES = frozenset({"unreachable-point", "joint-limit", "singular", "joint-jump"})
+PATH_ERROR_CODES = frozenset({*DIAGNOSTIC_CODE_OF_STATUS.values(), "joint-jump"})
 FRAMES_PER_SECOND = 30
 # The arm moves the TCP at about this speed, within these bounds of a whole run's duration.
 TCP_SPEED_MM_S = 250.0
 RUN_SECONDS = (2.0, 10.0)
-_STATUS_OK = STATUS_NAMES.index("ok")
-# The diagnostic code that explains a sample's IK status.
-_STATUS_CODES = {
-    STATUS_NAMES.index(status): code
-    for status, code in (
-        ("out_of_reach", "unreachable-point"),
-        ("joint_limit", "joint-limit"),
-        ("singular", "singular"),
-    )
-}
 
 
 @dataclass(frozen=True)
@@ -65,7 +55,7 @@ def refusal(result: CheckResult | None) -> str | None:
 
 def first_failure(samples: Samples, max_joint_step: float) -> int | None:
     """The index of the first sample the arm cannot take: a bad IK status or a jump from the one before."""
-    bad = samples.status != _STATUS_OK
+    bad = samples.status != OK
     bad[1:] |= np.abs(np.diff(samples.joints, axis=0)).max(axis=1) > max_joint_step
     failing = np.flatnonzero(bad)
     return int(failing[0]) if len(failing) else None
@@ -74,14 +64,14 @@ def first_failure(samples: Samples, max_joint_step: float) -> int | None:
 def failure_reason(samples: Samples, index: int, diagnostics: list[Diagnostic]) -> str:
     """The diagnostic that explains why the arm cannot take sample ``index``."""
     status = int(samples.status[index])
-    code = _STATUS_CODES.get(status, "joint-jump")
+    code = DIAGNOSTIC_CODE_OF_STATUS.get(status, "joint-jump")
     line = int(samples.line[index])
     candidates = [d for d in diagnostics if d.is_error and d.code in PATH_ERROR_CODES]
     for matches in (lambda d: d.line == line and d.code == code, lambda d: d.line == line, lambda d: True):
         found = [d for d in candidates if matches(d)]
         if found:
             return found[0].message
-    return f"the arm cannot take sample {index} ({STATUS_NAMES[status]})"
+    return f"the arm cannot take sample {index} ({SAMPLE_STATUS_NAMES[status]})"
 
 
 class RunController:

@@ -7,11 +7,13 @@ solves chunk by chunk and streams the chunks out. Both evaluate every sample wit
 arithmetic, so they give identical samples.
 """
 
-from .control_points import approach_pose, check_control_points, describe_point_failure, resolve_poses
+from .control_points import Postures, approach_pose, check_control_points, describe_point_failure, resolve_poses
 from .samples import (
+    COLLISION,
     CSV_COLUMNS,
     GRIPPER_CLOSED,
     GRIPPER_OPEN,
+    SAMPLE_STATUS_NAMES,
     ControlPointCheck,
     PathTooLong,
     Plan,
@@ -23,6 +25,7 @@ from .validation import DIAGNOSTIC_CODE_OF_STATUS, joint_jumps
 
 __all__ = [
     "BYTES_PER_SAMPLE",
+    "COLLISION",
     "CSV_COLUMNS",
     "DEFAULT_CHUNK",
     "DIAGNOSTIC_CODE_OF_STATUS",
@@ -33,6 +36,8 @@ __all__ = [
     "Plan",
     "PlanParameters",
     "PlanStream",
+    "Postures",
+    "SAMPLE_STATUS_NAMES",
     "Samples",
     "approach_pose",
     "check_control_points",

@@ -4,9 +4,11 @@ reaches it (the Control Points pane's validation and the planner's)."""
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
+from ..collision import Contacts, World
 from ..points import TaughtPoint
 from ..robot import JOINT_NAMES, IKSolution, RobotModel
 from ..statements import Approach
@@ -38,13 +40,62 @@ def approach_pose(pose: np.ndarray, approach: Approach | None, arm_pose: np.ndar
     return target
 
 
+@dataclass(frozen=True, slots=True)
+class Postures:
+    """How the arm stands at each of ``(M, 5)`` target poses: the IK's solution and, where it reaches a pose,
+    what it hits there (``contacts``, whose rows are indices of the targets)."""
+
+    solution: IKSolution
+    contacts: Contacts
+    world: World
+
+    @classmethod
+    def of(
+        cls, targets: np.ndarray, robot: RobotModel, elbow: str, world: World, seed_base: float | None = None
+    ) -> Postures:
+        sol = robot.ik(targets, elbow=elbow, seed_base=seed_base)
+        reachable = np.flatnonzero(sol.ok)
+        found = world.contacts(robot, sol.joints[reachable], np.asarray(targets, dtype=float).reshape(-1, 5)[reachable])
+        return cls(sol, Contacts(reachable[found.rows], found.link, found.target, found.depth), world)
+
+    @property
+    def ok(self) -> np.ndarray:
+        """``(M,)`` bool: the arm reaches the pose and touches nothing there."""
+        ok = self.solution.ok.copy()
+        ok[self.contacts.rows] = False
+        return ok
+
+    def status(self, i: int) -> str:
+        """ "ok", an IK status, or "collision"."""
+        return "collision" if self.contacts.find(i) is not None else str(self.solution.status[i])
+
+    def reason(self, i: int) -> str:
+        """Why pose ``i`` can or cannot be taken, in words with the values involved."""
+        k = self.contacts.find(i)
+        return self.world.describe(self.contacts, k) if k is not None else self.solution.describe(i)
+
+    def diagnose(self, i: int, name: str, approach: Approach | None, elbow: str) -> tuple[str, str, str]:
+        """(code, message, hint) for control point ``name`` at the failing pose ``i``."""
+        k = self.contacts.find(i)
+        if k is None:
+            return describe_point_failure(name, self.solution, i, approach, elbow)
+        return (
+            "collision",
+            f"{name} is in collision {_how(approach, elbow)}: {self.world.describe(self.contacts, k)}",
+            self.world.advice(int(self.contacts.target[k]), "the point"),
+        )
+
+
+def _how(approach: Approach | None, elbow: str) -> str:
+    orientation = f"approach {approach.value}" if approach else "its own pitch and roll"
+    return f"with {orientation}, elbow {elbow}"
+
+
 def describe_point_failure(
     name: str, sol: IKSolution, i: int, approach: Approach | None, elbow: str
 ) -> tuple[str, str, str]:
     """(code, message, hint) for control point ``name`` whose IK ``sol[i]`` failed."""
-    how = (
-        f"with approach {approach.value}, elbow {elbow}" if approach else f"with its own pitch and roll, elbow {elbow}"
-    )
+    how = _how(approach, elbow)
     code = DIAGNOSTIC_CODE_OF_STATUS[int(sol.code[i])]
     if code == "unreachable-point":
         side = "too close to the shoulder" if sol.too_close[i] else "too far"
@@ -77,21 +128,22 @@ def check_control_points(
     elbow: str,
     robot: RobotModel,
     arm_pose: np.ndarray | None = None,
+    world: World | None = None,
 ) -> list[tuple[str, bool, str]]:
-    """The Control Points pane's validation: (name, reachable, reason) for each name, in order.
+    """The Control Points pane's validation: (name, ok, reason) for each name, in order: ok when the arm
+    reaches the point without touching the table or a box of ``world`` (the table alone by default).
 
     ``arm_pose`` is where the arm is for FIXED (HOME by default). Unknown names are reported, not raised.
     """
+    world = world or World()
     poses = resolve_poses(points, robot)
     start = robot.home_pose if arm_pose is None else arm_pose
     known = [n for n in names if n in poses]
     result: dict[str, tuple[bool, str]] = {n: (False, "no such point") for n in names if n not in poses}
     if known:
         targets = np.array([approach_pose(poses[n], approach, start) for n in known])
-        sol = robot.ik(targets, elbow=elbow)
-        reachable = sol.ok
+        postures = Postures.of(targets, robot, elbow, world)
+        ok = postures.ok
         for i, n in enumerate(known):
-            result[n] = (
-                (True, "reachable") if reachable[i] else (False, describe_point_failure(n, sol, i, approach, elbow)[1])
-            )
+            result[n] = (True, "reachable") if ok[i] else (False, postures.diagnose(i, n, approach, elbow)[1])
     return [(n, *result[n]) for n in names]

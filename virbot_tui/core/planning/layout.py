@@ -13,13 +13,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..curves import catmull_rom_coefficients, unwrap_degrees
+from ..collision import World
+from ..curves import COLLINEAR_MM, DegenerateArc, arc_frame, spline_coefficients, unwrap_degrees
 from ..diagnostics import Diagnostic
 from ..robot import OK, RobotModel
-from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
-from .control_points import approach_pose, describe_point_failure
-from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters
-from .sampling import HoldMove, LineMove, Move, SplineMove
+from ..statements import Approach, GoCircular, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
+from .control_points import Postures, approach_pose
+from .samples import COLLISION, GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters
+from .sampling import ArcMove, HoldMove, LineMove, Move, SplineMove
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.
@@ -50,10 +51,14 @@ class Layout:
 
 
 def lay_out(
-    statements: Sequence[Statement], poses: Mapping[str, np.ndarray], params: PlanParameters, robot: RobotModel
+    statements: Sequence[Statement],
+    poses: Mapping[str, np.ndarray],
+    params: PlanParameters,
+    robot: RobotModel,
+    world: World,
 ) -> Layout:
-    """The moves of ``statements``, whose points have the ``poses`` of ``resolve_poses``."""
-    builder = _LayoutBuilder(poses, params, robot)
+    """The moves of ``statements``, whose points have the ``poses`` of ``resolve_poses``, in ``world``."""
+    builder = _LayoutBuilder(poses, params, robot, world)
     builder.lay_out(statements)
     return Layout(
         robot.home_pose.copy(),
@@ -73,10 +78,11 @@ class _LayoutBuilder:
     poses: Mapping[str, np.ndarray]
     params: PlanParameters
     robot: RobotModel
+    world: World
     pose: np.ndarray = field(init=False)
     joints: np.ndarray = field(init=False)
-    # The IK status of the arm's posture: not OK when the last motion ended at a control point it cannot
-    # reach, which was reported there.
+    # The sample status of the arm's posture: not OK when the last motion ended at a control point it cannot
+    # reach or where it collides, which was reported there.
     standing: int = OK
     gripper: int = GRIPPER_OPEN
     moves: list[Move] = field(default_factory=list)
@@ -96,6 +102,8 @@ class _LayoutBuilder:
                     self.go_smooth(index, statement)
                 case GoPosition():
                     self.go_position(index, statement)
+                case GoCircular():
+                    self.go_circular(index, statement)
                 case Home():
                     self.home(index, statement)
                 case Gripper():
@@ -118,13 +126,18 @@ class _LayoutBuilder:
             self.implicit_move(index, statement, first, targets[0])
         g = self.params.granularity
         varying = (0, 1, 2) + tuple(c for c in (3, 4) if np.ptp(targets[:, c]) > 0)
+        parameterization = self.params.parameterization
+        if self.check_duplicates(refs, targets):
+            parameterization = "uniform"  # an error was reported; the path is still laid out, to be drawn
         self.add(
             SplineMove(
                 index,
                 statement.span.line,
                 (len(refs) - 1) * g,
                 f"on the GS {statement.approach.value} path",
-                coefficients=catmull_rom_coefficients(targets[:, varying], self.params.tension),
+                coefficients=spline_coefficients(
+                    targets[:, varying], self.params.tension, parameterization, knot_points=targets[:, :3]
+                ),
                 columns=varying,
                 constants={c: float(targets[0, c]) for c in (3, 4) if c not in varying},
                 granularity=g,
@@ -150,6 +163,41 @@ class _LayoutBuilder:
                     f"on the GP line to {name}",
                     start=self.pose.copy(),
                     end=target,
+                )
+            )
+        self.arrive(target)
+
+    def go_circular(self, index: int, statement: GoCircular) -> None:
+        end, via = statement.end.name, statement.via.name
+        if end not in self.poses or via not in self.poses:
+            return
+        target = approach_pose(self.poses[end], statement.approach, self.pose)
+        target[3:] = _nearest_turn(target[3:], self.pose[3:])
+        try:
+            centre, axes, sweep = arc_frame(self.pose[:3], self.poses[via][:3], target[:3])
+        except DegenerateArc as degenerate:
+            self.degenerate_arc(index, statement, str(degenerate))
+            self.check_points(index, [statement.end], target[None], statement.approach)
+            g = self.params.granularity
+            self.add(LineMove(index, statement.span.line, g, f"on the GC to {end}", start=self.pose.copy(), end=target))
+            self.arrive(target)
+            return
+        # The gripper turns along the arc as along a GP line: at the via point it has turned that far.
+        via_fraction = _angle_of(self.poses[via][:3] - centre, axes) / sweep
+        via_target = np.concatenate([self.poses[via][:3], self.pose[3:] + via_fraction * (target[3:] - self.pose[3:])])
+        self.check_points(index, [statement.via, statement.end], np.stack([via_target, target]), statement.approach)
+        if not self.change_elbow(index, statement, end, target, segment=0):
+            self.add(
+                ArcMove(
+                    index,
+                    statement.span.line,
+                    self.params.granularity,
+                    f"on the GC arc through {via} to {end}",
+                    start=self.pose.copy(),
+                    end=target,
+                    centre=centre,
+                    axes=axes,
+                    sweep=sweep,
                 )
             )
         self.arrive(target)
@@ -194,6 +242,8 @@ class _LayoutBuilder:
         """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
         sol = self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0])
         self.pose, self.joints, self.standing = pose.copy(), sol.joints[0], int(sol.code[0])
+        if self.standing == OK and len(self.world.contacts(self.robot, sol.joints, pose[None])):
+            self.standing = COLLISION
 
     def solve(self, pose: np.ndarray) -> np.ndarray:
         return self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0]).joints[0]
@@ -201,16 +251,52 @@ class _LayoutBuilder:
     def check_points(
         self, index: int, refs: Sequence[PointRef], targets: np.ndarray, approach: Approach | None
     ) -> None:
-        sol = self.robot.ik(targets, elbow=self.params.elbow, seed_base=self.joints[0])
-        reachable = sol.ok
+        postures = Postures.of(targets, self.robot, self.params.elbow, self.world, seed_base=self.joints[0])
+        ok = postures.ok
         for i, ref in enumerate(refs):
-            if reachable[i]:
+            if ok[i]:
                 self.checks.append(ControlPointCheck(index, ref, targets[i], "ok", "reachable"))
                 continue
-            code, message, hint = describe_point_failure(ref.name, sol, i, approach, self.params.elbow)
-            self.checks.append(ControlPointCheck(index, ref, targets[i], str(sol.status[i]), message))
+            code, message, hint = postures.diagnose(i, ref.name, approach, self.params.elbow)
+            self.checks.append(ControlPointCheck(index, ref, targets[i], postures.status(i), message))
             self.diagnostics.append(Diagnostic.at(ref.span, "error", code, message, hint))
             self.reported.add((index, code))
+
+    def check_duplicates(self, refs: Sequence[PointRef], targets: np.ndarray) -> bool:
+        """Report consecutive control points at one place; True when that is an error (SPEC §9)."""
+        steps = np.abs(np.diff(targets[:, :3], axis=0)).max(axis=1)
+        parameterization = self.params.parameterization
+        uniform = parameterization == "uniform"
+        for i in np.flatnonzero(steps <= _SAME_PLACE_MM):
+            first, second = refs[i].name, refs[i + 1].name
+            same = f"{first} and {second} are the same place" if first != second else f"{first} is listed twice"
+            if uniform:
+                message = f"{same}: the arm stops there, inside the smooth move"
+                hint = f"remove one of them from the GS, or split the GS in two at {second}"
+            else:
+                message = f"{same}: a {parameterization} curve has no knot interval between them"
+                hint = 'remove one of them from the GS, or use parameterization = "uniform"'
+            severity = "warning" if uniform else "error"
+            self.diagnostics.append(Diagnostic.at(refs[i + 1].span, severity, "duplicate-point", message, hint))
+        return not uniform and bool((steps <= _SAME_PLACE_MM).any())
+
+    def degenerate_arc(self, index: int, statement: GoCircular, why: str) -> None:
+        end, via = statement.end.name, statement.via.name
+        x, y, z = self.pose[:3]
+        here = f"the arm's position (x {x:.1f}, y {y:.1f}, z {z:.1f} mm)"
+        message = {
+            "end": f"the arc's end {end} is {here}: no single circle passes through two places",
+            "via": f"{via}, the point the arc passes through, is {here}: the arc has only two places",
+            "via-end": f"{via}, the point the arc passes through, is its end {end}: the arc has only two places",
+            "line": f"{here}, {via} and {end} lie on one line (within {COLLINEAR_MM:g} mm): no circle passes "
+            "through them",
+        }[why]
+        hint = (
+            f"use GP for a straight move, or move {via} off that line"
+            if why == "line"
+            else f"an arc needs three different places: where the arm is, {via} and {end}"
+        )
+        self.diagnostics.append(Diagnostic.at(statement.span, "error", "degenerate-arc", message, hint))
 
     def change_elbow(self, index: int, statement: Statement, name: str, target: np.ndarray, segment: int) -> bool:
         """A joint move to ``target`` when reaching it means changing the elbow first (HOME is elbow up)."""
@@ -275,6 +361,11 @@ def _same_place(a: np.ndarray, b: np.ndarray) -> bool:
 
 def _elbow_of(joints: np.ndarray) -> str:
     return "up" if joints[2] <= 0 else "down"
+
+
+def _angle_of(offset: np.ndarray, axes: np.ndarray) -> float:
+    """The angle (0 … 2π) of ``offset`` from a circle's centre, in the frame of ``axes`` (curves.arc_frame)."""
+    return float(np.arctan2(offset @ axes[1], offset @ axes[0]) % (2.0 * np.pi))
 
 
 def _nearest_turn(angle: np.ndarray, reference: np.ndarray) -> np.ndarray:

@@ -31,6 +31,9 @@ CSV_COLUMNS = (
     "gripper",
 )
 GRIPPER_OPEN, GRIPPER_CLOSED = 1, 0
+# A sample's status: the IK's, or, for a posture the IK reaches, a collision with the world (SPEC §9).
+COLLISION = len(STATUS_NAMES)
+SAMPLE_STATUS_NAMES = (*STATUS_NAMES, "collision")
 
 
 class PathTooLong(ValueError):
@@ -44,6 +47,7 @@ class PlanParameters:
     elbow: str = PARAMETERS["elbow"].default
     granularity: int = PARAMETERS["granularity"].default
     tension: float = PARAMETERS["tension"].default
+    parameterization: str = PARAMETERS["parameterization"].default
     max_joint_step: float = PARAMETERS["max_joint_step"].default
     strategy: str = PARAMETERS["strategy"].default
 
@@ -59,7 +63,7 @@ class Samples:
     pose ``(N, 5)`` x, y, z mm, pitch, roll degrees; joints ``(N, 5)`` degrees; line, statement, segment
     ``(N,)`` int32 (line 0 and statement -1 for the starting HOME sample, segment -1 for implicit moves);
     u ``(N,)`` float64 in [0, 1]; gripper ``(N,)`` int8 (1 open, 0 closed); status ``(N,)`` uint8 index into
-    STATUS_NAMES.
+    SAMPLE_STATUS_NAMES (the IK's statuses, then COLLISION).
     """
 
     pose: np.ndarray
@@ -98,7 +102,7 @@ class Samples:
         return Samples(*(getattr(self, name)[a:b] for name in Samples.__slots__))
 
     def status_names(self) -> np.ndarray:
-        return np.asarray(STATUS_NAMES)[self.status]
+        return np.asarray(SAMPLE_STATUS_NAMES)[self.status]
 
     def path_length(self) -> float:
         """Length of the TCP path in mm."""

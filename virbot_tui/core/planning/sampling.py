@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..curves import powers
+from ..curves import arc_points, powers
 from ..diagnostics import Span
 from ..parallel import for_row_ranges
 from ..robot import JOINT_LIMIT, OK, IKSolution, RobotModel, wrap_degrees
@@ -150,6 +150,30 @@ class LineMove(Move):
         if self.joint_space:
             out.pose[:] = robot.fk(out.joints)
         return self.joint_space
+
+
+@dataclass(slots=True)
+class ArcMove(Move):
+    """A GC arc: the position along the circle at equal angles, the orientation turned as along a GP line."""
+
+    start: np.ndarray = field(default=None)  # (5,) pose
+    end: np.ndarray = field(default=None)
+    centre: np.ndarray = field(default=None)  # (3,) mm, and the frame and sweep of curves.arc_frame
+    axes: np.ndarray = field(default=None)
+    sweep: float = 0.0
+
+    def fill(self, a: int, b: int, out: Samples, robot: RobotModel) -> bool:
+        u = np.arange(a + 1, b + 1) / self.count
+        out.segment[:] = 0
+        out.u[:] = u
+        out.pose[:, :3] = arc_points(self.centre, self.axes, self.sweep, u)
+        pose_t = out.pose.T
+        delta = self.end - self.start
+        for column in (3, 4):
+            pose_t[column] = self.start[column] + u * delta[column]
+        if b == self.count:
+            out.pose[-1] = self.end
+        return False
 
 
 @dataclass(slots=True)

@@ -8,13 +8,14 @@ from collections.abc import Iterator, Mapping, Sequence
 
 import numpy as np
 
+from ..collision import World
 from ..diagnostics import Diagnostic, sort_key
 from ..points import TaughtPoint
-from ..robot import ER4PC, RobotModel
+from ..robot import ER4PC, OK, RobotModel
 from ..statements import Statement
 from .control_points import resolve_poses
 from .layout import Layout, lay_out
-from .samples import GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
+from .samples import COLLISION, GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
 from .sampling import fill, solve
 from .validation import Validator
 
@@ -31,14 +32,18 @@ def plan(
     robot: RobotModel | None = None,
     *,
     chunk: int = DEFAULT_CHUNK,
+    world: World | None = None,
 ) -> Plan:
-    """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined)."""
+    """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined).
+
+    ``world`` is what the arm must not touch: the table alone by default (SPEC §9)."""
     robot = robot or ER4PC()
+    world = world or World()
     if params.strategy == "fused":
-        stream = plan_stream(statements, points, params, robot, chunk=chunk)
+        stream = plan_stream(statements, points, params, robot, chunk=chunk, world=world)
         parts = list(stream)
         return _finish(stream.layout, stream.validator, statements, Samples.concatenate(parts))
-    layout = _prepare(statements, points, params, robot)
+    layout = _prepare(statements, points, params, robot, world)
     total = layout.total
     if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
         raise PathTooLong(
@@ -51,8 +56,10 @@ def plan(
     start = _starting_sample(layout, robot)
     for name in Samples.__slots__:
         getattr(first, name)[:] = getattr(start, name)
-    validator = Validator(layout, statements, params, robot)
-    _plan_rows(layout, 0, total - 1, samples.view(1, total), params, robot, validator, float(layout.start_joints[0]))
+    validator = Validator(layout, statements, params, robot, world)
+    _plan_rows(
+        layout, 0, total - 1, samples.view(1, total), params, robot, world, validator, float(layout.start_joints[0])
+    )
     return _finish(layout, validator, statements, samples)
 
 
@@ -69,15 +76,17 @@ class PlanStream:
         params: PlanParameters,
         robot: RobotModel,
         chunk: int,
+        world: World,
     ) -> None:
         if chunk < 1:
             raise ValueError(f"chunk must be a positive number of samples, got {chunk}")
         self.statements = list(statements)
         self.params = params
         self.robot = robot
+        self.world = world
         self.chunk = chunk
-        self.layout = _prepare(statements, points, params, robot)
-        self.validator = Validator(self.layout, statements, params, robot)
+        self.layout = _prepare(statements, points, params, robot, world)
+        self.validator = Validator(self.layout, statements, params, robot, world)
         self.total = self.layout.total
 
     def __iter__(self) -> Iterator[Samples]:
@@ -89,7 +98,7 @@ class PlanStream:
         for a in range(0, body_total, self.chunk):
             b = min(a + self.chunk, body_total)
             out = Samples.empty(b - a)
-            _plan_rows(self.layout, a, b, out, self.params, self.robot, self.validator, seed)
+            _plan_rows(self.layout, a, b, out, self.params, self.robot, self.world, self.validator, seed)
             seed = float(out.joints[-1, 0])
             yield out
 
@@ -109,9 +118,10 @@ def plan_stream(
     robot: RobotModel | None = None,
     *,
     chunk: int = DEFAULT_CHUNK,
+    world: World | None = None,
 ) -> PlanStream:
     """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows."""
-    return PlanStream(statements, points, params, robot or ER4PC(), chunk)
+    return PlanStream(statements, points, params, robot or ER4PC(), chunk, world or World())
 
 
 def count_samples(
@@ -122,13 +132,17 @@ def count_samples(
 ) -> int:
     """How many samples a plan of these statements will have (cheap: no path is sampled)."""
     robot = robot or ER4PC()
-    return _prepare(statements, points, params, robot).total
+    return _prepare(statements, points, params, robot, World()).total
 
 
 def _prepare(
-    statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters, robot: RobotModel
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters,
+    robot: RobotModel,
+    world: World,
 ) -> Layout:
-    return lay_out(statements, resolve_poses(points, robot), params, robot)
+    return lay_out(statements, resolve_poses(points, robot), params, robot, world)
 
 
 def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
@@ -148,15 +162,21 @@ def _plan_rows(
     out: Samples,
     params: PlanParameters,
     robot: RobotModel,
+    world: World,
     validator: Validator,
     seed_base: float,
 ) -> None:
-    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved and
-    validated (T2). Two-pass calls it once for the whole path, fused once a chunk."""
+    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved,
+    checked against the world and validated (T2). Two-pass calls it once for the whole path, fused once a
+    chunk."""
     move_index = np.empty(b - a, dtype=np.int32)
     has_joints = fill(layout, a, b, out, robot, move_index)
     sol = solve(out, has_joints, robot, params, seed_base)
-    validator.observe(out, move_index, sol)
+    contacts = world.contacts(robot, out.joints, out.pose)
+    if len(contacts):  # a posture the arm cannot take for its joints is reported as that, not as a collision
+        hits = contacts.rows[out.status[contacts.rows] == OK]
+        out.status[hits] = COLLISION
+    validator.observe(out, move_index, sol, contacts)
 
 
 def _finish(layout: Layout, validator: Validator, statements: Sequence[Statement], samples: Samples) -> Plan:

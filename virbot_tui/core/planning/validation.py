@@ -9,11 +9,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..collision import Contacts, World
 from ..diagnostics import Diagnostic, Span
 from ..parallel import for_row_ranges
 from ..robot import JOINT_LIMIT, JOINT_NAMES, OUT_OF_REACH, SINGULAR, IKSolution, RobotModel
 from ..statements import Statement
-from .samples import PlanParameters, Samples
+from .samples import COLLISION, PlanParameters, Samples
 
 if TYPE_CHECKING:
     from .layout import Layout
@@ -40,9 +41,9 @@ def joint_jumps(joints: np.ndarray, previous: np.ndarray, max_step: float) -> np
     return jumps
 
 
-# The diagnostic code of each IK status that fails, at a control point and along the path.
+# The diagnostic code of each sample status that fails, at a control point and along the path.
 DIAGNOSTIC_CODE_OF_STATUS: Mapping[int, str] = MappingProxyType(
-    {OUT_OF_REACH: "unreachable-point", JOINT_LIMIT: "joint-limit", SINGULAR: "singular"}
+    {OUT_OF_REACH: "unreachable-point", JOINT_LIMIT: "joint-limit", SINGULAR: "singular", COLLISION: "collision"}
 )
 
 
@@ -50,17 +51,27 @@ class Validator:
     """Finds, chunk by chunk, the first sample of each statement that fails, per kind of failure."""
 
     def __init__(
-        self, layout: Layout, statements: Sequence[Statement], params: PlanParameters, robot: RobotModel
+        self,
+        layout: Layout,
+        statements: Sequence[Statement],
+        params: PlanParameters,
+        robot: RobotModel,
+        world: World,
     ) -> None:
         self.layout = layout
         self.statements = statements
         self.params = params
         self.robot = robot
+        self.world = world
         self.first: dict[tuple[int, str], tuple[int, dict]] = {}  # (statement, code) -> (move, details)
         self.counts: dict[tuple[int, str], int] = {}
         self.previous_joints = layout.start_joints.copy()
 
-    def observe(self, chunk: Samples, move_index: np.ndarray, sol: IKSolution | None) -> None:
+    def observe(
+        self, chunk: Samples, move_index: np.ndarray, sol: IKSolution | None, contacts: Contacts | None = None
+    ) -> None:
+        """Record the failures of ``chunk``: its statuses (``contacts`` says what the COLLISION rows hit) and
+        its joint jumps."""
         if len(chunk) == 0:
             return
         status = chunk.status
@@ -68,14 +79,20 @@ class Validator:
             for failure, kind in DIAGNOSTIC_CODE_OF_STATUS.items():
                 bad = np.flatnonzero(status == failure)
                 if len(bad):
-                    self._record(bad, chunk, move_index, kind, sol)
+                    self._record(bad, chunk, move_index, kind, sol, contacts)
         jumps = np.flatnonzero(joint_jumps(chunk.joints, self.previous_joints, self.params.max_joint_step))
         if len(jumps):
             self._record(jumps, chunk, move_index, "joint-jump", sol)
         self.previous_joints = chunk.joints[-1].copy()
 
     def _record(
-        self, rows: np.ndarray, chunk: Samples, move_index: np.ndarray, kind: str, sol: IKSolution | None
+        self,
+        rows: np.ndarray,
+        chunk: Samples,
+        move_index: np.ndarray,
+        kind: str,
+        sol: IKSolution | None,
+        contacts: Contacts | None = None,
     ) -> None:
         statement = chunk.statement[rows]
         firsts = np.flatnonzero(np.r_[True, statement[1:] != statement[:-1]])
@@ -95,6 +112,10 @@ class Validator:
             if kind == "unreachable-point" and sol is not None:
                 details["distance"] = float(sol.reach_distance[row])
                 details["too_close"] = bool(sol.too_close[row])
+            if kind == "collision" and contacts is not None:
+                k = contacts.find(row)
+                details["contact"] = self.world.describe(contacts, k)
+                details["target"] = int(contacts.target[k])
             if kind == "joint-limit":
                 details["joint"] = int(
                     np.flatnonzero(
@@ -155,6 +176,14 @@ class Validator:
                 f"joint {j + 1} ({JOINT_NAMES[j]}) reaches {value:.1f}° {where} {at}, beyond its "
                 f"limit of {bound:+.0f}°{tail}",
                 "choose another approach or elbow, or move the control points",
+            )
+        if kind == "collision":
+            return Diagnostic.at(
+                span,
+                "error",
+                kind,
+                f"{d['contact']} {where} {at}{tail}",
+                self.world.advice(d["target"]),
             )
         if kind == "singular":
             return Diagnostic.at(

@@ -8,16 +8,26 @@ from collections.abc import Iterable, Mapping
 from contextlib import suppress
 from dataclasses import dataclass, fields, replace
 
+from ..collision import Obstacle
 from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, show_value
 from ..language import KEYWORDS
-from ..parameters import PARAMETERS, ParameterSpec, ParameterValue, parameter_warning, validate_parameter
+from ..parameters import (
+    PARAMETERS,
+    ParameterSpec,
+    ParameterValue,
+    ignored_parameter_warning,
+    parameter_warning,
+    validate_parameter,
+)
 from ..planning import PlanParameters
 from ..points import POINT_NAME, TaughtPoint
 from .source_map import NOWHERE, SourceMap
 
 WORKSPACE_VERSION = 1
 ROBOT_NAME = "er4pc"
-TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "points")
+TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "points", "obstacles")
+OBSTACLE_KEYS = ("name", "min", "max")
+LONGEST_OBSTACLE_NAME = 60
 JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
 _RESERVED_POINT_NAMES = frozenset(KEYWORDS)
 # Largest coordinate (mm) or angle (degrees) a point may have.
@@ -89,13 +99,16 @@ class Checker:
         known: Iterable[str],
         code: str,
         defaults: Mapping[str, str] | None = None,
+        within: str | None = None,
     ) -> None:
         """An unexpected key: a warning (kept in the file), or an error when it holds nan/inf.
 
-        ``defaults``: what a known key left out stands for, said when the unknown key looks like it.
+        ``defaults``: what a known key left out stands for, said when the unknown key looks like it;
+        ``within``: what holds the key, in words (default: its table's dotted path).
         """
         name = path[-1]
-        where = f"'{name}'" if len(path) == 1 else f"'{name}' in {'.'.join(path[:-1])}"
+        within = within or (".".join(path[:-1]) if len(path) > 1 else None)
+        where = f"'{name}' in {within}" if within else f"'{name}'"
         span = self.source.key(*path)
         if _has_non_finite(value):
             self.report(span, "invalid-file", f"{where} holds {show_value(value)}", "use finite numbers only")
@@ -190,6 +203,16 @@ class Checker:
             if warning:
                 self.report(span, "invalid-parameter", warning, spec.unusual_hint, severity="warning")
             values[name] = value
+        ignored = ignored_parameter_warning(values)
+        if ignored:
+            name, warning = ignored
+            self.report(
+                self.source.key("parameters", name),
+                "invalid-parameter",
+                warning,
+                f"remove {name}, or set it to {show_value(PARAMETERS[name].default)}",
+                severity="warning",
+            )
         return replace(DEFAULT_PARAMETERS, **values)
 
     def points(self, table: Mapping[str, object]) -> dict[str, TaughtPoint]:
@@ -283,6 +306,98 @@ class Checker:
         )
         return None
 
+    def obstacles(self, data: Mapping[str, object]) -> tuple[Obstacle, ...]:
+        """The ``[[obstacles]]`` boxes (SPEC §9); a bad box is reported and left out."""
+        value = data.get("obstacles", [])
+        if not isinstance(value, list):
+            self.report(
+                self.source.key("obstacles"),
+                "invalid-file",
+                f"obstacles must be a list of boxes, got {show_value(value)}",
+                "write each box as an [[obstacles]] table with name, min and max",
+            )
+            return ()
+        boxes: dict[str, Obstacle] = {}
+        for index, raw in enumerate(value):
+            box = self.obstacle(index, raw, boxes)
+            if box is not None:
+                boxes[box.name] = box
+        return tuple(boxes.values())
+
+    def obstacle(self, index: int, raw: object, earlier: Mapping[str, Obstacle]) -> Obstacle | None:
+        place = ("obstacles", str(index))
+        example = 'name = "fixture", min = [250.0, -50.0, 0.0], max = [350.0, 50.0, 80.0] (mm)'
+        if not isinstance(raw, dict):
+            self.report(
+                self.source.key(*place),
+                "invalid-file",
+                f"obstacle {index + 1} must be a table with a name, min and max, got {show_value(raw)}",
+                f"write an [[obstacles]] table: {example}",
+            )
+            return None
+        name = raw.get("name")
+        problem = obstacle_name_problem(name)
+        if problem is None and name in earlier:
+            problem = f"is named '{name}', like an obstacle before it"
+        if problem:
+            self.report(
+                self.source.key(*place, "name") if "name" in raw else self.source.key(*place),
+                "invalid-file",
+                f"obstacle {index + 1} {problem}",
+                "give every obstacle its own name, used in the collision messages",
+            )
+            return None
+        corners = [self.corner(index, name, key, raw.get(key)) for key in ("min", "max")]
+        for key in raw:
+            if key not in OBSTACLE_KEYS:
+                self.unknown_key((*place, key), raw[key], OBSTACLE_KEYS, "invalid-file", within=f"obstacle '{name}'")
+        if corners[0] is None or corners[1] is None:
+            return None
+        low, high = corners
+        flat = [axis for axis in range(3) if not low[axis] < high[axis]]
+        if flat:
+            axis = "xyz"[flat[0]]
+            self.report(
+                self.source.key(*place, "max"),
+                "invalid-file",
+                f"obstacle '{name}': min {axis} {low[flat[0]]:g} is not below max {axis} {high[flat[0]]:g} mm",
+                "min is the box's lowest corner and max its highest: each of min's values is below max's",
+            )
+            return None
+        return Obstacle(name, low, high)
+
+    def corner(self, index: int, name: str, key: str, value: object) -> tuple[float, float, float] | None:
+        span = self.source.key("obstacles", str(index), key)
+        if value is None:
+            self.report(
+                self.source.key("obstacles", str(index)),
+                "invalid-file",
+                f"obstacle '{name}' has no {key}",
+                f"add {key} = [x, y, z]: the box's {'lowest' if key == 'min' else 'highest'} corner, in mm",
+            )
+            return None
+        if isinstance(value, list) and len(value) == 3 and all(_is_finite_number(item) for item in value):
+            too_large = [item for item in value if abs(item) > LARGEST_VALUE]
+            if not too_large:
+                return tuple(float(item) for item in value)  # type: ignore[return-value]
+            self.report(
+                span,
+                "invalid-file",
+                f"obstacle '{name}': {key} value {show_value(too_large[0])} is too large "
+                f"(at most ±{LARGEST_VALUE:g} mm)",
+                "the ER-4PC reaches about 600 mm from its base: a box farther out cannot be in its way",
+            )
+            return None
+        wrong_length = isinstance(value, list) and len(value) != 3
+        got = f"{len(value)} ({show_value(value)})" if wrong_length else show_value(value)
+        self.report(
+            span,
+            "invalid-file",
+            f"obstacle '{name}': {key} must be 3 finite numbers (x, y, z), got {got}",
+            f"write {key} = [0.0, 0.0, 0.0] (x, y, z of the box's corner, in mm)",
+        )
+        return None
+
     def control_points(self, data: Mapping[str, object], defined: Iterable[str], usable: Mapping) -> list[str]:
         value = data.get("control_points", [])
         if not isinstance(value, list):
@@ -325,6 +440,20 @@ def _parameter_hint(spec: ParameterSpec, raw: object) -> str:
             value = validate_parameter(spec.name, raw)  # read as typed in: "50" -> 50
             return f"write it without quotes: {spec.name} = {show_value(value)}"
     return f"{spec.name}: {spec.description}"
+
+
+def obstacle_name_problem(name: object) -> str | None:
+    """What is wrong with an obstacle's name, as the end of "obstacle 2 …", or None."""
+    if name is None:
+        return "has no name"
+    if not isinstance(name, str):
+        return f"has a name that is not text: {show_value(name)}"
+    if not name.strip() or not name.isprintable() or len(name) > LONGEST_OBSTACLE_NAME:
+        return (
+            f"has the name {show_value(name)}: a name is 1 to {LONGEST_OBSTACLE_NAME} printable characters, "
+            "not only spaces"
+        )
+    return None
 
 
 def point_name_problem(name: str) -> str | None:

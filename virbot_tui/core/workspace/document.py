@@ -13,6 +13,7 @@ from pathlib import Path
 import tomlkit
 import tomlkit.items
 
+from ..collision import Obstacle
 from ..language import rename_point_in_program
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
@@ -32,6 +33,7 @@ class Workspace:
     parameters: Parameters
     program_line: int
     program_column: int
+    obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
 
     def dumps(self) -> str:
         return self.document.as_string()

@@ -46,7 +46,9 @@ def _key_parts(line: str, start: int, end: int) -> tuple[tuple[str, ...], int, i
 class SourceMap:
     """The line and columns of every key and table header of a TOML text, found by a line scan.
 
-    A dotted key's place is that of its last part: ``P1`` in ``[points.P1]``.
+    A dotted key's place is that of its last part: ``P1`` in ``[points.P1]``. The tables of an array of
+    tables are numbered from 0: the second ``[[obstacles]]`` is ``("obstacles", "1")`` and its ``name`` key
+    ``("obstacles", "1", "name")``.
 
     Best effort, for error positions: lines inside multi-line strings are skipped; a key defined twice
     keeps its first place.
@@ -60,6 +62,7 @@ class SourceMap:
         self.unclosed: tuple[int, int, str] | None = None
         table: tuple[str, ...] = ()
         closer: re.Pattern[str] | None = None
+        array_tables: dict[tuple[str, ...], int] = {}  # how many of each array of tables so far
         for line0, line in enumerate(self.lines):
             if closer is not None:
                 if closer.search(line):
@@ -69,6 +72,10 @@ class SourceMap:
             if header:
                 table, start, end = _key_parts(line, *header.span("key"))
                 self._record(table, line0, start, end)
+                if line.lstrip().startswith("[["):
+                    array_tables[table] = array_tables.get(table, -1) + 1
+                    table = (*table, str(array_tables[table]))
+                    self._record(table, line0, start, end)
                 continue
             key = KEY_LINE.match(line)
             if not key:

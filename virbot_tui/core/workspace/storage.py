@@ -59,6 +59,7 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
     point_table = checker.table(data, "points")
     points = checker.points(point_table)
     control_points = checker.control_points(data, point_table, points)
+    obstacles = checker.obstacles(data)
     for key, value in data.items():
         if key not in TOP_LEVEL_KEYS:
             checker.unknown_key((key,), value, TOP_LEVEL_KEYS, "invalid-file")
@@ -74,6 +75,7 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
         parameters=parameters,
         program_line=program_line,
         program_column=program_column,
+        obstacles=obstacles,
     )
     return workspace, checker.diagnostics
 
@@ -152,6 +154,11 @@ robot = "{ROBOT_NAME}"
 control_points = []   # the Control Points list of the editor
 program = """
 """
+# Boxes the arm must keep clear of, besides the table it stands on (z = 0), in mm in the arm's base frame:
+# [[obstacles]]
+# name = "fixture"
+# min = [250.0, -50.0, 0.0]     # the lowest corner (x, y, z)
+# max = [350.0, 50.0, 80.0]     # the highest corner
 
 [parameters]
 {"".join(_parameter_line(spec) for spec in parameter_specs())}

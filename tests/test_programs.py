@@ -27,7 +27,7 @@ def check(name: str) -> tuple[int, list[dict]]:
     return result.returncode, report["diagnostics"]
 
 
-@pytest.mark.parametrize("name", ["demo.toml", "mixed.toml", "pick_place.toml"])
+@pytest.mark.parametrize("name", ["demo.toml", "mixed.toml", "pick_place.toml", "deburr.toml"])
 def test_the_examples_check_clean(name: str) -> None:
     assert check(name) == (0, [])
 

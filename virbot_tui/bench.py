@@ -2,7 +2,8 @@
 
 Run ``virbot bench`` (or ``python -m virbot_tui.bench``); ``--quick`` for a smaller grid, ``--json`` for figures
 a script can read. Per case: T1 interpolates the whole path, T2 solves IK over it and validates it (statuses
-and joint jumps), T1+T2 is the two-pass planner end to end and T3 the fused planner end to end.
+and joint jumps), T1+T2 is the two-pass planner end to end and T3 the fused planner end to end. Beside T2 on
+the largest path: checking it for collisions (SPEC §9) against the table and five boxes.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan, plan_stream
+from .core.collision import Obstacle, World
 from .core.diagnostics import Span
 from .core.planning import joint_jumps
 from .core.statements import Approach, GoSmooth, PointRef
@@ -30,6 +32,15 @@ QUICK_GRID = (200, 1000)
 # The paper's figures (Core 2 Duo 2.3 GHz, Java), in ms.
 PAPER = {"T1 1000x1000": 7773.0, "T1+T2 800x1000": 6555.0, "T3 800x1000": 4925.0}
 RTB_POSES = 2000
+# A work cell around the arm, for the collision figure: five boxes on the table, near the benchmark's paths
+# but not in their way, at several base angles and one behind the arm (mm).
+BENCH_OBSTACLES = (
+    Obstacle("feeder", (300.0, -400.0, 0.0), (400.0, -300.0, 100.0)),
+    Obstacle("fixture", (450.0, -50.0, 0.0), (550.0, 50.0, 40.0)),
+    Obstacle("bin", (200.0, 300.0, 0.0), (260.0, 400.0, 60.0)),
+    Obstacle("post", (-400.0, 200.0, 0.0), (-300.0, 300.0, 150.0)),
+    Obstacle("wall", (-100.0, -500.0, 0.0), (100.0, -450.0, 300.0)),
+)
 
 
 @dataclass
@@ -173,6 +184,30 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
     return report
 
 
+def collision_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
+    """Checking a long path for collisions (the three link capsules and the base column against the table and
+    BENCH_OBSTACLES) beside solving the same path's IK, both on the samples' columns as the planner holds them
+    (each contiguous), in interleaved runs."""
+    robot = ER4PC()
+    curve = poses.copy()
+    curve[:, 3:] = np.degrees(np.unwrap(np.radians(curve[:, 3:]), axis=0))
+    path = np.asfortranarray(catmull_rom(curve, g))
+    joints = np.asfortranarray(robot.ik(path).joints)
+    world = World(BENCH_OBSTACLES)
+    ms = interleaved_medians(
+        {"ik": lambda: robot.ik(path), "collision": lambda: world.contacts(robot, joints, path)}, runs
+    )
+    return {
+        "samples": len(path),
+        "boxes": len(BENCH_OBSTACLES),
+        "samples_in_collision": len(world.contacts(robot, joints, path)),
+        "runs": runs,
+        "ik_ms": ms["ik"],
+        "collision_ms": ms["collision"],
+        "collision_vs_ik": ms["collision"] / ms["ik"],
+    }
+
+
 def rtb_comparison(poses: np.ndarray, g: int) -> dict:
     """Robotics Toolbox's numerical ik_LM (seeded with the previous solution) against our analytic IK."""
     try:
@@ -282,6 +317,7 @@ def run(
         "cases": [asdict(c) for c in cases],
         "paper_ms": PAPER,
         "public_api": public_api(largest, max(grid), max(runs, 9)),
+        "collision": collision_comparison(largest, max(grid), max(runs, 9)),
         "rtb": rtb_comparison(largest, max(grid)),
     }
     report["scipy"] = report["public_api"].pop("scipy")
@@ -321,6 +357,13 @@ def render(report: dict) -> None:
         )
     console.print(table)
     _render_public_api(console, report["public_api"], report["scipy"])
+    collision = report["collision"]
+    console.print(
+        f"Collisions beside T2's IK, {collision['samples']:,} samples (3 link capsules and the base column against "
+        f"the table and {collision['boxes']} boxes, {collision['samples_in_collision']:,} samples in collision): "
+        f"{collision['collision_ms']:.1f} ms vs IK {collision['ik_ms']:.1f} ms — "
+        f"{100 * collision['collision_vs_ik']:.0f} % (median of {collision['runs']} interleaved runs)"
+    )
     scipy, rtb = report["scipy"], report["rtb"]
     if not scipy["available"]:
         console.print(f"SciPy: not measured — {scipy['reason']}")

@@ -243,27 +243,20 @@ class _ArmInPlane:
         cos_base, sin_base = cos_sin_degrees(joints[:, 0])
         cos_shoulder, sin_shoulder = cos_sin_degrees(joints[:, 1])
         cos_pitch, sin_pitch = cos_sin_degrees(poses[:, 3])
-        tcp_r = poses[:, 0] * cos_base + poses[:, 1] * sin_base
-        tcp_z = poses[:, 2]
-        shoulder = np.broadcast_to([robot.a1, robot.d1], (len(joints), 2))
-        r = np.stack(
+        # points of the plane as complex numbers r + i·z
+        shoulder = complex(robot.a1, robot.d1)
+        tcp = poses[:, 0] * cos_base + poses[:, 1] * sin_base + 1j * poses[:, 2]
+        gripper = cos_pitch + 1j * sin_pitch  # the direction from the wrist to the TCP
+        points = np.stack(
             [
-                shoulder[:, 0],
-                robot.a1 + robot.a2 * cos_shoulder,
-                tcp_r - robot.d5 * cos_pitch,
-                tcp_r - model.gripper_radius * cos_pitch,
+                np.full(len(joints), shoulder),
+                shoulder + robot.a2 * (cos_shoulder + 1j * sin_shoulder),
+                tcp - robot.d5 * gripper,
+                tcp - model.gripper_radius * gripper,
             ],
             axis=1,
         )
-        z = np.stack(
-            [
-                shoulder[:, 1],
-                robot.d1 + robot.a2 * sin_shoulder,
-                tcp_z - robot.d5 * sin_pitch,
-                tcp_z - model.gripper_radius * sin_pitch,
-            ],
-            axis=1,
-        )
+        r, z = points.real.copy(), points.imag.copy()
         return cls(r, z, cos_base, sin_base, model.link_radii)
 
     def against_table(self) -> Contacts:

@@ -333,25 +333,29 @@ class _Parser:
             message += f" (did you mean {suggestion}?)"
         self.report(self.span_of(token), "unknown-approach", message, _APPROACH_HINT)
 
-    def go_position(self, arguments: list[_Token], span: Span) -> GoPosition | None:
-        approach: Approach | None = None
-        approach_ok = True
-        rest = arguments
+    def optional_approach(self, arguments: list[_Token], points: int) -> tuple[Approach | None, list[_Token], bool]:
+        """A leading approach of GP or GC, when more than ``points`` words follow the command: (approach, the
+        point tokens, False when the leading word was reported as a misspelt approach)."""
         first = arguments[0] if arguments else None
-        if first is not None and first.kind == "word" and len(arguments) >= 2:
-            approach = _APPROACHES.get(first.text.upper())
-            if approach is not None:
-                self.roles[first.offset] = "approach"
-                rest = arguments[1:]
-            elif (
-                arguments[1].kind == "word"
-                and not (self.known is not None and first.text in self.known)
-                and did_you_mean(first.text, APPROACH_NAMES, case_sensitive=False)
-            ):
-                self.report_unknown_approach(first)
-                approach_ok = False
-                rest = arguments[1:]
-        elif (
+        if first is None or first.kind != "word" or len(arguments) <= points:
+            return None, arguments, True
+        approach = _APPROACHES.get(first.text.upper())
+        if approach is not None:
+            self.roles[first.offset] = "approach"
+            return approach, arguments[1:], True
+        if (
+            arguments[1].kind == "word"
+            and not (self.known is not None and first.text in self.known)
+            and did_you_mean(first.text, APPROACH_NAMES, case_sensitive=False)
+        ):
+            self.report_unknown_approach(first)
+            return None, arguments[1:], False
+        return None, arguments, True
+
+    def go_position(self, arguments: list[_Token], span: Span) -> GoPosition | None:
+        approach, rest, approach_ok = self.optional_approach(arguments, points=1)
+        first = arguments[0] if arguments else None
+        if (
             first is not None
             and len(arguments) == 1
             and first.text.upper() in _APPROACHES
@@ -384,21 +388,8 @@ class _Parser:
         return GoPosition(approach, points[0], span)
 
     def go_circular(self, arguments: list[_Token], span: Span) -> GoCircular | None:
-        """``GC [<approach>] END VIA;``: an approach is a leading approach word followed by two more words."""
-        approach: Approach | None = None
-        rest = arguments
-        first = arguments[0] if arguments else None
-        if first is not None and first.kind == "word" and len(arguments) >= 3:
-            approach = _APPROACHES.get(first.text.upper())
-            if approach is not None:
-                self.roles[first.offset] = "approach"
-                rest = arguments[1:]
-            elif not (self.known is not None and first.text in self.known) and did_you_mean(
-                first.text, APPROACH_NAMES, case_sensitive=False
-            ):
-                self.report_unknown_approach(first)
-                self.point_refs(arguments[1:])  # still checked, so every mistake is reported at once
-                return None
+        """``GC [<approach>] END VIA;``."""
+        approach, rest, approach_ok = self.optional_approach(arguments, points=2)
         points = self.point_refs(rest)
         if len(rest) != 2:
             words = " ".join(token.text for token in rest)
@@ -410,7 +401,7 @@ class _Parser:
                 "write 'GC P2 P1;' for the arc from where the arm is through P1 to P2, or 'GC UP P2 P1;'",
             )
             return None
-        if points is None:
+        if points is None or not approach_ok:
             return None
         return GoCircular(approach, points[0], points[1], span)
 

@@ -269,26 +269,37 @@ class Checker:
         return point
 
     def numbers(
-        self, name: str, key: str, value: object, count: int, meaning: str, unit: str
+        self,
+        name: str,
+        key: str,
+        value: object,
+        count: int,
+        meaning: str,
+        unit: str,
+        place: tuple[str, ...] | None = None,
+        subject: str | None = None,
     ) -> tuple[float, ...] | None:
+        """``count`` finite numbers within LARGEST_VALUE, or None with the problem reported at ``place`` (the
+        key of point ``name`` by default), named by ``subject`` ("point P1" by default)."""
+        span = self.source.key(*(place or ("points", name)), key)
+        subject = subject or f"point {name}"
         if isinstance(value, list) and len(value) == count and all(_is_finite_number(item) for item in value):
             too_large = [item for item in value if abs(item) > LARGEST_VALUE]
             if not too_large:
                 return tuple(float(item) for item in value)
             self.report(
-                self.source.key("points", name, key),
+                span,
                 "invalid-file",
-                f"point {name}: {key} value {show_value(too_large[0])} is too large "
-                f"(at most ±{LARGEST_VALUE:g} {unit})",
-                f"check the {key} of {name}: the ER-4PC reaches about 600 mm from its base",
+                f"{subject}: {key} value {show_value(too_large[0])} is too large (at most ±{LARGEST_VALUE:g} {unit})",
+                f"check the {key} of {subject}: the ER-4PC reaches about 600 mm from its base",
             )
             return None
         wrong_length = isinstance(value, list) and len(value) != count
         got = f"{len(value)} ({show_value(value)})" if wrong_length else show_value(value)
         self.report(
-            self.source.key("points", name, key),
+            span,
             "invalid-file",
-            f"point {name}: {key} must be {count} finite numbers ({meaning}), got {got}",
+            f"{subject}: {key} must be {count} finite numbers ({meaning}), got {got}",
             f"write {key} = [{', '.join(['0.0'] * count)}] ({meaning}, in {unit})",
         )
         return None
@@ -367,7 +378,6 @@ class Checker:
         return Obstacle(name, low, high)
 
     def corner(self, index: int, name: str, key: str, value: object) -> tuple[float, float, float] | None:
-        span = self.source.key("obstacles", str(index), key)
         if value is None:
             self.report(
                 self.source.key("obstacles", str(index)),
@@ -376,27 +386,8 @@ class Checker:
                 f"add {key} = [x, y, z]: the box's {'lowest' if key == 'min' else 'highest'} corner, in mm",
             )
             return None
-        if isinstance(value, list) and len(value) == 3 and all(_is_finite_number(item) for item in value):
-            too_large = [item for item in value if abs(item) > LARGEST_VALUE]
-            if not too_large:
-                return tuple(float(item) for item in value)  # type: ignore[return-value]
-            self.report(
-                span,
-                "invalid-file",
-                f"obstacle '{name}': {key} value {show_value(too_large[0])} is too large "
-                f"(at most ±{LARGEST_VALUE:g} mm)",
-                "the ER-4PC reaches about 600 mm from its base: a box farther out cannot be in its way",
-            )
-            return None
-        wrong_length = isinstance(value, list) and len(value) != 3
-        got = f"{len(value)} ({show_value(value)})" if wrong_length else show_value(value)
-        self.report(
-            span,
-            "invalid-file",
-            f"obstacle '{name}': {key} must be 3 finite numbers (x, y, z), got {got}",
-            f"write {key} = [0.0, 0.0, 0.0] (x, y, z of the box's corner, in mm)",
-        )
-        return None
+        place, subject = ("obstacles", str(index)), f"obstacle '{name}'"
+        return self.numbers(name, key, value, 3, "x, y, z", "mm", place, subject)  # type: ignore[return-value]
 
     def control_points(self, data: Mapping[str, object], defined: Iterable[str], usable: Mapping) -> list[str]:
         value = data.get("control_points", [])

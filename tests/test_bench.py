@@ -33,6 +33,10 @@ def test_bench_json_on_a_small_grid_has_every_case_and_column():
         assert c["samples"] == (c["control_points"] - 1) * c["granularity"] + 1
         assert all(c[k] > 0 for k in ("t1_ms", "t2_ms", "t1_t2_ms", "t3_ms"))
     assert report["paper_ms"]["T1 1000x1000"] == 7773.0
+    collision = report["collision"]
+    assert collision["samples"] == cases[-1]["samples"] and collision["boxes"] == 5
+    assert collision["collision_ms"] > 0 and collision["ik_ms"] > 0
+    assert collision["collision_vs_ik"] == collision["collision_ms"] / collision["ik_ms"]
     for reference in ("scipy", "rtb"):
         assert report[reference]["available"] in (True, False)
         if not report[reference]["available"]:

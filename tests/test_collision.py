@@ -9,7 +9,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan
+from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan
 from virbot_tui.core.check import check_file
 from virbot_tui.core.collision import BASE, LINK_NAMES, TABLE, Obstacle, World
 from virbot_tui.core.geometry import segment_axis_distance, segment_box_distance_squared
@@ -123,6 +123,20 @@ def test_the_arms_contacts_with_the_table_its_base_and_boxes_match_a_brute_force
     assert (depth[contacts.rows] >= reference[contacts.rows] - 1e-9).all()
     assert (depth[contacts.rows] <= reference[contacts.rows] + 0.14).all()
     assert hit.any()  # boxes where the arm passes: something is hit
+
+
+@settings(max_examples=6, deadline=None)
+@given(seeds)
+def test_along_a_dense_smooth_path_the_screen_drops_no_contact(seed: int) -> None:
+    # consecutive samples close together: the screen bounds groups of them tightly, which must stay safe
+    rng = np.random.default_rng(seed)
+    joints = catmull_rom(rng.uniform(ROBOT.limits[:, 0] * 0.8, ROBOT.limits[:, 1] * 0.8, (4, 5)), 150)
+    poses = ROBOT.fk(joints)
+    boxes = random_boxes(rng, 5, ROBOT.fk_frames(joints[::37])[:, 2:].reshape(-1, 3))
+    contacts = World(boxes).contacts(ROBOT, joints, poses)
+    reference = brute_force_depth(joints, boxes)
+    assert set(np.flatnonzero(reference > 1e-6)) <= set(contacts.rows.tolist())
+    assert (contacts.depth <= reference[contacts.rows] + 0.14).all()
 
 
 def test_contacts_name_the_link_and_what_it_hits() -> None:

@@ -186,21 +186,27 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
 
 def collision_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
     """Checking a long path for collisions (the three link capsules and the base column against the table and
-    BENCH_OBSTACLES) beside solving the same path's IK, both on the samples' columns as the planner holds them
-    (each contiguous), in interleaved runs."""
+    BENCH_OBSTACLES) beside solving the same path's IK, each as the planner runs it (``contacts_trusted`` and
+    ``solve_trusted``, on the samples' columns, each contiguous), in interleaved runs."""
     robot = ER4PC()
     curve = poses.copy()
     curve[:, 3:] = np.degrees(np.unwrap(np.radians(curve[:, 3:]), axis=0))
     path = np.asfortranarray(catmull_rom(curve, g))
-    joints = np.asfortranarray(robot.ik(path).joints)
+    joints = np.empty((5, len(path))).T
+    seed = float(robot.home_joints[0])
+    robot.solve_trusted(path, True, seed, joints)
     world = World(BENCH_OBSTACLES)
     ms = interleaved_medians(
-        {"ik": lambda: robot.ik(path), "collision": lambda: world.contacts(robot, joints, path)}, runs
+        {
+            "ik": lambda: robot.solve_trusted(path, True, seed, joints),
+            "collision": lambda: world.contacts_trusted(robot, joints, path),
+        },
+        runs,
     )
     return {
         "samples": len(path),
         "boxes": len(BENCH_OBSTACLES),
-        "samples_in_collision": len(world.contacts(robot, joints, path)),
+        "samples_in_collision": len(world.contacts_trusted(robot, joints, path)),
         "runs": runs,
         "ik_ms": ms["ik"],
         "collision_ms": ms["collision"],

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .arrays import check_range, real_array
 from .geometry import segment_axis_distance, segment_box_distance_squared
 from .parallel import for_row_ranges
 from .robot import CollisionModel, RobotModel, cos_sin_degrees, wrap_degrees
@@ -45,6 +46,14 @@ class Obstacle:
     name: str
     low: tuple[float, float, float]
     high: tuple[float, float, float]
+
+    def __post_init__(self) -> None:
+        corners = real_array([self.low, self.high], f"obstacle {self.name!r}: low and high")
+        if corners.shape != (2, 3):
+            raise ValueError(f"obstacle {self.name!r}: low and high must be 3 numbers each (x, y, z mm)")
+        check_range(corners, f"obstacle {self.name!r}: low and high")
+        if not (corners[0] < corners[1]).all():
+            raise ValueError(f"obstacle {self.name!r}: low {self.low} must be below high {self.high} on every axis")
 
 
 @dataclass(frozen=True, slots=True)
@@ -105,11 +114,17 @@ class World:
     def contacts(self, robot: RobotModel, joints: np.ndarray, poses: np.ndarray | None = None) -> Contacts:
         """Which of the arm's ``(N, 5)`` postures (degrees) hit something; ``poses`` ``(N, 5)`` are their FK
         (computed when not given). An arm without a collision model hits nothing."""
+        joints = _rows(joints, "joints")
+        poses = robot.fk(joints) if poses is None else _rows(poses, "poses")
+        if poses.shape != joints.shape:
+            raise ValueError(f"poses must be the joints' FK, one a posture: got {len(poses)} for {len(joints)}")
+        return self.contacts_trusted(robot, joints, poses)
+
+    def contacts_trusted(self, robot: RobotModel, joints: np.ndarray, poses: np.ndarray) -> Contacts:
+        """:meth:`contacts` without argument checks, for the planner's own ``(N, 5)`` finite arrays."""
         model = robot.collision
         if model is None or len(joints) == 0:
             return Contacts.none()
-        joints = np.asarray(joints, dtype=float).reshape(-1, 5)
-        poses = robot.fk(joints) if poses is None else np.asarray(poses, dtype=float).reshape(-1, 5)
         # Angles far beyond any joint's limits are wrapped for the screen's tables (the exact checks would not
         # mind them).
         if not (np.abs(joints[:, :2]) < _BIN_SPAN_DEG).all():
@@ -141,12 +156,12 @@ class World:
 class _Screen:
     """The cheap first look: which samples may touch the table, the base column or a box.
 
-    Each sample's elbow, wrist and TCP are placed in the arm's plane with angles read from tables of their
-    cosine and sine at the centres of 0.1° bins instead of computed: that puts every point within ``margin``
-    (0.1 % of the arm's reach, under a millimetre) of where it is. Each group of _GROUP consecutive samples is
-    then bounded per link (its least and greatest r and z) and per base angle, and a group whose bounds keep
-    every link farther than its radius plus ``margin`` from everything is done with. The samples of the
-    other groups are checked exactly, against the boxes their group may reach.
+    Each group of _GROUP consecutive samples is bounded per link (its least and greatest r and z in the
+    arm's plane, see _group_bounds) and per base angle; the TCP's r comes from the base angle's cosine and sine
+    read from a table of 0.1° bins instead of computed, which puts it within ``margin`` (0.1 % of the arm's
+    reach, under a millimetre) of where it is. A group whose bounds keep every link farther than its radius
+    plus ``margin`` from everything is done with; the samples of the other groups are checked exactly, against
+    the boxes their group may reach.
     """
 
     def __init__(self, world: World, robot: RobotModel, model: CollisionModel) -> None:
@@ -184,13 +199,12 @@ class _Screen:
         """The rows of a block that may touch something, and for each a ``(k, B)`` bool of the boxes it may."""
         robot, model, margin = self.robot, self.model, self.margin
         n = len(joints)
-        r, z = _approximate_plane(robot, joints, poses)  # (3, n): elbow, wrist, TCP
         starts = np.arange(0, n, _GROUP)
-        # per group, per point: the least and greatest r and z; per link (point k to point k + 1) from those
-        shoulder = np.array([[robot.a1], [robot.d1]])
-        r_low = _link_bounds(np.minimum, np.minimum.reduceat(r, starts, axis=1), shoulder[0])
-        r_high = _link_bounds(np.maximum, np.maximum.reduceat(r, starts, axis=1), shoulder[0])
-        z_low = _link_bounds(np.minimum, np.minimum.reduceat(z, starts, axis=1), shoulder[1])
+        points = _group_bounds(robot, joints, poses, starts)  # (3, groups) each: elbow, wrist, TCP
+        # per link (point k to point k + 1): the least and greatest r and z of its two ends in the group
+        r_low = _link_bounds(np.minimum, points.r_low, robot.a1)
+        r_high = _link_bounds(np.maximum, points.r_high, robot.a1)
+        z_low = _link_bounds(np.minimum, points.z_low, robot.d1)
         reach = self.radii + margin  # (3, 1)
         maybe = (z_low < reach).any(axis=0)  # the table
         column = model.base_radius + reach[1:]  # the forearm and the gripper against the base column
@@ -199,7 +213,7 @@ class _Screen:
         )
         boxes = np.zeros((len(self.box_angle), len(starts)), dtype=bool)
         if len(boxes):
-            z_high = _link_bounds(np.maximum, np.maximum.reduceat(z, starts, axis=1), shoulder[1])
+            z_high = _link_bounds(np.maximum, points.z_high, robot.d1)
             base = joints[:, 0]
             base_low, base_high = np.minimum.reduceat(base, starts), np.maximum.reduceat(base, starts)
             middle, half = (base_low + base_high) / 2, (base_high - base_low) / 2
@@ -324,33 +338,72 @@ class _ArmInPlane:
         return _deepest(parts)
 
 
-def _link_bounds(pick: np.ufunc, points: np.ndarray, shoulder: np.ndarray) -> np.ndarray:
+def _rows(values: object, name: str) -> np.ndarray:
+    rows = real_array(values, name)
+    rows = rows.reshape(1, -1) if rows.ndim == 1 else rows
+    if rows.ndim != 2 or rows.shape[1] != 5:
+        raise ValueError(f"{name} must have shape (N, 5) or (5,), got {np.shape(values)}")
+    check_range(rows, name)
+    return rows
+
+
+def _link_bounds(pick: np.ufunc, points: np.ndarray, shoulder: float) -> np.ndarray:
     """Per link (upper arm, forearm, gripper), ``pick`` of its two ends' ``(3, groups)`` bounds -> ``(3, groups)``;
     the gripper's from the wrist to the TCP, which hold its whole capsule axis between them."""
     return np.stack([pick(shoulder, points[0]), pick(points[0], points[1]), pick(points[1], points[2])])
 
 
-def _approximate_plane(robot: RobotModel, joints: np.ndarray, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(3, n)`` r and ``(3, n)`` z (mm) of the elbow, wrist and TCP in the arm's plane, each within 0.1 % of
-    the arm's reach, from the angles' binned cosines and sines."""
-    n = len(joints)
+@dataclass(frozen=True, slots=True)
+class _Bounds:
+    """Per group of samples, the least and greatest r and z (mm) of the elbow, the wrist and the TCP:
+    ``(3, groups)`` each."""
+
+    r_low: np.ndarray
+    r_high: np.ndarray
+    z_low: np.ndarray
+    z_high: np.ndarray
+
+
+def _group_bounds(robot: RobotModel, joints: np.ndarray, poses: np.ndarray, starts: np.ndarray) -> _Bounds:
+    """The bounds of the groups of samples that begin at ``starts``, within the screen's margin.
+
+    Only the TCP's r is computed per sample (with the base angle's binned cosine and sine); the elbow and the
+    wrist are bounded from the group's range of the shoulder angle and the pitch, whose cosine and sine
+    ranges over an interval are exact.
+    """
     cos_base, sin_base = _binned_cos_sin(joints[:, 0])
-    cos_shoulder, sin_shoulder = _binned_cos_sin(joints[:, 1])
-    cos_pitch, sin_pitch = _binned_cos_sin(poses[:, 3])
-    r, z = np.empty((3, n)), np.empty((3, n))
-    np.multiply(cos_shoulder, robot.a2, out=r[0])
-    r[0] += robot.a1
-    np.multiply(sin_shoulder, robot.a2, out=z[0])
-    z[0] += robot.d1
-    np.multiply(poses[:, 0], cos_base, out=r[2])
+    cos_base *= poses[:, 0]
     sin_base *= poses[:, 1]
-    r[2] += sin_base
-    z[2] = poses[:, 2]
-    np.multiply(cos_pitch, -robot.d5, out=r[1])
-    r[1] += r[2]
-    np.multiply(sin_pitch, -robot.d5, out=z[1])
-    z[1] += z[2]
-    return r, z
+    cos_base += sin_base  # the TCP's r
+    tcp_r = _range(cos_base, starts)
+    tcp_z = _range(poses[:, 2], starts)
+    shoulder_cos, shoulder_sin = _cos_sin_ranges(*_range(joints[:, 1], starts))
+    pitch_cos, pitch_sin = _cos_sin_ranges(*_range(poses[:, 3], starts))
+    d5, a2 = robot.d5, robot.a2
+    return _Bounds(
+        np.stack([robot.a1 + a2 * shoulder_cos[0], tcp_r[0] - d5 * pitch_cos[1], tcp_r[0]]),
+        np.stack([robot.a1 + a2 * shoulder_cos[1], tcp_r[1] - d5 * pitch_cos[0], tcp_r[1]]),
+        np.stack([robot.d1 + a2 * shoulder_sin[0], tcp_z[0] - d5 * pitch_sin[1], tcp_z[0]]),
+        np.stack([robot.d1 + a2 * shoulder_sin[1], tcp_z[1] - d5 * pitch_sin[0], tcp_z[1]]),
+    )
+
+
+def _range(values: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each group's least and greatest of ``(n,)`` values."""
+    return np.minimum.reduceat(values, starts), np.maximum.reduceat(values, starts)
+
+
+def _cos_sin_ranges(low: np.ndarray, high: np.ndarray) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+    """The least and greatest cosine, and the least and greatest sine, over each interval of degrees."""
+
+    def cos_range(low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ends = np.cos(np.radians(low)), np.cos(np.radians(high))
+        least, greatest = np.minimum(*ends), np.maximum(*ends)
+        least[np.ceil((low - 180.0) / 360.0) * 360.0 + 180.0 <= high] = -1.0  # passes a half turn
+        greatest[np.ceil(low / 360.0) * 360.0 <= high] = 1.0  # passes a whole turn
+        return least, greatest
+
+    return cos_range(low, high), cos_range(low - 90.0, high - 90.0)  # sin x = cos(x − 90°)
 
 
 def _binned_cos_sin(degrees: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -172,7 +172,7 @@ def _plan_rows(
     move_index = np.empty(b - a, dtype=np.int32)
     has_joints = fill(layout, a, b, out, robot, move_index)
     sol = solve(out, has_joints, robot, params, seed_base)
-    contacts = world.contacts(robot, out.joints, out.pose)
+    contacts = world.contacts_trusted(robot, out.joints, out.pose)
     if len(contacts):  # a posture the arm cannot take for its joints is reported as that, not as a collision
         hits = contacts.rows[out.status[contacts.rows] == OK]
         out.status[hits] = COLLISION

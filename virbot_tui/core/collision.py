@@ -125,14 +125,6 @@ class World:
         model = robot.collision
         if model is None or len(joints) == 0:
             return Contacts.none()
-        # Angles far beyond any joint's limits are wrapped for the screen's tables (the exact checks would not
-        # mind them).
-        if not (np.abs(joints[:, :2]) < _BIN_SPAN_DEG).all():
-            joints = joints.copy()
-            joints[:, :2] = wrap_degrees(joints[:, :2])
-        if not (np.abs(poses[:, 3]) < _BIN_SPAN_DEG).all():
-            poses = poses.copy()
-            poses[:, 3] = wrap_degrees(poses[:, 3])
         screen = _Screen(self, robot, model)
         found: list[tuple[int, Contacts]] = []
 
@@ -214,8 +206,7 @@ class _Screen:
         boxes = np.zeros((len(self.box_angle), len(starts)), dtype=bool)
         if len(boxes):
             z_high = _link_bounds(np.maximum, points.z_high, robot.d1)
-            base = joints[:, 0]
-            base_low, base_high = np.minimum.reduceat(base, starts), np.maximum.reduceat(base, starts)
+            base_low, base_high = points.base_low, points.base_high
             middle, half = (base_low + base_high) / 2, (base_high - base_low) / 2
             within = self.box_half_angle + half
             facing = np.abs((middle - self.box_angle + 180.0) % 360.0 - 180.0) <= within
@@ -356,12 +347,14 @@ def _link_bounds(pick: np.ufunc, points: np.ndarray, shoulder: float) -> np.ndar
 @dataclass(frozen=True, slots=True)
 class _Bounds:
     """Per group of samples, the least and greatest r and z (mm) of the elbow, the wrist and the TCP:
-    ``(3, groups)`` each."""
+    ``(3, groups)`` each, and of the base angle (degrees): ``(groups,)`` each."""
 
     r_low: np.ndarray
     r_high: np.ndarray
     z_low: np.ndarray
     z_high: np.ndarray
+    base_low: np.ndarray
+    base_high: np.ndarray
 
 
 def _group_bounds(robot: RobotModel, joints: np.ndarray, poses: np.ndarray, starts: np.ndarray) -> _Bounds:
@@ -371,7 +364,12 @@ def _group_bounds(robot: RobotModel, joints: np.ndarray, poses: np.ndarray, star
     wrist are bounded from the group's range of the shoulder angle and the pitch, whose cosine and sine
     ranges over an interval are exact.
     """
-    cos_base, sin_base = _binned_cos_sin(joints[:, 0])
+    base = joints[:, 0]
+    base_range = _range(base, starts)
+    if base_range[0].min() <= -_BIN_SPAN_DEG or base_range[1].max() >= _BIN_SPAN_DEG:  # beyond the table
+        base = wrap_degrees(base)
+        base_range = _range(base, starts)
+    cos_base, sin_base = _binned_cos_sin(base)
     cos_base *= poses[:, 0]
     sin_base *= poses[:, 1]
     cos_base += sin_base  # the TCP's r
@@ -385,6 +383,7 @@ def _group_bounds(robot: RobotModel, joints: np.ndarray, poses: np.ndarray, star
         np.stack([robot.a1 + a2 * shoulder_cos[1], tcp_r[1] - d5 * pitch_cos[0], tcp_r[1]]),
         np.stack([robot.d1 + a2 * shoulder_sin[0], tcp_z[0] - d5 * pitch_sin[1], tcp_z[0]]),
         np.stack([robot.d1 + a2 * shoulder_sin[1], tcp_z[1] - d5 * pitch_sin[0], tcp_z[1]]),
+        *base_range,
     )
 
 
@@ -409,6 +408,7 @@ def _cos_sin_ranges(low: np.ndarray, high: np.ndarray) -> tuple[tuple[np.ndarray
 def _binned_cos_sin(degrees: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(n,)`` degrees within ±_BIN_SPAN_DEG -> their cosine and sine at the centre of their 0.1° bin (each
     within 9e-4 of the true value)."""
+
     index = degrees * (1.0 / _BIN_DEG)
     index += _BIN_SPAN_DEG / _BIN_DEG
     bins = index.astype(np.intp)

@@ -37,6 +37,9 @@ _ANGLE_BINS = round(2 * _BIN_SPAN_DEG / _BIN_DEG)
 _BIN_CENTRES = np.radians((np.arange(_ANGLE_BINS) + 0.5) * _BIN_DEG - _BIN_SPAN_DEG)
 _BIN_COS, _BIN_SIN = np.cos(_BIN_CENTRES), np.sin(_BIN_CENTRES)
 _GROUP = 64
+# Rows the screen takes at once: its few passes a sample are cheap, and longer blocks halve its fixed cost
+# per call (measured: 131072 rows took two thirds of the time of 65536, longer ones no less).
+_BLOCK_ROWS = 131_072
 
 
 @dataclass(frozen=True, slots=True)
@@ -140,7 +143,7 @@ class World:
             if len(merged):
                 found.append((a, Contacts(rows[merged.rows] + a, merged.link, merged.target, merged.depth)))
 
-        for_row_ranges(len(joints), check)
+        for_row_ranges(len(joints), check, _BLOCK_ROWS)
         found.sort(key=lambda part: part[0])
         return _concatenate([part for _, part in found])
 

@@ -19,18 +19,19 @@ def _pool() -> ThreadPoolExecutor:
     return ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-array")
 
 
-def for_row_ranges(n: int, work: Callable[[int, int], None]) -> None:
-    """Call ``work(start, stop)`` over consecutive slices of ``range(n)``, in parallel when ``n`` is large."""
+def for_row_ranges(n: int, work: Callable[[int, int], None], block_rows: int = BLOCK_ROWS) -> None:
+    """Call ``work(start, stop)`` over consecutive slices of ``range(n)`` of at most ``block_rows`` rows, in
+    parallel when ``n`` is large."""
     threads = min(os.cpu_count() or 1, max(1, n // MIN_ROWS_PER_THREAD))
     if threads == 1:
-        _in_blocks(0, n, work)
+        _in_blocks(0, n, work, block_rows)
         return
     bounds = [n * k // threads for k in range(threads + 1)]
-    futures = [_pool().submit(_in_blocks, a, b, work) for a, b in zip(bounds, bounds[1:], strict=False)]
+    futures = [_pool().submit(_in_blocks, a, b, work, block_rows) for a, b in zip(bounds, bounds[1:], strict=False)]
     for future in futures:
         future.result()
 
 
-def _in_blocks(start: int, stop: int, work: Callable[[int, int], None]) -> None:
-    for a in range(start, stop, BLOCK_ROWS):
-        work(a, min(a + BLOCK_ROWS, stop))
+def _in_blocks(start: int, stop: int, work: Callable[[int, int], None], block_rows: int) -> None:
+    for a in range(start, stop, block_rows):
+        work(a, min(a + block_rows, stop))

@@ -151,3 +151,18 @@ async def test_a_long_reason_is_shown_whole_under_the_list(workspace_file, settl
         text = str(summary.render())
         assert text.startswith("HIGH: ") and text.endswith("with approach FRONT, elbow up")
         assert summary.size.height >= len(summary.render_lines(summary.region.reset_offset)) > 2
+
+
+def test_the_draft_marks_a_control_point_in_collision_red_with_the_reason():
+    from virbot_tui.core import ER4PC, TaughtPoint
+    from virbot_tui.core.collision import Obstacle, World
+    from virbot_tui.tui.planning import compute_draft
+
+    points = {
+        name: TaughtPoint(name, xyz=xyz, pitch=-90.0)
+        for name, xyz in (("A", (300.0, -100.0, 150.0)), ("B", (350.0, 0.0, 80.0)), ("C", (300.0, 100.0, -30.0)))
+    }
+    world = World([Obstacle("jig", (330.0, -20.0, 0.0), (370.0, 20.0, 100.0))])
+    draft = compute_draft(list(points), points, Approach.UP, "up", 10, 0.5, ER4PC(), "centripetal", world)
+    assert draft.reachable.tolist() == [True, False, False]
+    assert draft.reasons[1:] == ("the gripper hits box 'jig' by 20.0 mm", "the gripper hits the table by 30.0 mm")

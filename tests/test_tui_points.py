@@ -66,7 +66,7 @@ def test_first_free_name_fills_gaps():
     assert first_free_name({}) == "P1"
 
 
-async def test_go_to_a_cartesian_pose_solves_ik_and_refuses_unreachable_ones(workspace_file, settle):
+async def test_go_to_a_cartesian_pose_solves_ik_and_refuses_unreachable_or_colliding_ones(workspace_file, settle):
     app = VirbotApp(workspace_file)
     async with app.run_test(size=(120, 40)) as pilot:
         await settle(pilot)
@@ -80,7 +80,14 @@ async def test_go_to_a_cartesian_pose_solves_ik_and_refuses_unreachable_ones(wor
         await pilot.pause()
         assert app.screen is form
         assert "out of reach" in str(form.query_one("#form-error").render())
-        form.query_one("#field-0").value = "350"
+        for index, value in enumerate(["300", "0", "-50", "-90", "0"]):  # reachable, but below the table top
+            form.query_one(f"#field-{index}").value = value
+        await pilot.press("enter")
+        await pilot.pause()
+        assert app.screen is form
+        assert "the gripper hits the table by 50.0 mm" in str(form.query_one("#form-error").render())
+        for index, value in enumerate(["350", "0", "300", "0", "0"]):
+            form.query_one(f"#field-{index}").value = value
         await pilot.press("enter")
         await pilot.pause()
         assert not isinstance(app.screen, FormScreen)

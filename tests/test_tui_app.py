@@ -6,7 +6,7 @@ import io
 
 import pytest
 from textual.command import CommandPalette
-from tui_helpers import messages, screen_lines, settle
+from tui_helpers import messages, running, screen_lines, settle
 
 from virbot_tui import cli
 from virbot_tui.core import Approach
@@ -17,6 +17,7 @@ from virbot_tui.tui.benchmark import build_workspace, time_edits
 from virbot_tui.tui.commands import ActionsProvider, all_actions
 from virbot_tui.tui.editor_pane import ProgramEditor
 from virbot_tui.tui.pane import Pane
+from virbot_tui.tui.preview_pane import PreviewPane
 from virbot_tui.tui.screens import HelpScreen
 from virbot_tui.tui.session import open_session
 
@@ -148,3 +149,18 @@ async def test_the_benchmark_times_an_edit_with_its_re_plan_inside_it(tmp_path):
     path = build_workspace(tmp_path / "bench.toml", 6, 5)
     [edit], [replan] = await time_edits(path, edits=1)
     assert 0 < replan <= edit < 30  # the redrawn preview comes after the re-plan it shows
+
+
+async def test_the_workspace_s_obstacles_reach_the_preview_and_the_go_to_form(workspace_file):
+    workspace_file.write_text(
+        workspace_file.read_text()
+        + '\n[[obstacles]]\nname = "jig"\nmin = [330.0, -20.0, 0.0]\nmax = [370.0, 20.0, 100.0]\n'
+    )
+    async with running(VirbotApp(workspace_file)) as pilot:
+        preview = pilot.app.query_one(PreviewPane)
+        assert preview._static.obstacles.tolist() == [[[330.0, -20.0, 0.0], [370.0, 20.0, 100.0]]]
+        await pilot.press("g")
+        for index, value in enumerate(["350", "0", "60", "-90", "0"]):  # inside the jig
+            pilot.app.screen.query_one(f"#field-{index}").value = value
+        await pilot.press("enter")
+        assert "box 'jig'" in str(pilot.app.screen.query_one("#form-error").render())

@@ -5,8 +5,10 @@ from __future__ import annotations
 import pytest
 from tui_helpers import messages, settle, shown
 
-from virbot_tui.core import Approach
+from virbot_tui.core import ER4PC, Approach, TaughtPoint
+from virbot_tui.core.collision import Obstacle, World
 from virbot_tui.tui.control_points_pane import ControlPointsPane
+from virbot_tui.tui.planning import compute_draft
 from virbot_tui.tui.preview_pane import PreviewPane
 from virbot_tui.tui.screens import FormScreen
 
@@ -147,3 +149,18 @@ async def test_a_long_reason_is_shown_under_the_list_in_at_most_three_lines(app_
     assert shown(app_pilot.app, "#control-points-summary").startswith("HIGH ")
     assert 2 <= summary.size.height <= 3
     assert pane.table.size.height >= 5  # the list keeps its room
+
+
+def test_the_draft_marks_a_control_point_in_collision_red_with_the_reason():
+    points = {
+        name: TaughtPoint(name, xyz=xyz, pitch=-90.0)
+        for name, xyz in (("A", (300.0, -100.0, 150.0)), ("B", (350.0, 0.0, 80.0)), ("C", (300.0, 100.0, -30.0)))
+    }
+    world = World([Obstacle("jig", (330.0, -20.0, 0.0), (370.0, 20.0, 100.0))])
+    draft = compute_draft(list(points), points, Approach.UP, "up", 10, 0.5, ER4PC(), "centripetal", world)
+    assert draft.reachable.tolist() == [True, False, False]
+    assert draft.statuses == ("reachable", "collision", "collision")
+    assert draft.reasons[1:] == (  # the core's words, as the program's check says them
+        "B is in collision with approach UP, elbow up: the gripper hits box 'jig' by 20.0 mm",
+        "C is in collision with approach UP, elbow up: the gripper hits the table by 30.0 mm",
+    )

@@ -70,18 +70,24 @@ def test_first_free_name_fills_gaps():
     assert first_free_name({}) == "P1"
 
 
-async def test_go_to_a_cartesian_pose_solves_ik_and_refuses_unreachable_ones(app_pilot):
+async def test_go_to_a_cartesian_pose_solves_ik_and_refuses_unreachable_or_colliding_ones(app_pilot):
     app = app_pilot.app
     await app_pilot.press("g")
     form = app.screen
     assert isinstance(form, FormScreen)
-    for index, value in enumerate(["900", "0", "300", "0", "0"]):
-        form.query_one(f"#field-{index}").value = value
-    await app_pilot.press("enter")
+
+    async def go_to(*values: str) -> None:
+        for index, value in enumerate(values):
+            form.query_one(f"#field-{index}").value = value
+        await app_pilot.press("enter")
+
+    await go_to("900", "0", "300", "0", "0")
     assert app.screen is form
     assert "out of reach" in str(form.query_one("#form-error").render())
-    form.query_one("#field-0").value = "350"
-    await app_pilot.press("enter")
+    await go_to("300", "0", "-50", "-90", "0")  # reachable, but below the table top
+    assert app.screen is form
+    assert "the gripper hits the table by 50.0 mm" in str(form.query_one("#form-error").render())
+    await go_to("350", "0", "300", "0", "0")
     assert not isinstance(app.screen, FormScreen)
     assert np.allclose(ROBOT.fk(app.session.posture), [350, 0, 300, 0, 0], atol=1e-6)
 

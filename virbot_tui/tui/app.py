@@ -26,6 +26,7 @@ from textual.timer import Timer
 from textual.widgets import Footer
 
 from ..core import Approach, TaughtPoint
+from ..core.collision import Obstacle, World
 from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
 from .commands import INTRODUCTION, PANES, ActionsProvider, help_groups
@@ -117,6 +118,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     approach = var(Approach.FRONT)
     program = var(ProgramText("", 1, 1))
     posture: var[tuple[float, ...]] = var(tuple)  # the arm's joints, degrees
+    obstacles: var[tuple[Obstacle, ...]] = var(tuple)  # the workspace's boxes (the table is always there)
     failed: var[FailedFile | None] = var(None)  # the file that could not be opened, and why
     plan: var[CheckResult | None] = var(None, always_update=True)  # the newest check of the program
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
@@ -160,7 +162,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         with Horizontal(id="panes"):
             with Vertical(id="work"):
                 yield PointsPane(robot).data_bind(
-                    app.points, app.parameters, app.posture, app.control_points, app.program
+                    app.points, app.parameters, app.posture, app.control_points, app.program, app.obstacles
                 )
                 yield EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
                 with Horizontal(id="lower"):
@@ -168,7 +170,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
                         app.control_points, app.approach, app.draft, app.parameters, app.points
                     )
                     yield ParametersPane(self.parameters).data_bind(app.parameters)
-            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.posture, app.parameters)
+            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.posture, app.parameters, app.obstacles)
         yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state)
         yield Footer()
 
@@ -212,6 +214,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         if "file" in parts:
             self.failed = session.failed
             self.approach = session.approach
+            self.obstacles = tuple(workspace.obstacles)
         self.program = session.program  # an edit anywhere above the program moves its first line
         self.update_title()
 
@@ -331,8 +334,17 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         points = dict(session.workspace.points)
         parameters = session.workspace.parameters
         approach, robot = session.approach, session.robot
+        world = World(session.workspace.obstacles)
         return lambda: compute_draft(
-            names, points, approach, parameters.elbow, parameters.granularity, parameters.tension, robot
+            names,
+            points,
+            approach,
+            parameters.elbow,
+            parameters.granularity,
+            parameters.tension,
+            robot,
+            parameters.parameterization,
+            world,
         )
 
     def _draft_is_small(self) -> bool:

@@ -16,10 +16,12 @@ import numpy as np
 from textual.app import App
 from textual.timer import Timer
 
-from ..core import Approach, RobotModel, TaughtPoint, catmull_rom, check_control_points, resolve_poses
+from ..core import Approach, RobotModel, TaughtPoint, check_control_points, resolve_poses
+from ..core.collision import World
+from ..core.curves import smooth_curve
 from ..core.diagnostics import Diagnostic
 from ..core.language import MIN_GS_POINTS
-from ..core.planning import approach_pose
+from ..core.planning import Postures, approach_pose
 from ..core.plot import Scene, ghost_strokes, scene_bounds
 from ..core.workspace import Workspace
 
@@ -97,6 +99,7 @@ SHORT_STATUS = {
     "out_of_reach": "out of reach",
     "joint_limit": "joint limit",
     "singular": "on the base axis",
+    "collision": "collision",
 }
 NO_SUCH_POINT = "no such point"
 
@@ -131,22 +134,28 @@ def compute_draft(
     granularity: int,
     tension: float,
     robot: RobotModel,
+    parameterization: str = "uniform",
+    world: World | None = None,
 ) -> Draft:
-    """Validate each listed point as a GS from HOME would ask for it, and sample the curve through them."""
-    checks = check_control_points(names, points, approach, elbow, robot)
+    """Validate each listed point as a GS from HOME would ask for it, in ``world`` (the table alone by default),
+    and sample the curve through them."""
+    world = world or World()
+    checks = check_control_points(names, points, approach, elbow, robot, world=world)
     listed = {name: points[name] for name in dict.fromkeys(names) if name in points}
     poses = resolve_poses(listed, robot)
     known = [name for name in names if name in poses]
     targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in known]).reshape(-1, 5)
-    words = dict(zip(known, robot.ik(targets, elbow=elbow).status, strict=True)) if known else {}
+    postures = Postures.of(targets, robot, elbow, world) if known else None
+    words = {name: postures.status(i) for i, name in enumerate(known)} if postures is not None else {}
     statuses = tuple(SHORT_STATUS[words[name]] if name in words else NO_SUCH_POINT for name in names)
     reachable = np.array([ok for _, ok, _ in checks], dtype=bool)
     # Only the path's shape is drawn here: the program's plan validates the samples themselves.
-    curve = (
-        catmull_rom(targets[:, :3], granularity=granularity, tension=tension)
-        if len(known) >= MIN_GS_POINTS and len(known) == len(names)
-        else np.empty((0, 3))
-    )
+    curve = np.empty((0, 3))
+    if len(known) >= MIN_GS_POINTS and len(known) == len(names):
+        try:
+            curve = smooth_curve(targets[:, :3], granularity, tension, parameterization)
+        except ValueError:  # two points at one place leave no knots: the program's check says so
+            curve = smooth_curve(targets[:, :3], granularity, tension)
     return Draft(
         tuple(names),
         approach,

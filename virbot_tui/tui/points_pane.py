@@ -21,6 +21,8 @@ from textual.widget import Widget
 from textual.widgets import DataTable
 
 from ..core import RobotModel, TaughtPoint
+from ..core.collision import Obstacle, World
+from ..core.planning import Postures
 from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
 from . import edits
@@ -178,6 +180,7 @@ class PointsPane(Pane):
     posture: var[tuple[float, ...]] = var(tuple, init=False)
     control_points: var[tuple[str, ...]] = var(tuple, init=False)  # these two say where a point is used
     program: var[ProgramText | None] = var(None, init=False)
+    obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)  # a pose to go to must not touch them
     # The pane's own:
     joint = var(0)
     step_index = var(1)
@@ -320,10 +323,10 @@ class PointsPane(Pane):
             numbers = parse_numbers(values, POSE_FIELDS)
             if isinstance(numbers, str):
                 return numbers
-            solution = robot.ik(np.array(numbers), elbow=elbow, seed_base=float(posture[0]))
-            if not solution.ok[0]:
-                return f"the arm cannot go there with elbow {elbow}: {solution.describe(0)}"
-            self.ask(self.MoveRequested(tuple(solution.joints[0].tolist())))
+            postures = Postures.of(np.array(numbers), robot, elbow, World(self.obstacles), seed_base=float(posture[0]))
+            if not postures.ok[0]:
+                return f"the arm cannot go there with elbow {elbow}: {postures.reason(0)}"
+            self.ask(self.MoveRequested(tuple(postures.solution.joints[0].tolist())))
             return None
 
         fields = [Field(label, fixed(value, 2)) for label, value in zip(POSE_FIELDS, robot.fk(posture), strict=True)]

@@ -20,6 +20,7 @@ from textual.widget import Widget
 from textual.widgets import Static
 
 from ..core import RobotModel
+from ..core.collision import Obstacle
 from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, legend, render_views, scene_bounds
 from ..core.workspace import Parameters
 from .pane import Pane
@@ -88,6 +89,7 @@ class PreviewPane(Pane):
     draft: var[Draft | None] = var(None, init=False)
     posture: var[tuple[float, ...]] = var(tuple, init=False)
     parameters: var[Parameters] = var(Parameters, init=False)
+    obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)
 
     def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -125,6 +127,9 @@ class PreviewPane(Pane):
         if (old.ghost_gripper, old.show_tcp) != (new.ghost_gripper, new.show_tcp):
             self.content_changed()
 
+    def watch_obstacles(self) -> None:
+        self.content_changed()
+
     def watch_posture(self) -> None:
         self.redraw()
 
@@ -146,6 +151,8 @@ class PreviewPane(Pane):
             control_ok=np.concatenate([draft.ok, program.ok]),
             ghosts=ghosts,
             labels=draft.names + program.names,
+            obstacles=[(box.low, box.high) for box in self.obstacles],
+            table=True,
         )
         self._static_bounds = _union(program.bounds, draft.bounds)
         self._bounds = None

@@ -5,9 +5,10 @@
 Builds workspaces of n control points (a GS through all of them, the same list in Control Points) at
 granularity g. Start-up is timed in a pseudo-terminal, from launching the app to its first frame with the
 workspace on screen, side by side with a minimal Textual app (a DataTable, a TextArea and a Footer) started
-the same way in the same run, runs interleaved. The edit runs the real app headless, moves one control point
-down the list as the Control Points pane's key does, and times until the preview has drawn the new curve,
-beside the re-plan's own time (the draft's computation in its worker thread) for the same edits.
+the same way in the same run, runs interleaved, both from cached bytecode (one untimed start first). The
+edit runs the real app headless, moves one control point down the list as the Control Points pane's key
+does, and times until the preview has drawn the new curve, beside the re-plan's own time (the draft's
+computation, in its worker thread or right after the key's handler) for the same edits.
 """
 
 from __future__ import annotations
@@ -137,8 +138,11 @@ def time_first_frame(command: list[str], marker: bytes) -> float:
     fcntl.ioctl(secondary, termios.TIOCSWINSZ, struct.pack("HHHH", SIZE[1], SIZE[0], 0, 0))
     os.set_blocking(primary, False)
     start = time.perf_counter()
+    # Both apps start as an installed program does, from compiled bytecode: pip compiles an installed package,
+    # and Python caches what it compiles, unless told not to (as some sandboxes do).
+    environment = {key: value for key, value in os.environ.items() if key != "PYTHONDONTWRITEBYTECODE"}
     process = subprocess.Popen(
-        command, stdin=secondary, stdout=secondary, stderr=secondary, env={**os.environ, "TERM": "xterm-256color"}
+        command, stdin=secondary, stdout=secondary, stderr=secondary, env={**environment, "TERM": "xterm-256color"}
     )
     output = b""
     try:
@@ -161,6 +165,7 @@ def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[float], lis
     interleaved so that both see the same load on the machine."""
     ours, minimal = [], []
     app = [sys.executable, "-m", "virbot_tui.tui.app", str(path)]
+    time_first_frame(app, f"{points} points".encode())  # once untimed, so that the bytecode is cached
     for _ in range(runs):
         ours.append(time_first_frame(app, f"{points} points".encode()))
         minimal.append(time_first_frame([sys.executable, "-c", MINIMAL_APP], b"Quit"))

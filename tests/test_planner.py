@@ -8,9 +8,16 @@ import numpy as np
 import pytest
 
 from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, plan_stream
+from virbot_tui.core.collision import Obstacle, World
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.language import parse_program
-from virbot_tui.core.planning import DIAGNOSTIC_CODE_OF_STATUS, PathTooLong, check_control_points, count_samples
+from virbot_tui.core.planning import (
+    DIAGNOSTIC_CODE_OF_STATUS,
+    SAMPLE_STATUS_NAMES,
+    PathTooLong,
+    check_control_points,
+    count_samples,
+)
 from virbot_tui.core.planning.control_points import resolve_poses
 from virbot_tui.core.planning.layout import Layout, lay_out
 from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
@@ -75,7 +82,7 @@ def test_two_pass_and_fused_give_identical_samples(chunk, program):
 def test_rows_filled_together_are_those_each_move_fills_alone():
     statements, _ = parse_program(SHORT_STATEMENTS, known_points=POINTS.keys())
     params = PlanParameters(granularity=3)
-    layout = lay_out(statements, resolve_poses(POINTS, ER4PC()), params, ER4PC())
+    layout = lay_out(statements, resolve_poses(POINTS, ER4PC()), params, ER4PC(), World())
     together = plan(statements, POINTS, params).samples.view(1, layout.total)
     for move, first in zip(layout.moves, layout.move_starts, strict=True):
         alone = Samples.empty(move.count)
@@ -100,18 +107,22 @@ def _layout_fields(layout) -> list:
     return [moves, checks, layout.diagnostics, layout.reported, layout.gripper_after]
 
 
+# A box round P2: the arm's gripper is in it there.
+AROUND_P2 = World([Obstacle("fixture", (380.0, -50.0, 360.0), (420.0, -10.0, 400.0))])
+
+
 @pytest.mark.parametrize("elbow", ["up", "down"])
 @pytest.mark.parametrize(
     ("program", "points"),
     [
         (SHORT_STATEMENTS, POINTS),
-        (MIXED + "GP FAR;\nOPEN;\nGP FRONT P1;\n", POINTS),
+        (MIXED + "GP FAR;\nOPEN;\nGC FRONT P3 P2;\nGP FRONT P1;\nGC P4 P3;\nCLOSE;\n", POINTS),
         (
             "GP A;\nGP UP TOP;\nHOME;\nGS FRONT A B C D;\nGP UP TOP;\nCLOSE;\nHOME;\n",
             {**ACROSS_THE_BASE_AXIS, "TOP": TaughtPoint("TOP", xyz=(0.3, 0.0, 700.0), pitch=-90.0)},
         ),
     ],
-    ids=["short-statements", "unreachable", "base-axis"],
+    ids=["short-statements", "unreachable-colliding-arcs", "base-axis"],
 )
 def test_a_layout_with_its_targets_solved_ahead_is_the_one_solved_statement_by_statement(program, points, elbow):
     from virbot_tui.core.planning.layout import _LayoutBuilder
@@ -119,7 +130,7 @@ def test_a_layout_with_its_targets_solved_ahead_is_the_one_solved_statement_by_s
     statements, _ = parse_program(program, known_points=points.keys())
     params, robot = PlanParameters(granularity=4, elbow=elbow), ER4PC()
     poses = resolve_poses(points, robot)
-    one_by_one = _LayoutBuilder(poses, params, robot)
+    one_by_one = _LayoutBuilder(poses, params, robot, AROUND_P2)
     one_by_one.lay_out(statements)  # every pose solved when asked, as before the look-ahead
     expected = Layout(
         robot.home_pose.copy(),
@@ -130,7 +141,7 @@ def test_a_layout_with_its_targets_solved_ahead_is_the_one_solved_statement_by_s
         one_by_one.checks,
         one_by_one.reported,
     )
-    ahead = lay_out(statements, poses, params, robot)
+    ahead = lay_out(statements, poses, params, robot, AROUND_P2)
     for got, want in zip(_layout_fields(ahead), _layout_fields(expected), strict=True):
         np.testing.assert_equal(got, want)
 
@@ -245,8 +256,8 @@ def test_an_unreachable_control_point_is_reported_at_the_point_with_the_distance
     assert not check.ok and check.status == "out_of_reach"
 
 
-def test_every_failing_ik_status_has_one_diagnostic_code():
-    assert set(DIAGNOSTIC_CODE_OF_STATUS) == set(range(len(STATUS_NAMES))) - {OK}
+def test_every_failing_sample_status_has_one_diagnostic_code():
+    assert set(DIAGNOSTIC_CODE_OF_STATUS) == set(range(len(SAMPLE_STATUS_NAMES))) - {OK}
     assert set(DIAGNOSTIC_CODE_OF_STATUS.values()) <= set(CODES)
 
 

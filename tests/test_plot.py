@@ -25,6 +25,7 @@ from virbot_tui.core.plot import (
     Scene,
     braille_cells,
     ghost_strokes,
+    legend,
     rasterise_polyline,
     render_segments,
     render_view,
@@ -354,9 +355,11 @@ def test_a_plot_size_beyond_the_limits_is_refused_with_exit_2(args: list[str], c
 def test_the_largest_plot_is_drawn_at_exactly_its_size_and_a_wider_terminal_gets_it() -> None:
     result = plot_command("--width", str(MAX_WIDTH), "--height", str(MAX_HEIGHT))
     assert result.returncode == 0, result.stderr
-    assert [len(line) for line in result.stdout.splitlines()] == [MAX_WIDTH] * MAX_HEIGHT
+    *drawing, key = result.stdout.splitlines()  # the views, then the key to their marks under them
+    assert [len(line) for line in drawing] == [MAX_WIDTH] * MAX_HEIGHT
+    assert key.startswith("● reachable") and len(key) <= MAX_WIDTH
     wide = plot_command("--height", "20", env={"COLUMNS": "100000"})
-    assert wide.returncode == 0 and {len(line) for line in wide.stdout.splitlines()} == {MAX_WIDTH}
+    assert wide.returncode == 0 and {len(line) for line in wide.stdout.splitlines()[:-1]} == {MAX_WIDTH}
 
 
 def test_the_plot_help_states_the_limits() -> None:
@@ -403,3 +406,11 @@ def test_segments_print_exactly_the_text_of_the_views(views: str) -> None:
             if character.strip():
                 assert style_at(text, position + offset) == (str(segment.style) if segment.style else None)
         position += len(segment.text)
+
+
+def test_the_key_names_only_the_marks_a_scene_has_and_fits_its_width() -> None:
+    path = np.array([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0]])
+    some_bad = Scene(path=path, control_points=path, control_ok=[True, False], tcp=path[1])
+    assert legend(some_bad).plain == "● reachable  ● not reachable  ◆ TCP  ⠤ path"
+    assert legend(Scene(path=path[:1])).plain == ""  # one sample draws no path, and there is nothing else
+    assert legend(some_bad, width=20).plain == "● reachable  ◆ TCP"  # what does not fit is left out

@@ -26,8 +26,8 @@ P2 = { xyz = [420.0, -30.0, 320.0], pitch = 0.0, roll = 0.0 }
 P3 = { xyz = [420.0, 30.0, 320.0], pitch = 0.0, roll = 0.0 }
 P4 = { xyz = [400.0, 100.0, 300.0], pitch = 0.0, roll = 0.0 }
 far = { xyz = [700.0, 0.0, 300.0], pitch = 0.0, roll = 0.0 }
-table_right = { xyz = [200.0, -150.0, 120.0], pitch = 0.0, roll = 0.0 }
-table_left = { xyz = [200.0, 150.0, 120.0], pitch = 0.0, roll = 0.0 }
+table_right = { xyz = [240.0, -150.0, 200.0], pitch = 0.0, roll = 0.0 }
+table_left = { xyz = [240.0, 150.0, 200.0], pitch = 0.0, roll = 0.0 }
 """
 # What tomlkit.dumps or tomli_w write for a program: one basic string, its lines joined by \n escapes.
 ONE_LINE_PROGRAM = 'version = 1\nprogram = "GP FRONT P1;\\nGP FRNT P2;\\n\\tGP FRONT P9;\\nGP FRONT far;"\n' + POINTS
@@ -309,7 +309,7 @@ def test_program_mistakes_get_one_diagnostic_each_in_words_a_student_follows(tmp
     path = tmp_path / "mistakes.toml"
     path.write_text(content, encoding="utf-8")
     front, accented, unknown = check_file(path).diagnostics
-    assert (front.line, front.column, front.code) == (3, 1, "syntax")
+    assert (front.line, front.column, front.code) == (3, len("GP FRONT") + 1, "syntax")  # where the point is missing
     assert front.message == "GP FRONT needs a point after the approach"
     assert front.hint == "write for example 'GP FRONT P1;'"
     assert (accented.line, written_at(content, accented), accented.message) == (4, "Pé", "'Pé' is not a point name")

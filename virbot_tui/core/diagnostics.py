@@ -21,6 +21,9 @@ CODES = (
     "joint-limit",
     "singular",
     "joint-jump",
+    "collision",
+    "duplicate-point",
+    "degenerate-arc",
     "implicit-move",
     "invalid-parameter",
     "invalid-file",
@@ -87,11 +90,11 @@ def shown_name(word: str, quote: str = "'") -> str:
     return f"{quote}{word[:_SHOWN_START]}…{quote} ({len(word):,} characters)"
 
 
-def listed_names(names: Iterable[str], limit: int = 8) -> str:
+def listed_names(names: Iterable[str], limit: int = 8, separator: str = ", ") -> str:
     """Names for a message: the first ``limit``, each shown as ``shown_name`` does, then "…"."""
     listed = list(names)
-    shown = ", ".join(shown_name(name, quote="") for name in listed[:limit])
-    return shown + (", …" if len(listed) > limit else "")
+    shown = separator.join(shown_name(name, quote="") for name in listed[:limit])
+    return shown + (f"{separator}…" if len(listed) > limit else "")
 
 
 def show_value(value: object, _depth: int = 0) -> str:

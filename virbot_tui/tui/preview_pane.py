@@ -1,25 +1,33 @@
 """The Preview pane: the core's braille projection of the program's path, the draft curve, the arm.
 
-Everything is drawn at full granularity (the plot rasterises a million samples in a few array operations,
-so unlike the paper's preview there is no cap). The views keep their scale while the arm moves inside
+Paths are drawn through their samples under half a dot apart at the views' scale: the picture every sample
+would give, at the cost of a few thousand samples however long the path (unlike the paper's preview, which
+caps the samples it draws). The views keep their scale while the arm moves inside
 them and only grow when it leaves them, so jogging does not make the picture jump.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from rich.text import Text
-from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
+from textual.reactive import var
 from textual.widget import Widget
+from textual.widgets import Static
 
-from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, render_views, scene_bounds
-from .messages import DraftUpdated, PlanUpdated, PostureChanged, WorkspaceUpdated
+from ..core import RobotModel
+from ..core.collision import Obstacle
+from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, legend, render_views, scene_bounds
+from ..core.workspace import Parameters
 from .pane import Pane
 from .planning import EMPTY, Draft, Layer
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
 
 VIEW_SETS = (("top", "side"), ("top", "front"), ("front", "side"), ("top", "front", "side"))
 _BREAK = np.full((1, 3), np.nan)  # a NaN row keeps two polylines apart
@@ -76,48 +84,58 @@ class PreviewPane(Pane):
         ),
     ]
 
-    def __init__(self, **kwargs) -> None:
+    # From the app:
+    plan: var[CheckResult | None] = var(None, init=False)
+    draft: var[Draft | None] = var(None, init=False)
+    posture: var[tuple[float, ...]] = var(tuple, init=False)
+    parameters: var[Parameters] = var(Parameters, init=False)
+    obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)
+
+    def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
+        self.robot = robot
         self.program = EMPTY
         self.draft_layer = EMPTY
-        self.draft: Draft | None = None
         self.samples = 0
         self._static: Scene | None = None
         self._static_bounds: np.ndarray | None = None
-        self._joined: np.ndarray | None = None
-        self._joined_program: np.ndarray | None = None
         self._bounds: np.ndarray | None = None
+        self._thinned_for: tuple[Layer, Layer, float] | None = None  # what the scene's path was thinned for
+        self._legend = ""
 
     def compose(self) -> ComposeResult:
         yield PathView(id="path-view")
+        yield Static(id="legend")
 
     @property
     def view(self) -> PathView:
         return self.query_one("#path-view", PathView)
 
     def on_mount(self) -> None:
-        self.redraw()
-
-    @on(PlanUpdated)
-    def plan_updated(self, event: PlanUpdated) -> None:
-        self.program = Layer.of_plan(event.result)
-        self.samples = len(event.result.plan.samples) if event.result.plan else 0
         self.content_changed()
 
-    @on(DraftUpdated)
-    def draft_updated(self, event: DraftUpdated) -> None:
-        self.draft = event.draft
-        self.draft_layer = event.draft.layer
+    def watch_plan(self, result: CheckResult | None) -> None:
+        self.program = Layer.of_plan(result) if result is not None else EMPTY
+        self.samples = len(result.plan.samples) if result is not None and result.plan else 0
         self.content_changed()
 
-    @on(WorkspaceUpdated)
-    def workspace_updated(self, event: WorkspaceUpdated) -> None:
-        if event.parts & {"parameters", "file"}:
+    def watch_draft(self, draft: Draft | None) -> None:
+        self.draft_layer = draft.layer if draft is not None else EMPTY
+        self.content_changed()
+
+    def watch_parameters(self, old: Parameters, new: Parameters) -> None:
+        if (old.ghost_gripper, old.show_tcp) != (new.ghost_gripper, new.show_tcp):
             self.content_changed()
 
-    @on(PostureChanged)
-    def posture_changed(self) -> None:
+    def watch_obstacles(self) -> None:
+        self.content_changed()
+
+    def watch_posture(self) -> None:
         self.redraw()
+
+    def on_resize(self) -> None:
+        if self._static is not None:
+            self.redraw()  # the key below the views fits itself to the width
 
     def action_cycle_views(self) -> None:
         self.view.views = VIEW_SETS[(VIEW_SETS.index(self.view.views) + 1) % len(VIEW_SETS)]
@@ -127,45 +145,52 @@ class PreviewPane(Pane):
         """The path or the control points changed: build the still part of the scene and fit the views."""
         program, draft = self.program, self.draft_layer
         poses = np.concatenate([draft.poses, program.poses])
-        ghosts = ghost_strokes(poses) if self.session.workspace.parameters.ghost_gripper and len(poses) else None
+        ghosts = ghost_strokes(poses) if self.parameters.ghost_gripper and len(poses) else None
         self._static = Scene(
-            path=self._joined_path(),
             control_points=poses[:, :3],
             control_ok=np.concatenate([draft.ok, program.ok]),
             ghosts=ghosts,
             labels=draft.names + program.names,
+            obstacles=[(box.low, box.high) for box in self.obstacles],
+            table=True,
         )
         self._static_bounds = _union(program.bounds, draft.bounds)
         self._bounds = None
+        self._thinned_for = None
         self.redraw()
 
-    def _joined_path(self) -> np.ndarray:
-        """The program's path, a break, the draft curve: in one buffer that a new draft of the same length
-        overwrites in place (a fresh array of a million rows costs more to allocate than to fill)."""
-        program, draft = self.program.path, self.draft_layer.path
-        if not len(draft):
-            return program
-        size = len(program) + 1 + len(draft)
-        if self._joined is None or len(self._joined) != size or self._joined_program is not program:
-            self._joined = np.empty((size, 3))
-            self._joined[: len(program)] = program
-            self._joined[len(program)] = _BREAK
-            self._joined_program = program
-        self._joined[len(program) + 1 :] = draft
-        return self._joined
-
     def redraw(self) -> None:
-        if self._static is None:
-            self.content_changed()
-            return
-        arm = self.session.robot.fk_frames(self.session.posture)
-        show_tcp = self.session.workspace.parameters.show_tcp
-        scene = replace(self._static, arm=arm, tcp=arm[-1] if show_tcp else None)
+        """Put the arm where it is into the still scene, growing the views only when it leaves them."""
+        assert self._static is not None
+        joints = np.array(self.posture) if self.posture else self.robot.home_joints
+        arm = self.robot.fk_frames(joints)
         if self._bounds is None or not _inside(arm, self._bounds):
             self._bounds = _union(self._static_bounds, scene_bounds(Scene(path=arm)))
+        self._thin_paths()
+        scene = replace(self._static, arm=arm, tcp=arm[-1] if self.parameters.show_tcp else None)
         self.view.show(scene, self._bounds)
+        key = legend(scene, self.view.size.width or None)
+        if key.plain != self._legend:  # the arm moves thirty times a second while running: the key rarely changes
+            self._legend = key.plain
+            self.query_one("#legend", Static).update(key, layout=False)
         views = "+".join(self.view.views)
-        self.set_subtitle(f"{views} · {self.samples:,} samples" if self.samples else views)
+        samples = f" · {self.samples:,} sample{'s' if self.samples != 1 else ''}" if self.samples else ""
+        self.set_subtitle(views + samples)
+
+    def _thin_paths(self) -> None:
+        """The program's path and the draft curve, a break between them, each through samples under half a
+        dot apart at the scale of the views: only when that scale or the paths changed."""
+        assert self._static is not None and self._bounds is not None
+        width, height = self.view.content_size
+        spans = np.sort(self._bounds[1] - self._bounds[0])
+        # Every view shows two of the three axes, so at least the middle span, on at most this many dots.
+        step = spans[1] / max(2 * width, 4 * height, 1) / 2
+        done = self._thinned_for
+        if done is not None and done[0] is self.program and done[1] is self.draft_layer and done[2] <= step:
+            return  # the same paths, thinned for this scale or a finer one
+        program, draft = (layer.path_thinned(step) for layer in (self.program, self.draft_layer))
+        self._static = replace(self._static, path=np.concatenate([program, _BREAK, draft]) if len(draft) else program)
+        self._thinned_for = (self.program, self.draft_layer, step)
 
 
 def _union(bounds: np.ndarray | None, other: np.ndarray | None) -> np.ndarray | None:

@@ -13,6 +13,7 @@ import tomlkit
 import tomlkit.exceptions
 import tomlkit.items
 
+from ..collision import Obstacle
 from ..diagnostics import listed_names, show_value, shown_name
 from ..language import rename_point_in_program
 from ..memory import is_out_of_memory
@@ -85,6 +86,7 @@ class Workspace:
     file_point_names: tuple[str, ...] = ()  # every key of [points] in the text read, valid or not
     form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
     disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
+    obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
     _document: tomlkit.TOMLDocument | None = field(default=None, repr=False)
 
     @property

@@ -77,6 +77,7 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
     point_table = checker.table(data, "points")
     points = checker.points(point_table)
     control_points = checker.control_points(data, point_table, points)
+    obstacles = checker.obstacles(data)
     for key, value in data.items():
         if key not in TOP_LEVEL_KEYS:
             checker.unknown_key((key,), value, TOP_LEVEL_KEYS, "invalid-file")
@@ -94,6 +95,7 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
         text=text,
         file_point_names=tuple(point_table),
         form=TextForm.of(text),
+        obstacles=obstacles,
     )
     if editable:
         need = editing_memory(text, program)
@@ -299,6 +301,11 @@ robot = "{ROBOT_NAME}"
 control_points = []   # the Control Points list of the editor
 program = """
 """
+# Boxes the arm must keep clear of, besides the table it stands on (z = 0), in mm in the arm's base frame:
+# [[obstacles]]
+# name = "fixture"
+# min = [250.0, -50.0, 0.0]     # the lowest corner (x, y, z)
+# max = [350.0, 50.0, 80.0]     # the highest corner
 
 [parameters]
 {"".join(_parameter_line(spec) for spec in parameter_specs())}

@@ -19,7 +19,7 @@ from virbot_tui.core.planning import (
     count_samples,
 )
 from virbot_tui.core.planning.control_points import resolve_poses
-from virbot_tui.core.planning.layout import Layout, lay_out
+from virbot_tui.core.planning.layout import lay_out
 from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
 from virbot_tui.core.statements import Approach
 
@@ -92,19 +92,15 @@ def test_rows_filled_together_are_those_each_move_fills_alone():
             np.testing.assert_array_equal(getattr(alone, name), getattr(rows, name), err_msg=f"{move.label}: {name}")
 
 
-def _layout_fields(layout) -> list:
+def _laid_out(moves, checks, diagnostics, reported, gripper) -> list:
+    """What a layout holds, comparable with np.testing.assert_equal."""
+    starts_and_ends = ("start", "end", "pose")
     moves = [
-        (
-            type(m).__name__,
-            m.statement,
-            m.count,
-            m.label,
-            *(getattr(m, name, None) for name in ("start", "end", "pose")),
-        )
-        for m in layout.moves
+        (type(m).__name__, m.statement, m.count, m.label, *(getattr(m, n, None) for n in starts_and_ends))
+        for m in moves
     ]
-    checks = [(c.statement, c.ref.name, c.pose.tobytes(), c.status, c.reason) for c in layout.control_points]
-    return [moves, checks, layout.diagnostics, layout.reported, layout.gripper_after]
+    checks = [(c.statement, c.ref.name, c.pose.tobytes(), c.status, c.reason) for c in checks]
+    return [moves, checks, diagnostics, reported, gripper]
 
 
 # A box round P2: the arm's gripper is in it there.
@@ -132,18 +128,12 @@ def test_a_layout_with_its_targets_solved_ahead_is_the_one_solved_statement_by_s
     poses = resolve_poses(points, robot)
     one_by_one = _LayoutBuilder(poses, params, robot, AROUND_P2)
     one_by_one.lay_out(statements)  # every pose solved when asked, as before the look-ahead
-    expected = Layout(
-        robot.home_pose.copy(),
-        robot.home_joints.copy(),
-        one_by_one.moves,
-        one_by_one.gripper_during,
-        one_by_one.diagnostics,
-        one_by_one.checks,
-        one_by_one.reported,
-    )
-    ahead = lay_out(statements, poses, params, robot, AROUND_P2)
-    for got, want in zip(_layout_fields(ahead), _layout_fields(expected), strict=True):
-        np.testing.assert_equal(got, want)
+    b = one_by_one
+    expected = _laid_out(b.moves, b.checks, b.diagnostics, b.reported, b.gripper_during)
+    a = lay_out(statements, poses, params, robot, AROUND_P2)
+    got = _laid_out(a.moves, a.control_points, a.diagnostics, a.reported, a.gripper_after)
+    for part, want in zip(got, expected, strict=True):
+        np.testing.assert_equal(part, want)
 
 
 def test_a_program_starts_at_home_and_each_statement_adds_its_samples_without_its_start():

@@ -410,12 +410,15 @@ def test_an_unterminated_string_is_reported_inside_the_file():
     assert_inside(text, diagnostics)
 
 
-def test_load_workspace_reads_a_real_file_and_strips_a_byte_order_mark(tmp_path: Path):
+def test_load_workspace_reads_a_real_file_past_its_byte_order_mark_and_a_save_keeps_the_mark(tmp_path: Path):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.encode())
     workspace, diagnostics = load_workspace(path)
     assert workspace is not None and diagnostics == []
-    assert workspace.path == path
+    assert workspace.path == path and workspace.dumps() == COMPLETE_EXAMPLE
+    workspace.set_parameter("tension", 0.4)
+    save_workspace(workspace)
+    assert path.read_bytes() == b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.4").encode()
 
 
 def test_a_directory_raises_workspace_error_with_one_line(tmp_path: Path):
@@ -710,7 +713,7 @@ def test_save_keeps_the_file_mode(tmp_path: Path):
     assert stat.S_IMODE(path.stat().st_mode) == 0o640
 
 
-def test_save_through_a_symlink_keeps_the_link(tmp_path: Path):
+def test_save_through_a_symlink_keeps_the_link_and_notices_a_change_to_what_it_points_to(tmp_path: Path):
     target = write(tmp_path, COMPLETE_EXAMPLE, "real.toml")
     link = tmp_path / "link.toml"
     link.symlink_to(target)
@@ -720,6 +723,9 @@ def test_save_through_a_symlink_keeps_the_link(tmp_path: Path):
     save_workspace(workspace)
     assert link.is_symlink()
     assert 'elbow = "down"' in target.read_text(encoding="utf-8")
+    target.write_text(COMPLETE_EXAMPLE + "# theirs\n", encoding="utf-8")
+    with pytest.raises(SaveRefused, match="changed on disk"):
+        save_workspace(workspace, target)
 
 
 def test_save_writes_through_the_one_atomic_writer_that_keeps_owner_and_refuses_read_only(tmp_path: Path):
@@ -828,27 +834,6 @@ def test_a_file_rewritten_with_the_same_bytes_or_removed_since_loading_saves_nor
     path.unlink()
     save_workspace(workspace)
     assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
-
-
-def test_a_change_on_disk_is_noticed_through_a_symlink_too(tmp_path: Path):
-    real = write(tmp_path, COMPLETE_EXAMPLE, "real.toml")
-    link = tmp_path / "link.toml"
-    link.symlink_to(real)
-    workspace, _ = load_workspace(link)
-    assert workspace is not None
-    real.write_text(COMPLETE_EXAMPLE + "# theirs\n", encoding="utf-8")
-    with pytest.raises(SaveRefused, match="changed on disk"):
-        save_workspace(workspace, real)
-
-
-def test_a_byte_order_mark_is_kept_on_save(tmp_path: Path):
-    path = tmp_path / "bom.toml"
-    path.write_bytes(b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.encode())
-    workspace, diagnostics = load_workspace(path)
-    assert workspace is not None and diagnostics == []
-    workspace.set_parameter("tension", 0.4)
-    save_workspace(workspace)
-    assert path.read_bytes() == b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.4").encode()
 
 
 def test_the_lines_an_edit_adds_to_a_crlf_file_end_in_crlf(tmp_path: Path):

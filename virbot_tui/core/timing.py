@@ -1,0 +1,480 @@
+"""The time law of SPEC §7: when the arm reaches each sample of its path.
+
+Every move starts and ends at rest (joins are C0). Three kinds of move:
+
+- **Path moves** (GS, GP, the implicit straight move): the path coordinate ``s`` is the TCP's arc length (mm)
+  along the samples. The TCP runs at ``speed`` and ramps at ``acceleration`` along ``s``; wherever a joint
+  would pass its maximum speed, the TCP slows just enough. Each interval k between samples k−1 and k gets the
+  cap ``min(speed, Δs_k / r_k)`` with ``r_k = max_j |Δq_kj| / qdot_max_j`` (the time the interval's fastest
+  joint needs); a sample's cap is the lower of its two intervals' (0 at the move's ends). The fastest speed
+  profile under those caps and the acceleration is, in squared speed ``w = v²``,
+  ``w_i = min_k (V_k² + 2a|s_i − s_k|)``: a forward pass (``minimum.accumulate`` of ``V² − 2as``) and a
+  backward one (of ``V² + 2as``, reversed), closed forms with no loop per sample. Between two samples the TCP
+  accelerates, cruises at the interval's cap and decelerates (a trapezoid in the interval, exact for a
+  straight line at any granularity); no interval is shorter than ``r_k``, so no joint passes its maximum
+  even where the TCP stands still and only the gripper turns.
+- **Joint moves** (HOME, the elbow change): every joint follows the same trapezoid in the move's progress
+  ``u`` (0 … 1): at most ``joint_speed`` percent of each joint's maximum speed and its maximum acceleration,
+  so all joints start and stop together; the samples' times invert that profile in closed form.
+- **Holds** (OPEN, CLOSE, WAIT): the move's one sample comes ``seconds`` after the one before.
+
+Streaming: a sample's backward-pass value only depends on the samples within ``speed² / a`` ahead of it
+(twice the braking distance: further terms exceed the sample's own by ``speed²`` at least), so a
+:class:`Clock` fed chunk by chunk holds back only the samples whose look-ahead is not yet known, and gives
+every sample the same bits, whatever the chunks.
+
+Units: seconds, mm, degrees; arrays document their shapes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (SPEC §7)
+# A sample runs "at" its joint cap when its squared speed is this close to the cap's.
+_AT_CAP = 1.0 - 1e-9
+# Rows a path move is worked on at a time: its dozen columns stay in the core's cache.
+_BLOCK = 16_384
+# Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
+_SLOWEST = 1e-300
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the laws of the three kinds of move
+
+
+@dataclass(frozen=True, slots=True)
+class PathLaw:
+    """A path move: the TCP at most at ``speed`` (mm/s), ramping at ``acceleration`` (mm/s²) along its arc."""
+
+    speed: float
+    acceleration: float
+
+    @property
+    def lookahead(self) -> float:
+        """How far ahead (mm) a sample's speed can depend on: twice the braking distance."""
+        return self.speed * self.speed / self.acceleration
+
+
+@dataclass(frozen=True, slots=True)
+class Trapezoid:
+    """A rest-to-rest motion over ``length`` at most ``speed`` and ``acceleration``: accelerate, cruise,
+    decelerate (no cruise when the length is too short to reach the speed: a triangle)."""
+
+    length: float
+    speed: float
+    acceleration: float
+    peak: float = field(init=False)  # the speed reached
+    ramp: float = field(init=False)  # distance of each ramp
+    duration: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        peak = min(self.speed, float(np.sqrt(self.length * self.acceleration))) if self.length > 0 else 0.0
+        ramp = peak * peak / (2 * self.acceleration) if peak > 0 else 0.0
+        duration = 2 * peak / self.acceleration + (self.length - 2 * ramp) / peak if peak > 0 else 0.0
+        object.__setattr__(self, "peak", peak)
+        object.__setattr__(self, "ramp", ramp)
+        object.__setattr__(self, "duration", duration)
+
+    def time_at(self, s: np.ndarray) -> np.ndarray:
+        """``(n,)`` seconds at which the motion reaches ``s`` ``(n,)`` (0 … length)."""
+        s = np.asarray(s, dtype=float)
+        if self.peak == 0:
+            return np.zeros_like(s)
+        a = self.acceleration
+        ahead = np.maximum(self.length - s, 0.0)
+        t = np.where(
+            s <= self.ramp,
+            np.sqrt(2 * np.maximum(s, 0.0) / a),
+            np.where(
+                ahead <= self.ramp,
+                self.duration - np.sqrt(2 * ahead / a),
+                self.peak / a + (s - self.ramp) / self.peak,
+            ),
+        )
+        return t
+
+
+def joint_trapezoid(
+    delta: np.ndarray, max_speed: np.ndarray, max_acceleration: np.ndarray, percent: float
+) -> Trapezoid:
+    """The synchronised profile of a joint move by ``delta`` ``(5,)`` degrees, as a trapezoid in its progress
+    u (length 1): each joint j follows ``delta_j · u(t)``, at most ``percent`` % of ``max_speed`` ``(5,)``
+    deg/s and ``max_acceleration`` ``(5,)`` deg/s².
+
+    It takes the time of the slowest joint (the one with the least speed and acceleration per degree to
+    go); when one joint is bound by its speed and another by its acceleration, the common profile honours
+    both and may take a little longer than either alone.
+    """
+    span = np.abs(np.asarray(delta, dtype=float))
+    moving = span > 0
+    if not moving.any():
+        return Trapezoid(0.0, 1.0, 1.0)
+    speed = float(np.min(max_speed[moving] * (percent / 100.0) / span[moving]))
+    acceleration = float(np.min(max_acceleration[moving] / span[moving]))
+    return Trapezoid(1.0, speed, acceleration)
+
+
+@dataclass(frozen=True, slots=True)
+class JointLaw:
+    """A joint move: its samples at progress u follow ``profile``."""
+
+    profile: Trapezoid
+
+
+@dataclass(frozen=True, slots=True)
+class HoldLaw:
+    """A move of one sample that comes ``seconds`` after the sample before (OPEN, CLOSE, WAIT)."""
+
+    seconds: float
+
+
+MoveLaw = PathLaw | JointLaw | HoldLaw
+
+
+# ---------------------------------------------------------------------------------------------------------
+# path moves: the arrays (shapes in the names' docstrings; every function is elementwise or an exact scan)
+
+
+def interval_lengths(xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``(n,)`` mm from each position of ``xyz_t`` ``(3, n)`` mm to the one before (``previous`` ``(3,)`` for
+    the first), into ``out``."""
+    step = np.empty(len(out) - 1)
+    out[0] = 0.0
+    for axis in range(3):
+        row = xyz_t[axis]
+        np.subtract(row[1:], row[:-1], out=step)
+        step *= step
+        if axis == 0:
+            out[1:] = step
+        else:
+            out[1:] += step
+        out[0] += (row[0] - previous[axis]) ** 2
+    return np.sqrt(out, out=out)
+
+
+def interval_joint_times(
+    joints_t: np.ndarray, previous: np.ndarray, seconds_per_degree: np.ndarray, out: np.ndarray
+) -> np.ndarray:
+    """``(n,)`` seconds the fastest joint needs at its maximum speed from each row of ``joints_t`` ``(5, n)``
+    degrees to the one before (``previous`` ``(5,)`` for the first), into ``out``; ``seconds_per_degree``
+    ``(5,)`` is 1 / each joint's maximum speed."""
+    step = joints_t[:, 1:] - joints_t[:, :-1]
+    np.abs(step, out=step)
+    step *= seconds_per_degree[:, None]
+    np.max(step, axis=0, out=out[1:])
+    out[0] = float(np.max(np.abs(joints_t[:, 0] - previous) * seconds_per_degree))
+    return out
+
+
+def interval_caps(d: np.ndarray, r: np.ndarray, speed: float, out: np.ndarray) -> np.ndarray:
+    """``(n,)`` the highest speed along each interval of ``d`` ``(n,)`` mm whose fastest joint needs ``r``
+    ``(n,)`` s: ``min(speed, d / r)``, ``speed`` where no joint moves."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        np.divide(d, r, out=out)
+    return np.fmin(out, speed, out=out)
+
+
+def interval_times(
+    w: np.ndarray, v: np.ndarray, caps: np.ndarray, d: np.ndarray, r: np.ndarray, acceleration: float
+) -> np.ndarray:
+    """``(n,)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(n+1,)`` mm/s (``w = v²``) over
+    ``d`` ``(n,)`` mm: up at ``acceleration`` to the peak ``min(cap, sqrt((w0 + w1)/2 + a·d))``, cruise,
+    down (the fastest motion within the interval), and never shorter than ``r`` ``(n,)`` s, the time its
+    fastest joint needs."""
+    w0, w1 = w[:-1], w[1:]
+    total = w0 + w1
+    peak2 = total * 0.5
+    peak2 += acceleration * d
+    np.minimum(peak2, caps * caps, out=peak2)
+    peak = np.sqrt(peak2)
+    cruise = peak2 + peak2
+    cruise -= total
+    cruise *= -0.5 / acceleration
+    cruise += d
+    np.maximum(cruise, 0.0, out=cruise)
+    np.maximum(peak, _SLOWEST, out=peak2)  # no length and no speed: no time, not 0/0
+    cruise /= peak2
+    time = peak + peak
+    time -= v[:-1]
+    time -= v[1:]
+    time *= 1.0 / acceleration
+    time += cruise
+    return np.maximum(time, r, out=time)
+
+
+def sample_caps(caps: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``(n,)`` each sample's squared cap: the lower of the caps of the intervals before and after it
+    (``caps`` ``(n+1,)``), squared."""
+    np.minimum(caps[:-1], caps[1:], out=out)
+    return np.multiply(out, out, out=out)
+
+
+def forward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, offset: float, carry: float, out: np.ndarray) -> float:
+    """The squared speed each sample can reach accelerating from the samples before it, into ``out``
+    ``(n,)``: ``min_{k<=i}(w_caps[k] + 2a(s[i] − s[k]))``, with ``twice_a_s`` = 2a·s ``(n,)``. ``offset`` is
+    at least every ``w_cap`` (the move's speed²) and ``carry`` the running maximum of
+    ``2a·s + offset − w_cap`` before the first sample (``offset`` at the move's start, at rest); returns the
+    running maximum after the last.
+
+    The terms are non-negative floats, whose order is that of their integer view: its running maximum is
+    several times faster than a float's, and gives the same numbers.
+    """
+    shifted = twice_a_s + offset
+    terms = np.subtract(shifted, w_caps, out=out)
+    running = terms.view(np.int64)
+    np.maximum.accumulate(running, out=running)
+    np.maximum(terms, carry, out=terms)
+    last = float(terms[-1]) if len(terms) else carry
+    np.subtract(shifted, terms, out=terms)
+    np.minimum(terms, w_caps, out=terms)
+    return last
+
+
+def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np.ndarray) -> np.ndarray:
+    """``(count,)`` the squared speed from which samples 0 … count−1 can still brake for the samples after
+    them among ``w_caps``, ``twice_a_s`` ``(n,)``: ``min_{k>=i}(w_caps[k] + 2a(s[k] − s[i]))``, into ``out``
+    ``(n,)`` (the running minimum of non-negative floats on their integer view, backwards)."""
+    terms = np.add(w_caps, twice_a_s, out=out)
+    running = terms.view(np.int64)[::-1]
+    np.minimum.accumulate(running, out=running)
+    suffix = terms[:count]
+    suffix -= twice_a_s[:count]
+    return suffix
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the clock: a plan's rows in, their times out, chunk by chunk
+
+
+@dataclass(slots=True)
+class Timed:
+    """Rows whose time became known, in order: ``t`` ``(m,)`` s from the start; ``speed`` ``(m,)`` the TCP's
+    along a path move (mm/s, 0 elsewhere); ``limited`` ``(m,)`` bool, a joint's maximum speed holds the TCP
+    below the set speed there."""
+
+    t: np.ndarray
+    speed: np.ndarray
+    limited: np.ndarray
+
+    @classmethod
+    def concatenate(cls, parts: Sequence[Timed]) -> Timed:
+        if len(parts) == 1:
+            return parts[0]
+        if not parts:
+            return cls(np.empty(0), np.empty(0), np.empty(0, dtype=bool))
+        return cls(*(np.concatenate([getattr(p, name) for p in parts]) for name in cls.__slots__))
+
+
+class _Window:
+    """The per-sample numbers of the path move's samples not timed yet, in growable columns."""
+
+    columns = ("s", "d", "r", "caps", "w_caps", "forward", "scratch")
+
+    def __init__(self, capacity: int) -> None:
+        self.arrays = {name: np.empty(capacity) for name in self.columns}
+        self.size = 0  # samples held
+        self.known = 0  # of which the first ``known`` have their own cap and forward pass
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        try:
+            return self.arrays[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def make_room(self, more: int) -> None:
+        needed = self.size + more + 1
+        capacity = len(self.arrays["s"])
+        if needed > capacity:
+            capacity = max(needed, 2 * capacity)
+            for name, array in self.arrays.items():
+                grown = np.empty(capacity)
+                grown[: self.size] = array[: self.size]
+                self.arrays[name] = grown
+
+    def drop(self, count: int) -> None:
+        """Forget the first ``count`` samples (timed now)."""
+        keep = self.size - count
+        if keep:
+            for array in self.arrays.values():
+                array[:keep] = array[count : self.size]
+        self.size, self.known = keep, self.known - count
+
+
+class Clock:
+    """The times of a plan's rows, fed in order, in chunks of any size: the same numbers whatever the chunks.
+
+    ``laws`` and ``counts`` ``(moves,)`` give each move's law and number of rows (a move starts at the row
+    before its first); ``start_pose`` and ``start_joints`` ``(5,)`` are the plan's first row (at t = 0,
+    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s).
+    :meth:`feed` takes the next rows, :meth:`take` gives the rows timed since it was last called: a path
+    move's rows wait until the rows within its look-ahead are fed (or its end).
+    """
+
+    def __init__(
+        self,
+        laws: Sequence[MoveLaw],
+        counts: Sequence[int],
+        start_pose: np.ndarray,
+        start_joints: np.ndarray,
+        seconds_per_degree: np.ndarray,
+    ) -> None:
+        if len(laws) != len(counts):
+            raise ValueError(f"one law a move: {len(laws)} laws for {len(counts)} moves")
+        self.laws = list(laws)
+        self.counts = [int(c) for c in counts]
+        self.seconds_per_degree = np.asarray(seconds_per_degree, dtype=float)
+        self.t = 0.0  # of the last row timed
+        self.previous_pose = np.array(start_pose, dtype=float)  # the last row fed
+        self.previous_joints = np.array(start_joints, dtype=float)
+        self.move = 0  # the move of the next row
+        self.row_in_move = 0  # its rows fed so far
+        self._ready: list[Timed] = []
+        self._window = _Window(_BLOCK + 1)
+        self._begin_move()
+
+    @property
+    def waiting(self) -> int:
+        """Rows fed and not timed yet."""
+        return self._window.size
+
+    @property
+    def done(self) -> bool:
+        """Every row of every move has been fed (and so timed)."""
+        return self.move >= len(self.laws)
+
+    def feed(self, pose: np.ndarray, joints: np.ndarray, u: np.ndarray) -> None:
+        """The next rows: ``pose`` ``(n, 5)`` (x, y, z mm, pitch, roll degrees), ``joints`` ``(n, 5)`` degrees
+        and ``u`` ``(n,)`` each row's progress through its move (0 … 1)."""
+        pose_t, joints_t = pose.T, joints.T
+        row, n = 0, len(u)
+        while row < n:
+            if self.done:
+                raise ValueError(f"{n - row} rows more than the moves have")
+            law = self.laws[self.move]
+            step = min(n - row, self.counts[self.move] - self.row_in_move, _BLOCK)
+            part = slice(row, row + step)
+            last = self.row_in_move + step == self.counts[self.move]
+            if isinstance(law, PathLaw):
+                self._feed_path(law, pose_t[:, part], joints_t[:, part], last)
+            else:
+                r = interval_joint_times(
+                    joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step)
+                )
+                if isinstance(law, HoldLaw):
+                    dt = np.full(step, law.seconds)
+                else:
+                    dt = law.profile.time_at(u[part])
+                    dt[1:] -= dt[:-1].copy()
+                    dt[0] -= law.profile.time_at(np.array([self.previous_u]))[0]
+                np.maximum(dt, r, out=dt)
+                self._emit(dt, np.zeros(step), np.zeros(step, dtype=bool))
+            self.previous_pose = pose[row + step - 1].copy()
+            self.previous_joints = joints[row + step - 1].copy()
+            self.previous_u = float(u[row + step - 1])
+            self.row_in_move += step
+            row += step
+            if last:
+                self.move += 1
+                self._begin_move()
+
+    def take(self) -> Timed:
+        """The rows timed since the last call, in order."""
+        ready, self._ready = self._ready, []
+        return Timed.concatenate(ready)
+
+    # -- the moves -----------------------------------------------------------------------------------------
+
+    def _begin_move(self) -> None:
+        while not self.done and self.counts[self.move] == 0:
+            self.move += 1
+        self.row_in_move = 0
+        self.previous_u = 0.0
+        self._s = 0.0  # path coordinate of the last row fed
+        self._w = 0.0  # squared speed of the last row timed: at rest
+        law = self.laws[self.move] if not self.done else None
+        self._carry = law.speed * law.speed if isinstance(law, PathLaw) else 0.0
+
+    def _emit(self, dt: np.ndarray, speed: np.ndarray, limited: np.ndarray) -> None:
+        dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
+        t = np.cumsum(dt, out=dt)
+        self.t = float(t[-1])
+        self._ready.append(Timed(t, speed, limited))
+
+    def _feed_path(self, law: PathLaw, xyz_t: np.ndarray, joints_t: np.ndarray, last: bool) -> None:
+        window = self._window
+        n = joints_t.shape[1]
+        window.make_room(n)
+        new = slice(window.size, window.size + n)
+        d = interval_lengths(xyz_t[:3], self.previous_pose[:3], window.d[new])
+        r = interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, window.r[new])
+        interval_caps(d, r, law.speed, window.caps[new])
+        s = window.s[new]
+        s[:] = d
+        s[0] += self._s
+        np.cumsum(s, out=s)
+        self._s = float(s[-1])
+        window.size += n
+        # Every sample but the last knows both its intervals now; the move's last sample is at rest.
+        known = slice(window.known, window.size - 1)
+        sample_caps(window.caps[known.start : known.stop + 1], window.w_caps[known])
+        if last:
+            window.caps[window.size] = 0.0
+            window.w_caps[window.size - 1] = 0.0
+            known = slice(known.start, window.size)
+        twice_a_s = np.multiply(window.s[known], 2 * law.acceleration, out=window.scratch[known])
+        self._carry = forward_pass(
+            window.w_caps[known], twice_a_s, law.speed * law.speed, self._carry, window.forward[known]
+        )
+        window.known = known.stop
+        self._release(law, last)
+
+    def _release(self, law: PathLaw, last: bool) -> None:
+        """Time the waiting samples whose look-ahead is known: all of them at the move's end."""
+        window = self._window
+        known = window.known
+        if known == 0:
+            return
+        s = window.s[:known]
+        ready = known if last else int(np.searchsorted(s, s[-1] - law.lookahead, side="right"))
+        if ready == 0:
+            return
+        twice_a_s = np.multiply(s, 2 * law.acceleration, out=window.scratch[:known])
+        w_caps = window.w_caps[:known]
+        backward = backward_pass(w_caps, twice_a_s, ready, np.empty(known))
+        w = np.empty(ready + 1)
+        w[0] = self._w
+        np.minimum(backward, window.forward[:ready], out=w[1:])
+        np.minimum(w[1:], w_caps[:ready], out=w[1:])
+        v = np.sqrt(w)
+        dt = interval_times(w, v, window.caps[:ready], window.d[:ready], window.r[:ready], law.acceleration)
+        limited = w_caps[:ready] < law.speed * law.speed
+        limited &= w[1:] >= w_caps[:ready] * _AT_CAP
+        if last:
+            limited[-1] = False  # at rest because the move ends there
+        self._w = float(w[-1])
+        self._emit(dt, v[1:], limited)
+        window.drop(ready)
+
+
+__all__ = [
+    "GRIPPER_SECONDS",
+    "Clock",
+    "HoldLaw",
+    "JointLaw",
+    "MoveLaw",
+    "PathLaw",
+    "Timed",
+    "Trapezoid",
+    "backward_pass",
+    "forward_pass",
+    "interval_caps",
+    "interval_joint_times",
+    "interval_lengths",
+    "interval_times",
+    "joint_trapezoid",
+    "sample_caps",
+]

@@ -16,7 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from virbot_tui.core.files import open_target, write_atomically
-from virbot_tui.core.planner import Samples
+from virbot_tui.core.planning import Samples
 from virbot_tui.output import ROWS_PER_BATCH, SAMPLE_FORMATS, Output, OutputRefused, Writer
 
 DIAGNOSTICS = [

@@ -23,7 +23,7 @@ from . import __version__
 if TYPE_CHECKING:
     from .core.check import CheckResult
     from .core.diagnostics import Diagnostic
-    from .core.planner import PlanParameters
+    from .core.planning import PlanParameters
     from .core.plot import Scene
     from .core.statements import Statement
     from .core.workspace import Workspace
@@ -32,6 +32,8 @@ if TYPE_CHECKING:
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
 SUBCOMMANDS = ("check", "run", "plot", "bench")
+# The workspace parameters `virbot run` overrides, each an option --NAME (with its metavar for numbers).
+RUN_PARAMETERS = {"strategy": None, "granularity": "N", "tension": "T", "elbow": None}
 PLOT_FALLBACK_WIDTH = 100
 PLOT_VIEW_GAP = 2  # the blank columns render_views leaves between views side by side
 
@@ -126,6 +128,7 @@ def _terminating_signals() -> Iterator[None]:
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .core.parameters import PARAMETERS
     from .output import SAMPLE_FORMATS
 
     parser = argparse.ArgumentParser(
@@ -173,24 +176,17 @@ def _parser() -> argparse.ArgumentParser:
         "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
         "status); default: from the --out suffix, else csv",
     )
-    run.add_argument(
-        "--strategy",
-        choices=("two-pass", "fused"),
-        help="two-pass: validate the whole path first; fused: stream it in chunks",
-    )
-    run.add_argument(
-        "--granularity",
-        type=_parameter("granularity"),
-        metavar="N",
-        help="samples per segment, 1 … 100000 (overrides the file's)",
-    )
-    run.add_argument(
-        "--tension",
-        type=_parameter("tension"),
-        metavar="T",
-        help="Catmull-Rom tension, 0.5 the standard curve (overrides the file's)",
-    )
-    run.add_argument("--elbow", choices=("up", "down"), help="elbow for Cartesian poses (overrides the file's)")
+    for name, metavar in RUN_PARAMETERS.items():
+        spec = PARAMETERS[name]
+        if spec.choices:
+            run.add_argument(f"--{name}", choices=spec.choices, help=f"{spec.description} (overrides the file's)")
+        else:
+            run.add_argument(
+                f"--{name}",
+                type=_parameter(name),
+                metavar=metavar,
+                help=f"{spec.description}: {spec.expectation} (overrides the file's)",
+            )
     run.set_defaults(handler=_run)
 
     plot = commands.add_parser(
@@ -225,7 +221,7 @@ def _parameter(name: str) -> Callable[[str], object]:
     """An argparse type reading a workspace parameter as the app does, with the core's message if invalid."""
 
     def read(text: str) -> object:
-        from .core.workspace import validate_parameter
+        from .core.parameters import validate_parameter
 
         try:
             return validate_parameter(name, text)
@@ -333,7 +329,8 @@ def _run(options: argparse.Namespace) -> int:
     from .core.check import plan_parameters
     from .core.diagnostics import sort_key
     from .core.files import reason
-    from .core.workspace import WorkspaceError, load_workspace, parameter_warning
+    from .core.parameters import parameter_warning
+    from .core.workspace import WorkspaceError, load_workspace
     from .output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
 
     started = time.perf_counter()
@@ -350,7 +347,7 @@ def _run(options: argparse.Namespace) -> int:
     if workspace is None:
         _print_diagnostics(sorted(diagnostics, key=sort_key), options.file)
         return EXIT_ERRORS
-    overrides = {name: getattr(options, name) for name in ("elbow", "granularity", "tension", "strategy")}
+    overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
     for name, value in overrides.items():
         warning = parameter_warning(name, value) if value is not None else None
         if warning:
@@ -419,7 +416,7 @@ def _plan_fused(
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
     from .core.diagnostics import sort_key
-    from .core.planner import plan_stream
+    from .core.planning import plan_stream
 
     statements, parsed = parse_workspace(workspace)
     stream = plan_stream(statements, workspace.points, params)

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, BinaryIO
 
 import numpy as np
 
-from ..core.planner import CSV_COLUMNS, Samples
+from ..core.planning import CSV_COLUMNS, Samples
 from .writer import Writer
 
 if TYPE_CHECKING:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, BinaryIO, ClassVar
 import numpy as np
 
 if TYPE_CHECKING:
-    from ..core.planner import Samples
+    from ..core.planning import Samples
 
 # Rows handed to a format at once: bounds the memory the Python objects of a row take, whatever the path's
 # length.

@@ -191,13 +191,15 @@ def test_unknown_command_suggests_the_closest_keyword():
     text = "GOS FRONT P1 P2 P3 P4;"
     diagnostic = only(parse_program(text)[1])
     assert diagnostic.code == "unknown-command"
-    assert diagnostic.message == ("unknown command 'GOS'; expected GS, GP, HOME, OPEN or CLOSE (did you mean GS?)")
+    assert diagnostic.message == (
+        "unknown command 'GOS'; expected GS, GP, HOME, OPEN, CLOSE, SPEED or WAIT (did you mean GS?)"
+    )
     assert covered(text, diagnostic) == "GOS"
 
 
 def test_unknown_command_without_a_close_keyword_makes_no_suggestion():
     diagnostic = only(parse_program("MOVE P1;")[1])
-    assert diagnostic.message == "unknown command 'MOVE'; expected GS, GP, HOME, OPEN or CLOSE"
+    assert diagnostic.message == "unknown command 'MOVE'; expected GS, GP, HOME, OPEN, CLOSE, SPEED or WAIT"
 
 
 def test_a_statement_starting_with_a_point_hints_at_gp():
@@ -249,7 +251,7 @@ def test_every_unknown_point_of_a_gs_is_reported():
         ("OPEN 1;", "1", "OPEN takes no arguments, got number 1"),
         ("GP;", "GP;", "GP needs a point"),
         ("GS 5 P1 P2 P3 P4;", "5", "expected an approach after GS, got number 5"),
-        ("= HOME;", "=", "expected a command (GS, GP, HOME, OPEN or CLOSE), got '='"),
+        ("= HOME;", "=", "expected a command (GS, GP, HOME, OPEN, CLOSE, SPEED or WAIT), got '='"),
     ],
 )
 def test_syntax_errors_name_the_offending_token(text: str, covers: str, message: str):
@@ -392,7 +394,7 @@ def test_rename_changes_point_uses_but_not_comments_or_keywords():
 
 
 def test_exported_word_lists():
-    assert KEYWORDS == ("GS", "GP", "HOME", "OPEN", "CLOSE")
+    assert KEYWORDS == ("GS", "GP", "HOME", "OPEN", "CLOSE", "SPEED", "WAIT")
     assert APPROACH_NAMES == ("FRONT", "UP", "BACK", "FIXED", "FREE")
 
 
@@ -431,7 +433,7 @@ def test_no_text_raises_and_every_position_lies_inside_it(text, first_line, firs
             assert {ref.name for ref in refs if ref} <= set(known)
     for line, start, end, kind in tokenize_for_highlight(text):
         assert line >= 0 and 0 <= start <= end
-        assert kind in {"command", "approach", "point", "comment", "punctuation", "error"}
+        assert kind in {"command", "approach", "point", "number", "comment", "punctuation", "error"}
 
 
 APPROACH = st.sampled_from([*APPROACH_NAMES, "front", "Up"])

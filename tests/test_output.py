@@ -36,19 +36,19 @@ SUMMARY = {"file": "x.toml", "samples": 4, "path_length_mm": 12.5, "seconds": 0.
 # What the writers of cli.py wrote for golden_samples() before they moved to virbot_tui.output (commit
 # 1a50956): rounding, negative zero, u to 10 digits.
 CSV_BEFORE = (
-    "sample,line,statement,segment,u,x,y,z,pitch,roll,j1,j2,j3,j4,j5,gripper\n"
+    "sample,line,statement,segment,u,x,y,z,pitch,roll,j1,j2,j3,j4,j5,gripper,t\n"
     "0,0,-1,-1,0,169.000000,-0.000000,504.500000,-63.500000,0.000000,0.000000,0.000000,0.000000,0.000000,"
-    "0.000000,1\n"
+    "0.000000,1,0.000000\n"
     "1,2,0,-1,0.3333333333,123.456789,0.000000,-0.000000,180.000000,-570.000000,-18.400000,35.300000,"
-    "-88.300000,53.100000,360.000000,1\n"
+    "-88.300000,53.100000,360.000000,1,0.250000\n"
     "2,3,1,0,1,470.000000,50.000000,380.000000,0.000000,12.345678,-6.100000,50.600000,-89.800000,39.200000,"
-    "-0.000000,0\n"
+    "-0.000000,0,1.500000\n"
     "3,3,1,2,1e-12,100000.000000,-100000.000000,0.500000,-180.000000,90.000000,0.333333,0.666667,-0.000000,"
-    "0.000001,0.000002,0\n"
+    "0.000001,0.000002,0,86400.000001\n"
 )
 JSON_BEFORE = (
     '{"columns": ["sample", "line", "statement", "segment", "u", "x", "y", "z", "pitch", "roll", "j1", "j2", '
-    '"j3", "j4", "j5", "gripper"],\n"samples": [\n'
+    '"j3", "j4", "j5", "gripper", "t"],\n"samples": [\n'
     + ",\n".join(f"[{line}]" for line in CSV_BEFORE.splitlines()[1:])
     + '\n],\n"diagnostics": [{"file": "x.toml", "severity": "warning", "code": "implicit-move", "line": 2, '
     '"column": 1, "end_column": 3, "message": "é \\"quoted\\"", "hint": "h"}],\n"summary": {"file": "x.toml", '
@@ -76,6 +76,7 @@ def golden_samples() -> Samples:
     samples.u[:] = [0.0, 1.0 / 3.0, 0.99999999999, 1e-12]
     samples.gripper[:] = [1, 1, 0, 0]
     samples.status[:] = 0
+    samples.t[:] = [0.0, 0.25, 1.4999999, 86400.0000005]
     return samples
 
 
@@ -90,6 +91,7 @@ def random_samples(n: int) -> Samples:
     samples.u[:] = rng.uniform(0, 1, n)
     samples.gripper[:] = rng.integers(0, 2, n)
     samples.status[:] = 0
+    samples.t[:] = np.cumsum(rng.uniform(0, 0.01, n))
     return samples
 
 

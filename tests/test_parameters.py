@@ -35,6 +35,9 @@ def test_parameter_specs_describe_every_parameter_in_file_order():
         "ghost_gripper",
         "show_tcp",
         "strategy",
+        "speed",
+        "acceleration",
+        "joint_speed",
     ]
     assert {spec.name for spec in specs} == set(Parameters.__dataclass_fields__)
     assert all(spec.description for spec in specs)
@@ -46,6 +49,9 @@ def test_parameter_specs_describe_every_parameter_in_file_order():
         "ghost_gripper": True,
         "show_tcp": True,
         "strategy": "two-pass",
+        "speed": 100.0,
+        "acceleration": 500.0,
+        "joint_speed": 50.0,
     }
     granularity = next(spec for spec in specs if spec.name == "granularity")
     assert (granularity.kind, granularity.minimum, granularity.maximum) == (int, 1, 100_000)
@@ -100,7 +106,7 @@ def test_parameter_warning_flags_tension_outside_zero_to_one():
 
 
 def test_the_planner_the_workspace_and_the_command_line_read_the_one_table():
-    planner = ("elbow", "granularity", "tension", "max_joint_step", "strategy")
+    planner = ("elbow", "granularity", "tension", "max_joint_step", "strategy", "speed", "acceleration", "joint_speed")
     assert {f.name: f.default for f in fields(PlanParameters)} == {name: PARAMETERS[name].default for name in planner}
     assert [f.name for f in fields(Parameters)] == [*planner, "ghost_gripper", "show_tcp"]
     (commands,) = (action for action in _parser()._actions if isinstance(action, argparse._SubParsersAction))

@@ -22,6 +22,7 @@ CODES = (
     "singular",
     "joint-jump",
     "implicit-move",
+    "speed-limited",
     "invalid-parameter",
     "invalid-file",
 )

@@ -1,4 +1,5 @@
-"""The program language of SPEC §3: ``GS``, ``GP``, ``HOME``, ``OPEN`` and ``CLOSE`` statements.
+"""The program language of SPEC §3 and §7: ``GS``, ``GP``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED`` and ``WAIT``
+statements.
 
 ``parse_program`` never raises and never stops at the first problem: it reports every problem it finds as a
 positioned :class:`Diagnostic` and returns only the statements that parsed without an error, so the planner
@@ -11,7 +12,7 @@ program text on that line: ``first_line <= line <= first_line + text.count("\\n"
 ``1 <= column < end_column <= L + 2`` (``L + 1`` is "just after the last character", where a missing ``;``
 is reported).
 
-Command keywords (``GS``, ``GP``, ``HOME``, ``OPEN``, ``CLOSE``, any case) are reserved: wherever one appears
+Command keywords (``GS``, ``GP``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED``, ``WAIT``, any case) are reserved: wherever one appears
 it starts a new statement, so it cannot be used as a point name. Approach keywords are not reserved.
 """
 
@@ -24,17 +25,23 @@ from dataclasses import dataclass, field
 from typing import Literal, NamedTuple
 
 from .diagnostics import Diagnostic, Severity, Span, did_you_mean, sort_key
-from .statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
+from .parameters import PARAMETERS, WAIT_SECONDS, ParameterSpec
+from .statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, SetSpeed, Statement, Wait
 
-KEYWORDS: tuple[str, ...] = ("GS", "GP", "HOME", "OPEN", "CLOSE")
+KEYWORDS: tuple[str, ...] = ("GS", "GP", "HOME", "OPEN", "CLOSE", "SPEED", "WAIT")
 APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
 UNKNOWN_POINT_NAMES_SHOWN = 8
 
-HighlightKind = Literal["command", "approach", "point", "comment", "punctuation", "error"]
+HighlightKind = Literal["command", "approach", "point", "number", "comment", "punctuation", "error"]
 
-_EXPECTED_COMMANDS = "GS, GP, HOME, OPEN or CLOSE"
+_EXPECTED_COMMANDS = "GS, GP, HOME, OPEN, CLOSE, SPEED or WAIT"
+# The value each statement with one takes: what it is, its unit, the range it is checked against, an example.
+_VALUES: dict[str, tuple[str, str, str, ParameterSpec, str]] = {
+    "SPEED": ("a TCP speed", "the speed", "mm/s", PARAMETERS["speed"], "SPEED 50;"),
+    "WAIT": ("a time", "the time", "s", WAIT_SECONDS, "WAIT 1.5;"),
+}
 _EXPECTED_APPROACHES = "FRONT, UP, BACK, FIXED or FREE"
 _APPROACH_HINT = (
     "FRONT (pitch 0°), UP (from above, pointing down), BACK (pitch 180°), "
@@ -224,6 +231,8 @@ class _Parser:
             built = self.go_smooth(arguments, span)
         elif command == "GP":
             built = self.go_position(arguments, span)
+        elif command in _VALUES:
+            built = self.with_value(command, arguments, span)
         else:
             built = self.no_arguments(command, arguments, span)
         if not terminated:
@@ -260,6 +269,48 @@ class _Parser:
         if command == "HOME":
             return Home(span)
         return Gripper(open=command == "OPEN", span=span)
+
+    def with_value(self, command: str, arguments: list[_Token], span: Span) -> SetSpeed | Wait | None:
+        """``SPEED <mm/s>;`` or ``WAIT <seconds>;``: one number, within its range."""
+        what, noun, unit, spec, example = _VALUES[command]
+        if not arguments:
+            self.report(span, "syntax", f"{command} needs {what} in {unit}", f"write for example '{example}'")
+            return None
+        token, extra = arguments[0], arguments[1:]
+        for other in extra:
+            self.roles[other.offset] = "error"
+        if extra:
+            self.report(
+                self.span_of(extra[0], extra[-1]),
+                "syntax",
+                f"{command} takes one value, got {len(arguments)} ({' '.join(t.text for t in arguments)})",
+                f"write for example '{example}'",
+            )
+        if token.kind != "number":
+            self.roles[token.offset] = "error"
+            self.report(
+                self.span_of(token),
+                "syntax",
+                f"{command} needs {what} in {unit}, got {_describe_misplaced(token)}",
+                f"write for example '{example}'",
+            )
+            return None
+        self.roles[token.offset] = "number"
+        value = float(token.text)
+        try:
+            value = spec.check(value)
+        except ValueError:
+            self.roles[token.offset] = "error"
+            self.report(
+                self.span_of(token),
+                "invalid-parameter",
+                f"{command} {token.text}: {noun} must be {spec.expectation} {unit}",
+                f"write for example '{example}'",
+            )
+            return None
+        if extra:
+            return None
+        return SetSpeed(value, span) if command == "SPEED" else Wait(value, span)
 
     def go_smooth(self, arguments: list[_Token], span: Span) -> GoSmooth | None:
         if not arguments:
@@ -456,7 +507,7 @@ def parse_program(
 
 _LEXICAL_KIND: dict[str, HighlightKind] = {
     "word": "point",
-    "number": "error",
+    "number": "error",  # a number is a value only where a statement takes one
     "malformed": "error",
     "stray": "error",
     "semicolon": "punctuation",

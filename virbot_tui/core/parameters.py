@@ -6,7 +6,8 @@ accepted, refused and explained in the same words everywhere.
 
 Every number is bounded, so that the planner's arithmetic stays exact and finite: tension within −10…10
 (warned about outside the usual 0…1, where the curve overshoots or loops), max_joint_step above 0 and at
-most a full turn.
+most a full turn, speed above 0 and at most the arm's TCP maximum, acceleration above 0 and at most
+20 m/s² (twice gravity), joint_speed above 0 and at most 100 %.
 """
 
 from __future__ import annotations
@@ -20,9 +21,11 @@ from types import MappingProxyType
 
 from .curves import MAX_GRANULARITY
 from .diagnostics import did_you_mean, show_value
-from .robot import ELBOWS
+from .robot import ELBOWS, ER4PC_TABLE
 
 STRATEGIES = ("two-pass", "fused")
+# The most a TCP may be asked to accelerate (mm/s²): twice gravity, beyond any arm of this size.
+MAX_ACCELERATION = 20_000.0
 
 ParameterValue = str | int | float | bool
 
@@ -156,8 +159,41 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 "two-pass: validate the whole path first; fused: stream it in chunks",
                 choices=STRATEGIES,
             ),
+            ParameterSpec(
+                "speed",
+                float,
+                100.0,
+                "TCP speed along GS and GP (mm/s); SPEED in the program changes it",
+                minimum=0,
+                minimum_exclusive=True,
+                maximum=ER4PC_TABLE["max_tcp_speed"],
+            ),
+            ParameterSpec(
+                "acceleration",
+                float,
+                500.0,
+                "TCP acceleration along the path (mm/s²), starting and stopping every motion",
+                minimum=0,
+                minimum_exclusive=True,
+                maximum=MAX_ACCELERATION,
+            ),
+            ParameterSpec(
+                "joint_speed",
+                float,
+                50.0,
+                "percent of each joint's maximum speed for joint moves (HOME)",
+                minimum=0,
+                minimum_exclusive=True,
+                maximum=100,
+            ),
         )
     }
+)
+
+
+# The value of a WAIT statement: not a workspace parameter, but checked and explained as one.
+WAIT_SECONDS = ParameterSpec(
+    "WAIT", float, 0.0, "seconds the arm keeps still", minimum=0, maximum=3600, minimum_exclusive=False
 )
 
 
@@ -207,8 +243,10 @@ def _number_text(value: float) -> str:
 
 
 __all__ = [
+    "MAX_ACCELERATION",
     "PARAMETERS",
     "STRATEGIES",
+    "WAIT_SECONDS",
     "ParameterSpec",
     "ParameterValue",
     "check_parameter",

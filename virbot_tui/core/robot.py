@@ -7,7 +7,7 @@ is, and the result then has the same single-row shape.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -48,6 +48,10 @@ class RobotModel:
     dh: tuple[DHRow, ...]
     limits_deg: tuple[tuple[float, float], ...]
     home_joints_deg: tuple[float, ...]
+    # How fast the arm may go (SPEC §7): per joint deg/s and deg/s², and the TCP along a path, mm/s.
+    max_joint_speed: tuple[float, ...]
+    max_joint_acceleration: tuple[float, ...]
+    max_tcp_speed: float
     limits: np.ndarray = field(init=False, repr=False)
     home_joints: np.ndarray = field(init=False, repr=False)
     home_pose: np.ndarray = field(init=False, repr=False)
@@ -55,6 +59,14 @@ class RobotModel:
     def __post_init__(self) -> None:
         if len(self.dh) != 5 or len(self.limits_deg) != 5 or len(self.home_joints_deg) != 5:
             raise ValueError(f"robot {self.name!r}: a 5R model needs 5 DH rows, 5 limits and 5 home joints")
+        for name in ("max_joint_speed", "max_joint_acceleration"):
+            values = getattr(self, name)
+            if len(values) != 5 or not all(np.isfinite(v) and v > 0 for v in values):
+                raise ValueError(f"robot {self.name!r}: {name} must be 5 positive numbers, got {values!r}")
+        if not (np.isfinite(self.max_tcp_speed) and self.max_tcp_speed > 0):
+            raise ValueError(
+                f"robot {self.name!r}: max_tcp_speed must be a positive number, got {self.max_tcp_speed!r}"
+            )
         object.__setattr__(self, "limits", np.array(self.limits_deg, dtype=float))
         object.__setattr__(self, "home_joints", np.array(self.home_joints_deg, dtype=float))
         object.__setattr__(self, "home_pose", self.fk(self.home_joints))
@@ -160,6 +172,17 @@ class RobotModel:
     def solve_trusted(self, poses: np.ndarray, elbow_up: bool, seed_base: float, out: np.ndarray) -> IKSolution:
         """:meth:`ik` without argument checks, for poses the planner made itself (finite, ``(N, 5)``)."""
         return _solve(self, poses, elbow_up, np.radians(seed_base), out)
+
+    def with_limits(
+        self, joint_speed: tuple[float, ...] | None = None, joint_acceleration: tuple[float, ...] | None = None
+    ) -> RobotModel:
+        """The same arm with other joint speed (deg/s) and acceleration (deg/s²) limits (a workspace's
+        ``[limits]``); None keeps the table's."""
+        return replace(
+            self,
+            max_joint_speed=tuple(joint_speed or self.max_joint_speed),
+            max_joint_acceleration=tuple(joint_acceleration or self.max_joint_acceleration),
+        )
 
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r})"
@@ -439,6 +462,12 @@ ER4PC_TABLE = dict(
     ),
     # ER-4PC user manual
     limits_deg=((-155.0, 155.0), (-35.0, 130.0), (-130.0, 130.0), (-130.0, 130.0), (-570.0, 570.0)),
+    # The ER-4pc joint limits of the ROS 2 scorbot_ros2 MoveIt configuration (joint_limits.yaml), conservative:
+    # 0.35, 0.45, 0.45, 1.4, 1.8 rad/s and 1, 1, 1, 3, 3 rad/s², in whole degrees.
+    max_joint_speed=(20.0, 26.0, 26.0, 80.0, 103.0),
+    max_joint_acceleration=(57.0, 57.0, 57.0, 172.0, 172.0),
+    # ER-4u user manual: the maximum path velocity.
+    max_tcp_speed=600.0,
 )
 
 

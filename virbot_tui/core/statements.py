@@ -67,4 +67,20 @@ class Gripper:
     span: Span
 
 
-Statement = GoSmooth | GoPosition | Home | Gripper
+@dataclass(frozen=True, slots=True)
+class SetSpeed:
+    """``SPEED <mm/s>;``: the TCP speed of the motions after it, until the next SPEED."""
+
+    speed: float
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Wait:
+    """``WAIT <seconds>;``: the arm keeps still."""
+
+    seconds: float
+    span: Span
+
+
+Statement = GoSmooth | GoPosition | Home | Gripper | SetSpeed | Wait

@@ -16,8 +16,9 @@ from .writer import Writer
 if TYPE_CHECKING:
     from collections.abc import Iterator
 
-# In the order of CSV_COLUMNS: integers as integers, mm and degrees to the micrometre/microdegree.
-_CSV_ROW = ",".join(["%d"] * 4 + ["%.10g"] + ["%.6f"] * 10 + ["%d"])  # u = k/g needs 10 digits at g = 100000
+# In the order of CSV_COLUMNS: integers as integers, mm and degrees to the micrometre/microdegree, seconds
+# to the microsecond.
+_CSV_ROW = ",".join(["%d"] * 4 + ["%.10g"] + ["%.6f"] * 10 + ["%d", "%.6f"])  # u = k/g: 10 digits at g = 100000
 _CSV_LINE = _CSV_ROW + "\n"
 _JSON_ROW = "[" + _CSV_ROW + "]"
 
@@ -33,6 +34,7 @@ def _row_values(samples: Samples, first_number: int) -> Iterator[tuple]:
         *samples.pose.T.tolist(),
         *samples.joints.T.tolist(),
         samples.gripper.tolist(),
+        samples.t.tolist(),
     ]
     return zip(*columns, strict=True)
 
@@ -69,7 +71,7 @@ class JsonSamples(Writer):
 
 
 class NpzSamples(Writer):
-    """numpy's ``.npz``, arrays pose, joints, line, statement, segment, u, gripper, status: one ``.npy`` each.
+    """numpy's ``.npz``, arrays pose, joints, line, statement, segment, u, gripper, status, t: one ``.npy`` each.
     Each array is spooled to its own temporary file as the chunks come (a zip entry must be written in one
     go), then the archive is assembled from them."""
 

@@ -36,6 +36,7 @@ class ProgramEditor(TextArea):
         "program-editor--command",
         "program-editor--approach",
         "program-editor--point",
+        "program-editor--number",
         "program-editor--comment",
         "program-editor--punctuation",
         "program-editor--error-token",

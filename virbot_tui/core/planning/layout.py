@@ -16,15 +16,18 @@ import numpy as np
 from ..curves import catmull_rom_coefficients, unwrap_degrees
 from ..diagnostics import Diagnostic
 from ..robot import OK, RobotModel
-from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, Statement
+from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef, SetSpeed, Statement, Wait
 from .control_points import approach_pose, describe_point_failure
-from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters
+from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters, Samples
 from .sampling import HoldMove, LineMove, Move, SplineMove
+from .timing import GRIPPER_SECONDS, HoldLaw, JointLaw, MoveLaw, PathLaw, joint_trapezoid
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.
 _SAME_PLACE_MM = 1e-6
 _SAME_ANGLE_DEG = 1e-6
+# Samples of a move that only turns the gripper, solved to find how fast its joints turn per unit of progress.
+_TURN_PROBES = 64
 
 
 @dataclass(slots=True)
@@ -79,6 +82,7 @@ class _LayoutBuilder:
     # reach, which was reported there.
     standing: int = OK
     gripper: int = GRIPPER_OPEN
+    speed: float = field(init=False)  # of the TCP along GS and GP: the parameter's, until a SPEED
     moves: list[Move] = field(default_factory=list)
     gripper_during: list[int] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
@@ -88,6 +92,7 @@ class _LayoutBuilder:
     def __post_init__(self) -> None:
         self.pose = self.robot.home_pose.copy()
         self.joints = self.robot.home_joints.copy()
+        self.speed = self.params.speed
 
     def lay_out(self, statements: Sequence[Statement]) -> None:
         for index, statement in enumerate(statements):
@@ -100,6 +105,10 @@ class _LayoutBuilder:
                     self.home(index, statement)
                 case Gripper():
                     self.set_gripper(index, statement)
+                case SetSpeed():
+                    self.speed = statement.speed
+                case Wait():
+                    self.wait(index, statement)
 
     # -- statements -----------------------------------------------------------------------------------
 
@@ -130,7 +139,8 @@ class _LayoutBuilder:
                 granularity=g,
                 end_pose=targets[-1].copy(),
                 refs=tuple(refs),
-            )
+            ),
+            turning=bool(np.ptp(targets[:, :3], axis=0).max() <= _SAME_PLACE_MM),
         )
         self.arrive(targets[-1])
 
@@ -150,7 +160,8 @@ class _LayoutBuilder:
                     f"on the GP line to {name}",
                     start=self.pose.copy(),
                     end=target,
-                )
+                ),
+                turning=_same_position(self.pose, target),
             )
         self.arrive(target)
 
@@ -164,6 +175,7 @@ class _LayoutBuilder:
                 start=self.joints.copy(),
                 end=self.robot.home_joints.copy(),
                 joint_space=True,
+                law=self.joint_law(self.robot.home_joints - self.joints),
             )
         )
         self.pose, self.joints = self.robot.home_pose.copy(), self.robot.home_joints.copy()
@@ -179,6 +191,20 @@ class _LayoutBuilder:
                 statement.span.line,
                 1,
                 "at OPEN" if statement.open else "at CLOSE",
+                law=HoldLaw(GRIPPER_SECONDS),
+                pose=self.pose.copy(),
+                joints=self.joints.copy(),
+            )
+        )
+
+    def wait(self, index: int, statement: Wait) -> None:
+        self.add(
+            HoldMove(
+                index,
+                statement.span.line,
+                1,
+                "at WAIT",
+                law=HoldLaw(statement.seconds),
                 pose=self.pose.copy(),
                 joints=self.joints.copy(),
             )
@@ -186,9 +212,33 @@ class _LayoutBuilder:
 
     # -- the pieces of a motion -------------------------------------------------------------------------
 
-    def add(self, move: Move) -> None:
+    def add(self, move: Move, turning: bool = False) -> None:
+        """Add a move; a path move (its law not set) is timed along its path at the current speed, or, when
+        ``turning`` (its TCP stands still and only the gripper turns), as a joint move."""
+        if move.law is None:
+            move.law = self.turning_law(move) if turning else PathLaw(self.speed, self.params.acceleration)
         self.moves.append(move)
         self.gripper_during.append(self.gripper)
+
+    def joint_law(self, rate: np.ndarray) -> JointLaw:
+        """A joint move's law: its joints turn ``rate`` ``(5,)`` degrees per unit of progress (at most)."""
+        robot = self.robot
+        return JointLaw(
+            joint_trapezoid(
+                rate, np.array(robot.max_joint_speed), np.array(robot.max_joint_acceleration), self.params.joint_speed
+            )
+        )
+
+    def turning_law(self, move: Move) -> JointLaw:
+        """A move that only turns the gripper, timed as a joint move by how fast its joints turn at most."""
+        rows = np.unique(np.linspace(0, move.count, _TURN_PROBES + 1).round().astype(int))[1:]
+        probes = Samples.empty(len(rows))
+        for i, row in enumerate(rows):  # a few samples of the move, at layout time
+            move.fill(int(row) - 1, int(row), probes.view(i, i + 1), self.robot)
+        joints = self.robot.ik(probes.pose, elbow=self.params.elbow, seed_base=self.joints[0]).joints
+        steps = np.abs(np.diff(np.vstack([self.joints, joints]), axis=0))
+        progress = np.diff(np.r_[0, rows]) / move.count
+        return self.joint_law((steps / progress[:, None]).max(axis=0))
 
     def arrive(self, pose: np.ndarray) -> None:
         """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
@@ -235,9 +285,10 @@ class _LayoutBuilder:
                 self.params.granularity,
                 f"on the joint move to {name}",
                 start=self.joints.copy(),
-                end=self.solve(target),
+                end=(end := self.solve(target)),
                 joint_space=True,
                 segment_index=segment,
+                law=self.joint_law(end - self.joints),
             )
         )
         return True
@@ -265,8 +316,13 @@ class _LayoutBuilder:
                 start=self.pose.copy(),
                 end=target.copy(),
                 segment_index=-1,
-            )
+            ),
+            turning=distance <= _SAME_PLACE_MM,
         )
+
+
+def _same_position(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(np.all(np.abs(a[:3] - b[:3]) <= _SAME_PLACE_MM))
 
 
 def _same_place(a: np.ndarray, b: np.ndarray) -> bool:

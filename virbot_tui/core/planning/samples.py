@@ -29,6 +29,7 @@ CSV_COLUMNS = (
     "j4",
     "j5",
     "gripper",
+    "t",
 )
 GRIPPER_OPEN, GRIPPER_CLOSED = 1, 0
 
@@ -46,6 +47,9 @@ class PlanParameters:
     tension: float = PARAMETERS["tension"].default
     max_joint_step: float = PARAMETERS["max_joint_step"].default
     strategy: str = PARAMETERS["strategy"].default
+    speed: float = PARAMETERS["speed"].default
+    acceleration: float = PARAMETERS["acceleration"].default
+    joint_speed: float = PARAMETERS["joint_speed"].default
 
     def __post_init__(self) -> None:
         for name in (f.name for f in fields(self)):
@@ -59,7 +63,8 @@ class Samples:
     pose ``(N, 5)`` x, y, z mm, pitch, roll degrees; joints ``(N, 5)`` degrees; line, statement, segment
     ``(N,)`` int32 (line 0 and statement -1 for the starting HOME sample, segment -1 for implicit moves);
     u ``(N,)`` float64 in [0, 1]; gripper ``(N,)`` int8 (1 open, 0 closed); status ``(N,)`` uint8 index into
-    STATUS_NAMES.
+    STATUS_NAMES; t ``(N,)`` float64 seconds from the program's start (SPEC §7: 0 at the first sample,
+    non-decreasing).
     """
 
     pose: np.ndarray
@@ -70,6 +75,7 @@ class Samples:
     u: np.ndarray
     gripper: np.ndarray
     status: np.ndarray
+    t: np.ndarray
 
     def __len__(self) -> int:
         return len(self.u)
@@ -85,6 +91,7 @@ class Samples:
             u=np.empty(n),
             gripper=np.empty(n, dtype=np.int8),
             status=np.empty(n, dtype=np.uint8),
+            t=np.empty(n),
         )
 
     @classmethod
@@ -107,7 +114,7 @@ class Samples:
         return float(np.linalg.norm(np.diff(self.pose[:, :3], axis=0), axis=1).sum())
 
     def table(self, offset: int = 0) -> np.ndarray:
-        """``(N, 16)`` float64 in the order of CSV_COLUMNS; ``offset`` numbers the first sample."""
+        """``(N, 17)`` float64 in the order of CSV_COLUMNS; ``offset`` numbers the first sample."""
         out = np.empty((len(self), len(CSV_COLUMNS)))
         out[:, 0] = np.arange(offset, offset + len(self))
         out[:, 1] = self.line
@@ -117,7 +124,36 @@ class Samples:
         out[:, 5:10] = self.pose
         out[:, 10:15] = self.joints
         out[:, 15] = self.gripper
+        out[:, 16] = self.t
         return out
+
+    @property
+    def duration(self) -> float:
+        """Seconds from the first sample to the last."""
+        return float(self.t[-1] - self.t[0]) if len(self) else 0.0
+
+    def joint_velocities(self) -> np.ndarray:
+        """``(N, 5)`` deg/s: each joint's speed at each sample, 0 where the arm is at rest.
+
+        The arm rests at the end of every move (SPEC §7: a motion starts and ends at rest; OPEN, CLOSE and
+        WAIT are one sample each). Elsewhere the velocity is the central difference over the samples on
+        either side, ``(q[i+1] − q[i−1]) / (t[i+1] − t[i−1])``: the time-weighted mean of the two intervals'
+        speeds, so never above either.
+        """
+        n = len(self)
+        velocities = np.zeros((n, 5))
+        if n < 3:
+            return velocities
+        implicit = self.segment < 0
+        # A move ends where the next sample belongs to another statement, or to its other move (the
+        # implicit or joint move before a GS or GP, segment -1, and the path itself).
+        ends = np.ones(n, dtype=bool)
+        ends[1:-1] = (self.statement[1:-1] != self.statement[2:]) | (implicit[1:-1] != implicit[2:])
+        ends[0] = True
+        span = self.t[2:] - self.t[:-2]
+        inside = np.flatnonzero(~ends[1:-1] & (span > 0)) + 1
+        velocities[inside] = (self.joints[inside + 1] - self.joints[inside - 1]) / span[inside - 1, None]
+        return velocities
 
 
 @dataclass(frozen=True, slots=True)
@@ -145,3 +181,8 @@ class Plan:
     @property
     def ok(self) -> bool:
         return not any(d.is_error for d in self.diagnostics)
+
+    @property
+    def duration(self) -> float:
+        """Seconds the program takes (SPEC §7)."""
+        return self.samples.duration

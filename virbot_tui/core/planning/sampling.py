@@ -19,6 +19,7 @@ from ..parallel import for_row_ranges
 from ..robot import JOINT_LIMIT, OK, IKSolution, RobotModel, wrap_degrees
 from ..statements import PointRef, Statement
 from .samples import PlanParameters, Samples
+from .timing import MoveLaw
 
 if TYPE_CHECKING:
     from .layout import Layout
@@ -35,6 +36,7 @@ class Move:
     line: int
     count: int
     label: str  # "on the GS FRONT path", "on the GP line to P5", …
+    law: MoveLaw = field(default=None)  # how it is timed
 
     def segment_label(self, segment: int) -> str:
         return self.label

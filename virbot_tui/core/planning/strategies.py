@@ -16,6 +16,7 @@ from .control_points import resolve_poses
 from .layout import Layout, lay_out
 from .samples import GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
 from .sampling import fill, solve
+from .timekeeping import Timekeeper
 from .validation import Validator
 
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
@@ -37,7 +38,7 @@ def plan(
     if params.strategy == "fused":
         stream = plan_stream(statements, points, params, robot, chunk=chunk)
         parts = list(stream)
-        return _finish(stream.layout, stream.validator, statements, Samples.concatenate(parts))
+        return _finish(stream.layout, stream.validator, stream.timekeeper, statements, Samples.concatenate(parts))
     layout = _prepare(statements, points, params, robot)
     total = layout.total
     if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
@@ -52,8 +53,12 @@ def plan(
     for name in Samples.__slots__:
         getattr(first, name)[:] = getattr(start, name)
     validator = Validator(layout, statements, params, robot)
-    _plan_rows(layout, 0, total - 1, samples.view(1, total), params, robot, validator, float(layout.start_joints[0]))
-    return _finish(layout, validator, statements, samples)
+    body = samples.view(1, total)
+    _plan_rows(layout, 0, total - 1, body, params, robot, validator, float(layout.start_joints[0]))
+    timekeeper = Timekeeper(layout, statements, robot)
+    timekeeper.feed(body)
+    timekeeper.take_into(body)
+    return _finish(layout, validator, timekeeper, statements, samples)
 
 
 class PlanStream:
@@ -78,6 +83,7 @@ class PlanStream:
         self.chunk = chunk
         self.layout = _prepare(statements, points, params, robot)
         self.validator = Validator(self.layout, statements, params, robot)
+        self.timekeeper = Timekeeper(self.layout, statements, robot)
         self.total = self.layout.total
 
     def __iter__(self) -> Iterator[Samples]:
@@ -86,16 +92,29 @@ class PlanStream:
         yield start
         body_total = self.total - 1
         seed = float(start.joints[0, 0])
+        waiting = Samples.empty(0)  # rows planned, not timed yet: those within a path move's look-ahead
         for a in range(0, body_total, self.chunk):
             b = min(a + self.chunk, body_total)
-            out = Samples.empty(b - a)
-            _plan_rows(self.layout, a, b, out, self.params, self.robot, self.validator, seed)
-            seed = float(out.joints[-1, 0])
-            yield out
+            out = Samples.empty(len(waiting) + b - a)
+            for name in Samples.__slots__:
+                getattr(out, name)[: len(waiting)] = getattr(waiting, name)
+            rows = out.view(len(waiting), len(out))
+            _plan_rows(self.layout, a, b, rows, self.params, self.robot, self.validator, seed)
+            seed = float(rows.joints[-1, 0])
+            self.timekeeper.feed(rows)
+            timed = self.timekeeper.take_into(out)
+            waiting = out.view(timed, len(out))
+            if timed:
+                yield out.view(0, timed)
+
+    @property
+    def duration(self) -> float:
+        """Seconds the program takes (once the iteration has ended)."""
+        return self.timekeeper.duration
 
     @property
     def diagnostics(self) -> list[Diagnostic]:
-        return sorted(self.layout.diagnostics + self.validator.diagnostics(), key=sort_key)
+        return _diagnostics(self.layout, self.validator, self.timekeeper)
 
     @property
     def control_points(self) -> list[ControlPointCheck]:
@@ -138,6 +157,7 @@ def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
     s.line[0], s.statement[0], s.segment[0], s.u[0] = 0, -1, -1, 0.0
     s.gripper[0] = GRIPPER_OPEN
     s.status[0] = robot.ik(layout.start_pose).code[0]
+    s.t[0] = 0.0
     return s
 
 
@@ -159,9 +179,15 @@ def _plan_rows(
     validator.observe(out, move_index, sol)
 
 
-def _finish(layout: Layout, validator: Validator, statements: Sequence[Statement], samples: Samples) -> Plan:
-    diagnostics = sorted(layout.diagnostics + validator.diagnostics(), key=sort_key)
-    return Plan(samples, diagnostics, layout.control_points, list(statements))
+def _finish(
+    layout: Layout, validator: Validator, timekeeper: Timekeeper, statements: Sequence[Statement], samples: Samples
+) -> Plan:
+    return Plan(samples, _diagnostics(layout, validator, timekeeper), layout.control_points, list(statements))
+
+
+def _diagnostics(layout: Layout, validator: Validator, timekeeper: Timekeeper) -> list[Diagnostic]:
+    failed = {statement for statement, _ in layout.reported} | {statement for statement, _ in validator.first}
+    return sorted(layout.diagnostics + validator.diagnostics() + timekeeper.diagnostics(failed), key=sort_key)
 
 
 def _available_memory() -> int:

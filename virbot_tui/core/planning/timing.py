@@ -260,14 +260,6 @@ class Timed:
     speed: np.ndarray
     limited: np.ndarray
 
-    @classmethod
-    def concatenate(cls, parts: Sequence[Timed]) -> Timed:
-        if len(parts) == 1:
-            return parts[0]
-        if not parts:
-            return cls(np.empty(0), np.empty(0), np.empty(0, dtype=bool))
-        return cls(*(np.concatenate([getattr(p, name) for p in parts]) for name in cls.__slots__))
-
 
 class _Window:
     """The per-sample numbers of the path move's samples not timed yet, in growable columns."""
@@ -346,45 +338,42 @@ class Clock:
         """Every row of every move has been fed (and so timed)."""
         return self.move >= len(self.laws)
 
-    def feed(self, pose: np.ndarray, joints: np.ndarray, u: np.ndarray) -> None:
-        """The next rows: ``pose`` ``(n, 5)`` (x, y, z mm, pitch, roll degrees), ``joints`` ``(n, 5)`` degrees
-        and ``u`` ``(n,)`` each row's progress through its move (0 … 1)."""
+    def feed(self, pose: np.ndarray, joints: np.ndarray) -> None:
+        """The next rows: ``pose`` ``(n, 5)`` (x, y, z mm, pitch, roll degrees) and ``joints`` ``(n, 5)``
+        degrees."""
         pose_t, joints_t = pose.T, joints.T
-        row, n = 0, len(u)
+        row, n = 0, len(pose)
         while row < n:
             if self.done:
                 raise ValueError(f"{n - row} rows more than the moves have")
-            law = self.laws[self.move]
-            step = min(n - row, self.counts[self.move] - self.row_in_move, _BLOCK)
+            law, count = self.laws[self.move], self.counts[self.move]
+            step = min(n - row, count - self.row_in_move, _BLOCK)
             part = slice(row, row + step)
-            last = self.row_in_move + step == self.counts[self.move]
+            last = self.row_in_move + step == count
             if isinstance(law, PathLaw):
                 self._feed_path(law, pose_t[:, part], joints_t[:, part], last)
             else:
-                r = interval_joint_times(
-                    joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step)
-                )
+                dt = np.empty(step)
+                r = interval_joint_times(joints_t[:, part], self.previous_joints, self.seconds_per_degree, dt)
                 if isinstance(law, HoldLaw):
                     dt = np.full(step, law.seconds)
-                else:
-                    dt = law.profile.time_at(u[part])
-                    dt[1:] -= dt[:-1].copy()
-                    dt[0] -= law.profile.time_at(np.array([self.previous_u]))[0]
+                else:  # the move's progress is its row over its rows
+                    dt = law.profile.time_at(np.arange(self.row_in_move, self.row_in_move + step + 1) / count)
+                    dt = np.diff(dt)
                 np.maximum(dt, r, out=dt)
                 self._emit(dt, np.zeros(step), np.zeros(step, dtype=bool))
             self.previous_pose = pose[row + step - 1].copy()
             self.previous_joints = joints[row + step - 1].copy()
-            self.previous_u = float(u[row + step - 1])
             self.row_in_move += step
             row += step
             if last:
                 self.move += 1
                 self._begin_move()
 
-    def take(self) -> Timed:
-        """The rows timed since the last call, in order."""
+    def take(self) -> list[Timed]:
+        """The rows timed since the last call, in order, in parts."""
         ready, self._ready = self._ready, []
-        return Timed.concatenate(ready)
+        return ready
 
     # -- the moves -----------------------------------------------------------------------------------------
 
@@ -392,7 +381,6 @@ class Clock:
         while not self.done and self.counts[self.move] == 0:
             self.move += 1
         self.row_in_move = 0
-        self.previous_u = 0.0
         self._s = 0.0  # path coordinate of the last row fed
         self._w = 0.0  # squared speed of the last row timed: at rest
         law = self.laws[self.move] if not self.done else None

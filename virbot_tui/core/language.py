@@ -12,8 +12,9 @@ program text on that line: ``first_line <= line <= first_line + text.count("\\n"
 ``1 <= column < end_column <= L + 2`` (``L + 1`` is "just after the last character", where a missing ``;``
 is reported).
 
-Command keywords (``GS``, ``GP``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED``, ``WAIT``, any case) are reserved: wherever one appears
-it starts a new statement, so it cannot be used as a point name. Approach keywords are not reserved.
+Command keywords (``GS``, ``GP``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED``, ``WAIT``, any case) are reserved:
+wherever one appears it starts a new statement, so it cannot be used as a point name. Approach keywords are
+not reserved.
 """
 
 from __future__ import annotations

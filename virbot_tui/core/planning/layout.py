@@ -20,7 +20,7 @@ from ..statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef
 from .control_points import approach_pose, describe_point_failure
 from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters, Samples
 from .sampling import HoldMove, LineMove, Move, SplineMove
-from .timing import GRIPPER_SECONDS, HoldLaw, JointLaw, MoveLaw, PathLaw, joint_trapezoid
+from .timing import GRIPPER_SECONDS, HoldLaw, JointLaw, PathLaw, joint_trapezoid
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.

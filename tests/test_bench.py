@@ -31,7 +31,7 @@ def test_bench_json_on_a_small_grid_has_every_case_and_column():
     assert [(c["control_points"], c["granularity"]) for c in cases] == [(8, 8), (8, 16), (16, 8), (16, 16)]
     for c in cases:
         assert c["samples"] == (c["control_points"] - 1) * c["granularity"] + 1
-        assert all(c[k] > 0 for k in ("t1_ms", "t2_ms", "t1_t2_ms", "t3_ms"))
+        assert all(c[k] > 0 for k in ("t1_ms", "t2_ms", "timing_ms", "t1_t2_ms", "t3_ms"))
     assert report["paper_ms"]["T1 1000x1000"] == 7773.0
     for reference in ("scipy", "rtb"):
         assert report[reference]["available"] in (True, False)

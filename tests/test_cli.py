@@ -43,7 +43,7 @@ table_left = { xyz = [200.0, 150.0, 120.0], pitch = 0.0, roll = 0.0 }
 def workspace(program: str, granularity: int = 50) -> str:
     return (
         f'version = 1\nrobot = "er4pc"\ncontrol_points = ["P1", "P2", "P3", "P4"]\n'
-        f'program = """\n{program}\n"""\n\n[parameters]\ngranularity = {granularity}\n{POINTS}'
+        f'program = """\n{program}\n"""\n\n[parameters]\ngranularity = {granularity}\nspeed = 40.0\n{POINTS}'
     )
 
 
@@ -139,12 +139,14 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
     result = virbot("check", "missing.toml", ".", "latin1.toml", "clean.toml", cwd=files)
     assert result.returncode == 2
     assert_no_traceback(result)
-    assert text(result, "stderr").splitlines() == [
+    lines = text(result, "stderr").splitlines()
+    assert lines[:3] + lines[4:] == [
         "virbot: missing.toml: no such file",
         "virbot: .: is a directory, not a workspace file",
         "virbot: latin1.toml: not UTF-8 text (byte 0xe9 on line 1)",
         "0 errors, 0 warnings in 1 file; 3 files could not be read",
     ]
+    assert re.fullmatch(r"clean\.toml: the program takes \d+\.\d s", lines[3]), lines[3]
     for command in ("run", "plot"):
         result = virbot(command, "missing.toml", cwd=files)
         assert (result.returncode, text(result, "stderr")) == (2, "virbot: missing.toml: no such file\n")
@@ -197,12 +199,15 @@ def test_json_and_npz_agree_with_the_csv(files: Path) -> None:
     assert document["summary"]["samples"] == len(table) and document["summary"]["statements"] == 3
     assert document["summary"]["path_length_mm"] > 0
 
+    assert document["summary"]["duration_s"] == pytest.approx(table[-1, CSV_COLUMNS.index("t")], abs=1e-6)
+
     arrays = np.load(files / "samples.npz")
-    assert set(arrays.files) == {"pose", "joints", "line", "statement", "segment", "u", "gripper", "status"}
+    assert set(arrays.files) == {"pose", "joints", "line", "statement", "segment", "u", "gripper", "status", "t"}
     columns = {name: table[:, i] for i, name in enumerate(CSV_COLUMNS)}
     assert np.allclose(arrays["pose"], table[:, 5:10], atol=1e-6)
     assert np.allclose(arrays["joints"], table[:, 10:15], atol=1e-6)
     assert np.allclose(arrays["u"], columns["u"], rtol=1e-5, atol=1e-9)
+    assert np.allclose(arrays["t"], columns["t"], atol=1e-6)
     for name in ("line", "statement", "segment", "gripper"):
         assert np.array_equal(arrays[name], columns[name])
     assert (arrays["status"] == 0).all()

@@ -2,7 +2,8 @@
 
 Run ``virbot bench`` (or ``python -m virbot_tui.bench``); ``--quick`` for a smaller grid, ``--json`` for figures
 a script can read. Per case: T1 interpolates the whole path, T2 solves IK over it and validates it (statuses
-and joint jumps), T1+T2 is the two-pass planner end to end and T3 the fused planner end to end.
+and joint jumps), timing gives every sample its time (SPEC §7), T1+T2 is the two-pass planner end to end
+(all three) and T3 the fused planner end to end.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import numpy as np
 from .core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan, plan_stream
 from .core.diagnostics import Span
 from .core.planning import joint_jumps
+from .core.planning.timekeeping import Timekeeper
 from .core.statements import Approach, GoSmooth, PointRef
 
 GRID = (200, 400, 600, 800, 1000)
@@ -39,6 +41,7 @@ class Case:
     samples: int
     t1_ms: float
     t2_ms: float
+    timing_ms: float
     t1_t2_ms: float
     t3_ms: float
     valid: bool
@@ -98,12 +101,21 @@ def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
             pass
 
     result = plan(statements, points, params)
+    layout = plan_stream(statements, points, params).layout
+    body = result.samples.view(1, len(result.samples))
+
+    def timing() -> None:
+        timekeeper = Timekeeper(layout, statements, robot)
+        timekeeper.feed(body)
+        timekeeper.take_into(body)
+
     return Case(
         control_points=len(poses),
         granularity=g,
         samples=len(path),
         t1_ms=median_ms(lambda: catmull_rom(curve_input, g), runs),
         t2_ms=median_ms(t2, runs),
+        timing_ms=median_ms(timing, runs),
         t1_t2_ms=median_ms(lambda: plan(statements, points, params), runs),
         t3_ms=median_ms(t3, runs),
         valid=bool(result.samples.status[1:].max() == 0),
@@ -266,10 +278,11 @@ def render(report: dict) -> None:
         title=f"virbot bench — {m['cpu']}, {m['cores']} cores, numpy {m['numpy']} "
         f"(median of {report['runs_per_case']} runs, ms)"
     )
-    for name in ("points", "g", "samples", "T1", "T2", "T1+T2", "T3", "paper"):
+    for name in ("points", "g", "samples", "T1", "T2", "timing", "T1+T2", "T3", "paper"):
         table.add_column(name, justify="right")
     table.caption = (
-        "T1 interpolate · T2 IK + validation · T1+T2 the two-pass planner · T3 the fused planner · "
+        "T1 interpolate · T2 IK + validation · timing: every sample's time · T1+T2 the two-pass planner "
+        "(all three) · T3 the fused planner · "
         "paper: the VirBot4u figures (Java, Core 2 Duo 2.3 GHz)"
     )
     for c in report["cases"]:
@@ -281,6 +294,7 @@ def render(report: dict) -> None:
             f"{c['samples']:,}",
             f"{c['t1_ms']:.1f}",
             f"{c['t2_ms']:.1f}",
+            f"{c['timing_ms']:.1f}",
             f"{c['t1_t2_ms']:.1f}",
             f"{c['t3_ms']:.1f}",
             paper,

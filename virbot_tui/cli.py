@@ -33,7 +33,14 @@ EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
 SUBCOMMANDS = ("check", "run", "plot", "bench")
 # The workspace parameters `virbot run` overrides, each an option --NAME (with its metavar for numbers).
-RUN_PARAMETERS = {"strategy": None, "granularity": "N", "tension": "T", "elbow": None}
+RUN_PARAMETERS = {
+    "strategy": None,
+    "granularity": "N",
+    "tension": "T",
+    "elbow": None,
+    "speed": "MM_PER_S",
+    "acceleration": "MM_PER_S2",
+}
 PLOT_FALLBACK_WIDTH = 100
 PLOT_VIEW_GAP = 2  # the blank columns render_views leaves between views side by side
 
@@ -173,8 +180,8 @@ def _parser() -> argparse.ArgumentParser:
         "--format",
         choices=tuple(SAMPLE_FORMATS),
         help="csv (columns sample, line, statement, segment, u, x, y, z, pitch, roll, j1…j5, "
-        "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
-        "status); default: from the --out suffix, else csv",
+        "gripper, t), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
+        "status, t); default: from the --out suffix, else csv",
     )
     for name, metavar in RUN_PARAMETERS.items():
         spec = PARAMETERS[name]
@@ -271,9 +278,11 @@ def _open_app(path: Path | None) -> int:
 
 def _check(options: argparse.Namespace) -> int:
     from .core.check import check_file
+    from .core.planning import format_duration
     from .core.workspace import WorkspaceError
 
     reports: list[dict] = []
+    durations: list[str] = []
     errors = warnings = unreadable = 0
     for name in options.files:
         try:
@@ -290,11 +299,16 @@ def _check(options: argparse.Namespace) -> int:
         file_warnings = len(result.diagnostics) - file_errors
         errors += file_errors
         warnings += file_warnings
+        # A program with errors does not run: it has no duration.
+        duration = result.plan.duration if result.plan is not None and result.ok else None
+        if duration is not None and options.format == "text":
+            durations.append(f"{name}: the program takes {format_duration(duration)}")
         reports.append(
             {
                 "file": name,
                 "errors": file_errors,
                 "warnings": file_warnings,
+                "duration_s": duration,
                 "diagnostics": [{"file": name, **d.to_dict()} for d in result.diagnostics],
             }
         )
@@ -308,6 +322,8 @@ def _check(options: argparse.Namespace) -> int:
     if unreadable:
         summary.append(f"{_count(unreadable, 'file')} could not be read")
     sys.stdout.flush()  # the summary comes after the diagnostics when both streams go to one place
+    for line in durations:
+        print(line, file=sys.stderr)
     print("; ".join(summary), file=sys.stderr)
     return EXIT_USAGE if unreadable else EXIT_ERRORS if errors else EXIT_OK
 
@@ -330,6 +346,7 @@ def _run(options: argparse.Namespace) -> int:
     from .core.diagnostics import sort_key
     from .core.files import reason
     from .core.parameters import parameter_warning
+    from .core.planning import format_duration
     from .core.workspace import WorkspaceError, load_workspace
     from .output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
 
@@ -365,7 +382,7 @@ def _run(options: argparse.Namespace) -> int:
     try:
         with output:
             planner = _plan_fused if params.strategy == "fused" else _plan_two_pass
-            diagnostics, statements = planner(workspace, diagnostics, params, writer)
+            diagnostics, statements, duration = planner(workspace, diagnostics, params, writer)
             _print_diagnostics(diagnostics, options.file)
             if any(d.is_error for d in diagnostics):
                 return EXIT_ERRORS
@@ -378,6 +395,9 @@ def _run(options: argparse.Namespace) -> int:
                 "elbow": params.elbow,
                 "granularity": params.granularity,
                 "tension": params.tension,
+                "speed_mm_s": params.speed,
+                "acceleration_mm_s2": params.acceleration,
+                "duration_s": duration,
                 "seconds": round(time.perf_counter() - started, 3),
             }
             writer.finish([{"file": options.file, **d.to_dict()} for d in diagnostics], summary)
@@ -391,7 +411,7 @@ def _run(options: argparse.Namespace) -> int:
         return EXIT_ERRORS
     print(
         f"{options.file}: {writer.count:,} samples, {writer.path_length:.1f} mm path, "
-        f"{_count(len(statements), 'statement')}, {params.strategy}, "
+        f"{_count(len(statements), 'statement')} taking {format_duration(duration)}, {params.strategy}, "
         f"{time.perf_counter() - started:.2f} s -> {output.destination.name}",
         file=sys.stderr,
     )
@@ -400,26 +420,26 @@ def _run(options: argparse.Namespace) -> int:
 
 def _plan_two_pass(
     workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
-) -> tuple[list[Diagnostic], list[Statement]]:
-    """Validate the whole path, then write it."""
+) -> tuple[list[Diagnostic], list[Statement], float]:
+    """Validate the whole path, then write it; the diagnostics, the statements and the program's duration."""
     from .core.check import check_workspace
 
     result = check_workspace(workspace, diagnostics, params=params, file_positions=True)
     if result.ok:
         writer.write(result.plan.samples)
-    return result.diagnostics, result.statements
+    return result.diagnostics, result.statements, result.plan.duration if result.plan else 0.0
 
 
 def _plan_fused(
     workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
-) -> tuple[list[Diagnostic], list[Statement]]:
+) -> tuple[list[Diagnostic], list[Statement], float]:
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
     from .core.diagnostics import sort_key
     from .core.planning import plan_stream
 
     statements, parsed = parse_workspace(workspace)
-    stream = plan_stream(statements, workspace.points, params)
+    stream = plan_stream(statements, workspace.points, params, workspace.robot())
     # the file's, the program's and the control points' errors: all found before a single sample
     known_errors = any(d.is_error for d in diagnostics + parsed + stream.diagnostics)
     for chunk in stream:
@@ -428,7 +448,7 @@ def _plan_fused(
         if not known_errors:
             writer.write(chunk)
     program_diagnostics = in_file(workspace, parsed + stream.diagnostics)
-    return sorted(diagnostics + program_diagnostics, key=sort_key), statements
+    return sorted(diagnostics + program_diagnostics, key=sort_key), statements, stream.duration
 
 
 # ---------------------------------------------------------------------------------------------------------

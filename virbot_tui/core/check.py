@@ -95,7 +95,7 @@ def check_workspace(
     params = params or plan_parameters(workspace)
     result = None
     try:
-        result = plan(statements, workspace.points, params, robot)
+        result = plan(statements, workspace.points, params, robot or workspace.robot())
         program_diagnostics += result.diagnostics
     except PathTooLong as exc:
         program_diagnostics.append(

@@ -174,14 +174,16 @@ class RobotModel:
         return _solve(self, poses, elbow_up, np.radians(seed_base), out)
 
     def with_limits(
-        self, joint_speed: tuple[float, ...] | None = None, joint_acceleration: tuple[float, ...] | None = None
+        self,
+        max_joint_speed: tuple[float, ...] | None = None,
+        max_joint_acceleration: tuple[float, ...] | None = None,
     ) -> RobotModel:
         """The same arm with other joint speed (deg/s) and acceleration (deg/s²) limits (a workspace's
         ``[limits]``); None keeps the table's."""
         return replace(
             self,
-            max_joint_speed=tuple(joint_speed or self.max_joint_speed),
-            max_joint_acceleration=tuple(joint_acceleration or self.max_joint_acceleration),
+            max_joint_speed=tuple(max_joint_speed or self.max_joint_speed),
+            max_joint_acceleration=tuple(max_joint_acceleration or self.max_joint_acceleration),
         )
 
     def __repr__(self) -> str:

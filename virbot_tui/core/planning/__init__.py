@@ -19,9 +19,14 @@ from .samples import (
     Samples,
 )
 from .strategies import BYTES_PER_SAMPLE, DEFAULT_CHUNK, PlanStream, count_samples, plan, plan_stream
+from .timing import GRIPPER_SECONDS, Trapezoid, format_duration, joint_trapezoid
 from .validation import DIAGNOSTIC_CODE_OF_STATUS, joint_jumps
 
 __all__ = [
+    "GRIPPER_SECONDS",
+    "Trapezoid",
+    "format_duration",
+    "joint_trapezoid",
     "BYTES_PER_SAMPLE",
     "CSV_COLUMNS",
     "DEFAULT_CHUNK",

@@ -39,7 +39,7 @@ class Timekeeper:
             1.0 / self.max_speed,
         )
         self.timed = 0  # rows timed so far
-        self._previous_t = 0.0  # the last row timed: HOME's at first
+        self._previous_pose = layout.start_pose.copy()  # the last row timed: HOME's at first
         self._previous_joints = layout.start_joints.copy()
         self.slowest: dict[int, tuple[int, dict]] = {}  # statement -> (move, details)
         self.counts: dict[int, int] = {}
@@ -60,14 +60,16 @@ class Timekeeper:
             rows = waiting.view(offset, offset + len(part.t))
             rows.t[:] = part.t
             if part.limited.any():
-                self._record(rows, part)
-            self._previous_t = float(rows.t[-1])
+                # a limited row is never a move's last: the row after it is fed
+                self._record(rows, part, waiting.view(offset + 1, offset + len(part.t) + 1))
+            self._previous_pose = rows.pose[-1].copy()
             self._previous_joints = rows.joints[-1].copy()
             offset += len(part.t)
             self.timed += len(part.t)
         return offset
 
-    def _record(self, rows: Samples, part: Timed) -> None:
+    def _record(self, rows: Samples, part: Timed, after: Samples) -> None:
+        """Keep the slowest limited row of each statement in ``rows`` (``after``: the row after each)."""
         limited = np.flatnonzero(part.limited)
         statement = rows.statement[limited]
         firsts = np.flatnonzero(np.r_[True, statement[1:] != statement[:-1]])
@@ -79,10 +81,15 @@ class Timekeeper:
             self.counts[key] = self.counts.get(key, 0) + int(count)
             if key in self.slowest and self.slowest[key][1]["speed"] <= part.speed[row]:
                 continue
-            before_t, before = (
-                (rows.t[row - 1], rows.joints[row - 1]) if row else (self._previous_t, self._previous_joints)
-            )
-            joint_speed = np.abs(rows.joints[row] - before) / max(float(rows.t[row] - before_t), 1e-300)
+            before = rows.pose[row - 1] if row else self._previous_pose
+            before_joints = rows.joints[row - 1] if row else self._previous_joints
+            # each joint's speed at the row, over each interval beside it: the TCP's speed times its turn a mm
+            joint_speed = np.zeros(5)
+            for pose, joints in ((before, before_joints), (after.pose[row], after.joints[row])):
+                length = float(np.linalg.norm(pose[:3] - rows.pose[row, :3]))
+                if length > 0:
+                    turn = np.abs(joints - rows.joints[row]) / length
+                    np.maximum(joint_speed, part.speed[row] * turn, out=joint_speed)
             joint = int(np.argmax(joint_speed / self.max_speed))
             move = int(np.searchsorted(self.layout.move_starts, self.timed + row, side="right")) - 1
             self.slowest[key] = (
@@ -123,15 +130,24 @@ class Timekeeper:
                     f"{move.segment_label(segment)} at u = {d['u']:.2f} (x {x:.1f}, y {y:.1f}, z {z:.1f} mm): "
                     f"joint {j + 1} ({JOINT_NAMES[j]}) turns at {d['joint_speed']:.1f}°/s there, "
                     f"{100 * d['joint_speed'] / maximum:.0f} % of its maximum {maximum:g}°/s{tail}",
-                    _HINTS.get(j, _HINTS[None]),
+                    _HINTS[j],
                 )
             )
         return out
 
 
-_HINTS = {
-    0: "the base turns fast where the path passes close to the base axis: keep the path farther from it, "
-    "or accept the slowdown (the path is kept, only its timing changes)",
-    None: "the arm keeps to the path and only slows there; spread the turn of the wrist over more of the "
-    "path, or lower the speed to keep it even",
-}
+# What makes each joint turn fast along a path, and what to do about it. The path is kept either way: only
+# its timing changes.
+_ARM = (
+    "the arm folds or stretches fast here, near the edge of its reach or close to its base: keep the path "
+    "away from there, or accept the slowdown"
+)
+_WRIST = "the wrist turns fast here: spread the turn over more of the path, or accept the slowdown"
+_HINTS = (
+    "the base turns fast where the path passes close to the base axis: keep the path farther from it, or "
+    "accept the slowdown",
+    _ARM,
+    _ARM,
+    _WRIST,
+    _WRIST,
+)

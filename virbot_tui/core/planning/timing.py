@@ -42,6 +42,18 @@ _BLOCK = 16_384
 _SLOWEST = 1e-300
 
 
+def format_duration(seconds: float) -> str:
+    """A duration as a person reads it: "0.5 s", "12.3 s", "2 min 05.1 s", "1 h 02 min 05 s"."""
+    if seconds < 60:
+        return f"{seconds:.1f} s"
+    tenths = round(seconds * 10)
+    minutes, tenths_left = divmod(tenths, 600)
+    if minutes < 60:
+        return f"{minutes} min {tenths_left / 10:04.1f} s"
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours} h {minutes:02d} min {tenths_left // 10:02d} s"
+
+
 # ---------------------------------------------------------------------------------------------------------
 # the laws of the three kinds of move
 
@@ -450,6 +462,7 @@ class Clock:
 
 __all__ = [
     "GRIPPER_SECONDS",
+    "format_duration",
     "Clock",
     "HoldLaw",
     "JointLaw",

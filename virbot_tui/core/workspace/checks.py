@@ -17,7 +17,9 @@ from .source_map import NOWHERE, SourceMap
 
 WORKSPACE_VERSION = 1
 ROBOT_NAME = "er4pc"
-TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "points")
+TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "limits", "points")
+# The [limits] table (SPEC §7): what each key overrides in the arm's table, and its unit.
+LIMITS = {"joint_speed": ("max_joint_speed", "deg/s"), "joint_acceleration": ("max_joint_acceleration", "deg/s²")}
 JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
 _RESERVED_POINT_NAMES = frozenset(KEYWORDS)
 # Largest coordinate (mm) or angle (degrees) a point may have.
@@ -191,6 +193,41 @@ class Checker:
                 self.report(span, "invalid-parameter", warning, spec.unusual_hint, severity="warning")
             values[name] = value
         return replace(DEFAULT_PARAMETERS, **values)
+
+    def limits(self, table: Mapping[str, object]) -> dict[str, tuple[float, ...]]:
+        """The ``[limits]`` overrides of the arm's joint speeds and accelerations, each 5 positive numbers."""
+        limits: dict[str, tuple[float, ...]] = {}
+        for key, raw in table.items():
+            if key not in LIMITS:
+                self.unknown_key(("limits", key), raw, LIMITS, "invalid-parameter")
+                continue
+            unit = LIMITS[key][1]
+            count = len(JOINT_NAMES)
+            problem = None
+            if not isinstance(raw, list) or len(raw) != count:
+                got = f"{len(raw)} ({show_value(raw)})" if isinstance(raw, list) else show_value(raw)
+                problem = f"limits.{key} must be {count} numbers ({', '.join(JOINT_NAMES)}), got {got}"
+            else:
+                not_numbers = [item for item in raw if not _is_finite_number(item)]
+                out_of_range = [item for item in raw if item not in not_numbers and not 0 < item <= LARGEST_VALUE]
+                if not_numbers:
+                    problem = f"limits.{key} must be finite numbers of {unit}, got {show_value(not_numbers[0])}"
+                elif out_of_range:
+                    problem = (
+                        f"limits.{key} must be above 0 and at most {LARGEST_VALUE:g} {unit}, "
+                        f"got {show_value(out_of_range[0])}"
+                    )
+            if problem:
+                self.report(
+                    self.source.key("limits", key),
+                    "invalid-parameter",
+                    problem,
+                    f"write {key} = [{', '.join(['50.0'] * count)}] ({', '.join(JOINT_NAMES)}, in {unit}); "
+                    "leave it out for the arm's own limits",
+                )
+                continue
+            limits[LIMITS[key][0]] = tuple(float(item) for item in raw)
+        return limits
 
     def points(self, table: Mapping[str, object]) -> dict[str, TaughtPoint]:
         points: dict[str, TaughtPoint] = {}

@@ -7,7 +7,7 @@ import math
 import re
 import tomllib
 from collections.abc import Iterable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import tomlkit
@@ -16,6 +16,7 @@ import tomlkit.items
 from ..language import rename_point_in_program
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
+from ..robot import ER4PC, RobotModel
 from .checks import Parameters, listed_names, point_name_problem
 from .source_map import ProgramPositions, SourceMap
 
@@ -32,6 +33,12 @@ class Workspace:
     parameters: Parameters
     program_line: int
     program_column: int
+    # The [limits] table's overrides of the arm's table (RobotModel.with_limits keywords).
+    limits: dict[str, tuple[float, ...]] = field(default_factory=dict)
+
+    def robot(self) -> RobotModel:
+        """The arm this workspace programs: the ER-4PC, with the speed limits of its [limits] table."""
+        return ER4PC().with_limits(**self.limits)
 
     def dumps(self) -> str:
         return self.document.as_string()

@@ -56,6 +56,7 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
     checker.robot(data)
     program = checker.program(data)
     parameters = checker.parameters(checker.table(data, "parameters"))
+    limits = checker.limits(checker.table(data, "limits"))
     point_table = checker.table(data, "points")
     points = checker.points(point_table)
     control_points = checker.control_points(data, point_table, points)
@@ -72,6 +73,7 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
         control_points=control_points,
         program=program,
         parameters=parameters,
+        limits=limits,
         program_line=program_line,
         program_column=program_column,
     )

@@ -43,6 +43,7 @@ RUN_PARAMETERS = {
 }
 PLOT_FALLBACK_WIDTH = 100
 PLOT_VIEW_GAP = 2  # the blank columns render_views leaves between views side by side
+JOINTS_PLOT_HEIGHT = 32  # five strips of a title, four rows of angle and one of speed, and the time axis
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -206,9 +207,10 @@ def _parser() -> argparse.ArgumentParser:
     plot.add_argument("file", metavar="FILE", help="workspace file (.toml)")
     plot.add_argument(
         "--view",
-        choices=("top", "front", "side", "all"),
+        choices=("top", "front", "side", "all", "joints"),
         default="all",
-        help="top (x-y), front (x-z), side (y-z) or all three side by side (default)",
+        help="top (x-y), front (x-z), side (y-z), all three side by side (default), or joints: the five "
+        "joint angles against time with their limits, and each joint's speed in percent of its maximum",
     )
     plot.add_argument(
         "--width",
@@ -473,6 +475,8 @@ def _plot(options: argparse.Namespace) -> int:
     if result.plan is None:  # not a workspace, or a path too long to hold: nothing to draw
         return EXIT_ERRORS
     width = options.width or shutil.get_terminal_size((PLOT_FALLBACK_WIDTH, 24)).columns
+    if options.view == "joints":
+        return _plot_joints(result, width, options.height)
     views = 3 if options.view == "all" else 1
     height = options.height or _plot_height(width, views)
     narrowest = views * MIN_WIDTH + PLOT_VIEW_GAP * (views - 1)
@@ -486,6 +490,23 @@ def _plot(options: argparse.Namespace) -> int:
         _say(f"plot: --height {height} is too low for a view: give --height {MIN_HEIGHT} or more")
         return EXIT_USAGE
     Console(width=width, highlight=False).print(render_views(_scene(result), options.view, width, height))
+    return EXIT_ERRORS if result.errors else EXIT_OK
+
+
+def _plot_joints(result: CheckResult, width: int, height: int | None) -> int:
+    from rich.console import Console
+
+    from .core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, render_joints
+
+    height = height or JOINTS_PLOT_HEIGHT
+    if width < MIN_JOINTS_WIDTH:
+        _say(f"plot: a width of {width} is too narrow for the joints: give --width {MIN_JOINTS_WIDTH} or more")
+        return EXIT_USAGE
+    if height < MIN_JOINTS_HEIGHT:
+        _say(f"plot: --height {height} is too low for the five joints: give --height {MIN_JOINTS_HEIGHT} or more")
+        return EXIT_USAGE
+    robot = result.workspace.robot()
+    Console(width=width, highlight=False).print(render_joints(result.plan.samples, robot, width, height))
     return EXIT_ERRORS if result.errors else EXIT_OK
 
 

@@ -126,6 +126,7 @@ def test_check_json_gives_every_field_of_every_diagnostic(files: Path) -> None:
     assert [report["file"] for report in reports] == ["errors.toml", "clean.toml"]
     with_errors, clean = reports
     assert clean["diagnostics"] == [] and clean["errors"] == 0
+    assert clean["duration_s"] > 0 and with_errors["duration_s"] is None  # a program with errors does not run
     assert with_errors["errors"] == len(with_errors["diagnostics"]) > 0
     for diagnostic in with_errors["diagnostics"]:
         assert set(diagnostic) == DIAGNOSTIC_FIELDS
@@ -184,6 +185,22 @@ def test_run_writes_the_csv_columns_and_every_sample(files: Path) -> None:
     result = virbot("run", "clean.toml", "--granularity", "20", cwd=files)  # to stdout
     assert result.returncode == 0
     assert len(read_csv(result.stdout)[1]) == samples_of(20)
+
+
+def test_run_times_every_sample_and_speed_and_acceleration_override_the_file(files: Path) -> None:
+    durations = []
+    for options in ((), ("--speed", "20"), ("--speed", "20", "--acceleration", "50")):
+        result = virbot("run", "clean.toml", *options, cwd=files)
+        assert result.returncode == 0, text(result, "stderr")
+        _, table = read_csv(result.stdout)
+        t = table[:, CSV_COLUMNS.index("t")]
+        assert CSV_COLUMNS.index("t") == CSV_COLUMNS.index("gripper") + 1
+        assert t[0] == 0 and (np.diff(t) >= 0).all()
+        durations.append(t[-1])
+        assert re.search(r"3 statements taking \d+\.\d s", text(result, "stderr")), text(result, "stderr")
+    assert durations[0] < durations[1] < durations[2]
+    result = virbot("run", "clean.toml", "--speed", "0", cwd=files)
+    assert result.returncode == 2 and "--speed" in text(result, "stderr")
 
 
 def test_json_and_npz_agree_with_the_csv(files: Path) -> None:
@@ -303,6 +320,19 @@ def test_plot_draws_each_view_in_braille(files: Path, view: str) -> None:
     assert max(len(line) for line in lines) <= 90
     titles = ("top", "front", "side") if view == "all" else (view,)
     assert all(f"{title} (" in lines[0] for title in titles)
+
+
+def test_plot_joints_draws_the_five_joints_against_time(files: Path) -> None:
+    result = virbot("plot", "clean.toml", "--view", "joints", "--width", "90", cwd=files)
+    assert result.returncode == 0, text(result, "stderr")
+    lines = text(result).splitlines()
+    assert len(lines) == 32 and max(len(line) for line in lines) <= 90
+    titles = [line for line in lines if re.match(r"j\d ", line)]
+    assert [title.split()[1] for title in titles] == ["base", "shoulder", "elbow", "pitch", "roll"]
+    assert all("limits" in title and "% of" in title for title in titles)
+    assert lines[-1].rstrip().endswith("s")
+    result = virbot("plot", "clean.toml", "--view", "joints", "--height", "10", cwd=files)
+    assert result.returncode == 2 and "--height 17 or more" in text(result, "stderr")
 
 
 def test_plot_colours_when_forced_and_reports_errors(files: Path) -> None:

@@ -459,3 +459,25 @@ def test_any_valid_program_parses_without_diagnostics(parts):
     statements, diagnostics = parse_program(text)
     assert diagnostics == []
     assert [type(statement) for statement in statements] == [kind for (_, kind), _ in parts]
+
+
+def test_speed_and_wait_take_one_number_highlighted_as_a_value():
+    statements, diagnostics = parse_program("SPEED 50;\nWAIT 1.5;  # settle\nspeed 2.5e1;")
+    assert diagnostics == []
+    assert [(type(s).__name__, getattr(s, "speed", getattr(s, "seconds", None))) for s in statements] == [
+        ("SetSpeed", 50.0),
+        ("Wait", 1.5),
+        ("SetSpeed", 25.0),
+    ]
+    kinds = [kind for *_, kind in tokenize_for_highlight("SPEED 50;\nWAIT 1.5;")]
+    assert kinds == ["command", "number", "punctuation", "command", "number", "punctuation"]
+
+
+def test_a_misspelt_wait_or_speed_is_suggested_and_a_second_value_refused():
+    (typo,) = parse_program("WIAT 2;")[1]
+    assert typo.code == "unknown-command" and "(did you mean WAIT?)" in typo.message
+    (extra,) = parse_program("SPEED 50 60;")[1]
+    assert (extra.code, extra.column, extra.end_column) == ("syntax", 10, 12)
+    assert "SPEED takes one value, got 2 (50 60)" in extra.message
+    (missing,) = parse_program("WAIT;")[1]
+    assert missing.code == "syntax" and "WAIT needs a time in s" in missing.message

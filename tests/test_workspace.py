@@ -193,6 +193,7 @@ def test_points_may_be_written_as_sub_tables():
 P1_LINE = "P1 = { joints = [0.0, 120.2, -95.0, -88.8, 0.0] }"
 CONTROL = '["P1", "P2", "P3", "P4"]'
 PARAMETER, FILE = "invalid-parameter", "invalid-file"
+LIMITS = "[points]\nP1"  # where a [limits] table goes in COMPLETE_EXAMPLE
 
 # Each bad input: (text in COMPLETE_EXAMPLE, its replacement, code, severity, what the diagnostic covers,
 # a part of its message).
@@ -257,6 +258,25 @@ BAD_INPUTS = [
     (CONTROL, '["P1", 2, "P3", "P4"]', FILE, "error", "2", "control_points must hold point names, got 2"),
     (CONTROL, '"P1 P2"', FILE, "error", "control_points",
      'control_points must be a list of point names, got "P1 P2"'),
+    ("granularity = 50", "granularity = 50\nspeed = 700", PARAMETER, "error", "speed",
+     "speed must be a number greater than 0 and at most 600, got 700"),
+    ("granularity = 50", "granularity = 50\nacceleration = 0", PARAMETER, "error", "acceleration",
+     "acceleration must be a number greater than 0 and at most 20000, got 0"),
+    ("granularity = 50", "granularity = 50\njoint_speed = 101", PARAMETER, "error", "joint_speed",
+     "joint_speed must be a number greater than 0 and at most 100, got 101"),
+    (LIMITS, "[limits]\njoint_speed = [20, 26, 26, 80]\n\n" + LIMITS, PARAMETER, "error", "joint_speed",
+     "limits.joint_speed must be 5 numbers (base, shoulder, elbow, pitch, roll), got 4"),
+    (LIMITS, "[limits]\njoint_speed = 20\n\n" + LIMITS, PARAMETER, "error", "joint_speed", "got 20"),
+    (LIMITS, '[limits]\njoint_speed = [20, 26, "fast", 80, 103]\n\n' + LIMITS, PARAMETER, "error",
+     "joint_speed", 'limits.joint_speed must be finite numbers of deg/s, got "fast"'),
+    (LIMITS, "[limits]\njoint_speed = [20, 26, nan, 80, 103]\n\n" + LIMITS, PARAMETER, "error",
+     "joint_speed", "got nan"),
+    (LIMITS, "[limits]\njoint_acceleration = [57, 57, 0, 172, 172]\n\n" + LIMITS, PARAMETER, "error",
+     "joint_acceleration", "must be above 0 and at most 1e+06 deg/s², got 0"),
+    (LIMITS, f"[limits]\njoint_acceleration = [57, 57, 57, 172, {'9' * 400}]\n\n" + LIMITS, PARAMETER,
+     "error", "joint_acceleration", "got 9999"),
+    (LIMITS, "[limits]\njoint_sped = [20, 26, 26, 80, 103]\n\n" + LIMITS, PARAMETER, "warning",
+     "joint_sped", "unknown key 'joint_sped' in limits (did you mean joint_speed?)"),
 ]
 # fmt: on
 
@@ -277,6 +297,18 @@ def test_each_bad_value_gives_one_positioned_diagnostic(old, new, code, severity
     assert diagnostic.hint
     assert workspace is not None
     assert workspace.dumps() == text
+
+
+def test_limits_override_the_arms_speeds_and_slow_or_speed_the_plan():
+    from virbot_tui.core.check import check_workspace
+
+    program = COMPLETE_EXAMPLE.replace("GS FRONT P1 P2 P3 P4;\nGP P5;", "GP P3;\nHOME;")
+    slower = program.replace(LIMITS, "[limits]\njoint_speed = [10, 13, 13, 40, 50]\n\n" + LIMITS)
+    workspace = loaded(slower)
+    assert workspace.robot().max_joint_speed == (10.0, 13.0, 13.0, 40.0, 50.0)
+    assert workspace.robot().max_joint_acceleration == (57.0, 57.0, 57.0, 172.0, 172.0)  # the table's
+    durations = [check_workspace(loaded(text)).plan.duration for text in (program, slower)]
+    assert durations[1] > 1.5 * durations[0]
 
 
 def test_a_bad_parameter_falls_back_to_its_default_and_the_rest_is_still_read():

@@ -1,0 +1,257 @@
+"""Time (SPEC §7): TCP speed by arc length with ramps, joint speed limits, synchronised joint moves, holds,
+and the same times from both strategies."""
+
+from __future__ import annotations
+
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan, plan_stream
+from virbot_tui.core.language import parse_program
+from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid
+from virbot_tui.core.planning.timing import Clock, PathLaw
+
+ROBOT = ER4PC()
+MAX_SPEED = np.array(ROBOT.max_joint_speed)
+
+POINTS = {
+    # a straight line across the front of the arm, far from the base axis and from the edge of the reach
+    "A": TaughtPoint("A", xyz=(380.0, -100.0, 350.0), pitch=-30.0),
+    "B": TaughtPoint("B", xyz=(380.0, 100.0, 350.0), pitch=-30.0),
+    # a line that passes 100 mm from the base axis
+    "NEAR_RIGHT": TaughtPoint("NEAR_RIGHT", xyz=(100.0, -250.0, 400.0), pitch=-90.0),
+    "NEAR_LEFT": TaughtPoint("NEAR_LEFT", xyz=(100.0, 250.0, 400.0), pitch=-90.0),
+    # control points of a GS, 10, 60, 15 and 80 mm apart
+    "G1": TaughtPoint("G1", xyz=(350.0, -80.0, 300.0), pitch=-90.0),
+    "G2": TaughtPoint("G2", xyz=(350.0, -70.0, 300.0), pitch=-90.0),
+    "G3": TaughtPoint("G3", xyz=(370.0, -13.0, 300.0), pitch=-90.0),
+    "G4": TaughtPoint("G4", xyz=(375.0, 1.0, 300.0), pitch=-90.0),
+    "G5": TaughtPoint("G5", xyz=(360.0, 80.0, 300.0), pitch=-90.0),
+}
+
+
+def planned(program: str, robot=ROBOT, **params):
+    statements, diagnostics = parse_program(program, known_points=POINTS.keys())
+    assert not [d for d in diagnostics if d.is_error], diagnostics
+    return plan(statements, POINTS, PlanParameters(**params), robot)
+
+
+def rows_of(samples: Samples, statement: int) -> np.ndarray:
+    """The statement's rows, with the row before them (where its first move starts)."""
+    rows = np.flatnonzero(samples.statement == statement)
+    return np.r_[rows[0] - 1, rows]
+
+
+def tcp_speeds(samples: Samples, rows: np.ndarray) -> np.ndarray:
+    """(len(rows)-1,) mm/s between consecutive rows: the finite differences of the output."""
+    steps = np.linalg.norm(np.diff(samples.pose[rows, :3], axis=0), axis=1)
+    return steps / np.diff(samples.t[rows])
+
+
+def joint_speed_ratios(samples: Samples) -> np.ndarray:
+    """(N-1, 5) each joint's finite-difference speed over its maximum, between consecutive samples."""
+    dt = np.diff(samples.t)
+    moving = dt > 0
+    ratios = np.zeros((len(dt), 5))
+    ratios[moving] = np.abs(np.diff(samples.joints, axis=0))[moving] / dt[moving, None] / MAX_SPEED
+    return ratios
+
+
+def codes(result) -> list[str]:
+    return [d.code for d in result.diagnostics]
+
+
+def test_a_straight_gp_at_50_mm_s_runs_at_50_mm_s_and_takes_l_over_v_plus_v_over_a():
+    result = planned("GP A;\nGP B;", granularity=100, speed=50.0, acceleration=500.0)
+    assert result.ok and "speed-limited" not in codes(result), result.diagnostics
+    s = result.samples
+    rows = rows_of(s, 1)
+    speeds = tcp_speeds(s, rows)
+    assert speeds[len(speeds) // 2] == pytest.approx(50.0, rel=0.02)
+    length = float(np.linalg.norm(s.pose[rows[-1], :3] - s.pose[rows[0], :3]))
+    assert s.t[rows[-1]] - s.t[rows[0]] == pytest.approx(length / 50.0 + 50.0 / 500.0, rel=0.03)
+
+
+def test_a_gs_through_unevenly_spaced_points_keeps_its_speed_along_the_curve():
+    result = planned("GP UP G1;\nGS UP G1 G2 G3 G4 G5;", granularity=40, speed=40.0, acceleration=500.0)
+    assert result.ok and "speed-limited" not in codes(result), result.diagnostics
+    s = result.samples
+    rows = rows_of(s, 1)
+    speeds = tcp_speeds(s, rows)
+    travelled = np.cumsum(np.linalg.norm(np.diff(s.pose[rows, :3], axis=0), axis=1))
+    ramp = 40.0**2 / (2 * 500.0)
+    away_from_the_ends = (travelled > 2 * ramp) & (travelled < travelled[-1] - 2 * ramp)
+    assert away_from_the_ends.sum() > 0.8 * len(speeds)
+    np.testing.assert_allclose(speeds[away_from_the_ends], 40.0, rtol=0.03)
+    # timing by u would not: the samples of the 10 mm segment are six times closer than the 60 mm one's
+    steps = np.diff(travelled)
+    assert steps.max() > 4 * steps.min()
+
+
+def test_a_line_100_mm_from_the_base_axis_slows_the_tcp_just_enough_for_the_base():
+    result = planned("SPEED 20;\nGP UP NEAR_RIGHT;\nSPEED 100;\nGP UP NEAR_LEFT;", granularity=400, acceleration=500.0)
+    assert result.ok, result.diagnostics
+    s = result.samples
+    ratios = joint_speed_ratios(s)
+    assert ratios.max() <= 1 + 1e-9  # no joint above its maximum, anywhere
+    line = rows_of(s, 3)
+    assert ratios[line[1:] - 1, 0].max() >= 0.95  # the base at its limit where the line passes the axis
+    (warning,) = [d for d in result.diagnostics if d.code == "speed-limited"]
+    assert warning.severity == "warning" and warning.line == 4
+    # statement, place, joint and the speed reached, in the words of SPEC §7
+    assert "on the GP line to NEAR_LEFT at u = 0.50" in warning.message
+    assert "joint 1 (base)" in warning.message and "of its maximum 20°/s" in warning.message
+    # the TCP slows to the base's 20°/s at 100 mm from its axis: 100 mm · 20°/s in radians, 34.9 mm/s
+    assert "the TCP slows to 34.9 mm/s of the 100 mm/s asked" in warning.message
+    speeds = tcp_speeds(s, line)
+    assert speeds[len(speeds) // 2] == pytest.approx(100.0 * np.radians(20.0), rel=0.01)
+
+
+def test_home_is_a_synchronised_joint_move_that_takes_the_slowest_joints_time():
+    result = planned("GP A;\nHOME;", granularity=50, joint_speed=50.0)
+    s = result.samples
+    rows = rows_of(s, 1)
+    start, end = s.joints[rows[0]], s.joints[rows[-1]]
+    moving = np.abs(end - start) > 1.0
+    progress = (s.joints[rows][:, moving] - start[moving]) / (end - start)[moving]
+    np.testing.assert_allclose(progress, np.broadcast_to(progress[:, :1], progress.shape), atol=1e-9)
+    # all joints start and stop together, each within half its maximum speed
+    speeds = np.abs(np.diff(s.joints[rows], axis=0)) / np.diff(s.t[rows])[:, None]
+    assert (speeds <= 0.5 * MAX_SPEED + 1e-9).all()
+    alone = [
+        Trapezoid(abs(float(end[j] - start[j])), 0.5 * MAX_SPEED[j], ROBOT.max_joint_acceleration[j]).duration
+        for j in range(5)
+    ]
+    slowest = int(np.argmax(alone))
+    delta = np.abs(end - start)
+    # the slowest joint is the one with least speed and acceleration per degree to go: the move takes its time
+    assert slowest == np.argmin(MAX_SPEED / np.maximum(delta, 1e-12))
+    assert slowest == np.argmin(np.array(ROBOT.max_joint_acceleration) / np.maximum(delta, 1e-12))
+    assert s.t[rows[-1]] - s.t[rows[0]] == pytest.approx(max(alone), rel=1e-9)
+
+
+def test_the_speed_statement_and_the_speed_parameter_agree():
+    by_statement = planned("SPEED 40;\nGP A;\nGP B;", granularity=30)
+    by_parameter = planned("GP A;\nGP B;", granularity=30, speed=40.0)
+    np.testing.assert_array_equal(by_statement.samples.t, by_parameter.samples.t)
+    assert by_statement.duration > planned("GP A;\nGP B;", granularity=30).duration
+
+
+def test_wait_and_the_gripper_add_their_times_exactly():
+    s = planned("GP A;\nCLOSE;\nWAIT 1.25;\nOPEN;\nWAIT 0;", granularity=20).samples
+    end = int(np.flatnonzero(s.statement == 0)[-1])
+    assert list(s.statement[end + 1 :]) == [1, 2, 3, 4]
+    assert s.t[end + 1] == s.t[end] + 0.5
+    assert s.t[end + 2] == s.t[end + 1] + 1.25
+    assert s.t[end + 3] == s.t[end + 2] + 0.5
+    assert s.t[end + 4] == s.t[end + 3]
+    np.testing.assert_array_equal(s.pose[end + 1 :], np.broadcast_to(s.pose[end], (4, 5)))
+
+
+def test_time_starts_at_zero_and_never_goes_back():
+    s = planned("GP A;\nGS UP G1 G2 G3 G4 G5;\nOPEN;\nHOME;", granularity=25).samples
+    assert s.t[0] == 0.0 and (np.diff(s.t) >= 0).all()
+
+
+@pytest.mark.parametrize(
+    ("program", "column", "words"),
+    [
+        ("SPEED 0;", 7, ["SPEED 0", "greater than 0 and at most 600 mm/s"]),
+        ("SPEED 601;", 7, ["SPEED 601"]),
+        ("GP A;\nWAIT -2;", 6, ["WAIT -2", "from 0 to 3600 s"]),
+        ("SPEED fast;", 7, ["SPEED needs a TCP speed in mm/s, got 'fast'"]),
+    ],
+)
+def test_bad_speed_and_wait_values_are_errors_at_the_value(program, column, words):
+    _, diagnostics = parse_program(program)
+    (error,) = diagnostics
+    assert error.is_error and error.line == program.count("\n") + 1 and error.column == column
+    assert error.code == ("syntax" if "fast" in program else "invalid-parameter")
+    for word in words:
+        assert word in error.message
+
+
+def test_stronger_joints_make_the_same_program_faster():
+    program = "SPEED 20;\nGP UP NEAR_RIGHT;\nSPEED 100;\nGP UP NEAR_LEFT;\nHOME;"
+    default = planned(program, granularity=100)
+    stronger = planned(program, ROBOT.with_limits(max_joint_speed=(60.0, 60.0, 60.0, 160.0, 200.0)), granularity=100)
+    assert stronger.duration < default.duration
+    assert "speed-limited" in codes(default) and "speed-limited" not in codes(stronger)
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 1000, 65_536])
+def test_two_pass_and_fused_give_bit_identical_times(chunk):
+    program = (
+        "SPEED 20;\nGP UP NEAR_RIGHT;\nSPEED 100;\nGP UP NEAR_LEFT;\nCLOSE;\nWAIT 0.2;\nGS UP G1 G2 G3 G4 G5;\nHOME;"
+    )
+    statements, _ = parse_program(program, known_points=POINTS.keys())
+    two_pass = plan(statements, POINTS, PlanParameters(granularity=37))
+    fused = plan(statements, POINTS, PlanParameters(granularity=37, strategy="fused"), chunk=chunk)
+    np.testing.assert_array_equal(two_pass.samples.t, fused.samples.t)
+    assert two_pass.diagnostics == fused.diagnostics
+
+
+def test_the_fused_clock_holds_back_only_the_look_ahead_and_memory_stays_bounded():
+    there_and_back = " ".join(["G1 G2 G3 G4 G5 G4 G3 G2"] * 10) + " G1"
+    statements, _ = parse_program(f"GP UP G1;\nGS UP {there_and_back};", known_points=POINTS.keys())
+    params = PlanParameters(granularity=5_000, strategy="fused")
+    stream = plan_stream(statements, POINTS, params, chunk=16_384)
+    assert stream.total > 400_000
+    tracemalloc.start()
+    seen = 0
+    waiting = []
+    for chunk in stream:
+        seen += len(chunk)
+        waiting.append(stream.timekeeper.clock.waiting)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert seen == stream.total and stream.duration > 0
+    # the look-ahead, 2·speed²/(2a) = 20 mm, spans at most two of the path's 80 segments, however long it is
+    assert max(waiting) <= 2 * 5_000 < stream.total / 40
+    # two-pass would hold over 100 bytes a sample (40 MB here); the stream holds a few chunks
+    assert peak < 15 * 2**20, peak
+
+
+def test_a_clock_fed_row_by_row_gives_the_bits_of_one_fed_at_once():
+    n = 300
+    u = np.arange(1, n + 1) / n
+    start, end = np.array([100.0, -250.0, 400.0, -90.0, 0.0]), np.array([100.0, 250.0, 400.0, -90.0, 0.0])
+    pose = start + u[:, None] * (end - start)
+    joints = ROBOT.ik(pose).joints
+    times = []
+    for step in (1, 13, n):
+        clock = Clock([PathLaw(100.0, 200.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED)
+        for a in range(0, n, step):
+            clock.feed(pose[a : a + step], joints[a : a + step])
+        times.append(np.concatenate([part.t for part in clock.take()]))
+    np.testing.assert_array_equal(times[0], times[1])
+    np.testing.assert_array_equal(times[0], times[2])
+
+
+def test_a_single_interval_from_rest_to_rest_takes_the_trapezoids_time():
+    # granularity 1: one interval, at rest at both ends
+    result = planned("GP A;\nGP B;", granularity=1, speed=50.0, acceleration=500.0)
+    s = result.samples
+    assert s.t[-1] - s.t[-2] == pytest.approx(Trapezoid(200.0, 50.0, 500.0).duration, rel=1e-12)
+    assert Trapezoid(200.0, 50.0, 500.0).duration == pytest.approx(200.0 / 50.0 + 50.0 / 500.0)
+
+
+def test_a_trapezoid_too_short_to_reach_its_speed_is_a_triangle_and_time_at_inverts_it():
+    triangle = Trapezoid(1.0, 10.0, 4.0)
+    assert triangle.peak == pytest.approx(2.0) and triangle.duration == pytest.approx(1.0)
+    t = triangle.time_at(np.array([0.0, 0.125, 0.5, 0.875, 1.0]))
+    np.testing.assert_allclose(t, [0.0, 0.25, 0.5, 0.75, 1.0])
+    synchronised = joint_trapezoid(np.array([10.0, 0, 0, 0, 0]), MAX_SPEED, np.array([57.0] * 5), 100.0)
+    assert synchronised.duration == pytest.approx(Trapezoid(10.0, 20.0, 57.0).duration)
+
+
+def test_joint_velocities_are_zero_at_rest_and_within_the_limits():
+    s = planned("SPEED 20;\nGP UP NEAR_RIGHT;\nSPEED 100;\nGP UP NEAR_LEFT;\nOPEN;\nHOME;", granularity=80).samples
+    velocities = s.joint_velocities()
+    assert velocities.shape == (len(s), 5)
+    ends = [0, *(np.flatnonzero(np.diff(s.statement)) + 0).tolist(), len(s) - 1]
+    np.testing.assert_array_equal(velocities[ends], 0.0)
+    assert (np.abs(velocities) <= MAX_SPEED * (1 + 1e-9)).all()
+    assert (np.abs(velocities[:, 0]) >= 0.95 * MAX_SPEED[0]).any()

@@ -4,13 +4,15 @@
 from __future__ import annotations
 
 import os
+from collections import deque
 from collections.abc import Iterator, Mapping, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
 
 from ..diagnostics import Diagnostic, sort_key
 from ..points import TaughtPoint
-from ..robot import ER4PC, RobotModel
+from ..robot import ER4PC, SINGULAR_RADIUS_MM, IKSolution, RobotModel
 from ..statements import Statement
 from .control_points import resolve_poses
 from .layout import Layout, lay_out
@@ -22,6 +24,8 @@ from .validation import Validator
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
 BYTES_PER_SAMPLE = 200
 DEFAULT_CHUNK = 65_536
+# Fused chunks sampled and solved ahead of the one being validated and timed: one a core.
+_CHUNKS_AHEAD = 1
 _DEFAULTS = PlanParameters()
 
 
@@ -54,7 +58,8 @@ def plan(
         getattr(first, name)[:] = getattr(start, name)
     validator = Validator(layout, statements, params, robot)
     body = samples.view(1, total)
-    _plan_rows(layout, 0, total - 1, body, params, robot, validator, float(layout.start_joints[0]))
+    move_index, _, sol = _sample_rows(layout, 0, total - 1, body, params, robot, float(layout.start_joints[0]))
+    validator.observe(body, move_index, sol)
     timekeeper = Timekeeper(layout, statements, robot)
     timekeeper.feed(body)
     timekeeper.take_into(body)
@@ -91,21 +96,34 @@ class PlanStream:
         self.validator.previous_joints = start.joints[0].copy()
         yield start
         body_total = self.total - 1
+        chunks = [(a, min(a + self.chunk, body_total)) for a in range(0, body_total, self.chunk)]
         seed = float(start.joints[0, 0])
         waiting = Samples.empty(0)  # rows planned, not timed yet: those within a path move's look-ahead
-        for a in range(0, body_total, self.chunk):
-            b = min(a + self.chunk, body_total)
-            out = Samples.empty(len(waiting) + b - a)
-            for name in Samples.__slots__:
-                getattr(out, name)[: len(waiting)] = getattr(waiting, name)
-            rows = out.view(len(waiting), len(out))
-            _plan_rows(self.layout, a, b, rows, self.params, self.robot, self.validator, seed)
-            seed = float(rows.joints[-1, 0])
-            self.timekeeper.feed(rows)
-            timed = self.timekeeper.take_into(out)
-            waiting = out.view(timed, len(out))
-            if timed:
-                yield out.view(0, timed)
+        # The next chunks are sampled and solved on the other cores while this one is validated and timed; a
+        # pool of their own, for the chunks' array work runs on the shared one.
+        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-fused") as pool:
+            ahead: deque[Future] = deque()
+            for index in range(len(chunks)):
+                while len(ahead) <= _CHUNKS_AHEAD and index + len(ahead) < len(chunks):
+                    a, b = chunks[index + len(ahead)]
+                    ahead.append(pool.submit(_sampled_rows, self.layout, a, b, self.params, self.robot, seed))
+                rows, move_index, has_joints, sol, used_seed = ahead.popleft().result()
+                if used_seed != seed and _starts_on_the_base_axis(rows):
+                    # where the chunk starts on the base axis the base angle is the last chunk's: solve again
+                    sol = solve(rows, has_joints, self.robot, self.params, seed)
+                self.validator.observe(rows, move_index, sol)
+                seed = float(rows.joints[-1, 0])
+                self.timekeeper.feed(rows)
+                timed = self.timekeeper.take_into(waiting, rows)
+                if timed <= len(waiting):
+                    if timed:
+                        yield waiting.view(0, timed)
+                    waiting = Samples.concatenate([waiting.view(timed, len(waiting)), rows])
+                else:
+                    if len(waiting):
+                        yield waiting
+                    yield rows.view(0, timed - len(waiting))
+                    waiting = rows.view(timed - len(waiting), len(rows))
 
     @property
     def duration(self) -> float:
@@ -161,22 +179,29 @@ def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
     return s
 
 
-def _plan_rows(
-    layout: Layout,
-    a: int,
-    b: int,
-    out: Samples,
-    params: PlanParameters,
-    robot: RobotModel,
-    validator: Validator,
-    seed_base: float,
-) -> None:
-    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved and
-    validated (T2). Two-pass calls it once for the whole path, fused once a chunk."""
+def _sample_rows(
+    layout: Layout, a: int, b: int, out: Samples, params: PlanParameters, robot: RobotModel, seed_base: float
+) -> tuple[np.ndarray, np.ndarray, IKSolution]:
+    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved (T2).
+    Two-pass calls it once for the whole path, fused once a chunk. Returns each row's move, the rows whose
+    joints their move set, and the IK solution."""
     move_index = np.empty(b - a, dtype=np.int32)
     has_joints = fill(layout, a, b, out, robot, move_index)
-    sol = solve(out, has_joints, robot, params, seed_base)
-    validator.observe(out, move_index, sol)
+    return move_index, has_joints, solve(out, has_joints, robot, params, seed_base)
+
+
+def _sampled_rows(
+    layout: Layout, a: int, b: int, params: PlanParameters, robot: RobotModel, seed_base: float
+) -> tuple[Samples, np.ndarray, np.ndarray, IKSolution, float]:
+    """A fused chunk, sampled and solved with ``seed_base``, which it returns with the rest."""
+    rows = Samples.empty(b - a)
+    return rows, *_sample_rows(layout, a, b, rows, params, robot, seed_base), seed_base
+
+
+def _starts_on_the_base_axis(rows: Samples) -> bool:
+    """The IK takes the base angle of the first rows from its seed: those on the base axis (SPEC §1)."""
+    x, y = rows.pose[0, :2]
+    return bool(np.sqrt(x * x + y * y) < SINGULAR_RADIUS_MM)
 
 
 def _finish(

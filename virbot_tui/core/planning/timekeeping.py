@@ -9,10 +9,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..diagnostics import Diagnostic
+from ..parallel import MIN_ROWS_PER_THREAD, for_row_ranges
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Statement
 from .samples import Samples
-from .timing import Clock, PathLaw, Timed
+from .timing import Clock, PathLaw, Timed, interval_joint_times, interval_lengths
 
 if TYPE_CHECKING:
     from .layout import Layout
@@ -50,55 +51,81 @@ class Timekeeper:
         return self.clock.t
 
     def feed(self, rows: Samples) -> None:
-        self.clock.feed(rows.pose, rows.joints)
+        """The next rows. Many rows at once (a two-pass plan) have their intervals measured on every core."""
+        if len(rows) < 2 * MIN_ROWS_PER_THREAD:
+            self.clock.feed(rows.pose, rows.joints)
+            return
+        lengths, joint_times = np.empty(len(rows)), np.empty(len(rows))
 
-    def take_into(self, waiting: Samples) -> int:
-        """Fill ``t`` of the first rows of ``waiting`` (the rows fed and not timed yet) that are timed now;
-        returns how many they are."""
+        def measure(a: int, b: int) -> None:
+            clock = self.clock
+            previous = rows.view(a - 1, a) if a else None
+            interval_lengths(
+                rows.pose.T[:3, a:b], previous.pose[0, :3] if previous else clock.previous_pose[:3], lengths[a:b]
+            )
+            interval_joint_times(
+                rows.joints.T[:, a:b],
+                previous.joints[0] if previous else clock.previous_joints,
+                clock.seconds_per_degree,
+                joint_times[a:b],
+            )
+
+        for_row_ranges(len(rows), measure)
+        self.clock.feed(rows.pose, rows.joints, (lengths, joint_times))
+
+    def take_into(self, *waiting: Samples) -> int:
+        """Fill ``t`` of the rows that are timed now: the first of ``waiting``, the rows fed and not timed yet
+        (in one Samples, or end to end in several); returns how many they are."""
+        rows = _EndToEnd(waiting)
         offset = 0
         for part in self.clock.take():
-            rows = waiting.view(offset, offset + len(part.t))
-            rows.t[:] = part.t
+            count = len(part.t)
+            rows.write_t(offset, part.t)
             if part.limited.any():
-                # a limited row is never a move's last: the row after it is fed
-                self._record(rows, part, waiting.view(offset + 1, offset + len(part.t) + 1))
-            self._previous_pose = rows.pose[-1].copy()
-            self._previous_joints = rows.joints[-1].copy()
-            offset += len(part.t)
-            self.timed += len(part.t)
+                self._record(rows, offset, part)
+            self._previous_pose = rows.row(offset + count - 1).pose[0].copy()
+            self._previous_joints = rows.row(offset + count - 1).joints[0].copy()
+            offset += count
+            self.timed += count
         return offset
 
-    def _record(self, rows: Samples, part: Timed, after: Samples) -> None:
-        """Keep the slowest limited row of each statement in ``rows`` (``after``: the row after each)."""
+    def _record(self, rows: _EndToEnd, offset: int, part: Timed) -> None:
+        """Keep the slowest limited row of each statement among the part's rows, from ``offset`` of ``rows``."""
         limited = np.flatnonzero(part.limited)
-        statement = rows.statement[limited]
+        statement = rows.column("statement", offset, offset + len(part.t))[limited]
         firsts = np.flatnonzero(np.r_[True, statement[1:] != statement[:-1]])
         counts = np.diff(np.r_[firsts, len(limited)])
         for first, count in zip(firsts, counts, strict=True):
             group = limited[first : first + count]
-            row = int(group[np.argmin(part.speed[group])])
-            key = int(rows.statement[row])
+            index = int(group[np.argmin(part.speed[group])])
+            key = int(statement[first])
             self.counts[key] = self.counts.get(key, 0) + int(count)
-            if key in self.slowest and self.slowest[key][1]["speed"] <= part.speed[row]:
+            speed = float(part.speed[index])
+            if key in self.slowest and self.slowest[key][1]["speed"] <= speed:
                 continue
-            before = rows.pose[row - 1] if row else self._previous_pose
-            before_joints = rows.joints[row - 1] if row else self._previous_joints
+            row = rows.row(offset + index)
+            pose, joints = row.pose[0], row.joints[0]
+            if offset + index:
+                before = rows.row(offset + index - 1)
+                before_pose, before_joints = before.pose[0], before.joints[0]
+            else:
+                before_pose, before_joints = self._previous_pose, self._previous_joints
+            after = rows.row(offset + index + 1)  # a limited row is never a move's last: the next is fed
             # each joint's speed at the row, over each interval beside it: the TCP's speed times its turn a mm
             joint_speed = np.zeros(5)
-            for pose, joints in ((before, before_joints), (after.pose[row], after.joints[row])):
-                length = float(np.linalg.norm(pose[:3] - rows.pose[row, :3]))
+            for other_pose, other_joints in ((before_pose, before_joints), (after.pose[0], after.joints[0])):
+                length = float(np.linalg.norm(other_pose[:3] - pose[:3]))
                 if length > 0:
-                    turn = np.abs(joints - rows.joints[row]) / length
-                    np.maximum(joint_speed, part.speed[row] * turn, out=joint_speed)
+                    np.maximum(joint_speed, speed * np.abs(other_joints - joints) / length, out=joint_speed)
             joint = int(np.argmax(joint_speed / self.max_speed))
-            move = int(np.searchsorted(self.layout.move_starts, self.timed + row, side="right")) - 1
+            move = int(np.searchsorted(self.layout.move_starts, self.timed + index, side="right")) - 1
             self.slowest[key] = (
                 move,
                 {
-                    "segment": int(rows.segment[row]),
-                    "u": float(rows.u[row]),
-                    "pose": rows.pose[row].copy(),
-                    "speed": float(part.speed[row]),
+                    "segment": int(row.segment[0]),
+                    "u": float(row.u[0]),
+                    "pose": pose.copy(),
+                    "speed": speed,
                     "joint": joint,
                     "joint_speed": float(joint_speed[joint]),
                 },
@@ -134,6 +161,36 @@ class Timekeeper:
                 )
             )
         return out
+
+
+class _EndToEnd:
+    """Rows laid end to end in several Samples (the rows still waiting, then a new chunk), by their index."""
+
+    def __init__(self, parts: Sequence[Samples]) -> None:
+        self.parts = [part for part in parts if len(part)]
+        self.starts = np.cumsum([0] + [len(part) for part in self.parts])
+
+    def _pieces(self, a: int, b: int) -> list[tuple[Samples, int, int]]:
+        """(part, first, stop) of each part's share of rows a … b-1, ``first`` the part's first row's index."""
+        pieces = []
+        for part, first in zip(self.parts, self.starts, strict=False):
+            if max(a, first) < min(b, first + len(part)):
+                pieces.append((part, int(first), min(b, first + len(part))))
+        return pieces
+
+    def write_t(self, a: int, values: np.ndarray) -> None:
+        """``t`` of rows a … a + len(values) - 1."""
+        for part, first, stop in self._pieces(a, a + len(values)):
+            lo = max(a, first)
+            part.t[lo - first : stop - first] = values[lo - a : stop - a]
+
+    def column(self, name: str, a: int, b: int) -> np.ndarray:
+        pieces = [getattr(part, name)[max(a, first) - first : stop - first] for part, first, stop in self._pieces(a, b)]
+        return pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
+
+    def row(self, i: int) -> Samples:
+        ((part, first, _),) = self._pieces(i, i + 1)
+        return part.view(i - first, i - first + 1)
 
 
 # What makes each joint turn fast along a path, and what to do about it. The path is kept either way: only

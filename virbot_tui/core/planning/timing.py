@@ -155,16 +155,17 @@ def interval_lengths(xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray) -
     """``(n,)`` mm from each position of ``xyz_t`` ``(3, n)`` mm to the one before (``previous`` ``(3,)`` for
     the first), into ``out``."""
     step = np.empty(len(out) - 1)
-    out[0] = 0.0
+    first = 0.0
     for axis in range(3):
         row = xyz_t[axis]
         np.subtract(row[1:], row[:-1], out=step)
         step *= step
-        if axis == 0:
-            out[1:] = step
-        else:
+        if axis:
             out[1:] += step
-        out[0] += (row[0] - previous[axis]) ** 2
+        else:
+            out[1:] = step
+        first += (row[0] - previous[axis]) ** 2
+    out[0] = first
     return np.sqrt(out, out=out)
 
 
@@ -174,10 +175,15 @@ def interval_joint_times(
     """``(n,)`` seconds the fastest joint needs at its maximum speed from each row of ``joints_t`` ``(5, n)``
     degrees to the one before (``previous`` ``(5,)`` for the first), into ``out``; ``seconds_per_degree``
     ``(5,)`` is 1 / each joint's maximum speed."""
-    step = joints_t[:, 1:] - joints_t[:, :-1]
-    np.abs(step, out=step)
-    step *= seconds_per_degree[:, None]
-    np.max(step, axis=0, out=out[1:])
+    step = np.empty(len(out) - 1)
+    for joint, row in enumerate(joints_t):
+        np.subtract(row[1:], row[:-1], out=step)
+        np.abs(step, out=step)
+        step *= seconds_per_degree[joint]
+        if joint:
+            np.maximum(out[1:], step, out=out[1:])
+        else:
+            out[1:] = step
     out[0] = float(np.max(np.abs(joints_t[:, 0] - previous) * seconds_per_degree))
     return out
 
@@ -196,21 +202,20 @@ def interval_times(
     """``(n,)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(n+1,)`` mm/s (``w = v²``) over
     ``d`` ``(n,)`` mm: up at ``acceleration`` to the peak ``min(cap, sqrt((w0 + w1)/2 + a·d))``, cruise,
     down (the fastest motion within the interval), and never shorter than ``r`` ``(n,)`` s, the time its
-    fastest joint needs."""
-    w0, w1 = w[:-1], w[1:]
-    total = w0 + w1
+    fastest joint needs: ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``."""
+    total = w[:-1] + w[1:]
     peak2 = total * 0.5
     peak2 += acceleration * d
     np.minimum(peak2, caps * caps, out=peak2)
-    peak = np.sqrt(peak2)
     cruise = peak2 + peak2
     cruise -= total
     cruise *= -0.5 / acceleration
     cruise += d
     np.maximum(cruise, 0.0, out=cruise)
-    np.maximum(peak, _SLOWEST, out=peak2)  # no length and no speed: no time, not 0/0
-    cruise /= peak2
-    time = peak + peak
+    peak = np.sqrt(peak2, out=peak2)
+    np.maximum(peak, _SLOWEST, out=total)  # no length and no speed: no time, not 0/0
+    cruise /= total
+    time = np.add(peak, peak, out=peak)
     time -= v[:-1]
     time -= v[1:]
     time *= 1.0 / acceleration
@@ -274,36 +279,32 @@ class Timed:
 
 
 class _Window:
-    """The per-sample numbers of the path move's samples not timed yet, in growable columns."""
+    """Per-sample numbers of the path move's samples not timed yet, in growable columns: the first ``known``
+    have their own cap and forward pass."""
 
-    columns = ("s", "d", "r", "caps", "w_caps", "forward", "scratch")
+    __slots__ = ("twice_a_s", "d", "r", "caps", "w_caps", "forward", "scratch", "w", "size", "known")
 
     def __init__(self, capacity: int) -> None:
-        self.arrays = {name: np.empty(capacity) for name in self.columns}
+        for name in self.__slots__[:-2]:
+            setattr(self, name, np.empty(capacity + 1))
         self.size = 0  # samples held
-        self.known = 0  # of which the first ``known`` have their own cap and forward pass
-
-    def __getattr__(self, name: str) -> np.ndarray:
-        try:
-            return self.arrays[name]
-        except KeyError:
-            raise AttributeError(name) from None
+        self.known = 0
 
     def make_room(self, more: int) -> None:
-        needed = self.size + more + 1
-        capacity = len(self.arrays["s"])
-        if needed > capacity:
-            capacity = max(needed, 2 * capacity)
-            for name, array in self.arrays.items():
-                grown = np.empty(capacity)
-                grown[: self.size] = array[: self.size]
-                self.arrays[name] = grown
+        capacity = len(self.d) - 1
+        if self.size + more > capacity:
+            capacity = max(self.size + more, 2 * capacity)
+            for name in self.__slots__[:-2]:
+                grown = np.empty(capacity + 1)
+                grown[: self.size] = getattr(self, name)[: self.size]
+                setattr(self, name, grown)
 
     def drop(self, count: int) -> None:
         """Forget the first ``count`` samples (timed now)."""
         keep = self.size - count
         if keep:
-            for array in self.arrays.values():
+            for name in self.__slots__[:6]:
+                array = getattr(self, name)
                 array[:keep] = array[count : self.size]
         self.size, self.known = keep, self.known - count
 
@@ -337,7 +338,7 @@ class Clock:
         self.move = 0  # the move of the next row
         self.row_in_move = 0  # its rows fed so far
         self._ready: list[Timed] = []
-        self._window = _Window(_BLOCK + 1)
+        self._window = _Window(_BLOCK)
         self._begin_move()
 
     @property
@@ -350,9 +351,16 @@ class Clock:
         """Every row of every move has been fed (and so timed)."""
         return self.move >= len(self.laws)
 
-    def feed(self, pose: np.ndarray, joints: np.ndarray) -> None:
+    def feed(
+        self,
+        pose: np.ndarray,
+        joints: np.ndarray,
+        intervals: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> None:
         """The next rows: ``pose`` ``(n, 5)`` (x, y, z mm, pitch, roll degrees) and ``joints`` ``(n, 5)``
-        degrees."""
+        degrees; ``intervals``, when given, each one's length (mm) and its fastest joint's time (s) from the
+        row before, ``(n,)`` each, as ``interval_lengths`` and ``interval_joint_times`` measure them (a caller
+        with many rows and cores to spare measures them in parallel)."""
         pose_t, joints_t = pose.T, joints.T
         row, n = 0, len(pose)
         while row < n:
@@ -362,16 +370,20 @@ class Clock:
             step = min(n - row, count - self.row_in_move, _BLOCK)
             part = slice(row, row + step)
             last = self.row_in_move + step == count
+            given = None if intervals is None else (intervals[0][part], intervals[1][part])
             if isinstance(law, PathLaw):
-                self._feed_path(law, pose_t[:, part], joints_t[:, part], last)
+                self._feed_path(law, pose_t[:, part], joints_t[:, part], given, last)
             else:
-                dt = np.empty(step)
-                r = interval_joint_times(joints_t[:, part], self.previous_joints, self.seconds_per_degree, dt)
+                if given is None:
+                    r = interval_joint_times(
+                        joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step)
+                    )
+                else:
+                    r = given[1]
                 if isinstance(law, HoldLaw):
                     dt = np.full(step, law.seconds)
                 else:  # the move's progress is its row over its rows
-                    dt = law.profile.time_at(np.arange(self.row_in_move, self.row_in_move + step + 1) / count)
-                    dt = np.diff(dt)
+                    dt = np.diff(law.profile.time_at(np.arange(self.row_in_move, self.row_in_move + step + 1) / count))
                 np.maximum(dt, r, out=dt)
                 self._emit(dt, np.zeros(step), np.zeros(step, dtype=bool))
             self.previous_pose = pose[row + step - 1].copy()
@@ -393,7 +405,7 @@ class Clock:
         while not self.done and self.counts[self.move] == 0:
             self.move += 1
         self.row_in_move = 0
-        self._s = 0.0  # path coordinate of the last row fed
+        self._twice_a_s = 0.0  # 2a·s of the last row fed: s = 0 at the move's start
         self._w = 0.0  # squared speed of the last row timed: at rest
         law = self.laws[self.move] if not self.done else None
         self._carry = law.speed * law.speed if isinstance(law, PathLaw) else 0.0
@@ -404,30 +416,40 @@ class Clock:
         self.t = float(t[-1])
         self._ready.append(Timed(t, speed, limited))
 
-    def _feed_path(self, law: PathLaw, xyz_t: np.ndarray, joints_t: np.ndarray, last: bool) -> None:
+    def _feed_path(
+        self,
+        law: PathLaw,
+        xyz_t: np.ndarray,
+        joints_t: np.ndarray,
+        given: tuple[np.ndarray, np.ndarray] | None,
+        last: bool,
+    ) -> None:
         window = self._window
         n = joints_t.shape[1]
         window.make_room(n)
         new = slice(window.size, window.size + n)
-        d = interval_lengths(xyz_t[:3], self.previous_pose[:3], window.d[new])
-        r = interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, window.r[new])
+        d, r = window.d[new], window.r[new]
+        if given is None:
+            interval_lengths(xyz_t[:3], self.previous_pose[:3], d)
+            interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r)
+        else:
+            d[:], r[:] = given
         interval_caps(d, r, law.speed, window.caps[new])
-        s = window.s[new]
-        s[:] = d
-        s[0] += self._s
-        np.cumsum(s, out=s)
-        self._s = float(s[-1])
+        # 2a·s, s the arc length: a running sum that goes on from the last row, then scaled, elementwise
+        twice_a_s = window.twice_a_s[new]
+        np.multiply(d, 2.0 * law.acceleration, out=twice_a_s)
+        twice_a_s[0] += self._twice_a_s
+        np.cumsum(twice_a_s, out=twice_a_s)
+        self._twice_a_s = float(twice_a_s[-1])
         window.size += n
         # Every sample but the last knows both its intervals now; the move's last sample is at rest.
         known = slice(window.known, window.size - 1)
         sample_caps(window.caps[known.start : known.stop + 1], window.w_caps[known])
         if last:
-            window.caps[window.size] = 0.0
             window.w_caps[window.size - 1] = 0.0
             known = slice(known.start, window.size)
-        twice_a_s = np.multiply(window.s[known], 2 * law.acceleration, out=window.scratch[known])
         self._carry = forward_pass(
-            window.w_caps[known], twice_a_s, law.speed * law.speed, self._carry, window.forward[known]
+            window.w_caps[known], window.twice_a_s[known], law.speed * law.speed, self._carry, window.forward[known]
         )
         window.known = known.stop
         self._release(law, last)
@@ -438,23 +460,25 @@ class Clock:
         known = window.known
         if known == 0:
             return
-        s = window.s[:known]
-        ready = known if last else int(np.searchsorted(s, s[-1] - law.lookahead, side="right"))
-        if ready == 0:
-            return
-        twice_a_s = np.multiply(s, 2 * law.acceleration, out=window.scratch[:known])
+        twice_a_s = window.twice_a_s[:known]
+        if last:
+            ready = known
+        else:
+            reach = twice_a_s[-1] - 2.0 * law.acceleration * law.lookahead
+            ready = int(np.searchsorted(twice_a_s, reach, side="right"))
+            if ready == 0:
+                return
         w_caps = window.w_caps[:known]
-        backward = backward_pass(w_caps, twice_a_s, ready, np.empty(known))
-        w = np.empty(ready + 1)
+        w = window.w[: ready + 1]
         w[0] = self._w
-        np.minimum(backward, window.forward[:ready], out=w[1:])
-        np.minimum(w[1:], w_caps[:ready], out=w[1:])
+        np.minimum(backward_pass(w_caps, twice_a_s, ready, window.scratch[:known]), window.forward[:ready], out=w[1:])
         v = np.sqrt(w)
         dt = interval_times(w, v, window.caps[:ready], window.d[:ready], window.r[:ready], law.acceleration)
         limited = w_caps[:ready] < law.speed * law.speed
-        limited &= w[1:] >= w_caps[:ready] * _AT_CAP
-        if last:
-            limited[-1] = False  # at rest because the move ends there
+        if limited.any():
+            limited &= w[1:] >= w_caps[:ready] * _AT_CAP
+            if last:
+                limited[-1] = False  # at rest because the move ends there
         self._w = float(w[-1])
         self._emit(dt, v[1:], limited)
         window.drop(ready)

@@ -255,3 +255,18 @@ def test_joint_velocities_are_zero_at_rest_and_within_the_limits():
     np.testing.assert_array_equal(velocities[ends], 0.0)
     assert (np.abs(velocities) <= MAX_SPEED * (1 + 1e-9)).all()
     assert (np.abs(velocities[:, 0]) >= 0.95 * MAX_SPEED[0]).any()
+
+
+def test_a_gp_that_only_turns_the_gripper_is_timed_as_a_joint_move():
+    points = {
+        "HERE": TaughtPoint("HERE", xyz=(380.0, 0.0, 350.0), pitch=-30.0, roll=0.0),
+        "TURNED": TaughtPoint("TURNED", xyz=(380.0, 0.0, 350.0), pitch=-60.0, roll=90.0),
+    }
+    statements, _ = parse_program("GP HERE;\nGP TURNED;", known_points=points.keys())
+    s = plan(statements, points, PlanParameters(granularity=40, joint_speed=50.0)).samples
+    rows = rows_of(s, 1)
+    np.testing.assert_allclose(s.pose[rows, :3], np.broadcast_to(s.pose[rows[0], :3], (len(rows), 3)), atol=1e-9)
+    speeds = np.abs(np.diff(s.joints[rows], axis=0)) / np.diff(s.t[rows])[:, None]
+    assert s.t[rows[-1]] - s.t[rows[0]] > 1.0  # the roll alone turns 90° at half its 103°/s
+    assert (speeds <= 0.5 * MAX_SPEED * 1.01).all()  # at joint_speed percent, as its 64 samples measured
+    assert (speeds / MAX_SPEED).max() >= 0.45  # the slowest joint for its turn near its share

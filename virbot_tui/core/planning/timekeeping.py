@@ -4,12 +4,13 @@ maximum speed holds the TCP below the speed asked for (SPEC §7)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..diagnostics import Diagnostic
-from ..parallel import MIN_ROWS_PER_THREAD, for_row_ranges
+from ..parallel import BLOCK_ROWS, MIN_ROWS_PER_THREAD
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Statement
 from .samples import Samples
@@ -51,27 +52,28 @@ class Timekeeper:
         return self.clock.t
 
     def feed(self, rows: Samples) -> None:
-        """The next rows. Many rows at once (a two-pass plan) have their intervals measured on every core."""
+        """The next rows. Many at once (a two-pass plan) have their intervals measured on another core, block
+        by block, while the clock times the blocks before."""
         if len(rows) < 2 * MIN_ROWS_PER_THREAD:
             self.clock.feed(rows.pose, rows.joints)
             return
-        lengths, joint_times = np.empty(len(rows)), np.empty(len(rows))
+        blocks = [(a, min(a + BLOCK_ROWS, len(rows))) for a in range(0, len(rows), BLOCK_ROWS)]
+        previous = (self.clock.previous_pose.copy(), self.clock.previous_joints.copy())
+        with ThreadPoolExecutor(max_workers=1, thread_name_prefix="virbot-intervals") as pool:
+            measured = pool.map(lambda block: self._intervals(rows, *block, previous), blocks)
+            for (a, b), intervals in zip(blocks, measured, strict=True):
+                self.clock.feed(rows.pose[a:b], rows.joints[a:b], intervals)
 
-        def measure(a: int, b: int) -> None:
-            clock = self.clock
-            previous = rows.view(a - 1, a) if a else None
-            interval_lengths(
-                rows.pose.T[:3, a:b], previous.pose[0, :3] if previous else clock.previous_pose[:3], lengths[a:b]
-            )
-            interval_joint_times(
-                rows.joints.T[:, a:b],
-                previous.joints[0] if previous else clock.previous_joints,
-                clock.seconds_per_degree,
-                joint_times[a:b],
-            )
-
-        for_row_ranges(len(rows), measure)
-        self.clock.feed(rows.pose, rows.joints, (lengths, joint_times))
+    def _intervals(
+        self, rows: Samples, a: int, b: int, previous: tuple[np.ndarray, np.ndarray]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The length (mm) and fastest joint's time (s) of the interval before each of rows a … b-1."""
+        before_pose, before_joints = (rows.pose[a - 1], rows.joints[a - 1]) if a else previous
+        lengths = interval_lengths(rows.pose.T[:3, a:b], before_pose[:3], np.empty(b - a))
+        joint_times = interval_joint_times(
+            rows.joints.T[:, a:b], before_joints, self.clock.seconds_per_degree, np.empty(b - a)
+        )
+        return lengths, joint_times
 
     def take_into(self, *waiting: Samples) -> int:
         """Fill ``t`` of the rows that are timed now: the first of ``waiting``, the rows fed and not timed yet

@@ -17,7 +17,8 @@ import numpy as np
 from rich.text import Text
 
 from .planning import Samples
-from .plot import AXIS_STYLE, BRAILLE_BASE, NOT_OK_STYLE, PATH_STYLE, TITLE_STYLE, braille_cells, rasterise_polyline
+from .plot import AXIS_STYLE, NOT_OK_STYLE, PATH_STYLE, TITLE_STYLE
+from .raster import BRAILLE_BASE, braille_cells, rasterise_polyline
 from .robot import JOINT_NAMES, RobotModel
 
 MIN_JOINTS_WIDTH = 30

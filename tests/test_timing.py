@@ -4,6 +4,7 @@ and the same times from both strategies."""
 from __future__ import annotations
 
 import tracemalloc
+import warnings
 
 import numpy as np
 import pytest
@@ -158,7 +159,7 @@ def test_time_starts_at_zero_and_never_goes_back():
 @pytest.mark.parametrize(
     ("program", "column", "words"),
     [
-        ("SPEED 0;", 7, ["SPEED 0", "greater than 0 and at most 600 mm/s"]),
+        ("SPEED 0;", 7, ["SPEED 0", "the speed must be a number from 0.1 to 600 mm/s"]),
         ("SPEED 601;", 7, ["SPEED 601"]),
         ("GP A;\nWAIT -2;", 6, ["WAIT -2", "from 0 to 3600 s"]),
         ("SPEED fast;", 7, ["SPEED needs a TCP speed in mm/s, got 'fast'"]),
@@ -171,6 +172,22 @@ def test_bad_speed_and_wait_values_are_errors_at_the_value(program, column, word
     assert error.code == ("syntax" if "fast" in program else "invalid-parameter")
     for word in words:
         assert word in error.message
+
+
+@pytest.mark.parametrize(
+    "params",
+    [
+        dict(speed=0.1, acceleration=1.0, joint_speed=0.1),
+        dict(speed=600.0, acceleration=20_000.0, joint_speed=100.0),
+        dict(speed=0.1, acceleration=20_000.0),
+        dict(speed=600.0, acceleration=1.0),
+    ],
+)
+def test_the_extreme_parameters_give_finite_times_and_no_numpy_warning(params):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = planned("GP A;\nWAIT 3600;\nGS UP G1 G2 G3 G4 G5;\nHOME;", granularity=3, **params).samples
+    assert np.isfinite(s.t).all() and (np.diff(s.t) >= 0).all() and s.t[-1] >= 3600
 
 
 def test_stronger_joints_make_the_same_program_faster():

@@ -6,8 +6,8 @@ accepted, refused and explained in the same words everywhere.
 
 Every number is bounded, so that the planner's arithmetic stays exact and finite: tension within −10…10
 (warned about outside the usual 0…1, where the curve overshoots or loops), max_joint_step above 0 and at
-most a full turn, speed above 0 and at most the arm's TCP maximum, acceleration above 0 and at most
-20 m/s² (twice gravity), joint_speed above 0 and at most 100 %.
+most a full turn, speed from 0.1 mm/s to the arm's TCP maximum, acceleration from 1 mm/s² to 20 m/s² (twice
+gravity), joint_speed from 0.1 to 100 %.
 """
 
 from __future__ import annotations
@@ -24,8 +24,12 @@ from .diagnostics import did_you_mean, show_value
 from .robot import ELBOWS, ER4PC_TABLE
 
 STRATEGIES = ("two-pass", "fused")
-# The most a TCP may be asked to accelerate (mm/s²): twice gravity, beyond any arm of this size.
+# How slowly and how fast the TCP may be asked to go and accelerate (mm/s, mm/s²) and the joints to turn
+# (percent): down to a crawl, up to twice gravity, so that every time stays a finite number of seconds.
+MIN_SPEED = 0.1
+MIN_ACCELERATION = 1.0
 MAX_ACCELERATION = 20_000.0
+MIN_JOINT_SPEED = 0.1
 
 ParameterValue = str | int | float | bool
 
@@ -164,8 +168,7 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 float,
                 100.0,
                 "TCP speed along GS and GP (mm/s); SPEED in the program changes it",
-                minimum=0,
-                minimum_exclusive=True,
+                minimum=MIN_SPEED,
                 maximum=ER4PC_TABLE["max_tcp_speed"],
             ),
             ParameterSpec(
@@ -173,8 +176,7 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 float,
                 500.0,
                 "TCP acceleration along the path (mm/s²), starting and stopping every motion",
-                minimum=0,
-                minimum_exclusive=True,
+                minimum=MIN_ACCELERATION,
                 maximum=MAX_ACCELERATION,
             ),
             ParameterSpec(
@@ -182,8 +184,7 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 float,
                 50.0,
                 "percent of each joint's maximum speed for joint moves (HOME)",
-                minimum=0,
-                minimum_exclusive=True,
+                minimum=MIN_JOINT_SPEED,
                 maximum=100,
             ),
         )
@@ -244,6 +245,9 @@ def _number_text(value: float) -> str:
 
 __all__ = [
     "MAX_ACCELERATION",
+    "MIN_ACCELERATION",
+    "MIN_JOINT_SPEED",
+    "MIN_SPEED",
     "PARAMETERS",
     "STRATEGIES",
     "WAIT_SECONDS",

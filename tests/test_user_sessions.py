@@ -41,6 +41,7 @@ ESCAPED_FINDINGS = {
     "unknown-point": "P9",
     "implicit-move": "GS FRONT P2 P3 P4 P1;",
     "missing-semicolon": "",
+    "speed-limited": "GP FRONT P1;",  # from HOME at 100 mm/s the elbow holds the TCP back near P1
 }
 
 
@@ -76,6 +77,7 @@ def test_diagnostics_of_a_program_with_escapes_point_at_the_file(tmp_path: Path)
                 "unknown-point": "P9",
                 "unreachable-point": "far",
                 "joint-jump": "GP FRONT far;",
+                "speed-limited": "GP FRONT P1;",
             },
         ),  # near the edge of its reach, the elbow turns fast
         ("escaped.toml", ESCAPED_PROGRAM, ESCAPED_FINDINGS),
@@ -112,7 +114,7 @@ def test_the_apps_editor_still_gets_the_program_texts_positions() -> None:
 def test_fused_reports_what_two_pass_reports_and_writes_nothing_on_errors(tmp_path: Path) -> None:
     # a program error found before the first sample, and a path error found only by planning the path
     (tmp_path / "both.toml").write_text(
-        'version = 1\nprogram = """\nWAIT 2;\nGP FRONT P1;\nGP FRONT table_right;\nGP FRONT table_left;\n"""\n' + POINTS
+        'version = 1\nprogram = """\nPAUSE 2;\nGP FRONT P1;\nGP FRONT table_right;\nGP FRONT table_left;\n"""\n' + POINTS
     )
     (tmp_path / "one_line.toml").write_text(ONE_LINE_PROGRAM)
     reports = {}
@@ -128,6 +130,7 @@ def test_fused_reports_what_two_pass_reports_and_writes_nothing_on_errors(tmp_pa
         assert reports["two-pass", name] == reports["fused", name]
     assert [line.split(": ")[1] for line in reports["fused", "both.toml"]] == [
         "error[unknown-command]",
+        "warning[speed-limited]",  # the GP from HOME, near the edge of the reach
         "error[joint-limit]",
     ]
     frnt = ONE_LINE_PROGRAM.split("\n")[1].index("FRNT") + 1

@@ -252,8 +252,9 @@ def test_fused_planning_streams_with_memory_that_does_not_grow_with_the_path():
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     assert seen == stream.total
-    # Two-pass would hold ~100 bytes a sample (40 MB here); the stream holds a few chunks.
-    assert peak < 15 * 2**20, peak
+    # Two-pass would hold ~120 bytes a sample (55 MB here); the stream holds a few chunks, and the rows within
+    # one look-ahead of the time law (20 mm of path: two chunks of this one's 830 samples a mm).
+    assert peak < 20 * 2**20, peak
 
 
 def test_a_two_pass_path_larger_than_memory_is_refused_with_a_hint_to_stream():

@@ -123,7 +123,8 @@ class PlanStream:
                     if len(waiting):
                         yield waiting
                     yield rows.view(0, timed - len(waiting))
-                    waiting = rows.view(timed - len(waiting), len(rows))
+                    # a copy of the few rows still waiting, so that the chunk they are in can go
+                    waiting = Samples.concatenate([rows.view(timed - len(waiting), len(rows))])
 
     @property
     def duration(self) -> float:

@@ -263,9 +263,8 @@ class VirbotApp(App[int]):
     def _prepare_program(self) -> Callable[[], CheckResult]:
         snapshot = self.session.planning_snapshot()
         diagnostics = list(self.session.file_diagnostics)
-        robot = self.session.robot
         self.query_one(StatusBar).show_planning()
-        return lambda: check_program(snapshot, diagnostics, robot)
+        return lambda: check_program(snapshot, diagnostics)
 
     def _program_planned(self, result: CheckResult) -> None:
         if self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result):

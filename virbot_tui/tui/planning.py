@@ -114,15 +114,14 @@ def compute_draft(
     return Draft(tuple(names), approach, elbow, reachable, reasons, Layer.of(curve, targets, reachable, list(names)))
 
 
-def check_program(snapshot: Workspace, file_diagnostics: list[Diagnostic], robot: RobotModel) -> CheckResult:
-    """Every diagnostic of the workspace and the whole plan at full granularity.
+def check_program(snapshot: Workspace, file_diagnostics: list[Diagnostic]) -> CheckResult:
+    """Every diagnostic of the workspace and the whole plan at full granularity, with the arm's limits as
+    its [limits] table sets them.
 
     The app keeps the whole path for the preview and the run, so it always plans in two passes, which
     also refuses a path too long for memory; fused planning gives the same samples.
     """
-    return check_workspace(
-        snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"), robot=robot
-    )
+    return check_workspace(snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"))
 
 
 class LatestOnly(Generic[Output]):

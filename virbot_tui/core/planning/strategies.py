@@ -25,7 +25,7 @@ from .validation import Validator
 BYTES_PER_SAMPLE = 200
 DEFAULT_CHUNK = 65_536
 # Fused chunks sampled and solved ahead of the one being validated and timed: one a core.
-_CHUNKS_AHEAD = 1
+_CHUNKS_AHEAD = 2
 _DEFAULTS = PlanParameters()
 
 

@@ -240,9 +240,11 @@ def test_a_clock_fed_row_by_row_gives_the_bits_of_one_fed_at_once():
     times = []
     for step in (1, 13, n):
         clock = Clock([PathLaw(100.0, 200.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED)
+        t = np.full(n, np.nan)
         for a in range(0, n, step):
-            clock.feed(pose[a : a + step], joints[a : a + step])
-        times.append(np.concatenate([part.t for part in clock.take()]))
+            clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
+        assert sum(part.count for part in clock.take()) == n
+        times.append(t)
     np.testing.assert_array_equal(times[0], times[1])
     np.testing.assert_array_equal(times[0], times[2])
 

@@ -114,7 +114,8 @@ def test_the_apps_editor_still_gets_the_program_texts_positions() -> None:
 def test_fused_reports_what_two_pass_reports_and_writes_nothing_on_errors(tmp_path: Path) -> None:
     # a program error found before the first sample, and a path error found only by planning the path
     (tmp_path / "both.toml").write_text(
-        'version = 1\nprogram = """\nPAUSE 2;\nGP FRONT P1;\nGP FRONT table_right;\nGP FRONT table_left;\n"""\n' + POINTS
+        'version = 1\nprogram = """\nPAUSE 2;\nGP FRONT P1;\nGP FRONT table_right;\nGP FRONT table_left;\n"""\n'
+        + POINTS
     )
     (tmp_path / "one_line.toml").write_text(ONE_LINE_PROGRAM)
     reports = {}

@@ -107,7 +107,7 @@ def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
     def timing() -> None:
         timekeeper = Timekeeper(layout, statements, robot)
         timekeeper.feed(body)
-        timekeeper.take_into(body)
+        timekeeper.take(body)
 
     return Case(
         control_points=len(poses),

@@ -62,7 +62,7 @@ def plan(
     validator.observe(body, move_index, sol)
     timekeeper = Timekeeper(layout, statements, robot)
     timekeeper.feed(body)
-    timekeeper.take_into(body)
+    timekeeper.take(body)
     return _finish(layout, validator, timekeeper, statements, samples)
 
 
@@ -98,7 +98,9 @@ class PlanStream:
         body_total = self.total - 1
         chunks = [(a, min(a + self.chunk, body_total)) for a in range(0, body_total, self.chunk)]
         seed = float(start.joints[0, 0])
-        waiting = Samples.empty(0)  # rows planned, not timed yet: those within a path move's look-ahead
+        # Rows planned and not timed yet (those within a path move's look-ahead), as views of their chunks:
+        # the clock writes their times there.
+        waiting: list[Samples] = []
         # The next chunks are sampled and solved on the other cores while this one is validated and timed; a
         # pool of their own, for the chunks' array work runs on the shared one.
         with ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-fused") as pool:
@@ -114,17 +116,16 @@ class PlanStream:
                 self.validator.observe(rows, move_index, sol)
                 seed = float(rows.joints[-1, 0])
                 self.timekeeper.feed(rows)
-                timed = self.timekeeper.take_into(waiting, rows)
-                if timed <= len(waiting):
-                    if timed:
-                        yield waiting.view(0, timed)
-                    waiting = Samples.concatenate([waiting.view(timed, len(waiting)), rows])
-                else:
-                    if len(waiting):
-                        yield waiting
-                    yield rows.view(0, timed - len(waiting))
-                    # a copy of the few rows still waiting, so that the chunk they are in can go
-                    waiting = Samples.concatenate([rows.view(timed - len(waiting), len(rows))])
+                waiting.append(rows)
+                timed = self.timekeeper.take(*waiting)
+                while timed:
+                    first = waiting[0]
+                    if timed < len(first):
+                        yield first.view(0, timed)
+                        waiting[0] = first.view(timed, len(first))
+                        break
+                    yield waiting.pop(0)
+                    timed -= len(first)
 
     @property
     def duration(self) -> float:

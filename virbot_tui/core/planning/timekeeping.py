@@ -23,10 +23,9 @@ if TYPE_CHECKING:
 class Timekeeper:
     """Times a plan's rows (after its HOME row) fed in order, in chunks of any size.
 
-    :meth:`feed` takes the next rows; :meth:`take_into` writes the times of the rows that are timed since
-    into the first rows of the ones still waiting and says how many: a path move's rows wait for the rows
-    within their look-ahead. The slowest row of each statement where a joint limits the speed is kept for
-    its ``speed-limited`` warning.
+    :meth:`feed` takes the next rows, whose ``t`` the clock fills as they are timed; :meth:`take` says how
+    many more are: a path move's rows wait for the rows within their look-ahead. The slowest row of each
+    statement where a joint limits the speed is kept for its ``speed-limited`` warning.
     """
 
     def __init__(self, layout: Layout, statements: Sequence[Statement], robot: RobotModel) -> None:
@@ -55,14 +54,14 @@ class Timekeeper:
         """The next rows. Many at once (a two-pass plan) have their intervals measured on another core, block
         by block, while the clock times the blocks before."""
         if len(rows) < 2 * MIN_ROWS_PER_THREAD:
-            self.clock.feed(rows.pose, rows.joints)
+            self.clock.feed(rows.pose, rows.joints, rows.t)
             return
         blocks = [(a, min(a + BLOCK_ROWS, len(rows))) for a in range(0, len(rows), BLOCK_ROWS)]
         previous = (self.clock.previous_pose.copy(), self.clock.previous_joints.copy())
         with ThreadPoolExecutor(max_workers=1, thread_name_prefix="virbot-intervals") as pool:
             measured = pool.map(lambda block: self._intervals(rows, *block, previous), blocks)
             for (a, b), intervals in zip(blocks, measured, strict=True):
-                self.clock.feed(rows.pose[a:b], rows.joints[a:b], intervals)
+                self.clock.feed(rows.pose[a:b], rows.joints[a:b], rows.t[a:b], intervals)
 
     def _intervals(
         self, rows: Samples, a: int, b: int, previous: tuple[np.ndarray, np.ndarray]
@@ -75,44 +74,41 @@ class Timekeeper:
         )
         return lengths, joint_times
 
-    def take_into(self, *waiting: Samples) -> int:
-        """Fill ``t`` of the rows that are timed now: the first of ``waiting``, the rows fed and not timed yet
-        (in one Samples, or end to end in several); returns how many they are."""
+    def take(self, *waiting: Samples) -> int:
+        """How many of the rows fed and not yet taken have their times now: the first of ``waiting`` (those
+        rows, in one Samples or end to end in several)."""
         rows = _EndToEnd(waiting)
         offset = 0
         for part in self.clock.take():
-            count = len(part.t)
-            rows.write_t(offset, part.t)
-            if part.limited.any():
+            if len(part.limited):
                 self._record(rows, offset, part)
-            self._previous_pose = rows.row(offset + count - 1).pose[0].copy()
-            self._previous_joints = rows.row(offset + count - 1).joints[0].copy()
-            offset += count
-            self.timed += count
+            last = rows.row(offset + part.count - 1)
+            self._previous_pose, self._previous_joints = last.pose[0].copy(), last.joints[0].copy()
+            offset += part.count
+            self.timed += part.count
         return offset
 
     def _record(self, rows: _EndToEnd, offset: int, part: Timed) -> None:
         """Keep the slowest limited row of each statement among the part's rows, from ``offset`` of ``rows``."""
-        limited = np.flatnonzero(part.limited)
-        statement = rows.column("statement", offset, offset + len(part.t))[limited]
+        limited = offset + part.limited
+        statement = rows.column("statement", offset, offset + part.count)[part.limited]
         firsts = np.flatnonzero(np.r_[True, statement[1:] != statement[:-1]])
         counts = np.diff(np.r_[firsts, len(limited)])
         for first, count in zip(firsts, counts, strict=True):
-            group = limited[first : first + count]
-            index = int(group[np.argmin(part.speed[group])])
+            slowest = first + int(np.argmin(part.speed[first : first + count]))
+            index, speed = int(limited[slowest]), float(part.speed[slowest])
             key = int(statement[first])
             self.counts[key] = self.counts.get(key, 0) + int(count)
-            speed = float(part.speed[index])
             if key in self.slowest and self.slowest[key][1]["speed"] <= speed:
                 continue
-            row = rows.row(offset + index)
+            row = rows.row(index)
             pose, joints = row.pose[0], row.joints[0]
-            if offset + index:
-                before = rows.row(offset + index - 1)
+            if index:
+                before = rows.row(index - 1)
                 before_pose, before_joints = before.pose[0], before.joints[0]
             else:
                 before_pose, before_joints = self._previous_pose, self._previous_joints
-            after = rows.row(offset + index + 1)  # a limited row is never a move's last: the next is fed
+            after = rows.row(index + 1)  # a limited row is never a move's last: the next is fed
             # each joint's speed at the row, over each interval beside it: the TCP's speed times its turn a mm
             joint_speed = np.zeros(5)
             for other_pose, other_joints in ((before_pose, before_joints), (after.pose[0], after.joints[0])):
@@ -120,7 +116,8 @@ class Timekeeper:
                 if length > 0:
                     np.maximum(joint_speed, speed * np.abs(other_joints - joints) / length, out=joint_speed)
             joint = int(np.argmax(joint_speed / self.max_speed))
-            move = int(np.searchsorted(self.layout.move_starts, self.timed + index, side="right")) - 1
+            # self.timed counts the rows before this part, which starts at ``offset`` of ``rows``
+            move = int(np.searchsorted(self.layout.move_starts, self.timed + index - offset, side="right")) - 1
             self.slowest[key] = (
                 move,
                 {
@@ -179,12 +176,6 @@ class _EndToEnd:
             if max(a, first) < min(b, first + len(part)):
                 pieces.append((part, int(first), min(b, first + len(part))))
         return pieces
-
-    def write_t(self, a: int, values: np.ndarray) -> None:
-        """``t`` of rows a … a + len(values) - 1."""
-        for part, first, stop in self._pieces(a, a + len(values)):
-            lo = max(a, first)
-            part.t[lo - first : stop - first] = values[lo - a : stop - a]
 
     def column(self, name: str, a: int, b: int) -> np.ndarray:
         pieces = [getattr(part, name)[max(a, first) - first : stop - first] for part, first, stop in self._pieces(a, b)]

@@ -28,6 +28,7 @@ Units: seconds, mm, degrees; arrays document their shapes.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -197,30 +198,39 @@ def interval_caps(d: np.ndarray, r: np.ndarray, speed: float, out: np.ndarray) -
 
 
 def interval_times(
-    w: np.ndarray, v: np.ndarray, caps: np.ndarray, d: np.ndarray, r: np.ndarray, acceleration: float
+    w: np.ndarray,
+    v: np.ndarray,
+    caps: np.ndarray,
+    d: np.ndarray,
+    r: np.ndarray,
+    acceleration: float,
+    out: np.ndarray,
+    scratch: np.ndarray,
 ) -> np.ndarray:
     """``(n,)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(n+1,)`` mm/s (``w = v²``) over
     ``d`` ``(n,)`` mm: up at ``acceleration`` to the peak ``min(cap, sqrt((w0 + w1)/2 + a·d))``, cruise,
     down (the fastest motion within the interval), and never shorter than ``r`` ``(n,)`` s, the time its
-    fastest joint needs: ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``."""
-    total = w[:-1] + w[1:]
-    peak2 = total * 0.5
-    peak2 += acceleration * d
-    np.minimum(peak2, caps * caps, out=peak2)
-    cruise = peak2 + peak2
+    fastest joint needs: ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``. Into ``out``
+    ``(n,)``, with ``scratch`` ``(3, ≥ n)`` for the work (temporaries of this size would cost page faults)."""
+    n = len(d)
+    total, peak2, work = scratch[0, :n], scratch[1, :n], scratch[2, :n]
+    np.add(w[:-1], w[1:], out=total)
+    np.multiply(total, 0.5, out=peak2)
+    peak2 += np.multiply(d, acceleration, out=work)
+    np.minimum(peak2, np.multiply(caps, caps, out=work), out=peak2)
+    cruise = np.add(peak2, peak2, out=out)
     cruise -= total
     cruise *= -0.5 / acceleration
     cruise += d
     np.maximum(cruise, 0.0, out=cruise)
     peak = np.sqrt(peak2, out=peak2)
-    np.maximum(peak, _SLOWEST, out=total)  # no length and no speed: no time, not 0/0
-    cruise /= total
-    time = np.add(peak, peak, out=peak)
-    time -= v[:-1]
-    time -= v[1:]
-    time *= 1.0 / acceleration
-    time += cruise
-    return np.maximum(time, r, out=time)
+    cruise /= np.maximum(peak, _SLOWEST, out=total)  # no length and no speed: no time, not 0/0
+    ramps = np.add(peak, peak, out=work)
+    ramps -= v[:-1]
+    ramps -= v[1:]
+    ramps *= 1.0 / acceleration
+    cruise += ramps
+    return np.maximum(cruise, r, out=cruise)
 
 
 def sample_caps(caps: np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -269,41 +279,52 @@ def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np
 
 @dataclass(slots=True)
 class Timed:
-    """Rows whose time became known, in order: ``t`` ``(m,)`` s from the start; ``speed`` ``(m,)`` the TCP's
-    along a path move (mm/s, 0 elsewhere); ``limited`` ``(m,)`` bool, a joint's maximum speed holds the TCP
-    below the set speed there."""
+    """A run of ``count`` consecutive rows whose times are now written; ``limited`` ``(k,)`` the rows among
+    them (from 0) where a joint's maximum speed holds the TCP below the set speed, ``speed`` ``(k,)`` the
+    TCP's speed there (mm/s)."""
 
-    t: np.ndarray
-    speed: np.ndarray
+    count: int
     limited: np.ndarray
+    speed: np.ndarray
+
+
+_NONE_LIMITED = (np.empty(0, dtype=np.intp), np.empty(0))
 
 
 class _Window:
-    """Per-sample numbers of the path move's samples not timed yet, in growable columns: the first ``known``
-    have their own cap and forward pass."""
+    """Per-sample numbers of the path move's samples not timed yet, in growable columns (the first ``known``
+    have their own cap and forward pass), and the work arrays of their timing, made once."""
 
-    __slots__ = ("twice_a_s", "d", "r", "caps", "w_caps", "forward", "scratch", "w", "size", "known")
+    columns = ("twice_a_s", "d", "r", "caps", "w_caps", "forward")
+    work = ("backward", "w", "v", "dt")
 
     def __init__(self, capacity: int) -> None:
-        for name in self.__slots__[:-2]:
-            setattr(self, name, np.empty(capacity + 1))
         self.size = 0  # samples held
         self.known = 0
+        self.capacity = 0
+        self._grow(capacity)
+
+    def _grow(self, capacity: int) -> None:
+        for name in self.columns:
+            grown = np.empty(capacity + 1)
+            if self.size:
+                grown[: self.size] = getattr(self, name)[: self.size]
+            setattr(self, name, grown)
+        for name in self.work:
+            setattr(self, name, np.empty(capacity + 1))
+        self.scratch = np.empty((3, capacity + 1))  # interval_times's
+        self.limited = np.empty(capacity + 1, dtype=bool)
+        self.capacity = capacity
 
     def make_room(self, more: int) -> None:
-        capacity = len(self.d) - 1
-        if self.size + more > capacity:
-            capacity = max(self.size + more, 2 * capacity)
-            for name in self.__slots__[:-2]:
-                grown = np.empty(capacity + 1)
-                grown[: self.size] = getattr(self, name)[: self.size]
-                setattr(self, name, grown)
+        if self.size + more > self.capacity:
+            self._grow(max(self.size + more, 2 * self.capacity))
 
     def drop(self, count: int) -> None:
         """Forget the first ``count`` samples (timed now)."""
         keep = self.size - count
         if keep:
-            for name in self.__slots__[:6]:
+            for name in self.columns:
                 array = getattr(self, name)
                 array[:keep] = array[count : self.size]
         self.size, self.known = keep, self.known - count
@@ -315,8 +336,8 @@ class Clock:
     ``laws`` and ``counts`` ``(moves,)`` give each move's law and number of rows (a move starts at the row
     before its first); ``start_pose`` and ``start_joints`` ``(5,)`` are the plan's first row (at t = 0,
     itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s).
-    :meth:`feed` takes the next rows, :meth:`take` gives the rows timed since it was last called: a path
-    move's rows wait until the rows within its look-ahead are fed (or its end).
+    :meth:`feed` takes the next rows and the array their times go to; a path move's rows are timed once the
+    rows within its look-ahead are fed (or its end), and :meth:`take` says which runs of rows have been.
     """
 
     def __init__(
@@ -338,6 +359,7 @@ class Clock:
         self.move = 0  # the move of the next row
         self.row_in_move = 0  # its rows fed so far
         self._ready: list[Timed] = []
+        self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
         self._begin_move()
 
@@ -355,12 +377,14 @@ class Clock:
         self,
         pose: np.ndarray,
         joints: np.ndarray,
+        t: np.ndarray,
         intervals: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         """The next rows: ``pose`` ``(n, 5)`` (x, y, z mm, pitch, roll degrees) and ``joints`` ``(n, 5)``
-        degrees; ``intervals``, when given, each one's length (mm) and its fastest joint's time (s) from the
-        row before, ``(n,)`` each, as ``interval_lengths`` and ``interval_joint_times`` measure them (a caller
-        with many rows and cores to spare measures them in parallel)."""
+        degrees; ``t`` ``(n,)`` receives their times (s) as they become known, which may be during a later
+        call. ``intervals``, when given, are each row's distance (mm) and its fastest joint's time (s) from
+        the row before, ``(n,)`` each, as ``interval_lengths`` and ``interval_joint_times`` measure them (a
+        caller with many rows and cores to spare measures them in parallel)."""
         pose_t, joints_t = pose.T, joints.T
         row, n = 0, len(pose)
         while row < n:
@@ -371,6 +395,7 @@ class Clock:
             part = slice(row, row + step)
             last = self.row_in_move + step == count
             given = None if intervals is None else (intervals[0][part], intervals[1][part])
+            self._destinations.append(t[part])
             if isinstance(law, PathLaw):
                 self._feed_path(law, pose_t[:, part], joints_t[:, part], given, last)
             else:
@@ -384,8 +409,7 @@ class Clock:
                     dt = np.full(step, law.seconds)
                 else:  # the move's progress is its row over its rows
                     dt = np.diff(law.profile.time_at(np.arange(self.row_in_move, self.row_in_move + step + 1) / count))
-                np.maximum(dt, r, out=dt)
-                self._emit(dt, np.zeros(step), np.zeros(step, dtype=bool))
+                self._emit(np.maximum(dt, r, out=dt), *_NONE_LIMITED)
             self.previous_pose = pose[row + step - 1].copy()
             self.previous_joints = joints[row + step - 1].copy()
             self.row_in_move += step
@@ -395,7 +419,7 @@ class Clock:
                 self._begin_move()
 
     def take(self) -> list[Timed]:
-        """The rows timed since the last call, in order, in parts."""
+        """The runs of rows timed since the last call, in order."""
         ready, self._ready = self._ready, []
         return ready
 
@@ -410,11 +434,23 @@ class Clock:
         law = self.laws[self.move] if not self.done else None
         self._carry = law.speed * law.speed if isinstance(law, PathLaw) else 0.0
 
-    def _emit(self, dt: np.ndarray, speed: np.ndarray, limited: np.ndarray) -> None:
+    def _emit(self, dt: np.ndarray, limited: np.ndarray, speed: np.ndarray) -> None:
+        """The next ``len(dt)`` rows waiting come ``dt`` seconds after the row before each: their times."""
         dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
-        t = np.cumsum(dt, out=dt)
-        self.t = float(t[-1])
-        self._ready.append(Timed(t, speed, limited))
+        done = 0
+        while done < len(dt):
+            destination = self._destinations[0]
+            take = min(len(destination), len(dt) - done)
+            if done:
+                dt[done] += self.t
+            np.cumsum(dt[done : done + take], out=destination[:take])
+            self.t = float(destination[take - 1])
+            if take == len(destination):
+                self._destinations.popleft()
+            else:
+                self._destinations[0] = destination[take:]
+            done += take
+        self._ready.append(Timed(len(dt), limited, speed))
 
     def _feed_path(
         self,
@@ -469,18 +505,29 @@ class Clock:
             if ready == 0:
                 return
         w_caps = window.w_caps[:known]
-        w = window.w[: ready + 1]
+        w, v = window.w[: ready + 1], window.v[: ready + 1]
         w[0] = self._w
-        np.minimum(backward_pass(w_caps, twice_a_s, ready, window.scratch[:known]), window.forward[:ready], out=w[1:])
-        v = np.sqrt(w)
-        dt = interval_times(w, v, window.caps[:ready], window.d[:ready], window.r[:ready], law.acceleration)
-        limited = w_caps[:ready] < law.speed * law.speed
+        np.minimum(backward_pass(w_caps, twice_a_s, ready, window.backward[:known]), window.forward[:ready], out=w[1:])
+        np.sqrt(w, out=v)
+        dt = interval_times(
+            w,
+            v,
+            window.caps[:ready],
+            window.d[:ready],
+            window.r[:ready],
+            law.acceleration,
+            window.dt[:ready],
+            window.scratch,
+        )
+        limited = np.less(w_caps[:ready], law.speed * law.speed, out=window.limited[:ready])
+        rows = _NONE_LIMITED[0]
         if limited.any():
             limited &= w[1:] >= w_caps[:ready] * _AT_CAP
             if last:
                 limited[-1] = False  # at rest because the move ends there
+            rows = np.flatnonzero(limited)
         self._w = float(w[-1])
-        self._emit(dt, v[1:], limited)
+        self._emit(dt, rows, v[1:][rows])
         window.drop(ready)
 
 

@@ -109,15 +109,22 @@ def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
         timekeeper.feed(body)
         timekeeper.take(body)
 
+    # interleaved, so that the ratios between the columns hold on a shared machine
+    ms = interleaved_medians(
+        {
+            "t1_ms": lambda: catmull_rom(curve_input, g),
+            "t2_ms": t2,
+            "timing_ms": timing,
+            "t1_t2_ms": lambda: plan(statements, points, params),
+            "t3_ms": t3,
+        },
+        runs,
+    )
     return Case(
         control_points=len(poses),
         granularity=g,
         samples=len(path),
-        t1_ms=median_ms(lambda: catmull_rom(curve_input, g), runs),
-        t2_ms=median_ms(t2, runs),
-        timing_ms=median_ms(timing, runs),
-        t1_t2_ms=median_ms(lambda: plan(statements, points, params), runs),
-        t3_ms=median_ms(t3, runs),
+        **ms,
         valid=bool(result.samples.status[1:].max() == 0),
     )
 
@@ -310,7 +317,7 @@ def render(report: dict) -> None:
     m = report["machine"]
     table = Table(
         title=f"virbot bench — {m['cpu']}, {m['cores']} cores, numpy {m['numpy']} "
-        f"(median of {report['runs_per_case']} runs, ms)"
+        f"(median of {report['runs_per_case']} interleaved runs, ms)"
     )
     for name in ("points", "g", "samples", "T1", "T2", "timing", "T1+T2", "T3", "paper"):
         table.add_column(name, justify="right")

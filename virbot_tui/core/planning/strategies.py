@@ -24,6 +24,10 @@ from .validation import Validator
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
 BYTES_PER_SAMPLE = 200
 DEFAULT_CHUNK = 65_536
+# A fused plan's chunks, unless asked otherwise: enough of them for every core to have one (short paths), and
+# at most DEFAULT_CHUNK rows (long ones).
+_FEWEST_CHUNK_ROWS = 8192
+_CHUNKS_PER_PATH = 6
 # Fused chunks sampled and solved ahead of the one being validated and timed: one a core.
 _CHUNKS_AHEAD = 2
 _DEFAULTS = PlanParameters()
@@ -35,7 +39,7 @@ def plan(
     params: PlanParameters = _DEFAULTS,
     robot: RobotModel | None = None,
     *,
-    chunk: int = DEFAULT_CHUNK,
+    chunk: int | None = None,
 ) -> Plan:
     """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined)."""
     robot = robot or ER4PC()
@@ -78,15 +82,16 @@ class PlanStream:
         points: Mapping[str, TaughtPoint],
         params: PlanParameters,
         robot: RobotModel,
-        chunk: int,
+        chunk: int | None,
     ) -> None:
-        if chunk < 1:
+        if chunk is not None and chunk < 1:
             raise ValueError(f"chunk must be a positive number of samples, got {chunk}")
         self.statements = list(statements)
         self.params = params
         self.robot = robot
-        self.chunk = chunk
         self.layout = _prepare(statements, points, params, robot)
+        rows = self.layout.total - 1
+        self.chunk = chunk or min(DEFAULT_CHUNK, max(_FEWEST_CHUNK_ROWS, -(-rows // _CHUNKS_PER_PATH)))
         self.validator = Validator(self.layout, statements, params, robot)
         self.timekeeper = Timekeeper(self.layout, statements, robot)
         self.total = self.layout.total
@@ -147,9 +152,10 @@ def plan_stream(
     params: PlanParameters = _DEFAULTS,
     robot: RobotModel | None = None,
     *,
-    chunk: int = DEFAULT_CHUNK,
+    chunk: int | None = None,
 ) -> PlanStream:
-    """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows."""
+    """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows (by default
+    a sixth of the path, within 8192 … DEFAULT_CHUNK rows)."""
     return PlanStream(statements, points, params, robot or ER4PC(), chunk)
 
 

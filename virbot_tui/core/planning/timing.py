@@ -38,7 +38,7 @@ GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (SPEC §7)
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
 # Rows a path move is worked on at a time: its dozen columns stay in the core's cache.
-_BLOCK = 16_384
+_BLOCK = 8192
 # Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
 _SLOWEST = 1e-300
 

@@ -289,3 +289,15 @@ def test_a_gp_that_only_turns_the_gripper_is_timed_as_a_joint_move():
     assert s.t[rows[-1]] - s.t[rows[0]] > 1.0  # the roll alone turns 90° at half its 103°/s
     assert (speeds <= 0.5 * MAX_SPEED * 1.01).all()  # at joint_speed percent, as its 64 samples measured
     assert (speeds / MAX_SPEED).max() >= 0.45  # the slowest joint for its turn near its share
+
+
+def test_a_long_two_pass_plan_timed_on_three_threads_gives_the_bits_of_a_fused_one():
+    # over 200 000 rows: two-pass measures, passes and times its blocks on three threads
+    program = "SPEED 20;\nGP UP NEAR_RIGHT;\nSPEED 100;\nGP UP NEAR_LEFT;\nOPEN;\nGP UP NEAR_RIGHT;"
+    statements, _ = parse_program(program, known_points=POINTS.keys())
+    two_pass = plan(statements, POINTS, PlanParameters(granularity=80_000))
+    fused = plan(statements, POINTS, PlanParameters(granularity=80_000, strategy="fused"), chunk=50_000)
+    assert len(two_pass.samples) > 200_000
+    np.testing.assert_array_equal(two_pass.samples.t, fused.samples.t)
+    assert two_pass.diagnostics == fused.diagnostics
+    assert [d.code for d in two_pass.diagnostics] == ["speed-limited", "speed-limited"]

@@ -51,17 +51,26 @@ class Timekeeper:
         return self.clock.t
 
     def feed(self, rows: Samples) -> None:
-        """The next rows. Many at once (a two-pass plan) have their intervals measured on another core, block
-        by block, while the clock times the blocks before."""
+        """The next rows. Many at once (a two-pass plan) go through three threads, block by block: one measures
+        the intervals of a block, this one runs the passes over the block before, a third times the block
+        before that."""
         if len(rows) < 2 * MIN_ROWS_PER_THREAD:
             self.clock.feed(rows.pose, rows.joints, rows.t)
             return
         blocks = [(a, min(a + BLOCK_ROWS, len(rows))) for a in range(0, len(rows), BLOCK_ROWS)]
         previous = (self.clock.previous_pose.copy(), self.clock.previous_joints.copy())
-        with ThreadPoolExecutor(max_workers=1, thread_name_prefix="virbot-intervals") as pool:
-            measured = pool.map(lambda block: self._intervals(rows, *block, previous), blocks)
-            for (a, b), intervals in zip(blocks, measured, strict=True):
-                self.clock.feed(rows.pose[a:b], rows.joints[a:b], rows.t[a:b], intervals)
+        with (
+            ThreadPoolExecutor(max_workers=1, thread_name_prefix="virbot-intervals") as measuring,
+            ThreadPoolExecutor(max_workers=1, thread_name_prefix="virbot-times") as timing,
+        ):
+            self.clock.worker = timing
+            try:
+                measured = measuring.map(lambda block: self._intervals(rows, *block, previous), blocks)
+                for (a, b), intervals in zip(blocks, measured, strict=True):
+                    self.clock.feed(rows.pose[a:b], rows.joints[a:b], rows.t[a:b], intervals)
+                self.clock.wait()
+            finally:
+                self.clock.worker = None
 
     def _intervals(
         self, rows: Samples, a: int, b: int, previous: tuple[np.ndarray, np.ndarray]

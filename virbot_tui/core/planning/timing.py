@@ -29,7 +29,8 @@ Units: seconds, mm, degrees; arrays document their shapes.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -296,7 +297,7 @@ class _Window:
     have their own cap and forward pass), and the work arrays of their timing, made once."""
 
     columns = ("twice_a_s", "d", "r", "caps", "w_caps", "forward")
-    work = ("backward", "w", "v", "dt")
+    work = ("backward", "w")
 
     def __init__(self, capacity: int) -> None:
         self.size = 0  # samples held
@@ -312,7 +313,6 @@ class _Window:
             setattr(self, name, grown)
         for name in self.work:
             setattr(self, name, np.empty(capacity + 1))
-        self.scratch = np.empty((3, capacity + 1))  # interval_times's
         self.limited = np.empty(capacity + 1, dtype=bool)
         self.capacity = capacity
 
@@ -335,7 +335,8 @@ class Clock:
 
     ``laws`` and ``counts`` ``(moves,)`` give each move's law and number of rows (a move starts at the row
     before its first); ``start_pose`` and ``start_joints`` ``(5,)`` are the plan's first row (at t = 0,
-    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s).
+    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s); ``worker``, a
+    one-thread executor, times the rows while this thread goes on (:meth:`wait` or :meth:`take` to finish).
     :meth:`feed` takes the next rows and the array their times go to; a path move's rows are timed once the
     rows within its look-ahead are fed (or its end), and :meth:`take` says which runs of rows have been.
     """
@@ -347,6 +348,7 @@ class Clock:
         start_pose: np.ndarray,
         start_joints: np.ndarray,
         seconds_per_degree: np.ndarray,
+        worker: ThreadPoolExecutor | None = None,
     ) -> None:
         if len(laws) != len(counts):
             raise ValueError(f"one law a move: {len(laws)} laws for {len(counts)} moves")
@@ -361,6 +363,11 @@ class Clock:
         self._ready: list[Timed] = []
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
+        # A worker of one thread, when given, times the released rows while this thread goes on with the next
+        # (in order: the running sum of the times is sequential).
+        self.worker = worker
+        self._working: deque[Future] = deque()
+        self._timing_scratch = np.empty((4, _BLOCK + 1))  # interval_times's, and its result
         self._begin_move()
 
     @property
@@ -409,7 +416,7 @@ class Clock:
                     dt = np.full(step, law.seconds)
                 else:  # the move's progress is its row over its rows
                     dt = np.diff(law.profile.time_at(np.arange(self.row_in_move, self.row_in_move + step + 1) / count))
-                self._emit(np.maximum(dt, r, out=dt), *_NONE_LIMITED)
+                self._hand_on(self._emit, np.maximum(dt, r, out=dt), *_NONE_LIMITED)
             self.previous_pose = pose[row + step - 1].copy()
             self.previous_joints = joints[row + step - 1].copy()
             self.row_in_move += step
@@ -420,8 +427,21 @@ class Clock:
 
     def take(self) -> list[Timed]:
         """The runs of rows timed since the last call, in order."""
+        self.wait()
         ready, self._ready = self._ready, []
         return ready
+
+    def wait(self) -> None:
+        """Until the worker has timed every row handed to it."""
+        while self._working:
+            self._working.popleft().result()
+
+    def _hand_on(self, work: Callable[..., None], *arguments: object) -> None:
+        """Run ``work`` now, or on the worker after the work handed to it before."""
+        if self.worker is None:
+            work(*arguments)
+        else:
+            self._working.append(self.worker.submit(work, *arguments))
 
     # -- the moves -----------------------------------------------------------------------------------------
 
@@ -451,6 +471,24 @@ class Clock:
                 self._destinations[0] = destination[take:]
             done += take
         self._ready.append(Timed(len(dt), limited, speed))
+
+    def _time_released(
+        self,
+        acceleration: float,
+        w: np.ndarray,
+        caps: np.ndarray,
+        d: np.ndarray,
+        r: np.ndarray,
+        limited: np.ndarray,
+    ) -> None:
+        """The times of released rows from their squared speeds ``w`` ``(n+1,)`` (the row before first) and
+        their intervals' ``caps``, ``d``, ``r`` ``(n,)``; ``limited`` the rows a joint holds back."""
+        n = len(d)
+        if self._timing_scratch.shape[1] < n:
+            self._timing_scratch = np.empty((4, n))
+        v = np.sqrt(w)
+        dt = interval_times(w, v, caps, d, r, acceleration, self._timing_scratch[3, :n], self._timing_scratch)
+        self._emit(dt, limited, v[1:][limited])
 
     def _feed_path(
         self,
@@ -505,20 +543,9 @@ class Clock:
             if ready == 0:
                 return
         w_caps = window.w_caps[:known]
-        w, v = window.w[: ready + 1], window.v[: ready + 1]
+        w = window.w[: ready + 1]
         w[0] = self._w
         np.minimum(backward_pass(w_caps, twice_a_s, ready, window.backward[:known]), window.forward[:ready], out=w[1:])
-        np.sqrt(w, out=v)
-        dt = interval_times(
-            w,
-            v,
-            window.caps[:ready],
-            window.d[:ready],
-            window.r[:ready],
-            law.acceleration,
-            window.dt[:ready],
-            window.scratch,
-        )
         limited = np.less(w_caps[:ready], law.speed * law.speed, out=window.limited[:ready])
         rows = _NONE_LIMITED[0]
         if limited.any():
@@ -527,7 +554,10 @@ class Clock:
                 limited[-1] = False  # at rest because the move ends there
             rows = np.flatnonzero(limited)
         self._w = float(w[-1])
-        self._emit(dt, rows, v[1:][rows])
+        intervals = (w, window.caps[:ready], window.d[:ready], window.r[:ready])
+        if self.worker is not None:  # the window's columns are reused before the worker gets to them
+            intervals = tuple(column.copy() for column in intervals)
+        self._hand_on(self._time_released, law.acceleration, *intervals, rows)
         window.drop(ready)
 
 

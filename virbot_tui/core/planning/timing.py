@@ -39,7 +39,7 @@ GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (SPEC §7)
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
 # Rows a path move is worked on at a time: its dozen columns stay in the core's cache.
-_BLOCK = 8192
+_BLOCK = 32_768
 # Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
 _SLOWEST = 1e-300
 
@@ -153,10 +153,12 @@ MoveLaw = PathLaw | JointLaw | HoldLaw
 # path moves: the arrays (shapes in the names' docstrings; every function is elementwise or an exact scan)
 
 
-def interval_lengths(xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray) -> np.ndarray:
+def interval_lengths(
+    xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray, scratch: np.ndarray | None = None
+) -> np.ndarray:
     """``(n,)`` mm from each position of ``xyz_t`` ``(3, n)`` mm to the one before (``previous`` ``(3,)`` for
-    the first), into ``out``."""
-    step = np.empty(len(out) - 1)
+    the first), into ``out``; ``scratch``, ``(≥ n,)``, for the work."""
+    step = np.empty(len(out) - 1) if scratch is None else scratch[: len(out) - 1]
     first = 0.0
     for axis in range(3):
         row = xyz_t[axis]
@@ -172,12 +174,16 @@ def interval_lengths(xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray) -
 
 
 def interval_joint_times(
-    joints_t: np.ndarray, previous: np.ndarray, seconds_per_degree: np.ndarray, out: np.ndarray
+    joints_t: np.ndarray,
+    previous: np.ndarray,
+    seconds_per_degree: np.ndarray,
+    out: np.ndarray,
+    scratch: np.ndarray | None = None,
 ) -> np.ndarray:
     """``(n,)`` seconds the fastest joint needs at its maximum speed from each row of ``joints_t`` ``(5, n)``
     degrees to the one before (``previous`` ``(5,)`` for the first), into ``out``; ``seconds_per_degree``
-    ``(5,)`` is 1 / each joint's maximum speed."""
-    step = np.empty(len(out) - 1)
+    ``(5,)`` is 1 / each joint's maximum speed; ``scratch``, ``(≥ n,)``, for the work."""
+    step = np.empty(len(out) - 1) if scratch is None else scratch[: len(out) - 1]
     for joint, row in enumerate(joints_t):
         np.subtract(row[1:], row[:-1], out=step)
         np.abs(step, out=step)
@@ -241,17 +247,19 @@ def sample_caps(caps: np.ndarray, out: np.ndarray) -> np.ndarray:
     return np.multiply(out, out, out=out)
 
 
-def forward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, offset: float, carry: float, out: np.ndarray) -> float:
+def forward_pass(
+    w_caps: np.ndarray, twice_a_s: np.ndarray, offset: float, carry: float, out: np.ndarray, scratch: np.ndarray
+) -> float:
     """The squared speed each sample can reach accelerating from the samples before it, into ``out``
     ``(n,)``: ``min_{k<=i}(w_caps[k] + 2a(s[i] − s[k]))``, with ``twice_a_s`` = 2a·s ``(n,)``. ``offset`` is
     at least every ``w_cap`` (the move's speed²) and ``carry`` the running maximum of
     ``2a·s + offset − w_cap`` before the first sample (``offset`` at the move's start, at rest); returns the
-    running maximum after the last.
+    running maximum after the last; ``scratch`` ``(≥ n,)`` for the work.
 
     The terms are non-negative floats, whose order is that of their integer view: its running maximum is
     several times faster than a float's, and gives the same numbers.
     """
-    shifted = twice_a_s + offset
+    shifted = np.add(twice_a_s, offset, out=scratch[: len(out)])
     terms = np.subtract(shifted, w_caps, out=out)
     running = terms.view(np.int64)
     np.maximum.accumulate(running, out=running)
@@ -314,6 +322,7 @@ class _Window:
         for name in self.work:
             setattr(self, name, np.empty(capacity + 1))
         self.limited = np.empty(capacity + 1, dtype=bool)
+        self.at_cap = np.empty(capacity + 1, dtype=bool)
         self.capacity = capacity
 
     def make_room(self, more: int) -> None:
@@ -503,9 +512,9 @@ class Clock:
         window.make_room(n)
         new = slice(window.size, window.size + n)
         d, r = window.d[new], window.r[new]
-        if given is None:
-            interval_lengths(xyz_t[:3], self.previous_pose[:3], d)
-            interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r)
+        if given is None:  # the backward pass's column is free until the release: the work's
+            interval_lengths(xyz_t[:3], self.previous_pose[:3], d, window.backward)
+            interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r, window.backward)
         else:
             d[:], r[:] = given
         interval_caps(d, r, law.speed, window.caps[new])
@@ -523,7 +532,12 @@ class Clock:
             window.w_caps[window.size - 1] = 0.0
             known = slice(known.start, window.size)
         self._carry = forward_pass(
-            window.w_caps[known], window.twice_a_s[known], law.speed * law.speed, self._carry, window.forward[known]
+            window.w_caps[known],
+            window.twice_a_s[known],
+            law.speed * law.speed,
+            self._carry,
+            window.forward[known],
+            window.backward,
         )
         window.known = known.stop
         self._release(law, last)
@@ -549,7 +563,8 @@ class Clock:
         limited = np.less(w_caps[:ready], law.speed * law.speed, out=window.limited[:ready])
         rows = _NONE_LIMITED[0]
         if limited.any():
-            limited &= w[1:] >= w_caps[:ready] * _AT_CAP
+            at_cap = np.multiply(w_caps[:ready], _AT_CAP, out=window.backward[:ready])
+            limited &= np.greater_equal(w[1:], at_cap, out=window.at_cap[:ready])
             if last:
                 limited[-1] = False  # at rest because the move ends there
             rows = np.flatnonzero(limited)

@@ -291,8 +291,8 @@ def test_a_gp_that_only_turns_the_gripper_is_timed_as_a_joint_move():
     assert (speeds / MAX_SPEED).max() >= 0.45  # the slowest joint for its turn near its share
 
 
-def test_a_long_two_pass_plan_timed_on_three_threads_gives_the_bits_of_a_fused_one():
-    # over 200 000 rows: two-pass measures, passes and times its blocks on three threads
+def test_a_long_two_pass_plan_gives_the_bits_of_a_fused_one():
+    # over 200 000 rows, whose IK runs on every core, in blocks other than the fused chunks
     program = "SPEED 20;\nGP UP NEAR_RIGHT;\nSPEED 100;\nGP UP NEAR_LEFT;\nOPEN;\nGP UP NEAR_RIGHT;"
     statements, _ = parse_program(program, known_points=POINTS.keys())
     two_pass = plan(statements, POINTS, PlanParameters(granularity=80_000))

@@ -4,17 +4,15 @@ maximum speed holds the TCP below the speed asked for (SPEC §7)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..diagnostics import Diagnostic
-from ..parallel import BLOCK_ROWS, MIN_ROWS_PER_THREAD
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Statement
 from .samples import Samples
-from .timing import Clock, PathLaw, Timed, interval_joint_times, interval_lengths
+from .timing import Clock, PathLaw, Timed
 
 if TYPE_CHECKING:
     from .layout import Layout
@@ -51,37 +49,8 @@ class Timekeeper:
         return self.clock.t
 
     def feed(self, rows: Samples) -> None:
-        """The next rows. Many at once (a two-pass plan) go through three threads, block by block: one measures
-        the intervals of a block, this one runs the passes over the block before, a third times the block
-        before that."""
-        if len(rows) < 2 * MIN_ROWS_PER_THREAD:
-            self.clock.feed(rows.pose, rows.joints, rows.t)
-            return
-        blocks = [(a, min(a + BLOCK_ROWS, len(rows))) for a in range(0, len(rows), BLOCK_ROWS)]
-        previous = (self.clock.previous_pose.copy(), self.clock.previous_joints.copy())
-        with (
-            ThreadPoolExecutor(max_workers=1, thread_name_prefix="virbot-intervals") as measuring,
-            ThreadPoolExecutor(max_workers=1, thread_name_prefix="virbot-times") as timing,
-        ):
-            self.clock.worker = timing
-            try:
-                measured = measuring.map(lambda block: self._intervals(rows, *block, previous), blocks)
-                for (a, b), intervals in zip(blocks, measured, strict=True):
-                    self.clock.feed(rows.pose[a:b], rows.joints[a:b], rows.t[a:b], intervals)
-                self.clock.wait()
-            finally:
-                self.clock.worker = None
-
-    def _intervals(
-        self, rows: Samples, a: int, b: int, previous: tuple[np.ndarray, np.ndarray]
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """The length (mm) and fastest joint's time (s) of the interval before each of rows a … b-1."""
-        before_pose, before_joints = (rows.pose[a - 1], rows.joints[a - 1]) if a else previous
-        lengths = interval_lengths(rows.pose.T[:3, a:b], before_pose[:3], np.empty(b - a))
-        joint_times = interval_joint_times(
-            rows.joints.T[:, a:b], before_joints, self.clock.seconds_per_degree, np.empty(b - a)
-        )
-        return lengths, joint_times
+        """The next rows; the clock fills their ``t`` as they are timed."""
+        self.clock.feed(rows.pose, rows.joints, rows.t)
 
     def take(self, *waiting: Samples) -> int:
         """How many of the rows fed and not yet taken have their times now: the first of ``waiting`` (those

@@ -29,8 +29,7 @@ Units: seconds, mm, degrees; arrays document their shapes.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -344,8 +343,7 @@ class Clock:
 
     ``laws`` and ``counts`` ``(moves,)`` give each move's law and number of rows (a move starts at the row
     before its first); ``start_pose`` and ``start_joints`` ``(5,)`` are the plan's first row (at t = 0,
-    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s); ``worker``, a
-    one-thread executor, times the rows while this thread goes on (:meth:`wait` or :meth:`take` to finish).
+    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s).
     :meth:`feed` takes the next rows and the array their times go to; a path move's rows are timed once the
     rows within its look-ahead are fed (or its end), and :meth:`take` says which runs of rows have been.
     """
@@ -357,7 +355,6 @@ class Clock:
         start_pose: np.ndarray,
         start_joints: np.ndarray,
         seconds_per_degree: np.ndarray,
-        worker: ThreadPoolExecutor | None = None,
     ) -> None:
         if len(laws) != len(counts):
             raise ValueError(f"one law a move: {len(laws)} laws for {len(counts)} moves")
@@ -372,10 +369,6 @@ class Clock:
         self._ready: list[Timed] = []
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
-        # A worker of one thread, when given, times the released rows while this thread goes on with the next
-        # (in order: the running sum of the times is sequential).
-        self.worker = worker
-        self._working: deque[Future] = deque()
         self._timing_scratch = np.empty((4, _BLOCK + 1))  # interval_times's, and its result
         self._begin_move()
 
@@ -394,13 +387,10 @@ class Clock:
         pose: np.ndarray,
         joints: np.ndarray,
         t: np.ndarray,
-        intervals: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         """The next rows: ``pose`` ``(n, 5)`` (x, y, z mm, pitch, roll degrees) and ``joints`` ``(n, 5)``
         degrees; ``t`` ``(n,)`` receives their times (s) as they become known, which may be during a later
-        call. ``intervals``, when given, are each row's distance (mm) and its fastest joint's time (s) from
-        the row before, ``(n,)`` each, as ``interval_lengths`` and ``interval_joint_times`` measure them (a
-        caller with many rows and cores to spare measures them in parallel)."""
+        call."""
         pose_t, joints_t = pose.T, joints.T
         row, n = 0, len(pose)
         while row < n:
@@ -410,22 +400,18 @@ class Clock:
             step = min(n - row, count - self.row_in_move, _BLOCK)
             part = slice(row, row + step)
             last = self.row_in_move + step == count
-            given = None if intervals is None else (intervals[0][part], intervals[1][part])
             self._destinations.append(t[part])
             if isinstance(law, PathLaw):
-                self._feed_path(law, pose_t[:, part], joints_t[:, part], given, last)
+                self._feed_path(law, pose_t[:, part], joints_t[:, part], last)
             else:
-                if given is None:
-                    r = interval_joint_times(
-                        joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step)
-                    )
-                else:
-                    r = given[1]
+                r = interval_joint_times(
+                    joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step)
+                )
                 if isinstance(law, HoldLaw):
                     dt = np.full(step, law.seconds)
                 else:  # the move's progress is its row over its rows
                     dt = np.diff(law.profile.time_at(np.arange(self.row_in_move, self.row_in_move + step + 1) / count))
-                self._hand_on(self._emit, np.maximum(dt, r, out=dt), *_NONE_LIMITED)
+                self._emit(np.maximum(dt, r, out=dt), *_NONE_LIMITED)
             self.previous_pose = pose[row + step - 1].copy()
             self.previous_joints = joints[row + step - 1].copy()
             self.row_in_move += step
@@ -436,21 +422,8 @@ class Clock:
 
     def take(self) -> list[Timed]:
         """The runs of rows timed since the last call, in order."""
-        self.wait()
         ready, self._ready = self._ready, []
         return ready
-
-    def wait(self) -> None:
-        """Until the worker has timed every row handed to it."""
-        while self._working:
-            self._working.popleft().result()
-
-    def _hand_on(self, work: Callable[..., None], *arguments: object) -> None:
-        """Run ``work`` now, or on the worker after the work handed to it before."""
-        if self.worker is None:
-            work(*arguments)
-        else:
-            self._working.append(self.worker.submit(work, *arguments))
 
     # -- the moves -----------------------------------------------------------------------------------------
 
@@ -504,7 +477,6 @@ class Clock:
         law: PathLaw,
         xyz_t: np.ndarray,
         joints_t: np.ndarray,
-        given: tuple[np.ndarray, np.ndarray] | None,
         last: bool,
     ) -> None:
         window = self._window
@@ -512,11 +484,9 @@ class Clock:
         window.make_room(n)
         new = slice(window.size, window.size + n)
         d, r = window.d[new], window.r[new]
-        if given is None:  # the backward pass's column is free until the release: the work's
-            interval_lengths(xyz_t[:3], self.previous_pose[:3], d, window.backward)
-            interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r, window.backward)
-        else:
-            d[:], r[:] = given
+        # the backward pass's column is free until the release: the work's
+        interval_lengths(xyz_t[:3], self.previous_pose[:3], d, window.backward)
+        interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r, window.backward)
         interval_caps(d, r, law.speed, window.caps[new])
         # 2a·s, s the arc length: a running sum that goes on from the last row, then scaled, elementwise
         twice_a_s = window.twice_a_s[new]
@@ -569,10 +539,7 @@ class Clock:
                 limited[-1] = False  # at rest because the move ends there
             rows = np.flatnonzero(limited)
         self._w = float(w[-1])
-        intervals = (w, window.caps[:ready], window.d[:ready], window.r[:ready])
-        if self.worker is not None:  # the window's columns are reused before the worker gets to them
-            intervals = tuple(column.copy() for column in intervals)
-        self._hand_on(self._time_released, law.acceleration, *intervals, rows)
+        self._time_released(law.acceleration, w, window.caps[:ready], window.d[:ready], window.r[:ready], rows)
         window.drop(ready)
 
 

@@ -100,6 +100,11 @@ class Samples:
             return cls.empty(0)
         return cls(*(np.concatenate([getattr(p, name) for p in parts]) for name in cls.__slots__))
 
+    def assign(self, other: Samples) -> None:
+        """Every column of ``other`` (as many rows) into this one's."""
+        for name in Samples.__slots__:
+            getattr(self, name)[:] = getattr(other, name)
+
     def view(self, a: int, b: int) -> Samples:
         """Rows a … b-1, sharing this one's memory: writing to the view writes here."""
         return Samples(*(getattr(self, name)[a:b] for name in Samples.__slots__))

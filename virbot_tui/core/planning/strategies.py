@@ -45,8 +45,12 @@ def plan(
     robot = robot or ER4PC()
     if params.strategy == "fused":
         stream = plan_stream(statements, points, params, robot, chunk=chunk)
-        parts = list(stream)
-        return _finish(stream.layout, stream.validator, stream.timekeeper, statements, Samples.concatenate(parts))
+        samples = Samples.empty(stream.total)
+        row = 0
+        for part in stream:  # each chunk's arrays are reused for a later one: copied as it comes
+            samples.view(row, row + len(part)).assign(part)
+            row += len(part)
+        return _finish(stream.layout, stream.validator, stream.timekeeper, statements, samples)
     layout = _prepare(statements, points, params, robot)
     total = layout.total
     if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
@@ -72,6 +76,8 @@ def plan(
 
 class PlanStream:
     """The fused strategy: an iterator of Samples chunks with bounded memory; ``plan()`` gives the result.
+
+    A chunk is good until the next one is asked for: its arrays are then reused. Copy what is to be kept.
 
     After the iteration ends, ``diagnostics`` holds the layout's and the path's diagnostics.
     """
@@ -103,34 +109,43 @@ class PlanStream:
         body_total = self.total - 1
         chunks = [(a, min(a + self.chunk, body_total)) for a in range(0, body_total, self.chunk)]
         seed = float(start.joints[0, 0])
-        # Rows planned and not timed yet (those within a path move's look-ahead), as views of their chunks:
-        # the clock writes their times there.
-        waiting: list[Samples] = []
+        # Rows planned and not timed yet (those within a path move's look-ahead), as views of their chunks'
+        # arrays (the clock writes their times there), with those arrays.
+        waiting: list[tuple[Samples, Samples]] = []
+        # Arrays of chunks all yielded and done with: the next chunks reuse them, without fresh pages to fault.
+        free: list[Samples] = []
         # The next chunks are sampled and solved on the other cores while this one is validated and timed; a
         # pool of their own, for the chunks' array work runs on the shared one.
         with ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-fused") as pool:
-            ahead: deque[Future] = deque()
+            ahead: deque[tuple[Future, Samples]] = deque()
             for index in range(len(chunks)):
                 while len(ahead) <= _CHUNKS_AHEAD and index + len(ahead) < len(chunks):
                     a, b = chunks[index + len(ahead)]
-                    ahead.append(pool.submit(_sampled_rows, self.layout, a, b, self.params, self.robot, seed))
-                rows, move_index, has_joints, sol, used_seed = ahead.popleft().result()
+                    arrays = free.pop() if free else Samples.empty(self.chunk)
+                    work = pool.submit(
+                        _sampled_rows, self.layout, a, b, arrays.view(0, b - a), self.params, self.robot, seed
+                    )
+                    ahead.append((work, arrays))
+                work, arrays = ahead.popleft()
+                rows, move_index, has_joints, sol, used_seed = work.result()
                 if used_seed != seed and _starts_on_the_base_axis(rows):
                     # where the chunk starts on the base axis the base angle is the last chunk's: solve again
                     sol = solve(rows, has_joints, self.robot, self.params, seed)
                 self.validator.observe(rows, move_index, sol)
                 seed = float(rows.joints[-1, 0])
                 self.timekeeper.feed(rows)
-                waiting.append(rows)
-                timed = self.timekeeper.take(*waiting)
+                waiting.append((rows, arrays))
+                timed = self.timekeeper.take(*(view for view, _ in waiting))
                 while timed:
-                    first = waiting[0]
-                    if timed < len(first):
-                        yield first.view(0, timed)
-                        waiting[0] = first.view(timed, len(first))
+                    view, arrays = waiting[0]
+                    if timed < len(view):
+                        yield view.view(0, timed)
+                        waiting[0] = (view.view(timed, len(view)), arrays)
                         break
-                    yield waiting.pop(0)
-                    timed -= len(first)
+                    waiting.pop(0)
+                    yield view
+                    free.append(arrays)  # the consumer has asked for the next chunk: done with this one
+                    timed -= len(view)
 
     @property
     def duration(self) -> float:
@@ -199,10 +214,9 @@ def _sample_rows(
 
 
 def _sampled_rows(
-    layout: Layout, a: int, b: int, params: PlanParameters, robot: RobotModel, seed_base: float
+    layout: Layout, a: int, b: int, rows: Samples, params: PlanParameters, robot: RobotModel, seed_base: float
 ) -> tuple[Samples, np.ndarray, np.ndarray, IKSolution, float]:
-    """A fused chunk, sampled and solved with ``seed_base``, which it returns with the rest."""
-    rows = Samples.empty(b - a)
+    """A fused chunk into ``rows``, sampled and solved with ``seed_base``, which it returns with the rest."""
     return rows, *_sample_rows(layout, a, b, rows, params, robot, seed_base), seed_base
 
 

@@ -8,8 +8,9 @@ Every move starts and ends at rest (joins are C0). Three kinds of move:
   cap ``min(speed, Δs_k / r_k)`` with ``r_k = max_j |Δq_kj| / qdot_max_j`` (the time the interval's fastest
   joint needs); a sample's cap is the lower of its two intervals' (0 at the move's ends). The fastest speed
   profile under those caps and the acceleration is, in squared speed ``w = v²``,
-  ``w_i = min_k (V_k² + 2a|s_i − s_k|)``: a forward pass (``minimum.accumulate`` of ``V² − 2as``) and a
-  backward one (of ``V² + 2as``, reversed), closed forms with no loop per sample. Between two samples the TCP
+  ``w_i = min_k (V_k² + 2a|s_i − s_k|)``: a forward pass (a running minimum of ``V² − 2as``, taken as the
+  running maximum of ``2as + speed² − V²``) and a backward one (of ``V² + 2as``, reversed), closed forms
+  with no loop per sample. Between two samples the TCP
   accelerates, cruises at the interval's cap and decelerates (a trapezoid in the interval, exact for a
   straight line at any granularity); no interval is shorter than ``r_k``, so no joint passes its maximum
   even where the TCP stands still and only the gripper turns.
@@ -37,7 +38,8 @@ import numpy as np
 GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (SPEC §7)
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
-# Rows a path move is worked on at a time: its dozen columns stay in the core's cache.
+# Rows a path move is worked on at a time: long enough that numpy's loops outweigh the Python between them,
+# short enough that the work arrays, made once, stay a few MB.
 _BLOCK = 32_768
 # Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
 _SLOWEST = 1e-300

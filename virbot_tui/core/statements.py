@@ -53,6 +53,16 @@ class GoPosition:
 
 
 @dataclass(frozen=True, slots=True)
+class GoCircular:
+    """``GC [<approach>] END VIA;``: the circular arc from where the arm is through VIA to END."""
+
+    approach: Approach | None
+    end: PointRef
+    via: PointRef
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class Home:
     """``HOME;``: a straight joint-space move to HOME."""
 
@@ -83,4 +93,4 @@ class Wait:
     span: Span
 
 
-Statement = GoSmooth | GoPosition | Home | Gripper | SetSpeed | Wait
+Statement = GoSmooth | GoPosition | GoCircular | Home | Gripper | SetSpeed | Wait

@@ -10,13 +10,14 @@ from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
 
+from ..collision import Contacts, World
 from ..diagnostics import Diagnostic, sort_key
 from ..points import TaughtPoint
-from ..robot import ER4PC, SINGULAR_RADIUS_MM, IKSolution, RobotModel
+from ..robot import ER4PC, OK, SINGULAR_RADIUS_MM, IKSolution, RobotModel
 from ..statements import Statement
 from .control_points import resolve_poses
 from .layout import Layout, lay_out
-from .samples import GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
+from .samples import COLLISION, GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
 from .sampling import fill, solve
 from .timekeeping import Timekeeper
 from .validation import Validator
@@ -40,18 +41,22 @@ def plan(
     robot: RobotModel | None = None,
     *,
     chunk: int | None = None,
+    world: World | None = None,
 ) -> Plan:
-    """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined)."""
+    """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined).
+
+    ``world`` is what the arm must not touch: the table alone by default (SPEC §9)."""
     robot = robot or ER4PC()
+    world = world or World()
     if params.strategy == "fused":
-        stream = plan_stream(statements, points, params, robot, chunk=chunk)
+        stream = plan_stream(statements, points, params, robot, chunk=chunk, world=world)
         samples = Samples.empty(stream.total)
         row = 0
         for part in stream:  # each chunk's arrays are reused for a later one: copied as it comes
             samples.view(row, row + len(part)).assign(part)
             row += len(part)
         return _finish(stream.layout, stream.validator, stream.timekeeper, statements, samples)
-    layout = _prepare(statements, points, params, robot)
+    layout = _prepare(statements, points, params, robot, world)
     total = layout.total
     if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
         raise PathTooLong(
@@ -64,10 +69,12 @@ def plan(
     start = _starting_sample(layout, robot)
     for name in Samples.__slots__:
         getattr(first, name)[:] = getattr(start, name)
-    validator = Validator(layout, statements, params, robot)
+    validator = Validator(layout, statements, params, robot, world)
     body = samples.view(1, total)
-    move_index, _, sol = _sample_rows(layout, 0, total - 1, body, params, robot, float(layout.start_joints[0]))
-    validator.observe(body, move_index, sol)
+    move_index, _, sol, contacts = _sample_rows(
+        layout, 0, total - 1, body, params, robot, world, float(layout.start_joints[0])
+    )
+    validator.observe(body, move_index, sol, contacts)
     timekeeper = Timekeeper(layout, statements, robot)
     timekeeper.feed(body)
     timekeeper.take(body)
@@ -89,16 +96,18 @@ class PlanStream:
         params: PlanParameters,
         robot: RobotModel,
         chunk: int | None,
+        world: World,
     ) -> None:
         if chunk is not None and chunk < 1:
             raise ValueError(f"chunk must be a positive number of samples, got {chunk}")
         self.statements = list(statements)
         self.params = params
         self.robot = robot
-        self.layout = _prepare(statements, points, params, robot)
+        self.world = world
+        self.layout = _prepare(statements, points, params, robot, world)
         rows = self.layout.total - 1
         self.chunk = chunk or min(DEFAULT_CHUNK, max(_FEWEST_CHUNK_ROWS, -(-rows // _CHUNKS_PER_PATH)))
-        self.validator = Validator(self.layout, statements, params, robot)
+        self.validator = Validator(self.layout, statements, params, robot, world)
         self.timekeeper = Timekeeper(self.layout, statements, robot)
         self.total = self.layout.total
 
@@ -123,15 +132,24 @@ class PlanStream:
                     a, b = chunks[index + len(ahead)]
                     arrays = free.pop() if free else Samples.empty(self.chunk)
                     work = pool.submit(
-                        _sampled_rows, self.layout, a, b, arrays.view(0, b - a), self.params, self.robot, seed
+                        _sampled_rows,
+                        self.layout,
+                        a,
+                        b,
+                        arrays.view(0, b - a),
+                        self.params,
+                        self.robot,
+                        self.world,
+                        seed,
                     )
                     ahead.append((work, arrays))
                 work, arrays = ahead.popleft()
-                rows, move_index, has_joints, sol, used_seed = work.result()
+                rows, move_index, has_joints, sol, contacts, used_seed = work.result()
                 if used_seed != seed and _starts_on_the_base_axis(rows):
                     # where the chunk starts on the base axis the base angle is the last chunk's: solve again
                     sol = solve(rows, has_joints, self.robot, self.params, seed)
-                self.validator.observe(rows, move_index, sol)
+                    contacts = _contacts(rows, self.robot, self.world)
+                self.validator.observe(rows, move_index, sol, contacts)
                 seed = float(rows.joints[-1, 0])
                 self.timekeeper.feed(rows)
                 waiting.append((rows, arrays))
@@ -168,10 +186,11 @@ def plan_stream(
     robot: RobotModel | None = None,
     *,
     chunk: int | None = None,
+    world: World | None = None,
 ) -> PlanStream:
     """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows (by default
     a sixth of the path, within 8192 … DEFAULT_CHUNK rows)."""
-    return PlanStream(statements, points, params, robot or ER4PC(), chunk)
+    return PlanStream(statements, points, params, robot or ER4PC(), chunk, world or World())
 
 
 def count_samples(
@@ -182,13 +201,17 @@ def count_samples(
 ) -> int:
     """How many samples a plan of these statements will have (cheap: no path is sampled)."""
     robot = robot or ER4PC()
-    return _prepare(statements, points, params, robot).total
+    return _prepare(statements, points, params, robot, World()).total
 
 
 def _prepare(
-    statements: Sequence[Statement], points: Mapping[str, TaughtPoint], params: PlanParameters, robot: RobotModel
+    statements: Sequence[Statement],
+    points: Mapping[str, TaughtPoint],
+    params: PlanParameters,
+    robot: RobotModel,
+    world: World,
 ) -> Layout:
-    return lay_out(statements, resolve_poses(points, robot), params, robot)
+    return lay_out(statements, resolve_poses(points, robot), params, robot, world)
 
 
 def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
@@ -203,21 +226,45 @@ def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
 
 
 def _sample_rows(
-    layout: Layout, a: int, b: int, out: Samples, params: PlanParameters, robot: RobotModel, seed_base: float
-) -> tuple[np.ndarray, np.ndarray, IKSolution]:
-    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved (T2).
-    Two-pass calls it once for the whole path, fused once a chunk. Returns each row's move, the rows whose
-    joints their move set, and the IK solution."""
+    layout: Layout,
+    a: int,
+    b: int,
+    out: Samples,
+    params: PlanParameters,
+    robot: RobotModel,
+    world: World,
+    seed_base: float,
+) -> tuple[np.ndarray, np.ndarray, IKSolution, Contacts]:
+    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved and
+    checked against the world (T2). Two-pass calls it once for the whole path, fused once a chunk. Returns
+    each row's move, the rows whose joints their move set, the IK solution and the contacts."""
     move_index = np.empty(b - a, dtype=np.int32)
     has_joints = fill(layout, a, b, out, robot, move_index)
-    return move_index, has_joints, solve(out, has_joints, robot, params, seed_base)
+    sol = solve(out, has_joints, robot, params, seed_base)
+    return move_index, has_joints, sol, _contacts(out, robot, world)
+
+
+def _contacts(out: Samples, robot: RobotModel, world: World) -> Contacts:
+    """The rows' contacts with the world, their status COLLISION where the arm could take the posture."""
+    contacts = world.contacts_trusted(robot, out.joints, out.pose)
+    if len(contacts):  # a posture the arm cannot take for its joints is reported as that, not as a collision
+        hits = contacts.rows[out.status[contacts.rows] == OK]
+        out.status[hits] = COLLISION
+    return contacts
 
 
 def _sampled_rows(
-    layout: Layout, a: int, b: int, rows: Samples, params: PlanParameters, robot: RobotModel, seed_base: float
-) -> tuple[Samples, np.ndarray, np.ndarray, IKSolution, float]:
-    """A fused chunk into ``rows``, sampled and solved with ``seed_base``, which it returns with the rest."""
-    return rows, *_sample_rows(layout, a, b, rows, params, robot, seed_base), seed_base
+    layout: Layout,
+    a: int,
+    b: int,
+    rows: Samples,
+    params: PlanParameters,
+    robot: RobotModel,
+    world: World,
+    seed_base: float,
+) -> tuple[Samples, np.ndarray, np.ndarray, IKSolution, Contacts, float]:
+    """A fused chunk into ``rows``, sampled, solved and checked with ``seed_base``, returned with the rest."""
+    return rows, *_sample_rows(layout, a, b, rows, params, robot, world, seed_base), seed_base
 
 
 def _starts_on_the_base_axis(rows: Samples) -> bool:

@@ -178,7 +178,7 @@ def test_the_language_reads_gc_with_or_without_an_approach() -> None:
         (
             "GCC END VIA;",
             "unknown-command",
-            "unknown command 'GCC'; expected GS, GP, GC, HOME, OPEN or CLOSE (did you mean GC?)",
+            "unknown command 'GCC'; expected GS, GP, GC, HOME, OPEN, CLOSE, SPEED or WAIT (did you mean GC?)",
         ),
     ],
 )

@@ -30,7 +30,7 @@ DEFAULT_CHUNK = 65_536
 _FEWEST_CHUNK_ROWS = 8192
 _CHUNKS_PER_PATH = 6
 # Fused chunks sampled and solved ahead of the one being validated and timed: one a core.
-_CHUNKS_AHEAD = 2
+_CHUNKS_AHEAD = 1
 _DEFAULTS = PlanParameters()
 
 

@@ -29,7 +29,8 @@ DEFAULT_CHUNK = 65_536
 # at most DEFAULT_CHUNK rows (long ones).
 _FEWEST_CHUNK_ROWS = 8192
 _CHUNKS_PER_PATH = 6
-# Fused chunks sampled and solved ahead of the one being validated and timed: one a core.
+# Fused chunks sampled and solved ahead of the one being validated and timed. One: on a busy machine every
+# thread more costs time (they contend for the interpreter); where a core is free, one ahead uses it.
 _CHUNKS_AHEAD = 1
 _DEFAULTS = PlanParameters()
 

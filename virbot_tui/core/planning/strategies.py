@@ -124,7 +124,7 @@ class PlanStream:
         waiting: list[tuple[Samples, Samples]] = []
         # Arrays of chunks all yielded and done with: the next chunks reuse them, without fresh pages to fault.
         free: list[Samples] = []
-        # The next chunks are sampled and solved on the other cores while this one is validated and timed; a
+        # The next chunk is sampled and solved on another core while this one is validated and timed; a
         # pool of their own, for the chunks' array work runs on the shared one.
         with ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-fused") as pool:
             ahead: deque[tuple[Future, Samples]] = deque()

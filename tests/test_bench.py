@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import subprocess
 import sys
@@ -37,10 +38,12 @@ def test_bench_json_on_a_small_grid_has_every_case_and_column():
     assert collision["samples"] == cases[-1]["samples"] and collision["boxes"] == 5
     assert collision["collision_ms"] > 0 and collision["ik_ms"] > 0
     assert collision["collision_vs_ik"] == collision["collision_ms"] / collision["ik_ms"]
-    for reference in ("scipy", "rtb"):
-        assert report[reference]["available"] in (True, False)
-        if not report[reference]["available"]:
-            assert "not installed" in report[reference]["reason"]
+    # a reference library is measured exactly when it is installed here, and named with the fix when not
+    for reference, module in (("scipy", "scipy"), ("rtb", "roboticstoolbox")):
+        installed = importlib.util.find_spec(module) is not None
+        assert report[reference]["available"] is installed
+        if not installed:
+            assert "not installed" in report[reference]["reason"] and "[bench]" in report[reference]["reason"]
     if report["scipy"]["available"]:
         assert report["scipy"]["max_difference_mm"] < 1e-9
     api = report["public_api"]

@@ -481,3 +481,13 @@ def test_a_misspelt_wait_or_speed_is_suggested_and_a_second_value_refused():
     assert "SPEED takes one value, got 2 (50 60)" in extra.message
     (missing,) = parse_program("WAIT;")[1]
     assert missing.code == "syntax" and "WAIT needs a time in s" in missing.message
+
+
+@pytest.mark.parametrize(
+    ("text", "approach"), [("GP FRONT;", "FRONT"), ("  GP UP ;", "UP"), ("GP BACK # P1\n;", "BACK")]
+)
+def test_a_gp_without_its_point_is_reported_where_the_point_is_missing(text: str, approach: str):
+    diagnostic = only(parse_program(text, known_points=POINTS)[1])
+    assert diagnostic.message == f"GP {approach} needs a point after the approach"
+    assert diagnostic.line == 1 and diagnostic.column == text.index(approach) + len(approach) + 1
+    assert covered(text, diagnostic) == text[text.index(approach) + len(approach)]  # the ';' or blank after it

@@ -476,7 +476,7 @@ def _plot(options: argparse.Namespace) -> int:
 
     from .core.check import check_file
     from .core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, render_joints
-    from .core.plot import MAX_HEIGHT, MAX_WIDTH, MIN_HEIGHT, MIN_WIDTH, VIEW_GAP, render_segments
+    from .core.plot import MAX_HEIGHT, MAX_WIDTH, MIN_HEIGHT, MIN_WIDTH, VIEW_GAP, legend, render_segments
     from .core.workspace import WorkspaceError
 
     joints = options.view == "joints"
@@ -515,8 +515,10 @@ def _plot(options: argparse.Namespace) -> int:
         console.print(render_joints(result.plan.samples, robot, width, options.height or JOINTS_PLOT_HEIGHT))
         return EXIT_ERRORS if result.errors else EXIT_OK
     height = options.height or _plot_height(width, views)
+    scene = _scene(result)
     # Segments are printed as they are: a Text would cost rich about 100 µs a line to sanitise and wrap.
-    console.print(Segments(render_segments(_scene(result), options.view, width, height)), end="")
+    console.print(Segments(render_segments(scene, options.view, width, height)), end="")
+    console.print(legend(scene, width))
     return EXIT_ERRORS if result.errors else EXIT_OK
 
 

@@ -1,22 +1,22 @@
-"""Planning off the UI thread: the program's full check, and the draft curve of the Control Points list.
+"""Planning outside the key handlers: the program's full check, and the draft curve of the Control Points list.
 
-Each kind of job runs in a worker thread, one at a time: requests made while one runs collapse into a
-single rerun with the newest inputs, and the result of a job overtaken by a newer request is dropped,
-so the screen only ever shows the latest state and a slow plan never queues up behind itself.
+Each kind of job runs one at a time, in a worker thread (a small draft right after the handler that asks):
+requests made while one runs collapse into a single rerun with the newest inputs, and the result of a job
+overtaken by a newer request is dropped, so the screen only ever shows the latest state and a slow plan
+never queues up behind itself.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Generic, TypeVar
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 import numpy as np
 from textual.app import App
 from textual.timer import Timer
 
-from ..core import Approach, RobotModel, TaughtPoint, resolve_poses
-from ..core.check import CheckResult, check_workspace, plan_parameters
+from ..core import Approach, RobotModel, TaughtPoint, check_control_points, resolve_poses
 from ..core.collision import World
 from ..core.curves import smooth_curve
 from ..core.diagnostics import Diagnostic
@@ -25,14 +25,18 @@ from ..core.planning import Postures, approach_pose
 from ..core.plot import Scene, ghost_strokes, scene_bounds
 from ..core.workspace import Workspace
 
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
+
 Output = TypeVar("Output")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Layer:
     """What one source puts in the views: a path and the poses its control points ask for, with their state.
 
-    The bounds are worked out once per layer, not at every frame.
+    The bounds and the distance along the path are worked out once per layer (in the planning thread for a
+    draft), not at every frame.
     """
 
     path: np.ndarray  # (N, 3) mm
@@ -40,6 +44,7 @@ class Layer:
     ok: np.ndarray  # (M,) bool
     names: list[str]
     bounds: np.ndarray | None  # (2, 3) mm, None when empty
+    along: np.ndarray  # (N,) mm from the path's first sample to each sample
 
     @classmethod
     def of(cls, path: np.ndarray, poses: np.ndarray, ok: np.ndarray, names: list[str]) -> Layer:
@@ -53,7 +58,24 @@ class Layer:
                 Scene(path=path, control_points=poses[:, :3], ghosts=ghost_strokes(poses) if len(poses) else None)
             )
         )
-        return cls(path, poses, np.asarray(ok, dtype=bool), names, bounds)
+        along = np.zeros(len(path))
+        if len(path) > 1:
+            steps = path[1:] - path[:-1]
+            lengths = np.einsum("ij,ij->i", steps, steps)  # half the time of np.linalg.norm on a million rows
+            np.cumsum(np.sqrt(lengths, out=lengths), out=along[1:])
+        return cls(path, poses, np.asarray(ok, dtype=bool), names, bounds, along)
+
+    def path_thinned(self, step_mm: float) -> np.ndarray:
+        """The path through samples at most about ``step_mm`` apart along it, ``(K, 3)`` mm, both ends kept.
+
+        Drawn with a step under half a dot the picture is the one of every sample, and a million-sample path
+        costs what a few thousand do. A path whose samples are farther apart than that keeps them all.
+        """
+        count = len(self.path)
+        if count <= 2 or not step_mm > 0 or self.along[-1] / step_mm >= count:
+            return self.path
+        kept = np.searchsorted(self.along, np.arange(0.0, self.along[-1], step_mm))
+        return self.path[np.unique(np.append(kept, count - 1))]
 
     @classmethod
     def of_plan(cls, result: CheckResult) -> Layer:
@@ -68,18 +90,33 @@ class Layer:
         )
 
 
-EMPTY = Layer(np.empty((0, 3)), np.empty((0, 5)), np.zeros(0, dtype=bool), [], None)
+EMPTY = Layer(np.empty((0, 3)), np.empty((0, 5)), np.zeros(0, dtype=bool), [], None, np.zeros(0))
 
 
-@dataclass(frozen=True)
+# The Control Points column's words for an IK status (the reason in full is the core's, under the list).
+SHORT_STATUS = {
+    "ok": "reachable",
+    "out_of_reach": "out of reach",
+    "joint_limit": "joint limit",
+    "singular": "on the base axis",
+    "collision": "collision",
+}
+NO_SUCH_POINT = "no such point"
+
+
+@dataclass(frozen=True, eq=False)
 class Draft:
-    """The Control Points list checked for one approach and elbow, and the GS curve through it."""
+    """The Control Points list checked for one approach and elbow, and the GS curve through it.
+
+    Compared by identity: each draft is news.
+    """
 
     names: tuple[str, ...]
     approach: Approach
     elbow: str
     reachable: np.ndarray  # (M,) bool
-    reasons: tuple[str, ...]  # "reachable", or why not, without the point's name
+    reasons: tuple[str, ...]  # "reachable", or the core's reason, which names the point
+    statuses: tuple[str, ...]  # a few words: "reachable", "out of reach", …
     layer: Layer  # the GS curve (empty below MIN_GS_POINTS points) and the pose each point asks for
 
     @property
@@ -100,42 +137,66 @@ def compute_draft(
     parameterization: str = "uniform",
     world: World | None = None,
 ) -> Draft:
-    """Validate each listed point as the GS would ask for it (from HOME), in ``world`` (the table alone by
-    default), and sample the curve through them."""
-    poses = resolve_poses({name: points[name] for name in set(names)}, robot)
-    targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in names]).reshape(-1, 5)
-    if len(names):
-        postures = Postures.of(targets, robot, elbow, world or World())
-        reachable = postures.ok
-        reasons = tuple(postures.reason(i) for i in range(len(names)))
-    else:
-        reachable, reasons = np.zeros(0, dtype=bool), ()
+    """Validate each listed point as a GS from HOME would ask for it, in ``world`` (the table alone by default),
+    and sample the curve through them."""
+    world = world or World()
+    checks = check_control_points(names, points, approach, elbow, robot, world=world)
+    listed = {name: points[name] for name in dict.fromkeys(names) if name in points}
+    poses = resolve_poses(listed, robot)
+    known = [name for name in names if name in poses]
+    targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in known]).reshape(-1, 5)
+    postures = Postures.of(targets, robot, elbow, world) if known else None
+    words = {name: postures.status(i) for i, name in enumerate(known)} if postures is not None else {}
+    statuses = tuple(SHORT_STATUS[words[name]] if name in words else NO_SUCH_POINT for name in names)
+    reachable = np.array([ok for _, ok, _ in checks], dtype=bool)
     # Only the path's shape is drawn here: the program's plan validates the samples themselves.
     curve = np.empty((0, 3))
-    if len(names) >= MIN_GS_POINTS:
+    if len(known) >= MIN_GS_POINTS and len(known) == len(names):
         try:
             curve = smooth_curve(targets[:, :3], granularity, tension, parameterization)
         except ValueError:  # two points at one place leave no knots: the program's check says so
             curve = smooth_curve(targets[:, :3], granularity, tension)
-    return Draft(tuple(names), approach, elbow, reachable, reasons, Layer.of(curve, targets, reachable, list(names)))
+    return Draft(
+        tuple(names),
+        approach,
+        elbow,
+        reachable,
+        tuple(reason for _, _, reason in checks),
+        statuses,
+        Layer.of(curve, targets, reachable[[name in poses for name in names]], known),
+    )
 
 
-def check_program(snapshot: Workspace, file_diagnostics: list[Diagnostic]) -> CheckResult:
-    """Every diagnostic of the workspace and the whole plan at full granularity, with the arm's limits as
-    its [limits] table sets them.
+def check_program(
+    snapshot: Workspace, file_diagnostics: list[Diagnostic], robot: RobotModel, *, standing_in: bool = False
+) -> CheckResult:
+    """Every diagnostic of the workspace and the whole plan at full granularity.
 
     The app keeps the whole path for the preview and the run, so it always plans in two passes, which
-    also refuses a path too long for memory; fused planning gives the same samples.
+    also refuses a path too long for memory; fused planning gives the same samples. ``standing_in``: the
+    workspace stands in for a file that could not be opened, whose problems ``file_diagnostics`` are; its
+    own empty program is not one of them.
     """
-    return check_workspace(snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"))
+    from ..core.check import check_workspace, plan_parameters  # planning starts after the first frame
+
+    # the arm with the speed limits of the workspace's [limits] table, as check and run plan it
+    arm = robot.with_limits(**snapshot.limits)
+    result = check_workspace(
+        snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"), robot=arm
+    )
+    if standing_in and not snapshot.program.strip():
+        result.diagnostics = list(file_diagnostics)
+    return result
 
 
 class LatestOnly(Generic[Output]):
     """Runs jobs in a worker thread one at a time, delivering only the newest request's result.
 
     ``prepare`` runs on the UI thread and captures the inputs, returning the work for the thread;
-    ``deliver`` gets the output back on the UI thread; ``failed`` gets an unexpected exception's text.
-    When ``small`` says the job is cheap it runs on the UI thread at once.
+    ``deliver`` gets the output back on the UI thread; ``failed`` gets an unexpected exception's text;
+    ``busy_changed`` is told when :attr:`busy` may have changed. Nothing is planned inside the handler that
+    asks: a job that ``small`` says is quick runs on the UI thread right after it (a thread's start and its
+    wait for the interpreter would cost more than the job), any other in a worker thread.
     """
 
     def __init__(
@@ -145,14 +206,16 @@ class LatestOnly(Generic[Output]):
         prepare: Callable[[], Callable[[], Output]],
         deliver: Callable[[Output], None],
         failed: Callable[[str], None],
+        busy_changed: Callable[[], None],
         small: Callable[[], bool] = lambda: False,
     ) -> None:
         self._app = app
         self._name = name
         self._prepare = prepare
-        self._small = small
         self._deliver = deliver
         self._failed = failed
+        self._busy_changed = busy_changed
+        self._small = small
         self._running = False
         self._rerun = False
         self._timer: Timer | None = None
@@ -169,6 +232,7 @@ class LatestOnly(Generic[Output]):
             self._timer = None
         if delay > 0:
             self._timer = self._app.set_timer(delay, self._start, name=f"{self._name}-debounce")
+            self._busy_changed()
         else:
             self._start()
 
@@ -178,10 +242,10 @@ class LatestOnly(Generic[Output]):
             self._rerun = True
             return
         self._running = True
+        self._busy_changed()
         work = self._prepare()
         if self._small():
-            # Quicker than a thread's round trip: the result makes it into the frame that shows the edit.
-            self._finish(*self._outcome(work))
+            self._app.call_later(lambda: self._finish(*self._outcome(work)))
             return
         self._app.run_worker(
             lambda: self._app.call_from_thread(self._finish, *self._outcome(work)),
@@ -203,7 +267,9 @@ class LatestOnly(Generic[Output]):
         if self._rerun:
             self._rerun = False
             self._start()
-        elif error is not None:
+            return
+        if error is not None:
             self._failed(error)
         else:
             self._deliver(output)  # type: ignore[arg-type]
+        self._busy_changed()

@@ -9,14 +9,16 @@ first failing sample and stops there with the reason, so the user sees where and
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from ..core.check import CheckResult
 from ..core.diagnostics import Diagnostic
 from ..core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples
 from ..core.robot import OK
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
 
 Phase = Literal["idle", "running", "paused", "done", "failed", "stopped"]
 PATH_ERROR_CODES = frozenset({*DIAGNOSTIC_CODE_OF_STATUS.values(), "joint-jump"})
@@ -26,8 +28,10 @@ TCP_SPEED_MM_S = 250.0
 RUN_SECONDS = (2.0, 10.0)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class RunState:
+    """Where a run is. Compared by identity: each frame's state is news."""
+
     phase: Phase
     index: int = 0
     total: int = 0

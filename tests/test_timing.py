@@ -64,23 +64,23 @@ def codes(result) -> list[str]:
     return [d.code for d in result.diagnostics]
 
 
-def test_a_straight_gp_at_50_mm_s_runs_at_50_mm_s_and_takes_l_over_v_plus_v_over_a():
-    result = planned("GP A;\nGP B;", granularity=100, speed=50.0, acceleration=500.0)
+def second_statement(program: str, **params) -> tuple[Samples, np.ndarray, np.ndarray]:
+    """The samples of a clean plan, the rows of its second statement (see rows_of) and the TCP's speeds."""
+    result = planned(program, **params)
     assert result.ok and "speed-limited" not in codes(result), result.diagnostics
-    s = result.samples
-    rows = rows_of(s, 1)
-    speeds = tcp_speeds(s, rows)
+    rows = rows_of(result.samples, 1)
+    return result.samples, rows, tcp_speeds(result.samples, rows)
+
+
+def test_a_straight_gp_at_50_mm_s_runs_at_50_mm_s_and_takes_l_over_v_plus_v_over_a():
+    s, rows, speeds = second_statement("GP A;\nGP B;", granularity=100, speed=50.0, acceleration=500.0)
     assert speeds[len(speeds) // 2] == pytest.approx(50.0, rel=0.02)
     length = float(np.linalg.norm(s.pose[rows[-1], :3] - s.pose[rows[0], :3]))
     assert s.t[rows[-1]] - s.t[rows[0]] == pytest.approx(length / 50.0 + 50.0 / 500.0, rel=0.03)
 
 
 def test_a_gs_through_unevenly_spaced_points_keeps_its_speed_along_the_curve():
-    result = planned("GP UP G1;\nGS UP G1 G2 G3 G4 G5;", granularity=40, speed=40.0, acceleration=500.0)
-    assert result.ok and "speed-limited" not in codes(result), result.diagnostics
-    s = result.samples
-    rows = rows_of(s, 1)
-    speeds = tcp_speeds(s, rows)
+    s, rows, speeds = second_statement("GP UP G1;\nGS UP G1 G2 G3 G4 G5;", granularity=40, speed=40.0)
     travelled = np.cumsum(np.linalg.norm(np.diff(s.pose[rows, :3], axis=0), axis=1))
     ramp = 40.0**2 / (2 * 500.0)
     away_from_the_ends = (travelled > 2 * ramp) & (travelled < travelled[-1] - 2 * ramp)

@@ -33,8 +33,17 @@ EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
 SUBCOMMANDS = ("check", "run", "plot", "bench")
 # The workspace parameters `virbot run` overrides, each an option --NAME (with its metavar for numbers).
-RUN_PARAMETERS = {"strategy": None, "granularity": "N", "tension": "T", "parameterization": None, "elbow": None}
+RUN_PARAMETERS = {
+    "strategy": None,
+    "granularity": "N",
+    "tension": "T",
+    "parameterization": None,
+    "elbow": None,
+    "speed": "MM_PER_S",
+    "acceleration": "MM_PER_S2",
+}
 PLOT_FALLBACK_WIDTH = 100
+JOINTS_PLOT_HEIGHT = 32  # five strips of a title, four rows of angle and one of speed, and the time axis
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -184,8 +193,8 @@ def _parser() -> argparse.ArgumentParser:
         "--format",
         choices=tuple(SAMPLE_FORMATS),
         help="csv (columns sample, line, statement, segment, u, x, y, z, pitch, roll, j1…j5, "
-        "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
-        "status); default: from the --out suffix, else csv",
+        "gripper, t), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
+        "status, t); default: from the --out suffix, else csv",
     )
     for name, metavar in RUN_PARAMETERS.items():
         spec = PARAMETERS[name]
@@ -211,9 +220,10 @@ def _parser() -> argparse.ArgumentParser:
     plot.add_argument("file", metavar="FILE", help="workspace file (.toml)")
     plot.add_argument(
         "--view",
-        choices=("top", "front", "side", "all"),
+        choices=("top", "front", "side", "all", "joints"),
         default="all",
-        help="top (x-y), front (x-z), side (y-z) or all three side by side (default)",
+        help="top (x-y), front (x-z), side (y-z), all three side by side (default), or joints: the five "
+        "joint angles against time with their limits, and each joint's speed in percent of its maximum",
     )
     plot.add_argument(
         "--width",
@@ -288,9 +298,11 @@ def _open_app(path: Path | None) -> int:
 
 def _check(options: argparse.Namespace) -> int:
     from .core.check import check_file
+    from .core.planning import format_duration
     from .core.workspace import WorkspaceError
 
     reports: list[dict] = []
+    durations: list[str] = []
     errors = warnings = unreadable = 0
     for name in options.files:
         try:
@@ -307,11 +319,16 @@ def _check(options: argparse.Namespace) -> int:
         file_warnings = len(result.diagnostics) - file_errors
         errors += file_errors
         warnings += file_warnings
+        # A program with errors does not run: it has no duration.
+        duration = result.plan.duration if result.plan is not None and result.ok else None
+        if duration is not None and options.format == "text":
+            durations.append(f"{name}: the program takes {format_duration(duration)}")
         reports.append(
             {
                 "file": name,
                 "errors": file_errors,
                 "warnings": file_warnings,
+                "duration_s": duration,
                 "diagnostics": [{"file": name, **d.to_dict()} for d in result.diagnostics],
             }
         )
@@ -325,6 +342,8 @@ def _check(options: argparse.Namespace) -> int:
     if unreadable:
         summary.append(f"{_count(unreadable, 'file')} could not be read")
     sys.stdout.flush()  # the summary comes after the diagnostics when both streams go to one place
+    for line in durations:
+        print(line, file=sys.stderr)
     print("; ".join(summary), file=sys.stderr)
     return EXIT_USAGE if unreadable else EXIT_ERRORS if errors else EXIT_OK
 
@@ -347,6 +366,7 @@ def _run(options: argparse.Namespace) -> int:
     from .core.diagnostics import sort_key
     from .core.files import reason
     from .core.parameters import ignored_parameter_warning, parameter_warning
+    from .core.planning import format_duration
     from .core.workspace import WorkspaceError, load_workspace
     from .output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
 
@@ -385,7 +405,7 @@ def _run(options: argparse.Namespace) -> int:
     try:
         with output:
             planner = _plan_fused if params.strategy == "fused" else _plan_two_pass
-            diagnostics, statements = planner(workspace, diagnostics, params, writer)
+            diagnostics, statements, duration = planner(workspace, diagnostics, params, writer)
             _print_diagnostics(diagnostics, options.file)
             if any(d.is_error for d in diagnostics):
                 return EXIT_ERRORS
@@ -399,6 +419,9 @@ def _run(options: argparse.Namespace) -> int:
                 "granularity": params.granularity,
                 "tension": params.tension,
                 "parameterization": params.parameterization,
+                "speed_mm_s": params.speed,
+                "acceleration_mm_s2": params.acceleration,
+                "duration_s": duration,
                 "seconds": round(time.perf_counter() - started, 3),
             }
             writer.finish([{"file": options.file, **d.to_dict()} for d in diagnostics], summary)
@@ -412,7 +435,7 @@ def _run(options: argparse.Namespace) -> int:
         return EXIT_ERRORS
     print(
         f"{options.file}: {writer.count:,} samples, {writer.path_length:.1f} mm path, "
-        f"{_count(len(statements), 'statement')}, {params.strategy}, "
+        f"{_count(len(statements), 'statement')} taking {format_duration(duration)}, {params.strategy}, "
         f"{time.perf_counter() - started:.2f} s -> {output.destination.name}",
         file=sys.stderr,
     )
@@ -421,19 +444,19 @@ def _run(options: argparse.Namespace) -> int:
 
 def _plan_two_pass(
     workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
-) -> tuple[list[Diagnostic], list[Statement]]:
-    """Validate the whole path, then write it."""
+) -> tuple[list[Diagnostic], list[Statement], float]:
+    """Validate the whole path, then write it; the diagnostics, the statements and the program's duration."""
     from .core.check import check_workspace
 
     result = check_workspace(workspace, diagnostics, params=params, file_positions=True)
     if result.ok:
         writer.write(result.plan.samples)
-    return result.diagnostics, result.statements
+    return result.diagnostics, result.statements, result.plan.duration if result.plan else 0.0
 
 
 def _plan_fused(
     workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
-) -> tuple[list[Diagnostic], list[Statement]]:
+) -> tuple[list[Diagnostic], list[Statement], float]:
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
     from .core.collision import World
@@ -441,7 +464,7 @@ def _plan_fused(
     from .core.planning import plan_stream
 
     statements, parsed = parse_workspace(workspace)
-    stream = plan_stream(statements, workspace.points, params, world=World(workspace.obstacles))
+    stream = plan_stream(statements, workspace.points, params, workspace.robot(), world=World(workspace.obstacles))
     # the file's, the program's and the control points' errors: all found before a single sample
     known_errors = any(d.is_error for d in diagnostics + parsed + stream.diagnostics)
     for chunk in stream:
@@ -450,7 +473,7 @@ def _plan_fused(
         if not known_errors:
             writer.write(chunk)
     program_diagnostics = in_file(workspace, parsed + stream.diagnostics)
-    return sorted(diagnostics + program_diagnostics, key=sort_key), statements
+    return sorted(diagnostics + program_diagnostics, key=sort_key), statements, stream.duration
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -464,11 +487,14 @@ def _plot(options: argparse.Namespace) -> int:
     from rich.segment import Segments
 
     from .core.check import check_file
+    from .core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, render_joints
     from .core.plot import MAX_HEIGHT, MAX_WIDTH, MIN_HEIGHT, MIN_WIDTH, VIEW_GAP, legend, render_segments
     from .core.workspace import WorkspaceError
 
+    joints = options.view == "joints"
     views = 3 if options.view == "all" else 1
-    narrowest = views * MIN_WIDTH + VIEW_GAP * (views - 1)
+    narrowest = MIN_JOINTS_WIDTH if joints else views * MIN_WIDTH + VIEW_GAP * (views - 1)
+    lowest, drawing = (MIN_JOINTS_HEIGHT, "the five joints") if joints else (MIN_HEIGHT, "a view")
     # Sizes are checked before the file is read: a refused size costs nothing.
     if options.width is not None and options.width > MAX_WIDTH:
         _say(f"plot: --width {options.width} is too wide: give --width {MAX_WIDTH} or less")
@@ -476,14 +502,14 @@ def _plot(options: argparse.Namespace) -> int:
     if options.height is not None and options.height > MAX_HEIGHT:
         _say(f"plot: --height {options.height} is too high: give --height {MAX_HEIGHT} or less")
         return EXIT_USAGE
-    if options.height is not None and options.height < MIN_HEIGHT:
-        _say(f"plot: --height {options.height} is too low for a view: give --height {MIN_HEIGHT} or more")
+    if options.height is not None and options.height < lowest:
+        _say(f"plot: --height {options.height} is too low for {drawing}: give --height {lowest} or more")
         return EXIT_USAGE
     # A terminal wider than the largest plot gets the largest plot.
     width = options.width or min(shutil.get_terminal_size((PLOT_FALLBACK_WIDTH, 24)).columns, MAX_WIDTH)
     if width < narrowest:
         given = f"--width {width}" if options.width else f"the terminal ({width} columns)"
-        what = "three views side by side" if views == 3 else "a view"
+        what = "the joints" if joints else "three views side by side" if views == 3 else "a view"
         instead = ", or one view with --view top, front or side" if views == 3 else ""
         _say(f"plot: {given} is too narrow for {what}: give --width {narrowest} or more{instead}")
         return EXIT_USAGE
@@ -495,9 +521,13 @@ def _plot(options: argparse.Namespace) -> int:
     _print_diagnostics(result.diagnostics, options.file)
     if result.plan is None:  # not a workspace, or a path too long to hold: nothing to draw
         return EXIT_ERRORS
+    console = Console(width=width, highlight=False)
+    if joints:
+        robot = result.workspace.robot()
+        console.print(render_joints(result.plan.samples, robot, width, options.height or JOINTS_PLOT_HEIGHT))
+        return EXIT_ERRORS if result.errors else EXIT_OK
     height = options.height or _plot_height(width, views)
     scene = _scene(result)
-    console = Console(width=width, highlight=False)
     # Segments are printed as they are: a Text would cost rich about 100 µs a line to sanitise and wrap.
     console.print(Segments(render_segments(scene, options.view, width, height)), end="")
     console.print(legend(scene, width))

@@ -93,7 +93,9 @@ def check_workspace(
     params = params or plan_parameters(workspace)
     result = None
     try:
-        result = plan(statements, workspace.points, params, robot, world=World(workspace.obstacles))
+        result = plan(
+            statements, workspace.points, params, robot or workspace.robot(), world=World(workspace.obstacles)
+        )
         program_diagnostics += result.diagnostics
     except PathTooLong as exc:
         program_diagnostics.append(

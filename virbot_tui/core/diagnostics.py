@@ -25,6 +25,7 @@ CODES = (
     "duplicate-point",
     "degenerate-arc",
     "implicit-move",
+    "speed-limited",
     "invalid-parameter",
     "invalid-file",
 )

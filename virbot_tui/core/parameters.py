@@ -6,7 +6,8 @@ accepted, refused and explained in the same words everywhere.
 
 Every number is bounded, so that the planner's arithmetic stays exact and finite: tension within −10…10
 (warned about outside the usual 0…1, where the curve overshoots or loops), max_joint_step above 0 and at
-most a full turn.
+most a full turn, speed from 0.1 mm/s to the arm's TCP maximum, acceleration from 1 mm/s² to 20 m/s² (twice
+gravity), joint_speed from 0.1 to 100 %.
 """
 
 from __future__ import annotations
@@ -20,9 +21,15 @@ from types import MappingProxyType
 
 from .curves import MAX_GRANULARITY
 from .diagnostics import did_you_mean, show_value, shown_name
-from .robot import ELBOWS
+from .robot import ELBOWS, ER4PC_TABLE
 
 STRATEGIES = ("two-pass", "fused")
+# How slowly and how fast the TCP may be asked to go and accelerate (mm/s, mm/s²) and the joints to turn
+# (percent): down to a crawl, up to twice gravity, so that every time stays a finite number of seconds.
+MIN_SPEED = 0.1
+MIN_ACCELERATION = 1.0
+MAX_ACCELERATION = 20_000.0
+MIN_JOINT_SPEED = 0.1
 # Catmull-Rom knot spacing (SPEC §9): the paper's uniform curve, or knots from the distances between points.
 PARAMETERIZATIONS = ("uniform", "centripetal", "chordal")
 
@@ -165,8 +172,38 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 "two-pass: validate the whole path first; fused: stream it in chunks",
                 choices=STRATEGIES,
             ),
+            ParameterSpec(
+                "speed",
+                float,
+                100.0,
+                "TCP speed along GS and GP (mm/s); SPEED in the program changes it",
+                minimum=MIN_SPEED,
+                maximum=ER4PC_TABLE["max_tcp_speed"],
+            ),
+            ParameterSpec(
+                "acceleration",
+                float,
+                500.0,
+                "TCP acceleration along the path (mm/s²), starting and stopping every motion",
+                minimum=MIN_ACCELERATION,
+                maximum=MAX_ACCELERATION,
+            ),
+            ParameterSpec(
+                "joint_speed",
+                float,
+                50.0,
+                "percent of each joint's maximum speed for joint moves (HOME)",
+                minimum=MIN_JOINT_SPEED,
+                maximum=100,
+            ),
         )
     }
+)
+
+
+# The value of a WAIT statement: not a workspace parameter, but checked and explained as one.
+WAIT_SECONDS = ParameterSpec(
+    "WAIT", float, 0.0, "seconds the arm keeps still", minimum=0, maximum=3600, minimum_exclusive=False
 )
 
 
@@ -232,9 +269,14 @@ def _number_text(value: float) -> str:
 
 
 __all__ = [
+    "MAX_ACCELERATION",
+    "MIN_ACCELERATION",
+    "MIN_JOINT_SPEED",
+    "MIN_SPEED",
     "PARAMETERIZATIONS",
     "PARAMETERS",
     "STRATEGIES",
+    "WAIT_SECONDS",
     "ParameterSpec",
     "ParameterValue",
     "check_parameter",

@@ -42,6 +42,7 @@ class ProgramEditor(TextArea):
         "program-editor--command",
         "program-editor--approach",
         "program-editor--point",
+        "program-editor--number",
         "program-editor--comment",
         "program-editor--punctuation",
         "program-editor--error-token",

@@ -3,21 +3,25 @@
 
 from __future__ import annotations
 
+import os
+from collections import deque
 from collections.abc import Iterator, Mapping, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
 
-from ..collision import World
+from ..collision import Contacts, World
 from ..diagnostics import Diagnostic, sort_key
 from ..memory import memory_shortfall
 from ..parallel import thread_address_space
 from ..points import TaughtPoint
-from ..robot import ER4PC, OK, RobotModel
+from ..robot import ER4PC, OK, SINGULAR_RADIUS_MM, IKSolution, RobotModel
 from ..statements import Statement
 from .control_points import resolve_poses
 from .layout import Layout, lay_out
 from .samples import COLLISION, GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
 from .sampling import fill, solve
+from .timekeeping import Timekeeper
 from .validation import Validator
 
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
@@ -25,6 +29,13 @@ BYTES_PER_SAMPLE = 200
 # Smaller plans are not worth the look at the memory left (a few /proc reads).
 MEMORY_CHECKED_ABOVE = 16 * 2**20
 DEFAULT_CHUNK = 65_536
+# A fused plan's chunks, unless asked otherwise: enough of them for every core to have one (short paths), and
+# at most DEFAULT_CHUNK rows (long ones).
+_FEWEST_CHUNK_ROWS = 8192
+_CHUNKS_PER_PATH = 6
+# Fused chunks sampled and solved ahead of the one being validated and timed. One: on a busy machine every
+# thread more costs time (they contend for the interpreter); where a core is free, one ahead uses it.
+_CHUNKS_AHEAD = 1
 _DEFAULTS = PlanParameters()
 
 
@@ -34,7 +45,7 @@ def plan(
     params: PlanParameters = _DEFAULTS,
     robot: RobotModel | None = None,
     *,
-    chunk: int = DEFAULT_CHUNK,
+    chunk: int | None = None,
     world: World | None = None,
 ) -> Plan:
     """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined).
@@ -44,8 +55,12 @@ def plan(
     world = world or World()
     if params.strategy == "fused":
         stream = plan_stream(statements, points, params, robot, chunk=chunk, world=world)
-        parts = list(stream)
-        return _finish(stream.layout, stream.validator, statements, Samples.concatenate(parts))
+        samples = Samples.empty(stream.total)
+        row = 0
+        for part in stream:  # each chunk's arrays are reused for a later one: copied as it comes
+            samples.view(row, row + len(part)).assign(part)
+            row += len(part)
+        return _finish(stream.layout, stream.validator, stream.timekeeper, statements, samples)
     layout = _prepare(statements, points, params, robot, world)
     total = layout.total
     need = total * BYTES_PER_SAMPLE
@@ -60,14 +75,21 @@ def plan(
     for name in Samples.__slots__:
         getattr(first, name)[:] = getattr(start, name)
     validator = Validator(layout, statements, params, robot, world)
-    _plan_rows(
-        layout, 0, total - 1, samples.view(1, total), params, robot, world, validator, float(layout.start_joints[0])
+    body = samples.view(1, total)
+    move_index, _, sol, contacts = _sample_rows(
+        layout, 0, total - 1, body, params, robot, world, float(layout.start_joints[0])
     )
-    return _finish(layout, validator, statements, samples)
+    validator.observe(body, move_index, sol, contacts)
+    timekeeper = Timekeeper(layout, statements, robot)
+    timekeeper.feed(body)
+    timekeeper.take(body)
+    return _finish(layout, validator, timekeeper, statements, samples)
 
 
 class PlanStream:
     """The fused strategy: an iterator of Samples chunks with bounded memory; ``plan()`` gives the result.
+
+    A chunk is good until the next one is asked for: its arrays are then reused. Copy what is to be kept.
 
     After the iteration ends, ``diagnostics`` holds the layout's and the path's diagnostics.
     """
@@ -78,18 +100,20 @@ class PlanStream:
         points: Mapping[str, TaughtPoint],
         params: PlanParameters,
         robot: RobotModel,
-        chunk: int,
+        chunk: int | None,
         world: World,
     ) -> None:
-        if chunk < 1:
+        if chunk is not None and chunk < 1:
             raise ValueError(f"chunk must be a positive number of samples, got {chunk}")
         self.statements = list(statements)
         self.params = params
         self.robot = robot
         self.world = world
-        self.chunk = chunk
         self.layout = _prepare(statements, points, params, robot, world)
+        rows = self.layout.total - 1
+        self.chunk = chunk or min(DEFAULT_CHUNK, max(_FEWEST_CHUNK_ROWS, -(-rows // _CHUNKS_PER_PATH)))
         self.validator = Validator(self.layout, statements, params, robot, world)
+        self.timekeeper = Timekeeper(self.layout, statements, robot)
         self.total = self.layout.total
 
     def __iter__(self) -> Iterator[Samples]:
@@ -97,17 +121,63 @@ class PlanStream:
         self.validator.previous_joints = start.joints[0].copy()
         yield start
         body_total = self.total - 1
+        chunks = [(a, min(a + self.chunk, body_total)) for a in range(0, body_total, self.chunk)]
         seed = float(start.joints[0, 0])
-        for a in range(0, body_total, self.chunk):
-            b = min(a + self.chunk, body_total)
-            out = Samples.empty(b - a)
-            _plan_rows(self.layout, a, b, out, self.params, self.robot, self.world, self.validator, seed)
-            seed = float(out.joints[-1, 0])
-            yield out
+        # Rows planned and not timed yet (those within a path move's look-ahead), as views of their chunks'
+        # arrays (the clock writes their times there), with those arrays.
+        waiting: list[tuple[Samples, Samples]] = []
+        # Arrays of chunks all yielded and done with: the next chunks reuse them, without fresh pages to fault.
+        free: list[Samples] = []
+        # The next chunk is sampled and solved on another core while this one is validated and timed; a
+        # pool of their own, for the chunks' array work runs on the shared one.
+        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-fused") as pool:
+            ahead: deque[tuple[Future, Samples]] = deque()
+            for index in range(len(chunks)):
+                while len(ahead) <= _CHUNKS_AHEAD and index + len(ahead) < len(chunks):
+                    a, b = chunks[index + len(ahead)]
+                    arrays = free.pop() if free else Samples.empty(self.chunk)
+                    work = pool.submit(
+                        _sampled_rows,
+                        self.layout,
+                        a,
+                        b,
+                        arrays.view(0, b - a),
+                        self.params,
+                        self.robot,
+                        self.world,
+                        seed,
+                    )
+                    ahead.append((work, arrays))
+                work, arrays = ahead.popleft()
+                rows, move_index, has_joints, sol, contacts, used_seed = work.result()
+                if used_seed != seed and _starts_on_the_base_axis(rows):
+                    # where the chunk starts on the base axis the base angle is the last chunk's: solve again
+                    sol = solve(rows, has_joints, self.robot, self.params, seed)
+                    contacts = _contacts(rows, self.robot, self.world)
+                self.validator.observe(rows, move_index, sol, contacts)
+                seed = float(rows.joints[-1, 0])
+                self.timekeeper.feed(rows)
+                waiting.append((rows, arrays))
+                timed = self.timekeeper.take(*(view for view, _ in waiting))
+                while timed:
+                    view, arrays = waiting[0]
+                    if timed < len(view):
+                        yield view.view(0, timed)
+                        waiting[0] = (view.view(timed, len(view)), arrays)
+                        break
+                    waiting.pop(0)
+                    yield view
+                    free.append(arrays)  # the consumer has asked for the next chunk: done with this one
+                    timed -= len(view)
+
+    @property
+    def duration(self) -> float:
+        """Seconds the program takes (once the iteration has ended)."""
+        return self.timekeeper.duration
 
     @property
     def diagnostics(self) -> list[Diagnostic]:
-        return sorted(self.layout.diagnostics + self.validator.diagnostics(), key=sort_key)
+        return _diagnostics(self.layout, self.validator, self.timekeeper)
 
     @property
     def control_points(self) -> list[ControlPointCheck]:
@@ -120,10 +190,11 @@ def plan_stream(
     params: PlanParameters = _DEFAULTS,
     robot: RobotModel | None = None,
     *,
-    chunk: int = DEFAULT_CHUNK,
+    chunk: int | None = None,
     world: World | None = None,
 ) -> PlanStream:
-    """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows."""
+    """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows (by default
+    a sixth of the path, within 8192 … DEFAULT_CHUNK rows)."""
     return PlanStream(statements, points, params, robot or ER4PC(), chunk, world or World())
 
 
@@ -155,10 +226,11 @@ def _starting_sample(layout: Layout, robot: RobotModel) -> Samples:
     s.line[0], s.statement[0], s.segment[0], s.u[0] = 0, -1, -1, 0.0
     s.gripper[0] = GRIPPER_OPEN
     s.status[0] = robot.ik(layout.start_pose).code[0]
+    s.t[0] = 0.0
     return s
 
 
-def _plan_rows(
+def _sample_rows(
     layout: Layout,
     a: int,
     b: int,
@@ -166,22 +238,52 @@ def _plan_rows(
     params: PlanParameters,
     robot: RobotModel,
     world: World,
-    validator: Validator,
     seed_base: float,
-) -> None:
-    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved,
-    checked against the world and validated (T2). Two-pass calls it once for the whole path, fused once a
-    chunk."""
+) -> tuple[np.ndarray, np.ndarray, IKSolution, Contacts]:
+    """Rows a … b-1 of the path after HOME into ``out``: all sampled (the paper's T1), then all solved and
+    checked against the world (T2). Two-pass calls it once for the whole path, fused once a chunk. Returns
+    each row's move, the rows whose joints their move set, the IK solution and the contacts."""
     move_index = np.empty(b - a, dtype=np.int32)
     has_joints = fill(layout, a, b, out, robot, move_index)
     sol = solve(out, has_joints, robot, params, seed_base)
+    return move_index, has_joints, sol, _contacts(out, robot, world)
+
+
+def _contacts(out: Samples, robot: RobotModel, world: World) -> Contacts:
+    """The rows' contacts with the world, their status COLLISION where the arm could take the posture."""
     contacts = world.contacts_trusted(robot, out.joints, out.pose)
     if len(contacts):  # a posture the arm cannot take for its joints is reported as that, not as a collision
         hits = contacts.rows[out.status[contacts.rows] == OK]
         out.status[hits] = COLLISION
-    validator.observe(out, move_index, sol, contacts)
+    return contacts
 
 
-def _finish(layout: Layout, validator: Validator, statements: Sequence[Statement], samples: Samples) -> Plan:
-    diagnostics = sorted(layout.diagnostics + validator.diagnostics(), key=sort_key)
-    return Plan(samples, diagnostics, layout.control_points, list(statements))
+def _sampled_rows(
+    layout: Layout,
+    a: int,
+    b: int,
+    rows: Samples,
+    params: PlanParameters,
+    robot: RobotModel,
+    world: World,
+    seed_base: float,
+) -> tuple[Samples, np.ndarray, np.ndarray, IKSolution, Contacts, float]:
+    """A fused chunk into ``rows``, sampled, solved and checked with ``seed_base``, returned with the rest."""
+    return rows, *_sample_rows(layout, a, b, rows, params, robot, world, seed_base), seed_base
+
+
+def _starts_on_the_base_axis(rows: Samples) -> bool:
+    """The IK takes the base angle of the first rows from its seed: those on the base axis (SPEC §1)."""
+    x, y = rows.pose[0, :2]
+    return bool(np.sqrt(x * x + y * y) < SINGULAR_RADIUS_MM)
+
+
+def _finish(
+    layout: Layout, validator: Validator, timekeeper: Timekeeper, statements: Sequence[Statement], samples: Samples
+) -> Plan:
+    return Plan(samples, _diagnostics(layout, validator, timekeeper), layout.control_points, list(statements))
+
+
+def _diagnostics(layout: Layout, validator: Validator, timekeeper: Timekeeper) -> list[Diagnostic]:
+    failed = {statement for statement, _ in layout.reported} | {statement for statement, _ in validator.first}
+    return sorted(layout.diagnostics + validator.diagnostics() + timekeeper.diagnostics(failed), key=sort_key)

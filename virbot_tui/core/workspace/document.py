@@ -19,6 +19,7 @@ from ..language import rename_point_in_program
 from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
+from ..robot import ER4PC, RobotModel
 from .checks import Parameters, point_name_problem
 from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
@@ -87,7 +88,13 @@ class Workspace:
     form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
     disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
     obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
+    # The [limits] table's overrides of the arm's table (RobotModel.with_limits keywords).
+    limits: dict[str, tuple[float, ...]] = field(default_factory=dict)
     _document: tomlkit.TOMLDocument | None = field(default=None, repr=False)
+
+    def robot(self) -> RobotModel:
+        """The arm this workspace programs: the ER-4PC, with the speed limits of its [limits] table."""
+        return ER4PC().with_limits(**self.limits)
 
     @property
     def document(self) -> tomlkit.TOMLDocument:

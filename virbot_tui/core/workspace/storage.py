@@ -74,6 +74,7 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
     checker.robot(data)
     program = checker.program(data)
     parameters = checker.parameters(checker.table(data, "parameters"))
+    limits = checker.limits(checker.table(data, "limits"))
     point_table = checker.table(data, "points")
     points = checker.points(point_table)
     control_points = checker.control_points(data, point_table, points)
@@ -90,6 +91,7 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
         control_points=control_points,
         program=program,
         parameters=parameters,
+        limits=limits,
         program_line=program_line,
         program_column=program_column,
         text=text,

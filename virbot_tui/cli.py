@@ -1,4 +1,5 @@
-"""The ``virbot`` command (SPEC §6): the app, and the headless ``check``, ``run``, ``plot`` and ``bench``.
+"""The ``virbot`` command (SPEC §6, §8): the app, and the headless ``check``, ``run``, ``export``, ``plot``
+and ``bench``.
 
 Only argument parsing and the handlers live here; the work is the core's, the output formats are
 ``virbot_tui.output``'s. The headless commands never
@@ -31,7 +32,9 @@ if TYPE_CHECKING:
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
-SUBCOMMANDS = ("check", "run", "plot", "bench")
+SUBCOMMANDS = ("check", "run", "export", "plot", "bench")
+# `virbot export`'s options that only some formats take (the formats say which: output.exports).
+EXPORT_OPTIONS = {"tolerance": "--tolerance", "rate": "--rate", "sim": "--sim", "joint_names": "--joint-names"}
 # The workspace parameters `virbot run` overrides, each an option --NAME (with its metavar for numbers).
 RUN_PARAMETERS = {
     "strategy": None,
@@ -197,6 +200,8 @@ def _parser() -> argparse.ArgumentParser:
             )
     run.set_defaults(handler=_run)
 
+    _add_export_parser(commands)
+
     plot = commands.add_parser(
         "plot",
         help="draw the path in braille",
@@ -227,6 +232,76 @@ def _parser() -> argparse.ArgumentParser:
     # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
     commands.add_parser("bench", help="the paper's performance grid: virbot bench [--quick] [--json]")
     return parser
+
+
+def _add_export_parser(commands: argparse._SubParsersAction) -> None:
+    from .core.parameters import EXPORT_RATE, EXPORT_TOLERANCE
+    from .output.exports import EXPORT_FORMATS, ROS2_JOINT_NAMES
+
+    export = commands.add_parser(
+        "export",
+        help="write the timed trajectory for ROS 2, Kutzer's ScorBot Toolbox or as fixed-rate CSV",
+        description="Plan the program of FILE and write its timed trajectory in a form the software that "
+        "drives a real Scorbot takes as it is. On errors in the program, or a program the format refuses, "
+        "nothing is written and an existing output file is left as it was (exit 1).",
+        epilog="Formats: "
+        + "; ".join(f"{name}: {fmt.description}" for name, fmt in EXPORT_FORMATS.items())
+        + ". An option that the chosen format does not take is refused.",
+    )
+    export.add_argument("file", metavar="FILE", help="workspace file (.toml)")
+    export.add_argument("--to", required=True, choices=tuple(EXPORT_FORMATS), help="the format")
+    export.add_argument("--out", metavar="PATH", help="where to write it; '-' or none: stdout")
+    export.add_argument(
+        "--tolerance",
+        type=_option_reader(EXPORT_TOLERANCE),
+        metavar="MM",
+        help=f"ros2, kutzer: {EXPORT_TOLERANCE.description}: {EXPORT_TOLERANCE.expectation} "
+        f"(default {EXPORT_TOLERANCE.default:g})",
+    )
+    export.add_argument(
+        "--rate",
+        type=_option_reader(EXPORT_RATE),
+        metavar="HZ",
+        help=f"csv: {EXPORT_RATE.description}: {EXPORT_RATE.expectation} (default {EXPORT_RATE.default:g})",
+    )
+    export.add_argument(
+        "--sim", action="store_true", default=None, help="kutzer: a script for the toolbox's simulator instead"
+    )
+    export.add_argument(
+        "--joint-names",
+        type=_joint_names,
+        metavar="A,B,C,D,E",
+        help=f"ros2: the controller's five joints, base first (default {','.join(ROS2_JOINT_NAMES)})",
+    )
+    export.set_defaults(handler=_export)
+
+
+def _option_reader(spec) -> Callable[[str], object]:
+    """An argparse type reading an option checked as a parameter is (``core.parameters``)."""
+
+    def read(text: str) -> object:
+        try:
+            return spec.check(spec.read(text))
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return read
+
+
+def _joint_names(text: str) -> tuple[str, ...]:
+    import re
+
+    names = tuple(name.strip() for name in text.split(","))
+    if len(names) != 5:
+        raise argparse.ArgumentTypeError(f"give the five joints' names, base first, got {len(names)}: {text[:80]!r}")
+    bad = next((name for name in names if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name)), None)
+    if bad is not None:
+        raise argparse.ArgumentTypeError(
+            f"{bad[:40]!r} is not a joint name: a letter or '_', then letters, digits or '_'"
+        )
+    if len(set(names)) != 5:
+        raise argparse.ArgumentTypeError(f"the five joints need five different names, got {text[:80]!r}")
+    return names
 
 
 def _parameter(name: str) -> Callable[[str], object]:
@@ -428,6 +503,70 @@ def _run(options: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     return EXIT_OK
+
+
+# ---------------------------------------------------------------------------------------------------------
+# export
+
+
+def _export(options: argparse.Namespace) -> int:
+    from .core.check import check_workspace
+    from .core.files import reason
+    from .core.workspace import WorkspaceError, load_workspace
+    from .output import STDOUT
+    from .output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
+
+    started = time.perf_counter()
+    takes = EXPORT_FORMATS[options.to].options
+    given = {name: getattr(options, name) for name in EXPORT_OPTIONS}
+    refused = [EXPORT_OPTIONS[name] for name, value in given.items() if value is not None and name not in takes]
+    if refused:
+        taken = " and ".join(EXPORT_OPTIONS[name] for name in EXPORT_OPTIONS if name in takes) or "none of them"
+        _say(f"export: --to {options.to} does not take {', '.join(refused)} (it takes {taken})")
+        return EXIT_USAGE
+    to_stdout = options.out in (None, STDOUT)
+    if not to_stdout and Path(options.out).resolve() == Path(options.file).resolve():
+        _say(f"refusing to write the export over the workspace {options.file}: choose another --out")
+        return EXIT_USAGE
+    try:
+        workspace, diagnostics = load_workspace(options.file)
+    except WorkspaceError as error:
+        _say(str(error))
+        return EXIT_USAGE
+    if workspace is None:
+        _print_diagnostics(diagnostics, options.file)
+        return EXIT_ERRORS
+    result = check_workspace(workspace, diagnostics, file_positions=True)
+    _print_diagnostics(result.diagnostics, options.file)
+    if not result.ok:
+        return EXIT_ERRORS
+    chosen = ExportOptions(options.to, **{name: value for name, value in given.items() if value is not None})
+    try:
+        done = export_checked(result, chosen, options.out, options.file)
+    except ExportRefused as refusal:
+        _print_diagnostics(refusal.diagnostics, options.file)
+        return EXIT_ERRORS
+    except CannotOpen as error:
+        _say(f"cannot write {options.out}: {reason(error)}")
+        return EXIT_USAGE
+    except OSError as error:
+        if isinstance(error, BrokenPipeError):  # the reader left: as `| head` does, quietly
+            raise
+        _say(f"cannot write {options.out or 'stdout'}: {reason(error)}")
+        return EXIT_ERRORS
+    _print_diagnostics(done.warnings, options.file)
+    print(
+        f"{options.file}: {done.count:,} {done.noun} ({options.to}), the program taking "
+        f"{_duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
+        file=sys.stderr,
+    )
+    return EXIT_OK
+
+
+def _duration(seconds: float) -> str:
+    from .core.planning import format_duration
+
+    return format_duration(seconds)
 
 
 def _plan_two_pass(

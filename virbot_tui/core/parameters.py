@@ -206,6 +206,21 @@ WAIT_SECONDS = ParameterSpec(
     "WAIT", float, 0.0, "seconds the arm keeps still", minimum=0, maximum=3600, minimum_exclusive=False
 )
 
+# The options of ``virbot export`` (SPEC §8): not workspace parameters, but read, checked and explained as
+# them. A rate up to what a ros2_control loop runs at; a tolerance from a hundredth of a millimetre (finer than
+# the arm repeats) to 50 mm.
+EXPORT_RATE = ParameterSpec(
+    "rate", float, 100.0, "rows per second of the fixed-rate CSV (Hz)", minimum=0.1, maximum=1000
+)
+EXPORT_TOLERANCE = ParameterSpec(
+    "tolerance",
+    float,
+    1.0,
+    "how far (mm) the TCP may stray from the planned path between the exported points",
+    minimum=0.01,
+    maximum=50,
+)
+
 
 def parameter_specs() -> tuple[ParameterSpec, ...]:
     """Every parameter, in file order."""
@@ -267,6 +282,8 @@ def _number_text(value: float) -> str:
 
 
 __all__ = [
+    "EXPORT_RATE",
+    "EXPORT_TOLERANCE",
     "MAX_ACCELERATION",
     "MIN_ACCELERATION",
     "MIN_JOINT_SPEED",

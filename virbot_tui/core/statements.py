@@ -94,3 +94,23 @@ class Wait:
 
 
 Statement = GoSmooth | GoPosition | GoCircular | Home | Gripper | SetSpeed | Wait
+
+
+def statement_text(statement: Statement) -> str:
+    """The statement as a program would write it, without its comment: ``GS FRONT P1 P2 P3 P4;``."""
+    match statement:
+        case GoSmooth(approach=approach, points=points):
+            words = ["GS", approach.value, *(point.name for point in points)]
+        case GoPosition(approach=approach, point=point):
+            words = ["GP", *([approach.value] if approach else []), point.name]
+        case GoCircular(approach=approach, end=end, via=via):
+            words = ["GC", *([approach.value] if approach else []), end.name, via.name]
+        case Home():
+            words = ["HOME"]
+        case Gripper(open=is_open):
+            words = ["OPEN" if is_open else "CLOSE"]
+        case SetSpeed(speed=speed):
+            words = ["SPEED", f"{speed:g}"]
+        case Wait(seconds=seconds):
+            words = ["WAIT", f"{seconds:g}"]
+    return " ".join(words) + ";"

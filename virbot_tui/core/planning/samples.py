@@ -141,6 +141,19 @@ class Samples:
         """Seconds from the first sample to the last."""
         return float(self.t[-1] - self.t[0]) if len(self) else 0.0
 
+    def move_ends(self) -> np.ndarray:
+        """``(N,)`` bool: the samples where a move ends and the arm rests (SPEC §7), the first one included.
+
+        A move ends where the next sample belongs to another statement, or to its other move (the implicit or
+        joint move before a GS or GP, segment -1, and the path itself); the last sample ends the last move.
+        """
+        n = len(self)
+        ends = np.ones(n, dtype=bool)
+        if n > 2:
+            implicit = self.segment < 0
+            ends[1:-1] = (self.statement[1:-1] != self.statement[2:]) | (implicit[1:-1] != implicit[2:])
+        return ends
+
     def joint_velocities(self) -> np.ndarray:
         """``(N, 5)`` deg/s: each joint's speed at each sample, 0 where the arm is at rest.
 
@@ -153,12 +166,7 @@ class Samples:
         velocities = np.zeros((n, 5))
         if n < 3:
             return velocities
-        implicit = self.segment < 0
-        # A move ends where the next sample belongs to another statement, or to its other move (the
-        # implicit or joint move before a GS or GP, segment -1, and the path itself).
-        ends = np.ones(n, dtype=bool)
-        ends[1:-1] = (self.statement[1:-1] != self.statement[2:]) | (implicit[1:-1] != implicit[2:])
-        ends[0] = True
+        ends = self.move_ends()
         span = self.t[2:] - self.t[:-2]
         inside = np.flatnonzero(~ends[1:-1] & (span > 0)) + 1
         velocities[inside] = (self.joints[inside + 1] - self.joints[inside - 1]) / span[inside - 1, None]

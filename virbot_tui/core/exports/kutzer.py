@@ -1,0 +1,318 @@
+"""The timed trajectory as steps of a script for Kutzer's ScorBot Toolbox (MATLAB/Octave, US Naval Academy;
+ER-4U and ER-4PC on Controller-USB), SPEC §8: speeds, waypoints, gripper commands and waits in program order.
+
+What the toolbox does, from its own files (kutzer/ScorBotToolbox, ScorBotToolboxFunctions/):
+
+- ``ScorSetBSEPR.m``: BSEPR is the five joints in radians, base first: our joints, in radians (its
+  ``ScorDHtable.m`` is SPEC §1's table). It refuses ``abs(BSEPR(1)) >= pi`` (error 908) and an elbow-down
+  posture, ``BSEPR(3) > 0``. It then converts the joints to a pose (``ScorBSEPR2XYZPR.m``: the pitch is the
+  wrapped sum of joints 2–4) and moves there through ``ScorSetXYZPR.m``, which solves the pose back to joints
+  (``ScorXYZPR2BSEPR.m``: elbow up, the base at ``atan2(y, x)``) and skips a move of less than 0.25° in every
+  joint ("Movement is less than 0.25 degrees"). With 'MoveType' 'LinearJoint' the controller moves every
+  joint at once, in proportion: a joint-linear move.
+- ``ScorBSEPRLimits.m``: the joints' limits the toolbox measured on the arm (radians), narrower than the
+  manual's for most joints and for the roll (±360°).
+- ``ScorSetSpeed.m``: a percent of the maximum speed, 0 < percent <= 100, rounded to a whole number.
+
+So the waypoints are the fewest (see ``decimation``) whose joint-linear moves keep the TCP within the
+tolerance of the planned path, with a waypoint at every rest of the arm, no two closer than 0.25° in every
+joint; and a posture the toolbox refuses, or would solve to other joints, is an error at its statement.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..diagnostics import Diagnostic
+from ..planning import GRIPPER_OPEN, Samples
+from ..robot import JOINT_NAMES, RobotModel
+from ..statements import Gripper, Statement, Wait
+from .decimation import furthest_fit, joint_linear_error
+
+# ScorSetXYZPR.m: degLIM = 0.25, a move below it in every joint is skipped.
+SMALLEST_MOVE_DEG = 0.25
+# ScorBSEPRLimits.m, radians -> degrees, (low, high) per joint.
+TOOLBOX_LIMITS_DEG = np.degrees(
+    np.array(
+        [
+            [-2.33466, 3.068393],
+            [-0.493562, 2.204281],
+            [-2.45751, -0.090000],
+            [-1.91367, 2.340940],
+            [-6.28319, 6.283185],
+        ]
+    )
+)
+# A waypoint the toolbox solves back to joints further than this from ours is a posture it would not take.
+_ROUND_TRIP_DEG = 1e-4
+
+
+@dataclass(frozen=True)
+class SetSpeed:
+    """``ScorSetSpeed(percent)`` before the moves of ``statement``."""
+
+    percent: int
+    statement: int
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """A joint-linear move to ``joints`` ``(5,)`` degrees, reached at ``t`` s in the plan."""
+
+    joints: np.ndarray
+    t: float
+    statement: int
+
+
+@dataclass(frozen=True)
+class SetGripper:
+    open: bool
+    t: float  # when the plan has it done
+    statement: int
+
+
+@dataclass(frozen=True)
+class Hold:
+    """WAIT: the arm keeps still for ``seconds``."""
+
+    seconds: float
+    t: float
+    statement: int
+
+
+Step = SetSpeed | Waypoint | SetGripper | Hold
+
+
+@dataclass(frozen=True)
+class ToolboxScript:
+    steps: list[Step]
+    diagnostics: list[Diagnostic]  # refusals (errors) and tolerances not kept (warnings)
+
+    @property
+    def waypoints(self) -> int:
+        return sum(isinstance(step, Waypoint) for step in self.steps)
+
+    @property
+    def refused(self) -> bool:
+        return any(d.is_error for d in self.diagnostics)
+
+
+def toolbox_script(
+    samples: Samples, statements: Sequence[Statement], robot: RobotModel, tolerance: float, first_speed: float
+) -> ToolboxScript:
+    """The steps for a clean plan's ``samples``: first the gripper as the program starts and the move to HOME,
+    where it starts, at ``first_speed`` percent; then each statement's, at the percent of its maximum speed
+    that its fastest joint reaches."""
+    diagnostics = _refusals(samples, statements)
+    speeds = _statement_speeds(samples, robot)
+    # the speed first: ScorSetGripper.m sets the speed again after its command, and fails when none was set
+    steps: list[Step] = [
+        SetSpeed(_percent(first_speed), -1),
+        SetGripper(bool(samples.gripper[0] == GRIPPER_OPEN), 0.0, -1),
+        Waypoint(samples.joints[0].copy(), 0.0, -1),
+    ]
+    current_speed = _percent(first_speed)
+    ends = np.flatnonzero(samples.move_ends())
+    at = 0  # the sample the arm is at: the last waypoint
+    for start, end in zip(ends[:-1].tolist(), ends[1:].tolist(), strict=True):
+        index = int(samples.statement[end])
+        statement = statements[index]
+        if isinstance(statement, Gripper):
+            steps.append(SetGripper(statement.open, float(samples.t[end]), index))
+            continue
+        if isinstance(statement, Wait):
+            steps.append(Hold(statement.seconds, float(samples.t[end]), index))
+            continue
+        if speeds.get(index, current_speed) != current_speed:
+            current_speed = speeds[index]
+            steps.append(SetSpeed(current_speed, index))
+        reached, worst = _waypoints(samples, robot, tolerance, at, end)
+        steps += [Waypoint(samples.joints[k].copy(), float(samples.t[k]), index) for k in reached]
+        at = reached[-1] if reached else at
+        if worst > tolerance:
+            diagnostics.append(_tolerance_warning(statement, worst, tolerance))
+    refused = {(d.line, d.column) for d in diagnostics if d.is_error}
+    diagnostics += [d for d in _round_trip_refusals(steps, statements, robot) if (d.line, d.column) not in refused]
+    return ToolboxScript(steps, _one_per_statement_and_kind(diagnostics))
+
+
+def _percent(value: float) -> int:
+    return min(max(math.ceil(value - 1e-9), 1), 100)
+
+
+def _statement_speeds(samples: Samples, robot: RobotModel) -> dict[int, int]:
+    """Each motion statement's percent: the largest share of its maximum speed that any joint reaches."""
+    share = (np.abs(samples.joint_velocities()) / np.asarray(robot.max_joint_speed)).max(axis=1) * 100
+    statement = samples.statement
+    order = np.argsort(statement, kind="stable")
+    keys, first = np.unique(statement[order], return_index=True)
+    peaks = np.maximum.reduceat(share[order], first)
+    return {int(k): _percent(p) for k, p in zip(keys.tolist(), peaks.tolist(), strict=True) if k >= 0 and p > 0}
+
+
+def _waypoints(samples: Samples, robot: RobotModel, tolerance: float, at: int, end: int) -> tuple[list[int], float]:
+    """The waypoints (sample indexes) from sample ``at``, where the arm is, to the rest ``end``, and the largest
+    distance (mm) between the TCP of their moves and the planned path.
+
+    Each is the furthest within the tolerance that the toolbox will move to: at least the smallest move from
+    where the arm is and, unless it is ``end``, from ``end`` too (or the toolbox would skip the move to
+    ``end``). Where none within the tolerance is, the nearest beyond it; where none at all, the arm stays.
+    """
+    joints, positions = samples.joints, samples.pose[:, :3]
+    reached: list[int] = []
+    worst = 0.0
+    a = at
+    while a < end:
+        stay = float(np.linalg.norm(positions[a : end + 1] - positions[a], axis=1).max())
+        if _separation(joints, a, end) < SMALLEST_MOVE_DEG and stay <= tolerance:
+            break  # the toolbox would skip the move, and staying keeps within the tolerance
+        reach = furthest_fit(a, end, lambda b, a=a: joint_linear_error(robot, joints, positions, a, b) <= tolerance)
+        b = _movable(joints, a, end, a + 1, reach + 1, last=True)
+        if b is None:
+            b = _movable(joints, a, end, reach + 1, end + 1, last=False)
+        if b is None:  # the rest is within the smallest move of where the arm is: the toolbox stays there
+            worst = max(worst, stay)
+            break
+        worst = max(worst, joint_linear_error(robot, joints, positions, a, b))
+        reached.append(b)
+        a = b
+    return reached, worst
+
+
+def _separation(joints: np.ndarray, a: int, b: int) -> float:
+    return float(np.abs(joints[b] - joints[a]).max())
+
+
+def _movable(joints: np.ndarray, a: int, end: int, first: int, stop: int, last: bool) -> int | None:
+    """The first (or ``last``) sample of ``first … stop-1`` that the toolbox moves to from ``a``: at least the
+    smallest move away from ``a``, and from ``end`` unless it is ``end``; None when there is none."""
+    candidates = np.arange(first, stop)
+    if len(candidates) == 0:
+        return None
+    apart = np.abs(joints[candidates] - joints[a]).max(axis=1) >= SMALLEST_MOVE_DEG
+    apart &= (np.abs(joints[candidates] - joints[end]).max(axis=1) >= SMALLEST_MOVE_DEG) | (candidates == end)
+    found = np.flatnonzero(apart)
+    if len(found) == 0:
+        return None
+    return int(candidates[found[-1] if last else found[0]])
+
+
+def _tolerance_warning(statement: Statement, worst: float, tolerance: float) -> Diagnostic:
+    return Diagnostic.at(
+        statement.span,
+        "warning",
+        "export-tolerance",
+        f"the ScorBot Toolbox's moves keep this statement within {worst:.2f} mm of its path, not the "
+        f"{tolerance:g} mm asked: its waypoints are planned samples, and no two less than {SMALLEST_MOVE_DEG}° "
+        "apart in every joint (the toolbox skips such moves)",
+        "a finer granularity gives the export more samples to choose from; or give a larger --tolerance",
+    )
+
+
+def _refusals(samples: Samples, statements: Sequence[Statement]) -> list[Diagnostic]:
+    """Errors for the samples the toolbox refuses: elbow down, the base at ±180°, beyond its limits."""
+    joints = samples.joints
+    found: list[Diagnostic] = []
+    checks = [
+        (
+            joints[:, 2] > 0,
+            lambda k: f"the ScorBot Toolbox refuses elbow-down postures (ScorSetBSEPR.m): the elbow is at "
+            f"{joints[k, 2]:+.2f}°",
+            'plan with elbow = "up"; the toolbox moves only elbow-up postures',
+        ),
+        (
+            np.abs(joints[:, 0]) >= 180,
+            lambda k: f"the ScorBot Toolbox refuses a base angle at ±180° (ScorSetBSEPR.m, error 908): the base is "
+            f"at {joints[k, 0]:+.2f}°",
+            "turn the base the other way round",
+        ),
+    ]
+    for j, name in enumerate(JOINT_NAMES):
+        low, high = TOOLBOX_LIMITS_DEG[j]
+        checks.append(
+            (
+                ((joints[:, j] < low) | (joints[:, j] > high)) & (joints[:, 2] <= 0),  # elbow down: said already
+                lambda k, j=j, name=name, low=low, high=high: f"joint {j + 1} ({name}) reaches {joints[k, j]:+.2f}° "
+                "here, "
+                f"beyond {low:+.1f}° … {high:+.1f}°, the limits the ScorBot Toolbox measured on the arm "
+                "(ScorBSEPRLimits.m)",
+                "keep the path inside the toolbox's limits, or export it for ROS 2 or as CSV",
+            )
+        )
+    for bad, message, hint in checks:
+        for k in _first_per_statement(samples, bad):
+            index = int(samples.statement[k])
+            span = statements[index].span if index >= 0 else None
+            if span is not None:
+                found.append(Diagnostic.at(span, "error", "export-refused", message(k), hint))
+    return found
+
+
+def _first_per_statement(samples: Samples, bad: np.ndarray) -> list[int]:
+    rows = np.flatnonzero(bad)
+    if len(rows) == 0:
+        return []
+    _, first = np.unique(samples.statement[rows], return_index=True)
+    return rows[first].tolist()
+
+
+def _round_trip_refusals(steps: Sequence[Step], statements: Sequence[Statement], robot: RobotModel) -> list[Diagnostic]:
+    """Errors for the waypoints that the toolbox, which moves through the pose, would solve to other joints."""
+    moves = [step for step in steps if isinstance(step, Waypoint) and step.statement >= 0]
+    if not moves:
+        return []
+    joints = np.array([step.joints for step in moves])
+    solved = toolbox_joints(robot, joints)
+    difference = solved - joints
+    edge = np.abs(np.abs(robot.fk(joints)[:, 3]) - 180) < 1e-6  # pitch ±180°: the wrap may go either way
+    difference[edge, 3] = (difference[edge, 3] + 180) % 360 - 180
+    found = []
+    for k in np.flatnonzero(np.abs(difference).max(axis=1) > _ROUND_TRIP_DEG).tolist():
+        j = int(np.argmax(np.abs(difference[k])))
+        found.append(
+            Diagnostic.at(
+                statements[moves[k].statement].span,
+                "error",
+                "export-refused",
+                f"the ScorBot Toolbox moves through the pose and would solve it to other joints "
+                f"(ScorXYZPR2BSEPR.m): the {JOINT_NAMES[j]} at {solved[k, j]:+.2f}° instead of {joints[k, j]:+.2f}°",
+                "the toolbox takes only elbow-up postures facing the TCP (base at atan2(y, x)), pitch within ±180°",
+            )
+        )
+    return found
+
+
+def toolbox_joints(robot: RobotModel, joints: np.ndarray) -> np.ndarray:
+    """``(N, 5)`` degrees -> ``(N, 5)`` degrees: the joints the toolbox reaches when told ``joints``: the pose
+    (``ScorBSEPR2XYZPR.m``) solved back by ``ScorXYZPR2BSEPR.m``'s elbow-up formulas."""
+    pose = robot.fk(joints)
+    x, y, z = pose[:, 0], pose[:, 1], pose[:, 2]
+    pitch = np.radians(pose[:, 3])
+    reach = np.hypot(x, y) - robot.a1
+    height = z - robot.d1
+    wrist_r, wrist_z = reach - robot.d5 * np.cos(pitch), height - robot.d5 * np.sin(pitch)
+    m = np.hypot(wrist_r, wrist_z)
+    alpha = np.arctan2(wrist_z, wrist_r)
+    a2, a3 = robot.a2, robot.a3
+    beta = np.arccos(np.clip((a2 * a2 + m * m - a3 * a3) / (2 * a2 * m), -1, 1))
+    gamma = np.arccos(np.clip((a2 * a2 + a3 * a3 - m * m) / (2 * a2 * a3), -1, 1))
+    shoulder = (alpha + beta + np.pi) % (2 * np.pi) - np.pi
+    elbow = gamma - np.pi
+    solved = np.stack([np.arctan2(y, x), shoulder, elbow, pitch - shoulder - elbow, np.radians(joints[:, 4])], axis=1)
+    return np.degrees(solved)
+
+
+def _one_per_statement_and_kind(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    """The first diagnostic of each statement, code and kind of message (the words before the value)."""
+    seen: set[tuple[int, int, str, str]] = set()
+    kept = []
+    for d in diagnostics:
+        key = (d.line, d.column, d.code, d.message.split(":")[0])
+        if key not in seen:
+            seen.add(key)
+            kept.append(d)
+    return kept

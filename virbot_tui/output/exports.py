@@ -1,0 +1,192 @@
+"""``virbot export`` (SPEC §8): the export formats in one table, what they share, and the one way the command
+line and the app export a checked workspace.
+
+An export format is a :class:`~virbot_tui.output.writer.Writer` that keeps the samples it is given and
+writes the whole export in ``finish``, after its algorithm (``core.exports``) has run: a refusal
+(:class:`ExportRefused`, with positioned diagnostics) comes before a single byte, so stdout stays empty and
+an existing file at the output path is left as it was.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, BinaryIO, ClassVar
+
+from ..core.diagnostics import Diagnostic
+from ..core.parameters import EXPORT_RATE, EXPORT_TOLERANCE
+from ..core.planning import Samples
+from ..core.statements import Statement, statement_text
+from .destination import Output
+from .writer import OutputRefused, Writer
+
+if TYPE_CHECKING:
+    from ..core.check import CheckResult
+    from ..core.robot import RobotModel
+
+# The joints of the scorbot_ros2 packages' joint_trajectory_controller (scorbot_bringup/config/controllers.yaml).
+ROS2_JOINT_NAMES = ("base_joint", "shoulder_joint", "elbow_joint", "wrist_pitch_joint", "wrist_roll_joint")
+ROS2_ACTION = "/joint_trajectory_controller/follow_joint_trajectory"
+
+
+class ExportRefused(OutputRefused):
+    """The export will not be written: ``diagnostics`` say where and why (errors; warnings may come along)."""
+
+    def __init__(self, diagnostics: Sequence[Diagnostic]) -> None:
+        errors = [d for d in diagnostics if d.is_error]
+        super().__init__(errors[0].message if errors else "the export was refused")
+        self.diagnostics = list(diagnostics)
+
+
+class CannotOpen(OSError):
+    """The output path cannot be written at all (a folder, a missing folder, read-only, ...)."""
+
+
+@dataclass(frozen=True)
+class ExportOptions:
+    """How to export: the format's name (``EXPORT_FORMATS``) and its options (mm, Hz, joint names)."""
+
+    format: str
+    tolerance: float = EXPORT_TOLERANCE.default
+    rate: float = EXPORT_RATE.default
+    sim: bool = False
+    joint_names: tuple[str, ...] = ROS2_JOINT_NAMES
+
+
+@dataclass(frozen=True)
+class ExportSource:
+    """What a format says about the program besides its samples: the file's name, the statements and each
+    one's line in the file, the arm, and the speed of joint moves (percent)."""
+
+    name: str
+    statements: Sequence[Statement]
+    lines: Sequence[int]
+    robot: RobotModel
+    joint_speed: float
+
+    def label(self, index: int) -> str:
+        """``line 12: GS FRONT P1 P2 P3 P4`` (index -1: the start at HOME)."""
+        if index < 0:
+            return "the program starts at HOME"
+        return f"line {self.lines[index]}: {statement_text(self.statements[index]).rstrip(';')}"
+
+    def named(self, index: int) -> str:
+        """``CLOSE at line 12``."""
+        return f"{statement_text(self.statements[index]).rstrip(';')} at line {self.lines[index]}"
+
+
+class ExportWriter(Writer):
+    """A whole-program format: keeps the samples, writes everything in ``finish`` (see the module)."""
+
+    noun: ClassVar[str] = "points"  # what ``points`` counts, for messages
+
+    def __init__(self, handle: BinaryIO, source: ExportSource, options: ExportOptions) -> None:
+        super().__init__(handle)
+        self.source = source
+        self.options = options
+        self.points = 0  # how many points, waypoints or rows it wrote
+        self.warnings: list[Diagnostic] = []
+        self._parts: list[Samples] = []
+
+    def _write_batch(self, samples: Samples, first_number: int) -> None:
+        self._parts.append(samples)
+
+    def _end(self, diagnostics: list[dict], summary: dict) -> None:
+        samples = self._parts[0] if len(self._parts) == 1 else Samples.concatenate(self._parts)
+        self._export(samples, summary)
+
+    def _export(self, samples: Samples, summary: dict) -> None:
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class ExportFormat:
+    """One format: its writer, what it writes, and which options of ``virbot export`` it takes."""
+
+    name: str
+    make: Callable[[], type[ExportWriter]]  # imported when used
+    description: str
+    options: frozenset[str] = field(default_factory=frozenset)
+
+    @property
+    def writer(self) -> type[ExportWriter]:
+        return self.make()
+
+
+def _ros2() -> type[ExportWriter]:
+    from .ros2 import TrajectoryGoalsYaml
+
+    return TrajectoryGoalsYaml
+
+
+def _kutzer() -> type[ExportWriter]:
+    from .kutzer import ToolboxScriptWriter
+
+    return ToolboxScriptWriter
+
+
+def _csv() -> type[ExportWriter]:
+    from .fixed_rate import FixedRateCsv
+
+    return FixedRateCsv
+
+
+EXPORT_FORMATS: dict[str, ExportFormat] = {
+    fmt.name: fmt
+    for fmt in (
+        ExportFormat(
+            "ros2",
+            _ros2,
+            "control_msgs/action/FollowJointTrajectory goals (YAML), one per stretch between gripper commands",
+            frozenset({"tolerance", "joint_names"}),
+        ),
+        ExportFormat(
+            "kutzer",
+            _kutzer,
+            "a MATLAB/Octave script for Kutzer's ScorBot Toolbox (--sim: for its simulator)",
+            frozenset({"tolerance", "sim"}),
+        ),
+        ExportFormat("csv", _csv, "the trajectory at a fixed rate: t, j1…j5, gripper, x, y, z, pitch, roll", frozenset({"rate"})),
+    )
+}
+
+
+@dataclass(frozen=True)
+class ExportDone:
+    """What an export wrote: how many (``noun``), where, and the warnings it has about the program."""
+
+    count: int
+    noun: str
+    destination: str
+    warnings: list[Diagnostic]
+
+
+def export_checked(
+    result: CheckResult, options: ExportOptions, out: str | os.PathLike[str] | None, name: str
+) -> ExportDone:
+    """Export a checked workspace to ``out`` (None or '-': stdout), atomically. ExportRefused (diagnostics at
+    their place in the file) when the program has errors or the format refuses it, CannotOpen when ``out``
+    cannot be written, OSError when writing it failed; nothing is written then."""
+    from ..core.check import in_file
+
+    if result.plan is None or not result.ok or result.workspace is None:
+        raise ExportRefused(result.errors)
+    workspace = result.workspace
+    positions = workspace.program_positions()
+    lines = [positions.in_file(statement.span).line for statement in result.statements]
+    source = ExportSource(name, result.statements, lines, workspace.robot(), workspace.parameters.joint_speed)
+    writer_class = EXPORT_FORMATS[options.format].writer
+    try:
+        output = Output(out, lambda handle: writer_class(handle, source, options))
+    except OSError as error:
+        raise CannotOpen(error.errno, error.strerror) from error
+    try:
+        with output:
+            output.writer.write(result.plan.samples)
+            output.writer.finish([], {"file": name, "duration_s": result.plan.duration})
+    except ExportRefused as refusal:
+        raise ExportRefused(in_file(workspace, refusal.diagnostics)) from None
+    writer = output.writer
+    return ExportDone(writer.points, writer.noun, output.destination.name, in_file(workspace, writer.warnings))
+

@@ -33,6 +33,7 @@ from .commands import INTRODUCTION, PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
 from .edits import Edit, Part
+from .export_screen import open_export
 from .files import FileActions
 from .layout import PaneLayout
 from .pane import Pane
@@ -101,6 +102,15 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             tooltip="save the workspace under another file name",
         ),
         Binding("ctrl+o", "open", "Open", show=False, id="app.open", tooltip="open another workspace file"),
+        Binding(
+            "f9",
+            "export",
+            "Export",
+            show=False,
+            id="app.export",
+            priority=True,
+            tooltip="write the program for ROS 2, Kutzer's ScorBot Toolbox or as CSV",
+        ),
         Binding(
             "ctrl+q",
             "quit",
@@ -425,6 +435,13 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         self.move_arm(session.posture)
         self.plan_everything()
         self.notify(f"opened {session.display_name}")
+
+    def action_export(self) -> None:
+        open_export(self)
+
+    def check_now(self) -> CheckResult:
+        """The program as it is now, checked on the spot (what an export must write, typed a moment ago too)."""
+        return self._prepare_program()()
 
     # -- help and the palette ----------------------------------------------------------------------------------
 

@@ -144,10 +144,12 @@ class FormScreen(Dialog):
 
 
 class PathSuggester(Suggester):
-    """Completes a typed path from its folder: the first folder or workspace (``.toml``) file it starts."""
+    """Completes a typed path from its folder: the first folder, or file whose name ends in one of
+    ``suffixes`` (workspaces by default), that it starts."""
 
-    def __init__(self) -> None:
+    def __init__(self, suffixes: tuple[str, ...] = (".toml",)) -> None:
         super().__init__(use_cache=False, case_sensitive=True)  # the folder changes: no cache
+        self.suffixes = suffixes
 
     async def get_suggestion(self, value: str) -> str | None:
         folder, _, start = value.rpartition("/")
@@ -163,7 +165,7 @@ class PathSuggester(Suggester):
                         return f"{value}{entry.name[len(start) :]}/"
                 except OSError:
                     continue
-                if entry.suffix == ".toml":
+                if entry.suffix in self.suffixes:
                     return f"{value}{entry.name[len(start) :]}"
         return None
 

@@ -40,14 +40,17 @@ def furthest_fit(first: int, last: int, fits: Callable[[int], bool]) -> int:
     """The furthest ``b`` in ``first + 1 … last`` for which ``fits(b)`` (the interpolation from ``first`` to
     ``b`` stays within tolerance), found by doubling and bisection; ``first + 1`` when nothing fits, since the
     next sample is the nearest point there is."""
-    if fits(last):
+    good, step = first + 1, 2
+    if good >= last:
         return last
-    good, bad, step = first + 1, last, 2
-    while first + step < last:
-        if not fits(first + step):
-            bad = first + step
+    while True:  # each probe costs its reach: doubling keeps the total within twice the furthest fit
+        probe = min(first + step, last)
+        if not fits(probe):
+            bad = probe
             break
-        good = first + step
+        good = probe
+        if probe == last:
+            return last
         step *= 2
     while bad - good > 1:
         middle = (good + bad) // 2

@@ -1,0 +1,68 @@
+"""Exporting from the app: F9 or the command palette, the dialog's format and file, the result or the refusal."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from tui_helpers import messages, settle
+
+from virbot_tui.tui.export_screen import ExportScreen
+
+pytestmark = pytest.mark.tui
+
+
+async def choose(pilot, steps: int, path) -> None:
+    """In the open dialog: step the format ``steps`` times, type the file and press enter."""
+    for _ in range(steps):
+        await pilot.press("right")
+    field = pilot.app.screen.query_one("#export-path")
+    field.value = str(path)
+    field.focus()
+    await pilot.press("enter")
+    await pilot.pause()
+
+
+async def test_f9_exports_the_program_as_csv_and_says_how_many_rows(app_pilot, tmp_path):
+    pilot = app_pilot
+    await pilot.press("f9")
+    assert isinstance(pilot.app.screen, ExportScreen)
+    assert pilot.app.screen.query_one("#export-path").value.endswith("cell.yaml")
+    await pilot.press("right", "right", "right")  # ros2 -> kutzer -> its simulator -> csv
+    assert pilot.app.screen.query_one("#export-path").value.endswith("cell.csv")  # the name follows the format
+    await choose(pilot, 0, tmp_path / "cell_100hz.csv")
+    assert not isinstance(pilot.app.screen, ExportScreen)
+    rows = np.loadtxt(tmp_path / "cell_100hz.csv", delimiter=",", skiprows=1)
+    assert rows[1, 0] == pytest.approx(0.01) and rows[-1, 0] == pytest.approx(pilot.app.plan.plan.duration)
+    assert messages(pilot.app)[-1] == f"cell_100hz.csv: {len(rows):,} rows (csv)"
+
+
+async def test_the_palette_exports_a_toolbox_script(app_pilot, tmp_path):
+    pilot = app_pilot
+    await pilot.press("ctrl+p")
+    await pilot.press(*"export")
+    await pilot.pause(0.3)
+    await pilot.press("enter")
+    await pilot.pause()
+    assert isinstance(pilot.app.screen, ExportScreen)
+    await choose(pilot, 1, tmp_path / "cell.m")
+    script = (tmp_path / "cell.m").read_text()
+    assert "ScorSetBSEPR([" in script and "% line 9: GS FRONT P1 P2 P3 P4" in script
+    assert messages(pilot.app)[-1].startswith("cell.m: ") and messages(pilot.app)[-1].endswith(" waypoints (kutzer)")
+
+
+@pytest.mark.app(program="GP P6;\nGP FAR;\n")
+async def test_a_program_with_errors_is_not_exported_and_the_dialog_says_why(app_pilot, tmp_path):
+    pilot = app_pilot
+    out = tmp_path / "robot.yaml"
+    out.write_text("yesterday's goals\n")
+    await pilot.press("f9")
+    await choose(pilot, 0, out)
+    screen = pilot.app.screen
+    assert isinstance(screen, ExportScreen)  # still open, saying why
+    said = str(screen.query_one("#form-error").render())
+    assert said.startswith("Nothing was written:\ncell.toml:") and "FAR" in said and "error[" in said
+    assert out.read_text() == "yesterday's goals\n"
+    assert messages(pilot.app)[-1] == "the program has errors: nothing was written"
+    await pilot.press("escape")
+    await settle(pilot)
+    assert not isinstance(pilot.app.screen, ExportScreen)

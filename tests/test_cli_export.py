@@ -57,7 +57,7 @@ def test_a_fifo_is_written_through(tmp_path, capsys):
         ("ros2", ["--sim"], "does not take --sim"),
         ("kutzer", ["--joint-names", "a,b,c,d,e"], "--to kutzer does not take --joint-names"),
         ("csv", ["--rate", "0"], "rate must be a number from 0.1 to 1000, got 0.0"),
-        ("csv", ["--rate", "fast"], "rate must be a number from 0.1 to 1000, got \"fast\""),
+        ("csv", ["--rate", "fast"], 'rate must be a number from 0.1 to 1000, got "fast"'),
         ("kutzer", ["--tolerance", "-1"], "tolerance must be a number from 0.01 to 50, got -1.0"),
         ("yaml", [], "invalid choice: 'yaml'"),
     ],

@@ -10,7 +10,8 @@ def test_importing_the_core_loads_no_textual_module():
     code = (
         "import sys, virbot_tui.core, virbot_tui.core.check, virbot_tui.core.plot, virbot_tui.core.workspace\n"
         "import virbot_tui.core.files, virbot_tui.output, virbot_tui.core.exports\n"
-        "import virbot_tui.output.exports, virbot_tui.output.ros2, virbot_tui.output.kutzer, virbot_tui.output.fixed_rate\n"
+        "import virbot_tui.output.exports, virbot_tui.output.ros2, virbot_tui.output.kutzer\n"
+        "import virbot_tui.output.fixed_rate\n"
         "loaded = sorted(m for m in sys.modules if m == 'textual' or m.startswith('textual.'))\n"
         "print(loaded)\n"
         "sys.exit(1 if loaded else 0)\n"

@@ -45,7 +45,7 @@ def test_every_move_and_gripper_command_is_followed_by_a_wait_in_program_order(t
     script = script_of(tmp_path, capsys, PICK_PLACE)
     found = calls(script)
     assert found[0][0] == "ScorSetSpeed"  # ScorSetGripper.m sets the speed again: one must be set before
-    for (name, arguments), (following, _) in zip(found, found[1:] + [("", "")]):
+    for (name, arguments), (following, _) in zip(found, found[1:] + [("", "")], strict=True):
         if name in ("ScorSetBSEPR", "ScorSetGripper"):
             assert following == "ScorWaitForMove", name
         if name == "ScorSetBSEPR":
@@ -71,7 +71,7 @@ def test_the_joint_linear_moves_between_waypoints_keep_the_tcp_within_the_tolera
             at.append(at[-1] + int(np.argmax(np.abs(samples.joints[at[-1] :] - q).max(axis=1) < 1e-4)))
         np.testing.assert_allclose(samples.joints[at], kept, atol=1e-4)
         assert at == sorted(at) and at[-1] == len(samples) - 1
-        for (a, b), (qa, qb) in zip(zip(at, at[1:]), zip(kept, kept[1:])):
+        for a, b, qa, qb in zip(at, at[1:], kept, kept[1:], strict=False):
             move = robot.fk(qa + np.linspace(0, 1, 200)[:, None] * (qb - qa))[:, :3]
             path_points = samples.pose[a : b + 1, :3]
             assert distances(move, path_points).max() <= tolerance * 1.01 + 1e-3  # the move stays near the path
@@ -156,7 +156,11 @@ def test_the_simulator_script_is_timed_by_the_plan(tmp_path, capsys):
     assert found[:2] == [("sim = ScorSimInit", ""), ("ScorSimPatch", "sim")]
     pauses = sum(float(args) for name, args in found if name == "pause")
     assert pauses == pytest.approx(planned(PICK_PLACE).plan.duration, abs=0.05)
-    assert [args for name, args in found if name == "ScorSimSetGripper"] == ["sim, 'Open'", "sim, 'Close'", "sim, 'Open'"]
+    assert [args for name, args in found if name == "ScorSimSetGripper"] == [
+        "sim, 'Open'",
+        "sim, 'Close'",
+        "sim, 'Open'",
+    ]
     np.testing.assert_allclose(waypoints(script), waypoints(script_of(tmp_path, capsys, PICK_PLACE)))
 
 

@@ -75,7 +75,9 @@ def postures(tmp_path, capsys) -> np.ndarray:
     """Exported positions (rad): the pick and place (base, shoulder, elbow, pitch and roll all turn) and a
     curve in front whose roll turns from 0 to 90°."""
     curve = workspace(tmp_path, "GP P6;\nGP FRONT P1;\nGS FRONT P1 P2 P3 P4;\nHOME;\n")
-    return np.concatenate([exported_positions(tmp_path, capsys, PICK_PLACE), exported_positions(tmp_path, capsys, curve)])
+    return np.concatenate(
+        [exported_positions(tmp_path, capsys, PICK_PLACE), exported_positions(tmp_path, capsys, curve)]
+    )
 
 
 def test_our_tcp_is_the_urdf_tool_frame_within_the_length_difference_of_the_two_models(postures):
@@ -102,8 +104,10 @@ def test_the_gripper_points_and_rolls_the_same_way_in_both_models(postures):
 @pytest.mark.parametrize("joint", range(5))
 def test_a_joint_turning_the_other_way_would_not_pass(postures, joint):
     robot = ER4PC()
-    flipped = [(xyz, angles, tuple(-a for a in axis)) if i == joint else (xyz, angles, axis)
-               for i, (xyz, angles, axis) in enumerate(URDF_CHAIN)]
+    flipped = [
+        (xyz, angles, tuple(-a for a in axis)) if i == joint else (xyz, angles, axis)
+        for i, (xyz, angles, axis) in enumerate(URDF_CHAIN)
+    ]
     frames = np.array([urdf_tool0(q, flipped) for q in postures])
     ours = robot.frames(np.degrees(postures))[:, 5]
     tcp_apart = np.linalg.norm(frames[:, :3, 3] + robot.d5 * frames[:, :3, 2] - ours[:, :3, 3], axis=1)

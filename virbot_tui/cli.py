@@ -424,13 +424,28 @@ def _print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None
 # run
 
 
+def _load(path: str) -> tuple[Workspace, list[Diagnostic]] | int:
+    """The workspace at ``path`` and its diagnostics, or the exit code once the reason was said: 2 when the file
+    cannot be read, 1 when it is not a workspace."""
+    from .core.diagnostics import sort_key
+    from .core.workspace import WorkspaceError, load_workspace
+
+    try:
+        workspace, diagnostics = load_workspace(path)
+    except WorkspaceError as error:
+        _say(str(error))
+        return EXIT_USAGE
+    if workspace is None:
+        _print_diagnostics(sorted(diagnostics, key=sort_key), path)
+        return EXIT_ERRORS
+    return workspace, diagnostics
+
+
 def _run(options: argparse.Namespace) -> int:
     from .core.check import plan_parameters
-    from .core.diagnostics import sort_key
     from .core.files import reason
     from .core.parameters import ignored_parameter_warning, parameter_warning
     from .core.planning import format_duration
-    from .core.workspace import WorkspaceError, load_workspace
     from .output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
 
     started = time.perf_counter()
@@ -439,14 +454,10 @@ def _run(options: argparse.Namespace) -> int:
     if writer_class.binary and to_stdout and sys.stdout.isatty():
         _say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
         return EXIT_USAGE
-    try:
-        workspace, diagnostics = load_workspace(options.file)
-    except WorkspaceError as error:
-        _say(str(error))
-        return EXIT_USAGE
-    if workspace is None:
-        _print_diagnostics(sorted(diagnostics, key=sort_key), options.file)
-        return EXIT_ERRORS
+    loaded = _load(options.file)
+    if isinstance(loaded, int):
+        return loaded
+    workspace, diagnostics = loaded
     overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
     for name, value in overrides.items():
         warning = parameter_warning(name, value) if value is not None else None
@@ -512,7 +523,6 @@ def _run(options: argparse.Namespace) -> int:
 def _export(options: argparse.Namespace) -> int:
     from .core.check import check_workspace
     from .core.files import reason
-    from .core.workspace import WorkspaceError, load_workspace
     from .output import STDOUT
     from .output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
 
@@ -528,14 +538,10 @@ def _export(options: argparse.Namespace) -> int:
     if not to_stdout and Path(options.out).resolve() == Path(options.file).resolve():
         _say(f"refusing to write the export over the workspace {options.file}: choose another --out")
         return EXIT_USAGE
-    try:
-        workspace, diagnostics = load_workspace(options.file)
-    except WorkspaceError as error:
-        _say(str(error))
-        return EXIT_USAGE
-    if workspace is None:
-        _print_diagnostics(diagnostics, options.file)
-        return EXIT_ERRORS
+    loaded = _load(options.file)
+    if isinstance(loaded, int):
+        return loaded
+    workspace, diagnostics = loaded
     result = check_workspace(workspace, diagnostics, file_positions=True)
     _print_diagnostics(result.diagnostics, options.file)
     if not result.ok:

@@ -29,6 +29,9 @@ CODES = (
     "invalid-parameter",
     "invalid-file",
 )
+# Found only by an export (SPEC §8), never by checking: a posture the format's target refuses (an error, and
+# nothing is written), a tolerance it cannot keep (a warning).
+EXPORT_CODES = ("export-refused", "export-tolerance")
 
 
 @dataclass(frozen=True, slots=True)

@@ -147,7 +147,9 @@ EXPORT_FORMATS: dict[str, ExportFormat] = {
             "a MATLAB/Octave script for Kutzer's ScorBot Toolbox (--sim: for its simulator)",
             frozenset({"tolerance", "sim"}),
         ),
-        ExportFormat("csv", _csv, "the trajectory at a fixed rate: t, j1…j5, gripper, x, y, z, pitch, roll", frozenset({"rate"})),
+        ExportFormat(
+            "csv", _csv, "the trajectory at a fixed rate: t, j1…j5, gripper, x, y, z, pitch, roll", frozenset({"rate"})
+        ),
     )
 }
 
@@ -189,4 +191,3 @@ def export_checked(
         raise ExportRefused(in_file(workspace, refusal.diagnostics)) from None
     writer = output.writer
     return ExportDone(writer.points, writer.noun, output.destination.name, in_file(workspace, writer.warnings))
-

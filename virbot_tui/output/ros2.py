@@ -26,10 +26,12 @@ class _GoalDumper(_BaseDumper):  # type: ignore[misc, valid-type]
     pass
 
 
-_GoalDumper.add_representer(_Flow, lambda dumper, data: dumper.represent_sequence(
-    "tag:yaml.org,2002:seq", data, flow_style=True))
-_GoalDumper.add_representer(_FlowMap, lambda dumper, data: dumper.represent_mapping(
-    "tag:yaml.org,2002:map", data, flow_style=True))
+_GoalDumper.add_representer(
+    _Flow, lambda dumper, data: dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=True)
+)
+_GoalDumper.add_representer(
+    _FlowMap, lambda dumper, data: dumper.represent_mapping("tag:yaml.org,2002:map", data, flow_style=True)
+)
 
 
 class TrajectoryGoalsYaml(ExportWriter):

@@ -116,9 +116,8 @@ def toolbox_script(
         Waypoint(samples.joints[0].copy(), 0.0, -1),
     ]
     current_speed = _percent(first_speed)
-    ends = np.flatnonzero(samples.move_ends())
     at = 0  # the sample the arm is at: the last waypoint
-    for start, end in zip(ends[:-1].tolist(), ends[1:].tolist(), strict=True):
+    for end in np.flatnonzero(samples.move_ends())[1:].tolist():
         index = int(samples.statement[end])
         statement = statements[index]
         if isinstance(statement, Gripper):
@@ -220,14 +219,18 @@ def _refusals(samples: Samples, statements: Sequence[Statement]) -> list[Diagnos
     checks = [
         (
             joints[:, 2] > 0,
-            lambda k: f"the ScorBot Toolbox refuses elbow-down postures (ScorSetBSEPR.m): the elbow is at "
-            f"{joints[k, 2]:+.2f}°",
+            lambda k: (
+                f"the ScorBot Toolbox refuses elbow-down postures (ScorSetBSEPR.m): the elbow is at "
+                f"{joints[k, 2]:+.2f}°"
+            ),
             'plan with elbow = "up"; the toolbox moves only elbow-up postures',
         ),
         (
             np.abs(joints[:, 0]) >= 180,
-            lambda k: f"the ScorBot Toolbox refuses a base angle at ±180° (ScorSetBSEPR.m, error 908): the base is "
-            f"at {joints[k, 0]:+.2f}°",
+            lambda k: (
+                f"the ScorBot Toolbox refuses a base angle at ±180° (ScorSetBSEPR.m, error 908): the base is "
+                f"at {joints[k, 0]:+.2f}°"
+            ),
             "turn the base the other way round",
         ),
     ]
@@ -236,10 +239,12 @@ def _refusals(samples: Samples, statements: Sequence[Statement]) -> list[Diagnos
         checks.append(
             (
                 ((joints[:, j] < low) | (joints[:, j] > high)) & (joints[:, 2] <= 0),  # elbow down: said already
-                lambda k, j=j, name=name, low=low, high=high: f"joint {j + 1} ({name}) reaches {joints[k, j]:+.2f}° "
-                "here, "
-                f"beyond {low:+.1f}° … {high:+.1f}°, the limits the ScorBot Toolbox measured on the arm "
-                "(ScorBSEPRLimits.m)",
+                lambda k, j=j, name=name, low=low, high=high: (
+                    f"joint {j + 1} ({name}) reaches {joints[k, j]:+.2f}° "
+                    "here, "
+                    f"beyond {low:+.1f}° … {high:+.1f}°, the limits the ScorBot Toolbox measured on the arm "
+                    "(ScorBSEPRLimits.m)"
+                ),
                 "keep the path inside the toolbox's limits, or export it for ROS 2 or as CSV",
             )
         )

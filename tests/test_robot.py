@@ -43,6 +43,58 @@ def test_fk_equals_the_product_of_the_dh_matrices():
         assert pose[4] == q[4]
 
 
+def product_fk(robot: RobotModel, joints: np.ndarray) -> np.ndarray:
+    """``(N, 5)`` poses from the product of the table's DH matrices, written out: the definition of FK."""
+    poses = []
+    for q in joints:
+        h = np.eye(4)
+        for row, angle in zip(robot.dh, q, strict=True):
+            h = h @ dh_matrix(np.radians(angle + row.theta_offset), row.d, row.a, np.radians(row.alpha))
+        base = np.radians(q[0])
+        radial = h[0, 2] * np.cos(base) + h[1, 2] * np.sin(base)
+        poses.append([*h[:3, 3], np.degrees(np.arctan2(h[2, 2], radial)), q[4]])
+    return np.array(poses)
+
+
+OTHER_TABLES = {
+    # mirrored axes, offsets on every pitch joint, links offset along the pitch axes
+    "offsets": (
+        DHRow("base", d=300.0, a=20.0, alpha=-90.0),
+        DHRow("shoulder", d=15.0, a=200.0, alpha=0.0, theta_offset=10.0),
+        DHRow("elbow", d=-4.0, a=180.0, alpha=0.0, theta_offset=-20.0),
+        DHRow("pitch", d=7.0, a=0.0, alpha=90.0, theta_offset=90.0),
+        DHRow("roll", d=120.0, a=0.0, alpha=0.0, theta_offset=30.0),
+    ),
+    "tool the other way": (
+        DHRow("base", d=300.0, a=20.0, alpha=90.0),
+        DHRow("shoulder", d=0.0, a=200.0, alpha=0.0),
+        DHRow("elbow", d=0.0, a=180.0, alpha=0.0, theta_offset=5.0),
+        DHRow("pitch", d=0.0, a=0.0, alpha=-90.0),
+        DHRow("roll", d=120.0, a=0.0, alpha=0.0),
+    ),
+    # not of the family (a twisted forearm): the DH matrices themselves
+    "twisted": (
+        DHRow("base", d=349.0, a=16.0, alpha=90.0),
+        DHRow("shoulder", d=0.0, a=221.0, alpha=0.0),
+        DHRow("elbow", d=0.0, a=221.0, alpha=30.0),
+        DHRow("pitch", d=0.0, a=0.0, alpha=90.0, theta_offset=90.0),
+        DHRow("roll", d=145.125, a=0.0, alpha=0.0),
+    ),
+}
+
+
+@pytest.mark.parametrize("name", [*OTHER_TABLES, "er4pc"])
+def test_fk_of_any_5r_table_is_the_product_of_its_dh_matrices(name):
+    robot = RobotModel(**{**ER4PC_TABLE, "dh": OTHER_TABLES.get(name, ER4PC_TABLE["dh"])}, home_joints_deg=(0.0,) * 5)
+    assert (robot.chain is None) == (name == "twisted")  # the family's closed form, or the matrices
+    joints = random_joints(np.random.default_rng(4), 300)
+    poses, expected = robot.fk(joints), product_fk(robot, joints)
+    np.testing.assert_allclose(poses[:, :3], expected[:, :3], atol=1e-9)
+    assert np.abs(wrap_degrees(poses[:, 3] - expected[:, 3])).max() < 1e-9
+    assert ((poses[:, 3] > -180.0) & (poses[:, 3] <= 180.0)).all()
+    np.testing.assert_array_equal(poses[:, 4], joints[:, 4])
+
+
 def test_check_values_of_the_spec():
     np.testing.assert_allclose(ROBOT.fk(np.zeros(5)), [603.125, 0, 349, 0, 0], atol=1e-9)
     np.testing.assert_allclose(ROBOT.fk([0, 90, 0, 0, 0])[:3], [16, 0, 936.125], atol=1e-9)

@@ -24,6 +24,7 @@ from .ik import (  # noqa: F401 - the statuses are the arm's vocabulary: importa
     cos_sin_degrees,
     solve,
 )
+from .parallel import for_row_ranges
 
 ELBOWS = ("up", "down")
 
@@ -37,6 +38,92 @@ class DHRow:
     a: float  # mm
     alpha: float  # degrees
     theta_offset: float = 0.0  # degrees
+
+
+@dataclass(frozen=True, slots=True)
+class PlanarChain:
+    """The closed-form FK of a 5R table of the Scorbot family, read from the table: a base joint about the
+    vertical (α1 = ±90°, no offset), three pitch joints about parallel horizontal axes (α2 = α3 = 0, α4 =
+    ±90°, a4 = 0) and a roll about the tool axis (α5 = 0, a5 = 0). Any lengths d1 … d5, a1 … a3 and angle
+    offsets of joints 2 … 5.
+
+    The arm then lies in the vertical plane of the base angle, shifted sideways by ``lateral`` (d2 + d3 + d4),
+    and its three pitch links make angles with the horizontal that are sums of joint angles, so that a
+    pose is four cosines and sines and a few products, not five 4×4 matrix products (some 20× faster; they
+    agree to a few ulp). In that plane the upper arm is at ``side·θ2 + shoulder`` degrees, the forearm at
+    ``side·(θ2 + θ3) + elbow`` and the tool, the pitch, at ``side·(θ2 + θ3 + θ4) + pitch``.
+    """
+
+    d1: float
+    a1: float
+    a2: float
+    a3: float
+    d5: float
+    lateral: float  # mm along the pitch axes, from the base's plane
+    side: float  # +1 when α1 = +90° (the pitch axes point along -y at base angle 0), -1 when α1 = -90°
+    shoulder: float  # degrees: the constant parts of the three link angles
+    elbow: float
+    pitch: float
+
+    @classmethod
+    def of(cls, dh: tuple[DHRow, ...]) -> PlanarChain | None:
+        base, upper, fore, wrist, roll = dh
+        if not (
+            abs(base.alpha) == 90.0
+            and base.theta_offset == 0.0
+            and upper.alpha == fore.alpha == roll.alpha == 0.0
+            and abs(wrist.alpha) == 90.0
+            and wrist.a == roll.a == 0.0
+        ):
+            return None
+        side = 1.0 if base.alpha > 0 else -1.0
+        tool = 1.0 if wrist.alpha > 0 else -1.0
+        # The tool axis is frame 4's z: Rx(α4) turns it a quarter turn back from the link direction.
+        return cls(
+            d1=base.d,
+            a1=base.a,
+            a2=upper.a,
+            a3=fore.a,
+            d5=roll.d,
+            lateral=upper.d + fore.d + wrist.d,
+            side=side,
+            shoulder=side * upper.theta_offset,
+            elbow=side * (upper.theta_offset + fore.theta_offset),
+            pitch=side * (upper.theta_offset + fore.theta_offset + wrist.theta_offset - 90.0 * tool),
+        )
+
+    def poses(self, joints: np.ndarray, out: np.ndarray) -> None:
+        """``(n, 5)`` degrees (any layout) -> ``(n, 5)`` poses into ``out`` (x, y, z mm, pitch wrapped to
+        (-180, 180], roll degrees)."""
+        q = joints.T
+        arm = np.add(q[1], q[2])
+        upper = np.multiply(q[1], self.side)
+        upper += self.shoulder
+        fore = np.multiply(arm, self.side)
+        fore += self.elbow
+        arm += q[3]
+        arm *= self.side
+        arm += self.pitch  # the tool's angle with the horizontal, unwrapped
+        out_t = out.T
+        radial, z = out_t[0], out_t[2]
+        np.copyto(z, self.d1)
+        radial[:] = self.a1
+        for length, angle in ((self.a2, upper), (self.a3, fore), (self.d5, arm)):
+            c, s = cos_sin_degrees(angle)
+            c *= length
+            s *= length
+            radial += c
+            z += s
+        out_t[3] = wrap_degrees(arm)
+        out_t[4] = q[4]
+        c, s = cos_sin_degrees(q[0])
+        x, y = out_t[0], out_t[1]
+        np.multiply(radial, s, out=y)  # radial is x's column: y first
+        x *= c
+        if self.lateral:
+            shift = self.side * self.lateral  # the pitch axes' direction at the base angle is side·(s, -c)
+            x += shift * s
+            y -= shift * c
 
 
 @dataclass(frozen=True, slots=True)
@@ -92,6 +179,8 @@ class RobotModel:
     max_joint_acceleration: tuple[float, ...]
     max_tcp_speed: float
     collision: CollisionModel | None = None  # None: the arm is not checked against the world
+    # The closed form of the table's FK, None when the table is not of the family (the DH matrices then).
+    chain: PlanarChain | None = field(init=False, repr=False, compare=False)
     limits: np.ndarray = field(init=False, repr=False)
     home_joints: np.ndarray = field(init=False, repr=False)
     home_pose: np.ndarray = field(init=False, repr=False)
@@ -122,6 +211,7 @@ class RobotModel:
                 raise ValueError(f"{who}: {name} must be 5 positive numbers, got {show(getattr(self, name))}")
         if not real_scalar(self.max_tcp_speed, f"{who}: max_tcp_speed", LARGEST_MAGNITUDE) > 0:
             raise ValueError(f"{who}: max_tcp_speed must be a positive number, got {show(self.max_tcp_speed)}")
+        object.__setattr__(self, "chain", PlanarChain.of(self.dh))
         object.__setattr__(self, "limits", limits.copy())
         object.__setattr__(self, "home_joints", home.copy())
         object.__setattr__(self, "home_pose", self.fk(self.home_joints))
@@ -170,6 +260,24 @@ class RobotModel:
     def fk(self, joints: np.ndarray) -> np.ndarray:
         """``(N, 5)`` joints, degrees -> ``(N, 5)`` poses: x, y, z mm, pitch (wrapped to (-180, 180]), roll degrees."""
         q, single = _as_rows(joints, "joints")
+        poses = self.fk_trusted(q)
+        return poses[0] if single else poses
+
+    def fk_trusted(self, joints: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`fk` without argument checks, for the core's own ``(N, 5)`` float64 joints (any layout), into
+        ``out`` (``(N, 5)``, any layout) or a new array.
+
+        An arm of the family (:class:`PlanarChain`) is solved in closed form, over the cores in cache-sized
+        blocks; any other table by the product of its DH matrices."""
+        out = np.empty((len(joints), 5)) if out is None else out
+        chain = self.chain
+        if chain is None:
+            out[:] = self._fk_by_matrices(joints)
+        else:
+            for_row_ranges(len(joints), lambda a, b: chain.poses(joints[a:b], out[a:b]))
+        return out
+
+    def _fk_by_matrices(self, q: np.ndarray) -> np.ndarray:
         tool = self._frames(q)[:, 5]
         base = np.radians(q[:, 0])
         approach = tool[:, :3, 2]  # the tool's z axis points out of the gripper
@@ -178,7 +286,7 @@ class RobotModel:
         poses[:, :3] = tool[:, :3, 3]
         poses[:, 3] = wrap_degrees(np.degrees(np.arctan2(approach[:, 2], radial)))
         poses[:, 4] = q[:, 4]
-        return poses[0] if single else poses
+        return poses
 
     def _link_transforms(self, q_deg: np.ndarray) -> np.ndarray:
         q = np.radians(q_deg + [row.theta_offset for row in self.dh])

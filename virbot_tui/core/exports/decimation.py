@@ -22,18 +22,9 @@ from ..robot import RobotModel
 
 
 def tcp_positions(robot: RobotModel, joints: np.ndarray) -> np.ndarray:
-    """``(N, 5)`` joints, degrees -> ``(N, 3)`` TCP x, y, z mm: the closed form of the 5R chain (the same as
-    ``robot.fk`` for this family of arms, without its checks and matrices, for the searches' many calls)."""
-    q = np.radians(joints)
-    shoulder = q[:, 1]
-    elbow = shoulder + q[:, 2]
-    pitch = elbow + q[:, 3]
-    radial = robot.a1 + robot.a2 * np.cos(shoulder) + robot.a3 * np.cos(elbow) + robot.d5 * np.cos(pitch)
-    out = np.empty((len(q), 3))
-    out[:, 0] = radial * np.cos(q[:, 0])
-    out[:, 1] = radial * np.sin(q[:, 0])
-    out[:, 2] = robot.d1 + robot.a2 * np.sin(shoulder) + robot.a3 * np.sin(elbow) + robot.d5 * np.sin(pitch)
-    return out
+    """``(N, 5)`` joints, degrees -> ``(N, 3)`` TCP x, y, z mm: ``robot.fk`` without its checks, for the
+    searches' many calls."""
+    return robot.fk_trusted(joints)[:, :3]
 
 
 def furthest_fit(first: int, last: int, fits: Callable[[int], bool]) -> int:

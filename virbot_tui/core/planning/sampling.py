@@ -161,8 +161,9 @@ class MoveColumns:
         straight = [m for m in moves if isinstance(m, (LineMove, HoldMove))]
         lines = [m for m in straight if isinstance(m, LineMove)]
         hold = np.array([isinstance(m, HoldMove) for m in straight], dtype=bool)
-        start = np.empty((len(straight), 5))
-        end = np.empty((len(straight), 5))
+        # column-major, as the samples' columns: filling gathers each column from a contiguous row
+        start = np.empty((5, len(straight))).T
+        end = np.empty((5, len(straight))).T
         stands = [m for m in straight if isinstance(m, HoldMove)]
         start[~hold] = _poses([m.start for m in lines])
         end[~hold] = _poses([m.end for m in lines])
@@ -181,7 +182,7 @@ class MoveColumns:
             rows=np.array([m.count for m in moves], dtype=np.int64),
             straight=row_of_move,
             start=start,
-            delta=np.where(hold[:, None], 0.0, end - start),
+            delta=np.asfortranarray(np.where(hold[:, None], 0.0, end - start)),
             end=end,
             count=np.array([m.count for m in straight], dtype=np.int64),
             joint_space=joint_space,
@@ -194,28 +195,33 @@ class MoveColumns:
         returns the mask of samples whose joints are set (joint moves and stands).
 
         A line's sample k is ``start + (k / count) · delta``, column by column, and its last exactly ``end``;
-        a joint move's pose is the FK of its joints. Each sample comes out of the same arithmetic, whichever
-        block it is filled in.
+        a joint move's pose is the FK of its joints; a stand is one sample (u = 1). Each sample comes out of
+        the same arithmetic, whichever block it is filled in. The work is done on whole columns (the
+        columns' arrays are column-major), and the masks' rows are gathered only when the block mixes
+        kinds: a block of one kind, as in most long programs, is copied whole.
         """
-        count = self.count[rows]
-        u = k / count
-        start = self.start[rows]
-        delta = self.delta[rows]
-        values = np.empty((5, len(rows)))
+        u = np.divide(k, self.count[rows], out=out.u)
+        pose_t = out.pose.T
         for column in range(5):
-            values[column] = start[:, column] + u * delta[:, column]
-        last = k == count
-        values[:, last] = self.end[rows[last]].T
-        values = values.T
-        hold, joint_space = self.hold[rows], self.joint_space[rows]
-        out.u[:] = np.where(hold, 1.0, u)
+            np.multiply(u, self.delta.T[column][rows], out=pose_t[column])
+            pose_t[column] += self.start.T[column][rows]
+        last = np.flatnonzero(k == self.count[rows])
+        pose_t[:, last] = self.end.T[:, rows[last]]
         out.segment[:] = self.segment[rows]
-        out.pose[:] = values
-        out.joints[joint_space] = values[joint_space]
-        moving = joint_space & ~hold
-        if moving.any():
-            out.pose[moving] = robot.fk(values[moving])
-        out.pose[hold] = start[hold]
+        joint_space = self.joint_space[rows]
+        hold = self.hold[rows]
+        in_joints = np.flatnonzero(joint_space)
+        if len(in_joints) == len(rows):
+            out.joints[:] = out.pose
+        elif len(in_joints):
+            out.joints.T[:, in_joints] = pose_t[:, in_joints]
+        moving = np.flatnonzero(joint_space & ~hold)
+        if len(moving) == len(rows):
+            robot.fk_trusted(out.joints, out=out.pose)
+        elif len(moving):
+            out.pose[moving] = robot.fk_trusted(out.joints[moving])
+        stands = np.flatnonzero(hold)
+        pose_t[:, stands] = self.start.T[:, rows[stands]]
         return joint_space
 
 

@@ -23,7 +23,8 @@ class Timekeeper:
 
     :meth:`feed` takes the next rows, whose ``t`` the clock fills as they are timed; :meth:`take` says how
     many more are: a path move's rows wait for the rows within their look-ahead. The slowest row of each
-    statement where a joint limits the speed is kept for its ``speed-limited`` warning.
+    statement where a joint limits the speed is kept for its ``speed-limited`` warning, in per-statement
+    arrays (a program of 100,000 statements may have as many warnings: they are found in array steps).
     """
 
     def __init__(self, layout: Layout, statements: Sequence[Statement], robot: RobotModel) -> None:
@@ -40,8 +41,7 @@ class Timekeeper:
         self.timed = 0  # rows timed so far
         self._previous_pose = layout.start_pose.copy()  # the last row timed: HOME's at first
         self._previous_joints = layout.start_joints.copy()
-        self.slowest: dict[int, tuple[int, dict]] = {}  # statement -> (move, details)
-        self.counts: dict[int, int] = {}
+        self.slowest = _Slowest(len(statements))
 
     @property
     def duration(self) -> float:
@@ -60,8 +60,8 @@ class Timekeeper:
         for part in self.clock.take():
             if len(part.limited):
                 self._record(rows, offset, part)
-            last = rows.row(offset + part.count - 1)
-            self._previous_pose, self._previous_joints = last.pose[0].copy(), last.joints[0].copy()
+            last = offset + part.count - 1
+            self._previous_pose, self._previous_joints = rows.take("pose", last), rows.take("joints", last)
             offset += part.count
             self.timed += part.count
         return offset
@@ -72,72 +72,93 @@ class Timekeeper:
         statement = rows.column("statement", offset, offset + part.count)[part.limited]
         firsts = np.flatnonzero(np.r_[True, statement[1:] != statement[:-1]])
         counts = np.diff(np.r_[firsts, len(limited)])
-        for first, count in zip(firsts, counts, strict=True):
-            slowest = first + int(np.argmin(part.speed[first : first + count]))
-            index, speed = int(limited[slowest]), float(part.speed[slowest])
-            key = int(statement[first])
-            self.counts[key] = self.counts.get(key, 0) + int(count)
-            if key in self.slowest and self.slowest[key][1]["speed"] <= speed:
-                continue
-            row = rows.row(index)
-            pose, joints = row.pose[0], row.joints[0]
-            if index:
-                before = rows.row(index - 1)
-                before_pose, before_joints = before.pose[0], before.joints[0]
-            else:
-                before_pose, before_joints = self._previous_pose, self._previous_joints
-            after = rows.row(index + 1)  # a limited row is never a move's last: the next is fed
-            # each joint's speed at the row, over each interval beside it: the TCP's speed times its turn a mm
-            joint_speed = np.zeros(5)
-            for other_pose, other_joints in ((before_pose, before_joints), (after.pose[0], after.joints[0])):
-                length = float(np.linalg.norm(other_pose[:3] - pose[:3]))
-                if length > 0:
-                    np.maximum(joint_speed, speed * np.abs(other_joints - joints) / length, out=joint_speed)
-            joint = int(np.argmax(joint_speed / self.max_speed))
-            # self.timed counts the rows before this part, which starts at ``offset`` of ``rows``
-            move = int(np.searchsorted(self.layout.move_starts, self.timed + index - offset, side="right")) - 1
-            self.slowest[key] = (
-                move,
-                {
-                    "segment": int(row.segment[0]),
-                    "u": float(row.u[0]),
-                    "pose": pose.copy(),
-                    "speed": speed,
-                    "joint": joint,
-                    "joint_speed": float(joint_speed[joint]),
-                },
-            )
+        # each statement's slowest row: the first where its speed is its least
+        least = np.minimum.reduceat(part.speed, firsts)
+        at_least = np.flatnonzero(part.speed == np.repeat(least, counts))
+        _, first_at_least = np.unique(np.searchsorted(firsts, at_least, side="right"), return_index=True)
+        slowest = at_least[first_at_least]
+        index, speed, key = limited[slowest], part.speed[slowest], statement[firsts]
+        self.slowest.count[key] += counts
+        better = speed < self.slowest.speed[key]
+        if not better.any():
+            return
+        index, speed, key = index[better], speed[better], key[better]
+        pose, joints = rows.take("pose", index), rows.take("joints", index)
+        # a limited row is never a move's last: the next one is fed; the one before is the last timed at 0
+        before = index > 0
+        before_pose = np.where(before[:, None], rows.take("pose", np.maximum(index - 1, 0)), self._previous_pose)
+        before_joints = np.where(before[:, None], rows.take("joints", np.maximum(index - 1, 0)), self._previous_joints)
+        # each joint's speed at the row, over each interval beside it: the TCP's speed times its turn a mm
+        joint_speed = np.zeros((len(index), 5))
+        for other_pose, other_joints in (
+            (before_pose, before_joints),
+            (rows.take("pose", index + 1), rows.take("joints", index + 1)),
+        ):
+            length = np.linalg.norm(other_pose[:, :3] - pose[:, :3], axis=1)
+            moved = length > 0
+            turn = speed[moved, None] * np.abs(other_joints[moved] - joints[moved]) / length[moved, None]
+            joint_speed[moved] = np.maximum(joint_speed[moved], turn)
+        joint = np.argmax(joint_speed / self.max_speed, axis=1)
+        # self.timed counts the rows before this part, which starts at ``offset`` of ``rows``
+        move = np.searchsorted(self.layout.move_starts, self.timed + index - offset, side="right") - 1
+        found = self.slowest
+        found.speed[key] = speed
+        found.move[key] = move
+        found.segment[key] = rows.take("segment", index)
+        found.u[key] = rows.take("u", index)
+        found.position[key] = pose[:, :3]
+        found.joint[key] = joint
+        found.joint_speed[key] = joint_speed[np.arange(len(key)), joint]
 
     def diagnostics(self, failed: set[int]) -> list[Diagnostic]:
         """One ``speed-limited`` warning per statement that has one, but for the ``failed`` statements
         (whose errors come first: the path they would follow is not the one timed)."""
         out = []
-        for statement_index, (move_index, d) in self.slowest.items():
+        found = self.slowest
+        for statement_index in np.flatnonzero(found.count).tolist():
             if statement_index in failed:
                 continue
-            move = self.layout.moves[move_index]
+            move = self.layout.moves[int(found.move[statement_index])]
             law = move.law
             assert isinstance(law, PathLaw)
             statement = self.statements[statement_index]
-            segment = d["segment"]
-            x, y, z = d["pose"][:3]
-            more = self.counts[statement_index] - 1
+            segment = int(found.segment[statement_index])
+            x, y, z = found.position[statement_index].tolist()
+            speed, u = float(found.speed[statement_index]), float(found.u[statement_index])
+            more = int(found.count[statement_index]) - 1
             tail = f" (and {more} more sample{'s' if more > 1 else ''} of this statement)" if more > 0 else ""
-            j = d["joint"]
+            j = int(found.joint[statement_index])
+            joint_speed = float(found.joint_speed[statement_index])
             maximum = self.max_speed[j]
             out.append(
                 Diagnostic.at(
                     move.segment_span(statement, segment),
                     "warning",
                     "speed-limited",
-                    f"the TCP slows to {d['speed']:.1f} mm/s of the {law.speed:g} mm/s asked "
-                    f"{move.segment_label(segment)} at u = {d['u']:.2f} (x {x:.1f}, y {y:.1f}, z {z:.1f} mm): "
-                    f"joint {j + 1} ({JOINT_NAMES[j]}) turns at {d['joint_speed']:.1f}°/s there, "
-                    f"{100 * d['joint_speed'] / maximum:.0f} % of its maximum {maximum:g}°/s{tail}",
+                    f"the TCP slows to {speed:.1f} mm/s of the {law.speed:g} mm/s asked "
+                    f"{move.segment_label(segment)} at u = {u:.2f} (x {x:.1f}, y {y:.1f}, z {z:.1f} mm): "
+                    f"joint {j + 1} ({JOINT_NAMES[j]}) turns at {joint_speed:.1f}°/s there, "
+                    f"{100 * joint_speed / maximum:.0f} % of its maximum {maximum:g}°/s{tail}",
                     _HINTS[j],
                 )
             )
         return out
+
+
+class _Slowest:
+    """Per statement ``(statements,)``: how many of its rows a joint holds back (count) and, at the slowest of
+    them, the TCP's speed there (mm/s, inf: none yet), its move, segment, u, position ``(statements, 3)``
+    mm, the joint that holds it back and that joint's speed (deg/s)."""
+
+    def __init__(self, statements: int) -> None:
+        self.count = np.zeros(statements, dtype=np.int64)
+        self.speed = np.full(statements, np.inf)
+        self.move = np.zeros(statements, dtype=np.int64)
+        self.segment = np.zeros(statements, dtype=np.int32)
+        self.u = np.zeros(statements)
+        self.position = np.zeros((statements, 3))
+        self.joint = np.zeros(statements, dtype=np.int64)
+        self.joint_speed = np.zeros(statements)
 
 
 class _EndToEnd:
@@ -159,9 +180,17 @@ class _EndToEnd:
         pieces = [getattr(part, name)[max(a, first) - first : stop - first] for part, first, stop in self._pieces(a, b)]
         return pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
 
-    def row(self, i: int) -> Samples:
-        ((part, first, _),) = self._pieces(i, i + 1)
-        return part.view(i - first, i - first + 1)
+    def take(self, name: str, rows: int | np.ndarray) -> np.ndarray:
+        """Column ``name`` at ``rows`` (an index, or ``(k,)`` indices) of the rows end to end."""
+        at = np.asarray(rows)
+        part = np.searchsorted(self.starts, at, side="right") - 1
+        if np.ndim(at) == 0:
+            return getattr(self.parts[int(part)], name)[int(at - self.starts[part])].copy()
+        out = np.empty((len(at), *getattr(self.parts[0], name).shape[1:]), dtype=getattr(self.parts[0], name).dtype)
+        for p in np.unique(part).tolist():  # a few parts: the rows still waiting, then a chunk
+            here = part == p
+            out[here] = getattr(self.parts[p], name)[at[here] - self.starts[p]]
+        return out
 
 
 # What makes each joint turn fast along a path, and what to do about it. The path is kept either way: only

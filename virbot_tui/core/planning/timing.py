@@ -35,14 +35,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .profiles import (
+    backward_pass,
+    forward_pass,
+    interval_caps,
+    interval_joint_times,
+    interval_lengths,
+    interval_times,
+    sample_caps,
+    trapezoid_times,
+)
+
 GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (SPEC §7)
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
 # Rows a path move is worked on at a time: long enough that numpy's loops outweigh the Python between them,
 # short enough that the work arrays, made once, stay a few MB.
 _BLOCK = 32_768
-# Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
-_SLOWEST = 1e-300
 
 
 def format_duration(seconds: float) -> str:
@@ -97,20 +106,7 @@ class Trapezoid:
     def time_at(self, s: np.ndarray) -> np.ndarray:
         """``(n,)`` seconds at which the motion reaches ``s`` ``(n,)`` (0 … length)."""
         s = np.asarray(s, dtype=float)
-        if self.peak == 0:
-            return np.zeros_like(s)
-        a = self.acceleration
-        ahead = np.maximum(self.length - s, 0.0)
-        t = np.where(
-            s <= self.ramp,
-            np.sqrt(2 * np.maximum(s, 0.0) / a),
-            np.where(
-                ahead <= self.ramp,
-                self.duration - np.sqrt(2 * ahead / a),
-                self.peak / a + (s - self.ramp) / self.peak,
-            ),
-        )
-        return t
+        return trapezoid_times(s, self.length, self.peak, self.ramp, self.duration, self.acceleration)
 
 
 def joint_trapezoid(
@@ -148,139 +144,6 @@ class HoldLaw:
 
 
 MoveLaw = PathLaw | JointLaw | HoldLaw
-
-
-# ---------------------------------------------------------------------------------------------------------
-# path moves: the arrays (shapes in the names' docstrings; every function is elementwise or an exact scan)
-
-
-def interval_lengths(
-    xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray, scratch: np.ndarray | None = None
-) -> np.ndarray:
-    """``(n,)`` mm from each position of ``xyz_t`` ``(3, n)`` mm to the one before (``previous`` ``(3,)`` for
-    the first), into ``out``; ``scratch``, ``(≥ n,)``, for the work."""
-    step = np.empty(len(out) - 1) if scratch is None else scratch[: len(out) - 1]
-    first = 0.0
-    for axis in range(3):
-        row = xyz_t[axis]
-        np.subtract(row[1:], row[:-1], out=step)
-        step *= step
-        if axis:
-            out[1:] += step
-        else:
-            out[1:] = step
-        first += (row[0] - previous[axis]) ** 2
-    out[0] = first
-    return np.sqrt(out, out=out)
-
-
-def interval_joint_times(
-    joints_t: np.ndarray,
-    previous: np.ndarray,
-    seconds_per_degree: np.ndarray,
-    out: np.ndarray,
-    scratch: np.ndarray | None = None,
-) -> np.ndarray:
-    """``(n,)`` seconds the fastest joint needs at its maximum speed from each row of ``joints_t`` ``(5, n)``
-    degrees to the one before (``previous`` ``(5,)`` for the first), into ``out``; ``seconds_per_degree``
-    ``(5,)`` is 1 / each joint's maximum speed; ``scratch``, ``(≥ n,)``, for the work."""
-    step = np.empty(len(out) - 1) if scratch is None else scratch[: len(out) - 1]
-    for joint, row in enumerate(joints_t):
-        np.subtract(row[1:], row[:-1], out=step)
-        np.abs(step, out=step)
-        step *= seconds_per_degree[joint]
-        if joint:
-            np.maximum(out[1:], step, out=out[1:])
-        else:
-            out[1:] = step
-    out[0] = float(np.max(np.abs(joints_t[:, 0] - previous) * seconds_per_degree))
-    return out
-
-
-def interval_caps(d: np.ndarray, r: np.ndarray, speed: float, out: np.ndarray) -> np.ndarray:
-    """``(n,)`` the highest speed along each interval of ``d`` ``(n,)`` mm whose fastest joint needs ``r``
-    ``(n,)`` s: ``min(speed, d / r)``, ``speed`` where no joint moves."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        np.divide(d, r, out=out)
-    return np.fmin(out, speed, out=out)
-
-
-def interval_times(
-    w: np.ndarray,
-    v: np.ndarray,
-    caps: np.ndarray,
-    d: np.ndarray,
-    r: np.ndarray,
-    acceleration: float,
-    out: np.ndarray,
-    scratch: np.ndarray,
-) -> np.ndarray:
-    """``(n,)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(n+1,)`` mm/s (``w = v²``) over
-    ``d`` ``(n,)`` mm: up at ``acceleration`` to the peak ``min(cap, sqrt((w0 + w1)/2 + a·d))``, cruise,
-    down (the fastest motion within the interval), and never shorter than ``r`` ``(n,)`` s, the time its
-    fastest joint needs: ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``. Into ``out``
-    ``(n,)``, with ``scratch`` ``(3, ≥ n)`` for the work (temporaries of this size would cost page faults)."""
-    n = len(d)
-    total, peak2, work = scratch[0, :n], scratch[1, :n], scratch[2, :n]
-    np.add(w[:-1], w[1:], out=total)
-    np.multiply(total, 0.5, out=peak2)
-    peak2 += np.multiply(d, acceleration, out=work)
-    np.minimum(peak2, np.multiply(caps, caps, out=work), out=peak2)
-    cruise = np.add(peak2, peak2, out=out)
-    cruise -= total
-    cruise *= -0.5 / acceleration
-    cruise += d
-    np.maximum(cruise, 0.0, out=cruise)
-    peak = np.sqrt(peak2, out=peak2)
-    cruise /= np.maximum(peak, _SLOWEST, out=total)  # no length and no speed: no time, not 0/0
-    ramps = np.add(peak, peak, out=work)
-    ramps -= v[:-1]
-    ramps -= v[1:]
-    ramps *= 1.0 / acceleration
-    cruise += ramps
-    return np.maximum(cruise, r, out=cruise)
-
-
-def sample_caps(caps: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """``(n,)`` each sample's squared cap: the lower of the caps of the intervals before and after it
-    (``caps`` ``(n+1,)``), squared."""
-    np.minimum(caps[:-1], caps[1:], out=out)
-    return np.multiply(out, out, out=out)
-
-
-def forward_pass(
-    w_caps: np.ndarray, twice_a_s: np.ndarray, offset: float, carry: float, out: np.ndarray, scratch: np.ndarray
-) -> float:
-    """The squared speed each sample can reach accelerating from the samples before it, into ``out``
-    ``(n,)``: ``min_{k<=i}(w_caps[k] + 2a(s[i] − s[k]))``, with ``twice_a_s`` = 2a·s ``(n,)``. ``offset`` is
-    at least every ``w_cap`` (the move's speed²) and ``carry`` the running maximum of
-    ``2a·s + offset − w_cap`` before the first sample (``offset`` at the move's start, at rest); returns the
-    running maximum after the last; ``scratch`` ``(≥ n,)`` for the work.
-
-    The terms are non-negative floats, whose order is that of their integer view: its running maximum is
-    several times faster than a float's, and gives the same numbers.
-    """
-    shifted = np.add(twice_a_s, offset, out=scratch[: len(out)])
-    terms = np.subtract(shifted, w_caps, out=out)
-    running = terms.view(np.int64)
-    np.maximum.accumulate(running, out=running)
-    np.maximum(terms, carry, out=terms)
-    last = float(terms[-1]) if len(terms) else carry
-    np.subtract(shifted, terms, out=terms)
-    np.minimum(terms, w_caps, out=terms)
-    return last
-
-
-def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np.ndarray) -> np.ndarray:
-    """``(count,)`` the squared speed from which samples 0 … count−1 can still brake for the samples after
-    them among ``w_caps``, ``twice_a_s`` ``(n,)``: ``min_{k>=i}(w_caps[k] + 2a(s[k] − s[i]))``, into ``out``
-    ``(n,)`` (the running minimum of non-negative floats on their integer view, backwards)."""
-    terms = np.add(w_caps, twice_a_s, out=out)
-    running = terms.view(np.int64)[::-1]
-    np.minimum.accumulate(running, out=running)
-    suffix = terms[:count]
-    suffix -= twice_a_s[:count]
-    return suffix
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -362,6 +225,7 @@ class Clock:
             raise ValueError(f"one law a move: {len(laws)} laws for {len(counts)} moves")
         self.laws = list(laws)
         self.counts = [int(c) for c in counts]
+        self._moves = _LawColumns.of(self.laws, self.counts)
         self.seconds_per_degree = np.asarray(seconds_per_degree, dtype=float)
         self.t = 0.0  # of the last row timed
         self.previous_pose = np.array(start_pose, dtype=float)  # the last row fed
@@ -398,6 +262,18 @@ class Clock:
         while row < n:
             if self.done:
                 raise ValueError(f"{n - row} rows more than the moves have")
+            stop = self._whole_moves(n - row) if self.row_in_move == 0 else self.move
+            if stop > self.move:  # whole moves, timed together
+                rows = int(self._moves.ends[stop - 1] - self._moves.ends[self.move] + self.counts[self.move])
+                part = slice(row, row + rows)
+                self._time_whole_moves(self.move, stop, pose_t[:, part], joints_t[:, part], t[part])
+                self.previous_pose = pose[row + rows - 1].copy()
+                self.previous_joints = joints[row + rows - 1].copy()
+                row += rows
+                self.move = stop
+                self._begin_move()
+                continue
+            # the rest of a move begun in an earlier feed, or the first part of one this feed does not end
             law, count = self.laws[self.move], self.counts[self.move]
             step = min(n - row, count - self.row_in_move, _BLOCK)
             part = slice(row, row + step)
@@ -407,7 +283,7 @@ class Clock:
                 self._feed_path(law, pose_t[:, part], joints_t[:, part], last)
             else:
                 r = interval_joint_times(
-                    joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step)
+                    joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step), np.empty(step)
                 )
                 if isinstance(law, HoldLaw):
                     dt = np.full(step, law.seconds)
@@ -421,6 +297,71 @@ class Clock:
             if last:
                 self.move += 1
                 self._begin_move()
+
+    def _whole_moves(self, rows: int) -> int:
+        """The move after the last of the moves from the current one that end within the next ``rows`` rows
+        (at most a block's): the current move itself when it does not."""
+        ends = self._moves.ends
+        before = ends[self.move] - self.counts[self.move]  # rows of the moves before
+        return int(np.searchsorted(ends, before + min(rows, _BLOCK), side="right"))
+
+    def _time_whole_moves(self, first: int, stop: int, pose_t: np.ndarray, joints_t: np.ndarray, t: np.ndarray) -> None:
+        """Time moves ``first`` … ``stop``-1, whose rows ``pose_t``, ``joints_t`` ``(5, n)`` are all here, into
+        ``t`` ``(n,)``: each kind of move in a few whole-array steps, not move by move (a program of 100,000
+        statements has as many moves). Every row gets the bits the move-by-move path gives it: the same
+        kernels in the same order, on ``(moves, rows)`` arrays for the path moves of each length."""
+        moves = self._moves
+        n = t.shape[0]
+        counts = moves.count[first:stop]
+        move_of_row = np.repeat(np.arange(first, stop), counts)
+        begin = np.cumsum(counts) - counts  # each move's first row, here
+        k = np.arange(n) - np.repeat(begin - 1, counts)  # the row's sample in its move, from 1
+        kind = moves.kind[move_of_row]
+        work = np.empty(n)
+        r = interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, np.empty(n), work)
+        holds = np.flatnonzero(kind == _HOLD)
+        t[holds] = np.maximum(moves.seconds[move_of_row[holds]], r[holds])
+        turns = np.flatnonzero(kind == _JOINT)
+        if len(turns):  # the progress of a joint move is its row over its rows; sample 0 is at rest (t 0)
+            of = move_of_row[turns]
+            arrived = trapezoid_times(
+                k[turns] / moves.count[of],
+                1.0,
+                moves.peak[of],
+                moves.ramp[of],
+                moves.duration[of],
+                moves.profile_acceleration[of],
+            )
+            before = np.empty_like(arrived)
+            before[1:] = arrived[:-1]
+            before[k[turns] == 1] = 0.0
+            arrived -= before
+            t[turns] = np.maximum(arrived, r[turns], out=arrived)
+        path_moves = np.flatnonzero((moves.kind[first:stop] == _PATH) & (counts > 0))
+        limited_rows, limited_speeds = [], []
+        if len(path_moves):
+            d = interval_lengths(pose_t[:3], self.previous_pose[:3], np.empty(n), work)
+            for count in np.unique(counts[path_moves]):
+                same = path_moves[counts[path_moves] == count]
+                rows = begin[same][:, None] + np.arange(count)
+                dt, limited, speed = _time_path_moves(
+                    moves.speed[first + same][:, None],
+                    moves.acceleration[first + same][:, None],
+                    d[rows],
+                    r[rows],
+                )
+                t[rows] = dt
+                limited_rows.append(rows[limited])
+                limited_speeds.append(speed)
+        t[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
+        np.cumsum(t, out=t)
+        self.t = float(t[-1])
+        if limited_rows:
+            rows, speed = np.concatenate(limited_rows), np.concatenate(limited_speeds)
+            order = np.argsort(rows, kind="stable")
+            self._ready.append(Timed(n, rows[order], speed[order]))
+        else:
+            self._ready.append(Timed(n, *_NONE_LIMITED))
 
     def take(self) -> list[Timed]:
         """The runs of rows timed since the last call, in order."""
@@ -503,13 +444,15 @@ class Clock:
         if last:
             window.w_caps[window.size - 1] = 0.0
             known = slice(known.start, window.size)
-        self._carry = forward_pass(
-            window.w_caps[known],
-            window.twice_a_s[known],
-            law.speed * law.speed,
-            self._carry,
-            window.forward[known],
-            window.backward,
+        self._carry = float(
+            forward_pass(
+                window.w_caps[known],
+                window.twice_a_s[known],
+                law.speed * law.speed,
+                self._carry,
+                window.forward[known],
+                window.backward,
+            )
         )
         window.known = known.stop
         self._release(law, last)
@@ -545,6 +488,79 @@ class Clock:
         window.drop(ready)
 
 
+_PATH, _JOINT, _HOLD = range(3)
+
+
+@dataclass(frozen=True, slots=True)
+class _LawColumns:
+    """The moves' laws as ``(moves,)`` arrays, for timing many moves at once: count, ends (the rows up to
+    each move's end), kind (_PATH, _JOINT, _HOLD); a path move's speed and acceleration, a hold's seconds,
+    a joint move's trapezoid (peak, ramp, duration, profile_acceleration; its length is 1); 0 elsewhere."""
+
+    count: np.ndarray
+    ends: np.ndarray
+    kind: np.ndarray
+    speed: np.ndarray
+    acceleration: np.ndarray
+    seconds: np.ndarray
+    peak: np.ndarray
+    ramp: np.ndarray
+    duration: np.ndarray
+    profile_acceleration: np.ndarray
+
+    @classmethod
+    def of(cls, laws: Sequence[MoveLaw], counts: Sequence[int]) -> _LawColumns:
+        table = np.array([_COLUMNS_OF[type(law)](law) for law in laws], dtype=float).reshape(-1, 8)
+        count = np.array(counts, dtype=np.int64)
+        return cls(count, np.cumsum(count), table[:, 0].astype(np.int8), *table[:, 1:].T)
+
+
+# Each kind of law as a row of _LawColumns: kind, speed, acceleration, seconds, peak, ramp, duration,
+# profile_acceleration (1 where there is no profile: never divided by 0).
+_COLUMNS_OF = {
+    PathLaw: lambda law: (_PATH, law.speed, law.acceleration, 0.0, 0.0, 0.0, 0.0, 1.0),
+    HoldLaw: lambda law: (_HOLD, 0.0, 0.0, law.seconds, 0.0, 0.0, 0.0, 1.0),
+    JointLaw: lambda law: (
+        _JOINT,
+        0.0,
+        0.0,
+        0.0,
+        law.profile.peak,
+        law.profile.ramp,
+        law.profile.duration,
+        law.profile.acceleration,
+    ),
+}
+
+
+def _time_path_moves(
+    speed: np.ndarray, acceleration: np.ndarray, d: np.ndarray, r: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """M whole path moves of n rows each, from rest to rest: their intervals' lengths ``d`` and joint times
+    ``r`` ``(M, n)`` -> each interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``
+    and the TCP's speed there ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The move-by-move path's steps
+    (Clock._feed_path and _release, all of a move at once) on every move together."""
+    m, n = d.shape
+    caps = interval_caps(d, r, speed, np.empty((m, n)))
+    twice_a_s = np.multiply(d, 2.0 * acceleration)
+    np.cumsum(twice_a_s, axis=1, out=twice_a_s)
+    w_caps = np.empty((m, n))
+    sample_caps(caps, w_caps[:, :-1])
+    w_caps[:, -1] = 0.0  # a move ends at rest
+    top = speed * speed
+    forward = np.empty((m, n))
+    forward_pass(w_caps, twice_a_s, top, top, forward, np.empty((m, n)))
+    w = np.empty((m, n + 1))
+    w[:, 0] = 0.0  # and starts at rest
+    np.minimum(backward_pass(w_caps, twice_a_s, n, np.empty((m, n))), forward, out=w[:, 1:])
+    limited = w_caps < top
+    limited &= w[:, 1:] >= w_caps * _AT_CAP
+    limited[:, -1] = False  # at rest because the move ends there
+    v = np.sqrt(w)
+    dt = interval_times(w, v, caps, d, r, acceleration, forward, np.empty((3, m, n)))
+    return dt, limited, v[:, 1:][limited]
+
+
 __all__ = [
     "GRIPPER_SECONDS",
     "format_duration",
@@ -555,12 +571,5 @@ __all__ = [
     "PathLaw",
     "Timed",
     "Trapezoid",
-    "backward_pass",
-    "forward_pass",
-    "interval_caps",
-    "interval_joint_times",
-    "interval_lengths",
-    "interval_times",
     "joint_trapezoid",
-    "sample_caps",
 ]

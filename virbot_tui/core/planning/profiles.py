@@ -1,0 +1,168 @@
+"""The time law's array kernels (SPEC §7, see ``timing``): elementwise steps and exact scans over the samples
+of moves, on arrays of any leading shape ``(..., n)``: one move's samples ``(n,)`` as the clock streams them,
+or ``(M, n)`` for M moves of n samples each, timed at once. A kernel does the same operations in the same
+order on every row, so a move has the same bits whichever way it is timed.
+
+Units: mm, seconds, degrees; every function writes into the arrays it is given (temporaries of a block's
+size would cost page faults).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+# Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
+_SLOWEST = 1e-300
+
+
+def interval_lengths(xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> np.ndarray:
+    """``(..., n)`` mm from each position of ``xyz_t`` ``(3, ..., n)`` mm to the one before (``previous``
+    ``(3, ...)`` for the first), into ``out``; ``scratch``, ``(..., ≥ n)``, for the work."""
+    step = scratch[..., : out.shape[-1] - 1]
+    first = None
+    for axis in range(3):
+        row = xyz_t[axis]
+        np.subtract(row[..., 1:], row[..., :-1], out=step)
+        step *= step
+        if axis:
+            out[..., 1:] += step
+        else:
+            out[..., 1:] = step
+        gap = row[..., 0] - previous[axis]
+        first = gap * gap if first is None else first + gap * gap
+    out[..., 0] = first
+    return np.sqrt(out, out=out)
+
+
+def interval_joint_times(
+    joints_t: np.ndarray, previous: np.ndarray, seconds_per_degree: np.ndarray, out: np.ndarray, scratch: np.ndarray
+) -> np.ndarray:
+    """``(..., n)`` seconds the fastest joint needs at its maximum speed from each row of ``joints_t``
+    ``(5, ..., n)`` degrees to the one before (``previous`` ``(5, ...)`` for the first), into ``out``;
+    ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed; ``scratch``, ``(..., ≥ n)``."""
+    step = scratch[..., : out.shape[-1] - 1]
+    for joint, row in enumerate(joints_t):
+        np.subtract(row[..., 1:], row[..., :-1], out=step)
+        np.abs(step, out=step)
+        step *= seconds_per_degree[joint]
+        if joint:
+            np.maximum(out[..., 1:], step, out=out[..., 1:])
+        else:
+            out[..., 1:] = step
+    per_joint = seconds_per_degree.reshape((5,) + (1,) * (joints_t.ndim - 2))
+    out[..., 0] = (np.abs(joints_t[..., 0] - previous) * per_joint).max(axis=0)
+    return out
+
+
+def interval_caps(d: np.ndarray, r: np.ndarray, speed: float | np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``(..., n)`` the highest speed along each interval of ``d`` mm whose fastest joint needs ``r`` s:
+    ``min(speed, d / r)``, ``speed`` (a number, or ``(..., 1)``) where no joint moves."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        np.divide(d, r, out=out)
+    return np.fmin(out, speed, out=out)
+
+
+def sample_caps(caps: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``(..., n)`` each sample's squared cap: the lower of the caps of the intervals before and after it
+    (``caps`` ``(..., n+1)``), squared."""
+    np.minimum(caps[..., :-1], caps[..., 1:], out=out)
+    return np.multiply(out, out, out=out)
+
+
+def forward_pass(
+    w_caps: np.ndarray,
+    twice_a_s: np.ndarray,
+    offset: float | np.ndarray,
+    carry: float | np.ndarray,
+    out: np.ndarray,
+    scratch: np.ndarray,
+) -> float | np.ndarray:
+    """The squared speed each sample can reach accelerating from the samples before it, into ``out``
+    ``(..., n)``: ``min_{k<=i}(w_caps[k] + 2a(s[i] − s[k]))``, with ``twice_a_s`` = 2a·s ``(..., n)``.
+    ``offset`` is at least every ``w_cap`` (the move's speed²) and ``carry`` the running maximum of
+    ``2a·s + offset − w_cap`` before the first sample (``offset`` at the move's start, at rest); both numbers
+    or ``(..., 1)``. Returns the running maximum after the last sample; ``scratch`` ``(..., ≥ n)``.
+
+    The terms are non-negative floats, whose order is that of their integer view: its running maximum is
+    several times faster than a float's, and gives the same numbers.
+    """
+    n = out.shape[-1]
+    shifted = np.add(twice_a_s, offset, out=scratch[..., :n])
+    terms = np.subtract(shifted, w_caps, out=out)
+    running = terms.view(np.int64)
+    np.maximum.accumulate(running, axis=-1, out=running)
+    np.maximum(terms, carry, out=terms)
+    last = terms[..., -1].copy() if n else carry
+    np.subtract(shifted, terms, out=terms)
+    np.minimum(terms, w_caps, out=terms)
+    return last
+
+
+def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np.ndarray) -> np.ndarray:
+    """``(..., count)`` the squared speed from which samples 0 … count−1 can still brake for the samples
+    after them among ``w_caps``, ``twice_a_s`` ``(..., n)``: ``min_{k>=i}(w_caps[k] + 2a(s[k] − s[i]))``, into
+    ``out`` ``(..., n)`` (the running minimum of non-negative floats on their integer view, backwards)."""
+    terms = np.add(w_caps, twice_a_s, out=out)
+    running = terms.view(np.int64)[..., ::-1]
+    np.minimum.accumulate(running, axis=-1, out=running)
+    suffix = terms[..., :count]
+    suffix -= twice_a_s[..., :count]
+    return suffix
+
+
+def interval_times(
+    w: np.ndarray,
+    v: np.ndarray,
+    caps: np.ndarray,
+    d: np.ndarray,
+    r: np.ndarray,
+    acceleration: float | np.ndarray,
+    out: np.ndarray,
+    scratch: np.ndarray,
+) -> np.ndarray:
+    """``(..., n)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(..., n+1)`` mm/s (``w =
+    v²``) over ``d`` ``(..., n)`` mm: up at ``acceleration`` (a number or ``(..., 1)``) to the peak ``min(cap,
+    sqrt((w0 + w1)/2 + a·d))``, cruise, down (the fastest motion within the interval), and never shorter
+    than ``r`` s, the time its fastest joint needs: ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a)
+    / peak``. Into ``out``, with ``scratch`` ``(3, ..., ≥ n)`` for the work."""
+    n = d.shape[-1]
+    total, peak2, work = scratch[0][..., :n], scratch[1][..., :n], scratch[2][..., :n]
+    np.add(w[..., :-1], w[..., 1:], out=total)
+    np.multiply(total, 0.5, out=peak2)
+    peak2 += np.multiply(d, acceleration, out=work)
+    np.minimum(peak2, np.multiply(caps, caps, out=work), out=peak2)
+    cruise = np.add(peak2, peak2, out=out)
+    cruise -= total
+    cruise *= np.divide(-0.5, acceleration)
+    cruise += d
+    np.maximum(cruise, 0.0, out=cruise)
+    peak = np.sqrt(peak2, out=peak2)
+    cruise /= np.maximum(peak, _SLOWEST, out=total)  # no length and no speed: no time, not 0/0
+    ramps = np.add(peak, peak, out=work)
+    ramps -= v[..., :-1]
+    ramps -= v[..., 1:]
+    ramps *= np.divide(1.0, acceleration)
+    cruise += ramps
+    return np.maximum(cruise, r, out=cruise)
+
+
+def trapezoid_times(
+    s: np.ndarray,
+    length: float | np.ndarray,
+    peak: float | np.ndarray,
+    ramp: float | np.ndarray,
+    duration: float | np.ndarray,
+    acceleration: float | np.ndarray,
+) -> np.ndarray:
+    """Seconds at which rest-to-rest trapezoids (``timing.Trapezoid``: numbers, or arrays that broadcast with
+    ``s``) reach ``s`` (0 … length): the ramp up, the cruise, the ramp down, each inverted in closed form.
+    A trapezoid of no peak (no length) takes no time."""
+    a = acceleration
+    ahead = np.maximum(length - s, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):  # the branches not taken, and peak 0
+        t = np.where(
+            s <= ramp,
+            np.sqrt(2 * np.maximum(s, 0.0) / a),
+            np.where(ahead <= ramp, duration - np.sqrt(2 * ahead / a), peak / a + (s - ramp) / peak),
+        )
+    return np.where(np.greater(peak, 0), t, 0.0)

@@ -62,18 +62,10 @@ _APPROACH_HINT = (
     "FIXED (keep the arm's pitch and roll) or FREE (the points' own pitch and roll)"
 )
 
-# Every character of any text matches exactly one alternative, so the tokens tile the text.
-_TOKEN = re.compile(
-    r"""
-    (?P<newline>\n)
-    |(?P<space>[^\S\n]+)
-    |(?P<comment>\#[^\n]*)
-    |(?P<semicolon>;)
-    |(?P<atom>[\w.+\-]+)
-    |(?P<stray>[^\s\w.+\-;\#]+)
-    """,
-    re.VERBOSE,
-)
+# Within a line, every character that is not white space starts exactly one lexeme, so the lexemes and the
+# white space between them tile the line. A token costs about a microsecond (a program can have a million):
+# the lexemes come from one findall a line, their kinds from a look-up by text (a program repeats its words).
+_LEXEME = re.compile(r"[\w.+\-]+|;|#.*|[^\s\w.+\-;#]+")
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 _NUMBER = re.compile(r"[+\-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+\-]?[0-9]+)?\Z")
 _COMMAND_KEYWORDS = frozenset(KEYWORDS)
@@ -88,38 +80,39 @@ class _Token(NamedTuple):
     offset: int  # in the program text
     line0: int  # 0-based line in the program text
     col0: int  # 0-based column in that line
+    is_command: bool  # a command keyword (a word), which starts a statement
 
-    @property
-    def is_command(self) -> bool:
-        return self.kind == "word" and self.text.upper() in _COMMAND_KEYWORDS
+
+_new_token = tuple.__new__  # a NamedTuple's own constructor costs three times as much
+
+
+def _kind_of(lexeme: str) -> tuple[_TokenKind, bool]:
+    """A lexeme's kind, and whether it is a command keyword."""
+    first = lexeme[0]
+    if first == ";":
+        return "semicolon", False
+    if first == "#":
+        return "comment", False
+    if not (first.isalnum() or first in "_.+-"):
+        return "stray", False
+    if _NAME.match(lexeme):
+        return "word", lexeme.upper() in _COMMAND_KEYWORDS
+    return ("number" if _NUMBER.match(lexeme) else "malformed"), False
 
 
 def _tokenize(text: str) -> list[_Token]:
-    """Comments and significant tokens; whitespace and newlines only move the position along."""
+    """Comments and significant tokens, line by line; white space only moves the position along."""
     tokens: list[_Token] = []
-    line0 = 0
+    kinds: dict[str, tuple[_TokenKind, bool]] = {}
     line_start = 0
-    for match in _TOKEN.finditer(text):
-        group = match.lastgroup
-        start = match.start()
-        if group == "newline":
-            line0 += 1
-            line_start = start + 1
-            continue
-        if group == "space":
-            continue
-        lexeme = match.group()
-        kind: _TokenKind
-        if group == "atom":
-            if _NAME.match(lexeme):
-                kind = "word"
-            elif _NUMBER.match(lexeme):
-                kind = "number"
-            else:
-                kind = "malformed"
-        else:
-            kind = group  # type: ignore[assignment]
-        tokens.append(_Token(kind, lexeme, start, line0, start - line_start))
+    for line0, line in enumerate(text.split("\n")):
+        col0 = 0
+        for lexeme in _LEXEME.findall(line):
+            col0 = line.find(lexeme, col0)  # only white space lies between two lexemes
+            kind = kinds.get(lexeme) or kinds.setdefault(lexeme, _kind_of(lexeme))
+            tokens.append(_new_token(_Token, (kind[0], lexeme, line_start + col0, line0, col0, kind[1])))
+            col0 += len(lexeme)
+        line_start += len(line) + 1
     return tokens
 
 
@@ -156,11 +149,8 @@ class _Parser:
     def span_of(self, first: _Token, last: _Token | None = None) -> Span:
         """From ``first`` through ``last`` (or through ``first``), clipped to ``first``'s line."""
         last = first if last is None or last.line0 != first.line0 else last
-        return Span(
-            self.first_line + first.line0,
-            self._column(first.line0, first.col0),
-            self._column(last.line0, last.col0 + len(last.text)),
-        )
+        shift = self.first_column if first.line0 == 0 else 1  # _column's, for the one line (twice a statement)
+        return Span(self.first_line + first.line0, first.col0 + shift, last.col0 + len(last.text) + shift)
 
     def span_after(self, token: _Token) -> Span:
         column = self._column(token.line0, token.col0 + len(token.text))

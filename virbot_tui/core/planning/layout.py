@@ -112,6 +112,7 @@ class _LayoutBuilder:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     checks: list[ControlPointCheck] = field(default_factory=list)
     reported: set[tuple[int, str]] = field(default_factory=set)
+    path_laws: dict[float, PathLaw] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.ik = SolvedPoses(self.robot, self.params.elbow, self.world)
@@ -330,9 +331,17 @@ class _LayoutBuilder:
         """Add a move; a path move (its law not set) is timed along its path at the current speed, or, when
         ``turning`` (its TCP stands still and only the gripper turns), as a joint move."""
         if move.law is None:
-            move.law = self.turning_law(move) if turning else PathLaw(self.speed, self.params.acceleration)
+            move.law = self.turning_law(move) if turning else self.path_law()
         self.moves.append(move)
         self.gripper_during.append(self.gripper)
+
+    def path_law(self) -> PathLaw:
+        """The law of a path move at the current speed: one object a speed, shared by its moves (laws are
+        values), not one a move."""
+        law = self.path_laws.get(self.speed)
+        if law is None:
+            law = self.path_laws[self.speed] = PathLaw(self.speed, self.params.acceleration)
+        return law
 
     def joint_law(self, rate: np.ndarray) -> JointLaw:
         """A joint move's law: its joints turn ``rate`` ``(5,)`` degrees per unit of progress (at most)."""
@@ -356,11 +365,9 @@ class _LayoutBuilder:
 
     def arrive(self, pose: np.ndarray) -> None:
         """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
-        postures = self.ik.postures(pose[None], self.joints[0])
-        sol = postures.solution
-        self.pose, self.joints, self.standing = pose.copy(), sol.joints[0], int(sol.code[0])
-        if self.standing == OK and len(postures.contacts):
-            self.standing = COLLISION
+        joints, code, touches = self.ik.standing(pose, self.joints[0])
+        self.pose, self.joints = pose.copy(), joints
+        self.standing = COLLISION if code == OK and touches else code
 
     def solve(self, pose: np.ndarray) -> np.ndarray:
         return self.ik.solve(pose[None], self.joints[0]).joints[0]
@@ -368,10 +375,14 @@ class _LayoutBuilder:
     def check_points(
         self, index: int, refs: Sequence[PointRef], targets: np.ndarray, approach: Approach | None
     ) -> None:
-        postures = self.ik.postures(targets, self.joints[0])
-        ok = postures.ok
+        clear = self.ik.clear(targets)
+        postures = None
         for i, ref in enumerate(refs):
-            if ok[i]:
+            if clear is not None and clear[i]:
+                self.checks.append(ControlPointCheck(index, ref, targets[i], "ok", "reachable"))
+                continue
+            postures = postures or self.ik.postures(targets, self.joints[0])
+            if postures.ok[i]:
                 self.checks.append(ControlPointCheck(index, ref, targets[i], "ok", "reachable"))
                 continue
             code, message, hint = postures.diagnose(i, ref.name, approach, self.params.elbow)
@@ -474,12 +485,19 @@ class _LayoutBuilder:
         )
 
 
+# The small tests below run once or twice a statement: on Python floats, a tenth of numpy's cost on 3 values.
+
+
 def _same_position(a: np.ndarray, b: np.ndarray) -> bool:
-    return bool(np.all(np.abs(a[:3] - b[:3]) <= _SAME_PLACE_MM))
+    (ax, ay, az), (bx, by, bz) = a[:3].tolist(), b[:3].tolist()
+    return abs(ax - bx) <= _SAME_PLACE_MM and abs(ay - by) <= _SAME_PLACE_MM and abs(az - bz) <= _SAME_PLACE_MM
 
 
 def _same_place(a: np.ndarray, b: np.ndarray) -> bool:
-    return bool(np.all(np.abs(a[:3] - b[:3]) <= _SAME_PLACE_MM) and np.all(np.abs(a[3:] - b[3:]) <= _SAME_ANGLE_DEG))
+    (a_pitch, a_roll), (b_pitch, b_roll) = a[3:].tolist(), b[3:].tolist()
+    return (
+        _same_position(a, b) and abs(a_pitch - b_pitch) <= _SAME_ANGLE_DEG and abs(a_roll - b_roll) <= _SAME_ANGLE_DEG
+    )
 
 
 def _elbow_of(joints: np.ndarray) -> str:
@@ -491,6 +509,7 @@ def _angle_of(offset: np.ndarray, axes: np.ndarray) -> float:
     return float(np.arctan2(offset @ axes[1], offset @ axes[0]) % (2.0 * np.pi))
 
 
-def _nearest_turn(angle: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """``angle`` shifted by whole turns to lie within 180° of ``reference`` (degrees)."""
-    return angle - 360.0 * np.round((angle - reference) / 360.0)
+def _nearest_turn(angle: np.ndarray, reference: np.ndarray) -> list[float]:
+    """``angle`` ``(k,)`` shifted by whole turns to lie within 180° of ``reference`` (degrees); Python's round,
+    as numpy's, rounds halves to even."""
+    return [a - 360.0 * round((a - r) / 360.0) for a, r in zip(angle.tolist(), reference.tolist(), strict=True)]

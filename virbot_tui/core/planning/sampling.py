@@ -16,7 +16,7 @@ import numpy as np
 from ..curves import CurveSampler, arc_points
 from ..diagnostics import Span
 from ..parallel import for_row_ranges
-from ..robot import JOINT_LIMIT, OK, IKSolution, RobotModel, wrap_degrees
+from ..robot import JOINT_LIMIT, OK, SINGULAR_RADIUS_MM, IKSolution, RobotModel, wrap_degrees
 from ..statements import PointRef, Statement
 from .samples import PlanParameters, Samples
 from .timing import MoveLaw
@@ -292,14 +292,49 @@ def _fill_rows(
 def solve(
     chunk: Samples, has_joints: np.ndarray, robot: RobotModel, params: PlanParameters, seed_base: float
 ) -> IKSolution:
-    """IK of the chunk's poses into its joints and status; rows in ``has_joints`` keep the joints they have."""
+    """IK of the chunk's poses into its joints and status; rows in ``has_joints`` keep the joints they have,
+    their status that of the joints themselves (OK or JOINT_LIMIT).
+
+    Only the other rows are solved, unless one of them lies on the base axis: its base angle is the one of
+    the row before, which may be a joint move's, so all are solved then as one sequence (a pose's solution
+    depends on no other pose anywhere else: the same bits either way)."""
     keep = np.flatnonzero(has_joints)
-    known = chunk.joints[keep].copy()
+    every = len(keep) == len(chunk)
+    known = chunk.joints if every else chunk.joints[keep]
+    outside = np.zeros(len(keep), dtype=bool)
+    for joint, (low, high) in enumerate(robot.limits.tolist()):  # column by column: no (n, 5) temporaries
+        column = known[:, joint]
+        outside |= column < low - 1e-9
+        outside |= column > high + 1e-9
+    known_code = np.where(outside, JOINT_LIMIT, OK).astype(np.uint8)
+    free = np.flatnonzero(~has_joints) if len(keep) else None
+    if free is not None and not _near_the_base_axis(chunk.pose[free]):
+        code = np.empty(len(chunk), dtype=np.uint8)
+        reach = np.zeros(len(chunk))
+        limit_joint = np.full(len(chunk), -1, dtype=np.int8)
+        too_close = np.zeros(len(chunk), dtype=bool)
+        if len(free):
+            sol = robot.solve_trusted(chunk.pose[free], params.elbow == "up", seed_base, None)
+            chunk.joints[free] = sol.joints
+            code[free], reach[free], limit_joint[free], too_close[free] = (
+                sol.code,
+                sol.reach_distance,
+                sol.limit_joint,
+                sol.too_close,
+            )
+        code[keep] = known_code
+        chunk.status[:] = code
+        return IKSolution(robot, chunk.joints, code, reach, limit_joint, too_close)
+    known = known.copy()
     sol = robot.solve_trusted(chunk.pose, params.elbow == "up", seed_base, chunk.joints)
     if len(keep):
-        # Joint-space moves keep their joints; their status is that of the joints themselves.
         chunk.joints[keep] = known
-        outside = (known < robot.limits[:, 0] - 1e-9) | (known > robot.limits[:, 1] + 1e-9)
-        sol.code[keep] = np.where(outside.any(axis=1), JOINT_LIMIT, OK)
+        sol.code[keep] = known_code
     chunk.status[:] = sol.code
     return sol
+
+
+def _near_the_base_axis(poses: np.ndarray) -> bool:
+    """Some of ``(n, 5)`` poses within the IK's singular radius of the base axis (by its own test)."""
+    x, y = poses[:, 0], poses[:, 1]
+    return bool(len(poses)) and bool((np.sqrt(x * x + y * y) < SINGULAR_RADIUS_MM).any())

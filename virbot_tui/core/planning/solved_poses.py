@@ -34,6 +34,9 @@ class SolvedPoses:
         self._solution: IKSolution | None = None
         self._contact_of: np.ndarray = np.empty(0, dtype=np.int64)  # per row: its contact's index, or -1
         self._contacts = Contacts.none()
+        # per row, as Python values for the lookups of one pose: the arm takes the posture and touches nothing
+        self._clear: list[bool] = []
+        self._code: list[int] = []
 
     def solve_ahead(self, poses: np.ndarray) -> None:
         """Solve ``(N, 5)`` poses (mm, degrees) at once, each distinct one once, for ``postures`` to find."""
@@ -49,6 +52,8 @@ class SolvedPoses:
         self._solution, self._contacts = postures.solution, postures.contacts
         self._contact_of = np.full(len(rows), -1, dtype=np.int64)
         self._contact_of[postures.contacts.rows] = np.arange(len(postures.contacts))
+        self._code = postures.solution.code.tolist()
+        self._clear = postures.ok.tolist()
 
     def postures(self, poses: np.ndarray, seed_base: float) -> Postures:
         """The postures at ``(k, 5)`` poses as ``Postures.of(poses, robot, elbow, world, seed_base)`` finds them."""
@@ -72,6 +77,21 @@ class SolvedPoses:
             hits.astype(np.int64), self._contacts.link[k], self._contacts.target[k], self._contacts.depth[k]
         )
         return Postures(solution, contacts, self.world)
+
+    def clear(self, poses: np.ndarray) -> list[bool] | None:
+        """For each of ``(k, 5)`` poses: the arm takes it and touches nothing there (``Postures.ok``); None
+        when one was not solved ahead. A lookup of a few µs, where :meth:`postures` makes a dozen arrays."""
+        rows = [self._row_of.get(pose.tobytes()) for pose in poses]
+        return None if None in rows else [self._clear[row] for row in rows]
+
+    def standing(self, pose: np.ndarray, seed_base: float) -> tuple[np.ndarray, int, bool]:
+        """How the arm stands at one ``(5,)`` pose (contiguous): its joints ``(5,)`` degrees (a copy), the IK's
+        status code and whether it touches something there, as :meth:`postures` finds them."""
+        row = self._row_of.get(pose.tobytes())
+        if row is None:
+            postures = self.postures(pose[None], seed_base)
+            return postures.solution.joints[0], int(postures.solution.code[0]), len(postures.contacts) > 0
+        return self._solution.joints[row].copy(), self._code[row], self._contact_of[row] >= 0
 
     def solve(self, poses: np.ndarray, seed_base: float) -> IKSolution:
         """The IK of ``(k, 5)`` poses as ``robot.ik(poses, elbow, seed_base)`` gives it."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -73,11 +74,7 @@ class SplineMove(Move):
         first, stop = a + 1, min(b + 1, segments * g)  # curve sample k sits at u = (k mod g)/g of segment k // g
         if stop > first:
             self.sampler.sample(first, stop, [out.pose[: stop - first, column] for column in self.columns])
-            index = np.arange(first, stop)
-            segment = index // g
-            out.segment[: stop - first] = segment
-            index -= segment * g
-            out.u[: stop - first] = index / g
+            _segments_and_u(first, stop, g, out.segment[: stop - first], out.u[: stop - first])
         if b == self.count:  # the curve ends exactly on its last control point
             out.pose[-1] = self.end_pose
             out.segment[-1] = segments - 1
@@ -85,6 +82,34 @@ class SplineMove(Move):
         for column, constant in self.constants.items():
             out.pose[:, column] = constant
         return False
+
+
+def _segments_and_u(first: int, stop: int, g: int, segment: np.ndarray, u: np.ndarray) -> None:
+    """Curve samples first … stop-1 of segments of g samples: each one's segment, k // g, and u, (k mod g) / g,
+    into ``segment`` and ``u``, written a segment at a time (no integer division a sample)."""
+    steps = _steps(g)
+    s0, j0 = divmod(first, g)
+    s1, j1 = divmod(stop, g)
+    if s0 == s1:
+        segment[:] = s0
+        u[:] = steps[j0:j1]
+        return
+    head, whole = g - j0, (s1 - s0 - 1) * g
+    segment[:head] = s0
+    u[:head] = steps[j0:]
+    if whole:
+        segment[head : head + whole].reshape(-1, g)[:] = np.arange(s0 + 1, s1)[:, None]
+        u[head : head + whole].reshape(-1, g)[:] = steps
+    segment[head + whole :] = s1
+    u[head + whole :] = steps[:j1]
+
+
+@cache
+def _steps(g: int) -> np.ndarray:
+    """``(g,)`` the u of a segment's samples, j / g (read-only: shared)."""
+    steps = np.arange(g) / g
+    steps.flags.writeable = False
+    return steps
 
 
 @dataclass(slots=True)
@@ -262,14 +287,16 @@ def _fill_rows(
     moves = np.arange(first, last + 1)
     begins = np.maximum(move_starts[moves], start)
     ends = np.minimum(move_starts[moves] + columns.rows[moves], stop)
-    move_index[:] = np.repeat(moves, ends - begins)
-    out.line[:] = columns.line[move_index]
-    out.statement[:] = columns.statement[move_index]
-    out.gripper[:] = columns.gripper[move_index]
-    straight = columns.straight[move_index]
+    counts = ends - begins
+    # each row's move, line, statement and gripper: the moves' values repeated (cheaper than gathered by row)
+    move_index[:] = np.repeat(moves, counts)
+    out.line[:] = np.repeat(columns.line[moves], counts)
+    out.statement[:] = np.repeat(columns.statement[moves], counts)
+    out.gripper[:] = np.repeat(columns.gripper[moves], counts)
+    straight = np.repeat(columns.straight[moves], counts)
     at = np.flatnonzero(straight >= 0)
     if len(at) == len(out):  # lines and stands only, as in a program of many short statements
-        k = np.arange(start, stop) - move_starts[move_index] + 1
+        k = np.arange(start, stop) - np.repeat(move_starts[moves] - 1, counts)
         has_joints[:] = columns.fill_straight(straight, k, out, robot)
     elif len(at):
         part = Samples.empty(len(at))
@@ -277,10 +304,9 @@ def _fill_rows(
         has_joints[at] = columns.fill_straight(straight[at], k, part, robot)
         for name in ("pose", "joints", "u", "segment"):
             getattr(out, name)[at] = getattr(part, name)
-    for m, begin, end in zip(moves, begins, ends, strict=True):
-        if columns.straight[m] >= 0:
-            continue
+    for i in np.flatnonzero(columns.straight[moves] < 0).tolist():
         # a curve: one array step over all its rows here
+        m, begin, end = int(moves[i]), int(begins[i]), int(ends[i])
         view = out.view(begin - start, end - start)
         if layout.moves[m].fill(begin - move_starts[m], end - move_starts[m], view, robot):
             has_joints[begin - start : end - start] = True

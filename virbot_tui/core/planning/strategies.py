@@ -7,6 +7,7 @@ import os
 from collections import deque
 from collections.abc import Iterator, Mapping, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -128,28 +129,19 @@ class PlanStream:
         waiting: list[tuple[Samples, Samples]] = []
         # Arrays of chunks all yielded and done with: the next chunks reuse them, without fresh pages to fault.
         free: list[Samples] = []
-        # The next chunk is sampled and solved on another core while this one is validated and timed; a
-        # pool of their own, for the chunks' array work runs on the shared one.
-        with ThreadPoolExecutor(max_workers=os.cpu_count() or 1, thread_name_prefix="virbot-fused") as pool:
-            ahead: deque[tuple[Future, Samples]] = deque()
+        # Chunks ahead of the one to validate and time are sampled and solved by the pool's workers (one fewer
+        # than the cores) and, while the next one it needs is not ready, by this thread: every core works and
+        # none is asked for two threads (measured: a worker per core made each chunk's work twice as slow).
+        with ThreadPoolExecutor(max_workers=_workers(), thread_name_prefix="virbot-fused") as pool:
+            ahead: deque[_Ahead] = deque()
             for index in range(len(chunks)):
                 while len(ahead) <= _CHUNKS_AHEAD and index + len(ahead) < len(chunks):
                     a, b = chunks[index + len(ahead)]
                     arrays = free.pop() if free else Samples.empty(self.chunk)
-                    work = pool.submit(
-                        _sampled_rows,
-                        self.layout,
-                        a,
-                        b,
-                        arrays.view(0, b - a),
-                        self.params,
-                        self.robot,
-                        self.world,
-                        seed,
-                    )
-                    ahead.append((work, arrays))
-                work, arrays = ahead.popleft()
-                rows, move_index, has_joints, sol, contacts, used_seed = work.result()
+                    job = (self.layout, a, b, arrays.view(0, b - a), self.params, self.robot, self.world, seed)
+                    ahead.append(_Ahead(pool.submit(_sampled_rows, *job), job, arrays))
+                rows, move_index, has_joints, sol, contacts, used_seed = _next_ready(ahead)
+                arrays = ahead.popleft().arrays
                 if used_seed != seed and _starts_on_the_base_axis(rows):
                     # where the chunk starts on the base axis the base angle is the last chunk's: solve again
                     sol = solve(rows, has_joints, self.robot, self.params, seed)
@@ -270,6 +262,41 @@ def _sampled_rows(
 ) -> tuple[Samples, np.ndarray, np.ndarray, IKSolution, Contacts, float]:
     """A fused chunk into ``rows``, sampled, solved and checked with ``seed_base``, returned with the rest."""
     return rows, *_sample_rows(layout, a, b, rows, params, robot, world, seed_base), seed_base
+
+
+@dataclass(slots=True)
+class _Ahead:
+    """A fused chunk being sampled and solved: its work (a pool's future), the job's arguments (to run it
+    here instead, while no worker has begun it), its arrays, and its result once this thread ran it."""
+
+    future: Future
+    job: tuple
+    arrays: Samples
+    result: tuple | None = None
+
+    def run_here(self) -> bool:
+        """Run the job on this thread if no worker has begun it; True when it did."""
+        if self.result is None and self.future.cancel():
+            self.result = _sampled_rows(*self.job)
+        return self.result is not None
+
+    def outcome(self) -> tuple:
+        return self.result if self.result is not None else self.future.result()
+
+
+def _next_ready(ahead: deque[_Ahead]) -> tuple:
+    """The result of the first chunk of ``ahead``: while it is not ready, this thread samples and solves the
+    next chunk that no worker has begun (or that chunk itself), rather than wait."""
+    first = ahead[0]
+    while first.result is None and not first.future.done():
+        if not any(chunk.run_here() for chunk in ahead if chunk.result is None):
+            break
+    return first.outcome()
+
+
+def _workers() -> int:
+    """The fused pool's workers: one a core but the one this thread runs on."""
+    return max(1, (os.cpu_count() or 1) - 1)
 
 
 def _starts_on_the_base_axis(rows: Samples) -> bool:

@@ -30,10 +30,11 @@ def joint_jumps(joints: np.ndarray, previous: np.ndarray, max_step: float) -> np
     joints_t = joints.T
 
     def check(a: int, b: int) -> None:
+        step = np.empty(b - a)  # a block's, for every joint: no temporaries a joint
         for j in range(5):
             column = joints_t[j]
-            before = column[a - 1] if a > 0 else previous[j]
-            step = np.diff(column[a:b], prepend=before)
+            np.subtract(column[a + 1 : b], column[a : b - 1], out=step[1:])
+            step[0] = column[a] - (column[a - 1] if a > 0 else previous[j])
             np.abs(step, out=step)
             jumps[a:b] |= step > max_step
 

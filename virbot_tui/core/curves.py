@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from contextlib import nullcontext
+from functools import cache
 
 import numpy as np
 
@@ -40,19 +41,33 @@ def catmull_rom_coefficients(points: np.ndarray, tension: float = 0.5) -> np.nda
     and last point are repeated so that the curve passes through every point. Coefficients too large for a
     float come out infinite, without a warning (:func:`catmull_rom` refuses them).
     """
-    p = _validate_points(points)
-    matrix = catmull_rom_matrix(_validate_tension(tension))
+    return _uniform_coefficients(_validate_points(points), _validate_tension(tension))
+
+
+def _uniform_coefficients(p: np.ndarray, tension: float) -> np.ndarray:
+    """:func:`catmull_rom_coefficients` of checked ``(n, d)`` float64 points."""
     padded = np.concatenate([p[:1], p, p[-1:]])
-    # groups[k] = padded[k : k+4], i.e. p(i-2), p(i-1), p(i), p(i+1) for the segment from p(i-1) to p(i).
-    groups = np.lib.stride_tricks.sliding_window_view(padded, 4, axis=0)  # (n-1, d, 4)
+    # groups[k] = padded[k : k+4], i.e. p(i-2), p(i-1), p(i), p(i+1) for the segment from p(i-1) to p(i): the
+    # view numpy's sliding_window_view(padded, 4, axis=0) makes, without its checks (a GS costs a few µs).
+    row, column = padded.strides
+    groups = np.lib.stride_tricks.as_strided(padded, (len(p) - 1, p.shape[1], 4), (row, column, row), writeable=False)
     with np.errstate(over="ignore", invalid="ignore"):
-        return np.einsum("jk,sdk->sjd", matrix, groups)
+        return np.einsum("jk,sdk->sjd", catmull_rom_matrix(tension), groups)
 
 
 def powers(granularity: int) -> np.ndarray:
     """``(g, 4)``: [1, u, u², u³] at u = k/g for k = 0 … g-1."""
     u = np.arange(granularity) / granularity
     return u[:, None] ** np.arange(4)
+
+
+@cache
+def _powers_t(granularity: int) -> np.ndarray:
+    """``(4, g)`` :func:`powers` transposed, contiguous and read-only: one a granularity, shared by every
+    sampler (a program can have thousands of curves)."""
+    table = np.ascontiguousarray(powers(granularity).T)
+    table.flags.writeable = False
+    return table
 
 
 class CurveSampler:
@@ -76,7 +91,7 @@ class CurveSampler:
         self.dimensions = dimensions
         self._segments = segments
         self._coefficients_t = [np.ascontiguousarray(coefficients[:, :, k]) for k in range(dimensions)]
-        self._powers_t = np.ascontiguousarray(powers(g).T)  # (4, g)
+        self._powers_t = _powers_t(g)  # (4, g)
         self._finite = bool(np.isfinite(coefficients).all())
         self._per_tile = max(1, TILE_SAMPLES // g)  # whole segments of a tile, when g <= TILE_SAMPLES
         self._pieces = -(-g // TILE_SAMPLES)  # tiles of one segment, when g > TILE_SAMPLES
@@ -228,7 +243,10 @@ KNOT_EXPONENTS = {"uniform": 0.0, "centripetal": 0.5, "chordal": 1.0}
 
 def catmull_rom_knots(positions: np.ndarray, exponent: float) -> np.ndarray:
     """``(n, k)`` points (mm) -> ``(n,)`` knots from 0: t(i+1) = t(i) + |p(i+1) − p(i)|^exponent."""
-    p = _validate_points(positions)
+    return _knots(_validate_points(positions), exponent)
+
+
+def _knots(p: np.ndarray, exponent: float) -> np.ndarray:
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1) ** exponent
     return np.concatenate([[0.0], np.cumsum(steps)])
 
@@ -246,6 +264,11 @@ def barry_goldman_coefficients(points: np.ndarray, knots: np.ndarray) -> np.ndar
     t = np.asarray(knots, dtype=float)
     if t.shape != (len(p),) or not (np.diff(t) > 0).all():
         raise ValueError(f"knots must be {len(p)} strictly increasing numbers, got {np.shape(knots)}")
+    return _barry_goldman(p, t)
+
+
+def _barry_goldman(p: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """:func:`barry_goldman_coefficients` of checked points and knots."""
     padded = np.concatenate([2.0 * p[:1] - p[1:2], p, 2.0 * p[-1:] - p[-2:-1]])
     tt = np.concatenate([[2.0 * t[0] - t[1]], t, [2.0 * t[-1] - t[-2]]])
     p0, p1, p2, p3 = padded[:-3], padded[1:-2], padded[2:-1], padded[3:]  # (n-1, d) each
@@ -270,14 +293,27 @@ def spline_coefficients(
     """
     if parameterization not in KNOT_EXPONENTS:
         raise ValueError(f"parameterization must be uniform, centripetal or chordal, got {parameterization!r}")
+    p = _validate_points(points)
     if parameterization == "uniform":
-        return catmull_rom_coefficients(points, tension)
-    knots = catmull_rom_knots(points if knot_points is None else knot_points, KNOT_EXPONENTS[parameterization])
+        return _uniform_coefficients(p, _validate_tension(tension))
+    return spline_coefficients_trusted(
+        p, tension, parameterization, None if knot_points is None else _validate_points(knot_points)
+    )
+
+
+def spline_coefficients_trusted(
+    points: np.ndarray, tension: float, parameterization: str, knot_points: np.ndarray | None = None
+) -> np.ndarray:
+    """:func:`spline_coefficients` without argument checks, for the planner's own finite ``(n, d)`` float64
+    points (a GS's targets): the same coefficients, without the checks' cost at every statement."""
+    if parameterization == "uniform":
+        return _uniform_coefficients(points, tension)
+    knots = _knots(points if knot_points is None else knot_points, KNOT_EXPONENTS[parameterization])
     repeated = np.flatnonzero(np.diff(knots) <= 0)
     if len(repeated):
         i = int(repeated[0])
         raise ValueError(f"points {i} and {i + 1} are equal: a {parameterization} curve needs distinct points")
-    return barry_goldman_coefficients(points, knots)
+    return _barry_goldman(points, knots)
 
 
 def smooth_curve(

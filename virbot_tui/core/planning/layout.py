@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..collision import World
-from ..curves import COLLINEAR_MM, DegenerateArc, arc_frame, spline_coefficients, unwrap_degrees
+from ..curves import COLLINEAR_MM, DegenerateArc, arc_frame, spline_coefficients_trusted
 from ..diagnostics import Diagnostic
 from ..robot import OK, RobotModel
 from ..statements import (
@@ -178,7 +178,13 @@ class _LayoutBuilder:
         targets = np.array([approach_pose(self.poses[r.name], statement.approach, self.pose) for r in statement.points])
         # Angles turn the short way: from the arm to the first point, then from point to point.
         targets[0, 3:] = _nearest_turn(targets[0, 3:], self.pose[3:])
-        targets[:, 3:] = unwrap_degrees(targets[:, 3:], axis=0)
+        # curves.unwrap_degrees without its argument checks (the points' angles are checked numbers), and only
+        # where a step is half a turn or more: elsewhere unwrapping adds 0 to every angle but the first
+        angles = targets[:, 3:]
+        if (np.abs(np.diff(angles, axis=0)) >= 180.0).any():
+            angles[:] = np.unwrap(angles, axis=0, period=360.0)
+        else:
+            angles[1:] += 0.0  # as np.unwrap does (-0.0 becomes 0.0)
         return targets
 
     def position_target(self, statement: GoPosition | GoCircular) -> np.ndarray | None:
@@ -203,7 +209,8 @@ class _LayoutBuilder:
         if not moved and not _same_place(self.pose, targets[0]):
             self.implicit_move(index, statement, first, targets[0])
         g = self.params.granularity
-        varying = (0, 1, 2) + tuple(c for c in (3, 4) if np.ptp(targets[:, c]) > 0)
+        spread = np.ptp(targets, axis=0).tolist()
+        varying = (0, 1, 2) + tuple(c for c in (3, 4) if spread[c] > 0)
         parameterization = self.params.parameterization
         if self.check_duplicates(refs, targets):
             parameterization = "uniform"  # an error was reported; the path is still laid out, to be drawn
@@ -213,8 +220,8 @@ class _LayoutBuilder:
                 statement.span.line,
                 (len(refs) - 1) * g,
                 f"on the GS {statement.approach.value} path",
-                coefficients=spline_coefficients(
-                    targets[:, varying], self.params.tension, parameterization, knot_points=targets[:, :3]
+                coefficients=spline_coefficients_trusted(
+                    targets[:, varying], self.params.tension, parameterization, targets[:, :3]
                 ),
                 columns=varying,
                 constants={c: float(targets[0, c]) for c in (3, 4) if c not in varying},
@@ -222,7 +229,7 @@ class _LayoutBuilder:
                 end_pose=targets[-1].copy(),
                 refs=tuple(refs),
             ),
-            turning=bool(np.ptp(targets[:, :3], axis=0).max() <= _SAME_PLACE_MM),
+            turning=max(spread[:3]) <= _SAME_PLACE_MM,
         )
         self.arrive(targets[-1])
 

@@ -113,6 +113,7 @@ class _LayoutBuilder:
     checks: list[ControlPointCheck] = field(default_factory=list)
     reported: set[tuple[int, str]] = field(default_factory=set)
     path_laws: dict[float, PathLaw] = field(default_factory=dict)
+    joint_laws: dict[bytes, JointLaw] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.ik = SolvedPoses(self.robot, self.params.elbow, self.world)
@@ -351,13 +352,17 @@ class _LayoutBuilder:
         return law
 
     def joint_law(self, rate: np.ndarray) -> JointLaw:
-        """A joint move's law: its joints turn ``rate`` ``(5,)`` degrees per unit of progress (at most)."""
-        robot = self.robot
-        return JointLaw(
-            joint_trapezoid(
-                rate, np.array(robot.max_joint_speed), np.array(robot.max_joint_acceleration), self.params.joint_speed
+        """A joint move's law: its joints turn ``rate`` ``(5,)`` degrees per unit of progress (at most). One
+        law a rate (laws are values): a program's HOMEs mostly start from a few postures."""
+        key = rate.tobytes()
+        law = self.joint_laws.get(key)
+        if law is None:
+            robot = self.robot
+            profile = joint_trapezoid(
+                rate, robot.max_joint_speed, robot.max_joint_acceleration, self.params.joint_speed
             )
-        )
+            law = self.joint_laws[key] = JointLaw(profile)
+        return law
 
     def turning_law(self, move: Move) -> JointLaw:
         """A move that only turns the gripper, timed as a joint move by how fast its joints turn at most."""

@@ -120,12 +120,18 @@ def joint_trapezoid(
     go); when one joint is bound by its speed and another by its acceleration, the common profile honours
     both and may take a little longer than either alone.
     """
-    span = np.abs(np.asarray(delta, dtype=float))
-    moving = span > 0
-    if not moving.any():
+    # on Python floats: five values, once a joint move (a program can have a hundred thousand)
+    spans = [abs(value) for value in np.asarray(delta, dtype=float).tolist()]
+    moving = [j for j, span in enumerate(spans) if span > 0]
+    if not moving:
         return Trapezoid(0.0, 1.0, 1.0)
-    speed = float(np.min(max_speed[moving] * (percent / 100.0) / span[moving]))
-    acceleration = float(np.min(max_acceleration[moving] / span[moving]))
+    speeds, accelerations = (
+        np.asarray(max_speed, dtype=float).tolist(),
+        np.asarray(max_acceleration, dtype=float).tolist(),
+    )
+    share = percent / 100.0
+    speed = min(speeds[j] * share / spans[j] for j in moving)
+    acceleration = min(accelerations[j] / spans[j] for j in moving)
     return Trapezoid(1.0, speed, acceleration)
 
 

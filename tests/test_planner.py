@@ -92,6 +92,35 @@ def test_rows_filled_together_are_those_each_move_fills_alone():
             np.testing.assert_array_equal(getattr(alone, name), getattr(rows, name), err_msg=f"{move.label}: {name}")
 
 
+@pytest.mark.parametrize(
+    ("program", "points"),
+    [
+        (SHORT_STATEMENTS + "GP FAR;\n", POINTS),  # joint moves, lines, stands and a pose out of reach
+        # a sample on the base axis, after a joint move: all rows are solved, as one sequence
+        ("GS FREE A B C D;\nHOME;\nGS FREE D C B A;\nHOME;\n", ACROSS_THE_BASE_AXIS),
+    ],
+    ids=["short-statements", "base-axis"],
+)
+def test_solving_only_the_rows_no_move_set_gives_the_solution_of_every_row(program, points):
+    from virbot_tui.core.planning.sampling import fill, solve
+
+    statements, _ = parse_program(program, known_points=points.keys())
+    params, robot = PlanParameters(granularity=10), ER4PC()
+    layout = lay_out(statements, resolve_poses(points, robot), params, robot, World())
+    rows = Samples.empty(layout.total - 1)
+    has_joints = fill(layout, 0, len(rows), rows, robot, np.empty(len(rows), dtype=np.int32))
+    assert 0 < has_joints.sum() < len(rows)
+    set_by_moves = rows.joints[has_joints].copy()
+    sol = solve(rows, has_joints, robot, params, float(robot.home_joints[0]))
+    every = robot.ik(rows.pose, elbow="up", seed_base=float(robot.home_joints[0]))  # the definition
+    np.testing.assert_array_equal(rows.joints[~has_joints], every.joints[~has_joints])
+    np.testing.assert_array_equal(rows.joints[has_joints], set_by_moves)
+    np.testing.assert_array_equal(sol.code[~has_joints], every.code[~has_joints])
+    np.testing.assert_array_equal(rows.status, sol.code)
+    out = sol.code == OUT_OF_REACH
+    np.testing.assert_array_equal(sol.reach_distance[out], every.reach_distance[out])
+
+
 def _laid_out(moves, checks, diagnostics, reported, gripper) -> list:
     """What a layout holds, comparable with np.testing.assert_equal."""
     starts_and_ends = ("start", "end", "pose")

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import pytest
-from tui_helpers import messages, settle, shown
+from tui_helpers import messages, running, settle, shown
 
 from virbot_tui.core import ER4PC, Approach, TaughtPoint
 from virbot_tui.core.collision import Obstacle, World
+from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.control_points_pane import ControlPointsPane
 from virbot_tui.tui.planning import compute_draft
 from virbot_tui.tui.preview_pane import PreviewPane
@@ -17,9 +18,12 @@ FAR_REASON = "FAR is out of reach with approach FRONT, elbow up: 298.5 mm too fa
 
 
 def rows(pane: ControlPointsPane) -> list[tuple[str, str, object]]:
-    """(name, status, style) of each row."""
+    """(name, status, style) of each row (a marked row's name starts with •)."""
     table = pane.table
-    return [(cells[1].plain, cells[2].plain, cells[1].style) for cells in map(table.get_row_at, range(table.row_count))]
+    return [
+        (cells[1].plain.lstrip(" "), cells[2].plain, cells[1].style)
+        for cells in map(table.get_row_at, range(table.row_count))
+    ]
 
 
 @pytest.fixture
@@ -107,17 +111,21 @@ async def test_validation_colours_rows_green_and_red_with_the_reason(app_pilot, 
     assert " ".join(shown(app, "#control-points-summary").split()) == FAR_REASON
 
 
-async def test_the_approach_changes_the_validation(app_pilot, pane):
+async def test_the_approach_changes_the_validation_and_is_saved_in_the_workspace(app_pilot, pane, workspace_file):
     app = app_pilot.app
     await app_pilot.press("a", "a", "a")  # FRONT -> UP -> BACK -> FIXED
     await settle(app_pilot)
     assert app.session.approach is Approach.FIXED
     assert pane.draft.approach is Approach.FIXED
     assert pane.query_one("#approach").value is Approach.FIXED
-    assert not app.session.dirty  # the approach is the pane's, not the file's
-    await app_pilot.press("a")
+    assert app.session.dirty
+    await app_pilot.press("a", "ctrl+s")
     await settle(app_pilot)
     assert pane.current_draft().approach is Approach.FREE
+    assert 'approach = "FREE"' in workspace_file.read_text()
+    async with running(VirbotApp(workspace_file)) as reopened:
+        assert reopened.app.query_one(ControlPointsPane).approach is Approach.FREE
+        assert reopened.app.query_one("#approach").value is Approach.FREE
 
 
 async def test_gs_writes_the_statement_on_a_line_of_its_own(app_pilot, pane):
@@ -164,3 +172,34 @@ def test_the_draft_marks_a_control_point_in_collision_red_with_the_reason():
         "B is in collision with approach UP, elbow up: the gripper hits box 'jig' by 20.0 mm",
         "C is in collision with approach UP, elbow up: the gripper hits the table by 30.0 mm",
     )
+
+
+async def test_marked_rows_move_as_a_block_and_are_removed_together(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("down", "space", "down", "space")  # P2 and P3
+    assert pane.marked == {1, 2} and "2 marked" in str(pane.border_subtitle)
+    await app_pilot.press("shift+up", "shift+up")  # the second press finds the block at the top: no move
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P2", "P3", "P1", "P4"]
+    assert pane.marked == {0, 1}  # the marks went with the points
+    assert [name for name, _, _ in rows(pane)][:2] == ["•P2", "•P3"]
+    await app_pilot.press("shift+down", "shift+down", "shift+down")
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P1", "P4", "P2", "P3"]
+    await app_pilot.press("x")
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P1", "P4"] and pane.marked == set()
+    await app_pilot.press("ctrl+z")
+    await settle(app_pilot)
+    assert app.session.workspace.control_points == ["P1", "P4", "P2", "P3"]
+    assert "undid: remove P2 P3 from the control points" in messages(app)
+
+
+async def test_undo_of_the_approach_puts_the_old_one_back(app_pilot, pane):
+    app = app_pilot.app
+    await app_pilot.press("a", "a", "ctrl+z")
+    await settle(app_pilot)
+    assert app.session.approach is Approach.UP and pane.query_one("#approach").value is Approach.UP
+    assert "undid: set the approach to BACK" in messages(app)
+    await app_pilot.press("ctrl+z")
+    assert "approach = " not in app.session.workspace.dumps() and not app.session.dirty

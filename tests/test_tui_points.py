@@ -7,7 +7,7 @@ import pytest
 from textual import events
 from tui_helpers import messages, screen_lines, shown
 
-from virbot_tui.core import ER4PC
+from virbot_tui.core import ER4PC, TaughtPoint
 from virbot_tui.tui.edits import first_free_name
 from virbot_tui.tui.point_facts import lines_using
 from virbot_tui.tui.points_pane import PointsPane
@@ -62,7 +62,7 @@ async def test_record_adds_the_posture_as_the_first_free_point_in_joints(app_pil
     assert pane.table.row_count == 9 and pane.table.cursor_row == 8
     assert app.sub_title.endswith("●")
     assert "P7 = { joints = [1.0," in app.session.workspace.dumps()
-    assert "recorded P7" in messages(app)
+    assert "recorded P7 as joints" in messages(app)
 
 
 def test_first_free_name_fills_gaps():
@@ -215,3 +215,90 @@ async def test_values_that_round_to_zero_never_show_as_minus_zero(app_pilot):
     readout = shown(app, "#readout")
     assert "J1 0.00°" in readout and "J3 0.00°" in readout and "roll 0.00°" in readout
     assert "-0.00" not in readout
+
+
+async def test_undo_and_redo_a_delete_outside_the_editor_name_the_step(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press(*["down"] * 5, "d", "left", "enter")  # P6
+    assert "P6" not in app.session.workspace.points
+    await app_pilot.press("ctrl+z")
+    assert "P6" in app.session.workspace.points
+    assert "undid: delete P6" in messages(app)
+    table = app.query_one(PointsPane).table
+    assert table.row_count == 7 and table.cursor_row == 5  # back in its row, highlighted
+    await app_pilot.press("ctrl+y")
+    assert "P6" not in app.session.workspace.points and "redid: delete P6" in messages(app)
+    await app_pilot.press("ctrl+y")
+    assert "nothing to redo" in messages(app)
+
+
+async def test_ctrl_z_in_the_editor_undoes_the_typing_not_the_workspace(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("r", "f4", "x")
+    editor = app.query_one("#editor")
+    assert editor.text.startswith("x")
+    await app_pilot.press("ctrl+z")
+    assert not editor.text.startswith("x")
+    assert "P7" in app.session.workspace.points
+
+
+async def test_duplicate_copies_the_point_under_the_next_free_name(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("down", "D")
+    assert app.session.workspace.points["P7"] == TaughtPoint("P7", xyz=(420.0, -40.0, 360.0), pitch=0.0, roll=0.0)
+    assert app.query_one(PointsPane).table.cursor_row == 7
+    assert "P7 is a copy of P2" in messages(app)
+
+
+async def test_cartesian_jog_moves_the_gripper_along_an_axis_and_refuses_what_the_arm_cannot_do(app_pilot):
+    app = app_pilot.app
+    start = ROBOT.fk(app.session.posture)
+    await app_pilot.press("j", "1", "plus", "plus", "3", *["right_square_bracket"] * 2, "minus")
+    assert "jog z ±10mm (j: joints)" in shown(app, "#readout")
+    assert np.allclose(ROBOT.fk(app.session.posture), start + [2, 0, -10, 0, 0], atol=1e-6)
+    await app_pilot.press("1", *["plus"] * 30)  # x +10 mm each: out of reach on the way
+    assert any(message.startswith("x +10 mm: out of reach") for message in messages(app))
+    reached = ROBOT.fk(app.session.posture)
+    assert reached[0] < start[0] + 300 and np.allclose(reached[1:], (start + [0, 0, -10, 0, 0])[1:], atol=1e-6)
+    await app_pilot.press("j")
+    assert "jog J1 base ±10° (j: x y z)" in shown(app, "#readout")
+
+
+async def test_every_cartesian_jog_press_counts_however_fast_they_come(app_pilot):
+    app = app_pilot.app
+    start = ROBOT.fk(app.session.posture)
+    await app_pilot.press("j", "2")
+    for _ in range(10):
+        app._driver.send_message(events.Key("plus", "+"))
+    await app_pilot.pause()
+    assert np.allclose(ROBOT.fk(app.session.posture), start + [0, 10, 0, 0, 0], atol=1e-6)
+
+
+async def test_record_as_a_cartesian_pose_is_a_choice_the_app_remembers(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("R", "r", "f3", "f2", "r")
+    pose = tuple(round(float(v), 3) for v in ROBOT.fk(app.session.posture))
+    for name in ("P7", "P8"):
+        point = app.session.workspace.points[name]
+        assert point.joints is None and (*point.xyz, point.pitch, point.roll) == pose
+    assert str(app.query_one(PointsPane).border_subtitle).endswith("r records x y z (R)")
+    await app_pilot.press("R", "r")
+    assert app.session.workspace.points["P9"].joints is not None
+
+
+async def test_the_edit_form_switches_a_point_between_joints_and_cartesian(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press(*["down"] * 5, "e")  # P6, taught in joints
+    form = app.screen
+    await app_pilot.click("#form-switch")
+    pose = ROBOT.fk(np.array([0.0, 60.0, -30.0, -30.0, 0.0]))
+    assert str(form.query_one("#label-0").render()) == "x mm"
+    assert float(form.query_one("#field-0").value) == pytest.approx(pose[0], abs=1e-3)
+    form.query_one("#field-2").value = "2000"
+    await app_pilot.click("#form-switch")  # back to joints: z 2000 mm cannot be solved
+    assert "P6 cannot be taught as joints with elbow up: out of reach" in str(form.query_one("#form-error").render())
+    assert str(form.query_one("#label-0").render()) == "x mm"
+    form.query_one("#field-2").value = "300"
+    await app_pilot.press("enter")
+    point = app.session.workspace.points["P6"]
+    assert point.joints is None and point.xyz[2] == 300.0

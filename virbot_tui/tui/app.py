@@ -27,13 +27,14 @@ from textual.widgets import Footer
 
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
-from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
+from . import edits
 from .commands import INTRODUCTION, PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
-from .edits import Edit, Part
+from .edits import Edit, Part, Step
 from .files import FileActions
+from .jog import cartesian_step, joint_step
 from .layout import PaneLayout
 from .pane import Pane
 from .parameters_pane import ParametersPane
@@ -51,7 +52,7 @@ if TYPE_CHECKING:
 TYPING_PAUSE_S = 0.15
 SMALL_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
-DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "file"})
+DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 
@@ -101,6 +102,15 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             tooltip="save the workspace under another file name",
         ),
         Binding("ctrl+o", "open", "Open", show=False, id="app.open", tooltip="open another workspace file"),
+        # Not priority: the program editor keeps its own undo of the text.
+        Binding(
+            "ctrl+z",
+            "undo",
+            "Undo",
+            id="app.undo",
+            tooltip="undo the last change to the workspace (points, control points, parameters, approach)",
+        ),
+        Binding("ctrl+y", "redo", "Redo", id="app.redo", tooltip="redo what was undone"),
         Binding(
             "ctrl+q",
             "quit",
@@ -124,6 +134,8 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
+    record_cartesian = var(False)
 
     def __init__(
         self, path: Path | None = None, *, bundled_demo: bool = False, run_seconds: tuple[float, float] = RUN_SECONDS
@@ -162,7 +174,13 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         with Horizontal(id="panes"):
             with Vertical(id="work"):
                 yield PointsPane(robot).data_bind(
-                    app.points, app.parameters, app.posture, app.control_points, app.program, app.obstacles
+                    app.points,
+                    app.parameters,
+                    app.posture,
+                    app.control_points,
+                    app.program,
+                    app.obstacles,
+                    app.record_cartesian,
                 )
                 yield EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
                 with Horizontal(id="lower"):
@@ -211,9 +229,10 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             self.control_points = tuple(workspace.control_points)
         if parts & {"parameters", "file"}:
             self.parameters = workspace.parameters
+        if parts & {"approach", "file"}:
+            self.approach = session.approach
         if "file" in parts:
             self.failed = session.failed
-            self.approach = session.approach
             self.obstacles = tuple(workspace.obstacles)
         self.program = session.program  # an edit anywhere above the program moves its first line
         self.update_title()
@@ -245,11 +264,32 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         except ValueError as error:
             return str(error)
         if done is not None:
-            self.publish(edit.parts)
-            self.replan(edit.parts)
+            self.show_changes(edit.parts)
             if done.announce:
                 self.notify(done.announce)
         return None
+
+    def show_changes(self, parts: frozenset[Part]) -> None:
+        self.publish(parts)
+        self.replan(parts)
+
+    def action_undo(self) -> None:
+        self._cross_history(self.session.undo, "undid", "nothing to undo")
+
+    def action_redo(self) -> None:
+        self._cross_history(self.session.redo, "redid", "nothing to redo")
+
+    def _cross_history(self, cross: Callable[[], Step | None], verb: str, nothing: str) -> None:
+        try:
+            step = cross()
+        except ValueError as error:
+            self.notify(f"cannot undo or redo that: {error}", severity="error")
+            return
+        if step is None:
+            self.notify(nothing)
+            return
+        self.show_changes(step.edit.parts)
+        self.notify(f"{verb}: {step.label}")
 
     @on(EditorPane.ProgramTyped)
     def program_typed(self, message: EditorPane.ProgramTyped) -> None:
@@ -257,12 +297,6 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             self.program = self.session.program
             self.replan(frozenset(), typing=True)
             self.update_title()
-
-    @on(ControlPointsPane.ApproachChosen)
-    def approach_chosen(self, message: ControlPointsPane.ApproachChosen) -> None:
-        if message.approach is not self.session.approach:
-            self.session.approach = self.approach = message.approach
-            self.draft_planner.request()
 
     @on(ControlPointsPane.StatementWritten)
     def statement_written(self, message: ControlPointsPane.StatementWritten) -> None:
@@ -273,15 +307,27 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     def jogged(self, message: PointsPane.Jogged) -> None:
         if self.refuse_while_running():
             return
-        joints = self.session.posture.copy()
-        low, high = self.session.robot.limits[message.joint]
-        limit = high if message.degrees > 0 else low
-        if joints[message.joint] == limit:
-            name = JOINT_NAMES[message.joint]
-            self.notify(f"J{message.joint + 1} ({name}) is at its limit {limit:+.0f}°", severity="warning")
-            return
-        joints[message.joint] = min(max(joints[message.joint] + message.degrees, low), high)
-        self.move_arm(joints)
+        session = self.session
+        if message.cartesian:
+            world = World(session.workspace.obstacles)
+            step = cartesian_step(session.robot, session.posture, message.axis, message.amount, world)
+        else:
+            step = joint_step(session.robot, session.posture, message.axis, message.amount)
+        if step.joints is None:
+            self.notify(step.refusal, severity="warning")
+        else:
+            self.move_arm(step.joints)
+
+    @on(PointsPane.RecordRequested)
+    def record_requested(self) -> None:
+        problem = self.apply_edit(edits.record_point(self.session.robot if self.record_cartesian else None))
+        if problem is not None:
+            self.notify(problem, severity="error")
+
+    @on(PointsPane.RecordFormToggled)
+    def record_form_toggled(self) -> None:
+        self.record_cartesian = not self.record_cartesian
+        self.notify(f"r records {'Cartesian poses' if self.record_cartesian else 'joints'} from now on")
 
     @on(PointsPane.MoveRequested)
     def move_requested(self, message: PointsPane.MoveRequested) -> None:

@@ -67,7 +67,7 @@ class ControlPointsPane(Pane):
     PANE_ID = "control_points"
     PANE_TITLE = "Control points"
     PANE_KEY = "f3"
-    COMPONENT_CLASSES = {"control-points--ok", "control-points--bad"}
+    COMPONENT_CLASSES = {"control-points--ok", "control-points--bad", "control-points--marked"}
     BINDINGS = [
         Binding(
             "shift+up",
@@ -75,7 +75,7 @@ class ControlPointsPane(Pane):
             "Move up",
             key_display="⇧↑",
             id="control_points.up",
-            tooltip="move the highlighted control point up the list",
+            tooltip="move the marked control points (or the highlighted one) up the list",
         ),
         Binding(
             "shift+down",
@@ -83,7 +83,15 @@ class ControlPointsPane(Pane):
             "Move down",
             key_display="⇧↓",
             id="control_points.down",
-            tooltip="move the highlighted control point down the list",
+            tooltip="move the marked control points (or the highlighted one) down the list",
+        ),
+        Binding(
+            "space",
+            "mark",
+            "Mark",
+            show=False,
+            id="control_points.mark",
+            tooltip="mark or unmark the row, to move or remove several at once",
         ),
         Binding("i,insert", "add", "Add", id="control_points.add", tooltip="add a point after the highlighted one"),
         Binding(
@@ -92,7 +100,7 @@ class ControlPointsPane(Pane):
             "Remove",
             key_display="x",
             id="control_points.remove",
-            tooltip="remove the highlighted control point from the list (the point stays)",
+            tooltip="remove the marked control points (or the highlighted one) from the list (the points stay)",
         ),
         Binding(
             "a",
@@ -120,10 +128,6 @@ class ControlPointsPane(Pane):
     HELP_ALSO = tuple(RowTable.BINDINGS)  # home and end in the table
 
     @dataclass
-    class ApproachChosen(Message):
-        approach: Approach
-
-    @dataclass
     class StatementWritten(Message):
         """Put this statement into the program, on a line of its own at the editor's cursor."""
 
@@ -135,11 +139,16 @@ class ControlPointsPane(Pane):
     draft: var[Draft | None] = var(None, init=False)
     parameters: var[Parameters] = var(Parameters, init=False)
     points: var[dict[str, TaughtPoint]] = var(dict, init=False)  # to add a point by name
+    # The pane's own: the marked rows.
+    marked: var[frozenset[int]] = var(frozenset, init=False)
 
     def __init__(self, approach: Approach, **kwargs) -> None:
         super().__init__(**kwargs)
         self._composed_approach = approach  # the field starts with it, before the app's is bound
         self._follow: int | None = None  # the row the cursor goes to once the list has changed
+        # The lists this pane's moves will give, oldest first: the marks move with them at the key press,
+        # and any other change to the list (an undo, a removal) unmarks every row.
+        self._moves: list[list[str]] = []
 
     def compose(self) -> ComposeResult:
         with Horizontal(id="approach-row"):
@@ -164,13 +173,21 @@ class ControlPointsPane(Pane):
 
     # -- drawing what the app sends ----------------------------------------------------------------------
 
-    def watch_control_points(self) -> None:
+    def watch_control_points(self, new: tuple[str, ...]) -> None:
+        if self._moves and self._moves[0] == list(new):
+            self._moves.pop(0)
+        else:
+            self._moves.clear()
+            self.marked = frozenset()
         self.draw_rows()
         if self._follow is not None:
             self.table.move_cursor(row=min(self._follow, len(self.control_points) - 1))
             self._follow = None
 
     def watch_draft(self) -> None:
+        self.draw_rows()
+
+    def watch_marked(self) -> None:
         self.draw_rows()
 
     def watch_parameters(self, old: Parameters, new: Parameters) -> None:
@@ -188,7 +205,7 @@ class ControlPointsPane(Pane):
     @on(Choice.Changed, "#approach")
     def approach_chosen(self, event: Choice.Changed) -> None:
         if isinstance(event.value, Approach) and event.value is not self.approach:
-            self.ask(self.ApproachChosen(event.value))
+            self.request_edit(edits.set_approach(event.value))
 
     def current_draft(self) -> Draft | None:
         """The draft, if it is about the list as it is now (a new one is on its way otherwise)."""
@@ -212,12 +229,14 @@ class ControlPointsPane(Pane):
 
     def draw_rows(self) -> None:
         statuses = self.statuses()
-        keys = [(index, name, statuses.get(name)) for index, name in enumerate(self.control_points)]
+        marked = self.marked
+        keys = [(index, name, statuses.get(name), index in marked) for index, name in enumerate(self.control_points)]
         ok_style = self.component_style("control-points--ok")
         bad_style = self.component_style("control-points--bad")
+        marked_style = self.component_style("control-points--marked")
 
         def render(row: int) -> list[Text]:
-            index, name, status = keys[row]
+            index, name, status, is_marked = keys[row]
             if status is None:
                 style, text = "", "…"
             else:
@@ -225,7 +244,7 @@ class ControlPointsPane(Pane):
                 style, text = (ok_style, f"✓ {words}") if ok else (bad_style, f"✗ {words}")
             return [
                 Text(str(index + 1), style=style, justify="right"),
-                Text(name, style=style),
+                Text(f"•{name}", style=marked_style) if is_marked else Text(f" {name}", style=style),
                 Text(text, style=style),
             ]
 
@@ -236,7 +255,8 @@ class ControlPointsPane(Pane):
         draft = self.current_draft()
         names = self.control_points
         count = len(names)
-        self.set_subtitle(f"{count} point{'s' if count != 1 else ''} · {self.approach.value}")
+        marked = f" · {len(self.marked)} marked" if self.marked else ""
+        self.set_subtitle(f"{count} point{'s' if count != 1 else ''} · {self.approach.value}{marked}")
         row = self.table.cursor_row
         if count == 0:
             text = Text("empty: press c on a point in Points, or i here, to add control points")
@@ -253,13 +273,30 @@ class ControlPointsPane(Pane):
 
     # -- actions ---------------------------------------------------------------------------------------------
 
-    def action_move(self, offset: int) -> None:
+    def selection(self) -> list[int]:
+        """The marked rows, or else the highlighted one."""
         row = self.table.cursor_row
-        if not (0 <= row < len(self.control_points) and 0 <= row + offset < len(self.control_points)):
+        if self.marked:
+            return sorted(self.marked)
+        return [row] if 0 <= row < len(self.control_points) else []
+
+    def action_mark(self) -> None:
+        row = self.table.cursor_row
+        if 0 <= row < len(self.control_points):
+            self.marked ^= {row}
+
+    def action_move(self, offset: int) -> None:
+        rows = self.selection()
+        # From the list as the moves already asked for leave it: the app may not have made them yet.
+        moved = edits.rows_moved(self._moves[-1] if self._moves else self.control_points, rows, offset)
+        if moved is None:
             return
-        self.request_edit(edits.move_control_point(row, offset))
-        # The cursor goes with the point at once, so a second quick press moves it again.
-        self.table.move_cursor(row=row + offset)
+        self._moves.append(moved)
+        self.request_edit(edits.move_control_points(rows, offset))
+        # The marks and the cursor go with the points at once, so a second quick press moves them again.
+        if self.marked:
+            self.marked = frozenset(row + offset for row in self.marked)
+        self.table.move_cursor(row=self.table.cursor_row + offset)
 
     def action_add(self) -> None:
         points = list(self.points)
@@ -289,13 +326,12 @@ class ControlPointsPane(Pane):
         )
 
     def action_remove(self) -> None:
-        row = self.table.cursor_row
-        if 0 <= row < len(self.control_points):
-            self.request_edit(edits.remove_control_point(row))
+        rows = self.selection()
+        if rows:
+            self.request_edit(edits.remove_control_points(rows))
 
     def action_cycle_approach(self) -> None:
-        index = APPROACHES.index(self.approach)
-        self.ask(self.ApproachChosen(APPROACHES[(index + 1) % len(APPROACHES)]))
+        self.request_edit(edits.next_approach(self.approach))
 
     def action_validate(self) -> None:
         draft = self.current_draft()

@@ -1,8 +1,8 @@
 """The Points pane: the taught points, and jogging the arm like a teach pendant.
 
-The arm's posture is the app's: the pane asks for moves (a jog is a step, applied to wherever the arm is by
-then, so no press is lost) and shows the posture it is given, so a run, a jog and a "go to" all drive the
-same readout.
+The arm's posture is the app's: the pane asks for moves (a jog is a step, of a joint or of the gripper along
+x, y, z, pitch or roll, applied to wherever the arm is by then, so no press is lost) and shows the posture it
+is given, so a run, a jog and a "go to" all drive the same readout.
 """
 
 from __future__ import annotations
@@ -26,14 +26,16 @@ from ..core.planning import Postures
 from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
 from . import edits
+from .jog import POSE_AXES
 from .pane import Pane, RowTable
 from .point_facts import PointInfo, describe_points, fixed, limit_problem, lines_using, parse_numbers
-from .screens import Choice, ConfirmScreen, Field, FormScreen, prompt
+from .screens import Choice, ConfirmScreen, Field, FormScreen, Switch, prompt
 from .session import ProgramText
 
-STEP_SIZES = (0.1, 1.0, 5.0, 10.0)
+STEP_SIZES = (0.1, 1.0, 5.0, 10.0)  # degrees, or mm along x, y and z
 POSE_FIELDS = ("x mm", "y mm", "z mm", "pitch °", "roll °")
 JOINT_FIELDS = tuple(f"J{index + 1} {name} °" for index, name in enumerate(JOINT_NAMES))
+FORMS = (("joints", "joints"), ("Cartesian (x y z pitch roll)", "cartesian"))
 NUMBER_COLUMNS = ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll")
 NUMBER_WIDTH = 7  # "-155.0" and a space
 STATUS_WIDTH = 2  # "✓ "
@@ -45,7 +47,8 @@ class Readout(Widget):
 
     COMPONENT_CLASSES = {"readout--joint", "readout--bad"}
     posture: reactive[tuple[float, ...]] = reactive(tuple, init=False)
-    joint = reactive(0, init=False)
+    joint = reactive(0, init=False)  # the joint, or the pose's axis, that + and - jog
+    cartesian = reactive(False, init=False)  # jogging along x y z pitch roll rather than the joints
     step_index = reactive(1, init=False)
     highlighted: reactive[PointInfo | None] = reactive(None, init=False)
 
@@ -55,14 +58,23 @@ class Readout(Widget):
 
     def render(self) -> Text:
         joints = np.array(self.posture) if self.posture else self.robot.home_joints
+        chosen = self.get_component_rich_style("readout--joint")
         line = Text()
         for index, value in enumerate(joints):
-            style = self.get_component_rich_style("readout--joint") if index == self.joint else ""
+            style = chosen if index == self.joint and not self.cartesian else ""
             line.append(f"J{index + 1} {fixed(value, 2)}°", style=style)
             line.append("  " if index < 4 else "\n")
-        x, y, z, pitch, roll = (fixed(value, 2) for value in self.robot.fk(joints))
-        line.append(f"TCP x {x}  y {y}  z {z} mm  pitch {pitch}°  roll {roll}°\n")
-        line.append(f"jog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{STEP_SIZES[self.step_index]:g}° · ")
+        line.append("TCP ")
+        for index, (axis, value) in enumerate(zip(POSE_AXES, self.robot.fk(joints), strict=True)):
+            unit = " mm  " if index == 2 else "°  " if index == 3 else "°" if index == 4 else "  "
+            line.append(f"{axis} {fixed(value, 2)}", style=chosen if index == self.joint and self.cartesian else "")
+            line.append(unit)
+        step = STEP_SIZES[self.step_index]
+        if self.cartesian:
+            unit = "mm" if self.joint < 3 else "°"
+            line.append(f"\njog {POSE_AXES[self.joint]} ±{step:g}{unit} (j: joints) · ")
+        else:
+            line.append(f"\njog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{step:g}° (j: x y z) · ")
         info = self.highlighted
         if info is not None and not info.ok:
             line.append(f"{info.point.name}: {info.reason}", style=self.get_component_rich_style("readout--bad"))
@@ -84,11 +96,19 @@ class PointsPane(Pane):
             Binding(
                 str(index + 1),
                 f"choose_joint({index})",
-                f"Choose joint {index + 1} ({name})",
+                f"Choose joint {index + 1} ({name}) or {axis}",
                 show=False,
                 id=f"points.joint{index + 1}",
+                tooltip=f"the joint that - and + jog, or in Cartesian jog the axis {axis}",
             )
-            for index, name in enumerate(JOINT_NAMES)
+            for index, (name, axis) in enumerate(zip(JOINT_NAMES, POSE_AXES, strict=True))
+        ),
+        Binding(
+            "j",
+            "toggle_cartesian",
+            "Joint/XYZ jog",
+            id="points.jog_space",
+            tooltip="jog the joints, or the gripper along x, y, z and about its pitch and roll (by IK)",
         ),
         Binding(
             "minus",
@@ -96,7 +116,7 @@ class PointsPane(Pane):
             "Jog −",
             key_display="-",
             id="points.jog_down",
-            tooltip="turn the chosen joint down by the step",
+            tooltip="turn the chosen joint down by the step (or move the gripper back along the axis)",
         ),
         Binding(
             "plus,equals_sign",
@@ -104,7 +124,7 @@ class PointsPane(Pane):
             "Jog +",
             key_display="+",
             id="points.jog_up",
-            tooltip="turn the chosen joint up by the step",
+            tooltip="turn the chosen joint up by the step (or move the gripper along the axis)",
         ),
         Binding(
             "left_square_bracket", "step_size(-1)", "Smaller step", key_display="[", show=False, id="points.step_down"
@@ -124,6 +144,22 @@ class PointsPane(Pane):
             tooltip="move the arm to the highlighted point",
         ),
         Binding("r", "record", "Record", id="points.record", tooltip="record the posture as a new point P<n>"),
+        Binding(
+            "R",
+            "toggle_record_form",
+            "Record as joints/XYZ",
+            show=False,
+            id="points.record_form",
+            tooltip="record the posture as joints, or as a Cartesian pose (remembered while the app runs)",
+        ),
+        Binding(
+            "D",
+            "duplicate",
+            "Duplicate",
+            show=False,
+            id="points.duplicate",
+            tooltip="copy the highlighted point under the next free name P<n>",
+        ),
         Binding("g", "go_to", "Go to xyz", id="points.go_to", tooltip="move the arm to a Cartesian pose (IK)"),
         Binding("h", "home", "Home", show=False, id="points.home", tooltip="move the arm to HOME"),
         Binding(
@@ -163,10 +199,18 @@ class PointsPane(Pane):
 
     @dataclass
     class Jogged(Message):
-        """Turn ``joint`` (0-based) by ``degrees`` from wherever the arm is when the app applies it."""
+        """Turn ``axis`` (a joint, 0-based) by ``amount`` degrees, or with ``cartesian`` move the gripper along
+        pose axis ``axis`` (x, y, z mm, pitch, roll degrees), from wherever the arm is when the app applies it."""
 
-        joint: int
-        degrees: float
+        axis: int
+        amount: float
+        cartesian: bool = False
+
+    class RecordRequested(Message):
+        """Record the posture as a new point, in the form the app's state says (joints or Cartesian)."""
+
+    class RecordFormToggled(Message):
+        """Record joints from now on instead of Cartesian poses, or the other way round."""
 
     @dataclass
     class MoveRequested(Message):
@@ -181,8 +225,10 @@ class PointsPane(Pane):
     control_points: var[tuple[str, ...]] = var(tuple, init=False)  # these two say where a point is used
     program: var[ProgramText | None] = var(None, init=False)
     obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)  # a pose to go to must not touch them
+    record_cartesian = var(False, init=False)
     # The pane's own:
     joint = var(0)
+    cartesian = var(False)
     step_index = var(1)
     marked: var[frozenset[str]] = var(frozenset, init=False)
     highlighted: var[PointInfo | None] = var(None)
@@ -196,7 +242,11 @@ class PointsPane(Pane):
     def compose(self) -> ComposeResult:
         yield RowTable(cursor_type="row", cell_padding=0, id="points-table")
         yield Readout(self.robot, id="readout").data_bind(
-            PointsPane.posture, PointsPane.joint, PointsPane.step_index, PointsPane.highlighted
+            PointsPane.posture,
+            PointsPane.joint,
+            PointsPane.cartesian,
+            PointsPane.step_index,
+            PointsPane.highlighted,
         )
 
     @property
@@ -242,10 +292,17 @@ class PointsPane(Pane):
             self.add_columns()
         keys = [(info.point, info.point.name in self.marked, info.ok) for info in self.infos]
         self.table.show(keys, lambda row: self.row(self.infos[row]))
+        self.draw_subtitle()
+        self.highlighted = self.highlighted_info()
+
+    def draw_subtitle(self) -> None:
         count = len(self.infos)
         marked = f" · {len(self.marked)} marked (c sends them)" if self.marked else ""
-        self.set_subtitle(f"{count} point{'s' if count != 1 else ''}{marked}")
-        self.highlighted = self.highlighted_info()
+        form = "x y z" if self.record_cartesian else "joints"
+        self.set_subtitle(f"{count} point{'s' if count != 1 else ''}{marked} · r records {form} (R)")
+
+    def watch_record_cartesian(self) -> None:
+        self.draw_subtitle()
 
     def fitted_name_width(self) -> int:
         longest = max((len(info.point.name) for info in self.infos), default=0) + 2  # the mark and a space
@@ -299,14 +356,17 @@ class PointsPane(Pane):
     def action_step_size(self, direction: int) -> None:
         self.step_index = min(max(self.step_index + direction, 0), len(STEP_SIZES) - 1)
 
+    def action_toggle_cartesian(self) -> None:
+        self.cartesian = not self.cartesian
+
     def action_jog(self, direction: int) -> None:
-        self.ask(self.Jogged(self.joint, direction * self.step))
+        self.ask(self.Jogged(self.joint, direction * self.step, self.cartesian))
 
     def action_home(self) -> None:
         self.ask(self.MoveRequested(tuple(self.robot.home_joints.tolist())))
 
     def action_move_to_point(self) -> None:
-        info = self.highlighted
+        info = self.highlighted_info()
         if info is None:
             return
         if info.joints is None:
@@ -339,17 +399,26 @@ class PointsPane(Pane):
     # -- points ----------------------------------------------------------------------------------------------
 
     def action_record(self) -> None:
-        self.request_edit(edits.record_point())
+        self.ask(self.RecordRequested())
+
+    def action_toggle_record_form(self) -> None:
+        self.ask(self.RecordFormToggled())
+
+    def action_duplicate(self) -> None:
+        info = self.highlighted_info()
+        if info is not None:
+            self.request_edit(edits.duplicate_point(info.point.name))
 
     def action_mark(self) -> None:
-        info = self.highlighted
+        info = self.highlighted_info()
         if info is not None:
             self.marked ^= {info.point.name}
 
     def action_send(self) -> None:
         names = [info.point.name for info in self.infos if info.point.name in self.marked]
-        if not names and self.highlighted is not None:
-            names = [self.highlighted.point.name]
+        highlighted = self.highlighted_info()
+        if not names and highlighted is not None:
+            names = [highlighted.point.name]
         if not names:
             self.notify("there are no points to send: record one with r", severity="warning")
             return
@@ -357,21 +426,44 @@ class PointsPane(Pane):
         self.marked = frozenset()
 
     def action_edit(self) -> None:
-        info = self.highlighted
+        info = self.highlighted_info()
         if info is None:
             return
         point = info.point
-        if point.joints is not None:
-            labels, values = JOINT_FIELDS, point.joints
-        else:
-            labels, values = POSE_FIELDS, (*point.xyz, point.pitch, point.roll)  # type: ignore[misc]
+        robot, elbow = self.robot, self.parameters.elbow
+        taught = "joints" if point.joints is not None else "cartesian"
+        form = [taught]  # as the switch leaves it
+
+        def fields_for(chosen: str, typed: list[str] | None = None) -> list[Field] | str:
+            """The fields for ``chosen``, converted from what is typed (or from the point itself)."""
+            if typed is None:
+                values = point.joints if point.joints is not None else (*point.xyz, point.pitch, point.roll)  # type: ignore[misc]
+            else:
+                numbers = parse_numbers(typed, JOINT_FIELDS if form[0] == "joints" else POSE_FIELDS)
+                if isinstance(numbers, str):
+                    return numbers
+                values = converted(np.array(numbers), chosen)
+                if isinstance(values, str):
+                    return values
+            form[0] = chosen
+            labels = JOINT_FIELDS if chosen == "joints" else POSE_FIELDS
+            return [Field(label, f"{round(value, 3) + 0.0:g}") for label, value in zip(labels, values, strict=True)]
+
+        def converted(numbers: np.ndarray, chosen: str) -> tuple[float, ...] | str:
+            if chosen == "cartesian":
+                return tuple(robot.fk(numbers).tolist())
+            solution = robot.ik(numbers[None], elbow=elbow)
+            if not solution.ok[0]:
+                return f"{point.name} cannot be taught as joints with elbow {elbow}: {solution.describe(0)}"
+            return tuple(solution.joints[0].tolist())
 
         async def apply(typed: list[str]) -> str | None:
+            labels = JOINT_FIELDS if form[0] == "joints" else POSE_FIELDS
             numbers = parse_numbers(typed, labels)
             if isinstance(numbers, str):
                 return numbers
-            if point.joints is not None:
-                problem = limit_problem(np.array(numbers), self.robot)
+            if form[0] == "joints":
+                problem = limit_problem(np.array(numbers), robot)
                 if problem:
                     return problem
                 edited = TaughtPoint(point.name, joints=numbers)  # type: ignore[arg-type]
@@ -379,12 +471,14 @@ class PointsPane(Pane):
                 edited = TaughtPoint(point.name, xyz=numbers[:3], pitch=numbers[3], roll=numbers[4])  # type: ignore[arg-type]
             return await self.edit_outcome(edits.set_point(edited))
 
-        form = "joints, in degrees" if point.joints is not None else "a Cartesian pose, in mm and degrees"
-        fields = [Field(label, f"{value:g}") for label, value in zip(labels, values, strict=True)]
-        self.app.push_screen(FormScreen(f"Edit {point.name}", fields, apply, note=f"{point.name} is taught as {form}."))
+        fields = fields_for(taught)
+        assert not isinstance(fields, str)
+        switch = Switch("taught as", FORMS, taught, lambda chosen, typed: fields_for(chosen, typed))
+        note = f"Joints in degrees, or a pose in mm and degrees (solved by IK with elbow {elbow}); ← → switch."
+        self.app.push_screen(FormScreen(f"Edit {point.name}", fields, apply, note=note, switch=switch))
 
     def action_rename(self) -> None:
-        info = self.highlighted
+        info = self.highlighted_info()
         if info is None:
             return
         old = info.point.name
@@ -401,7 +495,7 @@ class PointsPane(Pane):
         )
 
     def action_delete(self) -> None:
-        info = self.highlighted
+        info = self.highlighted_info()
         if info is None:
             return
         name = info.point.name

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Awaitable, Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +17,8 @@ from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.screen import ModalScreen
 from textual.suggester import Suggester
 from textual.widgets import Button, Input, Label, Static
+
+from .choice import Choice as ChoiceField
 
 ButtonVariant = str  # "default" | "primary" | "success" | "warning" | "error"
 
@@ -90,29 +92,55 @@ class Field:
 Submit = Callable[[list[str]], str | None | Awaitable[str | None]]
 
 
+@dataclass(frozen=True)
+class Switch:
+    """A choice at the top of a form that changes what its fields mean (joints or a Cartesian pose).
+
+    ``convert(value, typed)`` gives the fields for the chosen ``value`` from what is typed in the fields now,
+    or says why it cannot (the form then stays as it was).
+    """
+
+    label: str
+    options: Sequence[tuple[str, Any]]
+    value: Any
+    convert: Callable[[Any, list[str]], Sequence[Field] | str]
+
+
 class FormScreen(Dialog):
     """Inputs and an OK button. ``submit`` applies the values or says what is wrong (the form stays open).
 
-    Enter in any input submits; escape cancels.
+    Enter in any input (or on the switch) submits; escape cancels. A ``switch`` (← → on its row) puts other
+    fields in place.
     """
 
-    BINDINGS = [Binding("escape", "cancel", "Cancel", id="dialog.cancel")]
+    BINDINGS = [
+        Binding("escape", "cancel", "Cancel", id="dialog.cancel"),
+        Binding("enter", "submit", "OK", show=False, id="dialog.submit"),  # where no widget takes enter itself
+    ]
 
-    def __init__(self, title: str, fields: Sequence[Field], submit: Submit, note: str = "") -> None:
+    def __init__(
+        self, title: str, fields: Sequence[Field], submit: Submit, note: str = "", switch: Switch | None = None
+    ) -> None:
         super().__init__(classes="dialog")
         self.dialog_title = title
         self.fields = fields
         self.submit = submit
         self.note = note
+        self.switch = switch
+        self.AUTO_FOCUS = "#field-0"  # the first value, even below a switch
 
     def compose(self) -> ComposeResult:
         with Vertical(classes="dialog-box") as box:
             box.border_title = self.dialog_title
             if self.note:
                 yield Static(self.note, classes="dialog-message")
+            if self.switch is not None:
+                with Horizontal(classes="form-row"):
+                    yield Label(self.switch.label, classes="form-label")
+                    yield ChoiceField(self.switch.options, self.switch.value, id="form-switch")
             for index, field in enumerate(self.fields):
                 with Horizontal(classes="form-row"):
-                    yield Label(field.label, classes="form-label")
+                    yield Label(field.label, classes="form-label", id=f"label-{index}")
                     yield Input(
                         field.value,
                         placeholder=field.placeholder,
@@ -126,10 +154,33 @@ class FormScreen(Dialog):
                 yield Button("OK", variant="primary", id="ok")
                 yield Button("Cancel", id="cancel")
 
+    @property
+    def values(self) -> list[str]:
+        return [self.query_one(f"#field-{index}", Input).value for index in range(len(self.fields))]
+
+    @on(ChoiceField.Changed, "#form-switch")
+    def switched(self, event: ChoiceField.Changed) -> None:
+        assert self.switch is not None
+        fields = self.switch.convert(event.value, self.values)
+        if isinstance(fields, str):
+            self.query_one("#form-error", Static).update(Text(fields))
+            event.choice.value = self.switch.value  # as it was
+            return
+        self.switch = replace(self.switch, value=event.value)
+        for index, field in enumerate(fields):
+            self.query_one(f"#label-{index}", Label).update(field.label)
+            self.query_one(f"#field-{index}", Input).value = field.value
+        self.fields = fields
+        self.query_one("#form-error", Static).update("")
+
+    def action_submit(self) -> None:
+        # In the dialog's own turn: a binding's action runs in the app's, which must be free to answer the edit.
+        self.call_later(self.apply)
+
     @on(Input.Submitted)
     @on(Button.Pressed, "#ok")
     async def apply(self) -> None:
-        values = [self.query_one(f"#field-{index}", Input).value for index in range(len(self.fields))]
+        values = self.values
         problem = self.submit(values)
         if inspect.isawaitable(problem):
             problem = await problem

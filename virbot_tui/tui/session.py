@@ -1,8 +1,9 @@
 """The app's central state, free of Textual: the open workspace, the typed program, the arm, unsaved changes.
 
-The workspace changes only through :meth:`Session.apply`, which first stores what was typed in the editor
-(the editor keeps its text here while the user types, and the workspace gets it before any other change or
-a save), so that an edit never loses or overwrites typing.
+The workspace changes only through :meth:`Session.apply` (and its undo and redo), which first stores what was
+typed in the editor (the editor keeps its text here while the user types, and the workspace gets it before any
+other change or a save), so that an edit never loses or overwrites typing. The history of edits is the
+session's: it survives saves, and another file opened is another session.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import numpy as np
 from ..core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
 from ..core.language import parse_program
 from ..core.workspace import Workspace, WorkspaceError, load_workspace, new_workspace, save_workspace
-from .edits import Done, Edit
+from .edits import Done, Edit, History, Step
 
 UNTITLED = "untitled.toml"
 
@@ -52,21 +53,29 @@ class Session:
     bundled_demo: bool = False
     robot: RobotModel = field(default_factory=ER4PC)
     posture: np.ndarray = field(init=False)  # the arm's joints, degrees; it starts at HOME
-    approach: Approach = Approach.FRONT  # the Control Points pane's approach, for validation and GS
     # A file that could not be opened: ``file_diagnostics`` are its problems, not this (untitled) workspace's.
     failed_file: Path | None = None
+    history: History = field(default_factory=History)
     _typed_program: str | None = None
-    _edited: bool = False  # changed through apply() since the last save
+    _saved_state: int = 0  # the history's state on disk
     _saved_program: str = field(init=False)
+    _first_gs_approach: Approach = field(init=False)
 
     def __post_init__(self) -> None:
         self.posture = self.robot.home_joints.copy()
         self._saved_program = self.workspace.program
+        self._first_gs_approach = first_gs_approach(self.workspace)
 
     @property
     def dirty(self) -> bool:
-        """Unsaved changes: an edit, or typing that did not end where the saved program was."""
-        return self._edited or self.program_text != self._saved_program
+        """Unsaved changes: edits (not all undone), or typing that did not end where the saved program was."""
+        return self.history.state != self._saved_state or self.program_text != self._saved_program
+
+    @property
+    def approach(self) -> Approach:
+        """The Control Points list's approach: the workspace's, else that of the first GS of the program as it
+        was opened, else FRONT."""
+        return self.workspace.approach or self._first_gs_approach
 
     @property
     def display_name(self) -> str:
@@ -102,9 +111,23 @@ class Session:
 
     def apply(self, edit: Edit) -> Done | None:
         """Make the change (None: there was nothing to change); its ValueError, the refusal, propagates."""
+        done = self._change(edit)
+        if done is not None:
+            self.history.did(done)
+        return done
+
+    def undo(self) -> Step | None:
+        """Undo the last edit (the step's label says what it did: "delete P6"); None: there is none."""
+        return self.history.undo(self._change)
+
+    def redo(self) -> Step | None:
+        return self.history.redo(self._change)
+
+    def _change(self, edit: Edit) -> Done | None:
         self.store_program()
         done = edit.change(self.workspace, self.posture)
-        self._edited |= done is not None
+        if done is not None and done.workspace is not None:
+            self.workspace = done.workspace
         return done
 
     def planning_snapshot(self) -> Workspace:
@@ -130,7 +153,7 @@ class Session:
             raise ValueError("the bundled demo is read-only: choose another file name")
         self.store_program()
         written = save_workspace(self.workspace, path)
-        self._edited = False
+        self._saved_state = self.history.state
         self._saved_program = self.workspace.program
         if path is not None:
             self.bundled_demo = False
@@ -161,11 +184,11 @@ def open_session(path: Path, *, bundled_demo: bool = False) -> Session:
             f"{path.name} cannot be used as a workspace ({count} error{'s' if count != 1 else ''})",
             diagnostics,
         )
-    return Session(workspace, diagnostics, bundled_demo=bundled_demo, approach=first_gs_approach(workspace))
+    return Session(workspace, diagnostics, bundled_demo=bundled_demo)
 
 
 def first_gs_approach(workspace: Workspace) -> Approach:
-    """The approach of the program's first GS, which the Control Points pane starts with (else FRONT)."""
+    """The approach of the program's first GS (else FRONT): the Control Points list's, when the file has none."""
     statements, _ = parse_program(workspace.program)
     return next((s.approach for s in statements if isinstance(s, GoSmooth)), Approach.FRONT)
 

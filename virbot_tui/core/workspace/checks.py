@@ -21,11 +21,21 @@ from ..parameters import (
 )
 from ..planning import PlanParameters
 from ..points import POINT_NAME, TaughtPoint
+from ..statements import Approach
 from .source_map import NOWHERE, SourceMap
 
 WORKSPACE_VERSION = 1
 ROBOT_NAME = "er4pc"
-TOP_LEVEL_KEYS = ("version", "robot", "control_points", "program", "parameters", "points", "obstacles")
+TOP_LEVEL_KEYS = (
+    "version",
+    "robot",
+    "control_points",
+    "approach",
+    "program",
+    "parameters",
+    "points",
+    "obstacles",
+)
 OBSTACLE_KEYS = ("name", "min", "max")
 LONGEST_OBSTACLE_NAME = 60
 JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
@@ -172,6 +182,25 @@ class Checker:
             fatal=True,
         )
         return ""
+
+    def approach(self, data: Mapping[str, object]) -> Approach | None:
+        """The Control Points pane's approach (None: not in the file); a bad one is an error, and left out."""
+        if "approach" not in data:
+            return None
+        value = data["approach"]
+        names = [approach.value for approach in Approach]
+        if isinstance(value, str) and value.upper() in names:
+            return Approach(value.upper())
+        suggestion = did_you_mean(value, names, case_sensitive=False) if isinstance(value, str) else None
+        also = f" (did you mean {suggestion}?)" if suggestion else ""
+        self.report(
+            self.source.key("approach"),
+            "invalid-file",
+            f"approach must be one of {', '.join(names)}, got {show_value(value)}{also}",
+            f'write for example approach = "{suggestion or Approach.FRONT.value}"; it is the approach the '
+            "Control Points list is checked with",
+        )
+        return None
 
     def table(self, data: Mapping[str, object], name: str) -> dict[str, object]:
         value = data.get(name, {})

@@ -17,6 +17,7 @@ from ..collision import Obstacle
 from ..language import rename_point_in_program
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
+from ..statements import Approach
 from .checks import Parameters, listed_names, point_name_problem
 from .source_map import ProgramPositions, SourceMap
 
@@ -34,6 +35,7 @@ class Workspace:
     program_line: int
     program_column: int
     obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
+    approach: Approach | None = None  # the Control Points list's approach; None: the file does not say
 
     def dumps(self) -> str:
         return self.document.as_string()
@@ -117,6 +119,17 @@ class Workspace:
         self.parameters = replace(self.parameters, **{name: checked})
         self._refresh_program_position("parameters")
         return checked
+
+    def set_approach(self, approach: Approach | None) -> None:
+        """Store the Control Points list's approach (None: take the key out of the file)."""
+        if approach is not None and not isinstance(approach, Approach):
+            raise ValueError(f"the approach must be one of {', '.join(a.value for a in Approach)}, got {approach!r}")
+        if approach is None:
+            self.document.pop("approach", None)
+        else:
+            self.document["approach"] = approach.value
+        self.approach = approach
+        self._refresh_program_position("approach")
 
     def _points_table(self) -> tomlkit.items.Table:
         if "points" not in self.document:

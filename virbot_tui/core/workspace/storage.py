@@ -60,6 +60,7 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
     points = checker.points(point_table)
     control_points = checker.control_points(data, point_table, points)
     obstacles = checker.obstacles(data)
+    approach = checker.approach(data)
     for key, value in data.items():
         if key not in TOP_LEVEL_KEYS:
             checker.unknown_key((key,), value, TOP_LEVEL_KEYS, "invalid-file")
@@ -76,6 +77,7 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
         program_line=program_line,
         program_column=program_column,
         obstacles=obstacles,
+        approach=approach,
     )
     return workspace, checker.diagnostics
 
@@ -152,6 +154,7 @@ def _parameter_line(spec: ParameterSpec) -> str:
 _NEW_WORKSPACE = f'''version = {WORKSPACE_VERSION}
 robot = "{ROBOT_NAME}"
 control_points = []   # the Control Points list of the editor
+approach = "FRONT"    # the approach it is checked with: FRONT, UP, BACK, FIXED or FREE
 program = """
 """
 # Boxes the arm must keep clear of, besides the table it stands on (z = 0), in mm in the arm's base frame:

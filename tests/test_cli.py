@@ -298,6 +298,7 @@ def test_plot_draws_each_view_in_braille(files: Path, view: str) -> None:
     assert max(len(line) for line in lines) <= 90
     titles = ("top", "front", "side") if view == "all" else (view,)
     assert all(f"{title} (" in lines[0] for title in titles)
+    assert "gripper closed" in lines[-1]  # the program ends with CLOSE: the arm is drawn so
 
 
 def test_plot_colours_when_forced_and_reports_errors(files: Path) -> None:

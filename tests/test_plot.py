@@ -25,6 +25,7 @@ from virbot_tui.core.plot import (
     Scene,
     braille_cells,
     ghost_strokes,
+    gripper_jaws,
     legend,
     rasterise_polyline,
     render_segments,
@@ -414,3 +415,34 @@ def test_the_key_names_only_the_marks_a_scene_has_and_fits_its_width() -> None:
     assert legend(some_bad).plain == "● reachable  ● not reachable  ◆ TCP  ⠤ path"
     assert legend(Scene(path=path[:1])).plain == ""  # one sample draws no path, and there is nothing else
     assert legend(some_bad, width=20).plain == "● reachable  ◆ TCP"  # what does not fit is left out
+
+
+def test_the_key_takes_more_lines_when_it_is_given_them_and_says_if_the_gripper_is_open() -> None:
+    path = np.array([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0]])
+    arm = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 300.0], [200.0, 0.0, 300.0]])
+    everything = Scene(
+        path=path,
+        control_points=path,
+        control_ok=[True, False],
+        tcp=path[1],
+        arm=arm,
+        gripper=False,
+        table=True,
+        ghosts=ghost_strokes(np.zeros((1, 5))),
+        obstacles=[[[0, 0, 0], [1, 1, 1]]],
+    )
+    key = legend(everything, width=36, lines=3).plain.splitlines()
+    assert len(key) == 3 and all(len(line) <= 36 for line in key)
+    names = ("reachable", "not reachable", "TCP", "path", "ghosts", "arm", "gripper closed", "box", "table")
+    assert all(name in " ".join(key) for name in names)
+    assert "gripper" not in legend(Scene(arm=arm)).plain  # no run, no gripper state
+
+
+def test_the_gripper_jaws_are_a_u_at_the_tcp_wider_open_than_closed() -> None:
+    arm = np.array([[0.0, 0.0, 0.0], [300.0, 0.0, 300.0], [300.0, 0.0, 200.0]])  # pointing down
+    for is_open, opening in ((True, 40.0), (False, 8.0)):
+        jaws = gripper_jaws(arm, is_open)
+        assert jaws.shape == (4, 3)
+        assert np.allclose(jaws[[0, 3], 2], 200.0) and np.allclose(jaws[[1, 2], 2], 230.0)  # back from the TCP
+        assert np.linalg.norm(jaws[0] - jaws[3]) == pytest.approx(opening)
+        assert np.allclose(jaws[:, 0], 300.0)  # across the plane through the base axis

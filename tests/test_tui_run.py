@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from tui_helpers import messages, progress, settle, status
+from tui_helpers import messages, progress, settle, shown, status
 
 from virbot_tui.core.check import check_file
 from virbot_tui.tui.editor_pane import ProgramEditor
@@ -132,3 +132,22 @@ async def test_counts_of_one_are_singular(app_pilot):
     app = app_pilot.app
     assert status(app) == "0 errors, 1 warning"  # the program is empty: nothing to run
     assert app.query_one("#preview").border_subtitle.endswith(" · 1 sample")
+
+
+@pytest.mark.app(run_seconds=SLOW, program="GP P6;\nCLOSE;\nGP FRONT P1;\nOPEN;\nHOME;\n")
+async def test_the_preview_shows_the_gripper_open_or_closed_where_the_run_is(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    preview = app.query_one("#preview")
+    assert preview.gripper is None and "gripper" not in shown(app, "#legend")
+    samples = app.plan.plan.samples
+    closed = int(np.flatnonzero(samples.gripper == 0)[0])
+    await pilot.press("f7", "f7")  # run, pause
+    app.runner.state = app.runner._state_at(closed + 5, "paused")  # on the way to P1, the gripper closed
+    app.show_run(app.runner.state)
+    await pilot.pause()
+    assert preview.gripper is False and "gripper closed" in shown(app, "#legend")
+    await pilot.press("f8")
+    assert preview.gripper is False  # stopped there: still closed
+    await pilot.press("f2", "r")  # a new point: the plan changes, the run is no longer on screen
+    await settle(pilot)
+    assert preview.gripper is None

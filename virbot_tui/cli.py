@@ -500,8 +500,8 @@ def _plot_height(width: int, views: int) -> int:
 
 
 def _scene(result: CheckResult) -> Scene:
-    """The plot of a checked workspace: the path, its control points, the arm at the path's end, the
-    obstacles and the table."""
+    """The plot of a checked workspace: the path, its control points, the arm at the path's end with its
+    gripper open or closed as the program leaves it, the obstacles and the table."""
     import numpy as np
 
     from .core.plot import Scene, ghost_strokes
@@ -516,7 +516,8 @@ def _scene(result: CheckResult) -> Scene:
         points[check.ref.name] = (pose, ok and check.ok)
     poses = np.array([pose for pose, _ in points.values()]).reshape(-1, 5)
     robot = ER4PC()
-    arm = robot.fk_frames(samples.joints[-1] if samples.status[-1] == OK else robot.home_joints)
+    at_end = samples.status[-1] == OK
+    arm = robot.fk_frames(samples.joints[-1] if at_end else robot.home_joints)
     return Scene(
         path=samples.pose[:, :3],
         control_points=poses[:, :3],
@@ -527,4 +528,5 @@ def _scene(result: CheckResult) -> Scene:
         tcp=arm[-1] if parameters.show_tcp else None,
         obstacles=[(box.low, box.high) for box in result.workspace.obstacles],
         table=True,
+        gripper=bool(samples.gripper[-1]) if at_end else None,  # as the program leaves it
     )

@@ -5,8 +5,8 @@ braille cell is 2 × 4 dots) and packed into braille characters, so a million sa
 operations. The result is a rich ``Text`` that the CLI prints and the Textual app shows as is, built in one
 piece from its lines and styled runs (a few microseconds a line). This module never imports Textual.
 
-Layers, lowest priority first: the table line and the obstacles' outlines, path, ghost grippers, arm,
-control points, TCP. The dots of all line layers
+Layers, lowest priority first: the table line and the obstacles' outlines, path, ghost grippers, arm (with
+its gripper's jaws, open or closed), control points, TCP. The dots of all line layers
 are merged into each cell's character; the cell takes the colour of the highest-priority layer present.
 Control points and the TCP are one-cell markers that replace the character.
 
@@ -93,6 +93,7 @@ class Scene:
     labels:         M names drawn right of their control point where the cells are free, or None.
     obstacles:      (B, 2, 3) boxes, each [[x, y, z min], [x, y, z max]], outlined in every view, or None.
     table:          draw the table top (z = 0) as a line in the front and side views.
+    gripper:        with ``arm``: its jaws at the TCP, open (True) or closed (False); None draws none.
     """
 
     path: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
@@ -104,6 +105,7 @@ class Scene:
     labels: Sequence[str] | None = None
     obstacles: np.ndarray | None = None
     table: bool = False
+    gripper: bool | None = None
 
     def __post_init__(self) -> None:
         self.path = _as_points(self.path, "path")
@@ -140,6 +142,8 @@ class Scene:
         sets = [self.path, self.control_points]
         if self.arm is not None:
             sets.append(self.arm)
+            if self.gripper is not None:
+                sets.append(gripper_jaws(self.arm, self.gripper))
         if self.ghosts is not None:
             sets.append(self.ghosts.reshape(-1, 3))
         if self.tcp is not None:
@@ -164,6 +168,30 @@ def ghost_strokes(poses: np.ndarray, length_mm: float = 40.0) -> np.ndarray:
         [np.cos(pitch) * np.cos(base_angle), np.cos(pitch) * np.sin(base_angle), np.sin(pitch)], axis=1
     )
     return np.stack([tcp - length_mm * direction, tcp], axis=1)
+
+
+JAW_LENGTH_MM = 30.0
+JAW_OPENING_MM = {True: 40.0, False: 8.0}  # between the jaws, open and closed (wide enough to see at a glance)
+
+
+def gripper_jaws(arm: np.ndarray, open_: bool) -> np.ndarray:
+    """The gripper's jaws at the end of the arm, as a polyline ``(4, 3)`` mm: a U from beside the TCP back
+    ``JAW_LENGTH_MM`` along one jaw, across the palm, and forward along the other jaw.
+
+    arm: ``(K, 3)`` joint positions, the TCP last. The jaws close across the gripper, horizontally (the roll
+    is not drawn: the width of the U is what shows whether they are open).
+    """
+    tcp = arm[-1]
+    axis = tcp - arm[-2]
+    length = np.linalg.norm(axis)
+    direction = axis / length if length > 0 else np.array([0.0, 0.0, -1.0])
+    across = np.cross(direction, [0.0, 0.0, 1.0])
+    if np.linalg.norm(across) < 1e-9:  # pointing straight up or down: across the plane through the base axis
+        base_angle = np.arctan2(tcp[1], tcp[0])
+        across = np.array([-np.sin(base_angle), np.cos(base_angle), 0.0])
+    across *= JAW_OPENING_MM[open_] / 2 / np.linalg.norm(across)
+    palm = tcp - JAW_LENGTH_MM * direction
+    return np.array([tcp + across, palm + across, palm - across, tcp - across])
 
 
 def _finite_extremes(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
@@ -466,7 +494,14 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
 
     bits = np.zeros((rows, cols), dtype=np.uint32)
     styles = np.zeros((rows, cols), dtype=np.int8)
-    layers = (*_world_layers(scene, projection, cols), (_PATH, scene.path), (_GHOST, ghost_polyline), (_ARM, scene.arm))
+    jaws = gripper_jaws(scene.arm, scene.gripper) if scene.arm is not None and scene.gripper is not None else None
+    layers = (
+        *_world_layers(scene, projection, cols),
+        (_PATH, scene.path),
+        (_GHOST, ghost_polyline),
+        (_ARM, scene.arm),
+        (_ARM, jaws),
+    )
     for style, points in layers:
         if points is None or len(points) == 0:
             continue
@@ -568,11 +603,12 @@ def _render(
     return _Lines.below(parts) if stacked else _Lines.beside(parts, VIEW_GAP)
 
 
-def legend(scene: Scene, width: int | None = None) -> Text:
-    """One line naming the marks and colours ``scene`` uses, at most ``width`` cells (the last names go first).
+def legend(scene: Scene, width: int | None = None, lines: int = 1) -> Text:
+    """The marks and colours ``scene`` uses, in at most ``lines`` lines of at most ``width`` cells (what does
+    not fit is left out, the last names first).
 
     ● a control point (green reachable, red not), ◆ the TCP, then the colours of the path, the ghost grippers,
-    the arm, the obstacles' boxes and the table.
+    the arm (and whether its gripper is open or closed), the obstacles' boxes and the table.
     """
     ok = scene.control_ok
     entries = [
@@ -580,17 +616,28 @@ def legend(scene: Scene, width: int | None = None) -> Text:
         (CONTROL_POINT_GLYPH, NOT_OK_STYLE, "not reachable", not ok.all()),
         (TCP_GLYPH, TCP_STYLE, "TCP", scene.tcp is not None),
         ("⠤", PATH_STYLE, "path", len(scene.path) > 1),
-        ("⠤", GHOST_STYLE, "gripper", scene.ghosts is not None and len(scene.ghosts) > 0),
+        ("⠤", GHOST_STYLE, "ghosts", scene.ghosts is not None and len(scene.ghosts) > 0),
         ("⠤", ARM_STYLE, "arm", scene.arm is not None),
+        (
+            "⠤",
+            ARM_STYLE,
+            f"gripper {'open' if scene.gripper else 'closed'}",
+            scene.arm is not None and scene.gripper is not None,
+        ),
         ("⠤", OBSTACLE_STYLE, "box", scene.obstacles is not None and len(scene.obstacles) > 0),
         ("⠤", TABLE_STYLE, "table", scene.table),
     ]
-    text = Text(no_wrap=True, overflow="crop")
+    rows = [Text(no_wrap=True, overflow="crop")]
     for glyph, style, name, shown in entries:
-        gap = "  " if text else ""
-        if not shown or (width is not None and len(text) + len(gap) + len(glyph) + 1 + len(name) > width):
+        if not shown:
             continue
-        text.append(gap)
-        text.append(glyph, style=style)
-        text.append(f" {name}")
-    return text
+        entry = len(glyph) + 1 + len(name)
+        if width is not None and rows[-1] and len(rows[-1]) + 2 + entry > width and len(rows) < lines:
+            rows.append(Text(no_wrap=True, overflow="crop"))
+        gap = "  " if rows[-1] else ""
+        if width is not None and len(rows[-1]) + len(gap) + entry > width:
+            continue
+        rows[-1].append(gap)
+        rows[-1].append(glyph, style=style)
+        rows[-1].append(f" {name}")
+    return Text("\n").join(row for row in rows if row)

@@ -134,6 +134,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    gripper: var[bool | None] = var(None)  # open or closed where the run is; None when no run is on screen
     # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
     record_cartesian = var(False)
 
@@ -188,7 +189,9 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
                         app.control_points, app.approach, app.draft, app.parameters, app.points
                     )
                     yield ParametersPane(self.parameters).data_bind(app.parameters)
-            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.posture, app.parameters, app.obstacles)
+            yield PreviewPane(robot).data_bind(
+                app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.gripper
+            )
         yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state)
         yield Footer()
 
@@ -455,9 +458,14 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             self.notify(why, severity="warning")
 
     def show_run(self, state: RunState) -> None:
-        assert state.joints is not None
+        assert state.joints is not None and self.runner is not None
         self.move_arm(state.joints)
+        self.gripper = bool(self.runner.samples.gripper[state.index])
         self.run_state = state
+
+    def watch_run_state(self, state: RunState) -> None:
+        if state.phase == "idle":
+            self.gripper = None
 
     # -- files -----------------------------------------------------------------------------------------------
 

@@ -30,6 +30,7 @@ if TYPE_CHECKING:
     from ..core.check import CheckResult
 
 VIEW_SETS = (("top", "side"), ("top", "front"), ("front", "side"), ("top", "front", "side"))
+LEGEND_LINES = 3  # enough for every mark in the 36 columns the preview has at 120×40
 _BREAK = np.full((1, 3), np.nan)  # a NaN row keeps two polylines apart
 
 
@@ -90,6 +91,7 @@ class PreviewPane(Pane):
     posture: var[tuple[float, ...]] = var(tuple, init=False)
     parameters: var[Parameters] = var(Parameters, init=False)
     obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)
+    gripper: var[bool | None] = var(None, init=False)  # open or closed during a run; None: not shown
 
     def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -133,6 +135,9 @@ class PreviewPane(Pane):
     def watch_posture(self) -> None:
         self.redraw()
 
+    def watch_gripper(self) -> None:
+        self.redraw()
+
     def on_resize(self) -> None:
         if self._static is not None:
             self.redraw()  # the key below the views fits itself to the width
@@ -167,12 +172,12 @@ class PreviewPane(Pane):
         if self._bounds is None or not _inside(arm, self._bounds):
             self._bounds = _union(self._static_bounds, scene_bounds(Scene(path=arm)))
         self._thin_paths()
-        scene = replace(self._static, arm=arm, tcp=arm[-1] if self.parameters.show_tcp else None)
+        scene = replace(self._static, arm=arm, tcp=arm[-1] if self.parameters.show_tcp else None, gripper=self.gripper)
         self.view.show(scene, self._bounds)
-        key = legend(scene, self.view.size.width or None)
+        key = legend(scene, self.view.size.width or None, LEGEND_LINES)
         if key.plain != self._legend:  # the arm moves thirty times a second while running: the key rarely changes
             self._legend = key.plain
-            self.query_one("#legend", Static).update(key, layout=False)
+            self.query_one("#legend", Static).update(key)  # it may take another line
         views = "+".join(self.view.views)
         samples = f" · {self.samples:,} sample{'s' if self.samples != 1 else ''}" if self.samples else ""
         self.set_subtitle(views + samples)

@@ -6,6 +6,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
 
+from textual import events
 from textual.pilot import Pilot
 
 from virbot_tui.tui.app import VirbotApp
@@ -68,3 +69,12 @@ def progress(app: VirbotApp) -> float:
 def screen_lines(widget) -> list[str]:
     """The widget as it is on screen, line by line."""
     return [strip.text for strip in widget.render_lines(widget.region.reset_offset)]
+
+
+async def burst(pilot: Pilot, *keys: str) -> None:
+    """Send keys in one go, as a terminal does with a paste or tmux's send-keys, then let the app settle."""
+    for key in keys:
+        character = key if len(key) == 1 else None
+        pilot.app._driver.send_message(events.Key(key, character))
+    await pilot.pause()
+    await settle(pilot)

@@ -277,10 +277,11 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         self.replan(parts)
 
     def action_undo(self) -> None:
-        self._cross_history(self.session.undo, "undid", "nothing to undo")
+        # Behind the edits the keys before it asked for (they wait in the app's queue), not ahead of them.
+        self.call_later(self._cross_history, lambda: self.session.undo(), "undid", "nothing to undo")
 
     def action_redo(self) -> None:
-        self._cross_history(self.session.redo, "redid", "nothing to redo")
+        self.call_later(self._cross_history, lambda: self.session.redo(), "redid", "nothing to redo")
 
     def _cross_history(self, cross: Callable[[], Step | None], verb: str, nothing: str) -> None:
         try:
@@ -482,9 +483,9 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
 
     # -- help and the palette ----------------------------------------------------------------------------------
 
-    def action_help(self) -> None:
+    async def action_help(self) -> None:
         if not isinstance(self.screen, HelpScreen):
-            self.push_screen(HelpScreen(INTRODUCTION, help_groups(self)))
+            await self.push_screen(HelpScreen(INTRODUCTION, help_groups(self)))
 
     async def run_palette_action(self, action) -> None:
         if action.pane is None:

@@ -68,6 +68,7 @@ class ControlPointsPane(Pane):
     PANE_TITLE = "Control points"
     PANE_KEY = "f3"
     COMPONENT_CLASSES = {"control-points--ok", "control-points--bad", "control-points--marked"}
+    # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py).
     BINDINGS = [
         Binding(
             "shift+up",
@@ -76,6 +77,7 @@ class ControlPointsPane(Pane):
             key_display="⇧↑",
             id="control_points.up",
             tooltip="move the marked control points (or the highlighted one) up the list",
+            priority=True,
         ),
         Binding(
             "shift+down",
@@ -84,6 +86,7 @@ class ControlPointsPane(Pane):
             key_display="⇧↓",
             id="control_points.down",
             tooltip="move the marked control points (or the highlighted one) down the list",
+            priority=True,
         ),
         Binding(
             "space",
@@ -92,8 +95,16 @@ class ControlPointsPane(Pane):
             show=False,
             id="control_points.mark",
             tooltip="mark or unmark the row, to move or remove several at once",
+            priority=True,
         ),
-        Binding("i,insert", "add", "Add", id="control_points.add", tooltip="add a point after the highlighted one"),
+        Binding(
+            "i,insert",
+            "add",
+            "Add",
+            id="control_points.add",
+            tooltip="add a point after the highlighted one",
+            priority=True,
+        ),
         Binding(
             "x,delete",
             "remove",
@@ -101,6 +112,7 @@ class ControlPointsPane(Pane):
             key_display="x",
             id="control_points.remove",
             tooltip="remove the marked control points (or the highlighted one) from the list (the points stay)",
+            priority=True,
         ),
         Binding(
             "a",
@@ -108,6 +120,7 @@ class ControlPointsPane(Pane):
             "Approach",
             id="control_points.approach",
             tooltip="the approach to validate with and to write in GS: FRONT, UP, BACK, FIXED, FREE",
+            priority=True,
         ),
         Binding(
             "v",
@@ -115,6 +128,7 @@ class ControlPointsPane(Pane):
             "Validate",
             id="control_points.validate",
             tooltip="say which control points the arm can reach, and why not",
+            priority=True,
         ),
         Binding(
             "g",
@@ -122,10 +136,11 @@ class ControlPointsPane(Pane):
             "GS → program",
             id="control_points.gs",
             tooltip="write 'GS <approach> <points>;' into the program at the cursor",
+            priority=True,
         ),
     ]
 
-    HELP_ALSO = tuple(RowTable.BINDINGS)  # home and end in the table
+    HELP_ALSO = RowTable.HELP  # home and end in the table
 
     @dataclass
     class StatementWritten(Message):
@@ -273,6 +288,10 @@ class ControlPointsPane(Pane):
 
     # -- actions ---------------------------------------------------------------------------------------------
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        # Space marks a row in the list; on the approach field it is that field's (the next approach).
+        return action != "mark" or self.app.focused is self.table
+
     def selection(self) -> list[int]:
         """The marked rows, or else the highlighted one."""
         row = self.table.cursor_row
@@ -298,7 +317,7 @@ class ControlPointsPane(Pane):
             self.marked = frozenset(row + offset for row in self.marked)
         self.table.move_cursor(row=self.table.cursor_row + offset)
 
-    def action_add(self) -> None:
+    async def action_add(self) -> None:
         points = list(self.points)
         if not points:
             self.notify("there are no points yet: record one in Points (F2) with r", severity="warning")
@@ -314,7 +333,7 @@ class ControlPointsPane(Pane):
             self._follow = position
             return await self.edit_outcome(edits.insert_control_point(position, name))
 
-        self.app.push_screen(
+        await self.open_dialog(
             prompt(
                 "Add a control point",
                 "point",

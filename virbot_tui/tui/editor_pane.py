@@ -25,6 +25,7 @@ from textual.widgets.option_list import Option
 
 from ..core.diagnostics import Diagnostic
 from ..core.language import tokenize_for_highlight
+from .keys import InlineBindings
 from .pane import Pane
 from .run_controller import IDLE, RunState
 from .session import FailedFile, ProgramText
@@ -35,8 +36,9 @@ if TYPE_CHECKING:
 Mark = tuple[int, int, str]  # start and end column in the editor's line, severity
 
 
-class ProgramEditor(TextArea):
-    """A TextArea that highlights the program language and marks the lines diagnostics point at."""
+class ProgramEditor(InlineBindings, TextArea):
+    """A TextArea that highlights the program language and marks the lines diagnostics point at; its keys
+    take effect in the order they were typed (:mod:`keys`)."""
 
     COMPONENT_CLASSES = TextArea.COMPONENT_CLASSES | {
         "program-editor--command",
@@ -319,7 +321,12 @@ class EditorPane(Pane):
     # -- the Control Points pane's GS ------------------------------------------------------------------------
 
     def insert_statement(self, statement: str) -> None:
-        """Insert on a line of its own: above the cursor's line when the cursor is at its start, else below."""
+        """Insert on a line of its own: above the cursor's line when the cursor is at its start, else below.
+
+        In the editor's own turn, after the keys it has yet to handle (an arrow typed just before)."""
+        self.editor.call_later(self._insert_statement, statement)
+
+    def _insert_statement(self, statement: str) -> None:
         editor = self.editor
         row, column = editor.cursor_location
         line = editor.document.get_line(row)

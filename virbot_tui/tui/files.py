@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import inspect
+from collections.abc import Awaitable, Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -17,9 +18,9 @@ if TYPE_CHECKING:
 class FileActions:
     """Mixed into the app: its bindings call these actions."""
 
-    def action_save(self: VirbotApp) -> None:
+    async def action_save(self: VirbotApp) -> None:
         if self.session.must_save_as:
-            self.action_save_as()
+            await self.action_save_as()
             return
         problem = self.save(None)
         if problem is not None:
@@ -35,7 +36,7 @@ class FileActions:
         self.update_title()
         return None
 
-    def action_save_as(self: VirbotApp, then: Callable[[], None] | None = None) -> None:
+    async def action_save_as(self: VirbotApp, then: Callable[[], Awaitable[None] | None] | None = None) -> None:
         session = self.session
         current = session.workspace.path
         suggestion = Path.cwd() / session.display_name if session.bundled_demo or current is None else current
@@ -58,12 +59,12 @@ class FileActions:
             return problem
 
         note = "The bundled demo is never changed: save your work under a new name." if session.bundled_demo else ""
-        self.push_screen(path_prompt("Save as", str(suggestion), save_as, note))
+        await self.push_screen(path_prompt("Save as", str(suggestion), save_as, note))  # on screen before the next key
 
-    def action_open(self: VirbotApp) -> None:
-        self.unless_unsaved("Open another workspace", self._ask_for_file)
+    async def action_open(self: VirbotApp) -> None:
+        await self.unless_unsaved("Open another workspace", self._ask_for_file)
 
-    def _ask_for_file(self: VirbotApp) -> None:
+    async def _ask_for_file(self: VirbotApp) -> None:
         folder = self.session.workspace.path.parent if self.session.workspace.path else Path.cwd()
 
         def open_file(typed: str) -> str | None:
@@ -78,27 +79,27 @@ class FileActions:
             self.replace_session(session)
             return None
 
-        self.push_screen(path_prompt("Open a workspace", f"{folder}/", open_file))
+        await self.push_screen(path_prompt("Open a workspace", f"{folder}/", open_file))
 
-    def unless_unsaved(self: VirbotApp, title: str, proceed: Callable[[], None]) -> None:
+    async def unless_unsaved(self: VirbotApp, title: str, proceed: Callable[[], Awaitable[None] | None]) -> None:
         """Run ``proceed`` now, or after the user saved or chose to discard the unsaved changes."""
         if not self.session.dirty:
-            proceed()
+            await _run(proceed)
             return
 
-        def answered(choice: str | None) -> None:
+        async def answered(choice: str | None) -> None:
             if choice == "discard":
-                proceed()
+                await _run(proceed)
             elif choice == "save" and self.session.must_save_as:
-                self.action_save_as(then=proceed)
+                await self.action_save_as(then=proceed)
             elif choice == "save":
                 problem = self.save(None)
                 if problem is None:
-                    proceed()
+                    await _run(proceed)
                 else:
                     self.notify(problem, severity="error", title="not saved")
 
-        self.push_screen(
+        await self.push_screen(
             ConfirmScreen(
                 title,
                 f"{self.session.display_name} has unsaved changes.",
@@ -108,4 +109,10 @@ class FileActions:
         )
 
     async def action_quit(self: VirbotApp) -> None:
-        self.unless_unsaved("Quit", lambda: self.exit(0))
+        await self.unless_unsaved("Quit", lambda: self.exit(0))
+
+
+async def _run(action: Callable[[], Awaitable[None] | None]) -> None:
+    outcome = action()
+    if inspect.isawaitable(outcome):
+        await outcome

@@ -59,7 +59,8 @@ class PaneLayout:
                 with tabs.prevent(Tabs.TabActivated):
                     tabs.active = f"tab-{pane_id}"
         if focus:
-            self.pane(pane_id).main_widget.focus()
+            # At once, not after this event (as Widget.focus does): the keys typed next go to the pane.
+            self.screen.set_focus(self.pane(pane_id).main_widget)
 
     def _mark_shown(self: VirbotApp) -> None:
         """Mark the shown pane and its containers for the one-pane layout (restyling is not free: only then)."""

@@ -17,6 +17,7 @@ from textual.binding import Binding
 from textual.containers import Vertical
 from textual.content import Content
 from textual.message import Message
+from textual.screen import Screen
 from textual.widget import Widget
 from textual.widgets import DataTable
 
@@ -70,6 +71,11 @@ class Pane(Vertical):
         """Ask for an edit from a key press: the app tells the user if it is refused."""
         self.ask(self.EditRequested(edit))
 
+    async def open_dialog(self, screen: Screen, callback: Callable | None = None) -> None:
+        """Show a dialog, focused, before the next key is read: keys typed right behind the one that opened it
+        (a burst) go to it, not to the pane."""
+        await self.app.push_screen(screen, callback)
+
     async def edit_outcome(self, edit: Edit) -> str | None:
         """Ask for an edit and wait for the answer (a form stays open with the reason it was refused)."""
         outcome: asyncio.Future[str | None] = asyncio.get_running_loop().create_future()
@@ -86,14 +92,21 @@ class RowTable(DataTable):
     Rebuilding a DataTable measures every cell: a reorder in a list of a thousand points changes two
     rows, and adding or removing one adds or removes only the last row. A long list is added a screenful
     at a time, each after the frame that shows the one before, so the first rows are on screen at once.
-    Home and End go to the first and the last row (a DataTable scrolls sideways with them).
+    Home and End go to the first and the last row (a DataTable scrolls sideways with them). The keys that
+    move the cursor are priority bindings, run as the app reads them, in turn with the panes' keys that act on
+    the highlighted row (a quick ↓ then d deletes the row below).
     """
 
     ROWS_AT_ONCE = 60
     BINDINGS = [
-        Binding("home", "first_row", "First row", show=False, id="table.first_row"),
-        Binding("end", "last_row", "Last row", show=False, id="table.last_row"),
+        Binding("home", "first_row", "First row", show=False, priority=True, id="table.first_row"),
+        Binding("end", "last_row", "Last row", show=False, priority=True, id="table.last_row"),
+        Binding("up", "cursor_up", "Cursor up", show=False, priority=True),
+        Binding("down", "cursor_down", "Cursor down", show=False, priority=True),
+        Binding("pageup", "page_up", "Page up", show=False, priority=True),
+        Binding("pagedown", "page_down", "Page down", show=False, priority=True),
     ]
+    HELP = tuple(BINDINGS[:2])  # the two the help lists: the others are a table's usual keys
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)

@@ -91,6 +91,7 @@ class PointsPane(Pane):
     PANE_TITLE = "Points"
     PANE_KEY = "f2"
     COMPONENT_CLASSES = {"points--ok", "points--bad", "points--derived", "points--marked"}
+    # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py).
     BINDINGS = [
         *(
             Binding(
@@ -100,6 +101,7 @@ class PointsPane(Pane):
                 show=False,
                 id=f"points.joint{index + 1}",
                 tooltip=f"the joint that - and + jog, or in Cartesian jog the axis {axis}",
+                priority=True,
             )
             for index, (name, axis) in enumerate(zip(JOINT_NAMES, POSE_AXES, strict=True))
         ),
@@ -109,6 +111,7 @@ class PointsPane(Pane):
             "Joint/XYZ jog",
             id="points.jog_space",
             tooltip="jog the joints, or the gripper along x, y, z and about its pitch and roll (by IK)",
+            priority=True,
         ),
         Binding(
             "minus",
@@ -117,6 +120,7 @@ class PointsPane(Pane):
             key_display="-",
             id="points.jog_down",
             tooltip="turn the chosen joint down by the step (or move the gripper back along the axis)",
+            priority=True,
         ),
         Binding(
             "plus,equals_sign",
@@ -125,14 +129,27 @@ class PointsPane(Pane):
             key_display="+",
             id="points.jog_up",
             tooltip="turn the chosen joint up by the step (or move the gripper along the axis)",
+            priority=True,
         ),
         Binding(
-            "left_square_bracket", "step_size(-1)", "Smaller step", key_display="[", show=False, id="points.step_down"
+            "left_square_bracket",
+            "step_size(-1)",
+            "Smaller step",
+            key_display="[",
+            show=False,
+            id="points.step_down",
+            priority=True,
         ),
         Binding(
-            "right_square_bracket", "step_size(1)", "Larger step", key_display="]", show=False, id="points.step_up"
+            "right_square_bracket",
+            "step_size(1)",
+            "Larger step",
+            key_display="]",
+            show=False,
+            id="points.step_up",
+            priority=True,
         ),
-        # Priority: the table would take enter for itself.
+        # The table would take enter for itself, too.
         Binding(
             "enter",
             "move_to_point",
@@ -143,7 +160,9 @@ class PointsPane(Pane):
             id="points.move_to",
             tooltip="move the arm to the highlighted point",
         ),
-        Binding("r", "record", "Record", id="points.record", tooltip="record the posture as a new point P<n>"),
+        Binding(
+            "r", "record", "Record", id="points.record", tooltip="record the posture as a new point P<n>", priority=True
+        ),
         Binding(
             "R",
             "toggle_record_form",
@@ -151,6 +170,7 @@ class PointsPane(Pane):
             show=False,
             id="points.record_form",
             tooltip="record the posture as joints, or as a Cartesian pose (remembered while the app runs)",
+            priority=True,
         ),
         Binding(
             "D",
@@ -159,9 +179,12 @@ class PointsPane(Pane):
             show=False,
             id="points.duplicate",
             tooltip="copy the highlighted point under the next free name P<n>",
+            priority=True,
         ),
-        Binding("g", "go_to", "Go to xyz", id="points.go_to", tooltip="move the arm to a Cartesian pose (IK)"),
-        Binding("h", "home", "Home", show=False, id="points.home", tooltip="move the arm to HOME"),
+        Binding(
+            "g", "go_to", "Go to xyz", id="points.go_to", tooltip="move the arm to a Cartesian pose (IK)", priority=True
+        ),
+        Binding("h", "home", "Home", show=False, id="points.home", tooltip="move the arm to HOME", priority=True),
         Binding(
             "space",
             "mark",
@@ -169,6 +192,7 @@ class PointsPane(Pane):
             show=False,
             id="points.mark",
             tooltip="mark or unmark the point, to send several to Control points",
+            priority=True,
         ),
         Binding(
             "c",
@@ -176,14 +200,16 @@ class PointsPane(Pane):
             "To control pts",
             id="points.send",
             tooltip="append the marked points (or the highlighted one) to the Control Points list",
+            priority=True,
         ),
-        Binding("e", "edit", "Edit", id="points.edit", tooltip="edit the highlighted point's values"),
+        Binding("e", "edit", "Edit", id="points.edit", tooltip="edit the highlighted point's values", priority=True),
         Binding(
             "n",
             "rename",
             "Rename",
             id="points.rename",
             tooltip="rename the point everywhere: the program, the control points",
+            priority=True,
         ),
         Binding(
             "d,delete",
@@ -192,10 +218,11 @@ class PointsPane(Pane):
             key_display="d",
             id="points.delete",
             tooltip="delete the highlighted point (asks first, and says where it is used)",
+            priority=True,
         ),
     ]
 
-    HELP_ALSO = tuple(RowTable.BINDINGS)  # home and end in the table
+    HELP_ALSO = RowTable.HELP  # home and end in the table
 
     @dataclass
     class Jogged(Message):
@@ -374,7 +401,7 @@ class PointsPane(Pane):
             return
         self.ask(self.MoveRequested(tuple(info.joints.tolist())))
 
-    def action_go_to(self) -> None:
+    async def action_go_to(self) -> None:
         robot = self.robot
         posture = np.array(self.posture) if self.posture else robot.home_joints
         elbow = self.parameters.elbow
@@ -390,7 +417,7 @@ class PointsPane(Pane):
             return None
 
         fields = [Field(label, fixed(value, 2)) for label, value in zip(POSE_FIELDS, robot.fk(posture), strict=True)]
-        self.app.push_screen(
+        await self.open_dialog(
             FormScreen(
                 "Go to a Cartesian pose", fields, solve, note=f"Solved by inverse kinematics with elbow {elbow}."
             )
@@ -425,7 +452,7 @@ class PointsPane(Pane):
         self.request_edit(edits.append_control_points(names))
         self.marked = frozenset()
 
-    def action_edit(self) -> None:
+    async def action_edit(self) -> None:
         info = self.highlighted_info()
         if info is None:
             return
@@ -475,9 +502,9 @@ class PointsPane(Pane):
         assert not isinstance(fields, str)
         switch = Switch("taught as", FORMS, taught, lambda chosen, typed: fields_for(chosen, typed))
         note = f"Joints in degrees, or a pose in mm and degrees (solved by IK with elbow {elbow}); ← → switch."
-        self.app.push_screen(FormScreen(f"Edit {point.name}", fields, apply, note=note, switch=switch))
+        await self.open_dialog(FormScreen(f"Edit {point.name}", fields, apply, note=note, switch=switch))
 
-    def action_rename(self) -> None:
+    async def action_rename(self) -> None:
         info = self.highlighted_info()
         if info is None:
             return
@@ -490,16 +517,16 @@ class PointsPane(Pane):
                 self.marked = (self.marked - {old}) | {new}
             return problem
 
-        self.app.push_screen(
+        await self.open_dialog(
             prompt(f"Rename {old}", "new name", old, rename, note="The program and the control points are renamed too.")
         )
 
-    def action_delete(self) -> None:
+    async def action_delete(self) -> None:
         info = self.highlighted_info()
         if info is None:
             return
         name = info.point.name
-        self.app.push_screen(
+        await self.open_dialog(
             ConfirmScreen(
                 f"Delete {name}?",
                 self.delete_question(name),

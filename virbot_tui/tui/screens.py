@@ -19,6 +19,7 @@ from textual.suggester import Suggester
 from textual.widgets import Button, Input, Label, Static
 
 from .choice import Choice as ChoiceField
+from .keys import InlineBindings
 
 ButtonVariant = str  # "default" | "primary" | "success" | "warning" | "error"
 
@@ -42,8 +43,9 @@ class ConfirmScreen(Dialog):
 
     BINDINGS = [
         Binding("escape", "cancel", "Cancel", id="dialog.cancel"),
-        Binding("left", "next_answer(-1)", "Previous answer", show=False, id="dialog.previous"),
-        Binding("right", "next_answer(1)", "Next answer", show=False, id="dialog.next"),
+        # Priority: run as the app reads the key, so that an enter right behind presses the answer moved to.
+        Binding("left", "next_answer(-1)", "Previous answer", show=False, priority=True, id="dialog.previous"),
+        Binding("right", "next_answer(1)", "Next answer", show=False, priority=True, id="dialog.next"),
     ]
 
     def __init__(self, title: str, message: str, choices: Sequence[Choice], cancel: Any = None, focus: int = 0) -> None:
@@ -106,6 +108,10 @@ class Switch:
     convert: Callable[[Any, list[str]], Sequence[Field] | str]
 
 
+class FieldInput(InlineBindings, Input):
+    """An Input whose editing keys (backspace, ←, →, enter) take effect in the order they were typed."""
+
+
 class FormScreen(Dialog):
     """Inputs and an OK button. ``submit`` applies the values or says what is wrong (the form stays open).
 
@@ -116,6 +122,11 @@ class FormScreen(Dialog):
     BINDINGS = [
         Binding("escape", "cancel", "Cancel", id="dialog.cancel"),
         Binding("enter", "submit", "OK", show=False, id="dialog.submit"),  # where no widget takes enter itself
+        # Priority: the focus moves as the app reads the key, so what is typed next goes to the next field.
+        Binding("tab", "app.focus_next", "Next field", show=False, priority=True, id="dialog.next_field"),
+        Binding(
+            "shift+tab", "app.focus_previous", "Previous field", show=False, priority=True, id="dialog.previous_field"
+        ),
     ]
 
     def __init__(
@@ -141,7 +152,7 @@ class FormScreen(Dialog):
             for index, field in enumerate(self.fields):
                 with Horizontal(classes="form-row"):
                     yield Label(field.label, classes="form-label", id=f"label-{index}")
-                    yield Input(
+                    yield FieldInput(
                         field.value,
                         placeholder=field.placeholder,
                         suggester=field.suggester,
@@ -179,8 +190,10 @@ class FormScreen(Dialog):
 
     @on(Input.Submitted)
     @on(Button.Pressed, "#ok")
-    async def apply(self) -> None:
+    async def apply(self, event: Input.Submitted | Button.Pressed | None = None) -> None:
         values = self.values
+        if isinstance(event, Input.Submitted):  # as it was at the enter, not with keys typed after it
+            values[int(str(event.input.id).removeprefix("field-"))] = event.value
         problem = self.submit(values)
         if inspect.isawaitable(problem):
             problem = await problem

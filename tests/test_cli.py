@@ -43,7 +43,7 @@ table_left = { xyz = [240.0, 150.0, 200.0], pitch = 0.0, roll = 0.0 }
 def workspace(program: str, granularity: int = 50) -> str:
     return (
         f'version = 1\nrobot = "er4pc"\ncontrol_points = ["P1", "P2", "P3", "P4"]\n'
-        f'program = """\n{program}\n"""\n\n[parameters]\ngranularity = {granularity}\n{POINTS}'
+        f'program = """\n{program}\n"""\n\n[parameters]\ngranularity = {granularity}\nspeed = 40.0\n{POINTS}'
     )
 
 
@@ -126,6 +126,7 @@ def test_check_json_gives_every_field_of_every_diagnostic(files: Path) -> None:
     assert [report["file"] for report in reports] == ["errors.toml", "clean.toml"]
     with_errors, clean = reports
     assert clean["diagnostics"] == [] and clean["errors"] == 0
+    assert clean["duration_s"] > 0 and with_errors["duration_s"] is None  # a program with errors does not run
     assert with_errors["errors"] == len(with_errors["diagnostics"]) > 0
     for diagnostic in with_errors["diagnostics"]:
         assert set(diagnostic) == DIAGNOSTIC_FIELDS
@@ -139,12 +140,14 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
     result = virbot("check", "missing.toml", ".", "latin1.toml", "clean.toml", cwd=files)
     assert result.returncode == 2
     assert_no_traceback(result)
-    assert text(result, "stderr").splitlines() == [
+    lines = text(result, "stderr").splitlines()
+    assert lines[:3] + lines[4:] == [
         "virbot: missing.toml: no such file",
         "virbot: .: is a directory, not a workspace file",
         "virbot: latin1.toml: not UTF-8 text (byte 0xe9 on line 1)",
         "0 errors, 0 warnings in 1 file; 3 files could not be read",
     ]
+    assert re.fullmatch(r"clean\.toml: the program takes \d+\.\d s", lines[3]), lines[3]
     for command in ("run", "plot"):
         result = virbot(command, "missing.toml", cwd=files)
         assert (result.returncode, text(result, "stderr")) == (2, "virbot: missing.toml: no such file\n")
@@ -184,6 +187,22 @@ def test_run_writes_the_csv_columns_and_every_sample(files: Path) -> None:
     assert len(read_csv(result.stdout)[1]) == samples_of(20)
 
 
+def test_run_times_every_sample_and_speed_and_acceleration_override_the_file(files: Path) -> None:
+    durations = []
+    for options in ((), ("--speed", "20"), ("--speed", "20", "--acceleration", "50")):
+        result = virbot("run", "clean.toml", *options, cwd=files)
+        assert result.returncode == 0, text(result, "stderr")
+        _, table = read_csv(result.stdout)
+        t = table[:, CSV_COLUMNS.index("t")]
+        assert CSV_COLUMNS.index("t") == CSV_COLUMNS.index("gripper") + 1
+        assert t[0] == 0 and (np.diff(t) >= 0).all()
+        durations.append(t[-1])
+        assert re.search(r"3 statements taking \d+\.\d s", text(result, "stderr")), text(result, "stderr")
+    assert durations[0] < durations[1] < durations[2]
+    result = virbot("run", "clean.toml", "--speed", "0", cwd=files)
+    assert result.returncode == 2 and "--speed" in text(result, "stderr")
+
+
 def test_json_and_npz_agree_with_the_csv(files: Path) -> None:
     for name in ("samples.csv", "samples.json", "samples.npz"):  # the format follows the suffix
         assert virbot("run", "clean.toml", "--out", name, cwd=files).returncode == 0
@@ -197,12 +216,15 @@ def test_json_and_npz_agree_with_the_csv(files: Path) -> None:
     assert document["summary"]["samples"] == len(table) and document["summary"]["statements"] == 3
     assert document["summary"]["path_length_mm"] > 0
 
+    assert document["summary"]["duration_s"] == pytest.approx(table[-1, CSV_COLUMNS.index("t")], abs=1e-6)
+
     arrays = np.load(files / "samples.npz")
-    assert set(arrays.files) == {"pose", "joints", "line", "statement", "segment", "u", "gripper", "status"}
+    assert set(arrays.files) == {"pose", "joints", "line", "statement", "segment", "u", "gripper", "status", "t"}
     columns = {name: table[:, i] for i, name in enumerate(CSV_COLUMNS)}
     assert np.allclose(arrays["pose"], table[:, 5:10], atol=1e-6)
     assert np.allclose(arrays["joints"], table[:, 10:15], atol=1e-6)
     assert np.allclose(arrays["u"], columns["u"], rtol=1e-5, atol=1e-9)
+    assert np.allclose(arrays["t"], columns["t"], atol=1e-6)
     for name in ("line", "statement", "segment", "gripper"):
         assert np.array_equal(arrays[name], columns[name])
     assert (arrays["status"] == 0).all()
@@ -299,6 +321,19 @@ def test_plot_draws_each_view_in_braille(files: Path, view: str) -> None:
     titles = ("top", "front", "side") if view == "all" else (view,)
     assert all(f"{title} (" in lines[0] for title in titles)
     assert "gripper closed" in lines[-1]  # the program ends with CLOSE: the arm is drawn so
+
+
+def test_plot_joints_draws_the_five_joints_against_time(files: Path) -> None:
+    result = virbot("plot", "clean.toml", "--view", "joints", "--width", "90", cwd=files)
+    assert result.returncode == 0, text(result, "stderr")
+    lines = text(result).splitlines()
+    assert len(lines) == 32 and max(len(line) for line in lines) <= 90
+    titles = [line for line in lines if re.match(r"j\d ", line)]
+    assert [title.split()[1] for title in titles] == ["base", "shoulder", "elbow", "pitch", "roll"]
+    assert all("limits" in title and "% of" in title for title in titles)
+    assert lines[-1].rstrip().endswith("s")
+    result = virbot("plot", "clean.toml", "--view", "joints", "--height", "10", cwd=files)
+    assert result.returncode == 2 and "--height 17 or more" in text(result, "stderr")
 
 
 def test_plot_colours_when_forced_and_reports_errors(files: Path) -> None:

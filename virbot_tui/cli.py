@@ -1,4 +1,5 @@
-"""The ``virbot`` command (SPEC §6): the app, and the headless ``check``, ``run``, ``plot`` and ``bench``.
+"""The ``virbot`` command (SPEC §6, §8): the app, and the headless ``check``, ``run``, ``export``, ``plot``
+and ``bench``.
 
 Only argument parsing and the handlers live here; the work is the core's, the output formats are
 ``virbot_tui.output``'s. The headless commands never
@@ -31,10 +32,21 @@ if TYPE_CHECKING:
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130
-SUBCOMMANDS = ("check", "run", "plot", "bench")
+SUBCOMMANDS = ("check", "run", "export", "plot", "bench")
+# `virbot export`'s options that only some formats take (the formats say which: output.exports).
+EXPORT_OPTIONS = {"tolerance": "--tolerance", "rate": "--rate", "sim": "--sim", "joint_names": "--joint-names"}
 # The workspace parameters `virbot run` overrides, each an option --NAME (with its metavar for numbers).
-RUN_PARAMETERS = {"strategy": None, "granularity": "N", "tension": "T", "parameterization": None, "elbow": None}
+RUN_PARAMETERS = {
+    "strategy": None,
+    "granularity": "N",
+    "tension": "T",
+    "parameterization": None,
+    "elbow": None,
+    "speed": "MM_PER_S",
+    "acceleration": "MM_PER_S2",
+}
 PLOT_FALLBACK_WIDTH = 100
+JOINTS_PLOT_HEIGHT = 32  # five strips of a title, four rows of angle and one of speed, and the time axis
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -172,8 +184,8 @@ def _parser() -> argparse.ArgumentParser:
         "--format",
         choices=tuple(SAMPLE_FORMATS),
         help="csv (columns sample, line, statement, segment, u, x, y, z, pitch, roll, j1…j5, "
-        "gripper), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
-        "status); default: from the --out suffix, else csv",
+        "gripper, t), json, or npz (numpy arrays pose, joints, line, statement, segment, u, gripper, "
+        "status, t); default: from the --out suffix, else csv",
     )
     for name, metavar in RUN_PARAMETERS.items():
         spec = PARAMETERS[name]
@@ -188,6 +200,8 @@ def _parser() -> argparse.ArgumentParser:
             )
     run.set_defaults(handler=_run)
 
+    _add_export_parser(commands)
+
     plot = commands.add_parser(
         "plot",
         help="draw the path in braille",
@@ -199,9 +213,10 @@ def _parser() -> argparse.ArgumentParser:
     plot.add_argument("file", metavar="FILE", help="workspace file (.toml)")
     plot.add_argument(
         "--view",
-        choices=("top", "front", "side", "all"),
+        choices=("top", "front", "side", "all", "joints"),
         default="all",
-        help="top (x-y), front (x-z), side (y-z) or all three side by side (default)",
+        help="top (x-y), front (x-z), side (y-z), all three side by side (default), or joints: the five "
+        "joint angles against time with their limits, and each joint's speed in percent of its maximum",
     )
     plot.add_argument(
         "--width",
@@ -217,6 +232,76 @@ def _parser() -> argparse.ArgumentParser:
     # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
     commands.add_parser("bench", help="the paper's performance grid: virbot bench [--quick] [--json]")
     return parser
+
+
+def _add_export_parser(commands: argparse._SubParsersAction) -> None:
+    from .core.parameters import EXPORT_RATE, EXPORT_TOLERANCE
+    from .output.exports import EXPORT_FORMATS, ROS2_JOINT_NAMES
+
+    export = commands.add_parser(
+        "export",
+        help="write the timed trajectory for ROS 2, Kutzer's ScorBot Toolbox or as fixed-rate CSV",
+        description="Plan the program of FILE and write its timed trajectory in a form the software that "
+        "drives a real Scorbot takes as it is. On errors in the program, or a program the format refuses, "
+        "nothing is written and an existing output file is left as it was (exit 1).",
+        epilog="Formats: "
+        + "; ".join(f"{name}: {fmt.description}" for name, fmt in EXPORT_FORMATS.items())
+        + ". An option that the chosen format does not take is refused.",
+    )
+    export.add_argument("file", metavar="FILE", help="workspace file (.toml)")
+    export.add_argument("--to", required=True, choices=tuple(EXPORT_FORMATS), help="the format")
+    export.add_argument("--out", metavar="PATH", help="where to write it; '-' or none: stdout")
+    export.add_argument(
+        "--tolerance",
+        type=_option_reader(EXPORT_TOLERANCE),
+        metavar="MM",
+        help=f"ros2, kutzer: {EXPORT_TOLERANCE.description}: {EXPORT_TOLERANCE.expectation} "
+        f"(default {EXPORT_TOLERANCE.default:g})",
+    )
+    export.add_argument(
+        "--rate",
+        type=_option_reader(EXPORT_RATE),
+        metavar="HZ",
+        help=f"csv: {EXPORT_RATE.description}: {EXPORT_RATE.expectation} (default {EXPORT_RATE.default:g})",
+    )
+    export.add_argument(
+        "--sim", action="store_true", default=None, help="kutzer: a script for the toolbox's simulator instead"
+    )
+    export.add_argument(
+        "--joint-names",
+        type=_joint_names,
+        metavar="A,B,C,D,E",
+        help=f"ros2: the controller's five joints, base first (default {','.join(ROS2_JOINT_NAMES)})",
+    )
+    export.set_defaults(handler=_export)
+
+
+def _option_reader(spec) -> Callable[[str], object]:
+    """An argparse type reading an option checked as a parameter is (``core.parameters``)."""
+
+    def read(text: str) -> object:
+        try:
+            return spec.check(spec.read(text))
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return read
+
+
+def _joint_names(text: str) -> tuple[str, ...]:
+    import re
+
+    names = tuple(name.strip() for name in text.split(","))
+    if len(names) != 5:
+        raise argparse.ArgumentTypeError(f"give the five joints' names, base first, got {len(names)}: {text[:80]!r}")
+    bad = next((name for name in names if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name)), None)
+    if bad is not None:
+        raise argparse.ArgumentTypeError(
+            f"{bad[:40]!r} is not a joint name: a letter or '_', then letters, digits or '_'"
+        )
+    if len(set(names)) != 5:
+        raise argparse.ArgumentTypeError(f"the five joints need five different names, got {text[:80]!r}")
+    return names
 
 
 def _parameter(name: str) -> Callable[[str], object]:
@@ -276,9 +361,11 @@ def _open_app(path: Path | None) -> int:
 
 def _check(options: argparse.Namespace) -> int:
     from .core.check import check_file
+    from .core.planning import format_duration
     from .core.workspace import WorkspaceError
 
     reports: list[dict] = []
+    durations: list[str] = []
     errors = warnings = unreadable = 0
     for name in options.files:
         try:
@@ -295,11 +382,16 @@ def _check(options: argparse.Namespace) -> int:
         file_warnings = len(result.diagnostics) - file_errors
         errors += file_errors
         warnings += file_warnings
+        # A program with errors does not run: it has no duration.
+        duration = result.plan.duration if result.plan is not None and result.ok else None
+        if duration is not None and options.format == "text":
+            durations.append(f"{name}: the program takes {format_duration(duration)}")
         reports.append(
             {
                 "file": name,
                 "errors": file_errors,
                 "warnings": file_warnings,
+                "duration_s": duration,
                 "diagnostics": [{"file": name, **d.to_dict()} for d in result.diagnostics],
             }
         )
@@ -313,6 +405,8 @@ def _check(options: argparse.Namespace) -> int:
     if unreadable:
         summary.append(f"{_count(unreadable, 'file')} could not be read")
     sys.stdout.flush()  # the summary comes after the diagnostics when both streams go to one place
+    for line in durations:
+        print(line, file=sys.stderr)
     print("; ".join(summary), file=sys.stderr)
     return EXIT_USAGE if unreadable else EXIT_ERRORS if errors else EXIT_OK
 
@@ -330,12 +424,28 @@ def _print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None
 # run
 
 
+def _load(path: str) -> tuple[Workspace, list[Diagnostic]] | int:
+    """The workspace at ``path`` and its diagnostics, or the exit code once the reason was said: 2 when the file
+    cannot be read, 1 when it is not a workspace."""
+    from .core.diagnostics import sort_key
+    from .core.workspace import WorkspaceError, load_workspace
+
+    try:
+        workspace, diagnostics = load_workspace(path)
+    except WorkspaceError as error:
+        _say(str(error))
+        return EXIT_USAGE
+    if workspace is None:
+        _print_diagnostics(sorted(diagnostics, key=sort_key), path)
+        return EXIT_ERRORS
+    return workspace, diagnostics
+
+
 def _run(options: argparse.Namespace) -> int:
     from .core.check import plan_parameters
-    from .core.diagnostics import sort_key
     from .core.files import reason
     from .core.parameters import ignored_parameter_warning, parameter_warning
-    from .core.workspace import WorkspaceError, load_workspace
+    from .core.planning import format_duration
     from .output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
 
     started = time.perf_counter()
@@ -344,14 +454,10 @@ def _run(options: argparse.Namespace) -> int:
     if writer_class.binary and to_stdout and sys.stdout.isatty():
         _say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
         return EXIT_USAGE
-    try:
-        workspace, diagnostics = load_workspace(options.file)
-    except WorkspaceError as error:
-        _say(str(error))
-        return EXIT_USAGE
-    if workspace is None:
-        _print_diagnostics(sorted(diagnostics, key=sort_key), options.file)
-        return EXIT_ERRORS
+    loaded = _load(options.file)
+    if isinstance(loaded, int):
+        return loaded
+    workspace, diagnostics = loaded
     overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
     for name, value in overrides.items():
         warning = parameter_warning(name, value) if value is not None else None
@@ -373,7 +479,7 @@ def _run(options: argparse.Namespace) -> int:
     try:
         with output:
             planner = _plan_fused if params.strategy == "fused" else _plan_two_pass
-            diagnostics, statements = planner(workspace, diagnostics, params, writer)
+            diagnostics, statements, duration = planner(workspace, diagnostics, params, writer)
             _print_diagnostics(diagnostics, options.file)
             if any(d.is_error for d in diagnostics):
                 return EXIT_ERRORS
@@ -387,6 +493,9 @@ def _run(options: argparse.Namespace) -> int:
                 "granularity": params.granularity,
                 "tension": params.tension,
                 "parameterization": params.parameterization,
+                "speed_mm_s": params.speed,
+                "acceleration_mm_s2": params.acceleration,
+                "duration_s": duration,
                 "seconds": round(time.perf_counter() - started, 3),
             }
             writer.finish([{"file": options.file, **d.to_dict()} for d in diagnostics], summary)
@@ -400,28 +509,87 @@ def _run(options: argparse.Namespace) -> int:
         return EXIT_ERRORS
     print(
         f"{options.file}: {writer.count:,} samples, {writer.path_length:.1f} mm path, "
-        f"{_count(len(statements), 'statement')}, {params.strategy}, "
+        f"{_count(len(statements), 'statement')} taking {format_duration(duration)}, {params.strategy}, "
         f"{time.perf_counter() - started:.2f} s -> {output.destination.name}",
         file=sys.stderr,
     )
     return EXIT_OK
 
 
+# ---------------------------------------------------------------------------------------------------------
+# export
+
+
+def _export(options: argparse.Namespace) -> int:
+    from .core.check import check_workspace
+    from .core.files import reason
+    from .output import STDOUT
+    from .output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
+
+    started = time.perf_counter()
+    takes = EXPORT_FORMATS[options.to].options
+    given = {name: getattr(options, name) for name in EXPORT_OPTIONS}
+    refused = [EXPORT_OPTIONS[name] for name, value in given.items() if value is not None and name not in takes]
+    if refused:
+        taken = " and ".join(EXPORT_OPTIONS[name] for name in EXPORT_OPTIONS if name in takes) or "none of them"
+        _say(f"export: --to {options.to} does not take {', '.join(refused)} (it takes {taken})")
+        return EXIT_USAGE
+    to_stdout = options.out in (None, STDOUT)
+    if not to_stdout and Path(options.out).resolve() == Path(options.file).resolve():
+        _say(f"refusing to write the export over the workspace {options.file}: choose another --out")
+        return EXIT_USAGE
+    loaded = _load(options.file)
+    if isinstance(loaded, int):
+        return loaded
+    workspace, diagnostics = loaded
+    result = check_workspace(workspace, diagnostics, file_positions=True)
+    _print_diagnostics(result.diagnostics, options.file)
+    if not result.ok:
+        return EXIT_ERRORS
+    chosen = ExportOptions(options.to, **{name: value for name, value in given.items() if value is not None})
+    try:
+        done = export_checked(result, chosen, options.out, options.file)
+    except ExportRefused as refusal:
+        _print_diagnostics(refusal.diagnostics, options.file)
+        return EXIT_ERRORS
+    except CannotOpen as error:
+        _say(f"cannot write {options.out}: {reason(error)}")
+        return EXIT_USAGE
+    except OSError as error:
+        if isinstance(error, BrokenPipeError):  # the reader left: as `| head` does, quietly
+            raise
+        _say(f"cannot write {options.out or 'stdout'}: {reason(error)}")
+        return EXIT_ERRORS
+    _print_diagnostics(done.warnings, options.file)
+    print(
+        f"{options.file}: {done.count:,} {done.noun} ({options.to}), the program taking "
+        f"{_duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
+        file=sys.stderr,
+    )
+    return EXIT_OK
+
+
+def _duration(seconds: float) -> str:
+    from .core.planning import format_duration
+
+    return format_duration(seconds)
+
+
 def _plan_two_pass(
     workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
-) -> tuple[list[Diagnostic], list[Statement]]:
-    """Validate the whole path, then write it."""
+) -> tuple[list[Diagnostic], list[Statement], float]:
+    """Validate the whole path, then write it; the diagnostics, the statements and the program's duration."""
     from .core.check import check_workspace
 
     result = check_workspace(workspace, diagnostics, params=params, file_positions=True)
     if result.ok:
         writer.write(result.plan.samples)
-    return result.diagnostics, result.statements
+    return result.diagnostics, result.statements, result.plan.duration if result.plan else 0.0
 
 
 def _plan_fused(
     workspace: Workspace, diagnostics: list[Diagnostic], params: PlanParameters, writer: Writer
-) -> tuple[list[Diagnostic], list[Statement]]:
+) -> tuple[list[Diagnostic], list[Statement], float]:
     """Write chunk by chunk as the path is planned; what is known before the first sample is checked first."""
     from .core.check import in_file, parse_workspace
     from .core.collision import World
@@ -429,7 +597,7 @@ def _plan_fused(
     from .core.planning import plan_stream
 
     statements, parsed = parse_workspace(workspace)
-    stream = plan_stream(statements, workspace.points, params, world=World(workspace.obstacles))
+    stream = plan_stream(statements, workspace.points, params, workspace.robot(), world=World(workspace.obstacles))
     # the file's, the program's and the control points' errors: all found before a single sample
     known_errors = any(d.is_error for d in diagnostics + parsed + stream.diagnostics)
     for chunk in stream:
@@ -438,7 +606,7 @@ def _plan_fused(
         if not known_errors:
             writer.write(chunk)
     program_diagnostics = in_file(workspace, parsed + stream.diagnostics)
-    return sorted(diagnostics + program_diagnostics, key=sort_key), statements
+    return sorted(diagnostics + program_diagnostics, key=sort_key), statements, stream.duration
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -452,11 +620,14 @@ def _plot(options: argparse.Namespace) -> int:
     from rich.segment import Segments
 
     from .core.check import check_file
+    from .core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, render_joints
     from .core.plot import MAX_HEIGHT, MAX_WIDTH, MIN_HEIGHT, MIN_WIDTH, VIEW_GAP, legend, render_segments
     from .core.workspace import WorkspaceError
 
+    joints = options.view == "joints"
     views = 3 if options.view == "all" else 1
-    narrowest = views * MIN_WIDTH + VIEW_GAP * (views - 1)
+    narrowest = MIN_JOINTS_WIDTH if joints else views * MIN_WIDTH + VIEW_GAP * (views - 1)
+    lowest, drawing = (MIN_JOINTS_HEIGHT, "the five joints") if joints else (MIN_HEIGHT, "a view")
     # Sizes are checked before the file is read: a refused size costs nothing.
     if options.width is not None and options.width > MAX_WIDTH:
         _say(f"plot: --width {options.width} is too wide: give --width {MAX_WIDTH} or less")
@@ -464,14 +635,14 @@ def _plot(options: argparse.Namespace) -> int:
     if options.height is not None and options.height > MAX_HEIGHT:
         _say(f"plot: --height {options.height} is too high: give --height {MAX_HEIGHT} or less")
         return EXIT_USAGE
-    if options.height is not None and options.height < MIN_HEIGHT:
-        _say(f"plot: --height {options.height} is too low for a view: give --height {MIN_HEIGHT} or more")
+    if options.height is not None and options.height < lowest:
+        _say(f"plot: --height {options.height} is too low for {drawing}: give --height {lowest} or more")
         return EXIT_USAGE
     # A terminal wider than the largest plot gets the largest plot.
     width = options.width or min(shutil.get_terminal_size((PLOT_FALLBACK_WIDTH, 24)).columns, MAX_WIDTH)
     if width < narrowest:
         given = f"--width {width}" if options.width else f"the terminal ({width} columns)"
-        what = "three views side by side" if views == 3 else "a view"
+        what = "the joints" if joints else "three views side by side" if views == 3 else "a view"
         instead = ", or one view with --view top, front or side" if views == 3 else ""
         _say(f"plot: {given} is too narrow for {what}: give --width {narrowest} or more{instead}")
         return EXIT_USAGE
@@ -483,9 +654,13 @@ def _plot(options: argparse.Namespace) -> int:
     _print_diagnostics(result.diagnostics, options.file)
     if result.plan is None:  # not a workspace, or a path too long to hold: nothing to draw
         return EXIT_ERRORS
+    console = Console(width=width, highlight=False)
+    if joints:
+        robot = result.workspace.robot()
+        console.print(render_joints(result.plan.samples, robot, width, options.height or JOINTS_PLOT_HEIGHT))
+        return EXIT_ERRORS if result.errors else EXIT_OK
     height = options.height or _plot_height(width, views)
     scene = _scene(result)
-    console = Console(width=width, highlight=False)
     # Segments are printed as they are: a Text would cost rich about 100 µs a line to sanitise and wrap.
     console.print(Segments(render_segments(scene, options.view, width, height)), end="")
     console.print(legend(scene, width))

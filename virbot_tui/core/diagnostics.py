@@ -25,9 +25,13 @@ CODES = (
     "duplicate-point",
     "degenerate-arc",
     "implicit-move",
+    "speed-limited",
     "invalid-parameter",
     "invalid-file",
 )
+# Found only by an export (SPEC §8), never by checking: a posture the format's target refuses (an error, and
+# nothing is written), a tolerance it cannot keep (a warning).
+EXPORT_CODES = ("export-refused", "export-tolerance")
 
 
 @dataclass(frozen=True, slots=True)

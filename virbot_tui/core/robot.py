@@ -7,7 +7,7 @@ is, and the result then has the same single-row shape.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -87,6 +87,10 @@ class RobotModel:
     dh: tuple[DHRow, ...]
     limits_deg: tuple[tuple[float, float], ...]
     home_joints_deg: tuple[float, ...]
+    # How fast the arm may go (SPEC §7): per joint deg/s and deg/s², and the TCP along a path, mm/s.
+    max_joint_speed: tuple[float, ...]
+    max_joint_acceleration: tuple[float, ...]
+    max_tcp_speed: float
     collision: CollisionModel | None = None  # None: the arm is not checked against the world
     limits: np.ndarray = field(init=False, repr=False)
     home_joints: np.ndarray = field(init=False, repr=False)
@@ -111,6 +115,13 @@ class RobotModel:
         if home.shape != (5,):
             raise ValueError(f"{who}: home_joints_deg must be 5 angles, got shape {home.shape}")
         check_range(home, f"{who}: home_joints_deg", unit=" degrees")
+        for name in ("max_joint_speed", "max_joint_acceleration"):
+            values = real_array(getattr(self, name), f"{who}: {name}")
+            check_range(values, f"{who}: {name}")
+            if values.shape != (5,) or not (values > 0).all():
+                raise ValueError(f"{who}: {name} must be 5 positive numbers, got {show(getattr(self, name))}")
+        if not real_scalar(self.max_tcp_speed, f"{who}: max_tcp_speed", LARGEST_MAGNITUDE) > 0:
+            raise ValueError(f"{who}: max_tcp_speed must be a positive number, got {show(self.max_tcp_speed)}")
         object.__setattr__(self, "limits", limits.copy())
         object.__setattr__(self, "home_joints", home.copy())
         object.__setattr__(self, "home_pose", self.fk(self.home_joints))
@@ -228,6 +239,19 @@ class RobotModel:
         """
         return solve(self, poses, elbow_up, seed_base, out, screen=True)
 
+    def with_limits(
+        self,
+        max_joint_speed: tuple[float, ...] | None = None,
+        max_joint_acceleration: tuple[float, ...] | None = None,
+    ) -> RobotModel:
+        """The same arm with other joint speed (deg/s) and acceleration (deg/s²) limits (a workspace's
+        ``[limits]``); None keeps the table's."""
+        return replace(
+            self,
+            max_joint_speed=tuple(max_joint_speed or self.max_joint_speed),
+            max_joint_acceleration=tuple(max_joint_acceleration or self.max_joint_acceleration),
+        )
+
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r})"
 
@@ -260,6 +284,12 @@ ER4PC_TABLE = dict(
     ),
     # ER-4PC user manual
     limits_deg=((-155.0, 155.0), (-35.0, 130.0), (-130.0, 130.0), (-130.0, 130.0), (-570.0, 570.0)),
+    # The ER-4pc joint limits of the ROS 2 scorbot_ros2 MoveIt configuration (joint_limits.yaml), conservative:
+    # 0.35, 0.45, 0.45, 1.4, 1.8 rad/s and 1, 1, 1, 3, 3 rad/s², in whole degrees.
+    max_joint_speed=(20.0, 26.0, 26.0, 80.0, 103.0),
+    max_joint_acceleration=(57.0, 57.0, 57.0, 172.0, 172.0),
+    # ER-4u user manual: the maximum path velocity.
+    max_tcp_speed=600.0,
     # Estimated from the ER-4u/ER-4PC manual's photographs and overall drawing (no drawing gives the link
     # widths), each rounded up, so the checks err on the side of a collision:
     collision=CollisionModel(

@@ -33,6 +33,7 @@ from .commands import INTRODUCTION, PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
 from .edits import Edit, Part, Step
+from .export_screen import open_export
 from .files import FileActions
 from .jog import cartesian_step, joint_step
 from .layout import PaneLayout
@@ -111,6 +112,15 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             tooltip="undo the last change to the workspace (points, control points, parameters, approach)",
         ),
         Binding("ctrl+y", "redo", "Redo", id="app.redo", tooltip="redo what was undone"),
+        Binding(
+            "f9",
+            "export",
+            "Export",
+            show=False,
+            id="app.export",
+            priority=True,
+            tooltip="write the program for ROS 2, Kutzer's ScorBot Toolbox or as CSV",
+        ),
         Binding(
             "ctrl+q",
             "quit",
@@ -480,6 +490,13 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         self.move_arm(session.posture)
         self.plan_everything()
         self.notify(f"opened {session.display_name}")
+
+    async def action_export(self) -> None:
+        await open_export(self)
+
+    def check_now(self) -> CheckResult:
+        """The program as it is now, checked on the spot (what an export must write, typed a moment ago too)."""
+        return self._prepare_program()()
 
     # -- help and the palette ----------------------------------------------------------------------------------
 

@@ -44,6 +44,7 @@ class ProgramEditor(InlineBindings, TextArea):
         "program-editor--command",
         "program-editor--approach",
         "program-editor--point",
+        "program-editor--number",
         "program-editor--comment",
         "program-editor--punctuation",
         "program-editor--error-token",

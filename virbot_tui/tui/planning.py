@@ -179,8 +179,10 @@ def check_program(
     """
     from ..core.check import check_workspace, plan_parameters  # planning starts after the first frame
 
+    # the arm with the speed limits of the workspace's [limits] table, as check and run plan it
+    arm = robot.with_limits(**snapshot.limits)
     result = check_workspace(
-        snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"), robot=robot
+        snapshot, file_diagnostics, params=plan_parameters(snapshot, strategy="two-pass"), robot=arm
     )
     if standing_in and not snapshot.program.strip():
         result.diagnostics = list(file_diagnostics)

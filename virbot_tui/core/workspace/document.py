@@ -7,7 +7,7 @@ import math
 import re
 import tomllib
 from collections.abc import Iterable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import tomlkit
@@ -17,6 +17,7 @@ from ..collision import Obstacle
 from ..language import rename_point_in_program
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
+from ..robot import ER4PC, RobotModel
 from ..statements import Approach
 from .checks import Parameters, listed_names, point_name_problem
 from .source_map import ProgramPositions, SourceMap
@@ -36,6 +37,12 @@ class Workspace:
     program_column: int
     obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
     approach: Approach | None = None  # the Control Points list's approach; None: the file does not say
+    # The [limits] table's overrides of the arm's table (RobotModel.with_limits keywords).
+    limits: dict[str, tuple[float, ...]] = field(default_factory=dict)
+
+    def robot(self) -> RobotModel:
+        """The arm this workspace programs: the ER-4PC, with the speed limits of its [limits] table."""
+        return ER4PC().with_limits(**self.limits)
 
     def dumps(self) -> str:
         return self.document.as_string()

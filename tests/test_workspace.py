@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from virbot_tui.core.diagnostics import Diagnostic
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.points import TaughtPoint
+from virbot_tui.core.statements import Approach
 from virbot_tui.core.workspace import (
     DEFAULT_PARAMETERS,
     Workspace,
@@ -793,3 +794,41 @@ def test_the_program_position_stays_right_through_every_kind_of_edit():
     workspace.document["control_points"].multiline(True)  # a list spread over lines moves the program down
     workspace.set_control_points(["P1"])
     assert_position_is_current()
+
+
+# -- the Control Points approach -------------------------------------------------------------------------------
+
+
+def test_the_approach_is_read_in_any_case_and_is_none_when_the_file_has_none():
+    assert loaded().approach is None
+    with_key = COMPLETE_EXAMPLE.replace("program =", 'approach = "up"\nprogram =')
+    assert loaded(with_key).approach is Approach.UP
+
+
+@pytest.mark.parametrize(("value", "expected"), [('"FORNT"', "(did you mean FRONT?)"), ("3", "got 3")])
+def test_a_bad_approach_is_an_error_at_its_key_and_is_left_out(value, expected):
+    text = COMPLETE_EXAMPLE.replace("program =", f"approach = {value}\nprogram =")
+    workspace, diagnostics = load_text(text)
+    problem = only(diagnostics)
+    assert workspace is not None and workspace.approach is None
+    assert (problem.severity, problem.line, covered(text, problem)) == ("error", 4, "approach")
+    assert (
+        problem.message.startswith("approach must be one of FRONT, UP, BACK, FIXED, FREE")
+        and expected in problem.message
+    )
+
+
+def test_set_approach_writes_the_key_before_the_tables_and_none_takes_it_out_again():
+    workspace = loaded()
+    workspace.set_approach(Approach.BACK)
+    text = workspace.dumps()
+    assert tomllib.loads(text)["approach"] == "BACK"
+    assert text.index('approach = "BACK"') < text.index("[parameters]")
+    reread = loaded(text)
+    assert reread.approach is Approach.BACK and reread.program_line == workspace.program_line
+    workspace.set_approach(None)
+    assert workspace.dumps() == COMPLETE_EXAMPLE and workspace.approach is None
+
+
+def test_a_new_workspace_says_its_approach():
+    assert new_workspace().approach is Approach.FRONT

@@ -151,7 +151,7 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 "parameterization",
                 str,
                 "uniform",
-                "knot spacing of GS curves: uniform (the paper's), centripetal (never loops) or chordal",
+                "GS knots: uniform (the paper's), centripetal (no loops) or chordal",
                 choices=PARAMETERIZATIONS,
             ),
             ParameterSpec(

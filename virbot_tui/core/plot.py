@@ -389,18 +389,26 @@ class _Lines:
 
     def segments(self) -> list[Segment]:
         """The lines as rich Segments, each ended by a newline."""
+        newline = Segment("\n")
+        return [segment for line in self.line_segments() for segment in (*line, newline)]
+
+    def line_segments(self) -> list[list[Segment]]:
+        """Each line as rich Segments (no newline)."""
         runs_of_line: list[list[tuple[int, int, str]]] = [[] for _ in self.lines]
         for line, start, end, style in self.runs:
             runs_of_line[line].append((start, end, style))
         out = []
         for line, runs in zip(self.lines, runs_of_line, strict=True):
             done = 0
+            segments = []
             for start, end, style in sorted(runs):  # runs never overlap
                 if start > done:
-                    out.append(Segment(line[done:start]))
-                out.append(Segment(line[start:end], Style.parse(style)))
+                    segments.append(Segment(line[done:start]))
+                segments.append(Segment(line[start:end], Style.parse(style)))
                 done = end
-            out.append(Segment(line[done:] + "\n"))
+            if done < len(line):
+                segments.append(Segment(line[done:]))
+            out.append(segments)
         return out
 
     def text(self) -> Text:
@@ -570,6 +578,19 @@ def render_views(
     each view must still be at least 10 × 4 cells, and the whole at most 1000 × 1000.
     """
     return _render(scene, views, width, height, bounds, stacked).text()
+
+
+def render_lines(
+    scene: Scene,
+    views: Sequence[str] | str,
+    width: int,
+    height: int,
+    bounds: np.ndarray | None = None,
+    stacked: bool = False,
+) -> list[list[Segment]]:
+    """:func:`render_views` as rich Segments, a list per line: what a terminal widget draws line by line (the
+    app's preview), without a ``Text`` to take apart again."""
+    return _render(scene, views, width, height, bounds, stacked).line_segments()
 
 
 def render_segments(scene: Scene, views: Sequence[str] | str, width: int, height: int) -> list[Segment]:

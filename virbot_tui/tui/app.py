@@ -109,7 +109,8 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             "undo",
             "Undo",
             id="app.undo",
-            tooltip="undo the last change to the workspace (points, control points, parameters, approach)",
+            tooltip="undo the last change to the workspace: points, control points, parameters, the approach "
+            "(in the program editor, its own undo of the text)",
         ),
         Binding("ctrl+y", "redo", "Redo", id="app.redo", tooltip="redo what was undone"),
         Binding(

@@ -87,15 +87,15 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
     drawn: dict[tuple[str, ...], float] = {}  # the list a drawn draft was of -> when it was drawn
     planned: dict[tuple[str, ...], float] = {}  # the list a draft was of -> how long computing it took
     arrived = asyncio.Event()  # no polling: a busy loop here would slow the app it measures
-    render, compute = PathView.render, app_module.compute_draft
+    draw, compute = PathView._draw, app_module.compute_draft
 
-    def timed_render(view: PathView):
-        text = render(view)
+    def timed_draw(view: PathView, width: int, height: int):
+        strips = draw(view, width, height)
         draft = view.app.query_one(PreviewPane).draft
         if draft is not None:
             drawn.setdefault(draft.names, time.perf_counter())
             arrived.set()
-        return text
+        return strips
 
     def timed_compute(names, *args):
         start = time.perf_counter()
@@ -103,7 +103,7 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
         planned[tuple(names)] = time.perf_counter() - start
         return draft
 
-    PathView.render = timed_render  # type: ignore[method-assign]
+    PathView._draw = timed_draw  # type: ignore[method-assign]
     app_module.compute_draft = timed_compute
     try:
         async with app.run_test(size=SIZE) as pilot:
@@ -128,7 +128,7 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
                 replans.append(planned[wanted])
             return times, replans
     finally:
-        PathView.render = render  # type: ignore[method-assign]
+        PathView._draw = draw  # type: ignore[method-assign]
         app_module.compute_draft = compute
 
 

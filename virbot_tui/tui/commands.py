@@ -24,11 +24,13 @@ if TYPE_CHECKING:
     from .app import VirbotApp
 
 INTRODUCTION = """\
-[b]virbot[/b] programs the Scorbot ER-4PC offline. Teach postures in [b]Points[/b] (jog the joints or go to a \
-Cartesian pose, then record), send them to [b]Control points[/b], check they are reachable with an approach, \
-and press g there to write a GS line into the [b]Program[/b]. The [b]Preview[/b] shows the whole path, the \
-draft curve through the control points and the arm. F7 runs the program: a path the arm cannot follow runs to \
-the first sample it cannot take and stops there, saying why; a program with other errors does not start.
+[b]virbot[/b] programs the Scorbot ER-4PC offline. Teach postures in [b]Points[/b] (jog the joints, or the \
+gripper along x, y, z, pitch and roll — j switches —, or go to a Cartesian pose, then record), send them to \
+[b]Control points[/b], check they are reachable with an approach, and press g there to write a GS line into the \
+[b]Program[/b]. ctrl+z undoes any change to the workspace, ctrl+y redoes it. The [b]Preview[/b] shows the whole \
+path, the draft curve through the control points and the arm. F7 runs the program: a path the arm cannot \
+follow runs to the first sample it cannot take and stops there, saying why; a program with other errors does \
+not start.
 
 Program statements end with ';' and # starts a comment:
   GS <approach> P1 P2 P3 P4 …;   smooth Catmull-Rom curve through 4 or more points

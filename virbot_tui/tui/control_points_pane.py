@@ -44,7 +44,8 @@ class Summary(Widget):
 
     def say(self, text: Text) -> None:
         width = self.size.width
-        relayout = not width or len(self.lines(width)) != len(self.lines(width, text))
+        # Laying the screen out again repaints all of it: only when the summary's height changes.
+        relayout = not width or self.height_of(self.lines(width)) != self.height_of(self.lines(width, text))
         self.text = text
         self.refresh(layout=relayout)
 
@@ -60,7 +61,11 @@ class Summary(Widget):
         return Text("\n").join(self.lines(self.size.width))
 
     def get_content_height(self, container: Size, viewport: Size, width: int) -> int:
-        return max(len(self.lines(width)), 2)
+        return self.height_of(self.lines(width))
+
+    @staticmethod
+    def height_of(lines: list[Text]) -> int:
+        return max(len(lines), 2)
 
 
 class ControlPointsPane(Pane):

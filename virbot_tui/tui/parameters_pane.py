@@ -10,7 +10,7 @@ from __future__ import annotations
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
-from textual.containers import Grid
+from textual.containers import Grid, VerticalScroll
 from textual.events import DescendantFocus
 from textual.reactive import var
 from textual.validation import ValidationResult, Validator
@@ -62,7 +62,7 @@ class ParametersPane(Pane):
         self._asked: tuple[str, object] | None = None  # the change this pane asked for last
 
     def compose(self) -> ComposeResult:
-        with Grid(id="parameter-fields"):
+        with VerticalScroll(id="parameter-scroll", can_focus=False), Grid(id="parameter-fields"):
             for spec in parameter_specs():
                 yield Label(spec.name, classes="parameter-label").with_tooltip(spec.description)
                 yield self.field_for(spec)
@@ -117,7 +117,10 @@ class ParametersPane(Pane):
         """Say what a field is for when the focus comes to it (a tooltip needs a mouse)."""
         spec = {spec.name: spec for spec in parameter_specs()}.get(parameter_of(event.widget))
         if spec is not None and not event.widget.has_class("-invalid"):
-            self.say(f"{spec.name}: {spec.description} ({spec.expectation})")
+            # The field is highlighted: its name need not be said. Two lines at most, under the fields.
+            message = f"{spec.description} ({spec.expectation})"
+            room = 2 * max(self.query_one("#parameter-message").content_size.width, 1)
+            self.say(message if len(message) <= room else spec.description)
 
     # -- taking values -------------------------------------------------------------------------------------
 

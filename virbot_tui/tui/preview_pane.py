@@ -12,16 +12,18 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-from rich.text import Text
+from rich.segment import Segment
+from rich.style import Style
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.reactive import var
+from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Static
 
 from ..core import RobotModel
 from ..core.collision import Obstacle
-from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, legend, render_views, scene_bounds
+from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, legend, render_lines, scene_bounds
 from ..core.workspace import Parameters
 from .pane import Pane
 from .planning import EMPTY, Draft, Layer
@@ -50,24 +52,35 @@ def arrangement(views: int, width: int, height: int) -> bool | None:
 
 
 class PathView(Widget):
-    """The views, sized to the widget."""
+    """The views, sized to the widget, drawn line by line from the plot's segments (a ``Text`` of the whole
+    picture would cost Textual several times the plot's own time to take apart into lines again)."""
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         self.scene = Scene()
         self.bounds: np.ndarray | None = None
         self.views: tuple[str, ...] = VIEW_SETS[0]
+        self._strips: list[Strip] = []
+        self._drawn_for: tuple[int, int] | None = None  # the size the strips were drawn at
 
     def show(self, scene: Scene, bounds: np.ndarray) -> None:
         self.scene, self.bounds = scene, bounds
+        self._drawn_for = None
         self.refresh()
 
-    def render(self) -> Text:
+    def render_line(self, y: int) -> Strip:
         width, height = self.content_size
+        if self._drawn_for != (width, height):
+            self._strips = self._draw(width, height)
+            self._drawn_for = (width, height)
+        return self._strips[y] if y < len(self._strips) else Strip.blank(width)
+
+    def _draw(self, width: int, height: int) -> list[Strip]:
         stacked = arrangement(len(self.views), width, height)
         if stacked is None:
-            return Text("the preview needs more room", style="dim")
-        return render_views(self.scene, self.views, width, height, self.bounds, stacked=stacked)
+            return [Strip([Segment("the preview needs more room"[:width], Style(dim=True))])]
+        lines = render_lines(self.scene, self.views, width, height, self.bounds, stacked=stacked)
+        return [Strip(line, width) for line in lines]
 
 
 class PreviewPane(Pane):

@@ -55,11 +55,11 @@ async def test_move_down_and_up_reorders_the_list_and_the_preview_follows(app_pi
 
 async def test_a_reorder_redraws_only_the_two_rows_it_swaps(app_pilot, pane):
     drawn = []
-    update = pane.table.update_cell
-    pane.table.update_cell = lambda row, *args, **kwargs: drawn.append(row) or update(row, *args, **kwargs)
+    line = pane.table._line
+    pane.table._line = lambda cells: drawn.append(cells[1].plain.strip()) or line(cells)
     await app_pilot.press("shift+down")
     await settle(app_pilot)
-    assert sorted(drawn) == ["0", "0", "0", "1", "1", "1"]  # three cells in each of the two rows, once
+    assert sorted(drawn) == ["P1", "P2"]  # the two rows, once each: not the header, nor the rows below
 
 
 async def test_add_inserts_after_the_highlighted_point_and_refuses_unknown_names(app_pilot, pane):

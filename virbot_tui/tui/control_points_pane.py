@@ -19,15 +19,16 @@ from textual.message import Message
 from textual.reactive import var
 from textual.suggester import SuggestFromList
 from textual.widget import Widget
-from textual.widgets import DataTable, Label
+from textual.widgets import Label
 
 from ..core import Approach, TaughtPoint
 from ..core.language import MIN_GS_POINTS
 from ..core.workspace import Parameters
 from . import edits
 from .choice import Choice
-from .pane import Pane, RowTable
+from .pane import Pane
 from .planning import Draft
+from .row_table import Column, RowTable
 from .screens import prompt
 
 APPROACHES = tuple(Approach)
@@ -176,11 +177,12 @@ class ControlPointsPane(Pane):
             yield Choice(
                 [(approach.value, approach) for approach in APPROACHES], self._composed_approach, id="approach"
             )
-        table = RowTable(cursor_type="row", id="control-points-table")
-        table.add_column(Text("#", justify="right"), key="index")
-        table.add_column("point", key="name")
-        table.add_column("status", key="status")
-        yield table
+        columns = [
+            Column("index", Text("#", justify="right")),
+            Column("name", Text("point")),
+            Column("status", Text("status")),
+        ]
+        yield RowTable(columns, id="control-points-table")
         yield Summary(id="control-points-summary")
 
     @property
@@ -218,7 +220,7 @@ class ControlPointsPane(Pane):
         self.query_one("#approach", Choice).value = approach
         self.draw_rows()
 
-    @on(DataTable.RowHighlighted)
+    @on(RowTable.RowHighlighted)
     def row_highlighted(self) -> None:
         self.draw_summary()
 

@@ -1,4 +1,4 @@
-"""What every pane shares: its place in the layout, its key, asking the app for edits, fast table updates.
+"""What every pane shares: its place in the layout, its key, asking the app for edits and opening dialogs.
 
 Panes draw only from the reactive attributes the app binds to them (``data_bind``) and ask the app for every
 change with a message; they never reach into the app's state or into one another.
@@ -7,19 +7,16 @@ change with a message; they never reach into the app's state or into one another
 from __future__ import annotations
 
 import asyncio
-from collections.abc import Callable, Hashable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import ClassVar
 
-from rich.cells import cell_len
-from rich.text import Text
 from textual.binding import Binding
 from textual.containers import Vertical
 from textual.content import Content
 from textual.message import Message
 from textual.screen import Screen
 from textual.widget import Widget
-from textual.widgets import DataTable
 
 from .edits import Edit
 
@@ -81,77 +78,3 @@ class Pane(Vertical):
         outcome: asyncio.Future[str | None] = asyncio.get_running_loop().create_future()
         self.ask(self.EditRequested(edit, outcome))
         return await outcome
-
-
-Row = Sequence[Text | str]
-
-
-class RowTable(DataTable):
-    """A DataTable whose row i shows item i of a list, redrawing only the rows whose item changed.
-
-    Rebuilding a DataTable measures every cell: a reorder in a list of a thousand points changes two
-    rows, and adding or removing one adds or removes only the last row. A long list is added a screenful
-    at a time, each after the frame that shows the one before, so the first rows are on screen at once.
-    Home and End go to the first and the last row (a DataTable scrolls sideways with them). The keys that
-    move the cursor are priority bindings, run as the app reads them, in turn with the panes' keys that act on
-    the highlighted row (a quick ↓ then d deletes the row below).
-    """
-
-    ROWS_AT_ONCE = 60
-    BINDINGS = [
-        Binding("home", "first_row", "First row", show=False, priority=True, id="table.first_row"),
-        Binding("end", "last_row", "Last row", show=False, priority=True, id="table.last_row"),
-        Binding("up", "cursor_up", "Cursor up", show=False, priority=True),
-        Binding("down", "cursor_down", "Cursor down", show=False, priority=True),
-        Binding("pageup", "page_up", "Page up", show=False, priority=True),
-        Binding("pagedown", "page_down", "Page down", show=False, priority=True),
-    ]
-    HELP = tuple(BINDINGS[:2])  # the two the help lists: the others are a table's usual keys
-
-    def __init__(self, **kwargs) -> None:
-        super().__init__(**kwargs)
-        self._shown: list[Hashable] = []  # the key of each row in the table
-        self._wanted: list[Hashable] = []  # the key of each row it is to have
-        self._render: Callable[[int], Row] = lambda row: []
-        self._adding = False
-
-    def action_first_row(self) -> None:
-        self.move_cursor(row=0)
-
-    def action_last_row(self) -> None:
-        self.move_cursor(row=len(self._wanted) - 1)
-
-    def clear(self, columns: bool = False) -> RowTable:
-        self._shown = []
-        super().clear(columns)
-        return self
-
-    def show(self, keys: Sequence[Hashable], render: Callable[[int], Row]) -> None:
-        """``keys[i]`` identifies what row i shows (equal keys: nothing to redraw); ``render(i)`` draws it."""
-        self._wanted, self._render = list(keys), render
-        columns = list(self.columns.values())
-        for index, (old, new) in enumerate(zip(self._shown, keys, strict=False)):
-            if old != new:
-                for column, value in zip(columns, render(index), strict=True):
-                    # DataTable re-measures a whole column to narrow it, so it is only ever widened here.
-                    plain = value.plain if isinstance(value, Text) else value
-                    wider = column.auto_width and cell_len(plain) > column.content_width
-                    self.update_cell(str(index), column.key, value, update_width=wider)
-        for index in range(len(self._shown) - 1, len(keys) - 1, -1):
-            self.remove_row(str(index))
-        self._shown = self._wanted[: min(len(self._shown), len(keys))]
-        self._add_rows()
-
-    def _add_rows(self) -> None:
-        start = len(self._shown)
-        stop = min(len(self._wanted), start + self.ROWS_AT_ONCE)
-        for index in range(start, stop):
-            self.add_row(*self._render(index), key=str(index))
-        self._shown = self._wanted[:stop]
-        if stop < len(self._wanted) and not self._adding:
-            self._adding = True
-            self.call_after_refresh(self._add_more)
-
-    def _add_more(self) -> None:
-        self._adding = False
-        self._add_rows()

@@ -18,7 +18,6 @@ from textual.events import Resize
 from textual.message import Message
 from textual.reactive import reactive, var
 from textual.widget import Widget
-from textual.widgets import DataTable
 
 from ..core import RobotModel, TaughtPoint
 from ..core.collision import Obstacle, World
@@ -27,8 +26,9 @@ from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
 from . import edits
 from .jog import POSE_AXES
-from .pane import Pane, RowTable
+from .pane import Pane
 from .point_facts import PointInfo, describe_points, fixed, limit_problem, lines_using, parse_numbers
+from .row_table import Column, RowTable
 from .screens import Choice, ConfirmScreen, Field, FormScreen, Switch, prompt
 from .session import ProgramText
 
@@ -267,7 +267,7 @@ class PointsPane(Pane):
         self.name_width = NAME_WIDTH[0]
 
     def compose(self) -> ComposeResult:
-        yield RowTable(cursor_type="row", cell_padding=0, id="points-table")
+        yield RowTable(self.columns(), cell_padding=0, id="points-table")
         yield Readout(self.robot, id="readout").data_bind(
             PointsPane.posture,
             PointsPane.joint,
@@ -287,9 +287,6 @@ class PointsPane(Pane):
     @property
     def step(self) -> float:
         return STEP_SIZES[self.step_index]
-
-    def on_mount(self) -> None:
-        self.add_columns()
 
     # -- drawing what the app sends ----------------------------------------------------------------------
 
@@ -316,7 +313,7 @@ class PointsPane(Pane):
         width = self.fitted_name_width()
         if width != self.name_width:
             self.name_width = width
-            self.add_columns()
+            self.table.set_columns(self.columns())
         keys = [(info.point, info.point.name in self.marked, info.ok) for info in self.infos]
         self.table.show(keys, lambda row: self.row(self.infos[row]))
         self.draw_subtitle()
@@ -337,15 +334,14 @@ class PointsPane(Pane):
         room = width - STATUS_WIDTH - NUMBER_WIDTH * len(NUMBER_COLUMNS)
         return max(NAME_WIDTH[0], min(longest, NAME_WIDTH[1], room))
 
-    def add_columns(self) -> None:
-        """(Re)build the columns for the name width; the rows are drawn again after."""
-        table = self.table
-        table.clear(columns=True)
-        table.add_column(Text("name"), key="name", width=self.name_width)
-        # Reachability next to the name: at 80 columns the last columns are off the edge.
-        table.add_column(Text("ok"), key="status", width=STATUS_WIDTH)
-        for label in NUMBER_COLUMNS:
-            table.add_column(Text(label, justify="right"), key=label, width=NUMBER_WIDTH)
+    def columns(self) -> list[Column]:
+        """The columns for the name width (the rows are drawn again with them)."""
+        return [
+            Column("name", Text("name"), self.name_width),
+            # Reachability next to the name: at 80 columns the last columns are off the edge.
+            Column("status", Text("ok"), STATUS_WIDTH),
+            *(Column(label, Text(label, justify="right"), NUMBER_WIDTH) for label in NUMBER_COLUMNS),
+        ]
 
     def on_resize(self, event: Resize) -> None:
         if self.fitted_name_width() != self.name_width:
@@ -367,7 +363,7 @@ class PointsPane(Pane):
             name = name[: self.name_width - 2] + "…"
         return [Text(name, style=self.component_style("points--marked") if marked else ""), status, *joints, *pose]
 
-    @on(DataTable.RowHighlighted)
+    @on(RowTable.RowHighlighted)
     def row_highlighted(self) -> None:
         self.highlighted = self.highlighted_info()
 

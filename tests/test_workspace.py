@@ -792,7 +792,7 @@ def test_the_program_position_stays_right_through_every_kind_of_edit():
     workspace.delete_point("Q2")
     assert_position_is_current()
     workspace.document["control_points"].multiline(True)  # a list spread over lines moves the program down
-    workspace.set_control_points(["P1"])
+    workspace.set_control_points(["P1", "P1"])  # a longer list is written again, on one line
     assert_position_is_current()
 
 
@@ -832,3 +832,15 @@ def test_set_approach_writes_the_key_before_the_tables_and_none_takes_it_out_aga
 
 def test_a_new_workspace_says_its_approach():
     assert new_workspace().approach is Approach.FRONT
+
+
+def test_a_reordered_control_points_list_keeps_its_layout_and_comments():
+    text = COMPLETE_EXAMPLE.replace(
+        'control_points = ["P1", "P2", "P3", "P4"]   # the Control Points list of the editor',
+        'control_points = [\n  "P1",  # the start\n  "P2",\n  "P3",\n  "P4",\n]',
+    )
+    workspace = loaded(text)
+    workspace.set_control_points(["P2", "P1", "P3", "P4"])
+    assert 'control_points = [\n  "P2",  # the start\n  "P1",\n  "P3",\n  "P4",\n]' in workspace.dumps()
+    assert tomllib.loads(workspace.dumps())["control_points"] == ["P2", "P1", "P3", "P4"]
+    assert workspace.control_points == ["P2", "P1", "P3", "P4"]

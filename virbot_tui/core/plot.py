@@ -526,12 +526,25 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
         styles[cell_row[chosen], cell_col[chosen]] = style
 
     if scene.labels is not None:
-        # a handful of control points: a loop over them is cheap, and each label must see the ones before
-        for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
-            cells = slice(col + 1, col + 1 + len(name))
-            if seen and name and col + len(name) < cols and (glyphs[row, cells] == ord(" ")).all():
-                glyphs[row, cells] = [ord(c) for c in name]
-                styles[row, cells] = _OK if ok else _NOT_OK
+        # Each label must see the ones placed before it: a loop, over Python lists (a numpy slice per label
+        # costs more than the label itself; a hundred of them were a third of the app's redraw).
+        glyph_rows, style_rows = glyphs.tolist(), styles.tolist()
+        blank = ord(" ")
+        placed = zip(
+            scene.labels,
+            cell_row.tolist(),
+            cell_col.tolist(),
+            visible.tolist(),
+            scene.control_ok.tolist(),
+            strict=True,
+        )
+        for name, row, col, seen, ok in placed:
+            end = col + 1 + len(name)
+            if seen and name and end <= cols and all(glyph == blank for glyph in glyph_rows[row][col + 1 : end]):
+                glyph_rows[row][col + 1 : end] = [ord(c) for c in name]
+                style_rows[row][col + 1 : end] = [_OK if ok else _NOT_OK] * len(name)
+        glyphs = np.array(glyph_rows, dtype=np.uint32)
+        styles = np.array(style_rows, dtype=np.int8)
 
     if scene.tcp is not None:
         row, col, seen = projection.to_cells(scene.tcp[None, :], cols, rows)

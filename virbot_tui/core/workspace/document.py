@@ -68,7 +68,16 @@ class Workspace:
         unknown = [name for name in names if name not in self.points]
         if unknown:
             raise ValueError(f"unknown point {unknown[0]!r} in control points; defined: {listed_names(self.points)}")
-        old_lines = _line_count(self.document.get("control_points"))
+        old = self.document.get("control_points")
+        if isinstance(old, tomlkit.items.Array) and len(old) == len(names) == len(self.control_points):
+            # A reorder or a rename: only the entries that changed, in place (a list of a thousand is
+            # rebuilt in milliseconds), keeping how the list is laid out and its comments; no line moves.
+            for index, (was, name) in enumerate(zip(self.control_points, names, strict=True)):
+                if was != name:
+                    old[index] = name
+            self.control_points = names
+            return
+        old_lines = _line_count(old)
         self.document["control_points"] = names
         self.control_points = names
         if old_lines != _line_count(self.document["control_points"]):

@@ -52,8 +52,8 @@ def workspace_file(tmp_path: Path) -> Path:
 async def app_pilot(request: pytest.FixtureRequest, workspace_file: Path):
     """The app on ``workspace_file``, planned and drawn, at 120×40.
 
-    ``@pytest.mark.app(size=(80, 24), run_seconds=(0.3, 0.3), program="GP P6;\n", points=["X = {…}"])``
-    changes the size, how long a run lasts, the program, or adds points, before the app starts.
+    ``@pytest.mark.app(size=(80, 24), clock=FakeClock(), program="GP P6;\n", points=["X = {…}"])``
+    changes the size, the wall clock a run plays by, the program, or adds points, before the app starts.
     """
     from tui_helpers import SIZE, running, with_points, with_program
 

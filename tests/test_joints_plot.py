@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from rich.console import Console
 
 from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan
-from virbot_tui.core.joints_plot import MIN_JOINTS_HEIGHT, render_joints
+from virbot_tui.core.joints_plot import FAST_STYLE, MIN_JOINTS_HEIGHT, SPEED_STYLE, JointsPlot, render_joints
 from virbot_tui.core.language import parse_program
 
 ROBOT = ER4PC()
@@ -41,7 +42,7 @@ def test_the_cursor_marks_one_column_and_the_values_at_that_time():
     s = samples()
     text = render_joints(s, ROBOT, 100, 32, cursor_t=float(s.t[-1]) / 2)
     assert "now " in text.plain
-    marked = {span.start for span in text.spans if span.style == "reverse"}
+    marked = {span.start for span in text.spans if "reverse" in str(span.style).split()}
     line_starts = np.cumsum([0] + [len(line) + 1 for line in text.plain.split("\n")])
     columns = {start - line_starts[np.searchsorted(line_starts, start, side="right") - 1] for start in marked}
     assert len(marked) == 5 * (32 - 2) // 5 - 5 and len(columns) == 1  # every strip row but the titles
@@ -52,3 +53,38 @@ def test_a_size_too_small_is_refused_naming_the_argument():
         render_joints(samples(), ROBOT, 80, MIN_JOINTS_HEIGHT - 1)
     with pytest.raises(ValueError, match="width must be at least"):
         render_joints(samples(), ROBOT, 20, 30)
+
+
+def test_a_kept_plot_draws_each_cursor_as_a_fresh_one_does_with_the_speeds_of_the_whole_path():
+    s = samples()
+    kept = JointsPlot(s, ROBOT, 100, 32)
+    percent = 100.0 * np.abs(s.joint_velocities()) / np.array(ROBOT.max_joint_speed)
+    for cursor_t in (None, 0.0, float(s.t[len(s) // 3]), float(s.t[-1]), 1e9):
+        assert kept.render(cursor_t) == render_joints(s, ROBOT, 100, 32, cursor_t)
+    move_end = int(np.flatnonzero(np.diff(s.statement))[1])
+    for wanted in (1, len(s) // 3, move_end, move_end + 1, len(s) - 2):
+        row = int(np.searchsorted(s.t, s.t[wanted], side="right")) - 1
+        titles = [line for line in kept.render(float(s.t[wanted])).plain.split("\n") if line.startswith("j")]
+        for j, title in enumerate(titles):
+            assert title.split("  ")[1] == f"now {s.joints[row, j]:+.1f}° {percent[row, j]:.0f} %"
+
+
+def test_the_speed_rows_are_coloured_in_whole_runs():
+    text = render_joints(samples(), ROBOT, 100, 32)
+    speed_rows = [span for span in text.spans if str(span.style) in (SPEED_STYLE, FAST_STYLE)]
+    assert sum(span.end - span.start for span in speed_rows) == 5 * 99  # every cell of the five speed rows
+
+
+def test_the_segments_of_a_kept_plot_are_its_text_line_by_line_with_the_same_styles():
+    s = samples()
+    kept = JointsPlot(s, ROBOT, 60, 20)
+    cursor_t = float(s.t[-1]) / 3
+    text, lines = kept.render(cursor_t), kept.segment_lines(cursor_t)
+    assert ["".join(segment.text for segment in line) for line in lines] == text.plain.split("\n")
+    stride = 61
+    for number, line in enumerate(lines):
+        position = number * stride
+        for segment in line:
+            styles = {str(text.get_style_at_offset(Console(), position + i)) for i in range(len(segment.text))}
+            assert styles == {str(segment.style or "none")}
+            position += len(segment.text)

@@ -23,6 +23,7 @@ from virbot_tui.core.plot import (
     TCP_STYLE,
     VIEWS,
     Scene,
+    StillViews,
     braille_cells,
     ghost_strokes,
     legend,
@@ -239,6 +240,32 @@ def test_explicit_bounds_keep_the_axes_still_while_the_arm_moves() -> None:
 
     assert frame(reaching, bounds) == frame(folded, bounds)
     assert frame(reaching, None) != frame(folded, None)
+
+
+def test_still_views_draw_each_arm_over_the_same_still_scene_as_a_whole_render_does() -> None:
+    still_scene = Scene(
+        path=np.array([[0, 0, 0], [400, 200, 300], [300, -100, 100]], float),
+        control_points=np.array([[0, 0, 0], [400, 200, 300]], float),
+        labels=["A", "B"],
+        obstacles=np.array([[[100, -50, 0], [200, 50, 80]]], float),
+        table=True,
+    )
+    arms = [np.array([[0, 0, 0], [0, 0, 349], [x, 0, 349]], float) for x in (700.0, 100.0, -300.0)]
+    bounds = scene_bounds(Scene(path=np.concatenate([still_scene.path, *arms])))
+    still = StillViews(still_scene, "all", 120, 20, bounds)
+    for arm in arms * 2:  # each frame draws over the still layers, not over the frame before
+        whole = render_views(Scene(**{**vars(still_scene), "arm": arm, "tcp": arm[-1]}), "all", 120, 20, bounds)
+        assert still.render(arm, arm[-1]) == whole
+
+
+def test_a_label_stays_put_while_the_arm_passes_over_it() -> None:
+    scene = Scene(control_points=np.array([[0, 0, 0], [100, 50, 0]], float), labels=["P1", "Pick"])
+    bounds = scene_bounds(scene)
+    still = StillViews(scene, "top", 50, 12, bounds)
+    through_the_label = np.array([[-50, 50, 0], [300, 50, 0]], float)
+    for arm in (None, through_the_label):
+        plain = still.render(arm).plain
+        assert f"{CONTROL_POINT_GLYPH}Pick" in plain and f"{CONTROL_POINT_GLYPH}P1" in plain
 
 
 def test_nan_in_every_layer_renders_without_crashing() -> None:

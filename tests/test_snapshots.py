@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from tui_helpers import settle
+from tui_helpers import FakeClock, settle
 
 from virbot_tui.tui.app import VirbotApp
 
@@ -42,6 +42,12 @@ async def type_a_bad_statement(pilot) -> None:
     editor.insert("GS FRONT P1 P2 FAR;")
 
 
+async def joints_paused_ten_seconds_in(pilot) -> None:
+    await pilot.press("f5", "v", "v", "v", "v", "f7")
+    pilot.app.clock.now = 10.0
+    await pilot.press("f7")  # paused where the clock is: at 10 s, whatever frames came before
+
+
 async def add_the_far_point(pilot) -> None:
     await pilot.press("end", "c", "f3", "end")
 
@@ -62,3 +68,9 @@ def test_an_unreachable_control_point_in_red(snap_compare):
 
 def test_the_help(snap_compare):
     assert snap_compare(VirbotApp(TUI_WORKSPACE), terminal_size=(80, 24), press=["f1"], run_before=still)
+
+
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)], ids=["120x40", "80x24"])
+def test_the_joints_view_with_the_cursor_of_a_paused_run(snap_compare, size):
+    app = VirbotApp(TUI_WORKSPACE, clock=FakeClock())
+    assert snap_compare(app, terminal_size=size, run_before=then(still, joints_paused_ten_seconds_in))

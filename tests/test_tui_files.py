@@ -173,7 +173,6 @@ async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path):
     assert list(workspace.points) == ["P1"] and not diagnostics
 
 
-@pytest.mark.app(run_seconds=(20.0, 20.0))
 async def test_opening_a_file_clears_what_was_said_about_the_old_one(app_pilot, workspace_file, tmp_path):
     app, pilot = app_pilot.app, app_pilot
     second = tmp_path / "second.toml"

@@ -1,78 +1,186 @@
-"""Running the program: the arm along the path, the running line, the progress, pause, stop, failures."""
+"""Running the program: in real time by the samples' t, at a playback rate, paused, stopped, failing.
+
+The app plays by the clock it is given: these tests give it a fake one and move it, so no test waits for
+real seconds to pass (the frames still come from the app's own timer).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from tui_helpers import messages, progress, settle, status
+from textual.widgets import Footer
+from tui_helpers import FakeClock, messages, progress, settle, status
 
 from virbot_tui.core.check import check_file
 from virbot_tui.tui.editor_pane import ProgramEditor
-from virbot_tui.tui.run_controller import RunController, first_failure, refusal
+from virbot_tui.tui.preview_pane import PathView
+from virbot_tui.tui.run_controller import RunController, first_failure, refusal, run_time
 
 pytestmark = pytest.mark.tui
-QUICK = (0.3, 0.3)  # seconds a run lasts in these tests
-SLOW = (20.0, 20.0)
+FAILING = "GP P6;\nGP FRONT P1;\nGS FRONT P1 P2 FAR P4;\n"
 
 
-async def wait_for_phase(pilot, app, *phases: str) -> None:
+async def wait_for(pilot, done, what: str) -> None:
+    """Let the app's frames run until ``done()``."""
     for _ in range(300):
         await pilot.pause(0.02)
-        if app.runner is not None and app.runner.state.phase in phases:
+        if done():
             return
-    raise AssertionError(f"the run never got to {phases}")
+    raise AssertionError(f"the run never got to {what}")
 
 
-@pytest.mark.app(run_seconds=QUICK)
-async def test_a_run_moves_the_arm_along_the_path_to_its_end(app_pilot):
+async def run_to(pilot, app, seconds: float) -> None:
+    """Move the fake clock on by ``seconds`` and wait for a frame of the run after that."""
+    app.clock.now += seconds
+    wanted = app.runner.now()
+    await wait_for(pilot, lambda: not app.runner.active or app.runner.state.t == wanted, f"{wanted} s")
+
+
+def sample_at(samples, t: float) -> int:
+    return int(np.searchsorted(samples.t, t, side="right")) - 1
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_the_arm_is_at_the_sample_of_the_run_s_clock_time_the_wall_clock_times_the_rate(app_pilot):
     app, pilot = app_pilot.app, app_pilot
-    await pilot.press("f7")  # the pilot waits for the app to go idle: the run is over by then
-    await wait_for_phase(pilot, app, "done")
     samples = app.plan.plan.samples
+    await pilot.press("f7")
+    await run_to(pilot, app, 1.0)  # at ×1
+    await pilot.press("greater_than_sign")  # ×2 from here
+    await run_to(pilot, app, 1.5)
+    state = app.runner.state
+    assert state.phase == "running" and state.t == pytest.approx(4.0)
+    assert state.index == sample_at(samples, 4.0) > 1
+    assert np.allclose(app.session.posture, samples.joints[state.index])
+    assert status(app).startswith(f"▶ 4.0 s / {app.plan.plan.duration:.1f} s ×2 · running · line ")
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_a_run_ends_at_the_last_sample_at_the_program_s_duration(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("f7")
+    await run_to(pilot, app, 1000.0)
+    state, samples = app.runner.state, app.plan.plan.samples
+    assert state.phase == "done" and state.t == app.plan.plan.duration
     assert np.allclose(app.session.posture, samples.joints[-1])
     assert app.query_one(ProgramEditor).running_row is None
     assert progress(app) == 1
-    assert "done" in status(app)
+    assert status(app).startswith("■ 47.5 s / 47.5 s ×1 · done")
 
 
-@pytest.mark.app(run_seconds=SLOW)
-async def test_pause_resume_and_stop(app_pilot):
-    app, pilot = app_pilot.app, app_pilot
-    await pilot.press("f7", "f7")  # run, pause
-    paused = app.runner.state
-    assert paused.phase == "paused" and paused.index > 0
-    editor = app.query_one(ProgramEditor)
-    assert editor.running_row == paused.line - 6
-    await pilot.press("2", "plus")  # no jogging while a program runs
-    assert app.runner.state.index == paused.index
-    assert np.allclose(app.session.posture, paused.joints)
-    assert any("stop it first" in message for message in messages(app))
-    app.action_run()  # resume
-    await pilot.pause(0.2)
-    await pilot.press("f8")
-    stopped = app.runner.state
-    assert stopped.phase == "stopped" and stopped.index > paused.index
-    await pilot.pause(0.1)
-    assert app.runner.state.index == stopped.index
-    assert editor.running_row is None
-
-
-@pytest.mark.app(run_seconds=QUICK, program="GP P6;\nGP FRONT P1;\nGS FRONT P1 P2 FAR P4;\n")
-async def test_a_path_error_stops_the_run_there_and_says_why(app_pilot):
+@pytest.mark.app(clock=FakeClock())
+async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f7")
-    await wait_for_phase(pilot, app, "failed", "done")
-    state = app.runner.state
-    assert state.phase == "failed"
-    assert state.line == 8
-    assert state.index == first_failure(app.plan.plan.samples, 10.0)
+    await run_to(pilot, app, 5.0)
+    await pilot.press("f7")  # pause
+    paused = app.runner.state
+    assert paused.phase == "paused" and paused.t == 5.0
+    assert status(app).startswith("⏸ 5.0 s / 47.5 s ×1 · paused")
+    editor = app.query_one(ProgramEditor)
+    assert editor.running_row == paused.line - 6
+    app.clock.now += 100.0  # paused: the run's clock stands still
+    await pilot.pause(0.1)
+    assert app.runner.state is paused
+    await pilot.press("2", "plus")  # no jogging while a program runs
+    assert np.allclose(app.session.posture, paused.joints)
+    assert any("stop it first" in message for message in messages(app))
+    await pilot.press("f7")  # resume
+    await run_to(pilot, app, 1.0)
+    assert app.runner.state.t == 6.0
+    await pilot.press("f8")
+    stopped = app.runner.state
+    assert stopped.phase == "stopped" and stopped.t == 6.0
+    assert stopped.index == sample_at(app.plan.plan.samples, 6.0)
+    app.clock.now += 10.0
+    await pilot.pause(0.1)
+    assert app.runner.state is stopped and editor.running_row is None
+    text = status(app)
+    assert text.startswith("■ 6.0 s / 47.5 s ×1 · stopped · line") and text.count("stopped") == 1
+
+
+@pytest.mark.app(clock=FakeClock(), program=FAILING)
+async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_why(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("f7")
+    await run_to(pilot, app, 1000.0)
+    state, samples = app.runner.state, app.plan.plan.samples
+    stop_at = first_failure(samples, 10.0)
+    assert state.phase == "failed" and state.line == 8
+    assert state.index == stop_at and state.t == samples.t[stop_at] < app.plan.plan.duration
     assert "between P2 and FAR" in state.message  # the first sample it cannot take
     assert state.message in [d.message for d in app.plan.errors if d.line == 8]
     assert any(state.message in message for message in messages(app))
     assert app.query_one(ProgramEditor).cursor_location == (2, 0)
+    duration = app.plan.plan.duration
+    clock = f"{run_time(samples.t[stop_at], duration)} / {run_time(duration, duration)}"
+    assert status(app).startswith(f"✗ {clock} ×1 · failed · line 8 · sample {stop_at + 1}/")
 
 
-@pytest.mark.app(run_seconds=QUICK, program="GP P6;\nGS FRONT P1 P2;\n")
+@pytest.mark.app(clock=FakeClock())
+async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, monkeypatch):
+    app, pilot = app_pilot.app, app_pilot
+    frame, draw, shown = app._run_frame, PathView.segment_lines, []
+
+    def next_frame() -> None:  # the timer's interval passes between frames
+        app.clock.now += 1 / 30
+        frame()
+
+    def slow_draw(view, width, height):  # and each drawing of the views takes half a second
+        app.clock.now += 0.5
+        if app.runner is not None:
+            shown.append(app.runner.state)
+        return draw(view, width, height)
+
+    monkeypatch.setattr(app, "_run_frame", next_frame)
+    monkeypatch.setattr(PathView, "segment_lines", slow_draw)
+    await pilot.press("greater_than_sign", "greater_than_sign")  # ×4
+    started = app.clock.now
+    await pilot.press("f7")
+    await wait_for(pilot, lambda: not app.runner.active, "its end")
+    duration = app.plan.plan.duration
+    assert app.runner.state.phase == "done"
+    # the program took its duration at ×4 on the wall clock, give or take a frame and its drawing
+    assert app.clock.now - started == pytest.approx(duration / 4, abs=1.0)
+    drawn = sorted({state.index for state in shown})
+    assert len(drawn) <= duration / 4 / 0.5 + 3 < len(app.plan.plan.samples) / 5
+    assert max(np.diff(drawn)) > 5  # the samples between two frames were skipped
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_the_rate_keys_step_through_the_rates_and_stop_at_either_end(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    footer = app.query_one(Footer)
+
+    async def footer_says() -> str:
+        await pilot.pause()
+        return " ".join(str(label.render()) for label in footer.query("FooterLabel"))
+
+    assert "Playback ×1" in await footer_says()
+    await pilot.press(*["less_than_sign"] * 3)
+    assert app.playback_rate == 0.25 and "Playback ×¼" in await footer_says()
+    assert app.check_action("slower", ()) is None  # dimmed at the slowest
+    await pilot.press(*["greater_than_sign"] * 6)
+    assert app.playback_rate == 4.0 and "Playback ×4" in await footer_says()
+    assert app.check_action("faster", ()) is None and app.check_action("slower", ()) is True
+    await pilot.press("less_than_sign")
+    assert app.playback_rate == 2.0 and "Playback ×2" in await footer_says()
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_the_editor_types_the_rate_keys_except_while_a_run_plays(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("f4", "greater_than_sign")
+    editor = app.query_one(ProgramEditor)
+    assert ">" in editor.text and app.playback_rate == 1.0
+    await pilot.press("backspace")
+    await settle(pilot)
+    await pilot.press("f7", "greater_than_sign")
+    assert ">" not in editor.text and app.playback_rate == 2.0
+    assert app.runner.state.phase == "running"
+
+
+@pytest.mark.app(program="GP P6;\nGS FRONT P1 P2;\n")
 async def test_a_program_with_syntax_errors_does_not_start(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f7")
@@ -81,7 +189,7 @@ async def test_a_program_with_syntax_errors_does_not_start(app_pilot):
     assert any(message.startswith("fix the program first: line 7: GS needs at least 4") for message in messages(app))
 
 
-@pytest.mark.app(run_seconds=QUICK)
+@pytest.mark.app(clock=FakeClock())
 async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f4")
@@ -90,25 +198,40 @@ async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot):
     assert app.program_planner.busy
     await pilot.press("f7")  # while the typing is still waiting to be planned
     await settle(pilot)
-    await wait_for_phase(pilot, app, "running", "done")
+    await wait_for(pilot, lambda: app.runner is not None, "its start")
     assert app.runner.result.workspace.program.startswith("GP P5;\n")
-    assert app.runner.state.phase in ("running", "done")  # not stopped by the plan it waited for
+    assert app.runner.state.phase == "running"  # not stopped by the plan it waited for
 
 
-def test_refusal_and_first_failure_without_the_app(workspace_file):
+def test_the_controller_plays_by_its_clock_skipping_samples_between_frames(workspace_file):
     result = check_file(workspace_file)
     assert refusal(result) is None
     assert refusal(None).startswith("the program is still being planned")
-    controller = RunController(result, 10.0, frames_per_second=10, seconds=(1.0, 1.0))
-    assert controller.stop_at is None
-    states = [controller.advance() for _ in range(10)]
-    assert states[-1].phase == "done" and states[-1].index == len(result.plan.samples) - 1
+    clock = FakeClock()
+    controller = RunController(result, 10.0, clock=clock, rate=0.5)
     samples = result.plan.samples
+    assert controller.stop_at is None
+    clock.now = 20.0
+    state = controller.advance()
+    assert state.t == 10.0 and state.index == sample_at(samples, 10.0)
+    controller.set_rate(4.0)
+    clock.now = 21.0
+    assert controller.advance().t == 14.0
+    clock.now = 1e6
+    state = controller.advance()
+    assert state.phase == "done" and state.index == len(samples) - 1 and state.t == samples.t[-1]
     samples.joints[5, 2] += 45.0  # a jump
     assert first_failure(samples, 10.0) == 5
 
 
-@pytest.mark.app(run_seconds=SLOW)
+def test_run_times_read_alike_with_their_total():
+    assert run_time(3.24, 10.4) == "3.2 s"
+    assert run_time(62.5, 75.0) == "1:02.5" and run_time(5.0, 75.0) == "0:05.0"
+    assert run_time(3725.0, 4000.0) == "1:02:05.0"
+    assert run_time(59.96, 100.0) == "1:00.0"
+
+
+@pytest.mark.app(clock=FakeClock())
 async def test_the_status_says_stopped_once_and_a_paused_run_keeps_its_status(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f7", "f7")  # run, pause
@@ -118,8 +241,11 @@ async def test_the_status_says_stopped_once_and_a_paused_run_keeps_its_status(ap
     assert app.runner.state.phase == "paused"
     assert "paused" in status(app)
     await pilot.press("f8")
-    text = status(app)
-    assert text.startswith("■ stopped · line") and text.count("stopped") == 1
+    assert status(app).count("stopped") == 1
+
+
+async def test_the_status_names_the_samples_and_the_duration_of_a_program_that_can_run(app_pilot):
+    assert status(app_pilot.app) == "353 samples · 47.5 s · 0 errors, 0 warnings · F7 runs it"
 
 
 @pytest.mark.app(program="GP P6;\nGS FRONT P1 P2;\n")

@@ -13,6 +13,16 @@ from virbot_tui.tui.app import VirbotApp
 SIZE = (120, 40)
 
 
+class FakeClock:
+    """A wall clock that only the test moves (``clock.now += 2.0``: two seconds later), for the app's runs."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
 async def settle(pilot: Pilot) -> None:
     """Wait until the app has no planning left to do and has shown the results."""
     for _ in range(500):

@@ -6,9 +6,10 @@ operations. The result is a rich ``Text`` that the CLI prints and the Textual ap
 piece from its lines and styled runs (a few microseconds a line). This module never imports Textual.
 
 Layers, lowest priority first: the table line and the obstacles' outlines, path, ghost grippers, arm,
-control points, TCP. The dots of all line layers
-are merged into each cell's character; the cell takes the colour of the highest-priority layer present.
-Control points and the TCP are one-cell markers that replace the character.
+control points and their names, TCP. The dots of all line layers are merged into each cell's character; the
+cell takes the colour of the highest-priority layer present. Control points, their names and the TCP
+replace the character. Everything but the arm and the TCP is rasterised once (:class:`StillViews`), so a
+frame of the moving arm costs the same however long the path.
 
 The scale is one mm per dot on both axes: a braille cell has 2 × 4 dots and a terminal cell is about twice
 as tall as it is wide, so the dots are close to square and shapes keep their proportions.
@@ -290,56 +291,82 @@ def render_view(scene: Scene, view: str, width: int, height: int, bounds: np.nda
     argument. bounds: (2, 3) mm box from ``scene_bounds``; None fits the scene. 1 mm is the same on both axes.
     Layout: title line, plot rows with the vertical ticks on the left, axis line, horizontal tick labels.
     """
-    _validate_view(view)
-    _validate_size(width, height)
-    box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
-    return _view_lines(scene, view, width, height, box).text()
+    return StillViews(scene, view, width, height, bounds).render(scene.arm, scene.tcp)
 
 
-def _view_lines(scene: Scene, view: str, width: int, height: int, box: np.ndarray) -> _Lines:
-    plot_rows = height - 3
-    h_name, v_name = (_AXIS_NAMES[axis] for axis in _VIEW_AXES[view])
+class _StillView:
+    """One view laid out, with every layer but the arm and the TCP rasterised: ``lines`` draws those two over
+    it, so a frame of a moving arm costs the same however long the path."""
 
-    # the gutter holds the vertical tick labels, whose values depend on the scale, which depends on the
-    # gutter: widen until the labels fit (the gutter only grows, so this settles in a step or two)
-    label_width = 0
-    while True:
-        plot_cols = width - label_width - 1
-        projection = _Projection.fit(view, box, 2 * plot_cols, 4 * plot_rows)
-        v_labels = _vertical_labels(projection, plot_rows)
-        needed = max((len(label) for label in v_labels.values()), default=0)
-        if needed <= label_width or width - needed - 1 < _MIN_PLOT_COLUMNS:
-            break
-        label_width = needed
-    glyphs, styles = _plot_cells(scene, projection, plot_cols, plot_rows)
+    def __init__(self, scene: Scene, view: str, width: int, height: int, box: np.ndarray) -> None:
+        plot_rows = height - 3
+        h_name, v_name = (_AXIS_NAMES[axis] for axis in _VIEW_AXES[view])
 
-    lines = [_title_line(f"{view} ({h_name}–{v_name})", f"{v_name} mm", width)]
-    runs = [(0, 0, width, TITLE_STYLE)]
-    cells = glyphs.astype("<u4").tobytes().decode("utf-32-le")
-    for row in range(plot_rows):
-        label = v_labels.get(row, "")
-        fits = 0 < len(label) <= label_width
-        gutter = (label.rjust(label_width) if fits else " " * label_width) + ("┤" if fits else "│")
-        lines.append(gutter + cells[row * plot_cols : (row + 1) * plot_cols])
-        runs.append((row + 1, label_width, label_width + 1, AXIS_STYLE))
-    runs.extend(_cell_runs(styles, glyphs != ord(" "), first_line=1, first_column=label_width + 1))
-    axis, labels = _horizontal_axis(projection, plot_cols, label_width, width, f"{h_name} mm")
-    runs.append((len(lines), 0, width, AXIS_STYLE))
-    lines += [axis, labels]
-    return _Lines(width, lines, runs)
+        # the gutter holds the vertical tick labels, whose values depend on the scale, which depends on the
+        # gutter: widen until the labels fit (the gutter only grows, so this settles in a step or two)
+        label_width = 0
+        while True:
+            plot_cols = width - label_width - 1
+            projection = _Projection.fit(view, box, 2 * plot_cols, 4 * plot_rows)
+            v_labels = _vertical_labels(projection, plot_rows)
+            needed = max((len(label) for label in v_labels.values()), default=0)
+            if needed <= label_width or width - needed - 1 < _MIN_PLOT_COLUMNS:
+                break
+            label_width = needed
+        self.width, self.label_width, self.projection = width, label_width, projection
+        self.bits, self.styles, self.marks, self.mark_styles = _still_cells(scene, projection, plot_cols, plot_rows)
+        self.marked = self.marks != 0
+        self.title = _title_line(f"{view} ({h_name}–{v_name})", f"{v_name} mm", width)
+        self.gutters = []
+        for row in range(plot_rows):
+            label = v_labels.get(row, "")
+            fits = 0 < len(label) <= label_width
+            self.gutters.append((label.rjust(label_width) if fits else " " * label_width) + ("┤" if fits else "│"))
+        self.axis = _horizontal_axis(projection, plot_cols, label_width, width, f"{h_name} mm")
+
+    def lines(self, arm: np.ndarray | None, tcp: np.ndarray | None) -> StyledLines:
+        """The view with the arm ``(K, 3)`` mm and the TCP ``(3,)`` mm (either may be None) drawn in."""
+        glyphs, styles = self._cells(arm, tcp)
+        rows, cols = glyphs.shape
+        cells = glyphs.astype("<u4").tobytes().decode("utf-32-le")
+        plot = [gutter + cells[row * cols : (row + 1) * cols] for row, gutter in enumerate(self.gutters)]
+        runs = [(0, 0, self.width, TITLE_STYLE)]
+        runs += [(row + 1, self.label_width, self.label_width + 1, AXIS_STYLE) for row in range(rows)]
+        runs += _cell_runs(styles, glyphs != ord(" "), first_line=1, first_column=self.label_width + 1)
+        runs.append((rows + 1, 0, self.width, AXIS_STYLE))
+        return StyledLines(self.width, [self.title, *plot, *self.axis], runs)
+
+    def _cells(self, arm: np.ndarray | None, tcp: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, cols) uint32 code points and indexes into ``_STYLES``: the arm's dots merge with the still
+        lines' in a cell and take its colour; the markers and labels stay over it, the TCP over everything."""
+        bits, styles = self.bits, self.styles.copy()
+        rows, cols = bits.shape
+        if arm is not None and len(arm):
+            layer = polyline_cells(arm, self.projection.to_pixels, cols, rows)
+            bits = bits | layer
+            styles[layer != 0] = _ARM
+        glyphs = np.where(bits == 0, ord(" "), BRAILLE_BASE + bits).astype(np.uint32)
+        np.copyto(glyphs, self.marks, where=self.marked)
+        np.copyto(styles, self.mark_styles, where=self.marked)
+        if tcp is not None:
+            row, col, seen = self.projection.to_cells(tcp[None, :], cols, rows)
+            if seen[0]:
+                glyphs[row[0], col[0]] = ord(TCP_GLYPH)
+                styles[row[0], col[0]] = _TCP
+        return glyphs, styles
 
 
 @dataclass
-class _Lines:
-    """Rendered lines before they become one ``Text``: each exactly ``width`` cells, with the styled runs
-    (line, start, end, style) over them."""
+class StyledLines:
+    """Rendered lines before they become one ``Text`` or rich Segments: each exactly ``width`` cells, with
+    the styled runs (line, start, end, style) over them, which never overlap."""
 
     width: int
     lines: list[str]
     runs: list[tuple[int, int, int, str]]
 
     @classmethod
-    def beside(cls, parts: Sequence[_Lines], gap: int) -> _Lines:
+    def beside(cls, parts: Sequence[StyledLines], gap: int) -> StyledLines:
         offsets = np.cumsum([0] + [part.width + gap for part in parts])
         runs = [
             (line, start + o, end + o, style)
@@ -350,7 +377,7 @@ class _Lines:
         return cls(int(offsets[-1]) - gap, lines, runs)
 
     @classmethod
-    def below(cls, parts: Sequence[_Lines]) -> _Lines:
+    def below(cls, parts: Sequence[StyledLines]) -> StyledLines:
         offsets = np.cumsum([0] + [len(part.lines) for part in parts])
         runs = [
             (line + o, start, end, style)
@@ -361,18 +388,24 @@ class _Lines:
 
     def segments(self) -> list[Segment]:
         """The lines as rich Segments, each ended by a newline."""
+        return [segment for line in self.segment_lines() for segment in (*line, Segment("\n"))]
+
+    def segment_lines(self) -> list[list[Segment]]:
+        """Each line as rich Segments."""
         runs_of_line: list[list[tuple[int, int, str]]] = [[] for _ in self.lines]
         for line, start, end, style in self.runs:
             runs_of_line[line].append((start, end, style))
         out = []
         for line, runs in zip(self.lines, runs_of_line, strict=True):
-            done = 0
+            segments, done = [], 0
             for start, end, style in sorted(runs):  # runs never overlap
                 if start > done:
-                    out.append(Segment(line[done:start]))
-                out.append(Segment(line[start:end], Style.parse(style)))
+                    segments.append(Segment(line[done:start]))
+                segments.append(Segment(line[start:end], Style.parse(style)))
                 done = end
-            out.append(Segment(line[done:] + "\n"))
+            if done < len(line):
+                segments.append(Segment(line[done:]))
+            out.append(segments)
         return out
 
     def text(self) -> Text:
@@ -456,8 +489,15 @@ def _horizontal_axis(
     return "".join(axis), "".join(labels)
 
 
-def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, cols) uint32 code points and (rows, cols) indexes into ``_STYLES`` for the plot area."""
+def _still_cells(
+    scene: Scene, projection: _Projection, cols: int, rows: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The plot area's layers that do not move with the arm, each (rows, cols): the braille bits of the lines
+    (table, obstacles, path, ghost grippers) and their ``_STYLES`` indexes, then the code points of the
+    control points' markers and labels (0 where there is none) and their styles.
+
+    A label goes where the lines and the other markers leave its cells free (not the arm, which moves: a
+    label stays put while the arm passes under it)."""
     ghost_polyline = None
     if scene.ghosts is not None:
         # a NaN row after each stroke keeps the strokes apart in one polyline
@@ -466,36 +506,32 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
 
     bits = np.zeros((rows, cols), dtype=np.uint32)
     styles = np.zeros((rows, cols), dtype=np.int8)
-    layers = (*_world_layers(scene, projection, cols), (_PATH, scene.path), (_GHOST, ghost_polyline), (_ARM, scene.arm))
-    for style, points in layers:
+    for style, points in (*_world_layers(scene, projection, cols), (_PATH, scene.path), (_GHOST, ghost_polyline)):
         if points is None or len(points) == 0:
             continue
         layer = polyline_cells(points, projection.to_pixels, cols, rows)
         bits |= layer
         styles[layer != 0] = style
-    glyphs = np.where(bits == 0, ord(" "), BRAILLE_BASE + bits).astype(np.uint32)
 
+    marks = np.zeros((rows, cols), dtype=np.uint32)
+    mark_styles = np.zeros((rows, cols), dtype=np.int8)
     cell_row, cell_col, visible = projection.to_cells(scene.control_points, cols, rows)
     # unreachable points go last so that they win a shared cell
     for want_ok, style in ((True, _OK), (False, _NOT_OK)):
         chosen = visible & (scene.control_ok == want_ok)
-        glyphs[cell_row[chosen], cell_col[chosen]] = ord(CONTROL_POINT_GLYPH)
-        styles[cell_row[chosen], cell_col[chosen]] = style
+        marks[cell_row[chosen], cell_col[chosen]] = ord(CONTROL_POINT_GLYPH)
+        mark_styles[cell_row[chosen], cell_col[chosen]] = style
 
     if scene.labels is not None:
         # a handful of control points: a loop over them is cheap, and each label must see the ones before
+        free = (bits == 0) & (marks == 0)
         for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
             cells = slice(col + 1, col + 1 + len(name))
-            if seen and name and col + len(name) < cols and (glyphs[row, cells] == ord(" ")).all():
-                glyphs[row, cells] = [ord(c) for c in name]
-                styles[row, cells] = _OK if ok else _NOT_OK
-
-    if scene.tcp is not None:
-        row, col, seen = projection.to_cells(scene.tcp[None, :], cols, rows)
-        if seen[0]:
-            glyphs[row[0], col[0]] = ord(TCP_GLYPH)
-            styles[row[0], col[0]] = _TCP
-    return glyphs, styles
+            if seen and name and col + len(name) < cols and free[row, cells].all():
+                marks[row, cells] = [ord(c) for c in name]
+                mark_styles[row, cells] = _OK if ok else _NOT_OK
+                free[row, cells] = False
+    return bits, styles, marks, mark_styles
 
 
 def _world_layers(scene: Scene, projection: _Projection, cols: int) -> list[tuple[int, np.ndarray]]:
@@ -534,38 +570,67 @@ def render_views(
     Side by side (VIEW_GAP blank columns between views) unless ``stacked``, which splits the height instead;
     each view must still be at least 10 × 4 cells, and the whole at most 1000 × 1000.
     """
-    return _render(scene, views, width, height, bounds, stacked).text()
+    return StillViews(scene, views, width, height, bounds, stacked).render(scene.arm, scene.tcp)
 
 
 def render_segments(scene: Scene, views: Sequence[str] | str, width: int, height: int) -> list[Segment]:
     """:func:`render_views` side by side and fitted to the scene, as rich Segments, every line ended by a
     newline, to print with ``Console.print(Segments(...))``: a long plot prints several times faster than as
     a ``Text``, whose every character rich looks through for control codes (this plot has none)."""
-    return _render(scene, views, width, height, None, stacked=False).segments()
+    return StillViews(scene, views, width, height)._lines(scene.arm, scene.tcp).segments()
 
 
-def _render(
-    scene: Scene, views: Sequence[str] | str, width: int, height: int, bounds: np.ndarray | None, stacked: bool
-) -> _Lines:
-    if isinstance(views, str):
-        views = VIEWS if views == "all" else (views,)
-    if not views:
-        raise ValueError("views must name at least one view")
-    for view in views:
-        _validate_view(view)
-    _validate_size(width, height)
-    box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
-    count = len(views)
-    if stacked:
-        heights = [height // count + (i < height % count) for i in range(count)]
-        sizes = [(width, h) for h in heights]
-    else:
-        usable = width - VIEW_GAP * (count - 1)
-        sizes = [(usable // count + (i < usable % count), height) for i in range(count)]
-    for w, h in sizes:
-        _validate_size(w, h)
-    parts = [_view_lines(scene, view, w, h, box) for view, (w, h) in zip(views, sizes, strict=True)]
-    return _Lines.below(parts) if stacked else _Lines.beside(parts, VIEW_GAP)
+class StillViews:
+    """:func:`render_views` for an arm that moves through a still scene: everything but the arm and the TCP
+    is laid out and rasterised once, here, and each :meth:`render` draws only those two over it, in about
+    the same time for ten samples of path or ten million.
+
+    The scene's own ``arm`` and ``tcp`` are not drawn; with ``bounds`` None they count in fitting the box.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        views: Sequence[str] | str,
+        width: int,
+        height: int,
+        bounds: np.ndarray | None = None,
+        stacked: bool = False,
+    ) -> None:
+        if isinstance(views, str):
+            views = VIEWS if views == "all" else (views,)
+        if not views:
+            raise ValueError("views must name at least one view")
+        for view in views:
+            _validate_view(view)
+        _validate_size(width, height)
+        box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
+        count = len(views)
+        if stacked:
+            heights = [height // count + (i < height % count) for i in range(count)]
+            sizes = [(width, h) for h in heights]
+        else:
+            usable = width - VIEW_GAP * (count - 1)
+            sizes = [(usable // count + (i < usable % count), height) for i in range(count)]
+        for w, h in sizes:
+            _validate_size(w, h)
+        self.stacked = stacked
+        self._parts = [_StillView(scene, view, w, h, box) for view, (w, h) in zip(views, sizes, strict=True)]
+
+    def render(self, arm: np.ndarray | None = None, tcp: np.ndarray | None = None) -> Text:
+        """The views with the arm ``(K, 3)`` mm (joint positions, base to TCP) and the TCP ``(3,)`` mm drawn
+        in; either may be None."""
+        return self._lines(arm, tcp).text()
+
+    def segment_lines(self, arm: np.ndarray | None = None, tcp: np.ndarray | None = None) -> list[list[Segment]]:
+        """:meth:`render` as rich Segments, line by line: what a terminal widget draws line by line, without
+        a ``Text`` to lay out first."""
+        return self._lines(arm, tcp).segment_lines()
+
+    def _lines(self, arm: np.ndarray | None, tcp: np.ndarray | None) -> StyledLines:
+        moving = Scene(arm=arm, tcp=tcp)  # checks their shapes
+        parts = [part.lines(moving.arm, moving.tcp) for part in self._parts]
+        return StyledLines.below(parts) if self.stacked else StyledLines.beside(parts, VIEW_GAP)
 
 
 def legend(scene: Scene, width: int | None = None) -> Text:
@@ -585,10 +650,15 @@ def legend(scene: Scene, width: int | None = None) -> Text:
         ("⠤", OBSTACLE_STYLE, "box", scene.obstacles is not None and len(scene.obstacles) > 0),
         ("⠤", TABLE_STYLE, "table", scene.table),
     ]
+    return key_line([(glyph, style, name) for glyph, style, name, shown in entries if shown], width)
+
+
+def key_line(entries: Sequence[tuple[str, str, str]], width: int | None = None) -> Text:
+    """(glyph, style, name) entries on one line, at most ``width`` cells: those that do not fit are left out."""
     text = Text(no_wrap=True, overflow="crop")
-    for glyph, style, name, shown in entries:
+    for glyph, style, name in entries:
         gap = "  " if text else ""
-        if not shown or (width is not None and len(text) + len(gap) + len(glyph) + 1 + len(name) > width):
+        if width is not None and len(text) + len(gap) + len(glyph) + 1 + len(name) > width:
             continue
         text.append(gap)
         text.append(glyph, style=style)

@@ -12,6 +12,7 @@ tabs. Run with ``python -m virbot_tui.tui.app FILE``, or through ``virbot FILE``
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -38,9 +39,10 @@ from .layout import PaneLayout
 from .pane import Pane
 from .parameters_pane import ParametersPane
 from .planning import Draft, LatestOnly, check_program, compute_draft
+from .playback import Playback, rate_bindings
 from .points_pane import PointsPane
 from .preview_pane import PreviewPane
-from .run_controller import FRAMES_PER_SECOND, IDLE, RUN_SECONDS, RunController, RunState, refusal
+from .run_controller import IDLE, RunController, RunState
 from .screens import Choice, ConfirmScreen, HelpScreen
 from .session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
 from .status_bar import StatusBar, TitleBar
@@ -55,7 +57,7 @@ DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameter
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 
-class VirbotApp(FileActions, PaneLayout, App[int]):
+class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     CSS_PATH = "app.tcss"
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
@@ -90,6 +92,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             tooltip="run the program in the preview; pause and resume it",
         ),
         Binding("f8", "stop", "Stop", id="app.stop", priority=True, tooltip="stop the run where the arm is"),
+        *rate_bindings(),
         Binding("ctrl+s", "save", "Save", id="app.save", tooltip="save the workspace (comments are kept)"),
         Binding(
             "f12",
@@ -124,10 +127,12 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
 
     def __init__(
-        self, path: Path | None = None, *, bundled_demo: bool = False, run_seconds: tuple[float, float] = RUN_SECONDS
+        self, path: Path | None = None, *, bundled_demo: bool = False, clock: Callable[[], float] = time.monotonic
     ) -> None:
+        """``clock``: the wall clock's seconds, which a run plays by (the tests give a fake one)."""
         super().__init__()
         self.open_problem: OpenFailed | None = None
         try:
@@ -135,7 +140,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         except OpenFailed as problem:
             self.open_problem = problem
             self.session = empty_session(path, problem)
-        self.run_seconds = run_seconds
+        self.clock = clock
         self.runner: RunController | None = None
         self._run_timer: Timer | None = None
         self._run_when_planned = False
@@ -170,9 +175,16 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
                         app.control_points, app.approach, app.draft, app.parameters, app.points
                     )
                     yield ParametersPane(self.parameters).data_bind(app.parameters)
-            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.posture, app.parameters, app.obstacles)
-        yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state)
+            yield PreviewPane(robot).data_bind(
+                app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.run_state
+            )
+        yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state, app.playback_rate)
         yield Footer()
+
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        if action in ("slower", "faster"):
+            return self.rate_action_state(action, parameters)
+        return True
 
     def get_key_display(self, binding: Binding) -> str:
         display = super().get_key_display(binding)
@@ -356,62 +368,6 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
 
     def _planning_failed(self, reason: str) -> None:
         self.notify(f"planning failed: {reason}", severity="error", title="internal error")
-
-    # -- running -----------------------------------------------------------------------------------------------
-
-    def action_run(self) -> None:
-        if self.runner is not None and self.runner.active:
-            state = self.runner.toggle_pause()
-            if self._run_timer is not None:
-                (self._run_timer.pause if state.phase == "paused" else self._run_timer.resume)()
-            self.show_run(state)
-        elif self.program_planner.busy or self._typed_since_planned():
-            self._run_when_planned = True
-            self.program_planner.request()
-            self.notify("planning the program: the run starts when it is done")
-        else:
-            self.start_run()
-
-    def _typed_since_planned(self) -> bool:
-        planned = self.plan.workspace if self.plan is not None else None
-        return planned is not None and planned.program != self.session.program_text
-
-    def start_run(self) -> None:
-        problem = refusal(self.plan)
-        if problem is not None:
-            self.notify(problem, severity="error", title="cannot run")
-            return
-        assert self.plan is not None and self.plan.workspace is not None
-        self.runner = RunController(self.plan, self.plan.workspace.parameters.max_joint_step, seconds=self.run_seconds)
-        self.show_run(self.runner.state)
-        self._run_timer = self.set_interval(1 / FRAMES_PER_SECOND, self._run_frame, name="run")
-
-    def _run_frame(self) -> None:
-        assert self.runner is not None
-        state = self.runner.advance()
-        if self.runner.active:
-            self.show_run(state)
-        else:
-            self._finish_run(state)
-
-    def action_stop(self) -> None:
-        if self.runner is not None and self.runner.active:
-            self._finish_run(self.runner.stop())
-
-    def _finish_run(self, state: RunState, why: str = "") -> None:
-        if self._run_timer is not None:
-            self._run_timer.stop()
-            self._run_timer = None
-        self.show_run(state)
-        if state.phase == "failed":
-            self.notify(f"line {state.line}: {state.message}", severity="error", title="the run stopped")
-        elif why:
-            self.notify(why, severity="warning")
-
-    def show_run(self, state: RunState) -> None:
-        assert state.joints is not None
-        self.move_arm(state.joints)
-        self.run_state = state
 
     # -- files -----------------------------------------------------------------------------------------------
 

@@ -27,8 +27,9 @@ INTRODUCTION = """\
 [b]virbot[/b] programs the Scorbot ER-4PC offline. Teach postures in [b]Points[/b] (jog the joints or go to a \
 Cartesian pose, then record), send them to [b]Control points[/b], check they are reachable with an approach, \
 and press g there to write a GS line into the [b]Program[/b]. The [b]Preview[/b] shows the whole path, the \
-draft curve through the control points and the arm. F7 runs the program: a path the arm cannot follow runs to \
-the first sample it cannot take and stops there, saying why; a program with other errors does not start.
+draft curve through the control points and the arm, or (v) the joints against time. F7 runs the program in \
+real time, < and > slower and faster: a path the arm cannot follow runs to the first sample it cannot take \
+and stops there, saying why; a program with other errors does not start.
 
 Program statements end with ';' and # starts a comment:
   GS <approach> P1 P2 P3 P4 …;   smooth Catmull-Rom curve through 4 or more points
@@ -61,10 +62,17 @@ def all_actions(app_class: type[VirbotApp]) -> list[Action]:
 
 
 def _bindings(declared) -> list[Binding]:
+    """One binding per action, of those with a description. A binding in a footer group is left out: it is
+    one of the faces a key shows in turns (the playback rate's), and the key's own binding is listed."""
     seen: set[str] = set()
     unique = []
     for binding in declared:
-        if isinstance(binding, Binding) and binding.description and binding.action not in seen:
+        if (
+            isinstance(binding, Binding)
+            and binding.description
+            and binding.group is None
+            and binding.action not in seen
+        ):
             seen.add(binding.action)
             unique.append(binding)
     return unique

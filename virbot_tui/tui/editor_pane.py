@@ -26,6 +26,7 @@ from textual.widgets.option_list import Option
 from ..core.diagnostics import Diagnostic
 from ..core.language import tokenize_for_highlight
 from .pane import Pane
+from .playback import RATE_KEYS
 from .run_controller import IDLE, RunState
 from .session import FailedFile, ProgramText
 
@@ -61,6 +62,7 @@ class ProgramEditor(TextArea):
     def __init__(self, text: str, first_line: int, **kwargs) -> None:
         self.marks: dict[int, list[Mark]] = {}
         self.running_row: int | None = None
+        self.run_active = False  # a run plays or is paused: the rate keys are the app's, not text
         self._tokens: dict[int, list[tuple[int, int, str]]] = {}
         super().__init__(
             text,
@@ -71,6 +73,9 @@ class ProgramEditor(TextArea):
             highlight_cursor_line=True,
             **kwargs,
         )
+
+    def check_consume_key(self, key: str, character: str | None) -> bool:
+        return not (self.run_active and key in RATE_KEYS) and super().check_consume_key(key, character)
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)
@@ -260,7 +265,8 @@ class EditorPane(Pane):
         editor = self.editor
         row = state.line - self.program.line
         inside = 0 <= row < editor.document.line_count
-        editor.set_running_row(row if state.phase in ("running", "paused") and inside else None)
+        editor.run_active = state.phase in ("running", "paused")
+        editor.set_running_row(row if editor.run_active and inside else None)
         if state.phase == "failed" and inside:
             editor.move_cursor((row, 0))
 

@@ -1,9 +1,11 @@
-"""The Preview pane: the core's braille projection of the program's path, the draft curve, the arm.
+"""The Preview pane: the core's braille projection of the program's path, the draft curve, the arm; or the
+Joints view, the joints against time with the run's cursor.
 
 Paths are drawn through their samples under half a dot apart at the views' scale: the picture every sample
 would give, at the cost of a few thousand samples however long the path (unlike the paper's preview, which
 caps the samples it draws). The views keep their scale while the arm moves inside
-them and only grow when it leaves them, so jogging does not make the picture jump.
+them and only grow when it leaves them, so jogging does not make the picture jump. What does not move is
+rasterised once (the core's StillViews, JointsPlot): a frame of a run draws the arm, or the cursor, alone.
 """
 
 from __future__ import annotations
@@ -12,25 +14,32 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
+from rich.segment import Segment
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.reactive import var
+from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Static
 
 from ..core import RobotModel
 from ..core.collision import Obstacle
-from ..core.plot import MIN_HEIGHT, MIN_WIDTH, Scene, ghost_strokes, legend, render_views, scene_bounds
+from ..core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, JointsPlot, joints_legend
+from ..core.planning import Samples
+from ..core.plot import MIN_HEIGHT, MIN_WIDTH, NOT_OK_STYLE, Scene, StillViews, ghost_strokes, legend, scene_bounds
 from ..core.workspace import Parameters
 from .pane import Pane
 from .planning import EMPTY, Draft, Layer
+from .run_controller import IDLE, RunState, played
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
 
-VIEW_SETS = (("top", "side"), ("top", "front"), ("front", "side"), ("top", "front", "side"))
+JOINTS = ("joints",)
+VIEW_SETS = (("top", "side"), ("top", "front"), ("front", "side"), ("top", "front", "side"), JOINTS)
 _BREAK = np.full((1, 3), np.nan)  # a NaN row keeps two polylines apart
+SWEEP_SAMPLES = 2000  # the postures of a program whose arm the views are fitted to
 
 
 def arrangement(views: int, width: int, height: int) -> bool | None:
@@ -48,25 +57,107 @@ def arrangement(views: int, width: int, height: int) -> bool | None:
     return stacked_score >= side_score
 
 
-class PathView(Widget):
-    """The views, sized to the widget."""
+class _LineView(Widget):
+    """A view drawn line by line (Textual's line API) from the core's rich Segments, made once a frame: a
+    frame of a run costs the core's drawing and the strips, with no ``Text`` for Textual to lay out again
+    (measured: that took more than the drawing itself). ``render`` says why there is nothing to draw."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self._strips: list[Strip] | None = None  # this frame's lines
+        self._message = False  # this frame is render()'s message
+
+    def redraw(self) -> None:
+        self._strips, self._message = None, False
+        self.refresh()
+
+    def on_resize(self) -> None:
+        self._strips, self._message = None, False
+
+    def segment_lines(self, width: int, height: int) -> list[list[Segment]] | None:
+        """The lines at this size, or None where there is nothing to draw."""
+        raise NotImplementedError
+
+    def render_line(self, y: int) -> Strip:
+        width, height = self.content_size
+        if self._strips is None and not self._message:
+            lines = self.segment_lines(width, height)
+            self._message = lines is None
+            self._strips = None if lines is None else [Strip(line, width) for line in lines]
+        if self._strips is None:
+            return super().render_line(y)
+        return self._strips[y] if y < len(self._strips) else Strip.blank(width)
+
+
+class PathView(_LineView):
+    """The views, sized to the widget: the still scene laid out once per size, the arm drawn over it."""
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         self.scene = Scene()
         self.bounds: np.ndarray | None = None
         self.views: tuple[str, ...] = VIEW_SETS[0]
+        self.arm: np.ndarray | None = None
+        self.tcp: np.ndarray | None = None
+        self._still: StillViews | None = None
+        self._still_for: tuple[tuple[str, ...], int, int] | None = None  # the views and size it was laid out for
 
     def show(self, scene: Scene, bounds: np.ndarray) -> None:
+        """A new still scene (without the arm) or new bounds."""
         self.scene, self.bounds = scene, bounds
-        self.refresh()
+        self._still = None
+        self.redraw()
+
+    def move(self, arm: np.ndarray, tcp: np.ndarray | None) -> None:
+        self.arm, self.tcp = arm, tcp
+        self.redraw()
 
     def render(self) -> Text:
-        width, height = self.content_size
+        return Text("the preview needs more room", style="dim")
+
+    def segment_lines(self, width: int, height: int) -> list[list[Segment]] | None:
         stacked = arrangement(len(self.views), width, height)
         if stacked is None:
-            return Text("the preview needs more room", style="dim")
-        return render_views(self.scene, self.views, width, height, self.bounds, stacked=stacked)
+            return None
+        if self._still is None or self._still_for != (self.views, width, height):
+            self._still = StillViews(self.scene, self.views, width, height, self.bounds, stacked=stacked)
+            self._still_for = (self.views, width, height)
+        return self._still.segment_lines(self.arm, self.tcp)
+
+
+class JointsView(_LineView):
+    """The Joints view of the samples a run plays, sized to the widget, with the cursor at the run's time."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.samples: Samples | None = None
+        self.robot: RobotModel | None = None
+        self.absent = ""  # why there are no samples to show
+        self.cursor_t: float | None = None
+        self._plot: JointsPlot | None = None
+
+    def show(self, samples: Samples | None, robot: RobotModel | None, absent: str = "") -> None:
+        self.samples, self.robot, self.absent = samples, robot, absent
+        self._plot = None
+        self.redraw()
+
+    def move(self, cursor_t: float | None) -> None:
+        if cursor_t != self.cursor_t:
+            self.cursor_t = cursor_t
+            self.redraw()
+
+    def render(self) -> Text:
+        if self.samples is None:
+            return Text(f"no joints to show: {self.absent}", style="dim")
+        return Text(f"the joints need {MIN_JOINTS_WIDTH} × {MIN_JOINTS_HEIGHT} cells", style="dim")
+
+    def segment_lines(self, width: int, height: int) -> list[list[Segment]] | None:
+        if self.samples is None or self.robot is None or width < MIN_JOINTS_WIDTH or height < MIN_JOINTS_HEIGHT:
+            return None
+        plot = self._plot
+        if plot is None or (plot.width, len(plot.lines)) != (width, height):
+            plot = self._plot = JointsPlot(self.samples, self.robot, width, height)
+        return plot.segment_lines(self.cursor_t)
 
 
 class PreviewPane(Pane):
@@ -80,7 +171,7 @@ class PreviewPane(Pane):
             "cycle_views",
             "Views",
             id="preview.views",
-            tooltip="show top+side, top+front, front+side or all three views",
+            tooltip="show top+side, top+front, front+side, all three views, or the joints against time",
         ),
     ]
 
@@ -90,6 +181,7 @@ class PreviewPane(Pane):
     posture: var[tuple[float, ...]] = var(tuple, init=False)
     parameters: var[Parameters] = var(Parameters, init=False)
     obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)
+    run_state: var[RunState] = var(IDLE, init=False)
 
     def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -99,17 +191,25 @@ class PreviewPane(Pane):
         self.samples = 0
         self._static: Scene | None = None
         self._static_bounds: np.ndarray | None = None
+        self._sweep: np.ndarray | None = None  # (2, 3) mm: the box the arm sweeps along the program
         self._bounds: np.ndarray | None = None
         self._thinned_for: tuple[Layer, Layer, float] | None = None  # what the scene's path was thinned for
         self._legend = ""
+        self.views: tuple[str, ...] = VIEW_SETS[0]
+        self._joints_of: CheckResult | None = None  # the plan the Joints view shows
 
     def compose(self) -> ComposeResult:
         yield PathView(id="path-view")
+        yield JointsView(id="joints-view")
         yield Static(id="legend")
 
     @property
     def view(self) -> PathView:
         return self.query_one("#path-view", PathView)
+
+    @property
+    def joints_view(self) -> JointsView:
+        return self.query_one("#joints-view", JointsView)
 
     def on_mount(self) -> None:
         self.content_changed()
@@ -117,7 +217,16 @@ class PreviewPane(Pane):
     def watch_plan(self, result: CheckResult | None) -> None:
         self.program = Layer.of_plan(result) if result is not None else EMPTY
         self.samples = len(result.plan.samples) if result is not None and result.plan else 0
+        self._sweep = self._arm_sweep(result.plan.samples) if result is not None and result.plan else None
         self.content_changed()
+
+    def _arm_sweep(self, samples: Samples) -> np.ndarray | None:
+        """The box the arm's joints sweep along ``samples`` (at a few thousand of them), so that the views
+        hold the arm wherever a run takes it and need not grow, and be laid out again, during the run."""
+        if not len(samples):
+            return None
+        postures = samples.joints[:: max(len(samples) // SWEEP_SAMPLES, 1)]
+        return scene_bounds(Scene(path=self.robot.fk_frames(postures).reshape(-1, 3)))
 
     def watch_draft(self, draft: Draft | None) -> None:
         self.draft_layer = draft.layer if draft is not None else EMPTY
@@ -131,14 +240,24 @@ class PreviewPane(Pane):
         self.content_changed()
 
     def watch_posture(self) -> None:
-        self.redraw()
+        if self.views != JOINTS:
+            self.redraw()
+
+    def watch_run_state(self, state: RunState) -> None:
+        if self.views == JOINTS:
+            self.joints_view.move(None if state.phase == "idle" else state.t)
 
     def on_resize(self) -> None:
         if self._static is not None:
             self.redraw()  # the key below the views fits itself to the width
 
     def action_cycle_views(self) -> None:
-        self.view.views = VIEW_SETS[(VIEW_SETS.index(self.view.views) + 1) % len(VIEW_SETS)]
+        self.views = VIEW_SETS[(VIEW_SETS.index(self.views) + 1) % len(VIEW_SETS)]
+        self.view.display = self.views != JOINTS
+        self.joints_view.display = self.views == JOINTS
+        if self.views != JOINTS:
+            self.view.views = self.views
+            self.query_one("#legend", Static).display = True
         self.redraw()
 
     def content_changed(self) -> None:
@@ -154,32 +273,62 @@ class PreviewPane(Pane):
             obstacles=[(box.low, box.high) for box in self.obstacles],
             table=True,
         )
-        self._static_bounds = _union(program.bounds, draft.bounds)
+        self._static_bounds = _union(_union(program.bounds, draft.bounds), self._sweep)
         self._bounds = None
         self._thinned_for = None
         self.redraw()
 
     def redraw(self) -> None:
-        """Put the arm where it is into the still scene, growing the views only when it leaves them."""
-        assert self._static is not None
-        joints = np.array(self.posture) if self.posture else self.robot.home_joints
-        arm = self.robot.fk_frames(joints)
-        if self._bounds is None or not _inside(arm, self._bounds):
-            self._bounds = _union(self._static_bounds, scene_bounds(Scene(path=arm)))
-        self._thin_paths()
-        scene = replace(self._static, arm=arm, tcp=arm[-1] if self.parameters.show_tcp else None)
-        self.view.show(scene, self._bounds)
-        key = legend(scene, self.view.size.width or None)
+        """Draw what is shown: the views with their key under them, or the joints with what they show."""
+        samples = f"{self.samples:,} sample{'s' if self.samples != 1 else ''}" if self.samples else ""
+        if self.views == JOINTS:
+            key, subtitle = self._draw_joints(samples)
+        else:
+            key, subtitle = self._draw_views(), " · ".join(filter(None, ["+".join(self.views), samples]))
         if key.plain != self._legend:  # the arm moves thirty times a second while running: the key rarely changes
             self._legend = key.plain
             self.query_one("#legend", Static).update(key, layout=False)
-        views = "+".join(self.view.views)
-        samples = f" · {self.samples:,} sample{'s' if self.samples != 1 else ''}" if self.samples else ""
-        self.set_subtitle(views + samples)
+        self.set_subtitle(subtitle)
 
-    def _thin_paths(self) -> None:
+    def _draw_views(self) -> Text:
+        """Put the arm where it is over the still scene, growing the views only when it leaves them."""
+        assert self._static is not None
+        joints = np.array(self.posture) if self.posture else self.robot.home_joints
+        arm = self.robot.fk_frames(joints)
+        grown = self._bounds is None or not _inside(arm, self._bounds)
+        if grown:
+            self._bounds = _union(self._static_bounds, scene_bounds(Scene(path=arm)))
+        if self._thin_paths() or grown:
+            self.view.show(self._static, self._bounds)
+        tcp = arm[-1] if self.parameters.show_tcp else None
+        self.view.move(arm, tcp)
+        return legend(replace(self._static, arm=arm, tcp=tcp), self.content_size.width or None)
+
+    def _draw_joints(self, samples: str) -> tuple[Text, str]:
+        """The samples the run plays against time, the cursor at the run's time; under them, when the run
+        stops short, when, where and why (the subtitle says it shorter, for when that line has no room)."""
+        joints = self.joints_view
+        result = self.plan
+        if result is not self._joints_of:
+            self._joints_of = result
+            played_samples, note = played(result)
+            robot = result.workspace.robot() if played_samples is not None and result.workspace else None
+            joints.show(played_samples, robot, note)
+        state = self.run_state
+        joints.move(None if state.phase == "idle" else state.t)
+        # the plot first: the line under it goes where both do not fit (80×24)
+        self.query_one("#legend", Static).display = self.content_size.height > MIN_JOINTS_HEIGHT
+        if joints.samples is None:
+            return Text(), "joints"
+        if not joints.absent:
+            return joints_legend(self.content_size.width or None), f"joints · {samples}"
+        line = int(joints.samples.line[-1])
+        subtitle = f"joints · {len(joints.samples):,} of {samples} · line {line} fails"
+        return Text(joints.absent, style=NOT_OK_STYLE), subtitle
+
+    def _thin_paths(self) -> bool:
         """The program's path and the draft curve, a break between them, each through samples under half a
-        dot apart at the scale of the views: only when that scale or the paths changed."""
+        dot apart at the scale of the views: only when that scale or the paths changed (then True)."""
         assert self._static is not None and self._bounds is not None
         width, height = self.view.content_size
         spans = np.sort(self._bounds[1] - self._bounds[0])
@@ -187,10 +336,11 @@ class PreviewPane(Pane):
         step = spans[1] / max(2 * width, 4 * height, 1) / 2
         done = self._thinned_for
         if done is not None and done[0] is self.program and done[1] is self.draft_layer and done[2] <= step:
-            return  # the same paths, thinned for this scale or a finer one
+            return False  # the same paths, thinned for this scale or a finer one
         program, draft = (layer.path_thinned(step) for layer in (self.program, self.draft_layer))
         self._static = replace(self._static, path=np.concatenate([program, _BREAK, draft]) if len(draft) else program)
         self._thinned_for = (self.program, self.draft_layer, step)
+        return True
 
 
 def _union(bounds: np.ndarray | None, other: np.ndarray | None) -> np.ndarray | None:

@@ -1,14 +1,21 @@
-"""Running a program: stepping the arm along the planned samples, frame by frame (no Textual here).
+"""Running a program: the arm along the planned samples in real time, by their ``t`` (no Textual here).
+
+The run has its own clock: the wall clock's seconds times the playback rate, from where the run last
+started, resumed or changed rate. Each frame shows the sample at the clock's time, the last one whose ``t``
+is not after it, so a slow frame skips samples and never slows the clock: the program takes its duration
+(divided by the rate) however long drawing takes.
 
 A program with errors the planner could not turn into motion (syntax, unknown points, too few control
 points, …) does not start: running what is left would not be the program on the screen. A program whose
 path fails validation (out of reach, a joint limit, the base axis, a collision, a joint jump) runs up to the
-first failing sample and stops there with the reason, so the user sees where and why.
+first failing sample and stops there, at its time, with the reason, so the user sees where and why.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
@@ -23,9 +30,14 @@ if TYPE_CHECKING:
 Phase = Literal["idle", "running", "paused", "done", "failed", "stopped"]
 PATH_ERROR_CODES = frozenset({*DIAGNOSTIC_CODE_OF_STATUS.values(), "joint-jump"})
 FRAMES_PER_SECOND = 30
-# The arm moves the TCP at about this speed, within these bounds of a whole run's duration.
-TCP_SPEED_MM_S = 250.0
-RUN_SECONDS = (2.0, 10.0)
+# Seconds of the program per second of the wall clock, slowest first: `<` and `>` step through them.
+PLAYBACK_RATES = (0.25, 0.5, 1.0, 2.0, 4.0)
+_RATE_NAMES = {0.25: "×¼", 0.5: "×½"}
+
+
+def rate_name(rate: float) -> str:
+    """``×¼``, ``×½``, ``×1``, ``×2``, ``×4``."""
+    return _RATE_NAMES.get(rate, f"×{rate:g}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,9 +50,22 @@ class RunState:
     line: int = 0  # file line of the running statement; 0 before the first one
     joints: np.ndarray | None = None
     message: str = ""
+    t: float = 0.0  # seconds into the program on the run's clock
+    duration: float = 0.0  # seconds the whole program takes
 
 
 IDLE = RunState("idle")
+
+
+def run_time(seconds: float, total: float) -> str:
+    """Seconds to a tenth, ``3.2 s``; as ``1:02.5`` (or ``1:01:02.5``) where ``total`` is a minute (an hour)
+    or more, so that a time and its total read alike."""
+    if total < 60:
+        return f"{seconds:.1f} s"
+    minutes, tenths = divmod(round(seconds * 10), 600)
+    hours, minutes = divmod(minutes, 60)
+    clock = f"{hours}:{minutes:02d}" if total >= 3600 else f"{minutes}"
+    return f"{clock}:{tenths // 10:02d}.{tenths % 10}"
 
 
 def refusal(result: CheckResult | None) -> str | None:
@@ -65,6 +90,22 @@ def first_failure(samples: Samples, max_joint_step: float) -> int | None:
     return int(failing[0]) if len(failing) else None
 
 
+def played(result: CheckResult | None) -> tuple[Samples | None, str]:
+    """The samples a run of ``result`` plays, and what to say of them: all of them and ""; those up to the
+    first failing sample, and when, where and why the run stops there; or None and why it does not start."""
+    problem = refusal(result)
+    if problem is not None:
+        return None, problem
+    assert result is not None and result.plan is not None and result.workspace is not None
+    samples = result.plan.samples
+    stop_at = first_failure(samples, result.workspace.parameters.max_joint_step)
+    if stop_at is None:
+        return samples, ""
+    reason = failure_reason(samples, stop_at, result.diagnostics)
+    when = run_time(float(samples.t[stop_at]), result.plan.duration)
+    return samples.view(0, stop_at + 1), f"the run stops at {when}, line {int(samples.line[stop_at])}: {reason}"
+
+
 def failure_reason(samples: Samples, index: int, diagnostics: list[Diagnostic]) -> str:
     """The diagnostic that explains why the arm cannot take sample ``index``."""
     status = int(samples.status[index])
@@ -79,56 +120,86 @@ def failure_reason(samples: Samples, index: int, diagnostics: list[Diagnostic]) 
 
 
 class RunController:
-    """Where a run is along the samples. ``advance`` is called once a frame."""
+    """Where a run is along the samples, by its clock. ``advance`` is called once a frame.
+
+    ``clock`` gives wall-clock seconds (the tests give a fake one); ``rate`` is one of PLAYBACK_RATES.
+    """
 
     def __init__(
         self,
         result: CheckResult,
         max_joint_step: float,
-        frames_per_second: float = FRAMES_PER_SECOND,
-        seconds: tuple[float, float] = RUN_SECONDS,
+        clock: Callable[[], float] = time.monotonic,
+        rate: float = 1.0,
     ) -> None:
         assert result.plan is not None
         self.result = result
         self.samples = result.plan.samples
         self.diagnostics = result.diagnostics
         self.stop_at = first_failure(self.samples, max_joint_step)
-        last = len(self.samples) - 1
-        duration = float(np.clip(self.samples.path_length() / TCP_SPEED_MM_S, *seconds))
-        self.step = max(last / (duration * frames_per_second), 1.0)  # samples per frame
-        self.frame = 0
-        self.state = self._state_at(0, "running")
+        self.duration = float(self.samples.t[-1])
+        self.clock = clock
+        self.rate = rate
+        self._since_t, self._since_wall = 0.0, clock()  # the run's time at this wall-clock time
+        self.state = self._state_at(0, "running", 0.0)
 
     @property
     def active(self) -> bool:
         return self.state.phase in ("running", "paused")
 
-    def advance(self) -> RunState:
+    def now(self) -> float:
+        """Seconds into the program on the run's clock (still while paused)."""
         if self.state.phase != "running":
-            return self.state
-        self.frame += 1
-        index = min(round(self.frame * self.step), len(self.samples) - 1)
-        if self.stop_at is not None and index >= self.stop_at:
-            reason = failure_reason(self.samples, self.stop_at, self.diagnostics)
-            self.state = self._state_at(self.stop_at, "failed", reason)
-        elif index == len(self.samples) - 1:
-            self.state = self._state_at(index, "done", "the program ran to its end")
-        else:
-            self.state = self._state_at(index, "running")
+            return self.state.t
+        return self._since_t + (self.clock() - self._since_wall) * self.rate
+
+    def advance(self) -> RunState:
+        if self.state.phase == "running":
+            self.state = self._frame(self.now())
         return self.state
 
     def toggle_pause(self) -> RunState:
-        if self.state.phase in ("running", "paused"):
-            phase: Phase = "paused" if self.state.phase == "running" else "running"
-            self.state = self._state_at(self.state.index, phase)
+        """Pause where the clock is (a run that got to its end or its failure meanwhile ends there), or resume."""
+        if self.state.phase == "running":
+            self.state = self._frame(self.now())
+            if self.state.phase == "running":
+                self.state = replace(self.state, phase="paused")
+        elif self.state.phase == "paused":
+            self._since_t, self._since_wall = self.state.t, self.clock()
+            self.state = replace(self.state, phase="running")
         return self.state
+
+    def set_rate(self, rate: float) -> None:
+        """Play on at ``rate`` from where the clock is now."""
+        self._since_t, self._since_wall = self.now(), self.clock()
+        self.rate = rate
 
     def stop(self) -> RunState:
+        if self.state.phase == "running":
+            self.state = self._frame(self.now())
         if self.active:
-            self.state = self._state_at(self.state.index, "stopped")  # the phase says it all
+            self.state = replace(self.state, phase="stopped")  # the phase says it all
         return self.state
 
-    def _state_at(self, index: int, phase: Phase, message: str = "") -> RunState:
+    def _frame(self, t: float) -> RunState:
+        """The state at ``t`` seconds of a running program: the sample shown then, or its failure or end."""
+        index = int(np.searchsorted(self.samples.t, t, side="right")) - 1
+        if self.stop_at is not None and index >= self.stop_at:
+            reason = failure_reason(self.samples, self.stop_at, self.diagnostics)
+            return self._state_at(self.stop_at, "failed", float(self.samples.t[self.stop_at]), reason)
+        if t >= self.duration:
+            return self._state_at(len(self.samples) - 1, "done", self.duration, "the program ran to its end")
+        return self._state_at(max(index, 0), "running", t)
+
+    def _state_at(self, index: int, phase: Phase, t: float, message: str = "") -> RunState:
+        samples = self.samples
         return RunState(
-            phase, index, len(self.samples), int(self.samples.line[index]), self.samples.joints[index].copy(), message
+            phase,
+            index,
+            len(samples),
+            int(samples.line[index]),
+            samples.joints[index].copy(),
+            message,
+            t,
+            self.duration,
         )

@@ -1,4 +1,5 @@
-"""The line above the footer: what the plan found while editing, where the run is while running, its progress."""
+"""The line above the footer: what the plan found while editing; while running, where the run is (its time,
+the playback rate, the line, the sample) and its progress."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from rich.text import Text
 from textual.reactive import var
 from textual.widget import Widget
 
-from .run_controller import IDLE, RunState, refusal
+from .run_controller import IDLE, RunState, rate_name, refusal, run_time
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
@@ -22,13 +23,14 @@ def counted(count: int, noun: str) -> str:
 
 
 def plan_summary(result: CheckResult) -> str:
-    """What the plan found; the samples only for a program that can run."""
+    """What the plan found; the samples and the duration only for a program that can run."""
     errors = len(result.errors)
     counts = f"{counted(errors, 'error')}, {counted(len(result.diagnostics) - errors, 'warning')}"
-    if refusal(result) is not None:
+    if refusal(result) is not None or result.plan is None:
         return counts
-    samples = len(result.plan.samples) if result.plan else 0
-    return f"{counted(samples, 'sample')} · {counts}" + ("" if errors else " · F7 runs it")
+    duration = result.plan.duration
+    motion = f"{counted(len(result.plan.samples), 'sample')} · {run_time(duration, duration)}"
+    return f"{motion} · {counts}" + ("" if errors else " · F7 runs it")
 
 
 class TitleBar(Widget):
@@ -50,6 +52,7 @@ class StatusBar(Widget):
     plan: var[CheckResult | None] = var(None, init=False)
     planning = var(False, init=False)
     run_state: var[RunState] = var(IDLE, init=False)
+    playback_rate = var(1.0, init=False)
 
     def watch_plan(self) -> None:
         self.refresh()
@@ -60,11 +63,16 @@ class StatusBar(Widget):
     def watch_run_state(self) -> None:
         self.refresh()
 
+    def watch_playback_rate(self) -> None:
+        self.refresh()
+
     @property
     def progress(self) -> float:
-        """How far the last run got, 0 … 1 (0 once the program changed)."""
+        """How far the last run got in time, 0 … 1 (0 once the program changed)."""
         state = self.run_state
-        return 0.0 if state.phase == "idle" else state.index / max(state.total - 1, 1)
+        if state.phase == "idle":
+            return 0.0
+        return state.t / state.duration if state.duration > 0 else 1.0
 
     @property
     def message(self) -> tuple[str, str]:
@@ -72,7 +80,9 @@ class StatusBar(Widget):
         state, result = self.run_state, self.plan
         if state.phase != "idle":
             where = f"line {state.line}" if state.line else "HOME"
-            text = f"{_RUN_SYMBOLS[state.phase]} {state.phase} · {where} · sample {state.index + 1:,}/{state.total:,}"
+            clock = f"{run_time(state.t, state.duration)} / {run_time(state.duration, state.duration)}"
+            text = f"{_RUN_SYMBOLS[state.phase]} {clock} {rate_name(self.playback_rate)} · {state.phase} · {where}"
+            text += f" · sample {state.index + 1:,}/{state.total:,}"
             text += f" · {state.message}" if state.message else ""
             return text, "status-bar--error" if state.phase == "failed" else ""
         if self.planning or result is None:

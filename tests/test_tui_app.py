@@ -13,7 +13,7 @@ from virbot_tui.core import Approach
 from virbot_tui.demo import demo_path
 from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
-from virbot_tui.tui.benchmark import build_workspace, time_edits
+from virbot_tui.tui.benchmark import build_workspace, time_edits, time_frames
 from virbot_tui.tui.commands import ActionsProvider, all_actions
 from virbot_tui.tui.editor_pane import ProgramEditor
 from virbot_tui.tui.pane import Pane
@@ -149,6 +149,13 @@ async def test_the_benchmark_times_an_edit_with_its_re_plan_inside_it(tmp_path):
     path = build_workspace(tmp_path / "bench.toml", 6, 5)
     [edit], [replan] = await time_edits(path, edits=1)
     assert 0 < replan <= edit < 30  # the redrawn preview comes after the re-plan it shows
+
+
+@pytest.mark.parametrize("joints", [False, True], ids=["views", "joints"])
+async def test_the_benchmark_times_the_frames_of_a_run(tmp_path, joints):
+    path = build_workspace(tmp_path / "bench.toml", 6, 5)
+    frames = await time_frames(path, joints, frames=3)
+    assert len(frames) == 3 and all(0 < frame < 30 for frame in frames)
 
 
 async def test_the_workspace_s_obstacles_reach_the_preview_and_the_go_to_form(workspace_file):

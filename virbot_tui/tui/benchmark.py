@@ -1,4 +1,5 @@
-"""How fast the app answers: start-up to the first frame, and a control-point edit to the redrawn preview.
+"""How fast the app answers: start-up to the first frame, a control-point edit to the redrawn preview, and a
+frame of a run.
 
     python -m virbot_tui.tui.benchmark [--quick] [--runs N]
 
@@ -8,7 +9,10 @@ workspace on screen, side by side with a minimal Textual app (a DataTable, a Tex
 the same way in the same run, runs interleaved, both from cached bytecode (one untimed start first). The
 edit runs the real app headless, moves one control point down the list as the Control Points pane's key
 does, and times until the preview has drawn the new curve, beside the re-plan's own time (the draft's
-computation, in its worker thread or right after the key's handler) for the same edits.
+computation, in its worker thread or right after the key's handler) for the same edits. A run's frame is
+timed headless too, with the views and with the Joints view: the frame's own work (the run's step, the
+preview's redraw, the status line) and drawing the lines of what it refreshed, as the screen does (the view,
+the line under it, the status line); the run's clock moves a frame's interval between frames.
 """
 
 from __future__ import annotations
@@ -36,10 +40,12 @@ from ..core.workspace import new_workspace, save_workspace
 from . import app as app_module
 from .app import VirbotApp
 from .control_points_pane import ControlPointsPane
-from .preview_pane import PathView, PreviewPane
+from .preview_pane import JOINTS, PathView, PreviewPane
+from .run_controller import FRAMES_PER_SECOND
 
 GRID = ((100, 50), (1000, 1000))
 EDITS = 7
+FRAMES = 90
 START_UPS = 7
 SIZE = (120, 40)
 
@@ -87,15 +93,15 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
     drawn: dict[tuple[str, ...], float] = {}  # the list a drawn draft was of -> when it was drawn
     planned: dict[tuple[str, ...], float] = {}  # the list a draft was of -> how long computing it took
     arrived = asyncio.Event()  # no polling: a busy loop here would slow the app it measures
-    render, compute = PathView.render, app_module.compute_draft
+    render, compute = PathView.segment_lines, app_module.compute_draft
 
-    def timed_render(view: PathView):
-        text = render(view)
+    def timed_render(view: PathView, width: int, height: int):
+        lines = render(view, width, height)
         draft = view.app.query_one(PreviewPane).draft
         if draft is not None:
             drawn.setdefault(draft.names, time.perf_counter())
             arrived.set()
-        return text
+        return lines
 
     def timed_compute(names, *args):
         start = time.perf_counter()
@@ -103,7 +109,7 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
         planned[tuple(names)] = time.perf_counter() - start
         return draft
 
-    PathView.render = timed_render  # type: ignore[method-assign]
+    PathView.segment_lines = timed_render  # type: ignore[method-assign]
     app_module.compute_draft = timed_compute
     try:
         async with app.run_test(size=SIZE) as pilot:
@@ -128,8 +134,50 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
                 replans.append(planned[wanted])
             return times, replans
     finally:
-        PathView.render = render  # type: ignore[method-assign]
+        PathView.segment_lines = render  # type: ignore[method-assign]
         app_module.compute_draft = compute
+
+
+class SteppedClock:
+    """A wall clock that the benchmark moves on by a frame's interval before each frame."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+async def time_frames(path: Path, joints: bool, frames: int = FRAMES) -> list[float]:
+    """Seconds each of ``frames`` frames of a run of the workspace at ``path`` costs, in the views or the
+    Joints view."""
+    clock = SteppedClock()
+    app = VirbotApp(path, clock=clock)
+    async with app.run_test(size=SIZE) as pilot:
+        while app.planning or app.plan is None:
+            await pilot.pause(0.05)
+        preview = app.query_one(PreviewPane)
+        while joints and preview.views != JOINTS:
+            preview.action_cycle_views()
+        await pilot.pause(0.1)
+        app.start_run()
+        assert app._run_timer is not None
+        app._run_timer.stop()  # the frames come from here
+        widgets = [
+            preview.joints_view if joints else preview.view,
+            preview.query_one("#legend"),
+            app.query_one("#status"),
+        ]
+        times = []
+        for _ in range(frames):
+            clock.now += 1 / FRAMES_PER_SECOND
+            start = time.perf_counter()
+            app._run_frame()
+            for widget in widgets:
+                widget.render_lines(widget.region.reset_offset)
+            times.append(time.perf_counter() - start)
+            await pilot.pause()
+        return times
 
 
 def time_first_frame(command: list[str], marker: bytes) -> float:
@@ -186,6 +234,7 @@ def main(argv: list[str] | None = None) -> int:
             )
             ours, minimal = time_start_ups(path, control_points, arguments.runs)
             edits, replans = asyncio.run(time_edits(path))
+            views, joints = (statistics.median(asyncio.run(time_frames(path, shown))) for shown in (False, True))
             samples = (control_points - 1) * granularity + 1
             start_up, yardstick = statistics.median(ours), statistics.median(minimal)
             edit, replan = statistics.median(edits), statistics.median(replans)
@@ -199,6 +248,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"its re-plan {replan * 1000:6.1f} ms: "
                 f"{edit / replan:.2f}× (edits: best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f} ms)"
             )
+            print(f"    a run's frame: with the views {views * 1000:5.1f} ms, with the joints {joints * 1000:5.1f} ms")
     return 0
 
 

@@ -252,7 +252,7 @@ def test_still_views_draw_each_arm_over_the_same_still_scene_as_a_whole_render_d
     )
     arms = [np.array([[0, 0, 0], [0, 0, 349], [x, 0, 349]], float) for x in (700.0, 100.0, -300.0)]
     bounds = scene_bounds(Scene(path=np.concatenate([still_scene.path, *arms])))
-    still = StillViews(still_scene, "all", 120, 20, bounds)
+    still = StillViews(still_scene, "all", 120, 20, bounds=bounds)
     for arm in arms * 2:  # each frame draws over the still layers, not over the frame before
         whole = render_views(Scene(**{**vars(still_scene), "arm": arm, "tcp": arm[-1]}), "all", 120, 20, bounds)
         assert still.render(arm, arm[-1]) == whole
@@ -261,7 +261,7 @@ def test_still_views_draw_each_arm_over_the_same_still_scene_as_a_whole_render_d
 def test_a_label_stays_put_while_the_arm_passes_over_it() -> None:
     scene = Scene(control_points=np.array([[0, 0, 0], [100, 50, 0]], float), labels=["P1", "Pick"])
     bounds = scene_bounds(scene)
-    still = StillViews(scene, "top", 50, 12, bounds)
+    still = StillViews(scene, "top", 50, 12, bounds=bounds)
     through_the_label = np.array([[-50, 50, 0], [300, 50, 0]], float)
     for arm in (None, through_the_label):
         plain = still.render(arm).plain

@@ -105,6 +105,15 @@ async def test_the_palette_runs_a_pane_action(app_pilot):
     assert "P7" in app_pilot.app.session.workspace.points
 
 
+async def test_the_palette_and_the_help_have_the_playback_rate_s_keys(app_pilot):
+    app = app_pilot.app
+    await palette(app_pilot, "faster playback")
+    assert app.playback_rate == 2.0
+    await app_pilot.press("f1")
+    rows = {keys: what for group in app.screen.groups if group.title == "Global" for keys, what, _ in group.rows}
+    assert rows["<"] == "Slower playback" and rows[">"] == "Faster playback"
+
+
 async def test_validate_from_the_palette_says_what_it_found_from_any_pane(app_pilot):
     app = app_pilot.app
     assert app.focused.id == "points-table"

@@ -44,15 +44,17 @@ def sample_at(samples, t: float) -> int:
 async def test_the_arm_is_at_the_sample_of_the_run_s_clock_time_the_wall_clock_times_the_rate(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     samples = app.plan.plan.samples
-    await pilot.press("f7")
-    await run_to(pilot, app, 1.0)  # at ×1
-    await pilot.press("greater_than_sign")  # ×2 from here
-    await run_to(pilot, app, 1.5)
+    await pilot.press("greater_than_sign", "f7")  # ×2
+    await run_to(pilot, app, 2.0)
     state = app.runner.state
     assert state.phase == "running" and state.t == pytest.approx(4.0)
     assert state.index == sample_at(samples, 4.0) > 1
     assert np.allclose(app.session.posture, samples.joints[state.index])
     assert status(app).startswith(f"▶ 4.0 s / {app.plan.plan.duration:.1f} s ×2 · running · line ")
+    await pilot.press("less_than_sign")  # ×1 from here
+    await run_to(pilot, app, 1.5)
+    assert app.runner.state.t == pytest.approx(5.5)
+    assert status(app).startswith("▶ 5.5 s / 47.5 s ×1 · running")
 
 
 @pytest.mark.app(clock=FakeClock())

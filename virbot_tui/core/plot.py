@@ -291,7 +291,7 @@ def render_view(scene: Scene, view: str, width: int, height: int, bounds: np.nda
     argument. bounds: (2, 3) mm box from ``scene_bounds``; None fits the scene. 1 mm is the same on both axes.
     Layout: title line, plot rows with the vertical ticks on the left, axis line, horizontal tick labels.
     """
-    return StillViews(scene, view, width, height, bounds).render(scene.arm, scene.tcp)
+    return StillViews(scene, view, width, height, bounds=bounds).render(scene.arm, scene.tcp)
 
 
 class _StillView:
@@ -570,7 +570,7 @@ def render_views(
     Side by side (VIEW_GAP blank columns between views) unless ``stacked``, which splits the height instead;
     each view must still be at least 10 × 4 cells, and the whole at most 1000 × 1000.
     """
-    return StillViews(scene, views, width, height, bounds, stacked).render(scene.arm, scene.tcp)
+    return StillViews(scene, views, width, height, bounds=bounds, stacked=stacked).render(scene.arm, scene.tcp)
 
 
 def render_segments(scene: Scene, views: Sequence[str] | str, width: int, height: int) -> list[Segment]:
@@ -594,6 +594,7 @@ class StillViews:
         views: Sequence[str] | str,
         width: int,
         height: int,
+        *,
         bounds: np.ndarray | None = None,
         stacked: bool = False,
     ) -> None:

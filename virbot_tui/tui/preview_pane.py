@@ -120,7 +120,7 @@ class PathView(_LineView):
         if stacked is None:
             return None
         if self._still is None or self._still_for != (self.views, width, height):
-            self._still = StillViews(self.scene, self.views, width, height, self.bounds, stacked=stacked)
+            self._still = StillViews(self.scene, self.views, width, height, bounds=self.bounds, stacked=stacked)
             self._still_for = (self.views, width, height)
         return self._still.segment_lines(self.arm, self.tcp)
 

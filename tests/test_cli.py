@@ -9,12 +9,18 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fuzzing import EXTREME_NUMBERS, with_extreme_numbers
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import virbot_tui
+from virbot_tui.cli import main
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.planning import CSV_COLUMNS
 
@@ -159,6 +165,39 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
         ("", 1, 0, []),
         ("missing.toml", 1, 0, []),
     ]
+
+
+@pytest.mark.parametrize(
+    ("content", "reported"),
+    [
+        (
+            'version = 1\nprogram = """\nHOME;\n"""\nprogram = """\nOPEN;\n"""\n',
+            "bad.toml:5:1: error[invalid-file]: 'program' is defined twice",
+        ),
+        (
+            'robot = "er4pc"\nversion = ' + "9" * 5000 + '\nprogram = ""\n',
+            "bad.toml:2:11: error[invalid-file]: 'version' holds an integer of 5,000 digits, more than the 4,300 "
+            "Python reads",
+        ),
+        (
+            'version = 1\nprogram = "HOME;"\n[parameters]\n' + ".".join(["a"] * 5000) + " = 1\n",
+            "bad.toml:4:1: warning[invalid-parameter]: unknown key 'a' in parameters",
+        ),
+        (
+            'version = 1\nprogram = """\nGP ' + "P" * 5_000_000 + ';\n"""\n',
+            "bad.toml:3:4: error[unknown-point]: unknown point 'PPPPPPPPPPPPPPPPPPPPPPPP…' (5,000,000 characters); "
+            "the workspace defines no points",
+        ),
+    ],
+    ids=["program-twice", "5000-digit-version", "5000-part-key", "5-MB-point-name"],
+)
+def test_check_reports_a_value_python_or_tomllib_balks_at_where_it_is_and_briefly(
+    tmp_path: Path, content: str, reported: str
+) -> None:
+    (tmp_path / "bad.toml").write_text(content)
+    result = virbot("check", "bad.toml", cwd=tmp_path)
+    assert text(result).splitlines()[0] == reported
+    assert len(result.stdout) + len(result.stderr) < 1000
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -388,3 +427,33 @@ def test_the_check_summary_comes_last_when_both_streams_go_to_one_pipe() -> None
     lines = result.stdout.splitlines()
     assert lines[-1].endswith("in 1 file") and "error[" not in lines[-1]
     assert lines[-2].startswith("    hint: ")
+
+
+# Every numeric field of a workspace: the parameters, and the points' joints, xyz, pitch and roll.
+NUMBERS_TEMPLATE = workspace("GP FRONT P1;\nGS FRONT P1 P2 P3 P4;\nCLOSE;", granularity=5).replace(
+    "granularity = 5\n", "granularity = 5\ntension = 0.5\nmax_joint_step = 90.0\n"
+)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    content=with_extreme_numbers(NUMBERS_TEMPLATE),
+    options=st.lists(st.tuples(st.sampled_from(["--tension", "--granularity"]), EXTREME_NUMBERS), max_size=2),
+)
+def test_no_run_that_exits_0_writes_a_non_finite_value(content: str, options, capsys) -> None:
+    """Issue 10 #1, #6: huge integers and huge or tiny floats in any field end in a refusal or in finite
+    samples, never in NaN written with exit 0 or in an internal error."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "extreme.toml"
+        path.write_text(content)
+        out = Path(folder) / "samples.npz"
+        arguments = ["run", str(path), "--out", str(out), *(word for option in options for word in option)]
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no numpy warning reaches the user either
+            status = main(arguments)
+        errors = capsys.readouterr().err
+        assert status in (0, 1, 2) and "internal error" not in errors, errors
+        assert (status == 0) == out.exists(), errors
+        if status == 0:
+            with np.load(out) as samples:
+                assert all(np.isfinite(samples[name]).all() for name in ("pose", "joints", "u")), errors

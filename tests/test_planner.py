@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, plan_stream
+from virbot_tui.core.collision import Obstacle, World
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import (
@@ -17,6 +18,8 @@ from virbot_tui.core.planning import (
     check_control_points,
     count_samples,
 )
+from virbot_tui.core.planning.control_points import resolve_poses
+from virbot_tui.core.planning.layout import lay_out
 from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
 from virbot_tui.core.statements import Approach
 
@@ -61,14 +64,76 @@ HOME;
 """
 
 
+# Many short statements: blocks of rows that cross dozens of moves, filled together.
+SHORT_STATEMENTS = "GP P1;\nHOME;\nOPEN;\nGP FRONT P2;\nCLOSE;\nGS FRONT P1 P2 P3 P4;\nGP P5;\n" * 20
+
+
+@pytest.mark.parametrize("program", [MIXED, SHORT_STATEMENTS], ids=["mixed", "short-statements"])
 @pytest.mark.parametrize("chunk", [1, 7, 1000, 65_536])
-def test_two_pass_and_fused_give_identical_samples(chunk):
-    statements, _ = parse_program(MIXED, known_points=POINTS.keys())
+def test_two_pass_and_fused_give_identical_samples(chunk, program):
+    statements, _ = parse_program(program, known_points=POINTS.keys())
     two_pass = plan(statements, POINTS, PlanParameters(granularity=23))
     fused = plan(statements, POINTS, PlanParameters(granularity=23, strategy="fused"), chunk=chunk)
     for name in Samples.__slots__:
         np.testing.assert_array_equal(getattr(two_pass.samples, name), getattr(fused.samples, name), err_msg=name)
     assert two_pass.diagnostics == fused.diagnostics
+
+
+def test_rows_filled_together_are_those_each_move_fills_alone():
+    statements, _ = parse_program(SHORT_STATEMENTS, known_points=POINTS.keys())
+    params = PlanParameters(granularity=3)
+    layout = lay_out(statements, resolve_poses(POINTS, ER4PC()), params, ER4PC(), World())
+    together = plan(statements, POINTS, params).samples.view(1, layout.total)
+    for move, first in zip(layout.moves, layout.move_starts, strict=True):
+        alone = Samples.empty(move.count)
+        joints_set = move.fill(0, move.count, alone, ER4PC())
+        rows = together.view(first, first + move.count)
+        for name in ("pose", "u", "segment") + (("joints",) if joints_set else ()):
+            np.testing.assert_array_equal(getattr(alone, name), getattr(rows, name), err_msg=f"{move.label}: {name}")
+
+
+def _laid_out(moves, checks, diagnostics, reported, gripper) -> list:
+    """What a layout holds, comparable with np.testing.assert_equal."""
+    starts_and_ends = ("start", "end", "pose")
+    moves = [
+        (type(m).__name__, m.statement, m.count, m.label, *(getattr(m, n, None) for n in starts_and_ends))
+        for m in moves
+    ]
+    checks = [(c.statement, c.ref.name, c.pose.tobytes(), c.status, c.reason) for c in checks]
+    return [moves, checks, diagnostics, reported, gripper]
+
+
+# A box round P2: the arm's gripper is in it there.
+AROUND_P2 = World([Obstacle("fixture", (380.0, -50.0, 360.0), (420.0, -10.0, 400.0))])
+
+
+@pytest.mark.parametrize("elbow", ["up", "down"])
+@pytest.mark.parametrize(
+    ("program", "points"),
+    [
+        (SHORT_STATEMENTS, POINTS),
+        (MIXED + "GP FAR;\nOPEN;\nGC FRONT P3 P2;\nGP FRONT P1;\nGC P4 P3;\nCLOSE;\n", POINTS),
+        (
+            "GP A;\nGP UP TOP;\nHOME;\nGS FRONT A B C D;\nGP UP TOP;\nCLOSE;\nHOME;\n",
+            {**ACROSS_THE_BASE_AXIS, "TOP": TaughtPoint("TOP", xyz=(0.3, 0.0, 700.0), pitch=-90.0)},
+        ),
+    ],
+    ids=["short-statements", "unreachable-colliding-arcs", "base-axis"],
+)
+def test_a_layout_with_its_targets_solved_ahead_is_the_one_solved_statement_by_statement(program, points, elbow):
+    from virbot_tui.core.planning.layout import _LayoutBuilder
+
+    statements, _ = parse_program(program, known_points=points.keys())
+    params, robot = PlanParameters(granularity=4, elbow=elbow), ER4PC()
+    poses = resolve_poses(points, robot)
+    one_by_one = _LayoutBuilder(poses, params, robot, AROUND_P2)
+    one_by_one.lay_out(statements)  # every pose solved when asked, as before the look-ahead
+    b = one_by_one
+    expected = _laid_out(b.moves, b.checks, b.diagnostics, b.reported, b.gripper_during)
+    a = lay_out(statements, poses, params, robot, AROUND_P2)
+    got = _laid_out(a.moves, a.control_points, a.diagnostics, a.reported, a.gripper_after)
+    for part, want in zip(got, expected, strict=True):
+        np.testing.assert_equal(part, want)
 
 
 def test_a_program_starts_at_home_and_each_statement_adds_its_samples_without_its_start():

@@ -5,10 +5,12 @@ from __future__ import annotations
 import os
 import stat
 import tomllib
+import warnings
 from pathlib import Path
 
+import numpy as np
 import pytest
-from fuzzing import mutations
+from fuzzing import mutations, with_extreme_numbers
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -17,8 +19,11 @@ from virbot_tui.core.language import parse_program
 from virbot_tui.core.points import TaughtPoint
 from virbot_tui.core.workspace import (
     DEFAULT_PARAMETERS,
+    NotEditable,
+    SaveRefused,
     Workspace,
     WorkspaceError,
+    check_save_target,
     load_workspace,
     loads_workspace,
     new_workspace,
@@ -379,17 +384,55 @@ def test_not_toml_is_reported_where_tomllib_found_it():
     assert diagnostic.message.startswith("not valid TOML: ")
 
 
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("a = " + "9" * 5000 + "\n", "the file cannot be read: Exceeds the limit"),
-        ("a = " + "[" * 5000 + "]" * 5000 + "\n", "too deeply"),
-    ],
-)
-def test_toml_that_python_cannot_hold_gives_no_workspace(text: str, message: str):
+def test_arrays_nested_deeper_than_python_reads_give_no_workspace():
+    workspace, diagnostics = load_text("a = " + "[" * 5000 + "]" * 5000 + "\n")
+    assert workspace is None and "too deeply" in only(diagnostics).message
+
+
+def test_an_integer_too_long_for_python_is_reported_at_the_integer():
+    digits = "9" * 5000
+    text = f'# {digits}\nrobot = "er4pc {digits}"\nnote = """\n{digits}\n"""\nversion = {digits}\nprogram = ""\n'
     workspace, diagnostics = load_text(text)
+    diagnostic = only(diagnostics)
     assert workspace is None
-    assert message in only(diagnostics).message
+    assert (diagnostic.line, diagnostic.column, diagnostic.end_column) == (6, 11, 5011)
+    assert diagnostic.message == "'version' holds an integer of 5,000 digits, more than the 4,300 Python reads"
+
+
+def test_a_key_defined_twice_is_reported_at_its_second_definition_even_after_a_long_string():
+    text = 'version = 1\nprogram = """\nHOME;\n"""\nprogram = """\nOPEN;\n"""\n'
+    diagnostic = only(load_text(text)[1])
+    assert (diagnostic.line, diagnostic.column, diagnostic.end_column) == (5, 1, 8)
+    assert diagnostic.message == "'program' is defined twice"
+
+
+def test_a_key_of_five_thousand_parts_is_reported_at_the_key_when_read_and_when_edited():
+    text = 'version = 1\nprogram = """\nHOME;\n"""\n[parameters]\n' + ".".join(["a"] * 5000) + " = 1\n"
+    workspace, diagnostics = loads_workspace(text, editable=False)
+    assert workspace is not None
+    assert [(d.line, d.column, d.message) for d in diagnostics] == [(6, 1, "unknown key 'a' in parameters")]
+    workspace, diagnostics = loads_workspace(text)
+    assert workspace is None
+    assert [(d.line, d.column, d.message) for d in diagnostics] == [
+        (6, 1, "the file cannot be edited safely: TOML key nested more than 100 levels deep")
+    ]
+
+
+def test_a_long_name_is_shortened_in_every_message_about_it():
+    name = "Q" * 100_000
+    text = (
+        f'version = 1\ncontrol_points = ["{name}"]\nprogram = "GP {name};"\n'
+        f"[points]\n{name} = {{ joints = [0, 0, 0, 0, 0] }}\n"
+    )
+    workspace, diagnostics = load_text(text)
+    shown = "'QQQQQQQQQQQQQQQQQQQQQQQQ…' (100,000 characters)"
+    messages = [d.message for d in diagnostics]
+    assert messages == [f"point name {shown} is too long: a name has at most 64 characters"]
+    assert all(len(d.message) + len(d.hint) < 300 for d in diagnostics)
+    with pytest.raises(ValueError, match="no point named 'QQQQQQQQQQQQQQQQQQQQQQQQ…' \\(100,000 characters\\)$"):
+        workspace.delete_point(name)
+    with pytest.raises(ValueError, match="is too long: a name has at most 64 characters$"):
+        TaughtPoint(name, joints=(0.0, 0.0, 0.0, 0.0, 0.0))
 
 
 def test_an_unterminated_string_is_reported_inside_the_file():
@@ -399,12 +442,15 @@ def test_an_unterminated_string_is_reported_inside_the_file():
     assert_inside(text, diagnostics)
 
 
-def test_load_workspace_reads_a_real_file_and_strips_a_byte_order_mark(tmp_path: Path):
+def test_load_workspace_reads_a_real_file_past_its_byte_order_mark_and_a_save_keeps_the_mark(tmp_path: Path):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.encode())
     workspace, diagnostics = load_workspace(path)
     assert workspace is not None and diagnostics == []
-    assert workspace.path == path
+    assert workspace.path == path and workspace.dumps() == COMPLETE_EXAMPLE
+    workspace.set_parameter("tension", 0.4)
+    save_workspace(workspace)
+    assert path.read_bytes() == b"\xef\xbb\xbf" + COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.4").encode()
 
 
 def test_a_directory_raises_workspace_error_with_one_line(tmp_path: Path):
@@ -490,17 +536,59 @@ def test_a_point_written_as_a_sub_table_stays_a_sub_table():
     assert loaded(workspace.dumps()).points["P1"].joints == (5.0, 4.0, 3.0, 2.0, 1.0)
 
 
+def test_set_point_refuses_a_name_the_program_could_never_use():
+    workspace = loaded()
+    with pytest.raises(ValueError, match="is the command CLOSE"):
+        workspace.set_point(TaughtPoint("close", joints=(0, 0, 0, 0, 0)))
+    assert workspace.dumps() == COMPLETE_EXAMPLE
+
+
+BAD_NUMBERS = [10**400, -(10**400), float("nan"), float("-inf"), 1e300, np.float32(1e38), 1 + 2j, "1", None, True]
+
+
+@pytest.mark.parametrize("value", BAD_NUMBERS, ids=repr)
+@pytest.mark.parametrize("field", ["joints", "xyz", "pitch", "roll"])
+def test_a_point_refuses_any_value_a_file_could_not_hold_naming_the_field_and_the_value(field: str, value):
+    fields = {"joints": dict(joints=(value, 0, 0, 0, 0)), "xyz": dict(xyz=(value, 0, 0))}
+    given = fields.get(field, {"xyz": (300, 0, 300), field: value})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # and no numpy warning on the way
+        with pytest.raises(ValueError, match=rf"point P1: {field}(\[0\])? must be a finite number .* got "):
+            TaughtPoint("P1", **given)
+
+
+def test_a_point_keeps_what_it_is_given_as_floats():
+    point = TaughtPoint("P1", joints=np.array([1, 2, 3, 4, 5], dtype=np.int64), pitch=np.float32(0.5))
+    assert point.joints == (1.0, 2.0, 3.0, 4.0, 5.0) and all(type(value) is float for value in point.joints)
+    assert TaughtPoint("P2", xyz=(10**6, -(10**6), 0)).xyz == (1e6, -1e6, 0.0)
+
+
 @pytest.mark.parametrize(
-    ("point", "message"),
+    ("edit", "message"),
     [
-        (TaughtPoint("close", joints=(0, 0, 0, 0, 0)), "is the command CLOSE"),
-        (TaughtPoint("P1", xyz=(float("nan"), 0, 0)), "not a finite number"),
+        (lambda w: w.set_point("P1"), 'set_point takes a TaughtPoint, got "P1"'),
+        (lambda w: w.set_parameter(5, 50), "a parameter name is text, got 5"),
+        (
+            lambda w: w.set_parameter("granularity", 10**400),
+            "granularity must be an integer from 1 to 100000, got 1000",
+        ),
+        (lambda w: w.set_parameter("tension", 1 + 2j), r"tension must be a number from -10 to 10, got \(1\+2j\)"),
+        (lambda w: w.set_parameter("tension", np.float64("nan")), "tension must be a finite number, got nan"),
+        (lambda w: w.set_program(None), "the program must be text, got None"),
+        (lambda w: w.set_program(b"GP P1;"), "the program must be text, got b'GP P1;'"),
+        (lambda w: w.set_control_points("P1"), 'control points are a list of point names, got "P1"'),
+        (lambda w: w.set_control_points(["P1", 5]), "a control point must be text, got 5"),
+        (lambda w: w.rename_point(None, "Q1"), "the point to rename must be text, got None"),
+        (lambda w: w.rename_point("P1", 7), "the new name must be text, got 7"),
+        (lambda w: w.delete_point(["P1"]), r'the point to delete must be text, got \["P1"\]'),
     ],
 )
-def test_set_point_refuses_what_the_file_could_not_hold(point: TaughtPoint, message: str):
+def test_every_edit_of_the_api_refuses_bad_input_with_a_value_error_naming_it(edit, message: str):
     workspace = loaded()
-    with pytest.raises(ValueError, match=message):
-        workspace.set_point(point)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=message):
+            edit(workspace)
     assert workspace.dumps() == COMPLETE_EXAMPLE
 
 
@@ -611,6 +699,20 @@ def test_new_workspace_is_empty_and_valid():
     assert loaded(workspace.dumps()).parameters == DEFAULT_PARAMETERS
 
 
+def test_reading_without_editing_skips_tomlkit_until_the_first_edit():
+    nested = COMPLETE_EXAMPLE.replace("version = 1\n", "version = 1\nextra = " + "[" * 200 + "]" * 200 + "\n")
+    workspace, diagnostics = loads_workspace(nested, editable=False)  # tomlkit refuses 200 nested arrays
+    assert workspace is not None and [d.code for d in diagnostics] == ["invalid-file"]  # the unknown key's warning
+    assert workspace.dumps() == nested and workspace.point_names() == ["P1", "P2", "P3", "P4", "P5"]
+    with pytest.raises(NotEditable, match="the file cannot be edited safely: TOML value nested more than 100"):
+        workspace.set_parameter("tension", 0.4)
+    refused, diagnostics = loads_workspace(nested)
+    assert refused is None and "cannot be edited safely" in only(diagnostics).message
+    workspace = loaded()
+    workspace.set_parameter("tension", 0.4)
+    assert workspace.dumps() == COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.4")
+
+
 # -- saving ------------------------------------------------------------------------------------------------
 
 
@@ -643,7 +745,7 @@ def test_save_keeps_the_file_mode(tmp_path: Path):
     assert stat.S_IMODE(path.stat().st_mode) == 0o640
 
 
-def test_save_through_a_symlink_keeps_the_link(tmp_path: Path):
+def test_save_through_a_symlink_keeps_the_link_and_notices_a_change_to_what_it_points_to(tmp_path: Path):
     target = write(tmp_path, COMPLETE_EXAMPLE, "real.toml")
     link = tmp_path / "link.toml"
     link.symlink_to(target)
@@ -653,6 +755,9 @@ def test_save_through_a_symlink_keeps_the_link(tmp_path: Path):
     save_workspace(workspace)
     assert link.is_symlink()
     assert 'elbow = "down"' in target.read_text(encoding="utf-8")
+    target.write_text(COMPLETE_EXAMPLE + "# theirs\n", encoding="utf-8")
+    with pytest.raises(SaveRefused, match="changed on disk"):
+        save_workspace(workspace, target)
 
 
 def test_save_writes_through_the_one_atomic_writer_that_keeps_owner_and_refuses_read_only(tmp_path: Path):
@@ -693,6 +798,106 @@ def test_a_file_that_failed_to_load_is_never_written_over(tmp_path: Path):
         save_workspace(workspace, path)  # type: ignore[arg-type]
     assert path.read_text(encoding="utf-8") == broken
     assert list(tmp_path.iterdir()) == [path]
+
+
+@pytest.mark.parametrize(
+    ("content", "why"),
+    [
+        (COMPLETE_EXAMPLE.replace("version = 1", "version = 7"), "1:1: unknown workspace version 7"),
+        ("keep me\n", "1:6: not valid TOML: Expected '='"),
+        (b"\xff\x00 binary", "not UTF-8 text"),
+    ],
+    ids=["another-version", "text", "binary"],
+)
+def test_a_save_onto_a_file_that_does_not_load_is_refused_unless_told_to_overwrite(
+    tmp_path: Path, content: str | bytes, why: str
+):
+    path = tmp_path / "broken.toml"
+    data = content if isinstance(content, bytes) else content.encode()
+    path.write_bytes(data)
+    other = loaded()
+    with pytest.raises(SaveRefused, match=f"refusing to save over {path}: it is not a workspace .*{why}") as refusal:
+        save_workspace(other, path)
+    assert refusal.value.kind == "not-a-workspace"
+    assert path.read_bytes() == data and list(tmp_path.iterdir()) == [path]
+    assert other.path == Path("example.toml")
+    save_workspace(other, path, overwrite=True)
+    assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+
+
+def test_a_save_onto_another_workspace_an_empty_file_or_a_device_is_not_refused(tmp_path: Path):
+    other = write(tmp_path, COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.25"), "other.toml")
+    empty = write(tmp_path, "", "empty.toml")
+    workspace = loaded()
+    for path in (other, empty):
+        check_save_target(workspace, path)
+        save_workspace(workspace, path)
+        assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    check_save_target(workspace, fifo)  # never read: a FIFO would block
+
+
+def test_a_file_changed_on_disk_since_it_was_loaded_is_not_saved_over_unless_told(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    theirs = COMPLETE_EXAMPLE.replace("tension = 0.5", "tension = 0.9")
+    path.write_text(theirs, encoding="utf-8")
+    workspace.set_parameter("granularity", 10)
+    with pytest.raises(SaveRefused, match="has changed on disk since it was loaded or saved here") as refusal:
+        save_workspace(workspace)
+    assert refusal.value.kind == "changed-on-disk"
+    assert path.read_text(encoding="utf-8") == theirs
+    save_workspace(workspace, overwrite=True)
+    assert "granularity = 10" in path.read_text(encoding="utf-8")
+    workspace.set_parameter("granularity", 20)
+    save_workspace(workspace)  # what it saved itself is no change on disk
+    assert "granularity = 20" in path.read_text(encoding="utf-8")
+
+
+def test_a_file_rewritten_with_the_same_bytes_or_removed_since_loading_saves_normally(tmp_path: Path):
+    path = write(tmp_path, COMPLETE_EXAMPLE)
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    path.unlink()
+    path.write_text(COMPLETE_EXAMPLE, encoding="utf-8")  # a new inode and time, the same content
+    save_workspace(workspace)
+    path.unlink()
+    save_workspace(workspace)
+    assert path.read_text(encoding="utf-8") == COMPLETE_EXAMPLE
+
+
+def test_the_lines_an_edit_adds_to_a_crlf_file_end_in_crlf(tmp_path: Path):
+    path = tmp_path / "crlf.toml"
+    path.write_bytes(COMPLETE_EXAMPLE.replace("\n", "\r\n").encode())
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    workspace.set_point(TaughtPoint("P9", joints=(0.0, 90.0, -90.0, 0.0, 0.0)))
+    workspace.set_program("GS FRONT P1 P2 P3 P4;\nGP P9;\n")
+    save_workspace(workspace)
+    data = path.read_bytes()
+    assert b"P9 = { joints = [0.0, 90.0, -90.0, 0.0, 0.0] }\r\n" in data and b"GP P9;\r\n" in data
+    assert data.count(b"\n") == data.count(b"\r\n")
+    reloaded, _ = load_workspace(path)
+    assert reloaded.program == "GS FRONT P1 P2 P3 P4;\nGP P9;\n"
+
+
+def test_a_file_with_mixed_endings_keeps_each_line_s_and_adds_lines_with_the_dominant_one(tmp_path: Path):
+    lines = COMPLETE_EXAMPLE.splitlines(keepends=True)
+    mixed = "".join(line if index % 4 == 1 else line.replace("\n", "\r\n") for index, line in enumerate(lines))
+    path = tmp_path / "mixed.toml"
+    path.write_bytes(mixed.encode())
+    workspace, _ = load_workspace(path)
+    assert workspace is not None
+    workspace.set_point(TaughtPoint("P9", joints=(0.0, 90.0, -90.0, 0.0, 0.0)))
+    save_workspace(workspace)
+    assert path.read_bytes() == (mixed + "P9 = { joints = [0.0, 90.0, -90.0, 0.0, 0.0] }\r\n").encode()
+    lf_file = write(tmp_path, mixed.replace("\r\n", "\n").replace("version = 1\n", "version = 1\r\n"), "lf.toml")
+    workspace, _ = load_workspace(lf_file)
+    workspace.set_point(TaughtPoint("P9", joints=(0.0, 90.0, -90.0, 0.0, 0.0)))
+    save_workspace(workspace)
+    assert lf_file.read_bytes().endswith(b"0.0] }\n") and lf_file.read_bytes().startswith(b"version = 1\r\n")
 
 
 def test_a_failed_save_leaves_no_temporary_file_and_the_target_untouched(tmp_path: Path):
@@ -739,7 +944,7 @@ def mutated_example() -> st.SearchStrategy[str]:
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.text() | mutated_example())
+@given(st.text() | mutated_example() | with_extreme_numbers(COMPLETE_EXAMPLE))
 def test_no_text_makes_the_loader_raise_and_every_position_lies_inside_the_file(text: str):
     workspace, diagnostics = load_text(text)
     assert_inside(text, diagnostics)

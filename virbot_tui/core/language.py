@@ -25,7 +25,7 @@ from collections.abc import Collection
 from dataclasses import dataclass, field
 from typing import Literal, NamedTuple
 
-from .diagnostics import Diagnostic, Severity, Span, did_you_mean, sort_key
+from .diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, shown_name, sort_key
 from .parameters import PARAMETERS, WAIT_SECONDS, ParameterSpec
 from .statements import (
     Approach,
@@ -44,6 +44,8 @@ KEYWORDS: tuple[str, ...] = ("GS", "GP", "GC", "HOME", "OPEN", "CLOSE", "SPEED",
 APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
+# The most statements a program may have; beyond, parsing stops with an error (see the README's limits).
+MAX_STATEMENTS = 200_000
 UNKNOWN_POINT_NAMES_SHOWN = 8
 
 HighlightKind = Literal["command", "approach", "point", "number", "comment", "punctuation", "error"]
@@ -123,8 +125,8 @@ def _tokenize(text: str) -> list[_Token]:
 
 def _describe_misplaced(token: _Token) -> str:
     if token.kind == "number":
-        return f"number {token.text}"
-    return f"'{token.text}'"
+        return f"number {shown_name(token.text, quote='')}"
+    return shown_name(token.text)
 
 
 @dataclass
@@ -144,6 +146,7 @@ class _Parser:
         self.known = frozenset(self.known_points) if self.known_points is not None else None
         self._known_summary: str | None = None
         self.error_count = 0
+        self.command_count = 0
 
     # -- positions ---------------------------------------------------------------------------------
 
@@ -174,7 +177,11 @@ class _Parser:
         index = 0
         while index < len(tokens):
             token = tokens[index]
+            if token.is_command and self.command_count == MAX_STATEMENTS:
+                self.too_many_statements(token)
+                break
             if token.is_command:
+                self.command_count += 1
                 index = self.statement(index)
             elif token.kind == "semicolon":
                 self.roles[token.offset] = "error"
@@ -191,6 +198,17 @@ class _Parser:
                 index = self.skip_to_next_statement(index + 1)
         self.diagnostics.sort(key=sort_key)
 
+    def too_many_statements(self, token: _Token) -> None:
+        """Stop at the statement past the limit, with nothing to plan: a partial program would mislead."""
+        self.report(
+            self.span_of(token),
+            "syntax",
+            f"the program has more than {MAX_STATEMENTS:,} statements, the most virbot plans; this is the first "
+            "one past that",
+            "split the program over several workspaces",
+        )
+        self.statements.clear()
+
     def not_a_command(self, token: _Token) -> None:
         self.roles[token.offset] = "error"
         span = self.span_of(token)
@@ -203,11 +221,12 @@ class _Parser:
             )
             return
         suggestion = did_you_mean(token.text, KEYWORDS, case_sensitive=False)
-        message = f"unknown command '{token.text}'; expected {_EXPECTED_COMMANDS}"
+        message = f"unknown command {shown_name(token.text)}; expected {_EXPECTED_COMMANDS}"
         if suggestion:
             message += f" (did you mean {suggestion}?)"
         if self.known is not None and token.text in self.known:
-            hint = f"'{token.text}' is a point; to move to it write 'GP {token.text};'"
+            point = shown_name(token.text, quote="")
+            hint = f"{shown_name(token.text)} is a point; to move to it write 'GP {point};'"
         else:
             hint = f"every statement starts with {_EXPECTED_COMMANDS} and ends with ';'"
         self.report(span, "unknown-command", message, hint)
@@ -294,10 +313,11 @@ class _Parser:
         for other in extra:
             self.roles[other.offset] = "error"
         if extra:
+            listed = listed_names((t.text for t in arguments), separator=" ")
             self.report(
                 self.span_of(extra[0], extra[-1]),
                 "syntax",
-                f"{command} takes one value, got {len(arguments)} ({' '.join(t.text for t in arguments)})",
+                f"{command} takes one value, got {len(arguments)} ({listed})",
                 f"write for example '{example}'",
             )
         if token.kind != "number":
@@ -318,7 +338,7 @@ class _Parser:
             self.report(
                 self.span_of(token),
                 "invalid-parameter",
-                f"{command} {token.text}: {noun} must be {spec.expectation} {unit}",
+                f"{command} {shown_name(token.text, quote='')}: {noun} must be {spec.expectation} {unit}",
                 f"write for example '{example}'",
             )
             return None
@@ -343,7 +363,7 @@ class _Parser:
         names = [token.text for token in point_tokens if token.kind == "word"]
         written = [token for token in point_tokens if token.kind != "stray"]
         if len(written) < MIN_GS_POINTS:
-            listed = f" ({' '.join(names)})" if names else ""
+            listed = f" ({' '.join(shown_name(name, quote='') for name in names)})" if names else ""
             self.report(
                 span,
                 "gs-too-few-points",
@@ -381,8 +401,9 @@ class _Parser:
             self.report(
                 span,
                 "unknown-approach",
-                f"GS needs an approach before its points, got point '{token.text}'; expected {_EXPECTED_APPROACHES}",
-                f"write for example 'GS FRONT {token.text} …;': {_APPROACH_HINT}",
+                f"GS needs an approach before its points, got point {shown_name(token.text)}; "
+                f"expected {_EXPECTED_APPROACHES}",
+                f"write for example 'GS FRONT {shown_name(token.text, quote='')} …;': {_APPROACH_HINT}",
             )
         else:
             self.report_unknown_approach(token)
@@ -390,7 +411,7 @@ class _Parser:
 
     def report_unknown_approach(self, token: _Token) -> None:
         self.roles[token.offset] = "error"
-        message = f"unknown approach '{token.text}'; expected {_EXPECTED_APPROACHES}"
+        message = f"unknown approach {shown_name(token.text)}; expected {_EXPECTED_APPROACHES}"
         suggestion = did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False)
         if suggestion:
             message += f" (did you mean {suggestion}?)"
@@ -439,10 +460,11 @@ class _Parser:
             self.report(span, "syntax", "GP needs a point", "write for example 'GP P1;' or 'GP UP P1;'")
             return None
         if len(words) > 1:
+            listed = listed_names((token.text for token in words), separator=" ")
             self.report(
                 self.span_of(words[1], words[-1]),
                 "syntax",
-                f"GP takes one point, got {len(words)} ({' '.join(token.text for token in words)})",
+                f"GP takes one point, got {len(words)} ({listed})",
                 "use GS for a smooth move through several points, or one GP per point",
             )
             return None
@@ -455,8 +477,11 @@ class _Parser:
         approach, rest, approach_ok = self.optional_approach(arguments, points=2)
         points = self.point_refs(rest)
         if len(rest) != 2:
-            words = " ".join(token.text for token in rest)
-            got = f"got {len(rest)} ({words})" if rest else "got none"
+            got = (
+                f"got {len(rest)} ({listed_names((token.text for token in rest), separator=' ')})"
+                if rest
+                else "got none"
+            )
             self.report(
                 span if not rest else self.span_of(rest[0], rest[-1]),
                 "syntax",
@@ -489,25 +514,26 @@ class _Parser:
 
     def report_misplaced(self, token: _Token, span: Span) -> None:
         if token.kind == "number":
-            message = f"expected a point name, got number {token.text}"
+            message = f"expected a point name, got number {shown_name(token.text, quote='')}"
             hint = "refer to a taught point by its name, e.g. P1"
         elif token.kind == "malformed":
-            message = f"'{token.text}' is not a point name"
+            message = f"{shown_name(token.text)} is not a point name"
             hint = "a point name is a letter, then letters, digits or '_'"
             if not token.text.isascii():  # é is a letter to a student, not to the file format
                 hint = "a point name is a letter A–Z or a–z, then such letters, digits 0–9 or '_'"
         else:
-            message = f"unexpected '{token.text}'"
+            message = f"unexpected {shown_name(token.text)}"
             hint = "separate point names with spaces and end the statement with ';'"
         self.report(span, "syntax", message, hint)
 
     def report_unknown_point(self, token: _Token, span: Span) -> None:
         assert self.known_points is not None
-        message = f"unknown point '{token.text}'; {self._known_points_summary()}"
+        message = f"unknown point {shown_name(token.text)}; {self._known_points_summary()}"
         suggestion = did_you_mean(token.text, self.known_points, case_sensitive=False)
         if suggestion:
             message += f" (did you mean {suggestion}?)"
-        self.report(span, "unknown-point", message, f"teach a point named {token.text} or correct the name")
+        hint = f"teach a point named {shown_name(token.text, quote='')} or correct the name"
+        self.report(span, "unknown-point", message, hint)
 
     def _known_points_summary(self) -> str:
         if self._known_summary is None:
@@ -518,9 +544,7 @@ class _Parser:
             if not names:
                 self._known_summary = "the workspace defines no points"
             else:
-                shown = ", ".join(names[:UNKNOWN_POINT_NAMES_SHOWN])
-                more = ", …" if len(names) > UNKNOWN_POINT_NAMES_SHOWN else ""
-                self._known_summary = f"the workspace defines {shown}{more}"
+                self._known_summary = f"the workspace defines {listed_names(names, UNKNOWN_POINT_NAMES_SHOWN)}"
         return self._known_summary
 
 

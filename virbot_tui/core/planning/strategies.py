@@ -12,6 +12,8 @@ import numpy as np
 
 from ..collision import Contacts, World
 from ..diagnostics import Diagnostic, sort_key
+from ..memory import memory_shortfall
+from ..parallel import thread_address_space
 from ..points import TaughtPoint
 from ..robot import ER4PC, OK, SINGULAR_RADIUS_MM, IKSolution, RobotModel
 from ..statements import Statement
@@ -24,6 +26,8 @@ from .validation import Validator
 
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
 BYTES_PER_SAMPLE = 200
+# Smaller plans are not worth the look at the memory left (a few /proc reads).
+MEMORY_CHECKED_ABOVE = 16 * 2**20
 DEFAULT_CHUNK = 65_536
 # A fused plan's chunks, unless asked otherwise: enough of them for every core to have one (short paths), and
 # at most DEFAULT_CHUNK rows (long ones).
@@ -59,11 +63,11 @@ def plan(
         return _finish(stream.layout, stream.validator, stream.timekeeper, statements, samples)
     layout = _prepare(statements, points, params, robot, world)
     total = layout.total
-    if total * BYTES_PER_SAMPLE > 2**30 and total * BYTES_PER_SAMPLE > (available := _available_memory()):
+    need = total * BYTES_PER_SAMPLE
+    if need > MEMORY_CHECKED_ABOVE and (shortfall := memory_shortfall(need, need + thread_address_space(total))):
         raise PathTooLong(
-            f"the path has {total:,} samples, about {total * BYTES_PER_SAMPLE / 2**30:.1f} GiB for two-pass "
-            f"planning, more than the {available / 2**30:.1f} GiB this machine has free; "
-            f"use --strategy fused, which streams the path in chunks, or lower the granularity"
+            f"the path has {total:,} samples, about {need / 2**30:.1f} GiB for two-pass planning, more than "
+            f"{shortfall}: use --strategy fused, or lower the granularity"
         )
     samples = Samples.empty(total)
     first = samples.view(0, 1)
@@ -283,14 +287,3 @@ def _finish(
 def _diagnostics(layout: Layout, validator: Validator, timekeeper: Timekeeper) -> list[Diagnostic]:
     failed = {statement for statement, _ in layout.reported} | {statement for statement, _ in validator.first}
     return sorted(layout.diagnostics + validator.diagnostics() + timekeeper.diagnostics(failed), key=sort_key)
-
-
-def _available_memory() -> int:
-    try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_AVPHYS_PAGES"))

@@ -36,6 +36,13 @@ async def run_to(pilot, app, seconds: float) -> None:
     await wait_for(pilot, lambda: not app.runner.active or app.runner.state.t == wanted, f"{wanted} s")
 
 
+async def start_and_run_to(pilot, app, seconds: float, *keys: str):
+    """Press ``keys``, start the run, move the clock on by ``seconds``: the run's state after that."""
+    await pilot.press(*keys, "f7")
+    await run_to(pilot, app, seconds)
+    return app.runner.state
+
+
 def sample_at(samples, t: float) -> int:
     return int(np.searchsorted(samples.t, t, side="right")) - 1
 
@@ -44,9 +51,7 @@ def sample_at(samples, t: float) -> int:
 async def test_the_arm_is_at_the_sample_of_the_run_s_clock_time_the_wall_clock_times_the_rate(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     samples = app.plan.plan.samples
-    await pilot.press("greater_than_sign", "f7")  # ×2
-    await run_to(pilot, app, 2.0)
-    state = app.runner.state
+    state = await start_and_run_to(pilot, app, 2.0, "greater_than_sign")  # at ×2
     assert state.phase == "running" and state.t == pytest.approx(4.0)
     assert state.index == sample_at(samples, 4.0) > 1
     assert np.allclose(app.session.posture, samples.joints[state.index])
@@ -60,9 +65,7 @@ async def test_the_arm_is_at_the_sample_of_the_run_s_clock_time_the_wall_clock_t
 @pytest.mark.app(clock=FakeClock())
 async def test_a_run_ends_at_the_last_sample_at_the_program_s_duration(app_pilot):
     app, pilot = app_pilot.app, app_pilot
-    await pilot.press("f7")
-    await run_to(pilot, app, 1000.0)
-    state, samples = app.runner.state, app.plan.plan.samples
+    state, samples = await start_and_run_to(pilot, app, 1000.0), app.plan.plan.samples
     assert state.phase == "done" and state.t == app.plan.plan.duration
     assert np.allclose(app.session.posture, samples.joints[-1])
     assert app.query_one(ProgramEditor).running_row is None
@@ -73,8 +76,7 @@ async def test_a_run_ends_at_the_last_sample_at_the_program_s_duration(app_pilot
 @pytest.mark.app(clock=FakeClock())
 async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(app_pilot):
     app, pilot = app_pilot.app, app_pilot
-    await pilot.press("f7")
-    await run_to(pilot, app, 5.0)
+    await start_and_run_to(pilot, app, 5.0)
     await pilot.press("f7")  # pause
     paused = app.runner.state
     assert paused.phase == "paused" and paused.t == 5.0
@@ -104,9 +106,7 @@ async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(ap
 @pytest.mark.app(clock=FakeClock(), program=FAILING)
 async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_why(app_pilot):
     app, pilot = app_pilot.app, app_pilot
-    await pilot.press("f7")
-    await run_to(pilot, app, 1000.0)
-    state, samples = app.runner.state, app.plan.plan.samples
+    state, samples = await start_and_run_to(pilot, app, 1000.0), app.plan.plan.samples
     stop_at = first_failure(samples, 10.0)
     assert state.phase == "failed" and state.line == 8
     assert state.index == stop_at and state.t == samples.t[stop_at] < app.plan.plan.duration

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 from .curves import MAX_GRANULARITY
-from .diagnostics import did_you_mean, show_value
+from .diagnostics import did_you_mean, show_value, shown_name
 from .robot import ELBOWS, ER4PC_TABLE
 
 STRATEGIES = ("two-pass", "fused")
@@ -229,11 +229,13 @@ def parameter_specs() -> tuple[ParameterSpec, ...]:
 
 def parameter_spec(name: str) -> ParameterSpec:
     """The parameter called ``name``, or ValueError naming the parameters there are."""
+    if not isinstance(name, str):
+        raise ValueError(f"a parameter name is text, got {show_value(name)}; known: {', '.join(PARAMETERS)}")
     spec = PARAMETERS.get(name)
     if spec is None:
         suggestion = did_you_mean(name, PARAMETERS)
         also = f" (did you mean {suggestion}?)" if suggestion else ""
-        raise ValueError(f"unknown parameter '{name}'{also}; known: {', '.join(PARAMETERS)}")
+        raise ValueError(f"unknown parameter {shown_name(str(name))}{also}; known: {', '.join(PARAMETERS)}")
     return spec
 
 

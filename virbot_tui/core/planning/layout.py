@@ -29,9 +29,10 @@ from ..statements import (
     Statement,
     Wait,
 )
-from .control_points import Postures, approach_pose
+from .control_points import approach_pose
 from .samples import COLLISION, GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters, Samples
-from .sampling import ArcMove, HoldMove, LineMove, Move, SplineMove
+from .sampling import ArcMove, HoldMove, LineMove, Move, MoveColumns, SplineMove
+from .solved_poses import SolvedPoses
 from .timing import GRIPPER_SECONDS, HoldLaw, JointLaw, PathLaw, joint_trapezoid
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
@@ -55,9 +56,11 @@ class Layout:
     # is fixed, so the same failure is not also reported along the path.
     reported: set[tuple[int, str]]
     move_starts: np.ndarray = field(init=False)  # (moves,) the row of the path (after HOME) each move starts at
+    columns: MoveColumns = field(init=False)  # what the filling of rows reads of every move, as arrays
 
     def __post_init__(self) -> None:
-        self.move_starts = np.cumsum([0] + [m.count for m in self.moves])[:-1]
+        self.columns = MoveColumns.of(self.moves, self.gripper_after)
+        self.move_starts = np.cumsum(np.r_[0, self.columns.rows])[:-1]
 
     @property
     def total(self) -> int:
@@ -73,6 +76,7 @@ def lay_out(
 ) -> Layout:
     """The moves of ``statements``, whose points have the ``poses`` of ``resolve_poses``, in ``world``."""
     builder = _LayoutBuilder(poses, params, robot, world)
+    builder.solve_targets_at_once(statements)
     builder.lay_out(statements)
     return Layout(
         robot.home_pose.copy(),
@@ -93,6 +97,9 @@ class _LayoutBuilder:
     params: PlanParameters
     robot: RobotModel
     world: World
+    ik: SolvedPoses = field(init=False)
+    # statement -> (the arm's pose before it, its targets), found by solve_targets_at_once
+    ahead: dict[int, tuple[bytes, np.ndarray]] = field(default_factory=dict)
     pose: np.ndarray = field(init=False)
     joints: np.ndarray = field(init=False)
     # The sample status of the arm's posture: not OK when the last motion ended at a control point it cannot
@@ -107,9 +114,41 @@ class _LayoutBuilder:
     reported: set[tuple[int, str]] = field(default_factory=set)
 
     def __post_init__(self) -> None:
+        self.ik = SolvedPoses(self.robot, self.params.elbow, self.world)
         self.pose = self.robot.home_pose.copy()
         self.joints = self.robot.home_joints.copy()
         self.speed = self.params.speed
+
+    def solve_targets_at_once(self, statements: Sequence[Statement]) -> None:
+        """Solve every pose the motions will go to in one IK call, for ``lay_out`` to look up: solved one
+        statement at a time, a program of 100,000 statements spends half a minute in the IK's set-up.
+
+        A target depends on where the arm is, never on how it stands, so they are all known beforehand. A
+        statement kind left out here is still laid out right, its poses solved when it asks for them.
+        """
+        for index, statement in enumerate(statements):
+            match statement:
+                case GoSmooth():
+                    found = self.smooth_targets(statement)
+                case GoPosition() | GoCircular():
+                    found = self.position_target(statement)
+                case Home():
+                    found, self.pose = None, self.robot.home_pose.copy()
+                case _:
+                    found = None
+            if found is not None:
+                self.ahead[index] = (self.pose.tobytes(), found)
+                self.pose = found.reshape(-1, 5)[-1]
+        targets = [found.reshape(-1, 5) for _, found in self.ahead.values()]
+        self.ik.solve_ahead(np.concatenate(targets) if targets else np.empty((0, 5)))
+        self.pose = self.robot.home_pose.copy()
+
+    def targets(self, index: int, statement: GoSmooth | GoPosition | GoCircular) -> np.ndarray | None:
+        """The statement's targets: found ahead when the arm stands where it did then, else now."""
+        before, found = self.ahead.pop(index, (None, None))
+        if before == self.pose.tobytes():
+            return found
+        return self.smooth_targets(statement) if isinstance(statement, GoSmooth) else self.position_target(statement)
 
     def lay_out(self, statements: Sequence[Statement]) -> None:
         for index, statement in enumerate(statements):
@@ -131,14 +170,32 @@ class _LayoutBuilder:
 
     # -- statements -----------------------------------------------------------------------------------
 
-    def go_smooth(self, index: int, statement: GoSmooth) -> None:
-        refs = [r for r in statement.points if r.name in self.poses]
-        if len(refs) != len(statement.points) or len(refs) < 4:
-            return  # the parser has reported it; nothing to plan
-        targets = np.array([approach_pose(self.poses[r.name], statement.approach, self.pose) for r in refs])
+    def smooth_targets(self, statement: GoSmooth) -> np.ndarray | None:
+        """The ``(n, 5)`` poses a GS goes through from where the arm is, or None when it is not planned."""
+        if len(statement.points) < 4 or any(r.name not in self.poses for r in statement.points):
+            return None  # the parser has reported it; nothing to plan
+        targets = np.array([approach_pose(self.poses[r.name], statement.approach, self.pose) for r in statement.points])
         # Angles turn the short way: from the arm to the first point, then from point to point.
         targets[0, 3:] = _nearest_turn(targets[0, 3:], self.pose[3:])
         targets[:, 3:] = unwrap_degrees(targets[:, 3:], axis=0)
+        return targets
+
+    def position_target(self, statement: GoPosition | GoCircular) -> np.ndarray | None:
+        """The ``(5,)`` pose a GP or a GC goes to from where the arm is, or None when it is not planned."""
+        names = (
+            [statement.point.name] if isinstance(statement, GoPosition) else [statement.end.name, statement.via.name]
+        )
+        if any(name not in self.poses for name in names):
+            return None
+        target = approach_pose(self.poses[names[0]], statement.approach, self.pose)
+        target[3:] = _nearest_turn(target[3:], self.pose[3:])
+        return target
+
+    def go_smooth(self, index: int, statement: GoSmooth) -> None:
+        targets = self.targets(index, statement)
+        if targets is None:
+            return
+        refs = list(statement.points)
         self.check_points(index, refs, targets, statement.approach)
         first = refs[0].name
         moved = self.change_elbow(index, statement, first, targets[0], segment=-1)
@@ -170,10 +227,9 @@ class _LayoutBuilder:
 
     def go_position(self, index: int, statement: GoPosition) -> None:
         name = statement.point.name
-        if name not in self.poses:
+        target = self.targets(index, statement)
+        if target is None:
             return
-        target = approach_pose(self.poses[name], statement.approach, self.pose)
-        target[3:] = _nearest_turn(target[3:], self.pose[3:])
         self.check_points(index, [statement.point], target[None], statement.approach)
         if not self.change_elbow(index, statement, name, target, segment=0):
             self.add(
@@ -191,10 +247,9 @@ class _LayoutBuilder:
 
     def go_circular(self, index: int, statement: GoCircular) -> None:
         end, via = statement.end.name, statement.via.name
-        if end not in self.poses or via not in self.poses:
+        target = self.targets(index, statement)
+        if target is None:
             return
-        target = approach_pose(self.poses[end], statement.approach, self.pose)
-        target[3:] = _nearest_turn(target[3:], self.pose[3:])
         try:
             centre, axes, sweep = arc_frame(self.pose[:3], self.poses[via][:3], target[:3])
         except DegenerateArc as degenerate:
@@ -301,18 +356,19 @@ class _LayoutBuilder:
 
     def arrive(self, pose: np.ndarray) -> None:
         """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
-        sol = self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0])
+        postures = self.ik.postures(pose[None], self.joints[0])
+        sol = postures.solution
         self.pose, self.joints, self.standing = pose.copy(), sol.joints[0], int(sol.code[0])
-        if self.standing == OK and len(self.world.contacts(self.robot, sol.joints, pose[None])):
+        if self.standing == OK and len(postures.contacts):
             self.standing = COLLISION
 
     def solve(self, pose: np.ndarray) -> np.ndarray:
-        return self.robot.ik(pose, elbow=self.params.elbow, seed_base=self.joints[0]).joints[0]
+        return self.ik.solve(pose[None], self.joints[0]).joints[0]
 
     def check_points(
         self, index: int, refs: Sequence[PointRef], targets: np.ndarray, approach: Approach | None
     ) -> None:
-        postures = Postures.of(targets, self.robot, self.params.elbow, self.world, seed_base=self.joints[0])
+        postures = self.ik.postures(targets, self.joints[0])
         ok = postures.ok
         for i, ref in enumerate(refs):
             if ok[i]:

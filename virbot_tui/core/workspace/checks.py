@@ -9,7 +9,7 @@ from contextlib import suppress
 from dataclasses import dataclass, fields, replace
 
 from ..collision import Obstacle
-from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, show_value
+from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, show_value, shown_name
 from ..language import KEYWORDS
 from ..parameters import (
     PARAMETERS,
@@ -20,7 +20,7 @@ from ..parameters import (
     validate_parameter,
 )
 from ..planning import PlanParameters
-from ..points import POINT_NAME, TaughtPoint
+from ..points import LARGEST_VALUE, TaughtPoint, point_name_form_problem
 from ..statements import Approach
 from .source_map import NOWHERE, SourceMap
 
@@ -43,8 +43,6 @@ LONGEST_OBSTACLE_NAME = 60
 LIMITS = {"joint_speed": ("max_joint_speed", "deg/s"), "joint_acceleration": ("max_joint_acceleration", "deg/s²")}
 JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
 _RESERVED_POINT_NAMES = frozenset(KEYWORDS)
-# Largest coordinate (mm) or angle (degrees) a point may have.
-LARGEST_VALUE = 1e6
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,19 +67,18 @@ def _is_finite_number(value: object) -> bool:
 
 
 def _has_non_finite(value: object) -> bool:
-    if isinstance(value, float):
-        return not math.isfinite(value)
-    if isinstance(value, list):
-        return any(_has_non_finite(item) for item in value)
-    if isinstance(value, dict):
-        return any(_has_non_finite(item) for item in value.values())
+    """Whether nan or inf is anywhere in ``value``, however deep (walked without recursion: a key may have
+    thousands of dotted parts)."""
+    pending = [value]
+    while pending:
+        item = pending.pop()
+        if isinstance(item, float) and not math.isfinite(item):
+            return True
+        if isinstance(item, list):
+            pending.extend(item)
+        elif isinstance(item, dict):
+            pending.extend(item.values())
     return False
-
-
-def listed_names(names: Iterable[str], limit: int = 8) -> str:
-    listed = list(names)
-    shown = ", ".join(listed[:limit])
-    return shown + (", …" if len(listed) > limit else "")
 
 
 class Checker:
@@ -120,8 +117,8 @@ class Checker:
         ``within``: what holds the key, in words (default: its table's dotted path).
         """
         name = path[-1]
-        within = within or (".".join(path[:-1]) if len(path) > 1 else None)
-        where = f"'{name}' in {within}" if within else f"'{name}'"
+        within = within or (".".join(shown_name(part, quote="") for part in path[:-1]) if len(path) > 1 else None)
+        where = f"{shown_name(name)} in {within}" if within else shown_name(name)
         span = self.source.key(*path)
         if _has_non_finite(value):
             self.report(span, "invalid-file", f"{where} holds {show_value(value)}", "use finite numbers only")
@@ -306,7 +303,7 @@ class Checker:
             problem = "has both joints and xyz" if "joints" in raw else "has neither joints nor xyz"
             if unknown:
                 suggestions = [did_you_mean(key, known) for key in unknown]
-                problem += f" (it has {', '.join(unknown)}"
+                problem += f" (it has {listed_names(unknown)}"
                 problem += "".join(f"; did you mean {s}?" for s in suggestions if s) + ")"
             self.report(span, "invalid-file", f"point {name} {problem}", f"write {forms}")
             return None
@@ -483,8 +480,8 @@ class Checker:
                 self.report(
                     self.source.text_in_value(("control_points",), f'"{entry}"', f"'{entry}'"),
                     "unknown-point",
-                    f"control_points names unknown point '{entry}'; the workspace defines {listed}{also}",
-                    f"teach a point named {entry} in [points] or remove it from control_points",
+                    f"control_points names unknown point {shown_name(entry)}; the workspace defines {listed}{also}",
+                    f"teach a point named {shown_name(entry, quote='')} in [points] or remove it from control_points",
                 )
             elif entry in usable:  # a defined but invalid point already has its own error
                 names.append(entry)
@@ -515,8 +512,9 @@ def obstacle_name_problem(name: object) -> str | None:
 
 
 def point_name_problem(name: str) -> str | None:
-    if not POINT_NAME.match(name):
-        return f"point name {show_value(name)} must be a letter, then letters, digits or '_'"
+    problem = point_name_form_problem(name)
+    if problem:
+        return problem
     if name.upper() in _RESERVED_POINT_NAMES:
         return f"point name '{name}' is the command {name.upper()}, so a program could never name it"
     return None

@@ -3,55 +3,126 @@ place so the user's comments, order and formatting survive a save."""
 
 from __future__ import annotations
 
-import math
 import re
 import tomllib
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import tomlkit
+import tomlkit.exceptions
 import tomlkit.items
 
 from ..collision import Obstacle
+from ..diagnostics import listed_names, show_value, shown_name
 from ..language import rename_point_in_program
+from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
 from ..robot import ER4PC, RobotModel
 from ..statements import Approach
-from .checks import Parameters, listed_names, point_name_problem
+from .checks import Parameters, point_name_problem
+from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
+
+
+class NotEditable(ValueError):
+    """A file tomlkit cannot parse, or cannot write back byte for byte: it can be read, not edited.
+
+    ``line`` (1-based) is where tomlkit stopped, when it says.
+    """
+
+    def __init__(self, message: str, line: int | None = None) -> None:
+        super().__init__(message)
+        self.line = line
+
+
+def editable_document(text: str) -> tomlkit.TOMLDocument:
+    """The live tomlkit document of ``text``; NotEditable when tomlkit cannot keep it exactly as it is.
+
+    Out of memory (MemoryError, or the SystemError CPython raises for it) goes through: the caller says so.
+    """
+    try:
+        document = tomlkit.parse(text)
+        exact = document.as_string() == text
+    except tomlkit.exceptions.ParseError as error:
+        reason = str(error).removesuffix(f" at line {error.line} col {error.col}")
+        raise NotEditable(f"the file cannot be edited safely: {reason}", error.line) from None
+    except Exception as error:  # tomlkit fails in assorted ways on input that tomllib accepts
+        if is_out_of_memory(error):
+            raise
+        raise NotEditable(f"the file cannot be edited safely: {error}") from None
+    if not exact:
+        raise NotEditable("the file cannot be edited without changing its formatting")
+    return document
+
+
+# What tomlkit's document takes in memory per character of the text (measured: 150 bytes outside the
+# program, where every key and number is an object; 5 in the program, one string).
+_DOCUMENT_BYTES_PER_CHARACTER = 200
+_DOCUMENT_BYTES_PER_PROGRAM_CHARACTER = 8
+
+
+def editing_memory(text: str, program: str) -> int:
+    """About how many bytes the editable document of ``text`` (whose program is ``program``) takes."""
+    rest = max(0, len(text) - len(program))
+    return _DOCUMENT_BYTES_PER_CHARACTER * rest + _DOCUMENT_BYTES_PER_PROGRAM_CHARACTER * len(program)
 
 
 @dataclass
 class Workspace:
-    """A loaded workspace. Change it only through its methods, which keep ``document`` in sync."""
+    """A loaded workspace. Change it only through its methods, which keep ``document`` in sync.
+
+    The text is parsed for editing (``document``, with tomlkit: ten times the cost of reading it) only
+    when an edit first needs it; until then the workspace dumps the text it was read from.
+    """
 
     path: Path | None
-    document: tomlkit.TOMLDocument
     points: dict[str, TaughtPoint]
     control_points: list[str]
     program: str
     parameters: Parameters
     program_line: int
     program_column: int
+    text: str | None  # the text read, until the document is parsed from it
+    file_point_names: tuple[str, ...] = ()  # every key of [points] in the text read, valid or not
+    form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
+    disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
     obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
     approach: Approach | None = None  # the Control Points list's approach; None: the file does not say
     # The [limits] table's overrides of the arm's table (RobotModel.with_limits keywords).
     limits: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    _document: tomlkit.TOMLDocument | None = field(default=None, repr=False)
 
     def robot(self) -> RobotModel:
         """The arm this workspace programs: the ER-4PC, with the speed limits of its [limits] table."""
         return ER4PC().with_limits(**self.limits)
 
+    @property
+    def document(self) -> tomlkit.TOMLDocument:
+        """The live tomlkit document, edited in place; NotEditable when the text cannot be edited safely."""
+        if self._document is None:
+            assert self.text is not None
+            self._document = editable_document(self.text)
+            self.text = None
+        return self._document
+
     def dumps(self) -> str:
-        return self.document.as_string()
+        return self.text if self._document is None else self._document.as_string()
+
+    def point_names(self) -> list[str]:
+        """Every point the file defines, in file order: the valid ones and those the loader refused."""
+        if self._document is None:
+            return list(dict.fromkeys([*self.file_point_names, *self.points]))
+        table = self._document.get("points")
+        return list(dict.fromkeys([*(table.keys() if isinstance(table, Mapping) else ()), *self.points]))
 
     def program_positions(self) -> ProgramPositions:
         """Where the program's characters are in the file: see ProgramPositions."""
         return SourceMap(self.dumps()).program_positions(self.program)
 
     def set_program(self, text: str) -> None:
+        _require_text("the program", text)
         if text == self.program:
             return
         old = self.document.get("program")
@@ -64,10 +135,16 @@ class Workspace:
             self._refresh_program_position()
 
     def set_control_points(self, names: Iterable[str]) -> None:
+        if isinstance(names, (str, bytes)) or not isinstance(names, Iterable):
+            raise ValueError(f"control points are a list of point names, got {show_value(names)}")
         names = list(names)
+        for name in names:
+            _require_text("a control point", name)
         unknown = [name for name in names if name not in self.points]
         if unknown:
-            raise ValueError(f"unknown point {unknown[0]!r} in control points; defined: {listed_names(self.points)}")
+            raise ValueError(
+                f"unknown point {shown_name(unknown[0])} in control points; defined: {listed_names(self.points)}"
+            )
         old = self.document.get("control_points")
         if isinstance(old, tomlkit.items.Array) and len(old) == len(names) == len(self.control_points):
             # A reorder or a rename: only the entries that changed, in place (a list of a thousand is
@@ -85,12 +162,11 @@ class Workspace:
 
     def set_point(self, point: TaughtPoint) -> None:
         """Add or replace a point, written in its own form (joints or xyz); new points go last."""
+        if not isinstance(point, TaughtPoint):
+            raise ValueError(f"set_point takes a TaughtPoint, got {show_value(point)}")
         problem = point_name_problem(point.name)
         if problem:
             raise ValueError(problem)
-        values = (point.joints or ()) + (point.xyz or ()) + (point.pitch, point.roll)
-        if not all(math.isfinite(value) for value in values):
-            raise ValueError(f"point {point.name} has a value that is not a finite number: {values}")
         table = self._points_table()
         old = table.get(point.name)
         table[point.name] = _point_item(point, as_table=isinstance(old, tomlkit.items.Table))
@@ -99,16 +175,18 @@ class Workspace:
 
     def rename_point(self, old: str, new: str) -> None:
         """Rename a point in [points], control_points and the program's statements (not its comments)."""
+        _require_text("the point to rename", old)
+        _require_text("the new name", new)
         if old not in self.points:
-            raise ValueError(f"no point named {old!r}")
+            raise ValueError(f"no point named {shown_name(old)}")
         if new == old:
             return
         problem = point_name_problem(new)
         if problem:
             raise ValueError(problem)
         if new in self._points_table():
-            raise ValueError(f"a point named {new!r} already exists")
-        self.document = _renamed_key(self.dumps(), ("points", old), new)
+            raise ValueError(f"a point named {shown_name(new)} already exists")
+        self._document = _renamed_key(self.dumps(), ("points", old), new)
         self.points = {new if name == old else name: point for name, point in self.points.items()}
         self.points[new] = replace(self.points[new], name=new)
         if old in self.control_points:
@@ -118,8 +196,9 @@ class Workspace:
 
     def delete_point(self, name: str) -> None:
         """Remove a point and its entries in control_points; the program is left for the checker to flag."""
+        _require_text("the point to delete", name)
         if name not in self.points:
-            raise ValueError(f"no point named {name!r}")
+            raise ValueError(f"no point named {shown_name(name)}")
         del self._points_table()[name]
         del self.points[name]
         if name in self.control_points:
@@ -162,6 +241,11 @@ class Workspace:
         if edited in keys and "program" in keys and keys.index(edited) > keys.index("program"):
             return
         self.program_line, self.program_column = SourceMap(self.dumps()).program_start()
+
+
+def _require_text(what: str, value: object) -> None:
+    if not isinstance(value, str):
+        raise ValueError(f"{what} must be text, got {show_value(value)}")
 
 
 def _line_count(item: object) -> int | None:

@@ -3,26 +3,52 @@ atomically."""
 
 from __future__ import annotations
 
+import stat
+import sys
 import tomllib
+from dataclasses import replace
 from pathlib import Path
+from typing import Literal
 
-import tomlkit
-
-from ..diagnostics import Diagnostic, show_value
+from ..diagnostics import Diagnostic, show_value, shown_name
 from ..files import reason, write_atomically
+from ..memory import is_out_of_memory, memory_limits, memory_shortfall
 from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
-from .document import Workspace
-from .source_map import NOWHERE, SourceMap
+from .document import NotEditable, Workspace, editing_memory
+from .origin import BYTE_ORDER_MARK, DiskState, TextForm
+from .source_map import KEY_LINE, NOWHERE, SourceMap
 from .toml_errors import toml_error
+
+# The largest workspace file read (bytes): some 150,000 points, or a program of a million short lines.
+LARGEST_FILE = 8 * 2**20
 
 
 class WorkspaceError(Exception):
     """A workspace file that cannot be read or written at all; the message is one line."""
 
 
-def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspace | None, list[Diagnostic]]:
-    """Read a workspace from TOML text; None (with the reasons) when the text cannot be used at all."""
+def loads_workspace(
+    text: str, path: Path | str | None = None, *, editable: bool = True
+) -> tuple[Workspace | None, list[Diagnostic]]:
+    """Read a workspace from TOML text; None (with the reasons) when the text cannot be used at all.
+
+    ``editable``: parse it for editing now (tomlkit, ten times the cost of reading it), so that a file that
+    cannot be edited safely gives no workspace here rather than a NotEditable at its first edit. Reading
+    alone (``virbot check``, ``run``, ``plot``) needs no editing.
+    """
+    try:
+        return _loads(text, path, editable)
+    except Exception as error:
+        if not is_out_of_memory(error):
+            raise
+    # Said here, once the error and the partial document its frames hold are gone.
+    return None, [_too_large(text)]
+
+
+def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspace | None, list[Diagnostic]]:
+    if len(text) > LARGEST_FILE:
+        return None, [_unusable(f"the text is {_too_long()}", hint="split the workspace")]
     source = SourceMap(text)
     try:
         data = tomllib.loads(text)
@@ -31,15 +57,7 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
     except RecursionError:
         return None, [_unusable("the file nests arrays or tables too deeply to read")]
     except ValueError as error:  # tomllib lets Python's own limits through, e.g. on integers of 5000 digits
-        return None, [_unusable(f"the file cannot be read: {str(error).split(';')[0]}")]
-    try:
-        document = tomlkit.parse(text)
-        exact = document.as_string() == text
-    except Exception as error:  # tomlkit fails in assorted ways on input that tomllib accepts
-        return None, [_unusable(f"the file cannot be edited safely: {error}")]
-    if not exact:
-        return None, [_unusable("the file cannot be edited without changing its formatting")]
-
+        return None, [_unreadable_value(source, str(error))]
     if not data:
         what = "the file is empty" if not text.strip() else "the file holds only comments"
         return None, [
@@ -70,7 +88,6 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
     program_line, program_column = source.program_start()
     workspace = Workspace(
         path=Path(path) if path is not None else None,
-        document=document,
         points=points,
         control_points=control_points,
         program=program,
@@ -78,22 +95,79 @@ def loads_workspace(text: str, path: Path | str | None = None) -> tuple[Workspac
         limits=limits,
         program_line=program_line,
         program_column=program_column,
+        text=text,
+        file_point_names=tuple(point_table),
+        form=TextForm.of(text),
         obstacles=obstacles,
         approach=approach,
     )
+    if editable:
+        need = editing_memory(text, program)
+        if shortfall := memory_shortfall(need):
+            return None, [_too_large(text, f"editing it takes about {need / 2**30:.1f} GiB, more than {shortfall}")]
+        try:
+            workspace.document  # noqa: B018 - parsed now, for its NotEditable
+        except NotEditable as error:
+            span = source.line_key(error.line - 1) if error.line and error.line <= len(source.lines) else NOWHERE
+            return None, [Diagnostic.at(span, "error", "invalid-file", str(error), "check the file in a text editor")]
     return workspace, checker.diagnostics
 
 
-def _unusable(message: str) -> Diagnostic:
-    return Diagnostic.at(NOWHERE, "error", "invalid-file", message, "check the file in a text editor")
+def _unreadable_value(source: SourceMap, reason: str) -> Diagnostic:
+    """tomllib's ValueError, which has no position: an integer too long for Python, found where it is."""
+    limit = sys.get_int_max_str_digits()
+    span = source.long_integer(limit) if limit else None
+    if span is None:
+        return _unusable(f"the file cannot be read: {reason.split(';')[0]}")
+    line = source.lines[span.line - 1]
+    digits = sum(character.isdigit() for character in line[span.column - 1 : span.end_column - 1])
+    key = KEY_LINE.match(line)
+    where = f"{shown_name(key.group('key'))} holds" if key and key.end() <= span.column else "here is"
+    return Diagnostic.at(
+        span,
+        "error",
+        "invalid-file",
+        f"{where} an integer of {digits:,} digits, more than the {limit:,} Python reads",
+        "no value of a workspace needs more than a few digits",
+    )
 
 
-def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]]:
-    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used."""
+def _too_large(text: str, why: str | None = None) -> Diagnostic:
+    return Diagnostic.at(
+        NOWHERE,
+        "error",
+        "invalid-file",
+        f"the file ({len(text) / 2**20:.1f} MiB) is too large to read in the memory available "
+        f"({why or memory_limits()})",
+        "split the workspace, or give virbot more memory",
+    )
+
+
+def _unusable(message: str, hint: str = "check the file in a text editor") -> Diagnostic:
+    return Diagnostic.at(NOWHERE, "error", "invalid-file", message, hint)
+
+
+def load_workspace(path: Path | str, *, editable: bool = True) -> tuple[Workspace | None, list[Diagnostic]]:
+    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used.
+    ``editable`` as for ``loads_workspace``.
+
+    The workspace remembers the file's byte-order mark and line endings (``form``) and the file as it was
+    read (``disk``), so that a save writes them back and notices a change made on disk since.
+    """
     if str(path) == "":
         raise WorkspaceError("an empty file name: give the path of a workspace file")
     path = Path(path)
     raw = _read_bytes(path)
+    text = _decoded(path, raw)
+    workspace, diagnostics = loads_workspace(text, path, editable=editable)
+    if workspace is not None:
+        workspace.form = replace(workspace.form, byte_order_mark=raw.startswith(BYTE_ORDER_MARK))
+        workspace.disk = DiskState.of(path, raw)
+    return workspace, diagnostics
+
+
+def _decoded(path: Path, raw: bytes) -> str:
+    """The text of a workspace file's bytes, without its byte-order mark; WorkspaceError if not UTF-8."""
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise WorkspaceError(
             f"{path}: UTF-16 text, not UTF-8: save it as UTF-8 (on Windows, PowerShell's '>' writes UTF-16)"
@@ -103,7 +177,7 @@ def load_workspace(path: Path | str) -> tuple[Workspace | None, list[Diagnostic]
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
         raise WorkspaceError(f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})") from None
-    return loads_workspace(text.removeprefix("\ufeff"), path)
+    return text.removeprefix("\ufeff")
 
 
 def _read_bytes(path: Path) -> bytes:
@@ -113,29 +187,101 @@ def _read_bytes(path: Path) -> bytes:
         (PermissionError, "permission denied"),
     ]
     try:
-        return path.read_bytes()
+        with path.open("rb") as file:
+            data = file.read(LARGEST_FILE + 1)  # never more: /dev/zero has no end
     except OSError as error:
         reason = next((text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error))
         raise WorkspaceError(f"{path}: {reason}") from None
+    if len(data) > LARGEST_FILE:
+        raise WorkspaceError(f"{path}: {_too_long()}")
+    return data
 
 
-def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path:
-    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+def _too_long() -> str:
+    return f"larger than {LARGEST_FILE // 2**20} MiB, the most a workspace file may have (see the README's limits)"
 
-    The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
-    target, so the target is always either the old file or the complete new one (``core.files``). The target
-    keeps its permissions (a new file gets the usual ones) and a symlink stays a symlink. ValueError when
-    there is nothing valid to write; WorkspaceError when the file cannot be written.
+
+class SaveRefused(WorkspaceError):
+    """A save that would lose what is on disk; ``save_workspace(..., overwrite=True)`` saves anyway.
+
+    ``kind``: "changed-on-disk" (the file this workspace was read from or last saved to changed there
+    since) or "not-a-workspace" (the target holds something that does not load as a workspace).
     """
+
+    def __init__(self, message: str, kind: Literal["changed-on-disk", "not-a-workspace"]) -> None:
+        super().__init__(message)
+        self.kind = kind
+
+
+def check_save_target(workspace: Workspace, path: Path | str | None = None) -> None:
+    """Raise SaveRefused when saving ``workspace`` to ``path`` (default: its own file) would lose something.
+
+    The workspace's own file may be saved over unless it changed on disk since it was read or last saved.
+    Any other existing regular file must load as a workspace (a save-as over another workspace is the
+    caller's to confirm); an empty one, a missing one and one that is not a regular file are fine.
+    """
+    target = _save_target(workspace, path)
+    if workspace.disk is not None and workspace.disk.is_at(target):
+        if workspace.disk.changed():
+            raise SaveRefused(
+                f"{target} has changed on disk since it was loaded or saved here: saving would lose that change",
+                "changed-on-disk",
+            )
+        return
+    problem = _why_not_a_workspace(target)
+    if problem is not None:
+        raise SaveRefused(
+            f"refusing to save over {target}: it is not a workspace ({problem}), and saving would lose it",
+            "not-a-workspace",
+        )
+
+
+def _why_not_a_workspace(path: Path) -> str | None:
+    """Why the regular file at ``path`` does not load as a workspace; None when it does, is empty or is not
+    a regular file (a device, a FIFO: written through, never read here)."""
+    try:
+        info = path.stat()
+    except OSError:
+        return None
+    if not stat.S_ISREG(info.st_mode) or info.st_size == 0:
+        return None
+    try:
+        workspace, diagnostics = loads_workspace(_decoded(path, _read_bytes(path)), path, editable=False)
+    except WorkspaceError as error:
+        return str(error).removeprefix(f"{path}: ")
+    if workspace is not None:
+        return None
+    first = next(d for d in diagnostics if d.is_error)
+    return f"{first.line}:{first.column}: {first.message}"
+
+
+def _save_target(workspace: Workspace, path: Path | str | None) -> Path:
     if not isinstance(workspace, Workspace):
         raise ValueError("refusing to save: the workspace did not load, so there is nothing valid to write")
     target = Path(path) if path is not None else workspace.path
     if target is None:
         raise ValueError("the workspace has no file yet: give a path to save it to")
+    return target
+
+
+def save_workspace(workspace: Workspace, path: Path | str | None = None, *, overwrite: bool = False) -> Path:
+    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+
+    The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
+    target, so the target is always either the old file or the complete new one (``core.files``). The target
+    keeps its permissions, owner and group (a new file gets the usual ones), a symlink stays a symlink, and
+    the text keeps the byte-order mark and line endings it was read with (``Workspace.form``).
+
+    Unless ``overwrite``, a save that would lose something on disk raises SaveRefused (``check_save_target``).
+    ValueError when there is nothing valid to write; WorkspaceError when the file cannot be written.
+    """
+    target = _save_target(workspace, path)
+    if not overwrite:
+        check_save_target(workspace, target)
     text = workspace.dumps()
     try:
-        tomllib.loads(text)
-        encoded = text.encode("utf-8")
+        encoded = workspace.form.encode(text)
+        tomllib.loads(encoded.removeprefix(BYTE_ORDER_MARK).decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
         raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
     try:
@@ -143,6 +289,7 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None) -> Path
     except OSError as error:
         raise WorkspaceError(f"cannot save {target}: {reason(error)}") from None
     workspace.path = target
+    workspace.disk = DiskState.of(target, encoded)
     return target
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+from pathlib import Path
 
 import pytest
 from textual import events
@@ -13,6 +14,7 @@ from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.screens import ConfirmScreen, FormScreen
 
 pytestmark = pytest.mark.tui
+TUI_WORKSPACE = Path(__file__).parent / "data" / "tui_workspace.toml"
 
 BROKEN = 'version = 1\nprogram = """\nGS FRONT P1 P2 P3 P4;\n"""\n[points\n'
 
@@ -206,6 +208,24 @@ async def test_a_file_that_does_not_load_opens_nothing_destructive(tmp_path):
         assert isinstance(app.screen, FormScreen)  # asks for a name: never the broken file by default
         assert "broken" not in app.screen.query_one("#field-0").value
     assert broken.read_text() == BROKEN
+
+
+async def test_a_file_that_reads_but_cannot_be_edited_safely_is_shown_as_one_that_did_not_load(tmp_path):
+    # tomllib reads 200 nested arrays, tomlkit does not: the app finds out after its first frame.
+    original = TUI_WORKSPACE.read_text().replace(
+        "version = 1\n", "version = 1\nextra = " + "[" * 200 + "]" * 200 + "\n"
+    )
+    path = tmp_path / "deep.toml"
+    path.write_text(original)
+    app = VirbotApp(path)
+    async with running(app) as pilot:
+        assert isinstance(app.screen, ConfirmScreen)
+        assert "deep.toml cannot be used as a workspace" in app.screen.message
+        assert "cannot be edited safely" in app.screen.message
+        await pilot.press("enter", "r")
+        await settle(pilot)
+        assert app.sub_title.startswith("untitled.toml")
+    assert path.read_text() == original
 
 
 async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path):

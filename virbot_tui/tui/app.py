@@ -159,7 +159,8 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         super().__init__()
         self.open_problem: OpenFailed | None = None
         try:
-            self.session = open_session(path, bundled_demo=bundled_demo) if path else empty_session()
+            # Read only: parsing it for editing (tomlkit, ten times the reading) waits for the first frame.
+            self.session = open_session(path, bundled_demo=bundled_demo, editable=False) if path else empty_session()
         except OpenFailed as problem:
             self.open_problem = problem
             self.session = empty_session(path, problem)
@@ -223,9 +224,21 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.update_title()
         self.fit_layout(self.size.width, self.size.height)
         self.show_pane(PointsPane.PANE_ID)
-        self.call_after_refresh(self.plan_everything)  # the first frame does not wait for planning
+        self.call_after_refresh(self.after_first_frame)
         if self.open_problem is not None:
             self.tell_open_problem()
+
+    def after_first_frame(self) -> None:
+        """What the first frame does not wait for: the document to edit, then planning."""
+        try:
+            self.session.make_editable()
+        except OpenFailed as problem:  # as opening it would have said: it is shown, not edited
+            path = self.session.workspace.path
+            self.open_problem = problem
+            self.session = empty_session(path, problem)
+            self.publish(EVERYTHING)
+            self.tell_open_problem()
+        self.plan_everything()
 
     def tell_open_problem(self) -> None:
         problem = self.open_problem

@@ -174,9 +174,11 @@ def _read_back(text: str, redo: Edit) -> Edit:
 
     @_edit("points", "control_points", "parameters", "approach")
     def read_back(workspace: Workspace, posture: np.ndarray) -> Done:
-        restored, problems = loads_workspace(text, workspace.path)
+        # Read, not parsed for editing: an undo after another costs no tomlkit, the next edit parses it.
+        restored, problems = loads_workspace(text, workspace.path, editable=False)
         if restored is None:  # the text was this app's own workspace: only a bug gets here
             raise ValueError(f"cannot read the earlier workspace back: {problems[0].message}")
+        restored.form, restored.disk = workspace.form, workspace.disk  # the same file as before
         restored.set_program(workspace.program)
         return Done("put back the workspace", redo, workspace=restored)
 

@@ -15,7 +15,14 @@ import numpy as np
 
 from ..core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
 from ..core.language import parse_program
-from ..core.workspace import Workspace, WorkspaceError, load_workspace, new_workspace, save_workspace
+from ..core.workspace import (
+    Workspace,
+    WorkspaceError,
+    editing_problems,
+    load_workspace,
+    new_workspace,
+    save_workspace,
+)
 from .edits import Done, Edit, History, Step
 
 UNTITLED = "untitled.toml"
@@ -130,6 +137,14 @@ class Session:
             self.workspace = done.workspace
         return done
 
+    def make_editable(self) -> None:
+        """Parse a workspace opened with ``editable=False`` for editing; OpenFailed when it cannot be edited
+        safely (as opening it editable would have said)."""
+        problems = editing_problems(self.workspace)
+        if problems:
+            assert self.workspace.path is not None
+            raise unusable(self.workspace.path, problems)
+
     def planning_snapshot(self) -> Workspace:
         """A copy of what planning reads, safe to hand to a worker thread while the user keeps editing."""
         workspace = self.workspace
@@ -165,10 +180,11 @@ def _same_file(a: Path, b: Path | None) -> bool:
     return b is not None and Path(a).resolve() == Path(b).resolve()
 
 
-def open_session(path: Path, *, bundled_demo: bool = False) -> Session:
+def open_session(path: Path, *, bundled_demo: bool = False, editable: bool = True) -> Session:
     """A session on the workspace at ``path``; a missing file gives a new workspace that saves there.
 
-    OpenFailed when the file exists but cannot be used; the file is then left as it is.
+    OpenFailed when the file exists but cannot be used; the file is then left as it is. ``editable`` False:
+    read it only, and leave parsing it for editing (ten times the cost) to :meth:`Session.make_editable`.
     """
     path = Path(path)
     if not path.exists() and not bundled_demo:
@@ -176,16 +192,19 @@ def open_session(path: Path, *, bundled_demo: bool = False) -> Session:
         workspace.path = path
         return Session(workspace)
     try:
-        workspace, diagnostics = load_workspace(path)
+        workspace, diagnostics = load_workspace(path, editable=editable)
     except WorkspaceError as error:
         raise OpenFailed(str(error)) from None
     if workspace is None:
-        count = sum(d.is_error for d in diagnostics)
-        raise OpenFailed(
-            f"{path.name} cannot be used as a workspace ({count} error{'s' if count != 1 else ''})",
-            diagnostics,
-        )
+        raise unusable(path, diagnostics)
     return Session(workspace, diagnostics, bundled_demo=bundled_demo)
+
+
+def unusable(path: Path, diagnostics: list[Diagnostic]) -> OpenFailed:
+    count = sum(d.is_error for d in diagnostics)
+    return OpenFailed(
+        f"{path.name} cannot be used as a workspace ({count} error{'s' if count != 1 else ''})", diagnostics
+    )
 
 
 def first_gs_approach(workspace: Workspace) -> Approach:

@@ -102,15 +102,26 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
         approach=approach,
     )
     if editable:
-        need = editing_memory(text, program)
-        if shortfall := memory_shortfall(need):
-            return None, [_too_large(text, f"editing it takes about {need / 2**30:.1f} GiB, more than {shortfall}")]
-        try:
-            workspace.document  # noqa: B018 - parsed now, for its NotEditable
-        except NotEditable as error:
-            span = source.line_key(error.line - 1) if error.line and error.line <= len(source.lines) else NOWHERE
-            return None, [Diagnostic.at(span, "error", "invalid-file", str(error), "check the file in a text editor")]
+        problems = editing_problems(workspace, source)
+        if problems:
+            return None, problems
     return workspace, checker.diagnostics
+
+
+def editing_problems(workspace: Workspace, source: SourceMap | None = None) -> list[Diagnostic]:
+    """Parse a workspace read with ``editable=False`` for editing now; why it cannot be edited (nothing: it
+    can). The app reads a file first and makes it editable after its first frame is on screen."""
+    text = workspace.dumps()
+    need = editing_memory(text, workspace.program)
+    if shortfall := memory_shortfall(need):
+        return [_too_large(text, f"editing it takes about {need / 2**30:.1f} GiB, more than {shortfall}")]
+    try:
+        workspace.document  # noqa: B018 - parsed now, for its NotEditable
+    except NotEditable as error:
+        source = source or SourceMap(text)
+        span = source.line_key(error.line - 1) if error.line and error.line <= len(source.lines) else NOWHERE
+        return [Diagnostic.at(span, "error", "invalid-file", str(error), "check the file in a text editor")]
+    return []
 
 
 def _unreadable_value(source: SourceMap, reason: str) -> Diagnostic:

@@ -33,15 +33,19 @@ import sys
 import tempfile
 import termios
 import time
+from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 from ..core import TaughtPoint
-from ..core.workspace import new_workspace, save_workspace
+from ..core.workspace import loads_workspace, new_workspace, save_workspace
 from . import app as app_module
+from . import edits
 from .app import VirbotApp
 from .control_points_pane import ControlPointsPane
 from .preview_pane import JOINTS, PathView, PreviewPane
 from .run_controller import FRAMES_PER_SECOND
+from .session import open_session
 
 GRID = ((100, 50), (1000, 1000))
 EDITS = 7
@@ -180,6 +184,35 @@ async def time_frames(path: Path, joints: bool, frames: int = FRAMES) -> list[fl
         return times
 
 
+def time_undo(path: Path, rounds: int = EDITS) -> dict[str, list[float]]:
+    """Seconds to edit a point and to delete one, to undo and to redo each, on a session of the workspace at
+    ``path``; and to read its whole text back for editing, what an undo by snapshots of the text would cost."""
+    session = open_session(path)
+    name = next(iter(session.workspace.points))
+    point = session.workspace.points[name]
+    moved = replace(point, xyz=(point.xyz[0] + 1.0, *point.xyz[1:])) if point.xyz else point
+    times: dict[str, list[float]] = {
+        key: [] for key in ("edit", "undo edit", "delete", "undo delete", "redo", "read back")
+    }
+
+    def timed(key: str, step: Callable[[], object]) -> None:
+        start = time.perf_counter()
+        step()
+        times[key].append(time.perf_counter() - start)
+
+    for _ in range(rounds):
+        session.workspace.document  # noqa: B018 - parsed for editing, as it is after any edit
+        timed("edit", lambda: session.apply(edits.set_point(moved)))
+        timed("undo edit", session.undo)
+        timed("delete", lambda: session.apply(edits.delete_point(name)))
+        timed("undo delete", session.undo)
+        timed("redo", session.redo)
+        session.undo()
+        text = session.workspace.dumps()
+        timed("read back", lambda text=text: loads_workspace(text, path))
+    return times
+
+
 def time_first_frame(command: list[str], marker: bytes) -> float:
     """Seconds from launching ``command`` in a 120×40 pseudo-terminal to ``marker`` appearing on it."""
     primary, secondary = pty.openpty()
@@ -249,6 +282,13 @@ def main(argv: list[str] | None = None) -> int:
                 f"{edit / replan:.2f}× (edits: best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f} ms)"
             )
             print(f"    a run's frame: with the views {views * 1000:5.1f} ms, with the joints {joints * 1000:5.1f} ms")
+            undo = {key: statistics.median(values) * 1000 for key, values in time_undo(path).items()}
+            print(
+                f"    undo: a point edited {undo['edit']:.1f} ms, undone {undo['undo edit']:.1f} ms; deleted "
+                f"{undo['delete']:.1f} ms, undone {undo['undo delete']:.1f} ms, redone (parsing the text read "
+                f"back) {undo['redo']:.1f} ms; any step undone by reading the whole text back "
+                f"{undo['read back']:.1f} ms"
+            )
     return 0
 
 

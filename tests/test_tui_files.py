@@ -189,43 +189,34 @@ async def test_open_another_workspace_and_refuse_a_broken_one(app_pilot, workspa
     assert broken.read_text() == BROKEN
 
 
-async def test_a_file_that_does_not_load_opens_nothing_destructive(tmp_path):
-    broken = tmp_path / "broken.toml"
-    broken.write_text(BROKEN)
-    app = VirbotApp(broken)
-    async with running(app) as pilot:
-        assert isinstance(app.screen, ConfirmScreen)
-        assert "broken.toml cannot be used as a workspace" in app.screen.message
-        await pilot.press("enter")
-        await pilot.pause()
-        assert app.sub_title == "untitled.toml"
-        # the broken file's problems, named for it; nothing about the empty untitled program
-        assert [d.code for d in app.plan.diagnostics] == ["invalid-file"]
-        listed = str(app.query_one("#diagnostics").get_option_at_index(0).prompt)
-        assert listed.startswith("broken.toml:5:")
-        await pilot.press("r", "ctrl+s")
-        await pilot.pause()
-        assert isinstance(app.screen, FormScreen)  # asks for a name: never the broken file by default
-        assert "broken" not in app.screen.query_one("#field-0").value
-    assert broken.read_text() == BROKEN
+# tomllib reads 200 nested arrays and tomlkit does not: the app finds that out after its first frame.
+DEEP = TUI_WORKSPACE.read_text().replace("version = 1\n", "version = 1\nextra = " + "[" * 200 + "]" * 200 + "\n")
 
 
-async def test_a_file_that_reads_but_cannot_be_edited_safely_is_shown_as_one_that_did_not_load(tmp_path):
-    # tomllib reads 200 nested arrays, tomlkit does not: the app finds out after its first frame.
-    original = TUI_WORKSPACE.read_text().replace(
-        "version = 1\n", "version = 1\nextra = " + "[" * 200 + "]" * 200 + "\n"
-    )
-    path = tmp_path / "deep.toml"
-    path.write_text(original)
+@pytest.mark.parametrize(
+    ("name", "text", "where", "why"),
+    [("broken.toml", BROKEN, "broken.toml:5:", "error"), ("deep.toml", DEEP, "deep.toml:", "cannot be edited safely")],
+    ids=["not TOML", "not editable"],
+)
+async def test_a_file_that_does_not_load_opens_nothing_destructive(tmp_path, name, text, where, why):
+    path = tmp_path / name
+    path.write_text(text)
     app = VirbotApp(path)
     async with running(app) as pilot:
         assert isinstance(app.screen, ConfirmScreen)
-        assert "deep.toml cannot be used as a workspace" in app.screen.message
-        assert "cannot be edited safely" in app.screen.message
-        await pilot.press("enter", "r")
-        await settle(pilot)
-        assert app.sub_title.startswith("untitled.toml")
-    assert path.read_text() == original
+        assert f"{name} cannot be used as a workspace" in app.screen.message and why in app.screen.message
+        await pilot.press("enter")
+        await pilot.pause()
+        assert app.sub_title == "untitled.toml"
+        # the file's problems, named for it; nothing about the empty untitled program
+        assert [d.code for d in app.plan.diagnostics] == ["invalid-file"]
+        listed = str(app.query_one("#diagnostics").get_option_at_index(0).prompt)
+        assert listed.startswith(where)
+        await pilot.press("r", "ctrl+s")
+        await pilot.pause()
+        assert isinstance(app.screen, FormScreen)  # asks for a name: never the file that did not load
+        assert name.removesuffix(".toml") not in app.screen.query_one("#field-0").value
+    assert path.read_text() == text
 
 
 async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path):

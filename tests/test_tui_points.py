@@ -169,7 +169,7 @@ async def test_delete_asks_for_an_unused_point_too(app_pilot):
     app = app_pilot.app
     await app_pilot.press("end", "d")  # FAR
     assert isinstance(app.screen, ConfirmScreen)
-    assert app.screen.message == "FAR is not used by the program or the Control Points list."
+    assert app.screen.message.startswith("FAR is not used by the program or the Control Points list.")
     await app_pilot.press("right", "enter")  # → is Cancel still
     assert "FAR" in app.session.workspace.points
     await app_pilot.press("d", "left", "enter")
@@ -257,7 +257,8 @@ async def test_cartesian_jog_moves_the_gripper_along_an_axis_and_refuses_what_th
     assert "jog z ±10mm (j: joints)" in shown(app, "#readout")
     assert np.allclose(ROBOT.fk(app.session.posture), start + [2, 0, -10, 0, 0], atol=1e-6)
     await app_pilot.press("1", *["plus"] * 30)  # x +10 mm each: out of reach on the way
-    assert any(message.startswith("x +10 mm: out of reach") for message in messages(app))
+    refused = [message for message in messages(app) if message.startswith("x +10 mm: out of reach")]
+    assert len(refused) == 1  # said once, for all the presses it refuses alike
     reached = ROBOT.fk(app.session.posture)
     assert reached[0] < start[0] + 300 and np.allclose(reached[1:], (start + [0, 0, -10, 0, 0])[1:], atol=1e-6)
     await app_pilot.press("j")

@@ -168,6 +168,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.runner: RunController | None = None
         self._run_timer: Timer | None = None
         self._run_when_planned = False
+        self._jog_refused = ""  # why the last jog was refused, while the next ones are refused alike
         self.shown_pane = PointsPane.PANE_ID
         self.program_planner: LatestOnly[CheckResult] = LatestOnly(
             self, "program", self._prepare_program, self._program_planned, self._planning_failed, self._busy_changed
@@ -351,8 +352,11 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         else:
             step = joint_step(session.robot, session.posture, message.axis, message.amount)
         if step.joints is None:
-            self.notify(step.refusal, severity="warning")
+            if step.refusal != self._jog_refused:  # a held key: once, not a pile of the same words
+                self.notify(step.refusal, severity="warning")
+            self._jog_refused = step.refusal
         else:
+            self._jog_refused = ""
             self.move_arm(step.joints)
 
     @on(PointsPane.RecordRequested)

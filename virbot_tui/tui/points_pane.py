@@ -497,7 +497,10 @@ class PointsPane(Pane):
         fields = fields_for(taught)
         assert not isinstance(fields, str)
         switch = Switch("taught as", FORMS, taught, lambda chosen, typed: fields_for(chosen, typed))
-        note = f"Joints in degrees, or a pose in mm and degrees (solved by IK with elbow {elbow}); ← → switch."
+        note = (
+            f"Joints in degrees, or a pose in mm and degrees (solved by IK with elbow {elbow}): ↑ to 'taught as', "
+            "then ← → switch."
+        )
         await self.open_dialog(FormScreen(f"Edit {point.name}", fields, apply, note=note, switch=switch))
 
     async def action_rename(self) -> None:
@@ -542,11 +545,13 @@ class PointsPane(Pane):
         if name in self.control_points:
             uses.append("the Control Points list")
         if not uses:
-            return f"{name} is not used by the program or the Control Points list."
-        return (
-            f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? It leaves the Control Points "
-            "list; the program keeps its name and shows where it is missing."
-        )
+            return f"{name} is not used by the program or the Control Points list. (ctrl+z undoes a delete.)"
+        after = []
+        if name in self.control_points:
+            after.append("it leaves the Control Points list")
+        if lines:
+            after.append("the program keeps its name and shows where it is missing")
+        return f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? {'; '.join(after).capitalize()}."
 
 
 def _number(value: float, style) -> Text:

@@ -115,17 +115,22 @@ class FieldInput(InlineBindings, Input):
 class FormScreen(Dialog):
     """Inputs and an OK button. ``submit`` applies the values or says what is wrong (the form stays open).
 
-    Enter in any input (or on the switch) submits; escape cancels. A ``switch`` (← → on its row) puts other
-    fields in place.
+    Enter in any input (or on the switch) submits; escape cancels; ↑ ↓ (and tab) go from field to field. A
+    ``switch`` (← → on its row, at the top) puts other fields in place.
     """
 
     BINDINGS = [
         Binding("escape", "cancel", "Cancel", id="dialog.cancel"),
         Binding("enter", "submit", "OK", show=False, id="dialog.submit"),  # where no widget takes enter itself
         # Priority: the focus moves as the app reads the key, so what is typed next goes to the next field.
-        Binding("tab", "app.focus_next", "Next field", show=False, priority=True, id="dialog.next_field"),
+        Binding("tab,down", "app.focus_next", "Next field", show=False, priority=True, id="dialog.next_field"),
         Binding(
-            "shift+tab", "app.focus_previous", "Previous field", show=False, priority=True, id="dialog.previous_field"
+            "shift+tab,up",
+            "app.focus_previous",
+            "Previous field",
+            show=False,
+            priority=True,
+            id="dialog.previous_field",
         ),
     ]
 

@@ -23,8 +23,10 @@ from virbot_tui.core.plot import (
     TCP_STYLE,
     VIEWS,
     Scene,
+    StillViews,
     braille_cells,
     ghost_strokes,
+    gripper_jaws,
     legend,
     rasterise_polyline,
     render_segments,
@@ -241,6 +243,32 @@ def test_explicit_bounds_keep_the_axes_still_while_the_arm_moves() -> None:
     assert frame(reaching, None) != frame(folded, None)
 
 
+def test_still_views_draw_each_arm_over_the_same_still_scene_as_a_whole_render_does() -> None:
+    still_scene = Scene(
+        path=np.array([[0, 0, 0], [400, 200, 300], [300, -100, 100]], float),
+        control_points=np.array([[0, 0, 0], [400, 200, 300]], float),
+        labels=["A", "B"],
+        obstacles=np.array([[[100, -50, 0], [200, 50, 80]]], float),
+        table=True,
+    )
+    arms = [np.array([[0, 0, 0], [0, 0, 349], [x, 0, 349]], float) for x in (700.0, 100.0, -300.0)]
+    bounds = scene_bounds(Scene(path=np.concatenate([still_scene.path, *arms])))
+    still = StillViews(still_scene, "all", 120, 20, bounds=bounds)
+    for arm in arms * 2:  # each frame draws over the still layers, not over the frame before
+        whole = render_views(Scene(**{**vars(still_scene), "arm": arm, "tcp": arm[-1]}), "all", 120, 20, bounds)
+        assert still.render(arm, arm[-1]) == whole
+
+
+def test_a_label_stays_put_while_the_arm_passes_over_it() -> None:
+    scene = Scene(control_points=np.array([[0, 0, 0], [100, 50, 0]], float), labels=["P1", "Pick"])
+    bounds = scene_bounds(scene)
+    still = StillViews(scene, "top", 50, 12, bounds=bounds)
+    through_the_label = np.array([[-50, 50, 0], [300, 50, 0]], float)
+    for arm in (None, through_the_label):
+        plain = still.render(arm).plain
+        assert f"{CONTROL_POINT_GLYPH}Pick" in plain and f"{CONTROL_POINT_GLYPH}P1" in plain
+
+
 def test_nan_in_every_layer_renders_without_crashing() -> None:
     nan3 = np.full(3, np.nan)
     scene = Scene(
@@ -414,3 +442,34 @@ def test_the_key_names_only_the_marks_a_scene_has_and_fits_its_width() -> None:
     assert legend(some_bad).plain == "● reachable  ● not reachable  ◆ TCP  ⠤ path"
     assert legend(Scene(path=path[:1])).plain == ""  # one sample draws no path, and there is nothing else
     assert legend(some_bad, width=20).plain == "● reachable  ◆ TCP"  # what does not fit is left out
+
+
+def test_the_key_takes_more_lines_when_it_is_given_them_and_says_if_the_gripper_is_open() -> None:
+    path = np.array([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0]])
+    arm = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 300.0], [200.0, 0.0, 300.0]])
+    everything = Scene(
+        path=path,
+        control_points=path,
+        control_ok=[True, False],
+        tcp=path[1],
+        arm=arm,
+        gripper=False,
+        table=True,
+        ghosts=ghost_strokes(np.zeros((1, 5))),
+        obstacles=[[[0, 0, 0], [1, 1, 1]]],
+    )
+    key = legend(everything, width=36, lines=3).plain.splitlines()
+    assert len(key) == 3 and all(len(line) <= 36 for line in key)
+    names = ("reachable", "not reachable", "TCP", "path", "ghosts", "arm", "gripper closed", "box", "table")
+    assert all(name in " ".join(key) for name in names)
+    assert "gripper" not in legend(Scene(arm=arm)).plain  # no run, no gripper state
+
+
+def test_the_gripper_jaws_are_a_u_at_the_tcp_wider_open_than_closed() -> None:
+    arm = np.array([[0.0, 0.0, 0.0], [300.0, 0.0, 300.0], [300.0, 0.0, 200.0]])  # pointing down
+    for is_open, opening in ((True, 40.0), (False, 8.0)):
+        jaws = gripper_jaws(arm, is_open)
+        assert jaws.shape == (4, 3)
+        assert np.allclose(jaws[[0, 3], 2], 200.0) and np.allclose(jaws[[1, 2], 2], 230.0)  # back from the TCP
+        assert np.linalg.norm(jaws[0] - jaws[3]) == pytest.approx(opening)
+        assert np.allclose(jaws[:, 0], 300.0)  # across the plane through the base axis

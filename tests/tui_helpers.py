@@ -6,11 +6,22 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
 
+from textual import events
 from textual.pilot import Pilot
 
 from virbot_tui.tui.app import VirbotApp
 
 SIZE = (120, 40)
+
+
+class FakeClock:
+    """A wall clock that only the test moves (``clock.now += 2.0``: two seconds later), for the app's runs."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
 
 
 async def settle(pilot: Pilot) -> None:
@@ -68,3 +79,12 @@ def progress(app: VirbotApp) -> float:
 def screen_lines(widget) -> list[str]:
     """The widget as it is on screen, line by line."""
     return [strip.text for strip in widget.render_lines(widget.region.reset_offset)]
+
+
+async def burst(pilot: Pilot, *keys: str) -> None:
+    """Send keys in one go, as a terminal does with a paste or tmux's send-keys, then let the app settle."""
+    for key in keys:
+        character = key if len(key) == 1 else None
+        pilot.app._driver.send_message(events.Key(key, character))
+    await pilot.pause()
+    await settle(pilot)

@@ -5,10 +5,11 @@ braille cell is 2 × 4 dots) and packed into braille characters, so a million sa
 operations. The result is a rich ``Text`` that the CLI prints and the Textual app shows as is, built in one
 piece from its lines and styled runs (a few microseconds a line). This module never imports Textual.
 
-Layers, lowest priority first: the table line and the obstacles' outlines, path, ghost grippers, arm,
-control points, TCP. The dots of all line layers
-are merged into each cell's character; the cell takes the colour of the highest-priority layer present.
-Control points and the TCP are one-cell markers that replace the character.
+Layers, lowest priority first: the table line and the obstacles' outlines, path, ghost grippers, arm (and
+its gripper's jaws, open or closed), control points and their names, TCP. The dots of all line layers are
+merged into each cell's character; the cell takes the colour of the highest-priority layer present. Control
+points, their names and the TCP replace the character. Everything but the arm and the TCP is rasterised once
+(:class:`StillViews`), so a frame of the moving arm costs the same however long the path.
 
 The scale is one mm per dot on both axes: a braille cell has 2 × 4 dots and a terminal cell is about twice
 as tall as it is wide, so the dots are close to square and shapes keep their proportions.
@@ -93,6 +94,7 @@ class Scene:
     labels:         M names drawn right of their control point where the cells are free, or None.
     obstacles:      (B, 2, 3) boxes, each [[x, y, z min], [x, y, z max]], outlined in every view, or None.
     table:          draw the table top (z = 0) as a line in the front and side views.
+    gripper:        with ``arm``: its jaws at the TCP, open (True) or closed (False); None draws none.
     """
 
     path: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
@@ -104,6 +106,7 @@ class Scene:
     labels: Sequence[str] | None = None
     obstacles: np.ndarray | None = None
     table: bool = False
+    gripper: bool | None = None
 
     def __post_init__(self) -> None:
         self.path = _as_points(self.path, "path")
@@ -139,7 +142,7 @@ class Scene:
         """Every (n, 3) mm array the plot draws."""
         sets = [self.path, self.control_points]
         if self.arm is not None:
-            sets.append(self.arm)
+            sets.append(arm_with_jaws(self.arm, self.gripper))
         if self.ghosts is not None:
             sets.append(self.ghosts.reshape(-1, 3))
         if self.tcp is not None:
@@ -147,6 +150,37 @@ class Scene:
         if self.obstacles is not None:
             sets.append(self.obstacles.reshape(-1, 3))
         return sets
+
+
+JAW_LENGTH_MM = 30.0
+JAW_OPENING_MM = {True: 40.0, False: 8.0}  # between the jaws, open and closed (wide enough to see at a glance)
+
+
+def gripper_jaws(arm: np.ndarray, open_: bool) -> np.ndarray:
+    """The gripper's jaws at the end of the arm, as a polyline ``(4, 3)`` mm: a U from beside the TCP back
+    ``JAW_LENGTH_MM`` along one jaw, across the palm, and forward along the other jaw.
+
+    arm: ``(K, 3)`` joint positions, the TCP last. The jaws close across the gripper, horizontally (the roll
+    is not drawn: the width of the U is what shows whether they are open).
+    """
+    tcp = arm[-1]
+    axis = tcp - arm[-2]
+    length = np.linalg.norm(axis)
+    direction = axis / length if length > 0 else np.array([0.0, 0.0, -1.0])
+    across = np.cross(direction, [0.0, 0.0, 1.0])
+    if np.linalg.norm(across) < 1e-9:  # pointing straight up or down: across the plane through the base axis
+        base_angle = np.arctan2(tcp[1], tcp[0])
+        across = np.array([-np.sin(base_angle), np.cos(base_angle), 0.0])
+    across *= JAW_OPENING_MM[open_] / 2 / np.linalg.norm(across)
+    palm = tcp - JAW_LENGTH_MM * direction
+    return np.array([tcp + across, palm + across, palm - across, tcp - across])
+
+
+def arm_with_jaws(arm: np.ndarray, gripper: bool | None) -> np.ndarray:
+    """The arm's polyline ``(K, 3)`` mm, with its gripper's jaws after a break when ``gripper`` says how they are."""
+    if gripper is None or len(arm) < 2:
+        return arm
+    return np.concatenate([arm, np.full((1, 3), np.nan), gripper_jaws(arm, gripper)])
 
 
 def ghost_strokes(poses: np.ndarray, length_mm: float = 40.0) -> np.ndarray:
@@ -290,56 +324,82 @@ def render_view(scene: Scene, view: str, width: int, height: int, bounds: np.nda
     argument. bounds: (2, 3) mm box from ``scene_bounds``; None fits the scene. 1 mm is the same on both axes.
     Layout: title line, plot rows with the vertical ticks on the left, axis line, horizontal tick labels.
     """
-    _validate_view(view)
-    _validate_size(width, height)
-    box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
-    return _view_lines(scene, view, width, height, box).text()
+    return StillViews(scene, view, width, height, bounds=bounds).render(scene.arm, scene.tcp)
 
 
-def _view_lines(scene: Scene, view: str, width: int, height: int, box: np.ndarray) -> _Lines:
-    plot_rows = height - 3
-    h_name, v_name = (_AXIS_NAMES[axis] for axis in _VIEW_AXES[view])
+class _StillView:
+    """One view laid out, with every layer but the arm and the TCP rasterised: ``lines`` draws those two over
+    it, so a frame of a moving arm costs the same however long the path."""
 
-    # the gutter holds the vertical tick labels, whose values depend on the scale, which depends on the
-    # gutter: widen until the labels fit (the gutter only grows, so this settles in a step or two)
-    label_width = 0
-    while True:
-        plot_cols = width - label_width - 1
-        projection = _Projection.fit(view, box, 2 * plot_cols, 4 * plot_rows)
-        v_labels = _vertical_labels(projection, plot_rows)
-        needed = max((len(label) for label in v_labels.values()), default=0)
-        if needed <= label_width or width - needed - 1 < _MIN_PLOT_COLUMNS:
-            break
-        label_width = needed
-    glyphs, styles = _plot_cells(scene, projection, plot_cols, plot_rows)
+    def __init__(self, scene: Scene, view: str, width: int, height: int, box: np.ndarray) -> None:
+        plot_rows = height - 3
+        h_name, v_name = (_AXIS_NAMES[axis] for axis in _VIEW_AXES[view])
 
-    lines = [_title_line(f"{view} ({h_name}–{v_name})", f"{v_name} mm", width)]
-    runs = [(0, 0, width, TITLE_STYLE)]
-    cells = glyphs.astype("<u4").tobytes().decode("utf-32-le")
-    for row in range(plot_rows):
-        label = v_labels.get(row, "")
-        fits = 0 < len(label) <= label_width
-        gutter = (label.rjust(label_width) if fits else " " * label_width) + ("┤" if fits else "│")
-        lines.append(gutter + cells[row * plot_cols : (row + 1) * plot_cols])
-        runs.append((row + 1, label_width, label_width + 1, AXIS_STYLE))
-    runs.extend(_cell_runs(styles, glyphs != ord(" "), first_line=1, first_column=label_width + 1))
-    axis, labels = _horizontal_axis(projection, plot_cols, label_width, width, f"{h_name} mm")
-    runs.append((len(lines), 0, width, AXIS_STYLE))
-    lines += [axis, labels]
-    return _Lines(width, lines, runs)
+        # the gutter holds the vertical tick labels, whose values depend on the scale, which depends on the
+        # gutter: widen until the labels fit (the gutter only grows, so this settles in a step or two)
+        label_width = 0
+        while True:
+            plot_cols = width - label_width - 1
+            projection = _Projection.fit(view, box, 2 * plot_cols, 4 * plot_rows)
+            v_labels = _vertical_labels(projection, plot_rows)
+            needed = max((len(label) for label in v_labels.values()), default=0)
+            if needed <= label_width or width - needed - 1 < _MIN_PLOT_COLUMNS:
+                break
+            label_width = needed
+        self.width, self.label_width, self.projection = width, label_width, projection
+        self.bits, self.styles, self.marks, self.mark_styles = _still_cells(scene, projection, plot_cols, plot_rows)
+        self.marked = self.marks != 0
+        self.title = _title_line(f"{view} ({h_name}–{v_name})", f"{v_name} mm", width)
+        self.gutters = []
+        for row in range(plot_rows):
+            label = v_labels.get(row, "")
+            fits = 0 < len(label) <= label_width
+            self.gutters.append((label.rjust(label_width) if fits else " " * label_width) + ("┤" if fits else "│"))
+        self.axis = _horizontal_axis(projection, plot_cols, label_width, width, f"{h_name} mm")
+
+    def lines(self, arm: np.ndarray | None, tcp: np.ndarray | None) -> StyledLines:
+        """The view with the arm ``(K, 3)`` mm and the TCP ``(3,)`` mm (either may be None) drawn in."""
+        glyphs, styles = self._cells(arm, tcp)
+        rows, cols = glyphs.shape
+        cells = glyphs.astype("<u4").tobytes().decode("utf-32-le")
+        plot = [gutter + cells[row * cols : (row + 1) * cols] for row, gutter in enumerate(self.gutters)]
+        runs = [(0, 0, self.width, TITLE_STYLE)]
+        runs += [(row + 1, self.label_width, self.label_width + 1, AXIS_STYLE) for row in range(rows)]
+        runs += _cell_runs(styles, glyphs != ord(" "), first_line=1, first_column=self.label_width + 1)
+        runs.append((rows + 1, 0, self.width, AXIS_STYLE))
+        return StyledLines(self.width, [self.title, *plot, *self.axis], runs)
+
+    def _cells(self, arm: np.ndarray | None, tcp: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, cols) uint32 code points and indexes into ``_STYLES``: the arm's dots merge with the still
+        lines' in a cell and take its colour; the markers and labels stay over it, the TCP over everything."""
+        bits, styles = self.bits, self.styles.copy()
+        rows, cols = bits.shape
+        if arm is not None and len(arm):
+            layer = polyline_cells(arm, self.projection.to_pixels, cols, rows)
+            bits = bits | layer
+            styles[layer != 0] = _ARM
+        glyphs = np.where(bits == 0, ord(" "), BRAILLE_BASE + bits).astype(np.uint32)
+        np.copyto(glyphs, self.marks, where=self.marked)
+        np.copyto(styles, self.mark_styles, where=self.marked)
+        if tcp is not None:
+            row, col, seen = self.projection.to_cells(tcp[None, :], cols, rows)
+            if seen[0]:
+                glyphs[row[0], col[0]] = ord(TCP_GLYPH)
+                styles[row[0], col[0]] = _TCP
+        return glyphs, styles
 
 
 @dataclass
-class _Lines:
-    """Rendered lines before they become one ``Text``: each exactly ``width`` cells, with the styled runs
-    (line, start, end, style) over them."""
+class StyledLines:
+    """Rendered lines before they become one ``Text`` or rich Segments: each exactly ``width`` cells, with
+    the styled runs (line, start, end, style) over them, which never overlap."""
 
     width: int
     lines: list[str]
     runs: list[tuple[int, int, int, str]]
 
     @classmethod
-    def beside(cls, parts: Sequence[_Lines], gap: int) -> _Lines:
+    def beside(cls, parts: Sequence[StyledLines], gap: int) -> StyledLines:
         offsets = np.cumsum([0] + [part.width + gap for part in parts])
         runs = [
             (line, start + o, end + o, style)
@@ -350,7 +410,7 @@ class _Lines:
         return cls(int(offsets[-1]) - gap, lines, runs)
 
     @classmethod
-    def below(cls, parts: Sequence[_Lines]) -> _Lines:
+    def below(cls, parts: Sequence[StyledLines]) -> StyledLines:
         offsets = np.cumsum([0] + [len(part.lines) for part in parts])
         runs = [
             (line + o, start, end, style)
@@ -361,18 +421,24 @@ class _Lines:
 
     def segments(self) -> list[Segment]:
         """The lines as rich Segments, each ended by a newline."""
+        return [segment for line in self.segment_lines() for segment in (*line, Segment("\n"))]
+
+    def segment_lines(self) -> list[list[Segment]]:
+        """Each line as rich Segments."""
         runs_of_line: list[list[tuple[int, int, str]]] = [[] for _ in self.lines]
         for line, start, end, style in self.runs:
             runs_of_line[line].append((start, end, style))
         out = []
         for line, runs in zip(self.lines, runs_of_line, strict=True):
-            done = 0
+            segments, done = [], 0
             for start, end, style in sorted(runs):  # runs never overlap
                 if start > done:
-                    out.append(Segment(line[done:start]))
-                out.append(Segment(line[start:end], Style.parse(style)))
+                    segments.append(Segment(line[done:start]))
+                segments.append(Segment(line[start:end], Style.parse(style)))
                 done = end
-            out.append(Segment(line[done:] + "\n"))
+            if done < len(line):
+                segments.append(Segment(line[done:]))
+            out.append(segments)
         return out
 
     def text(self) -> Text:
@@ -456,8 +522,15 @@ def _horizontal_axis(
     return "".join(axis), "".join(labels)
 
 
-def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, cols) uint32 code points and (rows, cols) indexes into ``_STYLES`` for the plot area."""
+def _still_cells(
+    scene: Scene, projection: _Projection, cols: int, rows: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The plot area's layers that do not move with the arm, each (rows, cols): the braille bits of the lines
+    (table, obstacles, path, ghost grippers) and their ``_STYLES`` indexes, then the code points of the
+    control points' markers and labels (0 where there is none) and their styles.
+
+    A label goes where the lines and the other markers leave its cells free (not the arm, which moves: a
+    label stays put while the arm passes under it)."""
     ghost_polyline = None
     if scene.ghosts is not None:
         # a NaN row after each stroke keeps the strokes apart in one polyline
@@ -466,36 +539,32 @@ def _plot_cells(scene: Scene, projection: _Projection, cols: int, rows: int) -> 
 
     bits = np.zeros((rows, cols), dtype=np.uint32)
     styles = np.zeros((rows, cols), dtype=np.int8)
-    layers = (*_world_layers(scene, projection, cols), (_PATH, scene.path), (_GHOST, ghost_polyline), (_ARM, scene.arm))
-    for style, points in layers:
+    for style, points in (*_world_layers(scene, projection, cols), (_PATH, scene.path), (_GHOST, ghost_polyline)):
         if points is None or len(points) == 0:
             continue
         layer = polyline_cells(points, projection.to_pixels, cols, rows)
         bits |= layer
         styles[layer != 0] = style
-    glyphs = np.where(bits == 0, ord(" "), BRAILLE_BASE + bits).astype(np.uint32)
 
+    marks = np.zeros((rows, cols), dtype=np.uint32)
+    mark_styles = np.zeros((rows, cols), dtype=np.int8)
     cell_row, cell_col, visible = projection.to_cells(scene.control_points, cols, rows)
     # unreachable points go last so that they win a shared cell
     for want_ok, style in ((True, _OK), (False, _NOT_OK)):
         chosen = visible & (scene.control_ok == want_ok)
-        glyphs[cell_row[chosen], cell_col[chosen]] = ord(CONTROL_POINT_GLYPH)
-        styles[cell_row[chosen], cell_col[chosen]] = style
+        marks[cell_row[chosen], cell_col[chosen]] = ord(CONTROL_POINT_GLYPH)
+        mark_styles[cell_row[chosen], cell_col[chosen]] = style
 
     if scene.labels is not None:
         # a handful of control points: a loop over them is cheap, and each label must see the ones before
+        free = (bits == 0) & (marks == 0)
         for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
             cells = slice(col + 1, col + 1 + len(name))
-            if seen and name and col + len(name) < cols and (glyphs[row, cells] == ord(" ")).all():
-                glyphs[row, cells] = [ord(c) for c in name]
-                styles[row, cells] = _OK if ok else _NOT_OK
-
-    if scene.tcp is not None:
-        row, col, seen = projection.to_cells(scene.tcp[None, :], cols, rows)
-        if seen[0]:
-            glyphs[row[0], col[0]] = ord(TCP_GLYPH)
-            styles[row[0], col[0]] = _TCP
-    return glyphs, styles
+            if seen and name and col + len(name) < cols and free[row, cells].all():
+                marks[row, cells] = [ord(c) for c in name]
+                mark_styles[row, cells] = _OK if ok else _NOT_OK
+                free[row, cells] = False
+    return bits, styles, marks, mark_styles
 
 
 def _world_layers(scene: Scene, projection: _Projection, cols: int) -> list[tuple[int, np.ndarray]]:
@@ -534,45 +603,80 @@ def render_views(
     Side by side (VIEW_GAP blank columns between views) unless ``stacked``, which splits the height instead;
     each view must still be at least 10 × 4 cells, and the whole at most 1000 × 1000.
     """
-    return _render(scene, views, width, height, bounds, stacked).text()
+    still = StillViews(scene, views, width, height, bounds=bounds, stacked=stacked)
+    return still.render(scene.arm, scene.tcp, scene.gripper)
 
 
 def render_segments(scene: Scene, views: Sequence[str] | str, width: int, height: int) -> list[Segment]:
     """:func:`render_views` side by side and fitted to the scene, as rich Segments, every line ended by a
     newline, to print with ``Console.print(Segments(...))``: a long plot prints several times faster than as
     a ``Text``, whose every character rich looks through for control codes (this plot has none)."""
-    return _render(scene, views, width, height, None, stacked=False).segments()
+    return StillViews(scene, views, width, height)._lines(scene.arm, scene.tcp, scene.gripper).segments()
 
 
-def _render(
-    scene: Scene, views: Sequence[str] | str, width: int, height: int, bounds: np.ndarray | None, stacked: bool
-) -> _Lines:
-    if isinstance(views, str):
-        views = VIEWS if views == "all" else (views,)
-    if not views:
-        raise ValueError("views must name at least one view")
-    for view in views:
-        _validate_view(view)
-    _validate_size(width, height)
-    box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
-    count = len(views)
-    if stacked:
-        heights = [height // count + (i < height % count) for i in range(count)]
-        sizes = [(width, h) for h in heights]
-    else:
-        usable = width - VIEW_GAP * (count - 1)
-        sizes = [(usable // count + (i < usable % count), height) for i in range(count)]
-    for w, h in sizes:
-        _validate_size(w, h)
-    parts = [_view_lines(scene, view, w, h, box) for view, (w, h) in zip(views, sizes, strict=True)]
-    return _Lines.below(parts) if stacked else _Lines.beside(parts, VIEW_GAP)
+class StillViews:
+    """:func:`render_views` for an arm that moves through a still scene: everything but the arm and the TCP
+    is laid out and rasterised once, here, and each :meth:`render` draws only those two over it, in about
+    the same time for ten samples of path or ten million.
+
+    The scene's own ``arm`` and ``tcp`` are not drawn; with ``bounds`` None they count in fitting the box.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        views: Sequence[str] | str,
+        width: int,
+        height: int,
+        *,
+        bounds: np.ndarray | None = None,
+        stacked: bool = False,
+    ) -> None:
+        if isinstance(views, str):
+            views = VIEWS if views == "all" else (views,)
+        if not views:
+            raise ValueError("views must name at least one view")
+        for view in views:
+            _validate_view(view)
+        _validate_size(width, height)
+        box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
+        count = len(views)
+        if stacked:
+            heights = [height // count + (i < height % count) for i in range(count)]
+            sizes = [(width, h) for h in heights]
+        else:
+            usable = width - VIEW_GAP * (count - 1)
+            sizes = [(usable // count + (i < usable % count), height) for i in range(count)]
+        for w, h in sizes:
+            _validate_size(w, h)
+        self.stacked = stacked
+        self._parts = [_StillView(scene, view, w, h, box) for view, (w, h) in zip(views, sizes, strict=True)]
+
+    def render(self, arm: np.ndarray | None = None, tcp: np.ndarray | None = None, gripper: bool | None = None) -> Text:
+        """The views with the arm ``(K, 3)`` mm (joint positions, base to TCP) and the TCP ``(3,)`` mm drawn
+        in; either may be None. ``gripper``: the arm's jaws open (True) or closed (False), or none drawn."""
+        return self._lines(arm, tcp, gripper).text()
+
+    def segment_lines(
+        self, arm: np.ndarray | None = None, tcp: np.ndarray | None = None, gripper: bool | None = None
+    ) -> list[list[Segment]]:
+        """:meth:`render` as rich Segments, line by line: what a terminal widget draws line by line, without
+        a ``Text`` to lay out first."""
+        return self._lines(arm, tcp, gripper).segment_lines()
+
+    def _lines(self, arm: np.ndarray | None, tcp: np.ndarray | None, gripper: bool | None = None) -> StyledLines:
+        moving = Scene(arm=arm, tcp=tcp)  # checks their shapes
+        drawn = arm_with_jaws(moving.arm, gripper) if moving.arm is not None else None
+        parts = [part.lines(drawn, moving.tcp) for part in self._parts]
+        return StyledLines.below(parts) if self.stacked else StyledLines.beside(parts, VIEW_GAP)
 
 
-def legend(scene: Scene, width: int | None = None) -> Text:
-    """One line naming the marks and colours ``scene`` uses, at most ``width`` cells (the last names go first).
+def legend(scene: Scene, width: int | None = None, lines: int = 1) -> Text:
+    """The marks and colours ``scene`` uses, in at most ``lines`` lines of at most ``width`` cells (what does
+    not fit is left out, the last names first).
 
     ● a control point (green reachable, red not), ◆ the TCP, then the colours of the path, the ghost grippers,
-    the arm, the obstacles' boxes and the table.
+    the arm (and whether its gripper is open or closed), the obstacles' boxes and the table.
     """
     ok = scene.control_ok
     entries = [
@@ -580,17 +684,32 @@ def legend(scene: Scene, width: int | None = None) -> Text:
         (CONTROL_POINT_GLYPH, NOT_OK_STYLE, "not reachable", not ok.all()),
         (TCP_GLYPH, TCP_STYLE, "TCP", scene.tcp is not None),
         ("⠤", PATH_STYLE, "path", len(scene.path) > 1),
-        ("⠤", GHOST_STYLE, "gripper", scene.ghosts is not None and len(scene.ghosts) > 0),
+        ("⠤", GHOST_STYLE, "ghosts", scene.ghosts is not None and len(scene.ghosts) > 0),
         ("⠤", ARM_STYLE, "arm", scene.arm is not None),
+        (
+            "⠤",
+            ARM_STYLE,
+            f"gripper {'open' if scene.gripper else 'closed'}",
+            scene.arm is not None and scene.gripper is not None,
+        ),
         ("⠤", OBSTACLE_STYLE, "box", scene.obstacles is not None and len(scene.obstacles) > 0),
         ("⠤", TABLE_STYLE, "table", scene.table),
     ]
-    text = Text(no_wrap=True, overflow="crop")
-    for glyph, style, name, shown in entries:
-        gap = "  " if text else ""
-        if not shown or (width is not None and len(text) + len(gap) + len(glyph) + 1 + len(name) > width):
+    return key_line([(glyph, style, name) for glyph, style, name, shown in entries if shown], width, lines)
+
+
+def key_line(entries: Sequence[tuple[str, str, str]], width: int | None = None, lines: int = 1) -> Text:
+    """(glyph, style, name) entries in order, on at most ``lines`` lines of at most ``width`` cells: an entry
+    goes on the next line when the line it would end is full, and is left out when the last one is."""
+    rows = [Text(no_wrap=True, overflow="crop")]
+    for glyph, style, name in entries:
+        entry = len(glyph) + 1 + len(name)
+        if width is not None and rows[-1] and len(rows[-1]) + 2 + entry > width and len(rows) < lines:
+            rows.append(Text(no_wrap=True, overflow="crop"))
+        gap = "  " if rows[-1] else ""
+        if width is not None and len(rows[-1]) + len(gap) + entry > width:
             continue
-        text.append(gap)
-        text.append(glyph, style=style)
-        text.append(f" {name}")
-    return text
+        rows[-1].append(gap)
+        rows[-1].append(glyph, style=style)
+        rows[-1].append(f" {name}")
+    return Text("\n").join(row for row in rows if row)

@@ -12,6 +12,7 @@ tabs. Run with ``python -m virbot_tui.tui.app FILE``, or through ``virbot FILE``
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -27,21 +28,23 @@ from textual.widgets import Footer
 
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
-from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
+from . import edits
 from .commands import INTRODUCTION, PANES, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
-from .edits import Edit, Part
+from .edits import Edit, Part, Step
 from .export_screen import open_export
 from .files import FileActions
+from .jog import cartesian_step, joint_step
 from .layout import PaneLayout
 from .pane import Pane
 from .parameters_pane import ParametersPane
 from .planning import Draft, LatestOnly, check_program, compute_draft
+from .playback import Playback, rate_bindings
 from .points_pane import PointsPane
 from .preview_pane import PreviewPane
-from .run_controller import FRAMES_PER_SECOND, IDLE, RUN_SECONDS, RunController, RunState, refusal
+from .run_controller import IDLE, RunController, RunState
 from .screens import Choice, ConfirmScreen, HelpScreen
 from .session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
 from .status_bar import StatusBar, TitleBar
@@ -52,11 +55,11 @@ if TYPE_CHECKING:
 TYPING_PAUSE_S = 0.15
 SMALL_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
-DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "file"})
+DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 
-class VirbotApp(FileActions, PaneLayout, App[int]):
+class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     CSS_PATH = "app.tcss"
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
@@ -91,6 +94,7 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             tooltip="run the program in the preview; pause and resume it",
         ),
         Binding("f8", "stop", "Stop", id="app.stop", priority=True, tooltip="stop the run where the arm is"),
+        *rate_bindings(),
         Binding("ctrl+s", "save", "Save", id="app.save", tooltip="save the workspace (comments are kept)"),
         Binding(
             "f12",
@@ -102,6 +106,16 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             tooltip="save the workspace under another file name",
         ),
         Binding("ctrl+o", "open", "Open", show=False, id="app.open", tooltip="open another workspace file"),
+        # Not priority: the program editor keeps its own undo of the text.
+        Binding(
+            "ctrl+z",
+            "undo",
+            "Undo",
+            id="app.undo",
+            tooltip="undo the last change to the workspace: points, control points, parameters, the approach "
+            "(in the program editor, its own undo of the text)",
+        ),
+        Binding("ctrl+y", "redo", "Redo", id="app.redo", tooltip="redo what was undone"),
         Binding(
             "f9",
             "export",
@@ -134,21 +148,27 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
+    # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
+    record_cartesian = var(False)
 
     def __init__(
-        self, path: Path | None = None, *, bundled_demo: bool = False, run_seconds: tuple[float, float] = RUN_SECONDS
+        self, path: Path | None = None, *, bundled_demo: bool = False, clock: Callable[[], float] = time.monotonic
     ) -> None:
+        """``clock``: the wall clock's seconds, which a run plays by (the tests give a fake one)."""
         super().__init__()
         self.open_problem: OpenFailed | None = None
         try:
-            self.session = open_session(path, bundled_demo=bundled_demo) if path else empty_session()
+            # Read only: parsing it for editing (tomlkit, ten times the reading) waits for the first frame.
+            self.session = open_session(path, bundled_demo=bundled_demo, editable=False) if path else empty_session()
         except OpenFailed as problem:
             self.open_problem = problem
             self.session = empty_session(path, problem)
-        self.run_seconds = run_seconds
+        self.clock = clock
         self.runner: RunController | None = None
         self._run_timer: Timer | None = None
         self._run_when_planned = False
+        self._jog_refused = ""  # why the last jog was refused, while the next ones are refused alike
         self.shown_pane = PointsPane.PANE_ID
         self.program_planner: LatestOnly[CheckResult] = LatestOnly(
             self, "program", self._prepare_program, self._program_planned, self._planning_failed, self._busy_changed
@@ -172,7 +192,13 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         with Horizontal(id="panes"):
             with Vertical(id="work"):
                 yield PointsPane(robot).data_bind(
-                    app.points, app.parameters, app.posture, app.control_points, app.program, app.obstacles
+                    app.points,
+                    app.parameters,
+                    app.posture,
+                    app.control_points,
+                    app.program,
+                    app.obstacles,
+                    app.record_cartesian,
                 )
                 yield EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
                 with Horizontal(id="lower"):
@@ -180,9 +206,16 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
                         app.control_points, app.approach, app.draft, app.parameters, app.points
                     )
                     yield ParametersPane(self.parameters).data_bind(app.parameters)
-            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.posture, app.parameters, app.obstacles)
-        yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state)
+            yield PreviewPane(robot).data_bind(
+                app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.run_state
+            )
+        yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state, app.playback_rate)
         yield Footer()
+
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        if action in ("slower", "faster"):
+            return self.rate_action_state(action, parameters)
+        return True
 
     def get_key_display(self, binding: Binding) -> str:
         display = super().get_key_display(binding)
@@ -192,9 +225,21 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         self.update_title()
         self.fit_layout(self.size.width, self.size.height)
         self.show_pane(PointsPane.PANE_ID)
-        self.call_after_refresh(self.plan_everything)  # the first frame does not wait for planning
+        self.call_after_refresh(self.after_first_frame)
         if self.open_problem is not None:
             self.tell_open_problem()
+
+    def after_first_frame(self) -> None:
+        """What the first frame does not wait for: the document to edit, then planning."""
+        try:
+            self.session.make_editable()
+        except OpenFailed as problem:  # as opening it would have said: it is shown, not edited
+            path = self.session.workspace.path
+            self.open_problem = problem
+            self.session = empty_session(path, problem)
+            self.publish(EVERYTHING)
+            self.tell_open_problem()
+        self.plan_everything()
 
     def tell_open_problem(self) -> None:
         problem = self.open_problem
@@ -221,9 +266,10 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             self.control_points = tuple(workspace.control_points)
         if parts & {"parameters", "file"}:
             self.parameters = workspace.parameters
+        if parts & {"approach", "file"}:
+            self.approach = session.approach
         if "file" in parts:
             self.failed = session.failed
-            self.approach = session.approach
             self.obstacles = tuple(workspace.obstacles)
         self.program = session.program  # an edit anywhere above the program moves its first line
         self.update_title()
@@ -255,11 +301,33 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         except ValueError as error:
             return str(error)
         if done is not None:
-            self.publish(edit.parts)
-            self.replan(edit.parts)
+            self.show_changes(edit.parts)
             if done.announce:
                 self.notify(done.announce)
         return None
+
+    def show_changes(self, parts: frozenset[Part]) -> None:
+        self.publish(parts)
+        self.replan(parts)
+
+    def action_undo(self) -> None:
+        # Behind the edits the keys before it asked for (they wait in the app's queue), not ahead of them.
+        self.call_later(self._cross_history, lambda: self.session.undo(), "undid", "nothing to undo")
+
+    def action_redo(self) -> None:
+        self.call_later(self._cross_history, lambda: self.session.redo(), "redid", "nothing to redo")
+
+    def _cross_history(self, cross: Callable[[], Step | None], verb: str, nothing: str) -> None:
+        try:
+            step = cross()
+        except ValueError as error:
+            self.notify(f"cannot undo or redo that: {error}", severity="error")
+            return
+        if step is None:
+            self.notify(nothing)
+            return
+        self.show_changes(step.edit.parts)
+        self.notify(f"{verb}: {step.label}")
 
     @on(EditorPane.ProgramTyped)
     def program_typed(self, message: EditorPane.ProgramTyped) -> None:
@@ -267,12 +335,6 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
             self.program = self.session.program
             self.replan(frozenset(), typing=True)
             self.update_title()
-
-    @on(ControlPointsPane.ApproachChosen)
-    def approach_chosen(self, message: ControlPointsPane.ApproachChosen) -> None:
-        if message.approach is not self.session.approach:
-            self.session.approach = self.approach = message.approach
-            self.draft_planner.request()
 
     @on(ControlPointsPane.StatementWritten)
     def statement_written(self, message: ControlPointsPane.StatementWritten) -> None:
@@ -283,15 +345,30 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     def jogged(self, message: PointsPane.Jogged) -> None:
         if self.refuse_while_running():
             return
-        joints = self.session.posture.copy()
-        low, high = self.session.robot.limits[message.joint]
-        limit = high if message.degrees > 0 else low
-        if joints[message.joint] == limit:
-            name = JOINT_NAMES[message.joint]
-            self.notify(f"J{message.joint + 1} ({name}) is at its limit {limit:+.0f}°", severity="warning")
-            return
-        joints[message.joint] = min(max(joints[message.joint] + message.degrees, low), high)
-        self.move_arm(joints)
+        session = self.session
+        if message.cartesian:
+            world = World(session.workspace.obstacles)
+            step = cartesian_step(session.robot, session.posture, message.axis, message.amount, world)
+        else:
+            step = joint_step(session.robot, session.posture, message.axis, message.amount)
+        if step.joints is None:
+            if step.refusal != self._jog_refused:  # a held key: once, not a pile of the same words
+                self.notify(step.refusal, severity="warning")
+            self._jog_refused = step.refusal
+        else:
+            self._jog_refused = ""
+            self.move_arm(step.joints)
+
+    @on(PointsPane.RecordRequested)
+    def record_requested(self) -> None:
+        problem = self.apply_edit(edits.record_point(self.session.robot if self.record_cartesian else None))
+        if problem is not None:
+            self.notify(problem, severity="error")
+
+    @on(PointsPane.RecordFormToggled)
+    def record_form_toggled(self) -> None:
+        self.record_cartesian = not self.record_cartesian
+        self.notify(f"r records {'Cartesian poses' if self.record_cartesian else 'joints'} from now on")
 
     @on(PointsPane.MoveRequested)
     def move_requested(self, message: PointsPane.MoveRequested) -> None:
@@ -367,62 +444,6 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
     def _planning_failed(self, reason: str) -> None:
         self.notify(f"planning failed: {reason}", severity="error", title="internal error")
 
-    # -- running -----------------------------------------------------------------------------------------------
-
-    def action_run(self) -> None:
-        if self.runner is not None and self.runner.active:
-            state = self.runner.toggle_pause()
-            if self._run_timer is not None:
-                (self._run_timer.pause if state.phase == "paused" else self._run_timer.resume)()
-            self.show_run(state)
-        elif self.program_planner.busy or self._typed_since_planned():
-            self._run_when_planned = True
-            self.program_planner.request()
-            self.notify("planning the program: the run starts when it is done")
-        else:
-            self.start_run()
-
-    def _typed_since_planned(self) -> bool:
-        planned = self.plan.workspace if self.plan is not None else None
-        return planned is not None and planned.program != self.session.program_text
-
-    def start_run(self) -> None:
-        problem = refusal(self.plan)
-        if problem is not None:
-            self.notify(problem, severity="error", title="cannot run")
-            return
-        assert self.plan is not None and self.plan.workspace is not None
-        self.runner = RunController(self.plan, self.plan.workspace.parameters.max_joint_step, seconds=self.run_seconds)
-        self.show_run(self.runner.state)
-        self._run_timer = self.set_interval(1 / FRAMES_PER_SECOND, self._run_frame, name="run")
-
-    def _run_frame(self) -> None:
-        assert self.runner is not None
-        state = self.runner.advance()
-        if self.runner.active:
-            self.show_run(state)
-        else:
-            self._finish_run(state)
-
-    def action_stop(self) -> None:
-        if self.runner is not None and self.runner.active:
-            self._finish_run(self.runner.stop())
-
-    def _finish_run(self, state: RunState, why: str = "") -> None:
-        if self._run_timer is not None:
-            self._run_timer.stop()
-            self._run_timer = None
-        self.show_run(state)
-        if state.phase == "failed":
-            self.notify(f"line {state.line}: {state.message}", severity="error", title="the run stopped")
-        elif why:
-            self.notify(why, severity="warning")
-
-    def show_run(self, state: RunState) -> None:
-        assert state.joints is not None
-        self.move_arm(state.joints)
-        self.run_state = state
-
     # -- files -----------------------------------------------------------------------------------------------
 
     def replace_session(self, session: Session) -> None:
@@ -436,8 +457,8 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
         self.plan_everything()
         self.notify(f"opened {session.display_name}")
 
-    def action_export(self) -> None:
-        open_export(self)
+    async def action_export(self) -> None:
+        await open_export(self)
 
     def check_now(self) -> CheckResult:
         """The program as it is now, checked on the spot (what an export must write, typed a moment ago too)."""
@@ -445,9 +466,9 @@ class VirbotApp(FileActions, PaneLayout, App[int]):
 
     # -- help and the palette ----------------------------------------------------------------------------------
 
-    def action_help(self) -> None:
+    async def action_help(self) -> None:
         if not isinstance(self.screen, HelpScreen):
-            self.push_screen(HelpScreen(INTRODUCTION, help_groups(self)))
+            await self.push_screen(HelpScreen(INTRODUCTION, help_groups(self)))
 
     async def run_palette_action(self, action) -> None:
         if action.pane is None:

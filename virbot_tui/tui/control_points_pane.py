@@ -19,15 +19,16 @@ from textual.message import Message
 from textual.reactive import var
 from textual.suggester import SuggestFromList
 from textual.widget import Widget
-from textual.widgets import DataTable, Label
+from textual.widgets import Label
 
 from ..core import Approach, TaughtPoint
 from ..core.language import MIN_GS_POINTS
 from ..core.workspace import Parameters
 from . import edits
 from .choice import Choice
-from .pane import Pane, RowTable
+from .pane import Pane
 from .planning import Draft
+from .row_table import Column, RowTable
 from .screens import prompt
 
 APPROACHES = tuple(Approach)
@@ -44,7 +45,8 @@ class Summary(Widget):
 
     def say(self, text: Text) -> None:
         width = self.size.width
-        relayout = not width or len(self.lines(width)) != len(self.lines(width, text))
+        # Laying the screen out again repaints all of it: only when the summary's height changes.
+        relayout = not width or self.height_of(self.lines(width)) != self.height_of(self.lines(width, text))
         self.text = text
         self.refresh(layout=relayout)
 
@@ -60,14 +62,19 @@ class Summary(Widget):
         return Text("\n").join(self.lines(self.size.width))
 
     def get_content_height(self, container: Size, viewport: Size, width: int) -> int:
-        return max(len(self.lines(width)), 2)
+        return self.height_of(self.lines(width))
+
+    @staticmethod
+    def height_of(lines: list[Text]) -> int:
+        return max(len(lines), 2)
 
 
 class ControlPointsPane(Pane):
     PANE_ID = "control_points"
     PANE_TITLE = "Control points"
     PANE_KEY = "f3"
-    COMPONENT_CLASSES = {"control-points--ok", "control-points--bad"}
+    COMPONENT_CLASSES = {"control-points--ok", "control-points--bad", "control-points--marked"}
+    # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py).
     BINDINGS = [
         Binding(
             "shift+up",
@@ -75,7 +82,8 @@ class ControlPointsPane(Pane):
             "Move up",
             key_display="⇧↑",
             id="control_points.up",
-            tooltip="move the highlighted control point up the list",
+            tooltip="move the marked control points (or the highlighted one) up the list",
+            priority=True,
         ),
         Binding(
             "shift+down",
@@ -83,16 +91,34 @@ class ControlPointsPane(Pane):
             "Move down",
             key_display="⇧↓",
             id="control_points.down",
-            tooltip="move the highlighted control point down the list",
+            tooltip="move the marked control points (or the highlighted one) down the list",
+            priority=True,
         ),
-        Binding("i,insert", "add", "Add", id="control_points.add", tooltip="add a point after the highlighted one"),
+        Binding(
+            "space",
+            "mark",
+            "Mark",
+            show=False,
+            id="control_points.mark",
+            tooltip="mark or unmark the row, to move or remove several at once",
+            priority=True,
+        ),
+        Binding(
+            "i,insert",
+            "add",
+            "Add",
+            id="control_points.add",
+            tooltip="add a point after the highlighted one",
+            priority=True,
+        ),
         Binding(
             "x,delete",
             "remove",
             "Remove",
             key_display="x",
             id="control_points.remove",
-            tooltip="remove the highlighted control point from the list (the point stays)",
+            tooltip="remove the marked control points (or the highlighted one) from the list (the points stay)",
+            priority=True,
         ),
         Binding(
             "a",
@@ -100,6 +126,7 @@ class ControlPointsPane(Pane):
             "Approach",
             id="control_points.approach",
             tooltip="the approach to validate with and to write in GS: FRONT, UP, BACK, FIXED, FREE",
+            priority=True,
         ),
         Binding(
             "v",
@@ -107,6 +134,7 @@ class ControlPointsPane(Pane):
             "Validate",
             id="control_points.validate",
             tooltip="say which control points the arm can reach, and why not",
+            priority=True,
         ),
         Binding(
             "g",
@@ -114,14 +142,11 @@ class ControlPointsPane(Pane):
             "GS → program",
             id="control_points.gs",
             tooltip="write 'GS <approach> <points>;' into the program at the cursor",
+            priority=True,
         ),
     ]
 
-    HELP_ALSO = tuple(RowTable.BINDINGS)  # home and end in the table
-
-    @dataclass
-    class ApproachChosen(Message):
-        approach: Approach
+    HELP_ALSO = RowTable.HELP  # home and end in the table
 
     @dataclass
     class StatementWritten(Message):
@@ -135,11 +160,16 @@ class ControlPointsPane(Pane):
     draft: var[Draft | None] = var(None, init=False)
     parameters: var[Parameters] = var(Parameters, init=False)
     points: var[dict[str, TaughtPoint]] = var(dict, init=False)  # to add a point by name
+    # The pane's own: the marked rows.
+    marked: var[frozenset[int]] = var(frozenset, init=False)
 
     def __init__(self, approach: Approach, **kwargs) -> None:
         super().__init__(**kwargs)
         self._composed_approach = approach  # the field starts with it, before the app's is bound
         self._follow: int | None = None  # the row the cursor goes to once the list has changed
+        # The lists this pane's moves will give, oldest first: the marks move with them at the key press,
+        # and any other change to the list (an undo, a removal) unmarks every row.
+        self._moves: list[list[str]] = []
 
     def compose(self) -> ComposeResult:
         with Horizontal(id="approach-row"):
@@ -147,11 +177,12 @@ class ControlPointsPane(Pane):
             yield Choice(
                 [(approach.value, approach) for approach in APPROACHES], self._composed_approach, id="approach"
             )
-        table = RowTable(cursor_type="row", id="control-points-table")
-        table.add_column(Text("#", justify="right"), key="index")
-        table.add_column("point", key="name")
-        table.add_column("status", key="status")
-        yield table
+        columns = [
+            Column("index", Text("#", justify="right")),
+            Column("name", Text("point")),
+            Column("status", Text("status")),
+        ]
+        yield RowTable(columns, id="control-points-table")
         yield Summary(id="control-points-summary")
 
     @property
@@ -164,13 +195,21 @@ class ControlPointsPane(Pane):
 
     # -- drawing what the app sends ----------------------------------------------------------------------
 
-    def watch_control_points(self) -> None:
+    def watch_control_points(self, new: tuple[str, ...]) -> None:
+        if self._moves and self._moves[0] == list(new):
+            self._moves.pop(0)
+        else:
+            self._moves.clear()
+            self.marked = frozenset()
         self.draw_rows()
         if self._follow is not None:
             self.table.move_cursor(row=min(self._follow, len(self.control_points) - 1))
             self._follow = None
 
     def watch_draft(self) -> None:
+        self.draw_rows()
+
+    def watch_marked(self) -> None:
         self.draw_rows()
 
     def watch_parameters(self, old: Parameters, new: Parameters) -> None:
@@ -181,14 +220,14 @@ class ControlPointsPane(Pane):
         self.query_one("#approach", Choice).value = approach
         self.draw_rows()
 
-    @on(DataTable.RowHighlighted)
+    @on(RowTable.RowHighlighted)
     def row_highlighted(self) -> None:
         self.draw_summary()
 
     @on(Choice.Changed, "#approach")
     def approach_chosen(self, event: Choice.Changed) -> None:
         if isinstance(event.value, Approach) and event.value is not self.approach:
-            self.ask(self.ApproachChosen(event.value))
+            self.request_edit(edits.set_approach(event.value))
 
     def current_draft(self) -> Draft | None:
         """The draft, if it is about the list as it is now (a new one is on its way otherwise)."""
@@ -212,12 +251,14 @@ class ControlPointsPane(Pane):
 
     def draw_rows(self) -> None:
         statuses = self.statuses()
-        keys = [(index, name, statuses.get(name)) for index, name in enumerate(self.control_points)]
+        marked = self.marked
+        keys = [(index, name, statuses.get(name), index in marked) for index, name in enumerate(self.control_points)]
         ok_style = self.component_style("control-points--ok")
         bad_style = self.component_style("control-points--bad")
+        marked_style = self.component_style("control-points--marked")
 
         def render(row: int) -> list[Text]:
-            index, name, status = keys[row]
+            index, name, status, is_marked = keys[row]
             if status is None:
                 style, text = "", "…"
             else:
@@ -225,7 +266,7 @@ class ControlPointsPane(Pane):
                 style, text = (ok_style, f"✓ {words}") if ok else (bad_style, f"✗ {words}")
             return [
                 Text(str(index + 1), style=style, justify="right"),
-                Text(name, style=style),
+                Text(f"•{name}", style=marked_style) if is_marked else Text(f" {name}", style=style),
                 Text(text, style=style),
             ]
 
@@ -236,7 +277,8 @@ class ControlPointsPane(Pane):
         draft = self.current_draft()
         names = self.control_points
         count = len(names)
-        self.set_subtitle(f"{count} point{'s' if count != 1 else ''} · {self.approach.value}")
+        marked = f" · {len(self.marked)} marked" if self.marked else ""
+        self.set_subtitle(f"{count} point{'s' if count != 1 else ''} · {self.approach.value}{marked}")
         row = self.table.cursor_row
         if count == 0:
             text = Text("empty: press c on a point in Points, or i here, to add control points")
@@ -253,15 +295,36 @@ class ControlPointsPane(Pane):
 
     # -- actions ---------------------------------------------------------------------------------------------
 
-    def action_move(self, offset: int) -> None:
-        row = self.table.cursor_row
-        if not (0 <= row < len(self.control_points) and 0 <= row + offset < len(self.control_points)):
-            return
-        self.request_edit(edits.move_control_point(row, offset))
-        # The cursor goes with the point at once, so a second quick press moves it again.
-        self.table.move_cursor(row=row + offset)
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        # Space marks a row in the list; on the approach field it is that field's (the next approach).
+        return action != "mark" or self.app.focused is self.table
 
-    def action_add(self) -> None:
+    def selection(self) -> list[int]:
+        """The marked rows, or else the highlighted one."""
+        row = self.table.cursor_row
+        if self.marked:
+            return sorted(self.marked)
+        return [row] if 0 <= row < len(self.control_points) else []
+
+    def action_mark(self) -> None:
+        row = self.table.cursor_row
+        if 0 <= row < len(self.control_points):
+            self.marked ^= {row}
+
+    def action_move(self, offset: int) -> None:
+        rows = self.selection()
+        # From the list as the moves already asked for leave it: the app may not have made them yet.
+        moved = edits.rows_moved(self._moves[-1] if self._moves else self.control_points, rows, offset)
+        if moved is None:
+            return
+        self._moves.append(moved)
+        self.request_edit(edits.move_control_points(rows, offset))
+        # The marks and the cursor go with the points at once, so a second quick press moves them again.
+        if self.marked:
+            self.marked = frozenset(row + offset for row in self.marked)
+        self.table.move_cursor(row=self.table.cursor_row + offset)
+
+    async def action_add(self) -> None:
         points = list(self.points)
         if not points:
             self.notify("there are no points yet: record one in Points (F2) with r", severity="warning")
@@ -277,7 +340,7 @@ class ControlPointsPane(Pane):
             self._follow = position
             return await self.edit_outcome(edits.insert_control_point(position, name))
 
-        self.app.push_screen(
+        await self.open_dialog(
             prompt(
                 "Add a control point",
                 "point",
@@ -289,13 +352,12 @@ class ControlPointsPane(Pane):
         )
 
     def action_remove(self) -> None:
-        row = self.table.cursor_row
-        if 0 <= row < len(self.control_points):
-            self.request_edit(edits.remove_control_point(row))
+        rows = self.selection()
+        if rows:
+            self.request_edit(edits.remove_control_points(rows))
 
     def action_cycle_approach(self) -> None:
-        index = APPROACHES.index(self.approach)
-        self.ask(self.ApproachChosen(APPROACHES[(index + 1) % len(APPROACHES)]))
+        self.request_edit(edits.next_approach(self.approach))
 
     def action_validate(self) -> None:
         draft = self.current_draft()

@@ -25,7 +25,9 @@ from textual.widgets.option_list import Option
 
 from ..core.diagnostics import Diagnostic
 from ..core.language import tokenize_for_highlight
+from .keys import InlineBindings
 from .pane import Pane
+from .playback import RATE_KEYS
 from .run_controller import IDLE, RunState
 from .session import FailedFile, ProgramText
 
@@ -35,8 +37,9 @@ if TYPE_CHECKING:
 Mark = tuple[int, int, str]  # start and end column in the editor's line, severity
 
 
-class ProgramEditor(TextArea):
-    """A TextArea that highlights the program language and marks the lines diagnostics point at."""
+class ProgramEditor(InlineBindings, TextArea):
+    """A TextArea that highlights the program language and marks the lines diagnostics point at; its keys
+    take effect in the order they were typed (:mod:`keys`)."""
 
     COMPONENT_CLASSES = TextArea.COMPONENT_CLASSES | {
         "program-editor--command",
@@ -61,6 +64,7 @@ class ProgramEditor(TextArea):
     def __init__(self, text: str, first_line: int, **kwargs) -> None:
         self.marks: dict[int, list[Mark]] = {}
         self.running_row: int | None = None
+        self.run_active = False  # a run plays or is paused: the rate keys are the app's, not text
         self._tokens: dict[int, list[tuple[int, int, str]]] = {}
         super().__init__(
             text,
@@ -71,6 +75,9 @@ class ProgramEditor(TextArea):
             highlight_cursor_line=True,
             **kwargs,
         )
+
+    def check_consume_key(self, key: str, character: str | None) -> bool:
+        return not (self.run_active and key in RATE_KEYS) and super().check_consume_key(key, character)
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)
@@ -260,7 +267,8 @@ class EditorPane(Pane):
         editor = self.editor
         row = state.line - self.program.line
         inside = 0 <= row < editor.document.line_count
-        editor.set_running_row(row if state.phase in ("running", "paused") and inside else None)
+        editor.run_active = state.phase in ("running", "paused")
+        editor.set_running_row(row if editor.run_active and inside else None)
         if state.phase == "failed" and inside:
             editor.move_cursor((row, 0))
 
@@ -320,7 +328,12 @@ class EditorPane(Pane):
     # -- the Control Points pane's GS ------------------------------------------------------------------------
 
     def insert_statement(self, statement: str) -> None:
-        """Insert on a line of its own: above the cursor's line when the cursor is at its start, else below."""
+        """Insert on a line of its own: above the cursor's line when the cursor is at its start, else below.
+
+        In the editor's own turn, after the keys it has yet to handle (an arrow typed just before)."""
+        self.editor.call_later(self._insert_statement, statement)
+
+    def _insert_statement(self, statement: str) -> None:
         editor = self.editor
         row, column = editor.cursor_location
         line = editor.document.get_line(row)

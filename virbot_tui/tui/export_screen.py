@@ -97,12 +97,12 @@ class ExportScreen(Dialog):
         self.dismiss(None)
 
 
-def open_export(app: VirbotApp) -> None:
-    """The export dialog, its file named after the workspace."""
+async def open_export(app: VirbotApp) -> None:
+    """The export dialog, its file named after the workspace, on screen before the next key is read."""
     session = app.session
     path = session.workspace.path
     folder = path.parent if path is not None and not session.bundled_demo else Path.cwd()
-    app.push_screen(ExportScreen(folder / Path(session.display_name).stem))
+    await app.push_screen(ExportScreen(folder / Path(session.display_name).stem))
 
 
 def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | None:

@@ -1,8 +1,9 @@
 """The app's central state, free of Textual: the open workspace, the typed program, the arm, unsaved changes.
 
-The workspace changes only through :meth:`Session.apply`, which first stores what was typed in the editor
-(the editor keeps its text here while the user types, and the workspace gets it before any other change or
-a save), so that an edit never loses or overwrites typing.
+The workspace changes only through :meth:`Session.apply` (and its undo and redo), which first stores what was
+typed in the editor (the editor keeps its text here while the user types, and the workspace gets it before any
+other change or a save), so that an edit never loses or overwrites typing. The history of edits is the
+session's: it survives saves, and another file opened is another session.
 """
 
 from __future__ import annotations
@@ -14,8 +15,15 @@ import numpy as np
 
 from ..core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
 from ..core.language import parse_program
-from ..core.workspace import Workspace, WorkspaceError, load_workspace, new_workspace, save_workspace
-from .edits import Done, Edit
+from ..core.workspace import (
+    Workspace,
+    WorkspaceError,
+    editing_problems,
+    load_workspace,
+    new_workspace,
+    save_workspace,
+)
+from .edits import Done, Edit, History, Step
 
 UNTITLED = "untitled.toml"
 
@@ -52,21 +60,29 @@ class Session:
     bundled_demo: bool = False
     robot: RobotModel = field(default_factory=ER4PC)
     posture: np.ndarray = field(init=False)  # the arm's joints, degrees; it starts at HOME
-    approach: Approach = Approach.FRONT  # the Control Points pane's approach, for validation and GS
     # A file that could not be opened: ``file_diagnostics`` are its problems, not this (untitled) workspace's.
     failed_file: Path | None = None
+    history: History = field(default_factory=History)
     _typed_program: str | None = None
-    _edited: bool = False  # changed through apply() since the last save
+    _saved_state: int = 0  # the history's state on disk
     _saved_program: str = field(init=False)
+    _first_gs_approach: Approach = field(init=False)
 
     def __post_init__(self) -> None:
         self.posture = self.robot.home_joints.copy()
         self._saved_program = self.workspace.program
+        self._first_gs_approach = first_gs_approach(self.workspace)
 
     @property
     def dirty(self) -> bool:
-        """Unsaved changes: an edit, or typing that did not end where the saved program was."""
-        return self._edited or self.program_text != self._saved_program
+        """Unsaved changes: edits (not all undone), or typing that did not end where the saved program was."""
+        return self.history.state != self._saved_state or self.program_text != self._saved_program
+
+    @property
+    def approach(self) -> Approach:
+        """The Control Points list's approach: the workspace's, else that of the first GS of the program as it
+        was opened, else FRONT."""
+        return self.workspace.approach or self._first_gs_approach
 
     @property
     def display_name(self) -> str:
@@ -102,10 +118,32 @@ class Session:
 
     def apply(self, edit: Edit) -> Done | None:
         """Make the change (None: there was nothing to change); its ValueError, the refusal, propagates."""
+        done = self._change(edit)
+        if done is not None:
+            self.history.did(done)
+        return done
+
+    def undo(self) -> Step | None:
+        """Undo the last edit (the step's label says what it did: "delete P6"); None: there is none."""
+        return self.history.undo(self._change)
+
+    def redo(self) -> Step | None:
+        return self.history.redo(self._change)
+
+    def _change(self, edit: Edit) -> Done | None:
         self.store_program()
         done = edit.change(self.workspace, self.posture)
-        self._edited |= done is not None
+        if done is not None and done.workspace is not None:
+            self.workspace = done.workspace
         return done
+
+    def make_editable(self) -> None:
+        """Parse a workspace opened with ``editable=False`` for editing; OpenFailed when it cannot be edited
+        safely (as opening it editable would have said)."""
+        problems = editing_problems(self.workspace)
+        if problems:
+            assert self.workspace.path is not None
+            raise unusable(self.workspace.path, problems)
 
     def planning_snapshot(self) -> Workspace:
         """A copy of what planning reads, safe to hand to a worker thread while the user keeps editing."""
@@ -131,7 +169,7 @@ class Session:
             raise ValueError("the bundled demo is read-only: choose another file name")
         self.store_program()
         written = save_workspace(self.workspace, path, overwrite=overwrite)
-        self._edited = False
+        self._saved_state = self.history.state
         self._saved_program = self.workspace.program
         if path is not None:
             self.bundled_demo = False
@@ -142,10 +180,11 @@ def _same_file(a: Path, b: Path | None) -> bool:
     return b is not None and Path(a).resolve() == Path(b).resolve()
 
 
-def open_session(path: Path, *, bundled_demo: bool = False) -> Session:
+def open_session(path: Path, *, bundled_demo: bool = False, editable: bool = True) -> Session:
     """A session on the workspace at ``path``; a missing file gives a new workspace that saves there.
 
-    OpenFailed when the file exists but cannot be used; the file is then left as it is.
+    OpenFailed when the file exists but cannot be used; the file is then left as it is. ``editable`` False:
+    read it only, and leave parsing it for editing (ten times the cost) to :meth:`Session.make_editable`.
     """
     path = Path(path)
     if not path.exists() and not bundled_demo:
@@ -153,20 +192,23 @@ def open_session(path: Path, *, bundled_demo: bool = False) -> Session:
         workspace.path = path
         return Session(workspace)
     try:
-        workspace, diagnostics = load_workspace(path)
+        workspace, diagnostics = load_workspace(path, editable=editable)
     except WorkspaceError as error:
         raise OpenFailed(str(error)) from None
     if workspace is None:
-        count = sum(d.is_error for d in diagnostics)
-        raise OpenFailed(
-            f"{path.name} cannot be used as a workspace ({count} error{'s' if count != 1 else ''})",
-            diagnostics,
-        )
-    return Session(workspace, diagnostics, bundled_demo=bundled_demo, approach=first_gs_approach(workspace))
+        raise unusable(path, diagnostics)
+    return Session(workspace, diagnostics, bundled_demo=bundled_demo)
+
+
+def unusable(path: Path, diagnostics: list[Diagnostic]) -> OpenFailed:
+    count = sum(d.is_error for d in diagnostics)
+    return OpenFailed(
+        f"{path.name} cannot be used as a workspace ({count} error{'s' if count != 1 else ''})", diagnostics
+    )
 
 
 def first_gs_approach(workspace: Workspace) -> Approach:
-    """The approach of the program's first GS, which the Control Points pane starts with (else FRONT)."""
+    """The approach of the program's first GS (else FRONT): the Control Points list's, when the file has none."""
     statements, _ = parse_program(workspace.program)
     return next((s.approach for s in statements if isinstance(s, GoSmooth)), Approach.FRONT)
 

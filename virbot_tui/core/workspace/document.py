@@ -20,6 +20,7 @@ from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
 from ..robot import ER4PC, RobotModel
+from ..statements import Approach
 from .checks import Parameters, point_name_problem
 from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
@@ -88,6 +89,7 @@ class Workspace:
     form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
     disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
     obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
+    approach: Approach | None = None  # the Control Points list's approach; None: the file does not say
     # The [limits] table's overrides of the arm's table (RobotModel.with_limits keywords).
     limits: dict[str, tuple[float, ...]] = field(default_factory=dict)
     _document: tomlkit.TOMLDocument | None = field(default=None, repr=False)
@@ -143,7 +145,16 @@ class Workspace:
             raise ValueError(
                 f"unknown point {shown_name(unknown[0])} in control points; defined: {listed_names(self.points)}"
             )
-        old_lines = _line_count(self.document.get("control_points"))
+        old = self.document.get("control_points")
+        if isinstance(old, tomlkit.items.Array) and len(old) == len(names) == len(self.control_points):
+            # A reorder or a rename: only the entries that changed, in place (a list of a thousand is
+            # rebuilt in milliseconds), keeping how the list is laid out and its comments; no line moves.
+            for index, (was, name) in enumerate(zip(self.control_points, names, strict=True)):
+                if was != name:
+                    old[index] = name
+            self.control_points = names
+            return
+        old_lines = _line_count(old)
         self.document["control_points"] = names
         self.control_points = names
         if old_lines != _line_count(self.document["control_points"]):
@@ -203,6 +214,17 @@ class Workspace:
         self.parameters = replace(self.parameters, **{name: checked})
         self._refresh_program_position("parameters")
         return checked
+
+    def set_approach(self, approach: Approach | None) -> None:
+        """Store the Control Points list's approach (None: take the key out of the file)."""
+        if approach is not None and not isinstance(approach, Approach):
+            raise ValueError(f"the approach must be one of {', '.join(a.value for a in Approach)}, got {approach!r}")
+        if approach is None:
+            self.document.pop("approach", None)
+        else:
+            self.document["approach"] = approach.value
+        self.approach = approach
+        self._refresh_program_position("approach")
 
     def _points_table(self) -> tomlkit.items.Table:
         if "points" not in self.document:

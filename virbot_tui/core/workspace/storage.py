@@ -79,6 +79,7 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
     points = checker.points(point_table)
     control_points = checker.control_points(data, point_table, points)
     obstacles = checker.obstacles(data)
+    approach = checker.approach(data)
     for key, value in data.items():
         if key not in TOP_LEVEL_KEYS:
             checker.unknown_key((key,), value, TOP_LEVEL_KEYS, "invalid-file")
@@ -98,17 +99,29 @@ def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspac
         file_point_names=tuple(point_table),
         form=TextForm.of(text),
         obstacles=obstacles,
+        approach=approach,
     )
     if editable:
-        need = editing_memory(text, program)
-        if shortfall := memory_shortfall(need):
-            return None, [_too_large(text, f"editing it takes about {need / 2**30:.1f} GiB, more than {shortfall}")]
-        try:
-            workspace.document  # noqa: B018 - parsed now, for its NotEditable
-        except NotEditable as error:
-            span = source.line_key(error.line - 1) if error.line and error.line <= len(source.lines) else NOWHERE
-            return None, [Diagnostic.at(span, "error", "invalid-file", str(error), "check the file in a text editor")]
+        problems = editing_problems(workspace, source)
+        if problems:
+            return None, problems
     return workspace, checker.diagnostics
+
+
+def editing_problems(workspace: Workspace, source: SourceMap | None = None) -> list[Diagnostic]:
+    """Parse a workspace read with ``editable=False`` for editing now; why it cannot be edited (nothing: it
+    can). The app reads a file first and makes it editable after its first frame is on screen."""
+    text = workspace.dumps()
+    need = editing_memory(text, workspace.program)
+    if shortfall := memory_shortfall(need):
+        return [_too_large(text, f"editing it takes about {need / 2**30:.1f} GiB, more than {shortfall}")]
+    try:
+        workspace.document  # noqa: B018 - parsed now, for its NotEditable
+    except NotEditable as error:
+        source = source or SourceMap(text)
+        span = source.line_key(error.line - 1) if error.line and error.line <= len(source.lines) else NOWHERE
+        return [Diagnostic.at(span, "error", "invalid-file", str(error), "check the file in a text editor")]
+    return []
 
 
 def _unreadable_value(source: SourceMap, reason: str) -> Diagnostic:
@@ -301,6 +314,7 @@ def _parameter_line(spec: ParameterSpec) -> str:
 _NEW_WORKSPACE = f'''version = {WORKSPACE_VERSION}
 robot = "{ROBOT_NAME}"
 control_points = []   # the Control Points list of the editor
+approach = "FRONT"    # the approach it is checked with: FRONT, UP, BACK, FIXED or FREE
 program = """
 """
 # Boxes the arm must keep clear of, besides the table it stands on (z = 0), in mm in the arm's base frame:

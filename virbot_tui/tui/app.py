@@ -30,7 +30,8 @@ from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
 from ..core.workspace import Parameters
 from . import edits
-from .commands import INTRODUCTION, PANES, ActionsProvider, help_groups
+from .app_bindings import APP_BINDINGS
+from .commands import INTRODUCTION, ActionsProvider, help_groups
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
 from .edits import Edit, Part, Step
@@ -40,8 +41,8 @@ from .jog import cartesian_step, joint_step
 from .layout import PaneLayout
 from .pane import Pane
 from .parameters_pane import ParametersPane
-from .planning import Draft, LatestOnly, check_program, compute_draft
-from .playback import Playback, rate_bindings
+from .planning import Draft, LatestOnly, draft_is_small, draft_job, program_job
+from .playback import Playback
 from .points_pane import PointsPane
 from .preview_pane import PreviewPane
 from .run_controller import IDLE, RunController, RunState
@@ -53,7 +54,6 @@ if TYPE_CHECKING:
     from ..core.check import CheckResult
 
 TYPING_PAUSE_S = 0.15
-SMALL_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
 DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
@@ -63,77 +63,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     CSS_PATH = "app.tcss"
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
-    BINDINGS = [
-        # Function keys are the app's own: priority keeps the editor (which binds F6 and F7) from taking them.
-        Binding(
-            "f1",
-            "help",
-            "Help",
-            id="app.help",
-            priority=True,
-            tooltip="the keys of every pane and a word on the language",
-        ),
-        Binding("question_mark", "help", "Help", show=False, id="app.help_question_mark"),
-        *(
-            Binding(
-                pane.PANE_KEY,
-                f"show_pane('{pane.PANE_ID}')",
-                f"Show {pane.PANE_TITLE}",
-                show=False,
-                priority=True,
-                id=f"app.show_{pane.PANE_ID}",
-            )
-            for pane in PANES
-        ),
-        Binding(
-            "f7",
-            "run",
-            "Run/pause",
-            id="app.run",
-            priority=True,
-            tooltip="run the program in the preview; pause and resume it",
-        ),
-        Binding("f8", "stop", "Stop", id="app.stop", priority=True, tooltip="stop the run where the arm is"),
-        *rate_bindings(),
-        Binding("ctrl+s", "save", "Save", id="app.save", tooltip="save the workspace (comments are kept)"),
-        Binding(
-            "f12",
-            "save_as",
-            "Save as",
-            show=False,
-            id="app.save_as",
-            priority=True,
-            tooltip="save the workspace under another file name",
-        ),
-        Binding("ctrl+o", "open", "Open", show=False, id="app.open", tooltip="open another workspace file"),
-        # Not priority: the program editor keeps its own undo of the text.
-        Binding(
-            "ctrl+z",
-            "undo",
-            "Undo",
-            id="app.undo",
-            tooltip="undo the last change to the workspace: points, control points, parameters, the approach "
-            "(in the program editor, its own undo of the text)",
-        ),
-        Binding("ctrl+y", "redo", "Redo", id="app.redo", tooltip="redo what was undone"),
-        Binding(
-            "f9",
-            "export",
-            "Export",
-            show=False,
-            id="app.export",
-            priority=True,
-            tooltip="write the program for ROS 2, Kutzer's ScorBot Toolbox or as CSV",
-        ),
-        Binding(
-            "ctrl+q",
-            "quit",
-            "Quit",
-            id="app.quit",
-            priority=True,
-            tooltip="quit (asks first when there are unsaved changes)",
-        ),
-    ]
+    BINDINGS = APP_BINDINGS
 
     # The state the panes draw from, bound to theirs in compose. ``var``: the app itself has nothing to repaint.
     points: var[dict[str, TaughtPoint]] = var(dict)
@@ -171,16 +101,21 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self._jog_refused = ""  # why the last jog was refused, while the next ones are refused alike
         self.shown_pane = PointsPane.PANE_ID
         self.program_planner: LatestOnly[CheckResult] = LatestOnly(
-            self, "program", self._prepare_program, self._program_planned, self._planning_failed, self._busy_changed
+            self,
+            "program",
+            lambda: program_job(self.session),
+            self._program_planned,
+            self._planning_failed,
+            self._busy_changed,
         )
         self.draft_planner: LatestOnly[Draft] = LatestOnly(
             self,
             "draft",
-            self._prepare_draft,
+            lambda: draft_job(self.session),
             self._draft_planned,
             self._planning_failed,
             self._busy_changed,
-            self._draft_is_small,
+            lambda: draft_is_small(self.session),
         )
         self.publish(EVERYTHING)
         self.move_arm(self.session.posture)
@@ -401,12 +336,6 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def _busy_changed(self) -> None:
         self.planning = self.program_planner.busy or self.draft_planner.busy
 
-    def _prepare_program(self) -> Callable[[], CheckResult]:
-        session = self.session
-        snapshot, diagnostics, robot = session.planning_snapshot(), list(session.file_diagnostics), session.robot
-        standing_in = session.failed_file is not None
-        return lambda: check_program(snapshot, diagnostics, robot, standing_in=standing_in)
-
     def _program_planned(self, result: CheckResult) -> None:
         if self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result):
             self._finish_run(self.runner.stop(), "the program changed, so the run stopped")
@@ -414,29 +343,6 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         if self._run_when_planned:
             self._run_when_planned = False
             self.start_run()
-
-    def _prepare_draft(self) -> Callable[[], Draft]:
-        session = self.session
-        names = list(session.workspace.control_points)
-        points = dict(session.workspace.points)
-        parameters = session.workspace.parameters
-        approach, robot = session.approach, session.robot
-        world = World(session.workspace.obstacles)
-        return lambda: compute_draft(
-            names,
-            points,
-            approach,
-            parameters.elbow,
-            parameters.granularity,
-            parameters.tension,
-            robot,
-            parameters.parameterization,
-            world,
-        )
-
-    def _draft_is_small(self) -> bool:
-        workspace = self.session.workspace
-        return len(workspace.control_points) * workspace.parameters.granularity <= SMALL_DRAFT_SAMPLES
 
     def _draft_planned(self, draft: Draft) -> None:
         self.draft = draft
@@ -462,7 +368,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
 
     def check_now(self) -> CheckResult:
         """The program as it is now, checked on the spot (what an export must write, typed a moment ago too)."""
-        return self._prepare_program()()
+        return program_job(self.session)()
 
     # -- help and the palette ----------------------------------------------------------------------------------
 

@@ -39,8 +39,8 @@ from pathlib import Path
 
 from ..core import TaughtPoint
 from ..core.workspace import loads_workspace, new_workspace, save_workspace
-from . import app as app_module
 from . import edits
+from . import planning as planning_module
 from .app import VirbotApp
 from .control_points_pane import ControlPointsPane
 from .preview_pane import JOINTS, PathView, PreviewPane
@@ -97,7 +97,7 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
     drawn: dict[tuple[str, ...], float] = {}  # the list a drawn draft was of -> when it was drawn
     planned: dict[tuple[str, ...], float] = {}  # the list a draft was of -> how long computing it took
     arrived = asyncio.Event()  # no polling: a busy loop here would slow the app it measures
-    render, compute = PathView.segment_lines, app_module.compute_draft
+    render, compute = PathView.segment_lines, planning_module.compute_draft
 
     def timed_render(view: PathView, width: int, height: int):
         lines = render(view, width, height)
@@ -114,7 +114,7 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
         return draft
 
     PathView.segment_lines = timed_render  # type: ignore[method-assign]
-    app_module.compute_draft = timed_compute
+    planning_module.compute_draft = timed_compute
     try:
         async with app.run_test(size=SIZE) as pilot:
             while app.planning or app.plan is None:
@@ -139,7 +139,7 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
             return times, replans
     finally:
         PathView.segment_lines = render  # type: ignore[method-assign]
-        app_module.compute_draft = compute
+        planning_module.compute_draft = compute
 
 
 class SteppedClock:

@@ -16,6 +16,7 @@ from ..core.planning import Postures
 from ..core.robot import ELBOWS, JOINT_NAMES
 
 POSE_AXES = ("x", "y", "z", "pitch", "roll")
+STEP_SIZES = (0.1, 1.0, 5.0, 10.0)  # a jog's steps: degrees, or mm along x, y and z
 POSE_UNITS = ("mm", "mm", "mm", "°", "°")
 FLIP_DEGREES = 90.0  # a joint swinging this far for one small step of the gripper: the arm flips
 

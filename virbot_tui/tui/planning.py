@@ -27,8 +27,10 @@ from ..core.workspace import Workspace
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
+    from .session import Session
 
 Output = TypeVar("Output")
+SMALL_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 
 
 @dataclass(frozen=True, eq=False)
@@ -187,6 +189,37 @@ def check_program(
     if standing_in and not snapshot.program.strip():
         result.diagnostics = list(file_diagnostics)
     return result
+
+
+def program_job(session: Session) -> Callable[[], CheckResult]:
+    """The check of the session's program as it is now, to run in a thread (its inputs captured here)."""
+    snapshot, diagnostics, robot = session.planning_snapshot(), list(session.file_diagnostics), session.robot
+    standing_in = session.failed_file is not None
+    return lambda: check_program(snapshot, diagnostics, robot, standing_in=standing_in)
+
+
+def draft_job(session: Session) -> Callable[[], Draft]:
+    """The draft of the session's Control Points list as it is now, to run in a thread."""
+    workspace = session.workspace
+    names, points, parameters = list(workspace.control_points), dict(workspace.points), workspace.parameters
+    approach, robot, world = session.approach, session.robot, World(workspace.obstacles)
+    return lambda: compute_draft(
+        names,
+        points,
+        approach,
+        parameters.elbow,
+        parameters.granularity,
+        parameters.tension,
+        robot,
+        parameters.parameterization,
+        world,
+    )
+
+
+def draft_is_small(session: Session) -> bool:
+    """Whether the draft is quick enough to plan right after the handler that asks, without a thread."""
+    workspace = session.workspace
+    return len(workspace.control_points) * workspace.parameters.granularity <= SMALL_DRAFT_SAMPLES
 
 
 class LatestOnly(Generic[Output]):

@@ -16,74 +16,26 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.events import Resize
 from textual.message import Message
-from textual.reactive import reactive, var
-from textual.widget import Widget
+from textual.reactive import var
 
 from ..core import RobotModel, TaughtPoint
-from ..core.collision import Obstacle, World
-from ..core.planning import Postures
+from ..core.collision import Obstacle
 from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
 from . import edits
-from .jog import POSE_AXES
+from .jog import POSE_AXES, STEP_SIZES
 from .pane import Pane
-from .point_facts import PointInfo, describe_points, fixed, limit_problem, lines_using, parse_numbers
+from .point_facts import PointInfo, describe_points, fixed
+from .point_forms import delete_question, edit_form, go_to_form
+from .readout import Readout
 from .row_table import Column, RowTable
-from .screens import Choice, ConfirmScreen, Field, FormScreen, Switch, prompt
+from .screens import Choice, ConfirmScreen, prompt
 from .session import ProgramText
 
-STEP_SIZES = (0.1, 1.0, 5.0, 10.0)  # degrees, or mm along x, y and z
-POSE_FIELDS = ("x mm", "y mm", "z mm", "pitch °", "roll °")
-JOINT_FIELDS = tuple(f"J{index + 1} {name} °" for index, name in enumerate(JOINT_NAMES))
-FORMS = (("joints", "joints"), ("Cartesian (x y z pitch roll)", "cartesian"))
 NUMBER_COLUMNS = ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll")
 NUMBER_WIDTH = 7  # "-155.0" and a space
 STATUS_WIDTH = 2  # "✓ "
 NAME_WIDTH = (5, 12)  # "name " at least; longer names are cut short (the readout names the point in full)
-
-
-class Readout(Widget):
-    """Under the table: the arm's joints and TCP, what a jog does, and what the highlighted point is."""
-
-    COMPONENT_CLASSES = {"readout--joint", "readout--bad"}
-    posture: reactive[tuple[float, ...]] = reactive(tuple, init=False)
-    joint = reactive(0, init=False)  # the joint, or the pose's axis, that + and - jog
-    cartesian = reactive(False, init=False)  # jogging along x y z pitch roll rather than the joints
-    step_index = reactive(1, init=False)
-    highlighted: reactive[PointInfo | None] = reactive(None, init=False)
-
-    def __init__(self, robot: RobotModel, **kwargs) -> None:
-        super().__init__(**kwargs)
-        self.robot = robot
-
-    def render(self) -> Text:
-        joints = np.array(self.posture) if self.posture else self.robot.home_joints
-        chosen = self.get_component_rich_style("readout--joint")
-        line = Text()
-        for index, value in enumerate(joints):
-            style = chosen if index == self.joint and not self.cartesian else ""
-            line.append(f"J{index + 1} {fixed(value, 2)}°", style=style)
-            line.append("  " if index < 4 else "\n")
-        line.append("TCP ")
-        for index, (axis, value) in enumerate(zip(POSE_AXES, self.robot.fk(joints), strict=True)):
-            unit = " mm  " if index == 2 else "°  " if index == 3 else "°" if index == 4 else "  "
-            line.append(f"{axis} {fixed(value, 2)}", style=chosen if index == self.joint and self.cartesian else "")
-            line.append(unit)
-        step = STEP_SIZES[self.step_index]
-        if self.cartesian:
-            unit = "mm" if self.joint < 3 else "°"
-            line.append(f"\njog {POSE_AXES[self.joint]} ±{step:g}{unit} (j: joints) · ")
-        else:
-            line.append(f"\njog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{step:g}° (j: x y z) · ")
-        info = self.highlighted
-        if info is not None and not info.ok:
-            line.append(f"{info.point.name}: {info.reason}", style=self.get_component_rich_style("readout--bad"))
-        elif info is not None:
-            form = "joints" if info.point.joints is not None else "Cartesian"
-            line.append(f"{info.point.name} ({form}) is reachable: enter goes there")
-        else:
-            line.append("r records the posture as a new point")
-        return line
 
 
 class PointsPane(Pane):
@@ -398,26 +350,12 @@ class PointsPane(Pane):
         self.ask(self.MoveRequested(tuple(info.joints.tolist())))
 
     async def action_go_to(self) -> None:
-        robot = self.robot
-        posture = np.array(self.posture) if self.posture else robot.home_joints
-        elbow = self.parameters.elbow
+        posture = np.array(self.posture) if self.posture else self.robot.home_joints
 
-        def solve(values: list[str]) -> str | None:
-            numbers = parse_numbers(values, POSE_FIELDS)
-            if isinstance(numbers, str):
-                return numbers
-            postures = Postures.of(np.array(numbers), robot, elbow, World(self.obstacles), seed_base=float(posture[0]))
-            if not postures.ok[0]:
-                return f"the arm cannot go there with elbow {elbow}: {postures.reason(0)}"
-            self.ask(self.MoveRequested(tuple(postures.solution.joints[0].tolist())))
-            return None
+        def move(joints: tuple[float, ...]) -> None:
+            self.ask(self.MoveRequested(joints))
 
-        fields = [Field(label, fixed(value, 2)) for label, value in zip(POSE_FIELDS, robot.fk(posture), strict=True)]
-        await self.open_dialog(
-            FormScreen(
-                "Go to a Cartesian pose", fields, solve, note=f"Solved by inverse kinematics with elbow {elbow}."
-            )
-        )
+        await self.open_dialog(go_to_form(self.robot, posture, self.parameters.elbow, self.obstacles, move))
 
     # -- points ----------------------------------------------------------------------------------------------
 
@@ -452,56 +390,11 @@ class PointsPane(Pane):
         info = self.highlighted_info()
         if info is None:
             return
-        point = info.point
-        robot, elbow = self.robot, self.parameters.elbow
-        taught = "joints" if point.joints is not None else "cartesian"
-        form = [taught]  # as the switch leaves it
 
-        def fields_for(chosen: str, typed: list[str] | None = None) -> list[Field] | str:
-            """The fields for ``chosen``, converted from what is typed (or from the point itself)."""
-            if typed is None:
-                values = point.joints if point.joints is not None else (*point.xyz, point.pitch, point.roll)  # type: ignore[misc]
-            else:
-                numbers = parse_numbers(typed, JOINT_FIELDS if form[0] == "joints" else POSE_FIELDS)
-                if isinstance(numbers, str):
-                    return numbers
-                values = converted(np.array(numbers), chosen)
-                if isinstance(values, str):
-                    return values
-            form[0] = chosen
-            labels = JOINT_FIELDS if chosen == "joints" else POSE_FIELDS
-            return [Field(label, f"{round(value, 3) + 0.0:g}") for label, value in zip(labels, values, strict=True)]
-
-        def converted(numbers: np.ndarray, chosen: str) -> tuple[float, ...] | str:
-            if chosen == "cartesian":
-                return tuple(robot.fk(numbers).tolist())
-            solution = robot.ik(numbers[None], elbow=elbow)
-            if not solution.ok[0]:
-                return f"{point.name} cannot be taught as joints with elbow {elbow}: {solution.describe(0)}"
-            return tuple(solution.joints[0].tolist())
-
-        async def apply(typed: list[str]) -> str | None:
-            labels = JOINT_FIELDS if form[0] == "joints" else POSE_FIELDS
-            numbers = parse_numbers(typed, labels)
-            if isinstance(numbers, str):
-                return numbers
-            if form[0] == "joints":
-                problem = limit_problem(np.array(numbers), robot)
-                if problem:
-                    return problem
-                edited = TaughtPoint(point.name, joints=numbers)  # type: ignore[arg-type]
-            else:
-                edited = TaughtPoint(point.name, xyz=numbers[:3], pitch=numbers[3], roll=numbers[4])  # type: ignore[arg-type]
+        async def submit(edited: TaughtPoint) -> str | None:
             return await self.edit_outcome(edits.set_point(edited))
 
-        fields = fields_for(taught)
-        assert not isinstance(fields, str)
-        switch = Switch("taught as", FORMS, taught, lambda chosen, typed: fields_for(chosen, typed))
-        note = (
-            f"Joints in degrees, or a pose in mm and degrees (solved by IK with elbow {elbow}): ↑ to 'taught as', "
-            "then ← → switch."
-        )
-        await self.open_dialog(FormScreen(f"Edit {point.name}", fields, apply, note=note, switch=switch))
+        await self.open_dialog(edit_form(info.point, self.robot, self.parameters.elbow, submit))
 
     async def action_rename(self) -> None:
         info = self.highlighted_info()
@@ -528,30 +421,13 @@ class PointsPane(Pane):
         await self.open_dialog(
             ConfirmScreen(
                 f"Delete {name}?",
-                self.delete_question(name),
+                delete_question(name, self.program, self.control_points),
                 [Choice("Delete", True, "error"), Choice("Cancel", False)],
                 cancel=False,
                 focus=1,
             ),
             lambda confirmed: self.request_edit(edits.delete_point(name)) if confirmed else None,
         )
-
-    def delete_question(self, name: str) -> str:
-        uses = []
-        program = self.program
-        lines = lines_using(program.text, name, program.line) if program else []
-        if lines:
-            uses.append(f"the program (line{'s' if len(lines) > 1 else ''} {', '.join(map(str, lines))})")
-        if name in self.control_points:
-            uses.append("the Control Points list")
-        if not uses:
-            return f"{name} is not used by the program or the Control Points list. (ctrl+z undoes a delete.)"
-        after = []
-        if name in self.control_points:
-            after.append("it leaves the Control Points list")
-        if lines:
-            after.append("the program keeps its name and shows where it is missing")
-        return f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? {'; '.join(after).capitalize()}."
 
 
 def _number(value: float, style) -> Text:

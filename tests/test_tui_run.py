@@ -250,6 +250,15 @@ async def test_the_status_names_the_samples_and_the_duration_of_a_program_that_c
     assert status(app_pilot.app) == "353 samples · 47.5 s · 0 errors, 0 warnings · F7 runs it"
 
 
+@pytest.mark.app(program=FAILING)
+async def test_the_status_of_a_program_whose_path_fails_counts_errors_and_says_where_a_run_stops(app_pilot):
+    app = app_pilot.app
+    stop_at = first_failure(app.plan.plan.samples, app.plan.workspace.parameters.max_joint_step)
+    line = int(app.plan.plan.samples.line[stop_at])
+    errors = len(app.plan.errors)
+    assert errors and status(app) == f"{errors} error{'s' * (errors > 1)}, 0 warnings · F7 runs it up to line {line}"
+
+
 @pytest.mark.app(program="GP P6;\nGS FRONT P1 P2;\n")
 async def test_the_status_of_a_program_that_cannot_run_counts_no_samples(app_pilot):
     assert status(app_pilot.app) == "1 error, 0 warnings"

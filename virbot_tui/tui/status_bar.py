@@ -9,7 +9,7 @@ from rich.text import Text
 from textual.reactive import var
 from textual.widget import Widget
 
-from .run_controller import IDLE, RunState, rate_name, refusal, run_time
+from .run_controller import IDLE, RunState, first_failure, rate_name, refusal, run_time
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
@@ -23,14 +23,19 @@ def counted(count: int, noun: str) -> str:
 
 
 def plan_summary(result: CheckResult) -> str:
-    """What the plan found; the samples and the duration only for a program that can run."""
+    """What the plan found; the samples and the duration only for a program that runs to its end. A program
+    whose path fails runs up to its first failing sample: the line says where that is, not a duration it never
+    takes."""
     errors = len(result.errors)
     counts = f"{counted(errors, 'error')}, {counted(len(result.diagnostics) - errors, 'warning')}"
-    if refusal(result) is not None or result.plan is None:
+    if refusal(result) is not None or result.plan is None or result.workspace is None:
         return counts
+    samples = result.plan.samples
+    if errors:
+        stop_at = first_failure(samples, result.workspace.parameters.max_joint_step)
+        return counts if stop_at is None else f"{counts} · F7 runs it up to line {int(samples.line[stop_at])}"
     duration = result.plan.duration
-    motion = f"{counted(len(result.plan.samples), 'sample')} · {run_time(duration, duration)}"
-    return f"{motion} · {counts}" + ("" if errors else " · F7 runs it")
+    return f"{counted(len(samples), 'sample')} · {run_time(duration, duration)} · {counts} · F7 runs it"
 
 
 class TitleBar(Widget):

@@ -10,6 +10,7 @@ rasterised once (the core's StillViews, JointsPlot): a frame of a run draws the 
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -40,6 +41,7 @@ JOINTS = ("joints",)
 VIEW_SETS = (("top", "side"), ("top", "front"), ("front", "side"), ("top", "front", "side"), JOINTS)
 _BREAK = np.full((1, 3), np.nan)  # a NaN row keeps two polylines apart
 LEGEND_LINES = 3  # enough for every mark in the 36 columns the preview has at 120×40
+NOTE_LINES = 2  # why a run stops short, under the joints: the rest is in the program's diagnostics
 SWEEP_SAMPLES = 2000  # the postures of a program whose arm the views are fitted to
 
 
@@ -322,7 +324,8 @@ class PreviewPane(Pane):
 
     def _draw_joints(self, samples: str) -> tuple[Text, str]:
         """The samples the run plays against time, the cursor at the run's time; under them, when the run
-        stops short, when, where and why (the subtitle says it shorter, for when that line has no room)."""
+        stops short, when, where and why in a line or two (the subtitle says it shorter, for when there is no room
+        under the plot; the program's diagnostics say it whole)."""
         joints = self.joints_view
         result = self.plan
         if result is not self._joints_of:
@@ -339,8 +342,14 @@ class PreviewPane(Pane):
         if not joints.absent:
             return joints_legend(self.content_size.width or None), f"joints · {samples}"
         line = int(joints.samples.line[-1])
-        subtitle = f"joints · {len(joints.samples):,} of {samples} · line {line} fails"
-        return Text(joints.absent, style=NOT_OK_STYLE), subtitle
+        subtitle = f"joints · line {line} fails · {len(joints.samples):,} of {samples}"
+        width = self.content_size.width
+        note = (
+            "\n".join(textwrap.wrap(joints.absent, width, max_lines=NOTE_LINES, placeholder=" …"))
+            if width
+            else joints.absent
+        )
+        return Text(note, style=NOT_OK_STYLE), subtitle
 
     def _thin_paths(self) -> bool:
         """The program's path and the draft curve, a break between them, each through samples under half a

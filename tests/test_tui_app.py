@@ -6,6 +6,8 @@ import io
 
 import pytest
 from textual.command import CommandPalette
+from textual.widgets import Footer
+from textual.widgets._footer import FooterKey, FooterLabel
 from tui_helpers import messages, running, screen_lines, settle
 
 from virbot_tui import cli
@@ -79,6 +81,29 @@ async def test_the_help_lists_every_pane_s_keys_as_the_readme_does(app_pilot):
     assert "⇧↑" in rows["Control points"]
     await app_pilot.press("escape")
     assert not isinstance(app.screen, HelpScreen)
+
+
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)], ids=["120x40", "80x24"])
+async def test_the_footer_shows_help_run_and_the_rate_whole_before_the_pane_s_keys_at_both_sizes(size, workspace_file):
+    async with running(VirbotApp(workspace_file), size) as pilot:
+        app = pilot.app
+        for key, pane_id in PANE_KEYS.items():
+            await pilot.press(key)
+            await pilot.pause()
+            footer = app.query_one(Footer)
+            palette = footer.query_one(".-command-palette")
+            keys = [item for item in footer.query(FooterKey) if item is not palette]
+            assert all(item.region.right <= palette.region.x for item in keys), (pane_id, "runs off the footer")
+            shown = {item.key_display: item.description for item in keys}
+            assert shown["F1"] == "Help" and shown["F7"] == "Run/pause", pane_id
+            labels = [str(label.render()) for label in footer.query(FooterLabel)]
+            # the editor types < and > (they are the rate's only while a run plays)
+            assert pane_id == "program" or ("<" in shown and "Playback ×1" in labels), pane_id
+            if size == (120, 40):
+                assert "F8" in shown, pane_id
+        await pilot.press("f2")
+        await pilot.pause()
+        assert "Jog" in [str(label.render()) for label in app.query_one(Footer).query(FooterLabel)]
 
 
 def test_every_binding_with_a_description_is_a_palette_action():

@@ -24,7 +24,6 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.reactive import var
 from textual.timer import Timer
-from textual.widgets import Footer
 
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
@@ -37,6 +36,7 @@ from .editor_pane import EditorPane
 from .edits import Edit, Part, Step
 from .export_screen import open_export
 from .files import FileActions
+from .footer import KeyFooter
 from .jog import cartesian_step, joint_step
 from .layout import PaneLayout
 from .pane import Pane
@@ -145,7 +145,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
                 app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.run_state
             )
         yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state, app.playback_rate)
-        yield Footer()
+        yield KeyFooter()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         if action in ("slower", "faster"):

@@ -63,15 +63,15 @@ def all_actions(app_class: type[VirbotApp]) -> list[Action]:
 
 
 def _bindings(declared) -> list[Binding]:
-    """One binding per action, of those with a description. A binding in a footer group is left out: it is
-    one of the faces a key shows in turns (the playback rate's), and the key's own binding is listed."""
+    """One binding per action, of those with a description. A binding in a footer group without an id is left
+    out: it is one of the faces a key shows in turns (the playback rate's), and the key's own binding is listed."""
     seen: set[str] = set()
     unique = []
     for binding in declared:
         if (
             isinstance(binding, Binding)
             and binding.description
-            and binding.group is None
+            and (binding.group is None or binding.id is not None)
             and binding.action not in seen
         ):
             seen.add(binding.action)

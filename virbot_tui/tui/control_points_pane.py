@@ -33,6 +33,7 @@ from .screens import prompt
 
 APPROACHES = tuple(Approach)
 SUMMARY_LINES = 3
+MOVE = Binding.Group("Move")  # shift+↑ and shift+↓ side by side in the footer
 
 
 class Summary(Widget):
@@ -74,33 +75,23 @@ class ControlPointsPane(Pane):
     PANE_TITLE = "Control points"
     PANE_KEY = "f3"
     COMPONENT_CLASSES = {"control-points--ok", "control-points--bad", "control-points--marked"}
-    # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py).
+    # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py). The
+    # footer shows the first ones first.
     BINDINGS = [
         Binding(
-            "shift+up",
-            "move(-1)",
-            "Move up",
-            key_display="⇧↑",
-            id="control_points.up",
-            tooltip="move the marked control points (or the highlighted one) up the list",
+            "g",
+            "write_gs",
+            "GS → program",
+            id="control_points.gs",
+            tooltip="write 'GS <approach> <points>;' into the program at the cursor",
             priority=True,
         ),
         Binding(
-            "shift+down",
-            "move(1)",
-            "Move down",
-            key_display="⇧↓",
-            id="control_points.down",
-            tooltip="move the marked control points (or the highlighted one) down the list",
-            priority=True,
-        ),
-        Binding(
-            "space",
-            "mark",
-            "Mark",
-            show=False,
-            id="control_points.mark",
-            tooltip="mark or unmark the row, to move or remove several at once",
+            "a",
+            "cycle_approach",
+            "Approach",
+            id="control_points.approach",
+            tooltip="the approach to validate with and to write in GS: FRONT, UP, BACK, FIXED, FREE",
             priority=True,
         ),
         Binding(
@@ -121,27 +112,41 @@ class ControlPointsPane(Pane):
             priority=True,
         ),
         Binding(
-            "a",
-            "cycle_approach",
-            "Approach",
-            id="control_points.approach",
-            tooltip="the approach to validate with and to write in GS: FRONT, UP, BACK, FIXED, FREE",
+            "shift+up",
+            "move(-1)",
+            "Move up",
+            key_display="⇧↑",
+            group=MOVE,
+            id="control_points.up",
+            tooltip="move the marked control points (or the highlighted one) up the list",
+            priority=True,
+        ),
+        Binding(
+            "shift+down",
+            "move(1)",
+            "Move down",
+            key_display="⇧↓",
+            group=MOVE,
+            id="control_points.down",
+            tooltip="move the marked control points (or the highlighted one) down the list",
+            priority=True,
+        ),
+        Binding(
+            "space",
+            "mark",
+            "Mark",
+            show=False,
+            id="control_points.mark",
+            tooltip="mark or unmark the row, to move or remove several at once",
             priority=True,
         ),
         Binding(
             "v",
             "validate",
             "Validate",
+            show=False,  # the list and its summary say it at every change
             id="control_points.validate",
             tooltip="say which control points the arm can reach, and why not",
-            priority=True,
-        ),
-        Binding(
-            "g",
-            "write_gs",
-            "GS → program",
-            id="control_points.gs",
-            tooltip="write 'GS <approach> <points>;' into the program at the cursor",
             priority=True,
         ),
     ]

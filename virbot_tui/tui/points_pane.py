@@ -35,6 +35,7 @@ from .session import ProgramText
 NUMBER_COLUMNS = ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll")
 NUMBER_WIDTH = 7  # "-155.0" and a space
 STATUS_WIDTH = 2  # "✓ "
+JOG = Binding.Group("Jog")  # - and + side by side in the footer
 NAME_WIDTH = (5, 12)  # "name " at least; longer names are cut short (the readout names the point in full)
 
 
@@ -61,6 +62,7 @@ class PointsPane(Pane):
             "j",
             "toggle_cartesian",
             "Joint/XYZ jog",
+            show=False,  # the readout says it: "(j: x y z)"
             id="points.jog_space",
             tooltip="jog the joints, or the gripper along x, y, z and about its pitch and roll (by IK)",
             priority=True,
@@ -70,6 +72,7 @@ class PointsPane(Pane):
             "jog(-1)",
             "Jog −",
             key_display="-",
+            group=JOG,
             id="points.jog_down",
             tooltip="turn the chosen joint down by the step (or move the gripper back along the axis)",
             priority=True,
@@ -79,6 +82,7 @@ class PointsPane(Pane):
             "jog(1)",
             "Jog +",
             key_display="+",
+            group=JOG,
             id="points.jog_up",
             tooltip="turn the chosen joint up by the step (or move the gripper along the axis)",
             priority=True,
@@ -134,7 +138,13 @@ class PointsPane(Pane):
             priority=True,
         ),
         Binding(
-            "g", "go_to", "Go to xyz", id="points.go_to", tooltip="move the arm to a Cartesian pose (IK)", priority=True
+            "g",
+            "go_to",
+            "Go to xyz",
+            show=False,
+            id="points.go_to",
+            tooltip="move the arm to a Cartesian pose (IK)",
+            priority=True,
         ),
         Binding("h", "home", "Home", show=False, id="points.home", tooltip="move the arm to HOME", priority=True),
         Binding(
@@ -159,6 +169,7 @@ class PointsPane(Pane):
             "n",
             "rename",
             "Rename",
+            show=False,
             id="points.rename",
             tooltip="rename the point everywhere: the program, the control points",
             priority=True,
@@ -168,6 +179,7 @@ class PointsPane(Pane):
             "delete",
             "Delete",
             key_display="d",
+            show=False,
             id="points.delete",
             tooltip="delete the highlighted point (asks first, and says where it is used)",
             priority=True,

@@ -137,3 +137,11 @@ async def test_a_gp_without_its_point_is_marked_where_the_point_is_missing(app_p
     [problem] = app.plan.diagnostics
     assert (problem.line, problem.column, problem.message) == (14, 9, "GP FRONT needs a point after the approach")
     assert editor.marks[LAST_ROW] == [(8, 9, "error")]  # under the ';', not the whole line from column 1
+
+
+@pytest.mark.app(points=["Q1 = { joints = [0, 60, -60, 0, 0] }"], program="GP A;\nGP B;\nGP C;\nGP D;\nGP E;\n")
+async def test_with_a_long_points_list_and_many_problems_the_editor_keeps_most_of_the_program_pane(app_pilot):
+    app = app_pilot.app
+    pane, editor = app.query_one(EditorPane), app.query_one(ProgramEditor)
+    assert len(app.plan.errors) >= 5 and pane.region.height <= 13  # eight points: the pane gets what is left
+    assert editor.size.height >= pane.size.height / 2

@@ -180,6 +180,11 @@ async def test_the_editor_types_the_rate_keys_except_while_a_run_plays(app_pilot
     await pilot.press("f7", "greater_than_sign")
     assert ">" not in editor.text and app.playback_rate == 2.0
     assert app.runner.state.phase == "running"
+    # past the fastest and the slowest rate the key is off, and still not typed (it would stop the run)
+    await pilot.press(*["greater_than_sign"] * 3, *["less_than_sign"] * 6)
+    await settle(pilot)
+    assert "<" not in editor.text and ">" not in editor.text and app.playback_rate == 0.25
+    assert app.runner.state.phase == "running"
 
 
 @pytest.mark.app(program="GP P6;\nGS FRONT P1 P2;\n")

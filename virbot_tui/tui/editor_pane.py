@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from rich.segment import Segment
 from rich.text import Text
-from textual import on
+from textual import events, on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.message import Message
@@ -78,6 +78,13 @@ class ProgramEditor(InlineBindings, TextArea):
 
     def check_consume_key(self, key: str, character: str | None) -> bool:
         return not (self.run_active and key in RATE_KEYS) and super().check_consume_key(key, character)
+
+    async def _on_key(self, event: events.Key) -> None:
+        # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the program
+        # and stop the run. (Textual calls each class's own _on_key in turn: this one goes first.)
+        if self.run_active and event.key in RATE_KEYS:
+            event.prevent_default()
+            event.stop()
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)

@@ -36,6 +36,14 @@ async def test_f9_exports_the_program_as_csv_and_says_how_many_rows(app_pilot, t
     assert messages(pilot.app)[-1] == f"cell_100hz.csv: {len(rows):,} rows (csv)"
 
 
+async def test_enter_on_the_format_exports_to_the_file_named_after_the_workspace(app_pilot, workspace_file):
+    pilot = app_pilot
+    await pilot.press("f9", "enter")  # the format has the focus as the dialog opens
+    await pilot.pause()
+    assert not isinstance(pilot.app.screen, ExportScreen)
+    assert workspace_file.with_suffix(".yaml").read_text().startswith("#")
+
+
 async def test_the_palette_exports_a_toolbox_script(app_pilot, tmp_path):
     pilot = app_pilot
     await pilot.press("ctrl+p")

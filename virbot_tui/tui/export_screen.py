@@ -38,7 +38,11 @@ SHOWN_DIAGNOSTICS = 4
 class ExportScreen(Dialog):
     """The format (← →) and the file (→ completes a folder or file name); enter exports, escape cancels."""
 
-    BINDINGS = [Binding("escape", "cancel", "Cancel", id="dialog.cancel")]
+    BINDINGS = [
+        Binding("escape", "cancel", "Cancel", id="dialog.cancel"),
+        # Where no widget takes enter itself: on the format, as on the file.
+        Binding("enter", "submit", "Export", show=False, id="export.submit"),
+    ]
     AUTO_FOCUS = "#export-format"
 
     def __init__(self, stem: Path) -> None:
@@ -83,7 +87,7 @@ class ExportScreen(Dialog):
 
     @on(Input.Submitted)
     @on(Button.Pressed, "#ok")
-    def submit(self) -> None:
+    def action_submit(self) -> None:
         app: VirbotApp = self.app  # type: ignore[assignment]
         typed = self.query_one("#export-path", Input).value.strip()
         problem = export_from(app, TARGETS[self.target][1], typed)

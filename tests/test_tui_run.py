@@ -187,6 +187,17 @@ async def test_the_editor_types_the_rate_keys_except_while_a_run_plays(app_pilot
     assert app.runner.state.phase == "running"
 
 
+@pytest.mark.app(clock=FakeClock())
+async def test_typing_during_a_run_stops_it_and_the_status_tells_of_the_program_typed(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("f4", "f7")
+    assert app.runner.active
+    await pilot.press("x")  # "x# in from the front…": an unknown command
+    await settle(pilot)
+    assert not app.runner.active and "the program changed, so the run stopped" in messages(app)
+    assert status(app).startswith("1 error") and progress(app) == 0.0
+
+
 @pytest.mark.app(program="GP P6;\nGS FRONT P1 P2;\n")
 async def test_a_program_with_syntax_errors_does_not_start(app_pilot):
     app, pilot = app_pilot.app, app_pilot

@@ -339,6 +339,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def _program_planned(self, result: CheckResult) -> None:
         if self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result):
             self._finish_run(self.runner.stop(), "the program changed, so the run stopped")
+            self.run_state = IDLE  # that run was of another program: the status line tells of this one
         self.plan = result
         if self._run_when_planned:
             self._run_when_planned = False

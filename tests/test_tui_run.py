@@ -266,6 +266,14 @@ async def test_the_status_names_the_samples_and_the_duration_of_a_program_that_c
     assert status(app_pilot.app) == "353 samples · 47.5 s · 0 errors, 0 warnings · F7 runs it"
 
 
+@pytest.mark.app(size=(80, 24))
+async def test_at_80_columns_the_status_line_leaves_out_whole_parts_not_half_words(app_pilot):
+    bar = app_pilot.app.query_one("#status")
+    line = str(bar.render())
+    assert line.startswith("353 samples · 47.5 s · 0 errors, 0 warnings  ")  # "· F7 runs it" has no room
+    assert line.endswith("0%") and len(line) == bar.size.width
+
+
 @pytest.mark.app(program=FAILING)
 async def test_the_status_of_a_program_whose_path_fails_counts_errors_and_says_where_a_run_stops(app_pilot):
     app = app_pilot.app

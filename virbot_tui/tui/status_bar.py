@@ -103,5 +103,15 @@ class StatusBar(Widget):
             f" {self.progress:4.0%}",
         )
         room = max(self.size.width - len(bar) - 1, 0)
-        line = Text(words[:room].ljust(room), style=self.get_component_rich_style(style) if style else "")
+        line = Text(fitted(words, room).ljust(room), style=self.get_component_rich_style(style) if style else "")
         return line + " " + bar
+
+
+def fitted(words: str, room: int) -> str:
+    """``words`` in ``room`` cells: its last `` · `` parts left out, whole, until the rest fits (at 80 columns
+    "F7 runs it" goes, not "F7 run"); the first part alone cut short with "…"."""
+    parts = words.split(" · ")
+    while len(parts) > 1 and len(" · ".join(parts)) > room:
+        parts.pop()
+    kept = " · ".join(parts)
+    return kept if len(kept) <= room else kept[: max(room - 1, 0)] + "…"

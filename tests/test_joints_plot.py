@@ -22,6 +22,15 @@ def samples():
     return plan(statements, POINTS, PlanParameters(granularity=200)).samples
 
 
+def test_in_a_narrow_view_a_strip_title_leaves_out_whole_facts_never_half_a_number():
+    kept = JointsPlot(samples(), ROBOT, 36, 32)
+    for cursor in (None, 1.0):
+        titles = [line.rstrip() for line in kept.render(cursor).plain.split("\n") if line.startswith("j")]
+        assert titles[0] == ("j1 base  limits -155…+155°" if cursor is None else titles[0])
+        assert all(title.endswith(("°", "%", "°/s")) for title in titles), titles
+        assert cursor is None or all("  now " in title for title in titles)
+
+
 @pytest.mark.parametrize(("width", "height"), [(30, MIN_JOINTS_HEIGHT), (120, 40)])
 def test_the_joints_view_is_exactly_the_size_asked(width, height):
     text = render_joints(samples(), ROBOT, width, height)

@@ -1,10 +1,11 @@
 """The Joints view (SPEC §7): the five joint angles against time in braille, their limits drawn, and each
 joint's speed as a percentage of its maximum, with an optional cursor at a time.
 
-Each joint has a strip: a title line (its name, its angle and speed at the cursor, the angle range shown,
-its limits, its peak speed), the angle against time in braille (rasterised by :mod:`plot`, so a million
-samples cost a few array operations), its limits as dotted lines where they fall inside the strip, and one
-row of its speed as block heights (▁ … █: the fastest sample in each column, in percent of the joint's
+Each joint has a strip: a title line (its name, its angle and speed at the cursor, its limits, its peak
+speed, the angle range the strip shows, as many of them as fit whole), the angle against time in braille
+(rasterised by :mod:`plot`, so a million samples cost a few array operations), its limits as dotted lines
+where they fall inside the strip, and one row of its speed as block heights (▁ … █: the fastest sample in
+each column, in percent of the joint's
 maximum; red above 95 %). A time axis closes the plot. The result is a rich ``Text`` of exactly the size asked; a
 :class:`JointsPlot` keeps it, to draw it again with the cursor elsewhere. This module never imports Textual.
 
@@ -63,17 +64,20 @@ class JointsPlot:
         heights = [strips // 5 + (j < strips % 5) for j in range(5)]
         self.lines: list[str] = []
         self.runs: list[tuple[int, int, int, str]] = []  # (line, start, end, style)
-        self.titles: list[tuple[int, str, str]] = []  # each joint's title line, its name, the rest of it
+        self.titles: list[tuple[int, str, tuple[str, ...]]] = []  # each joint's title line, its name, its facts
         self.traces: list[int] = []  # the lines the cursor marks: every strip's angle and speed rows
         for j in range(5):
             angles = samples.joints[:, j]
             low, high = _strip_range(angles, robot.limits[j])
             peak = float(percent[:, j].max()) if len(samples) else 0.0
             name = f"j{j + 1} {JOINT_NAMES[j]}"
-            facts = f"  {low:+.0f}…{high:+.0f}°  limits {robot.limits[j, 0]:+.0f}…{robot.limits[j, 1]:+.0f}°"
-            facts += f"  speed ≤ {peak:.0f} % of {robot.max_joint_speed[j]:g}°/s"
+            facts = (
+                f"limits {robot.limits[j, 0]:+.0f}…{robot.limits[j, 1]:+.0f}°",
+                f"speed ≤ {peak:.0f} % of {robot.max_joint_speed[j]:g}°/s",
+                f"shown {low:+.0f}…{high:+.0f}°",
+            )
             self.titles.append((len(self.lines), name, facts))
-            self._add(name + facts, [(0, width, TITLE_STYLE)])
+            self._add(_title((name, *facts), width), [(0, width, TITLE_STYLE)])
             rows = heights[j] - 2
             glyphs, styles = _angle_cells(samples.t, angles, duration, low, high, robot.limits[j], plot_cols, rows)
             for row in range(rows):
@@ -113,9 +117,18 @@ class JointsPlot:
         lines = list(lines)
         for j, (line, name, facts) in enumerate(self.titles):
             # right after the name: in a narrow view the values at the cursor matter most
-            now = f"  now {samples.joints[row, j]:+.1f}° {percent[j]:.0f} %"
-            lines[line] = (name + now + facts)[: self.width].ljust(self.width)
+            now = f"now {samples.joints[row, j]:+.1f}° {percent[j]:.0f} %"
+            lines[line] = _title((name, now, *facts), self.width).ljust(self.width)
         return StyledLines(self.width, lines, _with_cursor(runs, set(self.traces), column))
+
+
+def _title(parts: tuple[str, ...], width: int) -> str:
+    """A strip's title in ``width`` cells: its last parts left out whole until the rest fits (never a number
+    cut in half), the name cut only when it alone is too long."""
+    kept = list(parts)
+    while len(kept) > 1 and len("  ".join(kept)) > width:
+        kept.pop()
+    return "  ".join(kept)[:width]
 
 
 def _with_cursor(

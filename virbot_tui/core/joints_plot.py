@@ -5,9 +5,9 @@ Each joint has a strip: a title line (its name, its angle and speed at the curso
 speed, the angle range the strip shows, as many of them as fit whole), the angle against time in braille
 (rasterised by :mod:`plot`, so a million samples cost a few array operations), its limits as dotted lines
 where they fall inside the strip, and one row of its speed as block heights (▁ … █: the fastest sample in
-each column, in percent of the joint's
-maximum; red above 95 %). A time axis closes the plot. The result is a rich ``Text`` of exactly the size asked; a
-:class:`JointsPlot` keeps it, to draw it again with the cursor elsewhere. This module never imports Textual.
+each column, in percent of the joint's maximum; red above 95 %). A time axis closes the plot. The result is a
+rich ``Text`` of exactly the size asked; a :class:`JointsPlot` keeps it, to draw it again with the cursor
+elsewhere. This module never imports Textual.
 
 Units: degrees, seconds, deg/s.
 """

@@ -12,11 +12,12 @@ from tui_helpers import messages, running, screen_lines, settle
 
 from virbot_tui import cli
 from virbot_tui.core import Approach
+from virbot_tui.core.language import KEYWORDS
 from virbot_tui.demo import demo_path
 from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
 from virbot_tui.tui.benchmark import build_workspace, time_edits, time_frames
-from virbot_tui.tui.commands import ActionsProvider, all_actions
+from virbot_tui.tui.commands import INTRODUCTION, ActionsProvider, all_actions
 from virbot_tui.tui.editor_pane import ProgramEditor
 from virbot_tui.tui.pane import Pane
 from virbot_tui.tui.preview_pane import PreviewPane
@@ -104,6 +105,12 @@ async def test_the_footer_shows_help_run_and_the_rate_whole_before_the_pane_s_ke
         await pilot.press("f2")
         await pilot.pause()
         assert "Jog" in [str(label.render()) for label in app.query_one(Footer).query(FooterLabel)]
+
+
+def test_the_help_s_word_on_the_language_names_every_statement_in_lines_that_fit_80_columns():
+    statements = [line for line in INTRODUCTION.split("\n\n")[1].splitlines() if line.startswith("  ")]
+    assert set(KEYWORDS) <= {word.strip(";[") for line in statements for word in line.split()}
+    assert all(len(line) <= 72 for line in statements)  # the help's width at 80×24: no line wraps
 
 
 def test_every_binding_with_a_description_is_a_palette_action():

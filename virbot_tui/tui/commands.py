@@ -33,9 +33,10 @@ program in real time, < and > slower and faster: a path the arm cannot follow ru
 cannot take and stops there, saying why; a program with other errors does not start.
 
 Program statements end with ';' and # starts a comment:
-  GS <approach> P1 P2 P3 P4 …;   smooth Catmull-Rom curve through 4 or more points
+  GS <approach> P1 P2 P3 P4 …;   smooth curve through 4 or more points
   GP [<approach>] P5;            straight line to a point
-  HOME;  OPEN;  CLOSE;
+  GC [<approach>] END VIA;       arc from the arm through VIA to END
+  HOME;  OPEN;  CLOSE;  SPEED <TCP mm/s>;  WAIT <seconds>;
 Approaches: FRONT (pitch 0°), UP (from above), BACK (pitch 180°), FIXED (keep the arm's), FREE (the points' own).
 Every action is also in the command palette (ctrl+p)."""
 

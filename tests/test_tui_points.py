@@ -156,6 +156,7 @@ async def test_delete_asks_first_with_cancel_chosen_and_says_where_the_point_is_
     await app_pilot.press("d")
     assert isinstance(app.screen, ConfirmScreen)
     assert "lines 8, 9" in app.screen.message and "Control Points list" in app.screen.message
+    assert "It leaves the Control Points list; the program keeps its name" in app.screen.message
     await app_pilot.press("enter")  # enter gives the safe answer
     assert "P1" in app.session.workspace.points and not isinstance(app.screen, ConfirmScreen)
     await app_pilot.press("d", "left", "enter")  # ← goes to Delete

@@ -116,4 +116,5 @@ def delete_question(name: str, program: ProgramText | None, control_points: tupl
         after.append("it leaves the Control Points list")
     if lines:
         after.append("the program keeps its name and shows where it is missing")
-    return f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? {'; '.join(after).capitalize()}."
+    consequences = "; ".join(after)
+    return f"{name} is used by {' and '.join(uses)}.\nDelete it anyway? {consequences[0].upper()}{consequences[1:]}."

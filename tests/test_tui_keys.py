@@ -42,3 +42,12 @@ async def test_a_table_cursor_moved_in_a_burst_is_where_the_next_key_acts(app_pi
     )
     assert messages(app)[-2:] == ["undid: duplicate P6 as P7", "redid: duplicate P6 as P7"]
     assert app.query_one(PointsPane).table.cursor_row == 7
+
+
+async def test_pane_keys_behind_a_dialog_do_not_reach_the_pane_they_name(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("d", "f3", "x")  # the delete dialog is up: F3 and x are not the Control points pane's
+    assert app.session.workspace.control_points == ["P1", "P2", "P3", "P4"]
+    assert app.screen.is_modal and app.focused.screen is app.screen
+    await app_pilot.press("escape", "f3", "x")
+    assert app.session.workspace.control_points == ["P2", "P3", "P4"]

@@ -150,6 +150,9 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         if action in ("slower", "faster"):
             return self.rate_action_state(action, parameters)
+        if action == "show_pane":
+            # Not behind a dialog: the focus would move to a pane under it, which would then take its keys.
+            return not self.screen.is_modal
         return True
 
     def get_key_display(self, binding: Binding) -> str:

@@ -74,7 +74,7 @@ async def test_the_help_lists_every_pane_s_keys_as_the_readme_does(app_pilot):
     await app_pilot.press("f1")
     assert isinstance(app.screen, HelpScreen)
     titles = [group.title for group in app.screen.groups]
-    assert titles == ["Global", "Points", "Control points", "Program", "Preview"]
+    assert titles == ["Global", "Points", "Control points", "Program", "Preview", "Parameters"]
     rows = {group.title: {keys: what for keys, what, _ in group.rows} for group in app.screen.groups}
     assert {"F7", "^s"} <= set(rows["Global"])
     assert rows["Points"]["enter"] == "Move to the point" and rows["Points"]["d"] == "Delete"

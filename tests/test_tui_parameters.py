@@ -85,3 +85,16 @@ async def test_choices_and_switches_apply_at_once_and_speak_as_the_file_does(app
     assert str(ghost.label) == "false"
     assert message(app) == "ghost_gripper = false"
     assert app.query_one("#preview")._static.ghosts is None
+
+
+async def test_down_and_up_move_between_the_fields_and_the_one_reached_takes_the_typing(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("f6", "down", "down", "up", "down")  # elbow -> granularity -> tension -> … -> tension
+    field = app.query_one("#parameter-tension", Input)
+    assert app.focused is field and field.region.height == 1  # on screen, not scrolled away
+    assert "tension" in message(app).lower() or "curve" in message(app).lower()
+    await app_pilot.press(*"0.3", "enter")  # the value is selected as the field is reached: typing replaces it
+    await settle(app_pilot)
+    assert app.session.workspace.parameters.tension == 0.3
+    await app_pilot.press("up", "up", "up")  # past the first field: stays there
+    assert app.focused is app.query_one("#parameter-elbow")

@@ -10,6 +10,7 @@ from __future__ import annotations
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
+from textual.binding import Binding
 from textual.containers import Grid, VerticalScroll
 from textual.events import DescendantFocus
 from textual.reactive import var
@@ -53,6 +54,11 @@ class ParametersPane(Pane):
     PANE_TITLE = "Parameters"
     PANE_KEY = "f6"
     COMPONENT_CLASSES = {"parameters--error", "parameters--warning"}
+    # Priority: the scroll around the fields would take ↑ ↓ to scroll, leaving the focus on a field scrolled away.
+    BINDINGS = [
+        Binding("up", "field(-1)", "The field above", show=False, priority=True, id="parameters.up"),
+        Binding("down", "field(1)", "The field below", show=False, priority=True, id="parameters.down"),
+    ]
 
     parameters: var[Parameters] = var(Parameters, init=False)  # from the app
 
@@ -86,6 +92,12 @@ class ParametersPane(Pane):
             )
         widget.tooltip = f"{spec.description} ({spec.expectation})"
         return widget
+
+    def action_field(self, step: int) -> None:
+        fields = [self.query_one(f"#{field_id(spec.name)}") for spec in parameter_specs()]
+        index = fields.index(self.app.focused) if self.app.focused in fields else 0
+        # At once, not after this event (as Widget.focus does): the keys typed next go to that field.
+        self.screen.set_focus(fields[min(max(index + step, 0), len(fields) - 1)])
 
     @property
     def main_widget(self) -> Widget:

@@ -304,3 +304,10 @@ async def test_the_edit_form_switches_a_point_between_joints_and_cartesian(app_p
     await app_pilot.press("enter")
     point = app.session.workspace.points["P6"]
     assert point.joints is None and point.xyz[2] == 300.0
+
+
+@pytest.mark.app(points=["over_the_feeder_tray = { xyz = [300.0, -280.0, 250.0], pitch = -90.0, roll = 0.0 }"])
+async def test_the_readout_says_where_enter_goes_whole_for_a_long_name(app_pilot):
+    readout = app_pilot.app.query_one("#readout")
+    last = screen_lines(readout)[-1].rstrip()
+    assert last.endswith("over_the_feeder_tray: enter goes there")

@@ -43,15 +43,22 @@ class Readout(Widget):
         step = STEP_SIZES[self.step_index]
         if self.cartesian:
             unit = "mm" if self.joint < 3 else "°"
-            line.append(f"\njog {POSE_AXES[self.joint]} ±{step:g}{unit} (j: joints) · ")
+            jog = f"jog {POSE_AXES[self.joint]} ±{step:g}{unit} (j: joints) · "
         else:
-            line.append(f"\njog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{step:g}° (j: x y z) · ")
+            jog = f"jog J{self.joint + 1} {JOINT_NAMES[self.joint]} ±{step:g}° (j: x y z) · "
+        line.append("\n" + jog)
+        room = max(self.size.width - len(jog), 1) if self.size.width else 1_000
         info = self.highlighted
         if info is not None and not info.ok:
-            line.append(f"{info.point.name}: {info.reason}", style=self.get_component_rich_style("readout--bad"))
+            words = f"{info.point.name}: {info.reason}"
+            fitted = words if len(words) <= room else words[: room - 1] + "…"
+            line.append(fitted, style=self.get_component_rich_style("readout--bad"))
         elif info is not None:
             form = "joints" if info.point.joints is not None else "Cartesian"
-            line.append(f"{info.point.name} ({form}) is reachable: enter goes there")
+            name = info.point.name
+            # the longest that fits: a long name leaves out the form, then the word "reachable"
+            sayings = (f"{name} ({form}) is reachable: enter goes there", f"{name}: enter goes there")
+            line.append(next((words for words in sayings if len(words) <= room), sayings[-1][: room - 1] + "…"))
         else:
             line.append("r records the posture as a new point")
         return line

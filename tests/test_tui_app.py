@@ -6,6 +6,7 @@ import io
 
 import pytest
 from textual.command import CommandPalette
+from textual.content import Content
 from textual.widgets import Footer
 from textual.widgets._footer import FooterKey, FooterLabel
 from tui_helpers import messages, running, screen_lines, settle
@@ -129,6 +130,13 @@ async def palette(pilot, query: str) -> None:
     await pilot.pause(0.3)
     await pilot.press("enter")
     await settle(pilot)
+
+
+async def test_the_palette_names_each_action_s_key(app_pilot):
+    provider = ActionsProvider(app_pilot.app.screen)
+    helps = {hit.text: Content.from_markup(hit.help).plain async for hit in provider.discover()}  # shown as markup
+    assert helps["Points: Record"].startswith("r · record the posture")
+    assert helps["Points: Smaller step"] == "[" and helps["Global: Save"].startswith("^s · ")
 
 
 async def test_the_palette_runs_a_pane_action(app_pilot):

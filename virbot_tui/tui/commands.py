@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 from textual.binding import Binding
 from textual.command import DiscoveryHit, Hit, Hits, Provider
+from textual.markup import escape
 
 from .control_points_pane import ControlPointsPane
 from .editor_pane import EditorPane
@@ -80,16 +81,20 @@ def _bindings(declared) -> list[Binding]:
     return unique
 
 
+def key_names(app: VirbotApp, binding: Binding) -> str:
+    """The binding's keys as the footer names them: ``^s``, ``F7``, ``d, delete``."""
+    return binding.key_display or ", ".join(
+        app.get_key_display(Binding(key, binding.action)) for key in binding.key.split(",")
+    )
+
+
 def help_groups(app: VirbotApp) -> list[HelpGroup]:
     """The keys of the app and of each pane, with those of the widgets inside the pane (enter in a list)."""
     groups: dict[str, list[tuple[str, str, str]]] = {}
     shown = [(action.scope, action.binding) for action in all_actions(type(app))]
     shown += [(pane.PANE_TITLE, binding) for pane in PANES for binding in _bindings(pane.HELP_ALSO)]
     for scope, binding in shown:
-        keys = binding.key_display or ", ".join(
-            app.get_key_display(Binding(key, binding.action)) for key in binding.key.split(",")
-        )
-        groups.setdefault(scope, []).append((keys, binding.description, binding.tooltip))
+        groups.setdefault(scope, []).append((key_names(app, binding), binding.description, binding.tooltip))
     order = ["Global", *(pane.PANE_TITLE for pane in PANES)]
     return [HelpGroup(scope, groups[scope]) for scope in order if scope in groups]
 
@@ -102,16 +107,19 @@ class ActionsProvider(Provider):
 
     async def discover(self) -> Hits:
         for action in self._actions():
-            yield DiscoveryHit(action.title, self._runner(action), help=action.binding.tooltip or None)
+            yield DiscoveryHit(action.title, self._runner(action), help=self._help(action))
 
     async def search(self, query: str) -> Hits:
         matcher = self.matcher(query)
         for action in self._actions():
             score = matcher.match(action.title)
             if score > 0:
-                yield Hit(
-                    score, matcher.highlight(action.title), self._runner(action), help=action.binding.tooltip or None
-                )
+                yield Hit(score, matcher.highlight(action.title), self._runner(action), help=self._help(action))
+
+    def _help(self, action: Action) -> str:
+        """Under the title: the key, so that the palette teaches it, and what the action does."""
+        keys = key_names(self.app, action.binding)  # type: ignore[arg-type]
+        return escape(f"{keys} · {action.binding.tooltip}" if action.binding.tooltip else keys)  # it is markup
 
     def _runner(self, action: Action):
         async def run() -> None:

@@ -143,6 +143,18 @@ async def test_gs_writes_the_statement_on_a_line_of_its_own(app_pilot, pane):
     assert [d.line for d in app.plan.diagnostics if d.code == "implicit-move"] == [6, 11]  # GS UP: turn first
 
 
+@pytest.mark.app(
+    size=(80, 24), program="GP FRONT P1;   # a comment that runs past the editor's right edge, far past it\n"
+)
+async def test_at_80_columns_the_written_gs_shows_from_its_first_column(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("f3", "g")
+    await app_pilot.pause()
+    editor = app.query_one("#editor")
+    assert editor.has_focus and editor.text.startswith("GS FRONT P1 P2 P3 P4;\n")
+    assert editor.scroll_offset.x == 0  # hidden until then, it had scrolled sideways to its cursor
+
+
 async def test_gs_needs_four_control_points(app_pilot, pane):
     app = app_pilot.app
     await app_pilot.press("x", "g")

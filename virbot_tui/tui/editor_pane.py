@@ -352,3 +352,9 @@ class EditorPane(Pane):
         else:
             editor.insert(f"\n{statement}", (row, len(line)))
         editor.focus()
+        # At 80 columns the editor was hidden until now, too narrow for the cursor: it scrolled sideways for it.
+        editor.call_after_refresh(self._scroll_to_cursor)
+
+    def _scroll_to_cursor(self) -> None:
+        self.editor.scroll_to(x=0, animate=False, immediate=True)
+        self.editor.scroll_cursor_visible()

@@ -106,6 +106,11 @@ async def test_the_footer_shows_help_run_and_the_rate_whole_before_the_pane_s_ke
         await pilot.press("f2")
         await pilot.pause()
         assert "Jog" in [str(label.render()) for label in app.query_one(Footer).query(FooterLabel)]
+        await pilot.resize_terminal(60, 24)  # narrower than both: fitted again
+        await pilot.pause(0.1)
+        footer = app.query_one(Footer)
+        assert all(item.region.right <= footer.region.right for item in footer.query(FooterKey))
+        assert "F7" in {item.key_display for item in footer.query(FooterKey)}
 
 
 def test_the_help_s_word_on_the_language_names_every_statement_in_lines_that_fit_80_columns():

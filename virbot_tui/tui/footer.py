@@ -47,9 +47,8 @@ class KeyFooter(Footer):
                 break
             room -= width
             shown.add(id(entry))
-        panes = [entry for entry in entries if entry.rank is None]
-        apps = sorted((entry for entry in entries if entry.rank is not None), key=lambda entry: entry.rank)
-        for entry in panes + apps:
+        # the pane's keys first, where the focus is, then the app's in the order of APP_KEYS
+        for entry in sorted(entries, key=lambda entry: -1 if entry.rank is None else entry.rank):
             if id(entry) in shown:
                 yield from self.draw(entry)
         if palette is not None:
@@ -85,10 +84,14 @@ class KeyFooter(Footer):
 
     @staticmethod
     def by_importance(entries: list[Entry]) -> list[Entry]:
-        first = [entry for entry in entries if entry.rank is not None and entry.rank < FIRST_APP_KEYS]
-        rest = [entry for entry in entries if entry.rank is not None and entry.rank >= FIRST_APP_KEYS]
-        panes = [entry for entry in entries if entry.rank is None]
-        return sorted(first, key=lambda e: e.rank) + panes + sorted(rest, key=lambda e: e.rank)  # type: ignore[arg-type,return-value]
+        """The app's first keys, the pane's in their order (the sort is stable), the app's others."""
+
+        def importance(entry: Entry) -> tuple[int, int]:
+            if entry.rank is None:
+                return (1, 0)
+            return (0 if entry.rank < FIRST_APP_KEYS else 2, entry.rank)
+
+        return sorted(entries, key=importance)
 
     def palette_key(self) -> tuple[Binding, bool] | None:
         if not (self.show_command_palette and self.app.ENABLE_COMMAND_PALETTE):

@@ -1,0 +1,78 @@
+"""The ``virbot`` command (SPEC §6, §8): the app, and the headless ``check``, ``run``, ``export``, ``plot``
+and ``bench``.
+
+This package parses the arguments and has the handlers, one module per command (``check``, ``run``,
+``export``, ``plot``, ``app``; what they share in ``common``); the work is the core's, the output formats
+are ``virbot_tui.output``'s. The headless commands never import Textual, and each imports only what it
+uses (rich only for ``plot``), so ``virbot check`` answers fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from .. import __version__
+from . import check, export, plot, run
+from .app import open_app
+from .common import EXIT_USAGE, guarded, say, terminating_signals
+
+SUBCOMMANDS = ("check", "run", "export", "plot", "bench")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``virbot`` command with ``argv`` (default: the process's arguments); returns the exit code."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    return guarded(lambda: _dispatch(args), args)
+
+
+def _dispatch(args: list[str]) -> int:
+    try:
+        if args and args[0] == "bench":
+            from ..bench import main as bench_main
+
+            return bench_main(args[1:])
+        return _dispatch_to_parser(args)
+    except SystemExit as exit_request:  # argparse's --help, --version and usage errors: return, don't exit
+        return exit_request.code if isinstance(exit_request.code, int) else EXIT_USAGE
+
+
+def _dispatch_to_parser(args: list[str]) -> int:
+    parser = _parser()
+    # `virbot FILE` and `virbot COMMAND …` share the first argument: a command name or an option is a
+    # command, anything else is the FILE to open.
+    if args and args[0] not in SUBCOMMANDS and not args[0].startswith("-"):
+        if len(args) > 1:
+            return _usage_error(parser, f"unrecognized arguments: {' '.join(args[1:])}")
+        return open_app(Path(args[0]))
+    if not args:
+        return open_app(None)
+    options = parser.parse_args(args)
+    with terminating_signals():
+        return options.handler(options)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="virbot",
+        usage="virbot [FILE]\n       virbot COMMAND [options]",
+        description="Offline programming for the Scorbot ER-4PC. With no COMMAND, open the app on the "
+        "workspace FILE, or on the bundled demo when no FILE is given.",
+        epilog="'virbot COMMAND --help' describes a command. To open a file named like a command, give a "
+        "path: virbot ./check",
+    )
+    parser.add_argument("--version", action="version", version=f"virbot {__version__}")
+    commands = parser.add_subparsers(title="commands", metavar="COMMAND", required=True, prog="virbot")
+    for command in (check, run, export, plot):
+        command.add_parser(commands)
+    # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
+    commands.add_parser("bench", help="the paper's performance grid: virbot bench [--quick] [--json]")
+    return parser
+
+
+def _usage_error(parser: argparse.ArgumentParser, message: str) -> int:
+    parser.print_usage(sys.stderr)
+    say(message)
+    return EXIT_USAGE

@@ -1,0 +1,129 @@
+"""What every ``virbot`` command shares: the exit codes, the messages on stderr, reading a workspace, and
+what stops a command (SIGTERM and SIGHUP unwind as ctrl+c does; a closed pipe, running out of memory and a
+bug each end in one line and an exit code)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import TYPE_CHECKING
+
+from .. import __version__
+
+if TYPE_CHECKING:
+    from ..core.diagnostics import Diagnostic
+    from ..core.workspace import Workspace
+
+EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
+EXIT_INTERRUPTED = 130
+
+
+def say(message: str) -> None:
+    print(f"virbot: {message}", file=sys.stderr)
+
+
+def count(number: int, noun: str) -> str:
+    return f"{number} {noun}{'' if number == 1 else 's'}"
+
+
+def print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None:
+    for diagnostic in diagnostics:
+        print(diagnostic.format(filename), file=sys.stderr)
+
+
+def load(path: str) -> tuple[Workspace, list[Diagnostic]] | int:
+    """The workspace at ``path`` and its diagnostics, or the exit code once the reason was said: 2 when the file
+    cannot be read, 1 when it is not a workspace."""
+    from ..core.diagnostics import sort_key
+    from ..core.workspace import WorkspaceError, load_workspace
+
+    try:
+        workspace, diagnostics = load_workspace(path, editable=False)  # read, never edited here
+    except WorkspaceError as error:
+        say(str(error))
+        return EXIT_USAGE
+    if workspace is None:
+        print_diagnostics(sorted(diagnostics, key=sort_key), path)
+        return EXIT_ERRORS
+    return workspace, diagnostics
+
+
+def duration(seconds: float) -> str:
+    from ..core.planning import format_duration
+
+    return format_duration(seconds)
+
+
+class Terminated(BaseException):
+    """SIGTERM or SIGHUP, raised where the command is, so that it unwinds and cleans up as on ctrl+c."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+@contextmanager
+def terminating_signals() -> Iterator[None]:
+    """Turn SIGTERM and SIGHUP into Terminated while a headless command runs (a signal ignored when it
+    started, as under nohup, stays ignored)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():  # only the main thread takes signals
+        yield
+        return
+    watched = [s for s in (signal.SIGTERM, signal.SIGHUP) if signal.getsignal(s) is not signal.SIG_IGN]
+
+    def terminate(signum: int, _frame: object) -> None:
+        for other in watched:  # one is enough: a second must not cut the cleanup short
+            signal.signal(other, signal.SIG_IGN)
+        raise Terminated(signum)
+
+    previous = {s: signal.signal(s, terminate) for s in watched}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
+def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
+    """Run ``command`` and return its exit code, or the one of what stopped it, said in one line: a reader
+    that left, ctrl+c, SIGTERM or SIGHUP, running out of memory, or a bug (with its traceback only when
+    VIRBOT_TRACEBACK is set)."""
+    try:
+        return command()
+    except BrokenPipeError:
+        # The reader went away (`virbot run … | head`): stop quietly, and keep Python's exit-time flush of
+        # stdout from complaining about the closed pipe.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_ERRORS
+    except KeyboardInterrupt:
+        say("interrupted")
+        return EXIT_INTERRUPTED
+    except Terminated as stop:
+        say(signal.strsignal(stop.signum).lower())  # "terminated", "hangup"
+        return 128 + stop.signum
+    except Exception as error:  # a bug, not bad input: still one line, unless asked for the traceback
+        if os.environ.get("VIRBOT_TRACEBACK"):
+            raise
+        from ..core.memory import is_out_of_memory
+
+        if not is_out_of_memory(error):
+            reason = " ".join(str(error).split())
+            say(
+                f"internal error: {type(error).__name__}: {reason} (a bug in virbot {__version__}: please "
+                "report it with the file that caused it; VIRBOT_TRACEBACK=1 shows where it happened)"
+            )
+            return EXIT_USAGE
+    # Out of memory: said once the error and the frames holding what filled the memory are gone.
+    from ..core.memory import memory_limits
+
+    say(
+        f"out of memory: {args[0] if args else 'virbot'} needed more than it may have ({memory_limits()}); a "
+        "smaller file or granularity needs less, and virbot run --strategy fused holds only a chunk of the "
+        "path at a time"
+    )
+    return EXIT_ERRORS

@@ -1,0 +1,134 @@
+"""``virbot export FILE --to FORMAT``: the timed trajectory for ROS 2, Kutzer's ScorBot Toolbox or as
+fixed-rate CSV (the formats are ``virbot_tui.output.exports``')."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, duration, load, print_diagnostics, say
+
+# `virbot export`'s options that only some formats take (the formats say which: output.exports).
+EXPORT_OPTIONS = {"tolerance": "--tolerance", "rate": "--rate", "sim": "--sim", "joint_names": "--joint-names"}
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    from ..core.parameters import EXPORT_RATE, EXPORT_TOLERANCE
+    from ..output.exports import EXPORT_FORMATS, ROS2_JOINT_NAMES
+
+    export = commands.add_parser(
+        "export",
+        help="write the timed trajectory for ROS 2, Kutzer's ScorBot Toolbox or as fixed-rate CSV",
+        description="Plan the program of FILE and write its timed trajectory in a form the software that "
+        "drives a real Scorbot takes as it is. On errors in the program, or a program the format refuses, "
+        "nothing is written and an existing output file is left as it was (exit 1).",
+        epilog="Formats: "
+        + "; ".join(f"{name}: {fmt.description}" for name, fmt in EXPORT_FORMATS.items())
+        + ". An option that the chosen format does not take is refused.",
+    )
+    export.add_argument("file", metavar="FILE", help="workspace file (.toml)")
+    export.add_argument("--to", required=True, choices=tuple(EXPORT_FORMATS), help="the format")
+    export.add_argument("--out", metavar="PATH", help="where to write it; '-' or none: stdout")
+    export.add_argument(
+        "--tolerance",
+        type=_option_reader(EXPORT_TOLERANCE),
+        metavar="MM",
+        help=f"ros2, kutzer: {EXPORT_TOLERANCE.description}: {EXPORT_TOLERANCE.expectation} "
+        f"(default {EXPORT_TOLERANCE.default:g})",
+    )
+    export.add_argument(
+        "--rate",
+        type=_option_reader(EXPORT_RATE),
+        metavar="HZ",
+        help=f"csv: {EXPORT_RATE.description}: {EXPORT_RATE.expectation} (default {EXPORT_RATE.default:g})",
+    )
+    export.add_argument(
+        "--sim", action="store_true", default=None, help="kutzer: a script for the toolbox's simulator instead"
+    )
+    export.add_argument(
+        "--joint-names",
+        type=_joint_names,
+        metavar="A,B,C,D,E",
+        help=f"ros2: the controller's five joints, base first (default {','.join(ROS2_JOINT_NAMES)})",
+    )
+    export.set_defaults(handler=export_program)
+
+
+def _option_reader(spec) -> Callable[[str], object]:
+    """An argparse type reading an option checked as a parameter is (``core.parameters``)."""
+
+    def read(text: str) -> object:
+        try:
+            return spec.check(spec.read(text))
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return read
+
+
+def _joint_names(text: str) -> tuple[str, ...]:
+    import re
+
+    names = tuple(name.strip() for name in text.split(","))
+    if len(names) != 5:
+        raise argparse.ArgumentTypeError(f"give the five joints' names, base first, got {len(names)}: {text[:80]!r}")
+    bad = next((name for name in names if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name)), None)
+    if bad is not None:
+        raise argparse.ArgumentTypeError(
+            f"{bad[:40]!r} is not a joint name: a letter or '_', then letters, digits or '_'"
+        )
+    if len(set(names)) != 5:
+        raise argparse.ArgumentTypeError(f"the five joints need five different names, got {text[:80]!r}")
+    return names
+
+
+def export_program(options: argparse.Namespace) -> int:
+    from ..core.check import check_workspace
+    from ..core.files import reason
+    from ..output import STDOUT
+    from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
+
+    started = time.perf_counter()
+    takes = EXPORT_FORMATS[options.to].options
+    given = {name: getattr(options, name) for name in EXPORT_OPTIONS}
+    refused = [EXPORT_OPTIONS[name] for name, value in given.items() if value is not None and name not in takes]
+    if refused:
+        taken = " and ".join(EXPORT_OPTIONS[name] for name in EXPORT_OPTIONS if name in takes) or "none of them"
+        say(f"export: --to {options.to} does not take {', '.join(refused)} (it takes {taken})")
+        return EXIT_USAGE
+    to_stdout = options.out in (None, STDOUT)
+    if not to_stdout and Path(options.out).resolve() == Path(options.file).resolve():
+        say(f"refusing to write the export over the workspace {options.file}: choose another --out")
+        return EXIT_USAGE
+    loaded = load(options.file)
+    if isinstance(loaded, int):
+        return loaded
+    workspace, diagnostics = loaded
+    result = check_workspace(workspace, diagnostics, file_positions=True)
+    print_diagnostics(result.diagnostics, options.file)
+    if not result.ok:
+        return EXIT_ERRORS
+    chosen = ExportOptions(options.to, **{name: value for name, value in given.items() if value is not None})
+    try:
+        done = export_checked(result, chosen, options.out, options.file)
+    except ExportRefused as refusal:
+        print_diagnostics(refusal.diagnostics, options.file)
+        return EXIT_ERRORS
+    except CannotOpen as error:
+        say(f"cannot write {options.out}: {reason(error)}")
+        return EXIT_USAGE
+    except OSError as error:
+        if isinstance(error, BrokenPipeError):  # the reader left: as `| head` does, quietly
+            raise
+        say(f"cannot write {options.out or 'stdout'}: {reason(error)}")
+        return EXIT_ERRORS
+    print_diagnostics(done.warnings, options.file)
+    print(
+        f"{options.file}: {done.count:,} {done.noun} ({options.to}), the program taking "
+        f"{duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
+        file=sys.stderr,
+    )
+    return EXIT_OK

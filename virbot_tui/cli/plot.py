@@ -10,7 +10,7 @@ from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, print_diagnostics, say
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
-    from ..core.plot import Scene
+    from ..core.scene import Scene
 
 PLOT_FALLBACK_WIDTH = 100
 JOINTS_PLOT_HEIGHT = 32  # five strips of a title, four rows of angle and one of speed, and the time axis
@@ -120,8 +120,8 @@ def _scene(result: CheckResult) -> Scene:
     gripper open or closed as the program leaves it, the obstacles and the table."""
     import numpy as np
 
-    from ..core.plot import Scene, ghost_strokes
     from ..core.robot import ER4PC, OK
+    from ..core.scene import Scene, ghost_strokes
 
     plan, parameters = result.plan, result.workspace.parameters
     samples = plan.samples

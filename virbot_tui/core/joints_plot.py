@@ -18,9 +18,10 @@ from rich.segment import Segment
 from rich.text import Text
 
 from .planning import Samples
-from .plot import AXIS_STYLE, NOT_OK_STYLE, PATH_STYLE, TITLE_STYLE, StyledLines, key_line
+from .plot import AXIS_STYLE, NOT_OK_STYLE, PATH_STYLE, TITLE_STYLE
 from .raster import BRAILLE_BASE, braille_cells, rasterise_polyline
 from .robot import JOINT_NAMES, RobotModel
+from .styled_lines import StyledLines, key_line
 
 MIN_JOINTS_WIDTH = 30
 ROWS_PER_JOINT = 3  # at least: the title, one row of angle, one of speed

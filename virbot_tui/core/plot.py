@@ -11,29 +11,33 @@ merged into each cell's character; the cell takes the colour of the highest-prio
 points, their names and the TCP replace the character. Everything but the arm and the TCP is rasterised once
 (:class:`StillViews`), so a frame of the moving arm costs the same however long the path.
 
-The scale is one mm per dot on both axes: a braille cell has 2 × 4 dots and a terminal cell is about twice
-as tall as it is wide, so the dots are close to square and shapes keep their proportions.
-
-Units: millimetres for every coordinate; pitch in degrees.
+What is drawn and how a view maps millimetres to dots is :mod:`scene`'s; this module lays the views out
+(title, ticks, axes, layers, legend) and styles them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 from rich.segment import Segment
-from rich.style import Style
-from rich.text import Span, Text
+from rich.text import Text
 
 from .raster import BRAILLE_BASE, braille_cells, polyline_cells, rasterise_polyline  # noqa: F401 - re-exported
-
-VIEWS = ("top", "front", "side")
-
-# view -> (horizontal axis index, vertical axis index); vertical grows upward on screen
-_VIEW_AXES = {"top": (0, 1), "front": (0, 2), "side": (1, 2)}
-_AXIS_NAMES = "xyz"
+from .scene import (  # noqa: F401 - VIEWS, ghost_strokes, gripper_jaws and scene_bounds re-exported
+    AXIS_NAMES,
+    VIEW_AXES,
+    VIEWS,
+    Projection,
+    Scene,
+    arm_with_jaws,
+    ghost_strokes,
+    gripper_jaws,
+    scene_bounds,
+    validate_view,
+    validated_bounds,
+)
+from .styled_lines import StyledLines, key_line
 
 MIN_WIDTH = 10
 MIN_HEIGHT = 4
@@ -72,212 +76,6 @@ _STYLES: tuple[str | None, ...] = (
 _PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP, _TABLE, _OBSTACLE = range(1, 9)
 
 
-def _as_points(value: object, name: str) -> np.ndarray:
-    points = np.asarray(value, dtype=float)
-    if points.size == 0:
-        return points.reshape(0, 3)
-    if points.ndim != 2 or points.shape[1] != 3:
-        raise ValueError(f"{name} must have shape (N, 3) in mm, got {points.shape}")
-    return points
-
-
-@dataclass
-class Scene:
-    """What a plot shows. Coordinates in mm; non-finite rows are skipped (a NaN row breaks a polyline).
-
-    path:           (N, 3) the sampled TCP path, drawn as a polyline; may be empty.
-    control_points: (M, 3) drawn as one-cell markers.
-    control_ok:     (M,) bool, green when True, red when False; None means all reachable.
-    arm:            (K, 3) joint positions from the base to the TCP (stick figure), or None.
-    ghosts:         (G, 2, 3) start and end of each ghost-gripper stroke (see ``ghost_strokes``), or None.
-    tcp:            (3,) the current TCP, or None.
-    labels:         M names drawn right of their control point where the cells are free, or None.
-    obstacles:      (B, 2, 3) boxes, each [[x, y, z min], [x, y, z max]], outlined in every view, or None.
-    table:          draw the table top (z = 0) as a line in the front and side views.
-    gripper:        with ``arm``: its jaws at the TCP, open (True) or closed (False); None draws none.
-    """
-
-    path: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
-    control_points: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
-    control_ok: np.ndarray | None = None
-    arm: np.ndarray | None = None
-    ghosts: np.ndarray | None = None
-    tcp: np.ndarray | None = None
-    labels: Sequence[str] | None = None
-    obstacles: np.ndarray | None = None
-    table: bool = False
-    gripper: bool | None = None
-
-    def __post_init__(self) -> None:
-        self.path = _as_points(self.path, "path")
-        self.control_points = _as_points(self.control_points, "control_points")
-        count = len(self.control_points)
-        self.control_ok = (
-            np.ones(count, dtype=bool) if self.control_ok is None else np.asarray(self.control_ok, dtype=bool)
-        )
-        if self.control_ok.shape != (count,):
-            raise ValueError(f"control_ok must have shape ({count},), got {self.control_ok.shape}")
-        if self.arm is not None:
-            self.arm = _as_points(self.arm, "arm")
-        if self.ghosts is not None:
-            self.ghosts = np.asarray(self.ghosts, dtype=float)
-            if self.ghosts.size == 0:
-                self.ghosts = self.ghosts.reshape(0, 2, 3)
-            if self.ghosts.ndim != 3 or self.ghosts.shape[1:] != (2, 3):
-                raise ValueError(f"ghosts must have shape (G, 2, 3) in mm, got {self.ghosts.shape}")
-        if self.tcp is not None:
-            self.tcp = np.asarray(self.tcp, dtype=float)
-            if self.tcp.shape != (3,):
-                raise ValueError(f"tcp must have shape (3,) in mm, got {self.tcp.shape}")
-        if self.labels is not None and len(self.labels) != count:
-            raise ValueError(f"labels must name the {count} control points, got {len(self.labels)}")
-        if self.obstacles is not None:
-            self.obstacles = np.asarray(self.obstacles, dtype=float)
-            if self.obstacles.size == 0:
-                self.obstacles = self.obstacles.reshape(0, 2, 3)
-            if self.obstacles.ndim != 3 or self.obstacles.shape[1:] != (2, 3):
-                raise ValueError(f"obstacles must have shape (B, 2, 3) in mm, got {self.obstacles.shape}")
-
-    def _point_sets(self) -> list[np.ndarray]:
-        """Every (n, 3) mm array the plot draws."""
-        sets = [self.path, self.control_points]
-        if self.arm is not None:
-            sets.append(arm_with_jaws(self.arm, self.gripper))
-        if self.ghosts is not None:
-            sets.append(self.ghosts.reshape(-1, 3))
-        if self.tcp is not None:
-            sets.append(self.tcp[None, :])
-        if self.obstacles is not None:
-            sets.append(self.obstacles.reshape(-1, 3))
-        return sets
-
-
-JAW_LENGTH_MM = 30.0
-JAW_OPENING_MM = {True: 40.0, False: 8.0}  # between the jaws, open and closed (wide enough to see at a glance)
-
-
-def gripper_jaws(arm: np.ndarray, open_: bool) -> np.ndarray:
-    """The gripper's jaws at the end of the arm, as a polyline ``(4, 3)`` mm: a U from beside the TCP back
-    ``JAW_LENGTH_MM`` along one jaw, across the palm, and forward along the other jaw.
-
-    arm: ``(K, 3)`` joint positions, the TCP last. The jaws close across the gripper, horizontally (the roll
-    is not drawn: the width of the U is what shows whether they are open).
-    """
-    tcp = arm[-1]
-    axis = tcp - arm[-2]
-    length = np.linalg.norm(axis)
-    direction = axis / length if length > 0 else np.array([0.0, 0.0, -1.0])
-    across = np.cross(direction, [0.0, 0.0, 1.0])
-    if np.linalg.norm(across) < 1e-9:  # pointing straight up or down: across the plane through the base axis
-        base_angle = np.arctan2(tcp[1], tcp[0])
-        across = np.array([-np.sin(base_angle), np.cos(base_angle), 0.0])
-    across *= JAW_OPENING_MM[open_] / 2 / np.linalg.norm(across)
-    palm = tcp - JAW_LENGTH_MM * direction
-    return np.array([tcp + across, palm + across, palm - across, tcp - across])
-
-
-def arm_with_jaws(arm: np.ndarray, gripper: bool | None) -> np.ndarray:
-    """The arm's polyline ``(K, 3)`` mm, with its gripper's jaws after a break when ``gripper`` says how they are."""
-    if gripper is None or len(arm) < 2:
-        return arm
-    return np.concatenate([arm, np.full((1, 3), np.nan), gripper_jaws(arm, gripper)])
-
-
-def ghost_strokes(poses: np.ndarray, length_mm: float = 40.0) -> np.ndarray:
-    """The gripper body at each pose, as a stroke ending at the TCP.
-
-    poses: (M, 5) [x, y, z mm, pitch deg, roll deg]. A 5-axis arm points its gripper in the vertical plane
-    through the base axis: direction = (cos p·cos θ1, cos p·sin θ1, sin p) with θ1 = atan2(y, x), so pitch 0
-    points away from the base and -90 straight down. Returns (M, 2, 3) mm: [tcp - length·direction, tcp].
-    """
-    poses = np.asarray(poses, dtype=float).reshape(-1, 5)
-    tcp = poses[:, :3]
-    base_angle = np.arctan2(tcp[:, 1], tcp[:, 0])
-    pitch = np.radians(poses[:, 3])
-    direction = np.stack(
-        [np.cos(pitch) * np.cos(base_angle), np.cos(pitch) * np.sin(base_angle), np.sin(pitch)], axis=1
-    )
-    return np.stack([tcp - length_mm * direction, tcp], axis=1)
-
-
-def _finite_extremes(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """(3,) min and (3,) max over the finite rows of (n, 3) points, or None when there are none."""
-    # column by column: numpy reduces a long (n, 3) array along axis 0 many times slower
-    low = np.array([points[:, axis].min() for axis in range(3)])
-    high = np.array([points[:, axis].max() for axis in range(3)])
-    if not (np.isfinite(low).all() and np.isfinite(high).all()):
-        # fmin/fmax pass over NaN, the rows that break a path, without copying the array.
-        low = np.array([np.fmin.reduce(points[:, axis]) for axis in range(3)])
-        high = np.array([np.fmax.reduce(points[:, axis]) for axis in range(3)])
-    if np.isfinite(low).all() and np.isfinite(high).all():
-        return low, high
-    finite = points[np.isfinite(points).all(axis=1)]
-    return (finite.min(axis=0), finite.max(axis=0)) if len(finite) else None
-
-
-def scene_bounds(scene: Scene, padding: float = 0.05, minimum_span_mm: float = 10.0) -> np.ndarray:
-    """A (2, 3) mm box [[x, y, z min], [x, y, z max]] holding every finite point of the scene.
-
-    Each side is padded by ``padding`` × the largest span (the same mm on every axis) and every span is at
-    least ``minimum_span_mm``. One box serves all three views: pass it as ``bounds`` to keep the scale still
-    while only the arm moves. An empty scene gets a box of ``minimum_span_mm`` around the origin.
-    """
-    extremes = [_finite_extremes(points) for points in scene._point_sets() if len(points)]
-    extremes = [pair for pair in extremes if pair is not None]
-    if not extremes:
-        return np.array([[-0.5, -0.5, -0.5], [0.5, 0.5, 0.5]]) * minimum_span_mm
-    low = np.min([pair[0] for pair in extremes], axis=0)
-    high = np.max([pair[1] for pair in extremes], axis=0)
-    centre = (low + high) / 2
-    half = np.maximum((high - low) / 2, minimum_span_mm / 2) + padding * (high - low).max()
-    return np.stack([centre - half, centre + half])
-
-
-@dataclass(frozen=True)
-class _Projection:
-    """Maps mm in one view to continuous pixel coordinates, with the same mm per pixel on both axes."""
-
-    horizontal_axis: int
-    vertical_axis: int
-    left_mm: float
-    top_mm: float
-    mm_per_pixel: float
-
-    @classmethod
-    def fit(cls, view: str, bounds: np.ndarray, width_px: int, height_px: int) -> _Projection:
-        h_axis, v_axis = _VIEW_AXES[view]
-        low, high = bounds
-        h_span, v_span = high[h_axis] - low[h_axis], high[v_axis] - low[v_axis]
-        mm_per_pixel = max(h_span / width_px, v_span / height_px)
-        if not np.isfinite(mm_per_pixel) or mm_per_pixel <= 0:
-            mm_per_pixel = 1.0
-        h_centre, v_centre = (low[h_axis] + high[h_axis]) / 2, (low[v_axis] + high[v_axis]) / 2
-        return cls(
-            h_axis,
-            v_axis,
-            left_mm=h_centre - width_px * mm_per_pixel / 2,
-            top_mm=v_centre + height_px * mm_per_pixel / 2,
-            mm_per_pixel=mm_per_pixel,
-        )
-
-    def to_pixels(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(N, 3) mm -> (N,) columns and (N,) rows in continuous pixel coordinates."""
-        scale = 1.0 / self.mm_per_pixel
-        columns = points[:, self.horizontal_axis] - self.left_mm
-        columns *= scale
-        rows = self.top_mm - points[:, self.vertical_axis]
-        rows *= scale
-        return columns, rows
-
-    def to_cells(self, points: np.ndarray, cols: int, rows: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(N, 3) mm -> (cell row, cell column, visible), each (N,), for one-cell markers."""
-        x, y = self.to_pixels(points)
-        visible = (x >= 0) & (x <= 2 * cols) & (y >= 0) & (y <= 4 * rows)  # False for NaN
-        cell_col = np.minimum(np.where(visible, x, 0).astype(np.intp) // 2, cols - 1)
-        cell_row = np.minimum(np.where(visible, y, 0).astype(np.intp) // 4, rows - 1)
-        return cell_row, cell_col, visible
-
-
 def _nice_ticks(low: float, high: float, max_count: int) -> tuple[np.ndarray, float]:
     """Round tick values (steps of 1, 2 or 5 × 10^k mm) inside [low, high], and the step."""
     raw_step = (high - low) / max(max_count, 1)
@@ -304,18 +102,6 @@ def _validate_size(width: int, height: int) -> None:
             raise ValueError(f"{name} must be at most {high} cells, got {value}")
 
 
-def _validate_view(view: str) -> None:
-    if view not in _VIEW_AXES:
-        raise ValueError(f"unknown view {view!r}; expected top, front or side")
-
-
-def _validated_bounds(bounds: np.ndarray) -> np.ndarray:
-    box = np.asarray(bounds, dtype=float)
-    if box.shape != (2, 3) or not np.isfinite(box).all() or (box[0] > box[1]).any():
-        raise ValueError(f"bounds must be a finite (2, 3) mm box [[x, y, z min], [x, y, z max]], got {bounds!r}")
-    return box
-
-
 def render_view(scene: Scene, view: str, width: int, height: int, bounds: np.ndarray | None = None) -> Text:
     """One view as exactly ``height`` lines of exactly ``width`` cells, axes and title included.
 
@@ -333,14 +119,14 @@ class _StillView:
 
     def __init__(self, scene: Scene, view: str, width: int, height: int, box: np.ndarray) -> None:
         plot_rows = height - 3
-        h_name, v_name = (_AXIS_NAMES[axis] for axis in _VIEW_AXES[view])
+        h_name, v_name = (AXIS_NAMES[axis] for axis in VIEW_AXES[view])
 
         # the gutter holds the vertical tick labels, whose values depend on the scale, which depends on the
         # gutter: widen until the labels fit (the gutter only grows, so this settles in a step or two)
         label_width = 0
         while True:
             plot_cols = width - label_width - 1
-            projection = _Projection.fit(view, box, 2 * plot_cols, 4 * plot_rows)
+            projection = Projection.fit(view, box, 2 * plot_cols, 4 * plot_rows)
             v_labels = _vertical_labels(projection, plot_rows)
             needed = max((len(label) for label in v_labels.values()), default=0)
             if needed <= label_width or width - needed - 1 < _MIN_PLOT_COLUMNS:
@@ -389,64 +175,6 @@ class _StillView:
         return glyphs, styles
 
 
-@dataclass
-class StyledLines:
-    """Rendered lines before they become one ``Text`` or rich Segments: each exactly ``width`` cells, with
-    the styled runs (line, start, end, style) over them, which never overlap."""
-
-    width: int
-    lines: list[str]
-    runs: list[tuple[int, int, int, str]]
-
-    @classmethod
-    def beside(cls, parts: Sequence[StyledLines], gap: int) -> StyledLines:
-        offsets = np.cumsum([0] + [part.width + gap for part in parts])
-        runs = [
-            (line, start + o, end + o, style)
-            for part, o in zip(parts, offsets, strict=False)
-            for line, start, end, style in part.runs
-        ]
-        lines = [(" " * gap).join(row) for row in zip(*(part.lines for part in parts), strict=True)]
-        return cls(int(offsets[-1]) - gap, lines, runs)
-
-    @classmethod
-    def below(cls, parts: Sequence[StyledLines]) -> StyledLines:
-        offsets = np.cumsum([0] + [len(part.lines) for part in parts])
-        runs = [
-            (line + o, start, end, style)
-            for part, o in zip(parts, offsets, strict=False)
-            for line, start, end, style in part.runs
-        ]
-        return cls(parts[0].width, [line for part in parts for line in part.lines], runs)
-
-    def segments(self) -> list[Segment]:
-        """The lines as rich Segments, each ended by a newline."""
-        return [segment for line in self.segment_lines() for segment in (*line, Segment("\n"))]
-
-    def segment_lines(self) -> list[list[Segment]]:
-        """Each line as rich Segments."""
-        runs_of_line: list[list[tuple[int, int, str]]] = [[] for _ in self.lines]
-        for line, start, end, style in self.runs:
-            runs_of_line[line].append((start, end, style))
-        out = []
-        for line, runs in zip(self.lines, runs_of_line, strict=True):
-            segments, done = [], 0
-            for start, end, style in sorted(runs):  # runs never overlap
-                if start > done:
-                    segments.append(Segment(line[done:start]))
-                segments.append(Segment(line[start:end], Style.parse(style)))
-                done = end
-            if done < len(line):
-                segments.append(Segment(line[done:]))
-            out.append(segments)
-        return out
-
-    def text(self) -> Text:
-        stride = self.width + 1  # every line and its newline
-        spans = [Span(line * stride + start, line * stride + end, style) for line, start, end, style in self.runs]
-        return Text("\n".join(self.lines), spans=spans, no_wrap=True, overflow="crop")
-
-
 def _cell_runs(
     styles: np.ndarray, drawn: np.ndarray, first_line: int, first_column: int
 ) -> list[tuple[int, int, int, str]]:
@@ -478,7 +206,7 @@ def _cell_runs(
     ]
 
 
-def _vertical_labels(projection: _Projection, plot_rows: int) -> dict[int, str]:
+def _vertical_labels(projection: Projection, plot_rows: int) -> dict[int, str]:
     """Tick labels by plot row, about one every three rows and at least two where the rows allow."""
     top = projection.top_mm
     bottom = top - 4 * plot_rows * projection.mm_per_pixel
@@ -498,7 +226,7 @@ def _title_line(title: str, axis_name: str, width: int) -> str:
 
 
 def _horizontal_axis(
-    projection: _Projection, plot_cols: int, label_width: int, width: int, axis_name: str
+    projection: Projection, plot_cols: int, label_width: int, width: int, axis_name: str
 ) -> tuple[str, str]:
     """The axis line with tick marks, and the tick labels with the axis name at the right end."""
     left = projection.left_mm
@@ -523,7 +251,7 @@ def _horizontal_axis(
 
 
 def _still_cells(
-    scene: Scene, projection: _Projection, cols: int, rows: int
+    scene: Scene, projection: Projection, cols: int, rows: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The plot area's layers that do not move with the arm, each (rows, cols): the braille bits of the lines
     (table, obstacles, path, ghost grippers) and their ``_STYLES`` indexes, then the code points of the
@@ -567,7 +295,7 @@ def _still_cells(
     return bits, styles, marks, mark_styles
 
 
-def _world_layers(scene: Scene, projection: _Projection, cols: int) -> list[tuple[int, np.ndarray]]:
+def _world_layers(scene: Scene, projection: Projection, cols: int) -> list[tuple[int, np.ndarray]]:
     """The table line (front and side views) and each box's outline in this view, as NaN-broken polylines
     (mm), under everything else."""
     layers = []
@@ -637,9 +365,9 @@ class StillViews:
         if not views:
             raise ValueError("views must name at least one view")
         for view in views:
-            _validate_view(view)
+            validate_view(view)
         _validate_size(width, height)
-        box = scene_bounds(scene) if bounds is None else _validated_bounds(bounds)
+        box = scene_bounds(scene) if bounds is None else validated_bounds(bounds)
         count = len(views)
         if stacked:
             heights = [height // count + (i < height % count) for i in range(count)]
@@ -696,20 +424,3 @@ def legend(scene: Scene, width: int | None = None, lines: int = 1) -> Text:
         ("⠤", TABLE_STYLE, "table", scene.table),
     ]
     return key_line([(glyph, style, name) for glyph, style, name, shown in entries if shown], width, lines)
-
-
-def key_line(entries: Sequence[tuple[str, str, str]], width: int | None = None, lines: int = 1) -> Text:
-    """(glyph, style, name) entries in order, on at most ``lines`` lines of at most ``width`` cells: an entry
-    goes on the next line when the line it would end is full, and is left out when the last one is."""
-    rows = [Text(no_wrap=True, overflow="crop")]
-    for glyph, style, name in entries:
-        entry = len(glyph) + 1 + len(name)
-        if width is not None and rows[-1] and len(rows[-1]) + 2 + entry > width and len(rows) < lines:
-            rows.append(Text(no_wrap=True, overflow="crop"))
-        gap = "  " if rows[-1] else ""
-        if width is not None and len(rows[-1]) + len(gap) + entry > width:
-            continue
-        rows[-1].append(gap)
-        rows[-1].append(glyph, style=style)
-        rows[-1].append(f" {name}")
-    return Text("\n").join(row for row in rows if row)

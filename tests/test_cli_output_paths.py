@@ -123,6 +123,42 @@ def test_bad_output_paths_are_refused_before_anything_is_written(files: Path) ->
     assert read_only.read_text() == "keep me\n"
 
 
+@pytest.mark.parametrize("command", [["run", "clean.toml"], ["export", "clean.toml", "--to", "csv"]])
+def test_a_folder_without_write_permission_is_read_only_even_to_root(files: Path, command: list[str]) -> None:
+    folder = files / "locked"
+    folder.mkdir()
+    (folder / "old.csv").write_text("keep me\n")
+    folder.chmod(0o555)
+    (files / "into-locked.csv").symlink_to("locked/new.csv")
+    try:
+        for out, complaint in (
+            ("locked/new.csv", "the folder locked is read-only"),
+            ("locked/old.csv", "the folder locked is read-only"),
+            ("into-locked.csv", f"the folder {folder} is read-only"),
+        ):
+            result = virbot(*command, "--out", out, cwd=files)
+            assert (result.returncode, text(result, "stderr")) == (
+                2,
+                f"virbot: cannot write {out}: {complaint}: make it writable or write elsewhere\n",
+            )
+        assert os.listdir(folder) == ["old.csv"] and (folder / "old.csv").read_text() == "keep me\n"
+    finally:
+        folder.chmod(0o755)
+
+
+def test_a_link_into_a_missing_folder_names_that_folder_and_an_empty_name_is_quoted(files: Path) -> None:
+    (files / "dangling.csv").symlink_to("nowhere/x.csv")
+    for command in (["run", "clean.toml"], ["export", "clean.toml", "--to", "ros2"]):
+        result = virbot(*command, "--out", "dangling.csv", cwd=files)
+        said = f"virbot: cannot write dangling.csv: the folder {files / 'nowhere'} does not exist\n"
+        assert (result.returncode, text(result, "stderr")) == (2, said)
+        result = virbot(*command, "--out", "", cwd=files)
+        assert (result.returncode, text(result, "stderr")) == (
+            2,
+            "virbot: cannot write '': an empty file name: give a path\n",
+        )
+
+
 @pytest.mark.parametrize(
     ("signum", "said"),
     [(signal.SIGTERM, "terminated"), (signal.SIGHUP, "hangup"), (signal.SIGINT, "interrupted")],

@@ -89,9 +89,9 @@ def open_target(path: str | os.PathLike[str]) -> Target:
     if info is not None and not stat.S_ISREG(info.st_mode):
         return _written_through(text)
     real = Path(os.path.realpath(text))
+    folder = _folder_name(text, real)
     if info is None:
         if not real.parent.is_dir():
-            folder = os.path.dirname(text) or "."
             raise FileNotFoundError(errno.ENOENT, f"the folder {folder} does not exist")
         mode, owner = 0o666 & ~_current_umask(), None
     else:
@@ -100,6 +100,9 @@ def open_target(path: str | os.PathLike[str]) -> Target:
         if not info.st_mode & _ANY_WRITE or not os.access(real, os.W_OK):
             raise PermissionError(errno.EACCES, "it is read-only: make it writable or choose another file")
         mode, owner = stat.S_IMODE(info.st_mode), (info.st_uid, info.st_gid)
+    # The file is replaced by a rename in its folder: a folder with no write bit is read-only, even to root.
+    if not real.parent.stat().st_mode & _ANY_WRITE or not os.access(real.parent, os.W_OK | os.X_OK):
+        raise PermissionError(errno.EACCES, f"the folder {folder} is read-only: make it writable or write elsewhere")
     descriptor, temporary = tempfile.mkstemp(dir=real.parent, prefix=f".{real.name}.", suffix=".tmp")
     try:
         if owner is not None:
@@ -125,6 +128,12 @@ def reason(error: OSError) -> str:
     """Why an OSError happened, in the lower-case voice of a message: 'no space left on device'."""
     text = error.strerror or str(error) or type(error).__name__
     return text[:1].lower() + text[1:]
+
+
+def _folder_name(text: str, real: Path) -> str:
+    """The folder of the file ``text`` names, for messages: as given, or where a symlink leads."""
+    given = os.path.dirname(text) or "."
+    return given if Path(os.path.realpath(given)) == real.parent else str(real.parent)
 
 
 def _written_through(path: str) -> Target:

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, count, say
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, count, printing, say, stdout_closed
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -32,6 +32,8 @@ def check_files(options: argparse.Namespace) -> int:
     from ..core.planning import format_duration
     from ..core.workspace import WorkspaceError
 
+    if stdout_closed():
+        return EXIT_USAGE
     reports: list[dict] = []
     durations: list[str] = []
     errors = warnings = unreadable = 0
@@ -44,8 +46,9 @@ def check_files(options: argparse.Namespace) -> int:
             unreadable += 1
             continue
         if options.format == "text":
-            for diagnostic in result.diagnostics:
-                print(diagnostic.format(name))
+            with printing():
+                for diagnostic in result.diagnostics:
+                    print(diagnostic.format(name))
         file_errors = len(result.errors)
         file_warnings = len(result.diagnostics) - file_errors
         errors += file_errors
@@ -63,8 +66,9 @@ def check_files(options: argparse.Namespace) -> int:
                 "diagnostics": [{"file": name, **d.to_dict()} for d in result.diagnostics],
             }
         )
-    if options.format == "json":
-        print(json.dumps(reports, indent=2, ensure_ascii=False))
+    with printing():  # and flushed: the summary comes after the diagnostics when both streams go to one place
+        if options.format == "json":
+            print(json.dumps(reports, indent=2, ensure_ascii=False))
     checked = len(options.files) - unreadable
     summary = []
     if checked:
@@ -72,7 +76,6 @@ def check_files(options: argparse.Namespace) -> int:
         summary.append(f"{found} in {count(checked, 'file')}")
     if unreadable:
         summary.append(f"{count(unreadable, 'file')} could not be read")
-    sys.stdout.flush()  # the summary comes after the diagnostics when both streams go to one place
     for line in durations:
         print(line, file=sys.stderr)
     print("; ".join(summary), file=sys.stderr)

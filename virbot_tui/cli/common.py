@@ -12,6 +12,7 @@ from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
 from .. import __version__
+from ..core.files import reason
 
 if TYPE_CHECKING:
     from ..core.diagnostics import Diagnostic
@@ -57,6 +58,43 @@ def duration(seconds: float) -> str:
     return format_duration(seconds)
 
 
+def output_name(out: str | None) -> str:
+    """How a message names ``--out``: stdout for none or '-', an empty name quoted, any other as given."""
+    from ..output import STDOUT
+
+    return "stdout" if out in (None, STDOUT) else out or repr(out)
+
+
+def stdout_closed() -> bool:
+    """True, and said, when stdout is closed (``>&-``): a command whose result goes there does not start."""
+    if sys.stdout is None:
+        say("cannot write stdout: it is closed: redirect it to a file, or to /dev/null to drop the output")
+        return True
+    return False
+
+
+class StdoutRefused(Exception):
+    """Stdout refused what was printed to it (a full disk, /dev/full): ``error`` says why."""
+
+    def __init__(self, error: OSError) -> None:
+        super().__init__(error)
+        self.error = error
+
+
+@contextmanager
+def printing() -> Iterator[None]:
+    """Print to stdout within: what it refuses, up to the flush at the end, raises StdoutRefused (a reader
+    that left still raises BrokenPipeError)."""
+    try:
+        yield
+        if sys.stdout is not None:
+            sys.stdout.flush()
+    except BrokenPipeError:
+        raise
+    except OSError as error:
+        raise StdoutRefused(error) from None
+
+
 class Terminated(BaseException):
     """SIGTERM or SIGHUP, raised where the command is, so that it unwinds and cleans up as on ctrl+c."""
 
@@ -91,14 +129,19 @@ def terminating_signals() -> Iterator[None]:
 
 def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
     """Run ``command`` and return its exit code, or the one of what stopped it, said in one line: a reader
-    that left, ctrl+c, SIGTERM or SIGHUP, running out of memory, or a bug (with its traceback only when
-    VIRBOT_TRACEBACK is set)."""
+    that left (quietly), a stdout that refused the output, ctrl+c, SIGTERM or SIGHUP, running out of memory,
+    or a bug (with its traceback only when VIRBOT_TRACEBACK is set)."""
+    if sys.stderr is None:  # closed (2>&-): print would send the messages to stdout, among the data
+        sys.stderr = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the process
     try:
         return command()
     except BrokenPipeError:
-        # The reader went away (`virbot run … | head`): stop quietly, and keep Python's exit-time flush of
-        # stdout from complaining about the closed pipe.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        # The reader went away (`virbot run … | head`): stop quietly.
+        _drop_stdout()
+        return EXIT_ERRORS
+    except StdoutRefused as refusal:
+        _drop_stdout()
+        say(f"cannot write stdout: {reason(refusal.error)}")
         return EXIT_ERRORS
     except KeyboardInterrupt:
         say("interrupted")
@@ -112,9 +155,9 @@ def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
         from ..core.memory import is_out_of_memory
 
         if not is_out_of_memory(error):
-            reason = " ".join(str(error).split())
+            what = " ".join(str(error).split())
             say(
-                f"internal error: {type(error).__name__}: {reason} (a bug in virbot {__version__}: please "
+                f"internal error: {type(error).__name__}: {what} (a bug in virbot {__version__}: please "
                 "report it with the file that caused it; VIRBOT_TRACEBACK=1 shows where it happened)"
             )
             return EXIT_USAGE
@@ -127,3 +170,10 @@ def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
         "path at a time"
     )
     return EXIT_ERRORS
+
+
+def _drop_stdout() -> None:
+    """Send what is left in stdout's buffers nowhere, so that Python's exit-time flush does not complain
+    about a stdout that already failed."""
+    if sys.stdout is not None:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -9,7 +9,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, duration, load, print_diagnostics, say
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, duration, load, output_name, print_diagnostics, say
 
 # `virbot export`'s options that only some formats take (the formats say which: output.exports).
 EXPORT_OPTIONS = {"tolerance": "--tolerance", "rate": "--rate", "sim": "--sim", "joint_names": "--joint-names"}
@@ -118,12 +118,12 @@ def export_program(options: argparse.Namespace) -> int:
         print_diagnostics(refusal.diagnostics, options.file)
         return EXIT_ERRORS
     except CannotOpen as error:
-        say(f"cannot write {options.out}: {reason(error)}")
+        say(f"cannot write {output_name(options.out)}: {reason(error)}")
         return EXIT_USAGE
     except OSError as error:
         if isinstance(error, BrokenPipeError):  # the reader left: as `| head` does, quietly
             raise
-        say(f"cannot write {options.out or 'stdout'}: {reason(error)}")
+        say(f"cannot write {output_name(options.out)}: {reason(error)}")
         return EXIT_ERRORS
     print_diagnostics(done.warnings, options.file)
     print(

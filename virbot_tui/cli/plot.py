@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, print_diagnostics, say
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, print_diagnostics, printing, say, stdout_closed
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
@@ -70,6 +70,8 @@ def plot_program(options: argparse.Namespace) -> int:
     narrowest = MIN_JOINTS_WIDTH if joints else views * MIN_WIDTH + VIEW_GAP * (views - 1)
     lowest, drawing = (MIN_JOINTS_HEIGHT, "the five joints") if joints else (MIN_HEIGHT, "a view")
     # Sizes are checked before the file is read: a refused size costs nothing.
+    if stdout_closed():
+        return EXIT_USAGE
     if options.width is not None and options.width > MAX_WIDTH:
         say(f"plot: --width {options.width} is too wide: give --width {MAX_WIDTH} or less")
         return EXIT_USAGE
@@ -97,14 +99,19 @@ def plot_program(options: argparse.Namespace) -> int:
         return EXIT_ERRORS
     console = Console(width=width, highlight=False)
     if joints:
-        robot = result.workspace.robot()
-        console.print(render_joints(result.plan.samples, robot, width, options.height or JOINTS_PLOT_HEIGHT))
+        drawing = render_joints(
+            result.plan.samples, result.workspace.robot(), width, options.height or JOINTS_PLOT_HEIGHT
+        )
+        with printing():
+            console.print(drawing)
         return EXIT_ERRORS if result.errors else EXIT_OK
     height = options.height or _plot_height(width, views)
     scene = _scene(result)
-    # Segments are printed as they are: a Text would cost rich about 100 µs a line to sanitise and wrap.
-    console.print(Segments(render_segments(scene, options.view, width, height)), end="")
-    console.print(legend(scene, width))
+    lines = render_segments(scene, options.view, width, height)
+    with printing():
+        # Segments are printed as they are: a Text would cost rich about 100 µs a line to sanitise and wrap.
+        console.print(Segments(lines), end="")
+        console.print(legend(scene, width))
     return EXIT_ERRORS if result.errors else EXIT_OK
 
 

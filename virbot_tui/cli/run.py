@@ -10,7 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, count, load, print_diagnostics, say
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, count, load, output_name, print_diagnostics, say
 
 if TYPE_CHECKING:
     from ..core.diagnostics import Diagnostic
@@ -91,7 +91,7 @@ def run_program(options: argparse.Namespace) -> int:
     started = time.perf_counter()
     writer_class = SAMPLE_FORMATS[options.format or sample_format_for(options.out)]
     to_stdout = options.out in (None, STDOUT)
-    if writer_class.binary and to_stdout and sys.stdout.isatty():
+    if writer_class.binary and to_stdout and sys.stdout is not None and sys.stdout.isatty():
         say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
         return EXIT_USAGE
     loaded = load(options.file)
@@ -113,7 +113,7 @@ def run_program(options: argparse.Namespace) -> int:
     try:
         output = Output(options.out, writer_class)
     except OSError as error:
-        say(f"cannot write {options.out or repr(options.out)}: {reason(error)}")
+        say(f"cannot write {output_name(options.out)}: {reason(error)}")
         return EXIT_USAGE
     writer = output.writer
     try:

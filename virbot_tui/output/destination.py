@@ -3,6 +3,7 @@ pairing of a destination with a format's writer that every command and the app w
 
 from __future__ import annotations
 
+import errno
 import os
 import sys
 from collections.abc import Callable
@@ -74,7 +75,10 @@ class Output:
 
 def _buffered_stdout() -> BinaryIO:
     """Stdout as a buffered binary file. Under ``python -u`` sys.stdout.buffer is a raw file, whose partial
-    write to a pipe whose reader has left would silently drop the rest instead of failing."""
+    write to a pipe whose reader has left would silently drop the rest instead of failing. OSError when stdout
+    is closed (``>&-``)."""
+    if sys.stdout is None:
+        raise OSError(errno.EBADF, "it is closed: give --out PATH, or redirect stdout to a file")
     sys.stdout.flush()
     try:
         descriptor = sys.stdout.fileno()

@@ -1,0 +1,66 @@
+"""The headless commands' standard streams as a script may leave them: stdout a full device or closed,
+stderr closed. One line and exit code each, never a traceback, and the data stream never gets a message."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from test_cli import CLEAN, REPOSITORY, WITH_ERRORS
+from test_cli_output_paths import device_node
+
+COMMANDS = {
+    "check": ["check", "errors.toml"],
+    "check json": ["check", "--format", "json", "clean.toml"],
+    "run": ["run", "clean.toml"],
+    "export": ["export", "clean.toml", "--to", "ros2"],
+    "plot": ["plot", "clean.toml", "--width", "60"],
+}
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("streams")
+    (folder / "clean.toml").write_text(CLEAN)
+    (folder / "errors.toml").write_text(WITH_ERRORS)
+    return folder
+
+
+def virbot(args: list[str], cwd: Path, *, stdout=subprocess.PIPE, closing: int | None = None):
+    """``python -m virbot_tui ARGS`` with ``stdout``, and the descriptor ``closing`` closed (1 or 2)."""
+    return subprocess.run(
+        [sys.executable, "-m", "virbot_tui", *args],
+        stdout=stdout,
+        stderr=subprocess.PIPE if closing != 2 else subprocess.DEVNULL,
+        cwd=cwd,
+        env={**os.environ, "PYTHONPATH": str(REPOSITORY)},
+        preexec_fn=None if closing is None else (lambda: os.close(closing)),
+        timeout=120,
+    )
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_a_full_stdout_is_one_line_and_exit_1(files: Path, command: str) -> None:
+    full = device_node(files, f"full-{command.replace(' ', '-')}", 7)  # every write fails with ENOSPC
+    with full.open("wb") as stdout:
+        result = virbot(COMMANDS[command], files, stdout=stdout)
+    assert result.returncode == 1
+    assert result.stderr.decode().splitlines()[-1] == "virbot: cannot write stdout: no space left on device"
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_a_closed_stdout_is_refused_before_the_work(files: Path, command: str) -> None:
+    result = virbot(COMMANDS[command], files, closing=1)
+    said = result.stderr.decode()
+    assert (result.returncode, said.count("\n")) == (2, 1), said
+    assert said.startswith("virbot: cannot write stdout: it is closed: ")
+
+
+def test_a_closed_stderr_keeps_the_messages_out_of_the_samples(files: Path) -> None:
+    result = virbot(["run", "clean.toml"], files, closing=2)
+    assert result.returncode == 0
+    expected = virbot(["run", "clean.toml"], files).stdout
+    assert result.stdout == expected and expected.startswith(b"sample,line,")

@@ -1,5 +1,6 @@
-"""The headless commands' standard streams as a script may leave them: stdout a full device or closed,
-stderr closed. One line and exit code each, never a traceback, and the data stream never gets a message."""
+"""The headless commands as a script calls them: the standard streams as it may leave them (stdout a full
+device or closed, stderr closed), '-' given for the workspace. One line and exit code each, never a
+traceback, and the data stream never gets a message."""
 
 from __future__ import annotations
 
@@ -64,3 +65,16 @@ def test_a_closed_stderr_keeps_the_messages_out_of_the_samples(files: Path) -> N
     assert result.returncode == 0
     expected = virbot(["run", "clean.toml"], files).stdout
     assert result.stdout == expected and expected.startswith(b"sample,line,")
+
+
+def test_a_dash_for_the_workspace_says_how_to_read_stdin(files: Path) -> None:
+    for command in ("check", "run", "plot"):
+        result = virbot([command, "-"], files)
+        said = "virbot: -: no such file: to read a workspace from stdin, give /dev/stdin"
+        assert (result.returncode, result.stderr.decode().splitlines()[0]) == (2, said)
+
+
+def test_the_run_summary_counts_one_sample_in_the_singular(files: Path) -> None:
+    (files / "empty.toml").write_text('version = 1\nprogram = ""\n')
+    result = virbot(["run", "empty.toml", "--out", "empty.csv"], files)
+    assert result.returncode == 0 and "empty.toml: 1 sample, 0.0 mm path, 0 statements" in result.stderr.decode()

@@ -27,7 +27,7 @@ def say(message: str) -> None:
 
 
 def count(number: int, noun: str) -> str:
-    return f"{number} {noun}{'' if number == 1 else 's'}"
+    return f"{number:,} {noun}{'' if number == 1 else 's'}"
 
 
 def print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None:

@@ -148,7 +148,7 @@ def run_program(options: argparse.Namespace) -> int:
         say(f"cannot write {output.destination.name}: {reason(error)}")
         return EXIT_ERRORS
     print(
-        f"{options.file}: {writer.count:,} samples, {writer.path_length:.1f} mm path, "
+        f"{options.file}: {count(writer.count, 'sample')}, {writer.path_length:.1f} mm path, "
         f"{count(len(statements), 'statement')} taking {format_duration(duration)}, {params.strategy}, "
         f"{time.perf_counter() - started:.2f} s -> {output.destination.name}",
         file=sys.stderr,

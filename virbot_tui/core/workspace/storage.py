@@ -202,6 +202,8 @@ def _read_bytes(path: Path) -> bytes:
             data = file.read(LARGEST_FILE + 1)  # never more: /dev/zero has no end
     except OSError as error:
         reason = next((text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error))
+        if isinstance(error, FileNotFoundError) and str(path) == "-":  # the stdout of --out, not a stdin here
+            reason += ": to read a workspace from stdin, give /dev/stdin"
         raise WorkspaceError(f"{path}: {reason}") from None
     if len(data) > LARGEST_FILE:
         raise WorkspaceError(f"{path}: {_too_long()}")

@@ -4,6 +4,7 @@ traceback, and the data stream never gets a message."""
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -78,3 +79,14 @@ def test_the_run_summary_counts_one_sample_in_the_singular(files: Path) -> None:
     (files / "empty.toml").write_text('version = 1\nprogram = ""\n')
     result = virbot(["run", "empty.toml", "--out", "empty.csv"], files)
     assert result.returncode == 0 and "empty.toml: 1 sample, 0.0 mm path, 0 statements" in result.stderr.decode()
+
+
+def test_a_file_name_that_is_not_utf8_is_written_into_exports_and_json_as_utf8(files: Path) -> None:
+    name = os.fsdecode(b"caf\xe9.toml")  # Latin-1 bytes: not UTF-8
+    (files / name).write_text(CLEAN)
+    for to in ("ros2", "kutzer"):
+        result = virbot(["export", name, "--to", to, "--out", f"out.{to}"], files)
+        assert result.returncode == 0, result.stderr.decode()
+        assert (files / f"out.{to}").read_text(encoding="utf-8").split("\n")[0][2:].startswith("caf\ufffd.toml")
+    result = virbot(["check", "--format", "json", name], files)
+    assert result.returncode == 0 and json.loads(result.stdout.decode("utf-8"))[0]["file"] == "caf\ufffd.toml"

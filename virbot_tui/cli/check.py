@@ -29,6 +29,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def check_files(options: argparse.Namespace) -> int:
     from ..core.check import check_file
+    from ..core.files import utf8_text
     from ..core.planning import format_duration
     from ..core.workspace import WorkspaceError
 
@@ -68,7 +69,7 @@ def check_files(options: argparse.Namespace) -> int:
         )
     with printing():  # and flushed: the summary comes after the diagnostics when both streams go to one place
         if options.format == "json":
-            print(json.dumps(reports, indent=2, ensure_ascii=False))
+            print(utf8_text(json.dumps(reports, indent=2, ensure_ascii=False)))
     checked = len(options.files) - unreadable
     summary = []
     if checked:

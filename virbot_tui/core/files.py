@@ -124,6 +124,12 @@ def write_atomically(path: str | os.PathLike[str], data: bytes) -> None:
         target.commit()
 
 
+def utf8_text(text: str) -> str:
+    """``text`` as text that encodes as UTF-8, for what names a file in a file (JSON, a script's comments):
+    the bytes of a file name that are not UTF-8, which Python keeps as surrogates, become U+FFFD."""
+    return os.fsencode(text).decode("utf-8", "replace")
+
+
 def reason(error: OSError) -> str:
     """Why an OSError happened, in the lower-case voice of a message: 'no space left on device'."""
     text = error.strerror or str(error) or type(error).__name__

@@ -171,13 +171,16 @@ def export_checked(
     their place in the file) when the program has errors or the format refuses it, CannotOpen when ``out``
     cannot be written, OSError when writing it failed; nothing is written then."""
     from ..core.check import in_file
+    from ..core.files import utf8_text
 
     if result.plan is None or not result.ok or result.workspace is None:
         raise ExportRefused(result.errors)
     workspace = result.workspace
     positions = workspace.program_positions()
     lines = [positions.in_file(statement.span).line for statement in result.statements]
-    source = ExportSource(name, result.statements, lines, workspace.robot(), workspace.parameters.joint_speed)
+    source = ExportSource(
+        utf8_text(name), result.statements, lines, workspace.robot(), workspace.parameters.joint_speed
+    )
     writer_class = EXPORT_FORMATS[options.format].writer
     try:
         output = Output(out, lambda handle: writer_class(handle, source, options))

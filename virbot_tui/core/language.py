@@ -44,7 +44,7 @@ KEYWORDS: tuple[str, ...] = ("GS", "GP", "GC", "HOME", "OPEN", "CLOSE", "SPEED",
 APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
-# The most statements a program may have; beyond, parsing stops with an error (see the README's limits).
+# The most statements a program may have; beyond, parsing stops with an error (see 'Limits' in docs/CHOICES.md).
 MAX_STATEMENTS = 200_000
 UNKNOWN_POINT_NAMES_SHOWN = 8
 

@@ -211,7 +211,9 @@ def _read_bytes(path: Path) -> bytes:
 
 
 def _too_long() -> str:
-    return f"larger than {LARGEST_FILE // 2**20} MiB, the most a workspace file may have (see the README's limits)"
+    return (
+        f"larger than {LARGEST_FILE // 2**20} MiB, the most a workspace file may have (see 'Limits' in docs/CHOICES.md)"
+    )
 
 
 class SaveRefused(WorkspaceError):

@@ -9,6 +9,7 @@ import signal
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .. import __version__
@@ -63,6 +64,17 @@ def output_name(out: str | None) -> str:
     from ..output import STDOUT
 
     return "stdout" if out in (None, STDOUT) else out or repr(out)
+
+
+def writes_over_the_workspace(out: str | None, workspace: str, what: str) -> bool:
+    """True, and said, when ``out`` names the workspace file itself (through a symlink too), over which
+    ``what`` would be written."""
+    from ..output import STDOUT
+
+    if out in (None, STDOUT, "") or Path(out).resolve() != Path(workspace).resolve():
+        return False
+    say(f"refusing to write {what} over the workspace {workspace}: choose another --out")
+    return True
 
 
 def stdout_closed() -> bool:

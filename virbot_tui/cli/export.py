@@ -7,9 +7,18 @@ import argparse
 import sys
 import time
 from collections.abc import Callable
-from pathlib import Path
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, duration, load, output_name, print_diagnostics, say
+from .common import (
+    EXIT_ERRORS,
+    EXIT_OK,
+    EXIT_USAGE,
+    duration,
+    load,
+    output_name,
+    print_diagnostics,
+    say,
+    writes_over_the_workspace,
+)
 
 # `virbot export`'s options that only some formats take (the formats say which: output.exports).
 EXPORT_OPTIONS = {"tolerance": "--tolerance", "rate": "--rate", "sim": "--sim", "joint_names": "--joint-names"}
@@ -88,7 +97,6 @@ def _joint_names(text: str) -> tuple[str, ...]:
 def export_program(options: argparse.Namespace) -> int:
     from ..core.check import check_workspace
     from ..core.files import reason
-    from ..output import STDOUT
     from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
 
     started = time.perf_counter()
@@ -99,9 +107,7 @@ def export_program(options: argparse.Namespace) -> int:
         taken = " and ".join(EXPORT_OPTIONS[name] for name in EXPORT_OPTIONS if name in takes) or "none of them"
         say(f"export: --to {options.to} does not take {', '.join(refused)} (it takes {taken})")
         return EXIT_USAGE
-    to_stdout = options.out in (None, STDOUT)
-    if not to_stdout and Path(options.out).resolve() == Path(options.file).resolve():
-        say(f"refusing to write the export over the workspace {options.file}: choose another --out")
+    if writes_over_the_workspace(options.out, options.file, "the export"):
         return EXIT_USAGE
     loaded = load(options.file)
     if isinstance(loaded, int):

@@ -7,10 +7,19 @@ import argparse
 import sys
 import time
 from collections.abc import Callable
-from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, count, load, output_name, print_diagnostics, say
+from .common import (
+    EXIT_ERRORS,
+    EXIT_OK,
+    EXIT_USAGE,
+    count,
+    load,
+    output_name,
+    print_diagnostics,
+    say,
+    writes_over_the_workspace,
+)
 
 if TYPE_CHECKING:
     from ..core.diagnostics import Diagnostic
@@ -107,8 +116,7 @@ def run_program(options: argparse.Namespace) -> int:
     ignored = ignored_parameter_warning({name: getattr(params, name) for name in RUN_PARAMETERS})
     if ignored and any(overrides[name] is not None for name in ("tension", "parameterization")):
         say(f"warning: --{ignored[0]}: {ignored[1]}")
-    if not to_stdout and options.out and Path(options.out).resolve() == Path(options.file).resolve():
-        say(f"refusing to write samples over the workspace {options.file}: choose another --out")
+    if writes_over_the_workspace(options.out, options.file, "samples"):
         return EXIT_USAGE
     try:
         output = Output(options.out, writer_class)

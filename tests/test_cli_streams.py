@@ -90,3 +90,5 @@ def test_a_file_name_that_is_not_utf8_is_written_into_exports_and_json_as_utf8(f
         assert (files / f"out.{to}").read_text(encoding="utf-8").split("\n")[0][2:].startswith("caf\ufffd.toml")
     result = virbot(["check", "--format", "json", name], files)
     assert result.returncode == 0 and json.loads(result.stdout.decode("utf-8"))[0]["file"] == "caf\ufffd.toml"
+    result = virbot(["run", name, "--format", "json"], files)
+    assert result.returncode == 0 and json.loads(result.stdout.decode("utf-8"))["summary"]["file"] == "caf\ufffd.toml"

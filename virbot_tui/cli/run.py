@@ -92,7 +92,7 @@ def _parameter(name: str) -> Callable[[str], object]:
 
 def run_program(options: argparse.Namespace) -> int:
     from ..core.check import plan_parameters
-    from ..core.files import reason
+    from ..core.files import reason, utf8_text
     from ..core.parameters import ignored_parameter_warning, parameter_warning
     from ..core.planning import format_duration
     from ..output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
@@ -132,7 +132,7 @@ def run_program(options: argparse.Namespace) -> int:
             if any(d.is_error for d in diagnostics):
                 return EXIT_ERRORS
             summary = {
-                "file": options.file,
+                "file": utf8_text(options.file),
                 "samples": writer.count,
                 "path_length_mm": writer.path_length,
                 "statements": len(statements),
@@ -146,7 +146,7 @@ def run_program(options: argparse.Namespace) -> int:
                 "duration_s": duration,
                 "seconds": round(time.perf_counter() - started, 3),
             }
-            writer.finish([{"file": options.file, **d.to_dict()} for d in diagnostics], summary)
+            writer.finish([{"file": utf8_text(options.file), **d.to_dict()} for d in diagnostics], summary)
     except OutputRefused as refusal:
         say(str(refusal))
         return EXIT_ERRORS

@@ -12,7 +12,8 @@ import pytest
 from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan, plan_stream
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid
-from virbot_tui.core.planning.timing import Clock, PathLaw
+from virbot_tui.core.planning.laws import PathLaw
+from virbot_tui.core.planning.timing import Clock
 
 ROBOT = ER4PC()
 MAX_SPEED = np.array(ROBOT.max_joint_speed)

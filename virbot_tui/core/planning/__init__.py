@@ -8,6 +8,7 @@ arithmetic, so they give identical samples.
 """
 
 from .control_points import Postures, approach_pose, check_control_points, describe_point_failure, resolve_poses
+from .laws import GRIPPER_SECONDS, Trapezoid, format_duration, joint_trapezoid
 from .samples import (
     COLLISION,
     CSV_COLUMNS,
@@ -21,7 +22,6 @@ from .samples import (
     Samples,
 )
 from .strategies import BYTES_PER_SAMPLE, DEFAULT_CHUNK, PlanStream, count_samples, plan, plan_stream
-from .timing import GRIPPER_SECONDS, Trapezoid, format_duration, joint_trapezoid
 from .validation import DIAGNOSTIC_CODE_OF_STATUS, joint_jumps
 
 __all__ = [

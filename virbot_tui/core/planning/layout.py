@@ -30,10 +30,10 @@ from ..statements import (
     Wait,
 )
 from .control_points import approach_pose
+from .laws import GRIPPER_SECONDS, HoldLaw, JointLaw, PathLaw, joint_trapezoid
 from .samples import COLLISION, GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters, Samples
 from .sampling import ArcMove, HoldMove, LineMove, Move, MoveColumns, SplineMove
 from .solved_poses import SolvedPoses
-from .timing import GRIPPER_SECONDS, HoldLaw, JointLaw, PathLaw, joint_trapezoid
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.

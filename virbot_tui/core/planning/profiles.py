@@ -154,7 +154,7 @@ def trapezoid_times(
     duration: float | np.ndarray,
     acceleration: float | np.ndarray,
 ) -> np.ndarray:
-    """Seconds at which rest-to-rest trapezoids (``timing.Trapezoid``: numbers, or arrays that broadcast with
+    """Seconds at which rest-to-rest trapezoids (``laws.Trapezoid``: numbers, or arrays that broadcast with
     ``s``) reach ``s`` (0 … length): the ramp up, the cruise, the ramp down, each inverted in closed form.
     A trapezoid of no peak (no length) takes no time."""
     a = acceleration

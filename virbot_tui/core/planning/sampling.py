@@ -19,8 +19,8 @@ from ..diagnostics import Span
 from ..parallel import for_row_ranges
 from ..robot import JOINT_LIMIT, OK, SINGULAR_RADIUS_MM, IKSolution, RobotModel, wrap_degrees
 from ..statements import PointRef, Statement
+from .laws import MoveLaw
 from .samples import PlanParameters, Samples
-from .timing import MoveLaw
 
 if TYPE_CHECKING:
     from .layout import Layout

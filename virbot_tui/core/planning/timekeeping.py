@@ -11,8 +11,9 @@ import numpy as np
 from ..diagnostics import Diagnostic
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Statement
+from .laws import PathLaw
 from .samples import Samples
-from .timing import Clock, PathLaw, Timed
+from .timing import Clock, Timed
 
 if TYPE_CHECKING:
     from .layout import Layout

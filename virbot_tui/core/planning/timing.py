@@ -31,10 +31,11 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from .laws import HoldLaw, JointLaw, MoveLaw, PathLaw
 from .profiles import (
     backward_pass,
     forward_pass,
@@ -46,114 +47,11 @@ from .profiles import (
     trapezoid_times,
 )
 
-GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (SPEC §7)
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
 # Rows a path move is worked on at a time: long enough that numpy's loops outweigh the Python between them,
 # short enough that the work arrays, made once, stay a few MB.
 _BLOCK = 32_768
-
-
-def format_duration(seconds: float) -> str:
-    """A duration as a person reads it: "0.5 s", "12.3 s", "2 min 05.1 s", "1 h 02 min 05 s"."""
-    if seconds < 60:
-        return f"{seconds:.1f} s"
-    tenths = round(seconds * 10)
-    minutes, tenths_left = divmod(tenths, 600)
-    if minutes < 60:
-        return f"{minutes} min {tenths_left / 10:04.1f} s"
-    hours, minutes = divmod(minutes, 60)
-    return f"{hours} h {minutes:02d} min {tenths_left // 10:02d} s"
-
-
-# ---------------------------------------------------------------------------------------------------------
-# the laws of the three kinds of move
-
-
-@dataclass(frozen=True, slots=True)
-class PathLaw:
-    """A path move: the TCP at most at ``speed`` (mm/s), ramping at ``acceleration`` (mm/s²) along its arc."""
-
-    speed: float
-    acceleration: float
-
-    @property
-    def lookahead(self) -> float:
-        """How far ahead (mm) a sample's speed can depend on: twice the braking distance."""
-        return self.speed * self.speed / self.acceleration
-
-
-@dataclass(frozen=True, slots=True)
-class Trapezoid:
-    """A rest-to-rest motion over ``length`` at most ``speed`` and ``acceleration``: accelerate, cruise,
-    decelerate (no cruise when the length is too short to reach the speed: a triangle)."""
-
-    length: float
-    speed: float
-    acceleration: float
-    peak: float = field(init=False)  # the speed reached
-    ramp: float = field(init=False)  # distance of each ramp
-    duration: float = field(init=False)
-
-    def __post_init__(self) -> None:
-        peak = min(self.speed, float(np.sqrt(self.length * self.acceleration))) if self.length > 0 else 0.0
-        ramp = peak * peak / (2 * self.acceleration) if peak > 0 else 0.0
-        duration = 2 * peak / self.acceleration + (self.length - 2 * ramp) / peak if peak > 0 else 0.0
-        object.__setattr__(self, "peak", peak)
-        object.__setattr__(self, "ramp", ramp)
-        object.__setattr__(self, "duration", duration)
-
-    def time_at(self, s: np.ndarray) -> np.ndarray:
-        """``(n,)`` seconds at which the motion reaches ``s`` ``(n,)`` (0 … length)."""
-        s = np.asarray(s, dtype=float)
-        return trapezoid_times(s, self.length, self.peak, self.ramp, self.duration, self.acceleration)
-
-
-def joint_trapezoid(
-    delta: np.ndarray, max_speed: np.ndarray, max_acceleration: np.ndarray, percent: float
-) -> Trapezoid:
-    """The synchronised profile of a joint move by ``delta`` ``(5,)`` degrees, as a trapezoid in its progress
-    u (length 1): each joint j follows ``delta_j · u(t)``, at most ``percent`` % of ``max_speed`` ``(5,)``
-    deg/s and ``max_acceleration`` ``(5,)`` deg/s².
-
-    It takes the time of the slowest joint (the one with the least speed and acceleration per degree to
-    go); when one joint is bound by its speed and another by its acceleration, the common profile honours
-    both and may take a little longer than either alone.
-    """
-    # on Python floats: five values, once a joint move (a program can have a hundred thousand)
-    spans = [abs(value) for value in np.asarray(delta, dtype=float).tolist()]
-    moving = [j for j, span in enumerate(spans) if span > 0]
-    if not moving:
-        return Trapezoid(0.0, 1.0, 1.0)
-    speeds, accelerations = (
-        np.asarray(max_speed, dtype=float).tolist(),
-        np.asarray(max_acceleration, dtype=float).tolist(),
-    )
-    share = percent / 100.0
-    speed = min(speeds[j] * share / spans[j] for j in moving)
-    acceleration = min(accelerations[j] / spans[j] for j in moving)
-    return Trapezoid(1.0, speed, acceleration)
-
-
-@dataclass(frozen=True, slots=True)
-class JointLaw:
-    """A joint move: its samples at progress u follow ``profile``."""
-
-    profile: Trapezoid
-
-
-@dataclass(frozen=True, slots=True)
-class HoldLaw:
-    """A move of one sample that comes ``seconds`` after the sample before (OPEN, CLOSE, WAIT)."""
-
-    seconds: float
-
-
-MoveLaw = PathLaw | JointLaw | HoldLaw
-
-
-# ---------------------------------------------------------------------------------------------------------
-# the clock: a plan's rows in, their times out, chunk by chunk
 
 
 @dataclass(slots=True)
@@ -567,15 +465,4 @@ def _time_path_moves(
     return dt, limited, v[:, 1:][limited]
 
 
-__all__ = [
-    "GRIPPER_SECONDS",
-    "format_duration",
-    "Clock",
-    "HoldLaw",
-    "JointLaw",
-    "MoveLaw",
-    "PathLaw",
-    "Timed",
-    "Trapezoid",
-    "joint_trapezoid",
-]
+__all__ = ["Clock", "Timed"]

@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 
 from virbot_tui.core import PlanParameters, TaughtPoint, plan
 from virbot_tui.core.curves import DegenerateArc, arc_frame, circular_arc
-from virbot_tui.core.language import parse_program, tokenize_for_highlight
+from virbot_tui.core.language import parse_program
+from virbot_tui.core.program_text import tokenize_for_highlight
 from virbot_tui.core.statements import Approach, GoCircular
 
 POINTS = {

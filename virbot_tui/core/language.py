@@ -19,13 +19,12 @@ keywords are not reserved.
 
 from __future__ import annotations
 
-import bisect
-import re
 from collections.abc import Collection
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple
+from typing import Literal
 
 from .diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, shown_name, sort_key
+from .lexer import KEYWORDS, Token, tokenize
 from .parameters import PARAMETERS, WAIT_SECONDS, ParameterSpec
 from .statements import (
     Approach,
@@ -40,7 +39,6 @@ from .statements import (
     Wait,
 )
 
-KEYWORDS: tuple[str, ...] = ("GS", "GP", "GC", "HOME", "OPEN", "CLOSE", "SPEED", "WAIT")
 APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
@@ -62,68 +60,19 @@ _APPROACH_HINT = (
     "FIXED (keep the arm's pitch and roll) or FREE (the points' own pitch and roll)"
 )
 
-# Within a line, every character that is not white space starts exactly one lexeme, so the lexemes and the
-# white space between them tile the line. A token costs about a microsecond (a program can have a million):
-# the lexemes come from one findall a line, their kinds from a look-up by text (a program repeats its words).
-_LEXEME = re.compile(r"[\w.+\-]+|;|#.*|[^\s\w.+\-;#]+")
-_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
-_NUMBER = re.compile(r"[+\-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+\-]?[0-9]+)?\Z")
-_COMMAND_KEYWORDS = frozenset(KEYWORDS)
 _APPROACHES = {approach.value: approach for approach in Approach}
 
-_TokenKind = Literal["word", "number", "malformed", "stray", "semicolon", "comment"]
 
-
-class _Token(NamedTuple):
-    kind: _TokenKind
-    text: str
-    offset: int  # in the program text
-    line0: int  # 0-based line in the program text
-    col0: int  # 0-based column in that line
-    is_command: bool  # a command keyword (a word), which starts a statement
-
-
-_new_token = tuple.__new__  # a NamedTuple's own constructor costs three times as much
-
-
-def _kind_of(lexeme: str) -> tuple[_TokenKind, bool]:
-    """A lexeme's kind, and whether it is a command keyword."""
-    first = lexeme[0]
-    if first == ";":
-        return "semicolon", False
-    if first == "#":
-        return "comment", False
-    if not (first.isalnum() or first in "_.+-"):
-        return "stray", False
-    if _NAME.match(lexeme):
-        return "word", lexeme.upper() in _COMMAND_KEYWORDS
-    return ("number" if _NUMBER.match(lexeme) else "malformed"), False
-
-
-def _tokenize(text: str) -> list[_Token]:
-    """Comments and significant tokens, line by line; white space only moves the position along."""
-    tokens: list[_Token] = []
-    kinds: dict[str, tuple[_TokenKind, bool]] = {}
-    line_start = 0
-    for line0, line in enumerate(text.split("\n")):
-        col0 = 0
-        for lexeme in _LEXEME.findall(line):
-            col0 = line.find(lexeme, col0)  # only white space lies between two lexemes
-            kind = kinds.get(lexeme) or kinds.setdefault(lexeme, _kind_of(lexeme))
-            tokens.append(_new_token(_Token, (kind[0], lexeme, line_start + col0, line0, col0, kind[1])))
-            col0 += len(lexeme)
-        line_start += len(line) + 1
-    return tokens
-
-
-def _describe_misplaced(token: _Token) -> str:
+def _describe_misplaced(token: Token) -> str:
     if token.kind == "number":
         return f"number {shown_name(token.text, quote='')}"
     return shown_name(token.text)
 
 
 @dataclass
-class _Parser:
+class Parser:
+    """One program's parse: its statements, diagnostics and the role of each token (used by highlighting)."""
+
     text: str
     first_line: int
     first_column: int
@@ -134,7 +83,7 @@ class _Parser:
     roles: dict[int, HighlightKind] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        self.tokens = _tokenize(self.text)
+        self.tokens = tokenize(self.text)
         self.significant = [token for token in self.tokens if token.kind != "comment"]
         self.known = frozenset(self.known_points) if self.known_points is not None else None
         self._known_summary: str | None = None
@@ -146,13 +95,13 @@ class _Parser:
     def _column(self, line0: int, col0: int) -> int:
         return col0 + (self.first_column if line0 == 0 else 1)
 
-    def span_of(self, first: _Token, last: _Token | None = None) -> Span:
+    def span_of(self, first: Token, last: Token | None = None) -> Span:
         """From ``first`` through ``last`` (or through ``first``), clipped to ``first``'s line."""
         last = first if last is None or last.line0 != first.line0 else last
         shift = self.first_column if first.line0 == 0 else 1  # _column's, for the one line (twice a statement)
         return Span(self.first_line + first.line0, first.col0 + shift, last.col0 + len(last.text) + shift)
 
-    def span_after(self, token: _Token) -> Span:
+    def span_after(self, token: Token) -> Span:
         column = self._column(token.line0, token.col0 + len(token.text))
         return Span(self.first_line + token.line0, column, column + 1)
 
@@ -188,7 +137,7 @@ class _Parser:
                 index = self.skip_to_next_statement(index + 1)
         self.diagnostics.sort(key=sort_key)
 
-    def too_many_statements(self, token: _Token) -> None:
+    def too_many_statements(self, token: Token) -> None:
         """Stop at the statement past the limit, with nothing to plan: a partial program would mislead."""
         self.report(
             self.span_of(token),
@@ -199,7 +148,7 @@ class _Parser:
         )
         self.statements.clear()
 
-    def not_a_command(self, token: _Token) -> None:
+    def not_a_command(self, token: Token) -> None:
         self.roles[token.offset] = "error"
         span = self.span_of(token)
         if token.kind != "word":
@@ -270,7 +219,7 @@ class _Parser:
         return end + 1 if terminated else end
 
     @staticmethod
-    def _last_on_line(keyword: _Token, arguments: list[_Token], last: _Token) -> _Token:
+    def _last_on_line(keyword: Token, arguments: list[Token], last: Token) -> Token:
         if last.line0 == keyword.line0:
             return last
         on_keyword_line = [token for token in arguments if token.line0 == keyword.line0]
@@ -278,7 +227,7 @@ class _Parser:
 
     # -- statements --------------------------------------------------------------------------------
 
-    def no_arguments(self, command: str, arguments: list[_Token], span: Span) -> Statement | None:
+    def no_arguments(self, command: str, arguments: list[Token], span: Span) -> Statement | None:
         if arguments:
             for token in arguments:
                 self.roles[token.offset] = "error"
@@ -293,7 +242,7 @@ class _Parser:
             return Home(span)
         return Gripper(open=command == "OPEN", span=span)
 
-    def with_value(self, command: str, arguments: list[_Token], span: Span) -> SetSpeed | Wait | None:
+    def with_value(self, command: str, arguments: list[Token], span: Span) -> SetSpeed | Wait | None:
         """``SPEED <mm/s>;`` or ``WAIT <seconds>;``: one number, within its range."""
         what, noun, unit, spec, example = _VALUES[command]
         if not arguments:
@@ -336,7 +285,7 @@ class _Parser:
             return None
         return SetSpeed(value, span) if command == "SPEED" else Wait(value, span)
 
-    def go_smooth(self, arguments: list[_Token], span: Span) -> GoSmooth | None:
+    def go_smooth(self, arguments: list[Token], span: Span) -> GoSmooth | None:
         if not arguments:
             self.report(
                 span,
@@ -364,7 +313,7 @@ class _Parser:
             return None
         return GoSmooth(approach, tuple(points), span)
 
-    def _reads_as_point(self, token: _Token) -> bool:
+    def _reads_as_point(self, token: Token) -> bool:
         """A word after GS that is a point rather than a misspelt approach (approach names have no digits)."""
         if token.kind != "word" or did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False):
             return False
@@ -372,7 +321,7 @@ class _Parser:
             return token.text in self.known
         return any(character.isdigit() for character in token.text)
 
-    def gs_approach(self, token: _Token) -> Approach | None:
+    def gs_approach(self, token: Token) -> Approach | None:
         approach = _APPROACHES.get(token.text.upper()) if token.kind == "word" else None
         if approach is not None:
             self.roles[token.offset] = "approach"
@@ -399,7 +348,7 @@ class _Parser:
             self.report_unknown_approach(token)
         return None
 
-    def report_unknown_approach(self, token: _Token) -> None:
+    def report_unknown_approach(self, token: Token) -> None:
         self.roles[token.offset] = "error"
         message = f"unknown approach {shown_name(token.text)}; expected {_EXPECTED_APPROACHES}"
         suggestion = did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False)
@@ -407,7 +356,7 @@ class _Parser:
             message += f" (did you mean {suggestion}?)"
         self.report(self.span_of(token), "unknown-approach", message, _APPROACH_HINT)
 
-    def optional_approach(self, arguments: list[_Token], points: int) -> tuple[Approach | None, list[_Token], bool]:
+    def optional_approach(self, arguments: list[Token], points: int) -> tuple[Approach | None, list[Token], bool]:
         """A leading approach of GP or GC, when more than ``points`` words follow the command: (approach, the
         point tokens, False when the leading word was reported as a misspelt approach)."""
         first = arguments[0] if arguments else None
@@ -426,7 +375,7 @@ class _Parser:
             return None, arguments[1:], False
         return None, arguments, True
 
-    def go_position(self, arguments: list[_Token], span: Span) -> GoPosition | None:
+    def go_position(self, arguments: list[Token], span: Span) -> GoPosition | None:
         approach, rest, approach_ok = self.optional_approach(arguments, points=1)
         first = arguments[0] if arguments else None
         if (
@@ -462,7 +411,7 @@ class _Parser:
             return None
         return GoPosition(approach, points[0], span)
 
-    def go_circular(self, arguments: list[_Token], span: Span) -> GoCircular | None:
+    def go_circular(self, arguments: list[Token], span: Span) -> GoCircular | None:
         """``GC [<approach>] END VIA;``."""
         approach, rest, approach_ok = self.optional_approach(arguments, points=2)
         points = self.point_refs(rest)
@@ -483,7 +432,7 @@ class _Parser:
             return None
         return GoCircular(approach, points[0], points[1], span)
 
-    def point_refs(self, tokens: list[_Token]) -> list[PointRef] | None:
+    def point_refs(self, tokens: list[Token]) -> list[PointRef] | None:
         """The point references among ``tokens``, or None when one of them is an error."""
         refs: list[PointRef] = []
         failed = False
@@ -502,7 +451,7 @@ class _Parser:
             refs.append(PointRef(token.text, span))
         return None if failed else refs
 
-    def report_misplaced(self, token: _Token, span: Span) -> None:
+    def report_misplaced(self, token: Token, span: Span) -> None:
         if token.kind == "number":
             message = f"expected a point name, got number {shown_name(token.text, quote='')}"
             hint = "refer to a taught point by its name, e.g. P1"
@@ -516,7 +465,7 @@ class _Parser:
             hint = "separate point names with spaces and end the statement with ';'"
         self.report(span, "syntax", message, hint)
 
-    def report_unknown_point(self, token: _Token, span: Span) -> None:
+    def report_unknown_point(self, token: Token, span: Span) -> None:
         assert self.known_points is not None
         message = f"unknown point {shown_name(token.text)}; {self._known_points_summary()}"
         suggestion = did_you_mean(token.text, self.known_points, case_sensitive=False)
@@ -550,52 +499,6 @@ def parse_program(
     ``known_points`` (when given) are the point names the workspace defines; a statement naming any other
     point gets an ``unknown-point`` error and is left out.
     """
-    parser = _Parser(text, first_line, first_column, known_points)
+    parser = Parser(text, first_line, first_column, known_points)
     parser.parse()
     return parser.statements, parser.diagnostics
-
-
-_LEXICAL_KIND: dict[str, HighlightKind] = {
-    "word": "point",
-    "number": "error",  # a number is a value only where a statement takes one
-    "malformed": "error",
-    "stray": "error",
-    "semicolon": "punctuation",
-    "comment": "comment",
-}
-
-
-def tokenize_for_highlight(text: str) -> list[tuple[int, int, int, HighlightKind]]:
-    """``(line0, start_col0, end_col0, kind)`` for each token, 0-based, for syntax highlighting.
-
-    Lines are split like ``str.splitlines`` (as Textual's TextArea does); a token that runs over one of the
-    rarer line breaks it knows (form feed, U+2028, ...) is clipped to its first line.
-    """
-    parser = _Parser(text, 1, 1, None)
-    parser.parse()
-    line_starts = [0]
-    for line in text.splitlines(keepends=True):
-        line_starts.append(line_starts[-1] + len(line))
-    highlights: list[tuple[int, int, int, HighlightKind]] = []
-    for token in parser.tokens:
-        kind = parser.roles.get(token.offset, _LEXICAL_KIND[token.kind])
-        line0 = bisect.bisect_right(line_starts, token.offset) - 1
-        start = token.offset - line_starts[line0]
-        line_end = line_starts[line0 + 1] if line0 + 1 < len(line_starts) else len(text)
-        end = min(token.offset + len(token.text), line_end) - line_starts[line0]
-        highlights.append((line0, start, end, kind))
-    return highlights
-
-
-def rename_point_in_program(text: str, old: str, new: str) -> str:
-    """``text`` with every use of point ``old`` as a point renamed to ``new``; comments are left alone."""
-    parser = _Parser(text, 1, 1, None)
-    parser.parse()
-    pieces: list[str] = []
-    copied_to = 0
-    for token in parser.significant:
-        if token.text == old and parser.roles.get(token.offset, _LEXICAL_KIND[token.kind]) == "point":
-            pieces += [text[copied_to : token.offset], new]
-            copied_to = token.offset + len(old)
-    pieces.append(text[copied_to:])
-    return "".join(pieces)

@@ -24,7 +24,7 @@ from textual.widgets import OptionList, Static, TextArea
 from textual.widgets.option_list import Option
 
 from ..core.diagnostics import Diagnostic
-from ..core.language import tokenize_for_highlight
+from ..core.program_text import tokenize_for_highlight
 from .keys import InlineBindings
 from .pane import Pane
 from .playback import RATE_KEYS

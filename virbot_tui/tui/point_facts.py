@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import RobotModel, TaughtPoint, resolve_poses
-from ..core.language import tokenize_for_highlight
+from ..core.program_text import tokenize_for_highlight
 from ..core.robot import JOINT_NAMES
 
 

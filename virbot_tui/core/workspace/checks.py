@@ -10,7 +10,7 @@ from dataclasses import dataclass, fields, replace
 
 from ..collision import Obstacle
 from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, show_value, shown_name
-from ..language import KEYWORDS
+from ..lexer import KEYWORDS
 from ..parameters import (
     PARAMETERS,
     ParameterSpec,

@@ -15,10 +15,10 @@ import tomlkit.items
 
 from ..collision import Obstacle
 from ..diagnostics import listed_names, show_value, shown_name
-from ..language import rename_point_in_program
 from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
+from ..program_text import rename_point_in_program
 from ..robot import ER4PC, RobotModel
 from ..statements import Approach
 from .checks import Parameters, point_name_problem

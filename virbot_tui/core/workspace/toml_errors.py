@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 
 from ..diagnostics import Diagnostic, Span, shown_name
-from ..language import KEYWORDS
+from ..lexer import KEYWORDS
 from .source_map import HEADER_LINE, KEY_LINE, SourceMap
 
 _TOMLLIB_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")

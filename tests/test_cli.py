@@ -458,3 +458,9 @@ def test_no_run_that_exits_0_writes_a_non_finite_value(content: str, options, ca
         if status == 0:
             with np.load(out) as samples:
                 assert all(np.isfinite(samples[name]).all() for name in ("pose", "joints", "u")), errors
+
+
+def test_the_command_line_loads_no_numpy_before_a_command_needs_it() -> None:
+    script = "import sys, virbot_tui.cli; print(sorted(m for m in ('numpy', 'rich', 'textual') if m in sys.modules))"
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, timeout=60, cwd=REPOSITORY)
+    assert text(result).strip() == "[]", text(result, "stderr")

@@ -13,7 +13,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .. import __version__
-from ..core.files import reason
 
 if TYPE_CHECKING:
     from ..core.diagnostics import Diagnostic
@@ -152,6 +151,8 @@ def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
         _drop_stdout()
         return EXIT_ERRORS
     except StdoutRefused as refusal:
+        from ..core.files import reason
+
         _drop_stdout()
         say(f"cannot write stdout: {reason(refusal.error)}")
         return EXIT_ERRORS

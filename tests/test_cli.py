@@ -320,6 +320,8 @@ def test_bad_options_are_usage_errors(files: Path) -> None:
             "--width 12 is too narrow for three views side by side: give --width 34",
         ),
         (["clean.toml", "extra"], "unrecognized arguments: extra"),
+        (["chek", "clean.toml"], "unknown command 'chek': did you mean 'check'?"),  # not a FILE: none is there
+        (["frobnicate", "a"], "the commands are check, run, export, plot, bench"),
     ):
         result = virbot(*arguments, cwd=files)
         assert result.returncode == 2, arguments

@@ -45,6 +45,8 @@ def _dispatch_to_parser(args: list[str]) -> int:
     # command, anything else is the FILE to open.
     if args and args[0] not in SUBCOMMANDS and not args[0].startswith("-"):
         if len(args) > 1:
+            if not Path(args[0]).exists():  # `virbot chek FILE`: a misspelt command, not a FILE to open
+                return _usage_error(parser, _unknown_command(args[0]))
             return _usage_error(parser, f"unrecognized arguments: {' '.join(args[1:])}")
         return open_app(Path(args[0]))
     if not args:
@@ -70,6 +72,14 @@ def _parser() -> argparse.ArgumentParser:
     # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
     commands.add_parser("bench", help="the paper's performance grid: virbot bench [--quick] [--json]")
     return parser
+
+
+def _unknown_command(word: str) -> str:
+    from ..core.diagnostics import did_you_mean, shown_name
+
+    guess = did_you_mean(word, SUBCOMMANDS, case_sensitive=False)
+    hint = f"did you mean '{guess}'?" if guess else f"the commands are {', '.join(SUBCOMMANDS)}"
+    return f"unknown command {shown_name(word)}: {hint} (no file {shown_name(word)} to open either)"
 
 
 def _usage_error(parser: argparse.ArgumentParser, message: str) -> int:

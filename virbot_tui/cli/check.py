@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, count, printing, say, stdout_closed
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, printing, say, stdout_closed
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -29,6 +29,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def check_files(options: argparse.Namespace) -> int:
     from ..core.check import check_file
+    from ..core.diagnostics import counted as count
     from ..core.files import utf8_text
     from ..core.planning import format_duration
     from ..core.workspace import WorkspaceError

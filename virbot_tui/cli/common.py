@@ -26,10 +26,6 @@ def say(message: str) -> None:
     print(f"virbot: {message}", file=sys.stderr)
 
 
-def count(number: int, noun: str) -> str:
-    return f"{number:,} {noun}{'' if number == 1 else 's'}"
-
-
 def print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None:
     for diagnostic in diagnostics:
         print(diagnostic.format(filename), file=sys.stderr)

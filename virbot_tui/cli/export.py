@@ -96,6 +96,7 @@ def _joint_names(text: str) -> tuple[str, ...]:
 
 def export_program(options: argparse.Namespace) -> int:
     from ..core.check import check_workspace
+    from ..core.diagnostics import counted
     from ..core.files import reason
     from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
 
@@ -133,7 +134,7 @@ def export_program(options: argparse.Namespace) -> int:
         return EXIT_ERRORS
     print_diagnostics(done.warnings, options.file)
     print(
-        f"{options.file}: {done.count:,} {done.noun} ({options.to}), the program taking "
+        f"{options.file}: {counted(done.count, done.noun)} ({options.to}), the program taking "
         f"{duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
         file=sys.stderr,
     )

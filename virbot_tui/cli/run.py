@@ -13,7 +13,6 @@ from .common import (
     EXIT_ERRORS,
     EXIT_OK,
     EXIT_USAGE,
-    count,
     load,
     output_name,
     print_diagnostics,
@@ -92,6 +91,7 @@ def _parameter(name: str) -> Callable[[str], object]:
 
 def run_program(options: argparse.Namespace) -> int:
     from ..core.check import plan_parameters
+    from ..core.diagnostics import counted as count
     from ..core.files import reason, utf8_text
     from ..core.parameters import ignored_parameter_warning, parameter_warning
     from ..core.planning import format_duration

@@ -81,6 +81,11 @@ def did_you_mean(word: str, candidates: Iterable[str], *, case_sensitive: bool =
     return folded[match[0]] if match else None
 
 
+def counted(count: int, noun: str) -> str:
+    """``count`` things as a message says them: "1 sample", "2 samples", "1,000 goals"."""
+    return f"{count:,} {noun}{'' if count == 1 else 's'}"
+
+
 # The longest point name; a longer word is shown by its start and its length.
 LONGEST_NAME = 64
 _SHOWN_START = 24

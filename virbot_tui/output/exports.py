@@ -79,7 +79,7 @@ class ExportSource:
 class ExportWriter(Writer):
     """A whole-program format: keeps the samples, writes everything in ``finish`` (see the module)."""
 
-    noun: ClassVar[str] = "points"  # what ``points`` counts, for messages
+    noun: ClassVar[str] = "point"  # what ``points`` counts, for messages (diagnostics.counted)
 
     def __init__(self, handle: BinaryIO, source: ExportSource, options: ExportOptions) -> None:
         super().__init__(handle)

@@ -14,7 +14,7 @@ _ROW = ",".join(["%.9f"] + ["%.6f"] * 5 + ["%d"] + ["%.6f"] * 5) + "\n"
 
 class FixedRateCsv(ExportWriter):
     suffix = ".csv"
-    noun = "rows"
+    noun = "row"
 
     def _export(self, samples: Samples, summary: dict) -> None:
         self.handle.write((",".join(FIXED_RATE_COLUMNS) + "\n").encode())

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.diagnostics import counted
 from ..core.exports import SMALLEST_MOVE_DEG, Hold, SetGripper, SetSpeed, Step, Waypoint, toolbox_script
 from ..core.planning import Samples, format_duration
 from .exports import ExportRefused, ExportWriter
@@ -23,7 +24,7 @@ _SHORTEST_PAUSE_S = 0.0005  # a pause that rounds to 0.000 s is left out
 
 class ToolboxScriptWriter(ExportWriter):
     suffix = ".m"
-    noun = "waypoints"
+    noun = "waypoint"
 
     def _export(self, samples: Samples, summary: dict) -> None:
         source, sim = self.source, self.options.sim
@@ -47,19 +48,19 @@ class ToolboxScriptWriter(ExportWriter):
             lines += self._step(step)
         self.handle.write(("\n".join(lines) + "\n").encode())
 
-    def _header(self, waypoints: int, summary: dict) -> list[str]:
+    def _header(self, count: int, summary: dict) -> list[str]:
         name, tolerance = self.source.name, self.options.tolerance
-        planned = format_duration(summary["duration_s"])
+        planned, waypoints = format_duration(summary["duration_s"]), counted(count, "waypoint")
         if self.options.sim:
             what = [
                 f"% {name} for the simulator of Kutzer's ScorBot Toolbox (MATLAB/Octave): a dry run, timed",
-                f"% as planned ({planned}): {waypoints} waypoints, joint-linear moves within {tolerance:g} mm of the",
+                f"% as planned ({planned}): {waypoints}, joint-linear moves within {tolerance:g} mm of the",
                 "% planned path. For the arm itself: virbot export --to kutzer, without --sim.",
             ]
         else:
             what = [
                 f"% {name} for Kutzer's ScorBot Toolbox (MATLAB/Octave; ER-4U and ER-4PC on Controller-USB):",
-                f"% {waypoints} waypoints, joint-linear moves within {tolerance:g} mm of the planned path, no two",
+                f"% {waypoints}, joint-linear moves within {tolerance:g} mm of the planned path, no two",
                 f"% closer than {SMALLEST_MOVE_DEG} degrees in every joint (the toolbox skips smaller moves). The arm",
                 f"% stops at every waypoint, so it takes longer than the {planned} planned.",
                 "% Once a session, before it: ScorInit; ScorHome;",

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import yaml
 
+from ..core.diagnostics import counted
 from ..core.exports import NANOSECONDS, TrajectoryGoal, trajectory_goals
 from ..core.planning import Samples, format_duration
 from .exports import ROS2_ACTION, ExportWriter
@@ -40,14 +41,14 @@ class TrajectoryGoalsYaml(ExportWriter):
     (rad), velocities (rad/s) and ``time_from_start`` (sec, nanosec)."""
 
     suffix = ".yaml"
-    noun = "points"
+    noun = "point"
 
     def _export(self, samples: Samples, summary: dict) -> None:
         source = self.source
         found = trajectory_goals(samples, source.statements, source.robot, self.options.tolerance)
         count = len(found.goals)
         lines = [
-            f"# {source.name}: {count} control_msgs/action/FollowJointTrajectory goal{'s' if count != 1 else ''}"
+            f"# {source.name}: {counted(count, 'control_msgs/action/FollowJointTrajectory goal')}"
             f" for {ROS2_ACTION} (scorbot_ros2),",
             "# one per stretch between gripper commands, the TCP within "
             f"{self.options.tolerance:g} mm of the planned path at every planned sample's time.",

@@ -16,6 +16,7 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Input, Label, Static
 
+from ..core.diagnostics import counted
 from ..core.files import reason
 from ..output.exports import EXPORT_FORMATS, ExportOptions, ExportRefused, export_checked
 from .choice import Choice
@@ -128,9 +129,9 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
         return "\n".join(["Nothing was written:", *listed, *([f"… and {more} more"] if more > 0 else [])])
     except OSError as error:
         return f"cannot write {path}: {reason(error)}"
-    warned = f"; {len(done.warnings)} warning{'s' if len(done.warnings) != 1 else ''}" if done.warnings else ""
+    warned = f"; {counted(len(done.warnings), 'warning')}" if done.warnings else ""
     app.notify(
-        f"{path.name}: {done.count:,} {done.noun} ({EXPORT_FORMATS[options.format].name}){warned}",
+        f"{path.name}: {counted(done.count, done.noun)} ({EXPORT_FORMATS[options.format].name}){warned}",
         title="exported",
         severity="warning" if done.warnings else "information",
     )

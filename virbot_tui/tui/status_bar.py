@@ -9,6 +9,7 @@ from rich.text import Text
 from textual.reactive import var
 from textual.widget import Widget
 
+from ..core.diagnostics import counted
 from .run_controller import IDLE, RunState, rate_name, refusal, run_time
 
 if TYPE_CHECKING:
@@ -16,10 +17,6 @@ if TYPE_CHECKING:
 
 _RUN_SYMBOLS = {"running": "▶", "paused": "⏸", "done": "■", "stopped": "■", "failed": "✗"}
 BAR_WIDTH = 20
-
-
-def counted(count: int, noun: str) -> str:
-    return f"{count:,} {noun}{'' if count == 1 else 's'}"
 
 
 def plan_summary(result: CheckResult) -> str:

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..diagnostics import Diagnostic
+from ..diagnostics import Diagnostic, counted
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Statement
 from .laws import PathLaw
@@ -127,7 +127,7 @@ class Timekeeper:
             x, y, z = found.position[statement_index].tolist()
             speed, u = float(found.speed[statement_index]), float(found.u[statement_index])
             more = int(found.count[statement_index]) - 1
-            tail = f" (and {more} more sample{'s' if more > 1 else ''} of this statement)" if more > 0 else ""
+            tail = f" (and {counted(more, 'more sample')} of this statement)" if more > 0 else ""
             j = int(found.joint[statement_index])
             joint_speed = float(found.joint_speed[statement_index])
             maximum = self.max_speed[j]

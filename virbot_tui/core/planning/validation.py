@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..collision import Contacts, World
-from ..diagnostics import Diagnostic, Span
+from ..diagnostics import Diagnostic, Span, counted
 from ..parallel import for_row_ranges
 from ..robot import JOINT_LIMIT, JOINT_NAMES, OUT_OF_REACH, SINGULAR, IKSolution, RobotModel
 from ..statements import Statement
@@ -147,7 +147,7 @@ class Validator:
             segment, u = d["segment"], d["u"]
             where = f"{move.segment_label(segment)} at u = {u:.2f}"
             more = self.counts[(statement_index, kind)] - 1
-            tail = f" (and {more} more sample{'s' if more > 1 else ''} of this statement)" if more > 0 else ""
+            tail = f" (and {counted(more, 'more sample')} of this statement)" if more > 0 else ""
             out.append(self._diagnostic(kind, move.segment_span(statement, segment), where, tail, d))
         return out
 

@@ -150,7 +150,7 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
     assert lines[:3] + lines[4:] == [
         "virbot: missing.toml: no such file",
         "virbot: .: is a directory, not a workspace file",
-        "virbot: latin1.toml: not UTF-8 text (byte 0xe9 on line 1)",
+        "virbot: latin1.toml:1:15: not UTF-8 text (byte 0xe9)",
         "0 errors, 0 warnings in 1 file; 3 files could not be read",
     ]
     assert re.fullmatch(r"clean\.toml: the program takes \d+\.\d s", lines[3]), lines[3]

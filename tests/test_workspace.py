@@ -465,12 +465,12 @@ def test_a_missing_file_raises_workspace_error(tmp_path: Path):
         load_workspace(tmp_path / "absent.toml")
 
 
-def test_a_file_that_is_not_utf8_raises_workspace_error_naming_the_line(tmp_path: Path):
+def test_a_file_that_is_not_utf8_raises_workspace_error_at_the_byte(tmp_path: Path):
     path = tmp_path / "latin1.toml"
-    path.write_bytes(b'version = 1\nprogram = "caf\xe9"\n')
+    path.write_bytes('version = 1\nname = "é"; program = "caf\xe9"\n'.encode().replace(b"caf\xc3\xa9", b"caf\xe9"))
     with pytest.raises(WorkspaceError) as raised:
         load_workspace(path)
-    assert str(raised.value) == f"{path}: not UTF-8 text (byte 0xe9 on line 2)"
+    assert str(raised.value) == f"{path}:2:27: not UTF-8 text (byte 0xe9)"  # columns in characters: é is one
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root reads files whatever their permissions")

@@ -187,7 +187,9 @@ def _decoded(path: Path, raw: bytes) -> str:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
-        raise WorkspaceError(f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})") from None
+        line_start = raw.rfind(b"\n", 0, error.start) + 1  # what lies before the byte on its line is UTF-8
+        column = len(raw[line_start : error.start].decode("utf-8")) + 1
+        raise WorkspaceError(f"{path}:{line}:{column}: not UTF-8 text (byte 0x{raw[error.start]:02x})") from None
     return text.removeprefix("\ufeff")
 
 

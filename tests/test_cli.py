@@ -150,7 +150,7 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
     assert lines[:3] + lines[4:] == [
         "virbot: missing.toml: no such file",
         "virbot: .: is a directory, not a workspace file",
-        "virbot: latin1.toml: not UTF-8 text (byte 0xe9 on line 1)",
+        "virbot: latin1.toml:1:15: not UTF-8 text (byte 0xe9)",
         "0 errors, 0 warnings in 1 file; 3 files could not be read",
     ]
     assert re.fullmatch(r"clean\.toml: the program takes \d+\.\d s", lines[3]), lines[3]
@@ -320,6 +320,8 @@ def test_bad_options_are_usage_errors(files: Path) -> None:
             "--width 12 is too narrow for three views side by side: give --width 34",
         ),
         (["clean.toml", "extra"], "unrecognized arguments: extra"),
+        (["chek", "clean.toml"], "unknown command 'chek': did you mean 'check'?"),  # not a FILE: none is there
+        (["frobnicate", "a"], "the commands are check, run, export, plot, bench"),
     ):
         result = virbot(*arguments, cwd=files)
         assert result.returncode == 2, arguments
@@ -458,3 +460,9 @@ def test_no_run_that_exits_0_writes_a_non_finite_value(content: str, options, ca
         if status == 0:
             with np.load(out) as samples:
                 assert all(np.isfinite(samples[name]).all() for name in ("pose", "joints", "u")), errors
+
+
+def test_the_command_line_loads_no_numpy_before_a_command_needs_it() -> None:
+    script = "import sys, virbot_tui.cli; print(sorted(m for m in ('numpy', 'rich', 'textual') if m in sys.modules))"
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, timeout=60, cwd=REPOSITORY)
+    assert text(result).strip() == "[]", text(result, "stderr")

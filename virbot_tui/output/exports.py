@@ -79,7 +79,7 @@ class ExportSource:
 class ExportWriter(Writer):
     """A whole-program format: keeps the samples, writes everything in ``finish`` (see the module)."""
 
-    noun: ClassVar[str] = "points"  # what ``points`` counts, for messages
+    noun: ClassVar[str] = "point"  # what ``points`` counts, for messages (diagnostics.counted)
 
     def __init__(self, handle: BinaryIO, source: ExportSource, options: ExportOptions) -> None:
         super().__init__(handle)
@@ -171,13 +171,16 @@ def export_checked(
     their place in the file) when the program has errors or the format refuses it, CannotOpen when ``out``
     cannot be written, OSError when writing it failed; nothing is written then."""
     from ..core.check import in_file
+    from ..core.files import utf8_text
 
     if result.plan is None or not result.ok or result.workspace is None:
         raise ExportRefused(result.errors)
     workspace = result.workspace
     positions = workspace.program_positions()
     lines = [positions.in_file(statement.span).line for statement in result.statements]
-    source = ExportSource(name, result.statements, lines, workspace.robot(), workspace.parameters.joint_speed)
+    source = ExportSource(
+        utf8_text(name), result.statements, lines, workspace.robot(), workspace.parameters.joint_speed
+    )
     writer_class = EXPORT_FORMATS[options.format].writer
     try:
         output = Output(out, lambda handle: writer_class(handle, source, options))

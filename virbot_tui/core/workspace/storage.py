@@ -187,7 +187,9 @@ def _decoded(path: Path, raw: bytes) -> str:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
-        raise WorkspaceError(f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} on line {line})") from None
+        line_start = raw.rfind(b"\n", 0, error.start) + 1  # what lies before the byte on its line is UTF-8
+        column = len(raw[line_start : error.start].decode("utf-8")) + 1
+        raise WorkspaceError(f"{path}:{line}:{column}: not UTF-8 text (byte 0x{raw[error.start]:02x})") from None
     return text.removeprefix("\ufeff")
 
 
@@ -202,6 +204,8 @@ def _read_bytes(path: Path) -> bytes:
             data = file.read(LARGEST_FILE + 1)  # never more: /dev/zero has no end
     except OSError as error:
         reason = next((text for kind, text in reasons if isinstance(error, kind)), error.strerror or str(error))
+        if isinstance(error, FileNotFoundError) and str(path) == "-":  # the stdout of --out, not a stdin here
+            reason += ": to read a workspace from stdin, give /dev/stdin"
         raise WorkspaceError(f"{path}: {reason}") from None
     if len(data) > LARGEST_FILE:
         raise WorkspaceError(f"{path}: {_too_long()}")
@@ -209,7 +213,9 @@ def _read_bytes(path: Path) -> bytes:
 
 
 def _too_long() -> str:
-    return f"larger than {LARGEST_FILE // 2**20} MiB, the most a workspace file may have (see the README's limits)"
+    return (
+        f"larger than {LARGEST_FILE // 2**20} MiB, the most a workspace file may have (see 'Limits' in docs/CHOICES.md)"
+    )
 
 
 class SaveRefused(WorkspaceError):

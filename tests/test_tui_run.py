@@ -112,8 +112,9 @@ async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_w
     assert state.index == stop_at and state.t == samples.t[stop_at] < app.plan.plan.duration
     assert "between P2 and FAR" in state.message  # the first sample it cannot take
     assert state.message in [d.message for d in app.plan.errors if d.line == 8]
-    assert any(state.message in message for message in messages(app))
-    assert app.query_one(ProgramEditor).cursor_location == (2, 0)
+    # told, and the editor's cursor put on the line, as the app handles the run's failure (a message later)
+    await wait_for(pilot, lambda: any(state.message in message for message in messages(app)), "its notification")
+    await wait_for(pilot, lambda: app.query_one(ProgramEditor).cursor_location == (2, 0), "the failing line")
     duration = app.plan.plan.duration
     clock = f"{run_time(samples.t[stop_at], duration)} / {run_time(duration, duration)}"
     assert status(app).startswith(f"✗ {clock} ×1 · failed · line 8 · sample {stop_at + 1}/")

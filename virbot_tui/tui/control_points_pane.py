@@ -22,6 +22,7 @@ from textual.widget import Widget
 from textual.widgets import Label
 
 from ..core import Approach, TaughtPoint
+from ..core.diagnostics import counted
 from ..core.language import MIN_GS_POINTS
 from ..core.workspace import Parameters
 from . import edits
@@ -283,7 +284,7 @@ class ControlPointsPane(Pane):
         names = self.control_points
         count = len(names)
         marked = f" · {len(self.marked)} marked" if self.marked else ""
-        self.set_subtitle(f"{count} point{'s' if count != 1 else ''} · {self.approach.value}{marked}")
+        self.set_subtitle(f"{counted(count, 'point')} · {self.approach.value}{marked}")
         row = self.table.cursor_row
         if count == 0:
             text = Text("empty: press c on a point in Points, or i here, to add control points")

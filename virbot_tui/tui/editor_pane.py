@@ -23,7 +23,7 @@ from textual.strip import Strip
 from textual.widgets import OptionList, Static, TextArea
 from textual.widgets.option_list import Option
 
-from ..core.diagnostics import Diagnostic
+from ..core.diagnostics import Diagnostic, counted
 from ..core.program_text import tokenize_for_highlight
 from .keys import InlineBindings
 from .pane import Pane
@@ -266,7 +266,7 @@ class EditorPane(Pane):
         listing.display = bool(diagnostics)  # no room taken by an empty list
         errors = len([d for d in diagnostics if d.is_error])
         warnings = len(diagnostics) - errors
-        counts = f"{errors} error{'s' if errors != 1 else ''} · {warnings} warning{'s' if warnings != 1 else ''}"
+        counts = f"{counted(errors, 'error')} · {counted(warnings, 'warning')}"
         self.set_subtitle(counts if diagnostics else "no problems" if result else "")
         self.show_hint()
 

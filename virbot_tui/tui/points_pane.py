@@ -20,6 +20,7 @@ from textual.reactive import var
 
 from ..core import RobotModel, TaughtPoint
 from ..core.collision import Obstacle
+from ..core.diagnostics import counted
 from ..core.robot import JOINT_NAMES
 from ..core.workspace import Parameters
 from . import edits
@@ -287,7 +288,7 @@ class PointsPane(Pane):
         count = len(self.infos)
         marked = f" · {len(self.marked)} marked (c sends them)" if self.marked else ""
         form = "x y z" if self.record_cartesian else "joints"
-        self.set_subtitle(f"{count} point{'s' if count != 1 else ''}{marked} · r records {form} (R)")
+        self.set_subtitle(f"{counted(count, 'point')}{marked} · r records {form} (R)")
 
     def watch_record_cartesian(self) -> None:
         self.draw_subtitle()

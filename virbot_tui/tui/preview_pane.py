@@ -26,6 +26,7 @@ from textual.widgets import Static
 
 from ..core import RobotModel
 from ..core.collision import Obstacle
+from ..core.diagnostics import counted
 from ..core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, JointsPlot, joints_legend
 from ..core.planning import Samples
 from ..core.plot import MIN_HEIGHT, MIN_WIDTH, NOT_OK_STYLE, Scene, StillViews, ghost_strokes, legend, scene_bounds
@@ -294,7 +295,7 @@ class PreviewPane(Pane):
 
     def redraw(self) -> None:
         """Draw what is shown: the views with their key under them, or the joints with what they show."""
-        samples = f"{self.samples:,} sample{'s' if self.samples != 1 else ''}" if self.samples else ""
+        samples = counted(self.samples, "sample") if self.samples else ""
         if self.views == JOINTS:
             key, subtitle = self._draw_joints(samples)
         else:

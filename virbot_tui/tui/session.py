@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
+from ..core.diagnostics import counted
 from ..core.language import parse_program
 from ..core.workspace import (
     Workspace,
@@ -202,9 +203,7 @@ def open_session(path: Path, *, bundled_demo: bool = False, editable: bool = Tru
 
 def unusable(path: Path, diagnostics: list[Diagnostic]) -> OpenFailed:
     count = sum(d.is_error for d in diagnostics)
-    return OpenFailed(
-        f"{path.name} cannot be used as a workspace ({count} error{'s' if count != 1 else ''})", diagnostics
-    )
+    return OpenFailed(f"{path.name} cannot be used as a workspace ({counted(count, 'error')})", diagnostics)
 
 
 def first_gs_approach(workspace: Workspace) -> Approach:

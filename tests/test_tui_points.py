@@ -137,16 +137,17 @@ async def test_rename_renames_in_the_program_and_the_control_points(app_pilot):
     assert "GP FRONT pick;" in app.query_one("#editor").text
 
 
-async def test_a_long_name_keeps_every_column_on_screen_and_no_scrollbar(app_pilot):
+async def test_a_long_name_is_shown_whole_with_whole_numbers_every_column_on_screen_and_no_scrollbar(app_pilot):
     app = app_pilot.app
+    table = app.query_one(PointsPane).table
+    assert screen_lines(table)[1].split()[-1] == "0.0"  # short names: numbers to a tenth
     await app_pilot.press("end", "n")
     app.screen.query_one("#field-0").value = "far_away_point"
     await app_pilot.press("enter")
-    table = app.query_one(PointsPane).table
     lines = screen_lines(table)
     assert lines[0].split() == ["name", "ok", "J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll"]
-    last = next(line for line in lines if "far_a…" in line)  # cut short: the readout names it whole
-    assert last.split()[-1] == "0.0"  # its roll, on screen
+    last = next(line for line in lines if "far_away_point" in line)  # whole: names tell the points apart
+    assert last.split()[-5:] == ["900", "0", "300", "0", "0"]  # x y z pitch roll, on screen
     assert table.cursor_row == 6 and table.max_scroll_x == 0 and not table.show_horizontal_scrollbar
     assert "far_away_point (Cartesian)" in shown(app, "#readout") or "far_away_point:" in shown(app, "#readout")
 

@@ -34,10 +34,12 @@ from .screens import Choice, ConfirmScreen, prompt
 from .session import ProgramText
 
 NUMBER_COLUMNS = ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll")
-NUMBER_WIDTH = 7  # "-155.0" and a space
+# A number's width by its decimals: "-155.0" and a space, or "-155" and a space where one decimal would cut the
+# names short (telling the points apart matters more than a tenth; the readout has every digit).
+NUMBER_WIDTH = {1: 7, 0: 5}
 STATUS_WIDTH = 2  # "✓ "
 JOG = Binding.Group("Jog")  # - and + side by side in the footer
-NAME_WIDTH = (5, 12)  # "name " at least; longer names are cut short (the readout names the point in full)
+NAME_WIDTH = (5, 12)  # "name " at least; names are cut short beyond what the room leaves (the readout has them)
 
 
 class PointsPane(Pane):
@@ -229,7 +231,7 @@ class PointsPane(Pane):
         super().__init__(**kwargs)
         self.robot = robot
         self.infos: list[PointInfo] = []
-        self.name_width = NAME_WIDTH[0]
+        self.name_width, self.decimals = NAME_WIDTH[0], 1
 
     def compose(self) -> ComposeResult:
         yield RowTable(self.columns(), cell_padding=0, id="points-table")
@@ -275,9 +277,9 @@ class PointsPane(Pane):
         self.draw_rows()
 
     def draw_rows(self) -> None:
-        width = self.fitted_name_width()
-        if width != self.name_width:
-            self.name_width = width
+        fitted = self.fitted_columns()
+        if fitted != (self.name_width, self.decimals):
+            self.name_width, self.decimals = fitted
             self.table.set_columns(self.columns())
         keys = [(info.point, info.point.name in self.marked, info.ok) for info in self.infos]
         self.table.show(keys, lambda row: self.row(self.infos[row]))
@@ -293,11 +295,13 @@ class PointsPane(Pane):
     def watch_record_cartesian(self) -> None:
         self.draw_subtitle()
 
-    def fitted_name_width(self) -> int:
+    def fitted_columns(self) -> tuple[int, int]:
+        """The name column's width and the numbers' decimals for the pane's width and the longest name."""
         longest = max((len(info.point.name) for info in self.infos), default=0) + 2  # the mark and a space
         width = self.table.size.width or self.app.size.width - 2  # before the first layout: the screen's
-        room = width - STATUS_WIDTH - NUMBER_WIDTH * len(NUMBER_COLUMNS)
-        return max(NAME_WIDTH[0], min(longest, NAME_WIDTH[1], room))
+        room = {decimals: width - STATUS_WIDTH - sum(_number_widths(decimals)) for decimals in NUMBER_WIDTH}
+        decimals = 1 if room[1] >= min(longest, NAME_WIDTH[1]) else 0
+        return max(NAME_WIDTH[0], min(longest, room[decimals])), decimals
 
     def columns(self) -> list[Column]:
         """The columns for the name width (the rows are drawn again with them)."""
@@ -305,11 +309,14 @@ class PointsPane(Pane):
             Column("name", Text("name"), self.name_width),
             # Reachability next to the name: at 80 columns the last columns are off the edge.
             Column("status", Text("ok"), STATUS_WIDTH),
-            *(Column(label, Text(label, justify="right"), NUMBER_WIDTH) for label in NUMBER_COLUMNS),
+            *(
+                Column(label, Text(label, justify="right"), width)
+                for label, width in zip(NUMBER_COLUMNS, _number_widths(self.decimals), strict=True)
+            ),
         ]
 
     def on_resize(self, event: Resize) -> None:
-        if self.fitted_name_width() != self.name_width:
+        if self.fitted_columns() != (self.name_width, self.decimals):
             self.draw_rows()
 
     def row(self, info: PointInfo) -> list[Text]:
@@ -317,11 +324,11 @@ class PointsPane(Pane):
         marked = info.point.name in self.marked
         cartesian = info.point.joints is None
         joints = (
-            [_number(value, derived if cartesian else "") for value in info.joints]
+            [_number(value, self.decimals, derived if cartesian else "") for value in info.joints]
             if info.joints is not None
             else [Text("—", justify="right", style=derived)] * 5
         )
-        pose = [_number(value, derived if not cartesian else "") for value in info.pose]
+        pose = [_number(value, self.decimals, derived if not cartesian else "") for value in info.pose]
         status = Text("✓" if info.ok else "✗", style=self.component_style("points--ok" if info.ok else "points--bad"))
         name = f"{'•' if marked else ' '}{info.point.name}"
         if len(name) >= self.name_width:
@@ -443,5 +450,10 @@ class PointsPane(Pane):
         )
 
 
-def _number(value: float, style) -> Text:
-    return Text(f"{fixed(value, 1):>7}", style=style, justify="right")
+def _number_widths(decimals: int) -> list[int]:
+    """Each number column's width: its numbers' or its label's ("pitch"), and a space."""
+    return [max(NUMBER_WIDTH[decimals], len(label) + 1) for label in NUMBER_COLUMNS]
+
+
+def _number(value: float, decimals: int, style) -> Text:
+    return Text(f"{fixed(value, decimals):>{NUMBER_WIDTH[decimals]}}", style=style, justify="right")

@@ -38,6 +38,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..core import TaughtPoint
+from ..core.diagnostics import counted
 from ..core.workspace import loads_workspace, new_workspace, save_workspace
 from . import edits
 from . import planning as planning_module
@@ -245,10 +246,10 @@ def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[float], lis
     """First frames of the app on ``path`` (its Points pane counting the points) and of the minimal app,
     interleaved so that both see the same load on the machine."""
     ours, minimal = [], []
-    app = [sys.executable, "-m", "virbot_tui.tui.app", str(path)]
-    time_first_frame(app, f"{points} points".encode())  # once untimed, so that the bytecode is cached
+    app, shown = [sys.executable, "-m", "virbot_tui.tui.app", str(path)], counted(points, "point").encode()
+    time_first_frame(app, shown)  # once untimed, so that the bytecode is cached
     for _ in range(runs):
-        ours.append(time_first_frame(app, f"{points} points".encode()))
+        ours.append(time_first_frame(app, shown))
         minimal.append(time_first_frame([sys.executable, "-c", MINIMAL_APP], b"Quit"))
     return ours, minimal
 

@@ -15,6 +15,7 @@ from virbot_tui.core.check import check_file
 from virbot_tui.tui.editor_pane import ProgramEditor
 from virbot_tui.tui.preview_pane import PathView
 from virbot_tui.tui.run_controller import RunController, first_failure, refusal, run_time
+from virbot_tui.tui.status_bar import StatusBar
 
 pytestmark = pytest.mark.tui
 FAILING = "GP P6;\nGP FRONT P1;\nGS FRONT P1 P2 FAR P4;\n"
@@ -115,9 +116,10 @@ async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_w
     # told, and the editor's cursor put on the line, as the app handles the run's failure (a message later)
     await wait_for(pilot, lambda: any(state.message in message for message in messages(app)), "its notification")
     await wait_for(pilot, lambda: app.query_one(ProgramEditor).cursor_location == (2, 0), "the failing line")
-    duration = app.plan.plan.duration
-    clock = f"{run_time(samples.t[stop_at], duration)} / {run_time(duration, duration)}"
+    stopped = samples.t[stop_at]  # the run's length: it never gets further than its failing sample
+    clock = f"{run_time(stopped, stopped)} / {run_time(stopped, stopped)}"
     assert status(app).startswith(f"✗ {clock} ×1 · failed · line 8 · sample {stop_at + 1}/")
+    assert app.query_one(StatusBar).progress == 1.0
 
 
 @pytest.mark.app(clock=FakeClock())

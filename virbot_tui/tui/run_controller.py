@@ -51,7 +51,7 @@ class RunState:
     joints: np.ndarray | None = None
     message: str = ""
     t: float = 0.0  # seconds into the program on the run's clock
-    duration: float = 0.0  # seconds the whole program takes
+    duration: float = 0.0  # seconds the run takes: to the program's end, or to its first failing sample
 
 
 IDLE = RunState("idle")
@@ -137,7 +137,7 @@ class RunController:
         self.samples = result.plan.samples
         self.diagnostics = result.diagnostics
         self.stop_at = first_failure(self.samples, max_joint_step)
-        self.duration = float(self.samples.t[-1])
+        self.duration = float(self.samples.t[-1 if self.stop_at is None else self.stop_at])
         self.clock = clock
         self.rate = rate
         self._since_t, self._since_wall = 0.0, clock()  # the run's time at this wall-clock time

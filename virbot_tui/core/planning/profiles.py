@@ -18,16 +18,16 @@ _SLOWEST = 1e-300
 def interval_lengths(xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> np.ndarray:
     """``(..., n)`` mm from each position of ``xyz_t`` ``(3, ..., n)`` mm to the one before (``previous``
     ``(3, ...)`` for the first), into ``out``; ``scratch``, ``(..., ≥ n)``, for the work."""
+    total = out[..., 1:]
     step = scratch[..., : out.shape[-1] - 1]
     first = None
     for axis in range(3):
         row = xyz_t[axis]
-        np.subtract(row[..., 1:], row[..., :-1], out=step)
-        step *= step
+        square = step if axis else total
+        np.subtract(row[..., 1:], row[..., :-1], out=square)
+        square *= square
         if axis:
-            out[..., 1:] += step
-        else:
-            out[..., 1:] = step
+            total += step
         gap = row[..., 0] - previous[axis]
         first = gap * gap if first is None else first + gap * gap
     out[..., 0] = first
@@ -40,33 +40,34 @@ def interval_joint_times(
     """``(..., n)`` seconds the fastest joint needs at its maximum speed from each row of ``joints_t``
     ``(5, ..., n)`` degrees to the one before (``previous`` ``(5, ...)`` for the first), into ``out``;
     ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed; ``scratch``, ``(..., ≥ n)``."""
+    slowest = out[..., 1:]
     step = scratch[..., : out.shape[-1] - 1]
     for joint, row in enumerate(joints_t):
-        np.subtract(row[..., 1:], row[..., :-1], out=step)
-        np.abs(step, out=step)
-        step *= seconds_per_degree[joint]
+        this = step if joint else slowest
+        np.subtract(row[..., 1:], row[..., :-1], out=this)
+        np.abs(this, out=this)
+        this *= seconds_per_degree[joint]
         if joint:
-            np.maximum(out[..., 1:], step, out=out[..., 1:])
-        else:
-            out[..., 1:] = step
+            np.maximum(slowest, step, out=slowest)
     per_joint = seconds_per_degree.reshape((5,) + (1,) * (joints_t.ndim - 2))
     out[..., 0] = (np.abs(joints_t[..., 0] - previous) * per_joint).max(axis=0)
     return out
 
 
 def interval_caps(d: np.ndarray, r: np.ndarray, speed: float | np.ndarray, out: np.ndarray) -> np.ndarray:
-    """``(..., n)`` the highest speed along each interval of ``d`` mm whose fastest joint needs ``r`` s:
-    ``min(speed, d / r)``, ``speed`` (a number, or ``(..., 1)``) where no joint moves."""
+    """``(..., n)`` the square of the highest speed along each interval of ``d`` mm whose fastest joint needs
+    ``r`` s: ``min(speed, d / r)²``, ``speed²`` (``speed`` a number, or ``(..., 1)``) where no joint moves.
+    Squared once here: the squares keep the caps' order, and the kernels after this one want them."""
     with np.errstate(divide="ignore", invalid="ignore"):
         np.divide(d, r, out=out)
-    return np.fmin(out, speed, out=out)
-
-
-def sample_caps(caps: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """``(..., n)`` each sample's squared cap: the lower of the caps of the intervals before and after it
-    (``caps`` ``(..., n+1)``), squared."""
-    np.minimum(caps[..., :-1], caps[..., 1:], out=out)
+    np.fmin(out, speed, out=out)
     return np.multiply(out, out, out=out)
+
+
+def sample_caps(w_interval_caps: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``(..., n)`` each sample's squared cap: the lower of the squared caps ``w_interval_caps``
+    ``(..., n+1)`` of the intervals before and after it."""
+    return np.minimum(w_interval_caps[..., :-1], w_interval_caps[..., 1:], out=out)
 
 
 def forward_pass(
@@ -89,9 +90,10 @@ def forward_pass(
     n = out.shape[-1]
     shifted = np.add(twice_a_s, offset, out=scratch[..., :n])
     terms = np.subtract(shifted, w_caps, out=out)
+    if n:  # the carry joins the running maximum at the first term (a maximum: exact in any order)
+        np.maximum(terms[..., :1], carry, out=terms[..., :1])
     running = terms.view(np.int64)
     np.maximum.accumulate(running, axis=-1, out=running)
-    np.maximum(terms, carry, out=terms)
     last = terms[..., -1].copy() if n else carry
     np.subtract(shifted, terms, out=terms)
     np.minimum(terms, w_caps, out=terms)
@@ -113,7 +115,7 @@ def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np
 def interval_times(
     w: np.ndarray,
     v: np.ndarray,
-    caps: np.ndarray,
+    w_interval_caps: np.ndarray,
     d: np.ndarray,
     r: np.ndarray,
     acceleration: float | np.ndarray,
@@ -121,16 +123,17 @@ def interval_times(
     scratch: np.ndarray,
 ) -> np.ndarray:
     """``(..., n)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(..., n+1)`` mm/s (``w =
-    v²``) over ``d`` ``(..., n)`` mm: up at ``acceleration`` (a number or ``(..., 1)``) to the peak ``min(cap,
-    sqrt((w0 + w1)/2 + a·d))``, cruise, down (the fastest motion within the interval), and never shorter
-    than ``r`` s, the time its fastest joint needs: ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a)
-    / peak``. Into ``out``, with ``scratch`` ``(3, ..., ≥ n)`` for the work."""
+    v²``) over ``d`` ``(..., n)`` mm: up at ``acceleration`` (a number or ``(..., 1)``) to the peak
+    ``sqrt(min(cap², (w0 + w1)/2 + a·d))`` (``w_interval_caps`` the intervals' cap²), cruise, down (the fastest
+    motion within the interval), and never shorter than ``r`` s, the time its fastest joint needs:
+    ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``. Into ``out``, with ``scratch``
+    ``(3, ..., ≥ n)`` for the work."""
     n = d.shape[-1]
     total, peak2, work = scratch[0][..., :n], scratch[1][..., :n], scratch[2][..., :n]
     np.add(w[..., :-1], w[..., 1:], out=total)
     np.multiply(total, 0.5, out=peak2)
     peak2 += np.multiply(d, acceleration, out=work)
-    np.minimum(peak2, np.multiply(caps, caps, out=work), out=peak2)
+    np.minimum(peak2, w_interval_caps, out=peak2)
     cruise = np.add(peak2, peak2, out=out)
     cruise -= total
     cruise *= np.divide(-0.5, acceleration)

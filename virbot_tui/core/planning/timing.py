@@ -72,7 +72,7 @@ class _Window:
     """Per-sample numbers of the path move's samples not timed yet, in growable columns (the first ``known``
     have their own cap and forward pass), and the work arrays of their timing, made once."""
 
-    columns = ("twice_a_s", "d", "r", "caps", "w_caps", "forward")
+    columns = ("twice_a_s", "d", "r", "w_interval_caps", "w_caps", "forward")
     work = ("backward", "w")
 
     def __init__(self, capacity: int) -> None:
@@ -305,18 +305,20 @@ class Clock:
         self,
         acceleration: float,
         w: np.ndarray,
-        caps: np.ndarray,
+        w_interval_caps: np.ndarray,
         d: np.ndarray,
         r: np.ndarray,
         limited: np.ndarray,
     ) -> None:
         """The times of released rows from their squared speeds ``w`` ``(n+1,)`` (the row before first) and
-        their intervals' ``caps``, ``d``, ``r`` ``(n,)``; ``limited`` the rows a joint holds back."""
+        their intervals' squared caps, ``d``, ``r`` ``(n,)``; ``limited`` the rows a joint holds back."""
         n = len(d)
         if self._timing_scratch.shape[1] < n:
             self._timing_scratch = np.empty((4, n))
         v = np.sqrt(w)
-        dt = interval_times(w, v, caps, d, r, acceleration, self._timing_scratch[3, :n], self._timing_scratch)
+        dt = interval_times(
+            w, v, w_interval_caps, d, r, acceleration, self._timing_scratch[3, :n], self._timing_scratch
+        )
         self._emit(dt, limited, v[1:][limited])
 
     def _feed_path(
@@ -334,7 +336,7 @@ class Clock:
         # the backward pass's column is free until the release: the work's
         interval_lengths(xyz_t[:3], self.previous_pose[:3], d, window.backward)
         interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r, window.backward)
-        interval_caps(d, r, law.speed, window.caps[new])
+        interval_caps(d, r, law.speed, window.w_interval_caps[new])
         # 2a·s, s the arc length: a running sum that goes on from the last row, then scaled, elementwise
         twice_a_s = window.twice_a_s[new]
         np.multiply(d, 2.0 * law.acceleration, out=twice_a_s)
@@ -344,7 +346,7 @@ class Clock:
         window.size += n
         # Every sample but the last knows both its intervals now; the move's last sample is at rest.
         known = slice(window.known, window.size - 1)
-        sample_caps(window.caps[known.start : known.stop + 1], window.w_caps[known])
+        sample_caps(window.w_interval_caps[known.start : known.stop + 1], window.w_caps[known])
         if last:
             window.w_caps[window.size - 1] = 0.0
             known = slice(known.start, window.size)
@@ -388,7 +390,9 @@ class Clock:
                 limited[-1] = False  # at rest because the move ends there
             rows = np.flatnonzero(limited)
         self._w = float(w[-1])
-        self._time_released(law.acceleration, w, window.caps[:ready], window.d[:ready], window.r[:ready], rows)
+        self._time_released(
+            law.acceleration, w, window.w_interval_caps[:ready], window.d[:ready], window.r[:ready], rows
+        )
         window.drop(ready)
 
 
@@ -445,11 +449,11 @@ def _time_path_moves(
     and the TCP's speed there ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The move-by-move path's steps
     (Clock._feed_path and _release, all of a move at once) on every move together."""
     m, n = d.shape
-    caps = interval_caps(d, r, speed, np.empty((m, n)))
+    w_interval_caps = interval_caps(d, r, speed, np.empty((m, n)))
     twice_a_s = np.multiply(d, 2.0 * acceleration)
     np.cumsum(twice_a_s, axis=1, out=twice_a_s)
     w_caps = np.empty((m, n))
-    sample_caps(caps, w_caps[:, :-1])
+    sample_caps(w_interval_caps, w_caps[:, :-1])
     w_caps[:, -1] = 0.0  # a move ends at rest
     top = speed * speed
     forward = np.empty((m, n))
@@ -461,7 +465,7 @@ def _time_path_moves(
     limited &= w[:, 1:] >= w_caps * _AT_CAP
     limited[:, -1] = False  # at rest because the move ends there
     v = np.sqrt(w)
-    dt = interval_times(w, v, caps, d, r, acceleration, forward, np.empty((3, m, n)))
+    dt = interval_times(w, v, w_interval_caps, d, r, acceleration, forward, np.empty((3, m, n)))
     return dt, limited, v[:, 1:][limited]
 
 

@@ -71,13 +71,16 @@ class Timekeeper:
         """Keep the slowest limited row of each statement among the part's rows, from ``offset`` of ``rows``."""
         limited = offset + part.limited
         statement = rows.column("statement", offset, offset + part.count)[part.limited]
-        firsts = np.flatnonzero(np.r_[True, statement[1:] != statement[:-1]])
-        counts = np.diff(np.r_[firsts, len(limited)])
-        # each statement's slowest row: the first where its speed is its least
+        # the statements' runs among them (in order), and each one's slowest row: the first at its least speed
+        edges = np.concatenate(([0], np.flatnonzero(statement[1:] != statement[:-1]) + 1, [len(limited)]))
+        firsts, counts = edges[:-1], edges[1:] - edges[:-1]
         least = np.minimum.reduceat(part.speed, firsts)
         at_least = np.flatnonzero(part.speed == np.repeat(least, counts))
-        _, first_at_least = np.unique(np.searchsorted(firsts, at_least, side="right"), return_index=True)
-        slowest = at_least[first_at_least]
+        run = np.searchsorted(firsts, at_least, side="right")
+        first_of_run = np.empty(len(run), dtype=bool)
+        first_of_run[0] = True
+        np.not_equal(run[1:], run[:-1], out=first_of_run[1:])
+        slowest = at_least[first_of_run]
         index, speed, key = limited[slowest], part.speed[slowest], statement[firsts]
         self.slowest.count[key] += counts
         better = speed < self.slowest.speed[key]

@@ -73,7 +73,7 @@ class _Window:
     have their own cap and forward pass), and the work arrays of their timing, made once."""
 
     columns = ("twice_a_s", "d", "r", "w_interval_caps", "w_caps", "forward")
-    work = ("backward", "w")
+    work = ("backward", "w", "v")
 
     def __init__(self, capacity: int) -> None:
         self.size = 0  # samples held
@@ -90,7 +90,6 @@ class _Window:
         for name in self.work:
             setattr(self, name, np.empty(capacity + 1))
         self.limited = np.empty(capacity + 1, dtype=bool)
-        self.at_cap = np.empty(capacity + 1, dtype=bool)
         self.capacity = capacity
 
     def make_room(self, more: int) -> None:
@@ -315,7 +314,7 @@ class Clock:
         n = len(d)
         if self._timing_scratch.shape[1] < n:
             self._timing_scratch = np.empty((4, n))
-        v = np.sqrt(w)
+        v = np.sqrt(w, out=self._window.v[: n + 1])
         dt = interval_times(
             w, v, w_interval_caps, d, r, acceleration, self._timing_scratch[3, :n], self._timing_scratch
         )
@@ -381,14 +380,12 @@ class Clock:
         w = window.w[: ready + 1]
         w[0] = self._w
         np.minimum(backward_pass(w_caps, twice_a_s, ready, window.backward[:known]), window.forward[:ready], out=w[1:])
-        limited = np.less(w_caps[:ready], law.speed * law.speed, out=window.limited[:ready])
-        rows = _NONE_LIMITED[0]
-        if limited.any():
-            at_cap = np.multiply(w_caps[:ready], _AT_CAP, out=window.backward[:ready])
-            limited &= np.greater_equal(w[1:], at_cap, out=window.at_cap[:ready])
-            if last:
-                limited[-1] = False  # at rest because the move ends there
-            rows = np.flatnonzero(limited)
+        # the rows capped below the speed (a few), then those of them that run at their cap
+        rows = np.flatnonzero(np.less(w_caps[:ready], law.speed * law.speed, out=window.limited[:ready]))
+        if len(rows):
+            rows = rows[w[1:][rows] >= w_caps[rows] * _AT_CAP]
+            if last and len(rows) and rows[-1] == ready - 1:
+                rows = rows[:-1]  # at rest because the move ends there
         self._w = float(w[-1])
         self._time_released(
             law.acceleration, w, window.w_interval_caps[:ready], window.d[:ready], window.r[:ready], rows

@@ -126,27 +126,27 @@ def interval_times(
     v²``) over ``d`` ``(..., n)`` mm: up at ``acceleration`` (a number or ``(..., 1)``) to the peak
     ``sqrt(min(cap², (w0 + w1)/2 + a·d))`` (``w_interval_caps`` the intervals' cap²), cruise, down (the fastest
     motion within the interval), and never shorter than ``r`` s, the time its fastest joint needs:
-    ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``. Into ``out``, with ``scratch``
-    ``(3, ..., ≥ n)`` for the work."""
+    ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``. Into ``out`` (written once, at the
+    end: it may be a strided view), with ``scratch`` ``(3, ..., ≥ n)`` for the work."""
     n = d.shape[-1]
-    total, peak2, work = scratch[0][..., :n], scratch[1][..., :n], scratch[2][..., :n]
+    total, peak2, cruise = scratch[0][..., :n], scratch[1][..., :n], scratch[2][..., :n]
     np.add(w[..., :-1], w[..., 1:], out=total)
     np.multiply(total, 0.5, out=peak2)
-    peak2 += np.multiply(d, acceleration, out=work)
+    peak2 += np.multiply(d, acceleration, out=cruise)
     np.minimum(peak2, w_interval_caps, out=peak2)
-    cruise = np.add(peak2, peak2, out=out)
+    np.add(peak2, peak2, out=cruise)
     cruise -= total
     cruise *= np.divide(-0.5, acceleration)
     cruise += d
     np.maximum(cruise, 0.0, out=cruise)
     peak = np.sqrt(peak2, out=peak2)
     cruise /= np.maximum(peak, _SLOWEST, out=total)  # no length and no speed: no time, not 0/0
-    ramps = np.add(peak, peak, out=work)
+    ramps = np.add(peak, peak, out=total)
     ramps -= v[..., :-1]
     ramps -= v[..., 1:]
     ramps *= np.divide(1.0, acceleration)
     cruise += ramps
-    return np.maximum(cruise, r, out=cruise)
+    return np.maximum(cruise, r, out=out)
 
 
 def trapezoid_times(

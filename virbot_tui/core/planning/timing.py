@@ -138,7 +138,11 @@ class Clock:
         self._ready: list[Timed] = []
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
-        self._timing_scratch = np.empty((4, _BLOCK + 1))  # interval_times's, and its result
+        self._timing_scratch = np.empty((3, _BLOCK + 1))  # interval_times's
+        # Two running sums in one: 2a·s of a path block (real) and the times of the rows released before it
+        # (imaginary). A running sum waits on each addition in turn; a complex one does two at once, exactly.
+        self._sums = np.empty(_BLOCK + 1, dtype=complex)
+        self._pending: Timed | None = None  # released rows whose times, in _sums.imag, are not summed yet
         self._begin_move()
 
     @property
@@ -164,9 +168,11 @@ class Clock:
         row, n = 0, len(pose)
         while row < n:
             if self.done:
+                self._flush()
                 raise ValueError(f"{n - row} rows more than the moves have")
             stop = self._whole_moves(n - row) if self.row_in_move == 0 else self.move
             if stop > self.move:  # whole moves, timed together
+                self._flush()
                 rows = int(self._moves.ends[stop - 1] - self._moves.ends[self.move] + self.counts[self.move])
                 part = slice(row, row + rows)
                 self._time_whole_moves(self.move, stop, pose_t[:, part], joints_t[:, part], t[part])
@@ -185,6 +191,7 @@ class Clock:
             if isinstance(law, PathLaw):
                 self._feed_path(law, pose_t[:, part], joints_t[:, part], last)
             else:
+                self._flush()
                 r = interval_joint_times(
                     joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step), np.empty(step)
                 )
@@ -200,6 +207,7 @@ class Clock:
             if last:
                 self.move += 1
                 self._begin_move()
+        self._flush()
 
     def _whole_moves(self, rows: int) -> int:
         """The move after the last of the moves from the current one that end within the next ``rows`` rows
@@ -285,20 +293,44 @@ class Clock:
     def _emit(self, dt: np.ndarray, limited: np.ndarray, speed: np.ndarray) -> None:
         """The next ``len(dt)`` rows waiting come ``dt`` seconds after the row before each: their times."""
         dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
+        self._deliver(np.cumsum(dt, out=dt), Timed(len(dt), limited, speed))
+
+    def _deliver(self, times: np.ndarray, part: Timed) -> None:
+        """The times of the next ``part.count`` rows waiting, to where they go."""
         done = 0
-        while done < len(dt):
+        while done < len(times):
             destination = self._destinations[0]
-            take = min(len(destination), len(dt) - done)
-            if done:
-                dt[done] += self.t
-            np.cumsum(dt[done : done + take], out=destination[:take])
-            self.t = float(destination[take - 1])
+            take = min(len(destination), len(times) - done)
+            destination[:take] = times[done : done + take]
             if take == len(destination):
                 self._destinations.popleft()
             else:
                 self._destinations[0] = destination[take:]
             done += take
-        self._ready.append(Timed(len(dt), limited, speed))
+        self.t = float(times[-1])
+        self._ready.append(part)
+
+    def _flush(self) -> None:
+        """Sum and deliver the times of the released rows still pending, alone."""
+        if self._pending is not None:
+            times = self._sums.imag[: self._pending.count]
+            self._deliver(np.cumsum(times, out=times), self._pending)
+            self._pending = None
+
+    def _sum_twice_a_s(self, count: int, out: np.ndarray) -> None:
+        """The running sum of the ``count`` steps of 2a·s in ``_sums.real`` into ``out``, and beside it that
+        of the pending rows' times, then delivered."""
+        sums, pending = self._sums, self._pending
+        if pending is None:
+            np.cumsum(sums.real[:count], out=out)
+            return
+        both = sums[: max(count, pending.count)]
+        both.real[count:] = 0.0  # the shorter of the two runs on with nothing added
+        both.imag[pending.count :] = 0.0
+        np.cumsum(both, out=both)
+        out[...] = both.real[:count]
+        self._pending = None
+        self._deliver(both.imag[: pending.count], pending)
 
     def _time_released(
         self,
@@ -313,12 +345,13 @@ class Clock:
         their intervals' squared caps, ``d``, ``r`` ``(n,)``; ``limited`` the rows a joint holds back."""
         n = len(d)
         if self._timing_scratch.shape[1] < n:
-            self._timing_scratch = np.empty((4, n))
+            self._timing_scratch = np.empty((3, n))
+        if len(self._sums) < n:  # none pending: the last release's went out with this block's 2a·s
+            self._sums = np.empty(n, dtype=complex)
         v = np.sqrt(w, out=self._window.v[: n + 1])
-        dt = interval_times(
-            w, v, w_interval_caps, d, r, acceleration, self._timing_scratch[3, :n], self._timing_scratch
-        )
-        self._emit(dt, limited, v[1:][limited])
+        dt = interval_times(w, v, w_interval_caps, d, r, acceleration, self._sums.imag[:n], self._timing_scratch)
+        dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
+        self._pending = Timed(n, limited, v[1:][limited])
 
     def _feed_path(
         self,
@@ -336,11 +369,11 @@ class Clock:
         interval_lengths(xyz_t[:3], self.previous_pose[:3], d, window.backward)
         interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r, window.backward)
         interval_caps(d, r, law.speed, window.w_interval_caps[new])
-        # 2a·s, s the arc length: a running sum that goes on from the last row, then scaled, elementwise
+        # 2a·s, s the arc length: a running sum of the scaled steps that goes on from the last row
+        twice_a_d = np.multiply(d, 2.0 * law.acceleration, out=self._sums.real[:n])
+        twice_a_d[0] += self._twice_a_s
         twice_a_s = window.twice_a_s[new]
-        np.multiply(d, 2.0 * law.acceleration, out=twice_a_s)
-        twice_a_s[0] += self._twice_a_s
-        np.cumsum(twice_a_s, out=twice_a_s)
+        self._sum_twice_a_s(n, twice_a_s)
         self._twice_a_s = float(twice_a_s[-1])
         window.size += n
         # Every sample but the last knows both its intervals now; the move's last sample is at rest.

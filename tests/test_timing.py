@@ -13,7 +13,7 @@ from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan, plan_strea
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid
 from virbot_tui.core.planning.laws import PathLaw
-from virbot_tui.core.planning.timing import Clock
+from virbot_tui.core.planning.timing import _BLOCK, Clock
 
 ROBOT = ER4PC()
 MAX_SPEED = np.array(ROBOT.max_joint_speed)
@@ -290,6 +290,31 @@ def test_a_gp_that_only_turns_the_gripper_is_timed_as_a_joint_move():
     assert s.t[rows[-1]] - s.t[rows[0]] > 1.0  # the roll alone turns 90° at half its 103°/s
     assert (speeds <= 0.5 * MAX_SPEED * 1.01).all()  # at joint_speed percent, as its 64 samples measured
     assert (speeds / MAX_SPEED).max() >= 0.45  # the slowest joint for its turn near its share
+
+
+def test_a_clock_fed_blocks_at_once_gives_the_bits_and_the_limited_rows_of_one_fed_a_block_at_a_time():
+    # 2.5 blocks of a line past the base axis: fed at once, each block's times are summed alongside the next
+    # block's arc length; fed a block's rows at a time, alone
+    n = 5 * _BLOCK // 2
+    u = np.arange(1, n + 1) / n
+    start, end = np.array([100.0, -250.0, 400.0, -90.0, 0.0]), np.array([100.0, 250.0, 400.0, -90.0, 0.0])
+    pose = start + u[:, None] * (end - start)
+    joints = ROBOT.ik(pose).joints
+    results = []
+    for step in (n, _BLOCK // 3):
+        clock = Clock([PathLaw(100.0, 500.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED)
+        t = np.full(n, np.nan)
+        for a in range(0, n, step):
+            clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
+        parts = clock.take()
+        offsets = np.cumsum([0] + [part.count for part in parts[:-1]])
+        limited = np.concatenate([offset + part.limited for offset, part in zip(offsets, parts, strict=True)])
+        results.append((t, limited, np.concatenate([part.speed for part in parts])))
+    (t, limited, speed), (t_alone, limited_alone, speed_alone) = results
+    np.testing.assert_array_equal(t, t_alone)
+    assert len(limited) > 0 and np.diff(t).min() > 0
+    np.testing.assert_array_equal(limited, limited_alone)
+    np.testing.assert_array_equal(speed, speed_alone)
 
 
 def test_a_long_two_pass_plan_gives_the_bits_of_a_fused_one():

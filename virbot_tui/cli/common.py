@@ -4,6 +4,7 @@ bug each end in one line and an exit code)."""
 
 from __future__ import annotations
 
+import argparse
 import os
 import signal
 import sys
@@ -16,6 +17,7 @@ from .. import __version__
 
 if TYPE_CHECKING:
     from ..core.diagnostics import Diagnostic
+    from ..core.parameters import ParameterSpec
     from ..core.workspace import Workspace
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
@@ -52,6 +54,19 @@ def duration(seconds: float) -> str:
     from ..core.planning import format_duration
 
     return format_duration(seconds)
+
+
+def parameter_type(spec: ParameterSpec) -> Callable[[str], object]:
+    """An argparse type reading an option as the app reads the parameter ``spec`` (``core.parameters``),
+    with the core's message if invalid."""
+
+    def read(text: str) -> object:
+        try:
+            return spec.check(spec.read(text))
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return read
 
 
 def output_name(out: str | None) -> str:

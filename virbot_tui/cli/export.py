@@ -6,7 +6,6 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from collections.abc import Callable
 
 from .common import (
     EXIT_ERRORS,
@@ -15,6 +14,7 @@ from .common import (
     duration,
     load,
     output_name,
+    parameter_type,
     print_diagnostics,
     say,
     writes_over_the_workspace,
@@ -43,14 +43,14 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     export.add_argument("--out", metavar="PATH", help="where to write it; '-' or none: stdout")
     export.add_argument(
         "--tolerance",
-        type=_option_reader(EXPORT_TOLERANCE),
+        type=parameter_type(EXPORT_TOLERANCE),
         metavar="MM",
         help=f"ros2, kutzer: {EXPORT_TOLERANCE.description}: {EXPORT_TOLERANCE.expectation} "
         f"(default {EXPORT_TOLERANCE.default:g})",
     )
     export.add_argument(
         "--rate",
-        type=_option_reader(EXPORT_RATE),
+        type=parameter_type(EXPORT_RATE),
         metavar="HZ",
         help=f"csv: {EXPORT_RATE.description}: {EXPORT_RATE.expectation} (default {EXPORT_RATE.default:g})",
     )
@@ -64,18 +64,6 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help=f"ros2: the controller's five joints, base first (default {','.join(ROS2_JOINT_NAMES)})",
     )
     export.set_defaults(handler=export_program)
-
-
-def _option_reader(spec) -> Callable[[str], object]:
-    """An argparse type reading an option checked as a parameter is (``core.parameters``)."""
-
-    def read(text: str) -> object:
-        try:
-            return spec.check(spec.read(text))
-        except ValueError as error:
-            raise argparse.ArgumentTypeError(str(error)) from None
-
-    return read
 
 
 def _joint_names(text: str) -> tuple[str, ...]:

@@ -6,7 +6,6 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from .common import (
@@ -15,6 +14,7 @@ from .common import (
     EXIT_USAGE,
     load,
     output_name,
+    parameter_type,
     print_diagnostics,
     say,
     writes_over_the_workspace,
@@ -68,25 +68,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         else:
             run.add_argument(
                 f"--{name}",
-                type=_parameter(name),
+                type=parameter_type(spec),
                 metavar=metavar,
                 help=f"{spec.description}: {spec.expectation} (overrides the file's)",
             )
     run.set_defaults(handler=run_program)
-
-
-def _parameter(name: str) -> Callable[[str], object]:
-    """An argparse type reading a workspace parameter as the app does, with the core's message if invalid."""
-
-    def read(text: str) -> object:
-        from ..core.parameters import validate_parameter
-
-        try:
-            return validate_parameter(name, text)
-        except ValueError as error:
-            raise argparse.ArgumentTypeError(str(error)) from None
-
-    return read
 
 
 def run_program(options: argparse.Namespace) -> int:

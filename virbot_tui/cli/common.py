@@ -50,12 +50,6 @@ def load(path: str) -> tuple[Workspace, list[Diagnostic]] | int:
     return workspace, diagnostics
 
 
-def duration(seconds: float) -> str:
-    from ..core.planning import format_duration
-
-    return format_duration(seconds)
-
-
 def parameter_type(spec: ParameterSpec) -> Callable[[str], object]:
     """An argparse type reading an option as the app reads the parameter ``spec`` (``core.parameters``),
     with the core's message if invalid."""

@@ -11,7 +11,6 @@ from .common import (
     EXIT_ERRORS,
     EXIT_OK,
     EXIT_USAGE,
-    duration,
     load,
     output_name,
     parameter_type,
@@ -86,6 +85,7 @@ def export_program(options: argparse.Namespace) -> int:
     from ..core.check import check_workspace
     from ..core.diagnostics import counted
     from ..core.files import reason
+    from ..core.planning import format_duration
     from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
 
     started = time.perf_counter()
@@ -123,7 +123,7 @@ def export_program(options: argparse.Namespace) -> int:
     print_diagnostics(done.warnings, options.file)
     print(
         f"{options.file}: {counted(done.count, done.noun)} ({options.to}), the program taking "
-        f"{duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
+        f"{format_duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
         file=sys.stderr,
     )
     return EXIT_OK

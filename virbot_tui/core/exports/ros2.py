@@ -35,7 +35,6 @@ class TrajectoryGoal:
     nanoseconds: np.ndarray
     after: tuple[int, ...]
     statements: tuple[int, ...]
-    samples: int  # the planned samples it stands for
 
     @property
     def duration(self) -> float:
@@ -71,7 +70,7 @@ def trajectory_goals(
             continue
         index = samples.statement[start:stop]
         moving = [int(s) for s in dict.fromkeys(index.tolist()) if s >= 0 and not _is_gripper(statements, s)]
-        goals.append(TrajectoryGoal(*goal, after=tuple(pending), statements=tuple(moving), samples=stop - start))
+        goals.append(TrajectoryGoal(*goal, after=tuple(pending), statements=tuple(moving)))
         pending = []
     return TrajectoryGoals(goals, tuple(pending))
 

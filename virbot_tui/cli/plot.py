@@ -118,7 +118,9 @@ def plot_program(options: argparse.Namespace) -> int:
 def _plot_height(width: int, views: int) -> int:
     """Lines for views side by side in ``width``: a braille dot is about as tall as wide, so about half as
     many lines as a view has columns, plus the title and axis lines; never taller than a screen."""
-    view_width = (width - 2 * (views - 1)) // views
+    from ..core.plot import VIEW_GAP
+
+    view_width = (width - VIEW_GAP * (views - 1)) // views
     return max(8, min(view_width // 2 + 3, 40))
 
 

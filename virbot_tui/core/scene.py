@@ -31,6 +31,16 @@ def _as_points(value: object, name: str) -> np.ndarray:
     return points
 
 
+def _as_point_pairs(value: object, name: str, count: str) -> np.ndarray:
+    """``(count, 2, 3)`` mm: two points a row (a ghost's ends, a box's lowest and highest corners)."""
+    pairs = np.asarray(value, dtype=float)
+    if pairs.size == 0:
+        return pairs.reshape(0, 2, 3)
+    if pairs.ndim != 3 or pairs.shape[1:] != (2, 3):
+        raise ValueError(f"{name} must have shape ({count}, 2, 3) in mm, got {pairs.shape}")
+    return pairs
+
+
 @dataclass
 class Scene:
     """What a plot shows. Coordinates in mm; non-finite rows are skipped (a NaN row breaks a polyline).
@@ -70,11 +80,7 @@ class Scene:
         if self.arm is not None:
             self.arm = _as_points(self.arm, "arm")
         if self.ghosts is not None:
-            self.ghosts = np.asarray(self.ghosts, dtype=float)
-            if self.ghosts.size == 0:
-                self.ghosts = self.ghosts.reshape(0, 2, 3)
-            if self.ghosts.ndim != 3 or self.ghosts.shape[1:] != (2, 3):
-                raise ValueError(f"ghosts must have shape (G, 2, 3) in mm, got {self.ghosts.shape}")
+            self.ghosts = _as_point_pairs(self.ghosts, "ghosts", "G")
         if self.tcp is not None:
             self.tcp = np.asarray(self.tcp, dtype=float)
             if self.tcp.shape != (3,):
@@ -82,11 +88,7 @@ class Scene:
         if self.labels is not None and len(self.labels) != count:
             raise ValueError(f"labels must name the {count} control points, got {len(self.labels)}")
         if self.obstacles is not None:
-            self.obstacles = np.asarray(self.obstacles, dtype=float)
-            if self.obstacles.size == 0:
-                self.obstacles = self.obstacles.reshape(0, 2, 3)
-            if self.obstacles.ndim != 3 or self.obstacles.shape[1:] != (2, 3):
-                raise ValueError(f"obstacles must have shape (B, 2, 3) in mm, got {self.obstacles.shape}")
+            self.obstacles = _as_point_pairs(self.obstacles, "obstacles", "B")
 
     def _point_sets(self) -> list[np.ndarray]:
         """Every (n, 3) mm array the plot draws."""

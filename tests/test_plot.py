@@ -473,3 +473,11 @@ def test_the_gripper_jaws_are_a_u_at_the_tcp_wider_open_than_closed() -> None:
         assert np.allclose(jaws[[0, 3], 2], 200.0) and np.allclose(jaws[[1, 2], 2], 230.0)  # back from the TCP
         assert np.linalg.norm(jaws[0] - jaws[3]) == pytest.approx(opening)
         assert np.allclose(jaws[:, 0], 300.0)  # across the plane through the base axis
+
+
+@pytest.mark.parametrize(("field", "count"), [("ghosts", "G"), ("obstacles", "B")])
+def test_ghosts_and_obstacles_are_pairs_of_points_or_a_named_shape_error(field: str, count: str) -> None:
+    empty = Scene(path=np.zeros((2, 3)), **{field: []})
+    assert getattr(empty, field).shape == (0, 2, 3)
+    with pytest.raises(ValueError, match=rf"{field} must have shape \({count}, 2, 3\) in mm, got \(4, 3\)"):
+        Scene(path=np.zeros((2, 3)), **{field: np.zeros((4, 3))})

@@ -241,12 +241,8 @@ def _validate_points(points: np.ndarray) -> np.ndarray:
 KNOT_EXPONENTS = {"uniform": 0.0, "centripetal": 0.5, "chordal": 1.0}
 
 
-def catmull_rom_knots(positions: np.ndarray, exponent: float) -> np.ndarray:
-    """``(n, k)`` points (mm) -> ``(n,)`` knots from 0: t(i+1) = t(i) + |p(i+1) − p(i)|^exponent."""
-    return _knots(_validate_points(positions), exponent)
-
-
 def _knots(p: np.ndarray, exponent: float) -> np.ndarray:
+    """``(n, k)`` points (mm) -> ``(n,)`` knots from 0: t(i+1) = t(i) + |p(i+1) − p(i)|^exponent."""
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1) ** exponent
     return np.concatenate([[0.0], np.cumsum(steps)])
 

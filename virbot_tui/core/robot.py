@@ -238,10 +238,6 @@ class RobotModel:
         return self.dh[4].d
 
     # -- forward kinematics ---------------------------------------------------------------------------------
-    def link_transforms(self, joints: np.ndarray) -> np.ndarray:
-        """``(N, 5)`` degrees -> ``(N, 5, 4, 4)``: each link's DH matrix, straight from the table."""
-        return self._link_transforms(_as_rows(joints, "joints")[0])
-
     def frames(self, joints: np.ndarray) -> np.ndarray:
         """``(N, 5)`` degrees -> ``(N, 6, 4, 4)``: the base frame, then each link's frame in world coordinates."""
         return self._frames(_as_rows(joints, "joints")[0])
@@ -289,6 +285,7 @@ class RobotModel:
         return poses
 
     def _link_transforms(self, q_deg: np.ndarray) -> np.ndarray:
+        """``(N, 5)`` degrees -> ``(N, 5, 4, 4)``: each link's DH matrix, straight from the table."""
         q = np.radians(q_deg + [row.theta_offset for row in self.dh])
         ct, st = np.cos(q), np.sin(q)
         alpha = np.radians([row.alpha for row in self.dh])

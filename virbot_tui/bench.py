@@ -85,6 +85,13 @@ def program_for(poses: np.ndarray) -> tuple[list[GoSmooth], dict[str, TaughtPoin
     return [GoSmooth(Approach.FREE, refs, Span(1, 1, 2))], points
 
 
+def unwrapped_curve(poses: np.ndarray) -> np.ndarray:
+    """``(n, 5)`` poses (mm, degrees) as catmull_rom's input: a copy with pitch and roll unwrapped."""
+    curve = poses.copy()
+    curve[:, 3:] = np.degrees(np.unwrap(np.radians(curve[:, 3:]), axis=0))
+    return curve
+
+
 def median_ms(work: Callable[[], object], runs: int) -> float:
     times = []
     for _ in range(runs):
@@ -98,8 +105,7 @@ def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
     robot = ER4PC()
     statements, points = program_for(poses)
     params = PlanParameters(granularity=g, max_joint_step=180.0)
-    curve_input = poses.copy()
-    curve_input[:, 3:] = np.degrees(np.unwrap(np.radians(curve_input[:, 3:]), axis=0))
+    curve_input = unwrapped_curve(poses)
     path = catmull_rom(curve_input, g)
 
     def t2() -> None:
@@ -160,8 +166,7 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
     with the tangents T·(p(i+1) − p(i−1)), T = 0.5 and the ends repeated, is the same curve as ours.
     """
     robot = ER4PC()
-    curve = poses.copy()
-    curve[:, 3:] = np.degrees(np.unwrap(np.radians(curve[:, 3:]), axis=0))
+    curve = unwrapped_curve(poses)
     positions = np.ascontiguousarray(curve[:, :3])
     path = catmull_rom(curve, g)
     solution = robot.ik(path)
@@ -208,8 +213,7 @@ def collision_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
     BENCH_OBSTACLES) beside solving the same path's IK, each as the planner runs it (``contacts_trusted`` and
     ``solve_trusted``, on the samples' columns, each contiguous), in interleaved runs."""
     robot = ER4PC()
-    curve = poses.copy()
-    curve[:, 3:] = np.degrees(np.unwrap(np.radians(curve[:, 3:]), axis=0))
+    curve = unwrapped_curve(poses)
     path = np.asfortranarray(catmull_rom(curve, g))
     joints = np.empty((5, len(path))).T
     seed = float(robot.home_joints[0])

@@ -71,10 +71,7 @@ def plan(
             f"{shortfall}: use --strategy fused, or lower the granularity"
         )
     samples = Samples.empty(total)
-    first = samples.view(0, 1)
-    start = _starting_sample(layout, robot)
-    for name in Samples.__slots__:
-        getattr(first, name)[:] = getattr(start, name)
+    samples.view(0, 1).assign(_starting_sample(layout, robot))
     validator = Validator(layout, statements, params, robot, world)
     body = samples.view(1, total)
     move_index, _, sol, contacts = _sample_rows(

@@ -262,7 +262,7 @@ class _LayoutBuilder:
         try:
             centre, axes, sweep = arc_frame(self.pose[:3], self.poses[via][:3], target[:3])
         except DegenerateArc as degenerate:
-            self.degenerate_arc(index, statement, str(degenerate))
+            self.degenerate_arc(statement, str(degenerate))
             self.check_points(index, [statement.end], target[None], statement.approach)
             g = self.params.granularity
             self.add(LineMove(index, statement.span.line, g, f"on the GC to {end}", start=self.pose.copy(), end=target))
@@ -420,7 +420,7 @@ class _LayoutBuilder:
             self.diagnostics.append(Diagnostic.at(refs[i + 1].span, severity, "duplicate-point", message, hint))
         return not uniform and bool((steps <= _SAME_PLACE_MM).any())
 
-    def degenerate_arc(self, index: int, statement: GoCircular, why: str) -> None:
+    def degenerate_arc(self, statement: GoCircular, why: str) -> None:
         end, via = statement.end.name, statement.via.name
         x, y, z = self.pose[:3]
         here = f"the arm's position (x {x:.1f}, y {y:.1f}, z {z:.1f} mm)"

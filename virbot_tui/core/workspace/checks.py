@@ -21,6 +21,7 @@ from ..parameters import (
 )
 from ..planning import PlanParameters
 from ..points import LARGEST_VALUE, TaughtPoint, point_name_form_problem
+from ..robot import JOINT_NAMES
 from ..statements import Approach
 from .source_map import NOWHERE, SourceMap
 
@@ -41,7 +42,6 @@ OBSTACLE_KEYS = ("name", "min", "max")
 LONGEST_OBSTACLE_NAME = 60
 # The [limits] table (SPEC §7): what each key overrides in the arm's table, and its unit.
 LIMITS = {"joint_speed": ("max_joint_speed", "deg/s"), "joint_acceleration": ("max_joint_acceleration", "deg/s²")}
-JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
 _RESERVED_POINT_NAMES = frozenset(KEYWORDS)
 
 

@@ -27,6 +27,7 @@ from .diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names,
 from .lexer import KEYWORDS, Token, tokenize
 from .parameters import PARAMETERS, WAIT_SECONDS, ParameterSpec
 from .statements import (
+    APPROACH_NAMES,
     Approach,
     GoCircular,
     GoPosition,
@@ -38,8 +39,6 @@ from .statements import (
     Statement,
     Wait,
 )
-
-APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 MIN_GS_POINTS = 4
 # The most statements a program may have; beyond, parsing stops with an error (see 'Limits' in docs/CHOICES.md).

@@ -24,6 +24,7 @@ class Approach(Enum):
 
 
 _FIXED_PITCH = {Approach.FRONT: 0.0, Approach.UP: -90.0, Approach.BACK: 180.0}
+APPROACH_NAMES: tuple[str, ...] = tuple(approach.value for approach in Approach)
 
 
 @dataclass(frozen=True, slots=True)

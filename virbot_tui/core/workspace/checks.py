@@ -22,7 +22,7 @@ from ..parameters import (
 from ..planning import PlanParameters
 from ..points import LARGEST_VALUE, TaughtPoint, point_name_form_problem
 from ..robot import JOINT_NAMES
-from ..statements import Approach
+from ..statements import APPROACH_NAMES, Approach
 from .source_map import NOWHERE, SourceMap
 
 WORKSPACE_VERSION = 1
@@ -188,15 +188,14 @@ class Checker:
         if "approach" not in data:
             return None
         value = data["approach"]
-        names = [approach.value for approach in Approach]
-        if isinstance(value, str) and value.upper() in names:
+        if isinstance(value, str) and value.upper() in APPROACH_NAMES:
             return Approach(value.upper())
-        suggestion = did_you_mean(value, names, case_sensitive=False) if isinstance(value, str) else None
+        suggestion = did_you_mean(value, APPROACH_NAMES, case_sensitive=False) if isinstance(value, str) else None
         also = f" (did you mean {suggestion}?)" if suggestion else ""
         self.report(
             self.source.key("approach"),
             "invalid-file",
-            f"approach must be one of {', '.join(names)}, got {show_value(value)}{also}",
+            f"approach must be one of {', '.join(APPROACH_NAMES)}, got {show_value(value)}{also}",
             f'write for example approach = "{suggestion or Approach.FRONT.value}"; it is the approach the '
             "Control Points list is checked with",
         )

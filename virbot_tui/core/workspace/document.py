@@ -20,7 +20,7 @@ from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
 from ..program_text import rename_point_in_program
 from ..robot import ER4PC, RobotModel
-from ..statements import Approach
+from ..statements import APPROACH_NAMES, Approach
 from .checks import Parameters, point_name_problem
 from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
@@ -218,7 +218,7 @@ class Workspace:
     def set_approach(self, approach: Approach | None) -> None:
         """Store the Control Points list's approach (None: take the key out of the file)."""
         if approach is not None and not isinstance(approach, Approach):
-            raise ValueError(f"the approach must be one of {', '.join(a.value for a in Approach)}, got {approach!r}")
+            raise ValueError(f"the approach must be one of {', '.join(APPROACH_NAMES)}, got {approach!r}")
         if approach is None:
             self.document.pop("approach", None)
         else:

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..diagnostics import Diagnostic
+from ..diagnostics import EXPORT_REFUSED, EXPORT_TOLERANCE, Diagnostic
 from ..planning import GRIPPER_OPEN, Samples
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Gripper, Statement, Wait
@@ -204,7 +204,7 @@ def _tolerance_warning(statement: Statement, worst: float, tolerance: float) -> 
     return Diagnostic.at(
         statement.span,
         "warning",
-        "export-tolerance",
+        EXPORT_TOLERANCE,
         f"the ScorBot Toolbox's moves keep this statement within {worst:.2f} mm of its path, not the "
         f"{tolerance:g} mm asked: its waypoints are planned samples, and no two less than {SMALLEST_MOVE_DEG}° "
         "apart in every joint (the toolbox skips such moves)",
@@ -253,7 +253,7 @@ def _refusals(samples: Samples, statements: Sequence[Statement]) -> list[Diagnos
             index = int(samples.statement[k])
             span = statements[index].span if index >= 0 else None
             if span is not None:
-                found.append(Diagnostic.at(span, "error", "export-refused", message(k), hint))
+                found.append(Diagnostic.at(span, "error", EXPORT_REFUSED, message(k), hint))
     return found
 
 
@@ -282,7 +282,7 @@ def _round_trip_refusals(steps: Sequence[Step], statements: Sequence[Statement],
             Diagnostic.at(
                 statements[moves[k].statement].span,
                 "error",
-                "export-refused",
+                EXPORT_REFUSED,
                 f"the ScorBot Toolbox moves through the pose and would solve it to other joints "
                 f"(ScorXYZPR2BSEPR.m): the {JOINT_NAMES[j]} at {solved[k, j]:+.2f}° instead of {joints[k, j]:+.2f}°",
                 "the toolbox takes only elbow-up postures facing the TCP (base at atan2(y, x)), pitch within ±180°",

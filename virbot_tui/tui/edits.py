@@ -20,9 +20,9 @@ from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
-import tomlkit
 
 from ..core import Approach, RobotModel, TaughtPoint
+from ..core.diagnostics import show_value
 from ..core.workspace import Workspace, loads_workspace
 
 # What an edit can change; "file": another workspace was opened.
@@ -277,7 +277,7 @@ def set_parameter(name: str, value: object) -> Edit:
         if old == value and type(old) is type(value):
             return None
         workspace.set_parameter(name, value)
-        return Done(f"set {name} to {spelled(value)}", set_parameter(name, old))
+        return Done(f"set {name} to {show_value(value)}", set_parameter(name, old))
 
     return change
 
@@ -308,11 +308,6 @@ def next_approach(shown: Approach) -> Edit:
         return set_approach(approaches[(approaches.index(current) + 1) % len(approaches)]).change(workspace, posture)
 
     return cycle
-
-
-def spelled(value: object) -> str:
-    """A value as the workspace file writes it: false, not False; "up" with its quotes."""
-    return tomlkit.item(value).as_string()
 
 
 # -- undo and redo -----------------------------------------------------------------------------------------------

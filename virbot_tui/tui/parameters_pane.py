@@ -18,11 +18,11 @@ from textual.validation import ValidationResult, Validator
 from textual.widget import Widget
 from textual.widgets import Checkbox, Input, Label, Static
 
+from ..core.diagnostics import show_value
 from ..core.parameters import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
 from ..core.workspace import Parameters
 from . import edits
 from .choice import Choice
-from .edits import spelled
 from .pane import Pane
 
 
@@ -80,10 +80,10 @@ class ParametersPane(Pane):
         if spec.choices:
             widget = Choice([(choice, choice) for choice in spec.choices], value, id=field_id(spec.name))
         elif spec.kind is bool:
-            widget = Checkbox(spelled(value), value=value, compact=True, id=field_id(spec.name))
+            widget = Checkbox(show_value(value), value=value, compact=True, id=field_id(spec.name))
         else:
             widget = Input(
-                spelled(value),
+                show_value(value),
                 compact=True,
                 validators=[ParameterValidator(spec.name)],
                 validate_on=["changed", "submitted", "blur"],
@@ -118,12 +118,12 @@ class ParametersPane(Pane):
         # Showing a value is not choosing one: no Changed messages.
         with widget.prevent(Input.Changed, Checkbox.Changed):
             if isinstance(widget, Input):
-                widget.value = spelled(value)
+                widget.value = show_value(value)
                 widget.remove_class("-invalid")
             elif isinstance(widget, Choice | Checkbox):
                 widget.value = value
         if isinstance(widget, Checkbox):
-            widget.label = spelled(value)
+            widget.label = show_value(value)
 
     def on_descendant_focus(self, event: DescendantFocus) -> None:
         """Say what a field is for when the focus comes to it (a tooltip needs a mouse)."""
@@ -166,13 +166,12 @@ class ParametersPane(Pane):
         self._asked = (name, value)
         self.request_edit(edits.set_parameter(name, value))
         warning = parameter_warning(name, value)
-        self.say(warning or f"{name} = {spelled(value)}", "parameters--warning" if warning else "")
+        self.say(warning or f"{name} = {show_value(value)}", "parameters--warning" if warning else "")
 
     def refuse(self, name: str, reason: str) -> None:
         """Keep the typed text, marked invalid, and say why and what stays in force meanwhile."""
-        self.say(
-            f"{reason}; {name} stays {spelled(getattr(self.parameters, name))} until it is fixed", "parameters--error"
-        )
+        in_force = show_value(getattr(self.parameters, name))
+        self.say(f"{reason}; {name} stays {in_force} until it is fixed", "parameters--error")
 
     def say(self, message: str, style: str = "") -> None:
         self.query_one("#parameter-message", Static).update(

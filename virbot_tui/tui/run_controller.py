@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from ..core.diagnostics import Diagnostic
-from ..core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples
+from ..core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples, joint_jumps
 from ..core.robot import OK
 
 if TYPE_CHECKING:
@@ -84,8 +84,10 @@ def refusal(result: CheckResult | None) -> str | None:
 
 def first_failure(samples: Samples, max_joint_step: float) -> int | None:
     """The index of the first sample the arm cannot take: a bad IK status or a jump from the one before."""
-    bad = samples.status != OK
-    bad[1:] |= np.abs(np.diff(samples.joints, axis=0)).max(axis=1) > max_joint_step
+    if not len(samples):
+        return None
+    # the same test as the validator's; the run starts at the first sample, so that one is no jump
+    bad = (samples.status != OK) | joint_jumps(samples.joints, samples.joints[0], max_joint_step)
     failing = np.flatnonzero(bad)
     return int(failing[0]) if len(failing) else None
 

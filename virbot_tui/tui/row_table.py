@@ -130,15 +130,9 @@ class RowTable(ScrollView, can_focus=True):
             self._cells.pop(row, None)
             self._strips.pop(row, None)
         self._measure(changed)
-        self._resize()
+        self._resize()  # repaints the rows on screen: those unchanged from their cached strips
         if self._keys and self.cursor_row >= len(self._keys):
             self.move_cursor(len(self._keys) - 1)
-        visible = range(int(self.scroll_y), int(self.scroll_y) + self.size.height)
-        for row in changed:
-            if row in visible:
-                self.refresh_row(row)
-        if len(old) != len(self._keys):
-            self.refresh()
 
     def get_row_at(self, row: int) -> Row:
         return self._row_cells(row)

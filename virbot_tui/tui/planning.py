@@ -16,12 +16,12 @@ import numpy as np
 from textual.app import App
 from textual.timer import Timer
 
-from ..core import Approach, RobotModel, TaughtPoint, check_control_points, resolve_poses
+from ..core import Approach, RobotModel, TaughtPoint
 from ..core.collision import World
 from ..core.curves import smooth_curve
 from ..core.diagnostics import Diagnostic
 from ..core.language import MIN_GS_POINTS
-from ..core.planning import Postures, approach_pose
+from ..core.planning.control_points import NO_SUCH_POINT, solve_control_points
 from ..core.plot import Scene, ghost_strokes, scene_bounds
 from ..core.workspace import Workspace
 
@@ -103,7 +103,6 @@ SHORT_STATUS = {
     "singular": "on the base axis",
     "collision": "collision",
 }
-NO_SUCH_POINT = "no such point"
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,13 +140,8 @@ def compute_draft(
 ) -> Draft:
     """Validate each listed point as a GS from HOME would ask for it, in ``world`` (the table alone by default),
     and sample the curve through them."""
-    world = world or World()
-    checks = check_control_points(names, points, approach, elbow, robot, world=world)
-    listed = {name: points[name] for name in dict.fromkeys(names) if name in points}
-    poses = resolve_poses(listed, robot)
-    known = [name for name in names if name in poses]
-    targets = np.array([approach_pose(poses[name], approach, robot.home_pose) for name in known]).reshape(-1, 5)
-    postures = Postures.of(targets, robot, elbow, world) if known else None
+    solved = solve_control_points(names, points, approach, elbow, robot, world=world)
+    checks, known, targets, postures = solved.checks(), solved.known, solved.targets, solved.postures
     words = {name: postures.status(i) for i, name in enumerate(known)} if postures is not None else {}
     statuses = tuple(SHORT_STATUS[words[name]] if name in words else NO_SUCH_POINT for name in names)
     reachable = np.array([ok for _, ok, _ in checks], dtype=bool)
@@ -165,7 +159,7 @@ def compute_draft(
         reachable,
         tuple(reason for _, _, reason in checks),
         statuses,
-        Layer.of(curve, targets, reachable[[name in poses for name in names]], known),
+        Layer.of(curve, targets, reachable[[name in points for name in names]], known),
     )
 
 

@@ -14,6 +14,8 @@ from ..robot import JOINT_NAMES, IKSolution, RobotModel
 from ..statements import Approach
 from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
+NO_SUCH_POINT = "no such point"  # the reason of a listed name the workspace does not define
+
 
 def resolve_poses(points: Mapping[str, TaughtPoint], robot: RobotModel) -> dict[str, np.ndarray]:
     """Every point's pose ``(5,)``: joint points through FK (all at once), Cartesian ones as given."""
@@ -121,6 +123,50 @@ def describe_point_failure(
     )
 
 
+@dataclass(frozen=True, slots=True)
+class SolvedControlPoints:
+    """A list of control points solved at once: ``known`` the names that are points (in the list's order),
+    ``targets`` ``(len(known), 5)`` the poses the approach asks for there, ``postures`` the arm at them (None
+    when no name is a point)."""
+
+    names: tuple[str, ...]
+    known: list[str]
+    targets: np.ndarray
+    postures: Postures | None
+    approach: Approach | None
+    elbow: str
+
+    def checks(self) -> list[tuple[str, bool, str]]:
+        """(name, ok, reason) for each name, in order: see :func:`check_control_points`."""
+        result: dict[str, tuple[bool, str]] = {n: (False, NO_SUCH_POINT) for n in self.names}
+        if self.postures is not None:
+            ok = self.postures.ok
+            for i, n in enumerate(self.known):
+                reason = "reachable" if ok[i] else self.postures.diagnose(i, n, self.approach, self.elbow)[1]
+                result[n] = (bool(ok[i]), reason)
+        return [(n, *result[n]) for n in self.names]
+
+
+def solve_control_points(
+    names: Sequence[str],
+    points: Mapping[str, TaughtPoint],
+    approach: Approach | None,
+    elbow: str,
+    robot: RobotModel,
+    arm_pose: np.ndarray | None = None,
+    world: World | None = None,
+) -> SolvedControlPoints:
+    """The listed points' postures under ``approach`` (``arm_pose``, HOME by default, is where the arm is for
+    FIXED), in ``world`` (the table alone by default), all in one IK call."""
+    listed = {name: points[name] for name in dict.fromkeys(names) if name in points}
+    poses = resolve_poses(listed, robot)
+    start = robot.home_pose if arm_pose is None else arm_pose
+    known = [n for n in names if n in poses]
+    targets = np.array([approach_pose(poses[n], approach, start) for n in known]).reshape(-1, 5)
+    postures = Postures.of(targets, robot, elbow, world or World()) if known else None
+    return SolvedControlPoints(tuple(names), known, targets, postures, approach, elbow)
+
+
 def check_control_points(
     names: Sequence[str],
     points: Mapping[str, TaughtPoint],
@@ -135,15 +181,4 @@ def check_control_points(
 
     ``arm_pose`` is where the arm is for FIXED (HOME by default). Unknown names are reported, not raised.
     """
-    world = world or World()
-    poses = resolve_poses(points, robot)
-    start = robot.home_pose if arm_pose is None else arm_pose
-    known = [n for n in names if n in poses]
-    result: dict[str, tuple[bool, str]] = {n: (False, "no such point") for n in names if n not in poses}
-    if known:
-        targets = np.array([approach_pose(poses[n], approach, start) for n in known])
-        postures = Postures.of(targets, robot, elbow, world)
-        ok = postures.ok
-        for i, n in enumerate(known):
-            result[n] = (True, "reachable") if ok[i] else (False, postures.diagnose(i, n, approach, elbow)[1])
-    return [(n, *result[n]) for n in names]
+    return solve_control_points(names, points, approach, elbow, robot, arm_pose, world).checks()

@@ -389,10 +389,11 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
 
 
 def _same_inputs(planned: CheckResult, replanned: CheckResult) -> bool:
-    """Whether two plans are of the same program, points and parameters (so the same samples)."""
+    """Whether two plans are of the same program, points, parameters, limits and obstacles (so the same samples)."""
     a, b = planned.workspace, replanned.workspace
     assert a is not None and b is not None
-    return (a.program, a.program_line, a.parameters, a.points) == (b.program, b.program_line, b.parameters, b.points)
+    inputs = ("program", "program_line", "parameters", "points", "limits", "obstacles")
+    return all(getattr(a, name) == getattr(b, name) for name in inputs)
 
 
 def run_app(path: Path, *, bundled_demo: bool) -> int:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 import tracemalloc
 
 import numpy as np
@@ -355,6 +356,37 @@ def test_fused_planning_streams_with_memory_that_does_not_grow_with_the_path():
     # Two-pass would hold ~120 bytes a sample (55 MB here); the stream holds a few chunks, and the rows within
     # one look-ahead of the time law (20 mm of path: two chunks of this one's 830 samples a mm).
     assert peak < 20 * 2**20, peak
+
+
+def test_a_fused_plan_waiting_for_its_next_chunk_works_on_a_later_one_but_leaves_the_last_to_the_pool(monkeypatch):
+    # the next chunk is being solved by a worker, two more wait: this thread takes the first of those, and
+    # waits rather than take the last one too (the worker, done, would find nothing left to do)
+    from collections import deque
+    from concurrent.futures import Future
+
+    from virbot_tui.core.planning import strategies
+
+    begun, waiting, last = Future(), Future(), Future()
+    begun.set_running_or_notify_cancel()
+    ran = []
+
+    def job(name):
+        ran.append(name)
+        return (name,)
+
+    monkeypatch.setattr(strategies, "_sampled_rows", job)
+    ahead = deque(
+        strategies._Ahead(future, (name,), None)
+        for future, name in ((begun, "next"), (waiting, "second"), (last, "third"))
+    )
+    worker = threading.Timer(0.05, begun.set_result, [("next chunk",)])  # it finishes later
+    worker.start()
+    assert strategies._next_ready(ahead) == ("next chunk",)
+    worker.join()
+    assert ran == ["second"] and ahead[2].waits()
+    # a next chunk that no worker has begun is solved here, whatever is left
+    alone = deque([strategies._Ahead(Future(), ("only",), None)])
+    assert strategies._next_ready(alone) == ("only",)
 
 
 def test_a_two_pass_path_larger_than_memory_is_refused_with_a_hint_to_stream():

@@ -34,9 +34,10 @@ DEFAULT_CHUNK = 65_536
 # at most DEFAULT_CHUNK rows (long ones).
 _FEWEST_CHUNK_ROWS = 8192
 _CHUNKS_PER_PATH = 6
-# Fused chunks sampled and solved ahead of the one being validated and timed. One: on a busy machine every
-# thread more costs time (they contend for the interpreter); where a core is free, one ahead uses it.
-_CHUNKS_AHEAD = 1
+# Fused chunks sampled and solved ahead of the one being validated and timed. Two: with one, the pool's
+# worker idled a third of the time for want of a chunk (measured at 1000 × 1000: 131 ms with one ahead,
+# 116 with two); each more holds a chunk's arrays more and gained little (113 ms with four).
+_CHUNKS_AHEAD = 2
 _DEFAULTS = PlanParameters()
 
 
@@ -277,17 +278,25 @@ class _Ahead:
             self.result = _sampled_rows(*self.job)
         return self.result is not None
 
+    def waits(self) -> bool:
+        """No thread has begun the job yet."""
+        return self.result is None and not (self.future.running() or self.future.done())
+
     def outcome(self) -> tuple:
         return self.result if self.result is not None else self.future.result()
 
 
 def _next_ready(ahead: deque[_Ahead]) -> tuple:
-    """The result of the first chunk of ``ahead``: while it is not ready, this thread samples and solves the
-    next chunk that no worker has begun (or that chunk itself), rather than wait."""
+    """The result of the first chunk of ``ahead``: while it is not ready, this thread samples and solves that
+    chunk itself if no worker has begun it, or else a later one that none has, but never the last of those:
+    a worker that finds no chunk left idles until this thread has done (measured at 1000 × 1000: taking the
+    last left the worker idle 11 of the first 23 ms)."""
     first = ahead[0]
     while first.result is None and not first.future.done():
-        if not any(chunk.run_here() for chunk in ahead if chunk.result is None):
+        waiting = [chunk for chunk in ahead if chunk.waits()]
+        if not waiting or (waiting[0] is not first and len(waiting) < 2):
             break
+        waiting[0].run_here()
     return first.outcome()
 
 

@@ -11,8 +11,9 @@ import pytest
 
 from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan, plan_stream
 from virbot_tui.core.language import parse_program
-from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid
+from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid, steps
 from virbot_tui.core.planning.laws import PathLaw
+from virbot_tui.core.planning.steps import STEP_BLOCK, StepsAhead, StepsAsNeeded
 from virbot_tui.core.planning.timing import _BLOCK, Clock
 
 ROBOT = ER4PC()
@@ -327,3 +328,58 @@ def test_a_long_two_pass_plan_gives_the_bits_of_a_fused_one():
     np.testing.assert_array_equal(two_pass.samples.t, fused.samples.t)
     assert two_pass.diagnostics == fused.diagnostics
     assert [d.code for d in two_pass.diagnostics] == ["speed-limited", "speed-limited"]
+
+
+def _steps_of(kind, pose, joints, seconds_per_degree, requests):
+    steps = kind(pose, joints, pose[0] - 1.0, joints[0] + 2.0, seconds_per_degree)
+    d, r = np.empty(len(pose)), np.empty(len(pose))
+    try:
+        for a, b in requests:
+            steps.fill(d[a:b], r[a:b], a)
+    finally:
+        steps.close()
+    return d, r
+
+
+def test_steps_computed_ahead_on_another_thread_have_the_bits_of_steps_computed_as_needed():
+    # a feed of 3.4 blocks, asked for in pieces that straddle the blocks the thread computes
+    n = 17 * STEP_BLOCK // 5
+    rng = np.random.default_rng(7)
+    pose, joints = rng.normal(size=(2, 5, n)) * 100.0
+    pose, joints = pose.T, joints.T  # column-major, as a plan's
+    edges = [0, 1, 1000, STEP_BLOCK - 3, STEP_BLOCK + 5, 2 * STEP_BLOCK, 3 * STEP_BLOCK - 1, n]
+    requests = list(zip(edges, edges[1:], strict=False))
+    as_needed = _steps_of(StepsAsNeeded, pose, joints, 1 / MAX_SPEED, requests)
+    ahead = _steps_of(StepsAhead, pose, joints, 1 / MAX_SPEED, requests)
+    np.testing.assert_array_equal(as_needed[0], ahead[0])
+    np.testing.assert_array_equal(as_needed[1], ahead[1])
+    # row 0's step is from the row before the feed; the others from the row before each
+    assert ahead[0][0] == pytest.approx(np.sqrt(3.0)) and ahead[1][0] == pytest.approx((2.0 / MAX_SPEED).max())
+    np.testing.assert_allclose(ahead[0][1:], np.linalg.norm(np.diff(pose[:, :3], axis=0), axis=1), rtol=1e-12)
+
+
+def test_a_feed_that_fails_stops_its_steps_thread_and_the_threads_error_reaches_the_clock(monkeypatch):
+    n = 3 * STEP_BLOCK
+    pose, joints = np.zeros((n, 5)), np.zeros((n, 5))
+    early = StepsAhead(pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
+    early.fill(np.empty(10), np.empty(10), 0)
+    early.close()  # before the thread is done: it stops, rather than wait for a reader that has gone
+    assert early._future.done()
+    computed = steps._fill
+
+    def fill_but_the_second_block(d, r, pose_t, joints_t, seconds_per_degree, a, scratch):
+        if a >= STEP_BLOCK:
+            raise MemoryError("no room for the second block")
+        computed(d, r, pose_t, joints_t, seconds_per_degree, a, scratch)
+
+    monkeypatch.setattr(steps, "_fill", fill_but_the_second_block)
+    failing = StepsAhead(pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
+    failing.fill(np.empty(10), np.empty(10), 0)
+    with pytest.raises(MemoryError, match="second block"):
+        failing.fill(np.empty(10), np.empty(10), STEP_BLOCK + 10)
+    with pytest.raises(MemoryError):
+        failing.close()
+    monkeypatch.undo()
+    clock = Clock([PathLaw(100.0, 500.0)], [n - 1], pose[0], joints[0], 1 / MAX_SPEED)
+    with pytest.raises(ValueError, match="1 rows more than the moves have"):
+        clock.feed(pose, joints, np.empty(n))

@@ -54,3 +54,8 @@ def for_row_ranges(n: int, work: Callable[[int, int], None], block_rows: int = B
 def _in_blocks(start: int, stop: int, work: Callable[[int, int], None], block_rows: int) -> None:
     for a in range(start, stop, block_rows):
         work(a, min(a + block_rows, stop))
+
+
+def background_pool() -> ThreadPoolExecutor:
+    """The pool's threads, for a stage of a pipeline that runs beside this thread (one core each)."""
+    return _pool()

@@ -15,45 +15,6 @@ import numpy as np
 _SLOWEST = 1e-300
 
 
-def interval_lengths(xyz_t: np.ndarray, previous: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> np.ndarray:
-    """``(..., n)`` mm from each position of ``xyz_t`` ``(3, ..., n)`` mm to the one before (``previous``
-    ``(3, ...)`` for the first), into ``out``; ``scratch``, ``(..., ≥ n)``, for the work."""
-    total = out[..., 1:]
-    step = scratch[..., : out.shape[-1] - 1]
-    first = None
-    for axis in range(3):
-        row = xyz_t[axis]
-        square = step if axis else total
-        np.subtract(row[..., 1:], row[..., :-1], out=square)
-        square *= square
-        if axis:
-            total += step
-        gap = row[..., 0] - previous[axis]
-        first = gap * gap if first is None else first + gap * gap
-    out[..., 0] = first
-    return np.sqrt(out, out=out)
-
-
-def interval_joint_times(
-    joints_t: np.ndarray, previous: np.ndarray, seconds_per_degree: np.ndarray, out: np.ndarray, scratch: np.ndarray
-) -> np.ndarray:
-    """``(..., n)`` seconds the fastest joint needs at its maximum speed from each row of ``joints_t``
-    ``(5, ..., n)`` degrees to the one before (``previous`` ``(5, ...)`` for the first), into ``out``;
-    ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed; ``scratch``, ``(..., ≥ n)``."""
-    slowest = out[..., 1:]
-    step = scratch[..., : out.shape[-1] - 1]
-    for joint, row in enumerate(joints_t):
-        this = step if joint else slowest
-        np.subtract(row[..., 1:], row[..., :-1], out=this)
-        np.abs(this, out=this)
-        this *= seconds_per_degree[joint]
-        if joint:
-            np.maximum(slowest, step, out=slowest)
-    per_joint = seconds_per_degree.reshape((5,) + (1,) * (joints_t.ndim - 2))
-    out[..., 0] = (np.abs(joints_t[..., 0] - previous) * per_joint).max(axis=0)
-    return out
-
-
 def interval_caps(d: np.ndarray, r: np.ndarray, speed: float | np.ndarray, out: np.ndarray) -> np.ndarray:
     """``(..., n)`` the square of the highest speed along each interval of ``d`` mm whose fastest joint needs
     ``r`` s: ``min(speed, d / r)²``, ``speed²`` (``speed`` a number, or ``(..., 1)``) where no joint moves.

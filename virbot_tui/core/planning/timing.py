@@ -40,19 +40,18 @@ from .profiles import (
     backward_pass,
     forward_pass,
     interval_caps,
-    interval_joint_times,
-    interval_lengths,
     interval_times,
     sample_caps,
     trapezoid_times,
 )
+from .steps import STEP_BLOCK, StepsAsNeeded, steps_for
 
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
 # Rows a path move is worked on at a time: long enough that numpy's loops outweigh the Python between them
 # (about 150 µs a block), short enough that the work arrays, made once, stay under 8 MB (measured at 1000 ×
 # 1000: 65,536 rows timed 6-10 % faster than 32,768, 131,072 slower again).
-_BLOCK = 65_536
+_BLOCK = STEP_BLOCK
 
 
 @dataclass(slots=True)
@@ -156,29 +155,32 @@ class Clock:
         """Every row of every move has been fed (and so timed)."""
         return self.move >= len(self.laws)
 
-    def feed(
-        self,
-        pose: np.ndarray,
-        joints: np.ndarray,
-        t: np.ndarray,
-    ) -> None:
+    def feed(self, pose: np.ndarray, joints: np.ndarray, t: np.ndarray) -> None:
         """The next rows: ``pose`` ``(n, 5)`` (x, y, z mm, pitch, roll degrees) and ``joints`` ``(n, 5)``
         degrees; ``t`` ``(n,)`` receives their times (s) as they become known, which may be during a later
         call."""
-        pose_t, joints_t = pose.T, joints.T
-        row, n = 0, len(pose)
+        if len(pose) == 0:
+            return
+        steps = steps_for(pose, joints, self.previous_pose, self.previous_joints, self.seconds_per_degree)
+        self.previous_pose, self.previous_joints = pose[-1].copy(), joints[-1].copy()
+        try:
+            self._feed(t, steps)
+        finally:
+            steps.close()
+            self._flush()
+
+    def _feed(self, t: np.ndarray, steps: StepsAsNeeded) -> None:
+        """Time the rows of ``steps`` as far as their moves' laws let, their times to ``t`` ``(n,)``."""
+        row, n = 0, len(t)
         while row < n:
             if self.done:
-                self._flush()
                 raise ValueError(f"{n - row} rows more than the moves have")
             stop = self._whole_moves(n - row) if self.row_in_move == 0 else self.move
             if stop > self.move:  # whole moves, timed together
                 self._flush()
                 rows = int(self._moves.ends[stop - 1] - self._moves.ends[self.move] + self.counts[self.move])
                 part = slice(row, row + rows)
-                self._time_whole_moves(self.move, stop, pose_t[:, part], joints_t[:, part], t[part])
-                self.previous_pose = pose[row + rows - 1].copy()
-                self.previous_joints = joints[row + rows - 1].copy()
+                self._time_whole_moves(self.move, stop, *steps.rows(row, row + rows), t[part])
                 row += rows
                 self.move = stop
                 self._begin_move()
@@ -190,25 +192,20 @@ class Clock:
             last = self.row_in_move + step == count
             self._destinations.append(t[part])
             if isinstance(law, PathLaw):
-                self._feed_path(law, pose_t[:, part], joints_t[:, part], last)
+                self._feed_path(law, steps, row, step, last)
             else:
                 self._flush()
-                r = interval_joint_times(
-                    joints_t[:, part], self.previous_joints, self.seconds_per_degree, np.empty(step), np.empty(step)
-                )
+                _, r = steps.rows(row, row + step)
                 if isinstance(law, HoldLaw):
                     dt = np.full(step, law.seconds)
                 else:  # the move's progress is its row over its rows
                     dt = np.diff(law.profile.time_at(np.arange(self.row_in_move, self.row_in_move + step + 1) / count))
                 self._emit(np.maximum(dt, r, out=dt), *_NONE_LIMITED)
-            self.previous_pose = pose[row + step - 1].copy()
-            self.previous_joints = joints[row + step - 1].copy()
             self.row_in_move += step
             row += step
             if last:
                 self.move += 1
                 self._begin_move()
-        self._flush()
 
     def _whole_moves(self, rows: int) -> int:
         """The move after the last of the moves from the current one that end within the next ``rows`` rows
@@ -217,8 +214,8 @@ class Clock:
         before = ends[self.move] - self.counts[self.move]  # rows of the moves before
         return int(np.searchsorted(ends, before + min(rows, _BLOCK), side="right"))
 
-    def _time_whole_moves(self, first: int, stop: int, pose_t: np.ndarray, joints_t: np.ndarray, t: np.ndarray) -> None:
-        """Time moves ``first`` … ``stop``-1, whose rows ``pose_t``, ``joints_t`` ``(5, n)`` are all here, into
+    def _time_whole_moves(self, first: int, stop: int, d: np.ndarray, r: np.ndarray, t: np.ndarray) -> None:
+        """Time moves ``first`` … ``stop``-1, whose rows' steps ``d`` mm, ``r`` s ``(n,)`` are all here, into
         ``t`` ``(n,)``: each kind of move in a few whole-array steps, not move by move (a program of 100,000
         statements has as many moves). Every row gets the bits the move-by-move path gives it: the same
         kernels in the same order, on ``(moves, rows)`` arrays for the path moves of each length."""
@@ -229,8 +226,6 @@ class Clock:
         begin = np.cumsum(counts) - counts  # each move's first row, here
         k = np.arange(n) - np.repeat(begin - 1, counts)  # the row's sample in its move, from 1
         kind = moves.kind[move_of_row]
-        work = np.empty(n)
-        r = interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, np.empty(n), work)
         holds = np.flatnonzero(kind == _HOLD)
         t[holds] = np.maximum(moves.seconds[move_of_row[holds]], r[holds])
         turns = np.flatnonzero(kind == _JOINT)
@@ -252,7 +247,6 @@ class Clock:
         path_moves = np.flatnonzero((moves.kind[first:stop] == _PATH) & (counts > 0))
         limited_rows, limited_speeds = [], []
         if len(path_moves):
-            d = interval_lengths(pose_t[:3], self.previous_pose[:3], np.empty(n), work)
             for count in np.unique(counts[path_moves]):
                 same = path_moves[counts[path_moves] == count]
                 rows = begin[same][:, None] + np.arange(count)
@@ -354,21 +348,13 @@ class Clock:
         dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
         self._pending = Timed(n, limited, v[1:][limited])
 
-    def _feed_path(
-        self,
-        law: PathLaw,
-        xyz_t: np.ndarray,
-        joints_t: np.ndarray,
-        last: bool,
-    ) -> None:
+    def _feed_path(self, law: PathLaw, steps: StepsAsNeeded, row: int, n: int, last: bool) -> None:
+        """The next ``n`` rows of the current path move, from row ``row`` of ``steps``."""
         window = self._window
-        n = joints_t.shape[1]
         window.make_room(n)
         new = slice(window.size, window.size + n)
         d, r = window.d[new], window.r[new]
-        # the backward pass's column is free until the release: the work's
-        interval_lengths(xyz_t[:3], self.previous_pose[:3], d, window.backward)
-        interval_joint_times(joints_t, self.previous_joints, self.seconds_per_degree, r, window.backward)
+        steps.fill(d, r, row)
         interval_caps(d, r, law.speed, window.w_interval_caps[new])
         # 2a·s, s the arc length: a running sum of the scaled steps that goes on from the last row
         twice_a_d = np.multiply(d, 2.0 * law.acceleration, out=self._sums.real[:n])

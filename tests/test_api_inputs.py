@@ -67,6 +67,16 @@ def test_a_bad_value_in_joints_or_poses_is_refused_at_its_row_and_column(value, 
     assert_refused(lambda: ROBOT.ik(table_with(rows, GOOD_POSE, row, column, value)), "poses", where)
 
 
+@pytest.mark.parametrize("order", ["C", "F"])
+@pytest.mark.parametrize("value", [np.nan, -np.inf, 2e9])
+def test_a_bad_value_deep_in_a_long_table_of_poses_is_refused_at_its_row_and_column(value, order):
+    # the IK looks at the range a block at a time on both cores: the first bad value must still be the one named
+    poses = np.tile(np.asarray(GOOD_POSE, dtype=float), (300_000, 1))
+    poses[250_123, 3] = poses[290_000, 0] = value
+    message = assert_refused(lambda: ROBOT.ik(np.asarray(poses, order=order)), "poses", "row 250123, column 3")
+    assert ("finite" if not np.isfinite(value) else "1e9") in message
+
+
 def test_the_message_names_the_offending_value():
     assert "1e+12" in assert_refused(lambda: ROBOT.ik([[0, 0, 0, 0, 1e12]]), "poses", "row 0, column 4")
     assert "(1+2j)" in assert_refused(lambda: ROBOT.fk([0, 0, 1 + 2j, 0, 0]), "joints", "index 2")

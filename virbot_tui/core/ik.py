@@ -111,28 +111,35 @@ class _Columns:
 
 
 def solve(
-    robot: RobotModel, poses: np.ndarray, elbow_up: bool, seed_deg: float, joints: np.ndarray | None, screen: bool
-) -> IKSolution:
-    """IK of ``(N, 5)`` float64 poses (any memory layout) into ``joints`` (``(N, 5)``, any layout, or new).
-
-    With ``screen``, poses that are not finite numbers within ±1e9 are answered out of reach at an infinite
-    distance instead of being computed with (callers that validated their poses skip the look).
+    robot: RobotModel, poses: np.ndarray, elbow_up: bool, seed_deg: float, joints: np.ndarray | None
+) -> tuple[IKSolution, bool]:
+    """IK of ``(N, 5)`` float64 poses (any memory layout) into ``joints`` (``(N, 5)``, any layout, or new), and
+    whether any pose was unusable: not finite numbers within ±1e9. Those are answered out of reach at an
+    infinite distance instead of being computed with. The look is made a block at a time, while the block
+    is in cache: a separate pass over the poses first would cost a tenth of the whole solve.
     """
     n = len(poses)
     joints = np.empty((n, 5)) if joints is None else joints
     out = _Columns(joints.T, np.empty(n, np.uint8), np.empty(n), np.empty(n, np.int8), np.empty(n, bool))
     joints_by_column = joints.strides[0] == joints.itemsize
+    poses_by_column = poses.strides[0] == poses.itemsize
     singular_blocks: list[tuple[int, np.ndarray]] = []
+    screened: list[int] = []  # the blocks holding an unusable pose, by their first row
 
     def solve_range(start: int, stop: int) -> None:
         size = min(_BLOCK_POSES, stop - start)
         work = _Scratch(size)
         joint_scratch = None if joints_by_column else np.empty((5, size))
+        pose_scratch = None if poses_by_column else np.empty((5, size))
         for a in range(start, stop, _BLOCK_POSES):
             b = min(a + _BLOCK_POSES, stop)
-            pose_t = poses[a:b].T  # read in place, whatever the layout: copying the columns first costs more
-            unusable = _unusable_rows(pose_t) if screen else None
+            pose_t = poses[a:b].T
+            if pose_scratch is not None:  # rows side by side: each column read would touch the whole block
+                pose_t = pose_scratch[:, : b - a]
+                np.copyto(pose_t, poses[a:b].T)
+            unusable = _unusable_rows(pose_t)
             if unusable is not None:
+                screened.append(a)
                 pose_t = pose_t.copy()
                 pose_t[:, unusable] = robot.home_pose[:, None]
             part = _Columns(
@@ -149,15 +156,14 @@ def solve(
                 part.too_close[unusable] = False
                 part.limit_joint[unusable] = -1
             if not joints_by_column:
-                for j in range(5):
-                    joints[a:b, j] = part.joints_t[j]
+                joints[a:b] = part.joints_t.T
             if singular is not None:
                 singular_blocks.append((a, singular))
 
     for_row_ranges(n, solve_range)
     if singular_blocks:
         _solve_singular(robot, poses, elbow_up, seed_deg, singular_blocks, joints, out)
-    return IKSolution(robot, joints, out.code, out.reach_distance, out.limit_joint, out.too_close)
+    return IKSolution(robot, joints, out.code, out.reach_distance, out.limit_joint, out.too_close), bool(screened)
 
 
 def _unusable_rows(pose_t: np.ndarray) -> np.ndarray | None:

@@ -323,18 +323,21 @@ class RobotModel:
         its row and column. ``seed_base`` (degrees) is the base angle held on the base axis before any
         defined one; by default HOME's. Singular poses keep the previous pose's base angle. ``out``, an
         ``(N, 5)`` float64 array of any memory layout, receives the joints (else they are a new C-ordered
-        array).
+        array); after a ValueError for a value of ``poses`` it may hold the joints of some rows.
         """
         if not isinstance(elbow, str) or elbow not in ELBOWS:
             raise ValueError(f"elbow must be 'up' or 'down', got {show(elbow)}")
-        p, _ = _as_rows(poses, "poses")
+        p, _ = _as_rows(poses, "poses", ranged=False)  # the range is looked at block by block by the solve
         seed = self.home_joints[0] if seed_base is None else real_scalar(seed_base, "seed_base", LARGEST_MAGNITUDE)
         if out is not None and not (
             isinstance(out, np.ndarray) and out.shape == p.shape and out.dtype == np.float64 and out.flags.writeable
         ):
             got = f"{out.dtype} {out.shape}" if isinstance(out, np.ndarray) else show(out)
             raise ValueError(f"out must be a writeable float64 array of shape {p.shape}, got {got}")
-        return solve(self, p, elbow == "up", float(seed), out, screen=False)
+        solution, screened = solve(self, p, elbow == "up", float(seed), out)
+        if screened:
+            check_range(p, "poses")  # raises, naming the first unusable value and its place
+        return solution
 
     def solve_trusted(self, poses: np.ndarray, elbow_up: bool, seed_base: float, out: np.ndarray) -> IKSolution:
         """:meth:`ik` without argument checks, for the planner's own ``(N, 5)`` float64 poses and ``out``.
@@ -342,7 +345,7 @@ class RobotModel:
         A pose with a value that is not finite or beyond ±1e9 gets no error here but a status: out of reach,
         at an infinite distance (its joints are those of HOME's pose).
         """
-        return solve(self, poses, elbow_up, seed_base, out, screen=True)
+        return solve(self, poses, elbow_up, seed_base, out)[0]
 
     def with_limits(
         self,
@@ -366,15 +369,17 @@ def wrap_degrees(angles: np.ndarray) -> np.ndarray:
     return angles - 360.0 * np.ceil((np.asarray(angles) - 180.0) / 360.0)
 
 
-def _as_rows(values: object, name: str) -> tuple[np.ndarray, bool]:
-    """A ``(5,)`` or ``(N, 5)`` array of finite numbers within ±1e9 as ``(N, 5)`` float64, and whether it was
-    a single row; ValueError naming ``name``, the value and its place otherwise."""
+def _as_rows(values: object, name: str, ranged: bool = True) -> tuple[np.ndarray, bool]:
+    """A ``(5,)`` or ``(N, 5)`` array of numbers as ``(N, 5)`` float64, and whether it was a single row;
+    ValueError naming ``name``, the value and its place otherwise. The numbers must be finite and within
+    ±1e9 unless ``ranged`` is False (the caller looks at the range itself)."""
     a = real_array(values, name)
     single = a.ndim == 1
     rows = a[None, :] if single else a
     if rows.ndim != 2 or rows.shape[1] != 5:
         raise ValueError(f"{name} must have shape (N, 5) or (5,), got {a.shape}")
-    check_range(rows, name)
+    if ranged:
+        check_range(rows, name)
     return rows, single
 
 

@@ -3,8 +3,10 @@ and the same times from both strategies."""
 
 from __future__ import annotations
 
+import functools
 import tracemalloc
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -330,6 +332,10 @@ def test_a_long_two_pass_plan_gives_the_bits_of_a_fused_one():
     assert [d.code for d in two_pass.diagnostics] == ["speed-limited", "speed-limited"]
 
 
+# The thread a long feed's steps are computed on (the planner's pool, but on a machine of one core).
+POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix="test-steps")
+
+
 def _steps_of(kind, pose, joints, seconds_per_degree, requests):
     steps = kind(pose, joints, pose[0] - 1.0, joints[0] + 2.0, seconds_per_degree)
     d, r = np.empty(len(pose)), np.empty(len(pose))
@@ -350,7 +356,7 @@ def test_steps_computed_ahead_on_another_thread_have_the_bits_of_steps_computed_
     edges = [0, 1, 1000, STEP_BLOCK - 3, STEP_BLOCK + 5, 2 * STEP_BLOCK, 3 * STEP_BLOCK - 1, n]
     requests = list(zip(edges, edges[1:], strict=False))
     as_needed = _steps_of(StepsAsNeeded, pose, joints, 1 / MAX_SPEED, requests)
-    ahead = _steps_of(StepsAhead, pose, joints, 1 / MAX_SPEED, requests)
+    ahead = _steps_of(functools.partial(StepsAhead, POOL), pose, joints, 1 / MAX_SPEED, requests)
     np.testing.assert_array_equal(as_needed[0], ahead[0])
     np.testing.assert_array_equal(as_needed[1], ahead[1])
     # row 0's step is from the row before the feed; the others from the row before each
@@ -361,7 +367,7 @@ def test_steps_computed_ahead_on_another_thread_have_the_bits_of_steps_computed_
 def test_a_feed_that_fails_stops_its_steps_thread_and_the_threads_error_reaches_the_clock(monkeypatch):
     n = 3 * STEP_BLOCK
     pose, joints = np.zeros((n, 5)), np.zeros((n, 5))
-    early = StepsAhead(pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
+    early = StepsAhead(POOL, pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
     early.fill(np.empty(10), np.empty(10), 0)
     early.close()  # before the thread is done: it stops, rather than wait for a reader that has gone
     assert early._future.done()
@@ -373,7 +379,7 @@ def test_a_feed_that_fails_stops_its_steps_thread_and_the_threads_error_reaches_
         computed(d, r, pose_t, joints_t, seconds_per_degree, a, scratch)
 
     monkeypatch.setattr(steps, "_fill", fill_but_the_second_block)
-    failing = StepsAhead(pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
+    failing = StepsAhead(POOL, pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
     failing.fill(np.empty(10), np.empty(10), 0)
     with pytest.raises(MemoryError, match="second block"):
         failing.fill(np.empty(10), np.empty(10), STEP_BLOCK + 10)
@@ -383,3 +389,17 @@ def test_a_feed_that_fails_stops_its_steps_thread_and_the_threads_error_reaches_
     clock = Clock([PathLaw(100.0, 500.0)], [n - 1], pose[0], joints[0], 1 / MAX_SPEED)
     with pytest.raises(ValueError, match="1 rows more than the moves have"):
         clock.feed(pose, joints, np.empty(n))
+
+
+def test_a_long_feed_has_its_steps_computed_ahead_where_a_second_core_is_and_in_line_where_not(monkeypatch):
+    from virbot_tui.core import parallel
+
+    n = steps.AHEAD_ABOVE + 1
+    rows = (np.zeros((n, 5)), np.zeros((n, 5)), np.zeros(5), np.zeros(5), 1 / MAX_SPEED)
+    short = (np.zeros((n - 1, 5)), np.zeros((n - 1, 5)), *rows[2:])
+    monkeypatch.setattr(parallel, "_CORES", 2)
+    ahead = steps.steps_for(*rows)
+    ahead.close()
+    assert type(ahead) is StepsAhead and type(steps.steps_for(*short)) is StepsAsNeeded
+    monkeypatch.setattr(parallel, "_CORES", 1)
+    assert type(steps.steps_for(*rows)) is StepsAsNeeded

@@ -56,6 +56,7 @@ def _in_blocks(start: int, stop: int, work: Callable[[int, int], None], block_ro
         work(a, min(a + block_rows, stop))
 
 
-def background_pool() -> ThreadPoolExecutor:
-    """The pool's threads, for a stage of a pipeline that runs beside this thread (one core each)."""
-    return _pool()
+def background_pool() -> ThreadPoolExecutor | None:
+    """The pool's threads, for a stage of a pipeline that runs beside this thread; None on a machine of one
+    core, where the stage is better run in line."""
+    return _pool() if _CORES > 1 else None

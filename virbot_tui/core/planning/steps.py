@@ -11,6 +11,7 @@ reaches them.
 from __future__ import annotations
 
 import threading
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -70,7 +71,7 @@ class StepsAhead(StepsAsNeeded):
     """:class:`StepsAsNeeded` whose blocks a thread of the pool computes in order, at most _BLOCKS_AHEAD ahead
     of the one last asked for, and :meth:`fill` copies; :meth:`close` it when the feed is over."""
 
-    def __init__(self, *args) -> None:
+    def __init__(self, pool: ThreadPoolExecutor, *args) -> None:
         super().__init__(*args)
         n = self.pose_t.shape[1]
         self._blocks = -(-n // STEP_BLOCK)
@@ -80,7 +81,7 @@ class StepsAhead(StepsAsNeeded):
         self._reading = 0  # the first block the clock may still read
         self._closed = False
         self._changed = threading.Condition()
-        self._future = background_pool().submit(self._compute_ahead)
+        self._future = pool.submit(self._compute_ahead)
 
     def _compute_ahead(self) -> None:
         """The thread's work: the blocks in order, each once its slot of the ring is free."""
@@ -137,8 +138,10 @@ def steps_for(
 ) -> StepsAsNeeded:
     """The steps of a feed's rows (see :class:`StepsAsNeeded`): computed ahead on another thread if it is
     long."""
-    kind = StepsAhead if len(pose) > AHEAD_ABOVE else StepsAsNeeded
-    return kind(pose, joints, previous_pose, previous_joints, seconds_per_degree)
+    pool = background_pool() if len(pose) > AHEAD_ABOVE else None
+    if pool is None:
+        return StepsAsNeeded(pose, joints, previous_pose, previous_joints, seconds_per_degree)
+    return StepsAhead(pool, pose, joints, previous_pose, previous_joints, seconds_per_degree)
 
 
 def _first_step(

@@ -15,6 +15,7 @@ from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan, plan_strea
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid, steps
 from virbot_tui.core.planning.laws import PathLaw
+from virbot_tui.core.planning.profiles import interval_times
 from virbot_tui.core.planning.steps import STEP_BLOCK, StepsAhead, StepsAsNeeded
 from virbot_tui.core.planning.timing import _BLOCK, Clock
 
@@ -403,3 +404,26 @@ def test_a_long_feed_has_its_steps_computed_ahead_where_a_second_core_is_and_in_
     assert type(ahead) is StepsAhead and type(steps.steps_for(*short)) is StepsAsNeeded
     monkeypatch.setattr(parallel, "_CORES", 1)
     assert type(steps.steps_for(*rows)) is StepsAsNeeded
+
+
+def test_an_interval_takes_the_time_of_the_fastest_ramp_cruise_and_ramp_between_its_speeds_or_its_joints():
+    rng = np.random.default_rng(5)
+    a, n = 400.0, 2000
+    d = rng.uniform(0.0, 5.0, n)
+    d[:50] = 0.0  # no length: at rest, no time but the joints'
+    v0 = rng.uniform(0.0, 150.0, n)
+    # an end speed the acceleration can reach from the start over the interval, either way
+    v1 = np.sqrt(np.clip(v0**2 + rng.uniform(-2, 2, n) * a * d, 0.0, None))
+    v1[:50] = v0[:50] = 0.0
+    cap = np.maximum(np.maximum(v0, v1) * rng.uniform(1.0, 1.5, n), 1e-9)
+    r = np.where(rng.random(n) < 0.2, rng.uniform(0.0, 0.2, n), 0.0)
+    w = np.empty((2, n))
+    w[0], w[1] = v0**2, v1**2
+    times = np.empty(n)
+    # each interval on its own (n = 1 each), as a list of independent moves
+    interval_times(w.T, np.sqrt(w.T), cap[:, None] ** 2, d[:, None], r[:, None], a, times[:, None], np.empty((3, n, 1)))
+    for k in range(n):  # the textbook trapezoid, one interval at a time
+        peak = min(cap[k], np.sqrt((v0[k] ** 2 + v1[k] ** 2) / 2 + a * d[k]))
+        cruise = max(d[k] - (2 * peak**2 - v0[k] ** 2 - v1[k] ** 2) / (2 * a), 0.0)
+        expected = (2 * peak - v0[k] - v1[k]) / a + (cruise / peak if peak > 0 else 0.0)
+        assert times[k] == pytest.approx(max(expected, r[k]), rel=1e-9, abs=1e-12), k

@@ -85,28 +85,25 @@ def interval_times(
 ) -> np.ndarray:
     """``(..., n)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(..., n+1)`` mm/s (``w =
     v²``) over ``d`` ``(..., n)`` mm: up at ``acceleration`` (a number or ``(..., 1)``) to the peak
-    ``sqrt(min(cap², (w0 + w1)/2 + a·d))`` (``w_interval_caps`` the intervals' cap²), cruise, down (the fastest
-    motion within the interval), and never shorter than ``r`` s, the time its fastest joint needs:
-    ``(2·peak − v0 − v1) / a + (d − (2·peak² − w0 − w1) / 2a) / peak``. Into ``out`` (written once, at the
+    ``sqrt(min(cap², reach²))``, ``reach² = (w0 + w1)/2 + a·d`` (``w_interval_caps`` the intervals' cap²),
+    cruise, down (the fastest motion within the interval), and never shorter than ``r`` s, the time its
+    fastest joint needs: ``((reach² − peak²) / peak + 2·peak − v0 − v1) / a`` (the cruise is ``(reach² −
+    peak²) / a`` long, never negative: the peak is the lower of the two). Into ``out`` (written once, at the
     end: it may be a strided view), with ``scratch`` ``(3, ..., ≥ n)`` for the work."""
     n = d.shape[-1]
-    total, peak2, cruise = scratch[0][..., :n], scratch[1][..., :n], scratch[2][..., :n]
-    np.add(w[..., :-1], w[..., 1:], out=total)
-    np.multiply(total, 0.5, out=peak2)
-    peak2 += np.multiply(d, acceleration, out=cruise)
-    np.minimum(peak2, w_interval_caps, out=peak2)
-    np.add(peak2, peak2, out=cruise)
-    cruise -= total
-    cruise *= np.divide(-0.5, acceleration)
-    cruise += d
-    np.maximum(cruise, 0.0, out=cruise)
+    reach2, peak2, cruise = scratch[0][..., :n], scratch[1][..., :n], scratch[2][..., :n]
+    np.add(w[..., :-1], w[..., 1:], out=reach2)
+    reach2 *= 0.5
+    reach2 += np.multiply(d, acceleration, out=cruise)
+    np.minimum(reach2, w_interval_caps, out=peak2)
+    np.subtract(reach2, peak2, out=cruise)
     peak = np.sqrt(peak2, out=peak2)
-    cruise /= np.maximum(peak, _SLOWEST, out=total)  # no length and no speed: no time, not 0/0
-    ramps = np.add(peak, peak, out=total)
-    ramps -= v[..., :-1]
-    ramps -= v[..., 1:]
-    ramps *= np.divide(1.0, acceleration)
-    cruise += ramps
+    cruise /= np.maximum(peak, _SLOWEST, out=reach2)  # no length and no speed: no time, not 0/0
+    cruise += peak
+    cruise += peak
+    cruise -= v[..., :-1]
+    cruise -= v[..., 1:]
+    cruise *= np.divide(1.0, acceleration)
     return np.maximum(cruise, r, out=out)
 
 

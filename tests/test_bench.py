@@ -48,9 +48,11 @@ def test_bench_json_on_a_small_grid_has_every_case_and_column():
         assert report["scipy"]["max_difference_mm"] < 1e-9
     api = report["public_api"]
     assert api["samples"] == 15 * 16 + 1 and api["runs"] >= 5
-    assert {"copy_results", "catmull_rom", "ik", "interpolate_ik", "catmull_rom_xyz"} <= set(api["median_ms"])
+    assert {"copy_results", "catmull_rom", "ik", "interpolate_ik", "catmull_rom_xyz", "ik_transcendentals"} <= set(
+        api["median_ms"]
+    )
     assert all(ms > 0 for ms in api["median_ms"].values())
-    ratios = {"interpolate_ik_vs_copy", "ik_vs_copy", "catmull_rom_vs_copy_of_its_result"}
+    ratios = {"interpolate_ik_vs_copy", "ik_vs_copy", "catmull_rom_vs_copy_of_its_result", "ik_transcendentals_vs_copy"}
     assert ratios | ({"catmull_rom_vs_scipy"} if report["scipy"]["available"] else set()) == set(api["ratios"])
 
 

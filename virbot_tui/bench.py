@@ -25,6 +25,8 @@ import numpy as np
 from .core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan, plan_stream
 from .core.collision import Obstacle, World
 from .core.diagnostics import Span
+from .core.ik import BLOCK_POSES
+from .core.parallel import for_row_ranges
 from .core.planning import joint_jumps
 from .core.planning.timekeeping import Timekeeper
 from .core.statements import Approach, GoSmooth, PointRef
@@ -162,7 +164,8 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
     """The public API on a long path, beside copying its results and beside SciPy's spline on the same curve.
 
     Interpolate + IK is ``robot.ik(catmull_rom(curve, g))``; copying its results copies the poses and every
-    array of the solution, the least any code that makes them must write. SciPy's ``CubicHermiteSpline``
+    array of the solution, the least any code that makes them must write. Beside them, the least the IK
+    must compute with numpy: its transcendental functions alone. SciPy's ``CubicHermiteSpline``
     with the tangents T·(p(i+1) − p(i−1)), T = 0.5 and the ends repeated, is the same curve as ours.
     """
     robot = ER4PC()
@@ -177,6 +180,7 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
         "ik": lambda: robot.ik(path),
         "interpolate_ik": lambda: robot.ik(catmull_rom(curve, g)),
         "catmull_rom_xyz": lambda: catmull_rom(positions, g),
+        "ik_transcendentals": _transcendentals_of(path),
     }
     report: dict = {"samples": len(path), "runs": runs}
     scipy: dict = {"available": False, "reason": "scipy is not installed (pip install 'virbot-tui[bench]')"}
@@ -199,6 +203,7 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
         "interpolate_ik_vs_copy": ms["interpolate_ik"] / ms["copy_results"],
         "ik_vs_copy": ms["ik"] / ms["copy_results"],
         "catmull_rom_vs_copy_of_its_result": ms["catmull_rom"] / ms["copy_results"],
+        "ik_transcendentals_vs_copy": ms["ik_transcendentals"] / ms["copy_results"],
     }
     if scipy["available"]:
         report["ratios"]["catmull_rom_vs_scipy"] = ms["catmull_rom_xyz"] / ms["scipy_xyz"]
@@ -206,6 +211,22 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
         scipy["speedup"] = scipy["scipy_ms"] / scipy["ours_ms"]
     report["scipy"] = scipy
     return report
+
+
+def _transcendentals_of(path: np.ndarray) -> Callable[[], None]:
+    """The least of the IK's work on ``(N, 5)`` poses: its transcendental functions alone, numpy's float64 tan
+    of each half pitch and three arctangents (the base, upper arm and forearm directions), a block at a time
+    on every core as the IK runs them, on arguments made beforehand."""
+    x, y, z, pitch = (np.ascontiguousarray(path[:, k]) for k in range(4))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        arguments = (np.radians(pitch) / 2, y / x, z / x, (z - y) / x)
+    out = np.empty(len(path))
+
+    def block(a: int, b: int) -> None:
+        for function, values in zip((np.tan, np.arctan, np.arctan, np.arctan), arguments, strict=True):
+            function(values[a:b], out=out[a:b])
+
+    return lambda: for_row_ranges(len(path), block, block_rows=BLOCK_POSES)
 
 
 def collision_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
@@ -431,6 +452,7 @@ def _render_public_api(console, api: dict, scipy: dict) -> None:
         ("catmull_rom, 5 columns", "catmull_rom", "catmull_rom_vs_copy_of_its_result"),
         ("robot.ik", "ik", "ik_vs_copy"),
         ("interpolate + IK", "interpolate_ik", "interpolate_ik_vs_copy"),
+        ("the IK's tan and 3 arctan alone (numpy's least)", "ik_transcendentals", "ik_transcendentals_vs_copy"),
     ):
         table.add_row(label, f"{ms[key]:.1f}", f"{ratios[ratio]:.2f}", "the copy")
     if scipy["available"]:

@@ -36,7 +36,7 @@ _REACH_TOLERANCE_MM = 1e-9
 _NEAREST_WRIST_MM = 1e-9
 # Poses solved at once: 8 columns of this many floats stay in a core's 512 KiB L2 cache, and each numpy call
 # is still long enough that its overhead is small (measured: 16384 beat 4096, 65536 and the whole array).
-_BLOCK_POSES = 32_768
+BLOCK_POSES = 32_768
 
 _DEG = 180.0 / np.pi
 _RAD = np.pi / 180.0
@@ -127,12 +127,12 @@ def solve(
     screened: list[int] = []  # the blocks holding an unusable pose, by their first row
 
     def solve_range(start: int, stop: int) -> None:
-        size = min(_BLOCK_POSES, stop - start)
+        size = min(BLOCK_POSES, stop - start)
         work = _Scratch(size)
         joint_scratch = None if joints_by_column else np.empty((5, size))
         pose_scratch = None if poses_by_column else np.empty((5, size))
-        for a in range(start, stop, _BLOCK_POSES):
-            b = min(a + _BLOCK_POSES, stop)
+        for a in range(start, stop, BLOCK_POSES):
+            b = min(a + BLOCK_POSES, stop)
             pose_t = poses[a:b].T
             if pose_scratch is not None:  # rows side by side: each column read would touch the whole block
                 pose_t = pose_scratch[:, : b - a]

@@ -236,6 +236,20 @@ def test_the_fused_clock_holds_back_only_the_look_ahead_and_memory_stays_bounded
     assert peak < 15 * 2**20, peak
 
 
+def test_timing_a_long_path_in_one_feed_keeps_its_work_arrays_a_block_long():
+    # the rows waiting for their look-ahead share the block with the next rows: the window never grows
+    there_and_back = " ".join(["G1 G2 G3 G4 G5 G4 G3 G2"] * 6) + " G1"
+    statements, _ = parse_program(f"GP UP G1;\nGS UP {there_and_back};", known_points=POINTS.keys())
+    params = PlanParameters(granularity=5_000)
+    result = plan(statements, POINTS, params)
+    stream = plan_stream(statements, POINTS, params)
+    body = result.samples.view(1, len(result.samples))
+    assert len(body) > 2 * _BLOCK
+    stream.timekeeper.feed(body)
+    assert stream.timekeeper.take(body) == len(body)
+    assert stream.timekeeper.clock._window.capacity == _BLOCK
+
+
 def test_a_clock_fed_row_by_row_gives_the_bits_of_one_fed_at_once():
     n = 300
     u = np.arange(1, n + 1) / n

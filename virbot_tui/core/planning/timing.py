@@ -187,7 +187,7 @@ class Clock:
                 continue
             # the rest of a move begun in an earlier feed, or the first part of one this feed does not end
             law, count = self.laws[self.move], self.counts[self.move]
-            step = min(n - row, count - self.row_in_move, _BLOCK)
+            step = min(n - row, count - self.row_in_move, self._rows_that_fit(law))
             part = slice(row, row + step)
             last = self.row_in_move + step == count
             self._destinations.append(t[part])
@@ -206,6 +206,13 @@ class Clock:
             if last:
                 self.move += 1
                 self._begin_move()
+
+    def _rows_that_fit(self, law: MoveLaw) -> int:
+        """The rows of a move to take next: for a path move, those that fit in the window beside the rows
+        waiting there for their look-ahead (its arrays, a block's, then never grow: fresh pages cost more
+        than the work), unless the look-ahead holds more than half a block."""
+        room = _BLOCK - self._window.size if isinstance(law, PathLaw) else _BLOCK
+        return room if room >= _BLOCK // 2 else _BLOCK
 
     def _whole_moves(self, rows: int) -> int:
         """The move after the last of the moves from the current one that end within the next ``rows`` rows

@@ -200,6 +200,8 @@ class PreviewPane(Pane):
         self._bounds: np.ndarray | None = None
         self._thinned_for: tuple[Layer, Layer, float] | None = None  # what the scene's path was thinned for
         self._legend = ""
+        self._views_key: Text | None = None  # the key under the views, and what it was made for
+        self._views_key_for: tuple | None = None
         self.views: tuple[str, ...] = VIEW_SETS[0]
         self._joints_of: CheckResult | None = None  # the plan the Joints view shows
 
@@ -319,9 +321,15 @@ class PreviewPane(Pane):
         tcp = arm[-1] if self.parameters.show_tcp else None
         gripper = self.gripper()
         self.view.move(arm, tcp, gripper)
-        return legend(
-            replace(self._static, arm=arm, tcp=tcp, gripper=gripper), self.content_size.width or None, LEGEND_LINES
-        )
+        # the key names the marks on screen, not where they are: made again only when they change, not every
+        # frame of a run
+        width = self.content_size.width or None
+        made_for = self._views_key_for
+        if self._views_key is None or made_for[0] is not self._static or made_for[1:] != (tcp is None, gripper, width):
+            scene = replace(self._static, arm=arm, tcp=tcp, gripper=gripper)
+            self._views_key = legend(scene, width, LEGEND_LINES)
+            self._views_key_for = (self._static, tcp is None, gripper, width)
+        return self._views_key
 
     def _draw_joints(self, samples: str) -> tuple[Text, str]:
         """The samples the run plays against time, the cursor at the run's time; under them, when the run

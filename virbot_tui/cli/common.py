@@ -70,6 +70,17 @@ def output_name(out: str | None) -> str:
     return "stdout" if out in (None, STDOUT) else out or repr(out)
 
 
+def write_failed(name: str, error: OSError) -> int:
+    """Say that writing ``name`` failed, and why: EXIT_ERRORS. A reader that left (BrokenPipeError) is raised
+    on instead, for :func:`guarded` to stop quietly, as ``| head`` expects."""
+    if isinstance(error, BrokenPipeError):
+        raise error
+    from ..core.files import reason
+
+    say(f"cannot write {name}: {reason(error)}")
+    return EXIT_ERRORS
+
+
 def writes_over_the_workspace(out: str | None, workspace: str, what: str) -> bool:
     """True, and said, when ``out`` names the workspace file itself (through a symlink too), over which
     ``what`` would be written."""

@@ -16,6 +16,7 @@ from .common import (
     parameter_type,
     print_diagnostics,
     say,
+    write_failed,
     writes_over_the_workspace,
 )
 
@@ -116,10 +117,7 @@ def export_program(options: argparse.Namespace) -> int:
         say(f"cannot write {output_name(options.out)}: {reason(error)}")
         return EXIT_USAGE
     except OSError as error:
-        if isinstance(error, BrokenPipeError):  # the reader left: as `| head` does, quietly
-            raise
-        say(f"cannot write {output_name(options.out)}: {reason(error)}")
-        return EXIT_ERRORS
+        return write_failed(output_name(options.out), error)
     print_diagnostics(done.warnings, options.file)
     print(
         f"{options.file}: {counted(done.count, done.noun)} ({options.to}), the program taking "

@@ -17,6 +17,7 @@ from .common import (
     parameter_type,
     print_diagnostics,
     say,
+    write_failed,
     writes_over_the_workspace,
 )
 
@@ -137,10 +138,7 @@ def run_program(options: argparse.Namespace) -> int:
         say(str(refusal))
         return EXIT_ERRORS
     except OSError as error:
-        if isinstance(error, BrokenPipeError):  # the reader left: as `| head` does, quietly
-            raise
-        say(f"cannot write {output.destination.name}: {reason(error)}")
-        return EXIT_ERRORS
+        return write_failed(output.destination.name, error)
     print(
         f"{options.file}: {count(writer.count, 'sample')}, {writer.path_length:.1f} mm path, "
         f"{count(len(statements), 'statement')} taking {format_duration(duration)}, {params.strategy}, "

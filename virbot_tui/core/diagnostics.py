@@ -31,7 +31,7 @@ CODES = (
 )
 # Found only by an export (SPEC §8), never by checking: a posture the format's target refuses (an error, and
 # nothing is written), a tolerance it cannot keep (a warning).
-EXPORT_CODES = EXPORT_REFUSED, EXPORT_TOLERANCE = ("export-refused", "export-tolerance")
+EXPORT_REFUSED, EXPORT_TOLERANCE = "export-refused", "export-tolerance"
 
 
 @dataclass(frozen=True, slots=True)

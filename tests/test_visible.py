@@ -1,0 +1,30 @@
+"""Text from a workspace is spelt out before it reaches a terminal or a generated file."""
+
+import pytest
+
+from virbot_tui.core.visible import visible, visible_lines
+
+LINE_BREAKS = ["\n", "\r", "\v", "\f", "\x1c", "\x1d", "\x1e", "\x85", "\u2028", "\u2029"]
+
+
+@pytest.mark.parametrize("brk", LINE_BREAKS)
+def test_every_line_break_python_yaml_or_matlab_knows_is_spelt_out(brk):
+    shown = visible(f"x{brk}fopen('INJECTED.txt','w');%")
+    assert brk not in shown
+    assert len(shown.splitlines()) == 1
+    assert shown.startswith("x\\")
+
+
+def test_escape_sequences_and_bidi_overrides_are_spelt_out():
+    assert visible("box\x1b]0;PWNED\x07") == "box\\x1b]0;PWNED\\x07"
+    assert visible("a\u202eb") == "a\\u202eb"
+    assert visible("\x9b31m") == "\\x9b31m"
+
+
+def test_printable_text_is_left_as_it_is():
+    text = "P1 — pièce à 30° (Ø 12 mm) \u00a0 日本"
+    assert visible(text) == text
+
+
+def test_visible_lines_keeps_new_lines_and_tabs():
+    assert visible_lines("GS UP P1;\x1b[31m\n\tHOME;\r") == "GS UP P1;\\x1b[31m\n\tHOME;\\r"

@@ -16,11 +16,14 @@ from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid, steps
 from virbot_tui.core.planning.laws import PathLaw
 from virbot_tui.core.planning.profiles import interval_times
-from virbot_tui.core.planning.steps import STEP_BLOCK, StepsAhead, StepsAsNeeded
+from virbot_tui.core.planning.steps import STEP_BLOCK, STEPS, StepsAhead, StepsAsNeeded
 from virbot_tui.core.planning.timing import _BLOCK, Clock
 
 ROBOT = ER4PC()
 MAX_SPEED = np.array(ROBOT.max_joint_speed)
+MAX_ACCELERATION = np.array(ROBOT.max_joint_acceleration)
+# An arm whose joints' accelerations never bind: the TCP's own law, alone
+STRONG = ROBOT.with_limits(max_joint_acceleration=(1e6,) * 5)
 
 POINTS = {
     # a straight line across the front of the arm, far from the base axis and from the edge of the reach
@@ -69,23 +72,23 @@ def codes(result) -> list[str]:
     return [d.code for d in result.diagnostics]
 
 
-def second_statement(program: str, **params) -> tuple[Samples, np.ndarray, np.ndarray]:
+def second_statement(program: str, robot=ROBOT, **params) -> tuple[Samples, np.ndarray, np.ndarray]:
     """The samples of a clean plan, the rows of its second statement (see rows_of) and the TCP's speeds."""
-    result = planned(program, **params)
+    result = planned(program, robot, **params)
     assert result.ok and "speed-limited" not in codes(result), result.diagnostics
     rows = rows_of(result.samples, 1)
     return result.samples, rows, tcp_speeds(result.samples, rows)
 
 
 def test_a_straight_gp_at_50_mm_s_runs_at_50_mm_s_and_takes_l_over_v_plus_v_over_a():
-    s, rows, speeds = second_statement("GP A;\nGP B;", granularity=100, speed=50.0, acceleration=500.0)
+    s, rows, speeds = second_statement("GP A;\nGP B;", STRONG, granularity=100, speed=50.0, acceleration=500.0)
     assert speeds[len(speeds) // 2] == pytest.approx(50.0, rel=0.02)
     length = float(np.linalg.norm(s.pose[rows[-1], :3] - s.pose[rows[0], :3]))
     assert s.t[rows[-1]] - s.t[rows[0]] == pytest.approx(length / 50.0 + 50.0 / 500.0, rel=0.03)
 
 
 def test_a_gs_through_unevenly_spaced_points_keeps_its_speed_along_the_curve():
-    s, rows, speeds = second_statement("GP UP G1;\nGS UP G1 G2 G3 G4 G5;", granularity=40, speed=40.0)
+    s, rows, speeds = second_statement("GP UP G1;\nGS UP G1 G2 G3 G4 G5;", STRONG, granularity=40, speed=40.0)
     travelled = np.cumsum(np.linalg.norm(np.diff(s.pose[rows, :3], axis=0), axis=1))
     ramp = 40.0**2 / (2 * 500.0)
     away_from_the_ends = (travelled > 2 * ramp) & (travelled < travelled[-1] - 2 * ramp)
@@ -108,11 +111,12 @@ def test_a_line_100_mm_from_the_base_axis_slows_the_tcp_just_enough_for_the_base
     assert warning.severity == "warning" and warning.line == 4
     # statement, place, joint and the speed reached, in the words of SPEC §7
     assert "on the GP line to NEAR_LEFT at u = 0.50" in warning.message
-    assert "joint 1 (base)" in warning.message and "of its maximum 20°/s" in warning.message
-    # the TCP slows to the base's 20°/s at 100 mm from its axis: 100 mm · 20°/s in radians, 34.9 mm/s
-    assert "the TCP slows to 34.9 mm/s of the 100 mm/s asked" in warning.message
+    assert "joint 1 (base) holds it, its speed binds" in warning.message
+    assert "of its maximum 20.05°/s (0.35 rad/s)" in warning.message
+    # the TCP slows to the base's 0.35 rad/s at 100 mm from its axis: 35 mm/s
+    assert "the TCP slows to 35.0 mm/s of the 100 mm/s asked" in warning.message
     speeds = tcp_speeds(s, line)
-    assert speeds[len(speeds) // 2] == pytest.approx(100.0 * np.radians(20.0), rel=0.01)
+    assert speeds[len(speeds) // 2] == pytest.approx(100.0 * 0.35, rel=0.01)
 
 
 def test_home_is_a_synchronised_joint_move_that_takes_the_slowest_joints_time():
@@ -230,8 +234,10 @@ def test_the_fused_clock_holds_back_only_the_look_ahead_and_memory_stays_bounded
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     assert seen == stream.total and stream.duration > 0
-    # the look-ahead, 2·speed²/(2a) = 20 mm, spans at most two of the path's 80 segments, however long it is
-    assert max(waiting) <= 2 * 5_000 < stream.total / 40
+    # the look-ahead, 2·speed² of the distance in slowing down (2a·d summed: 20 mm at the TCP's own 500 mm/s²,
+    # longer where the joints' accelerations slow it down less), spans a few of the path's 80 segments, however
+    # long it is
+    assert max(waiting) <= 3 * 5_000 < stream.total / 25
     # two-pass would hold over 100 bytes a sample (40 MB here); the stream holds a few chunks
     assert peak < 15 * 2**20, peak
 
@@ -258,7 +264,7 @@ def test_a_clock_fed_row_by_row_gives_the_bits_of_one_fed_at_once():
     joints = ROBOT.ik(pose).joints
     times = []
     for step in (1, 13, n):
-        clock = Clock([PathLaw(100.0, 200.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED)
+        clock = Clock([PathLaw(100.0, 200.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
         t = np.full(n, np.nan)
         for a in range(0, n, step):
             clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
@@ -270,7 +276,7 @@ def test_a_clock_fed_row_by_row_gives_the_bits_of_one_fed_at_once():
 
 def test_a_single_interval_from_rest_to_rest_takes_the_trapezoids_time():
     # granularity 1: one interval, at rest at both ends
-    result = planned("GP A;\nGP B;", granularity=1, speed=50.0, acceleration=500.0)
+    result = planned("GP A;\nGP B;", STRONG, granularity=1, speed=50.0, acceleration=500.0)
     s = result.samples
     assert s.t[-1] - s.t[-2] == pytest.approx(Trapezoid(200.0, 50.0, 500.0).duration, rel=1e-12)
     assert Trapezoid(200.0, 50.0, 500.0).duration == pytest.approx(200.0 / 50.0 + 50.0 / 500.0)
@@ -282,7 +288,7 @@ def test_a_trapezoid_too_short_to_reach_its_speed_is_a_triangle_and_time_at_inve
     t = triangle.time_at(np.array([0.0, 0.125, 0.5, 0.875, 1.0]))
     np.testing.assert_allclose(t, [0.0, 0.25, 0.5, 0.75, 1.0])
     synchronised = joint_trapezoid(np.array([10.0, 0, 0, 0, 0]), MAX_SPEED, np.array([57.0] * 5), 100.0)
-    assert synchronised.duration == pytest.approx(Trapezoid(10.0, 20.0, 57.0).duration)
+    assert synchronised.duration == pytest.approx(Trapezoid(10.0, MAX_SPEED[0], 57.0).duration)
 
 
 def test_joint_velocities_are_zero_at_rest_and_within_the_limits():
@@ -320,7 +326,7 @@ def test_a_clock_fed_blocks_at_once_gives_the_bits_and_the_limited_rows_of_one_f
     joints = ROBOT.ik(pose).joints
     results = []
     for step in (n, _BLOCK // 3):
-        clock = Clock([PathLaw(100.0, 500.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED)
+        clock = Clock([PathLaw(100.0, 500.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
         t = np.full(n, np.nan)
         for a in range(0, n, step):
             clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
@@ -353,13 +359,13 @@ POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix="test-steps")
 
 def _steps_of(kind, pose, joints, seconds_per_degree, requests):
     steps = kind(pose, joints, pose[0] - 1.0, joints[0] + 2.0, seconds_per_degree)
-    d, r = np.empty(len(pose)), np.empty(len(pose))
+    out = np.empty((STEPS, len(pose)))
     try:
         for a, b in requests:
-            steps.fill(d[a:b], r[a:b], a)
+            steps.fill(out[:, a:b], a)
     finally:
         steps.close()
-    return d, r
+    return out
 
 
 def test_steps_computed_ahead_on_another_thread_have_the_bits_of_steps_computed_as_needed():
@@ -372,36 +378,36 @@ def test_steps_computed_ahead_on_another_thread_have_the_bits_of_steps_computed_
     requests = list(zip(edges, edges[1:], strict=False))
     as_needed = _steps_of(StepsAsNeeded, pose, joints, 1 / MAX_SPEED, requests)
     ahead = _steps_of(functools.partial(StepsAhead, POOL), pose, joints, 1 / MAX_SPEED, requests)
-    np.testing.assert_array_equal(as_needed[0], ahead[0])
-    np.testing.assert_array_equal(as_needed[1], ahead[1])
+    np.testing.assert_array_equal(as_needed, ahead)
     # row 0's step is from the row before the feed; the others from the row before each
     assert ahead[0][0] == pytest.approx(np.sqrt(3.0)) and ahead[1][0] == pytest.approx((2.0 / MAX_SPEED).max())
     np.testing.assert_allclose(ahead[0][1:], np.linalg.norm(np.diff(pose[:, :3], axis=0), axis=1), rtol=1e-12)
+    np.testing.assert_array_equal(ahead[2:, 1:], np.diff(joints, axis=0).T)  # each joint's turn, signed
 
 
 def test_a_feed_that_fails_stops_its_steps_thread_and_the_threads_error_reaches_the_clock(monkeypatch):
     n = 3 * STEP_BLOCK
     pose, joints = np.zeros((n, 5)), np.zeros((n, 5))
     early = StepsAhead(POOL, pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
-    early.fill(np.empty(10), np.empty(10), 0)
+    early.fill(np.empty((STEPS, 10)), 0)
     early.close()  # before the thread is done: it stops, rather than wait for a reader that has gone
     assert early._future.done()
     computed = steps._fill
 
-    def fill_but_the_second_block(d, r, pose_t, joints_t, seconds_per_degree, a, scratch):
+    def fill_but_the_second_block(out, pose_t, joints_t, seconds_per_degree, a, scratch):
         if a >= STEP_BLOCK:
             raise MemoryError("no room for the second block")
-        computed(d, r, pose_t, joints_t, seconds_per_degree, a, scratch)
+        computed(out, pose_t, joints_t, seconds_per_degree, a, scratch)
 
     monkeypatch.setattr(steps, "_fill", fill_but_the_second_block)
     failing = StepsAhead(POOL, pose, joints, pose[0], joints[0], 1 / MAX_SPEED)
-    failing.fill(np.empty(10), np.empty(10), 0)
+    failing.fill(np.empty((STEPS, 10)), 0)
     with pytest.raises(MemoryError, match="second block"):
-        failing.fill(np.empty(10), np.empty(10), STEP_BLOCK + 10)
+        failing.fill(np.empty((STEPS, 10)), STEP_BLOCK + 10)
     with pytest.raises(MemoryError):
         failing.close()
     monkeypatch.undo()
-    clock = Clock([PathLaw(100.0, 500.0)], [n - 1], pose[0], joints[0], 1 / MAX_SPEED)
+    clock = Clock([PathLaw(100.0, 500.0)], [n - 1], pose[0], joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
     with pytest.raises(ValueError, match="1 rows more than the moves have"):
         clock.feed(pose, joints, np.empty(n))
 
@@ -435,7 +441,9 @@ def test_an_interval_takes_the_time_of_the_fastest_ramp_cruise_and_ramp_between_
     w[0], w[1] = v0**2, v1**2
     times = np.empty(n)
     # each interval on its own (n = 1 each), as a list of independent moves
-    interval_times(w.T, np.sqrt(w.T), cap[:, None] ** 2, d[:, None], r[:, None], a, times[:, None], np.empty((3, n, 1)))
+    interval_times(
+        w.T, np.sqrt(w.T), cap[:, None] ** 2, d[:, None], r[:, None], a, a, times[:, None], np.empty((3, n, 1))
+    )
     for k in range(n):  # the textbook trapezoid, one interval at a time
         peak = min(cap[k], np.sqrt((v0[k] ** 2 + v1[k] ** 2) / 2 + a * d[k]))
         cruise = max(d[k] - (2 * peak**2 - v0[k] ** 2 - v1[k] ** 2) / (2 * a), 0.0)

@@ -74,7 +74,7 @@ class JointsPlot:
             name = f"j{j + 1} {JOINT_NAMES[j]}"
             facts = (
                 f"limits {robot.limits[j, 0]:+.0f}…{robot.limits[j, 1]:+.0f}°",
-                f"speed ≤ {peak:.0f} % of {robot.max_joint_speed[j]:g}°/s",
+                f"speed ≤ {peak:.0f} % of {robot.max_joint_speed[j]:.2f}°/s",
                 f"shown {low:+.0f}…{high:+.0f}°",
             )
             self.titles.append((len(self.lines), name, facts))

@@ -364,6 +364,12 @@ class RobotModel:
         return f"RobotModel({self.name!r})"
 
 
+def joint_rate(degrees: float, unit: str = "s") -> str:
+    """A joint's speed (``unit`` "s", deg/s) or acceleration ("s²", deg/s²) as a person reads it, in both units
+    to two decimals and three digits: "25.78°/s (0.45 rad/s)"."""
+    return f"{degrees:.2f}°/{unit} ({np.radians(degrees):.3g} rad/{unit})"
+
+
 def wrap_degrees(angles: np.ndarray) -> np.ndarray:
     """Angles in degrees wrapped to (-180, 180]."""
     return angles - 360.0 * np.ceil((np.asarray(angles) - 180.0) / 360.0)
@@ -394,10 +400,11 @@ ER4PC_TABLE = dict(
     ),
     # ER-4PC user manual
     limits_deg=((-155.0, 155.0), (-35.0, 130.0), (-130.0, 130.0), (-130.0, 130.0), (-570.0, 570.0)),
-    # The ER-4pc joint limits of the ROS 2 scorbot_ros2 MoveIt configuration (joint_limits.yaml), conservative:
-    # 0.35, 0.45, 0.45, 1.4, 1.8 rad/s and 1, 1, 1, 3, 3 rad/s², in whole degrees.
-    max_joint_speed=(20.0, 26.0, 26.0, 80.0, 103.0),
-    max_joint_acceleration=(57.0, 57.0, 57.0, 172.0, 172.0),
+    # The ER-4pc joint limits of the ROS 2 scorbot_ros2 MoveIt configuration (joint_limits.yaml, the same as
+    # its er_4pc_calibration.yaml), exactly as given there in rad/s and rad/s²: never rounded up (26°/s would be
+    # above the 0.45 rad/s, 25.78°/s, that the controller enforces).
+    max_joint_speed=tuple(np.degrees((0.35, 0.45, 0.45, 1.4, 1.8)).tolist()),
+    max_joint_acceleration=tuple(np.degrees((1.0, 1.0, 1.0, 3.0, 3.0)).tolist()),
     # ER-4u user manual: the maximum path velocity.
     max_tcp_speed=600.0,
     # Estimated from the ER-4u/ER-4PC manual's photographs and overall drawing (no drawing gives the link

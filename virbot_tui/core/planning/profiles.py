@@ -73,37 +73,94 @@ def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np
     return suffix
 
 
+# The share of a sample's least acceleration bound (the TCP's, or its joints' at rest) that its speed cap keeps
+# for speeding up and slowing down: a sample at its cap can still leave it (SPEC §7, docs/CHOICES.md).
+ACCELERATION_KEPT = 0.3
+
+
+def sample_bounds(
+    dq_before: np.ndarray,
+    dq_after: np.ndarray,
+    d_before: np.ndarray,
+    d_after: np.ndarray,
+    w_caps: np.ndarray,
+    max_acceleration: np.ndarray,
+    acceleration: float | np.ndarray,
+    up: np.ndarray,
+    down: np.ndarray,
+) -> None:
+    """Each sample's joint acceleration bounds on the TCP (SPEC §7: q̈ = q′·s̈ + q″·ṡ² along the arc length s).
+
+    ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees each joint turns over the intervals before and after the
+    sample, ``d_before``, ``d_after`` ``(..., n)`` their lengths (mm): q′ and q″ are their central differences.
+    ``w_caps`` ``(..., n)`` the samples' squared speed caps (mm²/s²) is lowered, in place, to where no joint's
+    q″·ṡ² leaves less than ACCELERATION_KEPT of the least acceleration bound; ``up`` and ``down`` ``(..., n)``
+    receive the most the TCP may speed up and slow down there (mm/s², at most ``acceleration``, a number or
+    ``(..., 1)``), for every speed up to that cap: the joint whose q′ grows (q″ along q′) limits speeding up
+    by ``(α − |q″|·cap²) / |q′|`` and lets it slow down by at least ``α / |q′|``, and the other way round.
+    ``max_acceleration`` ``(5,)`` deg/s². A sample at rest (cap 0) has no q″ term.
+    """
+    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
+    span = d_before + d_after
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = np.add(dq_before, dq_after) / span  # q′, deg/mm
+        bend = np.where(d_after > 0, dq_after / d_after, 0.0)
+        bend -= np.where(d_before > 0, dq_before / d_before, 0.0)
+        bend *= 2.0 / span  # q″, deg/mm²
+        np.nan_to_num(slope, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
+        np.nan_to_num(bend, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
+        turn = np.abs(slope)
+        at_rest = np.minimum(np.min(alpha / turn, axis=0), acceleration)  # the least bound: ṡ = 0
+        kept = ACCELERATION_KEPT * at_rest
+        cap = np.min((alpha - kept * turn) / np.abs(bend), axis=0)
+        np.minimum(w_caps, cap, out=w_caps)
+        along = np.sign(slope) * bend  # > 0: the joint speeds up along the path by itself
+        growing = np.maximum(along, 0.0) * w_caps
+        np.subtract(alpha, growing, out=growing)
+        growing /= turn
+        np.minimum(np.min(growing, axis=0), acceleration, out=up)
+        shrinking = np.maximum(-along, 0.0) * w_caps
+        np.subtract(alpha, shrinking, out=shrinking)
+        shrinking /= turn
+        np.minimum(np.min(shrinking, axis=0), acceleration, out=down)
+
+
 def interval_times(
     w: np.ndarray,
     v: np.ndarray,
     w_interval_caps: np.ndarray,
     d: np.ndarray,
     r: np.ndarray,
-    acceleration: float | np.ndarray,
+    up: np.ndarray,
+    down: np.ndarray,
     out: np.ndarray,
     scratch: np.ndarray,
 ) -> np.ndarray:
     """``(..., n)`` seconds of each interval, from speed ``v[k]`` to ``v[k+1]`` ``(..., n+1)`` mm/s (``w =
-    v²``) over ``d`` ``(..., n)`` mm: up at ``acceleration`` (a number or ``(..., 1)``) to the peak
-    ``sqrt(min(cap², reach²))``, ``reach² = (w0 + w1)/2 + a·d`` (``w_interval_caps`` the intervals' cap²),
-    cruise, down (the fastest motion within the interval), and never shorter than ``r`` s, the time its
-    fastest joint needs: ``((reach² − peak²) / peak + 2·peak − v0 − v1) / a`` (the cruise is ``(reach² −
-    peak²) / a`` long, never negative: the peak is the lower of the two). Into ``out`` (written once, at the
-    end: it may be a strided view), with ``scratch`` ``(3, ..., ≥ n)`` for the work."""
+    v²``) over ``d`` ``(..., n)`` mm: up at ``up`` (mm/s²) to the peak ``sqrt(min(cap², reach²))``, ``reach² =
+    (b·w0 + a·w1 + 2ab·d) / (a + b)`` (a = up, b = down, ``(..., n)`` or numbers; ``w_interval_caps`` the
+    intervals' cap²), cruise, down at ``down`` (the fastest motion within the interval), and never shorter than
+    ``r`` s, the time its fastest joint needs: ``(p − v0)/a + (p − v1)/b + (reach² − p²)(a + b)/(2ab·p)`` (the
+    cruise, never negative: the peak p is the lower of the two). Into ``out`` (written once, at the end: it
+    may be a strided view), with ``scratch`` ``(3, ..., ≥ n)`` for the work."""
     n = d.shape[-1]
     reach2, peak2, cruise = scratch[0][..., :n], scratch[1][..., :n], scratch[2][..., :n]
-    np.add(w[..., :-1], w[..., 1:], out=reach2)
-    reach2 *= 0.5
-    reach2 += np.multiply(d, acceleration, out=cruise)
+    both = np.add(up, down)
+    product = np.multiply(up, down)
+    np.multiply(w[..., :-1], down, out=reach2)
+    reach2 += np.multiply(w[..., 1:], up, out=cruise)
+    reach2 += np.multiply(d, 2.0 * product, out=cruise)
+    reach2 /= both
     np.minimum(reach2, w_interval_caps, out=peak2)
     np.subtract(reach2, peak2, out=cruise)
     peak = np.sqrt(peak2, out=peak2)
+    cruise *= both
     cruise /= np.maximum(peak, _SLOWEST, out=reach2)  # no length and no speed: no time, not 0/0
-    cruise += peak
-    cruise += peak
-    cruise -= v[..., :-1]
-    cruise -= v[..., 1:]
-    cruise *= np.divide(1.0, acceleration)
+    cruise /= 2.0 * product
+    rising = np.subtract(peak, v[..., :-1], out=reach2)
+    cruise += np.divide(rising, up, out=rising)
+    falling = np.subtract(peak, v[..., 1:], out=reach2)
+    cruise += np.divide(falling, down, out=falling)
     return np.maximum(cruise, r, out=out)
 
 

@@ -1,5 +1,6 @@
 """The clock's per-sample stage (SPEC §7, see ``timing``): each row's step from the row before it, the TCP's
-distance ``d`` (mm) and the time its fastest joint needs at its maximum speed ``r`` (s).
+distance ``d`` (mm), the time its fastest joint needs at its maximum speed ``r`` (s) and each joint's turn ``dq``
+(degrees, signed: the joints' accelerations come from it).
 
 A step depends on its two rows alone, so it has the same bits whichever block or thread computes it (the same
 operations in the same order on every element). A long feed of rows (two-pass: the whole path) has its steps
@@ -19,6 +20,8 @@ from ..parallel import background_pool
 
 # Rows of a block of steps, and of the clock's blocks (timing._BLOCK, which says why this many).
 STEP_BLOCK = 65_536
+# The numbers of a step: d, r, and the five joints' turns.
+STEPS = 7
 # Feeds of more rows than this have their steps computed on another thread: shorter ones would wait for it.
 AHEAD_ABOVE = 2 * STEP_BLOCK
 # Blocks of steps the thread may compute ahead of those the clock is at: the arrays of that many blocks,
@@ -28,8 +31,8 @@ _BLOCKS_AHEAD = 3
 
 class StepsAsNeeded:
     """The steps of a feed's rows ``pose``, ``joints`` ``(n, 5)`` (mm, degrees), computed as they are asked
-    for, in order: by :meth:`fill` into the caller's arrays, or by :meth:`rows` into one block's, whose view
-    is good until the next call. Row 0's step is from
+    for, in order: by :meth:`fill` into the caller's arrays, or by :meth:`rows` into one block's, whose views
+    are good until the next call. Row 0's step is from
     ``previous_pose`` and ``previous_joints`` ``(5,)``; ``seconds_per_degree`` ``(5,)`` is 1 / each joint's
     maximum speed (deg/s)."""
 
@@ -45,23 +48,25 @@ class StepsAsNeeded:
         self.seconds_per_degree = seconds_per_degree
         self.first = _first_step(pose, joints, previous_pose, previous_joints, seconds_per_degree)
         size = min(STEP_BLOCK, len(pose))
-        self._d, self._r, self._scratch = np.empty(size), np.empty(size), np.empty(size)
+        self._rows_out = np.empty((STEPS, size))
+        self._scratch = np.empty(size)
 
-    def rows(self, a: int, b: int) -> tuple[np.ndarray, np.ndarray]:
-        """``d`` mm, ``r`` s ``(b-a,)`` of rows a … b-1 (at most STEP_BLOCK of them)."""
-        d, r = self._d[: b - a], self._r[: b - a]
-        self.fill(d, r, a)
-        return d, r
+    def rows(self, a: int, b: int) -> np.ndarray:
+        """``(STEPS, b-a)``: ``d`` mm, ``r`` s and ``dq`` (5 rows, degrees) of rows a … b-1 (at most STEP_BLOCK
+        of them)."""
+        block = self._rows_out[:, : b - a]
+        self.fill(block, a)
+        return block
 
-    def fill(self, d: np.ndarray, r: np.ndarray, a: int) -> None:
-        """The steps of rows a … a+k-1 into ``d``, ``r`` ``(k,)`` (k at most STEP_BLOCK)."""
-        self._compute(d, r, a, self._scratch)
+    def fill(self, out: np.ndarray, a: int) -> None:
+        """The steps of rows a … a+k-1 into ``out`` ``(STEPS, k)`` (k at most STEP_BLOCK)."""
+        self._compute(out, a, self._scratch)
 
-    def _compute(self, d: np.ndarray, r: np.ndarray, a: int, scratch: np.ndarray) -> None:
+    def _compute(self, out: np.ndarray, a: int, scratch: np.ndarray) -> None:
         if a == 0:
-            d[0], r[0] = self.first
-            d, r, a = d[1:], r[1:], 1
-        _fill(d, r, self.pose_t, self.joints_t, self.seconds_per_degree, a, scratch)
+            out[:, 0] = self.first
+            out, a = out[:, 1:], 1
+        _fill(out, self.pose_t, self.joints_t, self.seconds_per_degree, a, scratch)
 
     def close(self) -> None:
         """The feed is over (done, or failed)."""
@@ -75,7 +80,7 @@ class StepsAhead(StepsAsNeeded):
         super().__init__(*args)
         n = self.pose_t.shape[1]
         self._blocks = -(-n // STEP_BLOCK)
-        self._ring = np.empty((_BLOCKS_AHEAD + 1, 2, STEP_BLOCK))  # and the block being read
+        self._ring = np.empty((_BLOCKS_AHEAD + 1, STEPS, STEP_BLOCK))  # and the block being read
         self._worker_scratch = np.empty(STEP_BLOCK)
         self._done = 0  # blocks computed
         self._reading = 0  # the first block the clock may still read
@@ -92,8 +97,8 @@ class StepsAhead(StepsAsNeeded):
                     if self._closed:
                         return
                 a = block * STEP_BLOCK
-                d, r = self._ring[block % len(self._ring), :, : min(STEP_BLOCK, self.pose_t.shape[1] - a)]
-                self._compute(d, r, a, self._worker_scratch)
+                out = self._ring[block % len(self._ring), :, : min(STEP_BLOCK, self.pose_t.shape[1] - a)]
+                self._compute(out, a, self._worker_scratch)
                 with self._changed:
                     self._done = block + 1
                     self._changed.notify_all()
@@ -103,7 +108,7 @@ class StepsAhead(StepsAsNeeded):
                 self._changed.notify_all()
 
     def _block(self, block: int) -> np.ndarray:
-        """Block ``block``'s ``(2, rows)`` steps, once computed."""
+        """Block ``block``'s ``(STEPS, rows)`` steps, once computed."""
         with self._changed:
             self._changed.wait_for(lambda: self._done > block or self._closed)
         if self._done <= block:
@@ -111,8 +116,8 @@ class StepsAhead(StepsAsNeeded):
             raise RuntimeError("the steps' thread stopped before their rows")  # pragma: no cover
         return self._ring[block % len(self._ring)]
 
-    def fill(self, d: np.ndarray, r: np.ndarray, a: int) -> None:
-        b = a + len(d)
+    def fill(self, out: np.ndarray, a: int) -> None:
+        b = a + out.shape[1]
         first, last = a // STEP_BLOCK, (b - 1) // STEP_BLOCK
         with self._changed:  # the blocks before ``first`` are done with
             self._reading = first
@@ -120,7 +125,7 @@ class StepsAhead(StepsAsNeeded):
         for block in range(first, last + 1):
             start, stop = max(a, block * STEP_BLOCK), min(b, (block + 1) * STEP_BLOCK)
             steps = self._block(block)[:, start - block * STEP_BLOCK : stop - block * STEP_BLOCK]
-            d[start - a : stop - a], r[start - a : stop - a] = steps
+            out[:, start - a : stop - a] = steps
 
     def close(self) -> None:
         with self._changed:
@@ -150,24 +155,24 @@ def _first_step(
     previous_pose: np.ndarray,
     previous_joints: np.ndarray,
     seconds_per_degree: np.ndarray,
-) -> tuple[float, float]:
-    """Row 0's step from the row before (the arithmetic of :func:`_fill`, for its bits)."""
+) -> np.ndarray:
+    """Row 0's ``(STEPS,)`` step from the row before (the arithmetic of :func:`_fill`, for its bits)."""
     gap = pose[0, :3] - previous_pose[:3]
     square = gap * gap
-    d = np.sqrt(square[0] + square[1] + square[2])
-    return float(d), float((np.abs(joints[0] - previous_joints) * seconds_per_degree).max())
+    turn = joints[0] - previous_joints
+    return np.array([np.sqrt(square[0] + square[1] + square[2]), (np.abs(turn) * seconds_per_degree).max(), *turn])
 
 
 def _fill(
-    d: np.ndarray,
-    r: np.ndarray,
+    out: np.ndarray,
     pose_t: np.ndarray,
     joints_t: np.ndarray,
     seconds_per_degree: np.ndarray,
     a: int,
     scratch: np.ndarray,
 ) -> None:
-    """The steps ``d``, ``r`` ``(k,)`` of rows a … a+k-1 (a ≥ 1) of ``pose_t``, ``joints_t`` ``(5, n)``."""
+    """The steps ``out`` ``(STEPS, k)`` of rows a … a+k-1 (a ≥ 1) of ``pose_t``, ``joints_t`` ``(5, n)``."""
+    d, r, dq = out[0], out[1], out[2:]
     b = a + len(d)
     step = scratch[: b - a]
     for axis in range(3):
@@ -180,11 +185,11 @@ def _fill(
     np.sqrt(d, out=d)
     for joint, row in enumerate(joints_t):
         this = step if joint else r
-        np.subtract(row[a:b], row[a - 1 : b - 1], out=this)
-        np.abs(this, out=this)
+        np.subtract(row[a:b], row[a - 1 : b - 1], out=dq[joint])
+        np.abs(dq[joint], out=this)
         this *= seconds_per_degree[joint]
         if joint:
             np.maximum(r, step, out=r)
 
 
-__all__ = ["STEP_BLOCK", "StepsAhead", "StepsAsNeeded", "steps_for"]
+__all__ = ["STEPS", "STEP_BLOCK", "StepsAhead", "StepsAsNeeded", "steps_for"]

@@ -1,5 +1,5 @@
 """The plan's clock over its samples: every row's ``t``, and the ``speed-limited`` warnings where a joint's
-maximum speed holds the TCP below the speed asked for (SPEC §7)."""
+maximum speed or acceleration holds the TCP below the speed asked for (SPEC §7)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..diagnostics import Diagnostic, counted
-from ..robot import JOINT_NAMES, RobotModel
+from ..robot import JOINT_NAMES, RobotModel, joint_rate
 from ..statements import Statement
 from .laws import PathLaw
 from .samples import Samples
@@ -32,12 +32,14 @@ class Timekeeper:
         self.layout = layout
         self.statements = statements
         self.max_speed = np.array(robot.max_joint_speed)
+        self.max_acceleration = np.array(robot.max_joint_acceleration)
         self.clock = Clock(
             [move.law for move in layout.moves],
             [move.count for move in layout.moves],
             layout.start_pose,
             layout.start_joints,
             1.0 / self.max_speed,
+            self.max_acceleration,
         )
         self.timed = 0  # rows timed so far
         self._previous_pose = layout.start_pose.copy()  # the last row timed: HOME's at first
@@ -82,27 +84,39 @@ class Timekeeper:
         np.not_equal(run[1:], run[:-1], out=first_of_run[1:])
         slowest = at_least[first_of_run]
         index, speed, key = limited[slowest], part.speed[slowest], statement[firsts]
+        by_acceleration = part.by_acceleration[slowest]
         self.slowest.count[key] += counts
         better = speed < self.slowest.speed[key]
         if not better.any():
             return
-        index, speed, key = index[better], speed[better], key[better]
+        index, speed, key, by_acceleration = index[better], speed[better], key[better], by_acceleration[better]
         pose, joints = rows.take("pose", index), rows.take("joints", index)
         # a limited row is never a move's last: the next one is fed; the one before is the last timed at 0
         before = index > 0
         before_pose = np.where(before[:, None], rows.take("pose", np.maximum(index - 1, 0)), self._previous_pose)
         before_joints = np.where(before[:, None], rows.take("joints", np.maximum(index - 1, 0)), self._previous_joints)
-        # each joint's speed at the row, over each interval beside it: the TCP's speed times its turn a mm
+        # each joint's speed at the row, over each interval beside it: the TCP's speed times its turn a mm; and
+        # its acceleration where the path bends it (q″·ṡ², the central difference of those turns a mm)
         joint_speed = np.zeros((len(index), 5))
+        slopes, lengths = [], []
         for other_pose, other_joints in (
             (before_pose, before_joints),
             (rows.take("pose", index + 1), rows.take("joints", index + 1)),
         ):
             length = np.linalg.norm(other_pose[:, :3] - pose[:, :3], axis=1)
             moved = length > 0
-            turn = speed[moved, None] * np.abs(other_joints[moved] - joints[moved]) / length[moved, None]
-            joint_speed[moved] = np.maximum(joint_speed[moved], turn)
-        joint = np.argmax(joint_speed / self.max_speed, axis=1)
+            slope = np.zeros((len(index), 5))
+            slope[moved] = np.abs(other_joints[moved] - joints[moved]) / length[moved, None]
+            joint_speed = np.maximum(joint_speed, speed[:, None] * slope)
+            slopes.append(np.where(moved[:, None], (other_joints - joints) / np.maximum(length, 1e-300)[:, None], 0.0))
+            lengths.append(length)
+        span = np.maximum(lengths[0] + lengths[1], 1e-300)[:, None]
+        joint_acceleration = np.abs(slopes[1] + slopes[0]) * 2.0 / span * (speed * speed)[:, None]
+        joint = np.where(
+            by_acceleration,
+            np.argmax(joint_acceleration / self.max_acceleration, axis=1),
+            np.argmax(joint_speed / self.max_speed, axis=1),
+        )
         # self.timed counts the rows before this part, which starts at ``offset`` of ``rows``
         move = np.searchsorted(self.layout.move_starts, self.timed + index - offset, side="right") - 1
         found = self.slowest
@@ -112,7 +126,10 @@ class Timekeeper:
         found.u[key] = rows.take("u", index)
         found.position[key] = pose[:, :3]
         found.joint[key] = joint
-        found.joint_speed[key] = joint_speed[np.arange(len(key)), joint]
+        found.by_acceleration[key] = by_acceleration
+        found.reached[key] = np.where(
+            by_acceleration, joint_acceleration[np.arange(len(key)), joint], joint_speed[np.arange(len(key)), joint]
+        )
 
     def diagnostics(self, failed: set[int]) -> list[Diagnostic]:
         """One ``speed-limited`` warning per statement that has one, but for the ``failed`` statements
@@ -132,8 +149,20 @@ class Timekeeper:
             more = int(found.count[statement_index]) - 1
             tail = f" (and {counted(more, 'more sample')} of this statement)" if more > 0 else ""
             j = int(found.joint[statement_index])
-            joint_speed = float(found.joint_speed[statement_index])
-            maximum = self.max_speed[j]
+            reached = float(found.reached[statement_index])
+            if found.by_acceleration[statement_index]:
+                maximum = self.max_acceleration[j]
+                binds = (
+                    f"its acceleration binds: the path's bend there asks {reached:.1f}°/s² of it, "
+                    f"{100 * reached / maximum:.0f} % of its maximum {joint_rate(maximum, 's²')}, and keeps the "
+                    "rest for speeding up and slowing down"
+                )
+            else:
+                maximum = self.max_speed[j]
+                binds = (
+                    f"its speed binds: it turns at {reached:.1f}°/s there, {100 * reached / maximum:.0f} % of its "
+                    f"maximum {joint_rate(maximum)}"
+                )
             out.append(
                 Diagnostic.at(
                     move.segment_span(statement, segment),
@@ -141,8 +170,7 @@ class Timekeeper:
                     "speed-limited",
                     f"the TCP slows to {speed:.1f} mm/s of the {law.speed:g} mm/s asked "
                     f"{move.segment_label(segment)} at u = {u:.2f} (x {x:.1f}, y {y:.1f}, z {z:.1f} mm): "
-                    f"joint {j + 1} ({JOINT_NAMES[j]}) turns at {joint_speed:.1f}°/s there, "
-                    f"{100 * joint_speed / maximum:.0f} % of its maximum {maximum:g}°/s{tail}",
+                    f"joint {j + 1} ({JOINT_NAMES[j]}) holds it, {binds}{tail}",
                     _HINTS[j],
                 )
             )
@@ -152,7 +180,8 @@ class Timekeeper:
 class _Slowest:
     """Per statement ``(statements,)``: how many of its rows a joint holds back (count) and, at the slowest of
     them, the TCP's speed there (mm/s, inf: none yet), its move, segment, u, position ``(statements, 3)``
-    mm, the joint that holds it back and that joint's speed (deg/s)."""
+    mm, the joint that holds it back, whether by its acceleration (its speed otherwise) and what it reaches
+    there (deg/s, or deg/s²)."""
 
     def __init__(self, statements: int) -> None:
         self.count = np.zeros(statements, dtype=np.int64)
@@ -162,7 +191,8 @@ class _Slowest:
         self.u = np.zeros(statements)
         self.position = np.zeros((statements, 3))
         self.joint = np.zeros(statements, dtype=np.int64)
-        self.joint_speed = np.zeros(statements)
+        self.by_acceleration = np.zeros(statements, dtype=bool)
+        self.reached = np.zeros(statements)
 
 
 class _EndToEnd:

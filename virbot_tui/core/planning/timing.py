@@ -41,10 +41,11 @@ from .profiles import (
     forward_pass,
     interval_caps,
     interval_times,
+    sample_bounds,
     sample_caps,
     trapezoid_times,
 )
-from .steps import STEP_BLOCK, StepsAsNeeded, steps_for
+from .steps import STEP_BLOCK, STEPS, StepsAsNeeded, steps_for
 
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
@@ -57,23 +58,27 @@ _BLOCK = STEP_BLOCK
 @dataclass(slots=True)
 class Timed:
     """A run of ``count`` consecutive rows whose times are now written; ``limited`` ``(k,)`` the rows among
-    them (from 0) where a joint's maximum speed holds the TCP below the set speed, ``speed`` ``(k,)`` the
-    TCP's speed there (mm/s)."""
+    them (from 0) where a joint's limits hold the TCP below the set speed, ``speed`` ``(k,)`` the TCP's speed
+    there (mm/s) and ``by_acceleration`` ``(k,)`` whether a joint's acceleration holds it there (its speed
+    otherwise)."""
 
     count: int
     limited: np.ndarray
     speed: np.ndarray
+    by_acceleration: np.ndarray
 
 
-_NONE_LIMITED = (np.empty(0, dtype=np.intp), np.empty(0))
+_NONE_LIMITED = (np.empty(0, dtype=np.intp), np.empty(0), np.empty(0, dtype=bool))
 
 
 class _Window:
     """Per-sample numbers of the path move's samples not timed yet, in growable columns (the first ``known``
-    have their own cap and forward pass), and the work arrays of their timing, made once."""
+    have their caps, their intervals' accelerations and their forward pass), and the work arrays of their
+    timing, made once. ``steps`` ``(STEPS, …)`` holds each row's step (d, r, the joints' turns dq); the
+    interval of a sample is the one that ends there."""
 
-    columns = ("twice_a_s", "d", "r", "w_interval_caps", "w_caps", "forward")
-    work = ("backward", "w", "v")
+    columns = ("w_interval_caps", "w_caps", "forward", "s_up", "s_down", "up", "down", "trapezoid_caps", "curved")
+    work = ("backward", "w", "v", "up_at", "down_at", "uncurved")
 
     def __init__(self, capacity: int) -> None:
         self.size = 0  # samples held
@@ -81,11 +86,20 @@ class _Window:
         self.capacity = 0
         self._grow(capacity)
 
+    @property
+    def d(self) -> np.ndarray:
+        return self.steps[0]
+
+    @property
+    def r(self) -> np.ndarray:
+        return self.steps[1]
+
     def _grow(self, capacity: int) -> None:
-        for name in self.columns:
-            grown = np.empty(capacity + 1)
+        for name in (*self.columns, "steps"):
+            rows = (STEPS,) if name == "steps" else ()
+            grown = np.empty((*rows, capacity + 1), dtype=bool if name == "curved" else float)
             if self.size:
-                grown[: self.size] = getattr(self, name)[: self.size]
+                grown[..., : self.size] = getattr(self, name)[..., : self.size]
             setattr(self, name, grown)
         for name in self.work:
             setattr(self, name, np.empty(capacity + 1))
@@ -100,9 +114,9 @@ class _Window:
         """Forget the first ``count`` samples (timed now)."""
         keep = self.size - count
         if keep:
-            for name in self.columns:
+            for name in (*self.columns, "steps"):
                 array = getattr(self, name)
-                array[:keep] = array[count : self.size]
+                array[..., :keep] = array[..., count : self.size]
         self.size, self.known = keep, self.known - count
 
 
@@ -111,7 +125,8 @@ class Clock:
 
     ``laws`` and ``counts`` ``(moves,)`` give each move's law and number of rows (a move starts at the row
     before its first); ``start_pose`` and ``start_joints`` ``(5,)`` are the plan's first row (at t = 0,
-    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s).
+    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s) and
+    ``max_acceleration`` ``(5,)`` each joint's maximum acceleration (deg/s²).
     :meth:`feed` takes the next rows and the array their times go to; a path move's rows are timed once the
     rows within its look-ahead are fed (or its end), and :meth:`take` says which runs of rows have been.
     """
@@ -123,6 +138,7 @@ class Clock:
         start_pose: np.ndarray,
         start_joints: np.ndarray,
         seconds_per_degree: np.ndarray,
+        max_acceleration: np.ndarray,
     ) -> None:
         if len(laws) != len(counts):
             raise ValueError(f"one law a move: {len(laws)} laws for {len(counts)} moves")
@@ -130,6 +146,7 @@ class Clock:
         self.counts = [int(c) for c in counts]
         self._moves = _LawColumns.of(self.laws, self.counts)
         self.seconds_per_degree = np.asarray(seconds_per_degree, dtype=float)
+        self.max_acceleration = np.asarray(max_acceleration, dtype=float)
         self.t = 0.0  # of the last row timed
         self.previous_pose = np.array(start_pose, dtype=float)  # the last row fed
         self.previous_joints = np.array(start_joints, dtype=float)
@@ -139,10 +156,10 @@ class Clock:
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
         self._timing_scratch = np.empty((3, _BLOCK + 1))  # interval_times's
-        # Two running sums in one: 2a·s of a path block (real) and the times of the rows released before it
-        # (imaginary). A running sum waits on each addition in turn; a complex one does two at once, exactly.
+        # Two running sums in one: the path's distances in speeding up (real) and in slowing down (imaginary),
+        # 2a·d summed (see _know). A running sum waits on each addition in turn; a complex one does two at once,
+        # exactly.
         self._sums = np.empty(_BLOCK + 1, dtype=complex)
-        self._pending: Timed | None = None  # released rows whose times, in _sums.imag, are not summed yet
         self._begin_move()
 
     @property
@@ -167,7 +184,6 @@ class Clock:
             self._feed(t, steps)
         finally:
             steps.close()
-            self._flush()
 
     def _feed(self, t: np.ndarray, steps: StepsAsNeeded) -> None:
         """Time the rows of ``steps`` as far as their moves' laws let, their times to ``t`` ``(n,)``."""
@@ -177,10 +193,9 @@ class Clock:
                 raise ValueError(f"{n - row} rows more than the moves have")
             stop = self._whole_moves(n - row) if self.row_in_move == 0 else self.move
             if stop > self.move:  # whole moves, timed together
-                self._flush()
                 rows = int(self._moves.ends[stop - 1] - self._moves.ends[self.move] + self.counts[self.move])
                 part = slice(row, row + rows)
-                self._time_whole_moves(self.move, stop, *steps.rows(row, row + rows), t[part])
+                self._time_whole_moves(self.move, stop, steps.rows(row, row + rows), t[part])
                 row += rows
                 self.move = stop
                 self._begin_move()
@@ -194,8 +209,7 @@ class Clock:
             if isinstance(law, PathLaw):
                 self._feed_path(law, steps, row, step, last)
             else:
-                self._flush()
-                _, r = steps.rows(row, row + step)
+                r = steps.rows(row, row + step)[1]
                 if isinstance(law, HoldLaw):
                     dt = np.full(step, law.seconds)
                 else:  # the move's progress is its row over its rows
@@ -221,13 +235,14 @@ class Clock:
         before = ends[self.move] - self.counts[self.move]  # rows of the moves before
         return int(np.searchsorted(ends, before + min(rows, _BLOCK), side="right"))
 
-    def _time_whole_moves(self, first: int, stop: int, d: np.ndarray, r: np.ndarray, t: np.ndarray) -> None:
-        """Time moves ``first`` … ``stop``-1, whose rows' steps ``d`` mm, ``r`` s ``(n,)`` are all here, into
-        ``t`` ``(n,)``: each kind of move in a few whole-array steps, not move by move (a program of 100,000
+    def _time_whole_moves(self, first: int, stop: int, steps: np.ndarray, t: np.ndarray) -> None:
+        """Time moves ``first`` … ``stop``-1, whose rows' steps ``(STEPS, n)`` are all here, into ``t``
+        ``(n,)``: each kind of move in a few whole-array steps, not move by move (a program of 100,000
         statements has as many moves). Every row gets the bits the move-by-move path gives it: the same
         kernels in the same order, on ``(moves, rows)`` arrays for the path moves of each length."""
         moves = self._moves
         n = t.shape[0]
+        r = steps[1]
         counts = moves.count[first:stop]
         move_of_row = np.repeat(np.arange(first, stop), counts)
         begin = np.cumsum(counts) - counts  # each move's first row, here
@@ -252,27 +267,28 @@ class Clock:
             arrived -= before
             t[turns] = np.maximum(arrived, r[turns], out=arrived)
         path_moves = np.flatnonzero((moves.kind[first:stop] == _PATH) & (counts > 0))
-        limited_rows, limited_speeds = [], []
+        limited_rows, limited_speeds, limited_kinds = [], [], []
         if len(path_moves):
             for count in np.unique(counts[path_moves]):
                 same = path_moves[counts[path_moves] == count]
                 rows = begin[same][:, None] + np.arange(count)
-                dt, limited, speed = _time_path_moves(
+                dt, limited, speed, kind = _time_path_moves(
                     moves.speed[first + same][:, None],
                     moves.acceleration[first + same][:, None],
-                    d[rows],
-                    r[rows],
+                    steps[:, rows],
+                    self.max_acceleration,
                 )
                 t[rows] = dt
                 limited_rows.append(rows[limited])
                 limited_speeds.append(speed)
+                limited_kinds.append(kind)
         t[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
         np.cumsum(t, out=t)
         self.t = float(t[-1])
         if limited_rows:
-            rows, speed = np.concatenate(limited_rows), np.concatenate(limited_speeds)
+            rows, speed, kind = (np.concatenate(x) for x in (limited_rows, limited_speeds, limited_kinds))
             order = np.argsort(rows, kind="stable")
-            self._ready.append(Timed(n, rows[order], speed[order]))
+            self._ready.append(Timed(n, rows[order], speed[order], kind[order]))
         else:
             self._ready.append(Timed(n, *_NONE_LIMITED))
 
@@ -287,15 +303,17 @@ class Clock:
         while not self.done and self.counts[self.move] == 0:
             self.move += 1
         self.row_in_move = 0
-        self._twice_a_s = 0.0  # 2a·s of the last row fed: s = 0 at the move's start
+        self._distances = 0j  # the running sums (see _sums) at the last sample known: 0 at the move's start
         self._w = 0.0  # squared speed of the last row timed: at rest
+        # the last sample known's accelerations and cap: none before the move's first sample
+        self._up = self._down = self._cap = np.inf
         law = self.laws[self.move] if not self.done else None
         self._carry = law.speed * law.speed if isinstance(law, PathLaw) else 0.0
 
-    def _emit(self, dt: np.ndarray, limited: np.ndarray, speed: np.ndarray) -> None:
+    def _emit(self, dt: np.ndarray, limited: np.ndarray, speed: np.ndarray, by_acceleration: np.ndarray) -> None:
         """The next ``len(dt)`` rows waiting come ``dt`` seconds after the row before each: their times."""
         dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
-        self._deliver(np.cumsum(dt, out=dt), Timed(len(dt), limited, speed))
+        self._deliver(np.cumsum(dt, out=dt), Timed(len(dt), limited, speed, by_acceleration))
 
     def _deliver(self, times: np.ndarray, part: Timed) -> None:
         """The times of the next ``part.count`` rows waiting, to where they go."""
@@ -312,82 +330,72 @@ class Clock:
         self.t = float(times[-1])
         self._ready.append(part)
 
-    def _flush(self) -> None:
-        """Sum and deliver the times of the released rows still pending, alone."""
-        if self._pending is not None:
-            times = self._sums.imag[: self._pending.count]
-            self._deliver(np.cumsum(times, out=times), self._pending)
-            self._pending = None
-
-    def _sum_twice_a_s(self, count: int, out: np.ndarray) -> None:
-        """The running sum of the ``count`` steps of 2a·s in ``_sums.real`` into ``out``, and beside it that
-        of the pending rows' times, then delivered."""
-        sums, pending = self._sums, self._pending
-        if pending is None:
-            np.cumsum(sums.real[:count], out=out)
-            return
-        both = sums[: max(count, pending.count)]
-        both.real[count:] = 0.0  # the shorter of the two runs on with nothing added
-        both.imag[pending.count :] = 0.0
-        np.cumsum(both, out=both)
-        out[...] = both.real[:count]
-        self._pending = None
-        self._deliver(both.imag[: pending.count], pending)
-
-    def _time_released(
-        self,
-        acceleration: float,
-        w: np.ndarray,
-        w_interval_caps: np.ndarray,
-        d: np.ndarray,
-        r: np.ndarray,
-        limited: np.ndarray,
-    ) -> None:
-        """The times of released rows from their squared speeds ``w`` ``(n+1,)`` (the row before first) and
-        their intervals' squared caps, ``d``, ``r`` ``(n,)``; ``limited`` the rows a joint holds back."""
-        n = len(d)
-        if self._timing_scratch.shape[1] < n:
-            self._timing_scratch = np.empty((3, n))
-        if len(self._sums) < n:  # none pending: the last release's went out with this block's 2a·s
-            self._sums = np.empty(n, dtype=complex)
-        v = np.sqrt(w, out=self._window.v[: n + 1])
-        dt = interval_times(w, v, w_interval_caps, d, r, acceleration, self._sums.imag[:n], self._timing_scratch)
-        dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
-        self._pending = Timed(n, limited, v[1:][limited])
-
     def _feed_path(self, law: PathLaw, steps: StepsAsNeeded, row: int, n: int, last: bool) -> None:
         """The next ``n`` rows of the current path move, from row ``row`` of ``steps``."""
         window = self._window
         window.make_room(n)
         new = slice(window.size, window.size + n)
-        d, r = window.d[new], window.r[new]
-        steps.fill(d, r, row)
-        interval_caps(d, r, law.speed, window.w_interval_caps[new])
-        # 2a·s, s the arc length: a running sum of the scaled steps that goes on from the last row
-        twice_a_d = np.multiply(d, 2.0 * law.acceleration, out=self._sums.real[:n])
-        twice_a_d[0] += self._twice_a_s
-        twice_a_s = window.twice_a_s[new]
-        self._sum_twice_a_s(n, twice_a_s)
-        self._twice_a_s = float(twice_a_s[-1])
+        steps.fill(window.steps[:, new], row)
+        interval_caps(window.d[new], window.r[new], law.speed, window.w_interval_caps[new])
         window.size += n
         # Every sample but the last knows both its intervals now; the move's last sample is at rest.
-        known = slice(window.known, window.size - 1)
-        sample_caps(window.w_interval_caps[known.start : known.stop + 1], window.w_caps[known])
-        if last:
-            window.w_caps[window.size - 1] = 0.0
-            known = slice(known.start, window.size)
+        stop = window.size if last else window.size - 1
+        if stop > window.known:
+            self._know(law, window.known, stop, last)
+        window.known = stop
+        self._release(law, last)
+
+    def _know(self, law: PathLaw, a: int, b: int, last: bool) -> None:
+        """Samples a … b-1 of the window know both their intervals (or are the move's last, at rest): their
+        caps and bounds, their intervals' accelerations and trapezoid caps, the running sums of 2a·d (speeding
+        up and slowing down) and their forward pass."""
+        window = self._window
+        n = b - a
+        w_caps = window.w_caps[a:b]
+        if last:  # the move's last sample: at rest, no interval after it
+            window.steps[:, b] = 0.0
+            sample_caps(window.w_interval_caps[a:b], w_caps[:-1])
+            w_caps[-1] = 0.0
+        else:
+            sample_caps(window.w_interval_caps[a : b + 1], w_caps)
+        uncurved = window.uncurved[:n]
+        uncurved[...] = w_caps
+        up_at, down_at = window.up_at[:n], window.down_at[:n]
+        steps = window.steps
+        sample_bounds(
+            steps[2:, a:b], steps[2:, a + 1 : b + 1], steps[0, a:b], steps[0, a + 1 : b + 1], w_caps,
+            self.max_acceleration, law.acceleration, up_at, down_at,
+        )  # fmt: skip
+        np.less(w_caps, uncurved, out=window.curved[a:b])
+        # each interval's accelerations: the lesser of its two samples'; its trapezoid's cap: its own, and
+        # not above both its samples' (a speed between them is not checked against their bends)
+        up, down = window.up[a:b], window.down[a:b]
+        np.minimum(up_at[1:], up_at[:-1], out=up[1:])
+        np.minimum(down_at[1:], down_at[:-1], out=down[1:])
+        up[0], down[0] = min(self._up, up_at[0]), min(self._down, down_at[0])
+        trapezoid_caps = window.trapezoid_caps[a:b]
+        np.maximum(w_caps[1:], w_caps[:-1], out=trapezoid_caps[1:])
+        trapezoid_caps[0] = max(self._cap, w_caps[0])
+        if last:  # at rest by the move's end, not by a cap: its interval's own cap
+            trapezoid_caps[-1] = np.inf
+        np.minimum(trapezoid_caps, window.w_interval_caps[a:b], out=trapezoid_caps)
+        self._up, self._down, self._cap = float(up_at[-1]), float(down_at[-1]), float(w_caps[-1])
+        # 2a·d, up and down, summed along the path from the move's start
+        if len(self._sums) < n:
+            self._sums = np.empty(n, dtype=complex)
+        sums = self._sums[:n]
+        np.multiply(up, window.d[a:b], out=sums.real)
+        np.multiply(down, window.d[a:b], out=sums.imag)
+        sums *= 2.0
+        sums[0] += self._distances
+        np.cumsum(sums, out=sums)
+        self._distances = complex(sums[-1])
+        window.s_up[a:b], window.s_down[a:b] = sums.real, sums.imag
         self._carry = float(
             forward_pass(
-                window.w_caps[known],
-                window.twice_a_s[known],
-                law.speed * law.speed,
-                self._carry,
-                window.forward[known],
-                window.backward,
+                w_caps, window.s_up[a:b], law.speed * law.speed, self._carry, window.forward[a:b], window.backward
             )
         )
-        window.known = known.stop
-        self._release(law, last)
 
     def _release(self, law: PathLaw, last: bool) -> None:
         """Time the waiting samples whose look-ahead is known: all of them at the move's end."""
@@ -395,28 +403,34 @@ class Clock:
         known = window.known
         if known == 0:
             return
-        twice_a_s = window.twice_a_s[:known]
+        s_down = window.s_down[:known]
+        top = law.speed * law.speed
         if last:
             ready = known
-        else:
-            reach = twice_a_s[-1] - 2.0 * law.acceleration * law.lookahead
-            ready = int(np.searchsorted(twice_a_s, reach, side="right"))
+        else:  # a term of the backward pass further on exceeds a sample's own cap (at most speed²)
+            ready = int(np.searchsorted(s_down, s_down[-1] - 2.0 * top, side="right"))
             if ready == 0:
                 return
         w_caps = window.w_caps[:known]
         w = window.w[: ready + 1]
         w[0] = self._w
-        np.minimum(backward_pass(w_caps, twice_a_s, ready, window.backward[:known]), window.forward[:ready], out=w[1:])
+        np.minimum(backward_pass(w_caps, s_down, ready, window.backward[:known]), window.forward[:ready], out=w[1:])
         # the rows capped below the speed (a few), then those of them that run at their cap
-        rows = np.flatnonzero(np.less(w_caps[:ready], law.speed * law.speed, out=window.limited[:ready]))
+        rows = np.flatnonzero(np.less(w_caps[:ready], top, out=window.limited[:ready]))
         if len(rows):
             rows = rows[w[1:][rows] >= w_caps[rows] * _AT_CAP]
             if last and len(rows) and rows[-1] == ready - 1:
                 rows = rows[:-1]  # at rest because the move ends there
         self._w = float(w[-1])
-        self._time_released(
-            law.acceleration, w, window.w_interval_caps[:ready], window.d[:ready], window.r[:ready], rows
-        )
+        n = ready
+        if self._timing_scratch.shape[1] < n:
+            self._timing_scratch = np.empty((3, n))
+        v = np.sqrt(w, out=window.v[: n + 1])
+        dt = interval_times(
+            w, v, window.trapezoid_caps[:n], window.d[:n], window.r[:n], window.up[:n], window.down[:n],
+            window.backward[:n], self._timing_scratch,
+        )  # fmt: skip
+        self._emit(dt, rows, v[1:][rows], window.curved[:n][rows])
         window.drop(ready)
 
 
@@ -466,31 +480,51 @@ _COLUMNS_OF = {
 
 
 def _time_path_moves(
-    speed: np.ndarray, acceleration: np.ndarray, d: np.ndarray, r: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M whole path moves of n rows each, from rest to rest: their intervals' lengths ``d`` and joint times
-    ``r`` ``(M, n)`` -> each interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``
-    and the TCP's speed there ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The move-by-move path's steps
-    (Clock._feed_path and _release, all of a move at once) on every move together."""
+    speed: np.ndarray, acceleration: np.ndarray, steps: np.ndarray, max_acceleration: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """M whole path moves of n rows each, from rest to rest: their rows' steps ``(STEPS, M, n)`` -> each
+    interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``, the TCP's speed there
+    ``(k,)`` and whether a joint's acceleration holds it ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The
+    move-by-move path's steps (Clock._feed_path, _know and _release, all of a move at once) on every move
+    together."""
+    d, r = steps[0], steps[1]
     m, n = d.shape
     w_interval_caps = interval_caps(d, r, speed, np.empty((m, n)))
-    twice_a_s = np.multiply(d, 2.0 * acceleration)
-    np.cumsum(twice_a_s, axis=1, out=twice_a_s)
+    after = np.zeros((STEPS, m, n))  # the interval after each sample: none after the last
+    after[:, :, :-1] = steps[:, :, 1:]
     w_caps = np.empty((m, n))
     sample_caps(w_interval_caps, w_caps[:, :-1])
     w_caps[:, -1] = 0.0  # a move ends at rest
+    uncurved = w_caps.copy()
+    up_at, down_at = np.empty((m, n)), np.empty((m, n))
+    sample_bounds(steps[2:], after[2:], d, after[0], w_caps, max_acceleration, acceleration, up_at, down_at)
+    curved = w_caps < uncurved
+    up, down = up_at.copy(), down_at.copy()
+    np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])
+    np.minimum(down_at[:, 1:], down_at[:, :-1], out=down[:, 1:])
+    trapezoid_caps = np.empty((m, n))
+    np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])
+    trapezoid_caps[:, 0] = np.inf  # no sample before the first
+    trapezoid_caps[:, -1] = np.inf  # at rest by the move's end, not by a cap: its interval's own cap
+    np.minimum(trapezoid_caps, w_interval_caps, out=trapezoid_caps)
+    sums = np.empty((m, n), dtype=complex)
+    np.multiply(up, d, out=sums.real)
+    np.multiply(down, d, out=sums.imag)
+    sums *= 2.0
+    np.cumsum(sums, axis=1, out=sums)
+    s_up, s_down = sums.real.copy(), sums.imag.copy()
     top = speed * speed
     forward = np.empty((m, n))
-    forward_pass(w_caps, twice_a_s, top, top, forward, np.empty((m, n)))
+    forward_pass(w_caps, s_up, top, top, forward, np.empty((m, n)))
     w = np.empty((m, n + 1))
     w[:, 0] = 0.0  # and starts at rest
-    np.minimum(backward_pass(w_caps, twice_a_s, n, np.empty((m, n))), forward, out=w[:, 1:])
+    np.minimum(backward_pass(w_caps, s_down, n, np.empty((m, n))), forward, out=w[:, 1:])
     limited = w_caps < top
     limited &= w[:, 1:] >= w_caps * _AT_CAP
     limited[:, -1] = False  # at rest because the move ends there
     v = np.sqrt(w)
-    dt = interval_times(w, v, w_interval_caps, d, r, acceleration, forward, np.empty((3, m, n)))
-    return dt, limited, v[:, 1:][limited]
+    dt = interval_times(w, v, trapezoid_caps, d, r, up, down, forward, np.empty((3, m, n)))
+    return dt, limited, v[:, 1:][limited], curved[limited]
 
 
 __all__ = ["Clock", "Timed"]

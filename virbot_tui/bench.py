@@ -4,7 +4,8 @@ Run ``virbot bench`` (or ``python -m virbot_tui.bench``); ``--quick`` for a smal
 a script can read. Per case: T1 interpolates the whole path, T2 solves IK over it and validates it (statuses
 and joint jumps), timing gives every sample its time (SPEC §7), T1+T2 is the two-pass planner end to end
 (all three) and T3 the fused planner end to end. Beside T2 on the largest path: checking it for collisions
-(SPEC §9) against the table and five boxes.
+(SPEC §9) against the table and five boxes. Beside the time law: TOPP-RA's durations of the same path moves
+under the same limits (see ``topp_reference``), and its time a grid point beside ours a sample.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from .core.parallel import for_row_ranges
 from .core.planning import joint_jumps
 from .core.planning.timekeeping import Timekeeper
 from .core.statements import Approach, GoSmooth, PointRef
+from .demo import demo_path
 
 GRID = (200, 400, 600, 800, 1000)
 QUICK_GRID = (200, 1000)
@@ -183,7 +185,7 @@ def public_api(poses: np.ndarray, g: int, runs: int) -> dict:
         "ik_transcendentals": _transcendentals_of(path),
     }
     report: dict = {"samples": len(path), "runs": runs}
-    scipy: dict = {"available": False, "reason": "scipy is not installed (pip install 'virbot-tui[bench]')"}
+    scipy: dict = {"available": False, "reason": "scipy is not installed (pip install -e '.[bench]')"}
     try:
         from scipy.interpolate import CubicHermiteSpline
     except ImportError:
@@ -229,6 +231,70 @@ def _transcendentals_of(path: np.ndarray) -> Callable[[], None]:
     return lambda: for_row_ranges(len(path), block, block_rows=BLOCK_POSES)
 
 
+BUNDLED = ("demo.toml", "mixed.toml", "pick_place.toml", "deburr.toml")
+
+
+def toppra_comparison(generated: tuple[int, int], runs: int) -> dict:
+    """Our durations over TOPP-RA's, move by move, for the bundled programs and a generated GS FREE of
+    ``generated`` (control points, granularity); our timing pass a sample (the Timekeeper over the generated
+    plan, median of ``runs``) beside TOPP-RA's seconds a grid point."""
+    try:
+        import toppra  # noqa: F401 - only whether it is there
+    except ImportError:
+        from .topp_reference import MISSING
+
+        return {"available": False, "reason": MISSING}
+    from .core.check import check_file, plan_parameters
+    from .topp_reference import compare, logs_quiet
+
+    logs_quiet()
+    rows = []
+    for name in BUNDLED:
+        checked = check_file(demo_path().parent / name)
+        workspace = checked.workspace
+        moves = compare(
+            checked.plan, checked.statements, workspace.points, plan_parameters(workspace), workspace.robot()
+        )
+        rows.append((name, moves))
+    robot = ER4PC()
+    statements, points = program_for(reachable_control_points(generated[0]))
+    params = PlanParameters(granularity=generated[1], max_joint_step=180.0)
+    result = plan(statements, points, params, robot)
+    rows.append((f"GS FREE {generated[0]} × {generated[1]}", compare(result, statements, points, params, robot)))
+    layout = plan_stream(statements, points, params).layout
+    body = result.samples.view(1, len(result.samples))
+
+    def timing() -> None:
+        timekeeper = Timekeeper(layout, statements, robot)
+        timekeeper.feed(body)
+        timekeeper.take(body)
+
+    ours_us = median_ms(timing, runs) * 1e3 / len(body)
+    programs = []
+    for name, moves in rows:
+        ratios = [m.ratio for m in moves]
+        programs.append(
+            {
+                "program": name,
+                "moves": len(moves),
+                "samples": sum(m.samples for m in moves),
+                "ours_s": sum(m.ours for m in moves),
+                "toppra_s": sum(m.theirs for m in moves),
+                "ratio": sum(m.ours for m in moves) / sum(m.theirs for m in moves),
+                "worst_move_ratio": max(ratios),
+                "best_move_ratio": min(ratios),
+                "toppra_us_per_grid_point": 1e6 * sum(m.seconds for m in moves) / sum(m.grid_points for m in moves),
+            }
+        )
+    theirs_us = programs[-1]["toppra_us_per_grid_point"]
+    return {
+        "available": True,
+        "programs": programs,
+        "ours_us_per_sample": ours_us,
+        "speedup": theirs_us / ours_us,
+    }
+
+
 def collision_comparison(poses: np.ndarray, g: int, runs: int) -> dict:
     """Checking a long path for collisions (the three link capsules and the base column against the table and
     BENCH_OBSTACLES) beside solving the same path's IK, each as the planner runs it (``contacts_trusted`` and
@@ -265,7 +331,7 @@ def rtb_comparison(poses: np.ndarray, g: int) -> dict:
     except ImportError:
         return {
             "available": False,
-            "reason": "roboticstoolbox-python is not installed (pip install 'virbot-tui[bench]')",
+            "reason": "roboticstoolbox-python is not installed (pip install -e '.[bench]')",
         }
     robot = ER4PC()
     path = catmull_rom(poses[: max(4, RTB_POSES // g + 2)], g)[:RTB_POSES]
@@ -369,6 +435,7 @@ def run(
         "public_api": public_api(largest, max(grid), max(runs, 9)),
         "collision": collision_comparison(largest, max(grid), max(runs, 9)),
         "rtb": rtb_comparison(largest, max(grid)),
+        "toppra": toppra_comparison((40, 50) if max(grid) < 1000 else (200, 100), max(runs, 9)),
     }
     report["scipy"] = report["public_api"].pop("scipy")
     if memory:
@@ -427,6 +494,7 @@ def render(report: dict) -> None:
         )
     else:
         console.print(f"Robotics Toolbox: not measured — {rtb['reason']}")
+    _render_toppra(console, report["toppra"])
     if "fused_memory" in report:
         fm = report["fused_memory"]
         console.print(
@@ -434,6 +502,32 @@ def render(report: dict) -> None:
             f"{fm['peak_rss_mb']:.0f} MB ({fm['rss_before_planning_mb']:.0f} MB before planning), "
             f"{fm['seconds']:.1f} s"
         )
+
+
+def _render_toppra(console, toppra: dict) -> None:
+    from rich.table import Table
+
+    if not toppra["available"]:
+        console.print(f"TOPP-RA: not measured — {toppra['reason']}")
+        return
+    table = Table(
+        title="The time law beside TOPP-RA (the same path moves and limits; goal ≤ 1.01, never above 1.03)",
+        caption=f"our timing pass {toppra['ours_us_per_sample']:.2f} µs a sample, TOPP-RA "
+        f"{toppra['programs'][-1]['toppra_us_per_grid_point']:.0f} µs a grid point: {toppra['speedup']:,.0f}× faster",
+    )
+    for name in ("program", "moves", "samples", "ours s", "TOPP-RA s", "ratio", "moves' ratios"):
+        table.add_column(name, justify="left" if name == "program" else "right")
+    for row in toppra["programs"]:
+        table.add_row(
+            row["program"],
+            str(row["moves"]),
+            f"{row['samples']:,}",
+            f"{row['ours_s']:.2f}",
+            f"{row['toppra_s']:.2f}",
+            f"{row['ratio']:.3f}",
+            f"{row['best_move_ratio']:.3f} … {row['worst_move_ratio']:.3f}",
+        )
+    console.print(table)
 
 
 def _render_public_api(console, api: dict, scipy: dict) -> None:

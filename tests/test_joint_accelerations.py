@@ -38,6 +38,7 @@ def finite_differences(samples: Samples) -> tuple[np.ndarray, np.ndarray]:
 
 
 def assert_within_the_joints_limits(samples: Samples, robot=ROBOT) -> None:
+    assert np.isfinite(samples.t).all() and (np.diff(samples.t) >= 0).all()
     speed, acceleration = finite_differences(samples)
     assert (np.abs(speed) / np.array(robot.max_joint_speed)).max() <= 1 + 1e-9
     ratio = np.abs(acceleration) / np.array(robot.max_joint_acceleration)
@@ -90,7 +91,7 @@ def test_where_a_joints_acceleration_binds_the_warning_says_so():
     # deburr.toml runs at 45 mm/s: at 50 its curve bends the elbow faster than the elbow's acceleration allows
     checked = check_file(PROGRAMS / "deburr.toml", speed=50.0)
     (warning,) = [d for d in checked.diagnostics if d.code == "speed-limited"]
-    assert "the TCP slows to 49.1 mm/s of the 50 mm/s asked on the GS UP path between above_edge and edge_east" in (
+    assert "the TCP slows to 48.2 mm/s of the 50 mm/s asked on the GS UP path between above_edge and edge_east" in (
         warning.message
     )
     assert "joint 3 (elbow) holds it, its acceleration binds" in warning.message
@@ -100,6 +101,19 @@ def test_where_a_joints_acceleration_binds_the_warning_says_so():
     (by_speed,) = [d for d in slower.diagnostics if d.code == "speed-limited" and d.line == 2]
     assert "joint 1 (base) holds it, its speed binds" in by_speed.message
     assert "20.05°/s (0.35 rad/s)" in by_speed.message
+
+
+def test_a_path_that_turns_back_on_itself_stops_its_joints_within_their_accelerations():
+    # a GS through a point twice: its curve leaves the point and comes back to it, a cusp where the TCP and the
+    # shoulder turn back (q″ unbounded); asked 1.28× the shoulder's acceleration before
+    points = {
+        "A": TaughtPoint("A", xyz=(250.0, 0.0, 150.0), pitch=-20.0),
+        "B": TaughtPoint("B", xyz=(250.0, 0.0, 151.0), pitch=-20.0),
+    }
+    statements, _ = parse_program("GP UP A;\nGS UP A A A B;", known_points=points.keys())
+    result = plan(statements, points, PlanParameters(granularity=100, speed=20.0, acceleration=100.0))
+    assert result.ok
+    assert_within_the_joints_limits(result.samples)
 
 
 REACHABLE = st.tuples(

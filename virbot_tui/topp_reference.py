@@ -2,10 +2,11 @@
 under the same joint and TCP limits, re-timed time-optimally, beside our durations.
 
 Each path move (GS, GP, the implicit straight move) is handed to TOPP-RA as the path its samples trace: the
-joints (radians) and the TCP's arc length s (metres) as functions of s, through a spline on the samples, on a grid
-FINER times the samples' (at the samples' own grid TOPP-RA's discretisation alone costs it up to 3 %). The
-joints' speed and acceleration limits are TOPP-RA's joint constraints; the TCP's speed and ``acceleration`` are the limits of the arc length's own coordinate (its q′
-is 1 and its q″ 0: ṡ and s̈ themselves). Both start and end at rest.
+joints (radians) and the TCP's arc length s (metres) as functions of s, through a spline on the samples, on a
+grid FINER times the samples' (at the samples' own grid TOPP-RA's discretisation alone costs it up to 3 %).
+The joints' speed and acceleration limits are TOPP-RA's joint constraints; the TCP's speed and
+``acceleration`` are the limits of the arc length's own coordinate (its q′ is 1 and its q″ 0: ṡ and s̈
+themselves). Both start and end at rest.
 """
 
 from __future__ import annotations

@@ -53,6 +53,10 @@ class Trapezoid:
         return trapezoid_times(s, self.length, self.peak, self.ramp, self.duration, self.acceleration)
 
 
+# Degrees below any turn of a joint: beneath it a joint's speed and acceleration per degree overflow.
+_LEAST_TURN = 1e-300
+
+
 def joint_trapezoid(
     delta: np.ndarray, max_speed: np.ndarray, max_acceleration: np.ndarray, percent: float
 ) -> Trapezoid:
@@ -66,7 +70,7 @@ def joint_trapezoid(
     """
     # on Python floats: five values, once a joint move (a program can have a hundred thousand)
     spans = [abs(value) for value in np.asarray(delta, dtype=float).tolist()]
-    moving = [j for j, span in enumerate(spans) if span > 0]
+    moving = [j for j, span in enumerate(spans) if span > _LEAST_TURN]
     if not moving:
         return Trapezoid(0.0, 1.0, 1.0)
     speeds, accelerations = (

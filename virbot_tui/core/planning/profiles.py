@@ -13,6 +13,7 @@ import numpy as np
 
 # Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
 _SLOWEST = 1e-300
+_TINY = np.finfo(float).tiny
 
 
 def interval_caps(d: np.ndarray, r: np.ndarray, speed: float | np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -78,6 +79,65 @@ def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np
 ACCELERATION_KEPT = 0.3
 
 
+# q″ as the law takes it, over its central difference: beside a sharp bend, where the samples' spacing and the
+# TCP's speed both change fast (near a cusp of a curve), the intervals' mean speeds ask a few percent more of a
+# joint than the samples' own speeds (docs/CHOICES.md).
+BEND_MARGIN = 1.04
+
+
+def _slope_and_bend(
+    dq_before: np.ndarray, dq_after: np.ndarray, d_before: np.ndarray, d_after: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """q′ (deg/mm) and q″ (deg/mm², with the discretisation's margin) ``(5, ..., n)``: the central differences
+    of the turns ``dq_before``, ``dq_after`` ``(5, ..., n)`` over ``d_before``, ``d_after`` ``(..., n)`` mm (0 where
+    the TCP does not move)."""
+    span = d_before + d_after
+    inverse_span, inverse_before, inverse_after = (_inverse(x) for x in (span, d_before, d_after))
+    slope = np.add(dq_before, dq_after)
+    slope *= inverse_span
+    bend = np.multiply(dq_after, inverse_after)
+    bend -= np.multiply(dq_before, inverse_before)
+    bend *= (2.0 * BEND_MARGIN) * inverse_span
+    return slope, bend
+
+
+def bend_caps(
+    dq_before: np.ndarray,
+    dq_after: np.ndarray,
+    d_before: np.ndarray,
+    d_after: np.ndarray,
+    max_acceleration: np.ndarray,
+    acceleration: float | np.ndarray,
+    out: np.ndarray,
+) -> np.ndarray:
+    """``(..., n)`` each sample's squared TCP speed cap (mm²/s², inf where no joint bends) where no joint's
+    q″·ṡ² leaves less than ACCELERATION_KEPT of the least acceleration bound (the TCP's ``acceleration``, a
+    number or ``(..., 1)``, or a joint's α / |q′| at rest), into ``out``; the turns and lengths as in
+    ``_slope_and_bend``, ``max_acceleration`` α ``(5,)`` deg/s². The caller holds both intervals beside a
+    sample to it: their mean speeds, not the sample's, are what its joints' finite differences see."""
+    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
+        slope, bend = _slope_and_bend(dq_before, dq_after, d_before, d_after)
+        turn = np.abs(slope, out=slope)
+        at_rest = np.fmin(np.fmin.reduce(alpha / turn, axis=0), acceleration)  # the least bound: ṡ = 0
+        np.abs(bend, out=bend)
+        limit = np.multiply(turn, ACCELERATION_KEPT * at_rest, out=turn)
+        np.subtract(alpha, limit, out=limit)
+        limit /= bend
+        return np.fmin.reduce(limit, axis=0, out=out)
+
+
+def hold_to_bends(w_caps: np.ndarray, bends: np.ndarray, before: float | np.ndarray, after: float | np.ndarray) -> None:
+    """Lower the samples' squared caps ``w_caps`` ``(..., n)`` in place to their own bend caps ``bends``
+    ``(..., n)`` and their neighbours' (``before`` and ``after`` those of the samples beside the first and the
+    last, numbers or ``(..., 1)``; inf: none): an interval's mean speed then keeps both its samples' bends."""
+    np.minimum(w_caps, bends, out=w_caps)
+    np.minimum(w_caps[..., 1:], bends[..., :-1], out=w_caps[..., 1:])
+    np.minimum(w_caps[..., :-1], bends[..., 1:], out=w_caps[..., :-1])
+    np.minimum(w_caps[..., :1], before, out=w_caps[..., :1])
+    np.minimum(w_caps[..., -1:], after, out=w_caps[..., -1:])
+
+
 def sample_bounds(
     dq_before: np.ndarray,
     dq_after: np.ndarray,
@@ -93,36 +153,60 @@ def sample_bounds(
 
     ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees each joint turns over the intervals before and after the
     sample, ``d_before``, ``d_after`` ``(..., n)`` their lengths (mm): q′ and q″ are their central differences.
-    ``w_caps`` ``(..., n)`` the samples' squared speed caps (mm²/s²) is lowered, in place, to where no joint's
-    q″·ṡ² leaves less than ACCELERATION_KEPT of the least acceleration bound; ``up`` and ``down`` ``(..., n)``
-    receive the most the TCP may speed up and slow down there (mm/s², at most ``acceleration``, a number or
-    ``(..., 1)``), for every speed up to that cap: the joint whose q′ grows (q″ along q′) limits speeding up
-    by ``(α − |q″|·cap²) / |q′|`` and lets it slow down by at least ``α / |q′|``, and the other way round.
-    ``max_acceleration`` ``(5,)`` deg/s². A sample at rest (cap 0) has no q″ term.
+    ``w_caps`` ``(..., n)`` the samples' squared speed caps (mm²/s², held to the bends: ``bend_caps``); ``up`` and
+    ``down`` ``(..., n)`` receive the most the TCP may speed up and slow down there (mm/s², at most
+    ``acceleration``, a number or ``(..., 1)``), for every speed up to that cap: the joint whose q′ grows (q″
+    along q′) limits speeding up by ``(α − |q″|·cap²) / |q′|`` and lets it slow down by at least ``α / |q′|``,
+    and the other way round. ``max_acceleration`` ``(5,)`` deg/s². A sample at rest (cap 0) has no q″ term.
     """
     alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
-    span = d_before + d_after
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slope = np.add(dq_before, dq_after) / span  # q′, deg/mm
-        bend = np.where(d_after > 0, dq_after / d_after, 0.0)
-        bend -= np.where(d_before > 0, dq_before / d_before, 0.0)
-        bend *= 2.0 / span  # q″, deg/mm²
-        np.nan_to_num(slope, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
-        np.nan_to_num(bend, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
-        turn = np.abs(slope)
-        at_rest = np.minimum(np.min(alpha / turn, axis=0), acceleration)  # the least bound: ṡ = 0
-        kept = ACCELERATION_KEPT * at_rest
-        cap = np.min((alpha - kept * turn) / np.abs(bend), axis=0)
-        np.minimum(w_caps, cap, out=w_caps)
-        along = np.sign(slope) * bend  # > 0: the joint speeds up along the path by itself
-        growing = np.maximum(along, 0.0) * w_caps
-        np.subtract(alpha, growing, out=growing)
-        growing /= turn
-        np.minimum(np.min(growing, axis=0), acceleration, out=up)
-        shrinking = np.maximum(-along, 0.0) * w_caps
-        np.subtract(alpha, shrinking, out=shrinking)
-        shrinking /= turn
-        np.minimum(np.min(shrinking, axis=0), acceleration, out=down)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
+        slope, bend = _slope_and_bend(dq_before, dq_after, d_before, d_after)
+        along = np.multiply(slope, bend)  # > 0: the joint speeds up along the path by itself (q′·q″)
+        turn = np.abs(slope, out=slope)
+        square = np.multiply(turn, turn, out=bend)
+        limit = np.empty_like(along)
+        for out, sign in ((up, 1.0), (down, -1.0)):  # (α·|q′| − max(±q′·q″, 0)·cap²) / q′²
+            np.multiply(along, sign, out=limit)
+            np.maximum(limit, 0.0, out=limit)
+            limit *= w_caps
+            np.subtract(np.multiply(alpha, turn), limit, out=limit)
+            np.maximum(limit, 0.0, out=limit)
+            limit /= square
+            np.fmin(np.fmin.reduce(limit, axis=0), acceleration, out=out)
+
+
+def reversal_caps(
+    dq_before: np.ndarray,
+    dq_after: np.ndarray,
+    d_before: np.ndarray,
+    d_after: np.ndarray,
+    max_acceleration: np.ndarray,
+    before: np.ndarray,
+    after: np.ndarray,
+) -> None:
+    """Where a joint turns back at a sample (its turns ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees of
+    opposite signs, over ``d_before``, ``d_after`` ``(..., n)`` mm), the TCP's mean speed on each side is at most
+    the one from which the joint stops at its maximum acceleration α within half the interval, ``ω² ≤ α·|dq| / 2``
+    (its speed then changes by ``|ω_before| + |ω_after|`` ≤ α times half the two intervals' times). Where the
+    path turns back on itself (a cusp), q″ is unbounded and its central difference alone does not hold the
+    intervals beside it. The squared TCP speed caps of the intervals before and after each sample, ``(..., n)``
+    mm²/s² (inf where no joint turns back), into ``before`` and ``after``."""
+    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
+    back = np.multiply(dq_before, dq_after) < 0
+    with np.errstate(over="ignore"):  # a denormal turn: no cap (inf)
+        for out, dq, d in ((before, dq_before, d_before), (after, dq_after, d_after)):
+            cap = np.full(dq.shape, np.inf)
+            np.divide(alpha * 0.5 * (d * d), np.abs(dq), out=cap, where=back)
+            np.min(cap, axis=0, out=out)
+
+
+def _inverse(lengths: np.ndarray) -> np.ndarray:
+    """``1 / lengths``, 0 where a length is 0 or below the least normal float, whose inverse overflows (no
+    length: no slope)."""
+    inverse = np.zeros_like(lengths)
+    np.divide(1.0, lengths, out=inverse, where=lengths >= _TINY)
+    return inverse
 
 
 def interval_times(

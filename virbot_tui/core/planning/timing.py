@@ -4,22 +4,24 @@ Every move starts and ends at rest (joins are C0). Three kinds of move:
 
 - **Path moves** (GS, GP, the implicit straight move): the path coordinate ``s`` is the TCP's arc length (mm)
   along the samples. The TCP runs at ``speed`` and ramps at ``acceleration`` along ``s``; wherever a joint
-  would pass its maximum speed, the TCP slows just enough. Each interval k between samples k−1 and k gets the
+  would pass its maximum speed or acceleration (q̈ = q′·s̈ + q″·ṡ², ``profiles.bend_caps`` and
+  ``sample_bounds``), the TCP slows just enough. Each interval k between samples k−1 and k gets the
   cap ``min(speed, Δs_k / r_k)`` with ``r_k = max_j |Δq_kj| / qdot_max_j`` (the time the interval's fastest
-  joint needs); a sample's cap is the lower of its two intervals' (0 at the move's ends). The fastest speed
-  profile under those caps and the acceleration is, in squared speed ``w = v²``,
-  ``w_i = min_k (V_k² + 2a|s_i − s_k|)``: a forward pass (a running minimum of ``V² − 2as``, taken as the
-  running maximum of ``2as + speed² − V²``) and a backward one (of ``V² + 2as``, reversed), closed forms
-  with no loop per sample. Between two samples the TCP
-  accelerates, cruises at the interval's cap and decelerates (a trapezoid in the interval, exact for a
-  straight line at any granularity); no interval is shorter than ``r_k``, so no joint passes its maximum
-  even where the TCP stands still and only the gripper turns.
+  joint needs, and lower where a joint turns back: ``profiles.reversal_caps``); a sample's cap is the lower
+  of its two intervals' (0 at the move's ends) and of its own and its neighbours' bend caps. The fastest
+  speed profile under those caps and each interval's acceleration a_k is, in squared speed ``w = v²``,
+  ``w_i = min_k (V_k² + 2|S_i − S_k|)`` with ``S`` the running sum of ``a_k·d_k`` (speeding up and slowing
+  down each their own): a forward pass (a running minimum of ``V² − 2S``, taken as the running maximum of
+  ``2S + speed² − V²``) and a backward one (of ``V² + 2S``, reversed), closed forms with no loop per
+  sample. Between two samples the TCP accelerates, cruises at the interval's cap and decelerates (a
+  trapezoid in the interval, exact for a straight line at any granularity); no interval is shorter than
+  ``r_k``, so no joint passes its maximum even where the TCP stands still and only the gripper turns.
 - **Joint moves** (HOME, the elbow change): every joint follows the same trapezoid in the move's progress
   ``u`` (0 … 1): at most ``joint_speed`` percent of each joint's maximum speed and its maximum acceleration,
   so all joints start and stop together; the samples' times invert that profile in closed form.
 - **Holds** (OPEN, CLOSE, WAIT): the move's one sample comes ``seconds`` after the one before.
 
-Streaming: a sample's backward-pass value only depends on the samples within ``speed² / a`` ahead of it
+Streaming: a sample's backward-pass value only depends on the samples within ``speed²`` of 2S ahead of it
 (twice the braking distance: further terms exceed the sample's own by ``speed²`` at least), so a
 :class:`Clock` fed chunk by chunk holds back only the samples whose look-ahead is not yet known, and gives
 every sample the same bits, whatever the chunks.
@@ -38,9 +40,12 @@ import numpy as np
 from .laws import HoldLaw, JointLaw, MoveLaw, PathLaw
 from .profiles import (
     backward_pass,
+    bend_caps,
     forward_pass,
+    hold_to_bends,
     interval_caps,
     interval_times,
+    reversal_caps,
     sample_bounds,
     sample_caps,
     trapezoid_times,
@@ -78,7 +83,7 @@ class _Window:
     interval of a sample is the one that ends there."""
 
     columns = ("w_interval_caps", "w_caps", "forward", "s_up", "s_down", "up", "down", "trapezoid_caps", "curved")
-    work = ("backward", "w", "v", "up_at", "down_at", "uncurved")
+    work = ("backward", "w", "v", "up_at", "down_at", "uncurved", "back_before", "back_after", "interval_caps", "bends")
 
     def __init__(self, capacity: int) -> None:
         self.size = 0  # samples held
@@ -306,7 +311,7 @@ class Clock:
         self._distances = 0j  # the running sums (see _sums) at the last sample known: 0 at the move's start
         self._w = 0.0  # squared speed of the last row timed: at rest
         # the last sample known's accelerations and cap: none before the move's first sample
-        self._up = self._down = self._cap = np.inf
+        self._up = self._down = self._cap = self._back = self._bend = np.inf
         law = self.laws[self.move] if not self.done else None
         self._carry = law.speed * law.speed if isinstance(law, PathLaw) else 0.0
 
@@ -338,30 +343,57 @@ class Clock:
         steps.fill(window.steps[:, new], row)
         interval_caps(window.d[new], window.r[new], law.speed, window.w_interval_caps[new])
         window.size += n
-        # Every sample but the last knows both its intervals now; the move's last sample is at rest.
-        stop = window.size if last else window.size - 1
+        # Every sample but the last two knows its interval and the two after it (whether a joint turns back at
+        # the next sample) now; the move's last sample is at rest.
+        stop = window.size if last else window.size - 2
         if stop > window.known:
             self._know(law, window.known, stop, last)
-        window.known = stop
+            window.known = stop
         self._release(law, last)
 
     def _know(self, law: PathLaw, a: int, b: int, last: bool) -> None:
-        """Samples a … b-1 of the window know both their intervals (or are the move's last, at rest): their
-        caps and bounds, their intervals' accelerations and trapezoid caps, the running sums of 2a·d (speeding
-        up and slowing down) and their forward pass."""
+        """Samples a … b-1 of the window know their interval and the two after it (or end the move, at rest):
+        their caps and bounds, their intervals' accelerations and trapezoid caps, the running sums of 2a·d
+        (speeding up and slowing down) and their forward pass."""
         window = self._window
         n = b - a
-        w_caps = window.w_caps[a:b]
+        steps = window.steps
         if last:  # the move's last sample: at rest, no interval after it
-            window.steps[:, b] = 0.0
-            sample_caps(window.w_interval_caps[a:b], w_caps[:-1])
+            steps[:, b] = 0.0
+        # the intervals' caps where a joint turns back at a sample beside them: intervals a … e-1
+        e = b if last else b + 1
+        back_before, back_after = window.back_before[: e - a], window.back_after[: e - a]
+        reversal_caps(
+            steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
+            self.max_acceleration, back_before, back_after,
+        )  # fmt: skip
+        caps = np.minimum(window.w_interval_caps[a:e], back_before, out=window.interval_caps[: e - a])
+        np.minimum(caps[1:], back_after[:-1], out=caps[1:])
+        caps[0] = min(caps[0], self._back)
+        self._back = float(back_after[n - 1])
+        w_caps = window.w_caps[a:b]
+        if last:
+            sample_caps(caps, w_caps[:-1])
             w_caps[-1] = 0.0
         else:
-            sample_caps(window.w_interval_caps[a : b + 1], w_caps)
+            sample_caps(caps, w_caps)
+        # the caps of the joints' speeds alone: a sample held below them is held by an acceleration
         uncurved = window.uncurved[:n]
-        uncurved[...] = w_caps
+        if last:
+            sample_caps(window.w_interval_caps[a:b], uncurved[:-1])
+            uncurved[-1] = 0.0
+        else:
+            sample_caps(window.w_interval_caps[a : b + 1], uncurved)
+        # the bends of samples a … e-1: b too, whose bend holds the interval before it, unless the move ends
+        bends = bend_caps(
+            steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
+            self.max_acceleration, law.acceleration, window.bends[: e - a],
+        )  # fmt: skip
+        if last:  # at rest there: no bend
+            bends[-1] = np.inf
+        hold_to_bends(w_caps, bends[:n], self._bend, bends[n] if not last else np.inf)
+        self._bend = float(bends[n - 1])
         up_at, down_at = window.up_at[:n], window.down_at[:n]
-        steps = window.steps
         sample_bounds(
             steps[2:, a:b], steps[2:, a + 1 : b + 1], steps[0, a:b], steps[0, a + 1 : b + 1], w_caps,
             self.max_acceleration, law.acceleration, up_at, down_at,
@@ -372,13 +404,16 @@ class Clock:
         up, down = window.up[a:b], window.down[a:b]
         np.minimum(up_at[1:], up_at[:-1], out=up[1:])
         np.minimum(down_at[1:], down_at[:-1], out=down[1:])
+        if self._up == np.inf:  # the move's first interval: the bound of its start, at rest
+            start = _start_bound(steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration)
+            self._up = float(start[0])
         up[0], down[0] = min(self._up, up_at[0]), min(self._down, down_at[0])
         trapezoid_caps = window.trapezoid_caps[a:b]
         np.maximum(w_caps[1:], w_caps[:-1], out=trapezoid_caps[1:])
         trapezoid_caps[0] = max(self._cap, w_caps[0])
         if last:  # at rest by the move's end, not by a cap: its interval's own cap
             trapezoid_caps[-1] = np.inf
-        np.minimum(trapezoid_caps, window.w_interval_caps[a:b], out=trapezoid_caps)
+        np.minimum(trapezoid_caps, caps[:n], out=trapezoid_caps)
         self._up, self._down, self._cap = float(up_at[-1]), float(down_at[-1]), float(w_caps[-1])
         # 2a·d, up and down, summed along the path from the move's start
         if len(self._sums) < n:
@@ -432,6 +467,16 @@ class Clock:
         )  # fmt: skip
         self._emit(dt, rows, v[1:][rows], window.curved[:n][rows])
         window.drop(ready)
+
+
+def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acceleration) -> np.ndarray:
+    """``(..., 1)`` the most the TCP may speed up (mm/s²) at the start of moves, at rest, whose first intervals
+    turn the joints by ``dq`` ``(5, ..., 1)`` degrees over ``d`` ``(..., 1)`` mm: ``sample_bounds`` of a sample
+    with no interval before it (its q′ the first interval's own: the central one of the sample after it is
+    a mean with the second interval's, and may ask a few percent more of a joint)."""
+    up, down, rest = np.empty_like(d), np.empty_like(d), np.zeros_like(d)
+    sample_bounds(np.zeros_like(dq), dq, rest, d, rest, max_acceleration, acceleration, up, down)
+    return up
 
 
 _PATH, _JOINT, _HOLD = range(3)
@@ -492,21 +537,31 @@ def _time_path_moves(
     w_interval_caps = interval_caps(d, r, speed, np.empty((m, n)))
     after = np.zeros((STEPS, m, n))  # the interval after each sample: none after the last
     after[:, :, :-1] = steps[:, :, 1:]
+    back_before, back_after = np.empty((m, n)), np.empty((m, n))
+    reversal_caps(steps[2:], after[2:], d, after[0], max_acceleration, back_before, back_after)
+    caps = np.minimum(w_interval_caps, back_before)
+    np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
     w_caps = np.empty((m, n))
-    sample_caps(w_interval_caps, w_caps[:, :-1])
+    sample_caps(caps, w_caps[:, :-1])
     w_caps[:, -1] = 0.0  # a move ends at rest
-    uncurved = w_caps.copy()
+    uncurved = np.empty((m, n))  # the caps of the joints' speeds alone
+    sample_caps(w_interval_caps, uncurved[:, :-1])
+    uncurved[:, -1] = 0.0
+    bends = bend_caps(steps[2:], after[2:], d, after[0], max_acceleration, acceleration, np.empty((m, n)))
+    bends[:, -1] = np.inf  # at rest by the move's end: no bend
+    hold_to_bends(w_caps, bends, np.inf, np.inf)
     up_at, down_at = np.empty((m, n)), np.empty((m, n))
     sample_bounds(steps[2:], after[2:], d, after[0], w_caps, max_acceleration, acceleration, up_at, down_at)
     curved = w_caps < uncurved
     up, down = up_at.copy(), down_at.copy()
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])
     np.minimum(down_at[:, 1:], down_at[:, :-1], out=down[:, 1:])
+    np.minimum(up[:, :1], _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration), out=up[:, :1])
     trapezoid_caps = np.empty((m, n))
     np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])
     trapezoid_caps[:, 0] = np.inf  # no sample before the first
     trapezoid_caps[:, -1] = np.inf  # at rest by the move's end, not by a cap: its interval's own cap
-    np.minimum(trapezoid_caps, w_interval_caps, out=trapezoid_caps)
+    np.minimum(trapezoid_caps, caps, out=trapezoid_caps)
     sums = np.empty((m, n), dtype=complex)
     np.multiply(up, d, out=sums.real)
     np.multiply(down, d, out=sums.imag)

@@ -42,7 +42,7 @@ def test_each_joint_strip_names_its_limits_and_peak_speed_and_the_base_peaks_at_
     lines = render_joints(samples(), ROBOT, 100, 32).plain.split("\n")
     titles = [line for line in lines if line.startswith("j")]
     assert len(titles) == 5
-    assert "j1 base" in titles[0] and "limits -155…+155°" in titles[0] and "speed ≤ 100 % of 20°/s" in titles[0]
+    assert "j1 base" in titles[0] and "limits -155…+155°" in titles[0] and "speed ≤ 100 % of 20.05°/s" in titles[0]
     assert "█" in lines[lines.index(titles[1]) - 1]  # the base's speed row reaches the top
     assert any(0x2801 <= ord(c) <= 0x28FF for c in "".join(lines))
 

@@ -85,95 +85,47 @@ ACCELERATION_KEPT = 0.3
 BEND_MARGIN = 1.04
 
 
-def _slope_and_bend(
-    dq_before: np.ndarray, dq_after: np.ndarray, d_before: np.ndarray, d_after: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """q′ (deg/mm) and q″ (deg/mm², with the discretisation's margin) ``(5, ..., n)``: the central differences
-    of the turns ``dq_before``, ``dq_after`` ``(5, ..., n)`` over ``d_before``, ``d_after`` ``(..., n)`` mm (0 where
-    the TCP does not move)."""
-    span = d_before + d_after
-    inverse_span, inverse_before, inverse_after = (_inverse(x) for x in (span, d_before, d_after))
-    slope = np.add(dq_before, dq_after)
-    slope *= inverse_span
-    bend = np.multiply(dq_after, inverse_after)
-    bend -= np.multiply(dq_before, inverse_before)
-    bend *= (2.0 * BEND_MARGIN) * inverse_span
-    return slope, bend
+# Samples the joints' kernels take at a time: their (5, n) arrays stay in the core's cache (the work is a few
+# operations an element, bound by memory on whole blocks: measured 2-3 times slower).
+CHUNK = 2048
 
 
-def bend_caps(
+def _chunks(n: int):
+    return (slice(a, min(a + CHUNK, n)) for a in range(0, n, CHUNK))
+
+
+def joint_terms(
     dq_before: np.ndarray,
     dq_after: np.ndarray,
     d_before: np.ndarray,
     d_after: np.ndarray,
     max_acceleration: np.ndarray,
     acceleration: float | np.ndarray,
-    out: np.ndarray,
-) -> np.ndarray:
-    """``(..., n)`` each sample's squared TCP speed cap (mm²/s², inf where no joint bends) where no joint's
-    q″·ṡ² leaves less than ACCELERATION_KEPT of the least acceleration bound (the TCP's ``acceleration``, a
-    number or ``(..., 1)``, or a joint's α / |q′| at rest), into ``out``; the turns and lengths as in
-    ``_slope_and_bend``, ``max_acceleration`` α ``(5,)`` deg/s². The caller holds both intervals beside a
-    sample to it: their mean speeds, not the sample's, are what its joints' finite differences see."""
-    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
-        slope, bend = _slope_and_bend(dq_before, dq_after, d_before, d_after)
-        turn = np.abs(slope, out=slope)
-        at_rest = np.fmin(np.fmin.reduce(alpha / turn, axis=0), acceleration)  # the least bound: ṡ = 0
-        np.abs(bend, out=bend)
-        limit = np.multiply(turn, ACCELERATION_KEPT * at_rest, out=turn)
-        np.subtract(alpha, limit, out=limit)
-        limit /= bend
-        return np.fmin.reduce(limit, axis=0, out=out)
-
-
-def hold_to_bends(w_caps: np.ndarray, bends: np.ndarray, before: float | np.ndarray, after: float | np.ndarray) -> None:
-    """Lower the samples' squared caps ``w_caps`` ``(..., n)`` in place to their own bend caps ``bends``
-    ``(..., n)`` and their neighbours' (``before`` and ``after`` those of the samples beside the first and the
-    last, numbers or ``(..., 1)``; inf: none): an interval's mean speed then keeps both its samples' bends."""
-    np.minimum(w_caps, bends, out=w_caps)
-    np.minimum(w_caps[..., 1:], bends[..., :-1], out=w_caps[..., 1:])
-    np.minimum(w_caps[..., :-1], bends[..., 1:], out=w_caps[..., :-1])
-    np.minimum(w_caps[..., :1], before, out=w_caps[..., :1])
-    np.minimum(w_caps[..., -1:], after, out=w_caps[..., -1:])
+    bends: np.ndarray,
+    over: np.ndarray,
+    pull: np.ndarray,
+) -> None:
+    """``_joint_terms``, CHUNK samples at a time."""
+    for part in _chunks(d_before.shape[-1]):
+        _joint_terms(
+            dq_before[..., part], dq_after[..., part], d_before[..., part], d_after[..., part], max_acceleration,
+            acceleration, bends[..., part], over[..., part], pull[..., part],
+        )  # fmt: skip
 
 
 def sample_bounds(
-    dq_before: np.ndarray,
-    dq_after: np.ndarray,
-    d_before: np.ndarray,
-    d_after: np.ndarray,
+    over: np.ndarray,
+    pull: np.ndarray,
     w_caps: np.ndarray,
-    max_acceleration: np.ndarray,
     acceleration: float | np.ndarray,
     up: np.ndarray,
     down: np.ndarray,
 ) -> None:
-    """Each sample's joint acceleration bounds on the TCP (SPEC §7: q̈ = q′·s̈ + q″·ṡ² along the arc length s).
-
-    ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees each joint turns over the intervals before and after the
-    sample, ``d_before``, ``d_after`` ``(..., n)`` their lengths (mm): q′ and q″ are their central differences.
-    ``w_caps`` ``(..., n)`` the samples' squared speed caps (mm²/s², held to the bends: ``bend_caps``); ``up`` and
-    ``down`` ``(..., n)`` receive the most the TCP may speed up and slow down there (mm/s², at most
-    ``acceleration``, a number or ``(..., 1)``), for every speed up to that cap: the joint whose q′ grows (q″
-    along q′) limits speeding up by ``(α − |q″|·cap²) / |q′|`` and lets it slow down by at least ``α / |q′|``,
-    and the other way round. ``max_acceleration`` ``(5,)`` deg/s². A sample at rest (cap 0) has no q″ term.
-    """
-    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
-        slope, bend = _slope_and_bend(dq_before, dq_after, d_before, d_after)
-        along = np.multiply(slope, bend)  # > 0: the joint speeds up along the path by itself (q′·q″)
-        turn = np.abs(slope, out=slope)
-        square = np.multiply(turn, turn, out=bend)
-        limit = np.empty_like(along)
-        for out, sign in ((up, 1.0), (down, -1.0)):  # (α·|q′| − max(±q′·q″, 0)·cap²) / q′²
-            np.multiply(along, sign, out=limit)
-            np.maximum(limit, 0.0, out=limit)
-            limit *= w_caps
-            np.subtract(np.multiply(alpha, turn), limit, out=limit)
-            np.maximum(limit, 0.0, out=limit)
-            limit /= square
-            np.fmin(np.fmin.reduce(limit, axis=0), acceleration, out=out)
+    """``_sample_bounds``, CHUNK samples at a time."""
+    for part in _chunks(w_caps.shape[-1]):
+        _sample_bounds(
+            over[..., part], pull[..., part], w_caps[..., part], acceleration, up[..., part], down[..., part]
+        )
 
 
 def reversal_caps(
@@ -185,20 +137,121 @@ def reversal_caps(
     before: np.ndarray,
     after: np.ndarray,
 ) -> None:
+    """``_reversal_caps``, CHUNK samples at a time."""
+    for part in _chunks(d_before.shape[-1]):
+        _reversal_caps(
+            dq_before[..., part], dq_after[..., part], d_before[..., part], d_after[..., part], max_acceleration,
+            before[..., part], after[..., part],
+        )  # fmt: skip
+
+
+def _joint_terms(
+    dq_before: np.ndarray,
+    dq_after: np.ndarray,
+    d_before: np.ndarray,
+    d_after: np.ndarray,
+    max_acceleration: np.ndarray,
+    acceleration: float | np.ndarray,
+    bends: np.ndarray,
+    over: np.ndarray,
+    pull: np.ndarray,
+) -> None:
+    """Each sample's joint terms of q̈ = q′·s̈ + q″·ṡ² (SPEC §7, along the arc length s), from the turns
+    ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees over the intervals beside it, ``d_before``, ``d_after``
+    ``(..., n)`` mm long: q′ and q″ are their central differences (0 where the TCP does not move), q″ taken
+    BEND_MARGIN above it. Into ``over`` ``(5, ..., n)`` α / |q′| (mm/s², the TCP's acceleration at which the
+    joint alone reaches its α ``max_acceleration`` ``(5,)`` deg/s²), ``pull`` ``(5, ..., n)`` q″ / q′ (1/mm: the
+    joint's q′·q″·ṡ² over q′², > 0 where it speeds up along the path by itself), and ``bends`` ``(..., n)`` the
+    squared TCP speed cap (mm²/s², inf where nothing bends) at which no joint's q″·ṡ² leaves less than
+    ACCELERATION_KEPT of the least acceleration bound there (the TCP's ``acceleration``, a number or
+    ``(..., 1)``, or a joint's α / |q′|)."""
+    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
+    span = d_before + d_after
+    inverse_span, inverse_before, inverse_after = (_inverse(x) for x in (span, d_before, d_after))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
+        slope = np.add(dq_before, dq_after, out=over)
+        slope *= inverse_span  # q′
+        bend = np.multiply(dq_after, inverse_after)
+        bend -= np.multiply(dq_before, inverse_before)
+        bend *= (2.0 * BEND_MARGIN) * inverse_span  # q″
+        turn = np.abs(slope)
+        np.divide(bend, slope, out=pull)
+        np.abs(bend, out=bend)
+        np.divide(alpha, turn, out=over)
+        at_rest = np.fmin(np.fmin.reduce(over, axis=0), acceleration)  # the least bound: ṡ = 0
+        limit = np.multiply(turn, ACCELERATION_KEPT * at_rest, out=turn)
+        np.subtract(alpha, limit, out=limit)
+        limit /= bend
+        np.fmin.reduce(limit, axis=0, out=bends)
+
+
+def _sample_bounds(
+    over: np.ndarray,
+    pull: np.ndarray,
+    w_caps: np.ndarray,
+    acceleration: float | np.ndarray,
+    up: np.ndarray,
+    down: np.ndarray,
+) -> None:
+    """The most the TCP may speed up and slow down at each sample (mm/s², at most ``acceleration``, a number or
+    ``(..., 1)``), into ``up`` and ``down`` ``(..., n)``, for every speed up to its squared cap ``w_caps``
+    ``(..., n)`` (held to the bends), from its joint terms ``over``, ``pull`` ``(5, ..., n)`` (``joint_terms``):
+    the joint whose q′ grows along the path limits speeding up to ``α / |q′| − (q″ / q′)·cap²`` and lets it slow
+    down by at least ``α / |q′|``, and the other way round. A sample at rest (cap 0) has no q″ term."""
+    with np.errstate(invalid="ignore"):  # a joint that does not move: no bound (nan, skipped)
+        pulled = np.multiply(pull, w_caps)
+        limit = np.maximum(pulled, 0.0)
+        np.subtract(over, limit, out=limit)
+        np.fmin(np.fmin.reduce(limit, axis=0), acceleration, out=up)
+        np.minimum(pulled, 0.0, out=limit)
+        limit += over
+        np.fmin(np.fmin.reduce(limit, axis=0), acceleration, out=down)
+    np.maximum(up, 0.0, out=up)
+    np.maximum(down, 0.0, out=down)
+
+
+def hold_to_bends(w_caps: np.ndarray, bends: np.ndarray, before: float | np.ndarray, after: float | np.ndarray) -> None:
+    """Lower the samples' squared caps ``w_caps`` ``(..., n)`` in place to their own bend caps ``bends``
+    ``(..., n)`` and their neighbours' (``before`` and ``after`` those of the samples beside the first and the
+    last, numbers or ``(..., 1)``; inf: none): an interval's mean speed, which the joints' finite differences
+    see, then keeps both its samples' bends."""
+    np.minimum(w_caps, bends, out=w_caps)
+    np.minimum(w_caps[..., 1:], bends[..., :-1], out=w_caps[..., 1:])
+    np.minimum(w_caps[..., :-1], bends[..., 1:], out=w_caps[..., :-1])
+    np.minimum(w_caps[..., :1], before, out=w_caps[..., :1])
+    np.minimum(w_caps[..., -1:], after, out=w_caps[..., -1:])
+
+
+def _reversal_caps(
+    dq_before: np.ndarray,
+    dq_after: np.ndarray,
+    d_before: np.ndarray,
+    d_after: np.ndarray,
+    max_acceleration: np.ndarray,
+    before: np.ndarray,
+    after: np.ndarray,
+) -> None:
     """Where a joint turns back at a sample (its turns ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees of
     opposite signs, over ``d_before``, ``d_after`` ``(..., n)`` mm), the TCP's mean speed on each side is at most
-    the one from which the joint stops at its maximum acceleration α within half the interval, ``ω² ≤ α·|dq| / 2``
-    (its speed then changes by ``|ω_before| + |ω_after|`` ≤ α times half the two intervals' times). Where the
-    path turns back on itself (a cusp), q″ is unbounded and its central difference alone does not hold the
-    intervals beside it. The squared TCP speed caps of the intervals before and after each sample, ``(..., n)``
-    mm²/s² (inf where no joint turns back), into ``before`` and ``after``."""
+    the one from which the joint stops at its maximum acceleration α within half the interval,
+    ``ω² ≤ α·|dq| / 2`` (its speed then changes by ``|ω_before| + |ω_after|`` ≤ α times half the two intervals'
+    times). Where the path turns back on itself (a cusp), q″ is unbounded and its central difference alone does
+    not hold the intervals beside it. The squared TCP speed caps of the intervals before and after each sample,
+    ``(..., n)`` mm²/s² (inf where no joint turns back), into ``before`` and ``after``; worked out only at the
+    samples where a joint turns back (few)."""
     alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
     back = np.multiply(dq_before, dq_after) < 0
-    with np.errstate(over="ignore"):  # a denormal turn: no cap (inf)
+    before.fill(np.inf)
+    after.fill(np.inf)
+    at = np.nonzero(np.logical_or.reduce(back, axis=0))
+    if not len(at[0]):
+        return
+    joints = (slice(None), *at)
+    with np.errstate(over="ignore", divide="ignore"):  # a denormal turn: no cap (inf)
         for out, dq, d in ((before, dq_before, d_before), (after, dq_after, d_after)):
-            cap = np.full(dq.shape, np.inf)
-            np.divide(alpha * 0.5 * (d * d), np.abs(dq), out=cap, where=back)
-            np.min(cap, axis=0, out=out)
+            cap = alpha.reshape(5, 1) * 0.5 * (d[at] * d[at]) / np.abs(dq[joints])
+            cap[~back[joints]] = np.inf
+            out[at] = np.min(cap, axis=0)
 
 
 def _inverse(lengths: np.ndarray) -> np.ndarray:

@@ -4,7 +4,7 @@ Every move starts and ends at rest (joins are C0). Three kinds of move:
 
 - **Path moves** (GS, GP, the implicit straight move): the path coordinate ``s`` is the TCP's arc length (mm)
   along the samples. The TCP runs at ``speed`` and ramps at ``acceleration`` along ``s``; wherever a joint
-  would pass its maximum speed or acceleration (q̈ = q′·s̈ + q″·ṡ², ``profiles.bend_caps`` and
+  would pass its maximum speed or acceleration (q̈ = q′·s̈ + q″·ṡ², ``profiles.joint_terms`` and
   ``sample_bounds``), the TCP slows just enough. Each interval k between samples k−1 and k gets the
   cap ``min(speed, Δs_k / r_k)`` with ``r_k = max_j |Δq_kj| / qdot_max_j`` (the time the interval's fastest
   joint needs, and lower where a joint turns back: ``profiles.reversal_caps``); a sample's cap is the lower
@@ -40,11 +40,11 @@ import numpy as np
 from .laws import HoldLaw, JointLaw, MoveLaw, PathLaw
 from .profiles import (
     backward_pass,
-    bend_caps,
     forward_pass,
     hold_to_bends,
     interval_caps,
     interval_times,
+    joint_terms,
     reversal_caps,
     sample_bounds,
     sample_caps,
@@ -108,6 +108,7 @@ class _Window:
             setattr(self, name, grown)
         for name in self.work:
             setattr(self, name, np.empty(capacity + 1))
+        self.over, self.pull = np.empty((5, capacity + 1)), np.empty((5, capacity + 1))  # joint_terms'
         self.limited = np.empty(capacity + 1, dtype=bool)
         self.capacity = capacity
 
@@ -385,19 +386,17 @@ class Clock:
         else:
             sample_caps(window.w_interval_caps[a : b + 1], uncurved)
         # the bends of samples a … e-1: b too, whose bend holds the interval before it, unless the move ends
-        bends = bend_caps(
+        bends, over, pull = window.bends[: e - a], window.over[:, : e - a], window.pull[:, : e - a]
+        joint_terms(
             steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
-            self.max_acceleration, law.acceleration, window.bends[: e - a],
+            self.max_acceleration, law.acceleration, bends, over, pull,
         )  # fmt: skip
         if last:  # at rest there: no bend
             bends[-1] = np.inf
         hold_to_bends(w_caps, bends[:n], self._bend, bends[n] if not last else np.inf)
         self._bend = float(bends[n - 1])
         up_at, down_at = window.up_at[:n], window.down_at[:n]
-        sample_bounds(
-            steps[2:, a:b], steps[2:, a + 1 : b + 1], steps[0, a:b], steps[0, a + 1 : b + 1], w_caps,
-            self.max_acceleration, law.acceleration, up_at, down_at,
-        )  # fmt: skip
+        sample_bounds(over[:, :n], pull[:, :n], w_caps, law.acceleration, up_at, down_at)
         np.less(w_caps, uncurved, out=window.curved[a:b])
         # each interval's accelerations: the lesser of its two samples'; its trapezoid's cap: its own, and
         # not above both its samples' (a speed between them is not checked against their bends)
@@ -474,8 +473,10 @@ def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, ac
     turn the joints by ``dq`` ``(5, ..., 1)`` degrees over ``d`` ``(..., 1)`` mm: ``sample_bounds`` of a sample
     with no interval before it (its q′ the first interval's own: the central one of the sample after it is
     a mean with the second interval's, and may ask a few percent more of a joint)."""
-    up, down, rest = np.empty_like(d), np.empty_like(d), np.zeros_like(d)
-    sample_bounds(np.zeros_like(dq), dq, rest, d, rest, max_acceleration, acceleration, up, down)
+    up, down, rest, bends = np.empty_like(d), np.empty_like(d), np.zeros_like(d), np.empty_like(d)
+    over, pull = np.empty_like(dq), np.empty_like(dq)
+    joint_terms(np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, over, pull)
+    sample_bounds(over, pull, rest, acceleration, up, down)
     return up
 
 
@@ -547,11 +548,12 @@ def _time_path_moves(
     uncurved = np.empty((m, n))  # the caps of the joints' speeds alone
     sample_caps(w_interval_caps, uncurved[:, :-1])
     uncurved[:, -1] = 0.0
-    bends = bend_caps(steps[2:], after[2:], d, after[0], max_acceleration, acceleration, np.empty((m, n)))
+    bends, over, pull = np.empty((m, n)), np.empty((5, m, n)), np.empty((5, m, n))
+    joint_terms(steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, over, pull)
     bends[:, -1] = np.inf  # at rest by the move's end: no bend
     hold_to_bends(w_caps, bends, np.inf, np.inf)
     up_at, down_at = np.empty((m, n)), np.empty((m, n))
-    sample_bounds(steps[2:], after[2:], d, after[0], w_caps, max_acceleration, acceleration, up_at, down_at)
+    sample_bounds(over, pull, w_caps, acceleration, up_at, down_at)
     curved = w_caps < uncurved
     up, down = up_at.copy(), down_at.copy()
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])

@@ -28,7 +28,7 @@ def test_a_program_with_errors_exports_nothing_and_leaves_the_file_as_it_was(tmp
 @pytest.mark.parametrize("to", FORMATS)
 def test_an_export_goes_to_stdout_or_replaces_the_file_keeping_its_mode(tmp_path, capsys, to):
     code, stdout, err = export(capsys, PICK_PLACE, "--to", to)
-    assert code == 0 and stdout and f"({to}), the program taking 37.1 s" in err and err.rstrip().endswith("stdout")
+    assert code == 0 and stdout and f"({to}), the program taking 37.6 s" in err and err.rstrip().endswith("stdout")
     out = tmp_path / "robot.out"
     out.write_text("old\n")
     out.chmod(0o640)

@@ -87,7 +87,7 @@ async def test_a_path_that_fails_shows_the_joints_up_to_where_the_run_stops_and_
     assert drawn(preview) == expected(preview, samples.view(0, stop_at + 1))
     note = preview.query_one("#legend")
     words = " ".join(str(note.render()).split())
-    assert words.startswith("the run stops at 0:33.8, line 8: joint 3 (elbow) jumps") and words.endswith("…")
+    assert words.startswith("the run stops at 0:34.3, line 8: joint 3 (elbow) jumps") and words.endswith("…")
     assert note.size.height == 2  # the plot keeps the room
     assert preview.border_subtitle == f"joints · line 8 fails · {stop_at + 1} of 251 samples"
 

@@ -60,7 +60,7 @@ async def test_the_arm_is_at_the_sample_of_the_run_s_clock_time_the_wall_clock_t
     await pilot.press("less_than_sign")  # ×1 from here
     await run_to(pilot, app, 1.5)
     assert app.runner.state.t == pytest.approx(5.5)
-    assert status(app).startswith("▶ 5.5 s / 47.5 s ×1 · running")
+    assert status(app).startswith("▶ 5.5 s / 48.0 s ×1 · running")
 
 
 @pytest.mark.app(clock=FakeClock())
@@ -71,7 +71,7 @@ async def test_a_run_ends_at_the_last_sample_at_the_program_s_duration(app_pilot
     assert np.allclose(app.session.posture, samples.joints[-1])
     assert app.query_one(ProgramEditor).running_row is None
     assert progress(app) == 1
-    assert status(app).startswith("■ 47.5 s / 47.5 s ×1 · done")
+    assert status(app).startswith("■ 48.0 s / 48.0 s ×1 · done")
 
 
 @pytest.mark.app(clock=FakeClock())
@@ -81,7 +81,7 @@ async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(ap
     await pilot.press("f7")  # pause
     paused = app.runner.state
     assert paused.phase == "paused" and paused.t == 5.0
-    assert status(app).startswith("⏸ 5.0 s / 47.5 s ×1 · paused")
+    assert status(app).startswith("⏸ 5.0 s / 48.0 s ×1 · paused")
     editor = app.query_one(ProgramEditor)
     assert editor.running_row == paused.line - 6
     app.clock.now += 100.0  # paused: the run's clock stands still
@@ -101,7 +101,7 @@ async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(ap
     await pilot.pause(0.1)
     assert app.runner.state is stopped and editor.running_row is None
     text = status(app)
-    assert text.startswith("■ 6.0 s / 47.5 s ×1 · stopped · line") and text.count("stopped") == 1
+    assert text.startswith("■ 6.0 s / 48.0 s ×1 · stopped · line") and text.count("stopped") == 1
 
 
 @pytest.mark.app(clock=FakeClock(), program=FAILING)
@@ -266,14 +266,14 @@ async def test_the_status_says_stopped_once_and_a_paused_run_keeps_its_status(ap
 
 
 async def test_the_status_names_the_samples_and_the_duration_of_a_program_that_can_run(app_pilot):
-    assert status(app_pilot.app) == "353 samples · 47.5 s · 0 errors, 0 warnings · F7 runs it"
+    assert status(app_pilot.app) == "353 samples · 48.0 s · 0 errors, 0 warnings · F7 runs it"
 
 
 @pytest.mark.app(size=(80, 24))
 async def test_at_80_columns_the_status_line_leaves_out_whole_parts_not_half_words(app_pilot):
     bar = app_pilot.app.query_one("#status")
     line = str(bar.render())
-    assert line.startswith("353 samples · 47.5 s · 0 errors, 0 warnings  ")  # "· F7 runs it" has no room
+    assert line.startswith("353 samples · 48.0 s · 0 errors, 0 warnings  ")  # "· F7 runs it" has no room
     assert line.endswith("0%") and len(line) == bar.size.width
 
 

@@ -41,7 +41,9 @@ ESCAPED_FINDINGS = {
     "unknown-point": "P9",
     "implicit-move": "GS FRONT P2 P3 P4 P1;",
     "missing-semicolon": "",
-    "speed-limited": "GP FRONT P1;",  # from HOME at 100 mm/s the elbow holds the TCP back near P1
+    # from HOME at 100 mm/s the shoulder's speed holds the TCP back near P1; the GS bends the base between P3
+    # and P4 faster than its acceleration allows at 100 mm/s
+    "speed-limited": ("GP FRONT P1;", "P3 P4"),
 }
 
 
@@ -88,16 +90,20 @@ def test_diagnostics_of_a_program_with_escapes_point_at_the_file(tmp_path: Path)
         path.write_bytes(content.encode())
         content = content.removeprefix("\ufeff")
         result = check_file(path)
-        found = {d.code: d for d in result.diagnostics}
+        found: dict[str, list[Diagnostic]] = {}
+        for diagnostic in result.diagnostics:
+            found.setdefault(diagnostic.code, []).append(diagnostic)
         assert set(found) == set(expected), result.diagnostics
         for code, written in expected.items():
             if code == "missing-semicolon":  # just after the statement's last character, at the line's end
-                line = content.split("\n")[found[code].line - 1].rstrip("\r")
-                assert (line, found[code].column) == ("GP FRONT P1", len(line) + 1)
+                (at,) = found[code]
+                line = content.split("\n")[at.line - 1].rstrip("\r")
+                assert (line, at.column) == ("GP FRONT P1", len(line) + 1)
             else:
-                assert written_at(content, found[code]) == written, (name, found[code])
+                writtens = written if isinstance(written, tuple) else (written,)
+                assert tuple(written_at(content, d) for d in found[code]) == writtens, (name, found[code])
     # the escapes join "GP FRNT P2" to the line of "GP FRONT P1": the file's line, not the program's
-    assert found["unknown-approach"].line == ESCAPED_PROGRAM.split("\n").index("  GP FRNT P2;") + 1
+    assert found["unknown-approach"][0].line == ESCAPED_PROGRAM.split("\n").index("  GP FRNT P2;") + 1
 
 
 def test_the_apps_editor_still_gets_the_program_texts_positions() -> None:

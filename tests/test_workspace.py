@@ -14,6 +14,7 @@ from fuzzing import mutations, with_extreme_numbers
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from virbot_tui.core import ER4PC
 from virbot_tui.core.diagnostics import Diagnostic
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.points import TaughtPoint
@@ -312,7 +313,7 @@ def test_limits_override_the_arms_speeds_and_slow_or_speed_the_plan():
     slower = program.replace(LIMITS, "[limits]\njoint_speed = [10, 13, 13, 40, 50]\n\n" + LIMITS)
     workspace = loaded(slower)
     assert workspace.robot().max_joint_speed == (10.0, 13.0, 13.0, 40.0, 50.0)
-    assert workspace.robot().max_joint_acceleration == (57.0, 57.0, 57.0, 172.0, 172.0)  # the table's
+    assert workspace.robot().max_joint_acceleration == ER4PC().max_joint_acceleration  # the table's
     durations = [check_workspace(loaded(text)).plan.duration for text in (program, slower)]
     assert durations[1] > 1.5 * durations[0]
 

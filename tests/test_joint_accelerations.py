@@ -4,6 +4,7 @@ durations of the same path moves, where it is installed."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -114,6 +115,21 @@ def test_a_path_that_turns_back_on_itself_stops_its_joints_within_their_accelera
     result = plan(statements, points, PlanParameters(granularity=100, speed=20.0, acceleration=100.0))
     assert result.ok
     assert_within_the_joints_limits(result.samples)
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 1000])
+def test_a_cusp_has_the_same_bits_planned_fused_in_any_chunks(chunk):
+    points = {
+        "A": TaughtPoint("A", xyz=(250.0, 0.0, 150.0), pitch=-20.0),
+        "B": TaughtPoint("B", xyz=(250.0, 0.0, 151.0), pitch=-20.0),
+        "C": TaughtPoint("C", xyz=(390.0, 150.0, 150.0), pitch=-20.0),
+    }
+    statements, _ = parse_program("GP UP A;\nGS UP A A A B;\nGS UP B C A B;", known_points=points.keys())
+    params = PlanParameters(granularity=100, speed=20.0, acceleration=100.0)
+    two_pass = plan(statements, points, params)
+    fused = plan(statements, points, replace(params, strategy="fused"), chunk=chunk)
+    np.testing.assert_array_equal(two_pass.samples.t, fused.samples.t)
+    assert two_pass.diagnostics == fused.diagnostics
 
 
 REACHABLE = st.tuples(

@@ -18,10 +18,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from textual import on
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
+from textual.message import Message
 from textual.reactive import var
 from textual.timer import Timer
 
@@ -81,6 +81,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
     # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
     record_cartesian = var(False)
+    editor_pane: EditorPane  # made in compose: the program is read from its editor
 
     def __init__(
         self, path: Path | None = None, *, bundled_demo: bool = False, clock: Callable[[], float] = time.monotonic
@@ -135,7 +136,8 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
                     app.obstacles,
                     app.record_cartesian,
                 )
-                yield EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
+                self.editor_pane = EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
+                yield self.editor_pane
                 with Horizontal(id="lower"):
                     yield ControlPointsPane(self.approach).data_bind(
                         app.control_points, app.approach, app.draft, app.parameters, app.points
@@ -160,6 +162,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         return display.upper() if display[:1] == "f" and display[1:].isdigit() else display
 
     def on_mount(self) -> None:
+        self.session.follow_editor(self._editor_text)
         self.update_title()
         self.fit_layout(self.size.width, self.size.height)
         self.show_pane(PointsPane.PANE_ID)
@@ -175,6 +178,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             path = self.session.workspace.path
             self.open_problem = problem
             self.session = empty_session(path, problem)
+            self.session.follow_editor(self._editor_text)
             self.publish(EVERYTHING)
             self.tell_open_problem()
         self.plan_everything()
@@ -224,7 +228,19 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
 
     # -- what panes ask for ----------------------------------------------------------------------------------
 
-    @on(Pane.EditRequested)
+    def answer(self, request: Message) -> None:
+        """A pane's request, answered at once (:meth:`Pane.ask`): the keys typed behind it see what it did."""
+        answers: dict[type[Message], Callable] = {
+            Pane.EditRequested: self.edit_requested,
+            EditorPane.ProgramTyped: self.program_typed,
+            ControlPointsPane.StatementWritten: self.statement_written,
+            PointsPane.Jogged: self.jogged,
+            PointsPane.RecordRequested: self.record_requested,
+            PointsPane.RecordFormToggled: self.record_form_toggled,
+            PointsPane.MoveRequested: self.move_requested,
+        }
+        answers[type(request)](request)
+
     def edit_requested(self, message: Pane.EditRequested) -> None:
         problem = self.apply_edit(message.edit)
         if message.outcome is not None:
@@ -267,19 +283,19 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.show_changes(step.edit.parts)
         self.notify(f"{verb}: {step.label}")
 
-    @on(EditorPane.ProgramTyped)
-    def program_typed(self, message: EditorPane.ProgramTyped) -> None:
-        if self.session.type_program(message.text):
+    def _editor_text(self) -> str | None:
+        return self.editor_pane.typed_text
+
+    def program_typed(self, request: Message) -> None:
+        if self.session.catch_up():
             self.program = self.session.program
             self.replan(frozenset(), typing=True)
             self.update_title()
 
-    @on(ControlPointsPane.StatementWritten)
     def statement_written(self, message: ControlPointsPane.StatementWritten) -> None:
         self.show_pane(EditorPane.PANE_ID)
-        self.query_one(EditorPane).insert_statement(message.statement)
+        self.editor_pane.insert_statement(message.statement)
 
-    @on(PointsPane.Jogged)
     def jogged(self, message: PointsPane.Jogged) -> None:
         if self.refuse_while_running():
             return
@@ -297,18 +313,15 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self._jog_refused = ""
             self.move_arm(step.joints)
 
-    @on(PointsPane.RecordRequested)
-    def record_requested(self) -> None:
+    def record_requested(self, request: Message) -> None:
         problem = self.apply_edit(edits.record_point(self.session.robot if self.record_cartesian else None))
         if problem is not None:
             self.notify(problem, severity="error")
 
-    @on(PointsPane.RecordFormToggled)
-    def record_form_toggled(self) -> None:
+    def record_form_toggled(self, request: Message) -> None:
         self.record_cartesian = not self.record_cartesian
         self.notify(f"r records {'Cartesian poses' if self.record_cartesian else 'joints'} from now on")
 
-    @on(PointsPane.MoveRequested)
     def move_requested(self, message: PointsPane.MoveRequested) -> None:
         if not self.refuse_while_running():
             self.move_arm(np.array(message.joints))
@@ -359,6 +372,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def replace_session(self, session: Session) -> None:
         self.action_stop()
         self.session = session
+        session.follow_editor(self._editor_text)
         self.plan = None
         self.draft = None
         self.run_state = IDLE

@@ -1,7 +1,11 @@
 """The Programming pane: the program in a highlighting editor, with its diagnostics listed below it.
 
-The editor holds the ``program`` string of the workspace; its gutter numbers are the file's own lines,
-so they match the diagnostics (and ``virbot check``). Lines with a problem get a marker in the gutter and
+The editor owns the program's text: what is typed stays as typed, and the app reads it from the editor
+(:attr:`EditorPane.typed_text`) when it needs it, never writing back what the editor made. A change made
+elsewhere (a rename, an undo of a workspace edit) arrives as a new ``program`` and is made as edits at the
+places that differ (:mod:`text_changes`), keeping the cursor and the editor's undo history; only another
+file is loaded afresh. Its gutter numbers are the file's own lines, so they match the diagnostics (and
+``virbot check``). Lines with a problem get a marker in the gutter and
 the offending text underlined; while a program runs, its running line is highlighted.
 """
 
@@ -9,7 +13,6 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from rich.segment import Segment
@@ -22,6 +25,7 @@ from textual.reactive import var
 from textual.strip import Strip
 from textual.widgets import OptionList, Static, TextArea
 from textual.widgets.option_list import Option
+from textual.widgets.text_area import Edit, Selection
 
 from ..core.diagnostics import Diagnostic, counted
 from ..core.program_text import tokenize_for_highlight
@@ -30,6 +34,7 @@ from .pane import Pane
 from .playback import RATE_KEYS
 from .run_controller import IDLE, RunState
 from .session import FailedFile, ProgramText
+from .text_changes import replacements
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
@@ -66,6 +71,7 @@ class ProgramEditor(InlineBindings, TextArea):
         self.running_row: int | None = None
         self.run_active = False  # a run plays or is paused: the rate keys are the app's, not text
         self._tokens: dict[int, list[tuple[int, int, str]]] = {}
+        self._tokens_stale = False  # while a change is made in several edits: tokenized once, at its end
         super().__init__(
             text,
             soft_wrap=False,
@@ -89,9 +95,42 @@ class ProgramEditor(InlineBindings, TextArea):
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)
 
+    def take_change(self, text: str) -> None:
+        """Make the text ``text`` by edits where the two differ, as one step of the undo history."""
+        history = self.history
+        made: list[Edit] = []
+        history.record = made.append  # type: ignore[method-assign]  # TextArea makes each a step of its own
+        self._tokens_stale = True
+        try:
+            for place in reversed(replacements(self.text, text)):
+                self.replace(place.text, place.start, place.end)
+        finally:
+            del history.record
+            self._tokens_stale = False
+        if made:
+            history._undo_stack.append(made)  # one step, undone as one
+            history._redo_stack.clear()
+            history.checkpoint()
+        self._build_highlight_map()
+
+    def _undo_batch(self, edits: Sequence[Edit]) -> None:
+        # Textual fits the scroll bars to the text before it puts the cursor back, and looks up the cursor then:
+        # on a line the undo took away (a statement written below the last line), that is an error. The top of
+        # the edits is on a line that stays; the undo then puts the cursor where it was.
+        if edits:
+            self.selection = Selection.cursor(min(edit.top for edit in edits))
+        super()._undo_batch(edits)
+
+    def _redo_batch(self, edits: Sequence[Edit]) -> None:
+        if edits:
+            self.selection = Selection.cursor(min(edit.top for edit in edits))
+        super()._redo_batch(edits)
+
     def _build_highlight_map(self) -> None:
         # TextArea calls this after every change to the text: the place to re-tokenize it.
         super()._build_highlight_map()
+        if self._tokens_stale:
+            return
         tokens: dict[int, list[tuple[int, int, str]]] = defaultdict(list)
         for row, start, end, kind in tokenize_for_highlight(self.text):
             tokens[row].append((start, end, "error-token" if kind == "error" else kind))
@@ -204,14 +243,8 @@ class EditorPane(Pane):
     ]
     HELP_ALSO = tuple(DiagnosticsList.BINDINGS)
 
-    @dataclass
     class ProgramTyped(Message):
-        """The editor's text changed. Only the newest text matters: a newer one replaces it in the queue."""
-
-        text: str
-
-        def can_replace(self, message: Message) -> bool:
-            return isinstance(message, EditorPane.ProgramTyped)
+        """The editor's text changed: the app reads it (:attr:`typed_text`)."""
 
     # From the app:
     program: var[ProgramText] = var(ProgramText("", 1, 1), init=False)
@@ -220,13 +253,23 @@ class EditorPane(Pane):
     failed: var[FailedFile | None] = var(None, init=False)
 
     def compose(self) -> ComposeResult:
-        yield ProgramEditor("", 1, id="editor")
+        yield self._editor
         yield DiagnosticsList(id="diagnostics")
         yield Static(id="diagnostic-hint")
 
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self._opening: int | None = None  # the session whose program the editor shows; None: none yet
+        self._editor = ProgramEditor("", 1, id="editor")
+
+    @property
+    def typed_text(self) -> str | None:
+        """The program as the editor has it now (None: it shows none yet)."""
+        return None if self._opening is None else self.editor.text
+
     @property
     def editor(self) -> ProgramEditor:
-        return self.query_one("#editor", ProgramEditor)
+        return self._editor
 
     @property
     def main_widget(self) -> ProgramEditor:
@@ -241,14 +284,15 @@ class EditorPane(Pane):
     def watch_program(self, program: ProgramText) -> None:
         editor = self.editor
         editor.line_number_start = program.line
-        if editor.text != program.text:  # changed elsewhere (a rename, another file): typing is already here
-            location = editor.cursor_location
+        if program.opening != self._opening:  # another file: its own text and undo history
+            self._opening = program.opening
             editor.load_text(program.text)
-            editor.move_cursor(location)
+        elif editor.text != program.text:  # changed elsewhere (the app reads typing from here: never an echo)
+            editor.take_change(program.text)
 
     @on(TextArea.Changed, "#editor")
     def text_changed(self) -> None:
-        self.ask(self.ProgramTyped(self.editor.text))
+        self.ask(self.ProgramTyped())
 
     def watch_plan(self, result: CheckResult | None) -> None:
         editor = self.editor
@@ -344,6 +388,7 @@ class EditorPane(Pane):
         editor = self.editor
         row, column = editor.cursor_location
         line = editor.document.get_line(row)
+        editor.history.checkpoint()  # a step of its own: ctrl+z right after takes back this line alone
         if not line.strip():
             editor.replace(statement, (row, 0), (row, len(line)))
         elif not line[:column].strip():
@@ -351,6 +396,7 @@ class EditorPane(Pane):
             editor.move_cursor((row, len(statement)))
         else:
             editor.insert(f"\n{statement}", (row, len(line)))
+        editor.history.checkpoint()
         editor.focus()
         # At 80 columns the editor was hidden until now, too narrow for the cursor: it scrolled sideways for it.
         editor.call_after_refresh(self._scroll_to_cursor)

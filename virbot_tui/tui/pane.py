@@ -1,7 +1,8 @@
 """What every pane shares: its place in the layout, its key, asking the app for edits and opening dialogs.
 
 Panes draw only from the reactive attributes the app binds to them (``data_bind``) and ask the app for every
-change with a message; they never reach into the app's state or into one another.
+change with a request (a message the app answers at once, :meth:`Pane.ask`); they never reach into the app's
+state or into one another.
 """
 
 from __future__ import annotations
@@ -56,13 +57,14 @@ class Pane(Vertical):
         return self.get_component_rich_style(name, partial=True)
 
     def ask(self, message: Message) -> None:
-        """Send a message up to the app, the one that handles what panes ask for.
+        """Have the app answer a request at once, inside the handler of the key that made it.
 
-        Straight to it rather than bubbling through the containers in between, none of which handles it:
-        each hop waits its turn behind whatever the screen is drawing, and the app gets the messages of all
-        panes in the order they were sent (typing, then the save that follows it).
+        A message posted to the app would wait behind the keys already typed after that key (a burst): they
+        would act on the state before the request (r then c would send the point highlighted before the
+        recording, not the one recorded). Answered at once, each request changes the state before the next
+        key is handled, and the app answers the requests of all panes in the order they were made.
         """
-        self.app.post_message(message)
+        self.app.answer(message)  # type: ignore[attr-defined]
 
     def request_edit(self, edit: Edit) -> None:
         """Ask for an edit from a key press: the app tells the user if it is refused."""

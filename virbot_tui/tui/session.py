@@ -1,13 +1,16 @@
 """The app's central state, free of Textual: the open workspace, the typed program, the arm, unsaved changes.
 
-The workspace changes only through :meth:`Session.apply` (and its undo and redo), which first stores what was
-typed in the editor (the editor keeps its text here while the user types, and the workspace gets it before any
-other change or a save), so that an edit never loses or overwrites typing. The history of edits is the
-session's: it survives saves, and another file opened is another session.
+The program is the editor's: the session reads the editor's text as it is at that moment
+(:meth:`Session.follow_editor`), whenever it needs the program, rather than a copy a message brought, which
+keys typed since may have overtaken. The workspace changes only through :meth:`Session.apply` (and its undo
+and redo), which first stores what was typed, so that an edit never loses or overwrites typing. The history
+of edits is the session's: it survives saves, and another file opened is another session.
 """
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -27,15 +30,18 @@ from ..core.workspace import (
 from .edits import Done, Edit, History, Step
 
 UNTITLED = "untitled.toml"
+_OPENINGS = itertools.count()  # each session's number: another one is another file in the editor
 
 
 @dataclass(frozen=True)
 class ProgramText:
-    """The program as the editor shows it, and where its first character is in the file (1-based)."""
+    """The program as the editor shows it, and where its first character is in the file (1-based).
+    ``opening``: the session it is of; another one means another file, whose undo history starts afresh."""
 
     text: str
     line: int
     column: int
+    opening: int = 0
 
 
 @dataclass(frozen=True)
@@ -64,7 +70,10 @@ class Session:
     # A file that could not be opened: ``file_diagnostics`` are its problems, not this (untitled) workspace's.
     failed_file: Path | None = None
     history: History = field(default_factory=History)
+    opening: int = field(default_factory=lambda: next(_OPENINGS))
     _typed_program: str | None = None
+    _read_editor: Callable[[], str | None] = lambda: None  # the editor's text now; None: it shows none yet
+    _editor_seen: str | None = None  # the editor's text when last read: a change since then is typing
     _saved_state: int = 0  # the history's state on disk
     _saved_program: str = field(init=False)
     _first_gs_approach: Approach = field(init=False)
@@ -91,7 +100,12 @@ class Session:
 
     @property
     def program_text(self) -> str:
-        """The program as the editor has it, typed but maybe not yet stored in the workspace."""
+        """The program as the editor has it now, typed but maybe not yet stored in the workspace."""
+        self.catch_up()
+        return self._program_known
+
+    @property
+    def _program_known(self) -> str:
         return self.workspace.program if self._typed_program is None else self._typed_program
 
     @property
@@ -102,17 +116,33 @@ class Session:
 
     @property
     def program(self) -> ProgramText:
-        return ProgramText(self.program_text, self.workspace.program_line, self.workspace.program_column)
+        text = self.program_text
+        return ProgramText(text, self.workspace.program_line, self.workspace.program_column, self.opening)
+
+    def follow_editor(self, read: Callable[[], str | None]) -> None:
+        """Take the program from now on from ``read``, the editor's text as it is when called (None: the editor
+        shows no program yet). What it holds now is not typing: it may be another file's, about to be replaced."""
+        self._read_editor = read
+        self._editor_seen = read()
+
+    def catch_up(self) -> bool:
+        """Take what was typed in the editor since it was last read; whether the program changed."""
+        text = self._read_editor()
+        if text is None or text == self._editor_seen:
+            return False  # the editor's text is the one this program was made from (or an edit's since)
+        self._editor_seen = text
+        return self.type_program(text)
 
     def type_program(self, text: str) -> bool:
         """Remember the editor's text; whether it changed."""
-        if text == self.program_text:
+        if text == self._program_known:
             return False
         self._typed_program = text
         return True
 
     def store_program(self) -> None:
         """Write the typed program into the workspace; ValueError when TOML cannot hold it."""
+        self.catch_up()
         if self._typed_program is not None:
             self.workspace.set_program(self._typed_program)
             self._typed_program = None

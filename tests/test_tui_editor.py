@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 from textual.widgets import OptionList
-from tui_helpers import settle
+from tui_helpers import burst, settle, shown
 
 from virbot_tui.tui.editor_pane import EditorPane, ProgramEditor
 
@@ -115,8 +115,8 @@ async def test_the_list_of_problems_takes_only_the_room_it_needs(app_pilot):
     assert editor.size.height >= 15
     await type_at_end(app_pilot, app, "GP P9;")
     await settle(app_pilot)
-    assert len(app.plan.diagnostics) == 1 and listing.outer_size.height == 3  # a rule, and the problem in two lines
-    assert editor.size.height >= 12
+    assert len(app.plan.diagnostics) == 1 and listing.outer_size.height == 2  # a rule, and the problem's line
+    assert editor.size.height >= 13
 
 
 async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot):
@@ -125,8 +125,7 @@ async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot):
     planned = []
     prepare = app.program_planner._prepare
     app.program_planner._prepare = lambda: planned.append(app.session.program_text) or prepare()
-    await app_pilot.press(*"GP P5;")
-    await settle(app_pilot)
+    await burst(app_pilot, *"GP P5;")  # one key a press would wait longer than the pause on a busy machine
     assert planned == [app.query_one(ProgramEditor).text] and planned[0].endswith("HOME;\nGP P5;")
 
 
@@ -145,3 +144,26 @@ async def test_with_a_long_points_list_and_many_problems_the_editor_keeps_most_o
     pane, editor = app.query_one(EditorPane), app.query_one(ProgramEditor)
     assert len(app.plan.errors) >= 5 and pane.region.height <= 13  # eight points: the pane gets what is left
     assert editor.size.height >= pane.size.height / 2
+
+
+@pytest.mark.app(program=";\nGP P6;\n;;\nGP A;\nGP B;\nGP C;\nGP D;\n")
+async def test_the_problems_list_errors_first_a_line_each_and_says_whose_lines_it_counts(app_pilot):
+    app = app_pilot.app
+    listing = app.query_one("#diagnostics", OptionList)
+    prompts = [str(listing.get_option_at_index(i).prompt) for i in range(listing.option_count)]
+    assert [prompt.split(" ")[:2] for prompt in prompts] == [
+        ["9:4", "✗"],
+        ["10:4", "✗"],
+        ["11:4", "✗"],
+        ["12:4", "✗"],
+        ["6:1", "▲"],
+        ["8:1", "▲"],
+        ["8:2", "▲"],
+    ]  # file lines: the program starts on line 6
+    assert listing.virtual_size.height == listing.option_count  # one line a problem
+    assert "line:column of the file" in shown(app, "#diagnostic-hint")
+    editor = app.query_one(ProgramEditor)
+    await app_pilot.press("f4")
+    editor.move_cursor((0, 0))
+    await app_pilot.press("ctrl+n")
+    assert editor.cursor_location == (2, 0)  # the next problem down, a warning, not the first error

@@ -277,7 +277,9 @@ class EditorPane(Pane):
 
     @property
     def diagnostics(self) -> list[Diagnostic]:
-        return self.plan.diagnostics if self.plan is not None else []
+        """The problems as listed: errors first, each kind from the top of the file."""
+        found = self.plan.diagnostics if self.plan is not None else []
+        return sorted(found, key=lambda d: (not d.is_error, d.line, d.column))
 
     # -- drawing what the app sends ------------------------------------------------------------------------
 
@@ -334,7 +336,7 @@ class EditorPane(Pane):
         elif index is not None and index < len(diagnostics) and diagnostics[index].hint:
             text = Text(f"hint: {diagnostics[index].hint}", style="italic")
         else:
-            text = Text("enter: go to the problem · ctrl+n: the next one")
+            text = Text("line:column of the file, as the gutter counts · enter: go there · ctrl+n: the next one")
         self.query_one("#diagnostic-hint", Static).update(text, layout=False)
 
     @on(OptionList.OptionSelected, "#diagnostics")
@@ -367,9 +369,10 @@ class EditorPane(Pane):
         row = self.editor.cursor_location[0]
         count = self.editor.document.line_count
         planned = self.planned_program
-        inside = [
-            (position, d) for d in self.diagnostics if (position := editor_position(d, planned, count)) is not None
-        ]
+        inside = sorted(
+            ((position, d) for d in self.diagnostics if (position := editor_position(d, planned, count)) is not None),
+            key=lambda found: found[0],
+        )
         if not inside:
             self.notify("no problems in the program")
             return

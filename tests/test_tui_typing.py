@@ -8,12 +8,19 @@ the event loop between two keys), which is how a paste or tmux's send-keys arriv
 from __future__ import annotations
 
 import asyncio
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import pytest
 from textual import events
 from textual.app import App, ComposeResult
 from textual.widgets import TextArea
-from tui_helpers import burst, settle
+from tui_helpers import burst, settle, with_program
 
 from virbot_tui.tui.editor_pane import ProgramEditor
 
@@ -121,8 +128,13 @@ async def test_a_rename_while_typing_is_made_where_the_name_is_and_keeps_the_cur
     assert editor.text == original == app.session.program_text
 
 
-async def test_undo_right_after_g_takes_back_the_gs_line_it_wrote(app_pilot):
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)])
+async def test_undo_right_after_g_takes_back_the_gs_line_it_wrote(app_pilot, size):
     app = app_pilot.app
+    await app_pilot.resize_terminal(*size)
+    await settle(app_pilot)
+    await burst(app_pilot, "f2", "r")  # a workspace edit before: ctrl+z must not undo it instead
+    points = dict(app.session.workspace.points)
     editor = app.query_one(ProgramEditor)
     await app_pilot.press("f4", "ctrl+end", *"GP P5;")
     original = editor.text
@@ -134,9 +146,96 @@ async def test_undo_right_after_g_takes_back_the_gs_line_it_wrote(app_pilot):
     assert editor.text == original  # the GS line, not the typing before it
     await burst(app_pilot, "f3", "g", "ctrl+z")
     assert editor.text == original
+    assert app.session.workspace.points == points
 
 
 async def test_r_then_c_in_one_burst_sends_the_point_just_recorded(app_pilot):
     app = app_pilot.app
     await burst(app_pilot, "r", "c")
     assert app.session.workspace.control_points == ["P1", "P2", "P3", "P4", "P7"]
+
+
+def tmux(socket: str, *arguments: str) -> str:
+    return subprocess.run(["tmux", "-L", socket, *arguments], capture_output=True, text=True, check=True).stdout
+
+
+def wait_for(condition, what: str, seconds: float = 60.0) -> None:
+    deadline = time.monotonic() + seconds
+    while not condition():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"waited {seconds:.0f} s for {what}")
+        time.sleep(0.2)
+
+
+PLAIN_TEXT_AREA = """
+import sys
+from pathlib import Path
+from textual.app import App
+from textual.widgets import Static, TextArea
+
+class Plain(App):
+    BINDINGS = [("ctrl+s", "keep")]
+
+    def compose(self):
+        yield TextArea(sys.argv[2], soft_wrap=False)
+        yield Static()
+
+    def on_mount(self):
+        self.query_one(TextArea).focus()
+        self.call_after_refresh(self.query_one(Static).update, "ready for keys")
+
+    def action_keep(self):
+        Path(sys.argv[1]).write_text(self.query_one(TextArea).text)
+
+Plain().run()
+"""
+
+
+def send_keys(socket: str, pause: float) -> None:
+    """The issue's keys; ``pause`` 0: all in one tmux command, which writes them to the terminal with no pause,
+    else each group by a tmux client of its own, ``pause`` seconds after the one before."""
+    sent = [["F4"], ["End"]]
+    for line in TYPED.split("\r")[1:]:
+        sent += [["Enter"], ["-l", line.replace(";", "\\;")]]
+    sent += [["Up"] * 6 + ["Home", "Right", "Right", "Right"], ["DC"] * 5, ["C-s"]]  # five quick Deletes: "UP P1"
+    if not pause:
+        tmux(socket, *[word for keys in sent for word in (";", "send-keys", "-t", "typing", *keys)][1:])
+    for keys in sent if pause else ():
+        tmux(socket, "send-keys", "-t", "typing", *keys)
+        time.sleep(pause)
+
+
+def typed_in_tmux(command: str, size: tuple[int, int], ready: str, saved: Path, pause: float = 0.0) -> str:
+    """What ``command``, run in a tmux of this size, saves to ``saved`` after the keys, sent once the terminal
+    shows ``ready``."""
+    socket = f"virbot-typing-{os.getpid()}-{size[0]}-{saved.stem}"
+    before = saved.read_text() if saved.exists() else ""
+    tmux(socket, "new-session", "-d", "-s", "typing", "-x", str(size[0]), "-y", str(size[1]), command)
+    try:
+        wait_for(lambda: ready in tmux(socket, "capture-pane", "-p", "-t", "typing"), "the app")
+        send_keys(socket, pause)
+        wait_for(lambda: saved.exists() and saved.read_text() != before, "the save")
+    finally:
+        subprocess.run(["tmux", "-L", socket, "kill-server"], capture_output=True)
+    return saved.read_text()
+
+
+@pytest.mark.skipif(shutil.which("tmux") is None, reason="needs tmux")
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)])
+def test_keys_sent_in_bursts_to_the_app_in_a_real_terminal_are_saved_as_a_plain_text_area_has_them(
+    workspace_file, tmp_path, size
+):
+    """The real app (``python -m virbot_tui``) in tmux, given the issue's keys with no pause, as they come over a
+    slow link, and a plain TextArea given the same keys: the file saved has every line, in its order, and the
+    five Deletes took what they took in the TextArea."""
+    with_program(workspace_file, PROGRAM)
+    python = shlex.quote(sys.executable)
+    app = typed_in_tmux(f"{python} -m virbot_tui {shlex.quote(str(workspace_file))}", size, "P6", workspace_file)
+    script, kept = tmp_path / "plain.py", tmp_path / "plain.txt"
+    script.write_text(PLAIN_TEXT_AREA)
+    # A plain TextArea runs its editing keys (End, Up, Delete) behind the characters sent after them
+    # (textual#6605): it gets each group of keys once it has handled the one before.
+    plain = typed_in_tmux(f"{python} {script} {kept} {shlex.quote(PROGRAM)}", size, "ready for keys", kept, 0.3)
+    expected = PROGRAM.replace("UP P1", "") + TYPED.replace("\r", "\n")
+    assert plain == expected
+    assert f'program = """\n{expected}"""' in app

@@ -16,7 +16,7 @@ from virbot_tui.core.geometry import segment_axis_distance, segment_box_distance
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import COLLISION, check_control_points
 from virbot_tui.core.statements import Approach
-from virbot_tui.tui.run_controller import failure_reason, first_failure
+from virbot_tui.tui.state.run_controller import failure_reason, first_failure
 
 ROBOT = ER4PC()
 MODEL = ROBOT.collision

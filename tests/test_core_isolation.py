@@ -1,4 +1,4 @@
-"""The core, the output formats and the headless commands never import Textual."""
+"""The core, the output formats, the headless commands and the app's state never import Textual."""
 
 from __future__ import annotations
 
@@ -9,9 +9,12 @@ import sys
 def test_importing_the_core_loads_no_textual_module():
     code = (
         "import sys, virbot_tui.core, virbot_tui.core.check, virbot_tui.core.plot, virbot_tui.core.workspace\n"
-        "import virbot_tui.core.files, virbot_tui.output, virbot_tui.core.exports\n"
-        "import virbot_tui.output.exports, virbot_tui.output.ros2, virbot_tui.output.kutzer\n"
+        "import virbot_tui.core.file_targets, virbot_tui.output, virbot_tui.core.exports\n"
+        "import virbot_tui.output.exports, virbot_tui.output.ros2_yaml, virbot_tui.output.kutzer_script\n"
         "import virbot_tui.output.fixed_rate\n"
+        "import pkgutil, importlib, virbot_tui.tui.state\n"
+        "for module in pkgutil.iter_modules(virbot_tui.tui.state.__path__):\n"
+        "    importlib.import_module('virbot_tui.tui.state.' + module.name)\n"
         "loaded = sorted(m for m in sys.modules if m == 'textual' or m.startswith('textual.'))\n"
         "print(loaded)\n"
         "sys.exit(1 if loaded else 0)\n"
@@ -26,7 +29,9 @@ def test_the_core_sources_do_not_mention_textual_imports():
     import virbot_tui.core
 
     core = Path(virbot_tui.core.__file__).parent
-    for source in [*core.rglob("*.py"), *(core.parent / "output").rglob("*.py")]:
+    state = core.parent / "tui" / "state"
+    assert any(state.glob("*.py"))
+    for source in [*core.rglob("*.py"), *(core.parent / "output").rglob("*.py"), *state.rglob("*.py")]:
         for line in source.read_text().splitlines():
             stripped = line.strip()
             assert not stripped.startswith(("import textual", "from textual")), f"{source.name}: {line}"

@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core.files import open_target, write_atomically
+from virbot_tui.core.file_targets import open_target, write_atomically
 from virbot_tui.core.planning import Samples
 from virbot_tui.output import ROWS_PER_BATCH, SAMPLE_FORMATS, Output, OutputRefused, Writer
 

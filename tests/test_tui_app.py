@@ -19,11 +19,11 @@ from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
 from virbot_tui.tui.benchmark import build_workspace, time_edits, time_frames
 from virbot_tui.tui.commands import INTRODUCTION, ActionsProvider, all_actions
-from virbot_tui.tui.editor_pane import ProgramEditor
-from virbot_tui.tui.pane import Pane
-from virbot_tui.tui.preview_pane import PreviewPane
-from virbot_tui.tui.screens import HelpScreen
-from virbot_tui.tui.session import open_session
+from virbot_tui.tui.dialogs.screens import HelpScreen
+from virbot_tui.tui.panes.editor_pane import ProgramEditor
+from virbot_tui.tui.panes.pane import Pane
+from virbot_tui.tui.panes.preview_pane import PreviewPane
+from virbot_tui.tui.state.session import open_session
 
 pytestmark = pytest.mark.tui
 PANE_KEYS = {"f2": "points", "f3": "control_points", "f4": "program", "f5": "preview", "f6": "parameters"}

@@ -8,10 +8,10 @@ from tui_helpers import messages, running, settle, shown
 from virbot_tui.core import ER4PC, Approach, TaughtPoint
 from virbot_tui.core.collision import Obstacle, World
 from virbot_tui.tui.app import VirbotApp
-from virbot_tui.tui.control_points_pane import ControlPointsPane
-from virbot_tui.tui.planning import compute_draft
-from virbot_tui.tui.preview_pane import PreviewPane
-from virbot_tui.tui.screens import FormScreen
+from virbot_tui.tui.dialogs.screens import FormScreen
+from virbot_tui.tui.panes.control_points_pane import ControlPointsPane
+from virbot_tui.tui.panes.preview_pane import PreviewPane
+from virbot_tui.tui.state.draft import compute_draft
 
 pytestmark = pytest.mark.tui
 FAR_REASON = "FAR is out of reach with approach FRONT, elbow up: 298.5 mm too far"

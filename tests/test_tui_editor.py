@@ -6,7 +6,7 @@ import pytest
 from textual.widgets import OptionList
 from tui_helpers import settle
 
-from virbot_tui.tui.editor_pane import EditorPane, ProgramEditor
+from virbot_tui.tui.panes.editor_pane import EditorPane, ProgramEditor
 
 pytestmark = pytest.mark.tui
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from tui_helpers import messages, settle
 
-from virbot_tui.tui.export_screen import ExportScreen
+from virbot_tui.tui.dialogs.export_dialog import ExportScreen
 
 pytestmark = pytest.mark.tui
 

@@ -11,7 +11,7 @@ from tui_helpers import progress, running, settle, status
 
 from virbot_tui.core.workspace import load_workspace
 from virbot_tui.tui.app import VirbotApp
-from virbot_tui.tui.screens import ConfirmScreen, FormScreen
+from virbot_tui.tui.dialogs.screens import ConfirmScreen, FormScreen
 
 pytestmark = pytest.mark.tui
 TUI_WORKSPACE = Path(__file__).parent / "data" / "tui_workspace.toml"

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from virbot_tui.core import ER4PC, Approach, TaughtPoint
-from virbot_tui.tui import edits
-from virbot_tui.tui.edits import HISTORY_STEPS
-from virbot_tui.tui.session import Session, open_session
+from virbot_tui.tui.state import edits
+from virbot_tui.tui.state.edits import HISTORY_STEPS
+from virbot_tui.tui.state.session import Session, open_session
 
 pytestmark = pytest.mark.tui
 DATA = Path(__file__).parent / "data"

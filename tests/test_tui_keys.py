@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from tui_helpers import burst, messages
 
-from virbot_tui.tui.points_pane import PointsPane
+from virbot_tui.tui.panes.points_pane import PointsPane
 
 pytestmark = pytest.mark.tui
 

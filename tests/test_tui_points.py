@@ -8,10 +8,10 @@ from textual import events
 from tui_helpers import messages, screen_lines, shown
 
 from virbot_tui.core import ER4PC, TaughtPoint
-from virbot_tui.tui.edits import first_free_name
-from virbot_tui.tui.point_facts import lines_using
-from virbot_tui.tui.points_pane import PointsPane
-from virbot_tui.tui.screens import ConfirmScreen, FormScreen
+from virbot_tui.tui.dialogs.screens import ConfirmScreen, FormScreen
+from virbot_tui.tui.panes.points_pane import PointsPane
+from virbot_tui.tui.state.edits import first_free_name
+from virbot_tui.tui.state.point_facts import lines_using
 
 pytestmark = pytest.mark.tui
 ROBOT = ER4PC()

@@ -12,10 +12,10 @@ from textual.widgets import Footer
 from tui_helpers import FakeClock, messages, progress, settle, shown, status
 
 from virbot_tui.core.check import check_file
-from virbot_tui.tui.editor_pane import ProgramEditor
-from virbot_tui.tui.preview_pane import PathView
-from virbot_tui.tui.run_controller import RunController, first_failure, refusal, run_time
-from virbot_tui.tui.status_bar import StatusBar
+from virbot_tui.tui.panes.editor_pane import ProgramEditor
+from virbot_tui.tui.panes.preview_pane import PathView
+from virbot_tui.tui.state.run_controller import RunController, first_failure, refusal, run_time
+from virbot_tui.tui.widgets.status_bar import StatusBar
 
 pytestmark = pytest.mark.tui
 FAILING = "GP P6;\nGP FRONT P1;\nGS FRONT P1 P2 FAR P4;\n"

@@ -1,10 +1,10 @@
 """The ``virbot`` command (SPEC §6, §8): the app, and the headless ``check``, ``run``, ``export``, ``plot``
 and ``bench``.
 
-This package parses the arguments and has the handlers, one module per command (``check``, ``run``,
-``export``, ``plot``, ``app``; what they share in ``common``); the work is the core's, the output formats
-are ``virbot_tui.output``'s. The headless commands never import Textual, and each imports only what it
-uses (rich only for ``plot``), so ``virbot check`` answers fast.
+This package parses the arguments and has the handlers, one module per command (``check_command``,
+``run_command``, ``export_command``, ``plot_command``, ``open_app``; what they share in ``common``); the work is
+the core's, the output formats are ``virbot_tui.output``'s. The headless commands never import Textual, and
+each imports only what it uses (rich only for ``plot``), so ``virbot check`` answers fast.
 """
 
 from __future__ import annotations
@@ -15,9 +15,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .. import __version__
-from . import check, export, plot, run
-from .app import open_app
+from . import check_command, export_command, plot_command, run_command
 from .common import EXIT_USAGE, guarded, say, terminating_signals
+from .open_app import open_app
 
 SUBCOMMANDS = ("check", "run", "export", "plot", "bench")
 
@@ -67,7 +67,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"virbot {__version__}")
     commands = parser.add_subparsers(title="commands", metavar="COMMAND", required=True, prog="virbot")
-    for command in (check, run, export, plot):
+    for command in (check_command, run_command, export_command, plot_command):
         command.add_parser(commands)
     # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
     commands.add_parser("bench", help="the paper's performance grid: virbot bench [--quick] [--json]")

@@ -75,7 +75,7 @@ def write_failed(name: str, error: OSError) -> int:
     on instead, for :func:`guarded` to stop quietly, as ``| head`` expects."""
     if isinstance(error, BrokenPipeError):
         raise error
-    from ..core.files import reason
+    from ..core.file_targets import reason
 
     say(f"cannot write {name}: {reason(error)}")
     return EXIT_ERRORS
@@ -167,7 +167,7 @@ def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
         _drop_stdout()
         return EXIT_ERRORS
     except StdoutRefused as refusal:
-        from ..core.files import reason
+        from ..core.file_targets import reason
 
         _drop_stdout()
         say(f"cannot write stdout: {reason(refusal.error)}")

@@ -9,7 +9,7 @@ destroyed file behind.
 """
 
 from .destination import STDOUT, Destination, Output
-from .samples import SAMPLE_FORMATS, CsvSamples, JsonSamples, NpzSamples, sample_format_for
+from .sample_files import SAMPLE_FORMATS, CsvSamples, JsonSamples, NpzSamples, sample_format_for
 from .writer import ROWS_PER_BATCH, OutputRefused, Writer
 
 __all__ = [

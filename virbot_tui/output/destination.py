@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable
 from typing import BinaryIO
 
-from ..core.files import Target, open_target
+from ..core.file_targets import Target, open_target
 from .writer import Writer
 
 STDOUT = "-"

@@ -115,13 +115,13 @@ class ExportFormat:
 
 
 def _ros2() -> type[ExportWriter]:
-    from .ros2 import TrajectoryGoalsYaml
+    from .ros2_yaml import TrajectoryGoalsYaml
 
     return TrajectoryGoalsYaml
 
 
 def _kutzer() -> type[ExportWriter]:
-    from .kutzer import ToolboxScriptWriter
+    from .kutzer_script import ToolboxScriptWriter
 
     return ToolboxScriptWriter
 
@@ -171,7 +171,7 @@ def export_checked(
     their place in the file) when the program has errors or the format refuses it, CannotOpen when ``out``
     cannot be written, OSError when writing it failed; nothing is written then."""
     from ..core.check import in_file
-    from ..core.files import utf8_text
+    from ..core.file_targets import utf8_text
 
     if result.plan is None or not result.ok or result.workspace is None:
         raise ExportRefused(result.errors)

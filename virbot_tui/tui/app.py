@@ -28,27 +28,28 @@ from textual.timer import Timer
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
 from ..core.workspace import Parameters
-from . import edits
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
-from .control_points_pane import ControlPointsPane
-from .editor_pane import EditorPane
-from .edits import Edit, Part, Step
-from .export_screen import open_export
-from .files import FileActions
-from .footer import KeyFooter
-from .jog import cartesian_step, joint_step
-from .layout import PaneLayout
-from .pane import Pane
-from .parameters_pane import ParametersPane
-from .planning import Draft, LatestOnly, draft_is_small, draft_job, program_job
+from .dialogs.export_dialog import open_export
+from .dialogs.screens import Choice, ConfirmScreen, HelpScreen
+from .latest_only import LatestOnly
+from .pane_layout import PaneLayout
+from .panes.control_points_pane import ControlPointsPane
+from .panes.editor_pane import EditorPane
+from .panes.pane import Pane
+from .panes.parameters_pane import ParametersPane
+from .panes.points_pane import PointsPane
+from .panes.preview_pane import PreviewPane
 from .playback import Playback
-from .points_pane import PointsPane
-from .preview_pane import PreviewPane
-from .run_controller import IDLE, RunController, RunState
-from .screens import Choice, ConfirmScreen, HelpScreen
-from .session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
-from .status_bar import StatusBar, TitleBar
+from .state import edits
+from .state.draft import Draft, draft_is_small, draft_job, program_job
+from .state.edits import Edit, Part, Step
+from .state.jog import cartesian_step, joint_step
+from .state.run_controller import IDLE, RunController, RunState
+from .state.session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
+from .widgets.key_footer import KeyFooter
+from .widgets.status_bar import StatusBar, TitleBar
+from .workspace_files import FileActions
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult

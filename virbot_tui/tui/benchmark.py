@@ -40,13 +40,13 @@ from pathlib import Path
 from ..core import TaughtPoint
 from ..core.diagnostics import counted
 from ..core.workspace import loads_workspace, new_workspace, save_workspace
-from . import edits
-from . import planning as planning_module
 from .app import VirbotApp
-from .control_points_pane import ControlPointsPane
-from .preview_pane import JOINTS, PathView, PreviewPane
-from .run_controller import FRAMES_PER_SECOND
-from .session import open_session
+from .panes.control_points_pane import ControlPointsPane
+from .panes.preview_pane import JOINTS, PathView, PreviewPane
+from .state import draft as planning_module
+from .state import edits
+from .state.run_controller import FRAMES_PER_SECOND
+from .state.session import open_session
 
 GRID = ((100, 50), (1000, 1000))
 EDITS = 7

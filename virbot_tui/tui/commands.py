@@ -13,13 +13,13 @@ from textual.binding import Binding
 from textual.command import DiscoveryHit, Hit, Hits, Provider
 from textual.markup import escape
 
-from .control_points_pane import ControlPointsPane
-from .editor_pane import EditorPane
-from .pane import Pane
-from .parameters_pane import ParametersPane
-from .points_pane import PointsPane
-from .preview_pane import PreviewPane
-from .screens import HelpGroup
+from .dialogs.screens import HelpGroup
+from .panes.control_points_pane import ControlPointsPane
+from .panes.editor_pane import EditorPane
+from .panes.pane import Pane
+from .panes.parameters_pane import ParametersPane
+from .panes.points_pane import PointsPane
+from .panes.preview_pane import PreviewPane
 
 if TYPE_CHECKING:
     from .app import VirbotApp

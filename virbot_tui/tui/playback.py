@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 from textual.binding import Binding
 
-from .run_controller import FRAMES_PER_SECOND, PLAYBACK_RATES, RunController, RunState, rate_name, refusal
+from .state.run_controller import FRAMES_PER_SECOND, PLAYBACK_RATES, RunController, RunState, rate_name, refusal
 
 if TYPE_CHECKING:
     from .app import VirbotApp

@@ -14,7 +14,7 @@ The program is parsed at the places its characters would have if its string were
 they have in ``'''`` strings and in ``\"\"\"`` strings without backslash escapes, and which the app's editor
 shows; :class:`ProgramPositions` moves a place to where an escaped string really has the character.
 
-Loading and saving (atomically, through :mod:`virbot_tui.core.files`) is ``storage``; what a workspace
+Loading and saving (atomically, through :mod:`virbot_tui.core.file_targets`) is ``storage``; what a workspace
 remembers of its file (its byte-order mark and line endings, and the file as read, to notice a change on
 disk) is ``origin``; the parameters' schema is :mod:`virbot_tui.core.parameters`.
 """

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Literal
 
 from ..diagnostics import Diagnostic, show_value, shown_name
-from ..files import reason, write_atomically
+from ..file_targets import reason, write_atomically
 from ..memory import is_out_of_memory, memory_limits, memory_shortfall
 from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker

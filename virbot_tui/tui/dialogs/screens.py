@@ -18,8 +18,8 @@ from textual.screen import ModalScreen
 from textual.suggester import Suggester
 from textual.widgets import Button, Input, Label, Static
 
-from .choice import Choice as ChoiceField
-from .keys import InlineBindings
+from ..keys import InlineBindings
+from ..widgets.choice import Choice as ChoiceField
 
 ButtonVariant = str  # "default" | "primary" | "success" | "warning" | "error"
 

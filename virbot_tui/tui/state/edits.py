@@ -21,9 +21,9 @@ from typing import Literal
 
 import numpy as np
 
-from ..core import Approach, RobotModel, TaughtPoint
-from ..core.diagnostics import show_value
-from ..core.workspace import Workspace, loads_workspace
+from ...core import Approach, RobotModel, TaughtPoint
+from ...core.diagnostics import show_value
+from ...core.workspace import Workspace, loads_workspace
 
 # What an edit can change; "file": another workspace was opened.
 Part = Literal["points", "control_points", "parameters", "approach", "program", "file"]

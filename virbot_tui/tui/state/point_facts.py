@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core import RobotModel, TaughtPoint, resolve_poses
-from ..core.program_text import tokenize_for_highlight
-from ..core.robot import JOINT_NAMES
+from ...core import RobotModel, TaughtPoint, resolve_poses
+from ...core.program_text import tokenize_for_highlight
+from ...core.robot import JOINT_NAMES
 
 
 @dataclass(frozen=True, eq=False)

@@ -8,8 +8,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..core.workspace import SaveRefused, WorkspaceError, check_save_target
-from .screens import Choice, ConfirmScreen, path_prompt
-from .session import OpenFailed, open_session
+from .dialogs.screens import Choice, ConfirmScreen, path_prompt
+from .state.session import OpenFailed, open_session
 
 if TYPE_CHECKING:
     from .app import VirbotApp

@@ -7,10 +7,10 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
-from ..core import RobotModel
-from ..core.robot import JOINT_NAMES
-from .jog import POSE_AXES, STEP_SIZES
-from .point_facts import PointInfo, fixed
+from ...core import RobotModel
+from ...core.robot import JOINT_NAMES
+from ..state.jog import POSE_AXES, STEP_SIZES
+from ..state.point_facts import PointInfo, fixed
 
 
 class Readout(Widget):

@@ -24,19 +24,19 @@ from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Static
 
-from ..core import RobotModel
-from ..core.collision import Obstacle
-from ..core.diagnostics import counted
-from ..core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, JointsPlot, joints_legend
-from ..core.planning import Samples
-from ..core.plot import MIN_HEIGHT, MIN_WIDTH, NOT_OK_STYLE, Scene, StillViews, ghost_strokes, legend, scene_bounds
-from ..core.workspace import Parameters
+from ...core import RobotModel
+from ...core.collision import Obstacle
+from ...core.diagnostics import counted
+from ...core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, JointsPlot, joints_legend
+from ...core.planning import Samples
+from ...core.plot import MIN_HEIGHT, MIN_WIDTH, NOT_OK_STYLE, Scene, StillViews, ghost_strokes, legend, scene_bounds
+from ...core.workspace import Parameters
+from ..state.draft import EMPTY, Draft, Layer
+from ..state.run_controller import IDLE, RunState, played
 from .pane import Pane
-from .planning import EMPTY, Draft, Layer
-from .run_controller import IDLE, RunState, played
 
 if TYPE_CHECKING:
-    from ..core.check import CheckResult
+    from ...core.check import CheckResult
 
 JOINTS = ("joints",)
 VIEW_SETS = (("top", "side"), ("top", "front"), ("front", "side"), ("top", "front", "side"), JOINTS)

@@ -1,35 +1,30 @@
-"""Planning outside the key handlers: the program's full check, and the draft curve of the Control Points list.
+"""The app's planning jobs, Textual-free: the program's full check, and the draft curve of the Control Points list.
 
-Each kind of job runs one at a time, in a worker thread (a small draft right after the handler that asks):
-requests made while one runs collapse into a single rerun with the newest inputs, and the result of a job
-overtaken by a newer request is dropped, so the screen only ever shows the latest state and a slow plan
-never queues up behind itself.
+``program_job`` and ``draft_job`` capture a session's inputs on the UI thread and return the work, which the
+app runs outside its key handlers (``tui.latest_only.LatestOnly``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Generic, TypeVar
+from typing import TYPE_CHECKING
 
 import numpy as np
-from textual.app import App
-from textual.timer import Timer
 
-from ..core import Approach, RobotModel, TaughtPoint
-from ..core.collision import World
-from ..core.curves import smooth_curve
-from ..core.diagnostics import Diagnostic
-from ..core.language import MIN_GS_POINTS
-from ..core.planning.control_points import NO_SUCH_POINT, solve_control_points
-from ..core.plot import Scene, ghost_strokes, scene_bounds
-from ..core.workspace import Workspace
+from ...core import Approach, RobotModel, TaughtPoint
+from ...core.collision import World
+from ...core.curves import smooth_curve
+from ...core.diagnostics import Diagnostic
+from ...core.language import MIN_GS_POINTS
+from ...core.planning.control_points import NO_SUCH_POINT, solve_control_points
+from ...core.plot import Scene, ghost_strokes, scene_bounds
+from ...core.workspace import Workspace
 
 if TYPE_CHECKING:
-    from ..core.check import CheckResult
+    from ...core.check import CheckResult
     from .session import Session
 
-Output = TypeVar("Output")
 SMALL_DRAFT_SAMPLES = 100_000  # a draft this small takes a few milliseconds: no thread for it
 
 
@@ -173,7 +168,7 @@ def check_program(
     workspace stands in for a file that could not be opened, whose problems ``file_diagnostics`` are; its
     own empty program is not one of them.
     """
-    from ..core.check import check_workspace, plan_parameters  # planning starts after the first frame
+    from ...core.check import check_workspace, plan_parameters  # planning starts after the first frame
 
     # the arm with the speed limits of the workspace's [limits] table, as check and run plan it
     arm = robot.with_limits(**snapshot.limits)
@@ -214,89 +209,3 @@ def draft_is_small(session: Session) -> bool:
     """Whether the draft is quick enough to plan right after the handler that asks, without a thread."""
     workspace = session.workspace
     return len(workspace.control_points) * workspace.parameters.granularity <= SMALL_DRAFT_SAMPLES
-
-
-class LatestOnly(Generic[Output]):
-    """Runs jobs in a worker thread one at a time, delivering only the newest request's result.
-
-    ``prepare`` runs on the UI thread and captures the inputs, returning the work for the thread;
-    ``deliver`` gets the output back on the UI thread; ``failed`` gets an unexpected exception's text;
-    ``busy_changed`` is told when :attr:`busy` may have changed. Nothing is planned inside the handler that
-    asks: a job that ``small`` says is quick runs on the UI thread right after it (a thread's start and its
-    wait for the interpreter would cost more than the job), any other in a worker thread.
-    """
-
-    def __init__(
-        self,
-        app: App,
-        name: str,
-        prepare: Callable[[], Callable[[], Output]],
-        deliver: Callable[[Output], None],
-        failed: Callable[[str], None],
-        busy_changed: Callable[[], None],
-        small: Callable[[], bool] = lambda: False,
-    ) -> None:
-        self._app = app
-        self._name = name
-        self._prepare = prepare
-        self._deliver = deliver
-        self._failed = failed
-        self._busy_changed = busy_changed
-        self._small = small
-        self._running = False
-        self._rerun = False
-        self._timer: Timer | None = None
-
-    @property
-    def busy(self) -> bool:
-        """A request is waiting for its delay, running, or queued behind the running one."""
-        return self._running or self._rerun or self._timer is not None
-
-    def request(self, delay: float = 0.0) -> None:
-        """Plan again with the inputs as they are then, after ``delay`` seconds without another request."""
-        if self._timer is not None:
-            self._timer.stop()
-            self._timer = None
-        if delay > 0:
-            self._timer = self._app.set_timer(delay, self._start, name=f"{self._name}-debounce")
-            self._busy_changed()
-        else:
-            self._start()
-
-    def _start(self) -> None:
-        self._timer = None
-        if self._running:
-            self._rerun = True
-            return
-        self._running = True
-        self._busy_changed()
-        work = self._prepare()
-        if self._small():
-            self._app.call_later(lambda: self._finish(*self._outcome(work)))
-            return
-        self._app.run_worker(
-            lambda: self._app.call_from_thread(self._finish, *self._outcome(work)),
-            name=self._name,
-            group=self._name,
-            thread=True,
-            exit_on_error=False,
-        )
-
-    @staticmethod
-    def _outcome(work: Callable[[], Output]) -> tuple[Output | None, str | None]:
-        try:
-            return work(), None
-        except Exception as error:  # a planning bug must not take the editor and the user's work with it
-            return None, f"{type(error).__name__}: {error}"
-
-    def _finish(self, output: Output | None, error: str | None) -> None:
-        self._running = False
-        if self._rerun:
-            self._rerun = False
-            self._start()
-            return
-        if error is not None:
-            self._failed(error)
-        else:
-            self._deliver(output)  # type: ignore[arg-type]
-        self._busy_changed()

@@ -18,7 +18,7 @@ from textual.message import Message
 from textual.screen import Screen
 from textual.widget import Widget
 
-from .edits import Edit
+from ..state.edits import Edit
 
 
 class Pane(Vertical):

@@ -23,16 +23,16 @@ from textual.strip import Strip
 from textual.widgets import OptionList, Static, TextArea
 from textual.widgets.option_list import Option
 
-from ..core.diagnostics import Diagnostic, counted
-from ..core.program_text import tokenize_for_highlight
-from .keys import InlineBindings
+from ...core.diagnostics import Diagnostic, counted
+from ...core.program_text import tokenize_for_highlight
+from ..keys import InlineBindings
+from ..playback import RATE_KEYS
+from ..state.run_controller import IDLE, RunState
+from ..state.session import FailedFile, ProgramText
 from .pane import Pane
-from .playback import RATE_KEYS
-from .run_controller import IDLE, RunState
-from .session import FailedFile, ProgramText
 
 if TYPE_CHECKING:
-    from ..core.check import CheckResult
+    from ...core.check import CheckResult
 
 Mark = tuple[int, int, str]  # start and end column in the editor's line, severity
 

@@ -16,14 +16,14 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Input, Label, Static
 
-from ..core.diagnostics import counted
-from ..core.files import reason
-from ..output.exports import EXPORT_FORMATS, ExportOptions, ExportRefused, export_checked
-from .choice import Choice
+from ...core.diagnostics import counted
+from ...core.file_targets import reason
+from ...output.exports import EXPORT_FORMATS, ExportOptions, ExportRefused, export_checked
+from ..widgets.choice import Choice
 from .screens import Dialog, PathSuggester
 
 if TYPE_CHECKING:
-    from .app import VirbotApp
+    from ..app import VirbotApp
 
 # What the dialog offers: a label, the options, and the end of the file name it suggests.
 TARGETS: tuple[tuple[str, ExportOptions, str], ...] = (

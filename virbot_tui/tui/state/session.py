@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
-from ..core.diagnostics import counted
-from ..core.language import parse_program
-from ..core.workspace import (
+from ...core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
+from ...core.diagnostics import counted
+from ...core.language import parse_program
+from ...core.workspace import (
     Workspace,
     WorkspaceError,
     editing_problems,

@@ -18,11 +18,11 @@ from textual.validation import ValidationResult, Validator
 from textual.widget import Widget
 from textual.widgets import Checkbox, Input, Label, Static
 
-from ..core.diagnostics import show_value
-from ..core.parameters import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
-from ..core.workspace import Parameters
-from . import edits
-from .choice import Choice
+from ...core.diagnostics import show_value
+from ...core.parameters import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
+from ...core.workspace import Parameters
+from ..state import edits
+from ..widgets.choice import Choice
 from .pane import Pane
 
 

@@ -85,7 +85,7 @@ def _joint_names(text: str) -> tuple[str, ...]:
 def export_program(options: argparse.Namespace) -> int:
     from ..core.check import check_workspace
     from ..core.diagnostics import counted
-    from ..core.files import reason
+    from ..core.file_targets import reason
     from ..core.planning import format_duration
     from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
 

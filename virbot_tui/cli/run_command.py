@@ -79,7 +79,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run_program(options: argparse.Namespace) -> int:
     from ..core.check import plan_parameters
     from ..core.diagnostics import counted as count
-    from ..core.files import reason, utf8_text
+    from ..core.file_targets import reason, utf8_text
     from ..core.parameters import ignored_parameter_warning, parameter_warning
     from ..core.planning import format_duration
     from ..output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for

@@ -18,20 +18,20 @@ from textual.events import Resize
 from textual.message import Message
 from textual.reactive import var
 
-from ..core import RobotModel, TaughtPoint
-from ..core.collision import Obstacle
-from ..core.diagnostics import counted
-from ..core.robot import JOINT_NAMES
-from ..core.workspace import Parameters
-from . import edits
-from .jog import POSE_AXES, STEP_SIZES
+from ...core import RobotModel, TaughtPoint
+from ...core.collision import Obstacle
+from ...core.diagnostics import counted
+from ...core.robot import JOINT_NAMES
+from ...core.workspace import Parameters
+from ..dialogs.point_forms import delete_question, edit_form, go_to_form
+from ..dialogs.screens import Choice, ConfirmScreen, prompt
+from ..state import edits
+from ..state.jog import POSE_AXES, STEP_SIZES
+from ..state.point_facts import PointInfo, describe_points, fixed
+from ..state.session import ProgramText
+from ..widgets.row_table import Column, RowTable
 from .pane import Pane
-from .point_facts import PointInfo, describe_points, fixed
-from .point_forms import delete_question, edit_form, go_to_form
-from .readout import Readout
-from .row_table import Column, RowTable
-from .screens import Choice, ConfirmScreen, prompt
-from .session import ProgramText
+from .points_readout import Readout
 
 NUMBER_COLUMNS = ("J1", "J2", "J3", "J4", "J5", "X", "Y", "Z", "pitch", "roll")
 # A number's width by its decimals: "-155.0" and a space, or "-155" and a space where one decimal would cut the

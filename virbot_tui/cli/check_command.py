@@ -30,7 +30,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def check_files(options: argparse.Namespace) -> int:
     from ..core.check import check_file
     from ..core.diagnostics import counted as count
-    from ..core.files import utf8_text
+    from ..core.file_targets import utf8_text
     from ..core.planning import format_duration
     from ..core.workspace import WorkspaceError
 

@@ -10,13 +10,13 @@ from collections.abc import Awaitable, Callable
 
 import numpy as np
 
-from ..core import RobotModel, TaughtPoint
-from ..core.collision import Obstacle, World
-from ..core.planning import Postures
-from ..core.robot import JOINT_NAMES
-from .point_facts import fixed, limit_problem, lines_using, parse_numbers
+from ...core import RobotModel, TaughtPoint
+from ...core.collision import Obstacle, World
+from ...core.planning import Postures
+from ...core.robot import JOINT_NAMES
+from ..state.point_facts import fixed, limit_problem, lines_using, parse_numbers
+from ..state.session import ProgramText
 from .screens import Field, FormScreen, Switch
-from .session import ProgramText
 
 POSE_FIELDS = ("x mm", "y mm", "z mm", "pitch °", "roll °")
 JOINT_FIELDS = tuple(f"J{index + 1} {name} °" for index, name in enumerate(JOINT_NAMES))

@@ -10,10 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core import RobotModel
-from ..core.collision import World
-from ..core.planning import Postures
-from ..core.robot import ELBOWS, JOINT_NAMES
+from ...core import RobotModel
+from ...core.collision import World
+from ...core.planning import Postures
+from ...core.robot import ELBOWS, JOINT_NAMES
 
 POSE_AXES = ("x", "y", "z", "pitch", "roll")
 STEP_SIZES = (0.1, 1.0, 5.0, 10.0)  # a jog's steps: degrees, or mm along x, y and z

@@ -20,12 +20,12 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from ..core.diagnostics import Diagnostic
-from ..core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples, joint_jumps
-from ..core.robot import OK
+from ...core.diagnostics import Diagnostic
+from ...core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples, joint_jumps
+from ...core.robot import OK
 
 if TYPE_CHECKING:
-    from ..core.check import CheckResult
+    from ...core.check import CheckResult
 
 Phase = Literal["idle", "running", "paused", "done", "failed", "stopped"]
 PATH_ERROR_CODES = frozenset({*DIAGNOSTIC_CODE_OF_STATUS.values(), "joint-jump"})

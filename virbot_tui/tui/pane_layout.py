@@ -8,7 +8,7 @@ from textual.events import Resize
 from textual.widgets import Tab, Tabs
 
 from .commands import PANES
-from .pane import Pane
+from .panes.pane import Pane
 
 if TYPE_CHECKING:
     from .app import VirbotApp

@@ -21,16 +21,16 @@ from textual.suggester import SuggestFromList
 from textual.widget import Widget
 from textual.widgets import Label
 
-from ..core import Approach, TaughtPoint
-from ..core.diagnostics import counted
-from ..core.language import MIN_GS_POINTS
-from ..core.workspace import Parameters
-from . import edits
-from .choice import Choice
+from ...core import Approach, TaughtPoint
+from ...core.diagnostics import counted
+from ...core.language import MIN_GS_POINTS
+from ...core.workspace import Parameters
+from ..dialogs.screens import prompt
+from ..state import edits
+from ..state.draft import Draft
+from ..widgets.choice import Choice
+from ..widgets.row_table import Column, RowTable
 from .pane import Pane
-from .planning import Draft
-from .row_table import Column, RowTable
-from .screens import prompt
 
 APPROACHES = tuple(Approach)
 SUMMARY_LINES = 3

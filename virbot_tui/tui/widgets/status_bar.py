@@ -9,11 +9,11 @@ from rich.text import Text
 from textual.reactive import var
 from textual.widget import Widget
 
-from ..core.diagnostics import counted
-from .run_controller import IDLE, RunState, first_failure, rate_name, refusal, run_time
+from ...core.diagnostics import counted
+from ..state.run_controller import IDLE, RunState, first_failure, rate_name, refusal, run_time
 
 if TYPE_CHECKING:
-    from ..core.check import CheckResult
+    from ...core.check import CheckResult
 
 _RUN_SYMBOLS = {"running": "▶", "paused": "⏸", "done": "■", "stopped": "■", "failed": "✗"}
 BAR_WIDTH = 20

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
-from virbot_tui.tui.text_changes import LINE_DIFFED, Replacement, replacements
+from virbot_tui.tui.state.text_changes import LINE_DIFFED, Replacement, replacements
 
 
 def applied(old: str, places: list[Replacement]) -> str:

@@ -22,7 +22,7 @@ from textual.app import App, ComposeResult
 from textual.widgets import TextArea
 from tui_helpers import burst, settle, with_program
 
-from virbot_tui.tui.editor_pane import ProgramEditor
+from virbot_tui.tui.panes.editor_pane import ProgramEditor
 
 pytestmark = pytest.mark.tui
 

@@ -3,7 +3,7 @@
 The editor owns the program's text: what is typed stays as typed, and the app reads it from the editor
 (:attr:`EditorPane.typed_text`) when it needs it, never writing back what the editor made. A change made
 elsewhere (a rename, an undo of a workspace edit) arrives as a new ``program`` and is made as edits at the
-places that differ (:mod:`text_changes`), keeping the cursor and the editor's undo history; only another
+places that differ (:mod:`..state.text_changes`), keeping the cursor and the editor's undo history; only another
 file is loaded afresh. Its gutter numbers are the file's own lines, so they match the diagnostics (and
 ``virbot check``). Lines with a problem get a marker in the gutter and
 the offending text underlined; while a program runs, its running line is highlighted.
@@ -27,17 +27,17 @@ from textual.widgets import OptionList, Static, TextArea
 from textual.widgets.option_list import Option
 from textual.widgets.text_area import Edit, Selection
 
-from ..core.diagnostics import Diagnostic, counted
-from ..core.program_text import tokenize_for_highlight
-from .keys import InlineBindings
+from ...core.diagnostics import Diagnostic, counted
+from ...core.program_text import tokenize_for_highlight
+from ..keys import InlineBindings
+from ..playback import RATE_KEYS
+from ..state.run_controller import IDLE, RunState
+from ..state.session import FailedFile, ProgramText
+from ..state.text_changes import replacements
 from .pane import Pane
-from .playback import RATE_KEYS
-from .run_controller import IDLE, RunState
-from .session import FailedFile, ProgramText
-from .text_changes import replacements
 
 if TYPE_CHECKING:
-    from ..core.check import CheckResult
+    from ...core.check import CheckResult
 
 Mark = tuple[int, int, str]  # start and end column in the editor's line, severity
 

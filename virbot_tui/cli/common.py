@@ -33,20 +33,30 @@ def print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None:
         print(diagnostic.format(filename), file=sys.stderr)
 
 
-def load(path: str) -> tuple[Workspace, list[Diagnostic]] | int:
-    """The workspace at ``path`` and its diagnostics, or the exit code once the reason was said: 2 when the file
-    cannot be read, 1 when it is not a workspace."""
+class CommandFailed(Exception):
+    """A command stops here with ``exit_code``, its reason (the message, when there is one) said on stderr by
+    :func:`guarded`, the one place that turns errors into exit codes. Not a VirbotError: the core (and
+    numpy with it) is imported only by the commands that need it."""
+
+    def __init__(self, message: str | None, exit_code: int) -> None:
+        super().__init__(message or "")
+        self.message = message
+        self.exit_code = exit_code
+
+
+def load(path: str) -> tuple[Workspace, list[Diagnostic]]:
+    """The workspace at ``path`` and its diagnostics. CommandFailed with exit code 2 when the file cannot be
+    read, 1 (its errors printed) when it is not a workspace."""
     from ..core.diagnostics import sort_key
     from ..core.workspace import WorkspaceError, load_workspace
 
     try:
         workspace, diagnostics = load_workspace(path, editable=False)  # read, never edited here
     except WorkspaceError as error:
-        say(str(error))
-        return EXIT_USAGE
+        raise CommandFailed(str(error), EXIT_USAGE) from None
     if workspace is None:
         print_diagnostics(sorted(diagnostics, key=sort_key), path)
-        return EXIT_ERRORS
+        raise CommandFailed(None, EXIT_ERRORS)
     return workspace, diagnostics
 
 
@@ -155,13 +165,17 @@ def terminating_signals() -> Iterator[None]:
 
 
 def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
-    """Run ``command`` and return its exit code, or the one of what stopped it, said in one line: a reader
-    that left (quietly), a stdout that refused the output, ctrl+c, SIGTERM or SIGHUP, running out of memory,
-    or a bug (with its traceback only when VIRBOT_TRACEBACK is set)."""
+    """Run ``command`` and return its exit code, or the one of what stopped it, said in one line: a
+    CommandFailed, a reader that left (quietly), a stdout that refused the output, ctrl+c, SIGTERM or SIGHUP,
+    running out of memory, or a bug (with its traceback only when VIRBOT_TRACEBACK is set)."""
     if sys.stderr is None:  # closed (2>&-): print would send the messages to stdout, among the data
         sys.stderr = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the process
     try:
         return command()
+    except CommandFailed as failure:
+        if failure.message:
+            say(failure.message)
+        return failure.exit_code
     except BrokenPipeError:
         # The reader went away (`virbot run … | head`): stop quietly.
         _drop_stdout()
@@ -184,9 +198,10 @@ def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
         from ..core.memory import is_out_of_memory
 
         if not is_out_of_memory(error):
-            what = " ".join(str(error).split())
+            from ..core.errors import describe_bug
+
             say(
-                f"internal error: {type(error).__name__}: {what} (a bug in virbot {__version__}: please "
+                f"internal error: {describe_bug(error)} (a bug in virbot {__version__}: please "
                 "report it with the file that caused it; VIRBOT_TRACEBACK=1 shows where it happened)"
             )
             return EXIT_USAGE

@@ -99,10 +99,7 @@ def export_program(options: argparse.Namespace) -> int:
         return EXIT_USAGE
     if writes_over_the_workspace(options.out, options.file, "the export"):
         return EXIT_USAGE
-    loaded = load(options.file)
-    if isinstance(loaded, int):
-        return loaded
-    workspace, diagnostics = loaded
+    workspace, diagnostics = load(options.file)
     result = check_workspace(workspace, diagnostics, file_positions=True)
     print_diagnostics(result.diagnostics, options.file)
     if not result.ok:

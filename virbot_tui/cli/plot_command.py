@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, print_diagnostics, printing, say, stdout_closed
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, CommandFailed, print_diagnostics, printing, say, stdout_closed
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
@@ -92,8 +92,7 @@ def plot_program(options: argparse.Namespace) -> int:
     try:
         result = check_file(options.file)
     except WorkspaceError as error:
-        say(str(error))
-        return EXIT_USAGE
+        raise CommandFailed(str(error), EXIT_USAGE) from None
     print_diagnostics(result.diagnostics, options.file)
     if result.plan is None:  # not a workspace, or a path too long to hold: nothing to draw
         return EXIT_ERRORS

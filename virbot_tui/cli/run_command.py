@@ -90,10 +90,7 @@ def run_program(options: argparse.Namespace) -> int:
     if writer_class.binary and to_stdout and sys.stdout is not None and sys.stdout.isatty():
         say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
         return EXIT_USAGE
-    loaded = load(options.file)
-    if isinstance(loaded, int):
-        return loaded
-    workspace, diagnostics = loaded
+    workspace, diagnostics = load(options.file)
     overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
     for name, value in overrides.items():
         warning = parameter_warning(name, value) if value is not None else None

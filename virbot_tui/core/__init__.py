@@ -8,6 +8,7 @@
 
 from .curves import catmull_rom, line, unwrap_degrees
 from .diagnostics import Diagnostic, Span
+from .errors import EditRefused, VirbotError
 from .planning import (
     CSV_COLUMNS,
     ControlPointCheck,
@@ -30,6 +31,7 @@ __all__ = [
     "Approach",
     "ControlPointCheck",
     "Diagnostic",
+    "EditRefused",
     "GoPosition",
     "GoSmooth",
     "Gripper",
@@ -43,6 +45,7 @@ __all__ = [
     "Samples",
     "Span",
     "TaughtPoint",
+    "VirbotError",
     "catmull_rom",
     "check_control_points",
     "line",

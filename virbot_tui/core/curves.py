@@ -13,6 +13,7 @@ from functools import cache
 import numpy as np
 
 from .arrays import check_range, real_array, real_scalar, show
+from .errors import VirbotError
 from .parallel import for_row_ranges
 
 MAX_GRANULARITY = 100_000
@@ -308,7 +309,7 @@ def spline_coefficients_trusted(
     repeated = np.flatnonzero(np.diff(knots) <= 0)
     if len(repeated):
         i = int(repeated[0])
-        raise ValueError(f"points {i} and {i + 1} are equal: a {parameterization} curve needs distinct points")
+        raise CoincidentPoints(f"points {i} and {i + 1} are equal: a {parameterization} curve needs distinct points")
     return _barry_goldman(points, knots)
 
 
@@ -336,7 +337,11 @@ SAME_PLACE_MM = 1e-6
 COLLINEAR_MM = 0.01
 
 
-class DegenerateArc(ValueError):
+class CoincidentPoints(VirbotError, ValueError):
+    """Two neighbouring points at one place, through which a centripetal or chordal curve has no knots."""
+
+
+class DegenerateArc(VirbotError, ValueError):
     """Three points through which no circle passes; the message says why, in terms of start, via and end."""
 
 

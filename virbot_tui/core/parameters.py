@@ -21,6 +21,7 @@ from types import MappingProxyType
 
 from .curves import MAX_GRANULARITY
 from .diagnostics import did_you_mean, show_value, shown_name
+from .errors import EditRefused
 from .robot import ELBOWS, ER4PC_TABLE
 
 STRATEGIES = ("two-pass", "fused")
@@ -81,11 +82,11 @@ class ParameterSpec:
         return f"{noun} {lower} and {upper}"
 
     def check(self, value: object) -> ParameterValue:
-        """``value`` as the parameter stores it, or ValueError saying why it is not valid.
+        """``value`` as the parameter stores it, or EditRefused saying why it is not valid.
 
         No reading of text: ``"50"`` is not a granularity (see :func:`validate_parameter` for typed-in text).
         """
-        problem = ValueError(f"{self.name} must be {self.expectation}, got {show_value(value)}")
+        problem = EditRefused(f"{self.name} must be {self.expectation}, got {show_value(value)}")
         if self.kind is str:
             if not isinstance(value, str) or value.strip().lower() not in self.choices:
                 raise problem
@@ -99,7 +100,7 @@ class ParameterSpec:
             raise problem
         # Compared, never converted, until known to be in range: math.isfinite(10**400) overflows.
         if not isinstance(value, numbers.Integral) and not -math.inf < value < math.inf:
-            raise ValueError(f"{self.name} must be a finite number, got {show_value(value)}")
+            raise EditRefused(f"{self.name} must be a finite number, got {show_value(value)}")
         if not self._within(value):
             raise problem
         return int(value) if self.kind is int else float(value)
@@ -228,24 +229,24 @@ def parameter_specs() -> tuple[ParameterSpec, ...]:
 
 
 def parameter_spec(name: str) -> ParameterSpec:
-    """The parameter called ``name``, or ValueError naming the parameters there are."""
+    """The parameter called ``name``, or EditRefused naming the parameters there are."""
     if not isinstance(name, str):
-        raise ValueError(f"a parameter name is text, got {show_value(name)}; known: {', '.join(PARAMETERS)}")
+        raise EditRefused(f"a parameter name is text, got {show_value(name)}; known: {', '.join(PARAMETERS)}")
     spec = PARAMETERS.get(name)
     if spec is None:
         suggestion = did_you_mean(name, PARAMETERS)
         also = f" (did you mean {suggestion}?)" if suggestion else ""
-        raise ValueError(f"unknown parameter {shown_name(str(name))}{also}; known: {', '.join(PARAMETERS)}")
+        raise EditRefused(f"unknown parameter {shown_name(str(name))}{also}; known: {', '.join(PARAMETERS)}")
     return spec
 
 
 def check_parameter(name: str, value: object) -> ParameterValue:
-    """A value from a file or the API, as parameter ``name`` stores it, or ValueError saying why not."""
+    """A value from a file or the API, as parameter ``name`` stores it, or EditRefused saying why not."""
     return parameter_spec(name).check(value)
 
 
 def validate_parameter(name: str, raw_value: object) -> ParameterValue:
-    """The value of parameter ``name`` from a typed-in string or a value, or ValueError saying why not.
+    """The value of parameter ``name`` from a typed-in string or a value, or EditRefused saying why not.
 
     Strings are read as a user types them ("50", "0.5", "true", "UP"); other values must already have
     the right type (integers are accepted for numbers).

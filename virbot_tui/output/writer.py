@@ -6,6 +6,8 @@ from typing import TYPE_CHECKING, BinaryIO, ClassVar
 
 import numpy as np
 
+from ..core.errors import VirbotError
+
 if TYPE_CHECKING:
     from ..core.planning import Samples
 
@@ -16,7 +18,7 @@ ROWS_PER_BATCH = 65_536
 _COLUMN_NAMES = {"pose": ("x", "y", "z", "pitch", "roll"), "joints": ("j1", "j2", "j3", "j4", "j5")}
 
 
-class OutputRefused(ValueError):
+class OutputRefused(VirbotError, ValueError):
     """A writer will not write what it was given (a non-finite value, ...): the message says why, in one line."""
 
 

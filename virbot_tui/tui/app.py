@@ -25,8 +25,10 @@ from textual.containers import Horizontal, Vertical
 from textual.reactive import var
 from textual.timer import Timer
 
+from .. import __version__
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
+from ..core.errors import EditRefused, describe_bug
 from ..core.workspace import Parameters
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
@@ -237,8 +239,10 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         """Change the workspace: every edit comes here, in the order asked. The reason it is refused, or None."""
         try:
             done = self.session.apply(edit)
-        except ValueError as error:
-            return str(error)
+        except EditRefused as refusal:
+            return str(refusal)
+        except Exception as error:  # a bug, not a refusal: said as one, and the app keeps the user's work
+            return bug_report(error)
         if done is not None:
             self.show_changes(edit.parts)
             if done.announce:
@@ -259,8 +263,11 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def _cross_history(self, cross: Callable[[], Step | None], verb: str, nothing: str) -> None:
         try:
             step = cross()
-        except ValueError as error:
-            self.notify(f"cannot undo or redo that: {error}", severity="error")
+        except EditRefused as refusal:
+            self.notify(f"cannot undo or redo that: {refusal}", severity="error")
+            return
+        except Exception as error:  # a bug: said as one, the history as it was
+            self.notify(bug_report(error), severity="error", title="internal error")
             return
         if step is None:
             self.notify(nothing)
@@ -387,6 +394,14 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             return
         self.show_pane(action.pane.PANE_ID)
         await self.pane(action.pane.PANE_ID).run_action(action.binding.action)
+
+
+def bug_report(error: Exception) -> str:
+    """How the app says a bug, unlike a refusal: what failed, and that the work is still open to be saved."""
+    return (
+        f"internal error: {describe_bug(error)} (a bug in virbot {__version__}: please report it; "
+        "nothing is lost: save your work)"
+    )
 
 
 def _same_inputs(planned: CheckResult, replanned: CheckResult) -> bool:

@@ -14,6 +14,8 @@ from typing import Generic, TypeVar
 from textual.app import App
 from textual.timer import Timer
 
+from ..core.errors import describe_bug
+
 Output = TypeVar("Output")
 
 
@@ -88,7 +90,7 @@ class LatestOnly(Generic[Output]):
         try:
             return work(), None
         except Exception as error:  # a planning bug must not take the editor and the user's work with it
-            return None, f"{type(error).__name__}: {error}"
+            return None, describe_bug(error)
 
     def _finish(self, output: Output | None, error: str | None) -> None:
         self._running = False

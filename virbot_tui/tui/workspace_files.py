@@ -7,6 +7,7 @@ from collections.abc import Awaitable, Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..core.errors import EditRefused
 from ..core.workspace import SaveRefused, WorkspaceError, check_save_target
 from .dialogs.screens import Choice, ConfirmScreen, path_prompt
 from .state.session import OpenFailed, open_session
@@ -38,7 +39,7 @@ class FileActions:
                 return str(refused)
             self.call_later(self._ask_to_overwrite, path, then)
             return None
-        except (ValueError, WorkspaceError) as error:
+        except (EditRefused, WorkspaceError) as error:
             return str(error)
         self.notify(f"saved {written.name}")
         self.update_title()

@@ -8,6 +8,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ..diagnostics import Diagnostic
+from ..errors import VirbotError
 from ..parameters import PARAMETERS, check_parameter
 from ..robot import STATUS_NAMES
 from ..statements import PointRef, Statement
@@ -37,7 +38,7 @@ COLLISION = len(STATUS_NAMES)
 SAMPLE_STATUS_NAMES = (*STATUS_NAMES, "collision")
 
 
-class PathTooLong(ValueError):
+class PathTooLong(VirbotError, ValueError):
     """A two-pass plan would not fit in memory."""
 
 

@@ -15,6 +15,7 @@ import tomlkit.items
 
 from ..collision import Obstacle
 from ..diagnostics import listed_names, show_value, shown_name
+from ..errors import EditRefused
 from ..memory import is_out_of_memory
 from ..parameters import ParameterValue, validate_parameter
 from ..points import TaughtPoint
@@ -26,7 +27,7 @@ from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
 
 
-class NotEditable(ValueError):
+class NotEditable(EditRefused):
     """A file tomlkit cannot parse, or cannot write back byte for byte: it can be read, not edited.
 
     ``line`` (1-based) is where tomlkit stopped, when it says.
@@ -136,13 +137,13 @@ class Workspace:
 
     def set_control_points(self, names: Iterable[str]) -> None:
         if isinstance(names, (str, bytes)) or not isinstance(names, Iterable):
-            raise ValueError(f"control points are a list of point names, got {show_value(names)}")
+            raise EditRefused(f"control points are a list of point names, got {show_value(names)}")
         names = list(names)
         for name in names:
             _require_text("a control point", name)
         unknown = [name for name in names if name not in self.points]
         if unknown:
-            raise ValueError(
+            raise EditRefused(
                 f"unknown point {shown_name(unknown[0])} in control points; defined: {listed_names(self.points)}"
             )
         old = self.document.get("control_points")
@@ -163,10 +164,10 @@ class Workspace:
     def set_point(self, point: TaughtPoint) -> None:
         """Add or replace a point, written in its own form (joints or xyz); new points go last."""
         if not isinstance(point, TaughtPoint):
-            raise ValueError(f"set_point takes a TaughtPoint, got {show_value(point)}")
+            raise EditRefused(f"set_point takes a TaughtPoint, got {show_value(point)}")
         problem = point_name_problem(point.name)
         if problem:
-            raise ValueError(problem)
+            raise EditRefused(problem)
         table = self._points_table()
         old = table.get(point.name)
         table[point.name] = _point_item(point, as_table=isinstance(old, tomlkit.items.Table))
@@ -178,14 +179,14 @@ class Workspace:
         _require_text("the point to rename", old)
         _require_text("the new name", new)
         if old not in self.points:
-            raise ValueError(f"no point named {shown_name(old)}")
+            raise EditRefused(f"no point named {shown_name(old)}")
         if new == old:
             return
         problem = point_name_problem(new)
         if problem:
-            raise ValueError(problem)
+            raise EditRefused(problem)
         if new in self._points_table():
-            raise ValueError(f"a point named {shown_name(new)} already exists")
+            raise EditRefused(f"a point named {shown_name(new)} already exists")
         self._document = _renamed_key(self.dumps(), ("points", old), new)
         self.points = {new if name == old else name: point for name, point in self.points.items()}
         self.points[new] = replace(self.points[new], name=new)
@@ -198,7 +199,7 @@ class Workspace:
         """Remove a point and its entries in control_points; the program is left for the checker to flag."""
         _require_text("the point to delete", name)
         if name not in self.points:
-            raise ValueError(f"no point named {shown_name(name)}")
+            raise EditRefused(f"no point named {shown_name(name)}")
         del self._points_table()[name]
         del self.points[name]
         if name in self.control_points:
@@ -206,7 +207,7 @@ class Workspace:
         self._refresh_program_position("points")
 
     def set_parameter(self, name: str, value: object) -> ParameterValue:
-        """Validate (ValueError with the reason) and store a parameter; returns the stored value."""
+        """Validate (EditRefused with the reason) and store a parameter; returns the stored value."""
         checked = validate_parameter(name, value)
         if "parameters" not in self.document:
             self.document["parameters"] = tomlkit.table()
@@ -218,7 +219,7 @@ class Workspace:
     def set_approach(self, approach: Approach | None) -> None:
         """Store the Control Points list's approach (None: take the key out of the file)."""
         if approach is not None and not isinstance(approach, Approach):
-            raise ValueError(f"the approach must be one of {', '.join(APPROACH_NAMES)}, got {approach!r}")
+            raise EditRefused(f"the approach must be one of {', '.join(APPROACH_NAMES)}, got {approach!r}")
         if approach is None:
             self.document.pop("approach", None)
         else:
@@ -245,7 +246,7 @@ class Workspace:
 
 def _require_text(what: str, value: object) -> None:
     if not isinstance(value, str):
-        raise ValueError(f"{what} must be text, got {show_value(value)}")
+        raise EditRefused(f"{what} must be text, got {show_value(value)}")
 
 
 def _line_count(item: object) -> int | None:
@@ -260,7 +261,7 @@ def _renamed_key(text: str, path: tuple[str, ...], new: str) -> tomlkit.TOMLDocu
     source = SourceMap(text)
     place = source.places.get(path)
     if place is None:
-        raise ValueError(f"cannot find {'.'.join(path)} in the file to rename it")
+        raise EditRefused(f"cannot find {'.'.join(path)} in the file to rename it")
     line0, col0, end0 = place
     start, end = source.offset(line0, col0), source.offset(line0, end0)
     renamed = text[:start] + new + text[end:]
@@ -270,7 +271,7 @@ def _renamed_key(text: str, path: tuple[str, ...], new: str) -> tomlkit.TOMLDocu
         before, after = before[key], after[key]
     expected = {new if key == old else key: value for key, value in before.items()}
     if after != expected or list(after) != list(expected):
-        raise ValueError(f"cannot rename {'.'.join(path)} in place in this file")
+        raise EditRefused(f"cannot rename {'.'.join(path)} in place in this file")
     return tomlkit.parse(renamed)
 
 
@@ -292,7 +293,7 @@ def _program_item(text: str, *, prefer_literal: bool) -> tomlkit.items.String:
     except (tomllib.TOMLDecodeError, UnicodeEncodeError):
         stored = None
     if stored != text:
-        raise ValueError("the program holds characters a TOML file cannot store")
+        raise EditRefused("the program holds characters a TOML file cannot store")
     return tomlkit.parse(f"program = {source}")["program"]
 
 

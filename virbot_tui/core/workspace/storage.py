@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Literal
 
 from ..diagnostics import Diagnostic, show_value, shown_name
+from ..errors import EditRefused, VirbotError
 from ..file_targets import reason, write_atomically
 from ..memory import is_out_of_memory, memory_limits, memory_shortfall
 from ..parameters import ParameterSpec, parameter_specs
@@ -24,7 +25,7 @@ from .toml_errors import toml_error
 LARGEST_FILE = 8 * 2**20
 
 
-class WorkspaceError(Exception):
+class WorkspaceError(VirbotError):
     """A workspace file that cannot be read or written at all; the message is one line."""
 
 
@@ -274,10 +275,10 @@ def _why_not_a_workspace(path: Path) -> str | None:
 
 def _save_target(workspace: Workspace, path: Path | str | None) -> Path:
     if not isinstance(workspace, Workspace):
-        raise ValueError("refusing to save: the workspace did not load, so there is nothing valid to write")
+        raise EditRefused("refusing to save: the workspace did not load, so there is nothing valid to write")
     target = Path(path) if path is not None else workspace.path
     if target is None:
-        raise ValueError("the workspace has no file yet: give a path to save it to")
+        raise EditRefused("the workspace has no file yet: give a path to save it to")
     return target
 
 
@@ -290,7 +291,7 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None, *, over
     the text keeps the byte-order mark and line endings it was read with (``Workspace.form``).
 
     Unless ``overwrite``, a save that would lose something on disk raises SaveRefused (``check_save_target``).
-    ValueError when there is nothing valid to write; WorkspaceError when the file cannot be written.
+    EditRefused when there is nothing valid to write; WorkspaceError when the file cannot be written.
     """
     target = _save_target(workspace, path)
     if not overwrite:
@@ -300,7 +301,7 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None, *, over
         encoded = workspace.form.encode(text)
         tomllib.loads(encoded.removeprefix(BYTE_ORDER_MARK).decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
-        raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
+        raise EditRefused(f"refusing to save {target}: the edited document would not read back ({error})") from None
     try:
         write_atomically(target, encoded)
     except OSError as error:

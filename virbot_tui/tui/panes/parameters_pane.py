@@ -19,6 +19,7 @@ from textual.widget import Widget
 from textual.widgets import Checkbox, Input, Label, Static
 
 from ...core.diagnostics import show_value
+from ...core.errors import EditRefused
 from ...core.parameters import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
 from ...core.workspace import Parameters
 from ..state import edits
@@ -36,7 +37,7 @@ class ParameterValidator(Validator):
     def validate(self, value: str) -> ValidationResult:
         try:
             validate_parameter(self.parameter, value)
-        except ValueError as error:
+        except EditRefused as error:
             return self.failure(str(error), value)
         return self.success()
 
@@ -157,7 +158,7 @@ class ParametersPane(Pane):
     def take(self, name: str, typed: object) -> None:
         try:
             value = validate_parameter(name, typed)
-        except ValueError as error:
+        except EditRefused as error:
             self.refuse(name, str(error))
             return
         if value == getattr(self.parameters, name) and type(value) is type(getattr(self.parameters, name)):

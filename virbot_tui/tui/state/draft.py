@@ -14,7 +14,7 @@ import numpy as np
 
 from ...core import Approach, RobotModel, TaughtPoint
 from ...core.collision import World
-from ...core.curves import smooth_curve
+from ...core.curves import CoincidentPoints, smooth_curve
 from ...core.diagnostics import Diagnostic
 from ...core.language import MIN_GS_POINTS
 from ...core.planning.control_points import NO_SUCH_POINT, solve_control_points
@@ -145,7 +145,7 @@ def compute_draft(
     if len(known) >= MIN_GS_POINTS and len(known) == len(names):
         try:
             curve = smooth_curve(targets[:, :3], granularity, tension, parameterization)
-        except ValueError:  # two points at one place leave no knots: the program's check says so
+        except CoincidentPoints:  # no knots: the program's check says so
             curve = smooth_curve(targets[:, :3], granularity, tension)
     return Draft(
         tuple(names),

@@ -23,6 +23,7 @@ import numpy as np
 
 from ...core import Approach, RobotModel, TaughtPoint
 from ...core.diagnostics import show_value
+from ...core.errors import EditRefused
 from ...core.workspace import Workspace, loads_workspace
 
 # What an edit can change; "file": another workspace was opened.
@@ -40,7 +41,7 @@ class Done:
 
 
 # Changes the workspace given the arm's joints (degrees); None when there was nothing to change.
-# A ValueError is a refusal, with the reason.
+# An EditRefused is a refusal, with the reason.
 Change = Callable[[Workspace, np.ndarray], Done | None]
 
 
@@ -93,7 +94,7 @@ def duplicate_point(name: str) -> Edit:
     @_edit("points")
     def duplicate(workspace: Workspace, posture: np.ndarray) -> Done:
         if name not in workspace.points:
-            raise ValueError(f"no point named {name!r}")
+            raise EditRefused(f"no point named {name!r}")
         copy = replace(workspace.points[name], name=first_free_name(workspace.points))
         done = _add_point(copy).change(workspace, posture)
         return replace(done, label=f"duplicate {name} as {copy.name}", announce=f"{copy.name} is a copy of {name}")  # type: ignore[arg-type]
@@ -177,7 +178,7 @@ def _read_back(text: str, redo: Edit) -> Edit:
         # Read, not parsed for editing: an undo after another costs no tomlkit, the next edit parses it.
         restored, problems = loads_workspace(text, workspace.path, editable=False)
         if restored is None:  # the text was this app's own workspace: only a bug gets here
-            raise ValueError(f"cannot read the earlier workspace back: {problems[0].message}")
+            raise EditRefused(f"cannot read the earlier workspace back: {problems[0].message}")
         restored.form, restored.disk = workspace.form, workspace.disk  # the same file as before
         restored.set_program(workspace.program)
         return Done("put back the workspace", redo, workspace=restored)
@@ -346,7 +347,7 @@ class History:
         self.redoable.clear()
 
     def undo(self, apply: Callable[[Edit], Done | None]) -> Step | None:
-        """Undo the last step with ``apply``: the step, or None when there is nothing to undo. A ValueError
+        """Undo the last step with ``apply``: the step, or None when there is nothing to undo. An EditRefused
         from ``apply`` leaves the history as it was."""
         return self._cross(self.undoable, self.redoable, apply)
 

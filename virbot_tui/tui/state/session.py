@@ -15,6 +15,7 @@ import numpy as np
 
 from ...core import ER4PC, Approach, Diagnostic, GoSmooth, RobotModel
 from ...core.diagnostics import counted
+from ...core.errors import EditRefused
 from ...core.language import parse_program
 from ...core.workspace import (
     Workspace,
@@ -112,13 +113,13 @@ class Session:
         return True
 
     def store_program(self) -> None:
-        """Write the typed program into the workspace; ValueError when TOML cannot hold it."""
+        """Write the typed program into the workspace; EditRefused when TOML cannot hold it."""
         if self._typed_program is not None:
             self.workspace.set_program(self._typed_program)
             self._typed_program = None
 
     def apply(self, edit: Edit) -> Done | None:
-        """Make the change (None: there was nothing to change); its ValueError, the refusal, propagates."""
+        """Make the change (None: there was nothing to change); its EditRefused, the refusal, propagates."""
         done = self._change(edit)
         if done is not None:
             self.history.did(done)
@@ -162,12 +163,12 @@ class Session:
         return self.bundled_demo or self.workspace.path is None
 
     def save(self, path: Path | None = None, *, overwrite: bool = False) -> Path:
-        """Save atomically (to ``path``: save as); ValueError or WorkspaceError with the reason, SaveRefused
+        """Save atomically (to ``path``: save as); EditRefused or WorkspaceError with the reason, SaveRefused
         when the save would lose what is on disk and ``overwrite`` is not given (see ``save_workspace``)."""
         if path is None and self.must_save_as:
-            raise ValueError("choose a file name to save to")
+            raise EditRefused("choose a file name to save to")
         if path is not None and self.bundled_demo and _same_file(path, self.workspace.path):
-            raise ValueError("the bundled demo is read-only: choose another file name")
+            raise EditRefused("the bundled demo is read-only: choose another file name")
         self.store_program()
         written = save_workspace(self.workspace, path, overwrite=overwrite)
         self._saved_state = self.history.state

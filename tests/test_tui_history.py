@@ -15,7 +15,6 @@ from virbot_tui.tui.state import edits
 from virbot_tui.tui.state.edits import HISTORY_STEPS
 from virbot_tui.tui.state.session import Session, open_session
 
-pytestmark = pytest.mark.tui
 DATA = Path(__file__).parent / "data"
 ROBOT = ER4PC()
 

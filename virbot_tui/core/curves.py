@@ -140,12 +140,32 @@ class CurveSampler:
 
 
 def catmull_rom(points: np.ndarray, granularity: int = 50, tension: float = 0.5) -> np.ndarray:
-    """Catmull-Rom samples through every point.
+    """Catmull-Rom samples through every point (the paper's uniform curve).
 
-    ``(n, d)`` finite points (n >= 2, any d, any unit) -> ``((n-1)*g + 1, d)`` samples at u = k/g of each
-    segment, row-major (C-contiguous), the last sample exactly the last point. Angles should be unwrapped
-    first (see :func:`unwrap_degrees`). Bad arguments, and points and tension whose curve would overflow a
-    float, raise ValueError.
+    Parameters
+    ----------
+    points : array_like, (n, d)
+        n >= 2 finite points, any dimension d and unit. Angles should be unwrapped first
+        (:func:`unwrap_degrees`).
+    granularity : int
+        Samples per segment g, from 1 to MAX_GRANULARITY.
+    tension : float
+        The tension T of the basis matrix, from -10 to 10; 0.5 is the standard curve.
+
+    Returns
+    -------
+    ndarray, ((n-1)*g + 1, d), C-contiguous
+        The samples at u = k/g of each segment, in order; the last one exactly the last point.
+
+    Raises
+    ------
+    ValueError
+        Bad arguments, or points and tension whose curve would overflow a float.
+
+    Examples
+    --------
+    >>> catmull_rom([[0, 0], [10, 0], [10, 10]], granularity=2).tolist()
+    [[0.0, 0.0], [5.0, -0.625], [10.0, 0.0], [10.625, 5.0], [10.0, 10.0]]
     """
     g = validate_granularity(granularity)
     p = _validate_points(points)
@@ -177,7 +197,30 @@ def _sampled(coefficients: np.ndarray, granularity: int, last: np.ndarray) -> np
 
 
 def line(start: np.ndarray, end: np.ndarray, granularity: int) -> np.ndarray:
-    """A straight line: ``(d,)`` start and end -> ``(g + 1, d)`` evenly spaced samples, both ends included."""
+    """A straight line of evenly spaced samples.
+
+    Parameters
+    ----------
+    start, end : array_like, (d,)
+        The two ends, finite, of the same length d (any unit).
+    granularity : int
+        The number of steps g, from 1 to MAX_GRANULARITY.
+
+    Returns
+    -------
+    ndarray, (g + 1, d)
+        The samples from ``start`` to ``end``, both included.
+
+    Raises
+    ------
+    ValueError
+        Ends of another shape or of different lengths, values not finite, or ends too far apart for float64.
+
+    Examples
+    --------
+    >>> line([0, 0], [10, 20], 2).tolist()
+    [[0.0, 0.0], [5.0, 10.0], [10.0, 20.0]]
+    """
     g = validate_granularity(granularity)
     ends = []
     for name, value in (("start", start), ("end", end)):

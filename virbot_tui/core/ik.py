@@ -34,8 +34,9 @@ _LIMIT_TOLERANCE_DEG = 1e-9
 _REACH_TOLERANCE_MM = 1e-9
 # A wrist centre exactly on the shoulder has no direction: it is taken this far in front of it.
 _NEAREST_WRIST_MM = 1e-9
-# Poses solved at once: 8 columns of this many floats stay in a core's 512 KiB L2 cache, and each numpy call
-# is still long enough that its overhead is small (measured: 16384 beat 4096, 65536 and the whole array).
+# Poses solved at once: long enough that each numpy call's overhead is small, short enough that a block's
+# temporaries stay a few MB (measured on 400,000 poses: 4096 took 1.26x as long; 16384, 65536 and the whole
+# array came within 2 % of this).
 BLOCK_POSES = 32_768
 
 _DEG = 180.0 / np.pi

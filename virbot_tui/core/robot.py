@@ -245,8 +245,22 @@ class RobotModel:
     def fk_frames(self, joints: np.ndarray) -> np.ndarray:
         """Joint positions for drawing the arm.
 
-        ``(N, 5)`` degrees -> ``(N, 6, 3)`` mm: floor under the base, shoulder, elbow, wrist, wrist (roll
-        frame, same point) and TCP. A ``(5,)`` input gives ``(6, 3)``.
+        Parameters
+        ----------
+        joints : array_like, (N, 5) or (5,)
+            Joint angles in degrees (base, shoulder, elbow, pitch, roll), finite and within ±1e9.
+
+        Returns
+        -------
+        ndarray, (N, 6, 3) or (6, 3)
+            Points in mm: the floor under the base, shoulder, elbow, wrist, wrist again (the roll frame, the
+            same point) and the TCP.
+
+        Raises
+        ------
+        ValueError
+            ``joints`` of another shape, not real numbers, or a value not finite or beyond ±1e9, named with its
+            row and column.
         """
         q, single = _as_rows(joints, "joints")
         points = self._frames(q)[:, :, :3, 3].copy()
@@ -254,7 +268,29 @@ class RobotModel:
         return points[0] if single else points
 
     def fk(self, joints: np.ndarray) -> np.ndarray:
-        """``(N, 5)`` joints, degrees -> ``(N, 5)`` poses: x, y, z mm, pitch (wrapped to (-180, 180]), roll degrees."""
+        """Forward kinematics: the TCP's pose for each row of joints.
+
+        Parameters
+        ----------
+        joints : array_like, (N, 5) or (5,)
+            Joint angles in degrees (base, shoulder, elbow, pitch, roll), finite and within ±1e9.
+
+        Returns
+        -------
+        ndarray, (N, 5) or (5,)
+            Poses: x, y, z in mm, pitch in degrees wrapped to (-180, 180], roll in degrees.
+
+        Raises
+        ------
+        ValueError
+            ``joints`` of another shape, not real numbers (a masked array too), or a value not finite or beyond
+            ±1e9, named with its row and column.
+
+        Examples
+        --------
+        >>> ER4PC().fk([0, 0, 0, 0, 0]).round(3).tolist()
+        [603.125, 0.0, 349.0, 0.0, 0.0]
+        """
         q, single = _as_rows(joints, "joints")
         poses = self.fk_trusted(q)
         return poses[0] if single else poses
@@ -317,13 +353,38 @@ class RobotModel:
     def ik(
         self, poses: np.ndarray, elbow: str = "up", seed_base: float | None = None, out: np.ndarray | None = None
     ) -> IKSolution:
-        """Analytic IK of SPEC §1 for ``(N, 5)`` poses -> :class:`IKSolution` with ``(N, 5)`` degrees.
+        """Inverse kinematics in closed form (SPEC §1): the joints that put the TCP at each pose.
 
-        Every value of ``poses`` must be finite and within ±1e9 (mm, degrees), else ValueError naming it and
-        its row and column. ``seed_base`` (degrees) is the base angle held on the base axis before any
-        defined one; by default HOME's. Singular poses keep the previous pose's base angle. ``out``, an
-        ``(N, 5)`` float64 array of any memory layout, receives the joints (else they are a new C-ordered
-        array); after a ValueError for a value of ``poses`` it may hold the joints of some rows.
+        Parameters
+        ----------
+        poses : array_like, (N, 5) or (5,)
+            x, y, z in mm, pitch and roll in degrees; every value finite and within ±1e9.
+        elbow : {"up", "down"}
+            Which of the two solutions of the elbow to take.
+        seed_base : float, optional
+            The base angle (degrees) held on the base axis, where it is undefined, before any defined one;
+            HOME's by default. Later singular poses keep the previous pose's base angle.
+        out : ndarray, (N, 5) float64, optional
+            Receives the joints (any memory layout); after a ValueError it may hold some rows' joints.
+
+        Returns
+        -------
+        IKSolution
+            ``joints`` (N, 5) degrees (one row for a single pose) and, per pose, a status (``code``: ok,
+            unreachable, joint limit, singular), how far outside the reach it is (mm) and the first joint
+            beyond its limits. An unreachable pose is a status, never an exception or a silent NaN.
+
+        Raises
+        ------
+        ValueError
+            ``elbow`` not "up" or "down", ``out`` unfit, or ``poses`` of another shape, not real numbers, or
+            with a value not finite or beyond ±1e9, named with its row and column.
+
+        Examples
+        --------
+        >>> robot = ER4PC()
+        >>> robot.ik(robot.fk([10, 40, -60, -70, 5])).joints.round(6).tolist()
+        [[10.0, 40.0, -60.0, -70.0, 5.0]]
         """
         if not isinstance(elbow, str) or elbow not in ELBOWS:
             raise ValueError(f"elbow must be 'up' or 'down', got {show(elbow)}")

@@ -18,7 +18,20 @@ NO_SUCH_POINT = "no such point"  # the reason of a listed name the workspace doe
 
 
 def resolve_poses(points: Mapping[str, TaughtPoint], robot: RobotModel) -> dict[str, np.ndarray]:
-    """Every point's pose ``(5,)``: joint points through FK (all at once), Cartesian ones as given."""
+    """Every point's pose.
+
+    Parameters
+    ----------
+    points : mapping of str to TaughtPoint
+        Points taught in joints or in Cartesian coordinates.
+    robot : RobotModel
+        The arm whose forward kinematics turns joints into poses (all the points at once).
+
+    Returns
+    -------
+    dict of str to ndarray (5,)
+        x, y, z mm, pitch and roll degrees for each name, in the order of ``points``.
+    """
     joint_names = [name for name, p in points.items() if p.joints is not None]
     poses: dict[str, np.ndarray] = {}
     if joint_names:
@@ -176,9 +189,27 @@ def check_control_points(
     arm_pose: np.ndarray | None = None,
     world: World | None = None,
 ) -> list[tuple[str, bool, str]]:
-    """The Control Points pane's validation: (name, ok, reason) for each name, in order: ok when the arm
-    reaches the point without touching the table or a box of ``world`` (the table alone by default).
+    """The Control Points pane's validation, by inverse kinematics.
 
-    ``arm_pose`` is where the arm is for FIXED (HOME by default). Unknown names are reported, not raised.
+    Parameters
+    ----------
+    names : sequence of str
+        The control points, in order; unknown names are reported, not raised.
+    points : mapping of str to TaughtPoint
+        The taught points.
+    approach : Approach or None
+        The approach the points are taken with (None: as taught).
+    elbow : {"up", "down"}
+    robot : RobotModel
+    arm_pose : ndarray (5,), optional
+        Where the arm is for FIXED (HOME by default).
+    world : World, optional
+        The table alone by default, or with the workspace's boxes.
+
+    Returns
+    -------
+    list of (str, bool, str)
+        (name, ok, reason) for each name: ok when the arm reaches the point without touching the table or a
+        box; the reason says why not (unreachable by how far, a joint's limit, the base axis, a collision).
     """
     return solve_control_points(names, points, approach, elbow, robot, arm_pose, world).checks()

@@ -50,9 +50,37 @@ def plan(
     chunk: int | None = None,
     world: World | None = None,
 ) -> Plan:
-    """Plan and validate a program; ``params.strategy`` picks two-pass or fused (whose chunks are joined).
+    """Plan, validate and time a program: every sample of its path, with the arm's joints and the clock.
 
-    ``world`` is what the arm must not touch: the table alone by default (SPEC §9)."""
+    Parameters
+    ----------
+    statements : sequence of Statement
+        The parsed program (``core.language.parse_program``).
+    points : mapping of str to TaughtPoint
+        The taught points the statements name.
+    params : PlanParameters
+        Elbow, granularity, tension, speeds, ...; ``params.strategy`` picks two-pass or fused (whose chunks
+        are joined here).
+    robot : RobotModel, optional
+        The arm; the ER-4PC by default.
+    chunk : int, optional
+        The fused strategy's rows per chunk.
+    world : World, optional
+        What the arm must not touch: the table alone by default (SPEC §9).
+
+    Returns
+    -------
+    Plan
+        ``samples`` (pose, joints, the time ``t`` in s, line, status, ...), ``diagnostics`` (each failure of
+        the path at its statement) and ``duration`` (s).
+
+    Raises
+    ------
+    PathTooLong
+        A two-pass plan that would not fit in the memory available (the fused strategy needs less).
+
+    A statement naming a point that ``points`` lacks moves nowhere; ``core.check.check_workspace`` reports it.
+    """
     robot = robot or ER4PC()
     world = world or World()
     if params.strategy == "fused":
@@ -183,8 +211,18 @@ def plan_stream(
     chunk: int | None = None,
     world: World | None = None,
 ) -> PlanStream:
-    """The fused strategy (the paper's T3): iterate for Samples chunks of at most ``chunk`` rows (by default
-    a sixth of the path, within 8192 … DEFAULT_CHUNK rows)."""
+    """The fused strategy (the paper's T3) as a stream: the plan chunk by chunk, in bounded memory.
+
+    Parameters are those of :func:`plan`; ``chunk`` is at most the rows of a chunk (by default a sixth of the
+    path, within 8192 … DEFAULT_CHUNK rows).
+
+    Returns
+    -------
+    PlanStream
+        Iterate for Samples chunks in order (each chunk's arrays are reused for a later one: copy what is
+        kept); ``total`` is the number of samples; once iterated, its ``diagnostics`` and ``duration`` are
+        those :func:`plan` gives.
+    """
     return PlanStream(statements, points, params, robot or ER4PC(), chunk, world or World())
 
 

@@ -160,11 +160,27 @@ def _unusable(message: str, hint: str = "check the file in a text editor") -> Di
 
 
 def load_workspace(path: Path | str, *, editable: bool = True) -> tuple[Workspace | None, list[Diagnostic]]:
-    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used.
-    ``editable`` as for ``loads_workspace``.
+    """Read a workspace file.
 
-    The workspace remembers the file's byte-order mark and line endings (``form``) and the file as it was
-    read (``disk``), so that a save writes them back and notices a change made on disk since.
+    Parameters
+    ----------
+    path : path or str
+        The TOML file (at most LARGEST_FILE bytes, UTF-8).
+    editable : bool
+        Also parse it for editing in place (comments and layout kept), as the app does; ``False`` reads it
+        only, faster.
+
+    Returns
+    -------
+    (Workspace or None, list of Diagnostic)
+        The workspace, or None when the file cannot be used at all, and every problem found, each at its
+        line and column. The workspace remembers the file's byte-order mark and line endings (``form``) and
+        the file as it was read (``disk``), so that a save writes them back and notices a change made on disk.
+
+    Raises
+    ------
+    WorkspaceError
+        A file that cannot be read at all (missing, a folder, too large, not UTF-8, ...), said in one line.
     """
     if str(path) == "":
         raise WorkspaceError("an empty file name: give the path of a workspace file")
@@ -283,15 +299,35 @@ def _save_target(workspace: Workspace, path: Path | str | None) -> Path:
 
 
 def save_workspace(workspace: Workspace, path: Path | str | None = None, *, overwrite: bool = False) -> Path:
-    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+    """Write ``workspace`` to a file atomically.
 
     The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
-    target, so the target is always either the old file or the complete new one (``core.files``). The target
-    keeps its permissions, owner and group (a new file gets the usual ones), a symlink stays a symlink, and
-    the text keeps the byte-order mark and line endings it was read with (``Workspace.form``).
+    target, so the target is always either the old file or the complete new one (``core.file_targets``). The
+    target keeps its permissions, owner and group (a new file gets the usual ones), a symlink stays a symlink,
+    and the text keeps the byte-order mark and line endings it was read with (``Workspace.form``).
 
-    Unless ``overwrite``, a save that would lose something on disk raises SaveRefused (``check_save_target``).
-    EditRefused when there is nothing valid to write; WorkspaceError when the file cannot be written.
+    Parameters
+    ----------
+    workspace : Workspace
+        What to save, as loaded and edited.
+    path : path or str, optional
+        Where to (save as); by default the file it came from.
+    overwrite : bool
+        Save even over a file changed on disk since, or one that is not a workspace.
+
+    Returns
+    -------
+    Path
+        The path written.
+
+    Raises
+    ------
+    SaveRefused
+        Unless ``overwrite``, a save that would lose something on disk (``check_save_target``).
+    EditRefused
+        Nothing valid to write (a workspace that did not load, no path, text TOML cannot hold).
+    WorkspaceError
+        The file cannot be written (the reason in one line).
     """
     target = _save_target(workspace, path)
     if not overwrite:

@@ -104,12 +104,6 @@ def test_gp_with_an_approach_keeps_it():
     assert statement == GoPosition(Approach.BACK, PointRef("P2", Span(1, 9, 11)), Span(1, 1, 12))
 
 
-def test_gp_reads_a_lone_approach_word_as_the_point_name():
-    (statement,), diagnostics = parse_program("GP UP;")
-    assert diagnostics == []
-    assert statement.approach is None and statement.point.name == "UP"
-
-
 def test_gs_takes_more_than_four_points():
     (statement,), diagnostics = parse_program("GS FIXED A B C D E F_2;")
     assert diagnostics == []
@@ -158,7 +152,7 @@ def test_gs_with_no_points_at_all_says_so():
     diagnostic = only(parse_program("GS UP;")[1])
     assert (diagnostic.code, diagnostic.message) == (
         "gs-too-few-points",
-        "GS needs at least 4 control points, got 0",
+        "GS UP needs at least 4 control points after the approach, got none",
     )
 
 
@@ -245,7 +239,7 @@ def test_every_unknown_point_of_a_gs_is_reported():
         ("GS FRONT P1 P2 P3 P4 @;", "@", "unexpected '@'"),
         ("HOME P1;", "P1", "HOME takes no arguments, got 'P1'"),
         ("OPEN 1;", "1", "OPEN takes no arguments, got number 1"),
-        ("GP;", "GP;", "GP needs a point"),
+        ("GP;", ";", "GP needs a point"),  # where the point is missing
         ("GS 5 P1 P2 P3 P4;", "5", "expected an approach after GS, got number 5"),
         ("= HOME;", "=", "expected a command (GS, GP, GC, HOME, OPEN, CLOSE, SPEED or WAIT), got '='"),
     ],
@@ -487,3 +481,60 @@ def test_a_gp_without_its_point_is_reported_where_the_point_is_missing(text: str
     assert diagnostic.message == f"GP {approach} needs a point after the approach"
     assert diagnostic.line == 1 and diagnostic.column == text.index(approach) + len(approach) + 1
     assert covered(text, diagnostic) == text[text.index(approach) + len(approach)]  # the ';' or blank after it
+
+
+# -- a missing argument: what the statement needs, where it is missing (issue 17) ------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "code", "message", "after"),
+    [
+        ("GC UP P1;", "syntax", "GC UP needs an end point and a point to pass through, got 1 (P1)", None),
+        ("GC UP;", "syntax", "GC UP needs an end point and a point to pass through, got none", "UP"),
+        ("GC;", "syntax", "GC needs an end point and a point to pass through, got none", "GC"),
+        ("GS;", "syntax", "GS needs an approach and at least 4 control points", "GS"),
+        ("GS UP;", "gs-too-few-points", "GS UP needs at least 4 control points after the approach, got none", "UP"),
+        ("GP;", "syntax", "GP needs a point", "GP"),
+        ("GP free;", "syntax", "GP free needs a point after the approach", "free"),
+        ("SPEED;", "syntax", "SPEED needs a TCP speed in mm/s", "SPEED"),
+        ("WAIT ;", "syntax", "WAIT needs a time in seconds", "WAIT"),
+    ],
+)
+def test_a_statement_missing_an_argument_says_what_it_needs_where_it_is_missing(
+    text: str, code: str, message: str, after: str | None
+):
+    for known in (POINTS, None):
+        statements, diagnostics = parse_program(text, known_points=known)
+        diagnostic = only(diagnostics)
+        assert (diagnostic.code, diagnostic.message) == (code, message)
+        assert diagnostic.hint and statements == []
+        if after is None:
+            assert covered(text, diagnostic) == "P1"  # the one point given
+        else:  # just after the word the missing argument should follow
+            assert diagnostic.column == text.index(after) + len(after) + 1
+            assert diagnostic.end_column == diagnostic.column + 1
+
+
+def test_a_gc_with_its_via_point_forgotten_shows_the_approach_in_its_example():
+    diagnostic = only(parse_program("GC FRONT P2;", known_points=POINTS)[1])
+    assert diagnostic.hint.startswith("write 'GC FRONT P2 P1;'")
+
+
+@pytest.mark.parametrize(
+    ("text", "word"),
+    [("GP UP UP;", "UP"), ("GS FRONT P1 P2 front P3 P4;", "front"), ("GC P1 FREE;", "FREE")],
+)
+def test_an_approach_word_where_a_point_goes_is_refused_as_a_point_name(text: str, word: str):
+    for known in (POINTS, [*POINTS, word]):  # a workspace's point named so is refused where it is taught
+        statements, diagnostics = parse_program(text, known_points=known)
+        diagnostic = only(diagnostics)
+        assert diagnostic.code == "syntax" and statements == []
+        assert diagnostic.message == f"'{word}' is an approach, not a point name"
+        assert covered(text, diagnostic) == word
+        assert text.split()[0] in diagnostic.hint
+
+
+def test_a_lone_approach_after_gp_is_the_approach_whatever_points_the_workspace_has():
+    for known in (None, ["UP"], POINTS):
+        diagnostic = only(parse_program("GP UP;", known_points=known)[1])
+        assert diagnostic.message == "GP UP needs a point after the approach"

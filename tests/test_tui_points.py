@@ -137,6 +137,19 @@ async def test_rename_renames_in_the_program_and_the_control_points(app_pilot):
     assert "GP FRONT pick;" in app.query_one("#editor").text
 
 
+async def test_rename_refuses_an_approach_word_in_the_dialog_and_keeps_the_point(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("n")
+    app.screen.query_one("#field-0").value = "Up"
+    await app_pilot.press("enter")
+    assert isinstance(app.screen, FormScreen)  # refused: 'GP UP;' could only ever mean the approach
+    error = str(app.screen.query_one("#form-error").render())
+    assert "point name 'Up' is the approach UP, so a program could never name it" in error
+    await app_pilot.press("escape")
+    assert "P1" in app.session.workspace.points and "Up" not in app.session.workspace.points
+    assert "GP FRONT P1;" in app.query_one("#editor").text
+
+
 async def test_a_long_name_is_shown_whole_with_whole_numbers_every_column_on_screen_and_no_scrollbar(app_pilot):
     app = app_pilot.app
     table = app.query_one(PointsPane).table

@@ -239,6 +239,7 @@ BAD_INPUTS = [
     ('robot = "er4pc"', 'robot = "er4pc"\nauther = "me"', FILE, "warning", "auther", "unknown key 'auther'"),
     ("P5 = { xyz", "5P = { xyz", FILE, "error", "5P", 'point name "5P" must be a letter'),
     ("P5 = { xyz", "Home = { xyz", FILE, "error", "Home", "is the command HOME"),
+    ("P5 = { xyz", "Up = { xyz", FILE, "error", "Up", "point name 'Up' is the approach UP, so a program could never"),
     (P1_LINE, "P1 = { joints = [0.0, 120.2, -95.0, -88.8] }", FILE, "error", "joints",
      "joints must be 5 finite numbers (base, shoulder, elbow, pitch, roll), got 4"),
     (P1_LINE, "P1 = { joints = [0.0, 120.2, -95.0, -88.8, inf] }", FILE, "error", "joints", "inf"),
@@ -541,6 +542,8 @@ def test_set_point_refuses_a_name_the_program_could_never_use():
     workspace = loaded()
     with pytest.raises(ValueError, match="is the command CLOSE"):
         workspace.set_point(TaughtPoint("close", joints=(0, 0, 0, 0, 0)))
+    with pytest.raises(ValueError, match="is the approach BACK"):
+        workspace.set_point(TaughtPoint("Back", joints=(0, 0, 0, 0, 0)))
     assert workspace.dumps() == COMPLETE_EXAMPLE
 
 
@@ -620,7 +623,14 @@ def test_rename_point_renames_a_sub_table_header():
 
 @pytest.mark.parametrize(
     ("old", "new", "message"),
-    [("P9", "P10", "no point named 'P9'"), ("P1", "P2", "already exists"), ("P1", "2x", "must be a letter")],
+    [
+        ("P9", "P10", "no point named 'P9'"),
+        ("P1", "P2", "already exists"),
+        ("P1", "2x", "must be a letter"),
+        ("P1", "FRONT", "is the approach FRONT"),
+        ("P1", "free", "is the approach FREE"),
+        ("P1", "gs", "is the command GS"),
+    ],
 )
 def test_rename_point_refuses_bad_names(old: str, new: str, message: str):
     workspace = loaded()

@@ -13,8 +13,9 @@ program text on that line: ``first_line <= line <= first_line + text.count("\\n"
 is reported).
 
 Command keywords (``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED``, ``WAIT``, any case) are
-reserved: wherever one appears it starts a new statement, so it cannot be used as a point name. Approach
-keywords are not reserved.
+reserved: wherever one appears it starts a new statement. Approach keywords (``FRONT``, ``UP``, ``BACK``,
+``FIXED``, ``FREE``, any case) are reserved too: one right after GP or GC is the approach, one where a point
+goes is refused. Neither can name a point (``workspace.checks.point_name_problem``).
 """
 
 from __future__ import annotations
@@ -50,8 +51,8 @@ HighlightKind = Literal["command", "approach", "point", "number", "comment", "pu
 _EXPECTED_COMMANDS = f"{', '.join(KEYWORDS[:-1])} or {KEYWORDS[-1]}"
 # The value each statement with one takes: what it is, its unit, the range it is checked against, an example.
 _VALUES: dict[str, tuple[str, str, str, ParameterSpec, str]] = {
-    "SPEED": ("a TCP speed", "the speed", "mm/s", PARAMETERS["speed"], "SPEED 50;"),
-    "WAIT": ("a time", "the time", "s", WAIT_SECONDS, "WAIT 1.5;"),
+    "SPEED": ("a TCP speed in mm/s", "the speed", "mm/s", PARAMETERS["speed"], "SPEED 50;"),
+    "WAIT": ("a time in seconds", "the time", "s", WAIT_SECONDS, "WAIT 1.5;"),
 }
 _EXPECTED_APPROACHES = "FRONT, UP, BACK, FIXED or FREE"
 _APPROACH_HINT = (
@@ -197,13 +198,13 @@ class Parser:
         command = keyword.text.upper()
         built: Statement | None
         if command == "GS":
-            built = self.go_smooth(arguments, span)
+            built = self.go_smooth(keyword, arguments, span)
         elif command == "GP":
-            built = self.go_position(arguments, span)
+            built = self.go_position(keyword, arguments, span)
         elif command in _VALUES:
-            built = self.with_value(command, arguments, span)
+            built = self.with_value(keyword, arguments, span)
         elif command == "GC":
-            built = self.go_circular(arguments, span)
+            built = self.go_circular(keyword, arguments, span)
         else:
             built = self.no_arguments(command, arguments, span)
         if not terminated:
@@ -241,11 +242,12 @@ class Parser:
             return Home(span)
         return Gripper(open=command == "OPEN", span=span)
 
-    def with_value(self, command: str, arguments: list[Token], span: Span) -> SetSpeed | Wait | None:
+    def with_value(self, keyword: Token, arguments: list[Token], span: Span) -> SetSpeed | Wait | None:
         """``SPEED <mm/s>;`` or ``WAIT <seconds>;``: one number, within its range."""
+        command = keyword.text.upper()
         what, noun, unit, spec, example = _VALUES[command]
-        if not arguments:
-            self.report(span, "syntax", f"{command} needs {what} in {unit}", f"write for example '{example}'")
+        if not arguments:  # where the number is missing
+            self.report(self.span_after(keyword), "syntax", f"{command} needs {what}", f"write for example '{example}'")
             return None
         token, extra = arguments[0], arguments[1:]
         for other in extra:
@@ -263,7 +265,7 @@ class Parser:
             self.report(
                 self.span_of(token),
                 "syntax",
-                f"{command} needs {what} in {unit}, got {_describe_misplaced(token)}",
+                f"{command} needs {what}, got {_describe_misplaced(token)}",
                 f"write for example '{example}'",
             )
             return None
@@ -284,10 +286,10 @@ class Parser:
             return None
         return SetSpeed(value, span) if command == "SPEED" else Wait(value, span)
 
-    def go_smooth(self, arguments: list[Token], span: Span) -> GoSmooth | None:
+    def go_smooth(self, keyword: Token, arguments: list[Token], span: Span) -> GoSmooth | None:
         if not arguments:
             self.report(
-                span,
+                self.span_after(keyword),
                 "syntax",
                 f"GS needs an approach and at least {MIN_GS_POINTS} control points",
                 "write for example 'GS FRONT P1 P2 P3 P4;'",
@@ -297,10 +299,17 @@ class Parser:
         approach = self.gs_approach(approach_token)
         if approach is None and self._reads_as_point(approach_token):
             point_tokens = arguments  # the approach was left out: count its word as the first point
-        points = self.point_refs(point_tokens)
+        points = self.point_refs(point_tokens, "GS")
         names = [token.text for token in point_tokens if token.kind == "word"]
         written = [token for token in point_tokens if token.kind != "stray"]
-        if len(written) < MIN_GS_POINTS:
+        if approach is not None and not point_tokens:  # where the points are missing
+            self.report(
+                self.span_after(approach_token),
+                "gs-too-few-points",
+                f"GS {approach_token.text} needs at least {MIN_GS_POINTS} control points after the approach, got none",
+                f"write for example 'GS {approach_token.text} P1 P2 P3 P4;'",
+            )
+        elif len(written) < MIN_GS_POINTS:
             listed = f" ({' '.join(shown_name(name, quote='') for name in names)})" if names else ""
             self.report(
                 span,
@@ -356,17 +365,19 @@ class Parser:
         self.report(self.span_of(token), "unknown-approach", message, _APPROACH_HINT)
 
     def optional_approach(self, arguments: list[Token], points: int) -> tuple[Approach | None, list[Token], bool]:
-        """A leading approach of GP or GC, when more than ``points`` words follow the command: (approach, the
-        point tokens, False when the leading word was reported as a misspelt approach)."""
+        """A leading approach of GP or GC (an approach word, which cannot name a point, or a misspelt one
+        followed by more than ``points`` words): (approach, the point tokens, False when the leading word was
+        reported as a misspelt approach)."""
         first = arguments[0] if arguments else None
-        if first is None or first.kind != "word" or len(arguments) <= points:
+        if first is None or first.kind != "word":
             return None, arguments, True
         approach = _APPROACHES.get(first.text.upper())
         if approach is not None:
             self.roles[first.offset] = "approach"
             return approach, arguments[1:], True
         if (
-            arguments[1].kind == "word"
+            len(arguments) > points
+            and arguments[1].kind == "word"
             and not (self.known is not None and first.text in self.known)
             and did_you_mean(first.text, APPROACH_NAMES, case_sensitive=False)
         ):
@@ -374,29 +385,24 @@ class Parser:
             return None, arguments[1:], False
         return None, arguments, True
 
-    def go_position(self, arguments: list[Token], span: Span) -> GoPosition | None:
+    def go_position(self, keyword: Token, arguments: list[Token], span: Span) -> GoPosition | None:
         approach, rest, approach_ok = self.optional_approach(arguments, points=1)
-        first = arguments[0] if arguments else None
-        if (
-            first is not None
-            and len(arguments) == 1
-            and first.text.upper() in _APPROACHES
-            and self.known is not None
-            and first.text not in self.known
-        ):
-            self.roles[first.offset] = "approach"
-            self.report(
-                self.span_after(first),  # where the point is missing
-                "syntax",
-                f"GP {first.text} needs a point after the approach",
-                f"write for example 'GP {first.text} P1;'",
-            )
+        if not rest:  # reported where the point is missing
+            if approach is None:
+                self.report(
+                    self.span_after(keyword), "syntax", "GP needs a point", "write for example 'GP P1;' or 'GP UP P1;'"
+                )
+            else:
+                written = arguments[0].text
+                self.report(
+                    self.span_after(arguments[0]),
+                    "syntax",
+                    f"GP {written} needs a point after the approach",
+                    f"write for example 'GP {written} P1;'",
+                )
             return None
-        points = self.point_refs(rest)
+        points = self.point_refs(rest, "GP")
         words = [token for token in rest if token.kind == "word"]
-        if not rest:
-            self.report(span, "syntax", "GP needs a point", "write for example 'GP P1;' or 'GP UP P1;'")
-            return None
         if len(words) > 1:
             listed = listed_names((token.text for token in words), separator=" ")
             self.report(
@@ -410,36 +416,38 @@ class Parser:
             return None
         return GoPosition(approach, points[0], span)
 
-    def go_circular(self, arguments: list[Token], span: Span) -> GoCircular | None:
+    def go_circular(self, keyword: Token, arguments: list[Token], span: Span) -> GoCircular | None:
         """``GC [<approach>] END VIA;``."""
         approach, rest, approach_ok = self.optional_approach(arguments, points=2)
-        points = self.point_refs(rest)
+        points = self.point_refs(rest, "GC")
         if len(rest) != 2:
-            got = (
-                f"got {len(rest)} ({listed_names((token.text for token in rest), separator=' ')})"
-                if rest
-                else "got none"
-            )
+            head = f"GC {arguments[0].text}" if approach is not None else "GC"
+            if rest:
+                got = f"got {len(rest)} ({listed_names((token.text for token in rest), separator=' ')})"
+                place = self.span_of(rest[0], rest[-1])
+            else:  # where the points are missing
+                got, place = "got none", self.span_after(arguments[0] if approach is not None else keyword)
+            also = "" if approach is not None else ", or 'GC UP P2 P1;'"
             self.report(
-                span if not rest else self.span_of(rest[0], rest[-1]),
+                place,
                 "syntax",
-                f"GC needs an end point and a point to pass through, {got}",
-                "write 'GC P2 P1;' for the arc from where the arm is through P1 to P2, or 'GC UP P2 P1;'",
+                f"{head} needs an end point and a point to pass through, {got}",
+                f"write '{head} P2 P1;' for the arc from where the arm is through P1 to P2{also}",
             )
             return None
         if points is None or not approach_ok:
             return None
         return GoCircular(approach, points[0], points[1], span)
 
-    def point_refs(self, tokens: list[Token]) -> list[PointRef] | None:
-        """The point references among ``tokens``, or None when one of them is an error."""
+    def point_refs(self, tokens: list[Token], command: str) -> list[PointRef] | None:
+        """The point references among ``tokens`` of a ``command``, or None when one of them is an error."""
         refs: list[PointRef] = []
         failed = False
         for token in tokens:
             span = self.span_of(token)
-            if token.kind != "word":
+            if token.kind != "word" or token.text.upper() in _APPROACHES:
                 self.roles[token.offset] = "error"
-                self.report_misplaced(token, span)
+                self.report_misplaced(token, span, command)
                 failed = True
                 continue
             self.roles.setdefault(token.offset, "point")
@@ -450,8 +458,11 @@ class Parser:
             refs.append(PointRef(token.text, span))
         return None if failed else refs
 
-    def report_misplaced(self, token: Token, span: Span) -> None:
-        if token.kind == "number":
+    def report_misplaced(self, token: Token, span: Span, command: str) -> None:
+        if token.kind == "word":  # an approach word, reserved
+            message = f"{shown_name(token.text)} is an approach, not a point name"
+            hint = f"write the approach once, right after {command}; {_EXPECTED_APPROACHES} cannot name a point"
+        elif token.kind == "number":
             message = f"expected a point name, got number {shown_name(token.text, quote='')}"
             hint = "refer to a taught point by its name, e.g. P1"
         elif token.kind == "malformed":

@@ -42,7 +42,8 @@ OBSTACLE_KEYS = ("name", "min", "max")
 LONGEST_OBSTACLE_NAME = 60
 # The [limits] table (SPEC §7): what each key overrides in the arm's table, and its unit.
 LIMITS = {"joint_speed": ("max_joint_speed", "deg/s"), "joint_acceleration": ("max_joint_acceleration", "deg/s²")}
-_RESERVED_POINT_NAMES = frozenset(KEYWORDS)
+# The words of the language, any case, which a program could never use as a point's name: what each one is.
+_RESERVED_POINT_NAMES = {**{word: "command" for word in KEYWORDS}, **{word: "approach" for word in APPROACH_NAMES}}
 
 
 @dataclass(frozen=True, slots=True)
@@ -514,6 +515,7 @@ def point_name_problem(name: str) -> str | None:
     problem = point_name_form_problem(name)
     if problem:
         return problem
-    if name.upper() in _RESERVED_POINT_NAMES:
-        return f"point name '{name}' is the command {name.upper()}, so a program could never name it"
+    word = _RESERVED_POINT_NAMES.get(name.upper())
+    if word:
+        return f"point name '{name}' is the {word} {name.upper()}, so a program could never name it"
     return None

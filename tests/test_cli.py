@@ -30,7 +30,7 @@ DIAGNOSTIC_LINE = re.compile(
     r"^(?P<file>[^:]+):(?P<line>\d+):(?P<column>\d+): (?P<severity>error|warning)"
     r"\[(?P<code>[a-z-]+)\]: \S.*$"
 )
-DIAGNOSTIC_FIELDS = {"file", "severity", "code", "line", "column", "end_column", "message", "hint"}
+DIAGNOSTIC_FIELDS = {"file", "severity", "code", "line", "column", "end_column", "message", "hint", "caused"}
 INTEGER_COLUMNS = ("sample", "line", "statement", "segment", "gripper")
 
 POINTS = """
@@ -111,11 +111,12 @@ def test_check_speaks_the_spec_voice_and_exits_by_severity(files: Path) -> None:
     result = virbot("check", "errors.toml", cwd=files)
     assert result.returncode == 1
     reported = [line for line in text(result).splitlines() if not line.startswith("    hint: ")]
-    assert reported and all(DIAGNOSTIC_LINE.match(line) for line in reported), reported
-    assert {DIAGNOSTIC_LINE.match(line)["file"] for line in reported} == {"errors.toml"}  # as typed
-    codes = {DIAGNOSTIC_LINE.match(line)["code"] for line in reported}
-    assert {"gs-too-few-points", "unreachable-point"} <= codes
-    errors = sum(" error[" in line for line in reported)
+    every = [line.removeprefix("    caused: ") for line in reported]  # a folded one too: its place, severity, code
+    assert reported and all(DIAGNOSTIC_LINE.match(line) for line in every), reported
+    assert {DIAGNOSTIC_LINE.match(line)["file"] for line in every} == {"errors.toml"}  # as typed
+    codes = {DIAGNOSTIC_LINE.match(line)["code"] for line in every}
+    assert {"gs-too-few-points", "unreachable-point", "joint-jump"} <= codes
+    errors = sum(" error[" in line for line in reported if not line.startswith(" "))  # a folded one is not counted
     assert text(result, "stderr").splitlines()[-1] == f"{errors} errors, 0 warnings in 1 file"
 
     # warnings alone still pass
@@ -139,6 +140,44 @@ def test_check_json_gives_every_field_of_every_diagnostic(files: Path) -> None:
         assert diagnostic["file"] == "errors.toml" and diagnostic["code"] in CODES
         assert diagnostic["severity"] in ("error", "warning") and diagnostic["message"] and diagnostic["hint"]
         assert 1 <= diagnostic["column"] < diagnostic["end_column"] and diagnostic["line"] >= 1
+
+
+# A point behind the base, below the table top, that the arm cannot reach: the line to it fails on its way too.
+CASCADE = (
+    'version = 1\nprogram = """\nGP UP P1;\nGP UP behind;\nHOME;\n"""\n[points]\n'
+    "P1 = { xyz = [350.0, 0.0, 150.0], pitch = -90.0, roll = 0.0 }\n"
+    "behind = { xyz = [-400.0, 0.0, -150.0], pitch = -90.0, roll = 0.0 }\n"
+)
+
+
+def test_check_folds_what_a_failure_causes_under_it_and_counts_it_once(tmp_path: Path) -> None:
+    (tmp_path / "cascade.toml").write_text(CASCADE)
+    result = virbot("check", "cascade.toml", cwd=tmp_path)
+    assert result.returncode == 1
+    lines = [line for line in text(result).splitlines() if not line.startswith("    hint: ")]
+    assert [DIAGNOSTIC_LINE.match(line)["code"] for line in lines if not line.startswith(" ")] == [
+        "speed-limited",
+        "unreachable-point",
+        "not-checked",
+    ]
+    first = lines.index(next(line for line in lines if "[unreachable-point]" in line))
+    assert lines[first].startswith("cascade.toml:4:7: error[unreachable-point]: behind is out of reach")
+    folded = [line.removeprefix("    caused: ") for line in lines[first + 1 : first + 4]]
+    assert [DIAGNOSTIC_LINE.match(line)["code"] for line in folded] == ["joint-limit", "collision", "joint-jump"]
+    assert all(line.startswith("cascade.toml:4:1: error[") for line in folded)
+    assert lines[first + 4].startswith("cascade.toml:5:1: warning[not-checked]: not checked: the arm's pose")
+    assert text(result, "stderr").splitlines()[-1] == "1 error, 2 warnings in 1 file"
+
+    reports = json.loads(virbot("check", "--format", "json", "cascade.toml", cwd=tmp_path).stdout)
+    (report,) = reports
+    assert (report["errors"], report["warnings"]) == (1, 2)
+    cause = next(d for d in report["diagnostics"] if d["code"] == "unreachable-point")
+    assert [(d["line"], d["code"]) for d in cause["caused"]] == [
+        (4, "joint-limit"),
+        (4, "collision"),
+        (4, "joint-jump"),
+    ]
+    assert all(set(d) == DIAGNOSTIC_FIELDS - {"file"} and d["caused"] == [] for d in cause["caused"])
 
 
 def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:

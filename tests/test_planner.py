@@ -48,6 +48,11 @@ def codes(result) -> list[str]:
     return [d.code for d in result.diagnostics]
 
 
+def with_folded(diagnostics) -> list:
+    """Every diagnostic, and those folded under it."""
+    return [each for d in diagnostics for each in (d, *d.caused)]
+
+
 # Four points on a straight line over the base, from one side of it to the other.
 ACROSS_THE_BASE_AXIS = {
     name: TaughtPoint(name, xyz=(d, d, 600.0), pitch=0.0)
@@ -333,7 +338,7 @@ def test_a_path_through_the_base_axis_reports_the_base_flip():
     points = ACROSS_THE_BASE_AXIS
     statements, _ = parse_program("GS FREE A B C D;", known_points=points.keys())
     result = plan(statements, points, PlanParameters(granularity=50, max_joint_step=10))
-    jump = next(d for d in result.diagnostics if d.code == "joint-jump")
+    jump = next(d for d in with_folded(result.diagnostics) if d.code == "joint-jump")
     assert "joint 1 (base)" in jump.message and "between B and C" in jump.message
 
 
@@ -434,7 +439,85 @@ def test_a_slow_sweep_is_not_called_a_flip_but_a_jump_of_one_sample_is():
     assert "far apart" in jump.message and "raise granularity" in jump.hint
     points = ACROSS_THE_BASE_AXIS
     statements, _ = parse_program("GS FREE A B C D;", known_points=points.keys())
-    flip = next(
-        d for d in plan(statements, points, PlanParameters(granularity=50)).diagnostics if d.code == "joint-jump"
-    )
+    diagnostics = plan(statements, points, PlanParameters(granularity=50)).diagnostics
+    flip = next(d for d in with_folded(diagnostics) if d.code == "joint-jump")
     assert "a base flip" in flip.message and "more samples do not help" in flip.hint
+
+
+# -- problems that point at their cause (issue 17) -------------------------------------------------------------
+
+# Above the table in front of the arm, and one behind the base below the table top that the arm cannot reach.
+CASCADE = {
+    "P1": TaughtPoint("P1", xyz=(350.0, 0.0, 150.0), pitch=-90.0),
+    "P2": TaughtPoint("P2", xyz=(350.0, 50.0, 150.0), pitch=-90.0),
+    "P3": TaughtPoint("P3", xyz=(350.0, 100.0, 150.0), pitch=-90.0),
+    "P4": TaughtPoint("P4", xyz=(350.0, 150.0, 150.0), pitch=-90.0),
+    "BAD": TaughtPoint("BAD", xyz=(-400.0, 0.0, -150.0), pitch=-90.0),
+}
+
+
+def both_strategies(program: str, points=CASCADE, **params) -> list:
+    statements, _ = parse_program(program, known_points=points.keys())
+    two_pass = plan(statements, points, PlanParameters(**params))
+    fused = plan(statements, points, PlanParameters(strategy="fused", **params), chunk=7)
+    assert two_pass.diagnostics == fused.diagnostics
+    return two_pass.diagnostics
+
+
+def test_a_gp_to_an_unreachable_point_is_one_error_with_what_it_causes_folded_under_it():
+    diagnostics = both_strategies("GP UP P1;\nGP UP BAD;")
+    (error,) = [d for d in diagnostics if d.is_error]
+    assert (error.line, error.column, error.code) == (2, 7, "unreachable-point")
+    assert error.message.startswith("BAD is out of reach")
+    # along the line to it: a joint beyond its limit, the gripper in the base, the base flipping
+    assert [(d.line, d.code) for d in error.caused] == [(2, "joint-limit"), (2, "collision"), (2, "joint-jump")]
+    assert "on the GP line to BAD" in error.caused[0].message
+
+
+def test_the_motion_after_a_failed_one_is_not_checked_and_says_so_and_a_stand_there_says_nothing():
+    diagnostics = both_strategies("GP UP P1;\nGP UP BAD;\nWAIT 1;\nOPEN;\nHOME;\nGP UP P1;")
+    assert [(d.line, d.severity, d.code) for d in diagnostics if d.code != "speed-limited"] == [
+        (2, "error", "unreachable-point"),
+        (5, "warning", "not-checked"),  # not "joint 1 (base) reaches 176.4°" from a pose the arm never takes
+    ]
+    (note,) = [d for d in diagnostics if d.code == "not-checked"]
+    assert note.message == "not checked: the arm's pose before this line is unknown because line 2 failed"
+    assert "fix line 2 first" in note.hint
+    assert [d.code for d in diagnostics if d.line == 6] == ["speed-limited"]  # checked again from HOME
+
+
+def test_a_gs_after_a_failed_motion_checks_its_curve_but_not_the_move_to_its_first_point():
+    diagnostics = both_strategies("GP UP BAD;\nGS UP P2 P3 P4 P1;")
+    assert [(d.line, d.code) for d in diagnostics if d.line == 2] == [(2, "implicit-move"), (2, "not-checked")]
+    assert diagnostics[-1].message.startswith("the move to P2 is not checked: ")
+    # the curve itself is checked: with P3 out of reach, it says so
+    far = {**CASCADE, "P3": TaughtPoint("P3", xyz=(700.0, 100.0, 150.0), pitch=-90.0)}
+    errors = [(d.line, d.code) for d in both_strategies("GP UP BAD;\nGS UP P2 P3 P4 P1;", far) if d.is_error]
+    assert errors == [(1, "unreachable-point"), (2, "unreachable-point")]
+
+
+def test_a_statement_whose_own_point_fails_after_a_failed_one_gets_its_error_and_no_not_checked_note():
+    diagnostics = both_strategies("GP UP BAD;\nGP FRONT BAD;\nHOME;")
+    assert [(d.line, d.code) for d in diagnostics] == [
+        (1, "unreachable-point"),
+        (2, "unreachable-point"),
+        (3, "not-checked"),
+    ]
+    assert "because line 2 failed" in diagnostics[-1].message
+
+
+def test_a_path_failure_folds_the_failures_it_causes_by_the_one_table():
+    from virbot_tui.core.planning.validation import CAUSES
+
+    assert {code for cause, caused in CAUSES.items() for code in (cause, *caused)} <= set(CODES)
+    # a curve over the base axis, every control point reachable: the base turns at once on the axis
+    across = {
+        n: TaughtPoint(n, xyz=(d, d, 400.0), pitch=-90.0) for n, d in zip("ABCD", (-250, -150, 150, 250), strict=True)
+    }
+    diagnostics = both_strategies("GP FREE A;\nGS FREE A B C D;", across, granularity=50)
+    on_axis = next(d for d in diagnostics if d.code == "singular")
+    assert [d.code for d in on_axis.caused] == ["joint-jump"]
+    assert "joint 1 (base) jumps 180.0°" in on_axis.caused[0].message
+    assert "joint-jump" not in [d.code for d in diagnostics]
+    # a joint limit along the same curve is not caused by the axis: it stays an error of its own
+    assert [d.code for d in diagnostics if d.line == 2] == ["joint-limit", "singular"]

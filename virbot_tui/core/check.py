@@ -69,11 +69,13 @@ def in_file(workspace: Workspace, program_diagnostics: list[Diagnostic]) -> list
     the file's place.
     """
     positions = workspace.program_positions()
-    moved = []
-    for diagnostic in program_diagnostics:
+
+    def moved(diagnostic: Diagnostic) -> Diagnostic:
         span = positions.in_file(Span(diagnostic.line, diagnostic.column, diagnostic.end_column))
-        moved.append(replace(diagnostic, line=span.line, column=span.column, end_column=span.end_column))
-    return moved
+        caused = tuple(moved(folded) for folded in diagnostic.caused)
+        return replace(diagnostic, line=span.line, column=span.column, end_column=span.end_column, caused=caused)
+
+    return [moved(diagnostic) for diagnostic in program_diagnostics]
 
 
 def check_workspace(

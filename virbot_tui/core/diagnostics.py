@@ -28,6 +28,7 @@ CODES = (
     "speed-limited",
     "invalid-parameter",
     "invalid-file",
+    "not-checked",
 )
 # Found only by an export (SPEC §8), never by checking: a posture the format's target refuses (an error, and
 # nothing is written), a tolerance it cannot keep (a warning).
@@ -52,6 +53,9 @@ class Diagnostic:
     end_column: int
     message: str
     hint: str = ""
+    # The problems this one causes (a path's joint jump into a point the arm cannot reach, …), folded under it:
+    # reported with it, not on their own (the planner's table is validation.CAUSES).
+    caused: tuple[Diagnostic, ...] = ()
 
     @classmethod
     def at(cls, span: Span, severity: Severity, code: str, message: str, hint: str = "") -> Diagnostic:
@@ -61,10 +65,17 @@ class Diagnostic:
     def is_error(self) -> bool:
         return self.severity == "error"
 
+    def head(self, filename: str) -> str:
+        """``file:line:col: severity[code]: message``."""
+        return f"{filename}:{self.line}:{self.column}: {self.severity}[{self.code}]: {self.message}"
+
     def format(self, filename: str) -> str:
-        """``file:line:col: severity[code]: message`` with the hint on an indented second line."""
-        head = f"{filename}:{self.line}:{self.column}: {self.severity}[{self.code}]: {self.message}"
-        return f"{head}\n    hint: {self.hint}" if self.hint else head
+        """The head, then indented: the hint, and each problem it causes (``caused: file:line:col: …``)."""
+        lines = [self.head(filename)]
+        if self.hint:
+            lines.append(f"    hint: {self.hint}")
+        lines.extend(f"    caused: {caused.head(filename)}" for caused in self.caused)
+        return "\n".join(lines)
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -31,10 +31,9 @@ from ..statements import (
 )
 from .control_points import approach_pose
 from .laws import GRIPPER_SECONDS, HoldLaw, JointLaw, PathLaw, joint_trapezoid
-from .samples import COLLISION, GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters, Samples
+from .samples import GRIPPER_CLOSED, GRIPPER_OPEN, ControlPointCheck, PlanParameters, Samples
 from .sampling import ArcMove, HoldMove, LineMove, Move, MoveColumns, SplineMove
 from .solved_poses import SolvedPoses
-from .validation import DIAGNOSTIC_CODE_OF_STATUS
 
 # A statement starts "where the arm is" when its first pose is this close to the arm's.
 _SAME_PLACE_MM = 1e-6
@@ -51,10 +50,15 @@ class Layout:
     gripper_after: list[int]  # gripper state during each move
     diagnostics: list[Diagnostic]
     control_points: list[ControlPointCheck]
-    # (statement, diagnostic code) of the failures already reported at a control point: of the statement, or
-    # for OPEN/CLOSE the one where the motion before left the arm. The path is checked again once the point
-    # is fixed, so the same failure is not also reported along the path.
+    # (statement, diagnostic code) of the failures already reported at a control point. The path is checked
+    # again once the point is fixed, so the same failure is not also reported along the path.
     reported: set[tuple[int, str]]
+    # statement -> the index in diagnostics of its first error found here (a control point the arm cannot
+    # take, a degenerate arc, …): the failures along its path are folded under it (validation.fold).
+    causes: dict[int, int]
+    # The moves that start where the arm cannot stand (after a motion to a target it cannot take): their
+    # failures are not checked, the statement gets a not-checked warning instead.
+    unchecked: set[int]
     move_starts: np.ndarray = field(init=False)  # (moves,) the row of the path (after HOME) each move starts at
     columns: MoveColumns = field(init=False)  # what the filling of rows reads of every move, as arrays
 
@@ -86,6 +90,8 @@ def lay_out(
         builder.diagnostics,
         builder.checks,
         builder.reported,
+        builder.causes,
+        builder.unchecked,
     )
 
 
@@ -100,11 +106,13 @@ class _LayoutBuilder:
     ik: SolvedPoses = field(init=False)
     # statement -> (the arm's pose before it, its targets), found by solve_targets_at_once
     ahead: dict[int, tuple[bytes, np.ndarray]] = field(default_factory=dict)
+    statements: Sequence[Statement] = ()
     pose: np.ndarray = field(init=False)
     joints: np.ndarray = field(init=False)
-    # The sample status of the arm's posture: not OK when the last motion ended at a control point it cannot
-    # reach or where it collides, which was reported there.
-    standing: int = OK
+    # The line of the motion that left the arm at a target it cannot take (out of reach, beyond a limit, on
+    # the base axis or in collision), reported there, or None: until a motion ends where the arm can stand,
+    # or a HOME, where the arm is is not known and the moves from there are not checked.
+    lost: int | None = None
     gripper: int = GRIPPER_OPEN
     speed: float = field(init=False)  # of the TCP along GS and GP: the parameter's, until a SPEED
     moves: list[Move] = field(default_factory=list)
@@ -112,6 +120,8 @@ class _LayoutBuilder:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     checks: list[ControlPointCheck] = field(default_factory=list)
     reported: set[tuple[int, str]] = field(default_factory=set)
+    causes: dict[int, int] = field(default_factory=dict)
+    unchecked: set[int] = field(default_factory=set)
     path_laws: dict[float, PathLaw] = field(default_factory=dict)
     joint_laws: dict[bytes, JointLaw] = field(default_factory=dict)
 
@@ -153,6 +163,7 @@ class _LayoutBuilder:
         return self.smooth_targets(statement) if isinstance(statement, GoSmooth) else self.position_target(statement)
 
     def lay_out(self, statements: Sequence[Statement]) -> None:
+        self.statements = statements
         for index, statement in enumerate(statements):
             match statement:
                 case GoSmooth():
@@ -209,11 +220,12 @@ class _LayoutBuilder:
         moved = self.change_elbow(index, statement, first, targets[0], segment=-1)
         if not moved and not _same_place(self.pose, targets[0]):
             self.implicit_move(index, statement, first, targets[0])
+        self.lost = None  # the curve starts at its first point, checked above
         g = self.params.granularity
         spread = np.ptp(targets, axis=0).tolist()
         varying = (0, 1, 2) + tuple(c for c in (3, 4) if spread[c] > 0)
         parameterization = self.params.parameterization
-        if self.check_duplicates(refs, targets):
+        if self.check_duplicates(index, refs, targets):
             parameterization = "uniform"  # an error was reported; the path is still laid out, to be drawn
         self.add(
             SplineMove(
@@ -232,7 +244,7 @@ class _LayoutBuilder:
             ),
             turning=max(spread[:3]) <= _SAME_PLACE_MM,
         )
-        self.arrive(targets[-1])
+        self.arrive(index, targets[-1])
 
     def go_position(self, index: int, statement: GoPosition) -> None:
         name = statement.point.name
@@ -252,7 +264,7 @@ class _LayoutBuilder:
                 ),
                 turning=_same_position(self.pose, target),
             )
-        self.arrive(target)
+        self.arrive(index, target)
 
     def go_circular(self, index: int, statement: GoCircular) -> None:
         end, via = statement.end.name, statement.via.name
@@ -262,11 +274,11 @@ class _LayoutBuilder:
         try:
             centre, axes, sweep = arc_frame(self.pose[:3], self.poses[via][:3], target[:3])
         except DegenerateArc as degenerate:
-            self.degenerate_arc(statement, str(degenerate))
+            self.degenerate_arc(index, statement, str(degenerate))
             self.check_points(index, [statement.end], target[None], statement.approach)
             g = self.params.granularity
             self.add(LineMove(index, statement.span.line, g, f"on the GC to {end}", start=self.pose.copy(), end=target))
-            self.arrive(target)
+            self.arrive(index, target)
             return
         # The gripper turns along the arc as along a GP line: at the via point it has turned that far.
         via_fraction = _angle_of(self.poses[via][:3] - centre, axes) / sweep
@@ -286,7 +298,7 @@ class _LayoutBuilder:
                     sweep=sweep,
                 )
             )
-        self.arrive(target)
+        self.arrive(index, target)
 
     def home(self, index: int, statement: Home) -> None:
         self.add(
@@ -302,12 +314,10 @@ class _LayoutBuilder:
             )
         )
         self.pose, self.joints = self.robot.home_pose.copy(), self.robot.home_joints.copy()
-        self.standing = OK
+        self.lost = None
 
     def set_gripper(self, index: int, statement: Gripper) -> None:
         self.gripper = GRIPPER_OPEN if statement.open else GRIPPER_CLOSED
-        if self.standing != OK:  # the gripper works where the motion left the arm: its failure is that one's
-            self.reported.add((index, DIAGNOSTIC_CODE_OF_STATUS[self.standing]))
         self.add(
             HoldMove(
                 index,
@@ -340,8 +350,36 @@ class _LayoutBuilder:
         ``turning`` (its TCP stands still and only the gripper turns), as a joint move."""
         if move.law is None:
             move.law = self.turning_law(move) if turning else self.path_law()
+        if self.lost is not None:
+            self.not_checked(move)
         self.moves.append(move)
         self.gripper_during.append(self.gripper)
+
+    def not_checked(self, move: Move) -> None:
+        """A move from where the arm cannot stand is not checked: a motion says so once, unless its statement
+        has an error of its own; a stand (OPEN, CLOSE, WAIT) is where that failure was reported."""
+        statement = self.statements[move.statement]
+        last = len(self.moves) - 1  # a statement's moves come one after the other
+        said = last in self.unchecked and self.moves[last].statement == move.statement
+        self.unchecked.add(len(self.moves))
+        if isinstance(move, HoldMove) or move.statement in self.causes or said:
+            return
+        before = f"line {self.lost}" if self.lost != statement.span.line else "the statement before it on this line"
+        # a GS's curve starts at its first point, and is checked
+        what = (
+            f"the move to {statement.points[0].name} is not checked"
+            if isinstance(statement, GoSmooth)
+            else "not checked"
+        )
+        self.diagnostics.append(
+            Diagnostic.at(
+                statement.span,
+                "warning",
+                "not-checked",
+                f"{what}: the arm's pose before this line is unknown because {before} failed",
+                f"fix {before} first: this line is checked once the arm can stand where that one leaves it",
+            )
+        )
 
     def path_law(self) -> PathLaw:
         """The law of a path move at the current speed: one object a speed, shared by its moves (laws are
@@ -375,11 +413,18 @@ class _LayoutBuilder:
         progress = np.diff(np.r_[0, rows]) / move.count
         return self.joint_law((steps / progress[:, None]).max(axis=0))
 
-    def arrive(self, pose: np.ndarray) -> None:
-        """The arm ends a motion at ``pose``, standing as the IK solves it from where it was."""
+    def arrive(self, index: int, pose: np.ndarray) -> None:
+        """Statement ``index`` ends its motion at ``pose``, the arm standing as the IK solves it from where it
+        was, or lost there (see ``lost``)."""
         joints, code, touches = self.ik.standing(pose, self.joints[0])
         self.pose, self.joints = pose.copy(), joints
-        self.standing = COLLISION if code == OK and touches else code
+        self.lost = None if code == OK and not touches else self.statements[index].span.line
+
+    def error(self, index: int, diagnostic: Diagnostic) -> None:
+        """An error of statement ``index`` found by the layout; its first is what the path's failures fold
+        under."""
+        self.causes.setdefault(index, len(self.diagnostics))
+        self.diagnostics.append(diagnostic)
 
     def solve(self, pose: np.ndarray) -> np.ndarray:
         return self.ik.solve(pose[None], self.joints[0]).joints[0]
@@ -399,10 +444,10 @@ class _LayoutBuilder:
                 continue
             code, message, hint = postures.diagnose(i, ref.name, approach, self.params.elbow)
             self.checks.append(ControlPointCheck(index, ref, targets[i], postures.status(i), message))
-            self.diagnostics.append(Diagnostic.at(ref.span, "error", code, message, hint))
+            self.error(index, Diagnostic.at(ref.span, "error", code, message, hint))
             self.reported.add((index, code))
 
-    def check_duplicates(self, refs: Sequence[PointRef], targets: np.ndarray) -> bool:
+    def check_duplicates(self, index: int, refs: Sequence[PointRef], targets: np.ndarray) -> bool:
         """Report consecutive control points at one place; True when that is an error (SPEC §9)."""
         steps = np.abs(np.diff(targets[:, :3], axis=0)).max(axis=1)
         parameterization = self.params.parameterization
@@ -416,11 +461,13 @@ class _LayoutBuilder:
             else:
                 message = f"{same}: a {parameterization} curve has no knot interval between them"
                 hint = 'remove one of them from the GS, or use parameterization = "uniform"'
-            severity = "warning" if uniform else "error"
-            self.diagnostics.append(Diagnostic.at(refs[i + 1].span, severity, "duplicate-point", message, hint))
+            if uniform:
+                self.diagnostics.append(Diagnostic.at(refs[i + 1].span, "warning", "duplicate-point", message, hint))
+            else:
+                self.error(index, Diagnostic.at(refs[i + 1].span, "error", "duplicate-point", message, hint))
         return not uniform and bool((steps <= _SAME_PLACE_MM).any())
 
-    def degenerate_arc(self, statement: GoCircular, why: str) -> None:
+    def degenerate_arc(self, index: int, statement: GoCircular, why: str) -> None:
         end, via = statement.end.name, statement.via.name
         x, y, z = self.pose[:3]
         here = f"the arm's position (x {x:.1f}, y {y:.1f}, z {z:.1f} mm)"
@@ -436,7 +483,7 @@ class _LayoutBuilder:
             if why == "line"
             else f"an arc needs three different places: where the arm is, {via} and {end}"
         )
-        self.diagnostics.append(Diagnostic.at(statement.span, "error", "degenerate-arc", message, hint))
+        self.error(index, Diagnostic.at(statement.span, "error", "degenerate-arc", message, hint))
 
     def change_elbow(self, index: int, statement: Statement, name: str, target: np.ndarray, segment: int) -> bool:
         """A joint move to ``target`` when reaching it means changing the elbow first (HOME is elbow up)."""

@@ -23,7 +23,7 @@ from .layout import Layout, lay_out
 from .samples import COLLISION, GRIPPER_OPEN, ControlPointCheck, PathTooLong, Plan, PlanParameters, Samples
 from .sampling import fill, solve
 from .timekeeping import Timekeeper
-from .validation import Validator
+from .validation import Validator, folded
 
 # What one sample of a two-pass plan holds in memory, with the IK's temporaries.
 BYTES_PER_SAMPLE = 200
@@ -318,5 +318,7 @@ def _finish(
 
 
 def _diagnostics(layout: Layout, validator: Validator, timekeeper: Timekeeper) -> list[Diagnostic]:
+    """Each failure folded under its cause, and no speed warning where the path fails or is not checked."""
     failed = {statement for statement, _ in layout.reported} | {statement for statement, _ in validator.first}
-    return sorted(layout.diagnostics + validator.diagnostics() + timekeeper.diagnostics(failed), key=sort_key)
+    failed |= {layout.moves[move].statement for move in layout.unchecked}
+    return sorted(folded(layout, validator.failures()) + timekeeper.diagnostics(failed), key=sort_key)

@@ -3,14 +3,15 @@ chunk by chunk, and the diagnostics that say where it is and why."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import replace
 from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..collision import Contacts, World
-from ..diagnostics import Diagnostic, Span, counted
+from ..diagnostics import Diagnostic, Span, counted, sort_key
 from ..parallel import for_row_ranges
 from ..robot import JOINT_LIMIT, JOINT_NAMES, OUT_OF_REACH, SINGULAR, IKSolution, RobotModel
 from ..statements import Statement
@@ -47,6 +48,44 @@ DIAGNOSTIC_CODE_OF_STATUS: Mapping[int, str] = MappingProxyType(
     {OUT_OF_REACH: "unreachable-point", JOINT_LIMIT: "joint-limit", SINGULAR: "singular", COLLISION: "collision"}
 )
 
+# Which failure along a statement's path causes which others there, the causes first: a sample out of reach
+# has no posture (its joints are a stand-in, so the jumps into it and what it touches are not the arm's), on
+# the base axis the base angle is undefined (the base turns at once), at a limit the joints are shifted. The
+# failures a cause finds are folded under it; a collision and a joint jump cause nothing. Above them all, an
+# error the layout finds at the statement (a control point the arm cannot take, a degenerate arc) causes
+# every failure of its path.
+CAUSES: Mapping[str, tuple[str, ...]] = MappingProxyType(
+    {
+        "unreachable-point": ("singular", "joint-limit", "collision", "joint-jump"),
+        "singular": ("joint-jump",),
+        "joint-limit": ("joint-jump",),
+    }
+)
+
+
+def folded(layout: Layout, failures: Mapping[tuple[int, str], Diagnostic]) -> list[Diagnostic]:
+    """The layout's diagnostics and the path's ``failures`` (statement, code) -> diagnostic, each failure
+    folded under its cause (``CAUSES``)."""
+    by_statement: dict[int, dict[str, Diagnostic]] = {}
+    for (statement, code), diagnostic in failures.items():
+        by_statement.setdefault(statement, {})[code] = diagnostic
+    diagnostics = list(layout.diagnostics)
+    for statement, found in by_statement.items():
+        cause = layout.causes.get(statement)
+        if cause is not None:
+            diagnostics[cause] = _with_caused(diagnostics[cause], found.values())
+            continue
+        for code, effects in CAUSES.items():
+            if code in found:
+                found[code] = _with_caused(found[code], [found.pop(e) for e in effects if e in found])
+        diagnostics.extend(found.values())
+    return diagnostics
+
+
+def _with_caused(cause: Diagnostic, effects: Iterable[Diagnostic]) -> Diagnostic:
+    caused = sorted((*cause.caused, *effects), key=sort_key)
+    return replace(cause, caused=tuple(caused)) if caused else cause
+
 
 class Validator:
     """Finds, chunk by chunk, the first sample of each statement that fails, per kind of failure."""
@@ -67,6 +106,9 @@ class Validator:
         self.first: dict[tuple[int, str], tuple[int, dict]] = {}  # (statement, code) -> (move, details)
         self.counts: dict[tuple[int, str], int] = {}
         self.previous_joints = layout.start_joints.copy()
+        # (moves,) bool: the moves from where the arm cannot stand, whose failures are not checked
+        self.unchecked = np.zeros(len(layout.moves), dtype=bool)
+        self.unchecked[list(layout.unchecked)] = True
 
     def observe(
         self, chunk: Samples, move_index: np.ndarray, sol: IKSolution | None, contacts: Contacts | None = None
@@ -76,12 +118,14 @@ class Validator:
         if len(chunk) == 0:
             return
         status = chunk.status
+        checked = ~self.unchecked[move_index] if self.unchecked.any() else True
         if status.any():
             for failure, kind in DIAGNOSTIC_CODE_OF_STATUS.items():
-                bad = np.flatnonzero(status == failure)
+                bad = np.flatnonzero((status == failure) & checked)
                 if len(bad):
                     self._record(bad, chunk, move_index, kind, sol, contacts)
-        jumps = np.flatnonzero(joint_jumps(chunk.joints, self.previous_joints, self.params.max_joint_step))
+        jumps = joint_jumps(chunk.joints, self.previous_joints, self.params.max_joint_step)
+        jumps = np.flatnonzero(jumps & checked)
         if len(jumps):
             self._record(jumps, chunk, move_index, "joint-jump", sol)
         self.previous_joints = chunk.joints[-1].copy()
@@ -137,8 +181,10 @@ class Validator:
                 details["flip"] = bool(neighbours) and steps[j] > 4 * max(neighbours)
             self.first[key] = (int(move_index[row]), details)
 
-    def diagnostics(self) -> list[Diagnostic]:
-        out: list[Diagnostic] = []
+    def failures(self) -> dict[tuple[int, str], Diagnostic]:
+        """(statement, code) -> the diagnostic of its first failing sample of that kind, unless the layout
+        reported that failure at the statement's control point."""
+        out: dict[tuple[int, str], Diagnostic] = {}
         for (statement_index, kind), (move_index, d) in self.first.items():
             move = self.layout.moves[move_index]
             statement = self.statements[statement_index]
@@ -148,7 +194,7 @@ class Validator:
             where = f"{move.segment_label(segment)} at u = {u:.2f}"
             more = self.counts[(statement_index, kind)] - 1
             tail = f" (and {counted(more, 'more sample')} of this statement)" if more > 0 else ""
-            out.append(self._diagnostic(kind, move.segment_span(statement, segment), where, tail, d))
+            out[statement_index, kind] = self._diagnostic(kind, move.segment_span(statement, segment), where, tail, d)
         return out
 
     def _diagnostic(self, kind: str, span: Span, where: str, tail: str, d: dict) -> Diagnostic:

@@ -145,3 +145,21 @@ async def test_with_a_long_points_list_and_many_problems_the_editor_keeps_most_o
     pane, editor = app.query_one(EditorPane), app.query_one(ProgramEditor)
     assert len(app.plan.errors) >= 5 and pane.region.height <= 13  # eight points: the pane gets what is left
     assert editor.size.height >= pane.size.height / 2
+
+
+@pytest.mark.app(
+    program="GP UP P5;\nGP UP behind;\nHOME;\n",
+    points=["behind = { xyz = [-400.0, 0.0, -150.0], pitch = -90.0, roll = 0.0 }"],
+)
+async def test_a_failure_lists_what_it_causes_folded_under_it_and_the_line_after_it_not_checked(app_pilot):
+    app = app_pilot.app
+    await settle(app_pilot)
+    listing = app.query_one("#diagnostics", OptionList)
+    prompts = [str(listing.get_option_at_index(i).prompt) for i in range(listing.option_count)]
+    cause = next(prompt for prompt in prompts if "behind is out of reach" in prompt)
+    head, *folded = cause.splitlines()
+    assert head.startswith("7:7 ✗ behind is out of reach") and head.endswith("[unreachable-point]")
+    assert [line.split()[:2] for line in folded] == [["↳", "7:1"]] * len(folded) and folded
+    assert folded[-1].endswith("[joint-jump]")
+    assert any(prompt.startswith("8:1 ▲ not checked: ") for prompt in prompts)
+    assert app.query_one(EditorPane).border_subtitle.startswith("1 error · ")

@@ -112,7 +112,8 @@ async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_w
     assert state.phase == "failed" and state.line == 8
     assert state.index == stop_at and state.t == samples.t[stop_at] < app.plan.plan.duration
     assert "between P2 and FAR" in state.message  # the first sample it cannot take
-    assert state.message in [d.message for d in app.plan.errors if d.line == 8]
+    # the sample's own failure, folded under its cause (FAR out of reach), says where the run stops
+    assert state.message in [each.message for d in app.plan.errors for each in d.caused if each.line == 8]
     # told, and the editor's cursor put on the line, as the app handles the run's failure (a message later)
     await wait_for(pilot, lambda: any(state.message in message for message in messages(app)), "its notification")
     await wait_for(pilot, lambda: app.query_one(ProgramEditor).cursor_location == (2, 0), "the failing line")

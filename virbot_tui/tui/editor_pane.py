@@ -164,13 +164,16 @@ def editor_position(diagnostic: Diagnostic, program: ProgramText, line_count: in
 
 
 def diagnostic_prompt(diagnostic: Diagnostic, file_name: str = "") -> Text:
-    """``file_name``: the diagnostic is about another file (one that could not be opened)."""
+    """``file_name``: the diagnostic is about another file (one that could not be opened). What it causes is
+    folded under it, a dim indented line each."""
     error = diagnostic.is_error
     text = Text(f"{file_name}:" if file_name else "", style="dim")
     text.append(f"{diagnostic.line}:{diagnostic.column} ", style="dim")
     text.append("✗ " if error else "▲ ", style="bold red" if error else "bold yellow")
     text.append(diagnostic.message)
     text.append(f" [{diagnostic.code}]", style="dim")
+    for caused in diagnostic.caused:
+        text.append(f"\n    ↳ {caused.line}:{caused.column} {caused.message} [{caused.code}]", style="dim")
     return text
 
 

@@ -113,7 +113,8 @@ def failure_reason(samples: Samples, index: int, diagnostics: list[Diagnostic]) 
     status = int(samples.status[index])
     code = DIAGNOSTIC_CODE_OF_STATUS.get(status, "joint-jump")
     line = int(samples.line[index])
-    candidates = [d for d in diagnostics if d.is_error and d.code in PATH_ERROR_CODES]
+    everything = [each for d in diagnostics for each in (d, *d.caused)]  # the sample's own failure may be folded
+    candidates = [d for d in everything if d.is_error and d.code in PATH_ERROR_CODES]
     for matches in (lambda d: d.line == line and d.code == code, lambda d: d.line == line, lambda d: True):
         found = [d for d in candidates if matches(d)]
         if found:

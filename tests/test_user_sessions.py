@@ -88,7 +88,8 @@ def test_diagnostics_of_a_program_with_escapes_point_at_the_file(tmp_path: Path)
         path.write_bytes(content.encode())
         content = content.removeprefix("\ufeff")
         result = check_file(path)
-        found = {d.code: d for d in result.diagnostics}
+        # and those folded under them (the joint jump on the line to far, out of reach), moved with them
+        found = {each.code: each for d in result.diagnostics for each in (d, *d.caused)}
         assert set(found) == set(expected), result.diagnostics
         for code, written in expected.items():
             if code == "missing-semicolon":  # just after the statement's last character, at the line's end

@@ -168,8 +168,12 @@ def test_the_language_reads_gc_with_or_without_an_approach() -> None:
 @pytest.mark.parametrize(
     ("program", "code", "message"),
     [
-        ("GC END;", "syntax", "GC needs an end point and a point to pass through, got 1 (END)"),
-        ("GC END VIA START;", "syntax", "GC needs an end point and a point to pass through, got 3 (END VIA START)"),
+        ("GC END;", "syntax", "GC needs END and VIA, the end point and a point the arc passes through, got 1 (END)"),
+        (
+            "GC END VIA START;",
+            "syntax",
+            "GC needs END and VIA, the end point and a point the arc passes through, got 3 (END VIA START)",
+        ),
         (
             "GC UPP END VIA;",
             "unknown-approach",

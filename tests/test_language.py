@@ -485,13 +485,15 @@ def test_a_gp_without_its_point_is_reported_where_the_point_is_missing(text: str
 
 # -- a missing argument: what the statement needs, where it is missing (issue 17) ------------------------------
 
+GC_POINTS = "the end point and a point the arc passes through"
+
 
 @pytest.mark.parametrize(
     ("text", "code", "message", "after"),
     [
-        ("GC UP P1;", "syntax", "GC UP needs an end point and a point to pass through, got 1 (P1)", None),
-        ("GC UP;", "syntax", "GC UP needs an end point and a point to pass through, got none", "UP"),
-        ("GC;", "syntax", "GC needs an end point and a point to pass through, got none", "GC"),
+        ("GC UP P1;", "syntax", f"GC UP needs END and VIA, {GC_POINTS}, got 1 (P1)", "P1"),
+        ("GC UP;", "syntax", f"GC UP needs END and VIA, {GC_POINTS}, got none", "UP"),
+        ("GC;", "syntax", f"GC needs END and VIA, {GC_POINTS}, got none", "GC"),
         ("GS;", "syntax", "GS needs an approach and at least 4 control points", "GS"),
         ("GS UP;", "gs-too-few-points", "GS UP needs at least 4 control points after the approach, got none", "UP"),
         ("GP;", "syntax", "GP needs a point", "GP"),
@@ -501,23 +503,26 @@ def test_a_gp_without_its_point_is_reported_where_the_point_is_missing(text: str
     ],
 )
 def test_a_statement_missing_an_argument_says_what_it_needs_where_it_is_missing(
-    text: str, code: str, message: str, after: str | None
+    text: str, code: str, message: str, after: str
 ):
     for known in (POINTS, None):
         statements, diagnostics = parse_program(text, known_points=known)
         diagnostic = only(diagnostics)
         assert (diagnostic.code, diagnostic.message) == (code, message)
         assert diagnostic.hint and statements == []
-        if after is None:
-            assert covered(text, diagnostic) == "P1"  # the one point given
-        else:  # just after the word the missing argument should follow
-            assert diagnostic.column == text.index(after) + len(after) + 1
-            assert diagnostic.end_column == diagnostic.column + 1
+        # just after the word the missing argument should follow
+        assert diagnostic.column == text.index(after) + len(after) + 1
+        assert diagnostic.end_column == diagnostic.column + 1
 
 
-def test_a_gc_with_its_via_point_forgotten_shows_the_approach_in_its_example():
+def test_a_gc_with_its_via_point_forgotten_shows_the_approach_and_its_end_point_in_its_example():
     diagnostic = only(parse_program("GC FRONT P2;", known_points=POINTS)[1])
-    assert diagnostic.hint.startswith("write 'GC FRONT P2 P1;'")
+    assert diagnostic.hint == "write 'GC FRONT P2 P1;' for the arc from where the arm is through P1 to P2"
+    # the point written is END, the first after the approach; the example's VIA is another point
+    diagnostic = only(parse_program("GC UP P1;", known_points=POINTS)[1])
+    assert diagnostic.hint == "write 'GC UP P1 P2;' for the arc from where the arm is through P2 to P1"
+    diagnostic = only(parse_program("GC P3;", known_points=POINTS)[1])
+    assert diagnostic.hint.startswith("write 'GC P3 P1;' ") and diagnostic.hint.endswith(", or 'GC UP P3 P1;'")
 
 
 @pytest.mark.parametrize(

@@ -422,17 +422,22 @@ class Parser:
         points = self.point_refs(rest, "GC")
         if len(rest) != 2:
             head = f"GC {arguments[0].text}" if approach is not None else "GC"
-            if rest:
-                got = f"got {len(rest)} ({listed_names((token.text for token in rest), separator=' ')})"
-                place = self.span_of(rest[0], rest[-1])
-            else:  # where the points are missing
-                got, place = "got none", self.span_after(arguments[0] if approach is not None else keyword)
-            also = "" if approach is not None else ", or 'GC UP P2 P1;'"
+            listed = listed_names((token.text for token in rest), separator=" ")
+            if len(rest) > 2:
+                got, place = f"got {len(rest)} ({listed})", self.span_of(rest[0], rest[-1])
+            else:  # where the points are missing: after the command, its approach or the end point given
+                got = f"got 1 ({listed})" if rest else "got none"
+                place = self.span_after(rest[-1] if rest else arguments[0] if approach is not None else keyword)
+            # the example keeps the end point written, the first point after the approach being END
+            given = len(rest) == 1 and rest[0].kind == "word" and rest[0].text.upper() not in _APPROACHES
+            end = shown_name(rest[0].text, quote="") if given else "P2"
+            via = "P1" if end != "P1" else "P2"
+            also = "" if approach is not None else f", or 'GC UP {end} {via};'"
             self.report(
                 place,
                 "syntax",
-                f"{head} needs an end point and a point to pass through, {got}",
-                f"write '{head} P2 P1;' for the arc from where the arm is through P1 to P2{also}",
+                f"{head} needs END and VIA, the end point and a point the arc passes through, {got}",
+                f"write '{head} {end} {via};' for the arc from where the arm is through {via} to {end}{also}",
             )
             return None
         if points is None or not approach_ok:

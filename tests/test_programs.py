@@ -41,6 +41,17 @@ def test_errors_toml_shows_every_code_on_the_line_that_names_it() -> None:
         assert f"# {diagnostic['code']}" in lines[diagnostic["line"] - 1], diagnostic
 
 
+def test_errors_toml_shows_a_failure_with_what_it_causes_folded_under_it() -> None:
+    _, diagnostics = check("errors.toml")
+    lines = (PROGRAMS / "errors.toml").read_text().splitlines()
+    folding = [d for d in diagnostics if d["caused"]]
+    assert [d["code"] for d in folding] == ["unreachable-point"]
+    for diagnostic in folding:  # on the line that says so, each folded one of that line
+        assert '"caused:" under it' in lines[diagnostic["line"] - 1]
+        assert {(c["line"], c["severity"]) for c in diagnostic["caused"]} == {(diagnostic["line"], "error")}
+        assert {c["code"] for c in diagnostic["caused"]} == {"joint-limit", "joint-jump"}
+
+
 def test_broken_toml_is_an_invalid_file_reported_at_its_unclosed_list() -> None:
     status, diagnostics = check("broken.toml")
     assert status == 1

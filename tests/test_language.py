@@ -427,7 +427,10 @@ def test_no_text_raises_and_every_position_lies_inside_it(text, first_line, firs
 
 
 APPROACH = st.sampled_from([*APPROACH_NAMES, "front", "Up"])
-NAME = st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,5}", fullmatch=True).filter(lambda n: n.upper() not in KEYWORDS)
+# a point name: neither a command nor an approach word, both reserved
+NAME = st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,5}", fullmatch=True).filter(
+    lambda n: n.upper() not in (*KEYWORDS, *APPROACH_NAMES)
+)
 
 
 @st.composite

@@ -167,3 +167,21 @@ async def test_the_problems_list_errors_first_a_line_each_and_says_whose_lines_i
     editor.move_cursor((0, 0))
     await app_pilot.press("ctrl+n")
     assert editor.cursor_location == (2, 0)  # the next problem down, a warning, not the first error
+
+
+@pytest.mark.app(
+    program="GP UP P5;\nGP UP behind;\nHOME;\n",
+    points=["behind = { xyz = [-400.0, 0.0, -150.0], pitch = -90.0, roll = 0.0 }"],
+)
+async def test_a_failure_lists_what_it_causes_folded_under_it_and_the_line_after_it_not_checked(app_pilot):
+    app = app_pilot.app
+    await settle(app_pilot)
+    listing = app.query_one("#diagnostics", OptionList)
+    prompts = [str(listing.get_option_at_index(i).prompt) for i in range(listing.option_count)]
+    cause = next(prompt for prompt in prompts if "behind is out of reach" in prompt)
+    head, *folded = cause.splitlines()
+    assert head.startswith("7:7 ✗ behind is out of reach") and head.endswith("[unreachable-point]")
+    assert [line.split()[:2] for line in folded] == [["↳", "7:1"]] * len(folded) and folded
+    assert folded[-1].endswith("[joint-jump]")
+    assert any(prompt.startswith("8:1 ▲ not checked: ") for prompt in prompts)
+    assert app.query_one(EditorPane).border_subtitle.startswith("1 error · ")

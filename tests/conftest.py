@@ -1,17 +1,71 @@
-"""Shared fixtures. The app's: a fixed workspace file, the app running on it (``app_pilot``), and the top-level
-``snapshots/`` folder for the SVG baselines of pytest-textual-snapshot."""
+"""What the tests share: the repository's places, the arm, ``virbot`` run as a user runs it, a program planned
+from its text; the app's fixed workspace file and the app running on it (``app_pilot``); the top-level
+``snapshots/`` folder for the SVG baselines of pytest-textual-snapshot.
+
+Test modules import the plain names (``from conftest import REPOSITORY, ROBOT, plan_program, virbot``) and ask for the
+fixtures by name."""
 
 from __future__ import annotations
 
+import os
 import shutil
+import subprocess
+import sys
+from collections.abc import Mapping
 from pathlib import Path
 
 import pytest
 from pytest_textual_snapshot import SVGImageExtension
 from syrupy.assertion import SnapshotAssertion
 
+from virbot_tui.core import ER4PC, Plan, PlanParameters, RobotModel, TaughtPoint, plan
+from virbot_tui.core.collision import World
+from virbot_tui.core.language import parse_program
+
 REPOSITORY = Path(__file__).resolve().parents[1]
-TUI_WORKSPACE = REPOSITORY / "tests" / "data" / "tui_workspace.toml"
+PROGRAMS = REPOSITORY / "programs"
+DATA = REPOSITORY / "tests" / "data"
+TUI_WORKSPACE = DATA / "tui_workspace.toml"
+ROBOT = ER4PC()
+
+
+def virbot(
+    *args: object,
+    cwd: Path | None = None,
+    env: Mapping[str, str] | None = None,
+    stdout: int | object = subprocess.PIPE,
+    closing: int | None = None,
+    timeout: float = 120,
+) -> subprocess.CompletedProcess:
+    """``python -m virbot_tui ARGS`` in a process of its own, as a user runs ``virbot``, with this checkout's
+    package: stdout to ``stdout`` (captured by default), stderr captured, the descriptor ``closing`` (1 or 2)
+    closed, colour only when ``env`` asks for it."""
+    environment = {key: value for key, value in os.environ.items() if key not in ("FORCE_COLOR", "NO_COLOR")}
+    environment.update(PYTHONPATH=str(REPOSITORY), **(env or {}))
+    return subprocess.run(
+        [sys.executable, "-m", "virbot_tui", *map(str, args)],
+        stdout=stdout,
+        stderr=subprocess.DEVNULL if closing == 2 else subprocess.PIPE,
+        cwd=cwd,
+        env=environment,
+        preexec_fn=None if closing is None else (lambda: os.close(closing)),
+        timeout=timeout,
+    )
+
+
+def plan_program(
+    program: str,
+    points: Mapping[str, TaughtPoint],
+    *,
+    robot: RobotModel = ROBOT,
+    world: World | None = None,
+    **params: object,
+) -> Plan:
+    """The plan of ``program`` (its text) over ``points`` with these parameters; the program parses without an
+    error (warnings are the planner's business)."""
+    statements, diagnostics = parse_program(program, known_points=points.keys())
+    assert not [d for d in diagnostics if d.is_error], diagnostics
+    return plan(statements, points, PlanParameters(**params), robot, world=world)
 
 
 class TopLevelSVGExtension(SVGImageExtension):

@@ -6,11 +6,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from conftest import REPOSITORY
 
 from virbot_tui.cli import main
 from virbot_tui.core.check import CheckResult, check_file
 
-REPOSITORY = Path(__file__).resolve().parents[1]
 PICK_PLACE = REPOSITORY / "programs" / "pick_place.toml"  # SPEED, GP, CLOSE, WAIT, GS, OPEN, HOME
 
 WORKSPACE = """version = 1

@@ -8,18 +8,16 @@ import re
 import subprocess
 import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPOSITORY, ROBOT
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core import ER4PC, RobotModel, catmull_rom, line, unwrap_degrees
+from virbot_tui.core import RobotModel, catmull_rom, line, unwrap_degrees
 from virbot_tui.core.robot import ER4PC_TABLE, DHRow
 
-REPOSITORY = Path(__file__).resolve().parents[1]
-ROBOT = ER4PC()
 GOOD_POSE = [300.0, 50.0, 400.0, -30.0, 10.0]
 GOOD_JOINTS = [10.0, 60.0, -60.0, -20.0, 5.0]
 

@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import plan_program
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core import PlanParameters, TaughtPoint, plan
+from virbot_tui.core import TaughtPoint
 from virbot_tui.core.curves import DegenerateArc, arc_frame, circular_arc
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.program_text import tokenize_for_highlight
@@ -92,9 +93,7 @@ def test_points_on_a_line_or_at_one_place_are_a_degenerate_arc(start, via, end, 
 
 
 def planned(program: str, **params):
-    statements, diagnostics = parse_program(program, known_points=POINTS)
-    assert not diagnostics, diagnostics
-    return plan(statements, POINTS, PlanParameters(granularity=30, max_joint_step=90.0, **params))
+    return plan_program(program, POINTS, granularity=30, max_joint_step=90.0, **params)
 
 
 def test_a_gc_samples_the_arc_with_granularity_samples_and_turns_the_gripper_as_gp() -> None:

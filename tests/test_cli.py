@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPOSITORY, virbot
 from fuzzing import EXTREME_NUMBERS, with_extreme_numbers
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -24,7 +25,6 @@ from virbot_tui.cli import main
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.planning import CSV_COLUMNS
 
-REPOSITORY = Path(__file__).resolve().parents[1]
 # file:line:col: severity[code]: message (SPEC §3)
 DIAGNOSTIC_LINE = re.compile(
     r"^(?P<file>[^:]+):(?P<line>\d+):(?P<column>\d+): (?P<severity>error|warning)"
@@ -63,19 +63,6 @@ LATE_PATH_ERROR = workspace("GP FRONT P1;\nGP FRONT table_right;\nGP FRONT table
 
 def samples_of(granularity: int) -> int:
     return 1 + granularity + 3 * granularity + 1
-
-
-def virbot(*args: object, cwd: Path | None = None, env: dict | None = None) -> subprocess.CompletedProcess:
-    # colour only when a test asks for it
-    environment = {key: value for key, value in os.environ.items() if key not in ("FORCE_COLOR", "NO_COLOR")}
-    environment.update(PYTHONPATH=str(REPOSITORY), **(env or {}))
-    return subprocess.run(
-        [sys.executable, "-m", "virbot_tui", *map(str, args)],
-        capture_output=True,
-        cwd=cwd,
-        env=environment,
-        timeout=120,
-    )
 
 
 def text(result: subprocess.CompletedProcess, stream: str = "stdout") -> str:

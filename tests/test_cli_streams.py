@@ -6,12 +6,11 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from test_cli import CLEAN, REPOSITORY, WITH_ERRORS
+from conftest import virbot
+from test_cli import CLEAN, WITH_ERRORS
 from test_cli_output_paths import device_node
 
 COMMANDS = {
@@ -31,53 +30,40 @@ def files(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return folder
 
 
-def virbot(args: list[str], cwd: Path, *, stdout=subprocess.PIPE, closing: int | None = None):
-    """``python -m virbot_tui ARGS`` with ``stdout``, and the descriptor ``closing`` closed (1 or 2)."""
-    return subprocess.run(
-        [sys.executable, "-m", "virbot_tui", *args],
-        stdout=stdout,
-        stderr=subprocess.PIPE if closing != 2 else subprocess.DEVNULL,
-        cwd=cwd,
-        env={**os.environ, "PYTHONPATH": str(REPOSITORY)},
-        preexec_fn=None if closing is None else (lambda: os.close(closing)),
-        timeout=120,
-    )
-
-
 @pytest.mark.parametrize("command", list(COMMANDS))
 def test_a_full_stdout_is_one_line_and_exit_1(files: Path, command: str) -> None:
     full = device_node(files, f"full-{command.replace(' ', '-')}", 7)  # every write fails with ENOSPC
     with full.open("wb") as stdout:
-        result = virbot(COMMANDS[command], files, stdout=stdout)
+        result = virbot(*COMMANDS[command], cwd=files, stdout=stdout)
     assert result.returncode == 1
     assert result.stderr.decode().splitlines()[-1] == "virbot: cannot write stdout: no space left on device"
 
 
 @pytest.mark.parametrize("command", list(COMMANDS))
 def test_a_closed_stdout_is_refused_before_the_work(files: Path, command: str) -> None:
-    result = virbot(COMMANDS[command], files, closing=1)
+    result = virbot(*COMMANDS[command], cwd=files, closing=1)
     said = result.stderr.decode()
     assert (result.returncode, said.count("\n")) == (2, 1), said
     assert said.startswith("virbot: cannot write stdout: it is closed: ")
 
 
 def test_a_closed_stderr_keeps_the_messages_out_of_the_samples(files: Path) -> None:
-    result = virbot(["run", "clean.toml"], files, closing=2)
+    result = virbot("run", "clean.toml", cwd=files, closing=2)
     assert result.returncode == 0
-    expected = virbot(["run", "clean.toml"], files).stdout
+    expected = virbot("run", "clean.toml", cwd=files).stdout
     assert result.stdout == expected and expected.startswith(b"sample,line,")
 
 
 def test_a_dash_for_the_workspace_says_how_to_read_stdin(files: Path) -> None:
     for command in ("check", "run", "plot"):
-        result = virbot([command, "-"], files)
+        result = virbot(command, "-", cwd=files)
         said = "virbot: -: no such file: to read a workspace from stdin, give /dev/stdin"
         assert (result.returncode, result.stderr.decode().splitlines()[0]) == (2, said)
 
 
 def test_the_run_summary_counts_one_sample_in_the_singular(files: Path) -> None:
     (files / "empty.toml").write_text('version = 1\nprogram = ""\n')
-    result = virbot(["run", "empty.toml", "--out", "empty.csv"], files)
+    result = virbot("run", "empty.toml", "--out", "empty.csv", cwd=files)
     assert result.returncode == 0 and "empty.toml: 1 sample, 0.0 mm path, 0 statements" in result.stderr.decode()
 
 
@@ -85,10 +71,10 @@ def test_a_file_name_that_is_not_utf8_is_written_into_exports_and_json_as_utf8(f
     name = os.fsdecode(b"caf\xe9.toml")  # Latin-1 bytes: not UTF-8
     (files / name).write_text(CLEAN)
     for to in ("ros2", "kutzer"):
-        result = virbot(["export", name, "--to", to, "--out", f"out.{to}"], files)
+        result = virbot("export", name, "--to", to, "--out", f"out.{to}", cwd=files)
         assert result.returncode == 0, result.stderr.decode()
         assert (files / f"out.{to}").read_text(encoding="utf-8").split("\n")[0][2:].startswith("caf\ufffd.toml")
-    result = virbot(["check", "--format", "json", name], files)
+    result = virbot("check", "--format", "json", name, cwd=files)
     assert result.returncode == 0 and json.loads(result.stdout.decode("utf-8"))[0]["file"] == "caf\ufffd.toml"
-    result = virbot(["run", name, "--format", "json"], files)
+    result = virbot("run", name, "--format", "json", cwd=files)
     assert result.returncode == 0 and json.loads(result.stdout.decode("utf-8"))["summary"]["file"] == "caf\ufffd.toml"

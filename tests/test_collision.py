@@ -6,21 +6,19 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from conftest import PROGRAMS, ROBOT, plan_program
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan
+from virbot_tui.core import TaughtPoint, catmull_rom
 from virbot_tui.core.check import check_file
 from virbot_tui.core.collision import BASE, LINK_NAMES, TABLE, Obstacle, World
 from virbot_tui.core.geometry import segment_axis_distance, segment_box_distance_squared
-from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import COLLISION, check_control_points
 from virbot_tui.core.statements import Approach
 from virbot_tui.tui.state.run_controller import failure_reason, first_failure
 
-ROBOT = ER4PC()
 MODEL = ROBOT.collision
-PROGRAMS = Path(__file__).resolve().parents[1] / "programs"
 # Samples along a segment for the brute-force references: the nearest of them is at most half a step of the
 # segment (0.06 mm for the longest link) farther than the segment itself.
 STEPS = np.linspace(0.0, 1.0, 2001)
@@ -172,9 +170,7 @@ POST = Obstacle("post", (320.0, -20.0, 0.0), (380.0, 20.0, 200.0))
 
 
 def planned(program: str, world: World | None = None, **params):
-    statements, diagnostics = parse_program(program, known_points=POINTS)
-    assert not diagnostics, diagnostics
-    return plan(statements, POINTS, PlanParameters(granularity=20, **params), world=world)
+    return plan_program(program, POINTS, world=world, granularity=20, **params)
 
 
 def test_a_gp_to_a_reachable_pose_below_the_table_is_a_collision_at_its_line_naming_the_table() -> None:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import DATA
 
 from virbot_tui.core import ER4PC, PathTooLong, TaughtPoint
 from virbot_tui.core.curves import CoincidentPoints, DegenerateArc, arc_frame, smooth_curve
@@ -15,8 +16,6 @@ from virbot_tui.core.errors import EditRefused, VirbotError
 from virbot_tui.core.parameters import validate_parameter
 from virbot_tui.core.workspace import NotEditable, SaveRefused, WorkspaceError, load_workspace, save_workspace
 from virbot_tui.output.writer import OutputRefused
-
-DATA = Path(__file__).parent / "data"
 
 
 def workspace_copy(tmp_path: Path):

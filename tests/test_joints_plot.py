@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import ROBOT
 from rich.console import Console
 
-from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan
+from virbot_tui.core import PlanParameters, TaughtPoint, plan
 from virbot_tui.core.joints_plot import FAST_STYLE, MIN_JOINTS_HEIGHT, SPEED_STYLE, JointsPlot, render_joints
 from virbot_tui.core.language import parse_program
 
-ROBOT = ER4PC()
 POINTS = {
     "A": TaughtPoint("A", xyz=(100.0, -250.0, 400.0), pitch=-90.0),
     "B": TaughtPoint("B", xyz=(100.0, 250.0, 400.0), pitch=-90.0),

@@ -3,20 +3,16 @@ drawn by the plot, and the command line's parameterization option."""
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPOSITORY, virbot
 
 from virbot_tui.core.collision import Obstacle
 from virbot_tui.core.plot import OBSTACLE_STYLE, TABLE_STYLE, Scene, render_view
 from virbot_tui.core.workspace import loads_workspace, new_workspace, save_workspace
-
-REPOSITORY = Path(__file__).resolve().parents[1]
 
 HEAD = 'version = 1\nprogram = """\nHOME;\n"""\n'
 GOOD = """# the cell
@@ -148,13 +144,6 @@ def test_the_boxes_are_inside_the_plots_bounds() -> None:
 
 
 # -- the command line -------------------------------------------------------------------------------------
-
-
-def virbot(*args: object, cwd: Path) -> subprocess.CompletedProcess:
-    environment = {**os.environ, "PYTHONPATH": str(REPOSITORY)}
-    return subprocess.run(
-        [sys.executable, "-m", "virbot_tui", *map(str, args)], capture_output=True, cwd=cwd, env=environment, timeout=60
-    )
 
 
 def test_run_takes_the_parameterization_and_warns_of_an_ignored_tension(tmp_path: Path) -> None:

@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import plan_program
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core import PlanParameters, TaughtPoint, catmull_rom, plan
+from virbot_tui.core import TaughtPoint, catmull_rom
 from virbot_tui.core.curves import catmull_rom_coefficients, smooth_curve, spline_coefficients
-from virbot_tui.core.language import parse_program
 from virbot_tui.core.workspace import loads_workspace
 
 EXPONENT = {"centripetal": 0.5, "chordal": 1.0}
@@ -100,9 +100,7 @@ POINTS = {
 
 
 def planned(program: str, **params):
-    statements, diagnostics = parse_program(program, known_points=POINTS)
-    assert not diagnostics
-    return plan(statements, POINTS, PlanParameters(granularity=10, max_joint_step=90.0, **params))
+    return plan_program(program, POINTS, granularity=10, max_joint_step=90.0, **params)
 
 
 @pytest.mark.parametrize("kind", ["centripetal", "chordal"])

@@ -7,6 +7,7 @@ import tracemalloc
 
 import numpy as np
 import pytest
+from conftest import ROBOT
 
 from virbot_tui.core import ER4PC, PlanParameters, Samples, TaughtPoint, plan, plan_stream
 from virbot_tui.core.collision import Obstacle, World
@@ -24,7 +25,6 @@ from virbot_tui.core.planning.layout import lay_out
 from virbot_tui.core.robot import JOINT_LIMIT, OK, OUT_OF_REACH, SINGULAR, STATUS_NAMES
 from virbot_tui.core.statements import Approach
 
-ROBOT = ER4PC()
 HOME = ROBOT.home_pose
 
 POINTS = {

@@ -5,10 +5,10 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPOSITORY
 from rich.text import Text
 
 from virbot_tui.core.plot import (
@@ -34,8 +34,6 @@ from virbot_tui.core.plot import (
     render_views,
     scene_bounds,
 )
-
-REPOSITORY = Path(__file__).resolve().parents[1]
 
 # (column, row) within a cell -> the bit Unicode gives that dot
 DOT_BITS = {

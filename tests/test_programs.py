@@ -6,15 +6,12 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
+from conftest import PROGRAMS, REPOSITORY
 
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.demo import demo_path
-
-REPOSITORY = Path(__file__).resolve().parents[1]
-PROGRAMS = REPOSITORY / "programs"
 
 
 def check(name: str) -> tuple[int, list[dict]]:

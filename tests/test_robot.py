@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import ROBOT
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core import ER4PC, RobotModel
+from virbot_tui.core import RobotModel
 from virbot_tui.core.robot import ER4PC_TABLE, DHRow, wrap_degrees
-
-ROBOT = ER4PC()
 
 
 def dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.ndarray:

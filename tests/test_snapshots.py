@@ -7,15 +7,13 @@ Update the baselines with ``pytest tests/test_snapshots.py --snapshot-update`` a
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
+from conftest import TUI_WORKSPACE
 from tui_helpers import FakeClock, settle
 
 from virbot_tui.tui.app import VirbotApp
 
 pytestmark = pytest.mark.tui
-TUI_WORKSPACE = Path(__file__).parent / "data" / "tui_workspace.toml"
 
 
 async def still(pilot) -> None:

@@ -10,8 +10,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
+from conftest import ROBOT, plan_program
 
-from virbot_tui.core import ER4PC, PlanParameters, TaughtPoint, plan, plan_stream
+from virbot_tui.core import PlanParameters, TaughtPoint, plan, plan_stream
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid, steps
 from virbot_tui.core.planning.laws import PathLaw
@@ -19,7 +20,6 @@ from virbot_tui.core.planning.profiles import interval_times
 from virbot_tui.core.planning.steps import STEP_BLOCK, StepsAhead, StepsAsNeeded
 from virbot_tui.core.planning.timing import _BLOCK, Clock
 
-ROBOT = ER4PC()
 MAX_SPEED = np.array(ROBOT.max_joint_speed)
 
 POINTS = {
@@ -39,9 +39,7 @@ POINTS = {
 
 
 def planned(program: str, robot=ROBOT, **params):
-    statements, diagnostics = parse_program(program, known_points=POINTS.keys())
-    assert not [d for d in diagnostics if d.is_error], diagnostics
-    return plan(statements, POINTS, PlanParameters(**params), robot)
+    return plan_program(program, POINTS, robot=robot, **params)
 
 
 def rows_of(samples: Samples, statement: int) -> np.ndarray:

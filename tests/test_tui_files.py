@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import shutil
-from pathlib import Path
 
 import pytest
+from conftest import TUI_WORKSPACE
 from textual import events
 from tui_helpers import progress, running, settle, status
 
@@ -14,7 +14,6 @@ from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.dialogs.screens import ConfirmScreen, FormScreen
 
 pytestmark = pytest.mark.tui
-TUI_WORKSPACE = Path(__file__).parent / "data" / "tui_workspace.toml"
 
 BROKEN = 'version = 1\nprogram = """\nGS FRONT P1 P2 P3 P4;\n"""\n[points\n'
 

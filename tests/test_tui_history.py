@@ -9,14 +9,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import DATA, ROBOT
 
-from virbot_tui.core import ER4PC, Approach, TaughtPoint
+from virbot_tui.core import Approach, TaughtPoint
 from virbot_tui.tui.state import edits
 from virbot_tui.tui.state.edits import HISTORY_STEPS
 from virbot_tui.tui.state.session import Session, open_session
-
-DATA = Path(__file__).parent / "data"
-ROBOT = ER4PC()
 
 # The same points written by hand: sub-tables, integers, comments, a comment line between two points.
 HAND_WRITTEN_POINTS = """[points]

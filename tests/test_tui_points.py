@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import ROBOT
 from textual import events
 from tui_helpers import messages, screen_lines, shown
 
-from virbot_tui.core import ER4PC, TaughtPoint
+from virbot_tui.core import TaughtPoint
 from virbot_tui.tui.dialogs.screens import ConfirmScreen, FormScreen
 from virbot_tui.tui.panes.points_pane import PointsPane
 from virbot_tui.tui.state.edits import first_free_name
 from virbot_tui.tui.state.point_facts import lines_using
 
 pytestmark = pytest.mark.tui
-ROBOT = ER4PC()
 
 
 async def test_jog_steps_the_chosen_joint_and_changes_the_step_size(app_pilot):

@@ -4,19 +4,17 @@ reporting the same problems whichever strategy plans the program."""
 
 from __future__ import annotations
 
-import os
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from conftest import virbot
 
 from virbot_tui.core.check import check_file, check_workspace
 from virbot_tui.core.diagnostics import Diagnostic
 from virbot_tui.core.workspace import WorkspaceError, load_workspace, loads_workspace
 
-REPOSITORY = Path(__file__).resolve().parents[1]
 DIAGNOSTIC_LINE = re.compile(r"^[^:]+:\d+:\d+: (error|warning)\[[a-z-]+\]: ")
 
 POINTS = """
@@ -43,18 +41,6 @@ ESCAPED_FINDINGS = {
     "missing-semicolon": "",
     "speed-limited": "GP FRONT P1;",  # from HOME at 100 mm/s the elbow holds the TCP back near P1
 }
-
-
-def virbot(*args: object, cwd: Path, env: dict | None = None) -> subprocess.CompletedProcess:
-    environment = {key: value for key, value in os.environ.items() if key not in ("FORCE_COLOR", "NO_COLOR")}
-    environment.update(PYTHONPATH=str(REPOSITORY), **(env or {}))
-    return subprocess.run(
-        [sys.executable, "-m", "virbot_tui", *map(str, args)],
-        capture_output=True,
-        cwd=cwd,
-        env=environment,
-        timeout=120,
-    )
 
 
 def text(result: subprocess.CompletedProcess, stream: str = "stdout") -> str:

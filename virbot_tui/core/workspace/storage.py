@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Literal
 
 from ..diagnostics import Diagnostic, show_value, shown_name
-from ..files import reason, write_atomically
+from ..errors import EditRefused, VirbotError
+from ..file_targets import reason, write_atomically
 from ..memory import is_out_of_memory, memory_limits, memory_shortfall
 from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
@@ -24,7 +25,7 @@ from .toml_errors import toml_error
 LARGEST_FILE = 8 * 2**20
 
 
-class WorkspaceError(Exception):
+class WorkspaceError(VirbotError):
     """A workspace file that cannot be read or written at all; the message is one line."""
 
 
@@ -159,11 +160,27 @@ def _unusable(message: str, hint: str = "check the file in a text editor") -> Di
 
 
 def load_workspace(path: Path | str, *, editable: bool = True) -> tuple[Workspace | None, list[Diagnostic]]:
-    """Read a workspace file. WorkspaceError when it cannot be read; None when it cannot be used.
-    ``editable`` as for ``loads_workspace``.
+    """Read a workspace file.
 
-    The workspace remembers the file's byte-order mark and line endings (``form``) and the file as it was
-    read (``disk``), so that a save writes them back and notices a change made on disk since.
+    Parameters
+    ----------
+    path : path or str
+        The TOML file (at most LARGEST_FILE bytes, UTF-8).
+    editable : bool
+        Also parse it for editing in place (comments and layout kept), as the app does; ``False`` reads it
+        only, faster.
+
+    Returns
+    -------
+    (Workspace or None, list of Diagnostic)
+        The workspace, or None when the file cannot be used at all, and every problem found, each at its
+        line and column. The workspace remembers the file's byte-order mark and line endings (``form``) and
+        the file as it was read (``disk``), so that a save writes them back and notices a change made on disk.
+
+    Raises
+    ------
+    WorkspaceError
+        A file that cannot be read at all (missing, a folder, too large, not UTF-8, ...), said in one line.
     """
     if str(path) == "":
         raise WorkspaceError("an empty file name: give the path of a workspace file")
@@ -274,23 +291,43 @@ def _why_not_a_workspace(path: Path) -> str | None:
 
 def _save_target(workspace: Workspace, path: Path | str | None) -> Path:
     if not isinstance(workspace, Workspace):
-        raise ValueError("refusing to save: the workspace did not load, so there is nothing valid to write")
+        raise EditRefused("refusing to save: the workspace did not load, so there is nothing valid to write")
     target = Path(path) if path is not None else workspace.path
     if target is None:
-        raise ValueError("the workspace has no file yet: give a path to save it to")
+        raise EditRefused("the workspace has no file yet: give a path to save it to")
     return target
 
 
 def save_workspace(workspace: Workspace, path: Path | str | None = None, *, overwrite: bool = False) -> Path:
-    """Write ``workspace`` to ``path`` (default: where it came from) atomically; returns the path written.
+    """Write ``workspace`` to a file atomically.
 
     The text goes to a temporary file in the same folder, is flushed to disk and then renamed over the
-    target, so the target is always either the old file or the complete new one (``core.files``). The target
-    keeps its permissions, owner and group (a new file gets the usual ones), a symlink stays a symlink, and
-    the text keeps the byte-order mark and line endings it was read with (``Workspace.form``).
+    target, so the target is always either the old file or the complete new one (``core.file_targets``). The
+    target keeps its permissions, owner and group (a new file gets the usual ones), a symlink stays a symlink,
+    and the text keeps the byte-order mark and line endings it was read with (``Workspace.form``).
 
-    Unless ``overwrite``, a save that would lose something on disk raises SaveRefused (``check_save_target``).
-    ValueError when there is nothing valid to write; WorkspaceError when the file cannot be written.
+    Parameters
+    ----------
+    workspace : Workspace
+        What to save, as loaded and edited.
+    path : path or str, optional
+        Where to (save as); by default the file it came from.
+    overwrite : bool
+        Save even over a file changed on disk since, or one that is not a workspace.
+
+    Returns
+    -------
+    Path
+        The path written.
+
+    Raises
+    ------
+    SaveRefused
+        Unless ``overwrite``, a save that would lose something on disk (``check_save_target``).
+    EditRefused
+        Nothing valid to write (a workspace that did not load, no path, text TOML cannot hold).
+    WorkspaceError
+        The file cannot be written (the reason in one line).
     """
     target = _save_target(workspace, path)
     if not overwrite:
@@ -300,7 +337,7 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None, *, over
         encoded = workspace.form.encode(text)
         tomllib.loads(encoded.removeprefix(BYTE_ORDER_MARK).decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
-        raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
+        raise EditRefused(f"refusing to save {target}: the edited document would not read back ({error})") from None
     try:
         write_atomically(target, encoded)
     except OSError as error:

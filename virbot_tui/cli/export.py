@@ -21,11 +21,17 @@ from .common import (
 )
 
 # `virbot export`'s options that only some formats take (the formats say which: output.exports).
-EXPORT_OPTIONS = {"tolerance": "--tolerance", "rate": "--rate", "sim": "--sim", "joint_names": "--joint-names"}
+EXPORT_OPTIONS = {
+    "tolerance": "--tolerance",
+    "rate": "--rate",
+    "max_rows": "--max-rows",
+    "sim": "--sim",
+    "joint_names": "--joint-names",
+}
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
-    from ..core.parameters import EXPORT_RATE, EXPORT_TOLERANCE
+    from ..core.parameters import EXPORT_MAX_ROWS, EXPORT_RATE, EXPORT_TOLERANCE
     from ..output.exports import EXPORT_FORMATS, ROS2_JOINT_NAMES
 
     export = commands.add_parser(
@@ -53,6 +59,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         type=parameter_type(EXPORT_RATE),
         metavar="HZ",
         help=f"csv: {EXPORT_RATE.description}: {EXPORT_RATE.expectation} (default {EXPORT_RATE.default:g})",
+    )
+    export.add_argument(
+        "--max-rows",
+        type=parameter_type(EXPORT_MAX_ROWS),
+        metavar="N",
+        help=f"csv: {EXPORT_MAX_ROWS.description}: {EXPORT_MAX_ROWS.expectation} (default {EXPORT_MAX_ROWS.default:,})",
     )
     export.add_argument(
         "--sim", action="store_true", default=None, help="kutzer: a script for the toolbox's simulator instead"

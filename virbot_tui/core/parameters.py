@@ -212,6 +212,16 @@ WAIT_SECONDS = ParameterSpec(
 EXPORT_RATE = ParameterSpec(
     "rate", float, 100.0, "rows per second of the fixed-rate CSV (Hz)", minimum=0.1, maximum=1000
 )
+# The CSV's rows: ten million (about 1.2 GB, 28 hours at 100 Hz) unless raised, up to 10^12; a plan's size is the
+# planner's, but a rate times a long WAIT is not.
+EXPORT_MAX_ROWS = ParameterSpec(
+    "max_rows",
+    int,
+    10_000_000,
+    "the most rows the fixed-rate CSV may have before it is refused",
+    minimum=1,
+    maximum=10**12,
+)
 EXPORT_TOLERANCE = ParameterSpec(
     "tolerance",
     float,
@@ -284,6 +294,7 @@ def _number_text(value: float) -> str:
 
 
 __all__ = [
+    "EXPORT_MAX_ROWS",
     "EXPORT_RATE",
     "EXPORT_TOLERANCE",
     "MAX_ACCELERATION",

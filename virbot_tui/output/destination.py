@@ -17,25 +17,52 @@ STDOUT = "-"
 
 class Destination:
     """Stdout (``out`` None or '-') or the file ``out``; ``commit()`` keeps what was written, ``discard()``
-    leaves a file target as it was (what was streamed to stdout or written through is out, though)."""
+    leaves a file target as it was (what was streamed to stdout or written through is out, though).
+
+    A format that writes several files (one per ROS 2 goal) opens them with ``beside``: they are committed
+    and discarded with the destination, and ``instead()`` then leaves the destination's own file as it was."""
 
     def __init__(self, out: str | os.PathLike[str] | None) -> None:
         self.to_stdout = out is None or os.fspath(out) == STDOUT
         self._file: Target | None = None if self.to_stdout else open_target(out)
         self.handle: BinaryIO = _buffered_stdout() if self._file is None else self._file.handle
+        self._beside: list[Target] = []
+        self._replaced = True
 
     @property
     def name(self) -> str:
         """'stdout', or the path as given."""
         return "stdout" if self._file is None else self._file.path
 
+    @property
+    def atomic(self) -> bool:
+        """True when the destination is a regular file, replaced on commit (see ``core.files``)."""
+        return self._file is not None and self._file.atomic
+
+    def beside(self, path: str) -> Target:
+        """Open ``path`` too (``core.files.open_target``: atomic, or written through), to be committed and
+        discarded with the destination. OSError when it cannot be."""
+        target = open_target(path)
+        self._beside.append(target)
+        return target
+
+    def instead(self) -> None:
+        """What was written went to the files opened ``beside``: leave the destination's file as it was."""
+        self._replaced = False
+
     def commit(self) -> None:
+        for target in self._beside:
+            target.commit()
         if self._file is None:
             self.handle.flush()
-        else:
+        elif self._replaced:
             self._file.commit()
+        else:
+            self._file.discard()
 
     def discard(self) -> None:
+        for target in self._beside:
+            target.discard()
         if self._file is None:
             self.handle.flush()
         else:

@@ -15,10 +15,11 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, BinaryIO, ClassVar
 
 from ..core.diagnostics import Diagnostic
-from ..core.parameters import EXPORT_RATE, EXPORT_TOLERANCE
+from ..core.parameters import EXPORT_MAX_ROWS, EXPORT_RATE, EXPORT_TOLERANCE
 from ..core.planning import Samples
 from ..core.statements import Statement, statement_text
-from .destination import Output
+from ..core.visible import visible
+from .destination import Destination, Output
 from .writer import OutputRefused, Writer
 
 if TYPE_CHECKING:
@@ -45,11 +46,12 @@ class CannotOpen(OSError):
 
 @dataclass(frozen=True)
 class ExportOptions:
-    """How to export: the format's name (``EXPORT_FORMATS``) and its options (mm, Hz, joint names)."""
+    """How to export: the format's name (``EXPORT_FORMATS``) and its options (mm, Hz, rows, joint names)."""
 
     format: str
     tolerance: float = EXPORT_TOLERANCE.default
     rate: float = EXPORT_RATE.default
+    max_rows: int = EXPORT_MAX_ROWS.default
     sim: bool = False
     joint_names: tuple[str, ...] = ROS2_JOINT_NAMES
 
@@ -66,14 +68,14 @@ class ExportSource:
     joint_speed: float
 
     def label(self, index: int) -> str:
-        """``line 12: GS FRONT P1 P2 P3 P4`` (index -1: the start at HOME)."""
+        """``line 12: GS FRONT P1 P2 P3 P4`` (index -1: the start at HOME), one line of printable text."""
         if index < 0:
             return "the program starts at HOME"
-        return f"line {self.lines[index]}: {statement_text(self.statements[index]).rstrip(';')}"
+        return f"line {self.lines[index]}: {visible(statement_text(self.statements[index]).rstrip(';'))}"
 
     def named(self, index: int) -> str:
-        """``CLOSE at line 12``."""
-        return f"{statement_text(self.statements[index]).rstrip(';')} at line {self.lines[index]}"
+        """``CLOSE at line 12``, one line of printable text."""
+        return f"{visible(statement_text(self.statements[index]).rstrip(';'))} at line {self.lines[index]}"
 
 
 class ExportWriter(Writer):
@@ -87,6 +89,8 @@ class ExportWriter(Writer):
         self.options = options
         self.points = 0  # how many points, waypoints or rows it wrote
         self.warnings: list[Diagnostic] = []
+        self.destination: Destination | None = None  # where ``handle`` goes: for a format of several files
+        self.written: str | None = None  # what it wrote, for messages, when not just the destination
         self._parts: list[Samples] = []
 
     def _write_batch(self, samples: Samples, first_number: int) -> None:
@@ -148,7 +152,10 @@ EXPORT_FORMATS: dict[str, ExportFormat] = {
             frozenset({"tolerance", "sim"}),
         ),
         ExportFormat(
-            "csv", _csv, "the trajectory at a fixed rate: t, j1…j5, gripper, x, y, z, pitch, roll", frozenset({"rate"})
+            "csv",
+            _csv,
+            "the trajectory at a fixed rate: t, j1…j5, gripper, x, y, z, pitch, roll",
+            frozenset({"rate", "max_rows"}),
         ),
     )
 }
@@ -186,6 +193,7 @@ def export_checked(
         output = Output(out, lambda handle: writer_class(handle, source, options))
     except OSError as error:
         raise CannotOpen(error.errno, error.strerror) from error
+    output.writer.destination = output.destination
     try:
         with output:
             output.writer.write(result.plan.samples)
@@ -193,4 +201,5 @@ def export_checked(
     except ExportRefused as refusal:
         raise ExportRefused(in_file(workspace, refusal.diagnostics)) from None
     writer = output.writer
-    return ExportDone(writer.points, writer.noun, output.destination.name, in_file(workspace, writer.warnings))
+    written = writer.written or output.destination.name
+    return ExportDone(writer.points, writer.noun, written, in_file(workspace, writer.warnings))

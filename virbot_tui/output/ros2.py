@@ -1,16 +1,29 @@
-"""``virbot export --to ros2``: FollowJointTrajectory goals as YAML documents, one per stretch between
-gripper commands, each preceded by a comment saying what comes before it. Written with PyYAML."""
+"""``virbot export --to ros2``: FollowJointTrajectory goals as YAML, one single-document file per stretch
+between gripper commands, each under a header that says what comes before it, where the arm must stand and
+the units; with several goals, a shell script that sends them in turn and stops at each gripper command.
+
+Layout: one goal is the file ``--out`` names (or stdout). Several goals need a regular file's name,
+``goal.yaml``: they become ``goal.1.yaml``, ``goal.2.yaml`` … beside it, and ``goal.sh`` sends them (the
+file ``goal.yaml`` itself is left as it was). Written with PyYAML; every text from outside (the file name,
+the statements) goes into a comment through ``visible`` and into the script through ``shlex.quote``.
+"""
 
 from __future__ import annotations
+
+import os
+import shlex
 
 import numpy as np
 import yaml
 
-from ..core.diagnostics import counted
-from ..core.exports import NANOSECONDS, TrajectoryGoal, trajectory_goals
+from ..core.diagnostics import EXPORT_REFUSED, Diagnostic
+from ..core.exports import NANOSECONDS, TrajectoryGoal, TrajectoryGoals, trajectory_goals
+from ..core.exports.ros2 import CONTROLLER_ACCELERATION_LIMIT, CONTROLLER_SPEED_LIMIT
 from ..core.planning import Samples, format_duration
-from .exports import ROS2_ACTION, ExportWriter
+from ..core.visible import visible
+from .exports import ROS2_ACTION, ExportRefused, ExportWriter
 
+ACTION_TYPE = "control_msgs/action/FollowJointTrajectory"
 # libyaml's emitter where PyYAML was built with it: the same YAML, written faster.
 _BaseDumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
@@ -35,6 +48,13 @@ _GoalDumper.add_representer(
 )
 
 
+def goal_files(path: str, count: int) -> tuple[list[str], str]:
+    """The files of ``count`` goals exported to ``path`` (``goal.yaml``): ``goal.1.yaml`` …, and the script
+    ``goal.sh`` that sends them, beside it."""
+    root, suffix = os.path.splitext(path)
+    return [f"{root}.{number}{suffix or '.yaml'}" for number in range(1, count + 1)], f"{root}.sh"
+
+
 class TrajectoryGoalsYaml(ExportWriter):
     """Goals for ``ros2 action send_goal <controller>/follow_joint_trajectory
     control_msgs/action/FollowJointTrajectory``: ``trajectory.joint_names`` and ``points`` with positions
@@ -46,36 +66,85 @@ class TrajectoryGoalsYaml(ExportWriter):
     def _export(self, samples: Samples, summary: dict) -> None:
         source = self.source
         found = trajectory_goals(samples, source.statements, source.robot, self.options.tolerance)
-        count = len(found.goals)
-        lines = [
-            f"# {source.name}: {counted(count, 'control_msgs/action/FollowJointTrajectory goal')}"
-            f" for {ROS2_ACTION} (scorbot_ros2),",
-            "# one per stretch between gripper commands, the TCP within "
-            f"{self.options.tolerance:g} mm of the planned path at every planned sample's time.",
-            "# Send them in order: each starts where the one before ends.",
-        ]
-        documents = []
-        for number, goal in enumerate(found.goals, start=1):
-            documents.append(self._comment(goal, number, count) + self._document(goal))
-        text = "\n".join(lines) + "\n" + "---\n".join(documents)
-        if found.trailing:
-            done = " and ".join(source.named(index) for index in found.trailing)
-            text += f"# after {done}: nothing moves after it; the program ends\n"
-        self.handle.write(text.encode())
+        if found.refusals:
+            raise ExportRefused(found.refusals)
         self.points = found.points
+        count = len(found.goals)
+        if count <= 1:
+            text = self._header(found, 1, "")
+            if count == 1:
+                text += self._document(found.goals[0])
+            self.handle.write(text.encode())
+            return
+        destination = self.destination
+        if destination is None or not destination.atomic:
+            raise ExportRefused([self._needs_files(found, destination.name if destination else "stdout")])
+        paths, script = goal_files(destination.name, count)
+        for number, path in enumerate(paths, start=1):
+            text = self._header(found, number, os.path.basename(path)) + self._document(found.goals[number - 1])
+            destination.beside(path).handle.write(text.encode())
+        destination.beside(script).handle.write(self._script(found, paths, script).encode())
+        destination.instead()
+        self.written = f"{paths[0]} … {paths[-1]} and {script}"
 
-    def _comment(self, goal: TrajectoryGoal, number: int, count: int) -> str:
-        source = self.source
+    def _needs_files(self, found: TrajectoryGoals, name: str) -> Diagnostic:
+        """Why several goals cannot go to stdout, a FIFO or a device: at the gripper command that splits them."""
+        split = found.goals[1].after[0]
+        message = (
+            f"{self.source.named(split)} splits the program into {len(found.goals)} ROS 2 goals, each written "
+            f"to a file of its own with a script that sends them, which {visible(name)} cannot hold"
+        )
+        hint = "give --out a file's name, such as --out goal.yaml (for goal.1.yaml … and goal.sh)"
+        return Diagnostic.at(self.source.statements[split].span, "error", EXPORT_REFUSED, message, hint)
+
+    def _header(self, found: TrajectoryGoals, number: int, file_name: str) -> str:
+        """The comment lines above goal ``number`` (of one file, or of the program's only goal)."""
+        source, count = self.source, len(found.goals)
+        lines = [
+            f"# {visible(source.name)}: {ACTION_TYPE} goal {number} of {count} for {ROS2_ACTION} "
+            f"(scorbot_ros2), the TCP within {self.options.tolerance:g} mm of the planned path."
+        ]
+        if count == 0:
+            return "\n".join([*lines, "# Nothing moves: there is no goal to send.", *self._trailing(found)]) + "\n"
+        goal = found.goals[number - 1]
+        start = ", ".join(f"{value:.6f}" for value in np.radians(goal.joints[0]).tolist())
         if goal.after:
             done = " and ".join(source.named(index) for index in goal.after)
-            before = f"after {done} (operate the gripper first)"
+            before = f"After {done}: operate the gripper first (scorbot_ros2 has no gripper controller)."
         else:
-            before = "from the program's start at HOME"
+            before = "The program's start: the arm at its first pose (HOME)."
         runs = "; ".join(source.label(index) for index in goal.statements) or "the arm keeps still"
-        return (
-            f"# goal {number} of {count}, {before}: {len(goal.nanoseconds)} points, "
-            f"{format_duration(goal.duration)}; {runs}\n"
+        lines += [
+            f"# {before}",
+            f"# The arm must stand at [{start}] rad (base, shoulder, elbow, wrist pitch, wrist roll)",
+            f"# before it is sent. {len(goal.nanoseconds)} points, {format_duration(goal.duration)}: {runs}.",
+            "# Units: positions rad, velocities rad/s, time_from_start (sec, nanosec) from the goal's start.",
+            f"# {self._peaks(goal)}",
+        ]
+        if file_name:
+            sent = visible(shlex.quote(file_name))
+            lines.append(f'# Send it alone: ros2 action send_goal {ROS2_ACTION} {ACTION_TYPE} "$(cat {sent})"')
+        if number == count:
+            lines += self._trailing(found)
+        return "\n".join(lines) + "\n"
+
+    def _peaks(self, goal: TrajectoryGoal) -> str:
+        """What the controller's spline asks of the joints, against the ER-4pc controller's limits."""
+        speed = np.max(goal.peak_speed / np.asarray(CONTROLLER_SPEED_LIMIT))
+        acceleration = np.max(goal.peak_acceleration / np.asarray(CONTROLLER_ACCELERATION_LIMIT))
+        said = (
+            f"On the controller's spline the joints reach {speed:.0%} of the ER-4pc controller's speed limit "
+            f"and {acceleration:.0%} of its acceleration limit"
         )
+        if max(speed, acceleration) > 1 + 1e-6:
+            return said + " (more than that controller gives: it will lag the path there)."
+        return said + "."
+
+    def _trailing(self, found: TrajectoryGoals) -> list[str]:
+        if not found.trailing:
+            return []
+        done = " and ".join(self.source.named(index) for index in found.trailing)
+        return [f"# After it, {done}: nothing moves after it; the program ends."]
 
     def _document(self, goal: TrajectoryGoal) -> str:
         positions = np.round(np.radians(goal.joints), 9).tolist()
@@ -91,3 +160,52 @@ class TrajectoryGoalsYaml(ExportWriter):
         ]
         document = {"trajectory": {"joint_names": _Flow(self.options.joint_names), "points": points}}
         return yaml.dump(document, Dumper=_GoalDumper, sort_keys=False, default_flow_style=False, width=1000)
+
+    def _script(self, found: TrajectoryGoals, paths: list[str], script: str) -> str:
+        """A POSIX shell script that sends every goal in turn from its file beside it, stops after any goal
+        that does not succeed, and waits for enter at each gripper command."""
+        source, count = self.source, len(found.goals)
+        lines = [
+            "#!/bin/sh",
+            f"# {visible(source.name)}: sends its {count} {ACTION_TYPE} goals in turn to a running",
+            "# joint_trajectory_controller (scorbot_ros2), each from its file beside this script, and stops",
+            "# at every gripper command for you to operate the gripper (scorbot_ros2 has no gripper controller).",
+            f"# Usage: sh {visible(shlex.quote(os.path.basename(script)))} [ACTION]",
+            f"#   ACTION: the controller's action, default {ROS2_ACTION}",
+            "#   (/<name>/joint_trajectory_controller/follow_joint_trajectory for a bringup with name:=<name>).",
+            "set -eu",
+            f"action=${{1:-{ROS2_ACTION}}}",
+            'here=$(dirname -- "$0")',
+            "log=$(mktemp) && trap 'rm -f -- \"$log\"' EXIT",
+            "send() {",
+            "    printf '%s\\n' \"$2\"",
+            f'    ros2 action send_goal "$action" {ACTION_TYPE} "$(cat -- "$here/$1")" | tee -- "$log"',
+            "    if ! grep -q 'status: SUCCEEDED' \"$log\"; then",
+            "        printf '%s did not succeed: stopping here\\n' \"$1\" >&2",
+            "        exit 1",
+            "    fi",
+            "}",
+            "gripper() {",
+            "    printf '%s\\n' \"$1\"",
+            "    printf 'press enter when it is done (ctrl+c stops): '",
+            "    read -r _",
+            "}",
+        ]
+        first = ", ".join(f"{value:.4f}" for value in np.radians(found.goals[0].joints[0]).tolist())
+        lines.append("gripper " + shlex.quote(f"The arm must stand at the program's first pose (HOME), [{first}] rad."))
+        for number, (goal, path) in enumerate(zip(found.goals, paths, strict=True), start=1):
+            if goal.after:
+                lines.append("gripper " + shlex.quote(self._operate(goal.after)))
+            runs = "; ".join(source.label(index) for index in goal.statements) or "the arm keeps still"
+            said = f"goal {number} of {count} ({format_duration(goal.duration)}): {runs}"
+            lines.append(f"send {shlex.quote(os.path.basename(path))} {shlex.quote(said)}")
+        if found.trailing:
+            lines.append("gripper " + shlex.quote(self._operate(found.trailing) + " The program ends."))
+        lines.append("printf 'the program is done\\n'")
+        return "\n".join(lines) + "\n"
+
+    def _operate(self, grips: tuple[int, ...]) -> str:
+        """``Now CLOSE at line 13: close the gripper.``"""
+        done = " then ".join(self.source.named(index) for index in grips)
+        last = "open" if self.source.statements[grips[-1]].open else "close"
+        return f"Now {done}: {last} the gripper."

@@ -15,6 +15,7 @@ Units: joints degrees, times seconds, positions mm; arrays document their shapes
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -87,28 +88,89 @@ def hermite(
     return position, rate
 
 
-def hermite_fits(
-    robot: RobotModel,
-    times: np.ndarray,
-    joints: np.ndarray,
-    velocities: np.ndarray,
-    positions: np.ndarray,
-    tolerance: float,
-    a: int,
-    b: int,
-) -> bool:
-    """Whether the spline from point ``a`` to point ``b`` (see :func:`hermite`) puts the TCP within
-    ``tolerance`` mm of the planned ``positions`` ``(N, 3)`` at every planned time between, with no joint
-    faster than its maximum there."""
+@dataclass(frozen=True)
+class SplineStretch:
+    """What the controller's spline through kept points is measured against, over the unique-time points of
+    one goal (``K`` of them) on ``robot``: ``times`` ``(K,)`` s, ``joints`` ``(K, 5)`` degrees,
+    ``velocities`` ``(K, 5)`` deg/s (0 at rests), ``positions`` ``(K, 3)`` planned TCP mm; ``middles``
+    ``(K-1, 3)`` the TCP halfway in time between two points (the forward kinematics of the joints' mean),
+    so that the spline is checked between the planned samples too; ``speed_limit`` (deg/s) and
+    ``acceleration_limit`` (deg/s²) ``(5,)``."""
+
+    robot: RobotModel
+    times: np.ndarray
+    joints: np.ndarray
+    velocities: np.ndarray
+    positions: np.ndarray
+    middles: np.ndarray
+    speed_limit: np.ndarray
+    acceleration_limit: np.ndarray
+
+    @classmethod
+    def of(
+        cls,
+        robot: RobotModel,
+        times: np.ndarray,
+        joints: np.ndarray,
+        velocities: np.ndarray,
+        speed_limit: np.ndarray,
+        acceleration_limit: np.ndarray,
+    ) -> SplineStretch:
+        """The stretch of points at strictly increasing ``times`` (see the class)."""
+        return cls(
+            robot,
+            times,
+            joints,
+            velocities,
+            tcp_positions(robot, joints),
+            tcp_positions(robot, 0.5 * (joints[1:] + joints[:-1])),
+            speed_limit,
+            acceleration_limit,
+        )
+
+
+def spline_peaks(stretch: SplineStretch, a: int, b: int) -> tuple[np.ndarray, np.ndarray]:
+    """The largest speed (deg/s) and acceleration (deg/s²) of each joint ``(5,)`` anywhere on the cubic
+    Hermite spline from point ``a`` to point ``b`` (see :func:`hermite`), in closed form: the speed is a
+    quadratic in time (its largest at an end or at its vertex), the acceleration linear (at an end)."""
+    span = stretch.times[b] - stretch.times[a]
+    p0, p1 = stretch.joints[a], stretch.joints[b]
+    m0, m1 = stretch.velocities[a] * span, stretch.velocities[b] * span
+    # v(s) * span = c2 s² + c1 s + m0 over s in [0, 1]
+    c2, c1 = 6 * (p0 - p1) + 3 * (m0 + m1), -6 * (p0 - p1) - 4 * m0 - 2 * m1
+    vertex = np.clip(np.divide(-c1, 2 * c2, out=np.zeros(5), where=c2 != 0), 0.0, 1.0)
+    at_vertex = (c2 * vertex + c1) * vertex + m0
+    speed = np.maximum.reduce([np.abs(m0), np.abs(m1), np.abs(at_vertex)]) / span
+    acceleration = np.maximum(np.abs(c1), np.abs(2 * c2 + c1)) / (span * span)
+    return speed, acceleration
+
+
+def within_limits(stretch: SplineStretch, a: int, b: int) -> bool:
+    """Whether every joint keeps within its speed and acceleration limits anywhere on the spline from point
+    ``a`` to point ``b``."""
+    speed, acceleration = spline_peaks(stretch, a, b)
+    return bool(
+        (speed <= _with_room(stretch.speed_limit)).all()
+        and (acceleration <= _with_room(stretch.acceleration_limit)).all()
+    )
+
+
+def hermite_fits(stretch: SplineStretch, tolerance: float, a: int, b: int, *, limited: bool = True) -> bool:
+    """Whether the controller's spline from point ``a`` to point ``b`` (see :func:`hermite`) puts the TCP
+    within ``tolerance`` mm of the plan at every point's time between and halfway between two points, and
+    (``limited``) keeps within the joints' limits (:func:`within_limits`)."""
     if b == a + 1:
         return True
-    at = times[a + 1 : b]
-    moved, rate = hermite(times, joints, velocities, a, b, at)
-    if (np.abs(rate) > robot_speed_limit(robot)).any():
+    if limited and not within_limits(stretch, a, b):
         return False
-    return bool((np.linalg.norm(tcp_positions(robot, moved) - positions[a + 1 : b], axis=1) <= tolerance).all())
+    times = stretch.times
+    middle_times = 0.5 * (times[a:b] + times[a + 1 : b + 1])
+    at = np.concatenate([times[a + 1 : b], middle_times])
+    moved, _ = hermite(times, stretch.joints, stretch.velocities, a, b, at)
+    planned = np.concatenate([stretch.positions[a + 1 : b], stretch.middles[a:b]])
+    return bool((np.linalg.norm(tcp_positions(stretch.robot, moved) - planned, axis=1) <= tolerance).all())
 
 
-def robot_speed_limit(robot: RobotModel) -> np.ndarray:
-    """``(5,)`` deg/s: each joint's maximum speed, with room for the rounding of a time law that reaches it."""
-    return np.asarray(robot.max_joint_speed) * (1 + 1e-9) + 1e-12
+def _with_room(limit: np.ndarray) -> np.ndarray:
+    """A limit with room for the rounding of a time law that reaches it exactly."""
+    return limit * (1 + 1e-9) + 1e-12

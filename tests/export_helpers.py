@@ -22,6 +22,7 @@ program = \"\"\"
 elbow = "{elbow}"
 granularity = {granularity}
 max_joint_step = {max_joint_step}
+{parameters}
 
 [points]
 P1 = {{ xyz = [380.0, -120.0, 300.0], pitch = 0.0, roll = 0.0 }}
@@ -34,11 +35,25 @@ P6 = {{ joints = [0.0, 60.0, -30.0, -30.0, 0.0] }}
 
 
 def workspace(
-    folder: Path, program: str, *, elbow: str = "up", granularity: int = 50, max_joint_step: float = 10.0
+    folder: Path,
+    program: str,
+    *,
+    elbow: str = "up",
+    granularity: int = 50,
+    max_joint_step: float = 10.0,
+    parameters: str = "",
+    name: str = "cell.toml",
 ) -> Path:
-    path = folder / "cell.toml"
+    """``folder / name``: the points above and ``program``, with ``parameters`` (TOML lines) added."""
+    path = folder / name
     path.write_text(
-        WORKSPACE.format(program=program, elbow=elbow, granularity=granularity, max_joint_step=max_joint_step)
+        WORKSPACE.format(
+            program=program,
+            elbow=elbow,
+            granularity=granularity,
+            max_joint_step=max_joint_step,
+            parameters=parameters,
+        )
     )
     return path
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 
 import pytest
-from export_helpers import PICK_PLACE, REPOSITORY, export
+from export_helpers import PICK_PLACE, REPOSITORY, export, workspace
 
 FORMATS = ("ros2", "kutzer", "csv")
 
@@ -27,12 +27,14 @@ def test_a_program_with_errors_exports_nothing_and_leaves_the_file_as_it_was(tmp
 
 @pytest.mark.parametrize("to", FORMATS)
 def test_an_export_goes_to_stdout_or_replaces_the_file_keeping_its_mode(tmp_path, capsys, to):
-    code, stdout, err = export(capsys, PICK_PLACE, "--to", to)
-    assert code == 0 and stdout and f"({to}), the program taking 37.1 s" in err and err.rstrip().endswith("stdout")
+    """(A program of one ROS 2 goal: several are a file each, see test_export_ros2.)"""
+    program = workspace(tmp_path, "GP P6;\nGS FRONT P1 P2 P3 P4;\nHOME;\n") if to == "ros2" else PICK_PLACE
+    code, stdout, err = export(capsys, program, "--to", to)
+    assert code == 0 and stdout and f"({to}), the program taking" in err and err.rstrip().endswith("stdout")
     out = tmp_path / "robot.out"
     out.write_text("old\n")
     out.chmod(0o640)
-    assert export(capsys, PICK_PLACE, "--to", to, "--out", out)[0] == 0
+    assert export(capsys, program, "--to", to, "--out", out)[0] == 0
     assert out.read_text() == stdout and out.stat().st_mode & 0o777 == 0o640
 
 
@@ -52,7 +54,9 @@ def test_a_fifo_is_written_through(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("to", "option", "says"),
     [
-        ("csv", ["--tolerance", "2"], "--to csv does not take --tolerance (it takes --rate)"),
+        ("csv", ["--tolerance", "2"], "--to csv does not take --tolerance (it takes --rate and --max-rows)"),
+        ("ros2", ["--max-rows", "5"], "--to ros2 does not take --max-rows"),
+        ("csv", ["--max-rows", "0"], "max_rows must be an integer from 1 to 1000000000000, got 0"),
         ("ros2", ["--rate", "50"], "--to ros2 does not take --rate (it takes --tolerance and --joint-names)"),
         ("ros2", ["--sim"], "does not take --sim"),
         ("kutzer", ["--joint-names", "a,b,c,d,e"], "--to kutzer does not take --joint-names"),

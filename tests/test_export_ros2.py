@@ -2,21 +2,37 @@
 
 from __future__ import annotations
 
-import numpy as np
-import yaml
-from export_helpers import PICK_PLACE, export, joints_at, line_of, planned, workspace
+import os
+import threading
+from pathlib import Path
 
-from virbot_tui.core.exports.decimation import hermite
+import numpy as np
+import pytest
+from export_helpers import PICK_PLACE, REPOSITORY, export, joints_at, line_of, planned, workspace
+from ros2_goals import (
+    ACCELERATION_LIMIT,
+    SPEED_LIMIT,
+    dense_times,
+    distance_to_path,
+    goal_files,
+    points_of,
+    single_document,
+    spline,
+)
+
 from virbot_tui.core.planning.samples import Samples
 from virbot_tui.core.statements import Gripper
 from virbot_tui.output.exports import ROS2_JOINT_NAMES
 
+BUNDLED = ("demo.toml", "mixed.toml", "pick_place.toml", "deburr.toml")
+GENTLE = "speed = 20.0\nacceleration = 40.0\njoint_speed = 20.0"  # a plan within every joint limit
 
-def goals_of(text: str) -> tuple[list[dict], list[str]]:
-    """The goal documents and the comment line right before each."""
-    documents = [d for d in yaml.safe_load_all(text) if d is not None]
-    comments = [next(line for line in part.splitlines() if line.startswith("# goal")) for part in text.split("---\n")]
-    return documents, comments
+
+def goals_of(out: Path) -> tuple[list[dict], list[str]]:
+    """The goal documents of an export to ``out``, and the header comment of each (its lines joined)."""
+    files = goal_files(out)
+    headers = ["\n".join(line for line in f.read_text().splitlines() if line.startswith("#")) for f in files]
+    return [single_document(f) for f in files], headers
 
 
 def seconds(point: dict) -> float:
@@ -29,24 +45,66 @@ def stretch_starts(samples: Samples, statements) -> list[float]:
     return [0.0, *samples.t[grips].tolist()]
 
 
-def test_pick_and_place_is_one_goal_per_gripper_stretch_with_its_comment(tmp_path, capsys):
+def test_pick_and_place_is_one_single_document_file_per_goal_with_its_header(tmp_path, capsys):
     out = tmp_path / "goals.yaml"
     code, _, err = export(capsys, PICK_PLACE, "--to", "ros2", "--out", out)
     assert code == 0, err
-    documents, comments = goals_of(out.read_text())
+    assert sorted(os.listdir(tmp_path)) == ["goals.1.yaml", "goals.2.yaml", "goals.3.yaml", "goals.sh"]
+    assert err.rstrip().endswith(f"-> {tmp_path}/goals.1.yaml … {tmp_path}/goals.3.yaml and {tmp_path}/goals.sh")
+    documents, headers = goals_of(out)
     assert len(documents) == 3
-    assert comments[0].startswith("# goal 1 of 3, from the program's start at HOME")
-    assert f"after CLOSE at line {line_of(PICK_PLACE, 'CLOSE;')}" in comments[1]
-    assert f"after OPEN at line {line_of(PICK_PLACE, 'OPEN;')}" in comments[2]
-    assert f"line {line_of(PICK_PLACE, 'GS UP above_pick')}: GS UP above_pick lift over_wall above_place" in comments[1]
+    assert "goal 1 of 3" in headers[0] and "The program's start: the arm at its first pose (HOME)." in headers[0]
+    assert f"After CLOSE at line {line_of(PICK_PLACE, 'CLOSE;')}: operate the gripper first" in headers[1]
+    assert f"After OPEN at line {line_of(PICK_PLACE, 'OPEN;')}: operate the gripper first" in headers[2]
+    assert f"line {line_of(PICK_PLACE, 'GS UP above_pick')}: GS UP above_pick lift over_wall above_place" in headers[1]
+    for document, header, number in zip(documents, headers, (1, 2, 3), strict=True):
+        assert "# Units: positions rad, velocities rad/s, time_from_start (sec, nanosec)" in header
+        first = ", ".join(f"{value:.6f}" for value in document["trajectory"]["points"][0]["positions"])
+        assert f"# The arm must stand at [{first}] rad (base, shoulder, elbow, wrist pitch, wrist roll)" in header
+        assert f'"$(cat goals.{number}.yaml)"' in header
+    result = planned(PICK_PLACE)
+    home = np.radians(result.plan.samples.joints[0])
+    np.testing.assert_allclose(documents[0]["trajectory"]["points"][0]["positions"], home, atol=1e-9)
+
+
+def test_several_goals_are_refused_where_they_cannot_be_files_of_their_own(tmp_path, capsys):
+    """stdout, a FIFO: one stream, which would be several YAML documents: refused, nothing written."""
+    code, stdout, err = export(capsys, PICK_PLACE, "--to", "ros2")
+    assert (code, stdout) == (1, "")
+    assert f"pick_place.toml:{line_of(PICK_PLACE, 'CLOSE;')}:1: error[export-refused]: CLOSE at line" in err
+    assert "splits the program into 3 ROS 2 goals" in err and "give --out a file's name" in err
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got: list[bytes] = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()))
+    reader.start()
+    code, stdout, err = export(capsys, PICK_PLACE, "--to", "ros2", "--out", fifo)
+    reader.join(10)
+    assert code == 1 and "which " + str(fifo) + " cannot hold" in err
+    assert got == [b""] and os.listdir(tmp_path) == ["pipe"]
+
+
+def test_the_goal_files_keep_the_kinds_and_modes_of_the_files_they_replace(tmp_path, capsys):
+    out = tmp_path / "goals.yaml"
+    (tmp_path / "goals.1.yaml").write_text("old\n")
+    (tmp_path / "goals.1.yaml").chmod(0o600)
+    elsewhere = tmp_path / "kept" / "second.yaml"
+    elsewhere.parent.mkdir()
+    elsewhere.write_text("old\n")
+    (tmp_path / "goals.2.yaml").symlink_to(elsewhere)
+    out.write_text("the given file is left as it was\n")
+    assert export(capsys, PICK_PLACE, "--to", "ros2", "--out", out)[0] == 0
+    assert (tmp_path / "goals.1.yaml").stat().st_mode & 0o777 == 0o600
+    assert (tmp_path / "goals.2.yaml").is_symlink() and single_document(elsewhere)
+    assert out.read_text() == "the given file is left as it was\n"
+    assert not [name for name in os.listdir(tmp_path) if name.endswith(".tmp")]
 
 
 def test_the_goals_hold_the_planned_joints_in_radians_at_strictly_increasing_times(tmp_path, capsys):
     out = tmp_path / "goals.yaml"
     assert export(capsys, PICK_PLACE, "--to", "ros2", "--out", out)[0] == 0
     result = planned(PICK_PLACE)
-    robot = result.workspace.robot()
-    documents, _ = goals_of(out.read_text())
+    documents, _ = goals_of(out)
     for document, start in zip(documents, stretch_starts(result.plan.samples, result.statements), strict=True):
         trajectory = document["trajectory"]
         assert trajectory["joint_names"] == list(ROS2_JOINT_NAMES)
@@ -58,7 +116,7 @@ def test_the_goals_hold_the_planned_joints_in_radians_at_strictly_increasing_tim
         positions = np.array([p["positions"] for p in points])
         np.testing.assert_allclose(positions, np.radians(joints_at(result, start + times)), atol=1e-6)
         velocities = np.abs([p["velocities"] for p in points])
-        assert (velocities <= np.radians(robot.max_joint_speed) + 1e-9).all()
+        assert (velocities <= SPEED_LIMIT + 1e-9).all()
         assert points[-1]["velocities"] == [0.0] * 5 and points[0]["velocities"] == [0.0] * 5
 
 
@@ -68,27 +126,80 @@ def test_the_controller_s_splines_through_the_points_keep_the_tcp_within_the_tol
     assert export(capsys, path, "--to", "ros2", "--tolerance", 0.5, "--out", out)[0] == 0
     result = planned(path)
     samples, robot = result.plan.samples, result.workspace.robot()
-    (document,), _ = goals_of(out.read_text())
-    points = document["trajectory"]["points"]
-    times = np.array([seconds(p) for p in points])
-    joints = np.degrees([p["positions"] for p in points])
-    speeds = np.degrees([p["velocities"] for p in points])
-    assert len(points) < len(samples) / 10  # thousands of samples, a few points
-    for a in range(len(points) - 1):
-        inside = (samples.t > times[a]) & (samples.t < times[a + 1])
-        at, _ = hermite(times, joints, speeds, a, a + 1, samples.t[inside])
-        distance = np.linalg.norm(robot.fk(at)[:, :3] - samples.pose[inside, :3], axis=1)
-        assert distance.max(initial=0) <= 0.5 + 1e-6
+    (document,), _ = goals_of(out)
+    times, positions, velocities = points_of(document)
+    assert len(times) < len(samples) / 10  # thousands of samples, a few points
+    inside = (samples.t > 0) & (samples.t < times[-1])
+    at_samples, _, _ = spline(times, positions, velocities, samples.t[inside])
+    distance = np.linalg.norm(robot.fk(np.degrees(at_samples))[:, :3] - samples.pose[inside, :3], axis=1)
+    assert distance.max() <= 0.5 + 1e-6  # at every planned sample's time
+    everywhere, _, _ = spline(times, positions, velocities, dense_times(times))
+    assert distance_to_path(robot.fk(np.degrees(everywhere))[:, :3], samples.pose[:, :3]).max() <= 0.5 + 1e-6
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_on_every_bundled_program_the_spline_stays_within_the_tolerance_and_the_controller_s_speeds(
+    tmp_path, capsys, name
+):
+    """mixed.toml's elbow reached 0.4558 rad/s between two kept points: the controller allows 0.45."""
+    program = REPOSITORY / "programs" / name
+    out = tmp_path / "goals.yaml"
+    assert export(capsys, program, "--to", "ros2", "--out", out)[0] == 0
+    result = planned(program)
+    robot, path = result.workspace.robot(), result.plan.samples.pose[:, :3]
+    for document in goals_of(out)[0]:
+        times, positions, velocities = points_of(document)
+        moved, rate, _ = spline(times, positions, velocities, dense_times(times))
+        assert (np.abs(rate) <= SPEED_LIMIT * (1 + 1e-9)).all(), np.abs(rate).max(axis=0) / SPEED_LIMIT
+        assert distance_to_path(robot.fk(np.degrees(moved))[:, :3], path).max() <= 1 + 1e-6
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(
+            name, marks=pytest.mark.xfail(strict=False, reason="until the time law honours joint accelerations")
+        )
+        for name in BUNDLED
+    ],
+)
+def test_on_every_bundled_program_the_spline_stays_within_the_controller_s_accelerations(tmp_path, capsys, name):
+    program = REPOSITORY / "programs" / name
+    out = tmp_path / "goals.yaml"
+    assert export(capsys, program, "--to", "ros2", "--out", out)[0] == 0
+    for document in goals_of(out)[0]:
+        times, positions, velocities = points_of(document)
+        _, _, acceleration = spline(times, positions, velocities, dense_times(times))
+        peak = np.abs(acceleration).max(axis=0)
+        assert (peak <= ACCELERATION_LIMIT * (1 + 1e-9)).all(), peak / ACCELERATION_LIMIT
+
+
+def test_where_the_plan_is_within_the_limits_the_spline_is_too_and_the_header_says_how_near(tmp_path, capsys):
+    """A plan the ER-4pc can follow (slow, gentle): the spline between kept points stays within every
+    speed and acceleration limit of the controller, and the header gives its peaks."""
+    path = workspace(tmp_path, "GP P6;\nGP FRONT P1;\nGS FRONT P1 P2 P3 P4;\nGP UP P5;\nHOME;\n", parameters=GENTLE)
+    out = tmp_path / "goals.yaml"
+    assert export(capsys, path, "--to", "ros2", "--out", out)[0] == 0
+    (document,), (header,) = goals_of(out)
+    times, positions, velocities = points_of(document)
+    _, rate, acceleration = spline(times, positions, velocities, dense_times(times))
+    speed_share = (np.abs(rate).max(axis=0) / SPEED_LIMIT).max()
+    acceleration_share = (np.abs(acceleration).max(axis=0) / ACCELERATION_LIMIT).max()
+    assert speed_share <= 1 and acceleration_share <= 1
+    said = f"reach {speed_share:.0%} of the ER-4pc controller's speed limit and {acceleration_share:.0%} of its"
+    assert said in header and "lag" not in header
 
 
 def test_joint_names_are_the_ones_given_and_a_program_ending_with_a_gripper_says_so(tmp_path, capsys):
     path = workspace(tmp_path, "GP P6;\nCLOSE;\nOPEN;\nGP UP P5;\nCLOSE;\n")
-    code, text, err = export(capsys, path, "--to", "ros2", "--joint-names", "a_1,b_2,c_3,d_4,e_5")
+    out = tmp_path / "goals.yaml"
+    code, _, err = export(capsys, path, "--to", "ros2", "--joint-names", "a_1,b_2,c_3,d_4,e_5", "--out", out)
     assert code == 0, err
-    documents, comments = goals_of(text)
+    documents, headers = goals_of(out)
     assert [d["trajectory"]["joint_names"] for d in documents] == [["a_1", "b_2", "c_3", "d_4", "e_5"]] * 2
-    assert "after CLOSE at line 5 and OPEN at line 6" in comments[1]
-    assert text.rstrip().splitlines()[-1] == "# after CLOSE at line 8: nothing moves after it; the program ends"
+    assert "After CLOSE at line 5 and OPEN at line 6" in headers[1]
+    last = (tmp_path / "goals.2.yaml").read_text().splitlines()
+    assert "# After it, CLOSE at line 8: nothing moves after it; the program ends." in last
 
 
 def test_bad_joint_names_are_a_usage_error(tmp_path, capsys):

@@ -41,7 +41,11 @@ async def test_enter_on_the_format_exports_to_the_file_named_after_the_workspace
     await pilot.press("f9", "enter")  # the format has the focus as the dialog opens
     await pilot.pause()
     assert not isinstance(pilot.app.screen, ExportScreen)
-    assert workspace_file.with_suffix(".yaml").read_text().startswith("#")
+    # the program closes and opens the gripper: a goal file per stretch, and the script that sends them
+    first, script = workspace_file.with_suffix(".1.yaml"), workspace_file.with_suffix(".sh")
+    assert first.read_text().startswith("#") and script.read_text().startswith("#!/bin/sh")
+    assert not workspace_file.with_suffix(".yaml").exists()
+    assert messages(pilot.app)[-1].startswith(f"{first} … ") and messages(pilot.app)[-1].endswith(" points (ros2)")
 
 
 async def test_the_palette_exports_a_toolbox_script(app_pilot, tmp_path):

@@ -134,8 +134,9 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
     except OSError as error:
         return f"cannot write {path}: {reason(error)}"
     warned = f"; {counted(len(done.warnings), 'warning')}" if done.warnings else ""
+    written = path.name if done.destination == str(path) else done.destination  # several files: their names
     app.notify(
-        f"{path.name}: {counted(done.count, done.noun)} ({EXPORT_FORMATS[options.format].name}){warned}",
+        f"{written}: {counted(done.count, done.noun)} ({EXPORT_FORMATS[options.format].name}){warned}",
         title="exported",
         severity="warning" if done.warnings else "information",
     )

@@ -12,6 +12,7 @@ from ..core.planning import Samples
 from .exports import ExportRefused, ExportWriter
 from .writer import ROWS_PER_BATCH
 
+_EXACT = 2.0**52  # rows that a float of seconds times a rate still counts one by one
 # bytes of a row, about: for the message that says how large the refused file would have been
 _ROW_BYTES = 120
 
@@ -36,12 +37,17 @@ class FixedRateCsv(ExportWriter):
         floating point first, since a rate times a long plan need not fit an integer."""
         rate, limit = self.options.rate, self.options.max_rows
         estimate = samples.duration * rate + 1
-        if estimate <= limit + 1 and row_count(samples, rate) <= limit:
-            return
+        if estimate > _EXACT:  # beyond what a float counts to the row
+            rows = f"{estimate:.3g}"
+        else:
+            count = row_count(samples, rate)
+            if count <= limit:
+                return
+            rows = f"{count:,}"
         passing = min(int(np.searchsorted(samples.t, samples.t[0] + limit / rate)), len(samples) - 1)
         statement = self.source.statements[max(int(samples.statement[passing]), 0)]
         message = (
-            f"at {rate:g} Hz the program's {samples.duration:.4g} s would be {estimate:.3g} rows of CSV "
+            f"at {rate:g} Hz the program's {samples.duration:.4g} s would be {rows} rows of CSV "
             f"(about {_size(estimate * _ROW_BYTES)}), more than --max-rows {limit:,}; they pass it here"
         )
         hint = "lower --rate, or raise --max-rows if the disk and the reader can take it"

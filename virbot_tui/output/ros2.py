@@ -175,7 +175,7 @@ class TrajectoryGoalsYaml(ExportWriter):
             "#   (/<name>/joint_trajectory_controller/follow_joint_trajectory for a bringup with name:=<name>).",
             "set -eu",
             f"action=${{1:-{ROS2_ACTION}}}",
-            'here=$(dirname -- "$0")',
+            'here=$(dirname -- "$0"; printf x) && here=${here%??}  # a folder name may end with a newline',
             "log=$(mktemp) && trap 'rm -f -- \"$log\"' EXIT",
             "send() {",
             "    printf '%s\\n' \"$2\"",

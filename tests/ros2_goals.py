@@ -4,10 +4,24 @@ velocities given), in radians."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
+
+from virbot_tui.core.planning.samples import Samples
+from virbot_tui.core.statements import Gripper, Statement
+
+BUNDLED = ("demo.toml", "mixed.toml", "pick_place.toml", "deburr.toml")
+GENTLE = "speed = 20.0\nacceleration = 40.0\njoint_speed = 20.0"  # [parameters] of a plan within every joint limit
+# The bundled programs' plans ask the joints for more acceleration than the ER-4pc has (up to 14x), so no
+# spline through their samples keeps within it; strict, so that these tests fail (XPASS) and lose the mark
+# as soon as the time law honours the joint accelerations (docs/REFERENCE.md §7).
+TIME_LAW_WITHOUT_JOINT_ACCELERATIONS = pytest.mark.xfail(
+    strict=True, reason="the time law does not honour the joints' accelerations yet (only HOME does)"
+)
 
 # scorbot_ros2's ER-4pc controller (er_4pc_calibration.yaml: max_velocity_rad_s, max_accel_rad_s2)
 SPEED_LIMIT = np.array([0.35, 0.45, 0.45, 1.4, 1.8])  # rad/s
@@ -50,6 +64,12 @@ def spline(times: np.ndarray, positions: np.ndarray, velocities: np.ndarray, at:
     rate = ((6 * s**2 - 6 * s) * (p0 - p1) + (3 * s**2 - 4 * s + 1) * m0 + (3 * s**2 - 2 * s) * m1) / span
     acceleration = ((12 * s - 6) * (p0 - p1) + (6 * s - 4) * m0 + (6 * s - 2) * m1) / span**2
     return position, rate, acceleration
+
+
+def stretch_starts(samples: Samples, statements: Sequence[Statement]) -> list[float]:
+    """When each stretch between gripper commands starts (s): the program's start, then each OPEN and CLOSE."""
+    grips = [i for i, s in enumerate(samples.statement.tolist()) if s >= 0 and isinstance(statements[s], Gripper)]
+    return [0.0, *samples.t[grips].tolist()]
 
 
 def dense_times(times: np.ndarray, per_segment: int = 200) -> np.ndarray:

@@ -11,21 +11,20 @@ import pytest
 from export_helpers import PICK_PLACE, REPOSITORY, export, joints_at, line_of, planned, workspace
 from ros2_goals import (
     ACCELERATION_LIMIT,
+    BUNDLED,
+    GENTLE,
     SPEED_LIMIT,
+    TIME_LAW_WITHOUT_JOINT_ACCELERATIONS,
     dense_times,
     distance_to_path,
     goal_files,
     points_of,
     single_document,
     spline,
+    stretch_starts,
 )
 
-from virbot_tui.core.planning.samples import Samples
-from virbot_tui.core.statements import Gripper
 from virbot_tui.output.exports import ROS2_JOINT_NAMES
-
-BUNDLED = ("demo.toml", "mixed.toml", "pick_place.toml", "deburr.toml")
-GENTLE = "speed = 20.0\nacceleration = 40.0\njoint_speed = 20.0"  # a plan within every joint limit
 
 
 def goals_of(out: Path) -> tuple[list[dict], list[str]]:
@@ -37,12 +36,6 @@ def goals_of(out: Path) -> tuple[list[dict], list[str]]:
 
 def seconds(point: dict) -> float:
     return point["time_from_start"]["sec"] + point["time_from_start"]["nanosec"] / 1e9
-
-
-def stretch_starts(samples: Samples, statements) -> list[float]:
-    """When each stretch between gripper commands starts: the program's start, then each OPEN and CLOSE."""
-    grips = [i for i, s in enumerate(samples.statement.tolist()) if s >= 0 and isinstance(statements[s], Gripper)]
-    return [0.0, *samples.t[grips].tolist()]
 
 
 def test_pick_and_place_is_one_single_document_file_per_goal_with_its_header(tmp_path, capsys):
@@ -156,12 +149,7 @@ def test_on_every_bundled_program_the_spline_stays_within_the_tolerance_and_the_
 
 @pytest.mark.parametrize(
     "name",
-    [
-        pytest.param(
-            name, marks=pytest.mark.xfail(strict=False, reason="until the time law honours joint accelerations")
-        )
-        for name in BUNDLED
-    ],
+[pytest.param(name, marks=TIME_LAW_WITHOUT_JOINT_ACCELERATIONS) for name in BUNDLED],
 )
 def test_on_every_bundled_program_the_spline_stays_within_the_controller_s_accelerations(tmp_path, capsys, name):
     program = REPOSITORY / "programs" / name

@@ -146,3 +146,17 @@ def test_a_line_break_or_control_in_the_workspace_s_name_stays_in_the_comment(tm
     assert len(documents) == 1 and list(documents[0]) == ["trajectory"]
     header = result.stdout.split("\ntrajectory:")[0]
     assert all(line.startswith("# ") for line in header.splitlines())
+
+
+def test_a_line_break_or_control_in_a_program_comment_adds_nothing_to_the_goal(tmp_path: Path):
+    """A comment (TOML escapes put any character in one; a newline ends it, as it ends the program's line) is
+    not written, so nothing in it can end the header's comment lines."""
+    escaped = [f"\\u{ord(c):04x}" for c in "".join(LINE_BREAKS + CONTROLS) if c != "\n"]
+    comment = "".join(f"c{e}trajectory: {{}}{e}---{e}" for e in escaped)
+    path = workspace(tmp_path, f"GP P6; # {comment}\nGP FRONT P1; # {comment}\nCLOSE; # {comment}\n")
+    result = export(path.name, "--to", "ros2", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    documents = list(yaml.safe_load_all(result.stdout))
+    assert len(documents) == 1 and list(documents[0]) == ["trajectory"]
+    header = result.stdout.split("\ntrajectory:")[0]
+    assert all(line.startswith("# ") for line in header.splitlines()) and "c\\" not in header

@@ -149,7 +149,7 @@ def test_on_every_bundled_program_the_spline_stays_within_the_tolerance_and_the_
 
 @pytest.mark.parametrize(
     "name",
-[pytest.param(name, marks=TIME_LAW_WITHOUT_JOINT_ACCELERATIONS) for name in BUNDLED],
+    [pytest.param(name, marks=TIME_LAW_WITHOUT_JOINT_ACCELERATIONS) for name in BUNDLED],
 )
 def test_on_every_bundled_program_the_spline_stays_within_the_controller_s_accelerations(tmp_path, capsys, name):
     program = REPOSITORY / "programs" / name

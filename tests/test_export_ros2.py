@@ -93,6 +93,17 @@ def test_the_goal_files_keep_the_kinds_and_modes_of_the_files_they_replace(tmp_p
     assert not [name for name in os.listdir(tmp_path) if name.endswith(".tmp")]
 
 
+def test_a_goal_file_that_cannot_be_written_is_named_and_leaves_every_file_as_it_was(tmp_path, capsys):
+    out = tmp_path / "goals.yaml"
+    (tmp_path / "goals.1.yaml").write_text("old\n")
+    (tmp_path / "goals.3.yaml").mkdir()
+    code, stdout, err = export(capsys, PICK_PLACE, "--to", "ros2", "--out", out)
+    assert (code, stdout) == (1, "")
+    assert f"cannot write {out}: {tmp_path}/goals.3.yaml, written beside it: it is a folder, not a file" in err
+    assert (tmp_path / "goals.1.yaml").read_text() == "old\n"
+    assert sorted(os.listdir(tmp_path)) == ["goals.1.yaml", "goals.3.yaml"]
+
+
 def test_the_goals_hold_the_planned_joints_in_radians_at_strictly_increasing_times(tmp_path, capsys):
     out = tmp_path / "goals.yaml"
     assert export(capsys, PICK_PLACE, "--to", "ros2", "--out", out)[0] == 0

@@ -9,7 +9,8 @@ import sys
 from collections.abc import Callable
 from typing import BinaryIO
 
-from ..core.files import Target, open_target
+from ..core.files import Target, open_target, reason
+from ..core.visible import visible
 from .writer import Writer
 
 STDOUT = "-"
@@ -41,8 +42,13 @@ class Destination:
 
     def beside(self, path: str) -> Target:
         """Open ``path`` too (``core.files.open_target``: atomic, or written through), to be committed and
-        discarded with the destination. OSError when it cannot be."""
-        target = open_target(path)
+        discarded with the destination. OSError naming ``path`` when it cannot be (a message names the
+        destination: 'cannot write goal.yaml: goal.3.yaml, written beside it: it is a folder, not a file')."""
+        try:
+            target = open_target(path)
+        except OSError as error:
+            said = f"{visible(path)}, written beside it: {reason(error)}"
+            raise type(error)(error.errno, said) from error
         self._beside.append(target)
         return target
 

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import yaml
 from export_helpers import PICK_PLACE, export, workspace
+from ros2_goals import goal_files, points_of, single_document
 
 from virbot_tui.core.robot import ER4PC
 
@@ -65,9 +65,9 @@ def urdf_tool0(positions: np.ndarray, chain=URDF_CHAIN) -> np.ndarray:
 
 
 def exported_positions(tmp_path, capsys, path) -> np.ndarray:
-    out = tmp_path / "goals.yaml"
+    out = tmp_path / f"{path.stem}.yaml"
     assert export(capsys, path, "--to", "ros2", "--out", out)[0] == 0
-    return np.array([p["positions"] for d in yaml.safe_load_all(out.read_text()) for p in d["trajectory"]["points"]])
+    return np.concatenate([points_of(single_document(goal))[1] for goal in goal_files(out)])
 
 
 @pytest.fixture

@@ -1,4 +1,4 @@
-"""Where an output goes: stdout, or a file opened by ``core.files`` (atomic, or written through), and the
+"""Where an output goes: stdout, or a file opened by ``core.file_targets`` (atomic, or written through), and the
 pairing of a destination with a format's writer that every command and the app write through."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable
 from typing import BinaryIO
 
-from ..core.files import Target, open_target, reason
+from ..core.file_targets import Target, open_target, reason
 from ..core.visible import visible
 from .writer import Writer
 
@@ -37,11 +37,11 @@ class Destination:
 
     @property
     def atomic(self) -> bool:
-        """True when the destination is a regular file, replaced on commit (see ``core.files``)."""
+        """True when the destination is a regular file, replaced on commit (see ``core.file_targets``)."""
         return self._file is not None and self._file.atomic
 
     def beside(self, path: str) -> Target:
-        """Open ``path`` too (``core.files.open_target``: atomic, or written through), to be committed and
+        """Open ``path`` too (``core.file_targets.open_target``: atomic, or written through), to be committed and
         discarded with the destination. OSError naming ``path`` when it cannot be (a message names the
         destination: 'cannot write goal.yaml: goal.3.yaml, written beside it: it is a folder, not a file')."""
         try:

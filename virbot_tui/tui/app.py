@@ -18,37 +18,40 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from textual import on
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
+from textual.message import Message
 from textual.reactive import var
 from textual.timer import Timer
 
+from .. import __version__
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
+from ..core.errors import EditRefused, describe_bug
 from ..core.workspace import Parameters
-from . import edits
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
-from .control_points_pane import ControlPointsPane
-from .editor_pane import EditorPane
-from .edits import Edit, Part, Step
-from .export_screen import open_export
-from .files import FileActions
-from .footer import KeyFooter
-from .jog import cartesian_step, joint_step
-from .layout import PaneLayout
-from .pane import Pane
-from .parameters_pane import ParametersPane
-from .planning import Draft, LatestOnly, draft_is_small, draft_job, program_job
+from .dialogs.export_dialog import open_export
+from .dialogs.screens import Choice, ConfirmScreen, HelpScreen
+from .latest_only import LatestOnly
+from .pane_layout import PaneLayout
+from .panes.control_points_pane import ControlPointsPane
+from .panes.editor_pane import EditorPane
+from .panes.pane import Pane
+from .panes.parameters_pane import ParametersPane
+from .panes.points_pane import PointsPane
+from .panes.preview_pane import PreviewPane
 from .playback import Playback
-from .points_pane import PointsPane
-from .preview_pane import PreviewPane
-from .run_controller import IDLE, RunController, RunState
-from .screens import Choice, ConfirmScreen, HelpScreen
-from .session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
-from .status_bar import StatusBar, TitleBar
+from .state import edits
+from .state.draft import Draft, draft_is_small, draft_job, program_job
+from .state.edits import Edit, Part, Step
+from .state.jog import cartesian_step, joint_step
+from .state.run_controller import IDLE, RunController, RunState
+from .state.session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
+from .widgets.key_footer import KeyFooter
+from .widgets.status_bar import StatusBar, TitleBar
+from .workspace_files import FileActions
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
@@ -81,6 +84,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
     # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
     record_cartesian = var(False)
+    editor_pane: EditorPane  # made in compose: the program is read from its editor
 
     def __init__(
         self, path: Path | None = None, *, bundled_demo: bool = False, clock: Callable[[], float] = time.monotonic
@@ -135,7 +139,8 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
                     app.obstacles,
                     app.record_cartesian,
                 )
-                yield EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
+                self.editor_pane = EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
+                yield self.editor_pane
                 with Horizontal(id="lower"):
                     yield ControlPointsPane(self.approach).data_bind(
                         app.control_points, app.approach, app.draft, app.parameters, app.points
@@ -160,6 +165,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         return display.upper() if display[:1] == "f" and display[1:].isdigit() else display
 
     def on_mount(self) -> None:
+        self.session.follow_editor(self._editor_text)
         self.update_title()
         self.fit_layout(self.size.width, self.size.height)
         self.show_pane(PointsPane.PANE_ID)
@@ -175,6 +181,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             path = self.session.workspace.path
             self.open_problem = problem
             self.session = empty_session(path, problem)
+            self.session.follow_editor(self._editor_text)
             self.publish(EVERYTHING)
             self.tell_open_problem()
         self.plan_everything()
@@ -224,7 +231,19 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
 
     # -- what panes ask for ----------------------------------------------------------------------------------
 
-    @on(Pane.EditRequested)
+    def answer(self, request: Message) -> None:
+        """A pane's request, answered at once (:meth:`Pane.ask`): the keys typed behind it see what it did."""
+        answers: dict[type[Message], Callable] = {
+            Pane.EditRequested: self.edit_requested,
+            EditorPane.ProgramTyped: self.program_typed,
+            ControlPointsPane.StatementWritten: self.statement_written,
+            PointsPane.Jogged: self.jogged,
+            PointsPane.RecordRequested: self.record_requested,
+            PointsPane.RecordFormToggled: self.record_form_toggled,
+            PointsPane.MoveRequested: self.move_requested,
+        }
+        answers[type(request)](request)
+
     def edit_requested(self, message: Pane.EditRequested) -> None:
         problem = self.apply_edit(message.edit)
         if message.outcome is not None:
@@ -236,8 +255,10 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         """Change the workspace: every edit comes here, in the order asked. The reason it is refused, or None."""
         try:
             done = self.session.apply(edit)
-        except ValueError as error:
-            return str(error)
+        except EditRefused as refusal:
+            return str(refusal)
+        except Exception as error:  # a bug, not a refusal: said as one, and the app keeps the user's work
+            return bug_report(error)
         if done is not None:
             self.show_changes(edit.parts)
             if done.announce:
@@ -258,8 +279,11 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def _cross_history(self, cross: Callable[[], Step | None], verb: str, nothing: str) -> None:
         try:
             step = cross()
-        except ValueError as error:
-            self.notify(f"cannot undo or redo that: {error}", severity="error")
+        except EditRefused as refusal:
+            self.notify(f"cannot undo or redo that: {refusal}", severity="error")
+            return
+        except Exception as error:  # a bug: said as one, the history as it was
+            self.notify(bug_report(error), severity="error", title="internal error")
             return
         if step is None:
             self.notify(nothing)
@@ -267,19 +291,19 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.show_changes(step.edit.parts)
         self.notify(f"{verb}: {step.label}")
 
-    @on(EditorPane.ProgramTyped)
-    def program_typed(self, message: EditorPane.ProgramTyped) -> None:
-        if self.session.type_program(message.text):
+    def _editor_text(self) -> str | None:
+        return self.editor_pane.typed_text
+
+    def program_typed(self, request: Message) -> None:
+        if self.session.catch_up():
             self.program = self.session.program
             self.replan(frozenset(), typing=True)
             self.update_title()
 
-    @on(ControlPointsPane.StatementWritten)
     def statement_written(self, message: ControlPointsPane.StatementWritten) -> None:
         self.show_pane(EditorPane.PANE_ID)
-        self.query_one(EditorPane).insert_statement(message.statement)
+        self.editor_pane.insert_statement(message.statement)
 
-    @on(PointsPane.Jogged)
     def jogged(self, message: PointsPane.Jogged) -> None:
         if self.refuse_while_running():
             return
@@ -297,18 +321,15 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self._jog_refused = ""
             self.move_arm(step.joints)
 
-    @on(PointsPane.RecordRequested)
-    def record_requested(self) -> None:
+    def record_requested(self, request: Message) -> None:
         problem = self.apply_edit(edits.record_point(self.session.robot if self.record_cartesian else None))
         if problem is not None:
             self.notify(problem, severity="error")
 
-    @on(PointsPane.RecordFormToggled)
-    def record_form_toggled(self) -> None:
+    def record_form_toggled(self, request: Message) -> None:
         self.record_cartesian = not self.record_cartesian
         self.notify(f"r records {'Cartesian poses' if self.record_cartesian else 'joints'} from now on")
 
-    @on(PointsPane.MoveRequested)
     def move_requested(self, message: PointsPane.MoveRequested) -> None:
         if not self.refuse_while_running():
             self.move_arm(np.array(message.joints))
@@ -359,6 +380,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def replace_session(self, session: Session) -> None:
         self.action_stop()
         self.session = session
+        session.follow_editor(self._editor_text)
         self.plan = None
         self.draft = None
         self.run_state = IDLE
@@ -386,6 +408,14 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             return
         self.show_pane(action.pane.PANE_ID)
         await self.pane(action.pane.PANE_ID).run_action(action.binding.action)
+
+
+def bug_report(error: Exception) -> str:
+    """How the app says a bug, unlike a refusal: what failed, and that the work is still open to be saved."""
+    return (
+        f"internal error: {describe_bug(error)} (a bug in virbot {__version__}: please report it; "
+        "nothing is lost: save your work)"
+    )
 
 
 def _same_inputs(planned: CheckResult, replanned: CheckResult) -> bool:

@@ -158,9 +158,7 @@ def test_on_every_bundled_program_the_spline_stays_within_the_tolerance_and_the_
         assert distance_to_path(robot.fk(np.degrees(moved))[:, :3], path).max() <= 1 + 1e-6
 
 
-@pytest.mark.parametrize(
-    "name", [pytest.param(name, marks=SPLINE_BEYOND_THE_PLAN_S_ACCELERATIONS) for name in BUNDLED]
-)
+@pytest.mark.parametrize("name", [pytest.param(name, marks=SPLINE_BEYOND_THE_PLAN_S_ACCELERATIONS) for name in BUNDLED])
 def test_on_every_bundled_program_the_spline_stays_within_the_controller_s_accelerations(tmp_path, capsys, name):
     program = REPOSITORY / "programs" / name
     out = tmp_path / "goals.yaml"

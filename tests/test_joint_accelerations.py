@@ -177,3 +177,23 @@ def test_our_durations_are_toppras_on_the_same_paths_and_limits():
     params = PlanParameters(granularity=300)
     for move in compare(plan(statements, POINTS, params), statements, POINTS, params, ROBOT):
         assert 0.99 <= move.ratio <= 1.01, move
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the law's bounds hold for every speed up to a sample's cap: it never runs where only slowing down "
+    "offsets a bend's pull on a joint, as TOPP-RA does (docs/CHOICES.md); measured 1.14 on its long move",
+)
+def test_on_a_long_winding_curve_our_durations_are_within_3_percent_of_toppras():
+    """The bench's generated GS FREE through 40 random places (granularity 50): the curve winds tightly."""
+    pytest.importorskip("toppra")
+    from virbot_tui.bench import program_for, reachable_control_points
+    from virbot_tui.topp_reference import compare, logs_quiet
+
+    logs_quiet()
+    statements, points = program_for(reachable_control_points(40))
+    params = PlanParameters(granularity=50, max_joint_step=180.0)
+    result = plan(statements, points, params, ROBOT)
+    assert_within_the_joints_limits(result.samples)
+    for move in compare(result, statements, points, params, ROBOT):
+        assert 0.99 <= move.ratio <= 1.03, move

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 
-from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, printing, say, stdout_closed
+from .common import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, printing, say, stdout_closed, tell
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -79,6 +78,6 @@ def check_files(options: argparse.Namespace) -> int:
     if unreadable:
         summary.append(f"{count(unreadable, 'file')} could not be read")
     for line in durations:
-        print(line, file=sys.stderr)
-    print("; ".join(summary), file=sys.stderr)
+        tell(line)
+    tell("; ".join(summary))
     return EXIT_USAGE if unreadable else EXIT_ERRORS if errors else EXIT_OK

@@ -25,7 +25,15 @@ EXIT_INTERRUPTED = 130
 
 
 def say(message: str) -> None:
-    print(f"virbot: {message}", file=sys.stderr)
+    """``message`` on stderr, as ``virbot: message`` (see :func:`tell`)."""
+    tell(f"virbot: {message}")
+
+
+def tell(line: str) -> None:
+    """A line on stderr, its control characters spelt out: it may quote a file name or a value."""
+    from ..core.visible import visible
+
+    print(visible(line), file=sys.stderr)
 
 
 def print_diagnostics(diagnostics: Sequence[Diagnostic], filename: str) -> None:

@@ -4,7 +4,6 @@ fixed-rate CSV (the formats are ``virbot_tui.output.exports``')."""
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 
 from .common import (
@@ -16,6 +15,7 @@ from .common import (
     parameter_type,
     print_diagnostics,
     say,
+    tell,
     write_failed,
     writes_over_the_workspace,
 )
@@ -119,9 +119,8 @@ def export_program(options: argparse.Namespace) -> int:
     except OSError as error:
         return write_failed(output_name(options.out), error)
     print_diagnostics(done.warnings, options.file)
-    print(
+    tell(
         f"{options.file}: {counted(done.count, done.noun)} ({options.to}), the program taking "
         f"{format_duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
-        file=sys.stderr,
     )
     return EXIT_OK

@@ -17,6 +17,7 @@ from .common import (
     parameter_type,
     print_diagnostics,
     say,
+    tell,
     write_failed,
     writes_over_the_workspace,
 )
@@ -139,11 +140,10 @@ def run_program(options: argparse.Namespace) -> int:
         return EXIT_ERRORS
     except OSError as error:
         return write_failed(output.destination.name, error)
-    print(
+    tell(
         f"{options.file}: {count(writer.count, 'sample')}, {writer.path_length:.1f} mm path, "
         f"{count(len(statements), 'statement')} taking {format_duration(duration)}, {params.strategy}, "
         f"{time.perf_counter() - started:.2f} s -> {output.destination.name}",
-        file=sys.stderr,
     )
     return EXIT_OK
 

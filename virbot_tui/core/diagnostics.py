@@ -8,6 +8,8 @@ from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from typing import Literal
 
+from .visible import visible
+
 Severity = Literal["error", "warning"]
 
 CODES = (
@@ -53,6 +55,12 @@ class Diagnostic:
     message: str
     hint: str = ""
 
+    def __post_init__(self) -> None:
+        # A message quotes the workspace (names, values, stray tokens): its control characters are spelt out
+        # here, where every message is made, so that no terminal, problem list or toast receives them raw.
+        object.__setattr__(self, "message", visible(self.message))
+        object.__setattr__(self, "hint", visible(self.hint))
+
     @classmethod
     def at(cls, span: Span, severity: Severity, code: str, message: str, hint: str = "") -> Diagnostic:
         return cls(severity, code, span.line, span.column, span.end_column, message, hint)
@@ -63,7 +71,7 @@ class Diagnostic:
 
     def format(self, filename: str) -> str:
         """``file:line:col: severity[code]: message`` with the hint on an indented second line."""
-        head = f"{filename}:{self.line}:{self.column}: {self.severity}[{self.code}]: {self.message}"
+        head = f"{visible(filename)}:{self.line}:{self.column}: {self.severity}[{self.code}]: {self.message}"
         return f"{head}\n    hint: {self.hint}" if self.hint else head
 
     def to_dict(self) -> dict:

@@ -278,7 +278,7 @@ BAD_INPUTS = [
     (LIMITS, "[limits]\njoint_speed = [20, 26, nan, 80, 103]\n\n" + LIMITS, PARAMETER, "error",
      "joint_speed", "got nan"),
     (LIMITS, "[limits]\njoint_acceleration = [57, 57, 0, 172, 172]\n\n" + LIMITS, PARAMETER, "error",
-     "joint_acceleration", "must be above 0 and at most 1e+06 deg/s², got 0"),
+     "joint_acceleration", "must be from 0.01 to 1e+06 deg/s², got 0"),
     (LIMITS, f"[limits]\njoint_acceleration = [57, 57, 57, 172, {'9' * 400}]\n\n" + LIMITS, PARAMETER,
      "error", "joint_acceleration", "got 9999"),
     (LIMITS, "[limits]\njoint_sped = [20, 26, 26, 80, 103]\n\n" + LIMITS, PARAMETER, "warning",

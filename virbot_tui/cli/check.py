@@ -69,7 +69,7 @@ def check_files(options: argparse.Namespace) -> int:
         )
     with printing():  # and flushed: the summary comes after the diagnostics when both streams go to one place
         if options.format == "json":
-            print(utf8_text(json.dumps(reports, indent=2, ensure_ascii=False)))
+            print(utf8_text(json.dumps(reports, indent=2, ensure_ascii=False, allow_nan=False)))
     checked = len(options.files) - unreadable
     summary = []
     if checked:

@@ -5,6 +5,7 @@ The :class:`~.timing.Clock` turns a plan's rows and these laws into times. Units
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -97,15 +98,26 @@ MoveLaw = PathLaw | JointLaw | HoldLaw
 
 
 def format_duration(seconds: float) -> str:
-    """A duration as a person reads it: "0.5 s", "12.3 s", "2 min 05.1 s", "1 h 02 min 05 s"."""
+    """A duration as a person reads it: "0.5 s", "12.3 s", "2 min 05.1 s", "1 h 02 min 05 s", "3 d 04 h 05
+    min"; beyond a thousand days, in seconds ("1.2e+12 s"), and "no finite time" for nan or inf."""
+    if not -math.inf < seconds < math.inf:
+        return "no finite time"
     if seconds < 60:
         return f"{seconds:.1f} s"
+    if seconds >= _LONGEST_READ:
+        return f"{seconds:.2g} s"
     tenths = round(seconds * 10)
     minutes, tenths_left = divmod(tenths, 600)
     if minutes < 60:
         return f"{minutes} min {tenths_left / 10:04.1f} s"
     hours, minutes = divmod(minutes, 60)
-    return f"{hours} h {minutes:02d} min {tenths_left // 10:02d} s"
+    if hours < 24:
+        return f"{hours} h {minutes:02d} min {tenths_left // 10:02d} s"
+    days, hours = divmod(hours, 24)
+    return f"{days} d {hours:02d} h {minutes:02d} min"
+
+
+_LONGEST_READ = 1000 * 86_400.0  # seconds: a longer duration is not read in days
 
 
 __all__ = [

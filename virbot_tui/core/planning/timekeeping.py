@@ -11,12 +11,16 @@ import numpy as np
 from ..diagnostics import Diagnostic, counted
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Statement
-from .laws import PathLaw
+from .laws import PathLaw, format_duration
 from .samples import Samples
 from .timing import Clock, Timed
 
 if TYPE_CHECKING:
     from .layout import Layout
+
+# The longest a program may take (s): over eleven days, longer than any cell runs one program, and far within
+# what every output holds exactly (ROS 2's int32 seconds, nanoseconds in an int64, a float's microseconds).
+MAX_DURATION = 1e6
 
 
 class Timekeeper:
@@ -43,6 +47,7 @@ class Timekeeper:
         self._previous_pose = layout.start_pose.copy()  # the last row timed: HOME's at first
         self._previous_joints = layout.start_joints.copy()
         self.slowest = _Slowest(len(statements))
+        self.overlong: tuple[int, float] | None = None  # (statement, t) of the first row past MAX_DURATION
 
     @property
     def duration(self) -> float:
@@ -65,6 +70,10 @@ class Timekeeper:
             self._previous_pose, self._previous_joints = rows.take("pose", last), rows.take("joints", last)
             offset += part.count
             self.timed += part.count
+        if offset and self.overlong is None and not rows.take("t", offset - 1) <= MAX_DURATION:
+            times = rows.column("t", 0, offset)
+            first = int(np.flatnonzero(~(times <= MAX_DURATION))[0])  # nan too
+            self.overlong = (int(rows.take("statement", first)), float(times[first]))
         return offset
 
     def _record(self, rows: _EndToEnd, offset: int, part: Timed) -> None:
@@ -117,7 +126,7 @@ class Timekeeper:
     def diagnostics(self, failed: set[int]) -> list[Diagnostic]:
         """One ``speed-limited`` warning per statement that has one, but for the ``failed`` statements
         (whose errors come first: the path they would follow is not the one timed)."""
-        out = []
+        out = self._overlong()
         found = self.slowest
         for statement_index in np.flatnonzero(found.count).tolist():
             if statement_index in failed:
@@ -147,6 +156,23 @@ class Timekeeper:
                 )
             )
         return out
+
+    def _overlong(self) -> list[Diagnostic]:
+        """The error of a program that takes longer than MAX_DURATION, at the statement that goes past it."""
+        if self.overlong is None:
+            return []
+        statement, t = self.overlong
+        return [
+            Diagnostic.at(
+                self.statements[statement].span,
+                "error",
+                "invalid-parameter",
+                f"the program would take more than {format_duration(MAX_DURATION)} ({MAX_DURATION:,.0f} s, the "
+                f"longest virbot plans): it passes that here, at {format_duration(t)}",
+                "raise speed, joint_speed or the [limits], or shorten the WAITs: a real arm does not run one "
+                "program for days",
+            )
+        ]
 
 
 class _Slowest:

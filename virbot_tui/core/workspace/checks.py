@@ -40,8 +40,13 @@ TOP_LEVEL_KEYS = (
 )
 OBSTACLE_KEYS = ("name", "min", "max")
 LONGEST_OBSTACLE_NAME = 60
-# The [limits] table (SPEC §7): what each key overrides in the arm's table, and its unit.
-LIMITS = {"joint_speed": ("max_joint_speed", "deg/s"), "joint_acceleration": ("max_joint_acceleration", "deg/s²")}
+# The [limits] table (SPEC §7): what each key overrides in the arm's table, its unit and its least value. A
+# hundredth of a degree a second (or a second squared) is slower than any arm's joint is driven, and keeps
+# every joint move's time and the arithmetic on it finite (a 300° turn at 0.1 % of it: under 10^8 s).
+LIMITS = {
+    "joint_speed": ("max_joint_speed", "deg/s", 0.01),
+    "joint_acceleration": ("max_joint_acceleration", "deg/s²", 0.01),
+}
 _RESERVED_POINT_NAMES = frozenset(KEYWORDS)
 
 
@@ -244,13 +249,14 @@ class Checker:
         return replace(DEFAULT_PARAMETERS, **values)
 
     def limits(self, table: Mapping[str, object]) -> dict[str, tuple[float, ...]]:
-        """The ``[limits]`` overrides of the arm's joint speeds and accelerations, each 5 positive numbers."""
+        """The ``[limits]`` overrides of the arm's joint speeds and accelerations, each 5 numbers within
+        their bounds (``LIMITS``)."""
         limits: dict[str, tuple[float, ...]] = {}
         for key, raw in table.items():
             if key not in LIMITS:
                 self.unknown_key(("limits", key), raw, LIMITS, "invalid-parameter")
                 continue
-            unit = LIMITS[key][1]
+            _, unit, least = LIMITS[key]
             count = len(JOINT_NAMES)
             problem = None
             if not isinstance(raw, list) or len(raw) != count:
@@ -258,12 +264,12 @@ class Checker:
                 problem = f"limits.{key} must be {count} numbers ({', '.join(JOINT_NAMES)}), got {got}"
             else:
                 not_numbers = [item for item in raw if not _is_finite_number(item)]
-                out_of_range = [item for item in raw if item not in not_numbers and not 0 < item <= LARGEST_VALUE]
+                out_of_range = [item for item in raw if item not in not_numbers and not least <= item <= LARGEST_VALUE]
                 if not_numbers:
                     problem = f"limits.{key} must be finite numbers of {unit}, got {show_value(not_numbers[0])}"
                 elif out_of_range:
                     problem = (
-                        f"limits.{key} must be above 0 and at most {LARGEST_VALUE:g} {unit}, "
+                        f"limits.{key} must be from {least:g} to {LARGEST_VALUE:g} {unit}, "
                         f"got {show_value(out_of_range[0])}"
                     )
             if problem:

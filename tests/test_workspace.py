@@ -30,6 +30,7 @@ from virbot_tui.core.workspace import (
     new_workspace,
     save_workspace,
 )
+from virbot_tui.core.workspace.shape import MOST_KEY_PARTS
 
 # SPEC §3, verbatim: its control_points name P3 and P4, which its [points] does not define.
 SPEC_EXAMPLE = '''version = 1
@@ -385,9 +386,11 @@ def test_not_toml_is_reported_where_tomllib_found_it():
     assert diagnostic.message.startswith("not valid TOML: ")
 
 
-def test_arrays_nested_deeper_than_python_reads_give_no_workspace():
+def test_arrays_nested_deeper_than_python_reads_give_no_workspace_and_say_where():
     workspace, diagnostics = load_text("a = " + "[" * 5000 + "]" * 5000 + "\n")
-    assert workspace is None and "too deeply" in only(diagnostics).message
+    diagnostic = only(diagnostics)
+    assert workspace is None and (diagnostic.line, diagnostic.column) == (1, 5 + 4999)
+    assert diagnostic.message == "arrays or tables nested 5,000 deep here: too deep to read"
 
 
 def test_an_integer_too_long_for_python_is_reported_at_the_integer():
@@ -407,16 +410,14 @@ def test_a_key_defined_twice_is_reported_at_its_second_definition_even_after_a_l
     assert diagnostic.message == "'program' is defined twice"
 
 
-def test_a_key_of_five_thousand_parts_is_reported_at_the_key_when_read_and_when_edited():
+def test_a_key_of_five_thousand_parts_is_refused_at_the_key_when_read_and_when_edited():
     text = 'version = 1\nprogram = """\nHOME;\n"""\n[parameters]\n' + ".".join(["a"] * 5000) + " = 1\n"
-    workspace, diagnostics = loads_workspace(text, editable=False)
-    assert workspace is not None
-    assert [(d.line, d.column, d.message) for d in diagnostics] == [(6, 1, "unknown key 'a' in parameters")]
-    workspace, diagnostics = loads_workspace(text)
-    assert workspace is None
-    assert [(d.line, d.column, d.message) for d in diagnostics] == [
-        (6, 1, "the file cannot be edited safely: TOML key nested more than 100 levels deep")
-    ]
+    for editable in (False, True):
+        workspace, diagnostics = loads_workspace(text, editable=editable)
+        assert workspace is None
+        assert [(d.line, d.column, d.message) for d in diagnostics] == [
+            (6, 1, f"a dotted key of more than {MOST_KEY_PARTS} parts")
+        ]
 
 
 def test_a_long_name_is_shortened_in_every_message_about_it():

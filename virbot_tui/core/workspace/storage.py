@@ -17,6 +17,7 @@ from ..parameters import ParameterSpec, parameter_specs
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
 from .document import NotEditable, Workspace, editing_memory
 from .origin import BYTE_ORDER_MARK, DiskState, TextForm
+from .shape import key_problem, nesting_problem
 from .source_map import KEY_LINE, NOWHERE, SourceMap
 from .toml_errors import toml_error
 
@@ -49,13 +50,15 @@ def loads_workspace(
 def _loads(text: str, path: Path | str | None, editable: bool) -> tuple[Workspace | None, list[Diagnostic]]:
     if len(text) > LARGEST_FILE:
         return None, [_unusable(f"the text is {_too_long()}", hint="split the workspace")]
+    if problem := key_problem(text):  # before tomllib, whose cost on such keys is quadratic
+        return None, [problem]
     source = SourceMap(text)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         return None, [toml_error(source, str(error))]
     except RecursionError:
-        return None, [_unusable("the file nests arrays or tables too deeply to read")]
+        return None, [nesting_problem(text) or _unusable("the file nests arrays or tables too deeply to read")]
     except ValueError as error:  # tomllib lets Python's own limits through, e.g. on integers of 5000 digits
         return None, [_unreadable_value(source, str(error))]
     if not data:

@@ -3,9 +3,11 @@ planner's `collision` errors at control points and along the path, in both strat
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -250,3 +252,20 @@ def test_an_arm_without_a_collision_model_hits_nothing() -> None:
     bare = replace(ROBOT, collision=None)
     poses = np.array([[300.0, 0.0, -50.0, -90.0, 0.0]])
     assert len(World().contacts(bare, bare.ik(poses).joints, poses)) == 0
+
+
+def test_a_link_nearly_parallel_to_a_box_face_is_measured_without_a_numpy_warning(tmp_path: Path) -> None:
+    # the base at 1e-308°: each link's y extent is subnormal, and a face's crossing overflows to infinity
+    (tmp_path / "w.toml").write_text(
+        'version = 1\nprogram = "GP P1;"\n[points]\nP1 = { joints = [1e-308, 30, -60, -60, 0] }\n'
+        '[[obstacles]]\nname = "box"\nmin = [250, -50, 250]\nmax = [300, 50, 300]\n'
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = check_file(tmp_path / "w.toml")
+    assert [d.code for d in result.diagnostics if d.severity == "error"] == []
+    a, b = np.array([[0.0, 0.0, 0.0]]), np.array([[10.0, 1e-308, 0.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        distance2 = segment_box_distance_squared(a, b, np.array([20.0, -50.0, -1.0]), np.array([30.0, 50.0, 1.0]))
+    assert distance2 == pytest.approx([100.0])

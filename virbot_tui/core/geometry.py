@@ -20,8 +20,10 @@ def segment_box_distance_squared(a: np.ndarray, b: np.ndarray, low: np.ndarray, 
     the (at most six) crossings, so its minimum is the least of each piece's minimum, found in closed form.
     """
     d = b - a
-    with np.errstate(divide="ignore", invalid="ignore"):
-        crossings = np.concatenate([(low - a) / d, (high - a) / d], axis=1)  # (N, 6), nan/inf where d = 0
+    # (N, 6): nan or ±inf where d is 0 or so small (subnormal) that the quotient overflows; a crossing at
+    # infinity is never reached, so it may stand at 0 like any other out of [0, 1]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        crossings = np.concatenate([(low - a) / d, (high - a) / d], axis=1)
     crossings = np.nan_to_num(crossings, nan=0.0, posinf=0.0, neginf=0.0)
     np.clip(crossings, 0.0, 1.0, out=crossings)
     knots = np.concatenate([np.zeros((len(a), 1)), crossings, np.ones((len(a), 1))], axis=1)
@@ -38,7 +40,7 @@ def segment_box_distance_squared(a: np.ndarray, b: np.ndarray, low: np.ndarray, 
     quadratic = (slope * slope).sum(axis=2)  # f(t) = quadratic·t² + linear·t + constant on the piece
     linear = 2.0 * (slope * offset).sum(axis=2)
     constant = (offset * offset).sum(axis=2)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # an overflowing vertex is clipped
         vertex = np.where(quadratic > 0, -linear / (2.0 * quadratic), start)
     t = np.clip(vertex, start, stop)
     value = (quadratic * t + linear) * t + constant
@@ -49,7 +51,7 @@ def point_segment_distance_2d(point: np.ndarray, p: np.ndarray, q: np.ndarray) -
     """Distance from ``point`` (``(2,)`` or ``(N, 2)``) to each segment ``p[i]``–``q[i]`` (``(N, 2)``): ``(N,)``."""
     d = q - p
     length2 = (d * d).sum(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a subnormal length: clipped below
         t = np.where(length2 > 0, ((point - p) * d).sum(axis=1) / length2, 0.0)
     np.clip(t, 0.0, 1.0, out=t)
     nearest = p + t[:, None] * d
@@ -71,7 +73,7 @@ def segment_axis_distance(p: np.ndarray, q: np.ndarray, height: float) -> np.nda
     distance = np.minimum(ends, np.minimum(bottom, top))
     # A segment from one side of the axis to the other crosses it at z_cross: within the axis, they meet.
     crosses = (r0 <= 0) != (r1 <= 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # read only where the segment crosses
         z_cross = z0 + (z1 - z0) * r0 / (r0 - r1)
     meets = crosses & (z_cross >= 0) & (z_cross <= height)
     distance[meets] = 0.0

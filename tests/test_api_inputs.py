@@ -289,3 +289,12 @@ def test_extreme_workspace_values_give_diagnostics_and_no_numpy_warning(tmp_path
     assert result.returncode == 1, result.stderr
     assert "Warning" not in result.stderr and "internal error" not in result.stderr
     assert "error[unreachable-point]" in result.stderr + result.stdout
+
+
+def test_masked_arrays_are_refused_rather_than_computed_at_their_hidden_values():
+    hidden = np.ma.masked_array([GOOD_JOINTS, [1e20, 0, 0, 0, 0]], mask=[[False] * 5, [True] * 5])
+    message = assert_refused(lambda: ROBOT.fk(hidden), "joints", "the first at row 1, column 0")
+    assert "masked array" in message
+    assert_refused(lambda: ROBOT.ik(np.ma.masked_array(GOOD_POSE)), "poses", "not a masked array")
+    points = np.ma.masked_array([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], mask=[[0, 0], [0, 1], [0, 0]])
+    assert_refused(lambda: catmull_rom(points, 10, 0.5), "points", "the first at row 1, column 1")

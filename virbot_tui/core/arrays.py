@@ -53,8 +53,13 @@ def real_array(values: object, name: str) -> np.ndarray:
 
     Refused: complex numbers (even with a zero imaginary part: a complex array is rarely meant as real),
     booleans, strings, None and other objects, ragged nesting. Python integers too large for a float are
-    refused here too; range and finiteness are :func:`check_range`'s.
+    refused here too; range and finiteness are :func:`check_range`'s. So are masked arrays, whose mask
+    ``np.asarray`` drops: the arm would be computed at the values hidden under it.
     """
+    if isinstance(values, np.ma.MaskedArray):
+        masked = np.flatnonzero(np.ma.getmaskarray(values))
+        first = f" (the first {position(np.unravel_index(int(masked[0]), values.shape))})" if len(masked) else ""
+        raise ValueError(f"{name} must be a plain array, not a masked array: its masked values{first} would count")
     try:
         a = np.asarray(values)
     except (TypeError, ValueError, OverflowError):

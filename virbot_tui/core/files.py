@@ -4,7 +4,8 @@ A regular file is replaced atomically: the bytes go to a temporary file beside i
 the temporary file is renamed over it, so the file is always either the old one or the complete new one; it
 keeps its mode, and its owner and group where the system permits. A symlink is followed and its target is
 replaced (the link stays a link). Anything that is not a regular file — a character or block device such as
-``/dev/null``, a FIFO, ``/proc/self/fd/N`` — is written through directly: renaming over it would destroy it.
+``/dev/null``, a FIFO, ``/proc/self/fd/N`` — is written through directly: renaming over it would destroy it
+(or refused, where the caller says: ``open_target``'s ``through``).
 """
 
 from __future__ import annotations
@@ -15,8 +16,10 @@ import stat
 import tempfile
 from contextlib import suppress
 from pathlib import Path
-from typing import BinaryIO
+from typing import BinaryIO, Literal
 
+# What a target may be written through as: see open_target.
+Through = Literal["any", "devices", "nothing"]
 # Every write bit: a regular file with none of them is read-only, even to root (which os.access lets write).
 _ANY_WRITE = stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH
 
@@ -71,10 +74,15 @@ class Target:
                 self.handle.close()
 
 
-def open_target(path: str | os.PathLike[str]) -> Target:
+def open_target(path: str | os.PathLike[str], *, through: Through = "any") -> Target:
     """Open ``path`` for writing as this module's docstring says, or raise OSError whose ``strerror`` says
     why in a few words (see ``reason``): an empty name, a name ending in '/', a folder, a missing folder, a
-    read-only file, or what the system refused (permission denied, ...)."""
+    read-only file, or what the system refused (permission denied, ...).
+
+    ``through``: what may be written through. "any" (the command line's outputs); "devices", not a FIFO or
+    a socket, whose opening and writes wait for a reader (the app's exports: its screen must not freeze);
+    "nothing", a regular file only (a workspace: saved into a device, it would be gone).
+    """
     text = os.fspath(path)
     if text == "":
         raise FileNotFoundError(errno.ENOENT, "an empty file name: give a path")
@@ -87,7 +95,7 @@ def open_target(path: str | os.PathLike[str]) -> Target:
     if info is not None and stat.S_ISDIR(info.st_mode):
         raise IsADirectoryError(errno.EISDIR, "it is a folder, not a file")
     if info is not None and not stat.S_ISREG(info.st_mode):
-        return _written_through(text)
+        return _written_through(text, info, through)
     real = Path(os.path.realpath(text))
     folder = _folder_name(text, real)
     if info is None:
@@ -96,7 +104,7 @@ def open_target(path: str | os.PathLike[str]) -> Target:
         mode, owner = 0o666 & ~_current_umask(), None
     else:
         if not _same_file(real, info):  # /proc/self/fd/N of a deleted file, say: only the descriptor leads there
-            return _written_through(text)
+            return _written_through(text, info, through)
         if not info.st_mode & _ANY_WRITE or not os.access(real, os.W_OK):
             raise PermissionError(errno.EACCES, "it is read-only: make it writable or choose another file")
         mode, owner = stat.S_IMODE(info.st_mode), (info.st_uid, info.st_gid)
@@ -116,10 +124,10 @@ def open_target(path: str | os.PathLike[str]) -> Target:
     return Target(text, handle, real, Path(temporary))
 
 
-def write_atomically(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` as the whole content of ``path`` (see ``open_target``); OSError when it cannot be,
-    and then the file is left as it was."""
-    with open_target(path) as target:
+def write_atomically(path: str | os.PathLike[str], data: bytes, *, through: Through = "any") -> None:
+    """Write ``data`` as the whole content of ``path`` (see ``open_target``, and its ``through``); OSError when
+    it cannot be, and then the file is left as it was."""
+    with open_target(path, through=through) as target:
         target.handle.write(data)
         target.commit()
 
@@ -142,8 +150,43 @@ def _folder_name(text: str, real: Path) -> str:
     return given if Path(os.path.realpath(given)) == real.parent else str(real.parent)
 
 
-def _written_through(path: str) -> Target:
-    return Target(path, open(path, "wb"))  # noqa: SIM115 - closed by the Target
+def _written_through(path: str, info: os.stat_result, through: Through) -> Target:
+    """``path``, not a regular file, opened to be written as the bytes come, if ``through`` lets it."""
+    kind = _kind(info.st_mode)
+    if through == "nothing" and kind != "file":
+        raise OSError(errno.EINVAL, f"it is {kind}, not a regular file: save into a file")
+    if through == "any":
+        return Target(path, open(path, "wb"))  # noqa: SIM115 - closed by the Target
+    refused = "it is {}, whose reader this would wait for: write to a file, or use the command line"
+    if kind in ("a FIFO", "a socket"):
+        raise OSError(errno.EAGAIN, refused.format(kind))
+    # Opened without waiting, then looked at again: it may have become a FIFO since the stat.
+    try:
+        descriptor = os.open(path, os.O_WRONLY | os.O_NONBLOCK | os.O_CLOEXEC)
+    except OSError as error:
+        if error.errno == errno.ENXIO:  # a FIFO with no reader
+            raise OSError(errno.EAGAIN, refused.format("a FIFO")) from None
+        raise
+    kind = _kind(os.fstat(descriptor).st_mode)
+    if kind in ("a FIFO", "a socket"):
+        os.close(descriptor)
+        raise OSError(errno.EAGAIN, refused.format(kind))
+    os.set_blocking(descriptor, True)
+    return Target(path, os.fdopen(descriptor, "wb"))
+
+
+def _kind(mode: int) -> str:
+    """What a file of ``mode`` is, for messages."""
+    for test, kind in (
+        (stat.S_ISREG, "file"),
+        (stat.S_ISFIFO, "a FIFO"),
+        (stat.S_ISSOCK, "a socket"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+    ):
+        if test(mode):
+            return kind
+    return "not a file"
 
 
 def _same_file(real: Path, info: os.stat_result) -> bool:

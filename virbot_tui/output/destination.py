@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable
 from typing import BinaryIO
 
-from ..core.files import Target, open_target
+from ..core.files import Target, Through, open_target
 from .writer import Writer
 
 STDOUT = "-"
@@ -17,11 +17,12 @@ STDOUT = "-"
 
 class Destination:
     """Stdout (``out`` None or '-') or the file ``out``; ``commit()`` keeps what was written, ``discard()``
-    leaves a file target as it was (what was streamed to stdout or written through is out, though)."""
+    leaves a file target as it was (what was streamed to stdout or written through is out, though).
+    ``through``: what a file target may be written through as (``core.files.open_target``)."""
 
-    def __init__(self, out: str | os.PathLike[str] | None) -> None:
+    def __init__(self, out: str | os.PathLike[str] | None, *, through: Through = "any") -> None:
         self.to_stdout = out is None or os.fspath(out) == STDOUT
-        self._file: Target | None = None if self.to_stdout else open_target(out)
+        self._file: Target | None = None if self.to_stdout else open_target(out, through=through)
         self.handle: BinaryIO = _buffered_stdout() if self._file is None else self._file.handle
 
     @property
@@ -53,8 +54,10 @@ class Output:
     ...     output.writer.finish(diagnostics=[], summary={})
     """
 
-    def __init__(self, out: str | os.PathLike[str] | None, make_writer: Callable[[BinaryIO], Writer]) -> None:
-        self.destination = Destination(out)
+    def __init__(
+        self, out: str | os.PathLike[str] | None, make_writer: Callable[[BinaryIO], Writer], *, through: Through = "any"
+    ) -> None:
+        self.destination = Destination(out, through=through)
         try:
             self.writer = make_writer(self.destination.handle)
         except BaseException:

@@ -23,6 +23,7 @@ from .writer import OutputRefused, Writer
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
+    from ..core.files import Through
     from ..core.robot import RobotModel
 
 # The joints of the scorbot_ros2 packages' joint_trajectory_controller (scorbot_bringup/config/controllers.yaml).
@@ -165,11 +166,17 @@ class ExportDone:
 
 
 def export_checked(
-    result: CheckResult, options: ExportOptions, out: str | os.PathLike[str] | None, name: str
+    result: CheckResult,
+    options: ExportOptions,
+    out: str | os.PathLike[str] | None,
+    name: str,
+    *,
+    through: Through = "any",
 ) -> ExportDone:
     """Export a checked workspace to ``out`` (None or '-': stdout), atomically. ExportRefused (diagnostics at
     their place in the file) when the program has errors or the format refuses it, CannotOpen when ``out``
-    cannot be written, OSError when writing it failed; nothing is written then."""
+    cannot be written (``through``: what it may be written through as, see ``core.files.open_target``),
+    OSError when writing it failed; nothing is written then."""
     from ..core.check import in_file
     from ..core.files import utf8_text
 
@@ -183,7 +190,7 @@ def export_checked(
     )
     writer_class = EXPORT_FORMATS[options.format].writer
     try:
-        output = Output(out, lambda handle: writer_class(handle, source, options))
+        output = Output(out, lambda handle: writer_class(handle, source, options), through=through)
     except OSError as error:
         raise CannotOpen(error.errno, error.strerror) from error
     try:

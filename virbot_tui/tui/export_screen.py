@@ -125,7 +125,7 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
     check = app.check_now()
     name = session.display_name
     try:
-        done = export_checked(check, options, path, name)
+        done = export_checked(check, options, path, name, through="devices")  # a FIFO would freeze the app
     except ExportRefused as refusal:
         listed = [d.format(name) for d in refusal.diagnostics if d.is_error][:SHOWN_DIAGNOSTICS]
         more = len([d for d in refusal.diagnostics if d.is_error]) - len(listed)

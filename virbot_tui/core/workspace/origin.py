@@ -66,8 +66,10 @@ class TextForm:
 
 @dataclass(frozen=True)
 class DiskState:
-    """A file as this program last read or wrote it: where it really is, its bytes' digest, its stat."""
+    """A file as this program last read or wrote it: the name it goes by, where that really led, its bytes'
+    digest, its stat."""
 
+    named: Path  # absolute, symlinks kept: the file the workspace saves to
     real: Path
     digest: bytes
     signature: tuple[int, int, int, int]  # device, inode, size, modification time (ns)
@@ -82,19 +84,24 @@ class DiskState:
             return None
         if not stat.S_ISREG(info.st_mode):
             return None
-        return cls(real, hashlib.sha256(data).digest(), _signature(info))
+        return cls(Path(os.path.abspath(path)), real, hashlib.sha256(data).digest(), _signature(info))
 
     def is_at(self, path: Path | str) -> bool:
-        return Path(os.path.realpath(path)) == self.real
+        """Whether ``path`` is this file: its name, or another name that leads where it led."""
+        return Path(os.path.abspath(path)) == self.named or Path(os.path.realpath(path)) == self.real
 
     def changed(self) -> bool:
-        """Whether the file's bytes differ from what they were (a file gone since has not changed: saving
-        it again loses nothing). Equal stats are trusted; otherwise the bytes are compared."""
+        """Whether the file's bytes differ from what they were, or its name now leads elsewhere (a symlink
+        put in its place or pointed at another file) or to something else than a file (a FIFO). A file gone
+        since has not changed: saving it again loses nothing. Equal stats are trusted; otherwise the bytes are
+        compared."""
         try:
+            if Path(os.path.realpath(self.named)) != self.real:
+                return os.path.lexists(self.named)
             info = os.stat(self.real)
             if _signature(info) == self.signature:
                 return False
-            if info.st_size != self.signature[2]:
+            if not stat.S_ISREG(info.st_mode) or info.st_size != self.signature[2]:
                 return True
             return hashlib.sha256(self.real.read_bytes()).digest() != self.digest
         except FileNotFoundError:

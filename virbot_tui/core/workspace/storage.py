@@ -305,7 +305,7 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None, *, over
     except (tomllib.TOMLDecodeError, UnicodeEncodeError) as error:
         raise ValueError(f"refusing to save {target}: the edited document would not read back ({error})") from None
     try:
-        write_atomically(target, encoded)
+        write_atomically(target, encoded, through="nothing")
     except OSError as error:
         raise WorkspaceError(f"cannot save {target}: {reason(error)}") from None
     workspace.path = target

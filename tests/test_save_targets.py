@@ -1,16 +1,19 @@
 """The app never freezes on a file and never loses work to a save: a FIFO target is refused (opening one waits
 for a reader), a workspace is saved only into a regular file (or the one a symlink names), and a workspace
-file whose name now leads elsewhere asks first.
+file whose name now leads elsewhere asks first. Temporary files left by a killed write are recognised as ours
+and removed by the next write to that folder.
 
 Real files in a temporary folder (a FIFO, a character device of the memory driver, symlinks), the real app
-under Pilot.
+under Pilot, and a real process killed with SIGKILL.
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import stat
 import subprocess
+import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -21,6 +24,7 @@ from test_cli_output_paths import device_node
 from test_tui_export import choose
 from tui_helpers import messages
 
+from virbot_tui.core.files import write_atomically
 from virbot_tui.tui.export_screen import ExportScreen
 from virbot_tui.tui.screens import ConfirmScreen
 
@@ -168,3 +172,30 @@ async def test_a_workspace_opened_through_a_symlink_saves_through_it_without_ask
         assert not isinstance(app.screen, ConfirmScreen)
         assert app.sub_title == "link.toml"
     assert link.is_symlink() and "P7 = { joints" in real.read_text()
+
+
+KILLED_WRITE = """
+import os, signal, sys
+from virbot_tui.core.files import open_target
+target = open_target(sys.argv[1])
+target.handle.write(b"x" * 2**20)
+target.handle.flush()
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+
+
+def test_a_write_killed_with_sigkill_leaves_a_temporary_file_the_next_write_there_removes(tmp_path: Path) -> None:
+    killed = subprocess.Popen(
+        [sys.executable, "-c", KILLED_WRITE, str(tmp_path / "out.csv")],
+        env=dict(os.environ, PYTHONPATH=str(REPOSITORY)),
+    )
+    assert killed.wait(timeout=60) == -signal.SIGKILL
+    [leftover] = tmp_path.glob(".out.csv.*.tmp")
+    assert leftover.name.startswith(f".out.csv.virbot-{killed.pid}.") and leftover.stat().st_size == 2**20
+    strangers = [tmp_path / ".out.csv.a1b2.tmp", tmp_path / f".out.csv.virbot-{os.getpid()}.live.tmp"]
+    for stranger in strangers:  # not ours, and ours of a process still running
+        stranger.write_bytes(b"keep")
+    write_atomically(tmp_path / "other.csv", b"new\n")
+    assert not leftover.exists() and not (tmp_path / "out.csv").exists()
+    assert all(stranger.read_bytes() == b"keep" for stranger in strangers)
+    assert (tmp_path / "other.csv").read_bytes() == b"new\n"

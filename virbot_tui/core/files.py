@@ -6,12 +6,16 @@ keeps its mode, and its owner and group where the system permits. A symlink is f
 replaced (the link stays a link). Anything that is not a regular file — a character or block device such as
 ``/dev/null``, a FIFO, ``/proc/self/fd/N`` — is written through directly: renaming over it would destroy it
 (or refused, where the caller says: ``open_target``'s ``through``).
+
+The temporary file is named ``.NAME.virbot-PID.XXXX.tmp``; one left by a process killed before it could
+remove it (SIGKILL, a power cut) is removed by the next write into that folder.
 """
 
 from __future__ import annotations
 
 import errno
 import os
+import re
 import stat
 import tempfile
 from contextlib import suppress
@@ -20,6 +24,9 @@ from typing import BinaryIO, Literal
 
 # What a target may be written through as: see open_target.
 Through = Literal["any", "devices", "nothing"]
+# The mark of this module's temporary files, followed by the writing process's id.
+_OURS = "virbot-"
+_LEFTOVER = re.compile(rf"\..+\.{_OURS}([0-9]+)\.[A-Za-z0-9_]+\.tmp")
 # Every write bit: a regular file with none of them is read-only, even to root (which os.access lets write).
 _ANY_WRITE = stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH
 
@@ -111,7 +118,9 @@ def open_target(path: str | os.PathLike[str], *, through: Through = "any") -> Ta
     # The file is replaced by a rename in its folder: a folder with no write bit is read-only, even to root.
     if not real.parent.stat().st_mode & _ANY_WRITE or not os.access(real.parent, os.W_OK | os.X_OK):
         raise PermissionError(errno.EACCES, f"the folder {folder} is read-only: make it writable or write elsewhere")
-    descriptor, temporary = tempfile.mkstemp(dir=real.parent, prefix=f".{real.name}.", suffix=".tmp")
+    _remove_leftovers(real.parent)
+    prefix = f".{real.name}.{_OURS}{os.getpid()}."  # recognised by _remove_leftovers once this process is gone
+    descriptor, temporary = tempfile.mkstemp(dir=real.parent, prefix=prefix, suffix=".tmp")
     try:
         if owner is not None:
             _keep_owner(descriptor, *owner)
@@ -187,6 +196,33 @@ def _kind(mode: int) -> str:
         if test(mode):
             return kind
     return "not a file"
+
+
+def _remove_leftovers(folder: Path) -> None:
+    """Remove the temporary files this module left in ``folder`` from processes that have ended (killed
+    before they could clean up: SIGKILL, a power cut). Each is named ``.NAME.virbot-PID.XXXX.tmp``: a
+    leftover of a live process, or of one this system cannot see, is left alone."""
+    try:
+        names = [entry.name for entry in os.scandir(folder) if _OURS in entry.name and entry.name.startswith(".")]
+    except OSError:
+        return
+    for name in names:
+        found = _LEFTOVER.fullmatch(name)
+        if found is not None and not _alive(int(found.group(1))):
+            with suppress(OSError):
+                os.unlink(folder / name)
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True  # this process's own: a write in progress on another thread
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # someone else's process: alive
+        return True
+    return True
 
 
 def _same_file(real: Path, info: os.stat_result) -> bool:

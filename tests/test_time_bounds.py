@@ -7,20 +7,16 @@ Run as a user would: real files, ``python -m virbot_tui`` in a subprocess, and t
 from __future__ import annotations
 
 import json
-import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from test_cli import virbot
 from tui_helpers import running, status
 
 from virbot_tui.core.planning import format_duration
 from virbot_tui.core.planning.timekeeping import MAX_DURATION
 from virbot_tui.tui.app import VirbotApp
-
-REPOSITORY = Path(__file__).resolve().parents[1]
 
 
 def workspace(program: str, limits: str = "", parameters: str = "") -> str:
@@ -28,17 +24,6 @@ def workspace(program: str, limits: str = "", parameters: str = "") -> str:
         f'version = 1\nrobot = "er4pc"\nprogram = """\n{program}\n"""\n[parameters]\n{parameters}\n'
         "[points]\nP1 = { joints = [150.0, 30.0, -30.0, -30.0, 0.0] }\n"
         f"[limits]\n{limits}\n"
-    )
-
-
-def virbot(*args: object, cwd: Path) -> subprocess.CompletedProcess:
-    environment = dict(os.environ, PYTHONPATH=str(REPOSITORY))
-    return subprocess.run(
-        [sys.executable, "-m", "virbot_tui", *map(str, args)],
-        capture_output=True,
-        cwd=cwd,
-        env=environment,
-        timeout=120,
     )
 
 

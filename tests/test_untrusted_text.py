@@ -7,16 +7,13 @@ string carry them (``\\u001b`` in a basic string).
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from test_cli import virbot
 
 from virbot_tui.core.diagnostics import Diagnostic
 
-REPOSITORY = Path(__file__).resolve().parents[1]
 ESC, BEL = "\\u001b", "\\u0007"  # as the TOML file writes them
 TITLE = f"{ESC}]0;PWNED{BEL}"  # sets the terminal's title when printed raw
 
@@ -38,18 +35,6 @@ name = "box{TITLE}"
 min = [1e9, 0, 0]
 max = [1, 1, 1]
 '''
-
-
-def virbot(*args: object, cwd: Path) -> subprocess.CompletedProcess:
-    environment = {key: value for key, value in os.environ.items() if key not in ("FORCE_COLOR", "NO_COLOR")}
-    environment["PYTHONPATH"] = str(REPOSITORY)
-    return subprocess.run(
-        [sys.executable, "-m", "virbot_tui", *map(str, args)],
-        capture_output=True,
-        cwd=cwd,
-        env=environment,
-        timeout=120,
-    )
 
 
 @pytest.mark.parametrize(

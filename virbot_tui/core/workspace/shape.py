@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import re
 import string
-from collections.abc import Iterator
 
 import numpy as np
 
@@ -49,19 +48,26 @@ _DOTTED = re.compile(
 def key_problem(text: str) -> Diagnostic | None:
     """The first dotted key (or table header) of ``text`` with more than MOST_KEY_PARTS parts, as an
     ``invalid-file`` error there; None when there is none."""
-    spans = None
-    for at, length in _dotted_runs(text):
-        starts, ends = spans = spans or _skipped_spans(text)
-        # A real key starts outside strings and comments, or at the quote of its first, quoted, part.
-        within = np.searchsorted(starts, at, side="right") - 1
-        if within < 0 or at >= ends[within] or (starts[within] == at and text[at] != "#"):
-            return _at(
-                text,
-                at,
-                length,
-                f"a dotted key of more than {MOST_KEY_PARTS} parts",
-                "a workspace's keys have at most three parts, as points.P1.joints",
-            )
+    firsts, stops = _dotted_lines(text)
+    if not len(firsts):
+        return None
+    starts, ends = _skipped_spans(text)
+    # a line wholly inside one string or comment holds no key
+    within = np.searchsorted(starts, firsts, side="right") - 1
+    covered = (within >= 0) & (ends[np.maximum(within, 0)] >= stops)
+    for first, stop in zip(firsts[~covered].tolist(), stops[~covered].tolist(), strict=True):
+        for match in _DOTTED.finditer(text, first, stop):
+            at = match.start()
+            # A real key starts outside strings and comments, or at the quote of its first, quoted, part.
+            span = int(np.searchsorted(starts, at, side="right")) - 1
+            if span < 0 or at >= ends[span] or (starts[span] == at and text[at] != "#"):
+                return _at(
+                    text,
+                    at,
+                    len(match.group()),
+                    f"a dotted key of more than {MOST_KEY_PARTS} parts",
+                    "a workspace's keys have at most three parts, as points.P1.joints",
+                )
     return None
 
 
@@ -106,22 +112,19 @@ def _skipped_spans(text: str) -> tuple[np.ndarray, np.ndarray]:
     return offsets[1:-1:2], offsets[2::2]
 
 
-def _dotted_runs(text: str) -> Iterator[tuple[int, int]]:
-    """(offset, length) of each run of more than MOST_KEY_PARTS dotted parts, in strings and comments too:
-    looked for only on the lines with that many dots after a part (a key never spans lines)."""
+def _dotted_lines(text: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(n,)`` and ``(n,)`` int64: the first offset and the end of each line with more than MOST_KEY_PARTS
+    dots after a part, in strings and comments too (a key never spans lines)."""
     codes = _codes(text)
     # a dot after a part's last character, a quote or a blank: not a run of dots, nor much else but keys
-    before = np.minimum(codes[:-1], 255)
-    dots = np.flatnonzero((codes[1:] == ord(".")) & _AFTER_PART[before]) + 1
+    dots = np.flatnonzero((codes[1:] == ord(".")) & _AFTER_PART[np.minimum(codes[:-1], 255)]) + 1
     if len(dots) < MOST_KEY_PARTS:
-        return
-    line_ends = np.flatnonzero(codes == ord("\n"))
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    line_ends = np.append(np.flatnonzero(codes == ord("\n")), len(text))
     lines, counts = np.unique(np.searchsorted(line_ends, dots), return_counts=True)
-    for line in lines[counts >= MOST_KEY_PARTS].tolist():
-        first = int(line_ends[line - 1]) + 1 if line > 0 else 0
-        stop = int(line_ends[line]) if line < len(line_ends) else len(text)
-        for match in _DOTTED.finditer(text, first, stop):
-            yield match.start(), len(match.group())
+    lines = lines[counts >= MOST_KEY_PARTS]
+    firsts = np.where(lines > 0, line_ends[np.maximum(lines - 1, 0)] + 1, 0)
+    return firsts, line_ends[lines]
 
 
 def _at(text: str, offset: int, length: int, message: str, hint: str) -> Diagnostic:

@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from virbot_tui.core.files import open_target, write_atomically
+from virbot_tui.core.file_targets import open_target, write_atomically
 from virbot_tui.core.planning import Samples
 from virbot_tui.output import ROWS_PER_BATCH, SAMPLE_FORMATS, Output, OutputRefused, Writer
 
@@ -193,7 +193,7 @@ def test_json_output_is_strict_json_or_refused(poses: list[tuple[float, ...]]) -
 
 
 # ---------------------------------------------------------------------------------------------------------
-# core.files: what workspace saves and every output go through
+# core.file_targets: what workspace saves and every output go through
 
 
 def test_an_atomic_write_keeps_the_mode_the_owner_and_the_symlink(tmp_path: Path) -> None:

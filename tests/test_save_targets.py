@@ -24,9 +24,9 @@ from test_cli_output_paths import device_node
 from test_tui_export import choose
 from tui_helpers import messages
 
-from virbot_tui.core.files import write_atomically
-from virbot_tui.tui.export_screen import ExportScreen
-from virbot_tui.tui.screens import ConfirmScreen
+from virbot_tui.core.file_targets import write_atomically
+from virbot_tui.tui.dialogs.export_dialog import ExportScreen
+from virbot_tui.tui.dialogs.screens import ConfirmScreen
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 
@@ -176,7 +176,7 @@ async def test_a_workspace_opened_through_a_symlink_saves_through_it_without_ask
 
 KILLED_WRITE = """
 import os, signal, sys
-from virbot_tui.core.files import open_target
+from virbot_tui.core.file_targets import open_target
 target = open_target(sys.argv[1])
 target.handle.write(b"x" * 2**20)
 target.handle.flush()

@@ -1,4 +1,4 @@
-"""Where an output goes: stdout, or a file opened by ``core.files`` (atomic, or written through), and the
+"""Where an output goes: stdout, or a file opened by ``core.file_targets`` (atomic, or written through), and the
 pairing of a destination with a format's writer that every command and the app write through."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable
 from typing import BinaryIO
 
-from ..core.files import Target, Through, open_target
+from ..core.file_targets import Target, Through, open_target
 from .writer import Writer
 
 STDOUT = "-"
@@ -18,7 +18,7 @@ STDOUT = "-"
 class Destination:
     """Stdout (``out`` None or '-') or the file ``out``; ``commit()`` keeps what was written, ``discard()``
     leaves a file target as it was (what was streamed to stdout or written through is out, though).
-    ``through``: what a file target may be written through as (``core.files.open_target``)."""
+    ``through``: what a file target may be written through as (``core.file_targets.open_target``)."""
 
     def __init__(self, out: str | os.PathLike[str] | None, *, through: Through = "any") -> None:
         self.to_stdout = out is None or os.fspath(out) == STDOUT

@@ -23,7 +23,7 @@ from .writer import OutputRefused, Writer
 
 if TYPE_CHECKING:
     from ..core.check import CheckResult
-    from ..core.files import Through
+    from ..core.file_targets import Through
     from ..core.robot import RobotModel
 
 # The joints of the scorbot_ros2 packages' joint_trajectory_controller (scorbot_bringup/config/controllers.yaml).
@@ -116,13 +116,13 @@ class ExportFormat:
 
 
 def _ros2() -> type[ExportWriter]:
-    from .ros2 import TrajectoryGoalsYaml
+    from .ros2_yaml import TrajectoryGoalsYaml
 
     return TrajectoryGoalsYaml
 
 
 def _kutzer() -> type[ExportWriter]:
-    from .kutzer import ToolboxScriptWriter
+    from .kutzer_script import ToolboxScriptWriter
 
     return ToolboxScriptWriter
 
@@ -175,10 +175,10 @@ def export_checked(
 ) -> ExportDone:
     """Export a checked workspace to ``out`` (None or '-': stdout), atomically. ExportRefused (diagnostics at
     their place in the file) when the program has errors or the format refuses it, CannotOpen when ``out``
-    cannot be written (``through``: what it may be written through as, see ``core.files.open_target``),
+    cannot be written (``through``: what it may be written through as, see ``core.file_targets.open_target``),
     OSError when writing it failed; nothing is written then."""
     from ..core.check import in_file
-    from ..core.files import utf8_text
+    from ..core.file_targets import utf8_text
 
     if result.plan is None or not result.ok or result.workspace is None:
         raise ExportRefused(result.errors)

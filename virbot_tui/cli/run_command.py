@@ -80,7 +80,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run_program(options: argparse.Namespace) -> int:
     from ..core.check import plan_parameters
     from ..core.diagnostics import counted as count
-    from ..core.files import reason, utf8_text
+    from ..core.file_targets import reason, utf8_text
     from ..core.parameters import ignored_parameter_warning, parameter_warning
     from ..core.planning import format_duration
     from ..output import SAMPLE_FORMATS, STDOUT, Output, OutputRefused, sample_format_for
@@ -91,10 +91,7 @@ def run_program(options: argparse.Namespace) -> int:
     if writer_class.binary and to_stdout and sys.stdout is not None and sys.stdout.isatty():
         say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
         return EXIT_USAGE
-    loaded = load(options.file)
-    if isinstance(loaded, int):
-        return loaded
-    workspace, diagnostics = loaded
+    workspace, diagnostics = load(options.file)
     overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
     for name, value in overrides.items():
         warning = parameter_warning(name, value) if value is not None else None

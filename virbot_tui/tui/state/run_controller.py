@@ -20,12 +20,12 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from ..core.diagnostics import Diagnostic
-from ..core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples, joint_jumps
-from ..core.robot import OK
+from ...core.diagnostics import Diagnostic
+from ...core.planning import DIAGNOSTIC_CODE_OF_STATUS, SAMPLE_STATUS_NAMES, Samples, joint_jumps
+from ...core.robot import OK
 
 if TYPE_CHECKING:
-    from ..core.check import CheckResult
+    from ...core.check import CheckResult
 
 Phase = Literal["idle", "running", "paused", "done", "failed", "stopped"]
 PATH_ERROR_CODES = frozenset({*DIAGNOSTIC_CODE_OF_STATUS.values(), "joint-jump"})
@@ -113,7 +113,8 @@ def failure_reason(samples: Samples, index: int, diagnostics: list[Diagnostic]) 
     status = int(samples.status[index])
     code = DIAGNOSTIC_CODE_OF_STATUS.get(status, "joint-jump")
     line = int(samples.line[index])
-    candidates = [d for d in diagnostics if d.is_error and d.code in PATH_ERROR_CODES]
+    everything = [each for d in diagnostics for each in (d, *d.caused)]  # the sample's own failure may be folded
+    candidates = [d for d in everything if d.is_error and d.code in PATH_ERROR_CODES]
     for matches in (lambda d: d.line == line and d.code == code, lambda d: d.line == line, lambda d: True):
         found = [d for d in candidates if matches(d)]
         if found:

@@ -220,7 +220,7 @@ def test_unreadable_files_exit_2_with_one_line_each(files: Path) -> None:
         ),
         (
             'version = 1\nprogram = "HOME;"\n[parameters]\n' + ".".join(["a"] * 5000) + " = 1\n",
-            "bad.toml:4:1: warning[invalid-parameter]: unknown key 'a' in parameters",
+            "bad.toml:4:1: error[invalid-file]: a dotted key of more than 32 parts",
         ),
         (
             'version = 1\nprogram = """\nGP ' + "P" * 5_000_000 + ';\n"""\n',

@@ -20,6 +20,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
+from conftest import REPOSITORY, TUI_WORKSPACE
 from test_cli_output_paths import device_node
 from test_tui_export import choose
 from tui_helpers import messages
@@ -27,8 +28,6 @@ from tui_helpers import messages
 from virbot_tui.core.file_targets import write_atomically
 from virbot_tui.tui.dialogs.export_dialog import ExportScreen
 from virbot_tui.tui.dialogs.screens import ConfirmScreen
-
-REPOSITORY = Path(__file__).resolve().parents[1]
 
 
 @contextmanager
@@ -162,7 +161,7 @@ async def test_a_workspace_opened_through_a_symlink_saves_through_it_without_ask
     from virbot_tui.tui.app import VirbotApp
 
     real = tmp_path / "cell.toml"
-    real.write_text((REPOSITORY / "tests" / "data" / "tui_workspace.toml").read_text())
+    real.write_text(TUI_WORKSPACE.read_text())
     link = tmp_path / "link.toml"
     link.symlink_to(real.name)
     app = VirbotApp(link)

@@ -11,7 +11,7 @@ import re
 from pathlib import Path
 
 import pytest
-from test_cli import virbot
+from conftest import virbot
 from tui_helpers import running, status
 
 from virbot_tui.core.planning import format_duration

@@ -12,12 +12,12 @@ import json
 from pathlib import Path
 
 import pytest
+from conftest import REPOSITORY
 from test_memory_limits import MIB, limited, mapped  # noqa: F401 - mapped is a fixture
 
 from virbot_tui.core.workspace import loads_workspace
 from virbot_tui.core.workspace.shape import BLAMELESS_NESTING, MOST_KEY_PARTS, key_problem, nesting_problem
 
-REPOSITORY = Path(__file__).resolve().parents[1]
 HEAD = 'version = 1\nprogram = "HOME;"\n'
 PARTS = 200_000  # a 400 KB file: 24 GB in tomllib
 KEY = ".".join(["a"] * MOST_KEY_PARTS)

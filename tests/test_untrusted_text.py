@@ -10,7 +10,7 @@ import json
 from pathlib import Path
 
 import pytest
-from test_cli import virbot
+from conftest import virbot
 
 from virbot_tui.core.diagnostics import Diagnostic
 

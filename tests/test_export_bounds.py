@@ -67,8 +67,9 @@ def test_a_csv_of_more_rows_than_max_rows_is_refused_and_the_option_raises_it(tm
 
 def test_hours_of_waits_at_100_hz_are_refused_before_a_byte_is_written(tmp_path):
     """A clean program of WAIT 3600 after WAIT 3600 wrote hundreds of MB with no word (at 199,999 of them
-    some 8 TB); its rows are counted first now, and the message says at which statement they pass the limit."""
-    path = workspace(tmp_path, "GP P6;\n" + "WAIT 3600;\n" * 3000)
+    some 8 TB; so long a program is refused now, but 200 hours are within the longest plan); its rows are counted
+    first, and the message says at which statement they pass the limit."""
+    path = workspace(tmp_path, "GP P6;\n" + "WAIT 3600;\n" * 200)
     out = tmp_path / "waits.csv"
     result = subprocess.run(
         [sys.executable, "-m", "virbot_tui", "export", path.name, "--to", "csv", "--out", out.name],
@@ -80,9 +81,9 @@ def test_hours_of_waits_at_100_hz_are_refused_before_a_byte_is_written(tmp_path)
     )
     assert (result.returncode, result.stdout) == (1, ""), result.stderr
     rows = row_count(planned(path).plan.samples, 100.0)
-    said = f"would be {rows:,} rows of CSV (about 130 GB), more than --max-rows 10,000,000; they pass it here"
+    said = f"would be {rows:,} rows of CSV (about 8.64 GB), more than --max-rows 10,000,000; they pass it here"
     # 10,000,000 rows at 100 Hz: 100,000 s, in the 28th WAIT, on line 4 + 28
-    assert f"cell.toml:{4 + 28}:1: error[export-refused]: at 100 Hz the program's 1.08e+07 s {said}" in result.stderr
+    assert f"cell.toml:{4 + 28}:1: error[export-refused]: at 100 Hz the program's 7.2e+05 s {said}" in result.stderr
     assert os.listdir(tmp_path) == ["cell.toml"]
 
 

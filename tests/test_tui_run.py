@@ -127,13 +127,17 @@ async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_w
 async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, monkeypatch):
     app, pilot = app_pilot.app, app_pilot
     frame, draw, shown = app._run_frame, PathView.segment_lines, []
+    drawn_since_frame = [False]
 
     def next_frame() -> None:  # the timer's interval passes between frames
         app.clock.now += 1 / 30
+        drawn_since_frame[0] = False
         frame()
 
-    def slow_draw(view, width, height):  # and each drawing of the views takes half a second
-        app.clock.now += 0.5
+    def slow_draw(view, width, height):  # and each frame's drawing of the views takes half a second
+        if not drawn_since_frame[0]:  # however many views, and repaints a busy machine adds, draw it
+            app.clock.now += 0.5
+            drawn_since_frame[0] = True
         if app.runner is not None:
             shown.append(app.runner.state)
         return draw(view, width, height)

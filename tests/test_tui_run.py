@@ -150,8 +150,10 @@ async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, mon
     await wait_for(pilot, lambda: not app.runner.active, "its end")
     duration = app.plan.plan.duration
     assert app.runner.state.phase == "done"
-    # the program took its duration at ×4 on the wall clock, give or take a frame and its drawing
-    assert app.clock.now - started == pytest.approx(duration / 4, abs=1.0)
+    # the program took its duration at ×4 on the wall clock, and at most a frame, its drawing and the drawing of
+    # the end more: the frame that saw the end came up to a frame and a drawing after it
+    elapsed = app.clock.now - started
+    assert duration / 4 <= elapsed <= duration / 4 + 1 / 30 + 2 * 0.5 + 1e-9, (elapsed, duration / 4)
     drawn = sorted({state.index for state in shown})
     assert len(drawn) <= duration / 4 / 0.5 + 3 < len(app.plan.plan.samples) / 5
     assert max(np.diff(drawn)) > 5  # the samples between two frames were skipped

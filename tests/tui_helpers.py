@@ -5,11 +5,15 @@ from __future__ import annotations
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
+from weakref import WeakKeyDictionary
 
 from textual import events
 from textual.pilot import Pilot
 
 from virbot_tui.tui.app import VirbotApp
+
+# what each app started by running() has notified, kept past its toasts' timeouts
+_told: WeakKeyDictionary[VirbotApp, list[str]] = WeakKeyDictionary()
 
 SIZE = (120, 40)
 
@@ -37,6 +41,14 @@ async def settle(pilot: Pilot) -> None:
 @asynccontextmanager
 async def running(app: VirbotApp, size: tuple[int, int] = SIZE) -> AsyncIterator[Pilot]:
     """The app running headless at ``size``, planned and drawn."""
+    told = _told.setdefault(app, [])
+    notify = app.notify
+
+    def recording(message, *args, **kwargs):
+        told.append(str(message))
+        return notify(message, *args, **kwargs)
+
+    app.notify = recording  # every pane's notify goes through the app's
     async with app.run_test(size=size) as pilot:
         await settle(pilot)
         yield pilot
@@ -57,8 +69,9 @@ def with_points(path: Path, *lines: str) -> Path:
 
 
 def messages(app: VirbotApp) -> list[str]:
-    """What the app has told the user in notifications, oldest first."""
-    return [notification.message for notification in app._notifications]
+    """What the app has told the user in notifications since it started, oldest first, whether or not their
+    toasts are still shown (on a busy machine a toast may time out before the test reads it)."""
+    return list(_told[app])
 
 
 def shown(app: VirbotApp, selector: str) -> str:

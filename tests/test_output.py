@@ -193,7 +193,7 @@ def test_json_output_is_strict_json_or_refused(poses: list[tuple[float, ...]]) -
 
 
 # ---------------------------------------------------------------------------------------------------------
-# core.files: what workspace saves and every output go through
+# core.file_targets: what workspace saves and every output go through
 
 
 def test_an_atomic_write_keeps_the_mode_the_owner_and_the_symlink(tmp_path: Path) -> None:

@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable
 from typing import BinaryIO
 
-from ..core.file_targets import Target, open_target, reason
+from ..core.file_targets import Target, Through, open_target, reason
 from ..core.visible import visible
 from .writer import Writer
 
@@ -19,13 +19,15 @@ STDOUT = "-"
 class Destination:
     """Stdout (``out`` None or '-') or the file ``out``; ``commit()`` keeps what was written, ``discard()``
     leaves a file target as it was (what was streamed to stdout or written through is out, though).
+    ``through``: what a file target may be written through as (``core.file_targets.open_target``).
 
     A format that writes several files (one per ROS 2 goal) opens them with ``beside``: they are committed
     and discarded with the destination, and ``instead()`` then leaves the destination's own file as it was."""
 
-    def __init__(self, out: str | os.PathLike[str] | None) -> None:
+    def __init__(self, out: str | os.PathLike[str] | None, *, through: Through = "any") -> None:
         self.to_stdout = out is None or os.fspath(out) == STDOUT
-        self._file: Target | None = None if self.to_stdout else open_target(out)
+        self._through = through
+        self._file: Target | None = None if self.to_stdout else open_target(out, through=through)
         self.handle: BinaryIO = _buffered_stdout() if self._file is None else self._file.handle
         self._beside: list[Target] = []
         self._replaced = True
@@ -45,7 +47,7 @@ class Destination:
         discarded with the destination. OSError naming ``path`` when it cannot be (a message names the
         destination: 'cannot write goal.yaml: goal.3.yaml, written beside it: it is a folder, not a file')."""
         try:
-            target = open_target(path)
+            target = open_target(path, through=self._through)
         except OSError as error:
             said = f"{visible(path)}, written beside it: {reason(error)}"
             raise type(error)(error.errno, said) from error
@@ -86,8 +88,10 @@ class Output:
     ...     output.writer.finish(diagnostics=[], summary={})
     """
 
-    def __init__(self, out: str | os.PathLike[str] | None, make_writer: Callable[[BinaryIO], Writer]) -> None:
-        self.destination = Destination(out)
+    def __init__(
+        self, out: str | os.PathLike[str] | None, make_writer: Callable[[BinaryIO], Writer], *, through: Through = "any"
+    ) -> None:
+        self.destination = Destination(out, through=through)
         try:
             self.writer = make_writer(self.destination.handle)
         except BaseException:

@@ -104,108 +104,161 @@ def joint_terms(
     bends: np.ndarray,
     over: np.ndarray,
     pull: np.ndarray,
+    span: np.ndarray,
+    at_rest: np.ndarray,
+    back_before: np.ndarray,
+    back_after: np.ndarray,
 ) -> None:
-    """``_joint_terms``, CHUNK samples at a time."""
-    for part in _chunks(d_before.shape[-1]):
+    """``_joint_terms`` CHUNK samples at a time, then ``_reversal_caps`` and the samples where the TCP does not
+    move, once for all (their few samples' work costs as much as the numbers of a chunk); ``dq_after`` and
+    ``d_after`` are ``dq_before`` and ``d_before`` a sample on (the intervals in order: each sample's after is
+    the next one's before)."""
+    n = d_before.shape[-1]
+    lengths = np.empty((*d_before.shape[:-1], n + 1))
+    lengths[..., :n] = d_before
+    lengths[..., n:] = d_after[..., -1:]
+    inverse = _inverse(lengths)
+    back = np.empty(dq_before.shape, dtype=bool)
+    for part in _chunks(n):
+        ends = slice(part.start, part.stop + 1)
         _joint_terms(
-            dq_before[..., part], dq_after[..., part], d_before[..., part], d_after[..., part], max_acceleration,
-            acceleration, bends[..., part], over[..., part], pull[..., part],
+            dq_before[..., part], dq_after[..., part], lengths[..., ends], inverse[..., ends], max_acceleration,
+            acceleration, bends[..., part], over[..., part], pull[..., part], span[..., part], at_rest[..., part],
+            back[..., part],
         )  # fmt: skip
+    still = np.nonzero(span < _TINY)  # the TCP does not move: no slope, no bound but the TCP's
+    if len(still[0]):
+        joints = (slice(None), *still)
+        over[joints], pull[joints], bends[still] = np.inf, np.nan, np.inf
+        at_rest[still] = np.broadcast_to(acceleration, at_rest.shape)[still]
+    _reversal_caps(back, dq_before, dq_after, d_before, d_after, max_acceleration, back_before, back_after)
 
 
 def sample_bounds(
     over: np.ndarray,
     pull: np.ndarray,
+    span: np.ndarray,
+    at_rest: np.ndarray,
     w_caps: np.ndarray,
-    acceleration: float | np.ndarray,
     up: np.ndarray,
     down: np.ndarray,
 ) -> None:
     """``_sample_bounds``, CHUNK samples at a time."""
     for part in _chunks(w_caps.shape[-1]):
         _sample_bounds(
-            over[..., part], pull[..., part], w_caps[..., part], acceleration, up[..., part], down[..., part]
-        )
-
-
-def reversal_caps(
-    dq_before: np.ndarray,
-    dq_after: np.ndarray,
-    d_before: np.ndarray,
-    d_after: np.ndarray,
-    max_acceleration: np.ndarray,
-    before: np.ndarray,
-    after: np.ndarray,
-) -> None:
-    """``_reversal_caps``, CHUNK samples at a time."""
-    for part in _chunks(d_before.shape[-1]):
-        _reversal_caps(
-            dq_before[..., part], dq_after[..., part], d_before[..., part], d_after[..., part], max_acceleration,
-            before[..., part], after[..., part],
+            over[..., part], pull[..., part], span[..., part], at_rest[..., part], w_caps[..., part], up[..., part],
+            down[..., part],
         )  # fmt: skip
 
 
 def _joint_terms(
     dq_before: np.ndarray,
     dq_after: np.ndarray,
-    d_before: np.ndarray,
-    d_after: np.ndarray,
+    lengths: np.ndarray,
+    inverse: np.ndarray,
     max_acceleration: np.ndarray,
     acceleration: float | np.ndarray,
     bends: np.ndarray,
     over: np.ndarray,
     pull: np.ndarray,
+    span: np.ndarray,
+    at_rest: np.ndarray,
+    back: np.ndarray,
 ) -> None:
     """Each sample's joint terms of q̈ = q′·s̈ + q″·ṡ² (SPEC §7, along the arc length s), from the turns
-    ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees over the intervals beside it, ``d_before``, ``d_after``
-    ``(..., n)`` mm long: q′ and q″ are their central differences (0 where the TCP does not move), q″ taken
-    BEND_MARGIN above it. Into ``over`` ``(5, ..., n)`` α / |q′| (mm/s², the TCP's acceleration at which the
-    joint alone reaches its α ``max_acceleration`` ``(5,)`` deg/s²), ``pull`` ``(5, ..., n)`` q″ / q′ (1/mm: the
-    joint's q′·q″·ṡ² over q′², > 0 where it speeds up along the path by itself), and ``bends`` ``(..., n)`` the
-    squared TCP speed cap (mm²/s², inf where nothing bends) at which no joint's q″·ṡ² leaves less than
-    ACCELERATION_KEPT of the least acceleration bound there (the TCP's ``acceleration``, a number or
-    ``(..., 1)``, or a joint's α / |q′|)."""
-    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
-    span = d_before + d_after
-    inverse_span, inverse_before, inverse_after = (_inverse(x) for x in (span, d_before, d_after))
+    ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees over the intervals beside it, ``lengths``
+    ``(..., n+1)`` mm long (``inverse`` their inverses, 0 for no length): q′ = Σ / L and
+    q″ = 2·BEND_MARGIN·Γ / L are the central differences, with Σ the two turns' sum, Γ the change of the
+    turns a mm (0 over an interval of no length) and L = ``span`` ``(..., n)`` the two intervals' length
+    (no slope where L is 0). Written in the terms that save the most array operations a joint (L, a
+    sample's, factors out of every joint's bound): into ``over`` ``(5, ..., n)`` α / |Σ| (α:
+    ``max_acceleration`` ``(5,)`` deg/s²; L·α/|Σ| = α / |q′| is the TCP's acceleration at which the joint
+    alone reaches its α), into ``pull`` Γ / Σ (2·BEND_MARGIN·Γ / Σ = q″ / q′: the joint's q′·q″·ṡ² over q′²,
+    > 0 where it speeds up along the path by itself), into ``at_rest`` ``(..., n)`` the least bound at ṡ = 0
+    (the TCP's ``acceleration``, a number or ``(..., 1)``, or a joint's α / |q′|), into ``bends``
+    ``(..., n)`` the squared TCP speed cap (mm²/s², inf where nothing bends) at which no joint's q″·ṡ²
+    leaves less than ACCELERATION_KEPT of ``at_rest``: the least over the joints of
+    L·(α − KEPT·at_rest/L·|Σ|) / (2·MARGIN·|Γ|), and into ``back`` ``(5, ..., n)`` whether the joint turns
+    back there (its two turns of opposite signs).
+
+    The work is on the intervals laid out contiguously, a joint's n+1 turns after another's: flat, an
+    interval's successor is the next element, so every operation is one pass over contiguous memory (numpy's
+    loops over strided 2-D views cost 2.5 times as much); the column where a joint's last interval meets the
+    next joint's first is dropped."""
+    k = dq_before.shape[-1]
+    lead = dq_before.shape[1:-1]
+    alpha = np.reshape(max_acceleration, (5,) + (1,) * len(lead) + (1,))
+    turns = np.empty((5, *lead, k + 1))
+    turns[..., :k] = dq_before
+    turns[..., k] = dq_after[..., -1]
+    flat, flat_lengths = turns.reshape(-1), lengths.reshape(-1)
+    spans = np.empty_like(lengths)
+    flat_spans = spans.reshape(-1)
+    np.add(flat_lengths[:-1], flat_lengths[1:], out=flat_spans[:-1])
+    flat_spans[-1] = 1.0
+    total, change = np.empty_like(turns), np.empty_like(turns)
+    flat_total, flat_change = total.reshape(-1), change.reshape(-1)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
-        slope = np.add(dq_before, dq_after, out=over)
-        slope *= inverse_span  # q′
-        bend = np.multiply(dq_after, inverse_after)
-        bend -= np.multiply(dq_before, inverse_before)
-        bend *= (2.0 * BEND_MARGIN) * inverse_span  # q″
-        turn = np.abs(slope)
-        np.divide(bend, slope, out=pull)
-        np.abs(bend, out=bend)
-        np.divide(alpha, turn, out=over)
-        at_rest = np.fmin(np.fmin.reduce(over, axis=0), acceleration)  # the least bound: ṡ = 0
-        limit = np.multiply(turn, ACCELERATION_KEPT * at_rest, out=turn)
-        np.subtract(alpha, limit, out=limit)
-        limit /= bend
-        np.fmin.reduce(limit, axis=0, out=bends)
+        np.add(flat[:-1], flat[1:], out=flat_total[:-1])  # Σ
+        flat_total[-1] = 0.0
+        slopes = np.multiply(turns, inverse)  # each interval's turns a mm
+        flat_slopes = slopes.reshape(-1)
+        np.subtract(flat_slopes[1:], flat_slopes[:-1], out=flat_change[:-1])  # Γ
+        flat_change[-1] = 0.0
+        size = np.abs(change, out=slopes)  # |Γ|
+        change /= total  # Γ / Σ
+        turn = np.abs(total)
+        np.divide(alpha, turn, out=total)  # α / |Σ|
+        least = np.fmin.reduce(total, axis=0)
+        least *= spans
+        rest = np.fmin(least, acceleration)
+        kept = np.divide(rest, spans, out=least)
+        kept *= ACCELERATION_KEPT
+        turn *= kept
+        np.subtract(alpha, turn, out=turn)
+        turn /= size
+        bend = np.fmin.reduce(turn, axis=0)
+        bend *= spans
+        bend *= 1.0 / (2.0 * BEND_MARGIN)
+    over[...] = total[..., :k]
+    pull[...] = change[..., :k]
+    span[...] = spans[..., :k]
+    at_rest[...] = rest[..., :k]
+    bends[...] = bend[..., :k]
+    products = size.reshape(-1)  # where a joint turns back
+    np.multiply(flat[:-1], flat[1:], out=products[:-1])
+    products[-1] = 0.0
+    np.less(size[..., :k], 0.0, out=back)
 
 
 def _sample_bounds(
     over: np.ndarray,
     pull: np.ndarray,
+    span: np.ndarray,
+    at_rest: np.ndarray,
     w_caps: np.ndarray,
-    acceleration: float | np.ndarray,
     up: np.ndarray,
     down: np.ndarray,
 ) -> None:
-    """The most the TCP may speed up and slow down at each sample (mm/s², at most ``acceleration``, a number or
-    ``(..., 1)``), into ``up`` and ``down`` ``(..., n)``, for every speed up to its squared cap ``w_caps``
-    ``(..., n)`` (held to the bends), from its joint terms ``over``, ``pull`` ``(5, ..., n)`` (``joint_terms``):
-    the joint whose q′ grows along the path limits speeding up to ``α / |q′| − (q″ / q′)·cap²`` and lets it slow
-    down by at least ``α / |q′|``, and the other way round. A sample at rest (cap 0) has no q″ term."""
-    with np.errstate(invalid="ignore"):  # a joint that does not move: no bound (nan, skipped)
-        pulled = np.multiply(pull, w_caps)
-        limit = np.maximum(pulled, 0.0)
-        np.subtract(over, limit, out=limit)
-        np.fmin(np.fmin.reduce(limit, axis=0), acceleration, out=up)
-        np.minimum(pulled, 0.0, out=limit)
-        limit += over
-        np.fmin(np.fmin.reduce(limit, axis=0), acceleration, out=down)
+    """The most the TCP may speed up and slow down at each sample (mm/s², at most its ``at_rest``), into ``up``
+    and ``down`` ``(..., n)``, for every speed up to its squared cap ``w_caps`` ``(..., n)`` (held to the
+    bends), from its joint terms ``over``, ``pull`` ``(5, ..., n)``, ``span`` and ``at_rest`` ``(..., n)``
+    (``joint_terms``): the joint whose q′ grows along the path limits speeding up to
+    ``α / |q′| − (q″ / q′)·cap²`` and lets it slow down by at least ``α / |q′|`` (``at_rest`` holds that), and
+    the other way round; L factors out: ``L·min(α/|Σ| ∓ (Γ/Σ)·2·MARGIN·cap²/L)``. A sample at rest (cap 0) has
+    no q″ term."""
+    with np.errstate(invalid="ignore", divide="ignore"):  # a joint that does not move: no bound (nan, skipped)
+        scale = np.divide(w_caps, span, out=up)
+        scale *= 2.0 * BEND_MARGIN
+        pulled = np.multiply(pull, scale)
+        limit = np.subtract(over, pulled)
+        np.fmin.reduce(limit, axis=0, out=up)
+        up *= span
+        np.fmin(up, at_rest, out=up)
+        np.add(over, pulled, out=limit)
+        np.fmin.reduce(limit, axis=0, out=down)
+        down *= span
+        np.fmin(down, at_rest, out=down)
     np.maximum(up, 0.0, out=up)
     np.maximum(down, 0.0, out=down)
 
@@ -223,6 +276,7 @@ def hold_to_bends(w_caps: np.ndarray, bends: np.ndarray, before: float | np.ndar
 
 
 def _reversal_caps(
+    back: np.ndarray,
     dq_before: np.ndarray,
     dq_after: np.ndarray,
     d_before: np.ndarray,
@@ -231,34 +285,38 @@ def _reversal_caps(
     before: np.ndarray,
     after: np.ndarray,
 ) -> None:
-    """Where a joint turns back at a sample (its turns ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees of
-    opposite signs, over ``d_before``, ``d_after`` ``(..., n)`` mm), the TCP's mean speed on each side is at most
-    the one from which the joint stops at its maximum acceleration α within half the interval,
-    ``ω² ≤ α·|dq| / 2`` (its speed then changes by ``|ω_before| + |ω_after|`` ≤ α times half the two intervals'
-    times). Where the path turns back on itself (a cusp), q″ is unbounded and its central difference alone does
-    not hold the intervals beside it. The squared TCP speed caps of the intervals before and after each sample,
-    ``(..., n)`` mm²/s² (inf where no joint turns back), into ``before`` and ``after``; worked out only at the
-    samples where a joint turns back (few)."""
-    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq_before.ndim - 1))
-    back = np.multiply(dq_before, dq_after) < 0
+    """Where a joint turns back at a sample (``back`` ``(5, ..., n)``: its turns ``dq_before``, ``dq_after``
+    ``(5, ..., n)`` degrees of opposite signs, over ``d_before``, ``d_after`` ``(..., n)`` mm), the TCP's mean
+    speed on each side is at most the one from which the joint stops at its maximum acceleration α within half
+    the interval, ``ω² ≤ α·|dq| / 2`` (its speed then changes by ``|ω_before| + |ω_after|`` ≤ α times half the
+    two intervals' times). Where the path turns back on itself (a cusp), q″ is unbounded and its central
+    difference alone does not hold the intervals beside it. The squared TCP speed caps of the intervals before
+    and after each sample, ``(..., n)`` mm²/s² (inf where no joint turns back), into ``before`` and ``after``;
+    worked out only at the samples where a joint turns back (few)."""
+    half = np.reshape(max_acceleration, (5, 1)) * 0.5
     before.fill(np.inf)
     after.fill(np.inf)
     at = np.nonzero(np.logical_or.reduce(back, axis=0))
     if not len(at[0]):
         return
     joints = (slice(None), *at)
+    passing = ~back[joints]
     with np.errstate(over="ignore", divide="ignore"):  # a denormal turn: no cap (inf)
         for out, dq, d in ((before, dq_before, d_before), (after, dq_after, d_after)):
-            cap = alpha.reshape(5, 1) * 0.5 * (d[at] * d[at]) / np.abs(dq[joints])
-            cap[~back[joints]] = np.inf
-            out[at] = np.min(cap, axis=0)
+            cap = np.abs(dq[joints])
+            np.divide(half, cap, out=cap)
+            cap[passing] = np.inf
+            length = d[at]
+            length *= length
+            out[at] = np.min(cap, axis=0) * length
 
 
 def _inverse(lengths: np.ndarray) -> np.ndarray:
     """``1 / lengths``, 0 where a length is 0 or below the least normal float, whose inverse overflows (no
     length: no slope)."""
-    inverse = np.zeros_like(lengths)
-    np.divide(1.0, lengths, out=inverse, where=lengths >= _TINY)
+    with np.errstate(divide="ignore", over="ignore"):
+        inverse = np.divide(1.0, lengths)
+    inverse[lengths < _TINY] = 0.0
     return inverse
 
 

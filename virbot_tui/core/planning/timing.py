@@ -7,7 +7,7 @@ Every move starts and ends at rest (joins are C0). Three kinds of move:
   would pass its maximum speed or acceleration (q̈ = q′·s̈ + q″·ṡ², ``profiles.joint_terms`` and
   ``sample_bounds``), the TCP slows just enough. Each interval k between samples k−1 and k gets the
   cap ``min(speed, Δs_k / r_k)`` with ``r_k = max_j |Δq_kj| / qdot_max_j`` (the time the interval's fastest
-  joint needs, and lower where a joint turns back: ``profiles.reversal_caps``); a sample's cap is the lower
+  joint needs, and lower where a joint turns back: ``profiles.joint_terms``); a sample's cap is the lower
   of its two intervals' (0 at the move's ends) and of its own and its neighbours' bend caps. The fastest
   speed profile under those caps and each interval's acceleration a_k is, in squared speed ``w = v²``,
   ``w_i = min_k (V_k² + 2|S_i − S_k|)`` with ``S`` the running sum of ``a_k·d_k`` (speeding up and slowing
@@ -45,7 +45,6 @@ from .profiles import (
     interval_caps,
     interval_times,
     joint_terms,
-    reversal_caps,
     sample_bounds,
     sample_caps,
     trapezoid_times,
@@ -83,7 +82,10 @@ class _Window:
     interval of a sample is the one that ends there."""
 
     columns = ("w_interval_caps", "w_caps", "forward", "s_up", "s_down", "up", "down", "trapezoid_caps", "curved")
-    work = ("backward", "w", "v", "up_at", "down_at", "uncurved", "back_before", "back_after", "interval_caps", "bends")
+    work = (
+        "backward", "w", "v", "up_at", "down_at", "uncurved", "back_before", "back_after", "interval_caps", "bends",
+        "span", "at_rest",
+    )  # fmt: skip
 
     def __init__(self, capacity: int) -> None:
         self.size = 0  # samples held
@@ -361,12 +363,15 @@ class Clock:
         steps = window.steps
         if last:  # the move's last sample: at rest, no interval after it
             steps[:, b] = 0.0
-        # the intervals' caps where a joint turns back at a sample beside them: intervals a … e-1
+        # the joint terms and bends of samples a … e-1 (b too, whose bend holds the interval before it, unless the
+        # move ends), and the caps of intervals a … e-1 where a joint turns back at a sample beside them
         e = b if last else b + 1
         back_before, back_after = window.back_before[: e - a], window.back_after[: e - a]
-        reversal_caps(
+        bends, over, pull = window.bends[: e - a], window.over[:, : e - a], window.pull[:, : e - a]
+        span, at_rest = window.span[: e - a], window.at_rest[: e - a]
+        joint_terms(
             steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
-            self.max_acceleration, back_before, back_after,
+            self.max_acceleration, law.acceleration, bends, over, pull, span, at_rest, back_before, back_after,
         )  # fmt: skip
         caps = np.minimum(window.w_interval_caps[a:e], back_before, out=window.interval_caps[: e - a])
         np.minimum(caps[1:], back_after[:-1], out=caps[1:])
@@ -385,18 +390,12 @@ class Clock:
             uncurved[-1] = 0.0
         else:
             sample_caps(window.w_interval_caps[a : b + 1], uncurved)
-        # the bends of samples a … e-1: b too, whose bend holds the interval before it, unless the move ends
-        bends, over, pull = window.bends[: e - a], window.over[:, : e - a], window.pull[:, : e - a]
-        joint_terms(
-            steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
-            self.max_acceleration, law.acceleration, bends, over, pull,
-        )  # fmt: skip
         if last:  # at rest there: no bend
             bends[-1] = np.inf
         hold_to_bends(w_caps, bends[:n], self._bend, bends[n] if not last else np.inf)
         self._bend = float(bends[n - 1])
         up_at, down_at = window.up_at[:n], window.down_at[:n]
-        sample_bounds(over[:, :n], pull[:, :n], w_caps, law.acceleration, up_at, down_at)
+        sample_bounds(over[:, :n], pull[:, :n], span[:n], at_rest[:n], w_caps, up_at, down_at)
         np.less(w_caps, uncurved, out=window.curved[a:b])
         # each interval's accelerations: the lesser of its two samples'; its trapezoid's cap: its own, and
         # not above both its samples' (a speed between them is not checked against their bends)
@@ -474,9 +473,13 @@ def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, ac
     with no interval before it (its q′ the first interval's own: the central one of the sample after it is
     a mean with the second interval's, and may ask a few percent more of a joint)."""
     up, down, rest, bends = np.empty_like(d), np.empty_like(d), np.zeros_like(d), np.empty_like(d)
+    span, at_rest, back_before, back_after = np.empty_like(d), np.empty_like(d), np.empty_like(d), np.empty_like(d)
     over, pull = np.empty_like(dq), np.empty_like(dq)
-    joint_terms(np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, over, pull)
-    sample_bounds(over, pull, rest, acceleration, up, down)
+    joint_terms(
+        np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, over, pull, span, at_rest,
+        back_before, back_after,
+    )  # fmt: skip
+    sample_bounds(over, pull, span, at_rest, rest, up, down)
     return up
 
 
@@ -539,7 +542,12 @@ def _time_path_moves(
     after = np.zeros((STEPS, m, n))  # the interval after each sample: none after the last
     after[:, :, :-1] = steps[:, :, 1:]
     back_before, back_after = np.empty((m, n)), np.empty((m, n))
-    reversal_caps(steps[2:], after[2:], d, after[0], max_acceleration, back_before, back_after)
+    bends, over, pull = np.empty((m, n)), np.empty((5, m, n)), np.empty((5, m, n))
+    span, at_rest = np.empty((m, n)), np.empty((m, n))
+    joint_terms(
+        steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, over, pull, span, at_rest,
+        back_before, back_after,
+    )  # fmt: skip
     caps = np.minimum(w_interval_caps, back_before)
     np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
     w_caps = np.empty((m, n))
@@ -548,12 +556,10 @@ def _time_path_moves(
     uncurved = np.empty((m, n))  # the caps of the joints' speeds alone
     sample_caps(w_interval_caps, uncurved[:, :-1])
     uncurved[:, -1] = 0.0
-    bends, over, pull = np.empty((m, n)), np.empty((5, m, n)), np.empty((5, m, n))
-    joint_terms(steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, over, pull)
     bends[:, -1] = np.inf  # at rest by the move's end: no bend
     hold_to_bends(w_caps, bends, np.inf, np.inf)
     up_at, down_at = np.empty((m, n)), np.empty((m, n))
-    sample_bounds(over, pull, w_caps, acceleration, up_at, down_at)
+    sample_bounds(over, pull, span, at_rest, w_caps, up_at, down_at)
     curved = w_caps < uncurved
     up, down = up_at.copy(), down_at.copy()
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])

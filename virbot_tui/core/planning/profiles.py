@@ -102,53 +102,56 @@ def joint_terms(
     max_acceleration: np.ndarray,
     acceleration: float | np.ndarray,
     bends: np.ndarray,
-    over: np.ndarray,
-    pull: np.ndarray,
     span: np.ndarray,
     at_rest: np.ndarray,
     back_before: np.ndarray,
     back_after: np.ndarray,
-) -> None:
-    """``_joint_terms`` CHUNK samples at a time, then ``_reversal_caps`` and the samples where the TCP does not
-    move, once for all (their few samples' work costs as much as the numbers of a chunk); ``dq_after`` and
-    ``d_after`` are ``dq_before`` and ``d_before`` a sample on (the intervals in order: each sample's after is
-    the next one's before)."""
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``_joint_terms`` CHUNK samples at a time, then ``_reversal_caps`` once for all (its few samples' work
+    costs as much as the numbers of a chunk); ``dq_after`` and ``d_after`` are ``dq_before`` and
+    ``d_before`` a sample on (the intervals in order: each sample's after is the next one's before). Returns
+    each chunk's joint terms (over, pull), for ``sample_bounds``."""
     n = d_before.shape[-1]
     lengths = np.empty((*d_before.shape[:-1], n + 1))
     lengths[..., :n] = d_before
     lengths[..., n:] = d_after[..., -1:]
     inverse = _inverse(lengths)
     back = np.empty(dq_before.shape, dtype=bool)
+    terms = []
     for part in _chunks(n):
         ends = slice(part.start, part.stop + 1)
-        _joint_terms(
-            dq_before[..., part], dq_after[..., part], lengths[..., ends], inverse[..., ends], max_acceleration,
-            acceleration, bends[..., part], over[..., part], pull[..., part], span[..., part], at_rest[..., part],
-            back[..., part],
-        )  # fmt: skip
-    still = np.nonzero(span < _TINY)  # the TCP does not move: no slope, no bound but the TCP's
-    if len(still[0]):
-        joints = (slice(None), *still)
-        over[joints], pull[joints], bends[still] = np.inf, np.nan, np.inf
-        at_rest[still] = np.broadcast_to(acceleration, at_rest.shape)[still]
+        terms.append(
+            _joint_terms(
+                dq_before[..., part],
+                dq_after[..., part],
+                lengths[..., ends],
+                inverse[..., ends],
+                max_acceleration,
+                acceleration,
+                bends[..., part],
+                span[..., part],
+                at_rest[..., part],
+                back[..., part],
+            )  # fmt: skip
+        )
     _reversal_caps(back, dq_before, dq_after, d_before, d_after, max_acceleration, back_before, back_after)
+    return terms
 
 
 def sample_bounds(
-    over: np.ndarray,
-    pull: np.ndarray,
+    terms: list[tuple[np.ndarray, np.ndarray]],
     span: np.ndarray,
     at_rest: np.ndarray,
     w_caps: np.ndarray,
     up: np.ndarray,
     down: np.ndarray,
 ) -> None:
-    """``_sample_bounds``, CHUNK samples at a time."""
-    for part in _chunks(w_caps.shape[-1]):
+    """``_sample_bounds``, CHUNK samples at a time, from ``terms`` (``joint_terms``'s: of as many samples, or
+    one more)."""
+    for part, (over, pull) in zip(_chunks(w_caps.shape[-1]), terms, strict=False):
         _sample_bounds(
-            over[..., part], pull[..., part], span[..., part], at_rest[..., part], w_caps[..., part], up[..., part],
-            down[..., part],
-        )  # fmt: skip
+            over, pull, span[..., part], at_rest[..., part], w_caps[..., part], up[..., part], down[..., part]
+        )
 
 
 def _joint_terms(
@@ -159,21 +162,20 @@ def _joint_terms(
     max_acceleration: np.ndarray,
     acceleration: float | np.ndarray,
     bends: np.ndarray,
-    over: np.ndarray,
-    pull: np.ndarray,
     span: np.ndarray,
     at_rest: np.ndarray,
     back: np.ndarray,
-) -> None:
+) -> tuple[np.ndarray, np.ndarray]:
     """Each sample's joint terms of q̈ = q′·s̈ + q″·ṡ² (SPEC §7, along the arc length s), from the turns
     ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees over the intervals beside it, ``lengths``
     ``(..., n+1)`` mm long (``inverse`` their inverses, 0 for no length): q′ = Σ / L and
     q″ = 2·BEND_MARGIN·Γ / L are the central differences, with Σ the two turns' sum, Γ the change of the
     turns a mm (0 over an interval of no length) and L = ``span`` ``(..., n)`` the two intervals' length
     (no slope where L is 0). Written in the terms that save the most array operations a joint (L, a
-    sample's, factors out of every joint's bound): into ``over`` ``(5, ..., n)`` α / |Σ| (α:
+    sample's, factors out of every joint's bound): returns (over, pull) ``(5, ..., n+1)`` (the last column
+    no sample's), over α / |Σ| (α:
     ``max_acceleration`` ``(5,)`` deg/s²; L·α/|Σ| = α / |q′| is the TCP's acceleration at which the joint
-    alone reaches its α), into ``pull`` Γ / Σ (2·BEND_MARGIN·Γ / Σ = q″ / q′: the joint's q′·q″·ṡ² over q′²,
+    alone reaches its α) and pull Γ / Σ (2·BEND_MARGIN·Γ / Σ = q″ / q′: the joint's q′·q″·ṡ² over q′²,
     > 0 where it speeds up along the path by itself), into ``at_rest`` ``(..., n)`` the least bound at ṡ = 0
     (the TCP's ``acceleration``, a number or ``(..., 1)``, or a joint's α / |q′|), into ``bends``
     ``(..., n)`` the squared TCP speed cap (mm²/s², inf where nothing bends) at which no joint's q″·ṡ²
@@ -220,15 +222,19 @@ def _joint_terms(
         bend = np.fmin.reduce(turn, axis=0)
         bend *= spans
         bend *= 1.0 / (2.0 * BEND_MARGIN)
-    over[...] = total[..., :k]
-    pull[...] = change[..., :k]
     span[...] = spans[..., :k]
     at_rest[...] = rest[..., :k]
     bends[...] = bend[..., :k]
+    if np.min(span) < _TINY:  # the TCP does not move: no slope, no bound but the TCP's
+        still = np.nonzero(span < _TINY)
+        joints = (slice(None), *still)
+        total[joints], change[joints], bends[still] = np.inf, np.nan, np.inf
+        at_rest[still] = np.broadcast_to(acceleration, at_rest.shape)[still]
     products = size.reshape(-1)  # where a joint turns back
     np.multiply(flat[:-1], flat[1:], out=products[:-1])
     products[-1] = 0.0
     np.less(size[..., :k], 0.0, out=back)
+    return total, change
 
 
 def _sample_bounds(
@@ -242,22 +248,24 @@ def _sample_bounds(
 ) -> None:
     """The most the TCP may speed up and slow down at each sample (mm/s², at most its ``at_rest``), into ``up``
     and ``down`` ``(..., n)``, for every speed up to its squared cap ``w_caps`` ``(..., n)`` (held to the
-    bends), from its joint terms ``over``, ``pull`` ``(5, ..., n)``, ``span`` and ``at_rest`` ``(..., n)``
-    (``joint_terms``): the joint whose q′ grows along the path limits speeding up to
+    bends), from its joint terms ``over``, ``pull`` ``(5, ..., ≥ n)`` (``_joint_terms``'s, contiguous), ``span``
+    and ``at_rest`` ``(..., n)``: the joint whose q′ grows along the path limits speeding up to
     ``α / |q′| − (q″ / q′)·cap²`` and lets it slow down by at least ``α / |q′|`` (``at_rest`` holds that), and
     the other way round; L factors out: ``L·min(α/|Σ| ∓ (Γ/Σ)·2·MARGIN·cap²/L)``. A sample at rest (cap 0) has
     no q″ term."""
+    n = w_caps.shape[-1]
+    scale = np.zeros(over.shape[1:])
     with np.errstate(invalid="ignore", divide="ignore"):  # a joint that does not move: no bound (nan, skipped)
-        scale = np.divide(w_caps, span, out=up)
+        np.divide(w_caps, span, out=scale[..., :n])
         scale *= 2.0 * BEND_MARGIN
         pulled = np.multiply(pull, scale)
         limit = np.subtract(over, pulled)
-        np.fmin.reduce(limit, axis=0, out=up)
-        up *= span
+        least = np.fmin.reduce(limit, axis=0)
+        np.multiply(least[..., :n], span, out=up)
         np.fmin(up, at_rest, out=up)
         np.add(over, pulled, out=limit)
-        np.fmin.reduce(limit, axis=0, out=down)
-        down *= span
+        np.fmin.reduce(limit, axis=0, out=least)
+        np.multiply(least[..., :n], span, out=down)
         np.fmin(down, at_rest, out=down)
     np.maximum(up, 0.0, out=up)
     np.maximum(down, 0.0, out=down)

@@ -110,7 +110,6 @@ class _Window:
             setattr(self, name, grown)
         for name in self.work:
             setattr(self, name, np.empty(capacity + 1))
-        self.over, self.pull = np.empty((5, capacity + 1)), np.empty((5, capacity + 1))  # joint_terms'
         self.limited = np.empty(capacity + 1, dtype=bool)
         self.capacity = capacity
 
@@ -367,11 +366,10 @@ class Clock:
         # move ends), and the caps of intervals a … e-1 where a joint turns back at a sample beside them
         e = b if last else b + 1
         back_before, back_after = window.back_before[: e - a], window.back_after[: e - a]
-        bends, over, pull = window.bends[: e - a], window.over[:, : e - a], window.pull[:, : e - a]
-        span, at_rest = window.span[: e - a], window.at_rest[: e - a]
-        joint_terms(
+        bends, span, at_rest = window.bends[: e - a], window.span[: e - a], window.at_rest[: e - a]
+        terms = joint_terms(
             steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
-            self.max_acceleration, law.acceleration, bends, over, pull, span, at_rest, back_before, back_after,
+            self.max_acceleration, law.acceleration, bends, span, at_rest, back_before, back_after,
         )  # fmt: skip
         caps = np.minimum(window.w_interval_caps[a:e], back_before, out=window.interval_caps[: e - a])
         np.minimum(caps[1:], back_after[:-1], out=caps[1:])
@@ -395,7 +393,7 @@ class Clock:
         hold_to_bends(w_caps, bends[:n], self._bend, bends[n] if not last else np.inf)
         self._bend = float(bends[n - 1])
         up_at, down_at = window.up_at[:n], window.down_at[:n]
-        sample_bounds(over[:, :n], pull[:, :n], span[:n], at_rest[:n], w_caps, up_at, down_at)
+        sample_bounds(terms, span[:n], at_rest[:n], w_caps, up_at, down_at)
         np.less(w_caps, uncurved, out=window.curved[a:b])
         # each interval's accelerations: the lesser of its two samples'; its trapezoid's cap: its own, and
         # not above both its samples' (a speed between them is not checked against their bends)
@@ -474,12 +472,10 @@ def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, ac
     a mean with the second interval's, and may ask a few percent more of a joint)."""
     up, down, rest, bends = np.empty_like(d), np.empty_like(d), np.zeros_like(d), np.empty_like(d)
     span, at_rest, back_before, back_after = np.empty_like(d), np.empty_like(d), np.empty_like(d), np.empty_like(d)
-    over, pull = np.empty_like(dq), np.empty_like(dq)
-    joint_terms(
-        np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, over, pull, span, at_rest,
-        back_before, back_after,
-    )  # fmt: skip
-    sample_bounds(over, pull, span, at_rest, rest, up, down)
+    terms = joint_terms(
+        np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, span, at_rest, back_before, back_after
+    )
+    sample_bounds(terms, span, at_rest, rest, up, down)
     return up
 
 
@@ -542,12 +538,10 @@ def _time_path_moves(
     after = np.zeros((STEPS, m, n))  # the interval after each sample: none after the last
     after[:, :, :-1] = steps[:, :, 1:]
     back_before, back_after = np.empty((m, n)), np.empty((m, n))
-    bends, over, pull = np.empty((m, n)), np.empty((5, m, n)), np.empty((5, m, n))
-    span, at_rest = np.empty((m, n)), np.empty((m, n))
-    joint_terms(
-        steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, over, pull, span, at_rest,
-        back_before, back_after,
-    )  # fmt: skip
+    bends, span, at_rest = np.empty((m, n)), np.empty((m, n)), np.empty((m, n))
+    terms = joint_terms(
+        steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, span, at_rest, back_before, back_after
+    )
     caps = np.minimum(w_interval_caps, back_before)
     np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
     w_caps = np.empty((m, n))
@@ -559,7 +553,7 @@ def _time_path_moves(
     bends[:, -1] = np.inf  # at rest by the move's end: no bend
     hold_to_bends(w_caps, bends, np.inf, np.inf)
     up_at, down_at = np.empty((m, n)), np.empty((m, n))
-    sample_bounds(over, pull, span, at_rest, w_caps, up_at, down_at)
+    sample_bounds(terms, span, at_rest, w_caps, up_at, down_at)
     curved = w_caps < uncurved
     up, down = up_at.copy(), down_at.copy()
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])

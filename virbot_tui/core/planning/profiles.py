@@ -9,6 +9,8 @@ size would cost page faults).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 # Below any speed the arm can reach (mm/s): an interval of no length at rest takes no time.
@@ -85,13 +87,31 @@ ACCELERATION_KEPT = 0.3
 BEND_MARGIN = 1.04
 
 
-# Samples the joints' kernels take at a time: their (5, n) arrays stay in the core's cache (the work is a few
-# operations an element, bound by memory on whole blocks: measured 2-3 times slower).
-CHUNK = 2048
+# Samples the joints' kernels take at a time: their (5, n) arrays stay near the core (the work is a few
+# operations an element, bound by memory on whole blocks), and a chunk's numbers outweigh its forty-odd numpy
+# calls. Measured on 200,000 samples, CPU time, sizes alternating: 2048 48.5 ms, 4096 50.6, 8192 31.5,
+# 16384 33.9 (medians of 9).
+CHUNK = 8192
 
 
 def _chunks(n: int):
     return (slice(a, min(a + CHUNK, n)) for a in range(0, n, CHUNK))
+
+
+class Scratch:
+    """Work arrays of the joints' kernels, made once and reused (fresh pages for each block's temporaries cost
+    more than the work): :meth:`take` a C-contiguous array of a shape under a name, a view of the name's buffer,
+    grown when a larger one is asked for. A view is good until the name is taken again."""
+
+    def __init__(self) -> None:
+        self._buffers: dict[object, np.ndarray] = {}
+
+    def take(self, name: object, shape: tuple[int, ...], dtype: type = float) -> np.ndarray:
+        size = math.prod(shape)
+        buffer = self._buffers.get(name)
+        if buffer is None or buffer.size < size or buffer.dtype != dtype:
+            buffer = self._buffers[name] = np.empty(max(size, 1), dtype=dtype)
+        return buffer[:size].reshape(shape)
 
 
 def joint_terms(
@@ -106,19 +126,22 @@ def joint_terms(
     at_rest: np.ndarray,
     back_before: np.ndarray,
     back_after: np.ndarray,
+    scratch: Scratch,
 ) -> list[tuple[np.ndarray, np.ndarray]]:
     """``_joint_terms`` CHUNK samples at a time, then ``_reversal_caps`` once for all (its few samples' work
     costs as much as the numbers of a chunk); ``dq_after`` and ``d_after`` are ``dq_before`` and
     ``d_before`` a sample on (the intervals in order: each sample's after is the next one's before). Returns
-    each chunk's joint terms (over, pull), for ``sample_bounds``."""
+    each chunk's joint terms (over, pull), for ``sample_bounds``: arrays of ``scratch``, good until the next
+    call with it."""
     n = d_before.shape[-1]
-    lengths = np.empty((*d_before.shape[:-1], n + 1))
+    lead = d_before.shape[:-1]
+    lengths = scratch.take("lengths", (*lead, n + 1))
     lengths[..., :n] = d_before
     lengths[..., n:] = d_after[..., -1:]
-    inverse = _inverse(lengths)
-    back = np.empty(dq_before.shape, dtype=bool)
+    inverse = _inverse(lengths, scratch.take("inverse", lengths.shape))
+    back = scratch.take("back", dq_before.shape, bool)
     terms = []
-    for part in _chunks(n):
+    for index, part in enumerate(_chunks(n)):
         ends = slice(part.start, part.stop + 1)
         terms.append(
             _joint_terms(
@@ -132,6 +155,8 @@ def joint_terms(
                 span[..., part],
                 at_rest[..., part],
                 back[..., part],
+                scratch,
+                index,
             )  # fmt: skip
         )
     _reversal_caps(back, dq_before, dq_after, d_before, d_after, max_acceleration, back_before, back_after)
@@ -145,13 +170,15 @@ def sample_bounds(
     w_caps: np.ndarray,
     up: np.ndarray,
     down: np.ndarray,
+    scratch: Scratch,
 ) -> None:
     """``_sample_bounds``, CHUNK samples at a time, from ``terms`` (``joint_terms``'s: of as many samples, or
     one more)."""
     for part, (over, pull) in zip(_chunks(w_caps.shape[-1]), terms, strict=False):
         _sample_bounds(
-            over, pull, span[..., part], at_rest[..., part], w_caps[..., part], up[..., part], down[..., part]
-        )
+            over, pull, span[..., part], at_rest[..., part], w_caps[..., part], up[..., part], down[..., part],
+            scratch,
+        )  # fmt: skip
 
 
 def _joint_terms(
@@ -165,6 +192,8 @@ def _joint_terms(
     span: np.ndarray,
     at_rest: np.ndarray,
     back: np.ndarray,
+    scratch: Scratch,
+    chunk: int,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Each sample's joint terms of q̈ = q′·s̈ + q″·ṡ² (SPEC §7, along the arc length s), from the turns
     ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees over the intervals beside it, ``lengths``
@@ -189,37 +218,39 @@ def _joint_terms(
     next joint's first is dropped."""
     k = dq_before.shape[-1]
     lead = dq_before.shape[1:-1]
+    padded, row = (5, *lead, k + 1), (*lead, k + 1)
     alpha = np.reshape(max_acceleration, (5,) + (1,) * len(lead) + (1,))
-    turns = np.empty((5, *lead, k + 1))
+    turns = scratch.take("turns", padded)
     turns[..., :k] = dq_before
     turns[..., k] = dq_after[..., -1]
     flat, flat_lengths = turns.reshape(-1), lengths.reshape(-1)
-    spans = np.empty_like(lengths)
+    spans = scratch.take("spans", row)
     flat_spans = spans.reshape(-1)
     np.add(flat_lengths[:-1], flat_lengths[1:], out=flat_spans[:-1])
     flat_spans[-1] = 1.0
-    total, change = np.empty_like(turns), np.empty_like(turns)
-    flat_total, flat_change = total.reshape(-1), change.reshape(-1)
+    total, change = scratch.take(("over", chunk), padded), scratch.take(("pull", chunk), padded)
+    slopes, turn = scratch.take("slopes", padded), scratch.take("turn", padded)
+    least, rest, bend = scratch.take("least", row), scratch.take("rest", row), scratch.take("bend", row)
+    flat_total, flat_change, flat_slopes = total.reshape(-1), change.reshape(-1), slopes.reshape(-1)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
         np.add(flat[:-1], flat[1:], out=flat_total[:-1])  # Σ
         flat_total[-1] = 0.0
-        slopes = np.multiply(turns, inverse)  # each interval's turns a mm
-        flat_slopes = slopes.reshape(-1)
+        np.multiply(turns, inverse, out=slopes)  # each interval's turns a mm
         np.subtract(flat_slopes[1:], flat_slopes[:-1], out=flat_change[:-1])  # Γ
         flat_change[-1] = 0.0
         size = np.abs(change, out=slopes)  # |Γ|
         change /= total  # Γ / Σ
-        turn = np.abs(total)
+        np.abs(total, out=turn)
         np.divide(alpha, turn, out=total)  # α / |Σ|
-        least = np.fmin.reduce(total, axis=0)
+        np.fmin.reduce(total, axis=0, out=least)
         least *= spans
-        rest = np.fmin(least, acceleration)
+        np.fmin(least, acceleration, out=rest)
         kept = np.divide(rest, spans, out=least)
         kept *= ACCELERATION_KEPT
         turn *= kept
         np.subtract(alpha, turn, out=turn)
         turn /= size
-        bend = np.fmin.reduce(turn, axis=0)
+        np.fmin.reduce(turn, axis=0, out=bend)
         bend *= spans
         bend *= 1.0 / (2.0 * BEND_MARGIN)
     span[...] = spans[..., :k]
@@ -245,6 +276,7 @@ def _sample_bounds(
     w_caps: np.ndarray,
     up: np.ndarray,
     down: np.ndarray,
+    scratch: Scratch,
 ) -> None:
     """The most the TCP may speed up and slow down at each sample (mm/s², at most its ``at_rest``), into ``up``
     and ``down`` ``(..., n)``, for every speed up to its squared cap ``w_caps`` ``(..., n)`` (held to the
@@ -254,13 +286,16 @@ def _sample_bounds(
     the other way round; L factors out: ``L·min(α/|Σ| ∓ (Γ/Σ)·2·MARGIN·cap²/L)``. A sample at rest (cap 0) has
     no q″ term."""
     n = w_caps.shape[-1]
-    scale = np.zeros(over.shape[1:])
+    scale = scratch.take("scale", over.shape[1:])
+    scale[..., n:] = 0.0
+    pulled, limit = scratch.take("pulled", over.shape), scratch.take("limit", over.shape)
+    least = scratch.take("least", over.shape[1:])
     with np.errstate(invalid="ignore", divide="ignore"):  # a joint that does not move: no bound (nan, skipped)
         np.divide(w_caps, span, out=scale[..., :n])
         scale *= 2.0 * BEND_MARGIN
-        pulled = np.multiply(pull, scale)
-        limit = np.subtract(over, pulled)
-        least = np.fmin.reduce(limit, axis=0)
+        np.multiply(pull, scale, out=pulled)
+        np.subtract(over, pulled, out=limit)
+        np.fmin.reduce(limit, axis=0, out=least)
         np.multiply(least[..., :n], span, out=up)
         np.fmin(up, at_rest, out=up)
         np.add(over, pulled, out=limit)
@@ -319,13 +354,13 @@ def _reversal_caps(
             out[at] = np.min(cap, axis=0) * length
 
 
-def _inverse(lengths: np.ndarray) -> np.ndarray:
-    """``1 / lengths``, 0 where a length is 0 or below the least normal float, whose inverse overflows (no
-    length: no slope)."""
+def _inverse(lengths: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``1 / lengths`` into ``out``, 0 where a length is 0 or below the least normal float, whose inverse
+    overflows (no length: no slope)."""
     with np.errstate(divide="ignore", over="ignore"):
-        inverse = np.divide(1.0, lengths)
-    inverse[lengths < _TINY] = 0.0
-    return inverse
+        np.divide(1.0, lengths, out=out)
+    out[lengths < _TINY] = 0.0
+    return out
 
 
 def interval_times(

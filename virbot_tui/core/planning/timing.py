@@ -39,6 +39,7 @@ import numpy as np
 
 from .laws import HoldLaw, JointLaw, MoveLaw, PathLaw
 from .profiles import (
+    Scratch,
     backward_pass,
     forward_pass,
     hold_to_bends,
@@ -162,6 +163,7 @@ class Clock:
         self._ready: list[Timed] = []
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
+        self._scratch = Scratch()  # the joints' kernels' work arrays
         self._timing_scratch = np.empty((3, _BLOCK + 1))  # interval_times's
         # Two running sums in one: the path's distances in speeding up (real) and in slowing down (imaginary),
         # 2a·d summed (see _know). A running sum waits on each addition in turn; a complex one does two at once,
@@ -284,6 +286,7 @@ class Clock:
                     moves.acceleration[first + same][:, None],
                     steps[:, rows],
                     self.max_acceleration,
+                    self._scratch,
                 )
                 t[rows] = dt
                 limited_rows.append(rows[limited])
@@ -369,7 +372,7 @@ class Clock:
         bends, span, at_rest = window.bends[: e - a], window.span[: e - a], window.at_rest[: e - a]
         terms = joint_terms(
             steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
-            self.max_acceleration, law.acceleration, bends, span, at_rest, back_before, back_after,
+            self.max_acceleration, law.acceleration, bends, span, at_rest, back_before, back_after, self._scratch,
         )  # fmt: skip
         caps = np.minimum(window.w_interval_caps[a:e], back_before, out=window.interval_caps[: e - a])
         np.minimum(caps[1:], back_after[:-1], out=caps[1:])
@@ -393,7 +396,7 @@ class Clock:
         hold_to_bends(w_caps, bends[:n], self._bend, bends[n] if not last else np.inf)
         self._bend = float(bends[n - 1])
         up_at, down_at = window.up_at[:n], window.down_at[:n]
-        sample_bounds(terms, span[:n], at_rest[:n], w_caps, up_at, down_at)
+        sample_bounds(terms, span[:n], at_rest[:n], w_caps, up_at, down_at, self._scratch)
         np.less(w_caps, uncurved, out=window.curved[a:b])
         # each interval's accelerations: the lesser of its two samples'; its trapezoid's cap: its own, and
         # not above both its samples' (a speed between them is not checked against their bends)
@@ -472,10 +475,12 @@ def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, ac
     a mean with the second interval's, and may ask a few percent more of a joint)."""
     up, down, rest, bends = np.empty_like(d), np.empty_like(d), np.zeros_like(d), np.empty_like(d)
     span, at_rest, back_before, back_after = np.empty_like(d), np.empty_like(d), np.empty_like(d), np.empty_like(d)
+    scratch = Scratch()
     terms = joint_terms(
-        np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, span, at_rest, back_before, back_after
-    )
-    sample_bounds(terms, span, at_rest, rest, up, down)
+        np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, span, at_rest, back_before,
+        back_after, scratch,
+    )  # fmt: skip
+    sample_bounds(terms, span, at_rest, rest, up, down, scratch)
     return up
 
 
@@ -525,7 +530,7 @@ _COLUMNS_OF = {
 
 
 def _time_path_moves(
-    speed: np.ndarray, acceleration: np.ndarray, steps: np.ndarray, max_acceleration: np.ndarray
+    speed: np.ndarray, acceleration: np.ndarray, steps: np.ndarray, max_acceleration: np.ndarray, scratch: Scratch
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """M whole path moves of n rows each, from rest to rest: their rows' steps ``(STEPS, M, n)`` -> each
     interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``, the TCP's speed there
@@ -540,8 +545,9 @@ def _time_path_moves(
     back_before, back_after = np.empty((m, n)), np.empty((m, n))
     bends, span, at_rest = np.empty((m, n)), np.empty((m, n)), np.empty((m, n))
     terms = joint_terms(
-        steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, span, at_rest, back_before, back_after
-    )
+        steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, span, at_rest, back_before,
+        back_after, scratch,
+    )  # fmt: skip
     caps = np.minimum(w_interval_caps, back_before)
     np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
     w_caps = np.empty((m, n))
@@ -553,7 +559,7 @@ def _time_path_moves(
     bends[:, -1] = np.inf  # at rest by the move's end: no bend
     hold_to_bends(w_caps, bends, np.inf, np.inf)
     up_at, down_at = np.empty((m, n)), np.empty((m, n))
-    sample_bounds(terms, span, at_rest, w_caps, up_at, down_at)
+    sample_bounds(terms, span, at_rest, w_caps, up_at, down_at, scratch)
     curved = w_caps < uncurved
     up, down = up_at.copy(), down_at.copy()
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])

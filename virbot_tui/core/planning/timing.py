@@ -404,7 +404,9 @@ class Clock:
         np.minimum(up_at[1:], up_at[:-1], out=up[1:])
         np.minimum(down_at[1:], down_at[:-1], out=down[1:])
         if self._up == np.inf:  # the move's first interval: the bound of its start, at rest
-            start = _start_bound(steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration)
+            start = _start_bound(
+                steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration, self._scratch
+            )
             self._up = float(start[0])
         up[0], down[0] = min(self._up, up_at[0]), min(self._down, down_at[0])
         trapezoid_caps = window.trapezoid_caps[a:b]
@@ -468,14 +470,15 @@ class Clock:
         window.drop(ready)
 
 
-def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acceleration) -> np.ndarray:
+def _start_bound(
+    dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acceleration, scratch: Scratch
+) -> np.ndarray:
     """``(..., 1)`` the most the TCP may speed up (mm/s²) at the start of moves, at rest, whose first intervals
     turn the joints by ``dq`` ``(5, ..., 1)`` degrees over ``d`` ``(..., 1)`` mm: ``sample_bounds`` of a sample
     with no interval before it (its q′ the first interval's own: the central one of the sample after it is
     a mean with the second interval's, and may ask a few percent more of a joint)."""
     up, down, rest, bends = np.empty_like(d), np.empty_like(d), np.zeros_like(d), np.empty_like(d)
     span, at_rest, back_before, back_after = np.empty_like(d), np.empty_like(d), np.empty_like(d), np.empty_like(d)
-    scratch = Scratch()
     terms = joint_terms(
         np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, span, at_rest, back_before,
         back_after, scratch,
@@ -564,7 +567,8 @@ def _time_path_moves(
     up, down = up_at.copy(), down_at.copy()
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])
     np.minimum(down_at[:, 1:], down_at[:, :-1], out=down[:, 1:])
-    np.minimum(up[:, :1], _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration), out=up[:, :1])
+    start = _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration, scratch)
+    np.minimum(up[:, :1], start, out=up[:, :1])
     trapezoid_caps = np.empty((m, n))
     np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])
     trapezoid_caps[:, 0] = np.inf  # no sample before the first

@@ -67,19 +67,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def _joint_names(text: str) -> tuple[str, ...]:
-    import re
+    from ..output.exports import checked_joint_names
 
-    names = tuple(name.strip() for name in text.split(","))
-    if len(names) != 5:
-        raise argparse.ArgumentTypeError(f"give the five joints' names, base first, got {len(names)}: {text[:80]!r}")
-    bad = next((name for name in names if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name)), None)
-    if bad is not None:
-        raise argparse.ArgumentTypeError(
-            f"{bad[:40]!r} is not a joint name: a letter or '_', then letters, digits or '_'"
-        )
-    if len(set(names)) != 5:
-        raise argparse.ArgumentTypeError(f"the five joints need five different names, got {text[:80]!r}")
-    return names
+    try:
+        return checked_joint_names([name.strip() for name in text.split(",")])
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def export_program(options: argparse.Namespace) -> int:

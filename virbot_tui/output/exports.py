@@ -10,14 +10,16 @@ an existing file at the output path is left as it was.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, BinaryIO, ClassVar
 
-from ..core.diagnostics import Diagnostic
+from ..core.diagnostics import Diagnostic, show_value
 from ..core.parameters import EXPORT_RATE, EXPORT_TOLERANCE
 from ..core.planning import Samples
 from ..core.statements import Statement, statement_text
+from ..core.visible import visible
 from .destination import Output
 from .writer import OutputRefused, Writer
 
@@ -28,6 +30,8 @@ if TYPE_CHECKING:
 # The joints of the scorbot_ros2 packages' joint_trajectory_controller (scorbot_bringup/config/controllers.yaml).
 ROS2_JOINT_NAMES = ("base_joint", "shoulder_joint", "elbow_joint", "wrist_pitch_joint", "wrist_roll_joint")
 ROS2_ACTION = "/joint_trajectory_controller/follow_joint_trajectory"
+# A joint's name as a ROS 2 controller takes it (and as YAML and a shell take it unquoted).
+_JOINT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
 class ExportRefused(OutputRefused):
@@ -52,6 +56,42 @@ class ExportOptions:
     rate: float = EXPORT_RATE.default
     sim: bool = False
     joint_names: tuple[str, ...] = ROS2_JOINT_NAMES
+
+    def __post_init__(self) -> None:
+        """ValueError naming the argument for anything the formats cannot take: every caller (the command
+        line, the app, a script) gets the same checks."""
+        if not isinstance(self.format, str) or self.format not in EXPORT_FORMATS:
+            known = ", ".join(EXPORT_FORMATS)
+            raise ValueError(f"ExportOptions: format must be one of {known}, got {visible(show_value(self.format))}")
+        for spec in (EXPORT_TOLERANCE, EXPORT_RATE):
+            try:
+                object.__setattr__(self, spec.name, spec.check(getattr(self, spec.name)))
+            except ValueError as error:
+                raise ValueError(f"ExportOptions: {error}") from None
+        if not isinstance(self.sim, bool):
+            raise ValueError(f"ExportOptions: sim must be true or false, got {visible(show_value(self.sim))}")
+        try:
+            object.__setattr__(self, "joint_names", checked_joint_names(self.joint_names))
+        except ValueError as error:
+            raise ValueError(f"ExportOptions: joint_names: {error}") from None
+
+
+def checked_joint_names(names: object) -> tuple[str, ...]:
+    """``names`` as the five joints' names, base first, or ValueError saying why they are not: five names,
+    each a letter or '_' then letters, digits or '_', all different."""
+    if isinstance(names, str) or not isinstance(names, Sequence):
+        raise ValueError(f"give the five joints' names, base first, as a list, got {visible(show_value(names))[:80]}")
+    if len(names) != 5:
+        raise ValueError(f"give the five joints' names, base first, got {len(names)}")
+    bad = next((name for name in names if not isinstance(name, str) or not _JOINT_NAME.match(name)), None)
+    if bad is not None:
+        raise ValueError(
+            f"{visible(show_value(bad))[:40]} is not a joint name: a letter or '_', then letters, digits or '_'"
+        )
+    if len(set(names)) != 5:
+        repeated = next(name for name in names if names.count(name) > 1)
+        raise ValueError(f"the five joints need five different names, {repeated} is given twice")
+    return tuple(names)
 
 
 @dataclass(frozen=True)
@@ -173,6 +213,10 @@ def export_checked(
     from ..core.check import in_file
     from ..core.files import utf8_text
 
+    if not isinstance(options, ExportOptions):
+        raise ValueError(f"export_checked: options must be an ExportOptions, got {type(options).__name__}")
+    if not isinstance(name, str):
+        raise ValueError(f"export_checked: name must be the workspace's file name, got {type(name).__name__}")
     if result.plan is None or not result.ok or result.workspace is None:
         raise ExportRefused(result.errors)
     workspace = result.workspace

@@ -15,6 +15,7 @@ Units: joints degrees, times seconds, positions mm; arrays document their shapes
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -52,24 +53,69 @@ def furthest_fit(first: int, last: int, fits: Callable[[int], bool]) -> int:
     return good
 
 
-def joint_linear_error(robot: RobotModel, joints: np.ndarray, positions: np.ndarray, a: int, b: int) -> float:
-    """The largest distance (mm) between the planned TCP and the TCP of the joint-linear move from sample
+# Points compared per interval between two samples: the planned curve between samples is a cubic through
+# them, not their chord, and a joint-linear move's distance from it is measured at these points (the chord's
+# sagitta shrinks with the square of the step: a quarter step leaves 1/16 of it).
+CURVE_POINTS_PER_STEP = 4
+
+
+@dataclass(frozen=True)
+class DenseCurve:
+    """The planned path through samples ``first … last``, ``CURVE_POINTS_PER_STEP`` points per step between
+    two samples (sample ``first + k`` is point ``k * CURVE_POINTS_PER_STEP``): ``tcp`` ``(M, 3)`` mm and
+    ``travel`` ``(M,)`` degrees, the running length of its joint path."""
+
+    first: int
+    tcp: np.ndarray
+    travel: np.ndarray
+
+
+def dense_curve(robot: RobotModel, joints: np.ndarray, first: int, last: int, rests: np.ndarray) -> DenseCurve:
+    """The curve through the planned ``joints`` ``(N, 5)`` degrees from sample ``first`` to ``last``: the cubic
+    Hermite spline through them with Catmull-Rom tangents (per sample index), one-sided on either side of a
+    rest (``rests`` ``(N,)`` bool: where a move ends, a corner of the path) and at the ends; and its TCP by
+    forward kinematics. The planned path is smooth between its rests, so this cubic follows it far closer
+    than the samples' chords do."""
+    q = joints[first : last + 1]
+    n = len(q)
+    if n < 2:
+        return DenseCurve(first, tcp_positions(robot, q), np.zeros(n))
+    steps = np.diff(q, axis=0)  # (n-1, 5): step k from sample k to k+1
+    corner = rests[first : last + 1].copy()
+    corner[[0, -1]] = True
+    central = np.zeros_like(q)
+    central[1:-1] = 0.5 * (steps[1:] + steps[:-1])
+    # leaving sample k (k < n-1): central inside a piece; at a corner the parabola through the next two steps
+    onward = np.append(~corner[1:-1], False)[:, None]  # step k+1 belongs to the same piece as step k
+    ahead = np.where(onward, 1.5 * steps - 0.5 * np.concatenate([steps[1:], steps[-1:]]), steps)
+    leaving = np.where(corner[:-1, None], ahead, central[:-1])
+    # reaching sample k (k > 0): the same, looking back
+    backward = np.insert(~corner[1:-1], 0, False)[:, None]  # step k-2 belongs to the same piece as step k-1
+    behind = np.where(backward, 1.5 * steps - 0.5 * np.concatenate([steps[:1], steps[:-1]]), steps)
+    reaching = np.where(corner[1:, None], behind, central[1:])
+    s = (np.arange(CURVE_POINTS_PER_STEP) / CURVE_POINTS_PER_STEP)[None, :, None]
+    s2, s3 = s * s, s * s * s
+    p0, p1, v0, v1 = q[:-1, None], q[1:, None], leaving[:, None], reaching[:, None]
+    between = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * v0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * v1
+    dense = np.concatenate([between.reshape(-1, 5), q[-1:]])
+    travel = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+    return DenseCurve(first, tcp_positions(robot, dense), travel)
+
+
+def joint_linear_error(robot: RobotModel, joints: np.ndarray, curve: DenseCurve, a: int, b: int) -> float:
+    """The largest distance (mm) between the planned curve and the TCP of the joint-linear move from sample
     ``a`` to sample ``b`` (every joint turning at once, in proportion, as a controller's joint move does).
 
-    ``joints`` ``(N, 5)`` degrees and ``positions`` ``(N, 3)`` mm are the planned samples. Each sample between
-    is compared with the move where it has done the same share of its joint travel (the running length of
-    the planned joint path, over all of it), and so is the middle of every step between two samples with the
-    middle of the planned chord there: a bound on how far either path strays from the other.
+    ``joints`` ``(N, 5)`` degrees are the planned samples and ``curve`` (:func:`dense_curve`) the planned path
+    through them, from a sample at or before ``a`` to one at or after ``b``. Each point of the curve between
+    is compared with the move where it has done the same share of its joint travel: a bound on how far
+    either path strays from the other (every point of each has one of the other within it).
     """
-    planned = joints[a : b + 1]
-    steps = np.linalg.norm(np.diff(planned, axis=0), axis=1)
-    travel = np.concatenate([[0.0], np.cumsum(steps)])
+    lo, hi = (a - curve.first) * CURVE_POINTS_PER_STEP, (b - curve.first) * CURVE_POINTS_PER_STEP
+    travel = curve.travel[lo : hi + 1] - curve.travel[lo]
     share = travel / travel[-1] if travel[-1] > 0 else np.zeros_like(travel)
-    share = np.concatenate([share, 0.5 * (share[:-1] + share[1:])])
-    targets = positions[a : b + 1]
-    targets = np.concatenate([targets, 0.5 * (targets[:-1] + targets[1:])])
     moved = joints[a] + share[:, None] * (joints[b] - joints[a])
-    return float(np.linalg.norm(tcp_positions(robot, moved) - targets, axis=1).max())
+    return float(np.linalg.norm(tcp_positions(robot, moved) - curve.tcp[lo : hi + 1], axis=1).max())
 
 
 def hermite(

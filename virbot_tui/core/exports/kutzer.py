@@ -13,10 +13,16 @@ What the toolbox does, from its own files (kutzer/ScorBotToolbox, ScorBotToolbox
 - ``ScorBSEPRLimits.m``: the joints' limits the toolbox measured on the arm (radians), narrower than the
   manual's for most joints and for the roll (±360°).
 - ``ScorSetSpeed.m``: a percent of the maximum speed, 0 < percent <= 100, rounded to a whole number.
+  ``ScorSetMoveTime.m``: the duration of the moves that follow, in whole milliseconds. The controller starts
+  and stops every move at rest, so a move given its planned time would have to go faster than planned in
+  between; each gets its planned time or the least its joints need from rest to rest, whichever is longer.
+- Every motion call returns false (``confirm``) instead of raising when the toolbox or the controller refuses
+  (``ScorIsReady`` false: not initialised or not homed; error 908; elbow down).
 
 So the waypoints are the fewest (see ``decimation``) whose joint-linear moves keep the TCP within the
-tolerance of the planned path, with a waypoint at every rest of the arm, no two closer than 0.25° in every
-joint; and a posture the toolbox refuses, or would solve to other joints, is an error at its statement.
+tolerance of the planned curve itself (not of the chords between its samples), with a waypoint at every rest
+of the arm, no two closer than 0.25° in every joint; and a posture the toolbox refuses, or would solve to
+other joints, is an error at its statement.
 """
 
 from __future__ import annotations
@@ -31,7 +37,7 @@ from ..diagnostics import EXPORT_REFUSED, EXPORT_TOLERANCE, Diagnostic
 from ..planning import GRIPPER_OPEN, Samples
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Gripper, Statement, Wait
-from .decimation import furthest_fit, joint_linear_error
+from .decimation import dense_curve, furthest_fit, joint_linear_error
 
 # ScorSetXYZPR.m: degLIM = 0.25, a move below it in every joint is skipped.
 SMALLEST_MOVE_DEG = 0.25
@@ -47,13 +53,15 @@ TOOLBOX_LIMITS_DEG = np.degrees(
         ]
     )
 )
+# ScorSetMoveTime.m sets the controller's move time in whole milliseconds.
+MOVE_TIME_RESOLUTION_S = 0.001
 # A waypoint the toolbox solves back to joints further than this from ours is a posture it would not take.
 _ROUND_TRIP_DEG = 1e-4
 
 
 @dataclass(frozen=True)
 class SetSpeed:
-    """``ScorSetSpeed(percent)`` before the moves of ``statement``."""
+    """``ScorSetSpeed(percent)``: the speed of the first move, from wherever the arm is to the program's start."""
 
     percent: int
     statement: int
@@ -61,11 +69,13 @@ class SetSpeed:
 
 @dataclass(frozen=True)
 class Waypoint:
-    """A joint-linear move to ``joints`` ``(5,)`` degrees, reached at ``t`` s in the plan."""
+    """A joint-linear move to ``joints`` ``(5,)`` degrees, reached at ``t`` s in the plan, taking ``seconds``
+    (``ScorSetMoveTime``; 0: at the speed set, for the first move)."""
 
     joints: np.ndarray
     t: float
     statement: int
+    seconds: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -105,19 +115,18 @@ def toolbox_script(
     samples: Samples, statements: Sequence[Statement], robot: RobotModel, tolerance: float, first_speed: float
 ) -> ToolboxScript:
     """The steps for a clean plan's ``samples``: first the gripper as the program starts and the move to HOME,
-    where it starts, at ``first_speed`` percent; then each statement's, at the percent of its maximum speed
-    that its fastest joint reaches."""
+    where it starts, at ``first_speed`` percent; then each statement's, every move taking its planned time, or
+    the least time in which the joints can make it from rest to rest (see :func:`move_seconds`)."""
     diagnostics = _refusals(samples, statements)
-    speeds = _statement_speeds(samples, robot)
     # the speed first: ScorSetGripper.m sets the speed again after its command, and fails when none was set
     steps: list[Step] = [
         SetSpeed(_percent(first_speed), -1),
         SetGripper(bool(samples.gripper[0] == GRIPPER_OPEN), 0.0, -1),
         Waypoint(samples.joints[0].copy(), 0.0, -1),
     ]
-    current_speed = _percent(first_speed)
     at = 0  # the sample the arm is at: the last waypoint
-    for end in np.flatnonzero(samples.move_ends())[1:].tolist():
+    rests = samples.move_ends()
+    for end in np.flatnonzero(rests)[1:].tolist():
         index = int(samples.statement[end])
         statement = statements[index]
         if isinstance(statement, Gripper):
@@ -126,14 +135,12 @@ def toolbox_script(
         if isinstance(statement, Wait):
             steps.append(Hold(statement.seconds, float(samples.t[end]), index))
             continue
-        if speeds.get(index, current_speed) != current_speed:
-            current_speed = speeds[index]
-            steps.append(SetSpeed(current_speed, index))
-        reached, worst = _waypoints(samples, robot, tolerance, at, end)
+        reached, worst = _waypoints(samples, rests, robot, tolerance, at, end)
         steps += [Waypoint(samples.joints[k].copy(), float(samples.t[k]), index) for k in reached]
         at = reached[-1] if reached else at
         if worst > tolerance:
             diagnostics.append(_tolerance_warning(statement, worst, tolerance))
+    steps = _timed(steps, robot)
     refused = {(d.line, d.column) for d in diagnostics if d.is_error}
     diagnostics += [d for d in _round_trip_refusals(steps, statements, robot) if (d.line, d.column) not in refused]
     return ToolboxScript(steps, _one_per_statement_and_kind(diagnostics))
@@ -143,17 +150,45 @@ def _percent(value: float) -> int:
     return min(max(math.ceil(value - 1e-9), 1), 100)
 
 
-def _statement_speeds(samples: Samples, robot: RobotModel) -> dict[int, int]:
-    """Each motion statement's percent: the largest share of its maximum speed that any joint reaches."""
-    share = (np.abs(samples.joint_velocities()) / np.asarray(robot.max_joint_speed)).max(axis=1) * 100
-    statement = samples.statement
-    order = np.argsort(statement, kind="stable")
-    keys, first = np.unique(statement[order], return_index=True)
-    peaks = np.maximum.reduceat(share[order], first)
-    return {int(k): _percent(p) for k, p in zip(keys.tolist(), peaks.tolist(), strict=True) if k >= 0 and p > 0}
+def _timed(steps: list[Step], robot: RobotModel) -> list[Step]:
+    """``steps`` with every waypoint after the first given its move's time: from the step before (where the
+    arm was, or the gripper command or WAIT it waited for) to the waypoint, as planned, or longer where the
+    joints cannot make it from rest to rest in that time."""
+    indexes = [k for k, step in enumerate(steps) if isinstance(step, Waypoint)][1:]
+    if not indexes:
+        return steps
+    ends = np.array([steps[k].t for k in indexes])
+    starts = np.array([steps[k - 1].t if not isinstance(steps[k - 1], SetSpeed) else 0.0 for k in indexes])
+    before = np.array([_arm_before(steps, k) for k in indexes])
+    after = np.array([steps[k].joints for k in indexes])
+    planned = np.maximum(ends - starts, move_seconds(robot, after - before))
+    # ScorSetMoveTime.m gives the controller whole milliseconds
+    seconds = np.maximum(np.ceil(planned / MOVE_TIME_RESOLUTION_S - 1e-9), 1) * MOVE_TIME_RESOLUTION_S
+    timed = list(steps)
+    for k, value in zip(indexes, seconds.tolist(), strict=True):
+        step = timed[k]
+        timed[k] = Waypoint(step.joints, step.t, step.statement, value)
+    return timed
 
 
-def _waypoints(samples: Samples, robot: RobotModel, tolerance: float, at: int, end: int) -> tuple[list[int], float]:
+def _arm_before(steps: Sequence[Step], k: int) -> np.ndarray:
+    return next(step.joints for step in reversed(steps[:k]) if isinstance(step, Waypoint))
+
+
+def move_seconds(robot: RobotModel, travel: np.ndarray) -> np.ndarray:
+    """``(K, 5)`` joint travel, degrees -> ``(K,)`` s: the least time in which every joint makes its travel from
+    rest to rest within its maximum speed and acceleration (accelerate, cruise, brake: the slowest joint's)."""
+    distance = np.abs(travel)
+    speed, acceleration = np.asarray(robot.max_joint_speed), np.asarray(robot.max_joint_acceleration)
+    cruising = distance >= speed * speed / acceleration  # reaches its maximum speed
+    with np.errstate(invalid="ignore"):
+        needed = np.where(cruising, distance / speed + speed / acceleration, 2 * np.sqrt(distance / acceleration))
+    return needed.max(axis=1)
+
+
+def _waypoints(
+    samples: Samples, rests: np.ndarray, robot: RobotModel, tolerance: float, at: int, end: int
+) -> tuple[list[int], float]:
     """The waypoints (sample indexes) from sample ``at``, where the arm is, to the rest ``end``, and the largest
     distance (mm) between the TCP of their moves and the planned path.
 
@@ -162,6 +197,7 @@ def _waypoints(samples: Samples, robot: RobotModel, tolerance: float, at: int, e
     ``end``). Where none within the tolerance is, the nearest beyond it; where none at all, the arm stays.
     """
     joints, positions = samples.joints, samples.pose[:, :3]
+    curve = dense_curve(robot, joints, at, end, rests)
     reached: list[int] = []
     worst = 0.0
     a = at
@@ -169,14 +205,14 @@ def _waypoints(samples: Samples, robot: RobotModel, tolerance: float, at: int, e
         stay = float(np.linalg.norm(positions[a : end + 1] - positions[a], axis=1).max())
         if _separation(joints, a, end) < SMALLEST_MOVE_DEG and stay <= tolerance:
             break  # the toolbox would skip the move, and staying keeps within the tolerance
-        reach = furthest_fit(a, end, lambda b, a=a: joint_linear_error(robot, joints, positions, a, b) <= tolerance)
+        reach = furthest_fit(a, end, lambda b, a=a: joint_linear_error(robot, joints, curve, a, b) <= tolerance)
         b = _movable(joints, a, end, a + 1, reach + 1, last=True)
         if b is None:
             b = _movable(joints, a, end, reach + 1, end + 1, last=False)
         if b is None:  # the rest is within the smallest move of where the arm is: the toolbox stays there
             worst = max(worst, stay)
             break
-        worst = max(worst, joint_linear_error(robot, joints, positions, a, b))
+        worst = max(worst, joint_linear_error(robot, joints, curve, a, b))
         reached.append(b)
         a = b
     return reached, worst

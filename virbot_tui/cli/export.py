@@ -80,6 +80,7 @@ def export_program(options: argparse.Namespace) -> int:
     from ..core.diagnostics import counted
     from ..core.files import reason
     from ..core.planning import format_duration
+    from ..core.visible import visible
     from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
 
     started = time.perf_counter()
@@ -113,7 +114,7 @@ def export_program(options: argparse.Namespace) -> int:
         return write_failed(output_name(options.out), error)
     print_diagnostics(done.warnings, options.file)
     print(
-        f"{options.file}: {counted(done.count, done.noun)} ({options.to}), the program taking "
+        f"{visible(options.file)}: {counted(done.count, done.noun)} ({options.to}), the program taking "
         f"{format_duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
         file=sys.stderr,
     )

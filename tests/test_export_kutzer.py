@@ -217,7 +217,8 @@ def near_polyline(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
 
 
 def test_the_curve_between_samples_bends_through_them_but_keeps_the_corner_where_the_arm_rests():
-    from virbot_tui.core.exports.decimation import dense_curve, joint_linear_error
+    from virbot_tui.core.exports.batch_fit import joint_linear_errors
+    from virbot_tui.core.exports.decimation import dense_curve
 
     robot = ER4PC()
     start, corner = np.array([0.0, 60.0, -30.0, -30.0, 0.0]), np.array([20.0, 50.0, -40.0, -20.0, 10.0])
@@ -226,8 +227,7 @@ def test_the_curve_between_samples_bends_through_them_but_keeps_the_corner_where
     rests = np.zeros(len(joints), dtype=bool)
     rests[[0, 5, 10]] = True  # a move ends at the corner: its straight legs stay straight
     curve = dense_curve(robot, joints, 0, 10, rests)
-    assert joint_linear_error(robot, joints, curve, 0, 5) < 1e-9
-    assert joint_linear_error(robot, joints, curve, 5, 10) < 1e-9
+    assert (joint_linear_errors(robot, joints, curve, np.array([0, 5]), np.array([5, 10])) < 1e-9).all()
     # on a smooth joint path (no rest between), the cubic between samples is far nearer the path than chords
     wave = np.sin(np.linspace(0, 3, 41))[:, None] * np.array([10.0, 8.0, -6.0, 5.0, 20.0])
     exact, bent = robot.fk(start + wave)[:, :3], start + wave[::4]

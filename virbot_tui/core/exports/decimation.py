@@ -102,22 +102,6 @@ def dense_curve(robot: RobotModel, joints: np.ndarray, first: int, last: int, re
     return DenseCurve(first, tcp_positions(robot, dense), travel)
 
 
-def joint_linear_error(robot: RobotModel, joints: np.ndarray, curve: DenseCurve, a: int, b: int) -> float:
-    """The largest distance (mm) between the planned curve and the TCP of the joint-linear move from sample
-    ``a`` to sample ``b`` (every joint turning at once, in proportion, as a controller's joint move does).
-
-    ``joints`` ``(N, 5)`` degrees are the planned samples and ``curve`` (:func:`dense_curve`) the planned path
-    through them, from a sample at or before ``a`` to one at or after ``b``. Each point of the curve between
-    is compared with the move where it has done the same share of its joint travel: a bound on how far
-    either path strays from the other (every point of each has one of the other within it).
-    """
-    lo, hi = (a - curve.first) * CURVE_POINTS_PER_STEP, (b - curve.first) * CURVE_POINTS_PER_STEP
-    travel = curve.travel[lo : hi + 1] - curve.travel[lo]
-    share = travel / travel[-1] if travel[-1] > 0 else np.zeros_like(travel)
-    moved = joints[a] + share[:, None] * (joints[b] - joints[a])
-    return float(np.linalg.norm(tcp_positions(robot, moved) - curve.tcp[lo : hi + 1], axis=1).max())
-
-
 def hermite(
     times: np.ndarray, positions: np.ndarray, velocities: np.ndarray, a: int, b: int, at: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -37,7 +37,8 @@ from ..diagnostics import EXPORT_REFUSED, EXPORT_TOLERANCE, Diagnostic
 from ..planning import GRIPPER_OPEN, Samples
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Gripper, Statement, Wait
-from .decimation import dense_curve, furthest_fit, joint_linear_error
+from .batch_fit import furthest_fits, group_max, joint_linear_errors, ragged
+from .decimation import DenseCurve, dense_curve
 
 # ScorSetXYZPR.m: degLIM = 0.25, a move below it in every joint is skipped.
 SMALLEST_MOVE_DEG = 0.25
@@ -124,22 +125,23 @@ def toolbox_script(
         SetGripper(bool(samples.gripper[0] == GRIPPER_OPEN), 0.0, -1),
         Waypoint(samples.joints[0].copy(), 0.0, -1),
     ]
-    at = 0  # the sample the arm is at: the last waypoint
     rests = samples.move_ends()
-    for end in np.flatnonzero(rests)[1:].tolist():
+    ends = np.flatnonzero(rests)[1:]
+    kinds = [statements[index] for index in samples.statement[ends].tolist()]
+    moving = np.array([not isinstance(kind, Gripper | Wait) for kind in kinds], dtype=bool)
+    reached, worst = _waypoints(samples, rests, robot, tolerance, ends[moving])
+    stretch = np.cumsum(moving) - 1  # each move end's stretch, among the moving ones
+    times = samples.t.tolist()
+    for end, statement, moves, k in zip(ends.tolist(), kinds, moving.tolist(), stretch.tolist(), strict=True):
         index = int(samples.statement[end])
-        statement = statements[index]
         if isinstance(statement, Gripper):
-            steps.append(SetGripper(statement.open, float(samples.t[end]), index))
-            continue
-        if isinstance(statement, Wait):
-            steps.append(Hold(statement.seconds, float(samples.t[end]), index))
-            continue
-        reached, worst = _waypoints(samples, rests, robot, tolerance, at, end)
-        steps += [Waypoint(samples.joints[k].copy(), float(samples.t[k]), index) for k in reached]
-        at = reached[-1] if reached else at
-        if worst > tolerance:
-            diagnostics.append(_tolerance_warning(statement, worst, tolerance))
+            steps.append(SetGripper(statement.open, times[end], index))
+        elif isinstance(statement, Wait):
+            steps.append(Hold(statement.seconds, times[end], index))
+        elif moves:
+            steps += [Waypoint(samples.joints[b].copy(), times[b], index) for b in reached[k]]
+            if worst[k] > tolerance:
+                diagnostics.append(_tolerance_warning(statement, float(worst[k]), tolerance))
     steps = _timed(steps, robot)
     refused = {(d.line, d.column) for d in diagnostics if d.is_error}
     diagnostics += [d for d in _round_trip_refusals(steps, statements, robot) if (d.line, d.column) not in refused]
@@ -154,14 +156,22 @@ def _timed(steps: list[Step], robot: RobotModel) -> list[Step]:
     """``steps`` with every waypoint after the first given its move's time: from the step before (where the
     arm was, or the gripper command or WAIT it waited for) to the waypoint, as planned, or longer where the
     joints cannot make it from rest to rest in that time."""
-    indexes = [k for k, step in enumerate(steps) if isinstance(step, Waypoint)][1:]
+    indexes, starts, before = [], [], []
+    arm, previous = None, 0.0
+    for k, step in enumerate(steps):
+        if isinstance(step, Waypoint):
+            if arm is not None:
+                indexes.append(k)
+                starts.append(previous)
+                before.append(arm)
+            arm = step.joints
+        if not isinstance(step, SetSpeed):
+            previous = step.t
     if not indexes:
         return steps
-    ends = np.array([steps[k].t for k in indexes])
-    starts = np.array([steps[k - 1].t if not isinstance(steps[k - 1], SetSpeed) else 0.0 for k in indexes])
-    before = np.array([_arm_before(steps, k) for k in indexes])
     after = np.array([steps[k].joints for k in indexes])
-    planned = np.maximum(ends - starts, move_seconds(robot, after - before))
+    ends = np.array([steps[k].t for k in indexes])
+    planned = np.maximum(ends - np.array(starts), move_seconds(robot, after - np.array(before)))
     # ScorSetMoveTime.m gives the controller whole milliseconds
     seconds = np.maximum(np.ceil(planned / MOVE_TIME_RESOLUTION_S - 1e-9), 1) * MOVE_TIME_RESOLUTION_S
     timed = list(steps)
@@ -169,10 +179,6 @@ def _timed(steps: list[Step], robot: RobotModel) -> list[Step]:
         step = timed[k]
         timed[k] = Waypoint(step.joints, step.t, step.statement, value)
     return timed
-
-
-def _arm_before(steps: Sequence[Step], k: int) -> np.ndarray:
-    return next(step.joints for step in reversed(steps[:k]) if isinstance(step, Waypoint))
 
 
 def move_seconds(robot: RobotModel, travel: np.ndarray) -> np.ndarray:
@@ -186,54 +192,117 @@ def move_seconds(robot: RobotModel, travel: np.ndarray) -> np.ndarray:
     return needed.max(axis=1)
 
 
+# Samples whose stretches are searched together: bounds the memory of the dense curve and of the probes.
+_SAMPLES_PER_BLOCK = 100_000
+
+
 def _waypoints(
-    samples: Samples, rests: np.ndarray, robot: RobotModel, tolerance: float, at: int, end: int
-) -> tuple[list[int], float]:
-    """The waypoints (sample indexes) from sample ``at``, where the arm is, to the rest ``end``, and the largest
-    distance (mm) between the TCP of their moves and the planned path.
+    samples: Samples, rests: np.ndarray, robot: RobotModel, tolerance: float, ends: np.ndarray
+) -> tuple[list[list[int]], np.ndarray]:
+    """The waypoints (sample indexes) of each move ending at the rests ``ends`` ``(K,)``, in order, from the
+    last waypoint before it (where the arm is), and the largest distance (mm) between the TCP of each one's
+    moves and the planned path, ``(K,)``.
 
     Each is the furthest within the tolerance that the toolbox will move to: at least the smallest move from
-    where the arm is and, unless it is ``end``, from ``end`` too (or the toolbox would skip the move to
-    ``end``). Where none within the tolerance is, the nearest beyond it; where none at all, the arm stays.
+    where the arm is and, unless it is the rest, from the rest too (or the toolbox would skip the move to the
+    rest). Where none within the tolerance is, the nearest beyond it; where none at all, the arm stays.
+
+    Every move is searched at once, from the rest before it; the few that start elsewhere (the toolbox stayed
+    short of that rest) are searched again from where the arm is.
     """
     joints, positions = samples.joints, samples.pose[:, :3]
-    curve = dense_curve(robot, joints, at, end, rests)
-    reached: list[int] = []
-    worst = 0.0
-    a = at
-    while a < end:
-        stay = float(np.linalg.norm(positions[a : end + 1] - positions[a], axis=1).max())
-        if _separation(joints, a, end) < SMALLEST_MOVE_DEG and stay <= tolerance:
-            break  # the toolbox would skip the move, and staying keeps within the tolerance
-        reach = furthest_fit(a, end, lambda b, a=a: joint_linear_error(robot, joints, curve, a, b) <= tolerance)
-        b = _movable(joints, a, end, a + 1, reach + 1, last=True)
-        if b is None:
-            b = _movable(joints, a, end, reach + 1, end + 1, last=False)
-        if b is None:  # the rest is within the smallest move of where the arm is: the toolbox stays there
-            worst = max(worst, stay)
-            break
-        worst = max(worst, joint_linear_error(robot, joints, curve, a, b))
-        reached.append(b)
-        a = b
+    at = np.concatenate([[0], ends[:-1]]).astype(np.int64)
+    reached: list[list[int]] = [[] for _ in range(len(ends))]
+    worst = np.zeros(len(ends))
+    first = 0
+    while first < len(ends):  # blocks of moves, about _SAMPLES_PER_BLOCK samples each
+        stop = max(int(np.searchsorted(ends, at[first] + _SAMPLES_PER_BLOCK, side="right")), first + 1)
+        curve = dense_curve(robot, joints, int(at[first]), int(ends[stop - 1]), rests)
+        moves, found, far = _search(robot, joints, positions, curve, tolerance, at[first:stop], ends[first:stop])
+        worst[first:stop] = far
+        for k, b in zip((moves + first).tolist(), found.tolist(), strict=True):
+            reached[k].append(b)
+        first = stop
+    arm = 0
+    for k in range(len(ends)):  # where the arm is as each move starts: the last waypoint before
+        if arm != at[k]:
+            curve = dense_curve(robot, joints, arm, int(ends[k]), rests)
+            _, found, far = _search(robot, joints, positions, curve, tolerance, np.array([arm]), ends[k : k + 1])
+            reached[k], worst[k] = found.tolist(), far[0]
+        arm = reached[k][-1] if reached[k] else arm
     return reached, worst
 
 
-def _separation(joints: np.ndarray, a: int, b: int) -> float:
-    return float(np.abs(joints[b] - joints[a]).max())
+def _search(
+    robot: RobotModel,
+    joints: np.ndarray,
+    positions: np.ndarray,
+    curve: DenseCurve,
+    tolerance: float,
+    at: np.ndarray,
+    end: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The waypoints from each ``at`` to its ``end`` (``(K,)`` sample indexes within ``curve``), all moves at
+    once, a waypoint of each per pass: ``(move, sample)`` of every waypoint in order, and each move's largest
+    distance from the path ``(K,)``."""
+    a, worst = at.copy(), np.zeros(len(at))
+    searching = a < end
+    moves, found = [], []
+
+    def fits(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return joint_linear_errors(robot, joints, curve, x, y) <= tolerance
+
+    while searching.any():
+        k = np.flatnonzero(searching)
+        near = np.abs(joints[end[k]] - joints[a[k]]).max(axis=1) < SMALLEST_MOVE_DEG
+        stay = np.zeros(len(k))
+        stay[near] = _stay(positions, a[k[near]], end[k[near]])
+        skip = near & (stay <= tolerance)  # the toolbox would skip the move, and staying keeps within it
+        searching[k[skip]] = False
+        k = k[~skip]
+        if len(k) == 0:
+            break
+        reach = furthest_fits(a[k], end[k], fits)
+        b = _movable(joints, a[k], end[k], a[k] + 1, reach + 1, last=True)
+        beyond = b < 0
+        b[beyond] = _movable(joints, a[k[beyond]], end[k[beyond]], reach[beyond] + 1, end[k[beyond]] + 1, last=False)
+        stays = b < 0  # the rest is within the smallest move of where the arm is: the toolbox stays there
+        worst[k[stays]] = np.maximum(worst[k[stays]], _stay(positions, a[k[stays]], end[k[stays]]))
+        searching[k[stays]] = False
+        k, b = k[~stays], b[~stays]
+        worst[k] = np.maximum(worst[k], joint_linear_errors(robot, joints, curve, a[k], b))
+        moves.append(k)
+        found.append(b)
+        a[k] = b
+        searching[k] = b < end[k]
+    if not moves:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), worst
+    move, sample = np.concatenate(moves), np.concatenate(found)
+    order = np.argsort(move, kind="stable")  # each move's waypoints in the order found
+    return move[order], sample[order], worst
 
 
-def _movable(joints: np.ndarray, a: int, end: int, first: int, stop: int, last: bool) -> int | None:
-    """The first (or ``last``) sample of ``first … stop-1`` that the toolbox moves to from ``a``: at least the
-    smallest move away from ``a``, and from ``end`` unless it is ``end``; None when there is none."""
-    candidates = np.arange(first, stop)
-    if len(candidates) == 0:
-        return None
-    apart = np.abs(joints[candidates] - joints[a]).max(axis=1) >= SMALLEST_MOVE_DEG
-    apart &= (np.abs(joints[candidates] - joints[end]).max(axis=1) >= SMALLEST_MOVE_DEG) | (candidates == end)
-    found = np.flatnonzero(apart)
-    if len(found) == 0:
-        return None
-    return int(candidates[found[-1] if last else found[0]])
+def _stay(positions: np.ndarray, a: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """``(K,)`` mm: how far the path from each ``a`` to its ``end`` gets from ``a``."""
+    flat, group, offsets = ragged(a, end + 1)
+    return group_max(np.linalg.norm(positions[flat] - positions[a][group], axis=1), offsets, end + 1 - a)
+
+
+def _movable(
+    joints: np.ndarray, a: np.ndarray, end: np.ndarray, first: np.ndarray, stop: np.ndarray, last: bool
+) -> np.ndarray:
+    """``(K,)``: for each move, the first (or ``last``) sample of ``first … stop-1`` that the toolbox moves to
+    from ``a``: at least the smallest move away from ``a``, and from ``end`` unless it is ``end``; -1 when
+    there is none."""
+    flat, group, offsets = ragged(first, stop)
+    apart = np.abs(joints[flat] - joints[a][group]).max(axis=1) >= SMALLEST_MOVE_DEG
+    apart &= (np.abs(joints[flat] - joints[end][group]).max(axis=1) >= SMALLEST_MOVE_DEG) | (flat == end[group])
+    lengths = np.maximum(stop - first, 0)
+    if last:
+        best = group_max(np.where(apart, flat, -1).astype(float), offsets, lengths)
+    else:
+        best = -group_max(np.where(apart, -flat, -np.inf), offsets, lengths)
+    return np.where(np.isfinite(best) & (best >= 0), best, -1).astype(np.int64)
 
 
 def _tolerance_warning(statement: Statement, worst: float, tolerance: float) -> Diagnostic:

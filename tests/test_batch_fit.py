@@ -1,0 +1,38 @@
+"""The batched search finds, for many stretches at once, what the one-stretch search finds for each."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from virbot_tui.core.exports.batch_fit import furthest_fits, group_max, ragged
+from virbot_tui.core.exports.decimation import furthest_fit
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_every_stretch_searched_together_gets_the_reach_it_gets_alone(seed):
+    rng = np.random.default_rng(seed)
+    stretches = 30
+    first = np.arange(stretches) * 3  # distinct: a probe's first names its stretch
+    last = first + rng.integers(0, 70, size=stretches)
+    # fits up to a threshold, then holes below it and islands beyond it: not monotone, as a path's fit is not
+    threshold = rng.integers(0, 40, size=stretches)
+    flipped = rng.random((stretches, 200)) < 0.2
+
+    def fits_one(k: int, b: int) -> bool:
+        return bool((b - first[k] <= threshold[k]) != flipped[k, b])
+
+    def fits(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return np.array([fits_one(x // 3, y) for x, y in zip(a.tolist(), b.tolist(), strict=True)], dtype=bool)
+
+    found = furthest_fits(first, last, fits)
+    alone = [furthest_fit(int(first[k]), int(last[k]), lambda b, k=k: fits_one(k, b)) for k in range(stretches)]
+    assert found.tolist() == alone
+
+
+def test_ragged_groups_list_each_range_in_turn_and_an_empty_one_has_no_maximum():
+    flat, group, offsets = ragged(np.array([3, 7, 0]), np.array([6, 7, 2]))
+    assert flat.tolist() == [3, 4, 5, 0, 1]
+    assert group.tolist() == [0, 0, 0, 2, 2]
+    assert offsets.tolist() == [0, 3, 3]
+    assert group_max(np.array([1.0, 5.0, 2.0, -1.0, -3.0]), offsets, np.array([3, 0, 2])).tolist() == [5, -np.inf, -1]

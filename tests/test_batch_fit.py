@@ -6,7 +6,27 @@ import numpy as np
 import pytest
 
 from virbot_tui.core.exports.batch_fit import furthest_fits, group_max, ragged
-from virbot_tui.core.exports.decimation import furthest_fit
+
+
+def furthest_fit(first: int, last: int, fits) -> int:
+    """The search for one stretch, a probe at a time, as its docstring says: double the reach while it fits,
+    then bisect between the last fit and the first misfit."""
+    good, step = first + 1, 2
+    if good >= last:
+        return last
+    while True:
+        probe = min(first + step, last)
+        if not fits(probe):
+            bad = probe
+            break
+        good = probe
+        if probe == last:
+            return last
+        step *= 2
+    while bad - good > 1:
+        middle = (good + bad) // 2
+        good, bad = (middle, bad) if fits(middle) else (good, middle)
+    return good
 
 
 @pytest.mark.parametrize("seed", range(20))

@@ -1,9 +1,20 @@
-"""The greedy search of ``decimation`` for many stretches of a path at once: a program of 100 000 short moves
-is searched in a few hundred numpy passes (one per probe of the doubling and bisection, for every stretch
-still searching), not in a Python call per move and probe.
+"""Fewer points along a planned path, within a tolerance: the greedy search that the ROS 2 goals and the
+ScorBot Toolbox's waypoints share, for many stretches of the path at once, and the fits it asks about
+(``decimation`` measures them).
 
-Units: joints degrees, positions mm; arrays document their shapes. A stretch is a pair of sample indexes
-``first < last``; its arrays are ``(K,)`` int64.
+A planned path has a sample every few millimetres (thousands on a fine curve); a controller interpolates
+between the points it is given, so most samples can go. From each kept point the search keeps the furthest
+sample whose interpolation from it stays within the tolerance of the plan in between: it doubles the reach
+while the interpolation fits, then bisects between the last fit and the first misfit. That is the greedy
+furthest reach, found by bisection: every kept stretch is checked and fits, but the count is not always the
+smallest possible (a shorter first reach can sometimes allow fewer points later, and a misfit between two
+fits can hide a further fit).
+
+Every stretch still searching is probed in the same numpy pass, so a program of 100 000 short moves takes a
+few hundred passes (one per probe of the doubling and bisection), not a Python call per move and probe.
+
+Units: joints degrees, times seconds, positions mm; arrays document their shapes. A stretch is a pair of
+sample (or point) indexes ``first < last``; its arrays are ``(K,)`` int64.
 """
 
 from __future__ import annotations
@@ -13,7 +24,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..robot import RobotModel
-from .decimation import CURVE_POINTS_PER_STEP, DenseCurve, tcp_positions
+from .decimation import CURVE_POINTS_PER_STEP, DenseCurve, hermite, robot_speed_limit, tcp_positions
 
 
 def ragged(starts: np.ndarray, stops: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -38,14 +49,16 @@ def group_max(values: np.ndarray, offsets: np.ndarray, lengths: np.ndarray) -> n
 def furthest_fits(
     first: np.ndarray, last: np.ndarray, fits: Callable[[np.ndarray, np.ndarray], np.ndarray]
 ) -> np.ndarray:
-    """:func:`~.decimation.furthest_fit` for every stretch at once: ``fits(a, b)`` answers ``(M,)`` bool for
-    ``(M,)`` pairs. The same probes in the same order per stretch, so the same answers."""
+    """For every stretch, the furthest ``b`` in ``first + 1 … last`` for which ``fits(first, b)`` (the
+    interpolation from ``first`` to ``b`` stays within tolerance), found by doubling and bisection; ``first + 1``
+    when nothing fits, since the next sample is the nearest point there is. ``fits(a, b)`` answers ``(M,)``
+    bool for ``(M,)`` pairs."""
     good = first + 1
     found = np.where(good >= last, last, -1)
     step = np.full(len(first), 2, dtype=np.int64)
     bad = np.zeros(len(first), dtype=np.int64)
     doubling = found < 0
-    while doubling.any():  # each pass probes every stretch still doubling, at twice its last reach
+    while doubling.any():  # each probe costs its reach: doubling keeps the total within twice the furthest fit
         k = np.flatnonzero(doubling)
         probe = np.minimum(first[k] + step[k], last[k])
         ok = fits(first[k], probe)
@@ -87,3 +100,45 @@ def joint_linear_errors(
     moved = start + share[:, None] * (joints[b][group] - start)
     distance = np.linalg.norm(tcp_positions(robot, moved) - curve.tcp[point], axis=1)
     return np.maximum.reduceat(distance, offsets)
+
+
+def greedy_points(
+    starts: np.ndarray, stops: np.ndarray, fits: Callable[[np.ndarray, np.ndarray], np.ndarray]
+) -> np.ndarray:
+    """The points kept from each ``starts[k]`` to its ``stops[k]`` (``(K,)``, each stretch from one rest of the
+    arm to the next): each the furthest that ``fits`` from the one before (:func:`furthest_fits`), every
+    stretch at once; ``(P,)`` sorted, the starts and stops among them."""
+    kept = [starts, stops]
+    at = starts.copy()
+    going = np.flatnonzero(at < stops)
+    while len(going):  # a pass per point kept in the longest stretch
+        at[going] = furthest_fits(at[going], stops[going], fits)
+        kept.append(at[going])
+        going = going[at[going] < stops[going]]
+    return np.unique(np.concatenate(kept))
+
+
+def hermite_fits(
+    robot: RobotModel,
+    times: np.ndarray,
+    joints: np.ndarray,
+    velocities: np.ndarray,
+    positions: np.ndarray,
+    tolerance: float,
+    a: np.ndarray,
+    b: np.ndarray,
+) -> np.ndarray:
+    """``(M,)`` bool: for each pair of points ``a < b`` ``(M,)``, whether the controller's spline from ``a`` to
+    ``b`` (:func:`~.decimation.hermite`, through ``joints`` ``(N, 5)`` degrees with ``velocities`` ``(N, 5)``
+    deg/s at ``times`` ``(N,)`` s) puts the TCP within ``tolerance`` mm of the planned ``positions`` ``(N, 3)``
+    at every planned time between, with no joint faster than its maximum there."""
+    inside, group, offsets = ragged(a + 1, b)
+    fits = np.ones(len(a), dtype=bool)
+    if len(inside) == 0:
+        return fits
+    moved, rate = hermite(times, joints, velocities, a[group], b[group], times[inside])
+    good = (np.abs(rate) <= robot_speed_limit(robot)).all(axis=1)
+    good &= np.linalg.norm(tcp_positions(robot, moved) - positions[inside], axis=1) <= tolerance
+    between = b - a > 1
+    fits[between] = np.logical_and.reduceat(good, offsets[between])
+    return fits

@@ -1,20 +1,12 @@
-"""Fewer points along a planned path, within a tolerance: the greedy search that the ROS 2 goals and the
-ScorBot Toolbox's waypoints share, and the two ways a controller moves between kept points that it measures.
-
-A planned path has a sample every few millimetres (thousands on a fine curve); a controller interpolates
-between the points it is given, so most samples can go. From each kept point the search keeps the furthest
-sample whose interpolation from it stays within the tolerance of every planned sample in between: it doubles
-the reach while the interpolation fits, then bisects between the last fit and the first misfit. That is the
-greedy furthest reach, found by bisection: every kept stretch is checked and fits, but the count is not
-always the smallest possible (a shorter first reach can sometimes allow fewer points later, and a misfit
-between two fits can hide a further fit).
+"""What the search for fewer points along a planned path (``batch_fit``) measures: the planned curve between
+the samples, and the two ways a controller moves between kept points (a joint-linear move, the cubic
+spline of a joint trajectory controller).
 
 Units: joints degrees, times seconds, positions mm; arrays document their shapes.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,31 +18,6 @@ def tcp_positions(robot: RobotModel, joints: np.ndarray) -> np.ndarray:
     """``(N, 5)`` joints, degrees -> ``(N, 3)`` TCP x, y, z mm: ``robot.fk`` without its checks, for the
     searches' many calls."""
     return robot.fk_trusted(joints)[:, :3]
-
-
-def furthest_fit(first: int, last: int, fits: Callable[[int], bool]) -> int:
-    """The furthest ``b`` in ``first + 1 … last`` for which ``fits(b)`` (the interpolation from ``first`` to
-    ``b`` stays within tolerance), found by doubling and bisection; ``first + 1`` when nothing fits, since the
-    next sample is the nearest point there is."""
-    good, step = first + 1, 2
-    if good >= last:
-        return last
-    while True:  # each probe costs its reach: doubling keeps the total within twice the furthest fit
-        probe = min(first + step, last)
-        if not fits(probe):
-            bad = probe
-            break
-        good = probe
-        if probe == last:
-            return last
-        step *= 2
-    while bad - good > 1:
-        middle = (good + bad) // 2
-        if fits(middle):
-            good = middle
-        else:
-            bad = middle
-    return good
 
 
 # Points compared per interval between two samples: the planned curve between samples is a cubic through
@@ -103,40 +70,24 @@ def dense_curve(robot: RobotModel, joints: np.ndarray, first: int, last: int, re
 
 
 def hermite(
-    times: np.ndarray, positions: np.ndarray, velocities: np.ndarray, a: int, b: int, at: np.ndarray
+    times: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    a: int | np.ndarray,
+    b: int | np.ndarray,
+    at: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The cubic Hermite spline between points ``a`` and ``b`` (positions ``(N, 5)`` degrees, velocities
     ``(N, 5)`` deg/s at ``times`` ``(N,)`` s), as a joint trajectory controller interpolates a segment given
-    positions and velocities; its positions and velocities at the times ``at`` ``(M,)`` -> ``(M, 5)`` each."""
-    span = times[b] - times[a]
-    s = ((at - times[a]) / span)[:, None]
+    positions and velocities; its positions and velocities at the times ``at`` ``(M,)`` -> ``(M, 5)`` each.
+    ``a`` and ``b`` are one segment's points, or ``(M,)``: each time's own segment."""
+    span = np.asarray(times[b] - times[a])[..., None]
+    s = (at - times[a])[:, None] / span
     s2, s3 = s * s, s * s * s
     p0, p1, v0, v1 = positions[a], positions[b], velocities[a] * span, velocities[b] * span
     position = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * v0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * v1
     rate = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * v0 + (6 * s - 6 * s2) * p1 + (3 * s2 - 2 * s) * v1) / span
     return position, rate
-
-
-def hermite_fits(
-    robot: RobotModel,
-    times: np.ndarray,
-    joints: np.ndarray,
-    velocities: np.ndarray,
-    positions: np.ndarray,
-    tolerance: float,
-    a: int,
-    b: int,
-) -> bool:
-    """Whether the spline from point ``a`` to point ``b`` (see :func:`hermite`) puts the TCP within
-    ``tolerance`` mm of the planned ``positions`` ``(N, 3)`` at every planned time between, with no joint
-    faster than its maximum there."""
-    if b == a + 1:
-        return True
-    at = times[a + 1 : b]
-    moved, rate = hermite(times, joints, velocities, a, b, at)
-    if (np.abs(rate) > robot_speed_limit(robot)).any():
-        return False
-    return bool((np.linalg.norm(tcp_positions(robot, moved) - positions[a + 1 : b], axis=1) <= tolerance).all())
 
 
 def robot_speed_limit(robot: RobotModel) -> np.ndarray:

@@ -19,7 +19,7 @@ import numpy as np
 from ..planning import Samples
 from ..robot import RobotModel
 from ..statements import Gripper, Statement
-from .decimation import furthest_fit, hermite_fits
+from .batch_fit import greedy_points, hermite_fits
 
 NANOSECONDS = 1_000_000_000
 
@@ -103,16 +103,10 @@ def _goal(
     joints = samples.joints[kept]
     speeds = np.where(rests[:, None], 0.0, velocities[kept])
     positions = samples.pose[kept, :3]
-    chosen = [0]
-    for stop_point in np.flatnonzero(rests)[1:].tolist():  # a loop per point kept, not per sample
-        while chosen[-1] < stop_point:
-            a = chosen[-1]
-            chosen.append(
-                furthest_fit(
-                    a,
-                    stop_point,
-                    lambda b, a=a: hermite_fits(robot, times, joints, speeds, positions, tolerance, a, b),
-                )
-            )
-    picked = np.array(chosen)
+    rest_points = np.flatnonzero(rests)
+    picked = greedy_points(
+        rest_points[:-1],
+        rest_points[1:],
+        lambda a, b: hermite_fits(robot, times, joints, speeds, positions, tolerance, a, b),
+    )
     return joints[picked], speeds[picked], nanoseconds[last_of_run][picked]

@@ -50,6 +50,27 @@ def test_every_stretch_searched_together_gets_the_reach_it_gets_alone(seed):
     assert found.tolist() == alone
 
 
+@pytest.mark.parametrize("seed", range(20))
+def test_a_search_that_starts_from_a_guess_ends_at_a_fit_whose_next_sample_misfits(seed):
+    rng = np.random.default_rng(seed)
+    first = np.arange(40) * 3
+    last = first + rng.integers(0, 70, size=40)
+    fitting = rng.random((40, 200)) < np.linspace(1.2, -0.2, 200)  # fits near, misfits far, holes in between
+    guess = rng.integers(0, 80, size=40)
+
+    def fits(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return fitting[a // 3, b - a]
+
+    found = furthest_fits(first, last, fits, guess)
+    reach = found - first
+    k = np.arange(40)
+    short = last <= first + 1  # nothing to search: the last is the next sample, or the first itself
+    assert (found[short] == last[short]).all()
+    assert ((found[~short] > first[~short]) & (found[~short] <= last[~short])).all()
+    assert (fitting[k, reach] | (reach == 1) | short).all()
+    assert ((found >= last) | ~fitting[k, np.minimum(reach + 1, 199)]).all()
+
+
 def test_ragged_groups_list_each_range_in_turn_and_an_empty_one_has_no_maximum():
     flat, group, offsets = ragged(np.array([3, 7, 0]), np.array([6, 7, 2]))
     assert flat.tolist() == [3, 4, 5, 0, 1]

@@ -47,37 +47,57 @@ def group_max(values: np.ndarray, offsets: np.ndarray, lengths: np.ndarray) -> n
 
 
 def furthest_fits(
-    first: np.ndarray, last: np.ndarray, fits: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    first: np.ndarray,
+    last: np.ndarray,
+    fits: Callable[[np.ndarray, np.ndarray], np.ndarray],
+    guess: np.ndarray | None = None,
 ) -> np.ndarray:
     """For every stretch, the furthest ``b`` in ``first + 1 … last`` for which ``fits(first, b)`` (the
     interpolation from ``first`` to ``b`` stays within tolerance), found by doubling and bisection; ``first + 1``
     when nothing fits, since the next sample is the nearest point there is. ``fits(a, b)`` answers ``(M,)``
-    bool for ``(M,)`` pairs."""
-    good = first + 1
-    found = np.where(good >= last, last, -1)
-    step = np.full(len(first), 2, dtype=np.int64)
-    bad = np.zeros(len(first), dtype=np.int64)
-    doubling = found < 0
-    while doubling.any():  # each probe costs its reach: doubling keeps the total within twice the furthest fit
-        k = np.flatnonzero(doubling)
-        probe = np.minimum(first[k] + step[k], last[k])
-        ok = fits(first[k], probe)
-        good[k[ok]] = probe[ok]
-        reached = k[ok & (probe == last[k])]
-        found[reached] = last[reached]
-        step[k[ok]] *= 2
-        bad[k[~ok]] = probe[~ok]
-        doubling[k[~ok]] = False
-        doubling[reached] = False
+    bool for ``(M,)`` pairs.
+
+    ``guess`` ``(K,)``: a reach to try first where it is above 0 (the one before along the path: reaches
+    change slowly), then one sample, two, four… further while it fits, or nearer while it does not, before
+    the bisection: about two probes where the reach stays the same, instead of a doubling from the start."""
+    guess = np.zeros(len(first), dtype=np.int64) if guess is None else guess
+    good, bad = first + 1, last + 1  # good fits (the next sample, by convention); bad: the nearest misfit known
+    searching = np.flatnonzero(good < last)
+    good[good >= last] = last[good >= last]
+    if len(searching) == 0:
+        return good
+    probe = np.minimum(first + np.where(guess > 0, np.maximum(guess, 2), 2), last)
+    further = np.where(guess > 0, 1, probe - first)  # from a fit: each probe's step, doubled after each
+    ok = fits(first[searching], probe[searching])
+    good[searching[ok]], bad[searching[~ok]] = probe[searching[ok]], probe[searching[~ok]]
+    rising = searching[ok & (probe[searching] < last[searching])]
+    falling = searching[~ok]  # the first probe missed: step back from it
+    while len(rising):  # each probe costs its reach: doubling keeps the total within twice the furthest fit
+        probe = np.minimum(good[rising] + further[rising], last[rising])
+        further[rising] *= 2
+        ok = fits(first[rising], probe)
+        good[rising[ok]], bad[rising[~ok]] = probe[ok], probe[~ok]
+        rising = rising[ok & (probe < last[rising])]
+    nearer = np.ones(len(first), dtype=np.int64)
+    while len(falling):
+        probe = bad[falling] - nearer[falling]
+        nearer[falling] *= 2
+        inside = probe > first[falling] + 1
+        falling, probe = falling[inside], probe[inside]
+        if len(falling) == 0:
+            break
+        ok = fits(first[falling], probe)
+        good[falling[ok]], bad[falling[~ok]] = probe[ok], probe[~ok]
+        falling = falling[~ok]
     while True:  # then bisects between the last fit and the first misfit
-        k = np.flatnonzero((found < 0) & (bad - good > 1))
+        k = np.flatnonzero(bad - good > 1)
         if len(k) == 0:
             break
         middle = (good[k] + bad[k]) // 2
         ok = fits(first[k], middle)
         good[k[ok]] = middle[ok]
         bad[k[~ok]] = middle[~ok]
-    return np.where(found < 0, good, found)
+    return good
 
 
 def joint_linear_errors(

@@ -246,6 +246,7 @@ def _search(
     once, a waypoint of each per pass: ``(move, sample)`` of every waypoint in order, and each move's largest
     distance from the path ``(K,)``."""
     a, worst = at.copy(), np.zeros(len(at))
+    reach = np.zeros(len(at), dtype=np.int64)  # each move's last reach (samples), to try first for the next
     searching = a < end
     moves, found = [], []
 
@@ -262,10 +263,11 @@ def _search(
         k = k[~skip]
         if len(k) == 0:
             break
-        reach = furthest_fits(a[k], end[k], fits)
-        b = _movable(joints, a[k], end[k], a[k] + 1, reach + 1, last=True)
+        furthest = furthest_fits(a[k], end[k], fits, reach[k])
+        reach[k] = furthest - a[k]
+        b = _movable(joints, a[k], end[k], a[k] + 1, furthest + 1, last=True)
         beyond = b < 0
-        b[beyond] = _movable(joints, a[k[beyond]], end[k[beyond]], reach[beyond] + 1, end[k[beyond]] + 1, last=False)
+        b[beyond] = _movable(joints, a[k[beyond]], end[k[beyond]], furthest[beyond] + 1, end[k[beyond]] + 1, last=False)
         stays = b < 0  # the rest is within the smallest move of where the arm is: the toolbox stays there
         worst[k[stays]] = np.maximum(worst[k[stays]], _stay(positions, a[k[stays]], end[k[stays]]))
         searching[k[stays]] = False

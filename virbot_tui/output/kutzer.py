@@ -18,6 +18,9 @@ Text from outside (the workspace's file name, the statements' text) reaches the 
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Iterator
+
 import numpy as np
 
 from ..core.diagnostics import counted
@@ -59,15 +62,16 @@ class ToolboxScriptWriter(ExportWriter):
         self.warnings = script.diagnostics
         self.points = script.waypoints
         planned = format_duration(summary["duration_s"])
-        lines = self._simulated(script, planned) if self.options.sim else self._for_the_arm(script, planned)
-        self.handle.write(("\n".join(lines) + "\n").encode())
+        lines = iter(self._simulated(script, planned) if self.options.sim else self._for_the_arm(script, planned))
+        while chunk := list(itertools.islice(lines, _LINES_PER_WRITE)):  # a long script never whole in memory
+            self.handle.write(("\n".join(chunk) + "\n").encode())
 
-    def _for_the_arm(self, script: ToolboxScript, planned: str) -> list[str]:
+    def _for_the_arm(self, script: ToolboxScript, planned: str) -> Iterator[str]:
         name, tolerance = self.source.name, self.options.tolerance
         moving = sum(step.seconds for step in script.steps if isinstance(step, Waypoint))
         holding = sum(step.seconds for step in script.steps if isinstance(step, Hold))
         waypoints = counted(script.waypoints, "waypoint")
-        lines = [
+        yield from [
             matlab_comment(f"{name} for Kutzer's ScorBot Toolbox (MATLAB/Octave; ER-4U and ER-4PC on"),
             f"% Controller-USB): {waypoints}, joint-linear moves within {tolerance:g} mm of the planned curve, no",
             f"% two closer than {SMALLEST_MOVE_DEG} degrees in every joint (the toolbox skips smaller moves). The arm",
@@ -94,13 +98,10 @@ class ToolboxScriptWriter(ExportWriter):
             if step.statement != statement:
                 statement = step.statement
                 where = self.source.named(statement) if statement >= 0 else "the move to HOME, where it starts,"
-                lines += [
-                    "",
-                    matlab_comment(self.source.label(statement)),
-                    f"virbot_at = {matlab_text(f'{where} of {name}')};",
-                ]
-            lines += self._step(step)
-        return lines
+                yield ""
+                yield matlab_comment(self.source.label(statement))
+                yield f"virbot_at = {matlab_text(f'{where} of {name}')};"
+            yield from self._step(step)
 
     def _step(self, step: Step) -> list[str]:
         match step:
@@ -174,6 +175,7 @@ class ToolboxScriptWriter(ExportWriter):
         ]
 
 
+_LINES_PER_WRITE = 10_000
 _WAIT = "if ~ScorWaitForMove, " + _STOPPED.format(call="ScorWaitForMove") + " end"
 
 

@@ -193,7 +193,7 @@ def move_seconds(robot: RobotModel, travel: np.ndarray) -> np.ndarray:
 
 
 # Samples whose stretches are searched together: bounds the memory of the dense curve and of the probes.
-_SAMPLES_PER_BLOCK = 100_000
+_SAMPLES_PER_BLOCK = 20_000
 
 
 def _waypoints(

@@ -122,19 +122,28 @@ def joint_linear_errors(
     return np.maximum.reduceat(distance, offsets)
 
 
+# Points whose stretches ``greedy_points`` searches together: bounds the memory of the probes.
+POINTS_PER_BLOCK = 20_000
+
+
 def greedy_points(
     starts: np.ndarray, stops: np.ndarray, fits: Callable[[np.ndarray, np.ndarray], np.ndarray]
 ) -> np.ndarray:
-    """The points kept from each ``starts[k]`` to its ``stops[k]`` (``(K,)``, each stretch from one rest of the
-    arm to the next): each the furthest that ``fits`` from the one before (:func:`furthest_fits`), every
-    stretch at once; ``(P,)`` sorted, the starts and stops among them."""
+    """The points kept from each ``starts[k]`` to its ``stops[k]`` (``(K,)``, in order, each stretch from one
+    rest of the arm to the next): each the furthest that ``fits`` from the one before
+    (:func:`furthest_fits`), the stretches of about ``POINTS_PER_BLOCK`` points at once; ``(P,)`` sorted, the
+    starts and stops among them."""
     kept = [starts, stops]
-    at = starts.copy()
-    going = np.flatnonzero(at < stops)
-    while len(going):  # a pass per point kept in the longest stretch
-        at[going] = furthest_fits(at[going], stops[going], fits)
-        kept.append(at[going])
-        going = going[at[going] < stops[going]]
+    first = 0
+    while first < len(starts):
+        stop = max(int(np.searchsorted(stops, starts[first] + POINTS_PER_BLOCK, side="right")), first + 1)
+        at, ends = starts[first:stop].copy(), stops[first:stop]
+        going = np.flatnonzero(at < ends)
+        while len(going):  # a pass per point kept in the longest stretch
+            at[going] = furthest_fits(at[going], ends[going], fits)
+            kept.append(at[going])
+            going = going[at[going] < ends[going]]
+        first = stop
     return np.unique(np.concatenate(kept))
 
 

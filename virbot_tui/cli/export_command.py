@@ -78,7 +78,7 @@ def _joint_names(text: str) -> tuple[str, ...]:
 def export_program(options: argparse.Namespace) -> int:
     from ..core.check import check_workspace
     from ..core.diagnostics import counted
-    from ..core.files import reason
+    from ..core.file_targets import reason
     from ..core.planning import format_duration
     from ..core.visible import visible
     from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
@@ -93,10 +93,7 @@ def export_program(options: argparse.Namespace) -> int:
         return EXIT_USAGE
     if writes_over_the_workspace(options.out, options.file, "the export"):
         return EXIT_USAGE
-    loaded = load(options.file)
-    if isinstance(loaded, int):
-        return loaded
-    workspace, diagnostics = loaded
+    workspace, diagnostics = load(options.file)
     result = check_workspace(workspace, diagnostics, file_positions=True)
     print_diagnostics(result.diagnostics, options.file)
     if not result.ok:

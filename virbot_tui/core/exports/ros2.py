@@ -2,18 +2,18 @@
 between gripper commands (the gripper is not a joint of that controller), each a list of points with
 positions, velocities and a strictly increasing time from the stretch's start.
 
-Points: the samples of one time are merged (the controller refuses two points at the same time), every rest
-of the arm (the end of each move) is kept, and between rests the greedy search of ``decimation`` keeps the
-fewest points whose cubic Hermite segments (the controller's interpolation from positions and velocities)
-put the TCP within the tolerance of the plan at every planned sample's time and halfway between two, with no
-joint above its maximum speed or acceleration anywhere on the segment: the arm's limits, and no more than
-scorbot_ros2's ER-4pc controller allows. A goal whose time its message cannot hold is refused.
+Points: the samples of one time are merged (the controller refuses two points at the same time), every rest of
+the arm (the end of each move) is kept, and between rests the greedy search of ``batch_fit`` (every stretch
+between two rests at once, in blocks) keeps the fewest points whose cubic Hermite segments (the controller's
+interpolation from positions and velocities) put the TCP within the tolerance of the plan at every planned
+sample's time and halfway between two, with no joint above its maximum speed or acceleration anywhere on the
+segment: the arm's limits, and no more than scorbot_ros2's ER-4pc controller allows (checked in closed form,
+``decimation.within_limits``). A goal whose time its message cannot hold is refused.
 Units: degrees, deg/s and seconds here; the writer turns them into radians.
 """
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -23,7 +23,8 @@ from ..diagnostics import EXPORT_REFUSED, Diagnostic
 from ..planning import Samples
 from ..robot import RobotModel
 from ..statements import Gripper, Statement
-from .decimation import SplineStretch, furthest_fit, hermite_fits, spline_peaks, within_limits
+from .batch_fit import furthest_fits, greedy_points, hermite_fits
+from .decimation import SplineStretch, spline_peaks, within_limits
 
 NANOSECONDS = 1_000_000_000
 # builtin_interfaces/Duration: ``int32 sec`` and ``uint32 nanosec`` (below a second here).
@@ -142,26 +143,33 @@ def _goal(
         np.minimum(robot.max_joint_speed, CONTROLLER_SPEED_LIMIT),
         np.minimum(robot.max_joint_acceleration, CONTROLLER_ACCELERATION_LIMIT),
     )
-    chosen = [0]
-    for stop_point in np.flatnonzero(rests)[1:].tolist():  # a loop per point kept, not per sample
-        while chosen[-1] < stop_point:
-            chosen.append(_next_point(stretch, tolerance, chosen[-1], stop_point))
-    picked = np.array(chosen)
-    peaks = np.array([spline_peaks(stretch, a, b) for a, b in itertools.pairwise(chosen)])  # (K-1, 2, 5)
+    rest_points = np.flatnonzero(rests)
+    picked = greedy_points(
+        rest_points[:-1], rest_points[1:], lambda a, b, guess: _next_points(stretch, tolerance, a, b, guess)
+    )
+    speed, acceleration = spline_peaks(stretch, picked[:-1], picked[1:])  # (K-1, 5) each
     return (
         stretch.joints[picked],
         stretch.velocities[picked],
         nanoseconds[last_of_run][picked],
-        peaks[:, 0].max(axis=0),
-        peaks[:, 1].max(axis=0),
+        speed.max(axis=0),
+        acceleration.max(axis=0),
     )
 
 
-def _next_point(stretch: SplineStretch, tolerance: float, a: int, last: int) -> int:
-    """The furthest point after ``a`` (at most ``last``) to keep: within the tolerance and the limits; where
-    even the spline to the next point breaks a limit (the plan itself does there), within the tolerance
-    alone, so that the controller gets the smoothest spline the plan allows rather than every sample."""
-    b = furthest_fit(a, last, lambda b: hermite_fits(stretch, tolerance, a, b))
-    if b == a + 1 < last and not within_limits(stretch, a, b):
-        b = furthest_fit(a, last, lambda b: hermite_fits(stretch, tolerance, a, b, limited=False))
+def _next_points(
+    stretch: SplineStretch, tolerance: float, a: np.ndarray, last: np.ndarray, guess: np.ndarray
+) -> np.ndarray:
+    """``(M,)``: the furthest point after each ``a`` (at most its ``last``) to keep: within the tolerance and
+    the limits; where even the spline to the next point breaks a limit (the plan itself does there), within
+    the tolerance alone, so that the controller gets the smoothest spline the plan allows rather than every
+    sample. ``guess``: the reach to try first (see :func:`~.batch_fit.furthest_fits`)."""
+    b = furthest_fits(a, last, lambda x, y: hermite_fits(stretch, tolerance, x, y), guess)
+    strained = np.flatnonzero((b == a + 1) & (b < last))
+    strained = strained[~within_limits(stretch, a[strained], b[strained])]
+    if len(strained):
+        loose = furthest_fits(
+            a[strained], last[strained], lambda x, y: hermite_fits(stretch, tolerance, x, y, limited=False)
+        )
+        b[strained] = loose
     return b

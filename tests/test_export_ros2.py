@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from export_helpers import PICK_PLACE, REPOSITORY, export, joints_at, line_of, planned, workspace
 from ros2_goals import (
     ACCELERATION_LIMIT,
@@ -205,3 +206,66 @@ def test_bad_joint_names_are_a_usage_error(tmp_path, capsys):
     for names in ("a,b,c,d", "a,b,c,d,d", "a,b,c,d,9e"):
         code, out, err = export(capsys, PICK_PLACE, "--to", "ros2", "--joint-names", names)
         assert (code, out) == (2, "") and "--joint-names" in err
+
+
+class _Flow(list):
+    pass
+
+
+class _FlowMap(dict):
+    pass
+
+
+class _PyYamlDumper(yaml.SafeDumper):
+    pass
+
+
+_PyYamlDumper.add_representer(_Flow, lambda d, data: d.represent_sequence("tag:yaml.org,2002:seq", data, True))
+_PyYamlDumper.add_representer(_FlowMap, lambda d, data: d.represent_mapping("tag:yaml.org,2002:map", data, True))
+
+
+def pyyaml_text(document: dict) -> str:
+    """What PyYAML writes for a goal document: each point's rows and its time on one line."""
+    trajectory = document["trajectory"]
+    points = [
+        {
+            "positions": _Flow(p["positions"]),
+            "velocities": _Flow(p["velocities"]),
+            "time_from_start": _FlowMap(p["time_from_start"]),
+        }
+        for p in trajectory["points"]
+    ]
+    flowing = {"trajectory": {"joint_names": _Flow(trajectory["joint_names"]), "points": points}}
+    return yaml.dump(flowing, Dumper=_PyYamlDumper, sort_keys=False, default_flow_style=False, width=1000)
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_each_goal_is_the_text_pyyaml_writes_for_it_even_with_names_yaml_would_read_as_values(tmp_path, capsys, name):
+    out = tmp_path / "goal.yaml"
+    names = "true,null,On,y,_x"
+    code, _, err = export(capsys, REPOSITORY / "programs" / name, "--to", "ros2", "--joint-names", names, "--out", out)
+    assert code == 0, err
+    for file in goal_files(out):
+        document = single_document(file)
+        assert document["trajectory"]["joint_names"] == names.split(",")
+        body = "".join(line for line in file.read_text().splitlines(keepends=True) if not line.startswith("#"))
+        assert body == pyyaml_text(document)
+
+
+def test_the_points_writer_writes_tiny_huge_and_negative_zero_floats_as_pyyaml_does_a_point_at_a_time_too(
+    monkeypatch,
+):
+    from virbot_tui.core.exports import TrajectoryGoal
+    from virbot_tui.output import ros2_yaml
+    from virbot_tui.output.ros2_yaml import _points
+
+    joints = np.degrees([[1e-9, 5e-9, -0.0, 1e16, 0.1], [2.5, -3.0, 1e-5, 123456.789, -1e-8]])
+    goal = TrajectoryGoal(joints, -joints, np.array([0, 2_147_483_647_999_999_999]), np.zeros(5), np.zeros(5), (), ())
+    text = "trajectory:\n  joint_names: [a, b, c, d, e]\n  points:\n" + "".join(_points(goal))
+    document = yaml.safe_load(text)
+    assert document["trajectory"]["points"][1]["time_from_start"] == {"sec": 2_147_483_647, "nanosec": 999_999_999}
+    np.testing.assert_allclose(document["trajectory"]["points"][0]["positions"], [1e-9, 5e-9, 0, 1e16, 0.1])
+    assert "[1.0e-09, 5.0e-09, -0.0, 1.0e+16, 0.1]" in text
+    assert text == pyyaml_text(document)
+    monkeypatch.setattr(ros2_yaml, "POINTS_PER_WRITE", 1)
+    assert len(list(_points(goal))) == 2 and "".join(_points(goal)) == text.split("points:\n")[1]

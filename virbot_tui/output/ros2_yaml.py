@@ -3,15 +3,18 @@ between gripper commands, each under a header that says what comes before it, wh
 the units; with several goals, a shell script that sends them in turn and stops at each gripper command.
 
 Layout: one goal is the file ``--out`` names (or stdout). Several goals need a regular file's name,
-``goal.yaml``: they become ``goal.1.yaml``, ``goal.2.yaml`` … beside it, and ``goal.sh`` sends them (the
-file ``goal.yaml`` itself is left as it was). Written with PyYAML; every text from outside (the file name,
-the statements) goes into a comment through ``visible`` and into the script through ``shlex.quote``.
+``goal.yaml``: they become ``goal.1.yaml``, ``goal.2.yaml`` … beside it, and ``goal.sh`` sends them (the file
+``goal.yaml`` itself is left as it was). Written as PyYAML writes it (the points by our own writer, the same
+text many times faster); every text from outside (the file name, the statements) goes into a comment through
+``visible`` and into the script through ``shlex.quote``.
 """
 
 from __future__ import annotations
 
 import os
 import shlex
+from collections.abc import Iterator
+from typing import BinaryIO
 
 import numpy as np
 import yaml
@@ -32,19 +35,12 @@ class _Flow(list):
     """A list written on one line, ``[a, b, c]``: a point's five joints read as one row."""
 
 
-class _FlowMap(dict):
-    """A mapping written on one line, ``{sec: 1, nanosec: 500000000}``."""
-
-
 class _GoalDumper(_BaseDumper):  # type: ignore[misc, valid-type]
     pass
 
 
 _GoalDumper.add_representer(
     _Flow, lambda dumper, data: dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=True)
-)
-_GoalDumper.add_representer(
-    _FlowMap, lambda dumper, data: dumper.represent_mapping("tag:yaml.org,2002:map", data, flow_style=True)
 )
 
 
@@ -71,18 +67,18 @@ class TrajectoryGoalsYaml(ExportWriter):
         self.points = found.points
         count = len(found.goals)
         if count <= 1:
-            text = self._header(found, 1, "")
+            self.handle.write(self._header(found, 1, "").encode())
             if count == 1:
-                text += self._document(found.goals[0])
-            self.handle.write(text.encode())
+                self._document(self.handle, found.goals[0])
             return
         destination = self.destination
         if destination is None or not destination.atomic:
             raise ExportRefused([self._needs_files(found, destination.name if destination else "stdout")])
         paths, script = goal_files(destination.name, count)
         for number, path in enumerate(paths, start=1):
-            text = self._header(found, number, os.path.basename(path)) + self._document(found.goals[number - 1])
-            destination.beside(path).handle.write(text.encode())
+            handle = destination.beside(path).handle
+            handle.write(self._header(found, number, os.path.basename(path)).encode())
+            self._document(handle, found.goals[number - 1])
         destination.beside(script).handle.write(self._script(found, paths, script).encode())
         destination.instead()
         self.written = f"{paths[0]} … {paths[-1]} and {script}"
@@ -146,20 +142,14 @@ class TrajectoryGoalsYaml(ExportWriter):
         done = " and ".join(self.source.named(index) for index in found.trailing)
         return [f"# After it, {done}: nothing moves after it; the program ends."]
 
-    def _document(self, goal: TrajectoryGoal) -> str:
-        positions = np.round(np.radians(goal.joints), 9).tolist()
-        velocities = np.round(np.radians(goal.velocities), 9).tolist()
-        seconds, nanoseconds = np.divmod(goal.nanoseconds, NANOSECONDS)
-        points = [
-            {
-                "positions": _Flow(p),
-                "velocities": _Flow(v),
-                "time_from_start": _FlowMap(sec=s, nanosec=n),
-            }
-            for p, v, s, n in zip(positions, velocities, seconds.tolist(), nanoseconds.tolist(), strict=True)
-        ]
-        document = {"trajectory": {"joint_names": _Flow(self.options.joint_names), "points": points}}
-        return yaml.dump(document, Dumper=_GoalDumper, sort_keys=False, default_flow_style=False, width=1000)
+    def _document(self, handle: BinaryIO, goal: TrajectoryGoal) -> None:
+        """The goal's YAML document, as PyYAML writes it (the joint names through PyYAML, which quotes a name
+        it would read as something else, such as ``true``; the points by :func:`_points`, far faster), into
+        ``handle`` a block of points at a time."""
+        names = yaml.dump(_Flow(self.options.joint_names), Dumper=_GoalDumper, width=1000).rstrip("\n")
+        handle.write(f"trajectory:\n  joint_names: {names}\n  points:\n".encode())
+        for text in _points(goal):
+            handle.write(text.encode())
 
     def _script(self, found: TrajectoryGoals, paths: list[str], script: str) -> str:
         """A POSIX shell script that sends every goal in turn from its file beside it, stops after any goal
@@ -209,3 +199,37 @@ class TrajectoryGoalsYaml(ExportWriter):
         done = " then ".join(self.source.named(index) for index in grips)
         last = "open" if self.source.statements[grips[-1]].open else "close"
         return f"Now {done}: {last} the gripper."
+
+
+# Points written at a time: the text of a long goal is never whole in memory.
+POINTS_PER_WRITE = 10_000
+
+
+def _points(goal: TrajectoryGoal) -> Iterator[str]:
+    """The goal's ``points`` as block-sequence items, in the text PyYAML writes for them, ``POINTS_PER_WRITE``
+    at a time: positions and velocities in radians rounded to 9 decimals, flow lists of floats written as
+    PyYAML writes a float."""
+    for first in range(0, len(goal.nanoseconds), POINTS_PER_WRITE):
+        rows = slice(first, first + POINTS_PER_WRITE)
+        positions = _floats(np.round(np.radians(goal.joints[rows]), 9))
+        velocities = _floats(np.round(np.radians(goal.velocities[rows]), 9))
+        seconds, nanoseconds = np.divmod(goal.nanoseconds[rows], NANOSECONDS)
+        yield "".join(
+            f"  - positions: [{p}]\n    velocities: [{v}]\n    time_from_start: {{sec: {s}, nanosec: {n}}}\n"
+            for p, v, s, n in zip(positions, velocities, seconds.tolist(), nanoseconds.tolist(), strict=True)
+        )
+
+
+def _floats(values: np.ndarray) -> list[str]:
+    """``(K, 5)`` -> ``K`` rows ``a, b, c, d, e``, each float as PyYAML's representer writes it: ``repr``, with
+    ``.0`` before an exponent that has no dot (``1.0e-09``: YAML 1.1 reads ``1e-09`` as a string)."""
+    return [", ".join(map(_float, row)) for row in values.tolist()]
+
+
+def _float(value: float) -> str:
+    if value != value:
+        return ".nan"
+    if value in (np.inf, -np.inf):
+        return ".inf" if value > 0 else "-.inf"
+    text = repr(value).lower()
+    return text.replace("e", ".0e", 1) if "e" in text and "." not in text else text

@@ -126,6 +126,17 @@ def joint_linear_errors(
 POINTS_PER_BLOCK = 20_000
 
 
+def stretch_blocks(starts: np.ndarray, stops: np.ndarray) -> list[tuple[int, int]]:
+    """The stretches ``starts[k] … stops[k]`` (``(K,)``, in order) in blocks of about ``POINTS_PER_BLOCK``
+    points: ``(first, stop)``, the stretches ``first … stop-1``, each block at least one stretch."""
+    blocks, first = [], 0
+    while first < len(starts):
+        stop = max(int(np.searchsorted(stops, starts[first] + POINTS_PER_BLOCK, side="right")), first + 1)
+        blocks.append((first, stop))
+        first = stop
+    return blocks
+
+
 def greedy_points(
     starts: np.ndarray, stops: np.ndarray, reach: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 ) -> np.ndarray:
@@ -135,9 +146,7 @@ def greedy_points(
     stretch, 0 at its start), the stretches of about ``POINTS_PER_BLOCK`` points at once; ``(P,)`` sorted, the
     starts and stops among them."""
     kept = [starts, stops]
-    first = 0
-    while first < len(starts):
-        stop = max(int(np.searchsorted(stops, starts[first] + POINTS_PER_BLOCK, side="right")), first + 1)
+    for first, stop in stretch_blocks(starts, stops):
         at, ends = starts[first:stop].copy(), stops[first:stop]
         before = np.zeros(len(at), dtype=np.int64)
         going = np.flatnonzero(at < ends)
@@ -147,7 +156,6 @@ def greedy_points(
             at[going] = found
             kept.append(found)
             going = going[found < ends[going]]
-        first = stop
     return np.unique(np.concatenate(kept))
 
 

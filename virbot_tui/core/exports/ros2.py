@@ -23,7 +23,7 @@ from ..diagnostics import EXPORT_REFUSED, Diagnostic
 from ..planning import Samples
 from ..robot import RobotModel
 from ..statements import Gripper, Statement
-from .batch_fit import furthest_fits, greedy_points, hermite_fits
+from .batch_fit import furthest_fits, greedy_points, hermite_fits, stretch_blocks
 from .decimation import SplineStretch, spline_peaks, within_limits
 
 NANOSECONDS = 1_000_000_000
@@ -71,34 +71,40 @@ def trajectory_goals(
     samples: Samples, statements: Sequence[Statement], robot: RobotModel, tolerance: float
 ) -> TrajectoryGoals:
     """The goals of a clean plan's ``samples``; ``tolerance`` in mm (see the module's docstring)."""
-    refusals = _too_long(samples, statements)
+    gripping = _gripping(samples, statements)
+    refusals = _too_long(samples, statements, gripping)
     if refusals:
         return TrajectoryGoals([], (), refusals)
-    grips = np.flatnonzero([_is_gripper(statements, s) for s in samples.statement.tolist()])
+    grips = np.flatnonzero(gripping)
     starts = [0, *grips.tolist()]
     stops = [*grips.tolist(), len(samples)]
-    velocities = samples.joint_velocities()
     ends = samples.move_ends()
     goals: list[TrajectoryGoal] = []
     pending: list[int] = []
     for start, stop in zip(starts, stops, strict=True):
         if start > 0:
             pending.append(int(samples.statement[start]))
-        goal = _goal(samples, velocities, ends, start, stop, robot, tolerance)
+        goal = _goal(samples, ends, start, stop, robot, tolerance)
         if goal is None:
             continue
         index = samples.statement[start:stop]
-        moving = [int(s) for s in dict.fromkeys(index.tolist()) if s >= 0 and not _is_gripper(statements, s)]
+        found, first = np.unique(index, return_index=True)
+        moving = [s for s in found[np.argsort(first)].tolist() if s >= 0 and not _is_gripper(statements, s)]
         goals.append(TrajectoryGoal(*goal, after=tuple(pending), statements=tuple(moving)))
         pending = []
     return TrajectoryGoals(goals, tuple(pending), [])
 
 
-def _too_long(samples: Samples, statements: Sequence[Statement]) -> list[Diagnostic]:
+def _gripping(samples: Samples, statements: Sequence[Statement]) -> np.ndarray:
+    """``(N,)`` bool: the samples of gripper statements (a look-up per statement, not per sample)."""
+    gripper = np.array([isinstance(statement, Gripper) for statement in statements] + [False], dtype=bool)
+    return gripper[np.where(samples.statement >= 0, samples.statement, len(statements))]
+
+
+def _too_long(samples: Samples, statements: Sequence[Statement], gripping: np.ndarray) -> list[Diagnostic]:
     """An error at the first statement whose samples come later after their goal's start than a ROS
     ``time_from_start`` holds (only a goal's own time counts, and a goal starts at each gripper command)."""
-    grips = np.array([_is_gripper(statements, s) for s in samples.statement.tolist()], dtype=bool)
-    starts = samples.t[np.maximum.accumulate(np.where(grips, np.arange(len(samples)), 0))]
+    starts = samples.t[np.maximum.accumulate(np.where(gripping, np.arange(len(samples)), 0))]
     late = np.flatnonzero(samples.t - starts > LONGEST_GOAL_SECONDS)
     if len(late) == 0:
         return []
@@ -116,15 +122,13 @@ def _is_gripper(statements: Sequence[Statement], index: int) -> bool:
 
 
 def _goal(
-    samples: Samples,
-    velocities: np.ndarray,
-    ends: np.ndarray,
-    start: int,
-    stop: int,
-    robot: RobotModel,
-    tolerance: float,
+    samples: Samples, ends: np.ndarray, start: int, stop: int, robot: RobotModel, tolerance: float
 ) -> tuple[np.ndarray, ...] | None:
-    """The points of samples ``start … stop-1``, or None when they are one point (nothing moves, no time)."""
+    """The points of samples ``start … stop-1``, or None when they are one point (nothing moves, no time).
+
+    The stretches between rests are searched about ``POINTS_PER_BLOCK`` points at a time, each block's
+    points, velocities and planned TCP made for it alone: the memory of a long goal stays that of a block
+    besides the samples themselves."""
     nanoseconds = np.rint((samples.t[start:stop] - samples.t[start]) * NANOSECONDS).astype(np.int64)
     # the last sample of each run of one time stands for the run; the arm rests wherever a move ended in it
     last_of_run = np.flatnonzero(np.append(np.diff(nanoseconds) > 0, True))
@@ -134,26 +138,47 @@ def _goal(
     rests = np.zeros(len(last_of_run), dtype=bool)
     rests[run_of[ends[start:stop]]] = True
     rests[[0, -1]] = True
-    kept = start + last_of_run
-    stretch = SplineStretch.of(
-        robot,
-        nanoseconds[last_of_run] / NANOSECONDS,
-        samples.joints[kept],
-        np.where(rests[:, None], 0.0, velocities[kept]),
-        np.minimum(robot.max_joint_speed, CONTROLLER_SPEED_LIMIT),
-        np.minimum(robot.max_joint_acceleration, CONTROLLER_ACCELERATION_LIMIT),
-    )
+    del run_of
     rest_points = np.flatnonzero(rests)
-    picked = greedy_points(
-        rest_points[:-1], rest_points[1:], lambda a, b, guess: _next_points(stretch, tolerance, a, b, guess)
-    )
-    speed, acceleration = spline_peaks(stretch, picked[:-1], picked[1:])  # (K-1, 5) each
+    speed_limit = np.minimum(robot.max_joint_speed, CONTROLLER_SPEED_LIMIT)
+    acceleration_limit = np.minimum(robot.max_joint_acceleration, CONTROLLER_ACCELERATION_LIMIT)
+    parts: list[tuple[np.ndarray, ...]] = []
+    for first, last in stretch_blocks(rest_points[:-1], rest_points[1:]):
+        a, b = int(rest_points[first]), int(rest_points[last])  # the block's points a … b, both rests
+        kept = start + last_of_run[a : b + 1]
+        # its samples alone: a velocity is 0 at a rest, and no other point of the block is at its ends
+        moving = samples.view(int(kept[0]), int(kept[-1]) + 1).joint_velocities()[kept - kept[0]]
+        stretch = SplineStretch.of(
+            robot,
+            nanoseconds[kept - start] / NANOSECONDS,
+            samples.joints[kept],
+            np.where(rests[a : b + 1, None], 0.0, moving),
+            speed_limit,
+            acceleration_limit,
+        )
+        picked = greedy_points(
+            rest_points[first:last] - a,
+            rest_points[first + 1 : last + 1] - a,
+            lambda x, y, guess, stretch=stretch: _next_points(stretch, tolerance, x, y, guess),
+        )
+        speed, acceleration = spline_peaks(stretch, picked[:-1], picked[1:])  # (k-1, 5) each
+        skip = 1 if parts else 0  # the block's first point ends the block before
+        parts.append(
+            (
+                stretch.joints[picked[skip:]],
+                stretch.velocities[picked[skip:]],
+                nanoseconds[kept[picked[skip:]] - start],
+                speed.max(axis=0),
+                acceleration.max(axis=0),
+            )
+        )
+    joints, velocities, times, speeds, accelerations = zip(*parts, strict=True)
     return (
-        stretch.joints[picked],
-        stretch.velocities[picked],
-        nanoseconds[last_of_run][picked],
-        speed.max(axis=0),
-        acceleration.max(axis=0),
+        np.concatenate(joints),
+        np.concatenate(velocities),
+        np.concatenate(times),
+        np.max(speeds, axis=0),
+        np.max(accelerations, axis=0),
     )
 
 

@@ -60,7 +60,7 @@ MOVE_TIME_RESOLUTION_S = 0.001
 _ROUND_TRIP_DEG = 1e-4
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SetSpeed:
     """``ScorSetSpeed(percent)``: the speed of the first move, from wherever the arm is to the program's start."""
 
@@ -68,7 +68,7 @@ class SetSpeed:
     statement: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Waypoint:
     """A joint-linear move to ``joints`` ``(5,)`` degrees, reached at ``t`` s in the plan, taking ``seconds``
     (``ScorSetMoveTime``; 0: at the speed set, for the first move)."""
@@ -79,14 +79,14 @@ class Waypoint:
     seconds: float = 0.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SetGripper:
     open: bool
     t: float  # when the plan has it done
     statement: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Hold:
     """WAIT: the arm keeps still for ``seconds``."""
 
@@ -131,15 +131,15 @@ def toolbox_script(
     moving = np.array([not isinstance(kind, Gripper | Wait) for kind in kinds], dtype=bool)
     reached, worst = _waypoints(samples, rests, robot, tolerance, ends[moving])
     stretch = np.cumsum(moving) - 1  # each move end's stretch, among the moving ones
-    times = samples.t.tolist()
+    times = samples.t  # read a step at a time: a list of every sample's time would outweigh the steps
     for end, statement, moves, k in zip(ends.tolist(), kinds, moving.tolist(), stretch.tolist(), strict=True):
         index = int(samples.statement[end])
         if isinstance(statement, Gripper):
-            steps.append(SetGripper(statement.open, times[end], index))
+            steps.append(SetGripper(statement.open, float(times[end]), index))
         elif isinstance(statement, Wait):
-            steps.append(Hold(statement.seconds, times[end], index))
+            steps.append(Hold(statement.seconds, float(times[end]), index))
         elif moves:
-            steps += [Waypoint(samples.joints[b].copy(), times[b], index) for b in reached[k]]
+            steps += [Waypoint(samples.joints[b].copy(), float(times[b]), index) for b in reached[k]]
             if worst[k] > tolerance:
                 diagnostics.append(_tolerance_warning(statement, float(worst[k]), tolerance))
     steps = _timed(steps, robot)
@@ -155,30 +155,25 @@ def _percent(value: float) -> int:
 def _timed(steps: list[Step], robot: RobotModel) -> list[Step]:
     """``steps`` with every waypoint after the first given its move's time: from the step before (where the
     arm was, or the gripper command or WAIT it waited for) to the waypoint, as planned, or longer where the
-    joints cannot make it from rest to rest in that time."""
-    indexes, starts, before = [], [], []
-    arm, previous = None, 0.0
-    for k, step in enumerate(steps):
-        if isinstance(step, Waypoint):
-            if arm is not None:
-                indexes.append(k)
-                starts.append(previous)
-                before.append(arm)
-            arm = step.joints
-        if not isinstance(step, SetSpeed):
-            previous = step.t
-    if not indexes:
+    joints cannot make it from rest to rest in that time. The waypoints are replaced in ``steps`` itself."""
+    kinds = np.array([isinstance(step, Waypoint) for step in steps], dtype=bool)
+    timed = np.array([not isinstance(step, SetSpeed) for step in steps], dtype=bool)  # steps with a time
+    waypoints = np.flatnonzero(kinds)
+    if len(waypoints) < 2:
         return steps
-    after = np.array([steps[k].joints for k in indexes])
-    ends = np.array([steps[k].t for k in indexes])
-    planned = np.maximum(ends - np.array(starts), move_seconds(robot, after - np.array(before)))
+    indexes = waypoints[1:]
+    joints = np.array([steps[k].joints for k in waypoints.tolist()])  # (W, 5)
+    t = np.array([step.t if not isinstance(step, SetSpeed) else np.nan for step in steps])
+    # the time of the last timed step before each one (that of the program's start before the first)
+    last_timed = np.maximum.accumulate(np.where(timed, np.arange(len(steps)), -1))
+    previous = np.concatenate([[0.0], np.where(last_timed >= 0, t[np.maximum(last_timed, 0)], 0.0)[:-1]])
+    planned = np.maximum(t[indexes] - previous[indexes], move_seconds(robot, joints[1:] - joints[:-1]))
     # ScorSetMoveTime.m gives the controller whole milliseconds
     seconds = np.maximum(np.ceil(planned / MOVE_TIME_RESOLUTION_S - 1e-9), 1) * MOVE_TIME_RESOLUTION_S
-    timed = list(steps)
-    for k, value in zip(indexes, seconds.tolist(), strict=True):
-        step = timed[k]
-        timed[k] = Waypoint(step.joints, step.t, step.statement, value)
-    return timed
+    for k, value in zip(indexes.tolist(), seconds.tolist(), strict=True):
+        step = steps[k]
+        steps[k] = Waypoint(step.joints, step.t, step.statement, value)
+    return steps
 
 
 def move_seconds(robot: RobotModel, travel: np.ndarray) -> np.ndarray:

@@ -126,7 +126,7 @@ def _goal(
 ) -> tuple[np.ndarray, ...] | None:
     """The points of samples ``start … stop-1``, or None when they are one point (nothing moves, no time).
 
-    The stretches between rests are searched about ``POINTS_PER_BLOCK`` points at a time, each block's
+    The stretches between rests are searched about ``batch_fit.POINTS_PER_BLOCK`` points at a time, each block's
     points, velocities and planned TCP made for it alone: the memory of a long goal stays that of a block
     besides the samples themselves."""
     nanoseconds = np.rint((samples.t[start:stop] - samples.t[start]) * NANOSECONDS).astype(np.int64)

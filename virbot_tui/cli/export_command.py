@@ -4,7 +4,6 @@ fixed-rate CSV (the formats are ``virbot_tui.output.exports``')."""
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 
 from .common import (
@@ -16,6 +15,7 @@ from .common import (
     parameter_type,
     print_diagnostics,
     say,
+    tell,
     write_failed,
     writes_over_the_workspace,
 )
@@ -92,7 +92,6 @@ def export_program(options: argparse.Namespace) -> int:
     from ..core.diagnostics import counted
     from ..core.file_targets import reason
     from ..core.planning import format_duration
-    from ..core.visible import visible
     from ..output.exports import EXPORT_FORMATS, CannotOpen, ExportOptions, ExportRefused, export_checked
 
     started = time.perf_counter()
@@ -122,9 +121,8 @@ def export_program(options: argparse.Namespace) -> int:
     except OSError as error:
         return write_failed(output_name(options.out), error)
     print_diagnostics(done.warnings, options.file)
-    print(
-        f"{visible(options.file)}: {counted(done.count, done.noun)} ({options.to}), the program taking "
+    tell(
+        f"{options.file}: {counted(done.count, done.noun)} ({options.to}), the program taking "
         f"{format_duration(result.plan.duration)}, {time.perf_counter() - started:.2f} s -> {done.destination}",
-        file=sys.stderr,
     )
     return EXIT_OK

@@ -31,6 +31,7 @@ def test_an_export_goes_to_stdout_or_replaces_the_file_keeping_its_mode(tmp_path
     program = workspace(tmp_path, "GP P6;\nGS FRONT P1 P2 P3 P4;\nHOME;\n") if to == "ros2" else PICK_PLACE
     code, stdout, err = export(capsys, program, "--to", to)
     assert code == 0 and stdout and f"({to}), the program taking" in err and err.rstrip().endswith("stdout")
+    assert to == "ros2" or "the program taking 37.6 s" in err
     out = tmp_path / "robot.out"
     out.write_text("old\n")
     out.chmod(0o640)

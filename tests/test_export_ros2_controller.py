@@ -14,7 +14,6 @@ from ros2_goals import (
     BUNDLED,
     GENTLE,
     SPEED_LIMIT,
-    TIME_LAW_WITHOUT_JOINT_ACCELERATIONS,
     distance_to_path,
     goal_files,
     points_of,
@@ -42,17 +41,10 @@ def executed_distances(capsys, program: Path, out: Path, tolerance: float) -> li
     return distances
 
 
-# deburr.toml strays 2.7 mm today: within, though its plan too asks for more than the joints have
-STRAYING = {"demo.toml", "mixed.toml", "pick_place.toml"}
-
-
-@pytest.mark.parametrize(
-    "name",
-    [pytest.param(name, marks=TIME_LAW_WITHOUT_JOINT_ACCELERATIONS if name in STRAYING else ()) for name in BUNDLED],
-)
+@pytest.mark.parametrize("name", BUNDLED)
 def test_every_bundled_program_executed_by_the_controller_stays_near_its_path(tmp_path, capsys, name):
-    """Today demo.toml strays 3.8 mm, mixed.toml 15 mm, pick_place.toml 4.5 mm: their plans ask the joints
-    for more acceleration than the ER-4pc controller gives."""
+    """1.02, 1.01, 1.18 and 1.16 mm now; before the time law honoured the joints' accelerations, demo.toml
+    strayed 3.8 mm, mixed.toml 15 mm, pick_place.toml 4.5 mm (their plans asked for more than the ER-4pc gives)."""
     distances = executed_distances(capsys, REPOSITORY / "programs" / name, tmp_path / "goal.yaml", 1.0)
     assert max(distances) <= 1.0 + LAG, distances
 

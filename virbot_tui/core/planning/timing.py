@@ -4,22 +4,24 @@ Every move starts and ends at rest (joins are C0). Three kinds of move:
 
 - **Path moves** (GS, GP, the implicit straight move): the path coordinate ``s`` is the TCP's arc length (mm)
   along the samples. The TCP runs at ``speed`` and ramps at ``acceleration`` along ``s``; wherever a joint
-  would pass its maximum speed, the TCP slows just enough. Each interval k between samples k−1 and k gets the
+  would pass its maximum speed or acceleration (q̈ = q′·s̈ + q″·ṡ², ``profiles.joint_terms`` and
+  ``sample_bounds``), the TCP slows just enough. Each interval k between samples k−1 and k gets the
   cap ``min(speed, Δs_k / r_k)`` with ``r_k = max_j |Δq_kj| / qdot_max_j`` (the time the interval's fastest
-  joint needs); a sample's cap is the lower of its two intervals' (0 at the move's ends). The fastest speed
-  profile under those caps and the acceleration is, in squared speed ``w = v²``,
-  ``w_i = min_k (V_k² + 2a|s_i − s_k|)``: a forward pass (a running minimum of ``V² − 2as``, taken as the
-  running maximum of ``2as + speed² − V²``) and a backward one (of ``V² + 2as``, reversed), closed forms
-  with no loop per sample. Between two samples the TCP
-  accelerates, cruises at the interval's cap and decelerates (a trapezoid in the interval, exact for a
-  straight line at any granularity); no interval is shorter than ``r_k``, so no joint passes its maximum
-  even where the TCP stands still and only the gripper turns.
+  joint needs, and lower where a joint turns back: ``profiles.reversal_caps``); a sample's cap is the lower
+  of its two intervals' (0 at the move's ends) and of its own and its neighbours' bend caps. The fastest
+  speed profile under those caps and each interval's acceleration a_k is, in squared speed ``w = v²``,
+  ``w_i = min_k (V_k² + 2|S_i − S_k|)`` with ``S`` the running sum of ``a_k·d_k`` (speeding up and slowing
+  down each their own): a forward pass (a running minimum of ``V² − 2S``, taken as the running maximum of
+  ``2S + speed² − V²``) and a backward one (of ``V² + 2S``, reversed), closed forms with no loop per
+  sample. Between two samples the TCP accelerates, cruises at the interval's cap and decelerates (a
+  trapezoid in the interval, exact for a straight line at any granularity); no interval is shorter than
+  ``r_k``, so no joint passes its maximum even where the TCP stands still and only the gripper turns.
 - **Joint moves** (HOME, the elbow change): every joint follows the same trapezoid in the move's progress
   ``u`` (0 … 1): at most ``joint_speed`` percent of each joint's maximum speed and its maximum acceleration,
   so all joints start and stop together; the samples' times invert that profile in closed form.
 - **Holds** (OPEN, CLOSE, WAIT): the move's one sample comes ``seconds`` after the one before.
 
-Streaming: a sample's backward-pass value only depends on the samples within ``speed² / a`` ahead of it
+Streaming: a sample's backward-pass value only depends on the samples within ``speed²`` of 2S ahead of it
 (twice the braking distance: further terms exceed the sample's own by ``speed²`` at least), so a
 :class:`Clock` fed chunk by chunk holds back only the samples whose look-ahead is not yet known, and gives
 every sample the same bits, whatever the chunks.
@@ -39,12 +41,16 @@ from .laws import HoldLaw, JointLaw, MoveLaw, PathLaw
 from .profiles import (
     backward_pass,
     forward_pass,
+    hold_to_bends,
     interval_caps,
     interval_times,
+    joint_terms,
+    reversal_caps,
+    sample_bounds,
     sample_caps,
     trapezoid_times,
 )
-from .steps import STEP_BLOCK, StepsAsNeeded, steps_for
+from .steps import STEP_BLOCK, STEPS, StepsAsNeeded, steps_for
 
 # A sample runs "at" its joint cap when its squared speed is this close to the cap's.
 _AT_CAP = 1.0 - 1e-9
@@ -57,23 +63,27 @@ _BLOCK = STEP_BLOCK
 @dataclass(slots=True)
 class Timed:
     """A run of ``count`` consecutive rows whose times are now written; ``limited`` ``(k,)`` the rows among
-    them (from 0) where a joint's maximum speed holds the TCP below the set speed, ``speed`` ``(k,)`` the
-    TCP's speed there (mm/s)."""
+    them (from 0) where a joint's limits hold the TCP below the set speed, ``speed`` ``(k,)`` the TCP's speed
+    there (mm/s) and ``by_acceleration`` ``(k,)`` whether a joint's acceleration holds it there (its speed
+    otherwise)."""
 
     count: int
     limited: np.ndarray
     speed: np.ndarray
+    by_acceleration: np.ndarray
 
 
-_NONE_LIMITED = (np.empty(0, dtype=np.intp), np.empty(0))
+_NONE_LIMITED = (np.empty(0, dtype=np.intp), np.empty(0), np.empty(0, dtype=bool))
 
 
 class _Window:
     """Per-sample numbers of the path move's samples not timed yet, in growable columns (the first ``known``
-    have their own cap and forward pass), and the work arrays of their timing, made once."""
+    have their caps, their intervals' accelerations and their forward pass), and the work arrays of their
+    timing, made once. ``steps`` ``(STEPS, …)`` holds each row's step (d, r, the joints' turns dq); the
+    interval of a sample is the one that ends there."""
 
-    columns = ("twice_a_s", "d", "r", "w_interval_caps", "w_caps", "forward")
-    work = ("backward", "w", "v")
+    columns = ("w_interval_caps", "w_caps", "forward", "s_up", "s_down", "up", "down", "trapezoid_caps", "curved")
+    work = ("backward", "w", "v", "up_at", "down_at", "uncurved", "back_before", "back_after", "interval_caps", "bends")
 
     def __init__(self, capacity: int) -> None:
         self.size = 0  # samples held
@@ -81,14 +91,24 @@ class _Window:
         self.capacity = 0
         self._grow(capacity)
 
+    @property
+    def d(self) -> np.ndarray:
+        return self.steps[0]
+
+    @property
+    def r(self) -> np.ndarray:
+        return self.steps[1]
+
     def _grow(self, capacity: int) -> None:
-        for name in self.columns:
-            grown = np.empty(capacity + 1)
+        for name in (*self.columns, "steps"):
+            rows = (STEPS,) if name == "steps" else ()
+            grown = np.empty((*rows, capacity + 1), dtype=bool if name == "curved" else float)
             if self.size:
-                grown[: self.size] = getattr(self, name)[: self.size]
+                grown[..., : self.size] = getattr(self, name)[..., : self.size]
             setattr(self, name, grown)
         for name in self.work:
             setattr(self, name, np.empty(capacity + 1))
+        self.over, self.pull = np.empty((5, capacity + 1)), np.empty((5, capacity + 1))  # joint_terms'
         self.limited = np.empty(capacity + 1, dtype=bool)
         self.capacity = capacity
 
@@ -100,9 +120,9 @@ class _Window:
         """Forget the first ``count`` samples (timed now)."""
         keep = self.size - count
         if keep:
-            for name in self.columns:
+            for name in (*self.columns, "steps"):
                 array = getattr(self, name)
-                array[:keep] = array[count : self.size]
+                array[..., :keep] = array[..., count : self.size]
         self.size, self.known = keep, self.known - count
 
 
@@ -111,7 +131,8 @@ class Clock:
 
     ``laws`` and ``counts`` ``(moves,)`` give each move's law and number of rows (a move starts at the row
     before its first); ``start_pose`` and ``start_joints`` ``(5,)`` are the plan's first row (at t = 0,
-    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s).
+    itself not fed); ``seconds_per_degree`` ``(5,)`` is 1 / each joint's maximum speed (deg/s) and
+    ``max_acceleration`` ``(5,)`` each joint's maximum acceleration (deg/s²).
     :meth:`feed` takes the next rows and the array their times go to; a path move's rows are timed once the
     rows within its look-ahead are fed (or its end), and :meth:`take` says which runs of rows have been.
     """
@@ -123,6 +144,7 @@ class Clock:
         start_pose: np.ndarray,
         start_joints: np.ndarray,
         seconds_per_degree: np.ndarray,
+        max_acceleration: np.ndarray,
     ) -> None:
         if len(laws) != len(counts):
             raise ValueError(f"one law a move: {len(laws)} laws for {len(counts)} moves")
@@ -130,6 +152,7 @@ class Clock:
         self.counts = [int(c) for c in counts]
         self._moves = _LawColumns.of(self.laws, self.counts)
         self.seconds_per_degree = np.asarray(seconds_per_degree, dtype=float)
+        self.max_acceleration = np.asarray(max_acceleration, dtype=float)
         self.t = 0.0  # of the last row timed
         self.previous_pose = np.array(start_pose, dtype=float)  # the last row fed
         self.previous_joints = np.array(start_joints, dtype=float)
@@ -139,10 +162,10 @@ class Clock:
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
         self._timing_scratch = np.empty((3, _BLOCK + 1))  # interval_times's
-        # Two running sums in one: 2a·s of a path block (real) and the times of the rows released before it
-        # (imaginary). A running sum waits on each addition in turn; a complex one does two at once, exactly.
+        # Two running sums in one: the path's distances in speeding up (real) and in slowing down (imaginary),
+        # 2a·d summed (see _know). A running sum waits on each addition in turn; a complex one does two at once,
+        # exactly.
         self._sums = np.empty(_BLOCK + 1, dtype=complex)
-        self._pending: Timed | None = None  # released rows whose times, in _sums.imag, are not summed yet
         self._begin_move()
 
     @property
@@ -167,7 +190,6 @@ class Clock:
             self._feed(t, steps)
         finally:
             steps.close()
-            self._flush()
 
     def _feed(self, t: np.ndarray, steps: StepsAsNeeded) -> None:
         """Time the rows of ``steps`` as far as their moves' laws let, their times to ``t`` ``(n,)``."""
@@ -177,10 +199,9 @@ class Clock:
                 raise ValueError(f"{n - row} rows more than the moves have")
             stop = self._whole_moves(n - row) if self.row_in_move == 0 else self.move
             if stop > self.move:  # whole moves, timed together
-                self._flush()
                 rows = int(self._moves.ends[stop - 1] - self._moves.ends[self.move] + self.counts[self.move])
                 part = slice(row, row + rows)
-                self._time_whole_moves(self.move, stop, *steps.rows(row, row + rows), t[part])
+                self._time_whole_moves(self.move, stop, steps.rows(row, row + rows), t[part])
                 row += rows
                 self.move = stop
                 self._begin_move()
@@ -194,8 +215,7 @@ class Clock:
             if isinstance(law, PathLaw):
                 self._feed_path(law, steps, row, step, last)
             else:
-                self._flush()
-                _, r = steps.rows(row, row + step)
+                r = steps.rows(row, row + step)[1]
                 if isinstance(law, HoldLaw):
                     dt = np.full(step, law.seconds)
                 else:  # the move's progress is its row over its rows
@@ -221,13 +241,14 @@ class Clock:
         before = ends[self.move] - self.counts[self.move]  # rows of the moves before
         return int(np.searchsorted(ends, before + min(rows, _BLOCK), side="right"))
 
-    def _time_whole_moves(self, first: int, stop: int, d: np.ndarray, r: np.ndarray, t: np.ndarray) -> None:
-        """Time moves ``first`` … ``stop``-1, whose rows' steps ``d`` mm, ``r`` s ``(n,)`` are all here, into
-        ``t`` ``(n,)``: each kind of move in a few whole-array steps, not move by move (a program of 100,000
+    def _time_whole_moves(self, first: int, stop: int, steps: np.ndarray, t: np.ndarray) -> None:
+        """Time moves ``first`` … ``stop``-1, whose rows' steps ``(STEPS, n)`` are all here, into ``t``
+        ``(n,)``: each kind of move in a few whole-array steps, not move by move (a program of 100,000
         statements has as many moves). Every row gets the bits the move-by-move path gives it: the same
         kernels in the same order, on ``(moves, rows)`` arrays for the path moves of each length."""
         moves = self._moves
         n = t.shape[0]
+        r = steps[1]
         counts = moves.count[first:stop]
         move_of_row = np.repeat(np.arange(first, stop), counts)
         begin = np.cumsum(counts) - counts  # each move's first row, here
@@ -252,27 +273,28 @@ class Clock:
             arrived -= before
             t[turns] = np.maximum(arrived, r[turns], out=arrived)
         path_moves = np.flatnonzero((moves.kind[first:stop] == _PATH) & (counts > 0))
-        limited_rows, limited_speeds = [], []
+        limited_rows, limited_speeds, limited_kinds = [], [], []
         if len(path_moves):
             for count in np.unique(counts[path_moves]):
                 same = path_moves[counts[path_moves] == count]
                 rows = begin[same][:, None] + np.arange(count)
-                dt, limited, speed = _time_path_moves(
+                dt, limited, speed, kind = _time_path_moves(
                     moves.speed[first + same][:, None],
                     moves.acceleration[first + same][:, None],
-                    d[rows],
-                    r[rows],
+                    steps[:, rows],
+                    self.max_acceleration,
                 )
                 t[rows] = dt
                 limited_rows.append(rows[limited])
                 limited_speeds.append(speed)
+                limited_kinds.append(kind)
         t[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
         np.cumsum(t, out=t)
         self.t = float(t[-1])
         if limited_rows:
-            rows, speed = np.concatenate(limited_rows), np.concatenate(limited_speeds)
+            rows, speed, kind = (np.concatenate(x) for x in (limited_rows, limited_speeds, limited_kinds))
             order = np.argsort(rows, kind="stable")
-            self._ready.append(Timed(n, rows[order], speed[order]))
+            self._ready.append(Timed(n, rows[order], speed[order], kind[order]))
         else:
             self._ready.append(Timed(n, *_NONE_LIMITED))
 
@@ -287,15 +309,17 @@ class Clock:
         while not self.done and self.counts[self.move] == 0:
             self.move += 1
         self.row_in_move = 0
-        self._twice_a_s = 0.0  # 2a·s of the last row fed: s = 0 at the move's start
+        self._distances = 0j  # the running sums (see _sums) at the last sample known: 0 at the move's start
         self._w = 0.0  # squared speed of the last row timed: at rest
+        # the last sample known's accelerations and cap: none before the move's first sample
+        self._up = self._down = self._cap = self._back = self._bend = np.inf
         law = self.laws[self.move] if not self.done else None
         self._carry = law.speed * law.speed if isinstance(law, PathLaw) else 0.0
 
-    def _emit(self, dt: np.ndarray, limited: np.ndarray, speed: np.ndarray) -> None:
+    def _emit(self, dt: np.ndarray, limited: np.ndarray, speed: np.ndarray, by_acceleration: np.ndarray) -> None:
         """The next ``len(dt)`` rows waiting come ``dt`` seconds after the row before each: their times."""
         dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
-        self._deliver(np.cumsum(dt, out=dt), Timed(len(dt), limited, speed))
+        self._deliver(np.cumsum(dt, out=dt), Timed(len(dt), limited, speed, by_acceleration))
 
     def _deliver(self, times: np.ndarray, part: Timed) -> None:
         """The times of the next ``part.count`` rows waiting, to where they go."""
@@ -312,82 +336,100 @@ class Clock:
         self.t = float(times[-1])
         self._ready.append(part)
 
-    def _flush(self) -> None:
-        """Sum and deliver the times of the released rows still pending, alone."""
-        if self._pending is not None:
-            times = self._sums.imag[: self._pending.count]
-            self._deliver(np.cumsum(times, out=times), self._pending)
-            self._pending = None
-
-    def _sum_twice_a_s(self, count: int, out: np.ndarray) -> None:
-        """The running sum of the ``count`` steps of 2a·s in ``_sums.real`` into ``out``, and beside it that
-        of the pending rows' times, then delivered."""
-        sums, pending = self._sums, self._pending
-        if pending is None:
-            np.cumsum(sums.real[:count], out=out)
-            return
-        both = sums[: max(count, pending.count)]
-        both.real[count:] = 0.0  # the shorter of the two runs on with nothing added
-        both.imag[pending.count :] = 0.0
-        np.cumsum(both, out=both)
-        out[...] = both.real[:count]
-        self._pending = None
-        self._deliver(both.imag[: pending.count], pending)
-
-    def _time_released(
-        self,
-        acceleration: float,
-        w: np.ndarray,
-        w_interval_caps: np.ndarray,
-        d: np.ndarray,
-        r: np.ndarray,
-        limited: np.ndarray,
-    ) -> None:
-        """The times of released rows from their squared speeds ``w`` ``(n+1,)`` (the row before first) and
-        their intervals' squared caps, ``d``, ``r`` ``(n,)``; ``limited`` the rows a joint holds back."""
-        n = len(d)
-        if self._timing_scratch.shape[1] < n:
-            self._timing_scratch = np.empty((3, n))
-        if len(self._sums) < n:  # none pending: the last release's went out with this block's 2a·s
-            self._sums = np.empty(n, dtype=complex)
-        v = np.sqrt(w, out=self._window.v[: n + 1])
-        dt = interval_times(w, v, w_interval_caps, d, r, acceleration, self._sums.imag[:n], self._timing_scratch)
-        dt[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
-        self._pending = Timed(n, limited, v[1:][limited])
-
     def _feed_path(self, law: PathLaw, steps: StepsAsNeeded, row: int, n: int, last: bool) -> None:
         """The next ``n`` rows of the current path move, from row ``row`` of ``steps``."""
         window = self._window
         window.make_room(n)
         new = slice(window.size, window.size + n)
-        d, r = window.d[new], window.r[new]
-        steps.fill(d, r, row)
-        interval_caps(d, r, law.speed, window.w_interval_caps[new])
-        # 2a·s, s the arc length: a running sum of the scaled steps that goes on from the last row
-        twice_a_d = np.multiply(d, 2.0 * law.acceleration, out=self._sums.real[:n])
-        twice_a_d[0] += self._twice_a_s
-        twice_a_s = window.twice_a_s[new]
-        self._sum_twice_a_s(n, twice_a_s)
-        self._twice_a_s = float(twice_a_s[-1])
+        steps.fill(window.steps[:, new], row)
+        interval_caps(window.d[new], window.r[new], law.speed, window.w_interval_caps[new])
         window.size += n
-        # Every sample but the last knows both its intervals now; the move's last sample is at rest.
-        known = slice(window.known, window.size - 1)
-        sample_caps(window.w_interval_caps[known.start : known.stop + 1], window.w_caps[known])
+        # Every sample but the last two knows its interval and the two after it (whether a joint turns back at
+        # the next sample) now; the move's last sample is at rest.
+        stop = window.size if last else window.size - 2
+        if stop > window.known:
+            self._know(law, window.known, stop, last)
+            window.known = stop
+        self._release(law, last)
+
+    def _know(self, law: PathLaw, a: int, b: int, last: bool) -> None:
+        """Samples a … b-1 of the window know their interval and the two after it (or end the move, at rest):
+        their caps and bounds, their intervals' accelerations and trapezoid caps, the running sums of 2a·d
+        (speeding up and slowing down) and their forward pass."""
+        window = self._window
+        n = b - a
+        steps = window.steps
+        if last:  # the move's last sample: at rest, no interval after it
+            steps[:, b] = 0.0
+        # the intervals' caps where a joint turns back at a sample beside them: intervals a … e-1
+        e = b if last else b + 1
+        back_before, back_after = window.back_before[: e - a], window.back_after[: e - a]
+        reversal_caps(
+            steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
+            self.max_acceleration, back_before, back_after,
+        )  # fmt: skip
+        caps = np.minimum(window.w_interval_caps[a:e], back_before, out=window.interval_caps[: e - a])
+        np.minimum(caps[1:], back_after[:-1], out=caps[1:])
+        caps[0] = min(caps[0], self._back)
+        self._back = float(back_after[n - 1])
+        w_caps = window.w_caps[a:b]
         if last:
-            window.w_caps[window.size - 1] = 0.0
-            known = slice(known.start, window.size)
+            sample_caps(caps, w_caps[:-1])
+            w_caps[-1] = 0.0
+        else:
+            sample_caps(caps, w_caps)
+        # the caps of the joints' speeds alone: a sample held below them is held by an acceleration
+        uncurved = window.uncurved[:n]
+        if last:
+            sample_caps(window.w_interval_caps[a:b], uncurved[:-1])
+            uncurved[-1] = 0.0
+        else:
+            sample_caps(window.w_interval_caps[a : b + 1], uncurved)
+        # the bends of samples a … e-1: b too, whose bend holds the interval before it, unless the move ends
+        bends, over, pull = window.bends[: e - a], window.over[:, : e - a], window.pull[:, : e - a]
+        joint_terms(
+            steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
+            self.max_acceleration, law.acceleration, bends, over, pull,
+        )  # fmt: skip
+        if last:  # at rest there: no bend
+            bends[-1] = np.inf
+        hold_to_bends(w_caps, bends[:n], self._bend, bends[n] if not last else np.inf)
+        self._bend = float(bends[n - 1])
+        up_at, down_at = window.up_at[:n], window.down_at[:n]
+        sample_bounds(over[:, :n], pull[:, :n], w_caps, law.acceleration, up_at, down_at)
+        np.less(w_caps, uncurved, out=window.curved[a:b])
+        # each interval's accelerations: the lesser of its two samples'; its trapezoid's cap: its own, and
+        # not above both its samples' (a speed between them is not checked against their bends)
+        up, down = window.up[a:b], window.down[a:b]
+        np.minimum(up_at[1:], up_at[:-1], out=up[1:])
+        np.minimum(down_at[1:], down_at[:-1], out=down[1:])
+        if self._up == np.inf:  # the move's first interval: the bound of its start, at rest
+            start = _start_bound(steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration)
+            self._up = float(start[0])
+        up[0], down[0] = min(self._up, up_at[0]), min(self._down, down_at[0])
+        trapezoid_caps = window.trapezoid_caps[a:b]
+        np.maximum(w_caps[1:], w_caps[:-1], out=trapezoid_caps[1:])
+        trapezoid_caps[0] = max(self._cap, w_caps[0])
+        if last:  # at rest by the move's end, not by a cap: its interval's own cap
+            trapezoid_caps[-1] = np.inf
+        np.minimum(trapezoid_caps, caps[:n], out=trapezoid_caps)
+        self._up, self._down, self._cap = float(up_at[-1]), float(down_at[-1]), float(w_caps[-1])
+        # 2a·d, up and down, summed along the path from the move's start
+        if len(self._sums) < n:
+            self._sums = np.empty(n, dtype=complex)
+        sums = self._sums[:n]
+        np.multiply(up, window.d[a:b], out=sums.real)
+        np.multiply(down, window.d[a:b], out=sums.imag)
+        sums *= 2.0
+        sums[0] += self._distances
+        np.cumsum(sums, out=sums)
+        self._distances = complex(sums[-1])
+        window.s_up[a:b], window.s_down[a:b] = sums.real, sums.imag
         self._carry = float(
             forward_pass(
-                window.w_caps[known],
-                window.twice_a_s[known],
-                law.speed * law.speed,
-                self._carry,
-                window.forward[known],
-                window.backward,
+                w_caps, window.s_up[a:b], law.speed * law.speed, self._carry, window.forward[a:b], window.backward
             )
         )
-        window.known = known.stop
-        self._release(law, last)
 
     def _release(self, law: PathLaw, last: bool) -> None:
         """Time the waiting samples whose look-ahead is known: all of them at the move's end."""
@@ -395,29 +437,47 @@ class Clock:
         known = window.known
         if known == 0:
             return
-        twice_a_s = window.twice_a_s[:known]
+        s_down = window.s_down[:known]
+        top = law.speed * law.speed
         if last:
             ready = known
-        else:
-            reach = twice_a_s[-1] - 2.0 * law.acceleration * law.lookahead
-            ready = int(np.searchsorted(twice_a_s, reach, side="right"))
+        else:  # a term of the backward pass further on exceeds a sample's own cap (at most speed²)
+            ready = int(np.searchsorted(s_down, s_down[-1] - 2.0 * top, side="right"))
             if ready == 0:
                 return
         w_caps = window.w_caps[:known]
         w = window.w[: ready + 1]
         w[0] = self._w
-        np.minimum(backward_pass(w_caps, twice_a_s, ready, window.backward[:known]), window.forward[:ready], out=w[1:])
+        np.minimum(backward_pass(w_caps, s_down, ready, window.backward[:known]), window.forward[:ready], out=w[1:])
         # the rows capped below the speed (a few), then those of them that run at their cap
-        rows = np.flatnonzero(np.less(w_caps[:ready], law.speed * law.speed, out=window.limited[:ready]))
+        rows = np.flatnonzero(np.less(w_caps[:ready], top, out=window.limited[:ready]))
         if len(rows):
             rows = rows[w[1:][rows] >= w_caps[rows] * _AT_CAP]
             if last and len(rows) and rows[-1] == ready - 1:
                 rows = rows[:-1]  # at rest because the move ends there
         self._w = float(w[-1])
-        self._time_released(
-            law.acceleration, w, window.w_interval_caps[:ready], window.d[:ready], window.r[:ready], rows
-        )
+        n = ready
+        if self._timing_scratch.shape[1] < n:
+            self._timing_scratch = np.empty((3, n))
+        v = np.sqrt(w, out=window.v[: n + 1])
+        dt = interval_times(
+            w, v, window.trapezoid_caps[:n], window.d[:n], window.r[:n], window.up[:n], window.down[:n],
+            window.backward[:n], self._timing_scratch,
+        )  # fmt: skip
+        self._emit(dt, rows, v[1:][rows], window.curved[:n][rows])
         window.drop(ready)
+
+
+def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acceleration) -> np.ndarray:
+    """``(..., 1)`` the most the TCP may speed up (mm/s²) at the start of moves, at rest, whose first intervals
+    turn the joints by ``dq`` ``(5, ..., 1)`` degrees over ``d`` ``(..., 1)`` mm: ``sample_bounds`` of a sample
+    with no interval before it (its q′ the first interval's own: the central one of the sample after it is
+    a mean with the second interval's, and may ask a few percent more of a joint)."""
+    up, down, rest, bends = np.empty_like(d), np.empty_like(d), np.zeros_like(d), np.empty_like(d)
+    over, pull = np.empty_like(dq), np.empty_like(dq)
+    joint_terms(np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, over, pull)
+    sample_bounds(over, pull, rest, acceleration, up, down)
+    return up
 
 
 _PATH, _JOINT, _HOLD = range(3)
@@ -466,31 +526,62 @@ _COLUMNS_OF = {
 
 
 def _time_path_moves(
-    speed: np.ndarray, acceleration: np.ndarray, d: np.ndarray, r: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M whole path moves of n rows each, from rest to rest: their intervals' lengths ``d`` and joint times
-    ``r`` ``(M, n)`` -> each interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``
-    and the TCP's speed there ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The move-by-move path's steps
-    (Clock._feed_path and _release, all of a move at once) on every move together."""
+    speed: np.ndarray, acceleration: np.ndarray, steps: np.ndarray, max_acceleration: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """M whole path moves of n rows each, from rest to rest: their rows' steps ``(STEPS, M, n)`` -> each
+    interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``, the TCP's speed there
+    ``(k,)`` and whether a joint's acceleration holds it ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The
+    move-by-move path's steps (Clock._feed_path, _know and _release, all of a move at once) on every move
+    together."""
+    d, r = steps[0], steps[1]
     m, n = d.shape
     w_interval_caps = interval_caps(d, r, speed, np.empty((m, n)))
-    twice_a_s = np.multiply(d, 2.0 * acceleration)
-    np.cumsum(twice_a_s, axis=1, out=twice_a_s)
+    after = np.zeros((STEPS, m, n))  # the interval after each sample: none after the last
+    after[:, :, :-1] = steps[:, :, 1:]
+    back_before, back_after = np.empty((m, n)), np.empty((m, n))
+    reversal_caps(steps[2:], after[2:], d, after[0], max_acceleration, back_before, back_after)
+    caps = np.minimum(w_interval_caps, back_before)
+    np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
     w_caps = np.empty((m, n))
-    sample_caps(w_interval_caps, w_caps[:, :-1])
+    sample_caps(caps, w_caps[:, :-1])
     w_caps[:, -1] = 0.0  # a move ends at rest
+    uncurved = np.empty((m, n))  # the caps of the joints' speeds alone
+    sample_caps(w_interval_caps, uncurved[:, :-1])
+    uncurved[:, -1] = 0.0
+    bends, over, pull = np.empty((m, n)), np.empty((5, m, n)), np.empty((5, m, n))
+    joint_terms(steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, over, pull)
+    bends[:, -1] = np.inf  # at rest by the move's end: no bend
+    hold_to_bends(w_caps, bends, np.inf, np.inf)
+    up_at, down_at = np.empty((m, n)), np.empty((m, n))
+    sample_bounds(over, pull, w_caps, acceleration, up_at, down_at)
+    curved = w_caps < uncurved
+    up, down = up_at.copy(), down_at.copy()
+    np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])
+    np.minimum(down_at[:, 1:], down_at[:, :-1], out=down[:, 1:])
+    np.minimum(up[:, :1], _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration), out=up[:, :1])
+    trapezoid_caps = np.empty((m, n))
+    np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])
+    trapezoid_caps[:, 0] = np.inf  # no sample before the first
+    trapezoid_caps[:, -1] = np.inf  # at rest by the move's end, not by a cap: its interval's own cap
+    np.minimum(trapezoid_caps, caps, out=trapezoid_caps)
+    sums = np.empty((m, n), dtype=complex)
+    np.multiply(up, d, out=sums.real)
+    np.multiply(down, d, out=sums.imag)
+    sums *= 2.0
+    np.cumsum(sums, axis=1, out=sums)
+    s_up, s_down = sums.real.copy(), sums.imag.copy()
     top = speed * speed
     forward = np.empty((m, n))
-    forward_pass(w_caps, twice_a_s, top, top, forward, np.empty((m, n)))
+    forward_pass(w_caps, s_up, top, top, forward, np.empty((m, n)))
     w = np.empty((m, n + 1))
     w[:, 0] = 0.0  # and starts at rest
-    np.minimum(backward_pass(w_caps, twice_a_s, n, np.empty((m, n))), forward, out=w[:, 1:])
+    np.minimum(backward_pass(w_caps, s_down, n, np.empty((m, n))), forward, out=w[:, 1:])
     limited = w_caps < top
     limited &= w[:, 1:] >= w_caps * _AT_CAP
     limited[:, -1] = False  # at rest because the move ends there
     v = np.sqrt(w)
-    dt = interval_times(w, v, w_interval_caps, d, r, acceleration, forward, np.empty((3, m, n)))
-    return dt, limited, v[:, 1:][limited]
+    dt = interval_times(w, v, trapezoid_caps, d, r, up, down, forward, np.empty((3, m, n)))
+    return dt, limited, v[:, 1:][limited], curved[limited]
 
 
 __all__ = ["Clock", "Timed"]

@@ -24,12 +24,13 @@ B = { xyz = [300.0, 250.0, 180.0], pitch = -90.0, roll = 90.0 }
 
 
 def programs(statements: int) -> dict[str, str]:
-    """The workspaces measured: ``statements`` GP moves back and forth, and twice as many WAITs after one."""
+    """The workspaces measured: ``statements`` GP moves back and forth, and twice as many statements of which
+    all but the first GP are WAITs (200,000 at the default, the most a program may have)."""
     moves = "".join("GP UP A;\n" if k % 2 == 0 else "GP UP B;\n" for k in range(statements))
-    waits = "GP UP A;\n" + "WAIT 0.5;\n" * (2 * statements)
+    waits = "GP UP A;\n" + "WAIT 0.5;\n" * (2 * statements - 1)
     return {
         f"{statements} GP": f'version = 1\nprogram = """\n{moves}"""\n{POINTS}',
-        f"{2 * statements} WAIT": f'version = 1\nprogram = """\n{waits}"""\n{POINTS}',
+        f"{2 * statements - 1} WAIT": f'version = 1\nprogram = """\n{waits}"""\n{POINTS}',
     }
 
 

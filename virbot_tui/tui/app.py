@@ -285,11 +285,11 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         if self.refuse_while_running():
             return
         session = self.session
+        world = World(session.workspace.obstacles)
         if message.cartesian:
-            world = World(session.workspace.obstacles)
             step = cartesian_step(session.robot, session.posture, message.axis, message.amount, world)
         else:
-            step = joint_step(session.robot, session.posture, message.axis, message.amount)
+            step = joint_step(session.robot, session.posture, message.axis, message.amount, world)
         if step.joints is None:
             if step.refusal != self._jog_refused:  # a held key: once, not a pile of the same words
                 self.notify(step.refusal, severity="warning")

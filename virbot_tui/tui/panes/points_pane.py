@@ -19,7 +19,7 @@ from textual.message import Message
 from textual.reactive import var
 
 from ...core import RobotModel, TaughtPoint
-from ...core.collision import Obstacle
+from ...core.collision import Obstacle, World
 from ...core.diagnostics import counted
 from ...core.robot import JOINT_NAMES
 from ...core.workspace import Parameters
@@ -268,12 +268,15 @@ class PointsPane(Pane):
         if old.elbow != new.elbow or not self.infos:
             self.describe()
 
+    def watch_obstacles(self) -> None:
+        self.describe()
+
     def watch_marked(self) -> None:
         self.draw_rows()
 
     def describe(self) -> None:
-        """Work out each point's joints, pose and reachability, then draw them."""
-        self.infos = describe_points(self.points, self.robot, self.parameters.elbow)
+        """Work out each point's joints, pose and whether the arm can stand there, then draw them."""
+        self.infos = describe_points(self.points, self.robot, self.parameters.elbow, World(self.obstacles))
         self.draw_rows()
 
     def draw_rows(self) -> None:
@@ -364,8 +367,8 @@ class PointsPane(Pane):
         info = self.highlighted_info()
         if info is None:
             return
-        if info.joints is None:
-            self.notify(f"{info.point.name} is {info.reason}; the arm stays where it is", severity="warning")
+        if not info.ok or info.joints is None:  # out of reach, beyond a limit, or in the table or a box
+            self.notify(f"{info.point.name}: {info.reason}; the arm stays where it is", severity="warning")
             return
         self.ask(self.MoveRequested(tuple(info.joints.tolist())))
 

@@ -1,4 +1,5 @@
-"""What the Points pane knows about points, free of Textual: joints and pose, reachability, where they are used.
+"""What the Points pane knows about points, free of Textual: joints and pose, whether the arm can stand there
+(reach, limits, and what it would hit), where they are used.
 
 Typed numbers are read, and numbers shown are written, here: the same way for every field.
 """
@@ -11,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...core import RobotModel, TaughtPoint, resolve_poses
+from ...core.collision import World
 from ...core.program_text import tokenize_for_highlight
 from ...core.robot import JOINT_NAMES
 
@@ -24,26 +26,39 @@ class PointInfo:
     point: TaughtPoint
     joints: np.ndarray | None  # None for a Cartesian point the arm cannot reach
     pose: np.ndarray
-    ok: bool
+    ok: bool  # the arm can stand there: within reach and its limits, and touching nothing
     reason: str
 
 
-def describe_points(points: Mapping[str, TaughtPoint], robot: RobotModel, elbow: str) -> list[PointInfo]:
-    """Joints and pose of every point (IK for Cartesian ones with ``elbow``, FK for joint ones)."""
+def describe_points(
+    points: Mapping[str, TaughtPoint], robot: RobotModel, elbow: str, world: World | None = None
+) -> list[PointInfo]:
+    """Joints and pose of every point (IK for Cartesian ones with ``elbow``, FK for joint ones), and whether
+    the arm stands there clear of the table and ``world``'s boxes, as the Control Points list checks them."""
     if not points:
         return []
+    world = world or World()
     poses = resolve_poses(points, robot)
-    solution = robot.ik(np.array([poses[name] for name in points]), elbow=elbow)
+    pose_rows = np.array([poses[name] for name in points])
+    solution = robot.ik(pose_rows, elbow=elbow)
+    joint_rows = solution.joints.copy()
+    for index, point in enumerate(points.values()):
+        if point.joints is not None:
+            joint_rows[index] = point.joints
+    contacts = world.contacts(robot, joint_rows, pose_rows)
     infos = []
     for index, (name, point) in enumerate(points.items()):
         if point.joints is None:
             ok = bool(solution.ok[index])
-            joints = solution.joints[index] if ok else None
+            joints = joint_rows[index] if ok else None
             reason = solution.describe(index)
         else:
-            joints = np.array(point.joints)
+            joints = joint_rows[index]
             reason = limit_problem(joints, robot) or "reachable"
             ok = reason == "reachable"
+        hit = contacts.find(index)
+        if ok and hit is not None:  # the arm reaches it, but would stand in the table or a box
+            ok, reason = False, world.describe(contacts, hit)
         infos.append(PointInfo(point, joints, poses[name], ok, reason))
     return infos
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import unicodedata
 
-__all__ = ["visible", "visible_lines"]
+__all__ = ["hidden_characters", "visible", "visible_in_place", "visible_lines"]
 
 # Control characters, format characters (bidi overrides, zero-width joiners), line and paragraph separators,
 # surrogates, private-use and unassigned code points: nothing a person can see or a format can take raw.
@@ -54,3 +54,28 @@ def visible_lines(text: str) -> str:
     if text.isprintable():
         return text
     return "\n".join("\t".join(visible(part) for part in line.split("\t")) for line in text.split("\n"))
+
+
+# The Unicode "control pictures": one printable symbol for each C0 control (␛ for ESC) and for DEL.
+_CONTROL_PICTURES = {code: chr(0x2400 + code) for code in range(0x20)} | {0x7F: "\u2421"}
+_OTHER_HIDDEN = "\ufffd"  # any other hidden character: the replacement character �
+
+
+def hidden_characters(text: str) -> list[int]:
+    """The positions in ``text`` of the characters ``visible`` spells out (new lines and tabs count)."""
+    if text.isprintable():
+        return []
+    return [index for index, character in enumerate(text) if _shown(character) != character]
+
+
+def visible_in_place(text: str) -> str:
+    """``text`` with each hidden character replaced by one visible one (``␛`` for ESC, ``�`` beyond the
+    control characters), so every other character keeps its position: for a text being edited (the
+    program editor), whose cursor and styles are at character positions of the text itself."""
+    positions = hidden_characters(text)
+    if not positions:
+        return text
+    characters = list(text)
+    for index in positions:
+        characters[index] = _CONTROL_PICTURES.get(ord(characters[index]), _OTHER_HIDDEN)
+    return "".join(characters)

@@ -27,6 +27,7 @@ from textual.timer import Timer
 
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
+from ..core.visible import visible
 from ..core.workspace import Parameters
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
@@ -52,6 +53,8 @@ from .widgets.status_bar import StatusBar, TitleBar
 from .workspace_files import FileActions
 
 if TYPE_CHECKING:
+    from textual.notifications import SeverityLevel
+
     from ..core.check import CheckResult
 
 TYPING_PAUSE_S = 0.15
@@ -179,6 +182,21 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.publish(EVERYTHING)
             self.tell_open_problem()
         self.plan_everything()
+
+    def notify(
+        self,
+        message: str,
+        *,
+        title: str = "",
+        severity: SeverityLevel = "information",
+        timeout: float | None = None,
+        markup: bool = False,
+    ) -> None:
+        """Tell the user something in a toast: one at a time, the newest (eight quick undos would cover half
+        the panes otherwise), with file and point names' escape sequences spelt out and no markup read in them
+        unless asked for."""
+        self.clear_notifications()
+        super().notify(visible(message), title=visible(title), severity=severity, timeout=timeout, markup=markup)
 
     def tell_open_problem(self) -> None:
         problem = self.open_problem

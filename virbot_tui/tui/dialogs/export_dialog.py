@@ -18,8 +18,10 @@ from textual.widgets import Button, Input, Label, Static
 
 from ...core.diagnostics import counted
 from ...core.file_targets import reason
+from ...core.visible import visible_lines
 from ...output.exports import EXPORT_FORMATS, ExportOptions, ExportRefused, export_checked
 from ..widgets.choice import Choice
+from ..widgets.visible_input import VisibleInput
 from .screens import Dialog, PathSuggester
 
 if TYPE_CHECKING:
@@ -64,7 +66,7 @@ class ExportScreen(Dialog):
                 yield Choice([(label, index) for index, (label, _, _) in enumerate(TARGETS)], 0, id="export-format")
             with Horizontal(classes="form-row"):
                 yield Label("file", classes="form-label")
-                yield Input(
+                yield VisibleInput(
                     self._suggested(0),
                     suggester=PathSuggester(EXPORT_SUFFIXES),
                     select_on_focus=False,
@@ -95,7 +97,7 @@ class ExportScreen(Dialog):
         if problem is None:
             self.dismiss(typed)
         else:
-            self.query_one("#form-error", Static).update(Text(problem))
+            self.query_one("#form-error", Static).update(Text(visible_lines(problem)))
 
     @on(Button.Pressed, "#cancel")
     def action_cancel(self) -> None:

@@ -18,8 +18,10 @@ from textual.screen import ModalScreen
 from textual.suggester import Suggester
 from textual.widgets import Button, Input, Label, Static
 
+from ...core.visible import visible, visible_lines
 from ..keys import InlineBindings
 from ..widgets.choice import Choice as ChoiceField
+from ..widgets.visible_input import VisibleInput
 
 ButtonVariant = str  # "default" | "primary" | "success" | "warning" | "error"
 
@@ -60,7 +62,7 @@ class ConfirmScreen(Dialog):
     def compose(self) -> ComposeResult:
         with Vertical(classes="dialog-box") as box:
             box.border_title = self.dialog_title
-            yield Static(self.message, classes="dialog-message")
+            yield Static(Text(visible_lines(self.message)), classes="dialog-message")  # a name is not markup
             with Horizontal(classes="dialog-buttons"):
                 for index, choice in enumerate(self.choices):
                     yield Button(choice.label, variant=choice.variant, id=f"choice-{index}")  # type: ignore[arg-type]
@@ -108,7 +110,7 @@ class Switch:
     convert: Callable[[Any, list[str]], Sequence[Field] | str]
 
 
-class FieldInput(InlineBindings, Input):
+class FieldInput(InlineBindings, VisibleInput):
     """An Input whose editing keys (backspace, ←, →, enter) take effect in the order they were typed."""
 
 
@@ -179,7 +181,7 @@ class FormScreen(Dialog):
         assert self.switch is not None
         fields = self.switch.convert(event.value, self.values)
         if isinstance(fields, str):
-            self.query_one("#form-error", Static).update(Text(fields))
+            self.query_one("#form-error", Static).update(Text(visible_lines(fields)))
             event.choice.value = self.switch.value  # as it was
             return
         self.switch = replace(self.switch, value=event.value)
@@ -205,7 +207,7 @@ class FormScreen(Dialog):
         if problem is None:
             self.dismiss(values)
         else:
-            self.query_one("#form-error", Static).update(Text(problem))
+            self.query_one("#form-error", Static).update(Text(visible_lines(problem)))
 
     @on(Button.Pressed, "#cancel")
     def action_cancel(self) -> None:
@@ -228,6 +230,8 @@ class PathSuggester(Suggester):
         except OSError:
             return None
         for entry in entries:
+            if visible(entry.name) != entry.name:  # a name holding an escape sequence is not offered
+                continue
             if entry.name.startswith(start) and not entry.name.startswith(".") and entry.name != start:
                 try:
                     if entry.is_dir():

@@ -25,6 +25,7 @@ from textual.widgets.option_list import Option
 
 from ...core.diagnostics import Diagnostic, counted
 from ...core.program_text import tokenize_for_highlight
+from ...core.visible import hidden_characters, visible, visible_in_place
 from ..keys import InlineBindings
 from ..playback import RATE_KEYS
 from ..state.run_controller import IDLE, RunState
@@ -107,12 +108,25 @@ class ProgramEditor(InlineBindings, TextArea):
             self.running_row = row
             self.refresh()
 
+    def _refresh_size(self) -> None:
+        super()._refresh_size()
+        # A hidden character measures no cell but is drawn in one (see get_line): room for them, not cut off.
+        if not self.soft_wrap:
+            extra = max((len(hidden_characters(line)) for line in self.document.lines), default=0)
+            if extra:
+                self.virtual_size = self.virtual_size.with_width(self.virtual_size.width + extra)
+
     def get_line(self, line_index: int) -> Text:
-        line = super().get_line(line_index)
+        # Hidden characters drawn as one visible one each (␛ for ESC), in the error style: sent raw, an ESC
+        # would drive the terminal (and rich would drop a BEL, moving the styles after it).
+        text = self.document.get_line(line_index)
+        line = Text(visible_in_place(text), end="", no_wrap=True)
         for start, end, kind in self._tokens.get(line_index, ()):
             line.stylize(self.get_component_rich_style(f"program-editor--{kind}", partial=True), start, end)
         for start, end, severity in self.marks.get(line_index, ()):
             line.stylize(self.get_component_rich_style(f"program-editor--{severity}", partial=True), start, end)
+        for index in hidden_characters(text):
+            line.stylize(self.get_component_rich_style("program-editor--error-token", partial=True), index, index + 1)
         return line
 
     def render_line(self, y: int) -> Strip:
@@ -166,10 +180,10 @@ def editor_position(diagnostic: Diagnostic, program: ProgramText, line_count: in
 def diagnostic_prompt(diagnostic: Diagnostic, file_name: str = "") -> Text:
     """``file_name``: the diagnostic is about another file (one that could not be opened)."""
     error = diagnostic.is_error
-    text = Text(f"{file_name}:" if file_name else "", style="dim")
+    text = Text(f"{visible(file_name)}:" if file_name else "", style="dim")
     text.append(f"{diagnostic.line}:{diagnostic.column} ", style="dim")
     text.append("✗ " if error else "▲ ", style="bold red" if error else "bold yellow")
-    text.append(diagnostic.message)
+    text.append(visible(diagnostic.message))
     text.append(f" [{diagnostic.code}]", style="dim")
     return text
 

@@ -10,6 +10,7 @@ from textual.reactive import var
 from textual.widget import Widget
 
 from ...core.diagnostics import counted
+from ...core.visible import visible
 from ..state.run_controller import IDLE, RunState, first_failure, rate_name, refusal, run_time
 
 if TYPE_CHECKING:
@@ -44,7 +45,7 @@ class TitleBar(Widget):
         self.refresh()
 
     def render(self) -> Text:
-        return Text(f"virbot — {self.sub_title}")
+        return Text(f"virbot — {visible(self.sub_title)}")  # a file name may hold an escape sequence
 
 
 class StatusBar(Widget):
@@ -100,7 +101,9 @@ class StatusBar(Widget):
             f" {self.progress:4.0%}",
         )
         room = max(self.size.width - len(bar) - 1, 0)
-        line = Text(fitted(words, room).ljust(room), style=self.get_component_rich_style(style) if style else "")
+        line = Text(
+            fitted(visible(words), room).ljust(room), style=self.get_component_rich_style(style) if style else ""
+        )
         return line + " " + bar
 
 

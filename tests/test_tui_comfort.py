@@ -3,8 +3,13 @@ numbers shown after a conversion, the preview while jogging, long comments."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from tui_helpers import messages
+
+from virbot_tui.tui.commands import help_groups
+from virbot_tui.tui.panes.points_pane import PointsPane
 
 pytestmark = pytest.mark.tui
 
@@ -15,3 +20,13 @@ async def test_toasts_do_not_pile_up_over_the_panes(app_pilot):
     await app_pilot.pause()
     assert messages(app) == ["undid: record P7"]  # the newest only, in place of the others
     assert len(app.screen.query("Toast")) <= 1
+
+
+async def test_capital_r_is_named_for_switching_what_r_records_not_for_recording(app_pilot):
+    app = app_pilot.app
+    rows = {keys: (what, more) for group in help_groups(app) for keys, what, more in group.rows}
+    what, more = rows["R"]
+    assert what == "Switch r: joints/XYZ" and more.startswith("switch what r records")
+    assert str(app.query_one(PointsPane).border_subtitle).endswith("r records joints (R switches)")
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    assert "switch what `r` records" in readme

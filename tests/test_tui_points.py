@@ -284,7 +284,7 @@ async def test_record_as_a_cartesian_pose_is_a_choice_the_app_remembers(app_pilo
     for name in ("P7", "P8"):
         point = app.session.workspace.points[name]
         assert point.joints is None and (*point.xyz, point.pitch, point.roll) == pose
-    assert str(app.query_one(PointsPane).border_subtitle).endswith("r records x y z (R)")
+    assert str(app.query_one(PointsPane).border_subtitle).endswith("r records x y z (R switches)")
     await app_pilot.press("R", "r")
     assert app.session.workspace.points["P9"].joints is not None
 

@@ -125,10 +125,11 @@ class PointsPane(Pane):
         Binding(
             "R",
             "toggle_record_form",
-            "Record as joints/XYZ",
+            "Switch r: joints/XYZ",
             show=False,
             id="points.record_form",
-            tooltip="record the posture as joints, or as a Cartesian pose (remembered while the app runs)",
+            tooltip="switch what r records: the posture as joints, or as a Cartesian pose (records nothing itself; "
+            "remembered while the app runs)",
             priority=True,
         ),
         Binding(
@@ -293,7 +294,7 @@ class PointsPane(Pane):
         count = len(self.infos)
         marked = f" · {len(self.marked)} marked (c sends them)" if self.marked else ""
         form = "x y z" if self.record_cartesian else "joints"
-        self.set_subtitle(f"{counted(count, 'point')}{marked} · r records {form} (R)")
+        self.set_subtitle(f"{counted(count, 'point')}{marked} · r records {form} (R switches)")
 
     def watch_record_cartesian(self) -> None:
         self.draw_subtitle()

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from tui_helpers import messages
+from tui_helpers import burst, messages
 
 from virbot_tui.tui.commands import help_groups
 from virbot_tui.tui.panes.points_pane import PointsPane
@@ -30,3 +30,23 @@ async def test_capital_r_is_named_for_switching_what_r_records_not_for_recording
     assert str(app.query_one(PointsPane).border_subtitle).endswith("r records joints (R switches)")
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     assert "switch what `r` records" in readme
+
+
+async def test_a_form_field_reached_with_down_is_selected_so_typing_replaces_it(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press(*["down"] * 5, "e")  # P6, taught in joints
+    await burst(app_pilot, "down", "7", "0", "down", "down", "-", "2", "5")  # as fast as a terminal sends them
+    assert app.screen.values[1:4] == ["70", "-30", "-25"]
+    await burst(app_pilot, "up", "up", "up", "up", "right", "down", "3")  # to Cartesian, then x at once
+    assert app.screen.switch.value == "cartesian" and app.screen.values[0] == "3"
+
+
+async def test_a_cartesian_value_converted_to_joints_and_back_shows_no_float_noise(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("e")  # P1: x 380, y -120, z 300, pitch 0, roll 0
+    await app_pilot.press("up", "right")  # taught as joints
+    await app_pilot.pause()
+    assert app.screen.values != ["380", "-120", "300", "0", "0"]
+    await app_pilot.press("left")  # and back
+    await app_pilot.pause()
+    assert app.screen.values == ["380", "-120", "300", "0", "0"]

@@ -53,6 +53,9 @@ def edit_form(
     the edited point and answers why it was refused, or None."""
     taught = "joints" if point.joints is not None else "cartesian"
     form = [taught]  # as the switch leaves it
+    # The fields' values as shown and unrounded: a value left as shown converts back from the unrounded one,
+    # so joints and back give the pose's own numbers (y -100, not the -99.997 of the joints' three decimals).
+    shown: list[tuple[str, float]] = []
 
     def fields_for(chosen: str, typed: list[str] | None = None) -> list[Field] | str:
         """The fields for ``chosen``, converted from what is typed (or from the point itself)."""
@@ -62,12 +65,17 @@ def edit_form(
             numbers = parse_numbers(typed, JOINT_FIELDS if form[0] == "joints" else POSE_FIELDS)
             if isinstance(numbers, str):
                 return numbers
-            values = converted(np.array(numbers), chosen)
+            exact = [
+                value if text == was else number
+                for text, number, (was, value) in zip(typed, numbers, shown, strict=True)
+            ]
+            values = converted(np.array(exact), chosen)
             if isinstance(values, str):
                 return values
         form[0] = chosen
         labels = JOINT_FIELDS if chosen == "joints" else POSE_FIELDS
-        return [Field(label, f"{round(value, 3) + 0.0:g}") for label, value in zip(labels, values, strict=True)]
+        shown[:] = [(f"{round(value, 3) + 0.0:g}", float(value)) for value in values]
+        return [Field(label, text) for label, (text, _) in zip(labels, shown, strict=True)]
 
     def converted(numbers: np.ndarray, chosen: str) -> tuple[float, ...] | str:
         if chosen == "cartesian":

@@ -134,6 +134,10 @@ class FormScreen(Dialog):
             priority=True,
             id="dialog.previous_field",
         ),
+        # Priority, as the field keys: a conversion is done before the next key moves on and types in a field
+        # (a message would come after them, and overwrite the field being typed in).
+        Binding("left", "switch(-1)", show=False, priority=True),
+        Binding("right,space", "switch(1)", show=False, priority=True),
     ]
 
     def __init__(
@@ -176,15 +180,29 @@ class FormScreen(Dialog):
     def values(self) -> list[str]:
         return [self.query_one(f"#field-{index}", Input).value for index in range(len(self.fields))]
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        if action == "switch":  # ← → on the switch's row; in a field they move the cursor
+            return self.switch is not None and self.focused is self.query_one("#form-switch")
+        return True
+
+    def action_switch(self, step: int) -> None:
+        choice = self.query_one("#form-switch", ChoiceField)
+        values = [value for _, value in choice.choices]
+        self.switch_to(choice, values[(values.index(choice.value) + step) % len(values)])
+
     @on(ChoiceField.Changed, "#form-switch")
-    def switched(self, event: ChoiceField.Changed) -> None:
+    def switched(self, event: ChoiceField.Changed) -> None:  # a click on the switch
+        self.switch_to(event.choice, event.value)
+
+    def switch_to(self, choice: ChoiceField, value: Any) -> None:
         assert self.switch is not None
-        fields = self.switch.convert(event.value, self.values)
+        fields = self.switch.convert(value, self.values)
         if isinstance(fields, str):
             self.query_one("#form-error", Static).update(Text(visible_lines(fields)))
-            event.choice.value = self.switch.value  # as it was
+            choice.value = self.switch.value  # as it was
             return
-        self.switch = replace(self.switch, value=event.value)
+        choice.value = value
+        self.switch = replace(self.switch, value=value)
         for index, field in enumerate(fields):
             self.query_one(f"#label-{index}", Label).update(field.label)
             self.query_one(f"#field-{index}", Input).value = field.value

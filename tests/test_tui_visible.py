@@ -99,7 +99,6 @@ def test_in_a_terminal_the_window_title_stays_as_it_was(tmp_path, workspace_file
             [*tmux, "display-message", "-p", "-t", "t", "#{pane_title}"], capture_output=True, text=True
         )
         assert title.stdout.strip() == "untouched"  # not "owned": the comment's title ended with ESC \\
-        # The shell's pattern names the file: its name holds an ESC and a BEL.
         subprocess.run([*tmux, "send-keys", "-t", "t", "C-q"], check=True)
     finally:
         subprocess.run([*tmux, "kill-server"], check=False)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 from textual import events
-from tui_helpers import progress, running, settle, status
+from tui_helpers import messages, progress, running, settle, status
 
 from virbot_tui.core.workspace import load_workspace
 from virbot_tui.tui.app import VirbotApp
@@ -224,10 +224,27 @@ async def test_a_new_file_name_starts_an_empty_workspace_saved_there(tmp_path):
     app = VirbotApp(path)
     async with running(app) as pilot:
         assert app.sub_title == "new.toml"
+        assert messages(app) == ["new.toml does not exist yet: this is a new workspace, ctrl+s saves it there"]
         await pilot.press("r", "ctrl+s")
         await pilot.pause()
     workspace, diagnostics = load_workspace(path)
     assert list(workspace.points) == ["P1"] and not diagnostics
+
+
+async def test_a_new_workspace_from_the_app_asks_for_unsaved_work_and_keeps_the_old_file(app_pilot, workspace_file):
+    app, pilot = app_pilot.app, app_pilot
+    before = workspace_file.read_text()
+    await pilot.press("r", "f10")
+    await pilot.pause()
+    assert isinstance(app.screen, ConfirmScreen)  # P7 is not saved
+    await pilot.click("#choice-1")  # Discard
+    await settle(pilot)
+    assert app.sub_title == "untitled.toml" and not app.session.workspace.points and not app.session.dirty
+    assert app.query_one("#editor").text == "" and messages(app)[-1].startswith("a new workspace")
+    assert workspace_file.read_text() == before
+    await pilot.press("r", "ctrl+s")  # a new workspace has no file yet: save as
+    await pilot.pause()
+    assert isinstance(app.screen, FormScreen) and app.screen.values[0].endswith("untitled.toml")
 
 
 async def test_opening_a_file_clears_what_was_said_about_the_old_one(app_pilot, workspace_file, tmp_path):

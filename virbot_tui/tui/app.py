@@ -170,6 +170,9 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.call_after_refresh(self.after_first_frame)
         if self.open_problem is not None:
             self.tell_open_problem()
+        elif self.session.new_file:
+            name = self.session.display_name
+            self.notify(f"{name} does not exist yet: this is a new workspace, ctrl+s saves it there")
 
     def after_first_frame(self) -> None:
         """What the first frame does not wait for: the document to edit, then planning."""
@@ -375,7 +378,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
 
     # -- files -----------------------------------------------------------------------------------------------
 
-    def replace_session(self, session: Session) -> None:
+    def replace_session(self, session: Session, said: str = "") -> None:
         self.action_stop()
         self.session = session
         self.plan = None
@@ -384,7 +387,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.publish(EVERYTHING)
         self.move_arm(session.posture)
         self.plan_everything()
-        self.notify(f"opened {session.display_name}")
+        self.notify(said or f"opened {session.display_name}")
 
     async def action_export(self) -> None:
         await open_export(self)

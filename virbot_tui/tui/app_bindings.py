@@ -53,6 +53,15 @@ APP_BINDINGS = [
         tooltip="save the workspace under another file name",
     ),
     Binding("ctrl+o", "open", "Open", show=False, id="app.open", tooltip="open another workspace file"),
+    Binding(
+        "f10",
+        "new",
+        "New workspace",
+        show=False,
+        id="app.new",
+        priority=True,
+        tooltip="start a new, empty workspace (asks first when there are unsaved changes)",
+    ),
     # Not priority: the program editor keeps its own undo of the text.
     Binding(
         "ctrl+z",

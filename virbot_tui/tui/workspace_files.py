@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from ..core.workspace import SaveRefused, WorkspaceError, check_save_target
 from .dialogs.screens import Choice, ConfirmScreen, path_prompt
-from .state.session import OpenFailed, open_session
+from .state.session import OpenFailed, empty_session, open_session
 
 if TYPE_CHECKING:
     from .app import VirbotApp
@@ -110,6 +110,12 @@ class FileActions:
             return None
 
         await self.push_screen(path_prompt("Open a workspace", f"{folder}/", open_file))
+
+    async def action_new(self: VirbotApp) -> None:
+        def start() -> None:
+            self.replace_session(empty_session(), "a new workspace: teach points, then ctrl+s to name and save it")
+
+        await self.unless_unsaved("Start a new workspace", start)
 
     async def unless_unsaved(self: VirbotApp, title: str, proceed: Then) -> None:
         """Run ``proceed`` now, or after the user saved or chose to discard the unsaved changes."""

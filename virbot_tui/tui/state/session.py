@@ -63,6 +63,7 @@ class Session:
     posture: np.ndarray = field(init=False)  # the arm's joints, degrees; it starts at HOME
     # A file that could not be opened: ``file_diagnostics`` are its problems, not this (untitled) workspace's.
     failed_file: Path | None = None
+    new_file: bool = False  # the file did not exist: this new workspace saves there
     history: History = field(default_factory=History)
     _typed_program: str | None = None
     _saved_state: int = 0  # the history's state on disk
@@ -191,7 +192,7 @@ def open_session(path: Path, *, bundled_demo: bool = False, editable: bool = Tru
     if not path.exists() and not bundled_demo:
         workspace = new_workspace()
         workspace.path = path
-        return Session(workspace)
+        return Session(workspace, new_file=True)
     try:
         workspace, diagnostics = load_workspace(path, editable=editable)
     except WorkspaceError as error:

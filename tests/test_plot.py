@@ -206,6 +206,27 @@ def test_a_control_point_name_is_written_next_to_its_marker() -> None:
     assert f"{CONTROL_POINT_GLYPH}Pick" in text.plain
 
 
+def test_a_name_with_no_room_right_of_its_marker_is_written_left_of_it() -> None:
+    # P4 lands in the side view's last columns, as it does in the app at 120×40
+    scene = Scene(control_points=np.array([[380, -120, 300], [420, 120, 300]], float), labels=["P1", "P4"])
+    for width in range(30, 60):
+        side = "\n".join(lines_of(render_view(scene, "side", width, 12)))
+        assert f"{CONTROL_POINT_GLYPH}P1" in side
+        assert f"{CONTROL_POINT_GLYPH}P4" in side or f"P4{CONTROL_POINT_GLYPH}" in side
+
+
+def test_the_axis_name_never_takes_the_place_of_the_last_tick_label() -> None:
+    scene = Scene(control_points=np.array([[380, -120, 300], [420, 120, 300]], float))
+    for width in range(30, 60):  # every scale the views take as the pane or the arm changes them
+        axis, labels = lines_of(render_view(scene, "side", width, 12))[-2:]
+        ticks = [index for index, char in enumerate(axis) if char == "┬"]
+        # every tick has its label, unless the labels are too close to tell apart (then every other one)
+        shown = [index for index in ticks if labels[index].strip()]
+        assert shown[-1] == ticks[-1] or len(shown) * 2 >= len(ticks)
+        assert labels[ticks[-1] - 1 : ticks[-1] + 2].strip(" -").isdigit()
+        assert "y mm" in labels or len(labels.strip()) + 5 > width
+
+
 def test_the_tcp_marker_is_drawn_over_the_path() -> None:
     path = np.array([[0, 0, 0], [100, 100, 0]], float)
     text = render_view(Scene(path=path, tcp=np.array([50.0, 50.0, 0.0])), "top", 40, 12)

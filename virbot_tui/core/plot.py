@@ -228,14 +228,18 @@ def _title_line(title: str, axis_name: str, width: int) -> str:
 def _horizontal_axis(
     projection: Projection, plot_cols: int, label_width: int, width: int, axis_name: str
 ) -> tuple[str, str]:
-    """The axis line with tick marks, and the tick labels with the axis name at the right end."""
+    """The axis line with tick marks, and the tick labels with the axis name where they leave room.
+
+    The ticks come first: the axis name goes at the right end when the last label leaves room for it (and a
+    blank), else at the left end before the first label, else nowhere (the title names the axes). So the
+    rightmost tick keeps its label whatever the scale.
+    """
     left = projection.left_mm
     right = left + 2 * plot_cols * projection.mm_per_pixel
     ticks, step = _nice_ticks(left, right, max(1, plot_cols // 8))
     axis = list(" " * label_width + "└" + "─" * plot_cols)
-    labels = list(" " * (width - len(axis_name)) + axis_name)
-    label_limit = width - len(axis_name) - 1  # keep a blank before the axis name
-    next_free = 0
+    labels = [" "] * width
+    first_used, next_free = width, 0
     for value in ticks:
         col = int((value - left) / projection.mm_per_pixel) // 2
         if not 0 <= col < plot_cols:
@@ -244,9 +248,13 @@ def _horizontal_axis(
         axis[cell] = "┬"
         label = _format_mm(value, step)
         start = min(max(cell - len(label) // 2, 0), width - len(label))
-        if start >= next_free and start + len(label) <= label_limit:
+        if start >= next_free:
             labels[start : start + len(label)] = label
-            next_free = start + len(label) + 1
+            first_used, next_free = min(first_used, start), start + len(label) + 1
+    if next_free + len(axis_name) <= width:
+        labels[width - len(axis_name) :] = axis_name
+    elif len(axis_name) < first_used:
+        labels[: len(axis_name)] = axis_name
     return "".join(axis), "".join(labels)
 
 
@@ -287,11 +295,16 @@ def _still_cells(
         # a handful of control points: a loop over them is cheap, and each label must see the ones before
         free = (bits == 0) & (marks == 0)
         for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
-            cells = slice(col + 1, col + 1 + len(name))
-            if seen and name and col + len(name) < cols and free[row, cells].all():
-                marks[row, cells] = [ord(c) for c in name]
-                mark_styles[row, cells] = _OK if ok else _NOT_OK
-                free[row, cells] = False
+            if not (seen and name):
+                continue
+            # right of the marker, else left of it (a point near the right edge, as the views' scale changes)
+            for start in (col + 1, col - len(name)):
+                cells = slice(start, start + len(name))
+                if start >= 0 and start + len(name) <= cols and free[row, cells].all():
+                    marks[row, cells] = [ord(c) for c in name]
+                    mark_styles[row, cells] = _OK if ok else _NOT_OK
+                    free[row, cells] = False
+                    break
     return bits, styles, marks, mark_styles
 
 

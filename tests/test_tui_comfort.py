@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from tui_helpers import burst, messages
+from tui_helpers import burst, messages, screen_lines
 
 from virbot_tui.tui.commands import help_groups
 from virbot_tui.tui.panes.points_pane import PointsPane
@@ -50,3 +50,20 @@ async def test_a_cartesian_value_converted_to_joints_and_back_shows_no_float_noi
     await app_pilot.press("left")  # and back
     await app_pilot.pause()
     assert app.screen.values == ["380", "-120", "300", "0", "0"]
+
+
+async def test_the_taught_points_can_be_shown_in_the_preview(app_pilot):
+    app = app_pilot.app
+    view = app.query_one("#path-view")
+    assert not any("FAR" in line for line in screen_lines(view))  # in neither the program nor the list
+    await app_pilot.press("f5", "p")
+    await app_pilot.pause()
+    drawn = "\n".join(screen_lines(view))
+    assert "○FAR" in drawn or "FAR○" in drawn
+    assert "○ taught" in str(app.query_one("#legend").render())
+    await app_pilot.press("f2", "r", "f5")  # a point recorded is shown at once
+    await app_pilot.pause()
+    assert "P7" in "\n".join(screen_lines(view))
+    await app_pilot.press("p")
+    await app_pilot.pause()
+    assert not any("FAR" in line for line in screen_lines(view))

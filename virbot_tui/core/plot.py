@@ -55,11 +55,13 @@ NOT_OK_STYLE = "red"
 TCP_STYLE = "bold white"
 TABLE_STYLE = "grey50"
 OBSTACLE_STYLE = "blue"
+TAUGHT_STYLE = "bright_white"
 AXIS_STYLE = "bright_black"
 TITLE_STYLE = "bold"
 
 CONTROL_POINT_GLYPH = "●"
 TCP_GLYPH = "◆"
+TAUGHT_GLYPH = "○"
 
 # index 0 is an empty cell; the order of the line layers is their priority
 _STYLES: tuple[str | None, ...] = (
@@ -72,8 +74,9 @@ _STYLES: tuple[str | None, ...] = (
     TCP_STYLE,
     TABLE_STYLE,
     OBSTACLE_STYLE,
+    TAUGHT_STYLE,
 )
-_PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP, _TABLE, _OBSTACLE = range(1, 9)
+_PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP, _TABLE, _OBSTACLE, _TAUGHT = range(1, 10)
 
 
 def _nice_ticks(low: float, high: float, max_count: int) -> tuple[np.ndarray, float]:
@@ -284,28 +287,48 @@ def _still_cells(
 
     marks = np.zeros((rows, cols), dtype=np.uint32)
     mark_styles = np.zeros((rows, cols), dtype=np.int8)
-    cell_row, cell_col, visible = projection.to_cells(scene.control_points, cols, rows)
-    # unreachable points go last so that they win a shared cell
-    for want_ok, style in ((True, _OK), (False, _NOT_OK)):
-        chosen = visible & (scene.control_ok == want_ok)
-        marks[cell_row[chosen], cell_col[chosen]] = ord(CONTROL_POINT_GLYPH)
+    taught = projection.to_cells(scene.taught, cols, rows)
+    placed = projection.to_cells(scene.control_points, cols, rows)
+    # the taught points under the control points, and unreachable points last so that they win a shared cell
+    for (cell_row, cell_col, _), chosen, glyph, style in (
+        (taught, taught[2], TAUGHT_GLYPH, _TAUGHT),
+        (placed, placed[2] & scene.control_ok, CONTROL_POINT_GLYPH, _OK),
+        (placed, placed[2] & ~scene.control_ok, CONTROL_POINT_GLYPH, _NOT_OK),
+    ):
+        marks[cell_row[chosen], cell_col[chosen]] = ord(glyph)
         mark_styles[cell_row[chosen], cell_col[chosen]] = style
 
+    free = (bits == 0) & (marks == 0)
     if scene.labels is not None:
-        # a handful of control points: a loop over them is cheap, and each label must see the ones before
-        free = (bits == 0) & (marks == 0)
-        for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
-            if not (seen and name):
-                continue
-            # right of the marker, else left of it (a point near the right edge, as the views' scale changes)
-            for start in (col + 1, col - len(name)):
-                cells = slice(start, start + len(name))
-                if start >= 0 and start + len(name) <= cols and free[row, cells].all():
-                    marks[row, cells] = [ord(c) for c in name]
-                    mark_styles[row, cells] = _OK if ok else _NOT_OK
-                    free[row, cells] = False
-                    break
+        styled = np.where(scene.control_ok, _OK, _NOT_OK)
+        _write_labels(scene.labels, placed, styled, free, marks, mark_styles)
+    if scene.taught_labels is not None:  # where the control points' names leave room
+        _write_labels(scene.taught_labels, taught, np.full(len(scene.taught), _TAUGHT), free, marks, mark_styles)
     return bits, styles, marks, mark_styles
+
+
+def _write_labels(
+    names: Sequence[str],
+    cells: tuple[np.ndarray, np.ndarray, np.ndarray],
+    styles: np.ndarray,
+    free: np.ndarray,
+    marks: np.ndarray,
+    mark_styles: np.ndarray,
+) -> None:
+    """Write each name right of its marker, else left of it (a point near the right edge, as the views' scale
+    changes), where the cells are ``free`` (rows, cols) bool, which is updated. A handful of points: a loop over
+    them is cheap, and each label must see the ones before."""
+    cols = free.shape[1]
+    for name, row, col, seen, style in zip(names, *cells, styles.tolist(), strict=True):
+        if not (seen and name):
+            continue
+        for start in (col + 1, col - len(name)):
+            span = slice(start, start + len(name))
+            if start >= 0 and start + len(name) <= cols and free[row, span].all():
+                marks[row, span] = [ord(c) for c in name]
+                mark_styles[row, span] = style
+                free[row, span] = False
+                break
 
 
 def _world_layers(scene: Scene, projection: Projection, cols: int) -> list[tuple[int, np.ndarray]]:
@@ -416,13 +439,14 @@ def legend(scene: Scene, width: int | None = None, lines: int = 1) -> Text:
     """The marks and colours ``scene`` uses, in at most ``lines`` lines of at most ``width`` cells (what does
     not fit is left out, the last names first).
 
-    ● a control point (green reachable, red not), ◆ the TCP, then the colours of the path, the ghost grippers,
-    the arm (and whether its gripper is open or closed), the obstacles' boxes and the table.
+    ● a control point (green reachable, red not), ○ a taught point, ◆ the TCP, then the colours of the path,
+    the ghost grippers, the arm (and whether its gripper is open or closed), the obstacles' boxes and the table.
     """
     ok = scene.control_ok
     entries = [
         (CONTROL_POINT_GLYPH, OK_STYLE, "reachable", bool(ok.any())),
         (CONTROL_POINT_GLYPH, NOT_OK_STYLE, "not reachable", not ok.all()),
+        (TAUGHT_GLYPH, TAUGHT_STYLE, "taught", len(scene.taught) > 0),
         (TCP_GLYPH, TCP_STYLE, "TCP", scene.tcp is not None),
         ("⠤", PATH_STYLE, "path", len(scene.path) > 1),
         ("⠤", GHOST_STYLE, "ghosts", scene.ghosts is not None and len(scene.ghosts) > 0),

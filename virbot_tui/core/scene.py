@@ -55,6 +55,8 @@ class Scene:
     obstacles:      (B, 2, 3) boxes, each [[x, y, z min], [x, y, z max]], outlined in every view, or None.
     table:          draw the table top (z = 0) as a line in the front and side views.
     gripper:        with ``arm``: its jaws at the TCP, open (True) or closed (False); None draws none.
+    taught:         (T, 3) taught points, drawn as one-cell markers under the control points.
+    taught_labels:  T names drawn beside the taught points where the cells are free, or None.
     """
 
     path: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
@@ -67,9 +69,16 @@ class Scene:
     obstacles: np.ndarray | None = None
     table: bool = False
     gripper: bool | None = None
+    taught: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
+    taught_labels: Sequence[str] | None = None
 
     def __post_init__(self) -> None:
         self.path = _as_points(self.path, "path")
+        self.taught = _as_points(self.taught, "taught")
+        if self.taught_labels is not None and len(self.taught_labels) != len(self.taught):
+            raise ValueError(
+                f"taught_labels must name the {len(self.taught)} taught points, got {len(self.taught_labels)}"
+            )
         self.control_points = _as_points(self.control_points, "control_points")
         count = len(self.control_points)
         self.control_ok = (
@@ -92,7 +101,7 @@ class Scene:
 
     def _point_sets(self) -> list[np.ndarray]:
         """Every (n, 3) mm array the plot draws."""
-        sets = [self.path, self.control_points]
+        sets = [self.path, self.control_points, self.taught]
         if self.arm is not None:
             sets.append(arm_with_jaws(self.arm, self.gripper))
         if self.ghosts is not None:

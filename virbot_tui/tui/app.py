@@ -146,7 +146,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
                     )
                     yield ParametersPane(self.parameters).data_bind(app.parameters)
             yield PreviewPane(robot).data_bind(
-                app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.run_state
+                app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.run_state, app.points
             )
         yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state, app.playback_rate)
         yield KeyFooter()

@@ -24,7 +24,7 @@ from textual.strip import Strip
 from textual.widget import Widget
 from textual.widgets import Static
 
-from ...core import RobotModel
+from ...core import RobotModel, TaughtPoint, resolve_poses
 from ...core.collision import Obstacle
 from ...core.diagnostics import counted
 from ...core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, JointsPlot, joints_legend
@@ -178,6 +178,13 @@ class PreviewPane(Pane):
             id="preview.views",
             tooltip="show top+side, top+front, front+side, all three views, or the joints against time",
         ),
+        Binding(
+            "p",
+            "toggle_taught",
+            "Taught points",
+            id="preview.taught",
+            tooltip="show or hide every taught point (○ and its name), not only those of the program and the list",
+        ),
     ]
 
     # From the app:
@@ -187,6 +194,7 @@ class PreviewPane(Pane):
     parameters: var[Parameters] = var(Parameters, init=False)
     obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)
     run_state: var[RunState] = var(IDLE, init=False)
+    points: var[dict[str, TaughtPoint]] = var(dict, init=False)
 
     def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -204,6 +212,7 @@ class PreviewPane(Pane):
         self._views_key_for: tuple | None = None
         self.views: tuple[str, ...] = VIEW_SETS[0]
         self._joints_of: CheckResult | None = None  # the plan the Joints view shows
+        self.show_taught = False  # every taught point drawn too (p)
 
     def compose(self) -> ComposeResult:
         yield PathView(id="path-view")
@@ -246,6 +255,14 @@ class PreviewPane(Pane):
     def watch_obstacles(self) -> None:
         self.content_changed()
 
+    def watch_points(self) -> None:
+        if self.show_taught:
+            self.content_changed()
+
+    def action_toggle_taught(self) -> None:
+        self.show_taught = not self.show_taught
+        self.content_changed()
+
     def watch_posture(self) -> None:
         if self.views != JOINTS:
             self.redraw()
@@ -282,7 +299,11 @@ class PreviewPane(Pane):
         program, draft = self.program, self.draft_layer
         poses = np.concatenate([draft.poses, program.poses])
         ghosts = ghost_strokes(poses) if self.parameters.ghost_gripper and len(poses) else None
+        taught = resolve_poses(self.points, self.robot) if self.show_taught else {}
+        taught_xyz = np.array([pose[:3] for pose in taught.values()]).reshape(-1, 3)
         self._static = Scene(
+            taught=taught_xyz,
+            taught_labels=list(taught),
             control_points=poses[:, :3],
             control_ok=np.concatenate([draft.ok, program.ok]),
             ghosts=ghosts,
@@ -291,6 +312,8 @@ class PreviewPane(Pane):
             table=True,
         )
         self._static_bounds = _union(_union(program.bounds, draft.bounds), self._sweep)
+        if len(taught_xyz):
+            self._static_bounds = _union(self._static_bounds, scene_bounds(Scene(taught=taught_xyz)))
         self._bounds = None
         self._thinned_for = None
         self.redraw()

@@ -69,7 +69,7 @@ class ProgramEditor(InlineBindings, TextArea):
         self._tokens: dict[int, list[tuple[int, int, str]]] = {}
         super().__init__(
             text,
-            soft_wrap=False,
+            soft_wrap=True,  # a long comment wraps, read whole at 80×24, not cut at the pane's edge
             show_line_numbers=True,
             tab_behavior="focus",
             line_number_start=first_line,
@@ -131,7 +131,10 @@ class ProgramEditor(InlineBindings, TextArea):
 
     def render_line(self, y: int) -> Strip:
         strip = super().render_line(y)
-        row = y + self.scroll_offset.y
+        try:  # the program's line and which of its wrapped parts this is (TextArea's own table of them)
+            row, section = self.wrapped_document._offset_to_line_info[y + self.scroll_offset.y]
+        except IndexError:
+            return strip
         marks = self.marks.get(row)
         running = row == self.running_row
         if row >= self.document.line_count or not (marks or running):
@@ -148,8 +151,8 @@ class ProgramEditor(InlineBindings, TextArea):
             kind, marker = "gutter-warning", "▲"
         if gutter_width:
             style = next(iter(gutter)).style + self.get_component_rich_style(f"program-editor--{kind}", partial=True)
-            number = f"{row + self.line_number_start:>{gutter_width - 2}}"
-            gutter = Strip([Segment(f"{number}{marker} ", style)], gutter_width)
+            number = f"{row + self.line_number_start:>{gutter_width - 2}}{marker} " if section == 0 else ""
+            gutter = Strip([Segment(number.ljust(gutter_width), style)], gutter_width)
         return Strip.join([gutter, text])
 
 

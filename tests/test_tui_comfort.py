@@ -9,6 +9,7 @@ import pytest
 from tui_helpers import burst, messages, screen_lines
 
 from virbot_tui.tui.commands import help_groups
+from virbot_tui.tui.panes.editor_pane import EditorPane
 from virbot_tui.tui.panes.points_pane import PointsPane
 
 pytestmark = pytest.mark.tui
@@ -67,3 +68,41 @@ async def test_the_taught_points_can_be_shown_in_the_preview(app_pilot):
     await app_pilot.press("p")
     await app_pilot.pause()
     assert not any("FAR" in line for line in screen_lines(view))
+
+
+LONG_COMMENT = (
+    "# from the feeder to the fixture: the gripper comes in low from the front, rises over the clamp and "
+    "sets the part down where the jig's pins are"
+)
+
+
+@pytest.mark.app(size=(80, 24), program=f"{LONG_COMMENT}\nGP P6;\nGP FRONT P1;\n")
+async def test_a_long_comment_wraps_and_is_read_whole_at_80x24(app_pilot):
+    app = app_pilot.app
+    await app_pilot.press("f4")
+    await app_pilot.pause()
+    editor = app.query_one(EditorPane).editor
+    shown = " ".join(line[editor.gutter_width :].strip() for line in screen_lines(editor))
+    assert LONG_COMMENT in shown and "GP P6;" in shown
+    numbers = [line[: editor.gutter_width].strip() for line in screen_lines(editor)]
+    assert numbers[:4] == ["6", "", "", "7"]  # the comment's line number once, on its first part
+
+
+@pytest.mark.app(size=(80, 24))
+async def test_at_80x24_ctrl_t_shows_the_preview_beside_the_pane_while_jogging(app_pilot):
+    app = app_pilot.app
+    preview, points = app.query_one("#preview"), app.query_one(PointsPane)
+    assert preview.region.width == 0 and points.region.width == 80  # one pane at a time
+    await app_pilot.press("ctrl+t", "1", "plus")  # jog the base
+    await app_pilot.pause()
+    assert points.region.width > 40 and preview.region.width == 38 and points.has_focus_within
+    before = screen_lines(app.query_one("#path-view"))
+    await app_pilot.press(*["plus"] * 30)
+    await app_pilot.pause()
+    assert screen_lines(app.query_one("#path-view")) != before  # the arm moves in it as it jogs
+    await app_pilot.press("f4")  # and beside the editor
+    await app_pilot.pause()
+    assert app.query_one(EditorPane).region.width == 42 and preview.region.width == 38
+    await app_pilot.press("ctrl+t")
+    await app_pilot.pause()
+    assert preview.region.width == 0 and app.query_one(EditorPane).region.width == 80

@@ -33,6 +33,15 @@ APP_BINDINGS = [
         for pane in PANES
     ),
     Binding(
+        "ctrl+t",
+        "toggle_split",
+        "Preview beside",
+        show=False,
+        id="app.split",
+        priority=True,
+        tooltip="below 118×34: show the preview beside the pane, to see the arm while jogging or editing",
+    ),
+    Binding(
         "f7",
         "run",
         "Run/pause",

@@ -1,4 +1,5 @@
-"""Where the panes go: all on screen at 120×40 or more, one at a time below that, chosen with F2–F6 or tabs."""
+"""Where the panes go: all on screen at 120×40 or more, one at a time below that, chosen with F2–F6 or tabs (with
+the preview beside it, ctrl+t)."""
 
 from __future__ import annotations
 
@@ -74,6 +75,14 @@ class PaneLayout:
 
     def action_show_pane(self: VirbotApp, pane_id: str) -> None:
         self.show_pane(pane_id)
+
+    def action_toggle_split(self: VirbotApp) -> None:
+        """At small sizes, the preview beside the pane shown (to see the arm while jogging or editing), or not."""
+        self.toggle_class("-split")
+        if not self.narrow:
+            self.notify("the preview is beside the panes at this size; below 118×34 ctrl+t puts it there")
+        else:
+            self.notify("the preview beside the pane" if self.has_class("-split") else "one pane at a time")
 
     def on_tabs_tab_activated(self: VirbotApp, event: Tabs.TabActivated) -> None:
         # By its name: a mixin's @on handlers are not collected.

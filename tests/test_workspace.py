@@ -14,6 +14,7 @@ from fuzzing import mutations, with_extreme_numbers
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from virbot_tui.core.collision import Obstacle
 from virbot_tui.core.diagnostics import Diagnostic
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.points import TaughtPoint
@@ -1049,3 +1050,41 @@ def test_a_reordered_control_points_list_keeps_its_layout_and_comments():
     assert 'control_points = [\n  "P2",  # the start\n  "P1",\n  "P3",\n  "P4",\n]' in workspace.dumps()
     assert tomllib.loads(workspace.dumps())["control_points"] == ["P2", "P1", "P3", "P4"]
     assert workspace.control_points == ["P2", "P1", "P3", "P4"]
+
+
+def test_boxes_are_added_edited_and_deleted_in_the_file_keeping_its_comments():
+    text = (
+        new_workspace().dumps()
+        + '\n[[obstacles]]  # the feeder\nname = "feeder"\nmin = [0.0, 0.0, 0.0]\nmax = [1.0, 1.0, 1.0]\n'
+    )
+    workspace, problems = loads_workspace(text)
+    assert workspace is not None and not problems
+    workspace.set_obstacle(None, Obstacle("wall", (0.0, 300.0, 0.0), (500.0, 320.0, 400.0)))
+    workspace.set_obstacle(0, Obstacle("feeder", (0.0, 0.0, 0.0), (2.0, 2.0, 2.0)))
+    with pytest.raises(ValueError, match="already exists"):
+        workspace.set_obstacle(1, Obstacle("feeder", (0.0, 0.0, 0.0), (2.0, 2.0, 2.0)))
+    with pytest.raises(ValueError, match="name"):
+        workspace.set_obstacle(None, Obstacle(" ", (0.0, 0.0, 0.0), (2.0, 2.0, 2.0)))
+    read, problems = loads_workspace(workspace.dumps())
+    assert read.obstacles == workspace.obstacles and [box.high for box in read.obstacles] == [
+        (2.0,) * 3,
+        (500.0, 320.0, 400.0),
+    ]
+    assert "# the feeder" in workspace.dumps() and not problems
+    workspace.delete_obstacle(0)
+    workspace.delete_obstacle(0)
+    assert "obstacles" not in tomllib.loads(workspace.dumps()) and workspace.obstacles == ()
+    with pytest.raises(ValueError, match="no box 1"):
+        workspace.delete_obstacle(0)
+
+
+def test_boxes_written_inline_are_left_for_the_file():
+    text = (
+        new_workspace()
+        .dumps()
+        .replace("program =", 'obstacles = [{ name = "a", min = [0.0, 0.0, 0.0], max = [1.0, 1.0, 1.0] }]\nprogram =')
+    )
+    workspace, problems = loads_workspace(text)
+    assert workspace is not None and len(workspace.obstacles) == 1, problems
+    with pytest.raises(ValueError, match="edit them in the file"):
+        workspace.set_obstacle(0, Obstacle("a", (0.0, 0.0, 0.0), (2.0, 2.0, 2.0)))

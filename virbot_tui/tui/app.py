@@ -58,8 +58,8 @@ if TYPE_CHECKING:
     from ..core.check import CheckResult
 
 TYPING_PAUSE_S = 0.15
-PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
-DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "file"})
+PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "obstacles", "program", "file"})
+DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "obstacles", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 
@@ -228,9 +228,10 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.parameters = workspace.parameters
         if parts & {"approach", "file"}:
             self.approach = session.approach
+        if parts & {"obstacles", "file"}:
+            self.obstacles = tuple(workspace.obstacles)
         if "file" in parts:
             self.failed = session.failed
-            self.obstacles = tuple(workspace.obstacles)
         self.program = session.program  # an edit anywhere above the program moves its first line
         self.update_title()
 

@@ -21,7 +21,7 @@ from ..points import TaughtPoint
 from ..program_text import rename_point_in_program
 from ..robot import ER4PC, RobotModel
 from ..statements import APPROACH_NAMES, Approach
-from .checks import Parameters, point_name_problem
+from .checks import Parameters, obstacle_name_problem, point_name_problem
 from .origin import DiskState, TextForm
 from .source_map import ProgramPositions, SourceMap
 
@@ -88,7 +88,7 @@ class Workspace:
     file_point_names: tuple[str, ...] = ()  # every key of [points] in the text read, valid or not
     form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
     disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
-    obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9), read-only
+    obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9)
     approach: Approach | None = None  # the Control Points list's approach; None: the file does not say
     # The [limits] table's overrides of the arm's table (RobotModel.with_limits keywords).
     limits: dict[str, tuple[float, ...]] = field(default_factory=dict)
@@ -225,6 +225,50 @@ class Workspace:
             self.document["approach"] = approach.value
         self.approach = approach
         self._refresh_program_position("approach")
+
+    def set_obstacle(self, index: int | None, box: Obstacle) -> None:
+        """Give box ``index`` (0-based) these values, or add it last (None), as an [[obstacles]] table: its
+        comments and those of the other boxes stay."""
+        if not isinstance(box, Obstacle):
+            raise ValueError(f"set_obstacle takes an Obstacle, got {show_value(box)}")
+        problem = obstacle_name_problem(box.name)
+        if problem:
+            raise ValueError(f"the box {problem}")
+        if any(other.name == box.name for number, other in enumerate(self.obstacles) if number != index):
+            raise ValueError(f"a box named {shown_name(box.name)} already exists: give each its own name")
+        tables = self._obstacle_tables()
+        if index is None:
+            tables.append(tomlkit.table())
+            index = len(tables) - 1
+        table = tables[index]
+        table["name"] = box.name
+        table["min"] = [float(value) for value in box.low]
+        table["max"] = [float(value) for value in box.high]
+        boxes = [*self.obstacles, box][: len(tables)]
+        boxes[index] = box
+        self.obstacles = tuple(boxes)
+        self._refresh_program_position("obstacles")
+
+    def delete_obstacle(self, index: int) -> None:
+        """Remove box ``index`` (0-based) and its table; the [[obstacles]] key goes with the last box."""
+        if not 0 <= index < len(self.obstacles):
+            raise ValueError(f"there is no box {index + 1}: the workspace has {len(self.obstacles)}")
+        tables = self._obstacle_tables()
+        del tables[index]
+        if not len(tables):
+            del self.document["obstacles"]
+        self.obstacles = tuple(box for number, box in enumerate(self.obstacles) if number != index)
+        self._refresh_program_position("obstacles")
+
+    def _obstacle_tables(self) -> tomlkit.items.AoT:
+        """The [[obstacles]] tables, one for each box of ``obstacles`` (made, empty, when there are none)."""
+        if "obstacles" not in self.document:
+            self.document.add(tomlkit.nl())  # a blank line between the table before and the first box
+            self.document["obstacles"] = tomlkit.aot()
+        tables = self.document["obstacles"]
+        if not isinstance(tables, tomlkit.items.AoT) or len(tables) != len(self.obstacles):
+            raise ValueError("the file's obstacles are not written as [[obstacles]] tables: edit them in the file")
+        return tables
 
     def _points_table(self) -> tomlkit.items.Table:
         if "points" not in self.document:

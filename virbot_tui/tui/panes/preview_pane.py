@@ -31,6 +31,7 @@ from ...core.joints_plot import MIN_JOINTS_HEIGHT, MIN_JOINTS_WIDTH, JointsPlot,
 from ...core.planning import Samples
 from ...core.plot import MIN_HEIGHT, MIN_WIDTH, NOT_OK_STYLE, Scene, StillViews, ghost_strokes, legend, scene_bounds
 from ...core.workspace import Parameters
+from ..dialogs.obstacles_dialog import ObstaclesScreen
 from ..state.draft import EMPTY, Draft, Layer
 from ..state.run_controller import IDLE, RunState, played
 from .pane import Pane
@@ -185,6 +186,13 @@ class PreviewPane(Pane):
             id="preview.taught",
             tooltip="show or hide every taught point (○ and its name), not only those of the program and the list",
         ),
+        Binding(
+            "o",
+            "obstacles",
+            "Obstacles",
+            id="preview.obstacles",
+            tooltip="add, edit and delete the boxes the arm must keep clear of (ctrl+z undoes)",
+        ),
     ]
 
     # From the app:
@@ -258,6 +266,9 @@ class PreviewPane(Pane):
     def watch_points(self) -> None:
         if self.show_taught:
             self.content_changed()
+
+    def action_obstacles(self) -> None:
+        self.app.push_screen(ObstaclesScreen())
 
     def action_toggle_taught(self) -> None:
         self.show_taught = not self.show_taught

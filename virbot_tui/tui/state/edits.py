@@ -22,11 +22,12 @@ from typing import Literal
 import numpy as np
 
 from ...core import Approach, RobotModel, TaughtPoint
+from ...core.collision import Obstacle
 from ...core.diagnostics import show_value
 from ...core.workspace import Workspace, loads_workspace
 
 # What an edit can change; "file": another workspace was opened.
-Part = Literal["points", "control_points", "parameters", "approach", "program", "file"]
+Part = Literal["points", "control_points", "parameters", "approach", "obstacles", "program", "file"]
 RECORDED_DECIMALS = 3  # a thousandth of a degree or of a mm: finer than the arm, short in the file
 HISTORY_STEPS = 200  # the oldest steps go beyond this: a deletion keeps the file's text
 
@@ -172,7 +173,7 @@ def _read_back(text: str, redo: Edit) -> Edit:
     """The workspace that ``text`` holds, with the program as it is now; ``redo`` does again what ``text``
     was saved before."""
 
-    @_edit("points", "control_points", "parameters", "approach")
+    @_edit("points", "control_points", "parameters", "approach", "obstacles")
     def read_back(workspace: Workspace, posture: np.ndarray) -> Done:
         # Read, not parsed for editing: an undo after another costs no tomlkit, the next edit parses it.
         restored, problems = loads_workspace(text, workspace.path, editable=False)
@@ -265,6 +266,40 @@ def rows_moved(names: Sequence[str], rows: Sequence[int], offset: int) -> list[s
     for row in chosen:
         moved[row], moved[row + offset] = moved[row + offset], moved[row]
     return moved
+
+
+# -- the obstacles ----------------------------------------------------------------------------------------------
+
+
+def set_obstacle(index: int | None, box: Obstacle) -> Edit:
+    """Give box ``index`` (0-based) these values, or add the box last (None)."""
+
+    @_edit("obstacles")
+    def change(workspace: Workspace, posture: np.ndarray) -> Done | None:
+        if index is None:
+            workspace.set_obstacle(None, box)
+            added = len(workspace.obstacles) - 1
+            return Done(f"add the box {box.name}", delete_obstacle(added), f"added the box {box.name}")
+        old = workspace.obstacles[index]
+        if old == box:
+            return None
+        workspace.set_obstacle(index, box)
+        return Done(f"edit the box {box.name}", set_obstacle(index, old))
+
+    return change
+
+
+def delete_obstacle(index: int) -> Edit:
+    """Remove box ``index`` (0-based); undone, the file's text comes back as it was, with the box's comments."""
+
+    @_edit("obstacles")
+    def delete(workspace: Workspace, posture: np.ndarray) -> Done:
+        text = workspace.dumps()
+        name = workspace.obstacles[index].name if 0 <= index < len(workspace.obstacles) else str(index + 1)
+        workspace.delete_obstacle(index)
+        return Done(f"delete the box {name}", _read_back(text, delete_obstacle(index)), f"deleted the box {name}")
+
+    return delete
 
 
 # -- parameters and the approach -------------------------------------------------------------------------------

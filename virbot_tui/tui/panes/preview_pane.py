@@ -311,6 +311,8 @@ class PreviewPane(Pane):
         poses = np.concatenate([draft.poses, program.poses])
         ghosts = ghost_strokes(poses) if self.parameters.ghost_gripper and len(poses) else None
         taught = resolve_poses(self.points, self.robot) if self.show_taught else {}
+        for name in (*draft.names, *program.names):  # drawn and named already, as the list's or the program's
+            taught.pop(name, None)
         taught_xyz = np.array([pose[:3] for pose in taught.values()]).reshape(-1, 3)
         self._static = Scene(
             taught=taught_xyz,

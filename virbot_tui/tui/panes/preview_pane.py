@@ -183,6 +183,7 @@ class PreviewPane(Pane):
             "p",
             "toggle_taught",
             "Taught points",
+            show=False,  # the footer keeps its room for the run's keys (F8 at 80×24): F1 and the palette list it
             id="preview.taught",
             tooltip="show or hide every taught point (○ and its name), not only those of the program and the list",
         ),
@@ -190,6 +191,7 @@ class PreviewPane(Pane):
             "o",
             "obstacles",
             "Obstacles",
+            show=False,
             id="preview.obstacles",
             tooltip="add, edit and delete the boxes the arm must keep clear of (ctrl+z undoes)",
         ),

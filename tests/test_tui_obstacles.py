@@ -105,3 +105,15 @@ def test_a_typed_box_reads_three_numbers_a_corner():
     assert typed_box(["b", "1, 2, 3", "4 5 6"]) == Obstacle("b", (1.0, 2.0, 3.0), (4.0, 5.0, 6.0))
     assert "min-y must be a number" in typed_box(["b", "1 y 3", "4 5 6"])
     assert "finite" in typed_box(["b", "1 2 3", "4 5 inf"])
+
+
+async def test_a_box_added_out_of_the_views_is_brought_into_sight(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    top = screen_lines(app.query_one("#path-view"))[:16]
+    assert not any(line.lstrip().startswith("500") for line in top)
+    await pilot.press("f5", "o", "i")
+    await fill(pilot, "shelf", "-100 600 0", "100 650 300")  # beside the arm, beyond its path
+    await pilot.press("escape")
+    await pilot.pause()
+    top = screen_lines(app.query_one("#path-view"))[:16]
+    assert any(line.lstrip().startswith("500") for line in top)  # the top view's y now reaches the shelf

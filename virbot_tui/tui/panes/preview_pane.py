@@ -327,8 +327,9 @@ class PreviewPane(Pane):
             table=True,
         )
         self._static_bounds = _union(_union(program.bounds, draft.bounds), self._sweep)
-        if len(taught_xyz):
-            self._static_bounds = _union(self._static_bounds, scene_bounds(Scene(taught=taught_xyz)))
+        if len(taught_xyz) or self.obstacles:  # a box or a point the user just added is in sight
+            shown = Scene(taught=taught_xyz, obstacles=self._static.obstacles)
+            self._static_bounds = _union(self._static_bounds, scene_bounds(shown))
         self._bounds = None
         self._thinned_for = None
         self.redraw()

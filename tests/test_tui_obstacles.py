@@ -11,6 +11,7 @@ from virbot_tui.core.workspace import load_workspace
 from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.dialogs.obstacles_dialog import ObstaclesScreen, typed_box
 from virbot_tui.tui.dialogs.screens import FormScreen
+from virbot_tui.tui.panes.points_pane import PointsPane
 
 pytestmark = pytest.mark.tui
 
@@ -41,6 +42,8 @@ async def test_a_box_added_in_the_app_is_drawn_planned_saved_and_undone(app_pilo
     assert "clamp" in str(app.screen.query_one("#obstacle-list").get_option_at_index(0).prompt)
     assert app.sub_title.endswith("●")
     assert any("clamp" in d.message for d in app.plan.diagnostics)
+    p1 = app.query_one(PointsPane).infos[0]  # in the box: ✗ in Points, with the reason
+    assert not p1.ok and "clamp" in p1.reason
     await pilot.press("escape")
     await pilot.pause()
     assert drawn(app) != before and "⠤ box" in str(app.query_one("#legend").render())

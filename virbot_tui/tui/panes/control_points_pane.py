@@ -76,6 +76,38 @@ class ControlPointsPane(Pane):
     PANE_TITLE = "Control points"
     PANE_KEY = "f3"
     COMPONENT_CLASSES = {"control-points--ok", "control-points--bad", "control-points--marked"}
+    DEFAULT_CSS = """
+    #approach-row {
+        height: 1;
+    }
+    #approach-label {
+        padding: 0 0 0 1;
+    }
+    #approach {
+        width: 1fr;
+    }
+    #control-points-table {
+        height: 1fr;
+        /* a long reason runs off the edge rather than taking a row for a scrollbar: the summary shows it whole */
+        overflow-x: hidden;
+    }
+    #control-points-summary {
+        /* two lines, three when a reason needs them (the table gives them up) */
+        height: auto;
+        padding: 0 1;
+        background: $boost;
+    }
+    ControlPointsPane .control-points--ok {
+        color: $success;
+    }
+    ControlPointsPane .control-points--bad {
+        color: $error;
+    }
+    ControlPointsPane .control-points--marked {
+        color: $accent;
+        text-style: bold;
+    }
+    """
     # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py). The
     # footer shows the first ones first.
     BINDINGS = [

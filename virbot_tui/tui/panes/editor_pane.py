@@ -55,6 +55,50 @@ class ProgramEditor(InlineBindings, TextArea):
         "program-editor--gutter-warning",
         "program-editor--running",
     }
+    DEFAULT_CSS = """
+    ProgramEditor .program-editor--command {
+        color: $accent;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--approach {
+        color: $secondary;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--point {
+        color: $primary-lighten-2;
+    }
+    ProgramEditor .program-editor--number {
+        color: $warning;
+    }
+    ProgramEditor .program-editor--comment {
+        color: $text-muted;
+        text-style: italic;
+    }
+    ProgramEditor .program-editor--punctuation {
+        color: $text-muted;
+    }
+    ProgramEditor .program-editor--error-token {
+        color: $error;
+    }
+    ProgramEditor .program-editor--error {
+        text-style: bold underline;
+        color: $error;
+    }
+    ProgramEditor .program-editor--warning {
+        text-style: underline;
+        color: $warning;
+    }
+    ProgramEditor .program-editor--gutter-error {
+        color: $error;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--gutter-warning {
+        color: $warning;
+    }
+    ProgramEditor .program-editor--running {
+        background: $success 40%;
+    }
+    """
 
     BINDINGS = [
         Binding("ctrl+home", "document_edge(False)", "Start of the program", show=False, id="program.start"),
@@ -193,6 +237,29 @@ class EditorPane(Pane):
     PANE_ID = "program"
     PANE_TITLE = "Program"
     PANE_KEY = "f4"
+    DEFAULT_CSS = """
+    #editor {
+        height: 1fr;
+        border: none;
+        padding: 0;
+    }
+    #diagnostics {
+        /* as many lines as there are problems, up to 40 % of the pane (six at 80×24): the editor keeps the
+           rest, also at 120×40 where a long Points list leaves the pane a dozen lines */
+        height: auto;
+        max-height: 40%;
+        border: none;
+        border-top: solid $panel-lighten-2;
+        padding: 0;
+    }
+    #diagnostic-hint {
+        height: 1;
+        text-wrap: nowrap;
+        text-overflow: ellipsis;
+        padding: 0 1;
+        color: $text-muted;
+    }
+    """
     BINDINGS = [
         Binding(
             "ctrl+n",

@@ -24,6 +24,20 @@ from ..state.edits import Edit
 class Pane(Vertical):
     """One of the app's windows. At 80 columns only the chosen one shows; at 120×40 all of them do."""
 
+    DEFAULT_CSS = """
+    Pane {
+        border: round $panel-lighten-2;
+        border-title-color: $text-muted;
+        border-subtitle-color: $text-muted;
+        padding: 0;
+    }
+    Pane:focus-within {
+        border: round $accent;
+        border-title-color: $text;
+        border-title-style: bold;
+    }
+    """
+
     PANE_ID: ClassVar[str] = ""  # its id in the layout
     PANE_TITLE: ClassVar[str] = ""
     PANE_KEY: ClassVar[str] = ""  # the function key that shows and focuses it

@@ -54,6 +54,37 @@ class ParametersPane(Pane):
     PANE_TITLE = "Parameters"
     PANE_KEY = "f6"
     COMPONENT_CLASSES = {"parameters--error", "parameters--warning"}
+    DEFAULT_CSS = """
+    #parameter-fields {
+        grid-size: 2;
+        grid-columns: 18 1fr;  /* "parameterization", the longest name, and a space */
+        grid-rows: 1;
+        height: auto;
+    }
+    .parameter-label {
+        padding: 0 0 0 1;
+    }
+    #parameter-fields Input.-invalid {
+        color: $error;
+        text-style: bold;
+    }
+    #parameter-scroll {
+        height: 1fr;
+        scrollbar-size-vertical: 1;
+    }
+    #parameter-message {
+        height: auto;
+        max-height: 2;
+        padding: 0 1;
+        color: $text-muted;
+    }
+    ParametersPane .parameters--error {
+        color: $error;
+    }
+    ParametersPane .parameters--warning {
+        color: $warning;
+    }
+    """
     # Priority: the scroll around the fields would take ↑ ↓ to scroll, leaving the focus on a field scrolled away.
     BINDINGS = [
         Binding("up", "field(-1)", "The field above", show=False, priority=True, id="parameters.up"),

@@ -47,6 +47,26 @@ class PointsPane(Pane):
     PANE_TITLE = "Points"
     PANE_KEY = "f2"
     COMPONENT_CLASSES = {"points--ok", "points--bad", "points--derived", "points--marked"}
+    DEFAULT_CSS = """
+    #points-table {
+        height: auto;
+        max-height: 9;
+        overflow-x: hidden;
+    }
+    PointsPane .points--ok {
+        color: $success;
+    }
+    PointsPane .points--bad {
+        color: $error;
+    }
+    PointsPane .points--derived {
+        color: $text-muted;
+    }
+    PointsPane .points--marked {
+        color: $accent;
+        text-style: bold;
+    }
+    """
     # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py).
     BINDINGS = [
         *(

@@ -17,6 +17,13 @@ class Readout(Widget):
     """Under the table: the arm's joints and TCP, what a jog does, and what the highlighted point is."""
 
     COMPONENT_CLASSES = {"readout--joint", "readout--bad"}
+    DEFAULT_CSS = """
+    Readout {
+        height: 3;
+        padding: 0 1;
+        background: $boost;
+    }
+    """
     posture: reactive[tuple[float, ...]] = reactive(tuple, init=False)
     joint = reactive(0, init=False)  # the joint, or the pose's axis, that + and - jog
     cartesian = reactive(False, init=False)  # jogging along x y z pitch roll rather than the joints

@@ -169,6 +169,20 @@ class PreviewPane(Pane):
     PANE_ID = "preview"
     PANE_TITLE = "Preview"
     PANE_KEY = "f5"
+    DEFAULT_CSS = """
+    PreviewPane:focus {
+        border: round $accent;
+        border-title-color: $text;
+        border-title-style: bold;
+    }
+    #path-view, #joints-view {
+        height: 1fr;
+        width: 1fr;
+    }
+    #joints-view {
+        display: none;  /* until `v` gets to it */
+    }
+    """
     can_focus = True
     BINDINGS = [
         Binding(

@@ -21,6 +21,16 @@ Value = TypeVar("Value")
 
 
 class Choice(Widget, Generic[Value], can_focus=True):
+    DEFAULT_CSS = """
+    Choice {
+        height: 1;
+        width: 1fr;
+    }
+    Choice:focus {
+        background: $accent 30%;
+        text-style: bold;
+    }
+    """
     BINDINGS = [
         Binding("left", "step(-1)", "Previous choice", show=False, id="choice.previous"),
         Binding("right,space", "step(1)", "Next choice", show=False, id="choice.next"),

@@ -38,6 +38,15 @@ def plan_summary(result: CheckResult) -> str:
 class TitleBar(Widget):
     """The top line: the app, the workspace's file name, whether it has unsaved changes."""
 
+    DEFAULT_CSS = """
+    TitleBar {
+        dock: top;
+        height: 1;
+        text-align: center;
+        background: $panel;
+        color: $text-muted;
+    }
+    """
     sub_title = var("")  # from the app
 
     def watch_sub_title(self) -> None:
@@ -49,6 +58,25 @@ class TitleBar(Widget):
 
 class StatusBar(Widget):
     COMPONENT_CLASSES = {"status-bar--error", "status-bar--ok", "status-bar--bar", "status-bar--bar-done"}
+    DEFAULT_CSS = """
+    StatusBar {
+        height: 1;
+        background: $panel;
+        padding: 0 1;
+    }
+    StatusBar .status-bar--bar {
+        color: $panel-lighten-2;
+    }
+    StatusBar .status-bar--bar-done {
+        color: $accent;
+    }
+    StatusBar .status-bar--error {
+        color: $error;
+    }
+    StatusBar .status-bar--ok {
+        color: $success;
+    }
+    """
 
     # From the app:
     plan: var[CheckResult | None] = var(None, init=False)

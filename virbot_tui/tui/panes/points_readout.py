@@ -23,6 +23,14 @@ class Readout(Widget):
         padding: 0 1;
         background: $boost;
     }
+    Readout .readout--joint {
+        background: $accent;
+        color: $text;
+        text-style: bold;
+    }
+    Readout .readout--bad {
+        color: $error;
+    }
     """
     posture: reactive[tuple[float, ...]] = reactive(tuple, init=False)
     joint = reactive(0, init=False)  # the joint, or the pose's axis, that + and - jog

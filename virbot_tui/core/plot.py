@@ -283,14 +283,22 @@ def _still_cells(
         marks[cell_row[chosen], cell_col[chosen]] = ord(CONTROL_POINT_GLYPH)
         mark_styles[cell_row[chosen], cell_col[chosen]] = style
 
-    if scene.labels is not None:
-        # a handful of control points: a loop over them is cheap, and each label must see the ones before
+    if scene.labels is not None and len(scene.labels):
         free = (bits == 0) & (marks == 0)
-        for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
+        # Each label must see the ones placed before it, one at a time; but placing only takes cells, so a label
+        # whose cells are not all free before any is placed never fits: that rules out most of a crowd at once.
+        lengths = np.fromiter(map(len, scene.labels), dtype=np.intp, count=len(scene.labels))
+        taken_left_of = np.zeros((rows, cols + 1), dtype=np.intp)  # [row, k]: cells not free in columns < k
+        np.cumsum(~free, axis=1, out=taken_left_of[:, 1:])
+        first = np.minimum(cell_col + 1, cols)
+        taken = taken_left_of[cell_row, np.minimum(first + lengths, cols)] - taken_left_of[cell_row, first]
+        may_fit = visible & (lengths > 0) & (cell_col + lengths < cols) & (taken == 0)
+        for index in np.flatnonzero(may_fit).tolist():
+            name, row, col = scene.labels[index], int(cell_row[index]), int(cell_col[index])
             cells = slice(col + 1, col + 1 + len(name))
-            if seen and name and col + len(name) < cols and free[row, cells].all():
+            if free[row, cells].all():
                 marks[row, cells] = [ord(c) for c in name]
-                mark_styles[row, cells] = _OK if ok else _NOT_OK
+                mark_styles[row, cells] = _OK if scene.control_ok[index] else _NOT_OK
                 free[row, cells] = False
     return bits, styles, marks, mark_styles
 

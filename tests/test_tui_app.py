@@ -219,7 +219,7 @@ async def test_the_workspace_s_obstacles_reach_the_preview_and_the_go_to_form(wo
     )
     async with running(VirbotApp(workspace_file)) as pilot:
         preview = pilot.app.query_one(PreviewPane)
-        assert preview._static.obstacles.tolist() == [[[330.0, -20.0, 0.0], [370.0, 20.0, 100.0]]]
+        assert preview.view.scene.obstacles.tolist() == [[[330.0, -20.0, 0.0], [370.0, 20.0, 100.0]]]
         await pilot.press("g")
         for index, value in enumerate(["350", "0", "60", "-90", "0"]):  # inside the jig
             pilot.app.screen.query_one(f"#field-{index}").value = value

@@ -11,7 +11,7 @@ from virbot_tui.tui.app import VirbotApp
 from virbot_tui.tui.dialogs.screens import FormScreen
 from virbot_tui.tui.panes.control_points_pane import ControlPointsPane
 from virbot_tui.tui.panes.preview_pane import PreviewPane
-from virbot_tui.tui.state.draft import compute_draft
+from virbot_tui.tui.state.draft import compute_draft, draft_job
 
 pytestmark = pytest.mark.tui
 FAR_REASON = "FAR is out of reach with approach FRONT, elbow up: 298.5 mm too far"
@@ -51,6 +51,36 @@ async def test_move_down_and_up_reorders_the_list_and_the_preview_follows(app_pi
     await settle(app_pilot)
     assert app.session.workspace.control_points == ["P2", "P3", "P1", "P4"]
     assert 'control_points = ["P2", "P3", "P1", "P4"]' in app.session.workspace.dumps()
+
+
+def scene_builds(preview: PreviewPane) -> tuple[int, int]:
+    """How many times the preview has built its still scene, and laid it out and rasterised it."""
+    return preview.scene_cache.misses, preview.view.layout_cache.misses
+
+
+async def test_a_move_builds_the_preview_s_scene_once(app_pilot, pane):
+    preview = app_pilot.app.query_one(PreviewPane)
+    before = scene_builds(preview)
+    await app_pilot.press("shift+down")
+    await settle(app_pilot)
+    assert preview.draft.names == ("P2", "P1", "P3", "P4")
+    assert scene_builds(preview) == (before[0] + 1, before[1] + 1)
+    await app_pilot.press("f5", "f3")  # nothing new to show: nothing built again
+    await settle(app_pilot)
+    assert scene_builds(preview) == (before[0] + 1, before[1] + 1)
+
+
+async def test_a_plan_and_a_draft_that_arrive_together_build_the_scene_once(app_pilot):
+    app = app_pilot.app
+    preview = app.query_one(PreviewPane)
+    app.session.workspace.set_control_points(["P2", "P1", "P3", "P4"])
+    before = scene_builds(preview)
+    # as a point edit's two results do when both are ready before the screen is drawn
+    app.plan, app.draft = app.check_now(), draft_job(app.session)()
+    await app_pilot.pause()
+    await app_pilot.pause()
+    assert preview.draft.names == ("P2", "P1", "P3", "P4")
+    assert scene_builds(preview) == (before[0] + 1, before[1] + 1)
 
 
 async def test_a_reorder_redraws_only_the_two_rows_it_swaps(app_pilot, pane):

@@ -84,7 +84,7 @@ async def test_choices_and_switches_apply_at_once_and_speak_as_the_file_does(app
     assert app.session.workspace.parameters.ghost_gripper is False
     assert str(ghost.label) == "false"
     assert message(app) == "ghost_gripper = false"
-    assert app.query_one("#preview")._static.ghosts is None
+    assert app.query_one("#preview").view.scene.ghosts is None
 
 
 async def test_down_and_up_move_between_the_fields_and_the_one_reached_takes_the_typing(app_pilot):

@@ -45,7 +45,7 @@ from .state import edits
 from .state.draft import Draft, draft_is_small, draft_job, program_job
 from .state.edits import Edit, Part, Step
 from .state.jog import cartesian_step, joint_step
-from .state.run_controller import IDLE, RunController, RunState
+from .state.run_controller import IDLE, ArmFrame, RunController, RunState
 from .state.session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
 from .widgets.key_footer import KeyFooter
 from .widgets.status_bar import StatusBar, TitleBar
@@ -79,6 +79,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    arm: var[ArmFrame] = var(ArmFrame)  # the posture and the run state together, for the preview
     playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
     # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
     record_cartesian = var(False)
@@ -142,9 +143,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
                         app.control_points, app.approach, app.draft, app.parameters, app.points
                     )
                     yield ParametersPane(self.parameters).data_bind(app.parameters)
-            yield PreviewPane(robot).data_bind(
-                app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.run_state
-            )
+            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.arm, app.parameters, app.obstacles)
         yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state, app.playback_rate)
         yield KeyFooter()
 
@@ -213,9 +212,18 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.program = session.program  # an edit anywhere above the program moves its first line
         self.update_title()
 
-    def move_arm(self, joints: np.ndarray) -> None:
+    def move_arm(self, joints: np.ndarray, run: RunState | None = None) -> None:
+        """Put the arm at ``joints``; a run's frame gives its state with them, and the preview gets both at once."""
         self.session.posture = np.array(joints, dtype=float)
+        moved = tuple(self.session.posture.tolist()) != self.posture
         self.posture = tuple(self.session.posture.tolist())
+        if run is not None:
+            self.run_state = run
+        elif moved:
+            self.arm = ArmFrame(self.posture, self.run_state)
+
+    def watch_run_state(self, state: RunState) -> None:
+        self.arm = ArmFrame(self.posture, state)
 
     def update_title(self) -> None:
         session = self.session

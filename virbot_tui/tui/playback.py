@@ -110,8 +110,7 @@ class Playback:
 
     def show_run(self: VirbotApp, state: RunState) -> None:
         assert state.joints is not None
-        self.move_arm(state.joints)
-        self.run_state = state
+        self.move_arm(state.joints, state)
 
     # -- the playback rate -------------------------------------------------------------------------------------
 

@@ -11,7 +11,7 @@ rasterised once (the core's StillViews, JointsPlot): a frame of a run draws the 
 from __future__ import annotations
 
 import textwrap
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -19,6 +19,7 @@ from rich.segment import Segment
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
+from textual.cache import LRUCache
 from textual.reactive import var
 from textual.strip import Strip
 from textual.widget import Widget
@@ -32,7 +33,7 @@ from ...core.planning import Samples
 from ...core.plot import MIN_HEIGHT, MIN_WIDTH, NOT_OK_STYLE, Scene, StillViews, ghost_strokes, legend, scene_bounds
 from ...core.workspace import Parameters
 from ..state.draft import EMPTY, Draft, Layer
-from ..state.run_controller import IDLE, RunState, played
+from ..state.run_controller import ArmFrame, played
 from .pane import Pane
 
 if TYPE_CHECKING:
@@ -104,14 +105,15 @@ class PathView(_LineView):
         self.arm: np.ndarray | None = None
         self.tcp: np.ndarray | None = None
         self.gripper: bool | None = None
-        self._still: StillViews | None = None
-        self._still_for: tuple[tuple[str, ...], int, int] | None = None  # the views and size it was laid out for
+        # The scene laid out and rasterised, by the scene, its bounds, the views and the size: a new scene
+        # (or new bounds) makes a new key, the views and the size shown before theirs.
+        self.layout_cache: LRUCache[tuple, tuple[Scene, np.ndarray | None, StillViews]] = LRUCache(4)
 
-    def show(self, scene: Scene, bounds: np.ndarray) -> None:
-        """A new still scene (without the arm) or new bounds."""
-        self.scene, self.bounds = scene, bounds
-        self._still = None
-        self.redraw()
+    def show(self, scene: Scene, bounds: np.ndarray, views: tuple[str, ...]) -> None:
+        """A still scene (without the arm), its bounds and the views to show it in."""
+        if scene is not self.scene or bounds is not self.bounds or views != self.views:  # each scene is news
+            self.scene, self.bounds, self.views = scene, bounds, views
+            self.redraw()
 
     def move(self, arm: np.ndarray, tcp: np.ndarray | None, gripper: bool | None = None) -> None:
         self.arm, self.tcp, self.gripper = arm, tcp, gripper
@@ -124,10 +126,13 @@ class PathView(_LineView):
         stacked = arrangement(len(self.views), width, height)
         if stacked is None:
             return None
-        if self._still is None or self._still_for != (self.views, width, height):
-            self._still = StillViews(self.scene, self.views, width, height, bounds=self.bounds, stacked=stacked)
-            self._still_for = (self.views, width, height)
-        return self._still.segment_lines(self.arm, self.tcp, self.gripper)
+        key = (id(self.scene), id(self.bounds), self.views, width, height)
+        made = self.layout_cache.get(key)
+        if made is None or made[0] is not self.scene or made[1] is not self.bounds:
+            still = StillViews(self.scene, self.views, width, height, bounds=self.bounds, stacked=stacked)
+            made = (self.scene, self.bounds, still)  # the scene and bounds kept with it: their ids stay theirs
+            self.layout_cache.set(key, made)
+        return made[2].segment_lines(self.arm, self.tcp, self.gripper)
 
 
 class JointsView(_LineView):
@@ -165,6 +170,23 @@ class JointsView(_LineView):
         return plot.segment_lines(self.cursor_t)
 
 
+@dataclass(frozen=True, eq=False)
+class _Marks:
+    """What a plan and a draft put in the views but their paths: the control points, the ghost grippers, the
+    names and the obstacles, with the box that holds them and the arm along the program."""
+
+    scene: Scene
+    bounds: np.ndarray | None  # (2, 3) mm
+
+
+@dataclass(frozen=True, eq=False)
+class _Thinned:
+    """The program's path and the draft curve, a break between them, thinned for views of ``step`` mm a dot."""
+
+    path: np.ndarray  # (N, 3) mm
+    step: float
+
+
 class PreviewPane(Pane):
     PANE_ID = "preview"
     PANE_TITLE = "Preview"
@@ -197,27 +219,29 @@ class PreviewPane(Pane):
     # From the app:
     plan: var[CheckResult | None] = var(None, init=False)
     draft: var[Draft | None] = var(None, init=False)
-    posture: var[tuple[float, ...]] = var(tuple, init=False)
+    arm: var[ArmFrame] = var(ArmFrame, init=False)  # where the arm is, and the run that put it there
     parameters: var[Parameters] = var(Parameters, init=False)
     obstacles: var[tuple[Obstacle, ...]] = var(tuple, init=False)
-    run_state: var[RunState] = var(IDLE, init=False)
+    # The pane's own: the views shown, or JOINTS.
+    views: var[tuple[str, ...]] = var(VIEW_SETS[0], init=False)
 
     def __init__(self, robot: RobotModel, **kwargs) -> None:
         super().__init__(**kwargs)
         self.robot = robot
-        self.program = EMPTY
-        self.draft_layer = EMPTY
-        self.samples = 0
-        self._static: Scene | None = None
-        self._static_bounds: np.ndarray | None = None
-        self._sweep: np.ndarray | None = None  # (2, 3) mm: the box the arm sweeps along the program
-        self._bounds: np.ndarray | None = None
-        self._thinned_for: tuple[Layer, Layer, float] | None = None  # what the scene's path was thinned for
+        # What is drawn, made from the attributes above when they are drawn, each kept by what it was made
+        # from (by identity: each plan, draft and layer is news): the watchers only ask for a drawing, so
+        # a point edit whose plan and draft both arrive before the screen is drawn builds its scene once.
+        self.plan_cache: LRUCache[int, tuple[CheckResult | None, Layer, np.ndarray | None]] = LRUCache(2)
+        self.scene_cache: LRUCache[tuple, tuple[tuple, _Marks]] = LRUCache(2)
+        self.path_cache: LRUCache[tuple, tuple[tuple, _Thinned]] = LRUCache(2)
+        self.key_cache: LRUCache[tuple, tuple[Scene, Text]] = LRUCache(4)  # the key under the views
+        self._bounds: np.ndarray | None = None  # the views' box: grown when the arm leaves it
+        self._bounds_of: _Marks | None = None  # the marks it was grown from
+        self._still: Scene | None = None  # the still scene shown, with its paths
+        self._still_of: tuple[_Marks, _Thinned] | None = None
         self._legend = ""
-        self._views_key: Text | None = None  # the key under the views, and what it was made for
-        self._views_key_for: tuple | None = None
-        self.views: tuple[str, ...] = VIEW_SETS[0]
         self._joints_of: CheckResult | None = None  # the plan the Joints view shows
+        self._draw_asked = False
 
     def compose(self) -> ComposeResult:
         yield PathView(id="path-view")
@@ -232,85 +256,80 @@ class PreviewPane(Pane):
     def joints_view(self) -> JointsView:
         return self.query_one("#joints-view", JointsView)
 
+    @property
+    def program(self) -> Layer:
+        """The plan's path and control points."""
+        return self._plan_layer()[1]
+
+    @property
+    def draft_layer(self) -> Layer:
+        """The draft curve and the Control Points list's points."""
+        return self.draft.layer if self.draft is not None else EMPTY
+
+    @property
+    def samples(self) -> int:
+        result = self.plan
+        return len(result.plan.samples) if result is not None and result.plan else 0
+
     def on_mount(self) -> None:
-        self.content_changed()
+        self.draw()
 
-    def watch_plan(self, result: CheckResult | None) -> None:
-        self.program = Layer.of_plan(result) if result is not None else EMPTY
-        self.samples = len(result.plan.samples) if result is not None and result.plan else 0
-        self._sweep = self._arm_sweep(result.plan.samples) if result is not None and result.plan else None
-        self.content_changed()
+    # -- what the app sends: each asks for a drawing, made once for all that arrived before it ---------------
 
-    def _arm_sweep(self, samples: Samples) -> np.ndarray | None:
-        """The box the arm's joints sweep along ``samples`` (at a few thousand of them), so that the views
-        hold the arm wherever a run takes it and need not grow, and be laid out again, during the run."""
-        if not len(samples):
-            return None
-        postures = samples.joints[:: max(len(samples) // SWEEP_SAMPLES, 1)]
-        return scene_bounds(Scene(path=self.robot.fk_frames(postures).reshape(-1, 3)))
+    def watch_plan(self) -> None:
+        self.ask_to_draw()
 
-    def watch_draft(self, draft: Draft | None) -> None:
-        self.draft_layer = draft.layer if draft is not None else EMPTY
-        self.content_changed()
+    def watch_draft(self) -> None:
+        self.ask_to_draw()
 
     def watch_parameters(self, old: Parameters, new: Parameters) -> None:
         if (old.ghost_gripper, old.show_tcp) != (new.ghost_gripper, new.show_tcp):
-            self.content_changed()
+            self.ask_to_draw()
 
     def watch_obstacles(self) -> None:
-        self.content_changed()
+        self.ask_to_draw()
 
-    def watch_posture(self) -> None:
-        if self.views != JOINTS:
-            self.redraw()
+    def watch_arm(self, old: ArmFrame, new: ArmFrame) -> None:
+        if self.views != JOINTS or old.run is not new.run:
+            self.draw()  # a frame of a run: one attribute, drawn at once, before the screen is
 
-    def watch_run_state(self, state: RunState) -> None:
-        if self.views == JOINTS:
-            self.joints_view.move(None if state.phase == "idle" else state.t)
-        elif self.gripper() != self.view.gripper:  # an OPEN or a CLOSE: the arm stands still meanwhile
-            self.redraw()
+    def watch_views(self, views: tuple[str, ...]) -> None:
+        self.view.display = views != JOINTS
+        self.joints_view.display = views == JOINTS
+        if views != JOINTS:
+            self.query_one("#legend", Static).display = True
+        self.draw()
+
+    def on_resize(self) -> None:
+        self.ask_to_draw()  # the key below the views fits itself to the width
+
+    def action_cycle_views(self) -> None:
+        self.views = VIEW_SETS[(VIEW_SETS.index(self.views) + 1) % len(VIEW_SETS)]
+
+    def ask_to_draw(self) -> None:
+        """Draw once the app's handler that changed what is shown is done, with whatever else it changed.
+
+        Right after that handler (``call_next`` on the app), not after this pane's queue (``call_later``): the
+        screen would be drawn in between, once without the news and once with it."""
+        if not self._draw_asked:
+            self._draw_asked = True
+            self.app.call_next(self.draw)
 
     def gripper(self) -> bool | None:
         """Open or closed where the run is, in the samples it plays; None when no run is on screen."""
-        state, result = self.run_state, self.plan
+        state, result = self.arm.run, self.plan
         samples = result.plan.samples if result is not None and result.plan is not None else None
         if state.phase == "idle" or samples is None or not 0 <= state.index < len(samples):
             return None
         return bool(samples.gripper[state.index])
 
-    def on_resize(self) -> None:
-        if self._static is not None:
-            self.redraw()  # the key below the views fits itself to the width
+    # -- drawing -------------------------------------------------------------------------------------------
 
-    def action_cycle_views(self) -> None:
-        self.views = VIEW_SETS[(VIEW_SETS.index(self.views) + 1) % len(VIEW_SETS)]
-        self.view.display = self.views != JOINTS
-        self.joints_view.display = self.views == JOINTS
-        if self.views != JOINTS:
-            self.view.views = self.views
-            self.query_one("#legend", Static).display = True
-        self.redraw()
-
-    def content_changed(self) -> None:
-        """The path or the control points changed: build the still part of the scene and fit the views."""
-        program, draft = self.program, self.draft_layer
-        poses = np.concatenate([draft.poses, program.poses])
-        ghosts = ghost_strokes(poses) if self.parameters.ghost_gripper and len(poses) else None
-        self._static = Scene(
-            control_points=poses[:, :3],
-            control_ok=np.concatenate([draft.ok, program.ok]),
-            ghosts=ghosts,
-            labels=draft.names + program.names,
-            obstacles=[(box.low, box.high) for box in self.obstacles],
-            table=True,
-        )
-        self._static_bounds = _union(_union(program.bounds, draft.bounds), self._sweep)
-        self._bounds = None
-        self._thinned_for = None
-        self.redraw()
-
-    def redraw(self) -> None:
+    def draw(self) -> None:
         """Draw what is shown: the views with their key under them, or the joints with what they show."""
+        self._draw_asked = False
+        if not self.is_attached:
+            return  # asked for just before the pane went
         samples = counted(self.samples, "sample") if self.samples else ""
         if self.views == JOINTS:
             key, subtitle = self._draw_joints(samples)
@@ -322,28 +341,88 @@ class PreviewPane(Pane):
             self.query_one("#legend", Static).update(key, layout=taller)
         self.set_subtitle(subtitle)
 
+    def _plan_layer(self) -> tuple[CheckResult | None, Layer, np.ndarray | None]:
+        """The plan's layer and the box the arm sweeps along its samples."""
+        result = self.plan
+        made = self.plan_cache.get(id(result))
+        if made is None or made[0] is not result:
+            planned = result is not None and result.plan is not None
+            layer = Layer.of_plan(result) if planned else EMPTY
+            made = (result, layer, self._arm_sweep(result.plan.samples) if planned else None)
+            self.plan_cache.set(id(result), made)
+        return made
+
+    def _arm_sweep(self, samples: Samples) -> np.ndarray | None:
+        """The box the arm's joints sweep along ``samples`` (at a few thousand of them), so that the views
+        hold the arm wherever a run takes it and need not grow, and be laid out again, during the run."""
+        if not len(samples):
+            return None
+        postures = samples.joints[:: max(len(samples) // SWEEP_SAMPLES, 1)]
+        return scene_bounds(Scene(path=self.robot.fk_frames(postures).reshape(-1, 3)))
+
+    def _marks(self) -> _Marks:
+        """The still scene but its paths, and the box that fits it: made again when the plan, the draft, the
+        obstacles or the ghosts' switch changed."""
+        _, program, sweep = self._plan_layer()
+        draft, ghosts = self.draft_layer, self.parameters.ghost_gripper
+        sources = (program, draft, self.obstacles, sweep)
+        key = (*map(id, sources), ghosts)
+        made = self.scene_cache.get(key)
+        if made is not None and all(a is b for a, b in zip(made[0], sources, strict=True)):
+            return made[1]
+        poses = np.concatenate([draft.poses, program.poses])
+        scene = Scene(
+            control_points=poses[:, :3],
+            control_ok=np.concatenate([draft.ok, program.ok]),
+            ghosts=ghost_strokes(poses) if ghosts and len(poses) else None,
+            labels=draft.names + program.names,
+            obstacles=[(box.low, box.high) for box in self.obstacles],
+            table=True,
+        )
+        marks = _Marks(scene, _union(_union(program.bounds, draft.bounds), sweep))
+        self.scene_cache.set(key, (sources, marks))  # the sources kept with it: their ids stay theirs
+        return marks
+
     def _draw_views(self) -> Text:
         """Put the arm where it is over the still scene, growing the views only when it leaves them."""
-        assert self._static is not None
-        joints = np.array(self.posture) if self.posture else self.robot.home_joints
-        arm = self.robot.fk_frames(joints)
-        grown = self._bounds is None or not _inside(arm, self._bounds)
-        if grown:
-            self._bounds = _union(self._static_bounds, scene_bounds(Scene(path=arm)))
-        if self._thin_paths() or grown:
-            self.view.show(self._static, self._bounds)
+        marks = self._marks()
+        posture = self.arm.posture
+        arm = self.robot.fk_frames(np.array(posture) if posture else self.robot.home_joints)
+        if self._bounds_of is not marks or self._bounds is None or not _inside(arm, self._bounds):
+            self._bounds = _union(marks.bounds, scene_bounds(Scene(path=arm)))
+            self._bounds_of = marks
+        thinned = self._thinned(self._bounds)
+        if self._still is None or self._still_of != (marks, thinned):  # by identity
+            self._still, self._still_of = replace(marks.scene, path=thinned.path), (marks, thinned)
+        self.view.show(self._still, self._bounds, self.views)
         tcp = arm[-1] if self.parameters.show_tcp else None
         gripper = self.gripper()
         self.view.move(arm, tcp, gripper)
         # the key names the marks on screen, not where they are: made again only when they change, not every
         # frame of a run
         width = self.content_size.width or None
-        made_for = self._views_key_for
-        if self._views_key is None or made_for[0] is not self._static or made_for[1:] != (tcp is None, gripper, width):
-            scene = replace(self._static, arm=arm, tcp=tcp, gripper=gripper)
-            self._views_key = legend(scene, width, LEGEND_LINES)
-            self._views_key_for = (self._static, tcp is None, gripper, width)
-        return self._views_key
+        key = (id(self._still), tcp is None, gripper, width)
+        made = self.key_cache.get(key)
+        if made is None or made[0] is not self._still:
+            made = (self._still, legend(replace(self._still, arm=arm, tcp=tcp, gripper=gripper), width, LEGEND_LINES))
+            self.key_cache.set(key, made)
+        return made[1]
+
+    def _thinned(self, bounds: np.ndarray) -> _Thinned:
+        """The program's path and the draft curve, a break between them, each through samples under half a
+        dot apart at the scale of the views: made again only when that scale or the paths changed."""
+        width, height = self.view.content_size
+        spans = np.sort(bounds[1] - bounds[0])
+        # Every view shows two of the three axes, so at least the middle span, on at most this many dots.
+        step = spans[1] / max(2 * width, 4 * height, 1) / 2
+        program, draft = self.program, self.draft_layer
+        made = self.path_cache.get((id(program), id(draft)))
+        if made is not None and made[0] == (program, draft) and made[1].step <= step:
+            return made[1]  # the same paths, thinned for this scale or a finer one
+        paths = [layer.path_thinned(step) for layer in (program, draft)]
+        thinned = _Thinned(np.concatenate([paths[0], _BREAK, paths[1]]) if len(paths[1]) else paths[0], step)
+        self.path_cache.set((id(program), id(draft)), ((program, draft), thinned))
+        return thinned
 
     def _draw_joints(self, samples: str) -> tuple[Text, str]:
         """The samples the run plays against time, the cursor at the run's time; under them, when the run
@@ -356,7 +435,7 @@ class PreviewPane(Pane):
             played_samples, note = played(result)
             robot = result.workspace.robot() if played_samples is not None and result.workspace else None
             joints.show(played_samples, robot, note)
-        state = self.run_state
+        state = self.arm.run
         joints.move(None if state.phase == "idle" else state.t)
         # the plot first: the line under it goes where both do not fit (80×24)
         self.query_one("#legend", Static).display = self.content_size.height > MIN_JOINTS_HEIGHT
@@ -373,22 +452,6 @@ class PreviewPane(Pane):
             else joints.absent
         )
         return Text(note, style=NOT_OK_STYLE), subtitle
-
-    def _thin_paths(self) -> bool:
-        """The program's path and the draft curve, a break between them, each through samples under half a
-        dot apart at the scale of the views: only when that scale or the paths changed (then True)."""
-        assert self._static is not None and self._bounds is not None
-        width, height = self.view.content_size
-        spans = np.sort(self._bounds[1] - self._bounds[0])
-        # Every view shows two of the three axes, so at least the middle span, on at most this many dots.
-        step = spans[1] / max(2 * width, 4 * height, 1) / 2
-        done = self._thinned_for
-        if done is not None and done[0] is self.program and done[1] is self.draft_layer and done[2] <= step:
-            return False  # the same paths, thinned for this scale or a finer one
-        program, draft = (layer.path_thinned(step) for layer in (self.program, self.draft_layer))
-        self._static = replace(self._static, path=np.concatenate([program, _BREAK, draft]) if len(draft) else program)
-        self._thinned_for = (self.program, self.draft_layer, step)
-        return True
 
 
 def _union(bounds: np.ndarray | None, other: np.ndarray | None) -> np.ndarray | None:

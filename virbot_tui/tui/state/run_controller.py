@@ -57,6 +57,15 @@ class RunState:
 IDLE = RunState("idle")
 
 
+@dataclass(frozen=True, eq=False)
+class ArmFrame:
+    """Where the arm is and the run that put it there (IDLE when none), in one value: a frame of a run reaches
+    the preview once, with its own state. Compared by identity: each frame is news."""
+
+    posture: tuple[float, ...] = ()  # the joints, degrees
+    run: RunState = IDLE
+
+
 def run_time(seconds: float, total: float) -> str:
     """Seconds to a tenth, ``3.2 s``; as ``1:02.5`` (or ``1:01:02.5``) where ``total`` is a minute (an hour)
     or more, so that a time and its total read alike."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from rich.text import Text
-from textual.reactive import var
+from textual.reactive import reactive
 from textual.widget import Widget
 
 from ...core.diagnostics import counted
@@ -47,10 +47,7 @@ class TitleBar(Widget):
         color: $text-muted;
     }
     """
-    sub_title = var("")  # from the app
-
-    def watch_sub_title(self) -> None:
-        self.refresh()
+    sub_title = reactive("")  # from the app
 
     def render(self) -> Text:
         return Text(f"virbot — {self.sub_title}")
@@ -79,22 +76,10 @@ class StatusBar(Widget):
     """
 
     # From the app:
-    plan: var[CheckResult | None] = var(None, init=False)
-    planning = var(False, init=False)
-    run_state: var[RunState] = var(IDLE, init=False)
-    playback_rate = var(1.0, init=False)
-
-    def watch_plan(self) -> None:
-        self.refresh()
-
-    def watch_planning(self) -> None:
-        self.refresh()
-
-    def watch_run_state(self) -> None:
-        self.refresh()
-
-    def watch_playback_rate(self) -> None:
-        self.refresh()
+    plan: reactive[CheckResult | None] = reactive(None, init=False)
+    planning = reactive(False, init=False)
+    run_state: reactive[RunState] = reactive(IDLE, init=False)
+    playback_rate = reactive(1.0, init=False)
 
     @property
     def progress(self) -> float:

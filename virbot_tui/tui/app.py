@@ -30,7 +30,6 @@ from ..core.collision import Obstacle, World
 from ..core.workspace import Parameters
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
-from .dialogs.export_dialog import open_export
 from .dialogs.screens import Choice, ConfirmScreen, HelpScreen
 from .latest_only import LatestOnly
 from .pane_layout import PaneLayout
@@ -377,6 +376,8 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.notify(f"opened {session.display_name}")
 
     async def action_export(self) -> None:
+        from .dialogs.export_dialog import open_export  # the writers load when first used, not at start-up
+
         await open_export(self)
 
     def check_now(self) -> CheckResult:

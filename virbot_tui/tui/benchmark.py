@@ -214,8 +214,9 @@ def time_undo(path: Path, rounds: int = EDITS) -> dict[str, list[float]]:
     return times
 
 
-def time_first_frame(command: list[str], marker: bytes) -> float:
-    """Seconds from launching ``command`` in a 120×40 pseudo-terminal to ``marker`` appearing on it."""
+def time_first_frame(command: list[str], marker: bytes) -> tuple[float, float]:
+    """Seconds from launching ``command`` in a 120×40 pseudo-terminal to ``marker`` appearing on it, and the
+    processor seconds the process had spent by then (what a busy machine's other work does not stretch)."""
     primary, secondary = pty.openpty()
     fcntl.ioctl(secondary, termios.TIOCSWINSZ, struct.pack("HHHH", SIZE[1], SIZE[0], 0, 0))
     os.set_blocking(primary, False)
@@ -234,7 +235,10 @@ def time_first_frame(command: list[str], marker: bytes) -> float:
                 output += os.read(primary, 1 << 16)
         if marker not in output:
             raise RuntimeError(f"{' '.join(command)} never showed {marker!r}")
-        return time.perf_counter() - start
+        wall = time.perf_counter() - start
+        # /proc/PID/stat: utime and stime, in clock ticks, are the 14th and 15th fields (the 12th, 13th after the name)
+        fields = Path(f"/proc/{process.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return wall, (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
     finally:
         process.terminate()
         process.wait()
@@ -242,9 +246,9 @@ def time_first_frame(command: list[str], marker: bytes) -> float:
         os.close(secondary)
 
 
-def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[float], list[float]]:
-    """First frames of the app on ``path`` (its Points pane counting the points) and of the minimal app,
-    interleaved so that both see the same load on the machine."""
+def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """First frames of the app on ``path`` (its Points pane counting the points) and of the minimal app, as
+    (wall, processor) seconds, interleaved so that both see the same load on the machine."""
     ours, minimal = [], []
     app, shown = [sys.executable, "-m", "virbot_tui.tui.app", str(path)], counted(points, "point").encode()
     time_first_frame(app, shown)  # once untimed, so that the bytecode is cached
@@ -270,12 +274,16 @@ def main(argv: list[str] | None = None) -> int:
             edits, replans = asyncio.run(time_edits(path))
             views, joints = (statistics.median(asyncio.run(time_frames(path, shown))) for shown in (False, True))
             samples = (control_points - 1) * granularity + 1
-            start_up, yardstick = statistics.median(ours), statistics.median(minimal)
+            (start_up, start_cpu), (yardstick, yardstick_cpu) = (
+                (statistics.median(wall for wall, _ in runs), statistics.median(cpu for _, cpu in runs))
+                for runs in (ours, minimal)
+            )
             edit, replan = statistics.median(edits), statistics.median(replans)
             print(f"{control_points:>5} control points × granularity {granularity:<5} ({samples:>9,} samples)")
             print(
                 f"    start-up to first frame {start_up * 1000:5.0f} ms, "
-                f"minimal Textual app {yardstick * 1000:4.0f} ms: {start_up / yardstick:.2f}×"
+                f"minimal Textual app {yardstick * 1000:4.0f} ms: {start_up / yardstick:.2f}× "
+                f"(processor {start_cpu * 1000:.0f} vs {yardstick_cpu * 1000:.0f} ms: {start_cpu / yardstick_cpu:.2f}×)"
             )
             print(
                 f"    control-point edit to redrawn preview {edit * 1000:6.1f} ms, "

@@ -16,7 +16,7 @@ from textual import events
 class InlineBindings:
     """Mixed into a widget (before its Textual class): its own bindings run where the key arrives."""
 
-    async def _on_key(self, event: events.Key) -> None:
+    async def on_key(self, event: events.Key) -> None:
         for binding in self._bindings.key_to_bindings.get(event.key, ()):  # type: ignore[attr-defined]
             if not binding.priority and await self.app.run_action(binding.action, self):  # type: ignore[attr-defined]
                 event.prevent_default()  # the Textual class's own handler does not see it

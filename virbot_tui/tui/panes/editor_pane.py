@@ -123,9 +123,9 @@ class ProgramEditor(InlineBindings, TextArea):
     def check_consume_key(self, key: str, character: str | None) -> bool:
         return not (self.run_active and key in RATE_KEYS) and super().check_consume_key(key, character)
 
-    async def _on_key(self, event: events.Key) -> None:
+    async def on_key(self, event: events.Key) -> None:
         # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the program
-        # and stop the run. (Textual calls each class's own _on_key in turn: this one goes first.)
+        # and stop the run. (Textual calls each class's own key handler in turn, this class's first.)
         if self.run_active and event.key in RATE_KEYS:
             event.prevent_default()
             event.stop()

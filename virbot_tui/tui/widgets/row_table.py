@@ -98,7 +98,7 @@ class RowTable(ScrollView, can_focus=True):
         self._columns: list[Column] = []
         self._widths: list[int] = []
         self._keys: list[Hashable] = []  # what each row shows: equal keys, nothing to draw again
-        self._render: Callable[[int], Row] = lambda row: []
+        self._row: Callable[[int], Row] = lambda row: []  # not _render: Widget's own
         self._cells: dict[int, Row] = {}  # the cells of the rows drawn, by row
         self._strips: dict[int, Strip] = {}
         self._header: Strip | None = None
@@ -124,7 +124,7 @@ class RowTable(ScrollView, can_focus=True):
     def show(self, keys: Sequence[Hashable], render: Callable[[int], Row]) -> None:
         """``keys[i]`` identifies what row i shows (equal keys: nothing to draw again); ``render(i)`` gives its
         cells, as many as there are columns."""
-        old, self._keys, self._render = self._keys, list(keys), render
+        old, self._keys, self._row = self._keys, list(keys), render
         changed = [row for row, key in enumerate(self._keys) if row >= len(old) or old[row] != key]
         for row in [*changed, *range(len(self._keys), len(old))]:
             self._cells.pop(row, None)
@@ -163,7 +163,7 @@ class RowTable(ScrollView, can_focus=True):
     def _row_cells(self, row: int) -> Row:
         cells = self._cells.get(row)
         if cells is None:
-            cells = self._cells[row] = self._render(row)
+            cells = self._cells[row] = self._row(row)
         return cells
 
     def _line(self, cells: Row) -> Strip:

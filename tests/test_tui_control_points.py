@@ -84,12 +84,16 @@ async def test_a_plan_and_a_draft_that_arrive_together_build_the_scene_once(app_
 
 
 async def test_a_reorder_redraws_only_the_two_rows_it_swaps(app_pilot, pane):
-    drawn = []
-    line = pane.table._line
-    pane.table._line = lambda cells: drawn.append(cells[1].plain.strip()) or line(cells)
+    drawn = []  # the rows whose cells the table asks for again
+    show = pane.table.show
+
+    def show_recording(keys, render):
+        show(keys, lambda row: (cells := render(row)) and drawn.append(cells[1].plain.strip()) or cells)
+
+    pane.table.show = show_recording
     await app_pilot.press("shift+down")
     await settle(app_pilot)
-    assert sorted(drawn) == ["P1", "P2"]  # the two rows, once each: not the header, nor the rows below
+    assert sorted(drawn) == ["P1", "P2"]  # the two rows, once each: not the rows below
 
 
 async def test_add_inserts_after_the_highlighted_point_and_refuses_unknown_names(app_pilot, pane):

@@ -51,7 +51,7 @@ async def test_choosing_a_diagnostic_moves_the_cursor_there(app_pilot):
     editor = await type_at_end(pilot, app, "GP P1;\nGP FRNT P9;")
     await settle(pilot)
     codes = [d.code for d in app.plan.diagnostics]
-    assert "unknown-point" in codes or "unknown-approach" in codes
+    assert "unknown-approach" in codes and "unknown-point" in codes  # FRNT and P9, each said
     editor.move_cursor((0, 0))
     listing = app.query_one("#diagnostics", OptionList)
     listing.focus()

@@ -92,7 +92,7 @@ async def test_down_and_up_move_between_the_fields_and_the_one_reached_takes_the
     await app_pilot.press("f6", "down", "down", "up", "down")  # elbow -> granularity -> tension -> … -> tension
     field = app.query_one("#parameter-tension", Input)
     assert app.focused is field and field.region.height == 1  # on screen, not scrolled away
-    assert "tension" in message(app).lower() or "curve" in message(app).lower()
+    assert message(app) == "Catmull-Rom tension T; 0.5 is the standard curve"
     await app_pilot.press(*"0.3", "enter")  # the value is selected as the field is reached: typing replaces it
     await settle(app_pilot)
     assert app.session.workspace.parameters.tension == 0.3

@@ -149,7 +149,7 @@ async def test_a_long_name_is_shown_whole_with_whole_numbers_every_column_on_scr
     last = next(line for line in lines if "far_away_point" in line)  # whole: names tell the points apart
     assert last.split()[-5:] == ["900", "0", "300", "0", "0"]  # x y z pitch roll, on screen
     assert table.cursor_row == 6 and table.max_scroll_x == 0 and not table.show_horizontal_scrollbar
-    assert "far_away_point (Cartesian)" in shown(app, "#readout") or "far_away_point:" in shown(app, "#readout")
+    assert "· far_away_point: out of reach: 298.5 mm too far" in shown(app, "#readout")  # why, by its name
 
 
 async def test_delete_asks_first_with_cancel_chosen_and_says_where_the_point_is_used(app_pilot):

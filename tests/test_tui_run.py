@@ -211,8 +211,10 @@ async def test_a_program_with_syntax_errors_does_not_start(app_pilot):
 
 
 @pytest.mark.app(clock=FakeClock())
-async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot):
+async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot, monkeypatch):
     app, pilot = app_pilot.app, app_pilot
+    # the typing's pause outlasts the checks below however busy the machine, so the plan is still waited for
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
     await pilot.press("f4")
     app.query_one(ProgramEditor).insert("GP P5;\n")
     await pilot.pause()

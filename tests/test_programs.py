@@ -6,15 +6,12 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
+from conftest import PROGRAMS, REPOSITORY
 
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.demo import demo_path
-
-REPOSITORY = Path(__file__).resolve().parents[1]
-PROGRAMS = REPOSITORY / "programs"
 
 
 def check(name: str) -> tuple[int, list[dict]]:
@@ -39,6 +36,17 @@ def test_errors_toml_shows_every_code_on_the_line_that_names_it() -> None:
     lines = (PROGRAMS / "errors.toml").read_text().splitlines()
     for diagnostic in diagnostics:
         assert f"# {diagnostic['code']}" in lines[diagnostic["line"] - 1], diagnostic
+
+
+def test_errors_toml_shows_a_failure_with_what_it_causes_folded_under_it() -> None:
+    _, diagnostics = check("errors.toml")
+    lines = (PROGRAMS / "errors.toml").read_text().splitlines()
+    folding = [d for d in diagnostics if d["caused"]]
+    assert [d["code"] for d in folding] == ["unreachable-point"]
+    for diagnostic in folding:  # on the line that says so, each folded one of that line
+        assert '"caused:" under it' in lines[diagnostic["line"] - 1]
+        assert {(c["line"], c["severity"]) for c in diagnostic["caused"]} == {(diagnostic["line"], "error")}
+        assert {c["code"] for c in diagnostic["caused"]} == {"joint-limit", "joint-jump"}
 
 
 def test_broken_toml_is_an_invalid_file_reported_at_its_unclosed_list() -> None:

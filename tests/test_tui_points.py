@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import ROBOT
 from textual import events
 from tui_helpers import messages, screen_lines, shown
 
-from virbot_tui.core import ER4PC, TaughtPoint
+from virbot_tui.core import TaughtPoint
 from virbot_tui.tui.dialogs.screens import ConfirmScreen, FormScreen
 from virbot_tui.tui.panes.points_pane import PointsPane
 from virbot_tui.tui.state.edits import first_free_name
 from virbot_tui.tui.state.point_facts import lines_using
 
 pytestmark = pytest.mark.tui
-ROBOT = ER4PC()
 
 
 async def test_jog_steps_the_chosen_joint_and_changes_the_step_size(app_pilot):
@@ -162,7 +162,7 @@ async def test_a_long_name_is_shown_whole_with_whole_numbers_every_column_on_scr
     last = next(line for line in lines if "far_away_point" in line)  # whole: names tell the points apart
     assert last.split()[-5:] == ["900", "0", "300", "0", "0"]  # x y z pitch roll, on screen
     assert table.cursor_row == 6 and table.max_scroll_x == 0 and not table.show_horizontal_scrollbar
-    assert "far_away_point (Cartesian)" in shown(app, "#readout") or "far_away_point:" in shown(app, "#readout")
+    assert "· far_away_point: out of reach: 298.5 mm too far" in shown(app, "#readout")  # why, by its name
 
 
 async def test_delete_asks_first_with_cancel_chosen_and_says_where_the_point_is_used(app_pilot):

@@ -316,17 +316,31 @@ def _write_labels(
     mark_styles: np.ndarray,
 ) -> None:
     """Write each name right of its marker, else left of it (a point near the right edge, as the views' scale
-    changes), where the cells are ``free`` (rows, cols) bool, which is updated. A handful of points: a loop over
-    them is cheap, and each label must see the ones before."""
-    cols = free.shape[1]
-    for name, row, col, seen, style in zip(names, *cells, styles.tolist(), strict=True):
-        if not (seen and name):
-            continue
-        for start in (col + 1, col - len(name)):
-            span = slice(start, start + len(name))
-            if start >= 0 and start + len(name) <= cols and free[row, span].all():
+    changes), where the cells are ``free`` (rows, cols) bool, which is updated.
+
+    Each label must see the ones placed before it, one at a time; but placing only takes cells, so a label
+    whose cells on either side are not all free before any is placed never fits: that rules out most of a crowd
+    in one array pass, and the loop only visits the labels that may fit."""
+    if not len(names):
+        return
+    cell_row, cell_col, seen = cells
+    rows, cols = free.shape
+    lengths = np.fromiter(map(len, names), dtype=np.intp, count=len(names))
+    taken_left_of = np.zeros((rows, cols + 1), dtype=np.intp)  # [row, k]: cells not free in columns < k
+    np.cumsum(~free, axis=1, out=taken_left_of[:, 1:])
+    may_fit = np.zeros(len(names), dtype=bool)
+    for start in (cell_col + 1, cell_col - lengths):
+        inside = (start >= 0) & (start + lengths <= cols)
+        first, end = np.clip(start, 0, cols), np.clip(start + lengths, 0, cols)
+        may_fit |= inside & (taken_left_of[cell_row, end] - taken_left_of[cell_row, first] == 0)
+    may_fit &= seen & (lengths > 0)
+    for index in np.flatnonzero(may_fit).tolist():
+        name, row, col, length = names[index], int(cell_row[index]), int(cell_col[index]), int(lengths[index])
+        for start in (col + 1, col - length):
+            span = slice(start, start + length)
+            if start >= 0 and start + length <= cols and free[row, span].all():
                 marks[row, span] = [ord(c) for c in name]
-                mark_styles[row, span] = style
+                mark_styles[row, span] = styles[index]
                 free[row, span] = False
                 break
 

@@ -61,6 +61,50 @@ class ProgramEditor(InlineBindings, TextArea):
         "program-editor--gutter-warning",
         "program-editor--running",
     }
+    DEFAULT_CSS = """
+    ProgramEditor .program-editor--command {
+        color: $accent;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--approach {
+        color: $secondary;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--point {
+        color: $primary-lighten-2;
+    }
+    ProgramEditor .program-editor--number {
+        color: $warning;
+    }
+    ProgramEditor .program-editor--comment {
+        color: $text-muted;
+        text-style: italic;
+    }
+    ProgramEditor .program-editor--punctuation {
+        color: $text-muted;
+    }
+    ProgramEditor .program-editor--error-token {
+        color: $error;
+    }
+    ProgramEditor .program-editor--error {
+        text-style: bold underline;
+        color: $error;
+    }
+    ProgramEditor .program-editor--warning {
+        text-style: underline;
+        color: $warning;
+    }
+    ProgramEditor .program-editor--gutter-error {
+        color: $error;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--gutter-warning {
+        color: $warning;
+    }
+    ProgramEditor .program-editor--running {
+        background: $success 40%;
+    }
+    """
 
     BINDINGS = [
         Binding("ctrl+home", "document_edge(False)", "Start of the program", show=False, id="program.start"),
@@ -86,9 +130,9 @@ class ProgramEditor(InlineBindings, TextArea):
     def check_consume_key(self, key: str, character: str | None) -> bool:
         return not (self.run_active and key in RATE_KEYS) and super().check_consume_key(key, character)
 
-    async def _on_key(self, event: events.Key) -> None:
+    async def on_key(self, event: events.Key) -> None:
         # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the program
-        # and stop the run. (Textual calls each class's own _on_key in turn: this one goes first.)
+        # and stop the run. (Textual calls each class's own key handler in turn, this class's first.)
         if self.run_active and event.key in RATE_KEYS:
             event.prevent_default()
             event.stop()
@@ -252,6 +296,32 @@ class EditorPane(Pane):
     PANE_ID = "program"
     PANE_TITLE = "Program"
     PANE_KEY = "f4"
+    DEFAULT_CSS = """
+    #editor {
+        height: 1fr;
+        border: none;
+        padding: 0;
+    }
+    #diagnostics {
+        /* a line a problem (the hint line under it has the highlighted one's hint), as many as there are up
+           to 40 % of the pane (six at 80×24): the editor keeps the rest, also at 120×40 where a long Points
+           list leaves the pane a dozen lines */
+        height: auto;
+        text-wrap: nowrap;
+        text-overflow: ellipsis;
+        max-height: 40%;
+        border: none;
+        border-top: solid $panel-lighten-2;
+        padding: 0;
+    }
+    #diagnostic-hint {
+        height: 1;
+        text-wrap: nowrap;
+        text-overflow: ellipsis;
+        padding: 0 1;
+        color: $text-muted;
+    }
+    """
     BINDINGS = [
         Binding(
             "ctrl+n",

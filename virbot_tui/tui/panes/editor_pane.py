@@ -301,6 +301,9 @@ class EditorPane(Pane):
         height: 1fr;
         border: none;
         padding: 0;
+        /* lines wrap: each column the scrollbar gives back is a column of program (a 74-character line whole
+           at 120×40 with the scrollbar shown) */
+        scrollbar-size-vertical: 1;
     }
     #diagnostics {
         /* a line a problem (the hint line under it has the highlighted one's hint), as many as there are up

@@ -35,7 +35,7 @@ def visible_panes(app) -> set[str]:
 
 async def test_everything_is_visible_at_120_by_40_and_the_editor_has_the_width(app_pilot):
     app = app_pilot.app
-    assert not app.narrow
+    assert not app.pane_layout.narrow
     assert visible_panes(app) == set(PANE_KEYS.values())
     for pane in app.query(Pane):
         assert pane.region.right <= 120 and pane.region.bottom <= 40
@@ -52,16 +52,17 @@ async def test_everything_is_visible_at_120_by_40_and_the_editor_has_the_width(a
 @pytest.mark.app(size=(80, 24))
 async def test_one_pane_at_a_time_at_80_by_24_and_the_keys_switch(app_pilot):
     app = app_pilot.app
-    assert app.narrow
+    assert app.pane_layout.narrow
     assert visible_panes(app) == {"points"}
     for key, pane_id in PANE_KEYS.items():
         await app_pilot.press(key)
         assert visible_panes(app) == {pane_id}
-        assert app.pane(pane_id).region.height >= 18
+        pane = app.pane_layout.pane(pane_id)
+        assert pane.region.height >= 18
         focused = app.focused
-        assert focused is not None and (focused is app.pane(pane_id) or app.pane(pane_id) in focused.ancestors)
+        assert focused is not None and (focused is pane or pane in focused.ancestors)
     await app_pilot.resize_terminal(120, 40)
-    assert not app.narrow and visible_panes(app) == set(PANE_KEYS.values())
+    assert not app.pane_layout.narrow and visible_panes(app) == set(PANE_KEYS.values())
 
 
 @pytest.mark.app(size=(80, 24))

@@ -63,7 +63,7 @@ async def test_the_cursor_follows_the_run_frame_by_frame(app_pilot):
     for seconds in (10.0, 12.5):
         app.clock.now = seconds
         await pilot.pause(0.1)
-        assert app.runner.state.t == seconds
+        assert app.playback.runner.state.t == seconds
         assert drawn(preview) == expected(preview, samples, cursor_t=seconds)
         width = preview.joints_view.content_size.width
         assert cursor_columns(preview) == {1 + int(seconds / samples.t[-1] * (width - 1))}

@@ -33,15 +33,16 @@ async def wait_for(pilot, done, what: str) -> None:
 async def run_to(pilot, app, seconds: float) -> None:
     """Move the fake clock on by ``seconds`` and wait for a frame of the run after that."""
     app.clock.now += seconds
-    wanted = app.runner.now()
-    await wait_for(pilot, lambda: not app.runner.active or app.runner.state.t == wanted, f"{wanted} s")
+    runner = app.playback.runner
+    wanted = runner.now()
+    await wait_for(pilot, lambda: not runner.active or runner.state.t == wanted, f"{wanted} s")
 
 
 async def start_and_run_to(pilot, app, seconds: float, *keys: str):
     """Press ``keys``, start the run, move the clock on by ``seconds``: the run's state after that."""
     await pilot.press(*keys, "f7")
     await run_to(pilot, app, seconds)
-    return app.runner.state
+    return app.playback.runner.state
 
 
 def sample_at(samples, t: float) -> int:
@@ -59,7 +60,7 @@ async def test_the_arm_is_at_the_sample_of_the_run_s_clock_time_the_wall_clock_t
     assert status(app).startswith(f"▶ 4.0 s / {app.plan.plan.duration:.1f} s ×2 · running · line ")
     await pilot.press("less_than_sign")  # ×1 from here
     await run_to(pilot, app, 1.5)
-    assert app.runner.state.t == pytest.approx(5.5)
+    assert app.playback.runner.state.t == pytest.approx(5.5)
     assert status(app).startswith("▶ 5.5 s / 47.5 s ×1 · running")
 
 
@@ -79,27 +80,27 @@ async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(ap
     app, pilot = app_pilot.app, app_pilot
     await start_and_run_to(pilot, app, 5.0)
     await pilot.press("f7")  # pause
-    paused = app.runner.state
+    paused = app.playback.runner.state
     assert paused.phase == "paused" and paused.t == 5.0
     assert status(app).startswith("⏸ 5.0 s / 47.5 s ×1 · paused")
     editor = app.query_one(ProgramEditor)
     assert editor.running_row == paused.line - 6
     app.clock.now += 100.0  # paused: the run's clock stands still
     await pilot.pause(0.1)
-    assert app.runner.state is paused
+    assert app.playback.runner.state is paused
     await pilot.press("2", "plus")  # no jogging while a program runs
     assert np.allclose(app.session.posture, paused.joints)
     assert any("stop it first" in message for message in messages(app))
     await pilot.press("f7")  # resume
     await run_to(pilot, app, 1.0)
-    assert app.runner.state.t == 6.0
+    assert app.playback.runner.state.t == 6.0
     await pilot.press("f8")
-    stopped = app.runner.state
+    stopped = app.playback.runner.state
     assert stopped.phase == "stopped" and stopped.t == 6.0
     assert stopped.index == sample_at(app.plan.plan.samples, 6.0)
     app.clock.now += 10.0
     await pilot.pause(0.1)
-    assert app.runner.state is stopped and editor.running_row is None
+    assert app.playback.runner.state is stopped and editor.running_row is None
     text = status(app)
     assert text.startswith("■ 6.0 s / 47.5 s ×1 · stopped · line") and text.count("stopped") == 1
 
@@ -126,7 +127,7 @@ async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_w
 @pytest.mark.app(clock=FakeClock())
 async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, monkeypatch):
     app, pilot = app_pilot.app, app_pilot
-    frame, draw, shown = app._run_frame, PathView.segment_lines, []
+    frame, draw, shown = app.playback.frame, PathView.segment_lines, []
 
     def next_frame() -> None:  # the timer's interval passes between frames
         app.clock.now += 1 / 30
@@ -134,18 +135,18 @@ async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, mon
 
     def slow_draw(view, width, height):  # and each drawing of the views takes half a second
         app.clock.now += 0.5
-        if app.runner is not None:
-            shown.append(app.runner.state)
+        if app.playback.runner is not None:
+            shown.append(app.playback.runner.state)
         return draw(view, width, height)
 
-    monkeypatch.setattr(app, "_run_frame", next_frame)
+    monkeypatch.setattr(app.playback, "frame", next_frame)
     monkeypatch.setattr(PathView, "segment_lines", slow_draw)
     await pilot.press("greater_than_sign", "greater_than_sign")  # ×4
     started = app.clock.now
     await pilot.press("f7")
-    await wait_for(pilot, lambda: not app.runner.active, "its end")
+    await wait_for(pilot, lambda: not app.playback.runner.active, "its end")
     duration = app.plan.plan.duration
-    assert app.runner.state.phase == "done"
+    assert app.playback.runner.state.phase == "done"
     # the program took its duration at ×4 on the wall clock, give or take a frame and its drawing
     assert app.clock.now - started == pytest.approx(duration / 4, abs=1.0)
     drawn = sorted({state.index for state in shown})
@@ -183,22 +184,22 @@ async def test_the_editor_types_the_rate_keys_except_while_a_run_plays(app_pilot
     await settle(pilot)
     await pilot.press("f7", "greater_than_sign")
     assert ">" not in editor.text and app.playback_rate == 2.0
-    assert app.runner.state.phase == "running"
+    assert app.playback.runner.state.phase == "running"
     # past the fastest and the slowest rate the key is off, and still not typed (it would stop the run)
     await pilot.press(*["greater_than_sign"] * 3, *["less_than_sign"] * 6)
     await settle(pilot)
     assert "<" not in editor.text and ">" not in editor.text and app.playback_rate == 0.25
-    assert app.runner.state.phase == "running"
+    assert app.playback.runner.state.phase == "running"
 
 
 @pytest.mark.app(clock=FakeClock())
 async def test_typing_during_a_run_stops_it_and_the_status_tells_of_the_program_typed(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f4", "f7")
-    assert app.runner.active
+    assert app.playback.runner.active
     await pilot.press("x")  # "x# in from the front…": an unknown command
     await settle(pilot)
-    assert not app.runner.active and "the program changed, so the run stopped" in messages(app)
+    assert not app.playback.runner.active and "the program changed, so the run stopped" in messages(app)
     assert status(app).startswith("1 error") and progress(app) == 0.0
 
 
@@ -207,7 +208,7 @@ async def test_a_program_with_syntax_errors_does_not_start(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f7")
     await pilot.pause()
-    assert app.runner is None
+    assert app.playback.runner is None
     assert any(message.startswith("fix the program first: line 7: GS needs at least 4") for message in messages(app))
 
 
@@ -222,9 +223,9 @@ async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot, monkeypa
     assert app.program_planner.busy
     await pilot.press("f7")  # while the typing is still waiting to be planned
     await settle(pilot)
-    await wait_for(pilot, lambda: app.runner is not None, "its start")
-    assert app.runner.result.workspace.program.startswith("GP P5;\n")
-    assert app.runner.state.phase == "running"  # not stopped by the plan it waited for
+    await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
+    assert app.playback.runner.result.workspace.program.startswith("GP P5;\n")
+    assert app.playback.runner.state.phase == "running"  # not stopped by the plan it waited for
 
 
 def test_the_controller_plays_by_its_clock_skipping_samples_between_frames(workspace_file):
@@ -262,7 +263,7 @@ async def test_the_status_says_stopped_once_and_a_paused_run_keeps_its_status(ap
     assert "paused" in status(app)
     app.program_planner.request()  # planned again (as after typing and undoing): the same path
     await settle(pilot)
-    assert app.runner.state.phase == "paused"
+    assert app.playback.runner.state.phase == "paused"
     assert "paused" in status(app)
     await pilot.press("f8")
     assert status(app).count("stopped") == 1

@@ -21,9 +21,10 @@ import numpy as np
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
+from textual.events import Resize
 from textual.message import Message
 from textual.reactive import var
-from textual.timer import Timer
+from textual.widgets import Tabs
 
 from .. import __version__
 from ..core import Approach, TaughtPoint
@@ -33,7 +34,7 @@ from ..core.visible import visible
 from ..core.workspace import Parameters
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
-from .dialogs.screens import Choice, ConfirmScreen, HelpScreen
+from .dialogs.screens import HelpScreen
 from .latest_only import LatestOnly
 from .pane_layout import PaneLayout
 from .panes.control_points_pane import ControlPointsPane
@@ -47,11 +48,11 @@ from .state import edits
 from .state.draft import Draft, draft_is_small, draft_job, program_job
 from .state.edits import Edit, Part, Step
 from .state.jog import cartesian_step, joint_step
-from .state.run_controller import IDLE, ArmFrame, RunController, RunState
+from .state.run_controller import IDLE, ArmFrame, RunState
 from .state.session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
 from .widgets.key_footer import KeyFooter
 from .widgets.status_bar import StatusBar, TitleBar
-from .workspace_files import FileActions
+from .workspace_files import WorkspaceFiles
 
 if TYPE_CHECKING:
     from textual.notifications import SeverityLevel
@@ -64,7 +65,7 @@ DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameter
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 
-class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
+class VirbotApp(App[int]):
     CSS_PATH = "app.tcss"
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
@@ -102,11 +103,12 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.open_problem = problem
             self.session = empty_session(path, problem)
         self.clock = clock
-        self.runner: RunController | None = None
-        self._run_timer: Timer | None = None
-        self._run_when_planned = False
+        # The app's concerns with state of their own, each told what it needs of the app (see their Host
+        # protocols); the app's actions and handlers below hand their keys and events to them.
+        self.playback = Playback(self)  # the run: F7, F8, < and >
+        self.files = WorkspaceFiles(self)  # save, save as, open, new, quit
+        self.pane_layout = PaneLayout(self)  # where the panes go, and which one shows at small sizes
         self._jog_refused = ""  # why the last jog was refused, while the next ones are refused alike
-        self.shown_pane = PointsPane.PANE_ID
         self.program_planner: LatestOnly[CheckResult] = LatestOnly(
             self,
             "program",
@@ -155,7 +157,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         if action in ("slower", "faster"):
-            return self.rate_action_state(action, parameters)
+            return self.playback.rate_action_state(action, parameters)
         if action == "show_pane":
             # Not behind a dialog: the focus would move to a pane under it, which would then take its keys.
             return not self.screen.is_modal
@@ -168,11 +170,11 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def on_mount(self) -> None:
         self.session.follow_editor(self._editor_text)
         self.update_title()
-        self.fit_layout(self.size.width, self.size.height)
-        self.show_pane(PointsPane.PANE_ID)
+        self.pane_layout.fit(self.size.width, self.size.height)
+        self.pane_layout.show(PointsPane.PANE_ID)
         self.call_after_refresh(self.after_first_frame)
         if self.open_problem is not None:
-            self.tell_open_problem()
+            self.files.tell_open_problem(self.open_problem)
         elif self.session.new_file:
             name = self.session.display_name
             self.notify(f"{name} does not exist yet: this is a new workspace, ctrl+s saves it there")
@@ -187,7 +189,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.session = empty_session(path, problem)
             self.session.follow_editor(self._editor_text)
             self.publish(EVERYTHING)
-            self.tell_open_problem()
+            self.files.tell_open_problem(problem)
         self.plan_everything()
 
     def notify(
@@ -204,20 +206,6 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         unless asked for."""
         self.clear_notifications()
         super().notify(visible(message), title=visible(title), severity=severity, timeout=timeout, markup=markup)
-
-    def tell_open_problem(self) -> None:
-        problem = self.open_problem
-        failed = self.session.failed_file
-        assert problem is not None and failed is not None
-        listed = "\n".join(d.format(failed.name) for d in problem.diagnostics[:5])
-        self.push_screen(
-            ConfirmScreen(
-                "The file could not be opened",
-                f"{problem}\n{listed}\n\nThe file was left as it is. This is a new, empty workspace; the file's "
-                "problems are listed under the program.",
-                [Choice("OK", None, "primary")],
-            )
-        )
 
     # -- the state sent down -----------------------------------------------------------------------------------
 
@@ -330,7 +318,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.update_title()
 
     def statement_written(self, message: ControlPointsPane.StatementWritten) -> None:
-        self.show_pane(EditorPane.PANE_ID)
+        self.pane_layout.show(EditorPane.PANE_ID)
         self.editor_pane.insert_statement(message.statement)
 
     def jogged(self, message: PointsPane.Jogged) -> None:
@@ -364,7 +352,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.move_arm(np.array(message.joints))
 
     def refuse_while_running(self) -> bool:
-        running = self.runner is not None and self.runner.active
+        running = self.playback.active
         if running:
             self.notify("the arm is running the program: stop it first (F8)", severity="warning")
         return running
@@ -383,20 +371,18 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.program_planner.request()
         if parts & DRAFT_PARTS:
             self.draft_planner.request()
-        if (typing or parts & PROGRAM_PARTS) and not (self.runner and self.runner.active):
+        if (typing or parts & PROGRAM_PARTS) and not self.playback.active:
             self.run_state = IDLE  # the last run was of another program
 
     def _busy_changed(self) -> None:
         self.planning = self.program_planner.busy or self.draft_planner.busy
 
     def _program_planned(self, result: CheckResult) -> None:
-        if self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result):
-            self._finish_run(self.runner.stop(), "the program changed, so the run stopped")
+        if self.playback.outdated_by(result):
+            self.playback.stop("the program changed, so the run stopped")
             self.run_state = IDLE  # that run was of another program: the status line tells of this one
         self.plan = result
-        if self._run_when_planned:
-            self._run_when_planned = False
-            self.start_run()
+        self.playback.start_if_waiting()
 
     def _draft_planned(self, draft: Draft) -> None:
         self.draft = draft
@@ -407,7 +393,8 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     # -- files -----------------------------------------------------------------------------------------------
 
     def replace_session(self, session: Session, said: str = "") -> None:
-        self.action_stop()
+        """Show another workspace (opened, or a new one) in place of this one."""
+        self.playback.stop()
         self.session = session
         session.follow_editor(self._editor_text)
         self.plan = None
@@ -437,8 +424,52 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         if action.pane is None:
             await self.run_action(action.binding.action)
             return
-        self.show_pane(action.pane.PANE_ID)
-        await self.pane(action.pane.PANE_ID).run_action(action.binding.action)
+        self.pane_layout.show(action.pane.PANE_ID)
+        await self.pane_layout.pane(action.pane.PANE_ID).run_action(action.binding.action)
+
+    # -- the keys and events of the app's concerns: Textual looks for them on the app --------------------------
+
+    def action_run(self) -> None:
+        self.playback.run_or_pause()
+
+    def action_stop(self) -> None:
+        self.playback.stop()
+
+    def action_slower(self, shown_at: int | None = None) -> None:
+        self.playback.step_rate(-1)
+
+    def action_faster(self, shown_at: int | None = None) -> None:
+        self.playback.step_rate(1)
+
+    def watch_playback_rate(self, rate: float) -> None:
+        self.playback.rate_changed(rate)
+
+    async def action_save(self) -> None:
+        await self.files.save_or_ask()
+
+    async def action_save_as(self) -> None:
+        await self.files.save_as()
+
+    async def action_open(self) -> None:
+        await self.files.open()
+
+    async def action_new(self) -> None:
+        await self.files.new()
+
+    async def action_quit(self) -> None:
+        await self.files.quit()
+
+    def on_resize(self, event: Resize) -> None:
+        self.pane_layout.fit(event.size.width, event.size.height)
+
+    def on_tabs_tab_activated(self, event: Tabs.TabActivated) -> None:
+        self.pane_layout.tab_activated(event)
+
+    def action_show_pane(self, pane_id: str) -> None:
+        self.pane_layout.show(pane_id)
+
+    def action_toggle_split(self) -> None:
+        self.pane_layout.toggle_split()
 
 
 def bug_report(error: Exception) -> str:
@@ -447,14 +478,6 @@ def bug_report(error: Exception) -> str:
         f"internal error: {describe_bug(error)} (a bug in virbot {__version__}: please report it; "
         "nothing is lost: save your work)"
     )
-
-
-def _same_inputs(planned: CheckResult, replanned: CheckResult) -> bool:
-    """Whether two plans are of the same program, points, parameters, limits and obstacles (so the same samples)."""
-    a, b = planned.workspace, replanned.workspace
-    assert a is not None and b is not None
-    inputs = ("program", "program_line", "parameters", "points", "limits", "obstacles")
-    return all(getattr(a, name) == getattr(b, name) for name in inputs)
 
 
 def run_app(path: Path, *, bundled_demo: bool) -> int:

@@ -165,9 +165,9 @@ async def time_frames(path: Path, joints: bool, frames: int = FRAMES) -> list[fl
         while joints and preview.views != JOINTS:
             preview.action_cycle_views()
         await pilot.pause(0.1)
-        app.start_run()
-        assert app._run_timer is not None
-        app._run_timer.stop()  # the frames come from here
+        app.playback.start()
+        assert app.playback.timer is not None
+        app.playback.timer.stop()  # the frames come from here
         widgets = [
             preview.joints_view if joints else preview.view,
             preview.query_one("#legend"),
@@ -177,7 +177,7 @@ async def time_frames(path: Path, joints: bool, frames: int = FRAMES) -> list[fl
         for _ in range(frames):
             clock.now += 1 / FRAMES_PER_SECOND
             start = time.perf_counter()
-            app._run_frame()
+            app.playback.frame()
             for widget in widgets:
                 widget.render_lines(widget.region.reset_offset)
             times.append(time.perf_counter() - start)

@@ -6,14 +6,20 @@ The frames come from a timer at FRAMES_PER_SECOND; each shows where the run's cl
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Protocol
 
 from textual.binding import Binding
 
 from .state.run_controller import FRAMES_PER_SECOND, PLAYBACK_RATES, RunController, RunState, rate_name, refusal
 
 if TYPE_CHECKING:
-    from .app import VirbotApp
+    import numpy as np
+    from textual.timer import Timer
+
+    from ..core.check import CheckResult
+    from .latest_only import LatestOnly
+    from .state.session import Session
 
 _RATE_KEYS = (("less_than_sign", "<", "slower"), ("greater_than_sign", ">", "faster"))
 RATE_KEYS = tuple(key for key, _, _ in _RATE_KEYS)
@@ -52,87 +58,140 @@ def rate_bindings() -> list[Binding]:
     return faces + listed
 
 
-class Playback:
-    """Mixed into the app: its bindings call these actions."""
+class PlaybackHost(Protocol):
+    """What a run needs of the app that owns it (VirbotApp is one)."""
 
-    def action_run(self: VirbotApp) -> None:
+    plan: CheckResult | None  # the newest check of the program: what a run plays
+    playback_rate: float  # one of PLAYBACK_RATES, which < and > step through
+    clock: Callable[[], float]  # the wall clock's seconds, which the run plays by
+    session: Session  # the program as typed, to know whether the plan is of it
+    program_planner: LatestOnly[CheckResult]  # asked to plan when F7 comes before the plan of what was typed
+
+    def move_arm(self, joints: np.ndarray, run: RunState | None = None) -> None: ...
+
+    def notify(self, message: str, *, title: str = "", severity: str = "information") -> None: ...
+
+    def set_interval(self, interval: float, callback: Callable[[], object], *, name: str | None = None) -> Timer: ...
+
+    def refresh_bindings(self) -> None: ...
+
+
+class Playback:
+    """The run of the program, owned by the app (``app.playback``), whose actions and rate watcher call these.
+
+    It keeps the run (``runner``, None before the first), the timer its frames come from, and whether F7 waits
+    for the plan of what was just typed; it shows each frame through ``app.move_arm``."""
+
+    def __init__(self, app: PlaybackHost) -> None:
+        self.app = app
+        self.runner: RunController | None = None
+        self.timer: Timer | None = None
+        self.run_when_planned = False
+
+    @property
+    def active(self) -> bool:
+        """Whether a run is playing or paused."""
+        return self.runner is not None and self.runner.active
+
+    def run_or_pause(self) -> None:
+        """F7: pause or resume the run, or start one (once the program typed is planned)."""
+        app = self.app
         if self.runner is not None and self.runner.active:
             state = self.runner.toggle_pause()
             if not self.runner.active:  # it got to its end, or its failure, just before the pause
-                self._finish_run(state)
+                self.finish(state)
                 return
-            if self._run_timer is not None:
-                (self._run_timer.pause if state.phase == "paused" else self._run_timer.resume)()
-            self.show_run(state)
-        elif self.program_planner.busy or self._typed_since_planned():
-            self._run_when_planned = True
-            self.program_planner.request()
-            self.notify("planning the program: the run starts when it is done")
+            if self.timer is not None:
+                (self.timer.pause if state.phase == "paused" else self.timer.resume)()
+            self.show(state)
+        elif app.program_planner.busy or self._typed_since_planned():
+            self.run_when_planned = True
+            app.program_planner.request()
+            app.notify("planning the program: the run starts when it is done")
         else:
-            self.start_run()
+            self.start()
 
-    def _typed_since_planned(self: VirbotApp) -> bool:
-        planned = self.plan.workspace if self.plan is not None else None
-        return planned is not None and planned.program != self.session.program_text
+    def _typed_since_planned(self) -> bool:
+        plan = self.app.plan
+        planned = plan.workspace if plan is not None else None
+        return planned is not None and planned.program != self.app.session.program_text
 
-    def start_run(self: VirbotApp) -> None:
-        problem = refusal(self.plan)
+    def start(self) -> None:
+        """Start a run of the plan, or say why it cannot run."""
+        app = self.app
+        plan = app.plan
+        problem = refusal(plan)
         if problem is not None:
-            self.notify(problem, severity="error", title="cannot run")
+            app.notify(problem, severity="error", title="cannot run")
             return
-        assert self.plan is not None and self.plan.workspace is not None
-        max_joint_step = self.plan.workspace.parameters.max_joint_step
-        self.runner = RunController(self.plan, max_joint_step, clock=self.clock, rate=self.playback_rate)
-        self.show_run(self.runner.state)
-        self._run_timer = self.set_interval(1 / FRAMES_PER_SECOND, self._run_frame, name="run")
+        assert plan is not None and plan.workspace is not None
+        max_joint_step = plan.workspace.parameters.max_joint_step
+        self.runner = RunController(plan, max_joint_step, clock=app.clock, rate=app.playback_rate)
+        self.show(self.runner.state)
+        self.timer = app.set_interval(1 / FRAMES_PER_SECOND, self.frame, name="run")
 
-    def _run_frame(self: VirbotApp) -> None:
+    def frame(self) -> None:
+        """A frame of the run: where its clock is now."""
         assert self.runner is not None
         state = self.runner.advance()
         if self.runner.active:
-            self.show_run(state)
+            self.show(state)
         else:
-            self._finish_run(state)
+            self.finish(state)
 
-    def action_stop(self: VirbotApp) -> None:
+    def stop(self, why: str = "") -> None:
+        """F8: stop the run where it is (and say ``why``, when it is not the user who stopped it)."""
         if self.runner is not None and self.runner.active:
-            self._finish_run(self.runner.stop())
+            self.finish(self.runner.stop(), why)
 
-    def _finish_run(self: VirbotApp, state: RunState, why: str = "") -> None:
-        if self._run_timer is not None:
-            self._run_timer.stop()
-            self._run_timer = None
-        self.show_run(state)
+    def finish(self, state: RunState, why: str = "") -> None:
+        """The run ended (``state``): no more frames, and why it stopped when it was not at its end."""
+        if self.timer is not None:
+            self.timer.stop()
+            self.timer = None
+        self.show(state)
         if state.phase == "failed":
-            self.notify(f"line {state.line}: {state.message}", severity="error", title="the run stopped")
+            self.app.notify(f"line {state.line}: {state.message}", severity="error", title="the run stopped")
         elif why:
-            self.notify(why, severity="warning")
+            self.app.notify(why, severity="warning")
 
-    def show_run(self: VirbotApp, state: RunState) -> None:
+    def show(self, state: RunState) -> None:
         assert state.joints is not None
-        self.move_arm(state.joints, state)
+        self.app.move_arm(state.joints, state)
+
+    def outdated_by(self, result: CheckResult) -> bool:
+        """Whether a run plays and ``result`` is of another program, points, parameters or world."""
+        return self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result)
+
+    def start_if_waiting(self) -> None:
+        """The plan F7 waited for came: start the run."""
+        if self.run_when_planned:
+            self.run_when_planned = False
+            self.start()
 
     # -- the playback rate -------------------------------------------------------------------------------------
 
-    def action_slower(self: VirbotApp, shown_at: int | None = None) -> None:
-        self._step_rate(-1)
+    def step_rate(self, step: int) -> None:
+        index = PLAYBACK_RATES.index(self.app.playback_rate) + step
+        self.app.playback_rate = PLAYBACK_RATES[min(max(index, 0), len(PLAYBACK_RATES) - 1)]
 
-    def action_faster(self: VirbotApp, shown_at: int | None = None) -> None:
-        self._step_rate(1)
-
-    def _step_rate(self: VirbotApp, step: int) -> None:
-        index = PLAYBACK_RATES.index(self.playback_rate) + step
-        self.playback_rate = PLAYBACK_RATES[min(max(index, 0), len(PLAYBACK_RATES) - 1)]
-
-    def watch_playback_rate(self: VirbotApp, rate: float) -> None:
+    def rate_changed(self, rate: float) -> None:
         if self.runner is not None and self.runner.active:
             self.runner.set_rate(rate)
-        self.refresh_bindings()  # the footer names the rate
+        self.app.refresh_bindings()  # the footer names the rate
 
-    def rate_action_state(self: VirbotApp, action: str, parameters: tuple[object, ...]) -> bool | None:
+    def rate_action_state(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Whether ``slower`` / ``faster`` (with the rate they are shown at, or none) is on: hidden (False)
         for another rate's pair, dimmed (None) at the end of the rates."""
-        index = PLAYBACK_RATES.index(self.playback_rate)
+        index = PLAYBACK_RATES.index(self.app.playback_rate)
         if parameters and parameters[0] != index:
             return False
         return None if index == (0 if action == "slower" else len(PLAYBACK_RATES) - 1) else True
+
+
+def _same_inputs(planned: CheckResult, replanned: CheckResult) -> bool:
+    """Whether two plans are of the same program, points, parameters, limits and obstacles (so the same samples)."""
+    a, b = planned.workspace, replanned.workspace
+    assert a is not None and b is not None
+    inputs = ("program", "program_line", "parameters", "points", "limits", "obstacles")
+    return all(getattr(a, name) == getattr(b, name) for name in inputs)

@@ -91,9 +91,10 @@ def build_workspace(path: Path, control_points: int, granularity: int) -> Path:
     return save_workspace(workspace, path)
 
 
-async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[float]]:
-    """Seconds from a control-point move to the preview drawn with the moved list, and the seconds the
-    re-plan of each of those edits took in its thread."""
+async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[float], list[tuple[int, int]]]:
+    """Seconds from a control-point move to the preview drawn with the moved list, the seconds the re-plan of
+    each of those edits took in its thread, and how many times each edit built the preview's still scene and
+    laid it out and rasterised it (its caches' misses, until the next edit)."""
     app = VirbotApp(path)
     drawn: dict[tuple[str, ...], float] = {}  # the list a drawn draft was of -> when it was drawn
     planned: dict[tuple[str, ...], float] = {}  # the list a draft was of -> how long computing it took
@@ -121,10 +122,12 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
             while app.planning or app.plan is None:
                 await pilot.pause(0.05)
             pane = app.query_one(ControlPointsPane)
+            preview = app.query_one(PreviewPane)
             pane.table.move_cursor(row=1)
-            times, replans = [], []
+            times, replans, builds = [], [], []
             for _ in range(edits):
                 await pilot.pause(0.2)
+                built = (preview.scene_cache.misses, preview.view.layout_cache.misses)
                 drawn.clear()
                 row = pane.table.cursor_row
                 moved = list(app.control_points)
@@ -137,7 +140,9 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
                     await asyncio.wait_for(arrived.wait(), timeout=120)
                 times.append(drawn[wanted] - start)
                 replans.append(planned[wanted])
-            return times, replans
+                await pilot.pause(0.2)
+                builds.append((preview.scene_cache.misses - built[0], preview.view.layout_cache.misses - built[1]))
+            return times, replans, builds
     finally:
         PathView.segment_lines = render  # type: ignore[method-assign]
         planning_module.compute_draft = compute
@@ -271,7 +276,7 @@ def main(argv: list[str] | None = None) -> int:
                 Path(folder) / f"bench-{control_points}x{granularity}.toml", control_points, granularity
             )
             ours, minimal = time_start_ups(path, control_points, arguments.runs)
-            edits, replans = asyncio.run(time_edits(path))
+            edits, replans, builds = asyncio.run(time_edits(path))
             views, joints = (statistics.median(asyncio.run(time_frames(path, shown))) for shown in (False, True))
             samples = (control_points - 1) * granularity + 1
             (start_up, start_cpu), (yardstick, yardstick_cpu) = (
@@ -290,6 +295,8 @@ def main(argv: list[str] | None = None) -> int:
                 f"its re-plan {replan * 1000:6.1f} ms: "
                 f"{edit / replan:.2f}× (edits: best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f} ms)"
             )
+            scenes, layouts = (max(counts) for counts in zip(*builds, strict=True))
+            print(f"    scenes built per edit: at most {scenes}, laid out and rasterised: at most {layouts}")
             print(f"    a run's frame: with the views {views * 1000:5.1f} ms, with the joints {joints * 1000:5.1f} ms")
             undo = {key: statistics.median(values) * 1000 for key, values in time_undo(path).items()}
             print(

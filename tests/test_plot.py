@@ -213,6 +213,28 @@ def test_a_name_with_no_room_right_of_its_marker_is_written_left_of_it() -> None
         assert f"{CONTROL_POINT_GLYPH}P4" in side or f"P4{CONTROL_POINT_GLYPH}" in side
 
 
+def test_a_point_drawn_twice_in_one_place_is_named_once() -> None:
+    # the Control Points list and the program both have P1 and P5 (the bundled demo): one marker each, so one name
+    poses = np.array([[300, -220, 120], [300, 220, 120]], float)
+    scene = Scene(control_points=np.concatenate([poses, poses]), labels=["P1", "P5", "P1", "P5"])
+    for width in range(30, 60):
+        top = "\n".join(lines_of(render_view(scene, "top", width, 14)))
+        assert top.count("P1") == 1 and top.count("P5") == 1, top
+
+
+def test_an_axis_keeps_two_labelled_ticks_when_a_box_widens_the_view() -> None:
+    # the bundled demo's bead with a box added over P3 (o in the Preview pane): the top view grows to ~500 mm
+    scene = Scene(
+        control_points=np.array([[300, -220, 120], [400, 0, 160], [300, 220, 120]], float),
+        obstacles=[((350, -50, 100), (450, 50, 200))],
+    )
+    for width in range(30, 60):
+        for height in (12, 14, 18):
+            axis, labels = lines_of(render_view(scene, "top", width, height))[-2:]
+            assert axis.count("┬") >= 2, (width, height, axis)
+            assert len([word for word in labels.split() if word.lstrip("-").isdigit()]) >= 2, (width, labels)
+
+
 def test_the_axis_name_never_takes_the_place_of_the_last_tick_label() -> None:
     scene = Scene(control_points=np.array([[380, -120, 300], [420, 120, 300]], float))
     for width in range(30, 60):  # every scale the views take as the pane or the arm changes them

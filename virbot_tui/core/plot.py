@@ -80,12 +80,20 @@ _PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP, _TABLE, _OBSTACLE, _TAUGHT = range(1, 1
 
 
 def _nice_ticks(low: float, high: float, max_count: int) -> tuple[np.ndarray, float]:
-    """Round tick values (steps of 1, 2 or 5 × 10^k mm) inside [low, high], and the step."""
+    """Round tick values (steps of 1, 2 or 5 × 10^k mm) inside [low, high], and the step: at most about
+    ``max_count`` of them, but at least two when ``max_count`` allows two (a step that leaves one tick in
+    the range, as a wider scene can give, is taken a notch finer, so that an axis still reads as a scale)."""
     raw_step = (high - low) / max(max_count, 1)
     magnitude = 10.0 ** np.floor(np.log10(raw_step))
-    step = next(m * magnitude for m in (1, 2, 5, 10) if m * magnitude >= raw_step * (1 - 1e-9))
-    first = np.ceil(low / step) * step
-    return np.arange(first, high + step * 1e-9, step), step
+    steps = [m * magnitude for m in (0.5, 1, 2, 5, 10)]
+    index = next(i for i, step in enumerate(steps) if step >= raw_step * (1 - 1e-9))
+    while True:
+        step = steps[index]
+        first = np.ceil(low / step) * step
+        ticks = np.arange(first, high + step * 1e-9, step)
+        if len(ticks) >= min(max_count, 2) or index == 0:
+            return ticks, step
+        index -= 1
 
 
 def _format_mm(value: float, step: float) -> str:
@@ -316,7 +324,8 @@ def _write_labels(
     mark_styles: np.ndarray,
 ) -> None:
     """Write each name right of its marker, else left of it (a point near the right edge, as the views' scale
-    changes), where the cells are ``free`` (rows, cols) bool, which is updated.
+    changes), where the cells are ``free`` (rows, cols) bool, which is updated. A name already written for a
+    marker in the same cell (a point both in the Control Points list and in the program) is not written again.
 
     Each label must see the ones placed before it, one at a time; but placing only takes cells, so a label
     whose cells on either side are not all free before any is placed never fits: that rules out most of a crowd
@@ -334,8 +343,12 @@ def _write_labels(
         first, end = np.clip(start, 0, cols), np.clip(start + lengths, 0, cols)
         may_fit |= inside & (taken_left_of[cell_row, end] - taken_left_of[cell_row, first] == 0)
     may_fit &= seen & (lengths > 0)
+    named: set[tuple[str, int, int]] = set()
     for index in np.flatnonzero(may_fit).tolist():
         name, row, col, length = names[index], int(cell_row[index]), int(cell_col[index]), int(lengths[index])
+        if (name, row, col) in named:
+            continue
+        named.add((name, row, col))
         for start in (col + 1, col - length):
             span = slice(start, start + length)
             if start >= 0 and start + length <= cols and free[row, span].all():

@@ -65,6 +65,17 @@ async def test_one_pane_at_a_time_at_80_by_24_and_the_keys_switch(app_pilot):
     assert not app.pane_layout.narrow and visible_panes(app) == set(PANE_KEYS.values())
 
 
+async def test_a_terminal_shrunk_to_80_by_24_shows_the_pane_that_has_the_focus(app_pilot):
+    # the first small size makes the tabs, whose first tab (Points) activates as they mount
+    app = app_pilot.app
+    await app_pilot.press("f4")
+    await app_pilot.resize_terminal(80, 24)
+    await settle(app_pilot)
+    assert visible_panes(app) == {"program"}
+    assert app.focused is app.query_one(ProgramEditor)
+    assert app.query_one("#pane-tabs").active == "tab-program"
+
+
 @pytest.mark.app(size=(80, 24))
 async def test_the_tabs_switch_panes_with_the_mouse(app_pilot):
     await app_pilot.click("#tab-preview")
@@ -202,8 +213,9 @@ def test_the_control_points_start_with_the_program_s_first_approach(workspace_fi
 
 async def test_the_benchmark_times_an_edit_with_its_re_plan_inside_it(tmp_path):
     path = build_workspace(tmp_path / "bench.toml", 6, 5)
-    [edit], [replan] = await time_edits(path, edits=1)
+    [edit], [replan], [built] = await time_edits(path, edits=1)
     assert 0 < replan <= edit < 30  # the redrawn preview comes after the re-plan it shows
+    assert built == (1, 1)  # the still scene built once, laid out and rasterised once
 
 
 @pytest.mark.parametrize("joints", [False, True], ids=["views", "joints"])

@@ -44,6 +44,9 @@ class PaneLayout:
         if not app.query("#pane-tabs"):
             tabs = Tabs(
                 *(Tab(f"{pane.PANE_KEY.upper()} {pane.PANE_TITLE}", id=f"tab-{pane.PANE_ID}") for pane in PANES),
+                # the pane shown (the focused one, when the terminal shrinks), not the first tab: the tabs tell
+                # which one they activate as they mount, and it is brought forward
+                active=f"tab-{self.shown}",
                 id="pane-tabs",
             )
             tabs.can_focus = False  # for the mouse: the keys are F2–F6

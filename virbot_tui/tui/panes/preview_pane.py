@@ -320,6 +320,13 @@ class PreviewPane(Pane):
 
     def action_toggle_taught(self) -> None:
         self.show_taught = not self.show_taught
+        if not self.show_taught:
+            self.app.notify("only the program's and the Control Points list's points shown")
+            return
+        # said, as the bundled demo's points are all in its program: p would seem to do nothing
+        extra = len(set(self.points) - {*self.draft_layer.names, *self.program.names})
+        beside = f"{extra} beside the program's and the list's" if extra else "all of them are drawn already"
+        self.app.notify(f"every taught point shown (○): {beside}")
 
     def watch_arm(self, old: ArmFrame, new: ArmFrame) -> None:
         if self.views != JOINTS or old.run is not new.run:

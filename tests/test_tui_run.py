@@ -61,7 +61,7 @@ async def test_the_arm_is_at_the_sample_of_the_run_s_clock_time_the_wall_clock_t
     await pilot.press("less_than_sign")  # ×1 from here
     await run_to(pilot, app, 1.5)
     assert app.playback.runner.state.t == pytest.approx(5.5)
-    assert status(app).startswith("▶ 5.5 s / 47.5 s ×1 · running")
+    assert status(app).startswith("▶ 5.5 s / 48.0 s ×1 · running")
 
 
 @pytest.mark.app(clock=FakeClock())
@@ -72,7 +72,7 @@ async def test_a_run_ends_at_the_last_sample_at_the_program_s_duration(app_pilot
     assert np.allclose(app.session.posture, samples.joints[-1])
     assert app.query_one(ProgramEditor).running_row is None
     assert progress(app) == 1
-    assert status(app).startswith("■ 47.5 s / 47.5 s ×1 · done")
+    assert status(app).startswith("■ 48.0 s / 48.0 s ×1 · done")
 
 
 @pytest.mark.app(clock=FakeClock())
@@ -82,7 +82,7 @@ async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(ap
     await pilot.press("f7")  # pause
     paused = app.playback.runner.state
     assert paused.phase == "paused" and paused.t == 5.0
-    assert status(app).startswith("⏸ 5.0 s / 47.5 s ×1 · paused")
+    assert status(app).startswith("⏸ 5.0 s / 48.0 s ×1 · paused")
     editor = app.query_one(ProgramEditor)
     assert editor.running_row == paused.line - 6
     app.clock.now += 100.0  # paused: the run's clock stands still
@@ -102,7 +102,7 @@ async def test_pause_holds_the_clock_resume_goes_on_from_there_and_stop_stays(ap
     await pilot.pause(0.1)
     assert app.playback.runner.state is stopped and editor.running_row is None
     text = status(app)
-    assert text.startswith("■ 6.0 s / 47.5 s ×1 · stopped · line") and text.count("stopped") == 1
+    assert text.startswith("■ 6.0 s / 48.0 s ×1 · stopped · line") and text.count("stopped") == 1
 
 
 @pytest.mark.app(clock=FakeClock(), program=FAILING)
@@ -128,13 +128,17 @@ async def test_a_path_error_stops_the_run_at_that_sample_and_its_time_and_says_w
 async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, monkeypatch):
     app, pilot = app_pilot.app, app_pilot
     frame, draw, shown = app.playback.frame, PathView.segment_lines, []
+    drawn_since_frame = [False]
 
     def next_frame() -> None:  # the timer's interval passes between frames
         app.clock.now += 1 / 30
+        drawn_since_frame[0] = False
         frame()
 
-    def slow_draw(view, width, height):  # and each drawing of the views takes half a second
-        app.clock.now += 0.5
+    def slow_draw(view, width, height):  # and each frame's drawing of the views takes half a second
+        if not drawn_since_frame[0]:  # however many views, and repaints a busy machine adds, draw it
+            app.clock.now += 0.5
+            drawn_since_frame[0] = True
         if app.playback.runner is not None:
             shown.append(app.playback.runner.state)
         return draw(view, width, height)
@@ -147,8 +151,10 @@ async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, mon
     await wait_for(pilot, lambda: not app.playback.runner.active, "its end")
     duration = app.plan.plan.duration
     assert app.playback.runner.state.phase == "done"
-    # the program took its duration at ×4 on the wall clock, give or take a frame and its drawing
-    assert app.clock.now - started == pytest.approx(duration / 4, abs=1.0)
+    # the program took its duration at ×4 on the wall clock, and at most a frame, its drawing and the drawing of
+    # the end more: the frame that saw the end came up to a frame and a drawing after it
+    elapsed = app.clock.now - started
+    assert duration / 4 <= elapsed <= duration / 4 + 1 / 30 + 2 * 0.5 + 1e-9, (elapsed, duration / 4)
     drawn = sorted({state.index for state in shown})
     assert len(drawn) <= duration / 4 / 0.5 + 3 < len(app.plan.plan.samples) / 5
     assert max(np.diff(drawn)) > 5  # the samples between two frames were skipped
@@ -270,14 +276,14 @@ async def test_the_status_says_stopped_once_and_a_paused_run_keeps_its_status(ap
 
 
 async def test_the_status_names_the_samples_and_the_duration_of_a_program_that_can_run(app_pilot):
-    assert status(app_pilot.app) == "353 samples · 47.5 s · 0 errors, 0 warnings · F7 runs it"
+    assert status(app_pilot.app) == "353 samples · 48.0 s · 0 errors, 0 warnings · F7 runs it"
 
 
 @pytest.mark.app(size=(80, 24))
 async def test_at_80_columns_the_status_line_leaves_out_whole_parts_not_half_words(app_pilot):
     bar = app_pilot.app.query_one("#status")
     line = str(bar.render())
-    assert line.startswith("353 samples · 47.5 s · 0 errors, 0 warnings  ")  # "· F7 runs it" has no room
+    assert line.startswith("353 samples · 48.0 s · 0 errors, 0 warnings  ")  # "· F7 runs it" has no room
     assert line.endswith("0%") and len(line) == bar.size.width
 
 

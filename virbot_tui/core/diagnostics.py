@@ -8,6 +8,8 @@ from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from typing import Literal
 
+from .visible import visible
+
 Severity = Literal["error", "warning"]
 
 CODES = (
@@ -57,6 +59,12 @@ class Diagnostic:
     # reported with it, not on their own (the planner's table is validation.CAUSES).
     caused: tuple[Diagnostic, ...] = ()
 
+    def __post_init__(self) -> None:
+        # A message quotes the workspace (names, values, stray tokens): its control characters are spelt out
+        # here, where every message is made, so that no terminal, problem list or toast receives them raw.
+        object.__setattr__(self, "message", visible(self.message))
+        object.__setattr__(self, "hint", visible(self.hint))
+
     @classmethod
     def at(cls, span: Span, severity: Severity, code: str, message: str, hint: str = "") -> Diagnostic:
         return cls(severity, code, span.line, span.column, span.end_column, message, hint)
@@ -67,7 +75,7 @@ class Diagnostic:
 
     def head(self, filename: str) -> str:
         """``file:line:col: severity[code]: message``."""
-        return f"{filename}:{self.line}:{self.column}: {self.severity}[{self.code}]: {self.message}"
+        return f"{visible(filename)}:{self.line}:{self.column}: {self.severity}[{self.code}]: {self.message}"
 
     def format(self, filename: str) -> str:
         """The head, then indented: the hint, and each problem it causes (``caused: file:line:col: …``)."""

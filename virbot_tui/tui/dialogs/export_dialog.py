@@ -127,7 +127,7 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
     check = app.check_now()
     name = session.display_name
     try:
-        done = export_checked(check, options, path, name)
+        done = export_checked(check, options, path, name, through="devices")  # a FIFO would freeze the app
     except ExportRefused as refusal:
         listed = [d.format(name) for d in refusal.diagnostics if d.is_error][:SHOWN_DIAGNOSTICS]
         more = len([d for d in refusal.diagnostics if d.is_error]) - len(listed)
@@ -136,8 +136,9 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
     except OSError as error:
         return f"cannot write {path}: {reason(error)}"
     warned = f"; {counted(len(done.warnings), 'warning')}" if done.warnings else ""
+    written = path.name if done.destination == str(path) else done.destination  # several files: their names
     app.notify(
-        f"{path.name}: {counted(done.count, done.noun)} ({EXPORT_FORMATS[options.format].name}){warned}",
+        f"{written}: {counted(done.count, done.noun)} ({EXPORT_FORMATS[options.format].name}){warned}",
         title="exported",
         severity="warning" if done.warnings else "information",
     )

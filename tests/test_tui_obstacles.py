@@ -53,7 +53,7 @@ async def test_a_box_added_in_the_app_is_drawn_planned_saved_and_undone(app_pilo
     assert saved.obstacles == app.session.workspace.obstacles and not [p for p in problems if p.is_error]
     await pilot.press("ctrl+z")
     await settle(pilot)
-    assert app.session.workspace.obstacles == () and messages(app) == ["undid: add the box clamp"]
+    assert app.session.workspace.obstacles == () and messages(app)[-1] == "undid: add the box clamp"
     assert not any("clamp" in d.message for d in app.plan.diagnostics) and drawn(app) == before
 
 

@@ -62,7 +62,8 @@ async def test_record_adds_the_posture_as_the_first_free_point_in_joints(app_pil
     assert pane.table.row_count == 9 and pane.table.cursor_row == 8
     assert app.sub_title.endswith("●")
     assert "P7 = { joints = [1.0," in app.session.workspace.dumps()
-    assert messages(app) == ["recorded P8 as joints"]  # the newest toast, in place of P7's
+    assert messages(app)[-2:] == ["recorded P7 as joints", "recorded P8 as joints"]
+    assert len(app.screen.query("Toast")) <= 1  # the newest toast, in place of P7's
 
 
 def test_first_free_name_fills_gaps():

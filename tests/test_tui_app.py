@@ -35,7 +35,7 @@ def visible_panes(app) -> set[str]:
 
 async def test_everything_is_visible_at_120_by_40_and_the_editor_has_the_width(app_pilot):
     app = app_pilot.app
-    assert not app.narrow
+    assert not app.pane_layout.narrow
     assert visible_panes(app) == set(PANE_KEYS.values())
     for pane in app.query(Pane):
         assert pane.region.right <= 120 and pane.region.bottom <= 40
@@ -52,16 +52,28 @@ async def test_everything_is_visible_at_120_by_40_and_the_editor_has_the_width(a
 @pytest.mark.app(size=(80, 24))
 async def test_one_pane_at_a_time_at_80_by_24_and_the_keys_switch(app_pilot):
     app = app_pilot.app
-    assert app.narrow
+    assert app.pane_layout.narrow
     assert visible_panes(app) == {"points"}
     for key, pane_id in PANE_KEYS.items():
         await app_pilot.press(key)
         assert visible_panes(app) == {pane_id}
-        assert app.pane(pane_id).region.height >= 18
+        pane = app.pane_layout.pane(pane_id)
+        assert pane.region.height >= 18
         focused = app.focused
-        assert focused is not None and (focused is app.pane(pane_id) or app.pane(pane_id) in focused.ancestors)
+        assert focused is not None and (focused is pane or pane in focused.ancestors)
     await app_pilot.resize_terminal(120, 40)
-    assert not app.narrow and visible_panes(app) == set(PANE_KEYS.values())
+    assert not app.pane_layout.narrow and visible_panes(app) == set(PANE_KEYS.values())
+
+
+async def test_a_terminal_shrunk_to_80_by_24_shows_the_pane_that_has_the_focus(app_pilot):
+    # the first small size makes the tabs, whose first tab (Points) activates as they mount
+    app = app_pilot.app
+    await app_pilot.press("f4")
+    await app_pilot.resize_terminal(80, 24)
+    await settle(app_pilot)
+    assert visible_panes(app) == {"program"}
+    assert app.focused is app.query_one(ProgramEditor)
+    assert app.query_one("#pane-tabs").active == "tab-program"
 
 
 @pytest.mark.app(size=(80, 24))
@@ -201,8 +213,9 @@ def test_the_control_points_start_with_the_program_s_first_approach(workspace_fi
 
 async def test_the_benchmark_times_an_edit_with_its_re_plan_inside_it(tmp_path):
     path = build_workspace(tmp_path / "bench.toml", 6, 5)
-    [edit], [replan] = await time_edits(path, edits=1)
+    [edit], [replan], [built] = await time_edits(path, edits=1)
     assert 0 < replan <= edit < 30  # the redrawn preview comes after the re-plan it shows
+    assert built == (1, 1)  # the still scene built once, laid out and rasterised once
 
 
 @pytest.mark.parametrize("joints", [False, True], ids=["views", "joints"])
@@ -219,7 +232,7 @@ async def test_the_workspace_s_obstacles_reach_the_preview_and_the_go_to_form(wo
     )
     async with running(VirbotApp(workspace_file)) as pilot:
         preview = pilot.app.query_one(PreviewPane)
-        assert preview._static.obstacles.tolist() == [[[330.0, -20.0, 0.0], [370.0, 20.0, 100.0]]]
+        assert preview.view.scene.obstacles.tolist() == [[[330.0, -20.0, 0.0], [370.0, 20.0, 100.0]]]
         await pilot.press("g")
         for index, value in enumerate(["350", "0", "60", "-90", "0"]):  # inside the jig
             pilot.app.screen.query_one(f"#field-{index}").value = value

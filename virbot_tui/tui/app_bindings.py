@@ -33,6 +33,15 @@ APP_BINDINGS = [
         for pane in PANES
     ),
     Binding(
+        "ctrl+t",
+        "toggle_split",
+        "Preview beside",
+        show=False,
+        id="app.split",
+        priority=True,
+        tooltip="below 118×34: show the preview beside the pane, to see the arm while jogging or editing",
+    ),
+    Binding(
         "f7",
         "run",
         "Run/pause",
@@ -53,6 +62,15 @@ APP_BINDINGS = [
         tooltip="save the workspace under another file name",
     ),
     Binding("ctrl+o", "open", "Open", show=False, id="app.open", tooltip="open another workspace file"),
+    Binding(
+        "f10",
+        "new",
+        "New workspace",
+        show=False,
+        id="app.new",
+        priority=True,
+        tooltip="start a new, empty workspace (asks first when there are unsaved changes)",
+    ),
     # Not priority: the program editor keeps its own undo of the text.
     Binding(
         "ctrl+z",

@@ -91,9 +91,10 @@ def build_workspace(path: Path, control_points: int, granularity: int) -> Path:
     return save_workspace(workspace, path)
 
 
-async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[float]]:
-    """Seconds from a control-point move to the preview drawn with the moved list, and the seconds the
-    re-plan of each of those edits took in its thread."""
+async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[float], list[tuple[int, int]]]:
+    """Seconds from a control-point move to the preview drawn with the moved list, the seconds the re-plan of
+    each of those edits took in its thread, and how many times each edit built the preview's still scene and
+    laid it out and rasterised it (its caches' misses, until the next edit)."""
     app = VirbotApp(path)
     drawn: dict[tuple[str, ...], float] = {}  # the list a drawn draft was of -> when it was drawn
     planned: dict[tuple[str, ...], float] = {}  # the list a draft was of -> how long computing it took
@@ -121,10 +122,12 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
             while app.planning or app.plan is None:
                 await pilot.pause(0.05)
             pane = app.query_one(ControlPointsPane)
+            preview = app.query_one(PreviewPane)
             pane.table.move_cursor(row=1)
-            times, replans = [], []
+            times, replans, builds = [], [], []
             for _ in range(edits):
                 await pilot.pause(0.2)
+                built = (preview.scene_cache.misses, preview.view.layout_cache.misses)
                 drawn.clear()
                 row = pane.table.cursor_row
                 moved = list(app.control_points)
@@ -137,7 +140,9 @@ async def time_edits(path: Path, edits: int = EDITS) -> tuple[list[float], list[
                     await asyncio.wait_for(arrived.wait(), timeout=120)
                 times.append(drawn[wanted] - start)
                 replans.append(planned[wanted])
-            return times, replans
+                await pilot.pause(0.2)
+                builds.append((preview.scene_cache.misses - built[0], preview.view.layout_cache.misses - built[1]))
+            return times, replans, builds
     finally:
         PathView.segment_lines = render  # type: ignore[method-assign]
         planning_module.compute_draft = compute
@@ -165,9 +170,9 @@ async def time_frames(path: Path, joints: bool, frames: int = FRAMES) -> list[fl
         while joints and preview.views != JOINTS:
             preview.action_cycle_views()
         await pilot.pause(0.1)
-        app.start_run()
-        assert app._run_timer is not None
-        app._run_timer.stop()  # the frames come from here
+        app.playback.start()
+        assert app.playback.timer is not None
+        app.playback.timer.stop()  # the frames come from here
         widgets = [
             preview.joints_view if joints else preview.view,
             preview.query_one("#legend"),
@@ -177,7 +182,7 @@ async def time_frames(path: Path, joints: bool, frames: int = FRAMES) -> list[fl
         for _ in range(frames):
             clock.now += 1 / FRAMES_PER_SECOND
             start = time.perf_counter()
-            app._run_frame()
+            app.playback.frame()
             for widget in widgets:
                 widget.render_lines(widget.region.reset_offset)
             times.append(time.perf_counter() - start)
@@ -214,8 +219,9 @@ def time_undo(path: Path, rounds: int = EDITS) -> dict[str, list[float]]:
     return times
 
 
-def time_first_frame(command: list[str], marker: bytes) -> float:
-    """Seconds from launching ``command`` in a 120×40 pseudo-terminal to ``marker`` appearing on it."""
+def time_first_frame(command: list[str], marker: bytes) -> tuple[float, float]:
+    """Seconds from launching ``command`` in a 120×40 pseudo-terminal to ``marker`` appearing on it, and the
+    processor seconds the process had spent by then (what a busy machine's other work does not stretch)."""
     primary, secondary = pty.openpty()
     fcntl.ioctl(secondary, termios.TIOCSWINSZ, struct.pack("HHHH", SIZE[1], SIZE[0], 0, 0))
     os.set_blocking(primary, False)
@@ -234,7 +240,10 @@ def time_first_frame(command: list[str], marker: bytes) -> float:
                 output += os.read(primary, 1 << 16)
         if marker not in output:
             raise RuntimeError(f"{' '.join(command)} never showed {marker!r}")
-        return time.perf_counter() - start
+        wall = time.perf_counter() - start
+        # /proc/PID/stat: utime and stime, in clock ticks, are the 14th and 15th fields (the 12th, 13th after the name)
+        fields = Path(f"/proc/{process.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return wall, (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
     finally:
         process.terminate()
         process.wait()
@@ -242,9 +251,9 @@ def time_first_frame(command: list[str], marker: bytes) -> float:
         os.close(secondary)
 
 
-def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[float], list[float]]:
-    """First frames of the app on ``path`` (its Points pane counting the points) and of the minimal app,
-    interleaved so that both see the same load on the machine."""
+def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """First frames of the app on ``path`` (its Points pane counting the points) and of the minimal app, as
+    (wall, processor) seconds, interleaved so that both see the same load on the machine."""
     ours, minimal = [], []
     app, shown = [sys.executable, "-m", "virbot_tui.tui.app", str(path)], counted(points, "point").encode()
     time_first_frame(app, shown)  # once untimed, so that the bytecode is cached
@@ -267,21 +276,27 @@ def main(argv: list[str] | None = None) -> int:
                 Path(folder) / f"bench-{control_points}x{granularity}.toml", control_points, granularity
             )
             ours, minimal = time_start_ups(path, control_points, arguments.runs)
-            edits, replans = asyncio.run(time_edits(path))
+            edits, replans, builds = asyncio.run(time_edits(path))
             views, joints = (statistics.median(asyncio.run(time_frames(path, shown))) for shown in (False, True))
             samples = (control_points - 1) * granularity + 1
-            start_up, yardstick = statistics.median(ours), statistics.median(minimal)
+            (start_up, start_cpu), (yardstick, yardstick_cpu) = (
+                (statistics.median(wall for wall, _ in runs), statistics.median(cpu for _, cpu in runs))
+                for runs in (ours, minimal)
+            )
             edit, replan = statistics.median(edits), statistics.median(replans)
             print(f"{control_points:>5} control points × granularity {granularity:<5} ({samples:>9,} samples)")
             print(
                 f"    start-up to first frame {start_up * 1000:5.0f} ms, "
-                f"minimal Textual app {yardstick * 1000:4.0f} ms: {start_up / yardstick:.2f}×"
+                f"minimal Textual app {yardstick * 1000:4.0f} ms: {start_up / yardstick:.2f}× "
+                f"(processor {start_cpu * 1000:.0f} vs {yardstick_cpu * 1000:.0f} ms: {start_cpu / yardstick_cpu:.2f}×)"
             )
             print(
                 f"    control-point edit to redrawn preview {edit * 1000:6.1f} ms, "
                 f"its re-plan {replan * 1000:6.1f} ms: "
                 f"{edit / replan:.2f}× (edits: best {min(edits) * 1000:.1f}, worst {max(edits) * 1000:.1f} ms)"
             )
+            scenes, layouts = (max(counts) for counts in zip(*builds, strict=True))
+            print(f"    scenes built per edit: at most {scenes}, laid out and rasterised: at most {layouts}")
             print(f"    a run's frame: with the views {views * 1000:5.1f} ms, with the joints {joints * 1000:5.1f} ms")
             undo = {key: statistics.median(values) * 1000 for key, values in time_undo(path).items()}
             print(

@@ -119,6 +119,18 @@ async def test_the_list_of_problems_takes_only_the_room_it_needs(app_pilot):
     assert editor.size.height >= 13
 
 
+@pytest.mark.app(program="HOME;\n" * 40)
+async def test_the_line_being_typed_stays_in_sight_when_the_problems_under_it_take_room(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("f4", "ctrl+end")
+    editor = app.query_one(ProgramEditor)
+    await burst(pilot, *"GP P9;")  # an unknown point: the list of problems opens under the editor
+    await settle(pilot)
+    assert app.plan.errors and editor.cursor_location == (40, 6)
+    top = editor.scroll_offset.y
+    assert top <= 40 < top + editor.scrollable_content_region.height
+
+
 async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot):
     app = app_pilot.app
     await app_pilot.press("f4", "ctrl+end")

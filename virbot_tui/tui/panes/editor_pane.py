@@ -130,6 +130,11 @@ class ProgramEditor(InlineBindings, TextArea):
     def check_consume_key(self, key: str, character: str | None) -> bool:
         return not (self.run_active and key in RATE_KEYS) and super().check_consume_key(key, character)
 
+    def on_resize(self, event: events.Resize) -> None:
+        # The problems under the editor come and go with the plan: the line being typed stays in sight.
+        if self.has_focus:
+            self.call_after_refresh(self.scroll_cursor_visible)
+
     async def on_key(self, event: events.Key) -> None:
         # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the program
         # and stop the run. (Textual calls each class's own key handler in turn, this class's first.)

@@ -51,7 +51,7 @@ async def test_choosing_a_diagnostic_moves_the_cursor_there(app_pilot):
     editor = await type_at_end(pilot, app, "GP P1;\nGP FRNT P9;")
     await settle(pilot)
     codes = [d.code for d in app.plan.diagnostics]
-    assert "unknown-point" in codes or "unknown-approach" in codes
+    assert "unknown-approach" in codes and "unknown-point" in codes  # FRNT and P9, each said
     editor.move_cursor((0, 0))
     listing = app.query_one("#diagnostics", OptionList)
     listing.focus()
@@ -117,6 +117,18 @@ async def test_the_list_of_problems_takes_only_the_room_it_needs(app_pilot):
     await settle(app_pilot)
     assert len(app.plan.diagnostics) == 1 and listing.outer_size.height == 2  # a rule, and the problem's line
     assert editor.size.height >= 13
+
+
+@pytest.mark.app(program="HOME;\n" * 40)
+async def test_the_line_being_typed_stays_in_sight_when_the_problems_under_it_take_room(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.press("f4", "ctrl+end")
+    editor = app.query_one(ProgramEditor)
+    await burst(pilot, *"GP P9;")  # an unknown point: the list of problems opens under the editor
+    await settle(pilot)
+    assert app.plan.errors and editor.cursor_location == (40, 6)
+    top = editor.scroll_offset.y
+    assert top <= 40 < top + editor.scrollable_content_region.height
 
 
 async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot):

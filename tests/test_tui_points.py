@@ -62,7 +62,8 @@ async def test_record_adds_the_posture_as_the_first_free_point_in_joints(app_pil
     assert pane.table.row_count == 9 and pane.table.cursor_row == 8
     assert app.sub_title.endswith("●")
     assert "P7 = { joints = [1.0," in app.session.workspace.dumps()
-    assert "recorded P7 as joints" in messages(app)
+    assert messages(app)[-2:] == ["recorded P7 as joints", "recorded P8 as joints"]
+    assert len(app.screen.query("Toast")) <= 1  # the newest toast, in place of P7's
 
 
 def test_first_free_name_fills_gaps():
@@ -162,7 +163,7 @@ async def test_a_long_name_is_shown_whole_with_whole_numbers_every_column_on_scr
     last = next(line for line in lines if "far_away_point" in line)  # whole: names tell the points apart
     assert last.split()[-5:] == ["900", "0", "300", "0", "0"]  # x y z pitch roll, on screen
     assert table.cursor_row == 6 and table.max_scroll_x == 0 and not table.show_horizontal_scrollbar
-    assert "far_away_point (Cartesian)" in shown(app, "#readout") or "far_away_point:" in shown(app, "#readout")
+    assert "· far_away_point: out of reach: 298.5 mm too far" in shown(app, "#readout")  # why, by its name
 
 
 async def test_delete_asks_first_with_cancel_chosen_and_says_where_the_point_is_used(app_pilot):
@@ -297,7 +298,7 @@ async def test_record_as_a_cartesian_pose_is_a_choice_the_app_remembers(app_pilo
     for name in ("P7", "P8"):
         point = app.session.workspace.points[name]
         assert point.joints is None and (*point.xyz, point.pitch, point.roll) == pose
-    assert str(app.query_one(PointsPane).border_subtitle).endswith("r records x y z (R)")
+    assert str(app.query_one(PointsPane).border_subtitle).endswith("r records x y z (R switches)")
     await app_pilot.press("R", "r")
     assert app.session.workspace.points["P9"].joints is not None
 

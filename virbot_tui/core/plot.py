@@ -55,11 +55,13 @@ NOT_OK_STYLE = "red"
 TCP_STYLE = "bold white"
 TABLE_STYLE = "grey50"
 OBSTACLE_STYLE = "blue"
+TAUGHT_STYLE = "bright_white"
 AXIS_STYLE = "bright_black"
 TITLE_STYLE = "bold"
 
 CONTROL_POINT_GLYPH = "●"
 TCP_GLYPH = "◆"
+TAUGHT_GLYPH = "○"
 
 # index 0 is an empty cell; the order of the line layers is their priority
 _STYLES: tuple[str | None, ...] = (
@@ -72,17 +74,26 @@ _STYLES: tuple[str | None, ...] = (
     TCP_STYLE,
     TABLE_STYLE,
     OBSTACLE_STYLE,
+    TAUGHT_STYLE,
 )
-_PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP, _TABLE, _OBSTACLE = range(1, 9)
+_PATH, _GHOST, _ARM, _OK, _NOT_OK, _TCP, _TABLE, _OBSTACLE, _TAUGHT = range(1, 10)
 
 
 def _nice_ticks(low: float, high: float, max_count: int) -> tuple[np.ndarray, float]:
-    """Round tick values (steps of 1, 2 or 5 × 10^k mm) inside [low, high], and the step."""
+    """Round tick values (steps of 1, 2 or 5 × 10^k mm) inside [low, high], and the step: at most about
+    ``max_count`` of them, but at least two when ``max_count`` allows two (a step that leaves one tick in
+    the range, as a wider scene can give, is taken a notch finer, so that an axis still reads as a scale)."""
     raw_step = (high - low) / max(max_count, 1)
     magnitude = 10.0 ** np.floor(np.log10(raw_step))
-    step = next(m * magnitude for m in (1, 2, 5, 10) if m * magnitude >= raw_step * (1 - 1e-9))
-    first = np.ceil(low / step) * step
-    return np.arange(first, high + step * 1e-9, step), step
+    steps = [m * magnitude for m in (0.5, 1, 2, 5, 10)]
+    index = next(i for i, step in enumerate(steps) if step >= raw_step * (1 - 1e-9))
+    while True:
+        step = steps[index]
+        first = np.ceil(low / step) * step
+        ticks = np.arange(first, high + step * 1e-9, step)
+        if len(ticks) >= min(max_count, 2) or index == 0:
+            return ticks, step
+        index -= 1
 
 
 def _format_mm(value: float, step: float) -> str:
@@ -228,14 +239,18 @@ def _title_line(title: str, axis_name: str, width: int) -> str:
 def _horizontal_axis(
     projection: Projection, plot_cols: int, label_width: int, width: int, axis_name: str
 ) -> tuple[str, str]:
-    """The axis line with tick marks, and the tick labels with the axis name at the right end."""
+    """The axis line with tick marks, and the tick labels with the axis name where they leave room.
+
+    The ticks come first: the axis name goes at the right end when the last label leaves room for it (and a
+    blank), else at the left end before the first label, else nowhere (the title names the axes). So the
+    rightmost tick keeps its label whatever the scale.
+    """
     left = projection.left_mm
     right = left + 2 * plot_cols * projection.mm_per_pixel
     ticks, step = _nice_ticks(left, right, max(1, plot_cols // 8))
     axis = list(" " * label_width + "└" + "─" * plot_cols)
-    labels = list(" " * (width - len(axis_name)) + axis_name)
-    label_limit = width - len(axis_name) - 1  # keep a blank before the axis name
-    next_free = 0
+    labels = [" "] * width
+    first_used, next_free = width, 0
     for value in ticks:
         col = int((value - left) / projection.mm_per_pixel) // 2
         if not 0 <= col < plot_cols:
@@ -244,9 +259,13 @@ def _horizontal_axis(
         axis[cell] = "┬"
         label = _format_mm(value, step)
         start = min(max(cell - len(label) // 2, 0), width - len(label))
-        if start >= next_free and start + len(label) <= label_limit:
+        if start >= next_free:
             labels[start : start + len(label)] = label
-            next_free = start + len(label) + 1
+            first_used, next_free = min(first_used, start), start + len(label) + 1
+    if next_free + len(axis_name) <= width:
+        labels[width - len(axis_name) :] = axis_name
+    elif len(axis_name) < first_used:
+        labels[: len(axis_name)] = axis_name
     return "".join(axis), "".join(labels)
 
 
@@ -276,23 +295,67 @@ def _still_cells(
 
     marks = np.zeros((rows, cols), dtype=np.uint32)
     mark_styles = np.zeros((rows, cols), dtype=np.int8)
-    cell_row, cell_col, visible = projection.to_cells(scene.control_points, cols, rows)
-    # unreachable points go last so that they win a shared cell
-    for want_ok, style in ((True, _OK), (False, _NOT_OK)):
-        chosen = visible & (scene.control_ok == want_ok)
-        marks[cell_row[chosen], cell_col[chosen]] = ord(CONTROL_POINT_GLYPH)
+    taught = projection.to_cells(scene.taught, cols, rows)
+    placed = projection.to_cells(scene.control_points, cols, rows)
+    # the taught points under the control points, and unreachable points last so that they win a shared cell
+    for (cell_row, cell_col, _), chosen, glyph, style in (
+        (taught, taught[2], TAUGHT_GLYPH, _TAUGHT),
+        (placed, placed[2] & scene.control_ok, CONTROL_POINT_GLYPH, _OK),
+        (placed, placed[2] & ~scene.control_ok, CONTROL_POINT_GLYPH, _NOT_OK),
+    ):
+        marks[cell_row[chosen], cell_col[chosen]] = ord(glyph)
         mark_styles[cell_row[chosen], cell_col[chosen]] = style
 
+    free = (bits == 0) & (marks == 0)
     if scene.labels is not None:
-        # a handful of control points: a loop over them is cheap, and each label must see the ones before
-        free = (bits == 0) & (marks == 0)
-        for name, row, col, seen, ok in zip(scene.labels, cell_row, cell_col, visible, scene.control_ok, strict=True):
-            cells = slice(col + 1, col + 1 + len(name))
-            if seen and name and col + len(name) < cols and free[row, cells].all():
-                marks[row, cells] = [ord(c) for c in name]
-                mark_styles[row, cells] = _OK if ok else _NOT_OK
-                free[row, cells] = False
+        styled = np.where(scene.control_ok, _OK, _NOT_OK)
+        _write_labels(scene.labels, placed, styled, free, marks, mark_styles)
+    if scene.taught_labels is not None:  # where the control points' names leave room
+        _write_labels(scene.taught_labels, taught, np.full(len(scene.taught), _TAUGHT), free, marks, mark_styles)
     return bits, styles, marks, mark_styles
+
+
+def _write_labels(
+    names: Sequence[str],
+    cells: tuple[np.ndarray, np.ndarray, np.ndarray],
+    styles: np.ndarray,
+    free: np.ndarray,
+    marks: np.ndarray,
+    mark_styles: np.ndarray,
+) -> None:
+    """Write each name right of its marker, else left of it (a point near the right edge, as the views' scale
+    changes), where the cells are ``free`` (rows, cols) bool, which is updated. A name already written for a
+    marker in the same cell (a point both in the Control Points list and in the program) is not written again.
+
+    Each label must see the ones placed before it, one at a time; but placing only takes cells, so a label
+    whose cells on either side are not all free before any is placed never fits: that rules out most of a crowd
+    in one array pass, and the loop only visits the labels that may fit."""
+    if not len(names):
+        return
+    cell_row, cell_col, seen = cells
+    rows, cols = free.shape
+    lengths = np.fromiter(map(len, names), dtype=np.intp, count=len(names))
+    taken_left_of = np.zeros((rows, cols + 1), dtype=np.intp)  # [row, k]: cells not free in columns < k
+    np.cumsum(~free, axis=1, out=taken_left_of[:, 1:])
+    may_fit = np.zeros(len(names), dtype=bool)
+    for start in (cell_col + 1, cell_col - lengths):
+        inside = (start >= 0) & (start + lengths <= cols)
+        first, end = np.clip(start, 0, cols), np.clip(start + lengths, 0, cols)
+        may_fit |= inside & (taken_left_of[cell_row, end] - taken_left_of[cell_row, first] == 0)
+    may_fit &= seen & (lengths > 0)
+    named: set[tuple[str, int, int]] = set()
+    for index in np.flatnonzero(may_fit).tolist():
+        name, row, col, length = names[index], int(cell_row[index]), int(cell_col[index]), int(lengths[index])
+        if (name, row, col) in named:
+            continue
+        named.add((name, row, col))
+        for start in (col + 1, col - length):
+            span = slice(start, start + length)
+            if start >= 0 and start + length <= cols and free[row, span].all():
+                marks[row, span] = [ord(c) for c in name]
+                mark_styles[row, span] = styles[index]
+                free[row, span] = False
+                break
 
 
 def _world_layers(scene: Scene, projection: Projection, cols: int) -> list[tuple[int, np.ndarray]]:
@@ -403,13 +466,14 @@ def legend(scene: Scene, width: int | None = None, lines: int = 1) -> Text:
     """The marks and colours ``scene`` uses, in at most ``lines`` lines of at most ``width`` cells (what does
     not fit is left out, the last names first).
 
-    ● a control point (green reachable, red not), ◆ the TCP, then the colours of the path, the ghost grippers,
-    the arm (and whether its gripper is open or closed), the obstacles' boxes and the table.
+    ● a control point (green reachable, red not), ○ a taught point, ◆ the TCP, then the colours of the path,
+    the ghost grippers, the arm (and whether its gripper is open or closed), the obstacles' boxes and the table.
     """
     ok = scene.control_ok
     entries = [
         (CONTROL_POINT_GLYPH, OK_STYLE, "reachable", bool(ok.any())),
         (CONTROL_POINT_GLYPH, NOT_OK_STYLE, "not reachable", not ok.all()),
+        (TAUGHT_GLYPH, TAUGHT_STYLE, "taught", len(scene.taught) > 0),
         (TCP_GLYPH, TCP_STYLE, "TCP", scene.tcp is not None),
         ("⠤", PATH_STYLE, "path", len(scene.path) > 1),
         ("⠤", GHOST_STYLE, "ghosts", scene.ghosts is not None and len(scene.ghosts) > 0),

@@ -21,19 +21,20 @@ import numpy as np
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
+from textual.events import Resize
 from textual.message import Message
 from textual.reactive import var
-from textual.timer import Timer
+from textual.widgets import Tabs
 
 from .. import __version__
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
 from ..core.errors import EditRefused, describe_bug
+from ..core.visible import visible
 from ..core.workspace import Parameters
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
-from .dialogs.export_dialog import open_export
-from .dialogs.screens import Choice, ConfirmScreen, HelpScreen
+from .dialogs.screens import HelpScreen
 from .latest_only import LatestOnly
 from .pane_layout import PaneLayout
 from .panes.control_points_pane import ControlPointsPane
@@ -47,22 +48,24 @@ from .state import edits
 from .state.draft import Draft, draft_is_small, draft_job, program_job
 from .state.edits import Edit, Part, Step
 from .state.jog import cartesian_step, joint_step
-from .state.run_controller import IDLE, RunController, RunState
+from .state.run_controller import IDLE, ArmFrame, RunState
 from .state.session import FailedFile, OpenFailed, ProgramText, Session, empty_session, open_session
 from .widgets.key_footer import KeyFooter
 from .widgets.status_bar import StatusBar, TitleBar
-from .workspace_files import FileActions
+from .workspace_files import WorkspaceFiles
 
 if TYPE_CHECKING:
+    from textual.notifications import SeverityLevel
+
     from ..core.check import CheckResult
 
 TYPING_PAUSE_S = 0.15
-PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "program", "file"})
-DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "file"})
+PROGRAM_PARTS: frozenset[Part] = frozenset({"points", "parameters", "obstacles", "program", "file"})
+DRAFT_PARTS: frozenset[Part] = frozenset({"points", "control_points", "parameters", "approach", "obstacles", "file"})
 EVERYTHING: frozenset[Part] = PROGRAM_PARTS | DRAFT_PARTS
 
 
-class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
+class VirbotApp(App[int]):
     CSS_PATH = "app.tcss"
     TITLE = "virbot"
     COMMANDS = App.COMMANDS | {ActionsProvider}
@@ -81,6 +84,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    arm: var[ArmFrame] = var(ArmFrame)  # the posture and the run state together, for the preview
     playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
     # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
     record_cartesian = var(False)
@@ -99,11 +103,12 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.open_problem = problem
             self.session = empty_session(path, problem)
         self.clock = clock
-        self.runner: RunController | None = None
-        self._run_timer: Timer | None = None
-        self._run_when_planned = False
+        # The app's concerns with state of their own, each told what it needs of the app (see their Host
+        # protocols); the app's actions and handlers below hand their keys and events to them.
+        self.playback = Playback(self)  # the run: F7, F8, < and >
+        self.files = WorkspaceFiles(self)  # save, save as, open, new, quit
+        self.pane_layout = PaneLayout(self)  # where the panes go, and which one shows at small sizes
         self._jog_refused = ""  # why the last jog was refused, while the next ones are refused alike
-        self.shown_pane = PointsPane.PANE_ID
         self.program_planner: LatestOnly[CheckResult] = LatestOnly(
             self,
             "program",
@@ -146,15 +151,13 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
                         app.control_points, app.approach, app.draft, app.parameters, app.points
                     )
                     yield ParametersPane(self.parameters).data_bind(app.parameters)
-            yield PreviewPane(robot).data_bind(
-                app.plan, app.draft, app.posture, app.parameters, app.obstacles, app.run_state
-            )
+            yield PreviewPane(robot).data_bind(app.plan, app.draft, app.arm, app.parameters, app.obstacles, app.points)
         yield StatusBar(id="status").data_bind(app.plan, app.planning, app.run_state, app.playback_rate)
         yield KeyFooter()
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         if action in ("slower", "faster"):
-            return self.rate_action_state(action, parameters)
+            return self.playback.rate_action_state(action, parameters)
         if action == "show_pane":
             # Not behind a dialog: the focus would move to a pane under it, which would then take its keys.
             return not self.screen.is_modal
@@ -167,11 +170,14 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
     def on_mount(self) -> None:
         self.session.follow_editor(self._editor_text)
         self.update_title()
-        self.fit_layout(self.size.width, self.size.height)
-        self.show_pane(PointsPane.PANE_ID)
+        self.pane_layout.fit(self.size.width, self.size.height)
+        self.pane_layout.show(PointsPane.PANE_ID)
         self.call_after_refresh(self.after_first_frame)
         if self.open_problem is not None:
-            self.tell_open_problem()
+            self.files.tell_open_problem(self.open_problem)
+        elif self.session.new_file:
+            name = self.session.display_name
+            self.notify(f"{name} does not exist yet: this is a new workspace, ctrl+s saves it there")
 
     def after_first_frame(self) -> None:
         """What the first frame does not wait for: the document to edit, then planning."""
@@ -183,22 +189,23 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.session = empty_session(path, problem)
             self.session.follow_editor(self._editor_text)
             self.publish(EVERYTHING)
-            self.tell_open_problem()
+            self.files.tell_open_problem(problem)
         self.plan_everything()
 
-    def tell_open_problem(self) -> None:
-        problem = self.open_problem
-        failed = self.session.failed_file
-        assert problem is not None and failed is not None
-        listed = "\n".join(d.format(failed.name) for d in problem.diagnostics[:5])
-        self.push_screen(
-            ConfirmScreen(
-                "The file could not be opened",
-                f"{problem}\n{listed}\n\nThe file was left as it is. This is a new, empty workspace; the file's "
-                "problems are listed under the program.",
-                [Choice("OK", None, "primary")],
-            )
-        )
+    def notify(
+        self,
+        message: str,
+        *,
+        title: str = "",
+        severity: SeverityLevel = "information",
+        timeout: float | None = None,
+        markup: bool = False,
+    ) -> None:
+        """Tell the user something in a toast: one at a time, the newest (eight quick undos would cover half
+        the panes otherwise), with file and point names' escape sequences spelt out and no markup read in them
+        unless asked for."""
+        self.clear_notifications()
+        super().notify(visible(message), title=visible(title), severity=severity, timeout=timeout, markup=markup)
 
     # -- the state sent down -----------------------------------------------------------------------------------
 
@@ -213,15 +220,25 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.parameters = workspace.parameters
         if parts & {"approach", "file"}:
             self.approach = session.approach
+        if parts & {"obstacles", "file"}:
+            self.obstacles = tuple(workspace.obstacles)
         if "file" in parts:
             self.failed = session.failed
-            self.obstacles = tuple(workspace.obstacles)
         self.program = session.program  # an edit anywhere above the program moves its first line
         self.update_title()
 
-    def move_arm(self, joints: np.ndarray) -> None:
+    def move_arm(self, joints: np.ndarray, run: RunState | None = None) -> None:
+        """Put the arm at ``joints``; a run's frame gives its state with them, and the preview gets both at once."""
         self.session.posture = np.array(joints, dtype=float)
+        moved = tuple(self.session.posture.tolist()) != self.posture
         self.posture = tuple(self.session.posture.tolist())
+        if run is not None:
+            self.run_state = run
+        elif moved:
+            self.arm = ArmFrame(self.posture, self.run_state)
+
+    def watch_run_state(self, state: RunState) -> None:
+        self.arm = ArmFrame(self.posture, state)
 
     def update_title(self) -> None:
         session = self.session
@@ -301,18 +318,18 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.update_title()
 
     def statement_written(self, message: ControlPointsPane.StatementWritten) -> None:
-        self.show_pane(EditorPane.PANE_ID)
+        self.pane_layout.show(EditorPane.PANE_ID)
         self.editor_pane.insert_statement(message.statement)
 
     def jogged(self, message: PointsPane.Jogged) -> None:
         if self.refuse_while_running():
             return
         session = self.session
+        world = World(session.workspace.obstacles)
         if message.cartesian:
-            world = World(session.workspace.obstacles)
             step = cartesian_step(session.robot, session.posture, message.axis, message.amount, world)
         else:
-            step = joint_step(session.robot, session.posture, message.axis, message.amount)
+            step = joint_step(session.robot, session.posture, message.axis, message.amount, world)
         if step.joints is None:
             if step.refusal != self._jog_refused:  # a held key: once, not a pile of the same words
                 self.notify(step.refusal, severity="warning")
@@ -335,7 +352,7 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.move_arm(np.array(message.joints))
 
     def refuse_while_running(self) -> bool:
-        running = self.runner is not None and self.runner.active
+        running = self.playback.active
         if running:
             self.notify("the arm is running the program: stop it first (F8)", severity="warning")
         return running
@@ -354,20 +371,18 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
             self.program_planner.request()
         if parts & DRAFT_PARTS:
             self.draft_planner.request()
-        if (typing or parts & PROGRAM_PARTS) and not (self.runner and self.runner.active):
+        if (typing or parts & PROGRAM_PARTS) and not self.playback.active:
             self.run_state = IDLE  # the last run was of another program
 
     def _busy_changed(self) -> None:
         self.planning = self.program_planner.busy or self.draft_planner.busy
 
     def _program_planned(self, result: CheckResult) -> None:
-        if self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result):
-            self._finish_run(self.runner.stop(), "the program changed, so the run stopped")
+        if self.playback.outdated_by(result):
+            self.playback.stop("the program changed, so the run stopped")
             self.run_state = IDLE  # that run was of another program: the status line tells of this one
         self.plan = result
-        if self._run_when_planned:
-            self._run_when_planned = False
-            self.start_run()
+        self.playback.start_if_waiting()
 
     def _draft_planned(self, draft: Draft) -> None:
         self.draft = draft
@@ -377,8 +392,9 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
 
     # -- files -----------------------------------------------------------------------------------------------
 
-    def replace_session(self, session: Session) -> None:
-        self.action_stop()
+    def replace_session(self, session: Session, said: str = "") -> None:
+        """Show another workspace (opened, or a new one) in place of this one."""
+        self.playback.stop()
         self.session = session
         session.follow_editor(self._editor_text)
         self.plan = None
@@ -387,9 +403,11 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         self.publish(EVERYTHING)
         self.move_arm(session.posture)
         self.plan_everything()
-        self.notify(f"opened {session.display_name}")
+        self.notify(said or f"opened {session.display_name}")
 
     async def action_export(self) -> None:
+        from .dialogs.export_dialog import open_export  # the writers load when first used, not at start-up
+
         await open_export(self)
 
     def check_now(self) -> CheckResult:
@@ -406,8 +424,52 @@ class VirbotApp(Playback, FileActions, PaneLayout, App[int]):
         if action.pane is None:
             await self.run_action(action.binding.action)
             return
-        self.show_pane(action.pane.PANE_ID)
-        await self.pane(action.pane.PANE_ID).run_action(action.binding.action)
+        self.pane_layout.show(action.pane.PANE_ID)
+        await self.pane_layout.pane(action.pane.PANE_ID).run_action(action.binding.action)
+
+    # -- the keys and events of the app's concerns: Textual looks for them on the app --------------------------
+
+    def action_run(self) -> None:
+        self.playback.run_or_pause()
+
+    def action_stop(self) -> None:
+        self.playback.stop()
+
+    def action_slower(self, shown_at: int | None = None) -> None:
+        self.playback.step_rate(-1)
+
+    def action_faster(self, shown_at: int | None = None) -> None:
+        self.playback.step_rate(1)
+
+    def watch_playback_rate(self, rate: float) -> None:
+        self.playback.rate_changed(rate)
+
+    async def action_save(self) -> None:
+        await self.files.save_or_ask()
+
+    async def action_save_as(self) -> None:
+        await self.files.save_as()
+
+    async def action_open(self) -> None:
+        await self.files.open()
+
+    async def action_new(self) -> None:
+        await self.files.new()
+
+    async def action_quit(self) -> None:
+        await self.files.quit()
+
+    def on_resize(self, event: Resize) -> None:
+        self.pane_layout.fit(event.size.width, event.size.height)
+
+    def on_tabs_tab_activated(self, event: Tabs.TabActivated) -> None:
+        self.pane_layout.tab_activated(event)
+
+    def action_show_pane(self, pane_id: str) -> None:
+        self.pane_layout.show(pane_id)
+
+    def action_toggle_split(self) -> None:
+        self.pane_layout.toggle_split()
 
 
 def bug_report(error: Exception) -> str:
@@ -416,14 +478,6 @@ def bug_report(error: Exception) -> str:
         f"internal error: {describe_bug(error)} (a bug in virbot {__version__}: please report it; "
         "nothing is lost: save your work)"
     )
-
-
-def _same_inputs(planned: CheckResult, replanned: CheckResult) -> bool:
-    """Whether two plans are of the same program, points, parameters, limits and obstacles (so the same samples)."""
-    a, b = planned.workspace, replanned.workspace
-    assert a is not None and b is not None
-    inputs = ("program", "program_line", "parameters", "points", "limits", "obstacles")
-    return all(getattr(a, name) == getattr(b, name) for name in inputs)
 
 
 def run_app(path: Path, *, bundled_demo: bool) -> int:

@@ -13,10 +13,16 @@ What the toolbox does, from its own files (kutzer/ScorBotToolbox, ScorBotToolbox
 - ``ScorBSEPRLimits.m``: the joints' limits the toolbox measured on the arm (radians), narrower than the
   manual's for most joints and for the roll (±360°).
 - ``ScorSetSpeed.m``: a percent of the maximum speed, 0 < percent <= 100, rounded to a whole number.
+  ``ScorSetMoveTime.m``: the duration of the moves that follow, in whole milliseconds. The controller starts
+  and stops every move at rest, so a move given its planned time would have to go faster than planned in
+  between; each gets its planned time or the least its joints need from rest to rest, whichever is longer.
+- Every motion call returns false (``confirm``) instead of raising when the toolbox or the controller refuses
+  (``ScorIsReady`` false: not initialised or not homed; error 908; elbow down).
 
 So the waypoints are the fewest (see ``decimation``) whose joint-linear moves keep the TCP within the
-tolerance of the planned path, with a waypoint at every rest of the arm, no two closer than 0.25° in every
-joint; and a posture the toolbox refuses, or would solve to other joints, is an error at its statement.
+tolerance of the planned curve itself (not of the chords between its samples), with a waypoint at every rest
+of the arm, no two closer than 0.25° in every joint; and a posture the toolbox refuses, or would solve to
+other joints, is an error at its statement.
 """
 
 from __future__ import annotations
@@ -31,7 +37,8 @@ from ..diagnostics import EXPORT_REFUSED, EXPORT_TOLERANCE, Diagnostic
 from ..planning import GRIPPER_OPEN, Samples
 from ..robot import JOINT_NAMES, RobotModel
 from ..statements import Gripper, Statement, Wait
-from .decimation import furthest_fit, joint_linear_error
+from .batch_fit import furthest_fits, group_max, joint_linear_errors, ragged
+from .decimation import DenseCurve, dense_curve
 
 # ScorSetXYZPR.m: degLIM = 0.25, a move below it in every joint is skipped.
 SMALLEST_MOVE_DEG = 0.25
@@ -47,35 +54,39 @@ TOOLBOX_LIMITS_DEG = np.degrees(
         ]
     )
 )
+# ScorSetMoveTime.m sets the controller's move time in whole milliseconds.
+MOVE_TIME_RESOLUTION_S = 0.001
 # A waypoint the toolbox solves back to joints further than this from ours is a posture it would not take.
 _ROUND_TRIP_DEG = 1e-4
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SetSpeed:
-    """``ScorSetSpeed(percent)`` before the moves of ``statement``."""
+    """``ScorSetSpeed(percent)``: the speed of the first move, from wherever the arm is to the program's start."""
 
     percent: int
     statement: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Waypoint:
-    """A joint-linear move to ``joints`` ``(5,)`` degrees, reached at ``t`` s in the plan."""
+    """A joint-linear move to ``joints`` ``(5,)`` degrees, reached at ``t`` s in the plan, taking ``seconds``
+    (``ScorSetMoveTime``; 0: at the speed set, for the first move)."""
 
     joints: np.ndarray
     t: float
     statement: int
+    seconds: float = 0.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SetGripper:
     open: bool
     t: float  # when the plan has it done
     statement: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Hold:
     """WAIT: the arm keeps still for ``seconds``."""
 
@@ -105,35 +116,33 @@ def toolbox_script(
     samples: Samples, statements: Sequence[Statement], robot: RobotModel, tolerance: float, first_speed: float
 ) -> ToolboxScript:
     """The steps for a clean plan's ``samples``: first the gripper as the program starts and the move to HOME,
-    where it starts, at ``first_speed`` percent; then each statement's, at the percent of its maximum speed
-    that its fastest joint reaches."""
+    where it starts, at ``first_speed`` percent; then each statement's, every move taking its planned time, or
+    the least time in which the joints can make it from rest to rest (see :func:`move_seconds`)."""
     diagnostics = _refusals(samples, statements)
-    speeds = _statement_speeds(samples, robot)
     # the speed first: ScorSetGripper.m sets the speed again after its command, and fails when none was set
     steps: list[Step] = [
         SetSpeed(_percent(first_speed), -1),
         SetGripper(bool(samples.gripper[0] == GRIPPER_OPEN), 0.0, -1),
         Waypoint(samples.joints[0].copy(), 0.0, -1),
     ]
-    current_speed = _percent(first_speed)
-    at = 0  # the sample the arm is at: the last waypoint
-    for end in np.flatnonzero(samples.move_ends())[1:].tolist():
+    rests = samples.move_ends()
+    ends = np.flatnonzero(rests)[1:]
+    kinds = [statements[index] for index in samples.statement[ends].tolist()]
+    moving = np.array([not isinstance(kind, Gripper | Wait) for kind in kinds], dtype=bool)
+    reached, worst = _waypoints(samples, rests, robot, tolerance, ends[moving])
+    stretch = np.cumsum(moving) - 1  # each move end's stretch, among the moving ones
+    times = samples.t  # read a step at a time: a list of every sample's time would outweigh the steps
+    for end, statement, moves, k in zip(ends.tolist(), kinds, moving.tolist(), stretch.tolist(), strict=True):
         index = int(samples.statement[end])
-        statement = statements[index]
         if isinstance(statement, Gripper):
-            steps.append(SetGripper(statement.open, float(samples.t[end]), index))
-            continue
-        if isinstance(statement, Wait):
-            steps.append(Hold(statement.seconds, float(samples.t[end]), index))
-            continue
-        if speeds.get(index, current_speed) != current_speed:
-            current_speed = speeds[index]
-            steps.append(SetSpeed(current_speed, index))
-        reached, worst = _waypoints(samples, robot, tolerance, at, end)
-        steps += [Waypoint(samples.joints[k].copy(), float(samples.t[k]), index) for k in reached]
-        at = reached[-1] if reached else at
-        if worst > tolerance:
-            diagnostics.append(_tolerance_warning(statement, worst, tolerance))
+            steps.append(SetGripper(statement.open, float(times[end]), index))
+        elif isinstance(statement, Wait):
+            steps.append(Hold(statement.seconds, float(times[end]), index))
+        elif moves:
+            steps += [Waypoint(samples.joints[b].copy(), float(times[b]), index) for b in reached[k]]
+            if worst[k] > tolerance:
+                diagnostics.append(_tolerance_warning(statement, float(worst[k]), tolerance))
+    steps = _timed(steps, robot)
     refused = {(d.line, d.column) for d in diagnostics if d.is_error}
     diagnostics += [d for d in _round_trip_refusals(steps, statements, robot) if (d.line, d.column) not in refused]
     return ToolboxScript(steps, _one_per_statement_and_kind(diagnostics))
@@ -143,61 +152,154 @@ def _percent(value: float) -> int:
     return min(max(math.ceil(value - 1e-9), 1), 100)
 
 
-def _statement_speeds(samples: Samples, robot: RobotModel) -> dict[int, int]:
-    """Each motion statement's percent: the largest share of its maximum speed that any joint reaches."""
-    share = (np.abs(samples.joint_velocities()) / np.asarray(robot.max_joint_speed)).max(axis=1) * 100
-    statement = samples.statement
-    order = np.argsort(statement, kind="stable")
-    keys, first = np.unique(statement[order], return_index=True)
-    peaks = np.maximum.reduceat(share[order], first)
-    return {int(k): _percent(p) for k, p in zip(keys.tolist(), peaks.tolist(), strict=True) if k >= 0 and p > 0}
+def _timed(steps: list[Step], robot: RobotModel) -> list[Step]:
+    """``steps`` with every waypoint after the first given its move's time: from the step before (where the
+    arm was, or the gripper command or WAIT it waited for) to the waypoint, as planned, or longer where the
+    joints cannot make it from rest to rest in that time. The waypoints are replaced in ``steps`` itself."""
+    kinds = np.array([isinstance(step, Waypoint) for step in steps], dtype=bool)
+    timed = np.array([not isinstance(step, SetSpeed) for step in steps], dtype=bool)  # steps with a time
+    waypoints = np.flatnonzero(kinds)
+    if len(waypoints) < 2:
+        return steps
+    indexes = waypoints[1:]
+    joints = np.array([steps[k].joints for k in waypoints.tolist()])  # (W, 5)
+    t = np.array([step.t if not isinstance(step, SetSpeed) else np.nan for step in steps])
+    # the time of the last timed step before each one (that of the program's start before the first)
+    last_timed = np.maximum.accumulate(np.where(timed, np.arange(len(steps)), -1))
+    previous = np.concatenate([[0.0], np.where(last_timed >= 0, t[np.maximum(last_timed, 0)], 0.0)[:-1]])
+    planned = np.maximum(t[indexes] - previous[indexes], move_seconds(robot, joints[1:] - joints[:-1]))
+    # ScorSetMoveTime.m gives the controller whole milliseconds
+    seconds = np.maximum(np.ceil(planned / MOVE_TIME_RESOLUTION_S - 1e-9), 1) * MOVE_TIME_RESOLUTION_S
+    for k, value in zip(indexes.tolist(), seconds.tolist(), strict=True):
+        step = steps[k]
+        steps[k] = Waypoint(step.joints, step.t, step.statement, value)
+    return steps
 
 
-def _waypoints(samples: Samples, robot: RobotModel, tolerance: float, at: int, end: int) -> tuple[list[int], float]:
-    """The waypoints (sample indexes) from sample ``at``, where the arm is, to the rest ``end``, and the largest
-    distance (mm) between the TCP of their moves and the planned path.
+def move_seconds(robot: RobotModel, travel: np.ndarray) -> np.ndarray:
+    """``(K, 5)`` joint travel, degrees -> ``(K,)`` s: the least time in which every joint makes its travel from
+    rest to rest within its maximum speed and acceleration (accelerate, cruise, brake: the slowest joint's)."""
+    distance = np.abs(travel)
+    speed, acceleration = np.asarray(robot.max_joint_speed), np.asarray(robot.max_joint_acceleration)
+    cruising = distance >= speed * speed / acceleration  # reaches its maximum speed
+    with np.errstate(invalid="ignore"):
+        needed = np.where(cruising, distance / speed + speed / acceleration, 2 * np.sqrt(distance / acceleration))
+    return needed.max(axis=1)
+
+
+# Samples whose stretches are searched together: bounds the memory of the dense curve and of the probes.
+_SAMPLES_PER_BLOCK = 20_000
+
+
+def _waypoints(
+    samples: Samples, rests: np.ndarray, robot: RobotModel, tolerance: float, ends: np.ndarray
+) -> tuple[list[list[int]], np.ndarray]:
+    """The waypoints (sample indexes) of each move ending at the rests ``ends`` ``(K,)``, in order, from the
+    last waypoint before it (where the arm is), and the largest distance (mm) between the TCP of each one's
+    moves and the planned path, ``(K,)``.
 
     Each is the furthest within the tolerance that the toolbox will move to: at least the smallest move from
-    where the arm is and, unless it is ``end``, from ``end`` too (or the toolbox would skip the move to
-    ``end``). Where none within the tolerance is, the nearest beyond it; where none at all, the arm stays.
+    where the arm is and, unless it is the rest, from the rest too (or the toolbox would skip the move to the
+    rest). Where none within the tolerance is, the nearest beyond it; where none at all, the arm stays.
+
+    Every move is searched at once, from the rest before it; the few that start elsewhere (the toolbox stayed
+    short of that rest) are searched again from where the arm is.
     """
     joints, positions = samples.joints, samples.pose[:, :3]
-    reached: list[int] = []
-    worst = 0.0
-    a = at
-    while a < end:
-        stay = float(np.linalg.norm(positions[a : end + 1] - positions[a], axis=1).max())
-        if _separation(joints, a, end) < SMALLEST_MOVE_DEG and stay <= tolerance:
-            break  # the toolbox would skip the move, and staying keeps within the tolerance
-        reach = furthest_fit(a, end, lambda b, a=a: joint_linear_error(robot, joints, positions, a, b) <= tolerance)
-        b = _movable(joints, a, end, a + 1, reach + 1, last=True)
-        if b is None:
-            b = _movable(joints, a, end, reach + 1, end + 1, last=False)
-        if b is None:  # the rest is within the smallest move of where the arm is: the toolbox stays there
-            worst = max(worst, stay)
-            break
-        worst = max(worst, joint_linear_error(robot, joints, positions, a, b))
-        reached.append(b)
-        a = b
+    at = np.concatenate([[0], ends[:-1]]).astype(np.int64)
+    reached: list[list[int]] = [[] for _ in range(len(ends))]
+    worst = np.zeros(len(ends))
+    first = 0
+    while first < len(ends):  # blocks of moves, about _SAMPLES_PER_BLOCK samples each
+        stop = max(int(np.searchsorted(ends, at[first] + _SAMPLES_PER_BLOCK, side="right")), first + 1)
+        curve = dense_curve(robot, joints, int(at[first]), int(ends[stop - 1]), rests)
+        moves, found, far = _search(robot, joints, positions, curve, tolerance, at[first:stop], ends[first:stop])
+        worst[first:stop] = far
+        for k, b in zip((moves + first).tolist(), found.tolist(), strict=True):
+            reached[k].append(b)
+        first = stop
+    arm = 0
+    for k in range(len(ends)):  # where the arm is as each move starts: the last waypoint before
+        if arm != at[k]:
+            curve = dense_curve(robot, joints, arm, int(ends[k]), rests)
+            _, found, far = _search(robot, joints, positions, curve, tolerance, np.array([arm]), ends[k : k + 1])
+            reached[k], worst[k] = found.tolist(), far[0]
+        arm = reached[k][-1] if reached[k] else arm
     return reached, worst
 
 
-def _separation(joints: np.ndarray, a: int, b: int) -> float:
-    return float(np.abs(joints[b] - joints[a]).max())
+def _search(
+    robot: RobotModel,
+    joints: np.ndarray,
+    positions: np.ndarray,
+    curve: DenseCurve,
+    tolerance: float,
+    at: np.ndarray,
+    end: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The waypoints from each ``at`` to its ``end`` (``(K,)`` sample indexes within ``curve``), all moves at
+    once, a waypoint of each per pass: ``(move, sample)`` of every waypoint in order, and each move's largest
+    distance from the path ``(K,)``."""
+    a, worst = at.copy(), np.zeros(len(at))
+    reach = np.zeros(len(at), dtype=np.int64)  # each move's last reach (samples), to try first for the next
+    searching = a < end
+    moves, found = [], []
+
+    def fits(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return joint_linear_errors(robot, joints, curve, x, y) <= tolerance
+
+    while searching.any():
+        k = np.flatnonzero(searching)
+        near = np.abs(joints[end[k]] - joints[a[k]]).max(axis=1) < SMALLEST_MOVE_DEG
+        stay = np.zeros(len(k))
+        stay[near] = _stay(positions, a[k[near]], end[k[near]])
+        skip = near & (stay <= tolerance)  # the toolbox would skip the move, and staying keeps within it
+        searching[k[skip]] = False
+        k = k[~skip]
+        if len(k) == 0:
+            break
+        furthest = furthest_fits(a[k], end[k], fits, reach[k])
+        reach[k] = furthest - a[k]
+        b = _movable(joints, a[k], end[k], a[k] + 1, furthest + 1, last=True)
+        beyond = b < 0
+        b[beyond] = _movable(joints, a[k[beyond]], end[k[beyond]], furthest[beyond] + 1, end[k[beyond]] + 1, last=False)
+        stays = b < 0  # the rest is within the smallest move of where the arm is: the toolbox stays there
+        worst[k[stays]] = np.maximum(worst[k[stays]], _stay(positions, a[k[stays]], end[k[stays]]))
+        searching[k[stays]] = False
+        k, b = k[~stays], b[~stays]
+        worst[k] = np.maximum(worst[k], joint_linear_errors(robot, joints, curve, a[k], b))
+        moves.append(k)
+        found.append(b)
+        a[k] = b
+        searching[k] = b < end[k]
+    if not moves:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), worst
+    move, sample = np.concatenate(moves), np.concatenate(found)
+    order = np.argsort(move, kind="stable")  # each move's waypoints in the order found
+    return move[order], sample[order], worst
 
 
-def _movable(joints: np.ndarray, a: int, end: int, first: int, stop: int, last: bool) -> int | None:
-    """The first (or ``last``) sample of ``first … stop-1`` that the toolbox moves to from ``a``: at least the
-    smallest move away from ``a``, and from ``end`` unless it is ``end``; None when there is none."""
-    candidates = np.arange(first, stop)
-    if len(candidates) == 0:
-        return None
-    apart = np.abs(joints[candidates] - joints[a]).max(axis=1) >= SMALLEST_MOVE_DEG
-    apart &= (np.abs(joints[candidates] - joints[end]).max(axis=1) >= SMALLEST_MOVE_DEG) | (candidates == end)
-    found = np.flatnonzero(apart)
-    if len(found) == 0:
-        return None
-    return int(candidates[found[-1] if last else found[0]])
+def _stay(positions: np.ndarray, a: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """``(K,)`` mm: how far the path from each ``a`` to its ``end`` gets from ``a``."""
+    flat, group, offsets = ragged(a, end + 1)
+    return group_max(np.linalg.norm(positions[flat] - positions[a][group], axis=1), offsets, end + 1 - a)
+
+
+def _movable(
+    joints: np.ndarray, a: np.ndarray, end: np.ndarray, first: np.ndarray, stop: np.ndarray, last: bool
+) -> np.ndarray:
+    """``(K,)``: for each move, the first (or ``last``) sample of ``first … stop-1`` that the toolbox moves to
+    from ``a``: at least the smallest move away from ``a``, and from ``end`` unless it is ``end``; -1 when
+    there is none."""
+    flat, group, offsets = ragged(first, stop)
+    apart = np.abs(joints[flat] - joints[a][group]).max(axis=1) >= SMALLEST_MOVE_DEG
+    apart &= (np.abs(joints[flat] - joints[end][group]).max(axis=1) >= SMALLEST_MOVE_DEG) | (flat == end[group])
+    lengths = np.maximum(stop - first, 0)
+    if last:
+        best = group_max(np.where(apart, flat, -1).astype(float), offsets, lengths)
+    else:
+        best = -group_max(np.where(apart, -flat, -np.inf), offsets, lengths)
+    return np.where(np.isfinite(best) & (best >= 0), best, -1).astype(np.int64)
 
 
 def _tolerance_warning(statement: Statement, worst: float, tolerance: float) -> Diagnostic:

@@ -2,18 +2,18 @@
 between gripper commands (the gripper is not a joint of that controller), each a list of points with
 positions, velocities and a strictly increasing time from the stretch's start.
 
-Points: the samples of one time are merged (the controller refuses two points at the same time), every rest
-of the arm (the end of each move) is kept, and between rests the greedy search of ``decimation`` keeps the
-fewest points whose cubic Hermite segments (the controller's interpolation from positions and velocities)
-put the TCP within the tolerance of the plan at every planned sample's time and halfway between two, with no
-joint above its maximum speed or acceleration anywhere on the segment: the arm's limits, and no more than
-scorbot_ros2's ER-4pc controller allows. A goal whose time its message cannot hold is refused.
+Points: the samples of one time are merged (the controller refuses two points at the same time), every rest of
+the arm (the end of each move) is kept, and between rests the greedy search of ``batch_fit`` (every stretch
+between two rests at once, in blocks) keeps the fewest points whose cubic Hermite segments (the controller's
+interpolation from positions and velocities) put the TCP within the tolerance of the plan at every planned
+sample's time and halfway between two, with no joint above its maximum speed or acceleration anywhere on the
+segment: the arm's limits, and no more than scorbot_ros2's ER-4pc controller allows (checked in closed form,
+``decimation.within_limits``). A goal whose time its message cannot hold is refused.
 Units: degrees, deg/s and seconds here; the writer turns them into radians.
 """
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -23,7 +23,8 @@ from ..diagnostics import EXPORT_REFUSED, Diagnostic
 from ..planning import Samples
 from ..robot import RobotModel
 from ..statements import Gripper, Statement
-from .decimation import SplineStretch, furthest_fit, hermite_fits, spline_peaks, within_limits
+from .batch_fit import furthest_fits, greedy_points, hermite_fits, stretch_blocks
+from .decimation import SplineStretch, spline_peaks, within_limits
 
 NANOSECONDS = 1_000_000_000
 # builtin_interfaces/Duration: ``int32 sec`` and ``uint32 nanosec`` (below a second here).
@@ -70,34 +71,40 @@ def trajectory_goals(
     samples: Samples, statements: Sequence[Statement], robot: RobotModel, tolerance: float
 ) -> TrajectoryGoals:
     """The goals of a clean plan's ``samples``; ``tolerance`` in mm (see the module's docstring)."""
-    refusals = _too_long(samples, statements)
+    gripping = _gripping(samples, statements)
+    refusals = _too_long(samples, statements, gripping)
     if refusals:
         return TrajectoryGoals([], (), refusals)
-    grips = np.flatnonzero([_is_gripper(statements, s) for s in samples.statement.tolist()])
+    grips = np.flatnonzero(gripping)
     starts = [0, *grips.tolist()]
     stops = [*grips.tolist(), len(samples)]
-    velocities = samples.joint_velocities()
     ends = samples.move_ends()
     goals: list[TrajectoryGoal] = []
     pending: list[int] = []
     for start, stop in zip(starts, stops, strict=True):
         if start > 0:
             pending.append(int(samples.statement[start]))
-        goal = _goal(samples, velocities, ends, start, stop, robot, tolerance)
+        goal = _goal(samples, ends, start, stop, robot, tolerance)
         if goal is None:
             continue
         index = samples.statement[start:stop]
-        moving = [int(s) for s in dict.fromkeys(index.tolist()) if s >= 0 and not _is_gripper(statements, s)]
+        found, first = np.unique(index, return_index=True)
+        moving = [s for s in found[np.argsort(first)].tolist() if s >= 0 and not _is_gripper(statements, s)]
         goals.append(TrajectoryGoal(*goal, after=tuple(pending), statements=tuple(moving)))
         pending = []
     return TrajectoryGoals(goals, tuple(pending), [])
 
 
-def _too_long(samples: Samples, statements: Sequence[Statement]) -> list[Diagnostic]:
+def _gripping(samples: Samples, statements: Sequence[Statement]) -> np.ndarray:
+    """``(N,)`` bool: the samples of gripper statements (a look-up per statement, not per sample)."""
+    gripper = np.array([isinstance(statement, Gripper) for statement in statements] + [False], dtype=bool)
+    return gripper[np.where(samples.statement >= 0, samples.statement, len(statements))]
+
+
+def _too_long(samples: Samples, statements: Sequence[Statement], gripping: np.ndarray) -> list[Diagnostic]:
     """An error at the first statement whose samples come later after their goal's start than a ROS
     ``time_from_start`` holds (only a goal's own time counts, and a goal starts at each gripper command)."""
-    grips = np.array([_is_gripper(statements, s) for s in samples.statement.tolist()], dtype=bool)
-    starts = samples.t[np.maximum.accumulate(np.where(grips, np.arange(len(samples)), 0))]
+    starts = samples.t[np.maximum.accumulate(np.where(gripping, np.arange(len(samples)), 0))]
     late = np.flatnonzero(samples.t - starts > LONGEST_GOAL_SECONDS)
     if len(late) == 0:
         return []
@@ -115,15 +122,13 @@ def _is_gripper(statements: Sequence[Statement], index: int) -> bool:
 
 
 def _goal(
-    samples: Samples,
-    velocities: np.ndarray,
-    ends: np.ndarray,
-    start: int,
-    stop: int,
-    robot: RobotModel,
-    tolerance: float,
+    samples: Samples, ends: np.ndarray, start: int, stop: int, robot: RobotModel, tolerance: float
 ) -> tuple[np.ndarray, ...] | None:
-    """The points of samples ``start … stop-1``, or None when they are one point (nothing moves, no time)."""
+    """The points of samples ``start … stop-1``, or None when they are one point (nothing moves, no time).
+
+    The stretches between rests are searched about ``batch_fit.POINTS_PER_BLOCK`` points at a time, each block's
+    points, velocities and planned TCP made for it alone: the memory of a long goal stays that of a block
+    besides the samples themselves."""
     nanoseconds = np.rint((samples.t[start:stop] - samples.t[start]) * NANOSECONDS).astype(np.int64)
     # the last sample of each run of one time stands for the run; the arm rests wherever a move ended in it
     last_of_run = np.flatnonzero(np.append(np.diff(nanoseconds) > 0, True))
@@ -133,35 +138,63 @@ def _goal(
     rests = np.zeros(len(last_of_run), dtype=bool)
     rests[run_of[ends[start:stop]]] = True
     rests[[0, -1]] = True
-    kept = start + last_of_run
-    stretch = SplineStretch.of(
-        robot,
-        nanoseconds[last_of_run] / NANOSECONDS,
-        samples.joints[kept],
-        np.where(rests[:, None], 0.0, velocities[kept]),
-        np.minimum(robot.max_joint_speed, CONTROLLER_SPEED_LIMIT),
-        np.minimum(robot.max_joint_acceleration, CONTROLLER_ACCELERATION_LIMIT),
-    )
-    chosen = [0]
-    for stop_point in np.flatnonzero(rests)[1:].tolist():  # a loop per point kept, not per sample
-        while chosen[-1] < stop_point:
-            chosen.append(_next_point(stretch, tolerance, chosen[-1], stop_point))
-    picked = np.array(chosen)
-    peaks = np.array([spline_peaks(stretch, a, b) for a, b in itertools.pairwise(chosen)])  # (K-1, 2, 5)
+    del run_of
+    rest_points = np.flatnonzero(rests)
+    speed_limit = np.minimum(robot.max_joint_speed, CONTROLLER_SPEED_LIMIT)
+    acceleration_limit = np.minimum(robot.max_joint_acceleration, CONTROLLER_ACCELERATION_LIMIT)
+    parts: list[tuple[np.ndarray, ...]] = []
+    for first, last in stretch_blocks(rest_points[:-1], rest_points[1:]):
+        a, b = int(rest_points[first]), int(rest_points[last])  # the block's points a … b, both rests
+        kept = start + last_of_run[a : b + 1]
+        # its samples alone: a velocity is 0 at a rest, and no other point of the block is at its ends
+        moving = samples.view(int(kept[0]), int(kept[-1]) + 1).joint_velocities()[kept - kept[0]]
+        stretch = SplineStretch.of(
+            robot,
+            nanoseconds[kept - start] / NANOSECONDS,
+            samples.joints[kept],
+            np.where(rests[a : b + 1, None], 0.0, moving),
+            speed_limit,
+            acceleration_limit,
+        )
+        picked = greedy_points(
+            rest_points[first:last] - a,
+            rest_points[first + 1 : last + 1] - a,
+            lambda x, y, guess, stretch=stretch: _next_points(stretch, tolerance, x, y, guess),
+        )
+        speed, acceleration = spline_peaks(stretch, picked[:-1], picked[1:])  # (k-1, 5) each
+        skip = 1 if parts else 0  # the block's first point ends the block before
+        parts.append(
+            (
+                stretch.joints[picked[skip:]],
+                stretch.velocities[picked[skip:]],
+                nanoseconds[kept[picked[skip:]] - start],
+                speed.max(axis=0),
+                acceleration.max(axis=0),
+            )
+        )
+    joints, velocities, times, speeds, accelerations = zip(*parts, strict=True)
     return (
-        stretch.joints[picked],
-        stretch.velocities[picked],
-        nanoseconds[last_of_run][picked],
-        peaks[:, 0].max(axis=0),
-        peaks[:, 1].max(axis=0),
+        np.concatenate(joints),
+        np.concatenate(velocities),
+        np.concatenate(times),
+        np.max(speeds, axis=0),
+        np.max(accelerations, axis=0),
     )
 
 
-def _next_point(stretch: SplineStretch, tolerance: float, a: int, last: int) -> int:
-    """The furthest point after ``a`` (at most ``last``) to keep: within the tolerance and the limits; where
-    even the spline to the next point breaks a limit (the plan itself does there), within the tolerance
-    alone, so that the controller gets the smoothest spline the plan allows rather than every sample."""
-    b = furthest_fit(a, last, lambda b: hermite_fits(stretch, tolerance, a, b))
-    if b == a + 1 < last and not within_limits(stretch, a, b):
-        b = furthest_fit(a, last, lambda b: hermite_fits(stretch, tolerance, a, b, limited=False))
+def _next_points(
+    stretch: SplineStretch, tolerance: float, a: np.ndarray, last: np.ndarray, guess: np.ndarray
+) -> np.ndarray:
+    """``(M,)``: the furthest point after each ``a`` (at most its ``last``) to keep: within the tolerance and
+    the limits; where even the spline to the next point breaks a limit (the plan itself does there), within
+    the tolerance alone, so that the controller gets the smoothest spline the plan allows rather than every
+    sample. ``guess``: the reach to try first (see :func:`~.batch_fit.furthest_fits`)."""
+    b = furthest_fits(a, last, lambda x, y: hermite_fits(stretch, tolerance, x, y), guess)
+    strained = np.flatnonzero((b == a + 1) & (b < last))
+    strained = strained[~within_limits(stretch, a[strained], b[strained])]
+    if len(strained):
+        loose = furthest_fits(
+            a[strained], last[strained], lambda x, y: hermite_fits(stretch, tolerance, x, y, limited=False)
+        )
+        b[strained] = loose
     return b

@@ -18,8 +18,10 @@ from textual.screen import ModalScreen
 from textual.suggester import Suggester
 from textual.widgets import Button, Input, Label, Static
 
+from ...core.visible import visible, visible_lines
 from ..keys import InlineBindings
 from ..widgets.choice import Choice as ChoiceField
+from ..widgets.visible_input import VisibleInput
 
 ButtonVariant = str  # "default" | "primary" | "success" | "warning" | "error"
 
@@ -60,7 +62,7 @@ class ConfirmScreen(Dialog):
     def compose(self) -> ComposeResult:
         with Vertical(classes="dialog-box") as box:
             box.border_title = self.dialog_title
-            yield Static(self.message, classes="dialog-message")
+            yield Static(Text(visible_lines(self.message)), classes="dialog-message")  # a name is not markup
             with Horizontal(classes="dialog-buttons"):
                 for index, choice in enumerate(self.choices):
                     yield Button(choice.label, variant=choice.variant, id=f"choice-{index}")  # type: ignore[arg-type]
@@ -108,7 +110,7 @@ class Switch:
     convert: Callable[[Any, list[str]], Sequence[Field] | str]
 
 
-class FieldInput(InlineBindings, Input):
+class FieldInput(InlineBindings, VisibleInput):
     """An Input whose editing keys (backspace, ←, →, enter) take effect in the order they were typed."""
 
 
@@ -132,6 +134,10 @@ class FormScreen(Dialog):
             priority=True,
             id="dialog.previous_field",
         ),
+        # Priority, as the field keys: a conversion is done before the next key moves on and types in a field
+        # (a message would come after them, and overwrite the field being typed in).
+        Binding("left", "switch(-1)", show=False, priority=True),
+        Binding("right,space", "switch(1)", show=False, priority=True),
     ]
 
     def __init__(
@@ -174,15 +180,29 @@ class FormScreen(Dialog):
     def values(self) -> list[str]:
         return [self.query_one(f"#field-{index}", Input).value for index in range(len(self.fields))]
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        if action == "switch":  # ← → on the switch's row; in a field they move the cursor
+            return self.switch is not None and self.focused is self.query_one("#form-switch")
+        return True
+
+    def action_switch(self, step: int) -> None:
+        choice = self.query_one("#form-switch", ChoiceField)
+        values = [value for _, value in choice.choices]
+        self.switch_to(choice, values[(values.index(choice.value) + step) % len(values)])
+
     @on(ChoiceField.Changed, "#form-switch")
-    def switched(self, event: ChoiceField.Changed) -> None:
+    def switched(self, event: ChoiceField.Changed) -> None:  # a click on the switch
+        self.switch_to(event.choice, event.value)
+
+    def switch_to(self, choice: ChoiceField, value: Any) -> None:
         assert self.switch is not None
-        fields = self.switch.convert(event.value, self.values)
+        fields = self.switch.convert(value, self.values)
         if isinstance(fields, str):
-            self.query_one("#form-error", Static).update(Text(fields))
-            event.choice.value = self.switch.value  # as it was
+            self.query_one("#form-error", Static).update(Text(visible_lines(fields)))
+            choice.value = self.switch.value  # as it was
             return
-        self.switch = replace(self.switch, value=event.value)
+        choice.value = value
+        self.switch = replace(self.switch, value=value)
         for index, field in enumerate(fields):
             self.query_one(f"#label-{index}", Label).update(field.label)
             self.query_one(f"#field-{index}", Input).value = field.value
@@ -205,7 +225,7 @@ class FormScreen(Dialog):
         if problem is None:
             self.dismiss(values)
         else:
-            self.query_one("#form-error", Static).update(Text(problem))
+            self.query_one("#form-error", Static).update(Text(visible_lines(problem)))
 
     @on(Button.Pressed, "#cancel")
     def action_cancel(self) -> None:
@@ -228,6 +248,8 @@ class PathSuggester(Suggester):
         except OSError:
             return None
         for entry in entries:
+            if visible(entry.name) != entry.name:  # a name holding an escape sequence is not offered
+                continue
             if entry.name.startswith(start) and not entry.name.startswith(".") and entry.name != start:
                 try:
                     if entry.is_dir():

@@ -29,6 +29,7 @@ from textual.widgets.text_area import Edit, Selection
 
 from ...core.diagnostics import Diagnostic, counted
 from ...core.program_text import tokenize_for_highlight
+from ...core.visible import hidden_characters, visible, visible_in_place
 from ..keys import InlineBindings
 from ..playback import RATE_KEYS
 from ..state.run_controller import IDLE, RunState
@@ -60,6 +61,50 @@ class ProgramEditor(InlineBindings, TextArea):
         "program-editor--gutter-warning",
         "program-editor--running",
     }
+    DEFAULT_CSS = """
+    ProgramEditor .program-editor--command {
+        color: $accent;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--approach {
+        color: $secondary;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--point {
+        color: $primary-lighten-2;
+    }
+    ProgramEditor .program-editor--number {
+        color: $warning;
+    }
+    ProgramEditor .program-editor--comment {
+        color: $text-muted;
+        text-style: italic;
+    }
+    ProgramEditor .program-editor--punctuation {
+        color: $text-muted;
+    }
+    ProgramEditor .program-editor--error-token {
+        color: $error;
+    }
+    ProgramEditor .program-editor--error {
+        text-style: bold underline;
+        color: $error;
+    }
+    ProgramEditor .program-editor--warning {
+        text-style: underline;
+        color: $warning;
+    }
+    ProgramEditor .program-editor--gutter-error {
+        color: $error;
+        text-style: bold;
+    }
+    ProgramEditor .program-editor--gutter-warning {
+        color: $warning;
+    }
+    ProgramEditor .program-editor--running {
+        background: $success 40%;
+    }
+    """
 
     BINDINGS = [
         Binding("ctrl+home", "document_edge(False)", "Start of the program", show=False, id="program.start"),
@@ -74,7 +119,7 @@ class ProgramEditor(InlineBindings, TextArea):
         self._tokens_stale = False  # while a change is made in several edits: tokenized once, at its end
         super().__init__(
             text,
-            soft_wrap=False,
+            soft_wrap=True,  # a long comment wraps, read whole at 80×24, not cut at the pane's edge
             show_line_numbers=True,
             tab_behavior="focus",
             line_number_start=first_line,
@@ -85,9 +130,14 @@ class ProgramEditor(InlineBindings, TextArea):
     def check_consume_key(self, key: str, character: str | None) -> bool:
         return not (self.run_active and key in RATE_KEYS) and super().check_consume_key(key, character)
 
-    async def _on_key(self, event: events.Key) -> None:
+    def on_resize(self, event: events.Resize) -> None:
+        # The problems under the editor come and go with the plan: the line being typed stays in sight.
+        if self.has_focus:
+            self.call_after_refresh(self.scroll_cursor_visible)
+
+    async def on_key(self, event: events.Key) -> None:
         # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the program
-        # and stop the run. (Textual calls each class's own _on_key in turn: this one goes first.)
+        # and stop the run. (Textual calls each class's own key handler in turn, this class's first.)
         if self.run_active and event.key in RATE_KEYS:
             event.prevent_default()
             event.stop()
@@ -146,17 +196,33 @@ class ProgramEditor(InlineBindings, TextArea):
             self.running_row = row
             self.refresh()
 
+    def _refresh_size(self) -> None:
+        super()._refresh_size()
+        # A hidden character measures no cell but is drawn in one (see get_line): room for them, not cut off.
+        if not self.soft_wrap:
+            extra = max((len(hidden_characters(line)) for line in self.document.lines), default=0)
+            if extra:
+                self.virtual_size = self.virtual_size.with_width(self.virtual_size.width + extra)
+
     def get_line(self, line_index: int) -> Text:
-        line = super().get_line(line_index)
+        # Hidden characters drawn as one visible one each (␛ for ESC), in the error style: sent raw, an ESC
+        # would drive the terminal (and rich would drop a BEL, moving the styles after it).
+        text = self.document.get_line(line_index)
+        line = Text(visible_in_place(text), end="", no_wrap=True)
         for start, end, kind in self._tokens.get(line_index, ()):
             line.stylize(self.get_component_rich_style(f"program-editor--{kind}", partial=True), start, end)
         for start, end, severity in self.marks.get(line_index, ()):
             line.stylize(self.get_component_rich_style(f"program-editor--{severity}", partial=True), start, end)
+        for index in hidden_characters(text):
+            line.stylize(self.get_component_rich_style("program-editor--error-token", partial=True), index, index + 1)
         return line
 
     def render_line(self, y: int) -> Strip:
         strip = super().render_line(y)
-        row = y + self.scroll_offset.y
+        try:  # the program's line and which of its wrapped parts this is (TextArea's own table of them)
+            row, section = self.wrapped_document._offset_to_line_info[y + self.scroll_offset.y]
+        except IndexError:
+            return strip
         marks = self.marks.get(row)
         running = row == self.running_row
         if row >= self.document.line_count or not (marks or running):
@@ -173,8 +239,8 @@ class ProgramEditor(InlineBindings, TextArea):
             kind, marker = "gutter-warning", "▲"
         if gutter_width:
             style = next(iter(gutter)).style + self.get_component_rich_style(f"program-editor--{kind}", partial=True)
-            number = f"{row + self.line_number_start:>{gutter_width - 2}}"
-            gutter = Strip([Segment(f"{number}{marker} ", style)], gutter_width)
+            number = f"{row + self.line_number_start:>{gutter_width - 2}}{marker} " if section == 0 else ""
+            gutter = Strip([Segment(number.ljust(gutter_width), style)], gutter_width)
         return Strip.join([gutter, text])
 
 
@@ -206,10 +272,10 @@ def diagnostic_prompt(diagnostic: Diagnostic, file_name: str = "") -> Text:
     """``file_name``: the diagnostic is about another file (one that could not be opened). What it causes is
     folded under it, a dim indented line each."""
     error = diagnostic.is_error
-    text = Text(f"{file_name}:" if file_name else "", style="dim")
+    text = Text(f"{visible(file_name)}:" if file_name else "", style="dim")
     text.append(f"{diagnostic.line}:{diagnostic.column} ", style="dim")
     text.append("✗ " if error else "▲ ", style="bold red" if error else "bold yellow")
-    text.append(diagnostic.message)
+    text.append(visible(diagnostic.message))
     text.append(f" [{diagnostic.code}]", style="dim")
     for caused in diagnostic.caused:
         text.append(f"\n    ↳ {caused.line}:{caused.column} {caused.message} [{caused.code}]", style="dim")
@@ -235,6 +301,35 @@ class EditorPane(Pane):
     PANE_ID = "program"
     PANE_TITLE = "Program"
     PANE_KEY = "f4"
+    DEFAULT_CSS = """
+    #editor {
+        height: 1fr;
+        border: none;
+        padding: 0;
+        /* lines wrap: each column the scrollbar gives back is a column of program (a 74-character line whole
+           at 120×40 with the scrollbar shown) */
+        scrollbar-size-vertical: 1;
+    }
+    #diagnostics {
+        /* a line a problem (the hint line under it has the highlighted one's hint), as many as there are up
+           to 40 % of the pane (six at 80×24): the editor keeps the rest, also at 120×40 where a long Points
+           list leaves the pane a dozen lines */
+        height: auto;
+        text-wrap: nowrap;
+        text-overflow: ellipsis;
+        max-height: 40%;
+        border: none;
+        border-top: solid $panel-lighten-2;
+        padding: 0;
+    }
+    #diagnostic-hint {
+        height: 1;
+        text-wrap: nowrap;
+        text-overflow: ellipsis;
+        padding: 0 1;
+        color: $text-muted;
+    }
+    """
     BINDINGS = [
         Binding(
             "ctrl+n",

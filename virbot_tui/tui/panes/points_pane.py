@@ -19,7 +19,7 @@ from textual.message import Message
 from textual.reactive import var
 
 from ...core import RobotModel, TaughtPoint
-from ...core.collision import Obstacle
+from ...core.collision import Obstacle, World
 from ...core.diagnostics import counted
 from ...core.robot import JOINT_NAMES
 from ...core.workspace import Parameters
@@ -47,6 +47,26 @@ class PointsPane(Pane):
     PANE_TITLE = "Points"
     PANE_KEY = "f2"
     COMPONENT_CLASSES = {"points--ok", "points--bad", "points--derived", "points--marked"}
+    DEFAULT_CSS = """
+    #points-table {
+        height: auto;
+        max-height: 9;
+        overflow-x: hidden;
+    }
+    PointsPane .points--ok {
+        color: $success;
+    }
+    PointsPane .points--bad {
+        color: $error;
+    }
+    PointsPane .points--derived {
+        color: $text-muted;
+    }
+    PointsPane .points--marked {
+        color: $accent;
+        text-style: bold;
+    }
+    """
     # Priority bindings run as the app reads each key, in the order typed, however fast (see keys.py).
     BINDINGS = [
         *(
@@ -125,10 +145,11 @@ class PointsPane(Pane):
         Binding(
             "R",
             "toggle_record_form",
-            "Record as joints/XYZ",
+            "Switch r: joints/XYZ",
             show=False,
             id="points.record_form",
-            tooltip="record the posture as joints, or as a Cartesian pose (remembered while the app runs)",
+            tooltip="switch what r records: the posture as joints, or as a Cartesian pose (records nothing itself; "
+            "remembered while the app runs)",
             priority=True,
         ),
         Binding(
@@ -268,12 +289,15 @@ class PointsPane(Pane):
         if old.elbow != new.elbow or not self.infos:
             self.describe()
 
+    def watch_obstacles(self) -> None:
+        self.describe()
+
     def watch_marked(self) -> None:
         self.draw_rows()
 
     def describe(self) -> None:
-        """Work out each point's joints, pose and reachability, then draw them."""
-        self.infos = describe_points(self.points, self.robot, self.parameters.elbow)
+        """Work out each point's joints, pose and whether the arm can stand there, then draw them."""
+        self.infos = describe_points(self.points, self.robot, self.parameters.elbow, World(self.obstacles))
         self.draw_rows()
 
     def draw_rows(self) -> None:
@@ -290,7 +314,7 @@ class PointsPane(Pane):
         count = len(self.infos)
         marked = f" · {len(self.marked)} marked (c sends them)" if self.marked else ""
         form = "x y z" if self.record_cartesian else "joints"
-        self.set_subtitle(f"{counted(count, 'point')}{marked} · r records {form} (R)")
+        self.set_subtitle(f"{counted(count, 'point')}{marked} · r records {form} (R switches)")
 
     def watch_record_cartesian(self) -> None:
         self.draw_subtitle()
@@ -364,8 +388,8 @@ class PointsPane(Pane):
         info = self.highlighted_info()
         if info is None:
             return
-        if info.joints is None:
-            self.notify(f"{info.point.name} is {info.reason}; the arm stays where it is", severity="warning")
+        if not info.ok or info.joints is None:  # out of reach, beyond a limit, or in the table or a box
+            self.notify(f"{info.point.name}: {info.reason}; the arm stays where it is", severity="warning")
             return
         self.ask(self.MoveRequested(tuple(info.joints.tolist())))
 

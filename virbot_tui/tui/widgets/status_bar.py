@@ -6,10 +6,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from rich.text import Text
-from textual.reactive import var
+from textual.reactive import reactive
 from textual.widget import Widget
 
 from ...core.diagnostics import counted
+from ...core.visible import visible
 from ..state.run_controller import IDLE, RunState, first_failure, rate_name, refusal, run_time
 
 if TYPE_CHECKING:
@@ -38,35 +39,48 @@ def plan_summary(result: CheckResult) -> str:
 class TitleBar(Widget):
     """The top line: the app, the workspace's file name, whether it has unsaved changes."""
 
-    sub_title = var("")  # from the app
-
-    def watch_sub_title(self) -> None:
-        self.refresh()
+    DEFAULT_CSS = """
+    TitleBar {
+        dock: top;
+        height: 1;
+        text-align: center;
+        background: $panel;
+        color: $text-muted;
+    }
+    """
+    sub_title = reactive("")  # from the app
 
     def render(self) -> Text:
-        return Text(f"virbot — {self.sub_title}")
+        return Text(f"virbot — {visible(self.sub_title)}")  # a file name may hold an escape sequence
 
 
 class StatusBar(Widget):
     COMPONENT_CLASSES = {"status-bar--error", "status-bar--ok", "status-bar--bar", "status-bar--bar-done"}
+    DEFAULT_CSS = """
+    StatusBar {
+        height: 1;
+        background: $panel;
+        padding: 0 1;
+    }
+    StatusBar .status-bar--bar {
+        color: $panel-lighten-2;
+    }
+    StatusBar .status-bar--bar-done {
+        color: $accent;
+    }
+    StatusBar .status-bar--error {
+        color: $error;
+    }
+    StatusBar .status-bar--ok {
+        color: $success;
+    }
+    """
 
     # From the app:
-    plan: var[CheckResult | None] = var(None, init=False)
-    planning = var(False, init=False)
-    run_state: var[RunState] = var(IDLE, init=False)
-    playback_rate = var(1.0, init=False)
-
-    def watch_plan(self) -> None:
-        self.refresh()
-
-    def watch_planning(self) -> None:
-        self.refresh()
-
-    def watch_run_state(self) -> None:
-        self.refresh()
-
-    def watch_playback_rate(self) -> None:
-        self.refresh()
+    plan: reactive[CheckResult | None] = reactive(None, init=False)
+    planning = reactive(False, init=False)
+    run_state: reactive[RunState] = reactive(IDLE, init=False)
+    playback_rate = reactive(1.0, init=False)
 
     @property
     def progress(self) -> float:
@@ -100,7 +114,9 @@ class StatusBar(Widget):
             f" {self.progress:4.0%}",
         )
         room = max(self.size.width - len(bar) - 1, 0)
-        line = Text(fitted(words, room).ljust(room), style=self.get_component_rich_style(style) if style else "")
+        line = Text(
+            fitted(visible(words), room).ljust(room), style=self.get_component_rich_style(style) if style else ""
+        )
         return line + " " + bar
 
 

@@ -404,9 +404,7 @@ class Clock:
         np.minimum(up_at[1:], up_at[:-1], out=up[1:])
         np.minimum(down_at[1:], down_at[:-1], out=down[1:])
         if self._up == np.inf:  # the move's first interval: the bound of its start, at rest
-            start = _start_bound(
-                steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration, self._scratch
-            )
+            start = _start_bound(steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration)
             self._up = float(start[0])
         up[0], down[0] = min(self._up, up_at[0]), min(self._down, down_at[0])
         trapezoid_caps = window.trapezoid_caps[a:b]
@@ -470,21 +468,21 @@ class Clock:
         window.drop(ready)
 
 
-def _start_bound(
-    dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acceleration, scratch: Scratch
-) -> np.ndarray:
+def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acceleration) -> np.ndarray:
     """``(..., 1)`` the most the TCP may speed up (mm/s²) at the start of moves, at rest, whose first intervals
     turn the joints by ``dq`` ``(5, ..., 1)`` degrees over ``d`` ``(..., 1)`` mm: ``sample_bounds`` of a sample
     with no interval before it (its q′ the first interval's own: the central one of the sample after it is
-    a mean with the second interval's, and may ask a few percent more of a joint)."""
-    up, down, rest, bends = np.empty_like(d), np.empty_like(d), np.zeros_like(d), np.empty_like(d)
-    span, at_rest, back_before, back_after = np.empty_like(d), np.empty_like(d), np.empty_like(d), np.empty_like(d)
-    terms = joint_terms(
-        np.zeros_like(dq), dq, rest, d, max_acceleration, acceleration, bends, span, at_rest, back_before,
-        back_after, scratch,
-    )  # fmt: skip
-    sample_bounds(terms, span, at_rest, rest, up, down, scratch)
-    return up
+    a mean with the second interval's, and may ask a few percent more of a joint). At rest no q″ term counts,
+    so it is the sample's least bound at rest, min(acceleration, d·min α/|dq|) (``joint_terms``' ``at_rest``,
+    in the same operations: the same bits), the TCP's where it does not move."""
+    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq.ndim - 1))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a joint that does not turn: inf
+        least = np.fmin.reduce(np.divide(alpha, np.abs(dq)), axis=0)
+        least *= d
+    bound = np.fmin(least, acceleration)
+    still = d < np.finfo(float).tiny
+    bound[still] = np.broadcast_to(acceleration, bound.shape)[still]
+    return bound
 
 
 _PATH, _JOINT, _HOLD = range(3)
@@ -567,7 +565,7 @@ def _time_path_moves(
     up, down = up_at.copy(), down_at.copy()
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])
     np.minimum(down_at[:, 1:], down_at[:, :-1], out=down[:, 1:])
-    start = _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration, scratch)
+    start = _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration)
     np.minimum(up[:, :1], start, out=up[:, :1])
     trapezoid_caps = np.empty((m, n))
     np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])

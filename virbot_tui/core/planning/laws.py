@@ -56,6 +56,11 @@ class Trapezoid:
 
 # Degrees below any turn of a joint: beneath it a joint's speed and acceleration per degree overflow.
 _LEAST_TURN = 1e-300
+# The least turn a joint move is timed for (degrees): a move whose joints turn less, by the last bits of their
+# values (a gripper turn of nothing through one place, its samples' joints a rounding apart), takes the time of
+# this turn (0.26 ms), so that those roundings over its samples' intervals stay far within the joints' limits;
+# timed for its own turn it took 0.2 µs, and 1.4e-14° in 4e-10 s asked 1500 times a joint's acceleration.
+_TIMED_TURN = 1e-6
 
 
 def joint_trapezoid(
@@ -74,6 +79,7 @@ def joint_trapezoid(
     moving = [j for j, span in enumerate(spans) if span > _LEAST_TURN]
     if not moving:
         return Trapezoid(0.0, 1.0, 1.0)
+    spans = [max(span, _TIMED_TURN) for span in spans]
     speeds, accelerations = (
         np.asarray(max_speed, dtype=float).tolist(),
         np.asarray(max_acceleration, dtype=float).tolist(),

@@ -8,7 +8,6 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-import pytest
 import yaml
 
 from virbot_tui.core.planning.samples import Samples
@@ -16,17 +15,6 @@ from virbot_tui.core.statements import Gripper, Statement
 
 BUNDLED = ("demo.toml", "mixed.toml", "pick_place.toml", "deburr.toml")
 GENTLE = "speed = 20.0\nacceleration = 40.0\njoint_speed = 20.0"  # [parameters] of a plan within every joint limit
-# The bundled programs' plans keep within the joints' accelerations (finite differences of their samples: at most
-# 100 % of the ER-4pc's), but the controller's cubic spline through their samples does not: where the plan's
-# acceleration changes between two samples (a ramp's end, a joint's acceleration turning over), the cubic
-# between them, even with exact end velocities, overshoots (up to 5/3 where it flips from +a to -a two thirds
-# of the way), and the samples' central-difference velocities make it worse (1.3 ... 4.3x on the segments
-# between two neighbouring samples). The export must place knots where the acceleration changes, or choose the
-# velocities for the spline; strict, so that the mark goes once it does.
-SPLINE_BEYOND_THE_PLAN_S_ACCELERATIONS = pytest.mark.xfail(
-    strict=True, reason="the spline between two samples overshoots where the plan's acceleration changes"
-)
-
 # scorbot_ros2's ER-4pc controller (er_4pc_calibration.yaml: max_velocity_rad_s, max_accel_rad_s2)
 SPEED_LIMIT = np.array([0.35, 0.45, 0.45, 1.4, 1.8])  # rad/s
 ACCELERATION_LIMIT = np.array([1.0, 1.0, 1.0, 3.0, 3.0])  # rad/s²

@@ -15,7 +15,6 @@ from ros2_goals import (
     BUNDLED,
     GENTLE,
     SPEED_LIMIT,
-    SPLINE_BEYOND_THE_PLAN_S_ACCELERATIONS,
     dense_times,
     distance_to_path,
     goal_files,
@@ -159,7 +158,7 @@ def test_on_every_bundled_program_the_spline_stays_within_the_tolerance_and_the_
         assert distance_to_path(robot.fk(np.degrees(moved))[:, :3], path).max() <= 1 + 1e-6
 
 
-@pytest.mark.parametrize("name", [pytest.param(name, marks=SPLINE_BEYOND_THE_PLAN_S_ACCELERATIONS) for name in BUNDLED])
+@pytest.mark.parametrize("name", BUNDLED)
 def test_on_every_bundled_program_the_spline_stays_within_the_controller_s_accelerations(tmp_path, capsys, name):
     program = REPOSITORY / "programs" / name
     out = tmp_path / "goals.yaml"
@@ -168,7 +167,11 @@ def test_on_every_bundled_program_the_spline_stays_within_the_controller_s_accel
         times, positions, velocities = points_of(document)
         _, _, acceleration = spline(times, positions, velocities, dense_times(times))
         peak = np.abs(acceleration).max(axis=0)
-        assert (peak <= ACCELERATION_LIMIT * (1 + 1e-9)).all(), peak / ACCELERATION_LIMIT
+        # room for rounding: the positions are written to 9 decimals of a radian, which moves a spline's
+        # acceleration on the shortest intervals (30 ms) by a few millionths of the limit; and where the plan
+        # starts from rest at a joint's limit, its first interval asks up to 1.4e-8 more than the limit (a
+        # parabola from rest, which no velocity lowers)
+        assert (peak <= ACCELERATION_LIMIT * (1 + 1e-5)).all(), peak / ACCELERATION_LIMIT
 
 
 def test_where_the_plan_is_within_the_limits_the_spline_is_too_and_the_header_says_how_near(tmp_path, capsys):

@@ -160,17 +160,24 @@ def greedy_points(
 
 
 def hermite_fits(
-    stretch: SplineStretch, tolerance: float, a: np.ndarray, b: np.ndarray, *, limited: bool = True
+    stretch: SplineStretch,
+    tolerance: float,
+    a: np.ndarray,
+    b: np.ndarray,
+    *,
+    allowed: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """``(M,)`` bool: for each pair of points ``a < b`` ``(M,)`` of ``stretch``, whether the controller's
     spline from ``a`` to ``b`` (:func:`~.decimation.hermite`) puts the TCP within ``tolerance`` mm of the plan
-    at every point's time between and halfway between two points, and (``limited``) keeps every joint within
-    its speed and acceleration limits anywhere on it (:func:`~.decimation.within_limits`, in closed form).
+    at every point's time between and halfway between two points, and keeps every joint within its speed
+    and acceleration limits anywhere on it (:func:`~.decimation.within_limits`, in closed form): the
+    stretch's, or ``allowed``'s, speeds and accelerations ``(K, 5)`` for the pairs from each point.
     The spline to the next point fits, as the nearest there is."""
     fits = np.ones(len(a), dtype=bool)
     between = np.flatnonzero(b - a > 1)
-    if limited and len(between):
-        fits[between] = within_limits(stretch, a[between], b[between])
+    if len(between):
+        limits = None if allowed is None else (allowed[0][a[between]], allowed[1][a[between]])
+        fits[between] = within_limits(stretch, a[between], b[between], limits)
         between = between[fits[between]]
     if len(between) == 0:
         return fits

@@ -149,12 +149,16 @@ def spline_peaks(stretch: SplineStretch, a: np.ndarray, b: np.ndarray) -> tuple[
     return speed, acceleration
 
 
-def within_limits(stretch: SplineStretch, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def within_limits(
+    stretch: SplineStretch, a: np.ndarray, b: np.ndarray, allowed: tuple[np.ndarray, np.ndarray] | None = None
+) -> np.ndarray:
     """``(M,)`` bool: whether every joint keeps within its speed and acceleration limits anywhere on the
-    spline from point ``a`` to point ``b`` of each pair ``(M,)``."""
+    spline from point ``a`` to point ``b`` of each pair ``(M,)``; ``allowed``: other limits than the
+    stretch's, speeds and accelerations ``(M, 5)`` (each pair its own)."""
+    speed_limit, acceleration_limit = (stretch.speed_limit, stretch.acceleration_limit) if allowed is None else allowed
     speed, acceleration = spline_peaks(stretch, a, b)
-    fast = (speed <= with_room(stretch.speed_limit)).all(axis=1)
-    return fast & (acceleration <= with_room(stretch.acceleration_limit)).all(axis=1)
+    fast = (speed <= with_room(speed_limit)).all(axis=1)
+    return fast & (acceleration <= with_room(acceleration_limit)).all(axis=1)
 
 
 def with_room(limit: np.ndarray) -> np.ndarray:

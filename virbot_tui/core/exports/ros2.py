@@ -25,6 +25,7 @@ from ..robot import RobotModel
 from ..statements import Gripper, Statement
 from .batch_fit import furthest_fits, greedy_points, hermite_fits, stretch_blocks
 from .decimation import SplineStretch, spline_peaks, within_limits
+from .knot_velocities import spline_velocities
 
 NANOSECONDS = 1_000_000_000
 # builtin_interfaces/Duration: ``int32 sec`` and ``uint32 nanosec`` (below a second here).
@@ -146,16 +147,10 @@ def _goal(
     for first, last in stretch_blocks(rest_points[:-1], rest_points[1:]):
         a, b = int(rest_points[first]), int(rest_points[last])  # the block's points a … b, both rests
         kept = start + last_of_run[a : b + 1]
-        # its samples alone: a velocity is 0 at a rest, and no other point of the block is at its ends
-        moving = samples.view(int(kept[0]), int(kept[-1]) + 1).joint_velocities()[kept - kept[0]]
-        stretch = SplineStretch.of(
-            robot,
-            nanoseconds[kept - start] / NANOSECONDS,
-            samples.joints[kept],
-            np.where(rests[a : b + 1, None], 0.0, moving),
-            speed_limit,
-            acceleration_limit,
-        )
+        times = nanoseconds[kept - start] / NANOSECONDS
+        # velocity 0 at a rest; elsewhere chosen for the spline through the points (knot_velocities)
+        chosen = spline_velocities(times, samples.joints[kept], rests[a : b + 1], speed_limit, acceleration_limit)
+        stretch = SplineStretch.of(robot, times, samples.joints[kept], chosen, speed_limit, acceleration_limit)
         picked = greedy_points(
             rest_points[first:last] - a,
             rest_points[first + 1 : last + 1] - a,
@@ -186,15 +181,22 @@ def _next_points(
     stretch: SplineStretch, tolerance: float, a: np.ndarray, last: np.ndarray, guess: np.ndarray
 ) -> np.ndarray:
     """``(M,)``: the furthest point after each ``a`` (at most its ``last``) to keep: within the tolerance and
-    the limits; where even the spline to the next point breaks a limit (the plan itself does there), within
-    the tolerance alone, so that the controller gets the smoothest spline the plan allows rather than every
-    sample. ``guess``: the reach to try first (see :func:`~.batch_fit.furthest_fits`)."""
+    the limits; where even the spline to the next point breaks a limit (the plan itself does there, or its
+    rounding), within the tolerance and no further beyond each limit than that spline, so that the
+    controller gets no more than the plan asks rather than every sample. ``guess``: the reach to try first
+    (see :func:`~.batch_fit.furthest_fits`)."""
     b = furthest_fits(a, last, lambda x, y: hermite_fits(stretch, tolerance, x, y), guess)
     strained = np.flatnonzero((b == a + 1) & (b < last))
     strained = strained[~within_limits(stretch, a[strained], b[strained])]
     if len(strained):
-        loose = furthest_fits(
-            a[strained], last[strained], lambda x, y: hermite_fits(stretch, tolerance, x, y, limited=False)
+        speed, acceleration = spline_peaks(stretch, a[strained], b[strained])
+        allowed = (
+            np.tile(stretch.speed_limit, (len(stretch.times), 1)),
+            np.tile(stretch.acceleration_limit, (len(stretch.times), 1)),
         )
-        b[strained] = loose
+        allowed[0][a[strained]] = np.maximum(stretch.speed_limit, speed)
+        allowed[1][a[strained]] = np.maximum(stretch.acceleration_limit, acceleration)
+        b[strained] = furthest_fits(
+            a[strained], last[strained], lambda x, y: hermite_fits(stretch, tolerance, x, y, allowed=allowed)
+        )
     return b

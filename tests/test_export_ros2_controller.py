@@ -43,8 +43,9 @@ def executed_distances(capsys, program: Path, out: Path, tolerance: float) -> li
 
 @pytest.mark.parametrize("name", BUNDLED)
 def test_every_bundled_program_executed_by_the_controller_stays_near_its_path(tmp_path, capsys, name):
-    """1.02, 1.01, 1.18 and 1.16 mm now; before the time law honoured the joints' accelerations, demo.toml
-    strayed 3.8 mm, mixed.toml 15 mm, pick_place.toml 4.5 mm (their plans asked for more than the ER-4pc gives)."""
+    """0.93, 1.05, 1.19 and 0.98 mm now (the points' velocities chosen for the spline); before the time law
+    honoured the joints' accelerations, demo.toml strayed 3.8 mm, mixed.toml 15 mm, pick_place.toml 4.5 mm
+    (their plans asked for more than the ER-4pc gives)."""
     distances = executed_distances(capsys, REPOSITORY / "programs" / name, tmp_path / "goal.yaml", 1.0)
     assert max(distances) <= 1.0 + LAG, distances
 

@@ -10,12 +10,14 @@ differences) more so, most where the arm comes to rest: the last interval before
 speed falls to 0 within it.
 
 So the velocities start from the estimate that is exact where the joint moves with a constant acceleration
-over two intervals (the three-point derivative for uneven steps), and are then moved, a point at a time, to
-where the spline on the point's two segments keeps within the joints' accelerations and speeds (at the
-points; the search checks the whole spline in closed form): each point's velocity is the nearest to the one
-before that does, or, where none does, the one that exceeds the limits least. Updating every other point at
-once (their segments do not share a point), then the others, a fixed number of sweeps: numpy passes over
-all the points, none per point. Rests keep velocity 0.
+over two intervals (the three-point derivative for uneven steps), and twice the slope next to a rest (a
+parabola from or to rest, the joints in step, so that the spline stays on the path there). Then, where a
+segment between two neighbouring points asks more than a joint's acceleration at one of its ends, the two end
+velocities of every other segment (no two of them share a point), then of the others, are moved to the
+nearest pair that keeps that segment within the limits (a parallelogram in the two velocities; a rest's 0
+kept) and clipped to the joints' speeds: alternating projections onto convex sets, which meet where the limits
+can be met. Numpy passes over the segments near those still beyond a limit, none per point or segment; the
+others keep their estimate.
 
 Units: times s, joints degrees, velocities deg/s, accelerations deg/s²; arrays document their shapes.
 """
@@ -24,18 +26,18 @@ from __future__ import annotations
 
 import numpy as np
 
-# Sweeps (every other point, then the others) of moving the velocities to where the spline fits: where the
-# limits can be met the first few get there, where they cannot, the rest spread the excess.
+# Sweeps at most (every other segment, then the others): on the bundled programs the projections meet after
+# 46 … 97.
 SWEEPS = 400
 # Every REGATHER sweeps the segments still beyond a limit are gathered, and the sweeps until the next move
 # only the points of the segments within NEAR of them.
 REGATHER = 8
 NEAR = 8
 # Room above a limit for the rounding of a segment's end accelerations.
-ROOM = 1e-10
-# How near the limits the chosen velocities may put the spline at the points (a share of each limit): the
-# room left is the searches' for rounding.
-AIM = 1.0 - 1e-4
+ROOM = 1e-8
+# The share of each limit the projections aim at: a hair inside, so that they meet where a plan is at the
+# limits throughout.
+AIM = 1.0 - 1e-8
 
 
 def quadratic_velocities(times: np.ndarray, joints: np.ndarray, rests: np.ndarray) -> np.ndarray:

@@ -8,7 +8,10 @@ between two rests at once, in blocks) keeps the fewest points whose cubic Hermit
 interpolation from positions and velocities) put the TCP within the tolerance of the plan at every planned
 sample's time and halfway between two, with no joint above its maximum speed or acceleration anywhere on the
 segment: the arm's limits, and no more than scorbot_ros2's ER-4pc controller allows (checked in closed form,
-``decimation.within_limits``). A goal whose time its message cannot hold is refused.
+``decimation.within_limits``). The points' velocities are chosen for that spline (``knot_velocities``: 0 at
+every rest, elsewhere within the accelerations between neighbouring points wherever the plan allows); where
+even the spline to the next point breaks a limit, the search allows no more than that spline asks. A goal
+whose time its message cannot hold is refused.
 Units: degrees, deg/s and seconds here; the writer turns them into radians.
 """
 

@@ -1,4 +1,4 @@
-"""GC, Go Circular (SPEC §9): the arc from where the arm is through a via point to an end point, its samples,
+"""GC, Go Circular (REFERENCE §2): the arc from where the arm is through a via point to an end point, its samples,
 its orientation, its degenerate cases and its place in the language."""
 
 from __future__ import annotations

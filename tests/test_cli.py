@@ -25,7 +25,7 @@ from virbot_tui.cli import main
 from virbot_tui.core.diagnostics import CODES
 from virbot_tui.core.planning import CSV_COLUMNS
 
-# file:line:col: severity[code]: message (SPEC §3)
+# file:line:col: severity[code]: message (REFERENCE §6)
 DIAGNOSTIC_LINE = re.compile(
     r"^(?P<file>[^:]+):(?P<line>\d+):(?P<column>\d+): (?P<severity>error|warning)"
     r"\[(?P<code>[a-z-]+)\]: \S.*$"

@@ -1,4 +1,4 @@
-"""Collisions (SPEC §9): the distance kernels and the arm's contacts against brute-force references, and the
+"""Collisions (REFERENCE §9): the distance kernels and the arm's contacts against brute-force references, and the
 planner's `collision` errors at control points and along the path, in both strategies."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Catmull-Rom with tension as the paper writes it, straight lines, unwrapping (SPEC §2)."""
+"""Catmull-Rom with tension as the paper writes it, straight lines, unwrapping (REFERENCE §2)."""
 
 from __future__ import annotations
 

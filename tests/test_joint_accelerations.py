@@ -1,4 +1,4 @@
-"""The time law under the joints' accelerations (SPEC §7), checked on the output: finite differences of the
+"""The time law under the joints' accelerations (REFERENCE §7), checked on the output: finite differences of the
 samples' joints and TCP against their ``t``, for every bundled program and for generated ones; and TOPP-RA's
 durations of the same path moves, where it is installed."""
 

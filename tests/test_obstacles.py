@@ -1,4 +1,4 @@
-"""The workspace's [[obstacles]] (SPEC §9): read, checked with positioned errors, kept through edits and saves,
+"""The workspace's [[obstacles]] (REFERENCE §9): read, checked with positioned errors, kept through edits and saves,
 drawn by the plot, and the command line's parameterization option."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Centripetal and chordal Catmull-Rom curves (SPEC §9): against an independent Barry–Goldman pyramid, the
+"""Centripetal and chordal Catmull-Rom curves (REFERENCE §2): against an independent Barry–Goldman pyramid, the
 uniform curve unchanged, no cusp where the uniform curve loops, FREE's angles on the positions' knots, and
 duplicate points and an ignored tension reported."""
 

@@ -1,4 +1,4 @@
-"""Planning programs into validated samples: approaches, joins, strategies, diagnostics (SPEC §3, §4)."""
+"""Planning programs into validated samples: approaches, joins, strategies, diagnostics (REFERENCE §3, §4, §10)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The arm: forward kinematics from the DH table, analytic IK, statuses (SPEC §1)."""
+"""The arm: forward kinematics from the DH table, analytic IK, statuses (REFERENCE §1)."""
 
 from __future__ import annotations
 

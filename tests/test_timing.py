@@ -1,4 +1,4 @@
-"""Time (SPEC §7): TCP speed by arc length with ramps, joint speed limits, synchronised joint moves, holds,
+"""Time (REFERENCE §7): TCP speed by arc length with ramps, joint speed limits, synchronised joint moves, holds,
 and the same times from both strategies."""
 
 from __future__ import annotations
@@ -107,7 +107,7 @@ def test_a_line_100_mm_from_the_base_axis_slows_the_tcp_just_enough_for_the_base
     assert ratios[line[1:] - 1, 0].max() >= 0.95  # the base at its limit where the line passes the axis
     (warning,) = [d for d in result.diagnostics if d.code == "speed-limited"]
     assert warning.severity == "warning" and warning.line == 4
-    # statement, place, joint and the speed reached, in the words of SPEC §7
+    # statement, place, joint and the speed reached, in the words of REFERENCE §7
     assert "on the GP line to NEAR_LEFT at u = 0.50" in warning.message
     assert "joint 1 (base) holds it, its speed binds" in warning.message
     assert "of its maximum 20.05°/s (0.35 rad/s)" in warning.message

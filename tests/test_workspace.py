@@ -34,8 +34,8 @@ from virbot_tui.core.workspace import (
 )
 from virbot_tui.core.workspace.shape import MOST_KEY_PARTS
 
-# SPEC §3, verbatim: its control_points name P3 and P4, which its [points] does not define.
-SPEC_EXAMPLE = '''version = 1
+# REFERENCE §3, verbatim: its control_points name P3 and P4, which its [points] does not define.
+REFERENCE_EXAMPLE = '''version = 1
 robot = "er4pc"
 control_points = ["P1", "P2", "P3", "P4"]   # the Control Points list of the editor
 program = """
@@ -57,8 +57,8 @@ P1 = { joints = [0.0, 120.2, -95.0, -88.8, 0.0] }                 # base, should
 P2 = { xyz = [300.0, 100.0, 200.0], pitch = -90.0, roll = 0.0 }   # taught in Cartesian space
 '''
 
-# The SPEC example with every point it names defined, so that it loads without a diagnostic.
-COMPLETE_EXAMPLE = SPEC_EXAMPLE + (
+# The reference's example with every point it names defined, so that it loads without a diagnostic.
+COMPLETE_EXAMPLE = REFERENCE_EXAMPLE + (
     "P3 = { xyz = [350.0, 0.0, 300.0] }\n"
     "P4 = { joints = [10, 100, -90, -80, 0] }   # integers are fine\n"
     "# the end of the points\n"
@@ -116,9 +116,9 @@ def test_the_complete_example_loads_points_in_file_order_and_in_their_own_form()
 
 
 def test_the_spec_example_flags_the_control_points_it_does_not_define():
-    workspace, diagnostics = load_text(SPEC_EXAMPLE)
+    workspace, diagnostics = load_text(REFERENCE_EXAMPLE)
     assert workspace is not None
-    assert [(d.code, d.line, covered(SPEC_EXAMPLE, d)) for d in diagnostics] == [
+    assert [(d.code, d.line, covered(REFERENCE_EXAMPLE, d)) for d in diagnostics] == [
         ("unknown-point", 3, '"P3"'),
         ("unknown-point", 3, '"P4"'),
     ]
@@ -126,7 +126,7 @@ def test_the_spec_example_flags_the_control_points_it_does_not_define():
     assert workspace.control_points == ["P1", "P2"]
 
 
-@pytest.mark.parametrize("text", [SPEC_EXAMPLE, COMPLETE_EXAMPLE])
+@pytest.mark.parametrize("text", [REFERENCE_EXAMPLE, COMPLETE_EXAMPLE])
 def test_an_unmodified_workspace_dumps_byte_for_byte(text: str):
     workspace, _ = load_text(text)
     assert workspace is not None
@@ -134,7 +134,7 @@ def test_an_unmodified_workspace_dumps_byte_for_byte(text: str):
 
 
 def test_a_parser_diagnostic_lands_on_the_file_line_of_the_spec_example():
-    workspace, _ = load_text(SPEC_EXAMPLE)
+    workspace, _ = load_text(REFERENCE_EXAMPLE)
     assert workspace is not None
     assert (workspace.program_line, workspace.program_column) == (5, 1)
     _, diagnostics = parse_program(
@@ -143,7 +143,7 @@ def test_a_parser_diagnostic_lands_on_the_file_line_of_the_spec_example():
         first_column=workspace.program_column,
         known_points=workspace.points,
     )
-    assert [(d.line, covered(SPEC_EXAMPLE, d)) for d in diagnostics] == [(5, "P3"), (5, "P4"), (6, "P5")]
+    assert [(d.line, covered(REFERENCE_EXAMPLE, d)) for d in diagnostics] == [(5, "P3"), (5, "P4"), (6, "P5")]
 
 
 @pytest.mark.parametrize(

@@ -2,9 +2,9 @@
 
 Run ``virbot bench`` (or ``python -m virbot_tui.bench``); ``--quick`` for a smaller grid, ``--json`` for figures
 a script can read. Per case: T1 interpolates the whole path, T2 solves IK over it and validates it (statuses
-and joint jumps), timing gives every sample its time (SPEC §7), T1+T2 is the two-pass planner end to end
+and joint jumps), timing gives every sample its time (REFERENCE §7), T1+T2 is the two-pass planner end to end
 (all three) and T3 the fused planner end to end. Beside T2 on the largest path: checking it for collisions
-(SPEC §9) against the table and five boxes. Beside the time law: TOPP-RA's durations of the same path moves
+(REFERENCE §9) against the table and five boxes. Beside the time law: TOPP-RA's durations of the same path moves
 under the same limits (see ``topp_reference``), and its time a grid point beside ours a sample.
 """
 

@@ -1,4 +1,4 @@
-"""TOPP-RA (``toppra``, the ``[bench]`` extra) as the reference of the time law (SPEC §7): the same path moves,
+"""TOPP-RA (``toppra``, the ``[bench]`` extra) as the reference of the time law (REFERENCE §7): the same path moves,
 under the same joint and TCP limits, re-timed time-optimally, beside our durations.
 
 Each path move (GS, GP, the implicit straight move) is handed to TOPP-RA as the path its samples trace: the

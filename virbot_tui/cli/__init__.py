@@ -1,4 +1,4 @@
-"""The ``virbot`` command (SPEC §6, §8): the app, and the headless ``check``, ``run``, ``export``, ``plot``
+"""The ``virbot`` command (REFERENCE §6, §8): the app, and the headless ``check``, ``run``, ``export``, ``plot``
 and ``bench``.
 
 This package parses the arguments and has the handlers, one module per command (``check_command``,

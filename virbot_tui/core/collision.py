@@ -1,4 +1,4 @@
-"""Collisions (SPEC §9): the arm's capsules against the table, its own base column and the workspace's boxes.
+"""Collisions (REFERENCE §9): the arm's capsules against the table, its own base column and the workspace's boxes.
 
 The arm's links all lie in the vertical plane through the base axis at the base angle θ1, so each sample's
 capsules are found in that plane from three angles (θ1, the shoulder's θ2 and the pitch) and the TCP:

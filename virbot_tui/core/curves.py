@@ -1,4 +1,4 @@
-"""Curves: the paper's Catmull-Rom spline with tension, straight lines, and angle unwrapping (SPEC §2).
+"""Curves: the paper's Catmull-Rom spline with tension, straight lines, and angle unwrapping (REFERENCE §2).
 
 :class:`CurveSampler` is the core's one evaluator of sampled cubic segments: :func:`catmull_rom` and the
 planner both sample through it, so a curve's samples are the same bits wherever they are asked for.
@@ -279,7 +279,7 @@ def _validate_points(points: np.ndarray) -> np.ndarray:
     return p
 
 
-# -- knot spacing (SPEC §9) -----------------------------------------------------------------------------------
+# -- knot spacing (REFERENCE §2) -----------------------------------------------------------------------------------
 
 # The knot exponent α of each parameterization: knots t(i+1) = t(i) + |p(i+1) − p(i)|^α.
 KNOT_EXPONENTS = {"uniform": 0.0, "centripetal": 0.5, "chordal": 1.0}
@@ -372,7 +372,7 @@ def smooth_curve(
     return _sampled(coefficients, g, _validate_points(points)[-1])
 
 
-# -- circular arcs (SPEC §9, GC) ------------------------------------------------------------------------------
+# -- circular arcs (REFERENCE §2, GC) ------------------------------------------------------------------------------
 
 # Points closer than this are one place; a via point closer than COLLINEAR_MM to the line through the other
 # two leaves no circle.

@@ -1,4 +1,4 @@
-"""Diagnostics: positioned, coded messages about a workspace, in the voice of SPEC §3."""
+"""Diagnostics: positioned, coded messages about a workspace, in the voice of REFERENCE §10."""
 
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ CODES = (
     "invalid-file",
     "not-checked",
 )
-# Found only by an export (SPEC §8), never by checking: a posture the format's target refuses (an error, and
+# Found only by an export (REFERENCE §8), never by checking: a posture the format's target refuses (an error, and
 # nothing is written), a tolerance it cannot keep (a warning).
 EXPORT_REFUSED, EXPORT_TOLERANCE = "export-refused", "export-tolerance"
 

@@ -1,4 +1,4 @@
-"""The analytic IK of SPEC §1 over many poses at once, block by block, and its per-pose statuses.
+"""The analytic IK of REFERENCE §1 over many poses at once, block by block, and its per-pose statuses.
 
 Each block of poses is solved in a few dozen whole-array numpy operations on ``(b,)`` columns that stay in
 the core's cache. Three arctangents and one tangent per pose are the whole transcendental cost: each angle
@@ -27,7 +27,7 @@ STATUS_NAMES = ("ok", "out_of_reach", "joint_limit", "singular")
 OK, OUT_OF_REACH, JOINT_LIMIT, SINGULAR = range(4)
 JOINT_NAMES = ("base", "shoulder", "elbow", "pitch", "roll")
 
-# The TCP closer than this to the base axis leaves the base angle undefined (SPEC §1).
+# The TCP closer than this to the base axis leaves the base angle undefined (REFERENCE §1).
 SINGULAR_RADIUS_MM = 1.0
 # Room for rounding when a value sits exactly on a limit or on the edge of the reach.
 _LIMIT_TOLERANCE_DEG = 1e-9

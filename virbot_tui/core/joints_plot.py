@@ -1,4 +1,4 @@
-"""The Joints view (SPEC §7): the five joint angles against time in braille, their limits drawn, and each
+"""The Joints view (REFERENCE §7): the five joint angles against time in braille, their limits drawn, and each
 joint's speed as a percentage of its maximum, with an optional cursor at a time.
 
 Each joint has a strip: a title line (its name, its angle and speed at the cursor, its limits, its peak

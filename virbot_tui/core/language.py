@@ -1,4 +1,4 @@
-"""The program language of SPEC §3, §7 and §9: ``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED`` and
+"""The program language of REFERENCE §3 and §7: ``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED`` and
 ``WAIT`` statements.
 
 ``parse_program`` never raises and never stops at the first problem: it reports every problem it finds as a

@@ -1,4 +1,4 @@
-"""The lexemes of the program language (SPEC §3): words, numbers, ``;``, comments, and what is none of them.
+"""The lexemes of the program language (REFERENCE §3): words, numbers, ``;``, comments, and what is none of them.
 
 Command keywords (``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED``, ``WAIT``, any case) are
 reserved: a word that is one starts a statement.

@@ -1,4 +1,4 @@
-"""Every workspace parameter in one table (SPEC §3): name, type, meaning, default, allowed values.
+"""Every workspace parameter in one table (REFERENCE §3): name, type, meaning, default, allowed values.
 
 The planner (:class:`~virbot_tui.core.planning.PlanParameters`), the workspace loader, the command line and
 the app's Parameters pane all read :data:`PARAMETERS` and validate with the functions here, so a value is
@@ -31,7 +31,7 @@ MIN_SPEED = 0.1
 MIN_ACCELERATION = 1.0
 MAX_ACCELERATION = 20_000.0
 MIN_JOINT_SPEED = 0.1
-# Catmull-Rom knot spacing (SPEC §9): the paper's uniform curve, or knots from the distances between points.
+# Catmull-Rom knot spacing (REFERENCE §2): the paper's uniform curve, or knots from the distances between points.
 PARAMETERIZATIONS = ("uniform", "centripetal", "chordal")
 
 ParameterValue = str | int | float | bool
@@ -207,7 +207,7 @@ WAIT_SECONDS = ParameterSpec(
     "WAIT", float, 0.0, "seconds the arm keeps still", minimum=0, maximum=3600, minimum_exclusive=False
 )
 
-# The options of ``virbot export`` (SPEC §8): not workspace parameters, but read, checked and explained as
+# The options of ``virbot export`` (REFERENCE §8): not workspace parameters, but read, checked and explained as
 # them. A rate up to what a ros2_control loop runs at; a tolerance from a hundredth of a millimetre (finer than
 # the arm repeats) to 50 mm.
 EXPORT_RATE = ParameterSpec(
@@ -278,7 +278,7 @@ def parameter_warning(name: str, value: ParameterValue) -> str | None:
 
 def ignored_parameter_warning(values: Mapping[str, ParameterValue]) -> tuple[str, str] | None:
     """(name, warning) for a parameter that the others make meaningless, or None: a tension other than the
-    standard 0.5 does not shape a centripetal or chordal curve (SPEC §9)."""
+    standard 0.5 does not shape a centripetal or chordal curve (REFERENCE §2)."""
     parameterization = values.get("parameterization", PARAMETERS["parameterization"].default)
     tension = values.get("tension", PARAMETERS["tension"].default)
     if parameterization == "uniform" or tension == PARAMETERS["tension"].default:

@@ -174,7 +174,7 @@ class RobotModel:
     dh: tuple[DHRow, ...]
     limits_deg: tuple[tuple[float, float], ...]
     home_joints_deg: tuple[float, ...]
-    # How fast the arm may go (SPEC §7): per joint deg/s and deg/s², and the TCP along a path, mm/s.
+    # How fast the arm may go (REFERENCE §7): per joint deg/s and deg/s², and the TCP along a path, mm/s.
     max_joint_speed: tuple[float, ...]
     max_joint_acceleration: tuple[float, ...]
     max_tcp_speed: float
@@ -353,7 +353,7 @@ class RobotModel:
     def ik(
         self, poses: np.ndarray, elbow: str = "up", seed_base: float | None = None, out: np.ndarray | None = None
     ) -> IKSolution:
-        """Inverse kinematics in closed form (SPEC §1): the joints that put the TCP at each pose.
+        """Inverse kinematics in closed form (REFERENCE §1): the joints that put the TCP at each pose.
 
         Parameters
         ----------
@@ -484,7 +484,7 @@ ER4PC_TABLE = dict(
 
 
 def _er4pc_home() -> tuple[float, ...]:
-    """HOME is defined by its pose (SPEC §1); its joints are the elbow-up solution of that pose."""
+    """HOME is defined by its pose (REFERENCE §1); its joints are the elbow-up solution of that pose."""
     provisional = RobotModel(**ER4PC_TABLE, home_joints_deg=(0.0, 120.22, -94.96, -88.80, 0.0))
     solution = provisional.ik(np.array([169.3, 0.0, 504.328, -63.5477, 0.0]), elbow="up")
     return tuple(float(v) for v in solution.joints[0])
@@ -494,5 +494,5 @@ _ER4PC_HOME = _er4pc_home()
 
 
 def ER4PC() -> RobotModel:  # noqa: N802 - reads as the arm's name, like a class
-    """The Scorbot ER-4PC (SPEC §1)."""
+    """The Scorbot ER-4PC (REFERENCE §1)."""
     return RobotModel(**ER4PC_TABLE, home_joints_deg=_ER4PC_HOME)

@@ -9,7 +9,7 @@ from .diagnostics import Span
 
 
 class Approach(Enum):
-    """How the gripper is oriented along a move (SPEC §3)."""
+    """How the gripper is oriented along a move (REFERENCE §3)."""
 
     FRONT = "FRONT"  # pitch 0°, points' roll interpolated
     UP = "UP"  # pitch -90° (from above, pointing down), points' roll interpolated

@@ -1,4 +1,4 @@
-"""``virbot export`` (SPEC §8): the export formats in one table, what they share, and the one way the command
+"""``virbot export`` (REFERENCE §8): the export formats in one table, what they share, and the one way the command
 line and the app export a checked workspace.
 
 An export format is a :class:`~virbot_tui.output.writer.Writer` that keeps the samples it is given and

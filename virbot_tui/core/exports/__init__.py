@@ -1,4 +1,4 @@
-"""Exports of a clean plan (SPEC §8), Textual-free: the algorithms that the formats of ``virbot_tui.output``
+"""Exports of a clean plan (REFERENCE §8), Textual-free: the algorithms that the formats of ``virbot_tui.output``
 write out. ``ros2``: trajectory goals per gripper stretch; ``kutzer``: the ScorBot Toolbox's steps and its
 refusals; ``resample``: fixed-rate rows; ``decimation``: the fewest points within a tolerance, shared."""
 

@@ -1,10 +1,10 @@
 """The timed trajectory as steps of a script for Kutzer's ScorBot Toolbox (MATLAB/Octave, US Naval Academy;
-ER-4U and ER-4PC on Controller-USB), SPEC §8: speeds, waypoints, gripper commands and waits in program order.
+ER-4U and ER-4PC on Controller-USB), REFERENCE §8: speeds, waypoints, gripper commands and waits in program order.
 
 What the toolbox does, from its own files (kutzer/ScorBotToolbox, ScorBotToolboxFunctions/):
 
 - ``ScorSetBSEPR.m``: BSEPR is the five joints in radians, base first: our joints, in radians (its
-  ``ScorDHtable.m`` is SPEC §1's table). It refuses ``abs(BSEPR(1)) >= pi`` (error 908) and an elbow-down
+  ``ScorDHtable.m`` is REFERENCE §1's table). It refuses ``abs(BSEPR(1)) >= pi`` (error 908) and an elbow-down
   posture, ``BSEPR(3) > 0``. It then converts the joints to a pose (``ScorBSEPR2XYZPR.m``: the pitch is the
   wrapped sum of joints 2–4) and moves there through ``ScorSetXYZPR.m``, which solves the pose back to joints
   (``ScorXYZPR2BSEPR.m``: elbow up, the base at ``atan2(y, x)``) and skips a move of less than 0.25° in every

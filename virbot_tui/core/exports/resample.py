@@ -1,4 +1,4 @@
-"""The timed trajectory resampled at a fixed rate (SPEC §8's CSV), for anything that streams set-points.
+"""The timed trajectory resampled at a fixed rate (REFERENCE §8's CSV), for anything that streams set-points.
 
 Row k is at exactly ``k / rate`` seconds, and the last row at the program's end. The joints are interpolated
 linearly in time between the two samples around each row (samples of one time: the last of them, the state

@@ -1,4 +1,4 @@
-"""The timed trajectory as goals of a ROS 2 ``joint_trajectory_controller`` (SPEC §8): one goal per stretch
+"""The timed trajectory as goals of a ROS 2 ``joint_trajectory_controller`` (REFERENCE §8): one goal per stretch
 between gripper commands (the gripper is not a joint of that controller), each a list of points with
 positions, velocities and a strictly increasing time from the stretch's start.
 

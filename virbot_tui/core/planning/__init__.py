@@ -1,4 +1,4 @@
-"""Planning: motion statements -> validated samples (SPEC §4).
+"""Planning: motion statements -> validated samples (REFERENCE §4).
 
 A program is laid out statement by statement into moves (``layout``: cheap, only control points are
 solved), then sampled (``sampling``), solved by IK and validated (``validation``), by one of the two

@@ -1,4 +1,4 @@
-"""The laws of SPEC §7's three kinds of move (path, joint, hold), each move's numbers, and how a duration reads.
+"""The laws of REFERENCE §7's three kinds of move (path, joint, hold), each move's numbers, and how a duration reads.
 
 The :class:`~.timing.Clock` turns a plan's rows and these laws into times. Units: seconds, mm, degrees.
 """
@@ -12,7 +12,7 @@ import numpy as np
 
 from .profiles import trapezoid_times
 
-GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (SPEC §7)
+GRIPPER_SECONDS = 0.5  # OPEN and CLOSE (REFERENCE §7)
 
 
 @dataclass(frozen=True, slots=True)

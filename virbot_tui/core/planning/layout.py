@@ -448,7 +448,7 @@ class _LayoutBuilder:
             self.reported.add((index, code))
 
     def check_duplicates(self, index: int, refs: Sequence[PointRef], targets: np.ndarray) -> bool:
-        """Report consecutive control points at one place; True when that is an error (SPEC §9)."""
+        """Report consecutive control points at one place; True when that is an error (REFERENCE §9)."""
         steps = np.abs(np.diff(targets[:, :3], axis=0)).max(axis=1)
         parameterization = self.params.parameterization
         uniform = parameterization == "uniform"

@@ -1,4 +1,4 @@
-"""The time law's array kernels (SPEC §7, see ``timing``): elementwise steps and exact scans over the samples
+"""The time law's array kernels (REFERENCE §7, see ``timing``): elementwise steps and exact scans over the samples
 of moves, on arrays of any leading shape ``(..., n)``: one move's samples ``(n,)`` as the clock streams them,
 or ``(M, n)`` for M moves of n samples each, timed at once. A kernel does the same operations in the same
 order on every row, so a move has the same bits whichever way it is timed.
@@ -77,7 +77,7 @@ def backward_pass(w_caps: np.ndarray, twice_a_s: np.ndarray, count: int, out: np
 
 
 # The share of a sample's least acceleration bound (the TCP's, or its joints' at rest) that its speed cap keeps
-# for speeding up and slowing down: a sample at its cap can still leave it (SPEC §7, docs/CHOICES.md).
+# for speeding up and slowing down: a sample at its cap can still leave it (REFERENCE §7, docs/CHOICES.md).
 ACCELERATION_KEPT = 0.3
 
 
@@ -195,7 +195,7 @@ def _joint_terms(
     scratch: Scratch,
     chunk: int,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Each sample's joint terms of q̈ = q′·s̈ + q″·ṡ² (SPEC §7, along the arc length s), from the turns
+    """Each sample's joint terms of q̈ = q′·s̈ + q″·ṡ² (REFERENCE §7, along the arc length s), from the turns
     ``dq_before``, ``dq_after`` ``(5, ..., n)`` degrees over the intervals beside it, ``lengths``
     ``(..., n+1)`` mm long (``inverse`` their inverses, 0 for no length): q′ = Σ / L and
     q″ = 2·BEND_MARGIN·Γ / L are the central differences, with Σ the two turns' sum, Γ the change of the

@@ -33,7 +33,7 @@ CSV_COLUMNS = (
     "t",
 )
 GRIPPER_OPEN, GRIPPER_CLOSED = 1, 0
-# A sample's status: the IK's, or, for a posture the IK reaches, a collision with the world (SPEC §9).
+# A sample's status: the IK's, or, for a posture the IK reaches, a collision with the world (REFERENCE §9).
 COLLISION = len(STATUS_NAMES)
 SAMPLE_STATUS_NAMES = (*STATUS_NAMES, "collision")
 
@@ -69,7 +69,7 @@ class Samples:
     ``(N,)`` int32 (line 0 and statement -1 for the starting HOME sample, segment -1 for implicit moves);
     u ``(N,)`` float64 in [0, 1]; gripper ``(N,)`` int8 (1 open, 0 closed); status ``(N,)`` uint8 index into
     SAMPLE_STATUS_NAMES (the IK's statuses, then COLLISION); t ``(N,)`` float64 seconds from the program's
-    start (SPEC §7: 0 at the first sample, non-decreasing).
+    start (REFERENCE §7: 0 at the first sample, non-decreasing).
     """
 
     pose: np.ndarray
@@ -143,7 +143,7 @@ class Samples:
         return float(self.t[-1] - self.t[0]) if len(self) else 0.0
 
     def move_ends(self) -> np.ndarray:
-        """``(N,)`` bool: the samples where a move ends and the arm rests (SPEC §7), the first one included.
+        """``(N,)`` bool: the samples where a move ends and the arm rests (REFERENCE §7), the first one included.
 
         A move ends where the next sample belongs to another statement, or to its other move (the implicit or
         joint move before a GS or GP, segment -1, and the path itself); the last sample ends the last move.
@@ -158,7 +158,7 @@ class Samples:
     def joint_velocities(self) -> np.ndarray:
         """``(N, 5)`` deg/s: each joint's speed at each sample, 0 where the arm is at rest.
 
-        The arm rests at the end of every move (SPEC §7: a motion starts and ends at rest; OPEN, CLOSE and
+        The arm rests at the end of every move (REFERENCE §7: a motion starts and ends at rest; OPEN, CLOSE and
         WAIT are one sample each). Elsewhere the velocity is the central difference over the samples on
         either side, ``(q[i+1] − q[i−1]) / (t[i+1] − t[i−1])``: the time-weighted mean of the two intervals'
         speeds, so never above either.
@@ -202,5 +202,5 @@ class Plan:
 
     @property
     def duration(self) -> float:
-        """Seconds the program takes (SPEC §7)."""
+        """Seconds the program takes (REFERENCE §7)."""
         return self.samples.duration

@@ -1,4 +1,4 @@
-"""The clock's per-sample stage (SPEC §7, see ``timing``): each row's step from the row before it, the TCP's
+"""The clock's per-sample stage (REFERENCE §7, see ``timing``): each row's step from the row before it, the TCP's
 distance ``d`` (mm), the time its fastest joint needs at its maximum speed ``r`` (s) and each joint's turn ``dq``
 (degrees, signed: the joints' accelerations come from it).
 

@@ -1,4 +1,4 @@
-"""The two strategies of SPEC §4: ``two-pass`` samples the whole path, then solves and validates all of it
+"""The two strategies of REFERENCE §4: ``two-pass`` samples the whole path, then solves and validates all of it
 (the paper's T1 then T2); ``fused`` does both chunk by chunk and streams the chunks out (T3)."""
 
 from __future__ import annotations
@@ -66,7 +66,7 @@ def plan(
     chunk : int, optional
         The fused strategy's rows per chunk.
     world : World, optional
-        What the arm must not touch: the table alone by default (SPEC §9).
+        What the arm must not touch: the table alone by default (REFERENCE §9).
 
     Returns
     -------
@@ -344,7 +344,7 @@ def _workers() -> int:
 
 
 def _starts_on_the_base_axis(rows: Samples) -> bool:
-    """The IK takes the base angle of the first rows from its seed: those on the base axis (SPEC §1)."""
+    """The IK takes the base angle of the first rows from its seed: those on the base axis (REFERENCE §1)."""
     x, y = rows.pose[0, :2]
     return bool(np.sqrt(x * x + y * y) < SINGULAR_RADIUS_MM)
 

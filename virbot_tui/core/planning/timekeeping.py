@@ -1,5 +1,5 @@
 """The plan's clock over its samples: every row's ``t``, and the ``speed-limited`` warnings where a joint's
-maximum speed or acceleration holds the TCP below the speed asked for (SPEC §7)."""
+maximum speed or acceleration holds the TCP below the speed asked for (REFERENCE §7)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The time law of SPEC §7: when the arm reaches each sample of its path.
+"""The time law of REFERENCE §7: when the arm reaches each sample of its path.
 
 Every move starts and ends at rest (joins are C0). Three kinds of move:
 

@@ -1,4 +1,4 @@
-"""The workspace file of SPEC §3: load and validate it, edit it in place, save it atomically.
+"""The workspace file of REFERENCE §3: load and validate it, edit it in place, save it atomically.
 
 Values are read with :mod:`tomllib` (strict, standard) and the file is kept as a live :mod:`tomlkit` document,
 edited in place, so the user's comments, order and formatting survive a save; an unmodified workspace dumps

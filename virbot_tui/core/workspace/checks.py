@@ -1,4 +1,4 @@
-"""The value checks of a workspace file: every plain value read by tomllib, checked against what SPEC §3
+"""The value checks of a workspace file: every plain value read by tomllib, checked against what REFERENCE §3
 allows, each problem a diagnostic positioned through the :class:`SourceMap`."""
 
 from __future__ import annotations
@@ -388,7 +388,7 @@ class Checker:
         return None
 
     def obstacles(self, data: Mapping[str, object]) -> tuple[Obstacle, ...]:
-        """The ``[[obstacles]]`` boxes (SPEC §9); a bad box is reported and left out."""
+        """The ``[[obstacles]]`` boxes (REFERENCE §9); a bad box is reported and left out."""
         value = data.get("obstacles", [])
         if not isinstance(value, list):
             self.report(

@@ -89,7 +89,7 @@ class Workspace:
     file_point_names: tuple[str, ...] = ()  # every key of [points] in the text read, valid or not
     form: TextForm = field(default_factory=TextForm)  # the byte-order mark and line endings to write
     disk: DiskState | None = None  # the file as it was read or last saved, to notice a change since
-    obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (SPEC §9)
+    obstacles: tuple[Obstacle, ...] = ()  # the [[obstacles]] boxes (REFERENCE §9)
     approach: Approach | None = None  # the Control Points list's approach; None: the file does not say
     # The [limits] table's overrides of the arm's table (RobotModel.with_limits keywords).
     limits: dict[str, tuple[float, ...]] = field(default_factory=dict)

@@ -1,4 +1,4 @@
-"""Export from the app (SPEC §8): a dialog that asks for the format and the file, then exports the program as
+"""Export from the app (REFERENCE §8): a dialog that asks for the format and the file, then exports the program as
 it is in the editor, through the same code as ``virbot export``; the result or the refusal is shown.
 
 Nothing is written when the program has errors or the format refuses it: the dialog stays open and lists why.

@@ -105,6 +105,19 @@ def median_ms(work: Callable[[], object], runs: int) -> float:
     return statistics.median(times)
 
 
+def timing_pass(samples, statements, points, params: PlanParameters, robot) -> Callable[[], None]:
+    """The timing pass alone (the Timekeeper over a plan's ``samples``, planned from these), to be timed."""
+    layout = plan_stream(statements, points, params).layout
+    body = samples.view(1, len(samples))
+
+    def timing() -> None:
+        timekeeper = Timekeeper(layout, statements, robot)
+        timekeeper.feed(body)
+        timekeeper.take(body)
+
+    return timing
+
+
 def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
     robot = ER4PC()
     statements, points = program_for(poses)
@@ -122,13 +135,7 @@ def measure_case(poses: np.ndarray, g: int, runs: int) -> Case:
             pass
 
     result = plan(statements, points, params)
-    layout = plan_stream(statements, points, params).layout
-    body = result.samples.view(1, len(result.samples))
-
-    def timing() -> None:
-        timekeeper = Timekeeper(layout, statements, robot)
-        timekeeper.feed(body)
-        timekeeper.take(body)
+    timing = timing_pass(result.samples, statements, points, params, robot)
 
     # interleaved, so that the ratios between the columns hold on a shared machine
     ms = interleaved_medians(
@@ -261,15 +268,8 @@ def toppra_comparison(generated: tuple[int, int], runs: int) -> dict:
     params = PlanParameters(granularity=generated[1], max_joint_step=180.0)
     result = plan(statements, points, params, robot)
     rows.append((f"GS FREE {generated[0]} × {generated[1]}", compare(result, statements, points, params, robot)))
-    layout = plan_stream(statements, points, params).layout
-    body = result.samples.view(1, len(result.samples))
-
-    def timing() -> None:
-        timekeeper = Timekeeper(layout, statements, robot)
-        timekeeper.feed(body)
-        timekeeper.take(body)
-
-    ours_us = median_ms(timing, runs) * 1e3 / len(body)
+    timing = timing_pass(result.samples, statements, points, params, robot)
+    ours_us = median_ms(timing, runs) * 1e3 / len(result.samples)
     programs = []
     for name, moves in rows:
         ratios = [m.ratio for m in moves]

@@ -6,6 +6,7 @@ import pytest
 from textual.widgets import OptionList
 from tui_helpers import burst, settle, shown
 
+from virbot_tui.tui import app as app_module
 from virbot_tui.tui.panes.editor_pane import EditorPane, ProgramEditor
 
 pytestmark = pytest.mark.tui
@@ -131,12 +132,16 @@ async def test_the_line_being_typed_stays_in_sight_when_the_problems_under_it_ta
     assert top <= 40 < top + editor.scrollable_content_region.height
 
 
-async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot):
+async def test_a_burst_of_typing_is_planned_once_for_its_last_text(app_pilot, monkeypatch):
     app = app_pilot.app
     await app_pilot.press("f4", "ctrl+end")
-    planned = []
-    prepare = app.program_planner._prepare
-    app.program_planner._prepare = lambda: planned.append(app.session.program_text) or prepare()
+    planned, program_job = [], app_module.program_job
+
+    def counted(session):
+        planned.append(session.program_text)
+        return program_job(session)
+
+    monkeypatch.setattr(app_module, "program_job", counted)
     await burst(app_pilot, *"GP P5;")  # one key a press would wait longer than the pause on a busy machine
     assert planned == [app.query_one(ProgramEditor).text] and planned[0].endswith("HOME;\nGP P5;")
 

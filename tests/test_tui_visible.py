@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from tui_helpers import running, screen_lines, with_points, with_program
+from tui_helpers import messages, running, screen_lines, with_points, with_program
 
 from virbot_tui.core.visible import visible_in_place
 from virbot_tui.tui.app import VirbotApp
@@ -67,7 +67,7 @@ async def test_no_screen_of_the_app_sends_an_escape_sequence_to_the_terminal(tmp
             await pilot.press("escape")
         await pilot.press("ctrl+s")
         await pilot.pause()
-        assert [n.message for n in app._notifications] == ["saved cell\\x1b]0;pwned\\x07.toml"]
+        assert messages(app)[-1] == "saved cell\\x1b]0;pwned\\x07.toml"
         assert_nothing_raw(app.export_screenshot())
 
 

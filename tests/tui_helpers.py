@@ -8,6 +8,8 @@ from pathlib import Path
 from weakref import WeakKeyDictionary
 
 from textual import events
+from textual.message import Message
+from textual.notifications import Notify
 from textual.pilot import Pilot
 
 from virbot_tui.tui.app import VirbotApp
@@ -42,13 +44,14 @@ async def settle(pilot: Pilot) -> None:
 async def running(app: VirbotApp, size: tuple[int, int] = SIZE) -> AsyncIterator[Pilot]:
     """The app running headless at ``size``, planned and drawn."""
     told = _told.setdefault(app, [])
-    notify = app.notify
+    post_message = app.post_message
 
-    def recording(message, *args, **kwargs):
-        told.append(str(message))
-        return notify(message, *args, **kwargs)
+    def recording(message: Message) -> bool:
+        if isinstance(message, Notify):  # what every notify of the app and its panes shows, as it shows it
+            told.append(str(message.notification.message))
+        return post_message(message)
 
-    app.notify = recording  # every pane's notify goes through the app's
+    app.post_message = recording
     async with app.run_test(size=size) as pilot:
         await settle(pilot)
         yield pilot

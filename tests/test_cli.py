@@ -94,7 +94,7 @@ def read_csv(data: bytes) -> tuple[list[str], np.ndarray]:
 # check
 
 
-def test_check_speaks_the_spec_voice_and_exits_by_severity(files: Path) -> None:
+def test_check_speaks_the_reference_voice_and_exits_by_severity(files: Path) -> None:
     result = virbot("check", "errors.toml", cwd=files)
     assert result.returncode == 1
     reported = [line for line in text(result).splitlines() if not line.startswith("    hint: ")]

@@ -39,7 +39,7 @@ def assert_inside(text: str, diagnostics: list[Diagnostic], first_line: int = 1,
 # -- valid programs ---------------------------------------------------------------------------------------
 
 
-def test_the_spec_program_parses_into_its_statements():
+def test_the_reference_program_parses_into_its_statements():
     statements, diagnostics = parse_program("GS FRONT P1 P2 P3 P4;\nGP P5;\n", known_points=POINTS)
     assert diagnostics == []
     assert statements == [
@@ -126,7 +126,7 @@ def test_an_empty_program_has_no_statements_and_no_diagnostics():
 # -- each diagnostic ---------------------------------------------------------------------------------------
 
 
-def test_unknown_approach_speaks_in_the_spec_voice():
+def test_unknown_approach_speaks_in_the_reference_voice():
     text = "GS FRNT P1 P2 P3 P4;"
     statements, diagnostics = parse_program(text, first_line=15)
     diagnostic = only(diagnostics)
@@ -139,7 +139,7 @@ def test_unknown_approach_speaks_in_the_spec_voice():
     assert statements == []
 
 
-def test_gs_with_too_few_points_speaks_in_the_spec_voice():
+def test_gs_with_too_few_points_speaks_in_the_reference_voice():
     _, diagnostics = parse_program("GS FRONT P1 P2 P3;", first_line=14)
     diagnostic = only(diagnostics)
     assert diagnostic.format("mixed.toml").splitlines()[0] == (

@@ -94,7 +94,7 @@ def test_fk_of_any_5r_table_is_the_product_of_its_dh_matrices(name):
     np.testing.assert_array_equal(poses[:, 4], joints[:, 4])
 
 
-def test_check_values_of_the_spec():
+def test_check_values_of_the_reference():
     np.testing.assert_allclose(ROBOT.fk(np.zeros(5)), [603.125, 0, 349, 0, 0], atol=1e-9)
     np.testing.assert_allclose(ROBOT.fk([0, 90, 0, 0, 0])[:3], [16, 0, 936.125], atol=1e-9)
     np.testing.assert_allclose(ROBOT.home_pose, [169.3, 0, 504.328, -63.5477, 0], atol=1e-9)

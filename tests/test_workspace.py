@@ -115,7 +115,7 @@ def test_the_complete_example_loads_points_in_file_order_and_in_their_own_form()
     assert workspace.path == Path("example.toml")
 
 
-def test_the_spec_example_flags_the_control_points_it_does_not_define():
+def test_the_reference_example_flags_the_control_points_it_does_not_define():
     workspace, diagnostics = load_text(REFERENCE_EXAMPLE)
     assert workspace is not None
     assert [(d.code, d.line, covered(REFERENCE_EXAMPLE, d)) for d in diagnostics] == [
@@ -133,7 +133,7 @@ def test_an_unmodified_workspace_dumps_byte_for_byte(text: str):
     assert workspace.dumps() == text
 
 
-def test_a_parser_diagnostic_lands_on_the_file_line_of_the_spec_example():
+def test_a_parser_diagnostic_lands_on_the_file_line_of_the_reference_example():
     workspace, _ = load_text(REFERENCE_EXAMPLE)
     assert workspace is not None
     assert (workspace.program_line, workspace.program_column) == (5, 1)

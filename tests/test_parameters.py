@@ -16,18 +16,18 @@ from virbot_tui.cli import _parser
 from virbot_tui.core import PlanParameters
 from virbot_tui.core.parameters import (
     PARAMETERS,
-    ParameterSpec,
+    ParameterRule,
     check_parameter,
-    parameter_specs,
+    parameter_rules,
     parameter_warning,
     validate_parameter,
 )
 from virbot_tui.core.workspace import Parameters, loads_workspace, new_workspace
 
 
-def test_parameter_specs_describe_every_parameter_in_file_order():
-    specs = parameter_specs()
-    assert [spec.name for spec in specs] == [
+def test_parameter_rules_describe_every_parameter_in_file_order():
+    rules = parameter_rules()
+    assert [rule.name for rule in rules] == [
         "elbow",
         "granularity",
         "tension",
@@ -40,9 +40,9 @@ def test_parameter_specs_describe_every_parameter_in_file_order():
         "acceleration",
         "joint_speed",
     ]
-    assert {spec.name for spec in specs} == set(Parameters.__dataclass_fields__)
-    assert all(spec.description for spec in specs)
-    assert {spec.name: spec.default for spec in specs} == {
+    assert {rule.name for rule in rules} == set(Parameters.__dataclass_fields__)
+    assert all(rule.description for rule in rules)
+    assert {rule.name: rule.default for rule in rules} == {
         "elbow": "up",
         "granularity": 50,
         "tension": 0.5,
@@ -55,7 +55,7 @@ def test_parameter_specs_describe_every_parameter_in_file_order():
         "acceleration": 500.0,
         "joint_speed": 50.0,
     }
-    granularity = next(spec for spec in specs if spec.name == "granularity")
+    granularity = next(rule for rule in rules if rule.name == "granularity")
     assert (granularity.kind, granularity.minimum, granularity.maximum) == (int, 1, 100_000)
 
 
@@ -126,9 +126,9 @@ def test_the_planner_the_workspace_and_the_command_line_read_the_one_table():
     for name in ("elbow", "strategy", "parameterization"):
         assert tuple(run_options[name].choices) == PARAMETERS[name].choices
     new = new_workspace()
-    assert tomllib.loads(new.dumps())["parameters"] == {spec.name: spec.default for spec in parameter_specs()}
-    for spec in parameter_specs():
-        assert spec.description in new.dumps()
+    assert tomllib.loads(new.dumps())["parameters"] == {rule.name: rule.default for rule in parameter_rules()}
+    for rule in parameter_rules():
+        assert rule.description in new.dumps()
 
 
 @pytest.mark.parametrize(
@@ -172,20 +172,20 @@ NUMBERS = st.one_of(
 @settings(max_examples=200, deadline=None)
 @given(name=st.sampled_from(["granularity", "tension", "max_joint_step"]), value=NUMBERS)
 def test_a_number_is_either_a_finite_value_within_its_bounds_or_a_value_error(name: str, value: float):
-    spec = PARAMETERS[name]
+    rule = PARAMETERS[name]
     try:
         stored = check_parameter(name, value)
     except ValueError as error:
         assert str(error).startswith(f"{name} must be ")
         return
-    assert math.isfinite(stored) and spec.minimum <= stored <= spec.maximum
-    assert stored > spec.minimum or not spec.minimum_exclusive
+    assert math.isfinite(stored) and rule.minimum <= stored <= rule.maximum
+    assert stored > rule.minimum or not rule.minimum_exclusive
 
 
 def test_every_number_is_bounded_and_every_bound_is_worded():
     with pytest.raises(ValueError, match="needs both bounds"):
-        ParameterSpec("speed", float, 100.0, "TCP speed in mm/s", minimum=0, minimum_exclusive=True)
-    speed = ParameterSpec("speed", float, 100.0, "mm/s", minimum=0, maximum=1000, maximum_exclusive=True)
+        ParameterRule("speed", float, 100.0, "TCP speed in mm/s", minimum=0, minimum_exclusive=True)
+    speed = ParameterRule("speed", float, 100.0, "mm/s", minimum=0, maximum=1000, maximum_exclusive=True)
     assert speed.expectation == "a number at least 0 and below 1000"
     assert check_parameter("max_joint_step", 360) == 360.0
     with pytest.raises(ValueError, match="must be a number from -10 to 10, got 10.5"):

@@ -17,7 +17,7 @@ from .. import __version__
 
 if TYPE_CHECKING:
     from ..core.diagnostics import Diagnostic
-    from ..core.parameters import ParameterSpec
+    from ..core.parameters import ParameterRule
     from ..core.workspace import Workspace
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
@@ -68,13 +68,13 @@ def load(path: str) -> tuple[Workspace, list[Diagnostic]]:
     return workspace, diagnostics
 
 
-def parameter_type(spec: ParameterSpec) -> Callable[[str], object]:
-    """An argparse type reading an option as the app reads the parameter ``spec`` (``core.parameters``),
+def parameter_type(rule: ParameterRule) -> Callable[[str], object]:
+    """An argparse type reading an option as the app reads the parameter ``rule`` (``core.parameters``),
     with the core's message if invalid."""
 
     def read(text: str) -> object:
         try:
-            return spec.check(spec.read(text))
+            return rule.check(rule.read(text))
         except ValueError as error:
             raise argparse.ArgumentTypeError(str(error)) from None
 

@@ -64,15 +64,15 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "status, t); default: from the --out suffix, else csv",
     )
     for name, metavar in RUN_PARAMETERS.items():
-        spec = PARAMETERS[name]
-        if spec.choices:
-            run.add_argument(f"--{name}", choices=spec.choices, help=f"{spec.description} (overrides the file's)")
+        rule = PARAMETERS[name]
+        if rule.choices:
+            run.add_argument(f"--{name}", choices=rule.choices, help=f"{rule.description} (overrides the file's)")
         else:
             run.add_argument(
                 f"--{name}",
-                type=parameter_type(spec),
+                type=parameter_type(rule),
                 metavar=metavar,
-                help=f"{spec.description}: {spec.expectation} (overrides the file's)",
+                help=f"{rule.description}: {rule.expectation} (overrides the file's)",
             )
     run.set_defaults(handler=run_program)
 

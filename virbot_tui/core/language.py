@@ -26,7 +26,7 @@ from typing import Literal
 
 from .diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, shown_name, sort_key
 from .lexer import KEYWORDS, Token, tokenize
-from .parameters import PARAMETERS, WAIT_SECONDS, ParameterSpec
+from .parameters import PARAMETERS, WAIT_SECONDS, ParameterRule
 from .statements import (
     APPROACH_NAMES,
     Approach,
@@ -50,7 +50,7 @@ HighlightKind = Literal["command", "approach", "point", "number", "comment", "pu
 
 _EXPECTED_COMMANDS = f"{', '.join(KEYWORDS[:-1])} or {KEYWORDS[-1]}"
 # The value each statement with one takes: what it is, its unit, the range it is checked against, an example.
-_VALUES: dict[str, tuple[str, str, str, ParameterSpec, str]] = {
+_VALUES: dict[str, tuple[str, str, str, ParameterRule, str]] = {
     "SPEED": ("a TCP speed in mm/s", "the speed", "mm/s", PARAMETERS["speed"], "SPEED 50;"),
     "WAIT": ("a time in seconds", "the time", "s", WAIT_SECONDS, "WAIT 1.5;"),
 }
@@ -245,7 +245,7 @@ class Parser:
     def with_value(self, keyword: Token, arguments: list[Token], span: Span) -> SetSpeed | Wait | None:
         """``SPEED <mm/s>;`` or ``WAIT <seconds>;``: one number, within its range."""
         command = keyword.text.upper()
-        what, noun, unit, spec, example = _VALUES[command]
+        what, noun, unit, rule, example = _VALUES[command]
         if not arguments:  # where the number is missing
             self.report(self.span_after(keyword), "syntax", f"{command} needs {what}", f"write for example '{example}'")
             return None
@@ -272,13 +272,13 @@ class Parser:
         self.roles[token.offset] = "number"
         value = float(token.text)
         try:
-            value = spec.check(value)
+            value = rule.check(value)
         except ValueError:
             self.roles[token.offset] = "error"
             self.report(
                 self.span_of(token),
                 "invalid-parameter",
-                f"{command} {shown_name(token.text, quote='')}: {noun} must be {spec.expectation} {unit}",
+                f"{command} {shown_name(token.text, quote='')}: {noun} must be {rule.expectation} {unit}",
                 f"write for example '{example}'",
             )
             return None

@@ -38,7 +38,7 @@ ParameterValue = str | int | float | bool
 
 
 @dataclass(frozen=True, slots=True)
-class ParameterSpec:
+class ParameterRule:
     """One parameter: its type, default, allowed values and meaning.
 
     ``kind`` is str (one of ``choices``), bool, int or float. A number lies within ``minimum`` …
@@ -131,13 +131,13 @@ _FALSE_WORDS = frozenset({"false", "no", "off", "0"})
 _INTEGER_TEXT = re.compile(r"[+\-]?[0-9]{1,18}\Z")  # longer is out of range anyway
 
 
-PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
+PARAMETERS: Mapping[str, ParameterRule] = MappingProxyType(
     {
-        spec.name: spec
-        for spec in (
-            ParameterSpec("elbow", str, "up", "elbow up or down when solving Cartesian poses", choices=ELBOWS),
-            ParameterSpec("granularity", int, 50, "samples per curve segment", minimum=1, maximum=MAX_GRANULARITY),
-            ParameterSpec(
+        rule.name: rule
+        for rule in (
+            ParameterRule("elbow", str, "up", "elbow up or down when solving Cartesian poses", choices=ELBOWS),
+            ParameterRule("granularity", int, 50, "samples per curve segment", minimum=1, maximum=MAX_GRANULARITY),
+            ParameterRule(
                 "tension",
                 float,
                 0.5,
@@ -148,14 +148,14 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 unusual="the curve may overshoot or loop between control points",
                 unusual_hint="0.5 is the standard curve",
             ),
-            ParameterSpec(
+            ParameterRule(
                 "parameterization",
                 str,
                 "uniform",
                 "GS knots: uniform (the paper's), centripetal (no loops) or chordal",
                 choices=PARAMETERIZATIONS,
             ),
-            ParameterSpec(
+            ParameterRule(
                 "max_joint_step",
                 float,
                 10.0,
@@ -164,16 +164,16 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 minimum_exclusive=True,
                 maximum=360,
             ),
-            ParameterSpec("ghost_gripper", bool, True, "draw the gripper's target pose as a ghost"),
-            ParameterSpec("show_tcp", bool, True, "mark the tool centre point in the views"),
-            ParameterSpec(
+            ParameterRule("ghost_gripper", bool, True, "draw the gripper's target pose as a ghost"),
+            ParameterRule("show_tcp", bool, True, "mark the tool centre point in the views"),
+            ParameterRule(
                 "strategy",
                 str,
                 "two-pass",
                 "two-pass: validate the whole path first; fused: stream it in chunks",
                 choices=STRATEGIES,
             ),
-            ParameterSpec(
+            ParameterRule(
                 "speed",
                 float,
                 100.0,
@@ -181,7 +181,7 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 minimum=MIN_SPEED,
                 maximum=ER4PC_TABLE["max_tcp_speed"],
             ),
-            ParameterSpec(
+            ParameterRule(
                 "acceleration",
                 float,
                 500.0,
@@ -189,7 +189,7 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
                 minimum=MIN_ACCELERATION,
                 maximum=MAX_ACCELERATION,
             ),
-            ParameterSpec(
+            ParameterRule(
                 "joint_speed",
                 float,
                 50.0,
@@ -203,19 +203,19 @@ PARAMETERS: Mapping[str, ParameterSpec] = MappingProxyType(
 
 
 # The value of a WAIT statement: not a workspace parameter, but checked and explained as one.
-WAIT_SECONDS = ParameterSpec(
+WAIT_SECONDS = ParameterRule(
     "WAIT", float, 0.0, "seconds the arm keeps still", minimum=0, maximum=3600, minimum_exclusive=False
 )
 
 # The options of ``virbot export`` (REFERENCE §8): not workspace parameters, but read, checked and explained as
 # them. A rate up to what a ros2_control loop runs at; a tolerance from a hundredth of a millimetre (finer than
 # the arm repeats) to 50 mm.
-EXPORT_RATE = ParameterSpec(
+EXPORT_RATE = ParameterRule(
     "rate", float, 100.0, "rows per second of the fixed-rate CSV (Hz)", minimum=0.1, maximum=1000
 )
 # The CSV's rows: ten million (about 1.2 GB, 28 hours at 100 Hz) unless raised, up to 10^12; a plan's size is the
 # planner's, but a rate times a long WAIT is not.
-EXPORT_MAX_ROWS = ParameterSpec(
+EXPORT_MAX_ROWS = ParameterRule(
     "max_rows",
     int,
     10_000_000,
@@ -223,7 +223,7 @@ EXPORT_MAX_ROWS = ParameterSpec(
     minimum=1,
     maximum=10**12,
 )
-EXPORT_TOLERANCE = ParameterSpec(
+EXPORT_TOLERANCE = ParameterRule(
     "tolerance",
     float,
     1.0,
@@ -233,26 +233,26 @@ EXPORT_TOLERANCE = ParameterSpec(
 )
 
 
-def parameter_specs() -> tuple[ParameterSpec, ...]:
+def parameter_rules() -> tuple[ParameterRule, ...]:
     """Every parameter, in file order."""
     return tuple(PARAMETERS.values())
 
 
-def parameter_spec(name: str) -> ParameterSpec:
+def parameter_rule(name: str) -> ParameterRule:
     """The parameter called ``name``, or EditRefused naming the parameters there are."""
     if not isinstance(name, str):
         raise EditRefused(f"a parameter name is text, got {show_value(name)}; known: {', '.join(PARAMETERS)}")
-    spec = PARAMETERS.get(name)
-    if spec is None:
+    rule = PARAMETERS.get(name)
+    if rule is None:
         suggestion = did_you_mean(name, PARAMETERS)
         also = f" (did you mean {suggestion}?)" if suggestion else ""
         raise EditRefused(f"unknown parameter {shown_name(str(name))}{also}; known: {', '.join(PARAMETERS)}")
-    return spec
+    return rule
 
 
 def check_parameter(name: str, value: object) -> ParameterValue:
     """A value from a file or the API, as parameter ``name`` stores it, or EditRefused saying why not."""
-    return parameter_spec(name).check(value)
+    return parameter_rule(name).check(value)
 
 
 def validate_parameter(name: str, raw_value: object) -> ParameterValue:
@@ -261,19 +261,19 @@ def validate_parameter(name: str, raw_value: object) -> ParameterValue:
     Strings are read as a user types them ("50", "0.5", "true", "UP"); other values must already have
     the right type (integers are accepted for numbers).
     """
-    spec = parameter_spec(name)
-    return spec.check(spec.read(raw_value) if isinstance(raw_value, str) else raw_value)
+    rule = parameter_rule(name)
+    return rule.check(rule.read(raw_value) if isinstance(raw_value, str) else raw_value)
 
 
 def parameter_warning(name: str, value: ParameterValue) -> str | None:
     """A warning about a valid but unusual value (tension outside 0…1), or None."""
-    spec = parameter_spec(name)
-    if spec.usual_range is None or not isinstance(value, numbers.Real) or isinstance(value, bool):
+    rule = parameter_rule(name)
+    if rule.usual_range is None or not isinstance(value, numbers.Real) or isinstance(value, bool):
         return None
-    low, high = spec.usual_range
+    low, high = rule.usual_range
     if low <= value <= high:
         return None
-    return f"{name} {show_value(value)} is outside the usual {_number_text(low)}…{_number_text(high)}; {spec.unusual}"
+    return f"{name} {show_value(value)} is outside the usual {_number_text(low)}…{_number_text(high)}; {rule.unusual}"
 
 
 def ignored_parameter_warning(values: Mapping[str, ParameterValue]) -> tuple[str, str] | None:
@@ -306,12 +306,12 @@ __all__ = [
     "PARAMETERS",
     "STRATEGIES",
     "WAIT_SECONDS",
-    "ParameterSpec",
+    "ParameterRule",
     "ParameterValue",
     "check_parameter",
     "ignored_parameter_warning",
-    "parameter_spec",
-    "parameter_specs",
+    "parameter_rule",
+    "parameter_rules",
     "parameter_warning",
     "validate_parameter",
 ]

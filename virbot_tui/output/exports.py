@@ -65,9 +65,9 @@ class ExportOptions:
         if not isinstance(self.format, str) or self.format not in EXPORT_FORMATS:
             known = ", ".join(EXPORT_FORMATS)
             raise ValueError(f"ExportOptions: format must be one of {known}, got {visible(show_value(self.format))}")
-        for spec in (EXPORT_TOLERANCE, EXPORT_RATE, EXPORT_MAX_ROWS):
+        for rule in (EXPORT_TOLERANCE, EXPORT_RATE, EXPORT_MAX_ROWS):
             try:
-                object.__setattr__(self, spec.name, spec.check(getattr(self, spec.name)))
+                object.__setattr__(self, rule.name, rule.check(getattr(self, rule.name)))
             except ValueError as error:
                 raise ValueError(f"ExportOptions: {error}") from None
         if not isinstance(self.sim, bool):

@@ -19,7 +19,7 @@ remembers of its file (its byte-order mark and line endings, and the file as rea
 disk) is ``origin``; the parameters' schema is :mod:`virbot_tui.core.parameters`.
 """
 
-from ..parameters import ParameterSpec, ParameterValue, parameter_specs, parameter_warning, validate_parameter
+from ..parameters import ParameterRule, ParameterValue, parameter_rules, parameter_warning, validate_parameter
 from .checks import (
     DEFAULT_PARAMETERS,
     JOINT_NAMES,
@@ -51,7 +51,7 @@ __all__ = [
     "ROBOT_NAME",
     "TOP_LEVEL_KEYS",
     "WORKSPACE_VERSION",
-    "ParameterSpec",
+    "ParameterRule",
     "ParameterValue",
     "Parameters",
     "DiskState",
@@ -65,7 +65,7 @@ __all__ = [
     "load_workspace",
     "loads_workspace",
     "new_workspace",
-    "parameter_specs",
+    "parameter_rules",
     "parameter_warning",
     "save_workspace",
     "validate_parameter",

@@ -13,7 +13,7 @@ from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names
 from ..lexer import KEYWORDS
 from ..parameters import (
     PARAMETERS,
-    ParameterSpec,
+    ParameterRule,
     ParameterValue,
     ignored_parameter_warning,
     parameter_warning,
@@ -223,19 +223,19 @@ class Checker:
     def parameters(self, table: Mapping[str, object]) -> Parameters:
         values: dict[str, ParameterValue] = {}
         for name, raw in table.items():
-            spec = PARAMETERS.get(name)
-            if spec is None:
+            rule = PARAMETERS.get(name)
+            if rule is None:
                 self.unknown_key(("parameters", name), raw, PARAMETERS, "invalid-parameter")
                 continue
             span = self.source.key("parameters", name)
             try:
-                value = spec.check(raw)  # no reading of strings: in a file, 50 and "50" differ
+                value = rule.check(raw)  # no reading of strings: in a file, 50 and "50" differ
             except ValueError as error:
-                self.report(span, "invalid-parameter", str(error), _parameter_hint(spec, raw))
+                self.report(span, "invalid-parameter", str(error), _parameter_hint(rule, raw))
                 continue
             warning = parameter_warning(name, value)
             if warning:
-                self.report(span, "invalid-parameter", warning, spec.unusual_hint, severity="warning")
+                self.report(span, "invalid-parameter", warning, rule.unusual_hint, severity="warning")
             values[name] = value
         ignored = ignored_parameter_warning(values)
         if ignored:
@@ -494,13 +494,13 @@ class Checker:
         return names
 
 
-def _parameter_hint(spec: ParameterSpec, raw: object) -> str:
+def _parameter_hint(rule: ParameterRule, raw: object) -> str:
     """What to write instead of an invalid parameter value: the value unquoted, when that is what it lacks."""
-    if isinstance(raw, str) and spec.kind is not str:
+    if isinstance(raw, str) and rule.kind is not str:
         with suppress(ValueError):
-            value = validate_parameter(spec.name, raw)  # read as typed in: "50" -> 50
-            return f"write it without quotes: {spec.name} = {show_value(value)}"
-    return f"{spec.name}: {spec.description}"
+            value = validate_parameter(rule.name, raw)  # read as typed in: "50" -> 50
+            return f"write it without quotes: {rule.name} = {show_value(value)}"
+    return f"{rule.name}: {rule.description}"
 
 
 def obstacle_name_problem(name: object) -> str | None:

@@ -14,7 +14,7 @@ from ..diagnostics import Diagnostic, show_value, shown_name
 from ..errors import EditRefused, VirbotError
 from ..file_targets import reason, write_atomically
 from ..memory import is_out_of_memory, memory_limits, memory_shortfall
-from ..parameters import ParameterSpec, parameter_specs
+from ..parameters import ParameterRule, parameter_rules
 from .checks import ROBOT_NAME, TOP_LEVEL_KEYS, WORKSPACE_VERSION, Checker
 from .document import NotEditable, Workspace, editing_memory
 from .origin import BYTE_ORDER_MARK, DiskState, TextForm
@@ -350,10 +350,10 @@ def save_workspace(workspace: Workspace, path: Path | str | None = None, *, over
     return target
 
 
-def _parameter_line(spec: ParameterSpec) -> str:
+def _parameter_line(rule: ParameterRule) -> str:
     """``name = default   # meaning: allowed values``, as a new workspace lists its parameters."""
-    assignment = f"{spec.name} = {show_value(spec.default)}"
-    comment = spec.description if spec.kind is bool else f"{spec.description} ({spec.expectation})"
+    assignment = f"{rule.name} = {show_value(rule.default)}"
+    comment = rule.description if rule.kind is bool else f"{rule.description} ({rule.expectation})"
     return f"{assignment:<23} # {comment}\n"
 
 
@@ -370,7 +370,7 @@ program = """
 # max = [350.0, 50.0, 80.0]     # the highest corner
 
 [parameters]
-{"".join(_parameter_line(spec) for spec in parameter_specs())}
+{"".join(_parameter_line(rule) for rule in parameter_rules())}
 [points]
 '''
 

@@ -20,7 +20,7 @@ from textual.widgets import Checkbox, Input, Label, Static
 
 from ...core.diagnostics import show_value
 from ...core.errors import EditRefused
-from ...core.parameters import ParameterSpec, parameter_specs, parameter_warning, validate_parameter
+from ...core.parameters import ParameterRule, parameter_rules, parameter_warning, validate_parameter
 from ...core.workspace import Parameters
 from ..state import edits
 from ..widgets.choice import Choice
@@ -101,43 +101,43 @@ class ParametersPane(Pane):
 
     def compose(self) -> ComposeResult:
         with VerticalScroll(id="parameter-scroll", can_focus=False), Grid(id="parameter-fields"):
-            for spec in parameter_specs():
-                yield Label(spec.name, classes="parameter-label").with_tooltip(spec.description)
-                yield self.field_for(spec)
+            for rule in parameter_rules():
+                yield Label(rule.name, classes="parameter-label").with_tooltip(rule.description)
+                yield self.field_for(rule)
         yield Static(id="parameter-message")
 
-    def field_for(self, spec: ParameterSpec) -> Widget:
-        value = getattr(self._composed, spec.name)
+    def field_for(self, rule: ParameterRule) -> Widget:
+        value = getattr(self._composed, rule.name)
         widget: Widget
-        if spec.choices:
-            widget = Choice([(choice, choice) for choice in spec.choices], value, id=field_id(spec.name))
-        elif spec.kind is bool:
-            widget = Checkbox(show_value(value), value=value, compact=True, id=field_id(spec.name))
+        if rule.choices:
+            widget = Choice([(choice, choice) for choice in rule.choices], value, id=field_id(rule.name))
+        elif rule.kind is bool:
+            widget = Checkbox(show_value(value), value=value, compact=True, id=field_id(rule.name))
         else:
             widget = Input(
                 show_value(value),
                 compact=True,
-                validators=[ParameterValidator(spec.name)],
+                validators=[ParameterValidator(rule.name)],
                 validate_on=["changed", "submitted", "blur"],
-                id=field_id(spec.name),
+                id=field_id(rule.name),
                 select_on_focus=True,
             )
-        widget.tooltip = f"{spec.description} ({spec.expectation})"
+        widget.tooltip = f"{rule.description} ({rule.expectation})"
         return widget
 
     def action_field(self, step: int) -> None:
-        fields = [self.query_one(f"#{field_id(spec.name)}") for spec in parameter_specs()]
+        fields = [self.query_one(f"#{field_id(rule.name)}") for rule in parameter_rules()]
         index = fields.index(self.app.focused) if self.app.focused in fields else 0
         # At once, not after this event (as Widget.focus does): the keys typed next go to that field.
         self.screen.set_focus(fields[min(max(index + step, 0), len(fields) - 1)])
 
     @property
     def main_widget(self) -> Widget:
-        return self.query_one(f"#{field_id(parameter_specs()[0].name)}")
+        return self.query_one(f"#{field_id(parameter_rules()[0].name)}")
 
     def watch_parameters(self, old: Parameters, new: Parameters) -> None:
         """Show the values in force; a field whose value did not change keeps what was typed in it."""
-        changed = [spec.name for spec in parameter_specs() if getattr(old, spec.name) != getattr(new, spec.name)]
+        changed = [rule.name for rule in parameter_rules() if getattr(old, rule.name) != getattr(new, rule.name)]
         for name in changed:
             self.show_value(name)
         asked, self._asked = self._asked, None
@@ -159,12 +159,12 @@ class ParametersPane(Pane):
 
     def on_descendant_focus(self, event: DescendantFocus) -> None:
         """Say what a field is for when the focus comes to it (a tooltip needs a mouse)."""
-        spec = {spec.name: spec for spec in parameter_specs()}.get(parameter_of(event.widget))
-        if spec is not None and not event.widget.has_class("-invalid"):
+        rule = {rule.name: rule for rule in parameter_rules()}.get(parameter_of(event.widget))
+        if rule is not None and not event.widget.has_class("-invalid"):
             # The field is highlighted: its name need not be said. Two lines at most, under the fields.
-            message = f"{spec.description} ({spec.expectation})"
+            message = f"{rule.description} ({rule.expectation})"
             room = 2 * max(self.query_one("#parameter-message").content_size.width, 1)
-            self.say(message if len(message) <= room else spec.description)
+            self.say(message if len(message) <= room else rule.description)
 
     # -- taking values -------------------------------------------------------------------------------------
 

@@ -22,11 +22,6 @@ class PathLaw:
     speed: float
     acceleration: float
 
-    @property
-    def lookahead(self) -> float:
-        """How far ahead (mm) a sample's speed can depend on: twice the braking distance."""
-        return self.speed * self.speed / self.acceleration
-
 
 @dataclass(frozen=True, slots=True)
 class Trapezoid:

@@ -35,7 +35,9 @@ def mapped() -> int:
 
 
 def _environment() -> dict[str, str]:
-    return {**os.environ, "PYTHONPATH": str(REPOSITORY)}
+    # glibc reserves 64 MiB of address space for each thread's malloc arena, and OpenBLAS buffers for each of
+    # its threads: under ulimit -v, how many threads happened to allocate, not the path, would decide.
+    return {**os.environ, "PYTHONPATH": str(REPOSITORY), "MALLOC_ARENA_MAX": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
 def limited(arguments: list[str], limit: int, cwd: Path) -> subprocess.CompletedProcess:

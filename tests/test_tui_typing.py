@@ -32,11 +32,11 @@ TICKS = [0, 1, 2, 3, 5, 8]
 
 
 def key_events(keys: str | list[str]) -> list[events.Key]:
-    """Characters (``\\r``: enter) or key names, as the terminal driver makes them."""
+    """Characters (``\\r``: enter, ``\\n``: a line feed) or key names, as the terminal driver makes them."""
     made = []
     for key in keys:
         if len(key) == 1:
-            name = {";": "semicolon", " ": "space", ".": "full_stop", "\r": "enter"}.get(key, key)
+            name = {";": "semicolon", " ": "space", ".": "full_stop", "\r": "enter", "\n": "ctrl+j"}.get(key, key)
             made.append(events.Key(name, key))
         else:
             made.append(events.Key(key, None))
@@ -97,6 +97,17 @@ async def test_lines_typed_in_a_burst_stay_as_typed_in_their_order(app_pilot, ti
     assert editor.text == expected == await plain_text_area(PROGRAM, (0, len(PROGRAM)), TYPED, ticks)
     assert expected == await plain_text_area(PROGRAM, (0, len(PROGRAM)), TYPED, None)
     assert app_pilot.app.session.program_text == expected
+    assert editor.cursor_location == (6, len("HOME;"))
+
+
+@pytest.mark.parametrize("ticks", [0, 3])
+@pytest.mark.app(program=PROGRAM)
+async def test_lines_pasted_with_line_feeds_stay_lines(app_pilot, ticks):
+    """A paste the terminal does not bracket, or tmux's ``send-keys -l``, sends each new line as a line feed
+    (ctrl+j), not a carriage return: each is a new line, as enter is, not dropped (which joined the lines)."""
+    pasted = TYPED.replace("\r", "\n")
+    editor = await typed_in_the_app(app_pilot, (0, len(PROGRAM)), pasted, ticks)
+    assert editor.text == PROGRAM + pasted == app_pilot.app.session.program_text
     assert editor.cursor_location == (6, len("HOME;"))
 
 

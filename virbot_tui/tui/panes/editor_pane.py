@@ -141,6 +141,13 @@ class ProgramEditor(InlineBindings, TextArea):
         if self.run_active and event.key in RATE_KEYS:
             event.prevent_default()
             event.stop()
+        elif event.key == "ctrl+j" and not self.read_only:
+            # A line feed is how lines arrive from a paste the terminal does not bracket, or tmux's send-keys:
+            # Textual names it ctrl+j, which a TextArea drops, joining the lines. It is a new line, as enter is.
+            event.prevent_default()
+            event.stop()
+            self._restart_blink()
+            self._replace_via_keyboard("\n", *self.selection)
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)

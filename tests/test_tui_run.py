@@ -199,6 +199,23 @@ async def test_the_editor_types_the_rate_keys_except_while_a_run_plays(app_pilot
 
 
 @pytest.mark.app(clock=FakeClock())
+async def test_in_the_editor_the_footer_shows_the_rate_keys_while_a_run_plays_and_not_after(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    footer = app.query_one(Footer)
+
+    async def footer_says() -> str:
+        await pilot.pause()
+        return " ".join(str(label.render()) for label in footer.query("FooterLabel"))
+
+    await pilot.press("f4")
+    assert "Playback" not in await footer_says()  # < and > are typed into the program
+    await pilot.press("f7")
+    assert app.playback.runner.active and "Playback ×1" in await footer_says()
+    await pilot.press("f8")
+    assert not app.playback.runner.active and "Playback" not in await footer_says()
+
+
+@pytest.mark.app(clock=FakeClock())
 async def test_typing_during_a_run_stops_it_and_the_status_tells_of_the_program_typed(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f4", "f7")

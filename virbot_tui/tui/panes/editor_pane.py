@@ -425,7 +425,11 @@ class EditorPane(Pane):
         editor = self.editor
         row = state.line - self.program.line
         inside = 0 <= row < editor.document.line_count
-        editor.run_active = state.phase in ("running", "paused")
+        active = state.phase in ("running", "paused")
+        if active != editor.run_active:
+            editor.run_active = active
+            # < and > are the run's while it plays, text when it does not: the footer shows them or not.
+            self.app.refresh_bindings()
         editor.set_running_row(row if editor.run_active and inside else None)
         if state.phase == "failed" and inside:
             editor.move_cursor((row, 0))

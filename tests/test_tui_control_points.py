@@ -138,10 +138,8 @@ async def test_validation_colours_rows_green_and_red_with_the_reason(app_pilot, 
     assert listed[4][1] == "✗ out of reach"  # short enough for the column; the reason in full is below
     assert green.color != red.color
     await app_pilot.press("v")
-    assert any(
-        "1 of 5 control points cannot be reached with approach FRONT, elbow up" in message and FAR_REASON in message
-        for message in messages(app)
-    )
+    # the reason on a line of its own under the count, as the toast shows it (not a "\\n" in one line)
+    assert f"1 of 5 control points cannot be reached with approach FRONT, elbow up:\n{FAR_REASON}" in messages(app)
     assert " ".join(shown(app, "#control-points-summary").split()) == FAR_REASON
 
 

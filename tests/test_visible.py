@@ -2,7 +2,7 @@
 
 import pytest
 
-from virbot_tui.core.visible import visible, visible_lines
+from virbot_tui.core.visible import ShownLines, visible, visible_lines
 
 LINE_BREAKS = ["\n", "\r", "\v", "\f", "\x1c", "\x1d", "\x1e", "\x85", "\u2028", "\u2029"]
 
@@ -28,3 +28,8 @@ def test_printable_text_is_left_as_it_is():
 
 def test_visible_lines_keeps_new_lines_and_tabs():
     assert visible_lines("GS UP P1;\x1b[31m\n\tHOME;\r") == "GS UP P1;\\x1b[31m\n\tHOME;\\r"
+
+
+def test_shown_lines_break_between_their_lines_only():
+    shown = ShownLines.of(["2 points cannot be reached:", "Q\nR\x1b[31m is out of reach", "P2 is out of reach"])
+    assert shown.split("\n") == ["2 points cannot be reached:", "Q\\nR\\x1b[31m is out of reach", "P2 is out of reach"]

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import unicodedata
 
-__all__ = ["hidden_characters", "visible", "visible_in_place", "visible_lines"]
+__all__ = ["ShownLines", "hidden_characters", "visible", "visible_in_place", "visible_lines"]
 
 # Control characters, format characters (bidi overrides, zero-width joiners), line and paragraph separators,
 # surrogates, private-use and unassigned code points: nothing a person can see or a format can take raw.
@@ -54,6 +54,15 @@ def visible_lines(text: str) -> str:
     if text.isprintable():
         return text
     return "\n".join("\t".join(visible(part) for part in line.split("\t")) for line in text.split("\n"))
+
+
+class ShownLines(str):
+    """A message of several lines, each made ``visible``: its line breaks are the message's own, and a shower
+    that spells out everything else keeps them (``ShownLines.of(["3 points cannot be reached:", reason])``)."""
+
+    @classmethod
+    def of(cls, lines: list[str]) -> ShownLines:
+        return cls("\n".join(map(visible, lines)))
 
 
 # The Unicode "control pictures": one printable symbol for each C0 control (␛ for ESC) and for DEL.

@@ -30,7 +30,7 @@ from .. import __version__
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
 from ..core.errors import EditRefused, describe_bug
-from ..core.visible import visible
+from ..core.visible import ShownLines, visible
 from ..core.workspace import Parameters
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
@@ -203,9 +203,10 @@ class VirbotApp(App[int]):
     ) -> None:
         """Tell the user something in a toast: one at a time, the newest (eight quick undos would cover half
         the panes otherwise), with file and point names' escape sequences spelt out and no markup read in them
-        unless asked for."""
+        unless asked for (a :class:`ShownLines` message keeps its line breaks: each line is already visible)."""
         self.clear_notifications()
-        super().notify(visible(message), title=visible(title), severity=severity, timeout=timeout, markup=markup)
+        shown = message if isinstance(message, ShownLines) else visible(message)
+        super().notify(shown, title=visible(title), severity=severity, timeout=timeout, markup=markup)
 
     # -- the state sent down -----------------------------------------------------------------------------------
 

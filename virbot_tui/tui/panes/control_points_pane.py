@@ -24,6 +24,7 @@ from textual.widgets import Label
 from ...core import Approach, TaughtPoint
 from ...core.diagnostics import counted
 from ...core.language import MIN_GS_POINTS
+from ...core.visible import ShownLines
 from ...core.workspace import Parameters
 from ..dialogs.screens import prompt
 from ..state import edits
@@ -405,10 +406,16 @@ class ControlPointsPane(Pane):
         elif draft is None:
             self.notify("still checking: try again in a moment")
         elif draft.unreachable:
-            details = "\n".join(reason for _, reason in draft.unreachable[:6])
+            more = len(draft.unreachable) - 6
             self.notify(
-                f"{len(draft.unreachable)} of {count} control points cannot be reached with "
-                f"approach {draft.approach.value}, elbow {draft.elbow}:\n{details}",
+                ShownLines.of(
+                    [
+                        f"{len(draft.unreachable)} of {count} control points cannot be reached with "
+                        f"approach {draft.approach.value}, elbow {draft.elbow}:",
+                        *(reason for _, reason in draft.unreachable[:6]),
+                        *([f"… and {more} more"] if more > 0 else []),
+                    ]
+                ),
                 severity="error",
             )
         else:

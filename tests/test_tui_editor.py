@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 from textual.widgets import OptionList
-from tui_helpers import burst, settle, shown
+from tui_helpers import burst, screen_lines, settle, shown
 
 from virbot_tui.tui import app as app_module
 from virbot_tui.tui.panes.editor_pane import EditorPane, ProgramEditor
@@ -202,3 +202,23 @@ async def test_a_failure_lists_what_it_causes_folded_under_it_and_the_line_after
     assert folded[-1].endswith("[joint-jump]")
     assert any(prompt.startswith("8:1 ▲ not checked: ") for prompt in prompts)
     assert app.query_one(EditorPane).border_subtitle.startswith("1 error · ")
+
+
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)])
+@pytest.mark.app(program="GP P6;\nHOME now;\nGP FRONT FAR;\n")
+async def test_the_highlighted_problem_is_read_whole_under_the_list_where_its_line_cuts_it_off(app_pilot, size):
+    app, pilot = app_pilot.app, app_pilot
+    await pilot.resize_terminal(*size)
+    await settle(pilot)
+    await pilot.press("f4", "tab", "down")  # the list, its first problem
+    listing = app.query_one("#diagnostics", OptionList)
+    assert listing.highlighted == 0
+    assert " ".join(shown(app, "#diagnostic-hint").split()) == "hint: write 'HOME;'"  # whole in the list already
+    await pilot.press("down")
+    await pilot.pause()
+    far = "8:10 ✗ FAR is out of reach with approach FRONT, elbow up: 298.5 mm too far [unreachable-point]"
+    assert listing.region.width < len(far)  # the list's line cuts it off …
+    hint = "hint: move the point toward the arm's working range, or choose another approach"
+    read = " ".join(shown(app, "#diagnostic-hint").split())
+    assert read.startswith(f"{far} ↳ 8:1 joint 3 (elbow) jumps") and read.endswith(hint)  # … read whole under it
+    assert screen_lines(app.query_one("#diagnostic-hint"))[-1].rstrip().endswith("approach")  # on screen, not cut

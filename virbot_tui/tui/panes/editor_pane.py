@@ -15,6 +15,7 @@ from collections import defaultdict
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+from rich.cells import cell_len
 from rich.segment import Segment
 from rich.text import Text
 from textual import events, on
@@ -289,6 +290,12 @@ def diagnostic_prompt(diagnostic: Diagnostic, file_name: str = "") -> Text:
     return text
 
 
+def cut_off(prompt: Text, listing: OptionList) -> bool:
+    """Whether a line of the option's prompt is too long for the list, which cuts it off (one line a problem)."""
+    room = listing.scrollable_content_region.width - listing.get_component_styles("option-list--option").padding.width
+    return max(map(cell_len, prompt.plain.split("\n"))) > room
+
+
 class DiagnosticsList(OptionList):
     """The program's problems; enter puts the cursor on the chosen one."""
 
@@ -330,9 +337,10 @@ class EditorPane(Pane):
         padding: 0;
     }
     #diagnostic-hint {
-        height: 1;
-        text-wrap: nowrap;
-        text-overflow: ellipsis;
+        /* the highlighted problem's hint, wrapped, under its whole text when the list's line cuts it off
+           (at 80×24 most are): read in full without leaving the app */
+        height: auto;
+        max-height: 8;
         padding: 0 1;
         color: $text-muted;
     }
@@ -436,17 +444,26 @@ class EditorPane(Pane):
 
     # -- diagnostics -----------------------------------------------------------------------------------------
 
+    def on_resize(self, event: events.Resize) -> None:
+        self.call_after_refresh(self.show_hint)  # wider or narrower: another problem's line may be cut off
+
     @on(OptionList.OptionHighlighted, "#diagnostics")
     def show_hint(self) -> None:
-        index = self.query_one("#diagnostics", DiagnosticsList).highlighted
+        listing = self.query_one("#diagnostics", DiagnosticsList)
+        index = listing.highlighted
         diagnostics = self.diagnostics
+        text = Text()
         if not diagnostics:
             text = Text("✓ no problems" if self.plan else "checking…")
-        elif index is not None and index < len(diagnostics) and diagnostics[index].hint:
-            text = Text(f"hint: {diagnostics[index].hint}", style="italic")
-        else:
-            text = Text("line:column of the file, as the gutter counts · enter: go there · ctrl+n: the next one")
-        self.query_one("#diagnostic-hint", Static).update(text, layout=False)
+        elif index is not None and index < len(diagnostics):
+            prompt = listing.get_option_at_index(index).prompt
+            if isinstance(prompt, Text) and cut_off(prompt, listing):
+                text = prompt.copy()
+            if diagnostics[index].hint:
+                text.append(f"{chr(10) if text else ''}hint: {diagnostics[index].hint}", style="italic")
+        if not text:
+            text = Text("line:column of the file, as in the gutter · enter: go there · ctrl+n: next")
+        self.query_one("#diagnostic-hint", Static).update(text)
 
     @on(OptionList.OptionSelected, "#diagnostics")
     def diagnostic_chosen(self, event: OptionList.OptionSelected) -> None:

@@ -19,7 +19,7 @@ from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
 from virbot_tui.tui.benchmark import build_workspace, time_edits, time_frames
 from virbot_tui.tui.commands import INTRODUCTION, ActionsProvider, all_actions
-from virbot_tui.tui.dialogs.screens import HelpScreen
+from virbot_tui.tui.dialogs.screens import Choice, ConfirmScreen, HelpScreen
 from virbot_tui.tui.panes.editor_pane import ProgramEditor
 from virbot_tui.tui.panes.pane import Pane
 from virbot_tui.tui.panes.preview_pane import PreviewPane
@@ -238,3 +238,18 @@ async def test_the_workspace_s_obstacles_reach_the_preview_and_the_go_to_form(wo
             pilot.app.screen.query_one(f"#field-{index}").value = value
         await pilot.press("enter")
         assert "box 'jig'" in str(pilot.app.screen.query_one("#form-error").render())
+
+
+@pytest.mark.app(size=(80, 24))
+async def test_at_80x24_a_long_question_scrolls_and_its_answers_stay_on_screen(app_pilot):
+    pilot = app_pilot
+    message = "\n".join(f"cell.toml:{line}:1: error[syntax]: a problem of the file" for line in range(30))
+    await pilot.app.push_screen(ConfirmScreen("The file could not be opened", message, [Choice("OK", None)]))
+    await pilot.pause()
+    screen = pilot.app.screen
+    button = screen.query_one("Button")
+    assert screen.region.contains_region(button.region)
+    assert screen.query_one(".dialog-box").region.contains_region(button.region)
+    assert screen.query_one(".dialog-message").parent.max_scroll_y > 0  # the rest is read by scrolling
+    await pilot.press("enter")
+    assert pilot.app.screen is not screen

@@ -78,3 +78,24 @@ async def test_a_program_with_errors_is_not_exported_and_the_dialog_says_why(app
     await pilot.press("escape")
     await settle(pilot)
     assert not isinstance(pilot.app.screen, ExportScreen)
+
+
+@pytest.mark.app(program="GP P6;\nGP FAR;\nGP P6;\nGP FRONT FAR;\nGP P6;\nGP UP FAR;\n", size=(80, 24))
+async def test_at_80x24_the_refusal_scrolls_inside_the_dialog_and_its_buttons_stay_on_screen(app_pilot, tmp_path):
+    pilot = app_pilot
+    await pilot.press("f9")
+    await choose(pilot, 0, tmp_path / "robot.yaml")
+    screen = pilot.app.screen
+    assert isinstance(screen, ExportScreen)
+    await pilot.pause()
+    said = screen.query_one("#form-error")
+    part = said.parent
+    assert said.size.height > part.size.height > 0  # longer than the room the dialog has: it scrolls …
+    box = screen.query_one(".dialog-box").region
+    for button in screen.query("Button"):  # … and Export and Cancel are whole inside the box, on the screen
+        assert box.contains_region(button.region) and screen.region.contains_region(button.region)
+    await pilot.press("tab")  # from the file (typed in) to the refusal, to read the rest
+    assert screen.focused is part
+    await pilot.press("pagedown")
+    await pilot.pause()
+    assert part.scroll_y > 0

@@ -22,7 +22,7 @@ from ...core.visible import visible_lines
 from ...output.exports import EXPORT_FORMATS, ExportOptions, ExportRefused, export_checked
 from ..widgets.choice import Choice
 from ..widgets.visible_input import VisibleInput
-from .screens import Dialog, PathSuggester
+from .screens import Dialog, DialogScroll, PathSuggester
 
 if TYPE_CHECKING:
     from ..app import VirbotApp
@@ -73,7 +73,8 @@ class ExportScreen(Dialog):
                     compact=True,
                     id="export-path",
                 )
-            yield Static("", id="form-error", classes="dialog-error")
+            with DialogScroll():
+                yield Static("", id="form-error", classes="dialog-error")
             with Horizontal(classes="dialog-buttons"):
                 yield Button("Export", variant="primary", id="ok")
                 yield Button("Cancel", id="cancel")

@@ -33,10 +33,47 @@ class Choice:
     variant: ButtonVariant = "default"
 
 
+class DialogScroll(VerticalScroll):
+    """The part of a dialog that may be longer than the screen has room for (a message listing problems, what
+    a form refuses): it scrolls within what the dialog's other parts leave, so that the answers stay on screen,
+    and takes the focus (to scroll it: page up, page down) only when it has more than it shows."""
+
+    DEFAULT_CSS = """
+    DialogScroll {
+        height: auto;
+    }
+    """
+
+    def allow_focus(self) -> bool:
+        return self.max_scroll_y > 0
+
+
 class Dialog(ModalScreen[Any]):
     """A modal screen of the app's. Its styles are read when the first dialog opens, not before the first frame."""
 
     CSS_PATH = "screens.tcss"
+    BOX_HEIGHT = 0.9  # of the screen: .dialog-box's max-height
+
+    def on_mount(self) -> None:
+        self.call_after_refresh(self.fit_scroll)
+
+    def on_resize(self) -> None:
+        self.call_after_refresh(self.fit_scroll)
+
+    def fit_scroll(self) -> None:
+        """Give the dialog's scrolling part what the box has left below its most: the box's other parts and
+        its border and padding are never pushed off the screen (an 80×24 terminal hid the answers)."""
+        for box in self.query(".dialog-box"):
+            part = next((child for child in box.children if isinstance(child, DialogScroll)), None)
+            if part is None:
+                continue
+            others = sum(
+                child.outer_size.height + child.styles.margin.height
+                for child in box.children
+                if child is not part and child.display
+            )
+            room = int(self.size.height * self.BOX_HEIGHT) - box.styles.gutter.height - others
+            part.styles.max_height = max(room, 2)
 
 
 class ConfirmScreen(Dialog):
@@ -62,7 +99,8 @@ class ConfirmScreen(Dialog):
     def compose(self) -> ComposeResult:
         with Vertical(classes="dialog-box") as box:
             box.border_title = self.dialog_title
-            yield Static(Text(visible_lines(self.message)), classes="dialog-message")  # a name is not markup
+            with DialogScroll():
+                yield Static(Text(visible_lines(self.message)), classes="dialog-message")  # a name is not markup
             with Horizontal(classes="dialog-buttons"):
                 for index, choice in enumerate(self.choices):
                     yield Button(choice.label, variant=choice.variant, id=f"choice-{index}")  # type: ignore[arg-type]
@@ -171,7 +209,8 @@ class FormScreen(Dialog):
                         compact=True,
                         id=f"field-{index}",
                     )
-            yield Static("", id="form-error", classes="dialog-error")
+            with DialogScroll():
+                yield Static("", id="form-error", classes="dialog-error")
             with Horizontal(classes="dialog-buttons"):
                 yield Button("OK", variant="primary", id="ok")
                 yield Button("Cancel", id="cancel")

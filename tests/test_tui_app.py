@@ -250,6 +250,10 @@ async def test_at_80x24_a_long_question_scrolls_and_its_answers_stay_on_screen(a
     button = screen.query_one("Button")
     assert screen.region.contains_region(button.region)
     assert screen.query_one(".dialog-box").region.contains_region(button.region)
-    assert screen.query_one(".dialog-message").parent.max_scroll_y > 0  # the rest is read by scrolling
+    assert screen.query_one(".dialog-message").max_scroll_y > 0  # the rest is read by scrolling
     await pilot.press("enter")
     assert pilot.app.screen is not screen
+    await pilot.app.push_screen(ConfirmScreen("Quit", "cell.toml has unsaved changes.", [Choice("OK", None)]))
+    await pilot.pause()
+    short = pilot.app.screen
+    assert short.query_one("Button").region.y - short.query_one(".dialog-message").region.bottom == 1  # one line

@@ -72,7 +72,9 @@ class Dialog(ModalScreen[Any]):
                 for child in box.children
                 if child is not part and child.display
             )
-            room = int(self.size.height * self.BOX_HEIGHT) - box.styles.gutter.height - others
+            room = (
+                int(self.size.height * self.BOX_HEIGHT) - box.styles.gutter.height - others - part.styles.margin.height
+            )
             part.styles.max_height = max(room, 2)
 
 
@@ -99,8 +101,8 @@ class ConfirmScreen(Dialog):
     def compose(self) -> ComposeResult:
         with Vertical(classes="dialog-box") as box:
             box.border_title = self.dialog_title
-            with DialogScroll():
-                yield Static(Text(visible_lines(self.message)), classes="dialog-message")  # a name is not markup
+            with DialogScroll(classes="dialog-message"):  # its margin outside, where it meets the buttons'
+                yield Static(Text(visible_lines(self.message)))  # a name is not markup
             with Horizontal(classes="dialog-buttons"):
                 for index, choice in enumerate(self.choices):
                     yield Button(choice.label, variant=choice.variant, id=f"choice-{index}")  # type: ignore[arg-type]

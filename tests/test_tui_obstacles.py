@@ -94,7 +94,7 @@ async def test_a_bad_box_is_refused_in_place_and_nothing_changes(app_pilot):
     await fill(pilot, "clamp", "360 -140", "400 -100 320")
     assert "three numbers" in str(app.screen.query_one("#form-error").render())
     await fill(pilot, "clamp", "360 -140 400", "400 -100 320")
-    assert "below" in str(app.screen.query_one("#form-error").render())
+    assert str(app.screen.query_one("#form-error").render()).startswith("min z 400 is not below max z 320 mm")
     await fill(pilot, "  ", "360 -140 250", "400 -100 320")
     assert "name" in str(app.screen.query_one("#form-error").render())
     assert isinstance(app.screen, FormScreen) and app.session.workspace.obstacles == ()

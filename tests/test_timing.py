@@ -272,6 +272,48 @@ def test_a_clock_fed_row_by_row_gives_the_bits_of_one_fed_at_once():
     np.testing.assert_array_equal(times[0], times[2])
 
 
+def _line_rows(start: np.ndarray, end: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    pose = start + (np.arange(1, n + 1) / n)[:, None] * (end - start)
+    return pose, ROBOT.ik(pose).joints
+
+
+def _clock_from(start: np.ndarray, n: int) -> Clock:
+    return Clock([PathLaw(100.0, 200.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
+
+
+def test_clocks_fed_in_turn_in_one_thread_give_the_bits_of_each_fed_alone():
+    # the clocks of a thread share its kernels' work arrays: nothing in them may outlive a call
+    n = 20_000
+    lines = [
+        (np.array([100.0, -250.0, 400.0, -90.0, 0.0]), np.array([100.0, 250.0, 400.0, -90.0, 0.0])),
+        (np.array([380.0, 0.0, 350.0, -30.0, 0.0]), np.array([200.0, 300.0, 200.0, -60.0, 90.0])),
+    ]
+    rows = [_line_rows(start, end, n) for start, end in lines]
+    alone = []
+    for (start, _), (pose, joints) in zip(lines, rows, strict=True):
+        t = np.full(n, np.nan)
+        _clock_from(start, n).feed(pose, joints, t)
+        alone.append(t)
+    clocks = [_clock_from(start, n) for start, _ in lines]
+    in_turn = [np.full(n, np.nan) for _ in lines]
+    for a in range(0, n, 7_001):
+        for clock, (pose, joints), t in zip(clocks, rows, in_turn, strict=True):
+            clock.feed(pose[a : a + 7_001], joints[a : a + 7_001], t[a : a + 7_001])
+    for t, t_alone in zip(in_turn, alone, strict=True):
+        np.testing.assert_array_equal(t, t_alone)
+
+
+def test_plans_on_two_threads_at_once_give_the_bits_of_one_plan_alone():
+    # each thread has its own work arrays
+    statements, _ = parse_program("GS UP G1 G2 G3 G4 G5 G4 G3 G2 G1;", known_points=POINTS.keys())
+    params = PlanParameters(granularity=3_000)
+    alone = plan(statements, POINTS, params).samples.t
+    with ThreadPoolExecutor(2) as pool:
+        both = list(pool.map(lambda _: plan(statements, POINTS, params).samples.t, range(4)))
+    for t in both:
+        np.testing.assert_array_equal(t, alone)
+
+
 def test_a_single_interval_from_rest_to_rest_takes_the_trapezoids_time():
     # granularity 1: one interval, at rest at both ends
     result = planned("GP A;\nGP B;", STRONG, granularity=1, speed=50.0, acceleration=500.0)

@@ -10,6 +10,7 @@ size would cost page faults).
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 
@@ -87,10 +88,17 @@ ACCELERATION_KEPT = 0.3
 BEND_MARGIN = 1.04
 
 
+# The joints' bounds' precision: single, whose arrays take half the memory and twice the numbers an instruction
+# (the work is bound by memory); a bound's rounding (6e-8 of it) is far within the law's margins. What cancels
+# (the change of the turns a mm, Γ) and what the TCP's limits are checked on (its own acceleration) stay doubles.
+BOUNDS = np.float32
+
+
 # Samples the joints' kernels take at a time: their (5, n) arrays stay near the core (the work is a few
 # operations an element, bound by memory on whole blocks), and a chunk's numbers outweigh its forty-odd numpy
-# calls. Measured on 200,000 samples, CPU time, sizes alternating: 2048 48.5 ms, 4096 50.6, 8192 31.5,
-# 16384 33.9 (medians of 9).
+# calls. Measured on 200,000 samples, the whole timing pass, sizes alternating (medians of 15): in doubles 2048
+# 48.5 ms, 4096 50.6, 8192 31.5, 16384 33.9 (CPU time); in single precision (BOUNDS) 4096 27-28 ms, 8192 24,
+# 16384 43 (wall time: at 16384 a chunk's work arrays no longer fit a core's 512 KiB cache).
 CHUNK = 8192
 
 
@@ -112,6 +120,19 @@ class Scratch:
         if buffer is None or buffer.size < size or buffer.dtype != dtype:
             buffer = self._buffers[name] = np.empty(max(size, 1), dtype=dtype)
         return buffer[:size].reshape(shape)
+
+
+_THREADS = threading.local()
+
+
+def thread_scratch() -> Scratch:
+    """This thread's :class:`Scratch`, kept from one clock to the next (a plan's fresh work arrays cost as much
+    in page faults as its timing on a move of 20,000 samples). The kernels' work arrays hold nothing from one
+    call to the next, so the clocks of one thread share them; each thread has its own."""
+    scratch = getattr(_THREADS, "scratch", None)
+    if scratch is None:
+        scratch = _THREADS.scratch = Scratch()
+    return scratch
 
 
 def joint_terms(
@@ -212,6 +233,10 @@ def _joint_terms(
     L·(α − KEPT·at_rest/L·|Σ|) / (2·MARGIN·|Γ|), and into ``back`` ``(5, ..., n)`` whether the joint turns
     back there (its two turns of opposite signs).
 
+    The bounds are worked out in BOUNDS' single precision (``over`` and ``pull`` too) but for Γ, the difference of
+    two near slopes, which is in doubles; where Σ cancels (a joint that nearly stands still) its bound is far
+    above any other's. ``at_rest`` and ``bends`` are doubles, ``at_rest`` never above the TCP's ``acceleration``.
+
     The work is on the intervals laid out contiguously, a joint's n+1 turns after another's: flat, an
     interval's successor is the next element, so every operation is one pass over contiguous memory (numpy's
     loops over strided 2-D views cost 2.5 times as much); the column where a joint's last interval meets the
@@ -219,8 +244,8 @@ def _joint_terms(
     k = dq_before.shape[-1]
     lead = dq_before.shape[1:-1]
     padded, row = (5, *lead, k + 1), (*lead, k + 1)
-    alpha = np.reshape(max_acceleration, (5,) + (1,) * len(lead) + (1,))
-    turns = scratch.take("turns", padded)
+    alpha = np.reshape(max_acceleration, (5,) + (1,) * len(lead) + (1,)).astype(BOUNDS)
+    turns = scratch.take("turns", padded, BOUNDS)
     turns[..., :k] = dq_before
     turns[..., k] = dq_after[..., -1]
     flat, flat_lengths = turns.reshape(-1), lengths.reshape(-1)
@@ -228,43 +253,48 @@ def _joint_terms(
     flat_spans = spans.reshape(-1)
     np.add(flat_lengths[:-1], flat_lengths[1:], out=flat_spans[:-1])
     flat_spans[-1] = 1.0
-    total, change = scratch.take(("over", chunk), padded), scratch.take(("pull", chunk), padded)
-    slopes, turn = scratch.take("slopes", padded), scratch.take("turn", padded)
-    least, rest, bend = scratch.take("least", row), scratch.take("rest", row), scratch.take("bend", row)
+    total = scratch.take(("over", chunk), padded, BOUNDS)
+    change = scratch.take(("pull", chunk), padded, BOUNDS)
+    slopes = scratch.take("slopes", padded)
+    size, turn = scratch.take("size", padded, BOUNDS), scratch.take("turn", padded, BOUNDS)
+    least, kept, bend = (scratch.take(name, row, BOUNDS) for name in ("least", "kept", "bend"))
+    rest = scratch.take("rest", row)
     flat_total, flat_change, flat_slopes = total.reshape(-1), change.reshape(-1), slopes.reshape(-1)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 0 and denormal slopes: inf, nan
         np.add(flat[:-1], flat[1:], out=flat_total[:-1])  # Σ
         flat_total[-1] = 0.0
-        np.multiply(turns, inverse, out=slopes)  # each interval's turns a mm
-        np.subtract(flat_slopes[1:], flat_slopes[:-1], out=flat_change[:-1])  # Γ
+        np.multiply(dq_before, inverse[..., :k], out=slopes[..., :k])  # each interval's turns a mm
+        np.multiply(dq_after[..., -1], inverse[..., k], out=slopes[..., k])
+        np.subtract(flat_slopes[1:], flat_slopes[:-1], out=flat_change[:-1])  # Γ, a difference: in doubles
         flat_change[-1] = 0.0
-        size = np.abs(change, out=slopes)  # |Γ|
+        np.abs(change, out=size)  # |Γ|
         change /= total  # Γ / Σ
         np.abs(total, out=turn)
         np.divide(alpha, turn, out=total)  # α / |Σ|
         np.fmin.reduce(total, axis=0, out=least)
-        least *= spans
-        np.fmin(least, acceleration, out=rest)
-        kept = np.divide(rest, spans, out=least)
+        np.multiply(least, spans, out=rest)
+        np.fmin(rest, acceleration, out=rest)  # in doubles: the TCP's own bound, exactly
+        np.divide(rest, spans, out=kept)
         kept *= ACCELERATION_KEPT
         turn *= kept
         np.subtract(alpha, turn, out=turn)
         turn /= size
         np.fmin.reduce(turn, axis=0, out=bend)
-        bend *= spans
-        bend *= 1.0 / (2.0 * BEND_MARGIN)
+        bends[...] = bend[..., :k]
+        bends *= spans[..., :k]
+        bends *= 1.0 / (2.0 * BEND_MARGIN)
     span[...] = spans[..., :k]
     at_rest[...] = rest[..., :k]
-    bends[...] = bend[..., :k]
     if np.min(span) < _TINY:  # the TCP does not move: no slope, no bound but the TCP's
         still = np.nonzero(span < _TINY)
         joints = (slice(None), *still)
         total[joints], change[joints], bends[still] = np.inf, np.nan, np.inf
         at_rest[still] = np.broadcast_to(acceleration, at_rest.shape)[still]
-    products = size.reshape(-1)  # where a joint turns back
-    np.multiply(flat[:-1], flat[1:], out=products[:-1])
-    products[-1] = 0.0
-    np.less(size[..., :k], 0.0, out=back)
+    products = scratch.take("products", padded, BOUNDS)  # where a joint turns back
+    flat_products = products.reshape(-1)
+    np.multiply(flat[:-1], flat[1:], out=flat_products[:-1])
+    flat_products[-1] = 0.0
+    np.less(products[..., :k], 0.0, out=back)
     return total, change
 
 
@@ -286,10 +316,10 @@ def _sample_bounds(
     the other way round; L factors out: ``L·min(α/|Σ| ∓ (Γ/Σ)·2·MARGIN·cap²/L)``. A sample at rest (cap 0) has
     no q″ term."""
     n = w_caps.shape[-1]
-    scale = scratch.take("scale", over.shape[1:])
+    scale = scratch.take("scale", over.shape[1:], BOUNDS)
     scale[..., n:] = 0.0
-    pulled, limit = scratch.take("pulled", over.shape), scratch.take("limit", over.shape)
-    least = scratch.take("least", over.shape[1:])
+    pulled, limit = scratch.take("pulled", over.shape, BOUNDS), scratch.take("limit", over.shape, BOUNDS)
+    least = scratch.take("least", over.shape[1:], BOUNDS)
     with np.errstate(invalid="ignore", divide="ignore"):  # a joint that does not move: no bound (nan, skipped)
         np.divide(w_caps, span, out=scale[..., :n])
         scale *= 2.0 * BEND_MARGIN

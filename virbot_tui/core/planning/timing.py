@@ -48,6 +48,7 @@ from .profiles import (
     joint_terms,
     sample_bounds,
     sample_caps,
+    thread_scratch,
     trapezoid_times,
 )
 from .steps import STEP_BLOCK, STEPS, StepsAsNeeded, steps_for
@@ -163,8 +164,6 @@ class Clock:
         self._ready: list[Timed] = []
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
         self._window = _Window(_BLOCK)
-        self._scratch = Scratch()  # the joints' kernels' work arrays
-        self._timing_scratch = np.empty((3, _BLOCK + 1))  # interval_times's
         # Two running sums in one: the path's distances in speeding up (real) and in slowing down (imaginary),
         # 2a·d summed (see _know). A running sum waits on each addition in turn; a complex one does two at once,
         # exactly.
@@ -281,14 +280,16 @@ class Clock:
             for count in np.unique(counts[path_moves]):
                 same = path_moves[counts[path_moves] == count]
                 rows = begin[same][:, None] + np.arange(count)
+                # one move of this length (a long one, often): its rows' steps and times as slices, not copies
+                at = slice(int(rows[0, 0]), int(rows[0, 0]) + count) if len(same) == 1 else rows
                 dt, limited, speed, kind = _time_path_moves(
                     moves.speed[first + same][:, None],
                     moves.acceleration[first + same][:, None],
-                    steps[:, rows],
+                    steps[:, None, at] if len(same) == 1 else steps[:, rows],
                     self.max_acceleration,
-                    self._scratch,
+                    thread_scratch(),
                 )
-                t[rows] = dt
+                t[at] = dt[0] if len(same) == 1 else dt
                 limited_rows.append(rows[limited])
                 limited_speeds.append(speed)
                 limited_kinds.append(kind)
@@ -368,11 +369,12 @@ class Clock:
         # the joint terms and bends of samples a … e-1 (b too, whose bend holds the interval before it, unless the
         # move ends), and the caps of intervals a … e-1 where a joint turns back at a sample beside them
         e = b if last else b + 1
+        scratch = thread_scratch()
         back_before, back_after = window.back_before[: e - a], window.back_after[: e - a]
         bends, span, at_rest = window.bends[: e - a], window.span[: e - a], window.at_rest[: e - a]
         terms = joint_terms(
             steps[2:, a:e], steps[2:, a + 1 : e + 1], steps[0, a:e], steps[0, a + 1 : e + 1],
-            self.max_acceleration, law.acceleration, bends, span, at_rest, back_before, back_after, self._scratch,
+            self.max_acceleration, law.acceleration, bends, span, at_rest, back_before, back_after, scratch,
         )  # fmt: skip
         caps = np.minimum(window.w_interval_caps[a:e], back_before, out=window.interval_caps[: e - a])
         np.minimum(caps[1:], back_after[:-1], out=caps[1:])
@@ -396,7 +398,7 @@ class Clock:
         hold_to_bends(w_caps, bends[:n], self._bend, bends[n] if not last else np.inf)
         self._bend = float(bends[n - 1])
         up_at, down_at = window.up_at[:n], window.down_at[:n]
-        sample_bounds(terms, span[:n], at_rest[:n], w_caps, up_at, down_at, self._scratch)
+        sample_bounds(terms, span[:n], at_rest[:n], w_caps, up_at, down_at, scratch)
         np.less(w_caps, uncurved, out=window.curved[a:b])
         # each interval's accelerations: the lesser of its two samples'; its trapezoid's cap: its own, and
         # not above both its samples' (a speed between them is not checked against their bends)
@@ -457,12 +459,10 @@ class Clock:
                 rows = rows[:-1]  # at rest because the move ends there
         self._w = float(w[-1])
         n = ready
-        if self._timing_scratch.shape[1] < n:
-            self._timing_scratch = np.empty((3, n))
         v = np.sqrt(w, out=window.v[: n + 1])
         dt = interval_times(
             w, v, window.trapezoid_caps[:n], window.d[:n], window.r[:n], window.up[:n], window.down[:n],
-            window.backward[:n], self._timing_scratch,
+            window.backward[:n], thread_scratch().take("interval times", (3, n)),
         )  # fmt: skip
         self._emit(dt, rows, v[1:][rows], window.curved[:n][rows])
         window.drop(ready)
@@ -473,8 +473,8 @@ def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, ac
     turn the joints by ``dq`` ``(5, ..., 1)`` degrees over ``d`` ``(..., 1)`` mm: ``sample_bounds`` of a sample
     with no interval before it (its q′ the first interval's own: the central one of the sample after it is
     a mean with the second interval's, and may ask a few percent more of a joint). At rest no q″ term counts,
-    so it is the sample's least bound at rest, min(acceleration, d·min α/|dq|) (``joint_terms``' ``at_rest``,
-    in the same operations: the same bits), the TCP's where it does not move."""
+    so it is the sample's least bound at rest, min(acceleration, d·min α/|dq|) (``joint_terms``' ``at_rest``, here
+    in doubles), the TCP's where it does not move."""
     alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq.ndim - 1))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a joint that does not turn: inf
         least = np.fmin.reduce(np.divide(alpha, np.abs(dq)), axis=0)
@@ -537,58 +537,65 @@ def _time_path_moves(
     interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``, the TCP's speed there
     ``(k,)`` and whether a joint's acceleration holds it ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The
     move-by-move path's steps (Clock._feed_path, _know and _release, all of a move at once) on every move
-    together."""
+    together. The seconds and the mask are arrays of ``scratch``, good until its next use."""
     d, r = steps[0], steps[1]
     m, n = d.shape
-    w_interval_caps = interval_caps(d, r, speed, np.empty((m, n)))
-    after = np.zeros((STEPS, m, n))  # the interval after each sample: none after the last
+
+    def take(name: str, shape: tuple[int, ...] = (m, n), dtype: type = float) -> np.ndarray:
+        return scratch.take(("path moves", name), shape, dtype)  # fresh pages would cost more than the work
+
+    w_interval_caps = interval_caps(d, r, speed, take("w_interval_caps"))
+    after = take("after", (STEPS, m, n))  # the interval after each sample: none after the last
     after[:, :, :-1] = steps[:, :, 1:]
-    back_before, back_after = np.empty((m, n)), np.empty((m, n))
-    bends, span, at_rest = np.empty((m, n)), np.empty((m, n)), np.empty((m, n))
+    after[:, :, -1] = 0.0
+    back_before, back_after = take("back_before"), take("back_after")
+    bends, span, at_rest = take("bends"), take("span"), take("at_rest")
     terms = joint_terms(
         steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, span, at_rest, back_before,
         back_after, scratch,
     )  # fmt: skip
-    caps = np.minimum(w_interval_caps, back_before)
+    caps = np.minimum(w_interval_caps, back_before, out=take("caps"))
     np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
-    w_caps = np.empty((m, n))
+    w_caps = take("w_caps")
     sample_caps(caps, w_caps[:, :-1])
     w_caps[:, -1] = 0.0  # a move ends at rest
-    uncurved = np.empty((m, n))  # the caps of the joints' speeds alone
+    uncurved = take("uncurved")  # the caps of the joints' speeds alone
     sample_caps(w_interval_caps, uncurved[:, :-1])
     uncurved[:, -1] = 0.0
     bends[:, -1] = np.inf  # at rest by the move's end: no bend
     hold_to_bends(w_caps, bends, np.inf, np.inf)
-    up_at, down_at = np.empty((m, n)), np.empty((m, n))
+    up_at, down_at = take("up_at"), take("down_at")
     sample_bounds(terms, span, at_rest, w_caps, up_at, down_at, scratch)
-    curved = w_caps < uncurved
-    up, down = up_at.copy(), down_at.copy()
+    curved = np.less(w_caps, uncurved, out=take("curved", dtype=bool))
+    up, down = take("up"), take("down")
+    up[:, :1], down[:, :1] = up_at[:, :1], down_at[:, :1]
     np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])
     np.minimum(down_at[:, 1:], down_at[:, :-1], out=down[:, 1:])
     start = _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration)
     np.minimum(up[:, :1], start, out=up[:, :1])
-    trapezoid_caps = np.empty((m, n))
+    trapezoid_caps = take("trapezoid_caps")
     np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])
     trapezoid_caps[:, 0] = np.inf  # no sample before the first
     trapezoid_caps[:, -1] = np.inf  # at rest by the move's end, not by a cap: its interval's own cap
     np.minimum(trapezoid_caps, caps, out=trapezoid_caps)
-    sums = np.empty((m, n), dtype=complex)
+    sums = take("sums", dtype=complex)
     np.multiply(up, d, out=sums.real)
     np.multiply(down, d, out=sums.imag)
     sums *= 2.0
     np.cumsum(sums, axis=1, out=sums)
-    s_up, s_down = sums.real.copy(), sums.imag.copy()
+    s_up, s_down = take("s_up"), take("s_down")
+    s_up[...], s_down[...] = sums.real, sums.imag
     top = speed * speed
-    forward = np.empty((m, n))
-    forward_pass(w_caps, s_up, top, top, forward, np.empty((m, n)))
-    w = np.empty((m, n + 1))
+    forward = take("forward")
+    forward_pass(w_caps, s_up, top, top, forward, take("forward work"))
+    w = take("w", (m, n + 1))
     w[:, 0] = 0.0  # and starts at rest
-    np.minimum(backward_pass(w_caps, s_down, n, np.empty((m, n))), forward, out=w[:, 1:])
-    limited = w_caps < top
+    np.minimum(backward_pass(w_caps, s_down, n, take("backward")), forward, out=w[:, 1:])
+    limited = np.less(w_caps, top, out=take("limited", dtype=bool))
     limited &= w[:, 1:] >= w_caps * _AT_CAP
     limited[:, -1] = False  # at rest because the move ends there
-    v = np.sqrt(w)
-    dt = interval_times(w, v, trapezoid_caps, d, r, up, down, forward, np.empty((3, m, n)))
+    v = np.sqrt(w, out=take("v", (m, n + 1)))
+    dt = interval_times(w, v, trapezoid_caps, d, r, up, down, forward, take("timing work", (3, m, n)))
     return dt, limited, v[:, 1:][limited], curved[limited]
 
 

@@ -363,6 +363,15 @@ def test_fused_planning_streams_with_memory_that_does_not_grow_with_the_path():
     assert peak < 20 * 2**20, peak
 
 
+@pytest.mark.filterwarnings("error")
+def test_a_finely_sampled_winding_curve_has_finite_times_where_a_nearly_still_joint_bends():
+    # 466,663 samples: somewhere a joint that hardly turns bends, and its bound at its own bend cap, a small
+    # difference of two large numbers, once rounded below 0 in the bounds' single precision (nan times)
+    statements, _ = parse_program("GP P1;\nGS FREE P1 P2 P3 P4 P3 P2 P1;", known_points=POINTS.keys())
+    t = plan(statements, POINTS, PlanParameters(granularity=66_666)).samples.t
+    assert np.isfinite(t).all() and (np.diff(t) >= 0).all()
+
+
 def test_a_fused_plan_waiting_for_its_next_chunk_works_on_a_later_one_but_leaves_the_last_to_the_pool(monkeypatch):
     # the next chunk is being solved by a worker, two more wait: this thread takes the first of those, and
     # waits rather than take the last one too (the worker, done, would find nothing left to do)

@@ -94,6 +94,13 @@ BEND_MARGIN = 1.04
 BOUNDS = np.float32
 
 
+# The bend caps a little lower than single precision gives them: at its own bend cap a joint whose q′ is small
+# leaves the TCP a bound that is a small difference of two large numbers (α/|q′| and its q″·ṡ² over q′), which
+# rounding could take below 0 (the TCP could then never leave the sample); 2^-19 below the cap, it keeps more
+# than its rounding error. The joint's own acceleration feels that rounding as 1e-7 of its α.
+_BEND_ROUNDED = 1.0 - 2.0**-19
+
+
 # Samples the joints' kernels take at a time: their (5, n) arrays stay near the core (the work is a few
 # operations an element, bound by memory on whole blocks), and a chunk's numbers outweigh its forty-odd numpy
 # calls. Measured on 200,000 samples, the whole timing pass, sizes alternating (medians of 15): in doubles 2048
@@ -282,7 +289,7 @@ def _joint_terms(
         np.fmin.reduce(turn, axis=0, out=bend)
         bends[...] = bend[..., :k]
         bends *= spans[..., :k]
-        bends *= 1.0 / (2.0 * BEND_MARGIN)
+        bends *= _BEND_ROUNDED / (2.0 * BEND_MARGIN)
     span[...] = spans[..., :k]
     at_rest[...] = rest[..., :k]
     if np.min(span) < _TINY:  # the TCP does not move: no slope, no bound but the TCP's

@@ -125,10 +125,14 @@ async def test_the_footer_shows_help_run_and_the_rate_whole_before_the_pane_s_ke
         assert "F7" in {item.key_display for item in footer.query(FooterKey)}
 
 
-def test_the_help_s_word_on_the_language_names_every_statement_in_lines_that_fit_80_columns():
+@pytest.mark.app(size=(80, 24))
+async def test_the_help_s_word_on_the_language_names_every_statement_in_lines_that_fit_80_columns(app_pilot):
     statements = [line for line in INTRODUCTION.split("\n\n")[1].splitlines() if line.startswith("  ")]
     assert set(KEYWORDS) <= {word.strip(";[") for line in statements for word in line.split()}
-    assert all(len(line) <= 72 for line in statements)  # the help's width at 80×24: no line wraps
+    await app_pilot.press("f1")
+    await app_pilot.pause()
+    shown = [line.rstrip() for line in screen_lines(app_pilot.app.screen.query_one(".help-introduction"))]
+    assert all(statement in shown for statement in statements)  # each whole on a line of its own: none wraps
 
 
 def test_every_binding_with_a_description_is_a_palette_action():

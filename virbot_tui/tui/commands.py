@@ -34,7 +34,7 @@ program in real time, < and > slower and faster: a path the arm cannot follow ru
 cannot take and stops there, saying why; a program with other errors does not start.
 
 Program statements end with ';' and # starts a comment:
-  GS <approach> P1 P2 P3 P4 …;   smooth curve through 4 or more points
+  GS <approach> P1 P2 P3 P4 …;   smooth curve, 4 points or more
   GP [<approach>] P5;            straight line to a point
   GC [<approach>] END VIA;       arc from the arm through VIA to END
   HOME;  OPEN;  CLOSE;  SPEED <TCP mm/s>;  WAIT <seconds>;

@@ -210,7 +210,7 @@ async def test_the_highlighted_problem_is_read_whole_under_the_list_where_its_li
     app, pilot = app_pilot.app, app_pilot
     await pilot.resize_terminal(*size)
     await settle(pilot)
-    await pilot.press("f4", "tab", "down")  # the list, its first problem
+    await pilot.press("f4", "tab")  # the list: its first problem highlighted as it gets the focus
     listing = app.query_one("#diagnostics", OptionList)
     assert listing.highlighted == 0
     assert " ".join(shown(app, "#diagnostic-hint").split()) == "hint: write 'HOME;'"  # whole in the list already

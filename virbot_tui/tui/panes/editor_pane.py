@@ -299,6 +299,11 @@ def cut_off(prompt: Text, listing: OptionList) -> bool:
 class DiagnosticsList(OptionList):
     """The program's problems; enter puts the cursor on the chosen one."""
 
+    def on_focus(self) -> None:
+        # Reached with tab, the first problem is highlighted: its hint shows, and enter goes there at once.
+        if self.highlighted is None and self.option_count:
+            self.highlighted = 0
+
     BINDINGS = [
         Binding(
             "enter",

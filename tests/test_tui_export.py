@@ -74,7 +74,7 @@ async def test_a_program_with_errors_is_not_exported_and_the_dialog_says_why(app
     said = str(screen.query_one("#form-error").render())
     assert said.startswith("Nothing was written:\ncell.toml:") and "FAR" in said and "error[" in said
     assert out.read_text() == "yesterday's goals\n"
-    assert messages(pilot.app)[-1] == "the program has errors: nothing was written"
+    assert not messages(pilot.app)  # the dialog says it: no toast over it (at 80×24 one hid half of the reasons)
     await pilot.press("escape")
     await settle(pilot)
     assert not isinstance(pilot.app.screen, ExportScreen)

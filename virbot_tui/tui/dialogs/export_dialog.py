@@ -132,7 +132,6 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
     except ExportRefused as refusal:
         listed = [d.format(name) for d in refusal.diagnostics if d.is_error][:SHOWN_DIAGNOSTICS]
         more = len([d for d in refusal.diagnostics if d.is_error]) - len(listed)
-        app.notify("the program has errors: nothing was written", severity="error", title="not exported")
         return "\n".join(["Nothing was written:", *listed, *([f"… and {more} more"] if more > 0 else [])])
     except OSError as error:
         return f"cannot write {path}: {reason(error)}"

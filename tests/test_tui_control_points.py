@@ -103,6 +103,9 @@ async def test_add_inserts_after_the_highlighted_point_and_refuses_unknown_names
     app.screen.query_one("#field-0").value = "P9"
     await app_pilot.press("enter")
     assert "no point named 'P9'" in str(app.screen.query_one("#form-error").render())
+    app.screen.query_one("#field-0").value = "p5"  # point names are written as taught: P5
+    await app_pilot.press("enter")
+    assert str(app.screen.query_one("#form-error").render()).endswith("(did you mean P5?)")
     app.screen.query_one("#field-0").value = "P5"
     await app_pilot.press("enter")
     await settle(app_pilot)

@@ -22,7 +22,7 @@ from textual.widget import Widget
 from textual.widgets import Label
 
 from ...core import Approach, TaughtPoint
-from ...core.diagnostics import counted
+from ...core.diagnostics import counted, did_you_mean
 from ...core.language import MIN_GS_POINTS
 from ...core.visible import ShownLines
 from ...core.workspace import Parameters
@@ -373,8 +373,11 @@ class ControlPointsPane(Pane):
         async def add(name: str) -> str | None:
             name = name.strip()
             if name not in self.points:
-                return f"no point named {name!r}; the workspace has {', '.join(points[:12])}" + (
-                    ", …" if len(points) > 12 else ""
+                suggestion = did_you_mean(name, points, case_sensitive=False)  # as virbot check says it
+                return (
+                    f"no point named {name!r}; the workspace has {', '.join(points[:12])}"
+                    + (", …" if len(points) > 12 else "")
+                    + (f" (did you mean {suggestion}?)" if suggestion else "")
                 )
             self._follow = position
             return await self.edit_outcome(edits.insert_control_point(position, name))

@@ -108,6 +108,7 @@ async def test_a_broken_file_is_never_saved_over_even_when_its_name_is_typed_in(
     async with running(app) as pilot:
         await pilot.press("enter", "ctrl+s")  # the steps: OK, save, its own name, enter, enter
         await pilot.pause()
+        assert app.screen.query_one("#field-0").value == str(tmp_path / "untitled.toml")  # beside it, not in cwd
         app.screen.query_one("#field-0").value = str(broken)
         await pilot.press("enter", "enter")
         await pilot.pause()

@@ -111,7 +111,9 @@ class WorkspaceFiles:
     async def save_as(self, then: Then | None = None) -> None:
         session = self.session
         current = session.workspace.path
-        suggestion = Path.cwd() / session.display_name if session.bundled_demo or current is None else current
+        # A new workspace shown in place of a file that failed to load: beside that file, not where virbot started.
+        folder = session.failed_file.parent if session.failed_file is not None else Path.cwd()
+        suggestion = folder / session.display_name if session.bundled_demo or current is None else current
         replacing: list[Path] = []
 
         def save_as(typed: str) -> str | None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from textual.widgets import Footer
-from tui_helpers import FakeClock, messages, progress, settle, shown, status
+from tui_helpers import FakeClock, burst, messages, progress, settle, shown, status
 
 from virbot_tui.core.check import check_file
 from virbot_tui.tui.panes.editor_pane import ProgramEditor
@@ -249,6 +249,36 @@ async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot, monkeypa
     await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
     assert app.playback.runner.result.workspace.program.startswith("GP P5;\n")
     assert app.playback.runner.state.phase == "running"  # not stopped by the plan it waited for
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_while_f7_waits_for_the_plan_of_what_was_typed_the_rate_keys_are_the_run_s_not_text(
+    app_pilot, monkeypatch
+):
+    app, pilot = app_pilot.app, app_pilot
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)  # the plan is still waited for below
+    await pilot.press("f4")
+    editor = app.query_one(ProgramEditor)
+    editor.insert("GP P5;\n")
+    typed = editor.text
+    await pilot.pause()
+    await burst(pilot, "f7", "greater_than_sign")  # the run waits for the plan: > speeds it up, as it will play
+    assert editor.text == typed and app.playback_rate == 2.0
+    await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
+    assert app.playback.runner.state.phase == "running" and editor.text == typed
+    await pilot.press("f8", "greater_than_sign")  # no run: > is typed
+    assert editor.text != typed
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_f8_while_f7_waits_for_the_plan_means_no_run(app_pilot, monkeypatch):
+    app, pilot = app_pilot.app, app_pilot
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
+    await pilot.press("f4")
+    app.query_one(ProgramEditor).insert("GP P5;\n")
+    await pilot.pause()
+    await burst(pilot, "f7", "f8")  # at once, before the plan F7 waits for
+    assert app.playback.runner is None and not app.run_pending
 
 
 def test_the_controller_plays_by_its_clock_skipping_samples_between_frames(workspace_file):

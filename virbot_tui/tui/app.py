@@ -84,6 +84,7 @@ class VirbotApp(App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    run_pending = var(False)  # F7 was pressed and waits for the plan of what was just typed
     arm: var[ArmFrame] = var(ArmFrame)  # the posture and the run state together, for the preview
     playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
     # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
@@ -144,7 +145,9 @@ class VirbotApp(App[int]):
                     app.obstacles,
                     app.record_cartesian,
                 )
-                self.editor_pane = EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
+                self.editor_pane = EditorPane().data_bind(
+                    app.program, app.plan, app.run_state, app.run_pending, app.failed
+                )
                 yield self.editor_pane
                 with Horizontal(id="lower"):
                     yield ControlPointsPane(self.approach).data_bind(

@@ -65,6 +65,7 @@ class PlaybackHost(Protocol):
     playback_rate: float  # one of PLAYBACK_RATES, which < and > step through
     clock: Callable[[], float]  # the wall clock's seconds, which the run plays by
     session: Session  # the program as typed, to know whether the plan is of it
+    run_pending: bool  # F7 waits for the plan of what was typed: < and > are the run's already
     program_planner: LatestOnly[CheckResult]  # asked to plan when F7 comes before the plan of what was typed
 
     def move_arm(self, joints: np.ndarray, run: RunState | None = None) -> None: ...
@@ -86,7 +87,16 @@ class Playback:
         self.app = app
         self.runner: RunController | None = None
         self.timer: Timer | None = None
-        self.run_when_planned = False
+        self._run_when_planned = False
+
+    @property
+    def run_when_planned(self) -> bool:
+        """Whether F7 waits for the plan of what was just typed (the app's ``run_pending`` says so too)."""
+        return self._run_when_planned
+
+    @run_when_planned.setter
+    def run_when_planned(self, waiting: bool) -> None:
+        self._run_when_planned = self.app.run_pending = waiting
 
     @property
     def active(self) -> bool:
@@ -140,7 +150,9 @@ class Playback:
             self.finish(state)
 
     def stop(self, why: str = "") -> None:
-        """F8: stop the run where it is (and say ``why``, when it is not the user who stopped it)."""
+        """F8: stop the run where it is (and say ``why``, when it is not the user who stopped it); a run that
+        F7 waits to start does not start."""
+        self.run_when_planned = False
         if self.runner is not None and self.runner.active:
             self.finish(self.runner.stop(), why)
 

@@ -368,6 +368,7 @@ class EditorPane(Pane):
     program: var[ProgramText] = var(ProgramText("", 1, 1), init=False)
     plan: var[CheckResult | None] = var(None, init=False)
     run_state: var[RunState] = var(IDLE, init=False)
+    run_pending: var[bool] = var(False, init=False)  # F7 waits for the plan of what was typed
     failed: var[FailedFile | None] = var(None, init=False)
 
     def compose(self) -> ComposeResult:
@@ -438,14 +439,21 @@ class EditorPane(Pane):
         editor = self.editor
         row = state.line - self.program.line
         inside = 0 <= row < editor.document.line_count
-        active = state.phase in ("running", "paused")
-        if active != editor.run_active:
-            editor.run_active = active
-            # < and > are the run's while it plays, text when it does not: the footer shows them or not.
-            self.app.refresh_bindings()
-        editor.set_running_row(row if editor.run_active and inside else None)
+        self.hold_rate_keys()
+        playing = state.phase in ("running", "paused")
+        editor.set_running_row(row if playing and inside else None)
         if state.phase == "failed" and inside:
             editor.move_cursor((row, 0))
+
+    def watch_run_pending(self) -> None:
+        self.hold_rate_keys()
+
+    def hold_rate_keys(self) -> None:
+        """< and > are the run's while it plays or F7 waits for it to start, text when there is none."""
+        active = self.run_state.phase in ("running", "paused") or self.run_pending
+        if active != self.editor.run_active:
+            self.editor.run_active = active
+            self.app.refresh_bindings()  # the footer shows them or not
 
     # -- diagnostics -----------------------------------------------------------------------------------------
 

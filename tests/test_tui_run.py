@@ -252,6 +252,23 @@ async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot, monkeypa
 
 
 @pytest.mark.app(clock=FakeClock())
+async def test_f7_right_after_typing_runs_the_program_as_typed_not_a_plan_of_the_text_before(app_pilot, monkeypatch):
+    app, pilot = app_pilot.app, app_pilot
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
+    await pilot.press("f4")
+    editor = app.query_one(ProgramEditor)
+    editor.insert("GP P5;\n")
+    await pilot.pause()
+    app.playback.run_or_pause()  # F7: plans "GP P5;" …
+    editor.insert("HOME;\n")  # … and a key typed just ahead of it is handled after it (a burst)
+    await settle(pilot)
+    await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
+    assert app.playback.runner.result.workspace.program == editor.text  # the run of what is in the editor …
+    assert app.playback.runner.state.phase == "running"  # … not one of "GP P5;" alone, stopped by the next plan
+    assert "the program changed, so the run stopped" not in messages(app)
+
+
+@pytest.mark.app(clock=FakeClock())
 async def test_while_f7_waits_for_the_plan_of_what_was_typed_the_rate_keys_are_the_run_s_not_text(
     app_pilot, monkeypatch
 ):

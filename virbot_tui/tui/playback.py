@@ -176,10 +176,18 @@ class Playback:
         return self.runner is not None and self.runner.active and not _same_inputs(self.runner.result, result)
 
     def start_if_waiting(self) -> None:
-        """The plan F7 waited for came: start the run."""
-        if self.run_when_planned:
-            self.run_when_planned = False
-            self.start()
+        """A plan came: start the run F7 waits for, if the plan is of the program as typed now. One of the
+        text before the last keys (F7 is read before the keys typed just ahead of it are handled, and a plan
+        is shown even when more typing waits to be planned) would refuse or play what is no longer there: the
+        plan of the newest text comes next."""
+        if not self.run_when_planned:
+            return
+        if self._typed_since_planned():
+            if not self.app.program_planner.busy:
+                self.app.program_planner.request()
+            return
+        self.run_when_planned = False
+        self.start()
 
     # -- the playback rate -------------------------------------------------------------------------------------
 

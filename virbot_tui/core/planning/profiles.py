@@ -133,9 +133,10 @@ _THREADS = threading.local()
 
 
 def thread_scratch() -> Scratch:
-    """This thread's :class:`Scratch`, kept from one clock to the next (a plan's fresh work arrays cost as much
-    in page faults as its timing on a move of 20,000 samples). The kernels' work arrays hold nothing from one
-    call to the next, so the clocks of one thread share them; each thread has its own."""
+    """This thread's :class:`Scratch`, kept from one clock to the next: planned again and again in one thread (a
+    script's loop, the bench), a move of 20,000 samples spent as long in the page faults of fresh work arrays as
+    in its timing. The kernels' work arrays hold nothing from one call to the next, so the clocks of one thread
+    share them; each thread has its own, freed with it."""
     scratch = getattr(_THREADS, "scratch", None)
     if scratch is None:
         scratch = _THREADS.scratch = Scratch()

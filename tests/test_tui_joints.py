@@ -7,8 +7,9 @@ import pytest
 from tui_helpers import FakeClock, screen_lines, settle
 
 from virbot_tui.core.joints_plot import render_joints
-from virbot_tui.tui.panes.preview_pane import JOINTS, VIEW_SETS, PreviewPane
+from virbot_tui.tui.panes.preview_pane import PreviewPane
 from virbot_tui.tui.state.run_controller import first_failure
+from virbot_tui.tui.widgets.preview_views import JOINTS, VIEW_SETS
 
 pytestmark = pytest.mark.tui
 

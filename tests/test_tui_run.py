@@ -13,8 +13,8 @@ from tui_helpers import FakeClock, messages, progress, settle, shown, status
 
 from virbot_tui.core.check import check_file
 from virbot_tui.tui.panes.editor_pane import ProgramEditor
-from virbot_tui.tui.panes.preview_pane import PathView
 from virbot_tui.tui.state.run_controller import RunController, first_failure, refusal, run_time
+from virbot_tui.tui.widgets.preview_views import PathView
 from virbot_tui.tui.widgets.status_bar import StatusBar
 
 pytestmark = pytest.mark.tui

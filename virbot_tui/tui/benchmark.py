@@ -42,11 +42,12 @@ from ..core.diagnostics import counted
 from ..core.workspace import loads_workspace, new_workspace, save_workspace
 from .app import VirbotApp
 from .panes.control_points_pane import ControlPointsPane
-from .panes.preview_pane import JOINTS, PathView, PreviewPane
+from .panes.preview_pane import PreviewPane
 from .state import draft as planning_module
 from .state import edits
 from .state.run_controller import FRAMES_PER_SECOND
 from .state.session import open_session
+from .widgets.preview_views import JOINTS, PathView
 
 GRID = ((100, 50), (1000, 1000))
 EDITS = 7

@@ -38,8 +38,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .laws import HoldLaw, JointLaw, MoveLaw, PathLaw
+from .path_moves import AT_CAP, start_bound, time_path_moves
 from .profiles import (
-    Scratch,
     backward_pass,
     forward_pass,
     hold_to_bends,
@@ -53,8 +53,6 @@ from .profiles import (
 )
 from .steps import STEP_BLOCK, STEPS, StepsAsNeeded, steps_for
 
-# A sample runs "at" its joint cap when its squared speed is this close to the cap's.
-_AT_CAP = 1.0 - 1e-9
 # Rows a path move is worked on at a time: long enough that numpy's loops outweigh the Python between them
 # (about 150 µs a block), short enough that the work arrays, made once, stay under 8 MB (measured at 1000 ×
 # 1000: 65,536 rows timed 6-10 % faster than 32,768, 131,072 slower again).
@@ -282,7 +280,7 @@ class Clock:
                 rows = begin[same][:, None] + np.arange(count)
                 # one move of this length (a long one, often): its rows' steps and times as slices, not copies
                 at = slice(int(rows[0, 0]), int(rows[0, 0]) + count) if len(same) == 1 else rows
-                dt, limited, speed, kind = _time_path_moves(
+                dt, limited, speed, kind = time_path_moves(
                     moves.speed[first + same][:, None],
                     moves.acceleration[first + same][:, None],
                     steps[:, None, at] if len(same) == 1 else steps[:, rows],
@@ -406,7 +404,7 @@ class Clock:
         np.minimum(up_at[1:], up_at[:-1], out=up[1:])
         np.minimum(down_at[1:], down_at[:-1], out=down[1:])
         if self._up == np.inf:  # the move's first interval: the bound of its start, at rest
-            start = _start_bound(steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration)
+            start = start_bound(steps[2:, a : a + 1], steps[0, a : a + 1], self.max_acceleration, law.acceleration)
             self._up = float(start[0])
         up[0], down[0] = min(self._up, up_at[0]), min(self._down, down_at[0])
         trapezoid_caps = window.trapezoid_caps[a:b]
@@ -454,7 +452,7 @@ class Clock:
         # the rows capped below the speed (a few), then those of them that run at their cap
         rows = np.flatnonzero(np.less(w_caps[:ready], top, out=window.limited[:ready]))
         if len(rows):
-            rows = rows[w[1:][rows] >= w_caps[rows] * _AT_CAP]
+            rows = rows[w[1:][rows] >= w_caps[rows] * AT_CAP]
             if last and len(rows) and rows[-1] == ready - 1:
                 rows = rows[:-1]  # at rest because the move ends there
         self._w = float(w[-1])
@@ -466,23 +464,6 @@ class Clock:
         )  # fmt: skip
         self._emit(dt, rows, v[1:][rows], window.curved[:n][rows])
         window.drop(ready)
-
-
-def _start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acceleration) -> np.ndarray:
-    """``(..., 1)`` the most the TCP may speed up (mm/s²) at the start of moves, at rest, whose first intervals
-    turn the joints by ``dq`` ``(5, ..., 1)`` degrees over ``d`` ``(..., 1)`` mm: ``sample_bounds`` of a sample
-    with no interval before it (its q′ the first interval's own: the central one of the sample after it is
-    a mean with the second interval's, and may ask a few percent more of a joint). At rest no q″ term counts,
-    so it is the sample's least bound at rest, min(acceleration, d·min α/|dq|) (``joint_terms``' ``at_rest``, here
-    in doubles), the TCP's where it does not move."""
-    alpha = np.reshape(max_acceleration, (5,) + (1,) * (dq.ndim - 1))
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a joint that does not turn: inf
-        least = np.fmin.reduce(np.divide(alpha, np.abs(dq)), axis=0)
-        least *= d
-    bound = np.fmin(least, acceleration)
-    still = d < np.finfo(float).tiny
-    bound[still] = np.broadcast_to(acceleration, bound.shape)[still]
-    return bound
 
 
 _PATH, _JOINT, _HOLD = range(3)
@@ -528,75 +509,6 @@ _COLUMNS_OF = {
         law.profile.acceleration,
     ),
 }
-
-
-def _time_path_moves(
-    speed: np.ndarray, acceleration: np.ndarray, steps: np.ndarray, max_acceleration: np.ndarray, scratch: Scratch
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """M whole path moves of n rows each, from rest to rest: their rows' steps ``(STEPS, M, n)`` -> each
-    interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``, the TCP's speed there
-    ``(k,)`` and whether a joint's acceleration holds it ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The
-    move-by-move path's steps (Clock._feed_path, _know and _release, all of a move at once) on every move
-    together. The seconds and the mask are arrays of ``scratch``, good until its next use."""
-    d, r = steps[0], steps[1]
-    m, n = d.shape
-
-    def take(name: str, shape: tuple[int, ...] = (m, n), dtype: type = float) -> np.ndarray:
-        return scratch.take(("path moves", name), shape, dtype)  # fresh pages would cost more than the work
-
-    w_interval_caps = interval_caps(d, r, speed, take("w_interval_caps"))
-    after = take("after", (STEPS, m, n))  # the interval after each sample: none after the last
-    after[:, :, :-1] = steps[:, :, 1:]
-    after[:, :, -1] = 0.0
-    back_before, back_after = take("back_before"), take("back_after")
-    bends, span, at_rest = take("bends"), take("span"), take("at_rest")
-    terms = joint_terms(
-        steps[2:], after[2:], d, after[0], max_acceleration, acceleration, bends, span, at_rest, back_before,
-        back_after, scratch,
-    )  # fmt: skip
-    caps = np.minimum(w_interval_caps, back_before, out=take("caps"))
-    np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
-    w_caps = take("w_caps")
-    sample_caps(caps, w_caps[:, :-1])
-    w_caps[:, -1] = 0.0  # a move ends at rest
-    uncurved = take("uncurved")  # the caps of the joints' speeds alone
-    sample_caps(w_interval_caps, uncurved[:, :-1])
-    uncurved[:, -1] = 0.0
-    bends[:, -1] = np.inf  # at rest by the move's end: no bend
-    hold_to_bends(w_caps, bends, np.inf, np.inf)
-    up_at, down_at = take("up_at"), take("down_at")
-    sample_bounds(terms, span, at_rest, w_caps, up_at, down_at, scratch)
-    curved = np.less(w_caps, uncurved, out=take("curved", dtype=bool))
-    up, down = take("up"), take("down")
-    up[:, :1], down[:, :1] = up_at[:, :1], down_at[:, :1]
-    np.minimum(up_at[:, 1:], up_at[:, :-1], out=up[:, 1:])
-    np.minimum(down_at[:, 1:], down_at[:, :-1], out=down[:, 1:])
-    start = _start_bound(steps[2:, :, :1], d[:, :1], max_acceleration, acceleration)
-    np.minimum(up[:, :1], start, out=up[:, :1])
-    trapezoid_caps = take("trapezoid_caps")
-    np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])
-    trapezoid_caps[:, 0] = np.inf  # no sample before the first
-    trapezoid_caps[:, -1] = np.inf  # at rest by the move's end, not by a cap: its interval's own cap
-    np.minimum(trapezoid_caps, caps, out=trapezoid_caps)
-    sums = take("sums", dtype=complex)
-    np.multiply(up, d, out=sums.real)
-    np.multiply(down, d, out=sums.imag)
-    sums *= 2.0
-    np.cumsum(sums, axis=1, out=sums)
-    s_up, s_down = take("s_up"), take("s_down")
-    s_up[...], s_down[...] = sums.real, sums.imag
-    top = speed * speed
-    forward = take("forward")
-    forward_pass(w_caps, s_up, top, top, forward, take("forward work"))
-    w = take("w", (m, n + 1))
-    w[:, 0] = 0.0  # and starts at rest
-    np.minimum(backward_pass(w_caps, s_down, n, take("backward")), forward, out=w[:, 1:])
-    limited = np.less(w_caps, top, out=take("limited", dtype=bool))
-    limited &= w[:, 1:] >= w_caps * _AT_CAP
-    limited[:, -1] = False  # at rest because the move ends there
-    v = np.sqrt(w, out=take("v", (m, n + 1)))
-    dt = interval_times(w, v, trapezoid_caps, d, r, up, down, forward, take("timing work", (3, m, n)))
-    return dt, limited, v[:, 1:][limited], curved[limited]
 
 
 __all__ = ["Clock", "Timed"]

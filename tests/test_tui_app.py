@@ -19,7 +19,7 @@ from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
 from virbot_tui.tui.benchmark import build_workspace, time_edits, time_frames
 from virbot_tui.tui.commands import INTRODUCTION, ActionsProvider, all_actions
-from virbot_tui.tui.dialogs.screens import HelpScreen
+from virbot_tui.tui.dialogs.screens import Choice, ConfirmScreen, HelpScreen
 from virbot_tui.tui.panes.editor_pane import ProgramEditor
 from virbot_tui.tui.panes.pane import Pane
 from virbot_tui.tui.panes.preview_pane import PreviewPane
@@ -125,10 +125,14 @@ async def test_the_footer_shows_help_run_and_the_rate_whole_before_the_pane_s_ke
         assert "F7" in {item.key_display for item in footer.query(FooterKey)}
 
 
-def test_the_help_s_word_on_the_language_names_every_statement_in_lines_that_fit_80_columns():
+@pytest.mark.app(size=(80, 24))
+async def test_the_help_s_word_on_the_language_names_every_statement_in_lines_that_fit_80_columns(app_pilot):
     statements = [line for line in INTRODUCTION.split("\n\n")[1].splitlines() if line.startswith("  ")]
     assert set(KEYWORDS) <= {word.strip(";[") for line in statements for word in line.split()}
-    assert all(len(line) <= 72 for line in statements)  # the help's width at 80×24: no line wraps
+    await app_pilot.press("f1")
+    await app_pilot.pause()
+    shown = [line.rstrip() for line in screen_lines(app_pilot.app.screen.query_one(".help-introduction"))]
+    assert all(statement in shown for statement in statements)  # each whole on a line of its own: none wraps
 
 
 def test_every_binding_with_a_description_is_a_palette_action():
@@ -238,3 +242,22 @@ async def test_the_workspace_s_obstacles_reach_the_preview_and_the_go_to_form(wo
             pilot.app.screen.query_one(f"#field-{index}").value = value
         await pilot.press("enter")
         assert "box 'jig'" in str(pilot.app.screen.query_one("#form-error").render())
+
+
+@pytest.mark.app(size=(80, 24))
+async def test_at_80x24_a_long_question_scrolls_and_its_answers_stay_on_screen(app_pilot):
+    pilot = app_pilot
+    message = "\n".join(f"cell.toml:{line}:1: error[syntax]: a problem of the file" for line in range(30))
+    await pilot.app.push_screen(ConfirmScreen("The file could not be opened", message, [Choice("OK", None)]))
+    await pilot.pause()
+    screen = pilot.app.screen
+    button = screen.query_one("Button")
+    assert screen.region.contains_region(button.region)
+    assert screen.query_one(".dialog-box").region.contains_region(button.region)
+    assert screen.query_one(".dialog-message").max_scroll_y > 0  # the rest is read by scrolling
+    await pilot.press("enter")
+    assert pilot.app.screen is not screen
+    await pilot.app.push_screen(ConfirmScreen("Quit", "cell.toml has unsaved changes.", [Choice("OK", None)]))
+    await pilot.pause()
+    short = pilot.app.screen
+    assert short.query_one("Button").region.y - short.query_one(".dialog-message").region.bottom == 1  # one line

@@ -103,6 +103,9 @@ async def test_add_inserts_after_the_highlighted_point_and_refuses_unknown_names
     app.screen.query_one("#field-0").value = "P9"
     await app_pilot.press("enter")
     assert "no point named 'P9'" in str(app.screen.query_one("#form-error").render())
+    app.screen.query_one("#field-0").value = "p5"  # point names are written as taught: P5
+    await app_pilot.press("enter")
+    assert str(app.screen.query_one("#form-error").render()).endswith("(did you mean P5?)")
     app.screen.query_one("#field-0").value = "P5"
     await app_pilot.press("enter")
     await settle(app_pilot)
@@ -138,10 +141,8 @@ async def test_validation_colours_rows_green_and_red_with_the_reason(app_pilot, 
     assert listed[4][1] == "✗ out of reach"  # short enough for the column; the reason in full is below
     assert green.color != red.color
     await app_pilot.press("v")
-    assert any(
-        "1 of 5 control points cannot be reached with approach FRONT, elbow up" in message and FAR_REASON in message
-        for message in messages(app)
-    )
+    # the reason on a line of its own under the count, as the toast shows it (not a "\\n" in one line)
+    assert f"1 of 5 control points cannot be reached with approach FRONT, elbow up:\n{FAR_REASON}" in messages(app)
     assert " ".join(shown(app, "#control-points-summary").split()) == FAR_REASON
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from textual.widgets import Footer
-from tui_helpers import FakeClock, messages, progress, settle, shown, status
+from tui_helpers import FakeClock, burst, messages, progress, settle, shown, status
 
 from virbot_tui.core.check import check_file
 from virbot_tui.tui.panes.editor_pane import ProgramEditor
@@ -199,6 +199,23 @@ async def test_the_editor_types_the_rate_keys_except_while_a_run_plays(app_pilot
 
 
 @pytest.mark.app(clock=FakeClock())
+async def test_in_the_editor_the_footer_shows_the_rate_keys_while_a_run_plays_and_not_after(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    footer = app.query_one(Footer)
+
+    async def footer_says() -> str:
+        await pilot.pause()
+        return " ".join(str(label.render()) for label in footer.query("FooterLabel"))
+
+    await pilot.press("f4")
+    assert "Playback" not in await footer_says()  # < and > are typed into the program
+    await pilot.press("f7")
+    assert app.playback.runner.active and "Playback ×1" in await footer_says()
+    await pilot.press("f8")
+    assert not app.playback.runner.active and "Playback" not in await footer_says()
+
+
+@pytest.mark.app(clock=FakeClock())
 async def test_typing_during_a_run_stops_it_and_the_status_tells_of_the_program_typed(app_pilot):
     app, pilot = app_pilot.app, app_pilot
     await pilot.press("f4", "f7")
@@ -232,6 +249,53 @@ async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot, monkeypa
     await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
     assert app.playback.runner.result.workspace.program.startswith("GP P5;\n")
     assert app.playback.runner.state.phase == "running"  # not stopped by the plan it waited for
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_f7_right_after_typing_runs_the_program_as_typed_not_a_plan_of_the_text_before(app_pilot, monkeypatch):
+    app, pilot = app_pilot.app, app_pilot
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
+    await pilot.press("f4")
+    editor = app.query_one(ProgramEditor)
+    editor.insert("GP P5;\n")
+    await pilot.pause()
+    app.playback.run_or_pause()  # F7: plans "GP P5;" …
+    editor.insert("HOME;\n")  # … and a key typed just ahead of it is handled after it (a burst)
+    await settle(pilot)
+    await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
+    assert app.playback.runner.result.workspace.program == editor.text  # the run of what is in the editor …
+    assert app.playback.runner.state.phase == "running"  # … not one of "GP P5;" alone, stopped by the next plan
+    assert "the program changed, so the run stopped" not in messages(app)
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_while_f7_waits_for_the_plan_of_what_was_typed_the_rate_keys_are_the_run_s_not_text(
+    app_pilot, monkeypatch
+):
+    app, pilot = app_pilot.app, app_pilot
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)  # the plan is still waited for below
+    await pilot.press("f4")
+    editor = app.query_one(ProgramEditor)
+    editor.insert("GP P5;\n")
+    typed = editor.text
+    await pilot.pause()
+    await burst(pilot, "f7", "greater_than_sign")  # the run waits for the plan: > speeds it up, as it will play
+    assert editor.text == typed and app.playback_rate == 2.0
+    await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
+    assert app.playback.runner.state.phase == "running" and editor.text == typed
+    await pilot.press("f8", "greater_than_sign")  # no run: > is typed
+    assert editor.text != typed
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_f8_while_f7_waits_for_the_plan_means_no_run(app_pilot, monkeypatch):
+    app, pilot = app_pilot.app, app_pilot
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
+    await pilot.press("f4")
+    app.query_one(ProgramEditor).insert("GP P5;\n")
+    await pilot.pause()
+    await burst(pilot, "f7", "f8")  # at once, before the plan F7 waits for
+    assert app.playback.runner is None and not app.run_pending
 
 
 def test_the_controller_plays_by_its_clock_skipping_samples_between_frames(workspace_file):

@@ -30,7 +30,7 @@ from .. import __version__
 from ..core import Approach, TaughtPoint
 from ..core.collision import Obstacle, World
 from ..core.errors import EditRefused, describe_bug
-from ..core.visible import visible
+from ..core.visible import ShownLines, visible
 from ..core.workspace import Parameters
 from .app_bindings import APP_BINDINGS
 from .commands import INTRODUCTION, ActionsProvider, help_groups
@@ -84,6 +84,7 @@ class VirbotApp(App[int]):
     draft: var[Draft | None] = var(None)  # the newest check of the Control Points list
     planning = var(False)
     run_state: var[RunState] = var(IDLE)
+    run_pending = var(False)  # F7 was pressed and waits for the plan of what was just typed
     arm: var[ArmFrame] = var(ArmFrame)  # the posture and the run state together, for the preview
     playback_rate = var(1.0)  # one of PLAYBACK_RATES: the run's seconds per second of the wall clock
     # The app's own choice, kept while it runs (not in the workspace): r records Cartesian poses, not joints.
@@ -144,7 +145,9 @@ class VirbotApp(App[int]):
                     app.obstacles,
                     app.record_cartesian,
                 )
-                self.editor_pane = EditorPane().data_bind(app.program, app.plan, app.run_state, app.failed)
+                self.editor_pane = EditorPane().data_bind(
+                    app.program, app.plan, app.run_state, app.run_pending, app.failed
+                )
                 yield self.editor_pane
                 with Horizontal(id="lower"):
                     yield ControlPointsPane(self.approach).data_bind(
@@ -203,9 +206,10 @@ class VirbotApp(App[int]):
     ) -> None:
         """Tell the user something in a toast: one at a time, the newest (eight quick undos would cover half
         the panes otherwise), with file and point names' escape sequences spelt out and no markup read in them
-        unless asked for."""
+        unless asked for (a :class:`ShownLines` message keeps its line breaks: each line is already visible)."""
         self.clear_notifications()
-        super().notify(visible(message), title=visible(title), severity=severity, timeout=timeout, markup=markup)
+        shown = message if isinstance(message, ShownLines) else visible(message)
+        super().notify(shown, title=visible(title), severity=severity, timeout=timeout, markup=markup)
 
     # -- the state sent down -----------------------------------------------------------------------------------
 

@@ -29,18 +29,17 @@ from textual.widgets.text_area import Edit, Selection
 
 from ...core.diagnostics import Diagnostic, counted
 from ...core.program_text import tokenize_for_highlight
-from ...core.visible import hidden_characters, visible, visible_in_place
+from ...core.visible import hidden_characters, visible_in_place
 from ..keys import InlineBindings
 from ..playback import RATE_KEYS
 from ..state.run_controller import IDLE, RunState
 from ..state.session import FailedFile, ProgramText
 from ..state.text_changes import replacements
 from .pane import Pane
+from .problems_list import DiagnosticsList, Mark, cut_off, diagnostic_prompt, editor_marks, editor_position
 
 if TYPE_CHECKING:
     from ...core.check import CheckResult
-
-Mark = tuple[int, int, str]  # start and end column in the editor's line, severity
 
 
 class ProgramEditor(InlineBindings, TextArea):
@@ -141,6 +140,13 @@ class ProgramEditor(InlineBindings, TextArea):
         if self.run_active and event.key in RATE_KEYS:
             event.prevent_default()
             event.stop()
+        elif event.key == "ctrl+j" and not self.read_only:
+            # A line feed is how lines arrive from a paste the terminal does not bracket, or tmux's send-keys:
+            # Textual names it ctrl+j, which a TextArea drops, joining the lines. It is a new line, as enter is.
+            event.prevent_default()
+            event.stop()
+            self._restart_blink()
+            self._replace_via_keyboard("\n", *self.selection)
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)
@@ -244,59 +250,6 @@ class ProgramEditor(InlineBindings, TextArea):
         return Strip.join([gutter, text])
 
 
-def editor_marks(diagnostics: list[Diagnostic], program: ProgramText, lines: Sequence[str]) -> dict[int, list[Mark]]:
-    """Each diagnostic inside the program as a mark on its editor line (file line - first program line)."""
-    marks: dict[int, list[Mark]] = defaultdict(list)
-    for diagnostic in diagnostics:
-        position = editor_position(diagnostic, program, len(lines))
-        if position is None:
-            continue
-        row, start = position
-        end = diagnostic.end_column - (diagnostic.column - start)
-        length = len(lines[row])
-        start = min(start, max(length - 1, 0))
-        marks[row].append((start, max(min(end, length), start + 1), diagnostic.severity))
-    return dict(marks)
-
-
-def editor_position(diagnostic: Diagnostic, program: ProgramText, line_count: int) -> tuple[int, int] | None:
-    """The editor's (row, column) for a diagnostic's file position, or None outside the program."""
-    row = diagnostic.line - program.line
-    if not 0 <= row < line_count:
-        return None
-    first_column = program.column if row == 0 else 1
-    return row, max(diagnostic.column - first_column, 0)
-
-
-def diagnostic_prompt(diagnostic: Diagnostic, file_name: str = "") -> Text:
-    """``file_name``: the diagnostic is about another file (one that could not be opened). What it causes is
-    folded under it, a dim indented line each."""
-    error = diagnostic.is_error
-    text = Text(f"{visible(file_name)}:" if file_name else "", style="dim")
-    text.append(f"{diagnostic.line}:{diagnostic.column} ", style="dim")
-    text.append("✗ " if error else "▲ ", style="bold red" if error else "bold yellow")
-    text.append(visible(diagnostic.message))
-    text.append(f" [{diagnostic.code}]", style="dim")
-    for caused in diagnostic.caused:
-        text.append(f"\n    ↳ {caused.line}:{caused.column} {caused.message} [{caused.code}]", style="dim")
-    return text
-
-
-class DiagnosticsList(OptionList):
-    """The program's problems; enter puts the cursor on the chosen one."""
-
-    BINDINGS = [
-        Binding(
-            "enter",
-            "select",
-            "Go to the problem",
-            key_display="enter",
-            id="program.go_to_problem",
-            tooltip="in the list of problems: put the cursor where the chosen one is",
-        )
-    ]
-
-
 class EditorPane(Pane):
     PANE_ID = "program"
     PANE_TITLE = "Program"
@@ -323,9 +276,10 @@ class EditorPane(Pane):
         padding: 0;
     }
     #diagnostic-hint {
-        height: 1;
-        text-wrap: nowrap;
-        text-overflow: ellipsis;
+        /* the highlighted problem's hint, wrapped, under its whole text when the list's line cuts it off
+           (at 80×24 most are): read in full without leaving the app */
+        height: auto;
+        max-height: 8;
         padding: 0 1;
         color: $text-muted;
     }
@@ -348,6 +302,7 @@ class EditorPane(Pane):
     program: var[ProgramText] = var(ProgramText("", 1, 1), init=False)
     plan: var[CheckResult | None] = var(None, init=False)
     run_state: var[RunState] = var(IDLE, init=False)
+    run_pending: var[bool] = var(False, init=False)  # F7 waits for the plan of what was typed
     failed: var[FailedFile | None] = var(None, init=False)
 
     def compose(self) -> ComposeResult:
@@ -418,24 +373,44 @@ class EditorPane(Pane):
         editor = self.editor
         row = state.line - self.program.line
         inside = 0 <= row < editor.document.line_count
-        editor.run_active = state.phase in ("running", "paused")
-        editor.set_running_row(row if editor.run_active and inside else None)
+        self.hold_rate_keys()
+        playing = state.phase in ("running", "paused")
+        editor.set_running_row(row if playing and inside else None)
         if state.phase == "failed" and inside:
             editor.move_cursor((row, 0))
 
+    def watch_run_pending(self) -> None:
+        self.hold_rate_keys()
+
+    def hold_rate_keys(self) -> None:
+        """< and > are the run's while it plays or F7 waits for it to start, text when there is none."""
+        active = self.run_state.phase in ("running", "paused") or self.run_pending
+        if active != self.editor.run_active:
+            self.editor.run_active = active
+            self.app.refresh_bindings()  # the footer shows them or not
+
     # -- diagnostics -----------------------------------------------------------------------------------------
+
+    def on_resize(self, event: events.Resize) -> None:
+        self.call_after_refresh(self.show_hint)  # wider or narrower: another problem's line may be cut off
 
     @on(OptionList.OptionHighlighted, "#diagnostics")
     def show_hint(self) -> None:
-        index = self.query_one("#diagnostics", DiagnosticsList).highlighted
+        listing = self.query_one("#diagnostics", DiagnosticsList)
+        index = listing.highlighted
         diagnostics = self.diagnostics
+        text = Text()
         if not diagnostics:
             text = Text("✓ no problems" if self.plan else "checking…")
-        elif index is not None and index < len(diagnostics) and diagnostics[index].hint:
-            text = Text(f"hint: {diagnostics[index].hint}", style="italic")
-        else:
-            text = Text("line:column of the file, as the gutter counts · enter: go there · ctrl+n: the next one")
-        self.query_one("#diagnostic-hint", Static).update(text, layout=False)
+        elif index is not None and index < len(diagnostics):
+            prompt = listing.get_option_at_index(index).prompt
+            if isinstance(prompt, Text) and cut_off(prompt, listing):
+                text = prompt.copy()
+            if diagnostics[index].hint:
+                text.append(f"{chr(10) if text else ''}hint: {diagnostics[index].hint}", style="italic")
+        if not text:
+            text = Text("line:column of the file, as in the gutter · enter: go there · ctrl+n: next")
+        self.query_one("#diagnostic-hint", Static).update(text)
 
     @on(OptionList.OptionSelected, "#diagnostics")
     def diagnostic_chosen(self, event: OptionList.OptionSelected) -> None:

@@ -6,6 +6,8 @@ real seconds to pass (the frames still come from the app's own timer).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 from textual.widgets import Footer
@@ -160,14 +162,16 @@ async def test_a_slow_draw_skips_frames_and_never_slows_the_clock(app_pilot, mon
     assert max(np.diff(drawn)) > 5  # the samples between two frames were skipped
 
 
+async def footer_text(pilot, footer: Footer) -> str:
+    """What the footer's labels say once the keys pressed so far have been handled."""
+    await pilot.pause()
+    return " ".join(str(label.render()) for label in footer.query("FooterLabel"))
+
+
 @pytest.mark.app(clock=FakeClock())
 async def test_the_rate_keys_step_through_the_rates_and_stop_at_either_end(app_pilot):
     app, pilot = app_pilot.app, app_pilot
-    footer = app.query_one(Footer)
-
-    async def footer_says() -> str:
-        await pilot.pause()
-        return " ".join(str(label.render()) for label in footer.query("FooterLabel"))
+    footer_says = functools.partial(footer_text, pilot, app.query_one(Footer))
 
     assert "Playback ×1" in await footer_says()
     await pilot.press(*["less_than_sign"] * 3)
@@ -201,11 +205,7 @@ async def test_the_editor_types_the_rate_keys_except_while_a_run_plays(app_pilot
 @pytest.mark.app(clock=FakeClock())
 async def test_in_the_editor_the_footer_shows_the_rate_keys_while_a_run_plays_and_not_after(app_pilot):
     app, pilot = app_pilot.app, app_pilot
-    footer = app.query_one(Footer)
-
-    async def footer_says() -> str:
-        await pilot.pause()
-        return " ".join(str(label.render()) for label in footer.query("FooterLabel"))
+    footer_says = functools.partial(footer_text, pilot, app.query_one(Footer))
 
     await pilot.press("f4")
     assert "Playback" not in await footer_says()  # < and > are typed into the program

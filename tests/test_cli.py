@@ -347,6 +347,8 @@ def test_bad_options_are_usage_errors(files: Path) -> None:
         ),
         (["clean.toml", "extra"], "unrecognized arguments: extra"),
         (["chek", "clean.toml"], "unknown command 'chek': did you mean 'check'?"),  # not a FILE: none is there
+        # alone, not a new workspace named chek: the way to start one is said
+        (["chek"], "did you mean 'check'? (no file 'chek' to open either); to start a new workspace of that name"),
         (["frobnicate", "a"], "the commands are check, run, export, plot, bench"),
     ):
         result = virbot(*arguments, cwd=files)

@@ -48,6 +48,10 @@ def _dispatch_to_parser(args: list[str]) -> int:
             if not Path(args[0]).exists():  # `virbot chek FILE`: a misspelt command, not a FILE to open
                 return _usage_error(parser, _unknown_command(args[0]))
             return _usage_error(parser, f"unrecognized arguments: {' '.join(args[1:])}")
+        if _misspelt_command(args[0]):  # `virbot chek`: not a new workspace named chek
+            return _usage_error(
+                parser, f"{_unknown_command(args[0])}; to start a new workspace of that name: virbot ./{args[0]}"
+            )
         return open_app(Path(args[0]))
     if not args:
         return open_app(None)
@@ -72,6 +76,15 @@ def _parser() -> argparse.ArgumentParser:
     # Never parsed here (the bench parses its own arguments): listed for `virbot --help`.
     commands.add_parser("bench", help="the paper's performance grid: virbot bench [--quick] [--json]")
     return parser
+
+
+def _misspelt_command(word: str) -> bool:
+    """A bare word close to a command's name, with no file of that name: what was meant is the command."""
+    from ..core.diagnostics import did_you_mean
+
+    path = Path(word)
+    bare = path.name == word and not path.suffix
+    return bare and not path.exists() and did_you_mean(word, SUBCOMMANDS, case_sensitive=False) is not None
 
 
 def _unknown_command(word: str) -> str:

@@ -381,6 +381,40 @@ def test_a_clock_fed_blocks_at_once_gives_the_bits_and_the_limited_rows_of_one_f
     np.testing.assert_array_equal(speed, speed_alone)
 
 
+def test_path_moves_of_several_lengths_timed_together_give_the_bits_of_each_streamed_alone():
+    # fed at once, the three moves are padded to the longest and timed in one call; fed 7 rows at a time, each
+    # is streamed through the window on its own
+    corners = [
+        np.array([100.0, -250.0, 400.0, -90.0, 0.0]),
+        np.array([100.0, 250.0, 400.0, -90.0, 0.0]),
+        np.array([380.0, 0.0, 350.0, -30.0, 0.0]),
+    ]
+    counts = [30, 90, 61]
+    pose = np.concatenate(
+        [
+            start + (np.arange(1, count + 1) / count)[:, None] * (end - start)
+            for start, end, count in zip(corners, corners[1:] + corners[:1], counts, strict=True)
+        ]
+    )
+    joints = ROBOT.ik(pose).joints
+    results = []
+    for step in (len(pose), 7):
+        laws = [PathLaw(100.0, 500.0)] * 3
+        clock = Clock(laws, counts, corners[0], ROBOT.ik(corners[0]).joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
+        t = np.full(len(pose), np.nan)
+        for a in range(0, len(pose), step):
+            clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
+        parts = clock.take()
+        offsets = np.cumsum([0] + [part.count for part in parts[:-1]])
+        limited = np.concatenate([offset + part.limited for offset, part in zip(offsets, parts, strict=True)])
+        results.append((t, limited, np.concatenate([part.speed for part in parts])))
+    (t, limited, speed), (t_streamed, limited_streamed, speed_streamed) = results
+    assert np.isfinite(t).all() and len(limited) > 0
+    np.testing.assert_array_equal(t, t_streamed)
+    np.testing.assert_array_equal(limited, limited_streamed)
+    np.testing.assert_array_equal(speed, speed_streamed)
+
+
 def test_a_long_two_pass_plan_gives_the_bits_of_a_fused_one():
     # over 200 000 rows, whose IK runs on every core, in blocks other than the fused chunks
     program = "SPEED 20;\nGP UP NEAR_RIGHT;\nSPEED 100;\nGP UP NEAR_LEFT;\nOPEN;\nGP UP NEAR_RIGHT;"

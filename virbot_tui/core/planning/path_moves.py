@@ -42,15 +42,32 @@ def start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acc
 
 
 def time_path_moves(
-    speed: np.ndarray, acceleration: np.ndarray, steps: np.ndarray, max_acceleration: np.ndarray, scratch: Scratch
+    speed: np.ndarray,
+    acceleration: np.ndarray,
+    steps: np.ndarray,
+    max_acceleration: np.ndarray,
+    scratch: Scratch,
+    counts: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """M whole path moves of n rows each, from rest to rest: their rows' steps ``(STEPS, M, n)`` -> each
     interval's seconds ``(M, n)``, the mask of the rows a joint holds back ``(M, n)``, the TCP's speed there
     ``(k,)`` and whether a joint's acceleration holds it ``(k,)``; ``speed``, ``acceleration`` ``(M, 1)``. The
     move-by-move path's steps (``timing.Clock``'s _feed_path, _know and _release, all of a move at once) on every move
-    together. The seconds and the mask are arrays of ``scratch``, good until its next use."""
+    together. The seconds and the mask are arrays of ``scratch``, good until its next use.
+
+    ``counts`` ``(M,)``: each move's rows, where moves of fewer rows than n are padded to n with rows of no
+    length and no turn (one call for moves of a few lengths: a call's numpy calls are most of a short move's
+    cost). A move ends at rest at its own last row; the padding after it changes none of its bits (its terms
+    are those of the last row, at rest, and a minimum or a running sum over equal terms gives the same)."""
     d, r = steps[0], steps[1]
     m, n = d.shape
+    ends = None if counts is None else np.arange(n) >= np.asarray(counts)[:, None] - 1  # a move's last row, on
+
+    def at_ends(array: np.ndarray, value: float | bool) -> None:
+        if ends is None:
+            array[:, -1] = value
+        else:
+            array[ends] = value
 
     def take(name: str, shape: tuple[int, ...] = (m, n), dtype: type = float) -> np.ndarray:
         return scratch.take(("path moves", name), shape, dtype)  # fresh pages would cost more than the work
@@ -69,11 +86,11 @@ def time_path_moves(
     np.minimum(caps[:, 1:], back_after[:, :-1], out=caps[:, 1:])
     w_caps = take("w_caps")
     sample_caps(caps, w_caps[:, :-1])
-    w_caps[:, -1] = 0.0  # a move ends at rest
+    at_ends(w_caps, 0.0)  # a move ends at rest
     uncurved = take("uncurved")  # the caps of the joints' speeds alone
     sample_caps(w_interval_caps, uncurved[:, :-1])
-    uncurved[:, -1] = 0.0
-    bends[:, -1] = np.inf  # at rest by the move's end: no bend
+    at_ends(uncurved, 0.0)
+    at_ends(bends, np.inf)  # at rest by the move's end: no bend
     hold_to_bends(w_caps, bends, np.inf, np.inf)
     up_at, down_at = take("up_at"), take("down_at")
     sample_bounds(terms, span, at_rest, w_caps, up_at, down_at, scratch)
@@ -87,7 +104,7 @@ def time_path_moves(
     trapezoid_caps = take("trapezoid_caps")
     np.maximum(w_caps[:, 1:], w_caps[:, :-1], out=trapezoid_caps[:, 1:])
     trapezoid_caps[:, 0] = np.inf  # no sample before the first
-    trapezoid_caps[:, -1] = np.inf  # at rest by the move's end, not by a cap: its interval's own cap
+    at_ends(trapezoid_caps, np.inf)  # at rest by the move's end, not by a cap: its interval's own cap
     np.minimum(trapezoid_caps, caps, out=trapezoid_caps)
     sums = take("sums", dtype=complex)
     np.multiply(up, d, out=sums.real)
@@ -104,7 +121,7 @@ def time_path_moves(
     np.minimum(backward_pass(w_caps, s_down, n, take("backward")), forward, out=w[:, 1:])
     limited = np.less(w_caps, top, out=take("limited", dtype=bool))
     limited &= w[:, 1:] >= w_caps * AT_CAP
-    limited[:, -1] = False  # at rest because the move ends there
+    at_ends(limited, False)  # at rest because the move ends there
     v = np.sqrt(w, out=take("v", (m, n + 1)))
     dt = interval_times(w, v, trapezoid_caps, d, r, up, down, forward, take("timing work", (3, m, n)))
     return dt, limited, v[:, 1:][limited], curved[limited]

@@ -274,23 +274,27 @@ class Clock:
             t[turns] = np.maximum(arrived, r[turns], out=arrived)
         path_moves = np.flatnonzero((moves.kind[first:stop] == _PATH) & (counts > 0))
         limited_rows, limited_speeds, limited_kinds = [], [], []
-        if len(path_moves):
-            for count in np.unique(counts[path_moves]):
-                same = path_moves[counts[path_moves] == count]
-                rows = begin[same][:, None] + np.arange(count)
+        for same, count in _path_move_groups(path_moves, counts[path_moves]):
+            own = counts[same]
+            rows = begin[same][:, None] + np.arange(count)
+            law = moves.speed[first + same][:, None], moves.acceleration[first + same][:, None]
+            scratch = thread_scratch()
+            if (own < count).any():  # moves of a few lengths, padded to the longest
+                real = np.arange(count) < own[:, None]
+                rows_of = scratch.take("padded steps", (STEPS, len(same), count))
+                rows_of.fill(0.0)
+                rows_of[:, real] = steps[:, rows[real]]
+                dt, limited, speed, kind = time_path_moves(*law, rows_of, self.max_acceleration, scratch, own)
+                t[rows[real]] = dt[real]
+            else:
                 # one move of this length (a long one, often): its rows' steps and times as slices, not copies
                 at = slice(int(rows[0, 0]), int(rows[0, 0]) + count) if len(same) == 1 else rows
-                dt, limited, speed, kind = time_path_moves(
-                    moves.speed[first + same][:, None],
-                    moves.acceleration[first + same][:, None],
-                    steps[:, None, at] if len(same) == 1 else steps[:, rows],
-                    self.max_acceleration,
-                    thread_scratch(),
-                )
+                rows_of = steps[:, None, at] if len(same) == 1 else steps[:, rows]
+                dt, limited, speed, kind = time_path_moves(*law, rows_of, self.max_acceleration, scratch)
                 t[at] = dt[0] if len(same) == 1 else dt
-                limited_rows.append(rows[limited])
-                limited_speeds.append(speed)
-                limited_kinds.append(kind)
+            limited_rows.append(rows[limited])
+            limited_speeds.append(speed)
+            limited_kinds.append(kind)
         t[0] += self.t  # a running sum that goes on from the row before: the same bits in any chunks
         np.cumsum(t, out=t)
         self.t = float(t[-1])
@@ -464,6 +468,22 @@ class Clock:
         )  # fmt: skip
         self._emit(dt, rows, v[1:][rows], window.curved[:n][rows])
         window.drop(ready)
+
+
+# Padding the path moves of a feed to the longest one's rows may cost up to twice their rows and this many more:
+# below it, one call (a call's numpy calls are most of a short move's cost), above, one call a length.
+_PADDED_SLACK = 4096
+
+
+def _path_move_groups(moves: np.ndarray, counts: np.ndarray) -> list[tuple[np.ndarray, int]]:
+    """The path moves ``moves`` ``(k,)`` of ``counts`` ``(k,)`` rows, grouped to be timed at once: all of them
+    padded to the longest where that costs little, else those of each length; (moves, rows) each."""
+    if not len(moves):
+        return []
+    longest = int(counts.max())
+    if len(moves) * longest <= 2 * int(counts.sum()) + _PADDED_SLACK:
+        return [(moves, longest)]
+    return [(moves[counts == count], int(count)) for count in np.unique(counts)]
 
 
 _PATH, _JOINT, _HOLD = range(3)

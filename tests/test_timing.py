@@ -356,6 +356,21 @@ def test_a_gp_that_only_turns_the_gripper_is_timed_as_a_joint_move():
     assert (speeds / MAX_SPEED).max() >= 0.45  # the slowest joint for its turn near its share
 
 
+def timed_in_steps(
+    laws: list[PathLaw], counts: list[int], start: np.ndarray, pose: np.ndarray, joints: np.ndarray, step: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A clock's times of ``pose``, ``joints`` fed ``step`` rows at a time from ``start``: ``t``, the rows
+    its joints hold back (counted from the first row) and the TCP's speeds there."""
+    clock = Clock(laws, counts, start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
+    t = np.full(len(pose), np.nan)
+    for a in range(0, len(pose), step):
+        clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
+    parts = clock.take()
+    offsets = np.cumsum([0] + [part.count for part in parts[:-1]])
+    limited = np.concatenate([offset + part.limited for offset, part in zip(offsets, parts, strict=True)])
+    return t, limited, np.concatenate([part.speed for part in parts])
+
+
 def test_a_clock_fed_blocks_at_once_gives_the_bits_and_the_limited_rows_of_one_fed_a_block_at_a_time():
     # 2.5 blocks of a line past the base axis: fed at once, each block's times are summed alongside the next
     # block's arc length; fed a block's rows at a time, alone
@@ -364,17 +379,9 @@ def test_a_clock_fed_blocks_at_once_gives_the_bits_and_the_limited_rows_of_one_f
     start, end = np.array([100.0, -250.0, 400.0, -90.0, 0.0]), np.array([100.0, 250.0, 400.0, -90.0, 0.0])
     pose = start + u[:, None] * (end - start)
     joints = ROBOT.ik(pose).joints
-    results = []
-    for step in (n, _BLOCK // 3):
-        clock = Clock([PathLaw(100.0, 500.0)], [n], start, ROBOT.ik(start).joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
-        t = np.full(n, np.nan)
-        for a in range(0, n, step):
-            clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
-        parts = clock.take()
-        offsets = np.cumsum([0] + [part.count for part in parts[:-1]])
-        limited = np.concatenate([offset + part.limited for offset, part in zip(offsets, parts, strict=True)])
-        results.append((t, limited, np.concatenate([part.speed for part in parts])))
-    (t, limited, speed), (t_alone, limited_alone, speed_alone) = results
+    law = [PathLaw(100.0, 500.0)], [n], start
+    t, limited, speed = timed_in_steps(*law, pose, joints, n)
+    t_alone, limited_alone, speed_alone = timed_in_steps(*law, pose, joints, _BLOCK // 3)
     np.testing.assert_array_equal(t, t_alone)
     assert len(limited) > 0 and np.diff(t).min() > 0
     np.testing.assert_array_equal(limited, limited_alone)
@@ -397,18 +404,9 @@ def test_path_moves_of_several_lengths_timed_together_give_the_bits_of_each_stre
         ]
     )
     joints = ROBOT.ik(pose).joints
-    results = []
-    for step in (len(pose), 7):
-        laws = [PathLaw(100.0, 500.0)] * 3
-        clock = Clock(laws, counts, corners[0], ROBOT.ik(corners[0]).joints[0], 1 / MAX_SPEED, MAX_ACCELERATION)
-        t = np.full(len(pose), np.nan)
-        for a in range(0, len(pose), step):
-            clock.feed(pose[a : a + step], joints[a : a + step], t[a : a + step])
-        parts = clock.take()
-        offsets = np.cumsum([0] + [part.count for part in parts[:-1]])
-        limited = np.concatenate([offset + part.limited for offset, part in zip(offsets, parts, strict=True)])
-        results.append((t, limited, np.concatenate([part.speed for part in parts])))
-    (t, limited, speed), (t_streamed, limited_streamed, speed_streamed) = results
+    laws = [PathLaw(100.0, 500.0)] * 3, counts, corners[0]
+    t, limited, speed = timed_in_steps(*laws, pose, joints, len(pose))
+    t_streamed, limited_streamed, speed_streamed = timed_in_steps(*laws, pose, joints, 7)
     assert np.isfinite(t).all() and len(limited) > 0
     np.testing.assert_array_equal(t, t_streamed)
     np.testing.assert_array_equal(limited, limited_streamed)

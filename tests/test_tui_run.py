@@ -235,14 +235,21 @@ async def test_a_program_with_syntax_errors_does_not_start(app_pilot):
     assert any(message.startswith("fix the program first: line 7: GS needs at least 4") for message in messages(app))
 
 
+async def typed_and_not_yet_planned(pilot, monkeypatch) -> ProgramEditor:
+    """``GP P5;`` typed into the program, whose plan is still to come: the typing's pause outlasts the checks
+    after it however busy the machine. Returns the editor."""
+    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
+    await pilot.press("f4")
+    editor = pilot.app.query_one(ProgramEditor)
+    editor.insert("GP P5;\n")
+    await pilot.pause()
+    return editor
+
+
 @pytest.mark.app(clock=FakeClock())
 async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot, monkeypatch):
     app, pilot = app_pilot.app, app_pilot
-    # the typing's pause outlasts the checks below however busy the machine, so the plan is still waited for
-    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
-    await pilot.press("f4")
-    app.query_one(ProgramEditor).insert("GP P5;\n")
-    await pilot.pause()
+    await typed_and_not_yet_planned(app_pilot, monkeypatch)
     assert app.program_planner.busy
     await pilot.press("f7")  # while the typing is still waiting to be planned
     await settle(pilot)
@@ -254,11 +261,7 @@ async def test_run_waits_for_the_plan_of_what_was_just_typed(app_pilot, monkeypa
 @pytest.mark.app(clock=FakeClock())
 async def test_f7_right_after_typing_runs_the_program_as_typed_not_a_plan_of_the_text_before(app_pilot, monkeypatch):
     app, pilot = app_pilot.app, app_pilot
-    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
-    await pilot.press("f4")
-    editor = app.query_one(ProgramEditor)
-    editor.insert("GP P5;\n")
-    await pilot.pause()
+    editor = await typed_and_not_yet_planned(app_pilot, monkeypatch)
     app.playback.run_or_pause()  # F7: plans "GP P5;" …
     editor.insert("HOME;\n")  # … and a key typed just ahead of it is handled after it (a burst)
     await settle(pilot)
@@ -273,12 +276,8 @@ async def test_while_f7_waits_for_the_plan_of_what_was_typed_the_rate_keys_are_t
     app_pilot, monkeypatch
 ):
     app, pilot = app_pilot.app, app_pilot
-    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)  # the plan is still waited for below
-    await pilot.press("f4")
-    editor = app.query_one(ProgramEditor)
-    editor.insert("GP P5;\n")
+    editor = await typed_and_not_yet_planned(app_pilot, monkeypatch)
     typed = editor.text
-    await pilot.pause()
     await burst(pilot, "f7", "greater_than_sign")  # the run waits for the plan: > speeds it up, as it will play
     assert editor.text == typed and app.playback_rate == 2.0
     await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
@@ -290,10 +289,7 @@ async def test_while_f7_waits_for_the_plan_of_what_was_typed_the_rate_keys_are_t
 @pytest.mark.app(clock=FakeClock())
 async def test_f8_while_f7_waits_for_the_plan_means_no_run(app_pilot, monkeypatch):
     app, pilot = app_pilot.app, app_pilot
-    monkeypatch.setattr("virbot_tui.tui.app.TYPING_PAUSE_S", 1.0)
-    await pilot.press("f4")
-    app.query_one(ProgramEditor).insert("GP P5;\n")
-    await pilot.pause()
+    await typed_and_not_yet_planned(app_pilot, monkeypatch)
     await burst(pilot, "f7", "f8")  # at once, before the plan F7 waits for
     assert app.playback.runner is None and not app.run_pending
 

@@ -332,16 +332,12 @@ def _sample_bounds(
         np.divide(w_caps, span, out=scale[..., :n])
         scale *= 2.0 * BEND_MARGIN
         np.multiply(pull, scale, out=pulled)
-        np.subtract(over, pulled, out=limit)
-        np.fmin.reduce(limit, axis=0, out=least)
-        np.multiply(least[..., :n], span, out=up)
-        np.fmin(up, at_rest, out=up)
-        np.add(over, pulled, out=limit)
-        np.fmin.reduce(limit, axis=0, out=least)
-        np.multiply(least[..., :n], span, out=down)
-        np.fmin(down, at_rest, out=down)
-    np.maximum(up, 0.0, out=up)
-    np.maximum(down, 0.0, out=down)
+        for bound, pulled_by in ((up, np.subtract), (down, np.add)):
+            pulled_by(over, pulled, out=limit)
+            np.fmin.reduce(limit, axis=0, out=least)
+            np.multiply(least[..., :n], span, out=bound)
+            np.fmin(bound, at_rest, out=bound)
+            np.maximum(bound, 0.0, out=bound)
 
 
 def hold_to_bends(w_caps: np.ndarray, bends: np.ndarray, before: float | np.ndarray, after: float | np.ndarray) -> None:

@@ -87,16 +87,16 @@ class Playback:
         self.app = app
         self.runner: RunController | None = None
         self.timer: Timer | None = None
-        self._run_when_planned = False
 
     @property
     def run_when_planned(self) -> bool:
-        """Whether F7 waits for the plan of what was just typed (the app's ``run_pending`` says so too)."""
-        return self._run_when_planned
+        """Whether F7 waits for the plan of what was just typed: the app's ``run_pending``, which the editor
+        reads too."""
+        return self.app.run_pending
 
     @run_when_planned.setter
     def run_when_planned(self, waiting: bool) -> None:
-        self._run_when_planned = self.app.run_pending = waiting
+        self.app.run_pending = waiting
 
     @property
     def active(self) -> bool:

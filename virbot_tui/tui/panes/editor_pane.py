@@ -145,8 +145,7 @@ class ProgramEditor(InlineBindings, TextArea):
             # Textual names it ctrl+j, which a TextArea drops, joining the lines. It is a new line, as enter is.
             event.prevent_default()
             event.stop()
-            self._restart_blink()
-            self._replace_via_keyboard("\n", *self.selection)
+            self.replace("\n", *self.selection, maintain_selection_offset=False)  # as TextArea types enter
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)

@@ -59,6 +59,16 @@ class Obstacle:
             raise ValueError(f"obstacle {self.name!r}: low {self.low} must be below high {self.high} on every axis")
 
 
+def corners_apart(low: Sequence[float], high: Sequence[float]) -> str | None:
+    """What keeps the corners ``low`` and ``high`` (x, y, z mm) from making a box, in the words the file and the
+    app use for them (min and max): None when each of min's values is below max's."""
+    flat = [axis for axis in range(3) if not low[axis] < high[axis]]
+    if not flat:
+        return None
+    axis = flat[0]
+    return f"min {'xyz'[axis]} {low[axis]:g} is not below max {'xyz'[axis]} {high[axis]:g} mm"
+
+
 @dataclass(frozen=True, slots=True)
 class Contacts:
     """The samples whose arm hits something, in increasing order, each with its deepest contact.
@@ -443,4 +453,4 @@ def _millimetres(value: float) -> str:
     return f"{value:.1f}" if value >= 0.05 else f"{value:.1g}"
 
 
-__all__ = ["BASE", "LINK_NAMES", "TABLE", "Contacts", "Obstacle", "World"]
+__all__ = ["BASE", "LINK_NAMES", "TABLE", "Contacts", "Obstacle", "World", "corners_apart"]

@@ -8,7 +8,7 @@ from collections.abc import Iterable, Mapping
 from contextlib import suppress
 from dataclasses import dataclass, fields, replace
 
-from ..collision import Obstacle
+from ..collision import Obstacle, corners_apart
 from ..diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, show_value, shown_name
 from ..lexer import KEYWORDS
 from ..parameters import (
@@ -435,13 +435,12 @@ class Checker:
         if corners[0] is None or corners[1] is None:
             return None
         low, high = corners
-        flat = [axis for axis in range(3) if not low[axis] < high[axis]]
-        if flat:
-            axis = "xyz"[flat[0]]
+        apart = corners_apart(low, high)
+        if apart:
             self.report(
                 self.source.key(*place, "max"),
                 "invalid-file",
-                f"obstacle '{name}': min {axis} {low[flat[0]]:g} is not below max {axis} {high[flat[0]]:g} mm",
+                f"obstacle '{name}': {apart}",
                 "min is the box's lowest corner and max its highest: each of min's values is below max's",
             )
             return None

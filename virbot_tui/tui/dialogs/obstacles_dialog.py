@@ -17,7 +17,7 @@ from textual.containers import Vertical
 from textual.widgets import OptionList, Static
 from textual.widgets.option_list import Option
 
-from ...core.collision import Obstacle
+from ...core.collision import Obstacle, corners_apart
 from ...core.visible import visible
 from ..state import edits
 from ..state.point_facts import parse_numbers
@@ -136,13 +136,9 @@ def typed_box(values: list[str]) -> Obstacle | str:
         if isinstance(corner, str):
             return corner
         numbers.append(corner)
-    low, high = numbers
-    flat = [axis for axis in range(3) if not low[axis] < high[axis]]
-    if flat:  # in the form's words, min and max, as the file's check says it
-        axis, at = "xyz"[flat[0]], flat[0]
-        return (
-            f"min {axis} {low[at]:g} is not below max {axis} {high[at]:g} mm: min is the lowest corner, max the highest"
-        )
+    apart = corners_apart(*numbers)  # in the form's words, min and max, as the file's check says it
+    if apart:
+        return f"{apart}: min is the lowest corner, max the highest"
     try:
         return Obstacle(name.strip(), *numbers)
     except ValueError as error:

@@ -76,6 +76,16 @@ def test_a_device_node_stays_a_device(files: Path) -> None:
     assert stat.S_ISCHR(full.lstat().st_mode)
 
 
+def test_an_npz_goes_through_a_device_node_as_the_text_formats_do(files: Path) -> None:
+    # /dev/null is seekable but always at 0: a zip that seeks back to fill in its entries' sizes must not
+    # take its position for the truth there.
+    null = device_node(files, "null", 3)
+    result = virbot("run", "clean.toml", "--format", "npz", "--out", "null", cwd=files)
+    assert result.returncode == 0, text(result, "stderr")
+    assert "-> null" in text(result, "stderr")
+    assert stat.S_ISCHR(null.lstat().st_mode) and null.lstat().st_rdev == os.makedev(1, 3)
+
+
 def test_proc_self_fd_writes_to_the_descriptor(files: Path, expected: bytes) -> None:
     for name in ("/proc/self/fd/1", "/dev/stdout"):
         result = virbot("run", "clean.toml", "--out", name, cwd=files)  # stdout is a pipe here

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, BinaryIO
@@ -97,7 +99,7 @@ class NpzSamples(Writer):
         import zipfile
 
         layout = Samples.empty(0)  # the dtype and the per-sample shape of each array
-        with zipfile.ZipFile(self.handle, "w", zipfile.ZIP_STORED, allowZip64=True) as archive:
+        with zipfile.ZipFile(_zip_handle(self.handle), "w", zipfile.ZIP_STORED, allowZip64=True) as archive:
             for name, part in self._parts.items():
                 part.close()
                 template = getattr(layout, name)
@@ -109,6 +111,34 @@ class NpzSamples(Writer):
                 with archive.open(f"{name}.npy", "w", force_zip64=True) as entry, open(part.name, "rb") as data:
                     np.lib.format.write_array_header_1_0(entry, header)
                     shutil.copyfileobj(data, entry, 1 << 20)
+
+
+def _zip_handle(handle: BinaryIO) -> BinaryIO:
+    """``handle`` for zipfile: as it is when it is a regular file (or has no descriptor, a buffer in memory),
+    which zipfile seeks back in to fill in each entry's size; otherwise (a device, a FIFO, a pipe) a stream
+    whose position zipfile does not ask for, so that it writes the sizes after each entry instead. /dev/null,
+    say, is seekable but always at 0: seeking there would give the archive negative offsets."""
+    try:
+        regular = stat.S_ISREG(os.fstat(handle.fileno()).st_mode)
+    except (AttributeError, OSError):  # io.UnsupportedOperation is an OSError
+        regular = True
+    return handle if regular else _Stream(handle)  # type: ignore[return-value]
+
+
+class _Stream:
+    """A written-through handle as zipfile sees a stream: it writes and flushes, and has no position."""
+
+    def __init__(self, handle: BinaryIO) -> None:
+        self._handle = handle
+
+    def write(self, data: bytes) -> int:
+        return self._handle.write(data)
+
+    def flush(self) -> None:
+        self._handle.flush()
+
+    def tell(self) -> int:
+        raise io.UnsupportedOperation("written through: no position")
 
 
 # ``virbot run --format``: the formats by name, in the order the help lists them.

@@ -19,6 +19,8 @@ COMMANDS = {
     "run": ["run", "clean.toml"],
     "export": ["export", "clean.toml", "--to", "ros2"],
     "plot": ["plot", "clean.toml", "--width", "60"],
+    "bench": ["bench", "--sizes", "4"],
+    "bench json": ["bench", "--sizes", "4", "--json"],
 }
 
 

@@ -24,6 +24,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .bench_report import render
+from .cli.common import EXIT_USAGE, guarded, printing, stdout_closed
 from .core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan, plan_stream
 from .core.collision import Obstacle, World
 from .core.diagnostics import Span
@@ -469,19 +470,24 @@ def main(argv: list[str] | None = None) -> int:
         help="control point counts and granularities of the grid (default: the paper's 200 … 1000)",
     )
     args = parser.parse_args(argv)
+    if stdout_closed():  # the figures would go nowhere: refused before minutes of measuring
+        return EXIT_USAGE
     grid = args.sizes or (QUICK_GRID if args.quick else GRID)
     memory = not (args.quick or args.sizes)
     if args.json:
-        print(json.dumps(run(grid, None, memory=memory), indent=2))
+        report = run(grid, None, memory=memory)
+        with printing():  # a stdout that refuses the figures (a full disk) is one line, as in every command
+            print(json.dumps(report, indent=2))
         return 0
     from rich.progress import Progress
 
-    with Progress(transient=True) as bar:
-        task = bar.add_task("measuring", total=len(grid) ** 2)
-        report = run(grid, lambda done, total: bar.update(task, completed=done), memory=memory)
-    render(report)
+    with printing():
+        with Progress(transient=True) as bar:
+            task = bar.add_task("measuring", total=len(grid) ** 2)
+            report = run(grid, lambda done, total: bar.update(task, completed=done), memory=memory)
+        render(report)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(guarded(lambda: main(sys.argv[1:]), sys.argv[1:]))

@@ -193,3 +193,10 @@ def test_every_number_is_bounded_and_every_bound_is_worded():
     assert parameter_warning("tension", -10.0) == (
         "tension -10.0 is outside the usual 0…1; the curve may overshoot or loop between control points"
     )
+
+
+def test_the_speed_option_names_every_motion_it_times():
+    # SPEED and --speed time the TCP of GC's arc too, as they do GS's curve and GP's line (REFERENCE §3).
+    run = _parser()._subparsers._group_actions[0].choices["run"]
+    (option,) = [action for action in run._actions if "--speed" in action.option_strings]
+    assert "GS, GP and GC" in option.help

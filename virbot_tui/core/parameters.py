@@ -177,7 +177,7 @@ PARAMETERS: Mapping[str, ParameterRule] = MappingProxyType(
                 "speed",
                 float,
                 100.0,
-                "TCP speed along GS and GP (mm/s); SPEED in the program changes it",
+                "TCP speed along GS, GP and GC (mm/s); SPEED in the program changes it",
                 minimum=MIN_SPEED,
                 maximum=ER4PC_TABLE["max_tcp_speed"],
             ),

@@ -104,6 +104,19 @@ def test_a_goal_file_that_cannot_be_written_is_named_and_leaves_every_file_as_it
     assert sorted(os.listdir(tmp_path)) == ["goals.1.yaml", "goals.3.yaml"]
 
 
+@pytest.mark.parametrize("workspace_name", ["goals.2.yaml", "goals.sh"])
+def test_a_goal_file_or_script_that_would_be_the_workspace_itself_is_refused(tmp_path, capsys, workspace_name):
+    # --out goals.yaml names goals.1.yaml … and goals.sh: one of them may be the very file exported.
+    exported = tmp_path / workspace_name
+    exported.write_bytes(PICK_PLACE.read_bytes())
+    code, stdout, err = export(capsys, exported, "--to", "ros2", "--out", tmp_path / "goals.yaml")
+    assert (code, stdout) == (1, "")
+    said = "written beside it: it is the workspace itself: export under another name"
+    assert f"{tmp_path}/{workspace_name}, {said}" in err
+    assert exported.read_bytes() == PICK_PLACE.read_bytes()
+    assert os.listdir(tmp_path) == [workspace_name]
+
+
 def test_the_goals_hold_the_planned_joints_in_radians_at_strictly_increasing_times(tmp_path, capsys):
     out = tmp_path / "goals.yaml"
     assert export(capsys, PICK_PLACE, "--to", "ros2", "--out", out)[0] == 0

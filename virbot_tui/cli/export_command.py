@@ -111,7 +111,7 @@ def export_program(options: argparse.Namespace) -> int:
         return EXIT_ERRORS
     chosen = ExportOptions(options.to, **{name: value for name, value in given.items() if value is not None})
     try:
-        done = export_checked(result, chosen, options.out, options.file)
+        done = export_checked(result, chosen, options.out, options.file, keep=options.file)
     except ExportRefused as refusal:
         print_diagnostics(refusal.diagnostics, options.file)
         return EXIT_ERRORS

@@ -22,11 +22,19 @@ class Destination:
     ``through``: what a file target may be written through as (``core.file_targets.open_target``).
 
     A format that writes several files (one per ROS 2 goal) opens them with ``beside``: they are committed
-    and discarded with the destination, and ``instead()`` then leaves the destination's own file as it was."""
+    and discarded with the destination, and ``instead()`` then leaves the destination's own file as it was.
+    ``keep``: a file that none of them may replace (the workspace exported: ``goal.1.yaml`` may be it)."""
 
-    def __init__(self, out: str | os.PathLike[str] | None, *, through: Through = "any") -> None:
+    def __init__(
+        self,
+        out: str | os.PathLike[str] | None,
+        *,
+        through: Through = "any",
+        keep: str | os.PathLike[str] | None = None,
+    ) -> None:
         self.to_stdout = out is None or os.fspath(out) == STDOUT
         self._through = through
+        self._keep = keep
         self._file: Target | None = None if self.to_stdout else open_target(out, through=through)
         self.handle: BinaryIO = _buffered_stdout() if self._file is None else self._file.handle
         self._beside: list[Target] = []
@@ -46,6 +54,9 @@ class Destination:
         """Open ``path`` too (``core.file_targets.open_target``: atomic, or written through), to be committed and
         discarded with the destination. OSError naming ``path`` when it cannot be (a message names the
         destination: 'cannot write goal.yaml: goal.3.yaml, written beside it: it is a folder, not a file')."""
+        if self._keep is not None and _same_file(path, self._keep):
+            said = f"{visible(path)}, written beside it: it is the workspace itself: export under another name"
+            raise FileExistsError(errno.EEXIST, said)
         try:
             target = open_target(path, through=self._through)
         except OSError as error:
@@ -89,9 +100,14 @@ class Output:
     """
 
     def __init__(
-        self, out: str | os.PathLike[str] | None, make_writer: Callable[[BinaryIO], Writer], *, through: Through = "any"
+        self,
+        out: str | os.PathLike[str] | None,
+        make_writer: Callable[[BinaryIO], Writer],
+        *,
+        through: Through = "any",
+        keep: str | os.PathLike[str] | None = None,
     ) -> None:
-        self.destination = Destination(out, through=through)
+        self.destination = Destination(out, through=through, keep=keep)
         try:
             self.writer = make_writer(self.destination.handle)
         except BaseException:
@@ -108,6 +124,14 @@ class Output:
                 self.destination.commit()
         finally:
             self.destination.discard()
+
+
+def _same_file(path: str | os.PathLike[str], other: str | os.PathLike[str]) -> bool:
+    """True when ``path`` leads to the file ``other`` is (by name, a symlink or a hard link)."""
+    try:
+        return os.path.samefile(path, other)
+    except OSError:  # either is missing, say: not the same file
+        return False
 
 
 def _buffered_stdout() -> BinaryIO:

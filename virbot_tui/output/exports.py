@@ -218,11 +218,13 @@ def export_checked(
     name: str,
     *,
     through: Through = "any",
+    keep: str | os.PathLike[str] | None = None,
 ) -> ExportDone:
     """Export a checked workspace to ``out`` (None or '-': stdout), atomically. ExportRefused (diagnostics at
     their place in the file) when the program has errors or the format refuses it, CannotOpen when ``out``
     cannot be written (``through``: what it may be written through as, see ``core.file_targets.open_target``),
-    OSError when writing it failed; nothing is written then."""
+    OSError when writing it failed, or when a file written beside ``out`` (a ROS 2 goal) is ``keep`` (the
+    workspace's file); nothing is written then."""
     from ..core.check import in_file
     from ..core.file_targets import utf8_text
 
@@ -240,7 +242,7 @@ def export_checked(
     )
     writer_class = EXPORT_FORMATS[options.format].writer
     try:
-        output = Output(out, lambda handle: writer_class(handle, source, options), through=through)
+        output = Output(out, lambda handle: writer_class(handle, source, options), through=through, keep=keep)
     except OSError as error:
         raise CannotOpen(error.errno, error.strerror) from error
     output.writer.destination = output.destination

@@ -128,7 +128,8 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
     check = app.check_now()
     name = session.display_name
     try:
-        done = export_checked(check, options, path, name, through="devices")  # a FIFO would freeze the app
+        # through devices only: a FIFO would freeze the app; keep: a goal file beside the path may be the workspace
+        done = export_checked(check, options, path, name, through="devices", keep=workspace_path)
     except ExportRefused as refusal:
         listed = [d.format(name) for d in refusal.diagnostics if d.is_error][:SHOWN_DIAGNOSTICS]
         more = len([d for d in refusal.diagnostics if d.is_error]) - len(listed)

@@ -350,6 +350,10 @@ def test_bad_options_are_usage_errors(files: Path) -> None:
         # alone, not a new workspace named chek: the way to start one is said
         (["chek"], "did you mean 'check'? (no file 'chek' to open either); to start a new workspace of that name"),
         (["frobnicate", "a"], "the commands are check, run, export, plot, bench"),
+        # an option virbot does not have, before any command: not "the arguments are required: COMMAND"
+        (["--quiet"], "unknown option '--quiet': before a COMMAND, virbot takes --help and --version"),
+        (["--verison"], "unknown option '--verison': did you mean '--version'?"),
+        (["-x", "check", "clean.toml"], "unknown option '-x': before a COMMAND, virbot takes --help and --version"),
     ):
         result = virbot(*arguments, cwd=files)
         assert result.returncode == 2, arguments

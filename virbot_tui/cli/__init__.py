@@ -55,6 +55,8 @@ def _dispatch_to_parser(args: list[str]) -> int:
         return open_app(Path(args[0]))
     if not args:
         return open_app(None)
+    if not _own_option(args[0]):  # `virbot --verbose`: argparse would ask for a COMMAND instead
+        return _usage_error(parser, _unknown_option(args[0]))
     options = parser.parse_args(args)
     with terminating_signals():
         return options.handler(options)
@@ -93,6 +95,26 @@ def _unknown_command(word: str) -> str:
     guess = did_you_mean(word, SUBCOMMANDS, case_sensitive=False)
     hint = f"did you mean '{guess}'?" if guess else f"the commands are {', '.join(SUBCOMMANDS)}"
     return f"unknown command {shown_name(word)}: {hint} (no file {shown_name(word)} to open either)"
+
+
+# The options of `virbot` itself, before any COMMAND.
+_OWN_OPTIONS = ("-h", "--help", "--version")
+
+
+def _own_option(word: str) -> bool:
+    """True unless ``word`` is an option that `virbot` itself does not take (a command's name is not an
+    option; argparse takes the start of a long option, `--vers`)."""
+    if not word.startswith("-") or word in ("-", *_OWN_OPTIONS):
+        return True
+    return word.startswith("--") and len(word) > 2 and any(own.startswith(word) for own in _OWN_OPTIONS)
+
+
+def _unknown_option(word: str) -> str:
+    from ..core.diagnostics import did_you_mean, shown_name
+
+    guess = did_you_mean(word, _OWN_OPTIONS[1:])
+    hint = f"did you mean '{guess}'?" if guess else "before a COMMAND, virbot takes --help and --version"
+    return f"unknown option {shown_name(word)}: {hint}"
 
 
 def _usage_error(parser: argparse.ArgumentParser, message: str) -> int:

@@ -169,6 +169,18 @@ def test_a_link_into_a_missing_folder_names_that_folder_and_an_empty_name_is_quo
         )
 
 
+@pytest.mark.parametrize("command", [["run", "clean.toml"], ["export", "clean.toml", "--to", "ros2"]])
+def test_a_symlink_loop_is_named_as_the_system_names_it(files: Path, command: list[str]) -> None:
+    (files / "loop.csv").symlink_to("round.csv")
+    (files / "round.csv").symlink_to("loop.csv")
+    result = virbot(*command, "--out", "loop.csv", cwd=files)
+    assert (result.returncode, text(result, "stderr")) == (
+        2,
+        "virbot: cannot write loop.csv: too many levels of symbolic links\n",
+    )
+    assert os.readlink(files / "loop.csv") == "round.csv" and os.readlink(files / "round.csv") == "loop.csv"
+
+
 @pytest.mark.parametrize(
     ("signum", "said"),
     [(signal.SIGTERM, "terminated"), (signal.SIGHUP, "hangup"), (signal.SIGINT, "interrupted")],

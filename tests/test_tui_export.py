@@ -99,3 +99,15 @@ async def test_at_80x24_the_refusal_scrolls_inside_the_dialog_and_its_buttons_st
     await pilot.press("pagedown")
     await pilot.pause()
     assert part.scroll_y > 0
+
+
+async def test_a_symlink_loop_for_the_file_is_refused_in_the_dialog_with_the_systems_reason(app_pilot, tmp_path):
+    pilot = app_pilot
+    (tmp_path / "loop.csv").symlink_to("round.csv")
+    (tmp_path / "round.csv").symlink_to("loop.csv")
+    await pilot.press("f9")
+    await choose(pilot, 3, tmp_path / "loop.csv")  # csv
+    screen = pilot.app.screen
+    assert isinstance(screen, ExportScreen)  # still open, saying why
+    said = str(screen.query_one("#form-error").render())
+    assert said == f"cannot write {tmp_path / 'loop.csv'}: too many levels of symbolic links"

@@ -10,7 +10,6 @@ import signal
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .. import __version__
@@ -104,7 +103,8 @@ def writes_over_the_workspace(out: str | None, workspace: str, what: str) -> boo
     ``what`` would be written."""
     from ..output import STDOUT
 
-    if out in (None, STDOUT, "") or Path(out).resolve() != Path(workspace).resolve():
+    # realpath, not Path.resolve: a symlink loop is for the write to name (Path.resolve raises RuntimeError)
+    if out in (None, STDOUT, "") or os.path.realpath(out) != os.path.realpath(workspace):
         return False
     say(f"refusing to write {what} over the workspace {workspace}: choose another --out")
     return True

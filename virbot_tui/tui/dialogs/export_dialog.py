@@ -6,6 +6,7 @@ Nothing is written when the program has errors or the format refuses it: the dia
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -123,7 +124,8 @@ def export_from(app: VirbotApp, options: ExportOptions, typed: str) -> str | Non
         return f"{path} is a folder: add a file name"
     session = app.session
     workspace_path = session.workspace.path
-    if workspace_path is not None and path.resolve() == workspace_path.resolve():
+    # realpath, not Path.resolve: a symlink loop is for the write to name (Path.resolve raises RuntimeError)
+    if workspace_path is not None and os.path.realpath(path) == os.path.realpath(workspace_path):
         return "that is the workspace itself: choose another file"
     check = app.check_now()
     name = session.display_name

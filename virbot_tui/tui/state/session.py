@@ -10,6 +10,7 @@ of edits is the session's: it survives saves, and another file opened is another
 from __future__ import annotations
 
 import itertools
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -210,7 +211,7 @@ class Session:
 
 
 def _same_file(a: Path, b: Path | None) -> bool:
-    return b is not None and Path(a).resolve() == Path(b).resolve()
+    return b is not None and os.path.realpath(a) == os.path.realpath(b)  # Path.resolve raises on a symlink loop
 
 
 def open_session(path: Path, *, bundled_demo: bool = False, editable: bool = True) -> Session:

@@ -14,7 +14,11 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+
+from .cli.common import EXIT_USAGE, guarded, printing, stdout_closed
+from .core.language import MAX_STATEMENTS
 
 # Two points the arm reaches from HOME and from each other in straight lines, the gripper pointing down.
 POINTS = """[points]
@@ -45,11 +49,28 @@ def measured(command: list[str]) -> tuple[float, float]:
     return time.perf_counter() - start, usage.ru_maxrss / 1024
 
 
+def _count(most: int) -> Callable[[str], int]:
+    """An argparse type: a whole number from 1 to ``most``."""
+
+    def read(text: str) -> int:
+        if not text.strip().isdigit() or not 1 <= int(text) <= most:
+            raise argparse.ArgumentTypeError(f"a whole number from 1 to {most:,}, got {text!r}")
+        return int(text)
+
+    return read
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m virbot_tui.export_bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--statements", type=int, default=100_000, help="GP statements (WAITs: twice as many)")
-    parser.add_argument("--rounds", type=int, default=3, help="runs of each command, alternating")
+    description = " ".join(__doc__.split("\n\n")[0].replace("``", "").split())  # the first paragraph, whole
+    parser = argparse.ArgumentParser(prog="python -m virbot_tui.export_bench", description=description)
+    # At most half the statements a program may have: the WAIT program has twice as many, less one.
+    parser.add_argument(
+        "--statements", type=_count(MAX_STATEMENTS // 2), default=100_000, help="GP statements (WAITs: twice as many)"
+    )
+    parser.add_argument("--rounds", type=_count(1000), default=3, help="runs of each command, alternating")
     args = parser.parse_args(argv)
+    if stdout_closed():
+        return EXIT_USAGE
     virbot = [sys.executable, "-m", "virbot_tui"]
     with tempfile.TemporaryDirectory(prefix="virbot-export-bench-") as folder:
         for name, text in programs(args.statements).items():
@@ -66,13 +87,14 @@ def main(argv: list[str] | None = None) -> int:
                     figures[key].append(measured(command))
             seconds = {key: statistics.median(t for t, _ in runs) for key, runs in figures.items()}
             megabytes = {key: statistics.median(m for _, m in runs) for key, runs in figures.items()}
-            for key in commands:
-                print(
-                    f"{name:>12}  {key:<6}  {seconds[key]:7.2f} s  {megabytes[key]:7.0f} MB  "
-                    f"×{seconds[key] / seconds['run']:.2f} time  ×{megabytes[key] / megabytes['run']:.2f} memory"
-                )
+            with printing():  # a stdout that refuses the figures (a full disk) is one line, as in virbot
+                for key in commands:
+                    print(
+                        f"{name:>12}  {key:<6}  {seconds[key]:7.2f} s  {megabytes[key]:7.0f} MB  "
+                        f"×{seconds[key] / seconds['run']:.2f} time  ×{megabytes[key] / megabytes['run']:.2f} memory"
+                    )
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(guarded(lambda: main(sys.argv[1:]), sys.argv[1:]))

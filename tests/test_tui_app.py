@@ -18,6 +18,7 @@ from virbot_tui.demo import demo_path
 from virbot_tui.tui import app as app_module
 from virbot_tui.tui.app import VirbotApp, run_app
 from virbot_tui.tui.benchmark import build_workspace, time_edits, time_frames
+from virbot_tui.tui.benchmark import main as benchmark_main
 from virbot_tui.tui.commands import INTRODUCTION, ActionsProvider, all_actions
 from virbot_tui.tui.dialogs.screens import Choice, ConfirmScreen, HelpScreen
 from virbot_tui.tui.panes.editor_pane import ProgramEditor
@@ -227,6 +228,20 @@ async def test_the_benchmark_times_the_frames_of_a_run(tmp_path, joints):
     path = build_workspace(tmp_path / "bench.toml", 6, 5)
     frames = await time_frames(path, joints, frames=3)
     assert len(frames) == 3 and all(0 < frame < 30 for frame in frames)
+
+
+def test_the_benchmark_s_help_names_it_and_says_what_it_times_whole(capsys):
+    with pytest.raises(SystemExit):
+        benchmark_main(["--help"])
+    said = " ".join(capsys.readouterr().out.split())
+    assert said.startswith("usage: python -m virbot_tui.tui.benchmark ")
+    assert "and a frame of a run." in said  # not cut at the end of the docstring's first line
+
+
+def test_the_benchmark_refuses_no_start_ups(capsys):
+    with pytest.raises(SystemExit):  # 0 start-ups had no median: a traceback after minutes of measuring
+        benchmark_main(["--runs", "0"])
+    assert "--runs: a whole number from 1 to 1,000, got '0'" in capsys.readouterr().err
 
 
 async def test_the_workspace_s_obstacles_reach_the_preview_and_the_go_to_form(workspace_file):

@@ -14,10 +14,9 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
 from pathlib import Path
 
-from .cli.common import EXIT_USAGE, guarded, printing, stdout_closed
+from .cli.common import EXIT_USAGE, guarded, printing, stdout_closed, whole_number
 from .core.language import MAX_STATEMENTS
 
 # Two points the arm reaches from HOME and from each other in straight lines, the gripper pointing down.
@@ -49,25 +48,17 @@ def measured(command: list[str]) -> tuple[float, float]:
     return time.perf_counter() - start, usage.ru_maxrss / 1024
 
 
-def _count(most: int) -> Callable[[str], int]:
-    """An argparse type: a whole number from 1 to ``most``."""
-
-    def read(text: str) -> int:
-        if not text.strip().isdigit() or not 1 <= int(text) <= most:
-            raise argparse.ArgumentTypeError(f"a whole number from 1 to {most:,}, got {text!r}")
-        return int(text)
-
-    return read
-
-
 def main(argv: list[str] | None = None) -> int:
     description = " ".join(__doc__.split("\n\n")[0].replace("``", "").split())  # the first paragraph, whole
     parser = argparse.ArgumentParser(prog="python -m virbot_tui.export_bench", description=description)
     # At most half the statements a program may have: the WAIT program has twice as many, less one.
     parser.add_argument(
-        "--statements", type=_count(MAX_STATEMENTS // 2), default=100_000, help="GP statements (WAITs: twice as many)"
+        "--statements",
+        type=whole_number(MAX_STATEMENTS // 2),
+        default=100_000,
+        help="GP statements (WAITs: twice as many)",
     )
-    parser.add_argument("--rounds", type=_count(1000), default=3, help="runs of each command, alternating")
+    parser.add_argument("--rounds", type=whole_number(1000), default=3, help="runs of each command, alternating")
     args = parser.parse_args(argv)
     if stdout_closed():
         return EXIT_USAGE

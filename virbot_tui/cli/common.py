@@ -80,6 +80,17 @@ def parameter_type(rule: ParameterRule) -> Callable[[str], object]:
     return read
 
 
+def whole_number(most: int) -> Callable[[str], int]:
+    """An argparse type: a whole number from 1 to ``most`` (the benchmarks' counts)."""
+
+    def read(text: str) -> int:
+        if not text.strip().isdigit() or not 1 <= int(text) <= most:
+            raise argparse.ArgumentTypeError(f"a whole number from 1 to {most:,}, got {text!r}")
+        return int(text)
+
+    return read
+
+
 def output_name(out: str | None) -> str:
     """How a message names ``--out``: stdout for none or '-', an empty name quoted, any other as given."""
     from ..output import STDOUT

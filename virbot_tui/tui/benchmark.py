@@ -265,9 +265,14 @@ def time_start_ups(path: Path, points: int, runs: int) -> tuple[list[tuple[float
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from ..cli.common import whole_number
+
+    description = " ".join(__doc__.split("\n\n")[0].split())  # the first paragraph, whole
+    parser = argparse.ArgumentParser(prog="python -m virbot_tui.tui.benchmark", description=description)
     parser.add_argument("--quick", action="store_true", help="only the 100 × 50 workspace")
-    parser.add_argument("--runs", type=int, default=START_UPS, help="start-ups of each app per workspace")
+    parser.add_argument(
+        "--runs", type=whole_number(1000), default=START_UPS, help="start-ups of each app per workspace"
+    )
     arguments = parser.parse_args(argv)
     grid = GRID[:1] if arguments.quick else GRID
     print(f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; medians")

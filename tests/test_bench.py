@@ -8,8 +8,9 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
-from virbot_tui.bench import reachable_control_points
+from virbot_tui.bench import main, reachable_control_points
 from virbot_tui.core import ER4PC
 
 
@@ -61,3 +62,10 @@ def test_bench_rejects_a_bad_grid_with_a_usage_error():
         [sys.executable, "-m", "virbot_tui.bench", "--sizes", "ten"], capture_output=True, text=True, timeout=60
     )
     assert out.returncode == 2 and "sizes must be whole numbers" in out.stderr
+
+
+def test_the_help_says_that_sizes_as_quick_leave_out_the_memory_probe(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    said = " ".join(capsys.readouterr().out.split())
+    assert said.count("without the memory probe") == 2, said  # --quick's and --sizes'

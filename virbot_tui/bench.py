@@ -467,7 +467,8 @@ def main(argv: list[str] | None = None) -> int:
         "--sizes",
         type=_sizes,
         metavar="N,N,…",
-        help="control point counts and granularities of the grid (default: the paper's 200 … 1000)",
+        help="control point counts and granularities of the grid, without the memory probe (default: the "
+        "paper's 200 … 1000)",
     )
     args = parser.parse_args(argv)
     if stdout_closed():  # the figures would go nowhere: refused before minutes of measuring

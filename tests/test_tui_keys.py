@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import pytest
-from tui_helpers import burst, messages
+from textual import events
+from tui_helpers import burst, messages, pasted, settle
 
+from virbot_tui.tui.panes.control_points_pane import ControlPointsPane
 from virbot_tui.tui.panes.points_pane import PointsPane
 
 pytestmark = pytest.mark.tui
@@ -51,3 +53,64 @@ async def test_pane_keys_behind_a_dialog_do_not_reach_the_pane_they_name(app_pil
     assert app.screen.is_modal and app.focused.screen is app.screen
     await app_pilot.press("escape", "f3", "x")
     assert app.session.workspace.control_points == ["P2", "P3", "P4"]
+
+
+TABBED = "GP\tP6;\nGP FRONT\tP1;\n\tGS FRONT P1\tP2 P3 P4;\nHOME;\t# back\n"
+
+
+def workspace_state(app):
+    workspace = app.session.workspace
+    return dict(workspace.points), list(workspace.control_points), workspace.approach
+
+
+async def test_a_program_pasted_without_brackets_lands_whole_in_the_editor_tabs_included(app_pilot):
+    app = app_pilot.app
+    editor = app.query_one("#editor")
+    before = workspace_state(app)
+    await burst(app_pilot, "f4", "ctrl+end", *pasted(TABBED))
+    assert editor.text.endswith("HOME;\n" + TABBED)  # GP\tP6, not GPP6
+    assert app.focused is editor  # the tabs moved no focus: the rest of the paste stayed here …
+    assert workspace_state(app) == before  # … and none of it was a pane's key
+    assert not [d for d in app.plan.diagnostics if d.is_error]  # a tab separates words, as a space does
+
+
+async def test_a_paste_that_starts_with_a_tab_keeps_it_and_stays_in_the_editor(app_pilot):
+    app = app_pilot.app
+    editor = app.query_one("#editor")
+    before = workspace_state(app)
+    await burst(app_pilot, "f4", "ctrl+end", *pasted("\tGP UP P5;\n"))
+    assert editor.text.endswith("HOME;\n\tGP UP P5;\n") and app.focused is editor
+    assert workspace_state(app) == before
+
+
+async def test_a_program_pasted_with_or_without_brackets_gives_the_same_text(app_pilot):
+    app = app_pilot.app
+    editor = app.query_one("#editor")
+    await burst(app_pilot, "f4", "ctrl+end")
+    app._driver.send_message(events.Paste(TABBED))  # a bracketed paste: Textual's Paste event
+    await settle(app_pilot)
+    bracketed = editor.text
+    editor.undo()
+    await burst(app_pilot, *pasted(TABBED))
+    assert editor.text == bracketed and bracketed.endswith(TABBED)
+
+
+async def test_a_tab_typed_by_a_person_moves_the_focus_and_the_next_key_acts_there(app_pilot):
+    app = app_pilot.app
+    editor = app.query_one("#editor")
+    before = editor.text
+    # Typed a fifth of a second apart, but read together (an app busy planning): the tab is not the text's.
+    await burst(app_pilot, "f4", "x", "tab", "right", apart=0.2)
+    assert editor.text == "x" + before
+    approach = app.query_one(ControlPointsPane).query_one("#approach")
+    assert app.focused is approach  # the editor's next widget (the problems list is hidden: there are none)
+    assert app.approach.name == "UP"  # → went to the approach, FRONT's next
+
+
+async def test_a_tab_right_after_a_non_text_key_in_a_burst_moves_the_focus(app_pilot):
+    app = app_pilot.app
+    editor = app.query_one("#editor")
+    before = editor.text
+    await burst(app_pilot, "f4", "end", "tab", "right")  # tmux send-keys End Tab Right
+    assert editor.text == before
+    assert app.approach.name == "UP"

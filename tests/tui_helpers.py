@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
@@ -97,10 +98,22 @@ def screen_lines(widget) -> list[str]:
     return [strip.text for strip in widget.render_lines(widget.region.reset_offset)]
 
 
-async def burst(pilot: Pilot, *keys: str) -> None:
-    """Send keys in one go, as a terminal does with a paste or tmux's send-keys, then let the app settle."""
-    for key in keys:
-        character = key if len(key) == 1 else None
-        pilot.app._driver.send_message(events.Key(key, character))
+async def burst(pilot: Pilot, *keys: str, apart: float = 0.0) -> None:
+    """Send keys in one go, as a terminal does with a paste or tmux's send-keys, then let the app settle.
+
+    ``apart``: the seconds between the keys' times (``Key.time``), as a person types them (sent at once still,
+    as they come to an app too busy to read them one by one); 0: a paste's, read together."""
+    start = time.monotonic()
+    for index, key in enumerate(keys):
+        character = {"tab": "\t"}.get(key, key if len(key) == 1 else None)
+        event = events.Key(key, character)
+        if apart:
+            event.time = start + index * apart
+        pilot.app._driver.send_message(event)
     await pilot.pause()
     await settle(pilot)
+
+
+def pasted(text: str) -> list[str]:
+    """The keys a paste the terminal does not bracket sends: a tab key for a tab, a line feed (ctrl+j) a line."""
+    return [{"\t": "tab", "\n": "ctrl+j"}.get(character, character) for character in text]

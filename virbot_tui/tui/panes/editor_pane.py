@@ -11,6 +11,7 @@ the offending text underlined; while a program runs, its running line is highlig
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
@@ -40,6 +41,11 @@ from .problems_list import DiagnosticsList, Mark, cut_off, diagnostic_prompt, ed
 
 if TYPE_CHECKING:
     from ...core.check import CheckResult
+
+# A tab within this long after a key typed as text is text: the keys of one burst (a paste the terminal does not
+# bracket, tmux's send-keys) come well under a millisecond apart, ~10 ms at most on a busy machine; a person's
+# key and the tab after it, 50 ms or more.
+TAB_IN_BURST_S = 0.025
 
 
 class ProgramEditor(InlineBindings, TextArea):
@@ -116,6 +122,9 @@ class ProgramEditor(InlineBindings, TextArea):
         self.run_active = False  # a run plays or is paused: the rate keys are the app's, not text
         self._tokens: dict[int, list[tuple[int, int, str]]] = {}
         self._tokens_stale = False  # while a change is made in several edits: tokenized once, at its end
+        self._typed_at = -math.inf  # the Key.time of the last key typed as text
+        self._held_tab: float | None = None  # a tab that came alone: the focus moves, unless text follows at once
+        self._tab_left_at: float | None = None  # a held tab moved the focus: the keys typed after it are passed on
         super().__init__(
             text,
             soft_wrap=True,  # a long comment wraps, read whole at 80×24, not cut at the pane's edge
@@ -135,17 +144,75 @@ class ProgramEditor(InlineBindings, TextArea):
             self.call_after_refresh(self.scroll_cursor_visible)
 
     async def on_key(self, event: events.Key) -> None:
-        # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the program
-        # and stop the run. (Textual calls each class's own key handler in turn, this class's first.)
-        if self.run_active and event.key in RATE_KEYS:
+        # (Textual calls each class's own key handler in turn, this class's first.)
+        if self._tab_left_at is not None and event.time > self._tab_left_at and self._pass_on(event):
+            return  # typed after a tab that moved the focus, but sent here before it moved
+        rate_key = self.run_active and event.key in RATE_KEYS
+        text = not (self.read_only or rate_key) and (event.is_printable or event.key in ("enter", "ctrl+j", "tab"))
+        if self._held_tab is not None:
+            held = self._held_tab
+            if text and event.time - held <= TAB_IN_BURST_S:  # text at once: the tab began it
+                self._held_tab = None
+                self._type("\t")
+                self._typed_at = held
+            else:  # a person's tab: the focus moves, and this key goes where it went
+                self.release_tab(held)
+                if self._pass_on(event):
+                    return
+        typed_at = self._typed_at
+        if text:
+            self._typed_at = event.time
+        if rate_key:
+            # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the
+            # program and stop the run.
             event.prevent_default()
             event.stop()
-        elif event.key == "ctrl+j" and not self.read_only:
+        elif event.key == "ctrl+j" and text:
             # A line feed is how lines arrive from a paste the terminal does not bracket, or tmux's send-keys:
             # Textual names it ctrl+j, which a TextArea drops, joining the lines. It is a new line, as enter is.
             event.prevent_default()
             event.stop()
-            self.replace("\n", *self.selection, maintain_selection_offset=False)  # as TextArea types enter
+            self._type("\n")
+        elif event.key == "tab" and text:
+            # A tab that comes in a burst of text (a paste the terminal does not bracket) is text, as a bracketed
+            # paste keeps it. One that comes alone moves the focus, once the keys the app has sent here by then
+            # are handled: text among them, at once, makes it the start of a paste.
+            event.prevent_default()
+            event.stop()
+            if event.time - typed_at <= TAB_IN_BURST_S:
+                self._type("\t")
+            else:
+                self._typed_at = typed_at
+                self._held_tab = event.time
+                self.app.call_later(self.call_later, self.release_tab, event.time)
+
+    def _type(self, text: str) -> None:
+        self.replace(text, *self.selection, maintain_selection_offset=False)  # as TextArea types a key
+
+    def release_tab(self, held: float) -> None:
+        """The tab held since ``held`` came alone: move the focus, as a tab does (if it is still held)."""
+        if self._held_tab != held:
+            return
+        self._held_tab = None
+        if self.has_focus:
+            self._tab_left_at = held
+            self.screen.focus_next()
+
+    def _pass_on(self, event: events.Key) -> bool:
+        """Hand a key typed after a tab that moved the focus to the widget focused now, as the app would have
+        (whether it did: not when the focus came back here)."""
+        focused = self.screen.focused
+        if focused is None or focused is self:
+            return False
+        event.prevent_default()
+        event.stop()
+        key = events.Key(event.key, event.character)
+        key.time = event.time
+        focused._forward_event(key)  # as the app forwards a key: marked, so that it is not forwarded again
+        return True
+
+    def on_focus(self) -> None:
+        self._tab_left_at = None
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)

@@ -272,6 +272,37 @@ async def test_f7_right_after_typing_runs_the_program_as_typed_not_a_plan_of_the
 
 
 @pytest.mark.app(clock=FakeClock())
+async def test_f7_in_the_same_burst_as_typing_runs_the_program_as_typed_before_it(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    editor = app.query_one(ProgramEditor)
+    await burst(pilot, "f4", "ctrl+end", *"WAIT 1;", "f7")  # tmux send-keys: F7 is read before the keys ahead of it
+    assert editor.text.endswith("HOME;\nWAIT 1;")
+    await wait_for(pilot, lambda: app.playback.runner is not None, "its start")
+    assert app.playback.runner.result.workspace.program == editor.text  # not the program before the typing …
+    assert app.playback.runner.state.phase == "running"  # … which the plan of the typing would then stop
+    assert "the program changed, so the run stopped" not in messages(app)
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_f7_in_the_same_burst_as_a_typed_error_refuses_the_program_as_typed(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    await burst(pilot, "f4", "ctrl+end", "x", "f7")
+    await wait_for(pilot, lambda: not app.run_pending, "F7's answer")
+    assert app.playback.runner is None  # the program before the x, which has no error, did not start
+    assert messages(app)[-1].startswith("fix the program first: line 14: unknown command 'x'")
+
+
+@pytest.mark.app(clock=FakeClock())
+async def test_the_rate_keys_and_f8_after_f7_in_a_burst_act_in_their_order(app_pilot):
+    app, pilot = app_pilot.app, app_pilot
+    editor = app.query_one(ProgramEditor)
+    await burst(pilot, "f4", "ctrl+end", *"WAIT 1;", "f7", "greater_than_sign", "f8", "greater_than_sign")
+    assert editor.text.endswith("HOME;\nWAIT 1;>")  # F7's >: the run's (×2); after F8, with no run, text
+    assert app.playback_rate == 2.0 and not app.run_pending
+    assert app.playback.runner is None or not app.playback.runner.active
+
+
+@pytest.mark.app(clock=FakeClock())
 async def test_while_f7_waits_for_the_plan_of_what_was_typed_the_rate_keys_are_the_run_s_not_text(
     app_pilot, monkeypatch
 ):

@@ -98,6 +98,9 @@ def screen_lines(widget) -> list[str]:
     return [strip.text for strip in widget.render_lines(widget.region.reset_offset)]
 
 
+NAMED_CHARACTERS = {"tab": "\t", "less_than_sign": "<", "greater_than_sign": ">"}  # as the terminal driver has them
+
+
 async def burst(pilot: Pilot, *keys: str, apart: float = 0.0) -> None:
     """Send keys in one go, as a terminal does with a paste or tmux's send-keys, then let the app settle.
 
@@ -105,7 +108,7 @@ async def burst(pilot: Pilot, *keys: str, apart: float = 0.0) -> None:
     as they come to an app too busy to read them one by one); 0: a paste's, read together."""
     start = time.monotonic()
     for index, key in enumerate(keys):
-        character = {"tab": "\t"}.get(key, key if len(key) == 1 else None)
+        character = NAMED_CHARACTERS.get(key, key if len(key) == 1 else None)
         event = events.Key(key, character)
         if apart:
             event.time = start + index * apart

@@ -434,7 +434,11 @@ class VirbotApp(App[int]):
     # -- the keys and events of the app's concerns: Textual looks for them on the app --------------------------
 
     def action_run(self) -> None:
-        self.playback.run_or_pause()
+        editor = self.editor_pane.editor
+        if self.focused is editor:  # after the keys typed just before F7, which F7 is read ahead of
+            self.playback.run_or_pause_after(editor.call_later)
+        else:
+            self.playback.run_or_pause()
 
     def action_stop(self) -> None:
         self.playback.stop()

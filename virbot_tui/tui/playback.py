@@ -87,6 +87,8 @@ class Playback:
         self.app = app
         self.runner: RunController | None = None
         self.timer: Timer | None = None
+        self.queued = 0  # F7s typed in the editor, waiting for it to handle the keys typed ahead of them
+        self._stops = 0  # F8s so far: an F7 still queued when one comes does not act
 
     @property
     def run_when_planned(self) -> bool:
@@ -121,6 +123,23 @@ class Playback:
         else:
             self.start()
 
+    def run_or_pause_after(self, later: Callable[[Callable[[], None]], object]) -> None:
+        """F7 typed in the editor: a priority binding, it is read ahead of the keys typed just before it, so it
+        acts once they are handled (``later`` calls it then: in the editor's turn), on the program as they left
+        it. Till then a plan does not start the run (it may be of the text before those keys), ``<`` and ``>``
+        are already the run's, and F8 cancels it."""
+        if not self.active:
+            self.run_when_planned = True
+        self.queued += 1
+        stops = self._stops
+
+        def act() -> None:
+            self.queued -= 1
+            if stops == self._stops:
+                self.run_or_pause()
+
+        later(act)
+
     def _typed_since_planned(self) -> bool:
         plan = self.app.plan
         planned = plan.workspace if plan is not None else None
@@ -129,6 +148,7 @@ class Playback:
     def start(self) -> None:
         """Start a run of the plan, or say why it cannot run."""
         app = self.app
+        self.run_when_planned = False
         plan = app.plan
         problem = refusal(plan)
         if problem is not None:
@@ -151,7 +171,8 @@ class Playback:
 
     def stop(self, why: str = "") -> None:
         """F8: stop the run where it is (and say ``why``, when it is not the user who stopped it); a run that
-        F7 waits to start does not start."""
+        F7 waits to start does not start, nor does one still queued behind the typing before it."""
+        self._stops += 1
         self.run_when_planned = False
         if self.runner is not None and self.runner.active:
             self.finish(self.runner.stop(), why)
@@ -180,8 +201,8 @@ class Playback:
         text before the last keys (F7 is read before the keys typed just ahead of it are handled, and a plan
         is shown even when more typing waits to be planned) would refuse or play what is no longer there: the
         plan of the newest text comes next."""
-        if not self.run_when_planned:
-            return
+        if not self.run_when_planned or self.queued:
+            return  # no run waits, or the F7 still queued decides once the keys ahead of it are handled
         if self._typed_since_planned():
             if not self.app.program_planner.busy:
                 self.app.program_planner.request()

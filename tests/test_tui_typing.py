@@ -14,6 +14,7 @@ import shutil
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -250,3 +251,33 @@ def test_keys_sent_in_bursts_to_the_app_in_a_real_terminal_are_saved_as_a_plain_
     expected = PROGRAM.replace("UP P1", "") + TYPED.replace("\r", "\n")
     assert plain == expected
     assert f'program = """\n{expected}"""' in app
+
+
+@pytest.mark.skipif(shutil.which("tmux") is None, reason="needs tmux")
+@pytest.mark.parametrize("size", [(120, 40), (80, 24)])
+def test_a_program_with_tabs_pasted_unbracketed_into_the_app_in_a_real_terminal_is_saved_whole(
+    workspace_file, tmp_path, size
+):
+    """The real app in tmux, a program with tabs pasted as a terminal that does not bracket pastes sends it
+    (tmux's paste-buffer without -p: a tab is the tab key, a new line a line feed): saved as pasted, tabs and
+    all, and nothing of it was taken by another pane (the Control points pane's keys a, i, x)."""
+    with_program(workspace_file, PROGRAM)
+    before = workspace_file.read_text()
+    pasted = "\tGP\tP6;\nGC\tFRONT P1 P5;\t# an arc\nWAIT 1;\n\taix\n"
+    (tmp_path / "paste.txt").write_text(pasted)
+    python = shlex.quote(sys.executable)
+    socket = f"virbot-paste-{os.getpid()}-{size[0]}"
+    command = f"{python} -m virbot_tui {shlex.quote(str(workspace_file))}"
+    tmux(socket, "new-session", "-d", "-s", "paste", "-x", str(size[0]), "-y", str(size[1]), command)
+    try:
+        wait_for(lambda: "P6" in tmux(socket, "capture-pane", "-p", "-t", "paste"), "the app")
+        tmux(socket, "send-keys", "-t", "paste", "F4", "C-End")
+        tmux(socket, "load-buffer", str(tmp_path / "paste.txt"), ";", "paste-buffer", "-t", "paste")
+        tmux(socket, "send-keys", "-t", "paste", "C-s")
+        wait_for(lambda: workspace_file.read_text() != before, "the save")
+    finally:
+        subprocess.run(["tmux", "-L", socket, "kill-server"], capture_output=True)
+    saved, kept = tomllib.loads(workspace_file.read_text()), tomllib.loads(before)
+    assert saved.pop("program") == PROGRAM + pasted  # "P4;\tGP\tP6;": the paste's first tab too, after End
+    del kept["program"]
+    assert saved == kept

@@ -100,11 +100,12 @@ async def test_a_tab_typed_by_a_person_moves_the_focus_and_the_next_key_acts_the
     editor = app.query_one("#editor")
     before = editor.text
     # Typed a fifth of a second apart, but read together (an app busy planning): the tab is not the text's.
-    await burst(app_pilot, "f4", "x", "tab", "right", apart=0.2)
+    await burst(app_pilot, "f4", "x", "tab", "right", "x", apart=0.2)
     assert editor.text == "x" + before
     approach = app.query_one(ControlPointsPane).query_one("#approach")
     assert app.focused is approach  # the editor's next widget (the problems list is hidden: there are none)
-    assert app.approach.name == "UP"  # → went to the approach, FRONT's next
+    assert app.approach.name == "UP"  # → went to the approach, FRONT's next …
+    assert app.session.workspace.control_points == ["P2", "P3", "P4"]  # … and x is the pane's: remove P1
 
 
 async def test_a_tab_right_after_a_non_text_key_in_a_burst_moves_the_focus(app_pilot):

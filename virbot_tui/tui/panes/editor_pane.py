@@ -145,7 +145,7 @@ class ProgramEditor(InlineBindings, TextArea):
 
     async def on_key(self, event: events.Key) -> None:
         # (Textual calls each class's own key handler in turn, this class's first.)
-        if self._tab_left_at is not None and event.time > self._tab_left_at and self._pass_on(event):
+        if self._tab_left_at is not None and event.time > self._tab_left_at and await self._pass_on(event):
             return  # typed after a tab that moved the focus, but sent here before it moved
         rate_key = self.run_active and event.key in RATE_KEYS
         text = not (self.read_only or rate_key) and (event.is_printable or event.key in ("enter", "ctrl+j", "tab"))
@@ -157,7 +157,7 @@ class ProgramEditor(InlineBindings, TextArea):
                 self._typed_at = held
             else:  # a person's tab: the focus moves, and this key goes where it went
                 self.release_tab(held)
-                if self._pass_on(event):
+                if await self._pass_on(event):
                     return
         typed_at = self._typed_at
         if text:
@@ -198,7 +198,7 @@ class ProgramEditor(InlineBindings, TextArea):
             self._tab_left_at = held
             self.screen.focus_next()
 
-    def _pass_on(self, event: events.Key) -> bool:
+    async def _pass_on(self, event: events.Key) -> bool:
         """Hand a key typed after a tab that moved the focus to the widget focused now, as the app would have
         (whether it did: not when the focus came back here)."""
         focused = self.screen.focused
@@ -206,9 +206,11 @@ class ProgramEditor(InlineBindings, TextArea):
             return False
         event.prevent_default()
         event.stop()
-        key = events.Key(event.key, event.character)
-        key.time = event.time
-        focused._forward_event(key)  # as the app forwards a key: marked, so that it is not forwarded again
+        # What the app does with a key it reads: its priority bindings (a pane's keys), or on to the focus.
+        if not await self.app._check_bindings(event.key, priority=True):
+            key = events.Key(event.key, event.character)
+            key.time = event.time
+            focused._forward_event(key)  # marked as forwarded: the app does not forward it again
         return True
 
     def on_focus(self) -> None:

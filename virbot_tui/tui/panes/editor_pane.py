@@ -11,7 +11,6 @@ the offending text underlined; while a program runs, its running line is highlig
 
 from __future__ import annotations
 
-import math
 from collections import defaultdict
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
@@ -31,7 +30,7 @@ from textual.widgets.text_area import Edit, Selection
 from ...core.diagnostics import Diagnostic, counted
 from ...core.program_text import tokenize_for_highlight
 from ...core.visible import hidden_characters, visible_in_place
-from ..keys import InlineBindings
+from ..keys import BurstTabs, InlineBindings
 from ..playback import RATE_KEYS
 from ..state.run_controller import IDLE, RunState
 from ..state.session import FailedFile, ProgramText
@@ -42,15 +41,10 @@ from .problems_list import DiagnosticsList, Mark, cut_off, diagnostic_prompt, ed
 if TYPE_CHECKING:
     from ...core.check import CheckResult
 
-# A tab within this long after a key typed as text is text: the keys of one burst (a paste the terminal does not
-# bracket, tmux's send-keys) come well under a millisecond apart, ~10 ms at most on a busy machine; a person's
-# key and the tab after it, 50 ms or more.
-TAB_IN_BURST_S = 0.025
 
-
-class ProgramEditor(InlineBindings, TextArea):
+class ProgramEditor(BurstTabs, InlineBindings, TextArea):
     """A TextArea that highlights the program language and marks the lines diagnostics point at; its keys
-    take effect in the order they were typed (:mod:`keys`)."""
+    take effect in the order they were typed, a tab in a burst of text being text (:mod:`keys`)."""
 
     COMPONENT_CLASSES = TextArea.COMPONENT_CLASSES | {
         "program-editor--command",
@@ -122,9 +116,6 @@ class ProgramEditor(InlineBindings, TextArea):
         self.run_active = False  # a run plays or is paused: the rate keys are the app's, not text
         self._tokens: dict[int, list[tuple[int, int, str]]] = {}
         self._tokens_stale = False  # while a change is made in several edits: tokenized once, at its end
-        self._typed_at = -math.inf  # the Key.time of the last key typed as text
-        self._held_tab: float | None = None  # a tab that came alone: the focus moves, unless text follows at once
-        self._tab_left_at: float | None = None  # a held tab moved the focus: the keys typed after it are passed on
         super().__init__(
             text,
             soft_wrap=True,  # a long comment wraps, read whole at 80×24, not cut at the pane's edge
@@ -145,23 +136,10 @@ class ProgramEditor(InlineBindings, TextArea):
 
     async def on_key(self, event: events.Key) -> None:
         # (Textual calls each class's own key handler in turn, this class's first.)
-        if self._tab_left_at is not None and event.time > self._tab_left_at and await self._pass_on(event):
-            return  # typed after a tab that moved the focus, but sent here before it moved
         rate_key = self.run_active and event.key in RATE_KEYS
         text = not (self.read_only or rate_key) and (event.is_printable or event.key in ("enter", "ctrl+j", "tab"))
-        if self._held_tab is not None:
-            held = self._held_tab
-            if text and event.time - held <= TAB_IN_BURST_S:  # text at once: the tab began it
-                self._held_tab = None
-                self._type("\t")
-                self._typed_at = held
-            else:  # a person's tab: the focus moves, and this key goes where it went
-                self.release_tab(held)
-                if await self._pass_on(event):
-                    return
-        typed_at = self._typed_at
-        if text:
-            self._typed_at = event.time
+        if await self.burst_tab(event, text):
+            return
         if rate_key:
             # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the
             # program and stop the run.
@@ -172,49 +150,7 @@ class ProgramEditor(InlineBindings, TextArea):
             # Textual names it ctrl+j, which a TextArea drops, joining the lines. It is a new line, as enter is.
             event.prevent_default()
             event.stop()
-            self._type("\n")
-        elif event.key == "tab" and text:
-            # A tab that comes in a burst of text (a paste the terminal does not bracket) is text, as a bracketed
-            # paste keeps it. One that comes alone moves the focus, once the keys the app has sent here by then
-            # are handled: text among them, at once, makes it the start of a paste.
-            event.prevent_default()
-            event.stop()
-            if event.time - typed_at <= TAB_IN_BURST_S:
-                self._type("\t")
-            else:
-                self._typed_at = typed_at
-                self._held_tab = event.time
-                self.app.call_later(self.call_later, self.release_tab, event.time)
-
-    def _type(self, text: str) -> None:
-        self.replace(text, *self.selection, maintain_selection_offset=False)  # as TextArea types a key
-
-    def release_tab(self, held: float) -> None:
-        """The tab held since ``held`` came alone: move the focus, as a tab does (if it is still held)."""
-        if self._held_tab != held:
-            return
-        self._held_tab = None
-        if self.has_focus:
-            self._tab_left_at = held
-            self.screen.focus_next()
-
-    async def _pass_on(self, event: events.Key) -> bool:
-        """Hand a key typed after a tab that moved the focus to the widget focused now, as the app would have
-        (whether it did: not when the focus came back here)."""
-        focused = self.screen.focused
-        if focused is None or focused is self:
-            return False
-        event.prevent_default()
-        event.stop()
-        # What the app does with a key it reads: its priority bindings (a pane's keys), or on to the focus.
-        if not await self.app._check_bindings(event.key, priority=True):
-            key = events.Key(event.key, event.character)
-            key.time = event.time
-            focused._forward_event(key)  # marked as forwarded: the app does not forward it again
-        return True
-
-    def on_focus(self) -> None:
-        self._tab_left_at = None
+            self.type_text("\n")
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)

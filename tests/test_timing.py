@@ -254,6 +254,23 @@ def test_timing_a_long_path_in_one_feed_keeps_its_work_arrays_a_block_long():
     assert stream.timekeeper.clock._window.capacity == _BLOCK
 
 
+def test_a_plan_of_short_moves_gives_its_clock_work_arrays_as_short_as_its_longest_path_move():
+    # a block's arrays for a plan of 200 samples cost more to allocate than its timing
+    statements, _ = parse_program("GP UP G1;\nGS UP G1 G2 G3;\nGP G4;", known_points=POINTS.keys())
+    params = PlanParameters(granularity=50)
+    result = plan(statements, POINTS, params)
+    stream = plan_stream(statements, POINTS, params)
+    clock = stream.timekeeper.clock
+    longest = max(count for law, count in zip(clock.laws, clock.counts, strict=True) if isinstance(law, PathLaw))
+    assert clock._window.capacity == longest + 1 < _BLOCK
+    body = result.samples.view(1, len(result.samples))
+    planned = body.t.copy()
+    body.t[:] = np.nan
+    stream.timekeeper.feed(body)
+    assert stream.timekeeper.take(body) == len(body)
+    np.testing.assert_array_equal(body.t, planned)
+
+
 def test_a_clock_fed_row_by_row_gives_the_bits_of_one_fed_at_once():
     n = 300
     u = np.arange(1, n + 1) / n

@@ -161,11 +161,16 @@ class Clock:
         self.row_in_move = 0  # its rows fed so far
         self._ready: list[Timed] = []
         self._destinations: deque[np.ndarray] = deque()  # where the times of the rows waiting go, in order
-        self._window = _Window(_BLOCK)
+        # The window holds the rows of one path move at most (a block's): a plan of short moves, most often
+        # timed whole and never in the window, gets arrays as short (a block's cost 0.15-0.25 ms to allocate,
+        # a fifth of the bundled programs' timing)
+        moves = self._moves
+        capacity = min(_BLOCK, int(moves.count[moves.kind == _PATH].max(initial=0)) + 1)
+        self._window = _Window(capacity)
         # Two running sums in one: the path's distances in speeding up (real) and in slowing down (imaginary),
         # 2a·d summed (see _know). A running sum waits on each addition in turn; a complex one does two at once,
         # exactly.
-        self._sums = np.empty(_BLOCK + 1, dtype=complex)
+        self._sums = np.empty(capacity + 1, dtype=complex)
         self._begin_move()
 
     @property

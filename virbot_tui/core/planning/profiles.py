@@ -167,7 +167,7 @@ def joint_terms(
     lengths = scratch.take("lengths", (*lead, n + 1))
     lengths[..., :n] = d_before
     lengths[..., n:] = d_after[..., -1:]
-    inverse = _inverse(lengths, scratch.take("inverse", lengths.shape))
+    inverse, standing = _inverse(lengths, scratch.take("inverse", lengths.shape))
     back = scratch.take("back", dq_before.shape, bool)
     terms = []
     for index, part in enumerate(_chunks(n)):
@@ -184,6 +184,7 @@ def joint_terms(
                 span[..., part],
                 at_rest[..., part],
                 back[..., part],
+                standing,
                 scratch,
                 index,
             )  # fmt: skip
@@ -221,6 +222,7 @@ def _joint_terms(
     span: np.ndarray,
     at_rest: np.ndarray,
     back: np.ndarray,
+    standing: bool,
     scratch: Scratch,
     chunk: int,
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -239,7 +241,8 @@ def _joint_terms(
     ``(..., n)`` the squared TCP speed cap (mm²/s², inf where nothing bends) at which no joint's q″·ṡ²
     leaves less than ACCELERATION_KEPT of ``at_rest``: the least over the joints of
     L·(α − KEPT·at_rest/L·|Σ|) / (2·MARGIN·|Γ|), and into ``back`` ``(5, ..., n)`` whether the joint turns
-    back there (its two turns of opposite signs).
+    back there (its two turns of opposite signs). Samples where the TCP does not move are looked for only where
+    ``standing`` says an interval has no length.
 
     The bounds are worked out in BOUNDS' single precision (``over`` and ``pull`` too) but for Γ, the difference of
     two near slopes, which is in doubles; where Σ cancels (a joint that nearly stands still) its bound is far
@@ -293,7 +296,7 @@ def _joint_terms(
         bends *= _BEND_ROUNDED / (2.0 * BEND_MARGIN)
     span[...] = spans[..., :k]
     at_rest[...] = rest[..., :k]
-    if np.min(span) < _TINY:  # the TCP does not move: no slope, no bound but the TCP's
+    if standing and np.min(span) < _TINY:  # the TCP does not move: no slope, no bound but the TCP's
         still = np.nonzero(span < _TINY)
         joints = (slice(None), *still)
         total[joints], change[joints], bends[still] = np.inf, np.nan, np.inf
@@ -388,13 +391,15 @@ def _reversal_caps(
             out[at] = np.min(cap, axis=0) * length
 
 
-def _inverse(lengths: np.ndarray, out: np.ndarray) -> np.ndarray:
+def _inverse(lengths: np.ndarray, out: np.ndarray) -> tuple[np.ndarray, bool]:
     """``1 / lengths`` into ``out``, 0 where a length is 0 or below the least normal float, whose inverse
-    overflows (no length: no slope)."""
+    overflows (no length: no slope); and whether there is such a length (where there is none, no sample's
+    span is below it either)."""
     with np.errstate(divide="ignore", over="ignore"):
         np.divide(1.0, lengths, out=out)
-    out[lengths < _TINY] = 0.0
-    return out
+    short = lengths < _TINY
+    out[short] = 0.0
+    return out, bool(short.any())
 
 
 def interval_times(

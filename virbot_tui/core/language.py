@@ -15,7 +15,7 @@ is reported).
 Command keywords (``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED``, ``WAIT``, any case) are
 reserved: wherever one appears it starts a new statement. Approach keywords (``FRONT``, ``UP``, ``BACK``,
 ``FIXED``, ``FREE``, any case) are reserved too: one right after GP or GC is the approach, one where a point
-goes is refused. Neither can name a point (``workspace.checks.point_name_problem``).
+goes is refused. Neither can name a point (``workspace.place_checks.point_name_problem``).
 """
 
 from __future__ import annotations

@@ -4,9 +4,9 @@ Values are read with :mod:`tomllib` (strict, standard) and the file is kept as a
 edited in place, so the user's comments, order and formatting survive a save; an unmodified workspace dumps
 to exactly the text it was loaded from (``document``).
 
-Every problem becomes one positioned :class:`Diagnostic` (``checks``, ``toml_errors``). tomllib keeps no
-positions, so keys are found by scanning the raw text (``source_map``); a problem whose place cannot be
-found is reported at 1:1. A file with a structural problem (not TOML, an unknown version, no program,
+Every problem becomes one positioned :class:`Diagnostic` (``checks``, ``place_checks``, ``toml_errors``).
+tomllib keeps no positions, so keys are found by scanning the raw text (``source_map``); a problem whose place
+cannot be found is reported at 1:1. A file with a structural problem (not TOML, an unknown version, no program,
 ``points`` or ``parameters`` not tables) gives no workspace; other problems leave a usable workspace with
 the bad parts left out (points, control points) or at their defaults (parameters), and the errors listed.
 

@@ -22,8 +22,9 @@ from ..points import TaughtPoint
 from ..program_text import rename_point_in_program
 from ..robot import ER4PC, RobotModel
 from ..statements import APPROACH_NAMES, Approach
-from .checks import Parameters, obstacle_name_problem, point_name_problem
+from .checks import Parameters
 from .origin import DiskState, TextForm
+from .place_checks import obstacle_name_problem, point_name_problem
 from .source_map import ProgramPositions, SourceMap
 
 

@@ -8,10 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from virbot_tui.core.diagnostics import Diagnostic, Span
-from virbot_tui.core.language import APPROACH_NAMES, parse_program
+from virbot_tui.core.language import parse_program
 from virbot_tui.core.lexer import KEYWORDS
 from virbot_tui.core.program_text import rename_point_in_program, tokenize_for_highlight
-from virbot_tui.core.statements import Approach, GoPosition, GoSmooth, Gripper, Home, PointRef
+from virbot_tui.core.statements import APPROACH_NAMES, Approach, GoPosition, GoSmooth, Gripper, Home, PointRef
 
 POINTS = ["P1", "P2", "P3", "P4", "P5"]
 

@@ -15,7 +15,8 @@ is reported).
 Command keywords (``GS``, ``GP``, ``GC``, ``HOME``, ``OPEN``, ``CLOSE``, ``SPEED``, ``WAIT``, any case) are
 reserved: wherever one appears it starts a new statement. Approach keywords (``FRONT``, ``UP``, ``BACK``,
 ``FIXED``, ``FREE``, any case) are reserved too: one right after GP or GC is the approach, one where a point
-goes is refused. Neither can name a point (``workspace.place_checks.point_name_problem``).
+goes is refused (``statement_words`` reads both). Neither can name a point
+(``workspace.place_checks.point_name_problem``).
 """
 
 from __future__ import annotations
@@ -27,24 +28,12 @@ from typing import Literal
 from .diagnostics import Diagnostic, Severity, Span, did_you_mean, listed_names, shown_name, sort_key
 from .lexer import KEYWORDS, Token, tokenize
 from .parameters import PARAMETERS, WAIT_SECONDS, ParameterRule
-from .statements import (
-    APPROACH_NAMES,
-    Approach,
-    GoCircular,
-    GoPosition,
-    GoSmooth,
-    Gripper,
-    Home,
-    PointRef,
-    SetSpeed,
-    Statement,
-    Wait,
-)
+from .statement_words import APPROACHES, StatementWords, describe_misplaced
+from .statements import GoCircular, GoPosition, GoSmooth, Gripper, Home, SetSpeed, Statement, Wait
 
 MIN_GS_POINTS = 4
 # The most statements a program may have; beyond, parsing stops with an error (see 'Limits' in docs/CHOICES.md).
 MAX_STATEMENTS = 200_000
-UNKNOWN_POINT_NAMES_SHOWN = 8
 
 HighlightKind = Literal["command", "approach", "point", "number", "comment", "punctuation", "error"]
 
@@ -54,23 +43,10 @@ _VALUES: dict[str, tuple[str, str, str, ParameterRule, str]] = {
     "SPEED": ("a TCP speed in mm/s", "the speed", "mm/s", PARAMETERS["speed"], "SPEED 50;"),
     "WAIT": ("a time in seconds", "the time", "s", WAIT_SECONDS, "WAIT 1.5;"),
 }
-_EXPECTED_APPROACHES = "FRONT, UP, BACK, FIXED or FREE"
-_APPROACH_HINT = (
-    "FRONT (pitch 0°), UP (from above, pointing down), BACK (pitch 180°), "
-    "FIXED (keep the arm's pitch and roll) or FREE (the points' own pitch and roll)"
-)
-
-_APPROACHES = {approach.value: approach for approach in Approach}
-
-
-def _describe_misplaced(token: Token) -> str:
-    if token.kind == "number":
-        return f"number {shown_name(token.text, quote='')}"
-    return shown_name(token.text)
 
 
 @dataclass
-class Parser:
+class Parser(StatementWords):
     """One program's parse: its statements, diagnostics and the role of each token (used by highlighting)."""
 
     text: str
@@ -155,7 +131,7 @@ class Parser:
             self.report(
                 span,
                 "syntax",
-                f"expected a command ({_EXPECTED_COMMANDS}), got {_describe_misplaced(token)}",
+                f"expected a command ({_EXPECTED_COMMANDS}), got {describe_misplaced(token)}",
                 f"every statement starts with {_EXPECTED_COMMANDS} and ends with ';'",
             )
             return
@@ -234,7 +210,7 @@ class Parser:
             self.report(
                 self.span_of(arguments[0]),
                 "syntax",
-                f"{command} takes no arguments, got {_describe_misplaced(arguments[0])}",
+                f"{command} takes no arguments, got {describe_misplaced(arguments[0])}",
                 f"write '{command};'",
             )
             return None
@@ -265,7 +241,7 @@ class Parser:
             self.report(
                 self.span_of(token),
                 "syntax",
-                f"{command} needs {what}, got {_describe_misplaced(token)}",
+                f"{command} needs {what}, got {describe_misplaced(token)}",
                 f"write for example '{example}'",
             )
             return None
@@ -321,70 +297,6 @@ class Parser:
             return None
         return GoSmooth(approach, tuple(points), span)
 
-    def _reads_as_point(self, token: Token) -> bool:
-        """A word after GS that is a point rather than a misspelt approach (approach names have no digits)."""
-        if token.kind != "word" or did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False):
-            return False
-        if self.known is not None:
-            return token.text in self.known
-        return any(character.isdigit() for character in token.text)
-
-    def gs_approach(self, token: Token) -> Approach | None:
-        approach = _APPROACHES.get(token.text.upper()) if token.kind == "word" else None
-        if approach is not None:
-            self.roles[token.offset] = "approach"
-            return approach
-        self.roles[token.offset] = "error"
-        span = self.span_of(token)
-        if token.kind != "word":
-            self.report(
-                span,
-                "syntax",
-                f"expected an approach after GS, got {_describe_misplaced(token)}",
-                f"write the approach right after GS: {_APPROACH_HINT}",
-            )
-        elif self._reads_as_point(token):
-            self.roles[token.offset] = "point"
-            self.report(
-                span,
-                "unknown-approach",
-                f"GS needs an approach before its points, got point {shown_name(token.text)}; "
-                f"expected {_EXPECTED_APPROACHES}",
-                f"write for example 'GS FRONT {shown_name(token.text, quote='')} …;': {_APPROACH_HINT}",
-            )
-        else:
-            self.report_unknown_approach(token)
-        return None
-
-    def report_unknown_approach(self, token: Token) -> None:
-        self.roles[token.offset] = "error"
-        message = f"unknown approach {shown_name(token.text)}; expected {_EXPECTED_APPROACHES}"
-        suggestion = did_you_mean(token.text, APPROACH_NAMES, case_sensitive=False)
-        if suggestion:
-            message += f" (did you mean {suggestion}?)"
-        self.report(self.span_of(token), "unknown-approach", message, _APPROACH_HINT)
-
-    def optional_approach(self, arguments: list[Token], points: int) -> tuple[Approach | None, list[Token], bool]:
-        """A leading approach of GP or GC (an approach word, which cannot name a point, or a misspelt one
-        followed by more than ``points`` words): (approach, the point tokens, False when the leading word was
-        reported as a misspelt approach)."""
-        first = arguments[0] if arguments else None
-        if first is None or first.kind != "word":
-            return None, arguments, True
-        approach = _APPROACHES.get(first.text.upper())
-        if approach is not None:
-            self.roles[first.offset] = "approach"
-            return approach, arguments[1:], True
-        if (
-            len(arguments) > points
-            and arguments[1].kind == "word"
-            and not (self.known is not None and first.text in self.known)
-            and did_you_mean(first.text, APPROACH_NAMES, case_sensitive=False)
-        ):
-            self.report_unknown_approach(first)
-            return None, arguments[1:], False
-        return None, arguments, True
-
     def go_position(self, keyword: Token, arguments: list[Token], span: Span) -> GoPosition | None:
         approach, rest, approach_ok = self.optional_approach(arguments, points=1)
         if not rest:  # reported where the point is missing
@@ -429,7 +341,7 @@ class Parser:
                 got = f"got 1 ({listed})" if rest else "got none"
                 place = self.span_after(rest[-1] if rest else arguments[0] if approach is not None else keyword)
             # the example keeps the end point written, the first point after the approach being END
-            given = len(rest) == 1 and rest[0].kind == "word" and rest[0].text.upper() not in _APPROACHES
+            given = len(rest) == 1 and rest[0].kind == "word" and rest[0].text.upper() not in APPROACHES
             end = shown_name(rest[0].text, quote="") if given else "P2"
             via = "P1" if end != "P1" else "P2"
             also = "" if approach is not None else f", or 'GC UP {end} {via};'"
@@ -443,63 +355,6 @@ class Parser:
         if points is None or not approach_ok:
             return None
         return GoCircular(approach, points[0], points[1], span)
-
-    def point_refs(self, tokens: list[Token], command: str) -> list[PointRef] | None:
-        """The point references among ``tokens`` of a ``command``, or None when one of them is an error."""
-        refs: list[PointRef] = []
-        failed = False
-        for token in tokens:
-            span = self.span_of(token)
-            if token.kind != "word" or token.text.upper() in _APPROACHES:
-                self.roles[token.offset] = "error"
-                self.report_misplaced(token, span, command)
-                failed = True
-                continue
-            self.roles.setdefault(token.offset, "point")
-            if self.known is not None and token.text not in self.known:
-                self.report_unknown_point(token, span)
-                failed = True
-                continue
-            refs.append(PointRef(token.text, span))
-        return None if failed else refs
-
-    def report_misplaced(self, token: Token, span: Span, command: str) -> None:
-        if token.kind == "word":  # an approach word, reserved
-            message = f"{shown_name(token.text)} is an approach, not a point name"
-            hint = f"write the approach once, right after {command}; {_EXPECTED_APPROACHES} cannot name a point"
-        elif token.kind == "number":
-            message = f"expected a point name, got number {shown_name(token.text, quote='')}"
-            hint = "refer to a taught point by its name, e.g. P1"
-        elif token.kind == "malformed":
-            message = f"{shown_name(token.text)} is not a point name"
-            hint = "a point name is a letter, then letters, digits or '_'"
-            if not token.text.isascii():  # é is a letter to a student, not to the file format
-                hint = "a point name is a letter A–Z or a–z, then such letters, digits 0–9 or '_'"
-        else:
-            message = f"unexpected {shown_name(token.text)}"
-            hint = "separate point names with spaces and end the statement with ';'"
-        self.report(span, "syntax", message, hint)
-
-    def report_unknown_point(self, token: Token, span: Span) -> None:
-        assert self.known_points is not None
-        message = f"unknown point {shown_name(token.text)}; {self._known_points_summary()}"
-        suggestion = did_you_mean(token.text, self.known_points, case_sensitive=False)
-        if suggestion:
-            message += f" (did you mean {suggestion}?)"
-        hint = f"teach a point named {shown_name(token.text, quote='')} or correct the name"
-        self.report(span, "unknown-point", message, hint)
-
-    def _known_points_summary(self) -> str:
-        if self._known_summary is None:
-            assert self.known_points is not None
-            names = list(self.known_points)
-            if isinstance(self.known_points, (set, frozenset)):
-                names.sort()
-            if not names:
-                self._known_summary = "the workspace defines no points"
-            else:
-                self._known_summary = f"the workspace defines {listed_names(names, UNKNOWN_POINT_NAMES_SHOWN)}"
-        return self._known_summary
 
 
 def parse_program(

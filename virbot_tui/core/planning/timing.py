@@ -51,7 +51,7 @@ from .profiles import (
     thread_scratch,
 )
 from .steps import STEP_BLOCK, STEPS, StepsAsNeeded, steps_for
-from .whole_moves import LawColumns, time_whole_moves
+from .whole_moves import PATH, LawColumns, time_whole_moves
 
 # Rows a path move is worked on at a time: long enough that numpy's loops outweigh the Python between them
 # (about 150 µs a block), short enough that the work arrays, made once, stay under 8 MB (measured at 1000 ×
@@ -165,7 +165,7 @@ class Clock:
         # timed whole and never in the window, gets arrays as short (a block's cost 0.15-0.25 ms to allocate,
         # a fifth of the bundled programs' timing)
         moves = self._moves
-        capacity = min(_BLOCK, int(moves.count[moves.kind == _PATH].max(initial=0)) + 1)
+        capacity = min(_BLOCK, int(moves.count[moves.kind == PATH].max(initial=0)) + 1)
         self._window = _Window(capacity)
         # Two running sums in one: the path's distances in speeding up (real) and in slowing down (imaginary),
         # 2a·d summed (see _know). A running sum waits on each addition in turn; a complex one does two at once,

@@ -16,13 +16,14 @@ from .path_moves import time_path_moves
 from .profiles import thread_scratch, trapezoid_times
 from .steps import STEPS
 
-_PATH, _JOINT, _HOLD = range(3)
+# The kinds of law, as LawColumns.kind holds them.
+PATH, JOINT, HOLD = range(3)
 
 
 @dataclass(frozen=True, slots=True)
 class LawColumns:
     """The moves' laws as ``(moves,)`` arrays, for timing many moves at once: count, ends (the rows up to
-    each move's end), kind (_PATH, _JOINT, _HOLD); a path move's speed and acceleration, a hold's seconds,
+    each move's end), kind (PATH, JOINT, HOLD); a path move's speed and acceleration, a hold's seconds,
     a joint move's trapezoid (peak, ramp, duration, profile_acceleration; its length is 1); 0 elsewhere."""
 
     count: np.ndarray
@@ -46,10 +47,10 @@ class LawColumns:
 # Each kind of law as a row of LawColumns: kind, speed, acceleration, seconds, peak, ramp, duration,
 # profile_acceleration (1 where there is no profile: never divided by 0).
 _COLUMNS_OF = {
-    PathLaw: lambda law: (_PATH, law.speed, law.acceleration, 0.0, 0.0, 0.0, 0.0, 1.0),
-    HoldLaw: lambda law: (_HOLD, 0.0, 0.0, law.seconds, 0.0, 0.0, 0.0, 1.0),
+    PathLaw: lambda law: (PATH, law.speed, law.acceleration, 0.0, 0.0, 0.0, 0.0, 1.0),
+    HoldLaw: lambda law: (HOLD, 0.0, 0.0, law.seconds, 0.0, 0.0, 0.0, 1.0),
     JointLaw: lambda law: (
-        _JOINT,
+        JOINT,
         0.0,
         0.0,
         0.0,
@@ -78,9 +79,9 @@ def time_whole_moves(
     begin = np.cumsum(counts) - counts  # each move's first row, here
     k = np.arange(n) - np.repeat(begin - 1, counts)  # the row's sample in its move, from 1
     kind = moves.kind[move_of_row]
-    holds = np.flatnonzero(kind == _HOLD)
+    holds = np.flatnonzero(kind == HOLD)
     t[holds] = np.maximum(moves.seconds[move_of_row[holds]], r[holds])
-    turns = np.flatnonzero(kind == _JOINT)
+    turns = np.flatnonzero(kind == JOINT)
     if len(turns):  # the progress of a joint move is its row over its rows; sample 0 is at rest (t 0)
         of = move_of_row[turns]
         arrived = trapezoid_times(
@@ -96,7 +97,7 @@ def time_whole_moves(
         before[k[turns] == 1] = 0.0
         arrived -= before
         t[turns] = np.maximum(arrived, r[turns], out=arrived)
-    path_moves = np.flatnonzero((moves.kind[first:stop] == _PATH) & (counts > 0))
+    path_moves = np.flatnonzero((moves.kind[first:stop] == PATH) & (counts > 0))
     limited_rows, limited_speeds, limited_kinds = [], [], []
     for same, count in _path_move_groups(path_moves, counts[path_moves]):
         own = counts[same]

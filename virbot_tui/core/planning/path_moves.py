@@ -36,8 +36,7 @@ def start_bound(dq: np.ndarray, d: np.ndarray, max_acceleration: np.ndarray, acc
         least = np.fmin.reduce(np.divide(alpha, np.abs(dq)), axis=0)
         least *= d
     bound = np.fmin(least, acceleration)
-    still = d < np.finfo(float).tiny
-    bound[still] = np.broadcast_to(acceleration, bound.shape)[still]
+    np.copyto(bound, acceleration, where=d < np.finfo(float).tiny)
     return bound
 
 

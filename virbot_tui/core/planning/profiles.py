@@ -296,11 +296,12 @@ def _joint_terms(
         bends *= _BEND_ROUNDED / (2.0 * BEND_MARGIN)
     span[...] = spans[..., :k]
     at_rest[...] = rest[..., :k]
-    if standing and np.min(span) < _TINY:  # the TCP does not move: no slope, no bound but the TCP's
-        still = np.nonzero(span < _TINY)
-        joints = (slice(None), *still)
-        total[joints], change[joints], bends[still] = np.inf, np.nan, np.inf
-        at_rest[still] = np.broadcast_to(acceleration, at_rest.shape)[still]
+    if standing:  # where the TCP does not move: no slope, no bound but the TCP's (masks: cheaper than indices)
+        still = np.less(span, _TINY, out=scratch.take("still", span.shape, bool))
+        np.copyto(total[..., :k], np.inf, where=still)
+        np.copyto(change[..., :k], np.nan, where=still)
+        np.copyto(bends, np.inf, where=still)
+        np.copyto(at_rest, acceleration, where=still)
     products = scratch.take("products", padded, BOUNDS)  # where a joint turns back
     flat_products = products.reshape(-1)
     np.multiply(flat[:-1], flat[1:], out=flat_products[:-1])

@@ -16,7 +16,7 @@ from virbot_tui.core import PlanParameters, TaughtPoint, plan, plan_stream
 from virbot_tui.core.language import parse_program
 from virbot_tui.core.planning import Samples, Trapezoid, joint_trapezoid, steps
 from virbot_tui.core.planning.laws import PathLaw
-from virbot_tui.core.planning.profiles import interval_times
+from virbot_tui.core.planning.profiles import Scratch, interval_times
 from virbot_tui.core.planning.steps import STEP_BLOCK, STEPS, StepsAhead, StepsAsNeeded
 from virbot_tui.core.planning.timing import _BLOCK, Clock
 
@@ -318,6 +318,18 @@ def test_clocks_fed_in_turn_in_one_thread_give_the_bits_of_each_fed_alone():
             clock.feed(pose[a : a + 7_001], joints[a : a + 7_001], t[a : a + 7_001])
     for t, t_alone in zip(in_turn, alone, strict=True):
         np.testing.assert_array_equal(t, t_alone)
+
+
+def test_a_work_array_taken_again_is_the_same_memory_until_its_name_needs_a_larger_one():
+    scratch = Scratch()
+    first = scratch.take("a", (3, 4))
+    assert scratch.take("a", (3, 4)) is first  # timed again with the same sizes: the view as it was
+    larger = scratch.take("a", (5, 4))
+    again = scratch.take("a", (3, 4))
+    assert np.shares_memory(again, larger) and not np.shares_memory(again, first)
+    single = scratch.take("a", (3, 4), np.float32)
+    assert single.dtype == np.float32 and single.shape == (3, 4)
+    assert scratch.take("a", (3, 4)).dtype == float
 
 
 def test_plans_on_two_threads_at_once_give_the_bits_of_one_plan_alone():

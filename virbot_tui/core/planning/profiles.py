@@ -120,13 +120,21 @@ class Scratch:
 
     def __init__(self) -> None:
         self._buffers: dict[object, np.ndarray] = {}
+        # each name's last view, by its shape and dtype: timed again with the same sizes (an edit that keeps the
+        # samples, the bench's loops), a plan of short moves takes its forty-odd views as they were
+        self._views: dict[object, tuple[tuple[int, ...], type, np.ndarray]] = {}
 
     def take(self, name: object, shape: tuple[int, ...], dtype: type = float) -> np.ndarray:
+        last = self._views.get(name)
+        if last is not None and last[0] == shape and last[1] is dtype:
+            return last[2]
         size = math.prod(shape)
         buffer = self._buffers.get(name)
         if buffer is None or buffer.size < size or buffer.dtype != dtype:
             buffer = self._buffers[name] = np.empty(max(size, 1), dtype=dtype)
-        return buffer[:size].reshape(shape)
+        view = buffer[:size].reshape(shape)
+        self._views[name] = (shape, dtype, view)
+        return view
 
 
 _THREADS = threading.local()

@@ -120,13 +120,21 @@ class Scratch:
 
     def __init__(self) -> None:
         self._buffers: dict[object, np.ndarray] = {}
+        # each name's last view, by its shape and dtype: timed again with the same sizes (an edit that keeps the
+        # samples, the bench's loops), a plan of short moves takes its forty-odd views as they were
+        self._views: dict[object, tuple[tuple[int, ...], type, np.ndarray]] = {}
 
     def take(self, name: object, shape: tuple[int, ...], dtype: type = float) -> np.ndarray:
+        last = self._views.get(name)
+        if last is not None and last[0] == shape and last[1] is dtype:
+            return last[2]
         size = math.prod(shape)
         buffer = self._buffers.get(name)
         if buffer is None or buffer.size < size or buffer.dtype != dtype:
             buffer = self._buffers[name] = np.empty(max(size, 1), dtype=dtype)
-        return buffer[:size].reshape(shape)
+        view = buffer[:size].reshape(shape)
+        self._views[name] = (shape, dtype, view)
+        return view
 
 
 _THREADS = threading.local()
@@ -296,11 +304,12 @@ def _joint_terms(
         bends *= _BEND_ROUNDED / (2.0 * BEND_MARGIN)
     span[...] = spans[..., :k]
     at_rest[...] = rest[..., :k]
-    if standing and np.min(span) < _TINY:  # the TCP does not move: no slope, no bound but the TCP's
-        still = np.nonzero(span < _TINY)
-        joints = (slice(None), *still)
-        total[joints], change[joints], bends[still] = np.inf, np.nan, np.inf
-        at_rest[still] = np.broadcast_to(acceleration, at_rest.shape)[still]
+    if standing:  # where the TCP does not move: no slope, no bound but the TCP's (masks: cheaper than indices)
+        still = np.less(span, _TINY, out=scratch.take("still", span.shape, bool))
+        np.copyto(total[..., :k], np.inf, where=still)
+        np.copyto(change[..., :k], np.nan, where=still)
+        np.copyto(bends, np.inf, where=still)
+        np.copyto(at_rest, acceleration, where=still)
     products = scratch.take("products", padded, BOUNDS)  # where a joint turns back
     flat_products = products.reshape(-1)
     np.multiply(flat[:-1], flat[1:], out=flat_products[:-1])

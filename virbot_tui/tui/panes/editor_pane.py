@@ -30,7 +30,7 @@ from textual.widgets.text_area import Edit, Selection
 from ...core.diagnostics import Diagnostic, counted
 from ...core.program_text import tokenize_for_highlight
 from ...core.visible import hidden_characters, visible_in_place
-from ..keys import InlineBindings
+from ..keys import BurstTabs, InlineBindings
 from ..playback import RATE_KEYS
 from ..state.run_controller import IDLE, RunState
 from ..state.session import FailedFile, ProgramText
@@ -42,9 +42,9 @@ if TYPE_CHECKING:
     from ...core.check import CheckResult
 
 
-class ProgramEditor(InlineBindings, TextArea):
+class ProgramEditor(BurstTabs, InlineBindings, TextArea):
     """A TextArea that highlights the program language and marks the lines diagnostics point at; its keys
-    take effect in the order they were typed (:mod:`keys`)."""
+    take effect in the order they were typed, a tab in a burst of text being text (:mod:`keys`)."""
 
     COMPONENT_CLASSES = TextArea.COMPONENT_CLASSES | {
         "program-editor--command",
@@ -135,17 +135,22 @@ class ProgramEditor(InlineBindings, TextArea):
             self.call_after_refresh(self.scroll_cursor_visible)
 
     async def on_key(self, event: events.Key) -> None:
-        # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the program
-        # and stop the run. (Textual calls each class's own key handler in turn, this class's first.)
-        if self.run_active and event.key in RATE_KEYS:
+        # (Textual calls each class's own key handler in turn, this class's first.)
+        rate_key = self.run_active and event.key in RATE_KEYS
+        text = not (self.read_only or rate_key) and (event.is_printable or event.key in ("enter", "ctrl+j", "tab"))
+        if await self.burst_tab(event, text):
+            return
+        if rate_key:
+            # At ×¼ (or ×4) the app's < (or >) is off, and the key would come here: typed, it would change the
+            # program and stop the run.
             event.prevent_default()
             event.stop()
-        elif event.key == "ctrl+j" and not self.read_only:
+        elif event.key == "ctrl+j" and text:
             # A line feed is how lines arrive from a paste the terminal does not bracket, or tmux's send-keys:
             # Textual names it ctrl+j, which a TextArea drops, joining the lines. It is a new line, as enter is.
             event.prevent_default()
             event.stop()
-            self.replace("\n", *self.selection, maintain_selection_offset=False)  # as TextArea types enter
+            self.type_text("\n")
 
     def action_document_edge(self, end: bool) -> None:
         self.move_cursor(self.document.end if end else self.document.start)

@@ -41,6 +41,14 @@ def test_a_full_stdout_is_one_line_and_exit_1(files: Path, command: str) -> None
     assert result.stderr.decode().splitlines()[-1] == "virbot: cannot write stdout: no space left on device"
 
 
+@pytest.mark.parametrize("arguments", [["--help"], ["--version"], ["check", "--help"], ["bench", "--help"]])
+def test_help_and_version_on_a_full_stdout_are_one_line_and_exit_1(files: Path, arguments: list[str]) -> None:
+    full = device_node(files, f"full-{'-'.join(arguments)}", 7)
+    with full.open("wb") as stdout:
+        result = virbot(*arguments, cwd=files, stdout=stdout)
+    assert (result.returncode, result.stderr.decode()) == (1, "virbot: cannot write stdout: no space left on device\n")
+
+
 @pytest.mark.parametrize("command", list(COMMANDS))
 def test_a_closed_stdout_is_refused_before_the_work(files: Path, command: str) -> None:
     result = virbot(*COMMANDS[command], cwd=files, closing=1)

@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .bench_report import render
-from .cli.common import EXIT_USAGE, guarded, printing, stdout_closed
+from .cli.common import EXIT_USAGE, Parser, guarded, printing, stdout_closed
 from .core import ER4PC, PlanParameters, TaughtPoint, catmull_rom, plan, plan_stream
 from .core.collision import Obstacle, World
 from .core.diagnostics import Span
@@ -456,7 +456,7 @@ def _sizes(text: str) -> tuple[int, ...]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="virbot bench", description=__doc__.splitlines()[0])
+    parser = Parser(prog="virbot bench", description=__doc__.splitlines()[0])
     parser.add_argument(
         "--quick",
         action="store_true",

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from .. import __version__
 from . import check_command, export_command, plot_command, run_command
-from .common import EXIT_USAGE, guarded, say, terminating_signals
+from .common import EXIT_USAGE, Parser, guarded, say, terminating_signals
 from .open_app import open_app
 
 SUBCOMMANDS = ("check", "run", "export", "plot", "bench")
@@ -63,7 +63,7 @@ def _dispatch_to_parser(args: list[str]) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="virbot",
         usage="virbot [FILE]\n       virbot COMMAND [options]",
         description="Offline programming for the Scorbot ER-4PC. With no COMMAND, open the app on the "

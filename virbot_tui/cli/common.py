@@ -10,7 +10,7 @@ import signal
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TextIO
 
 from .. import __version__
 
@@ -149,6 +149,22 @@ def printing() -> Iterator[None]:
         raise
     except OSError as error:
         raise StdoutRefused(error) from None
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse's parser, except that a stdout that refuses --help or --version (a full disk) raises
+    StdoutRefused for :func:`guarded` to say, where argparse drops the text and exits 0. Its subparsers are
+    of this class too."""
+
+    def _print_message(self, message: str, file: TextIO | None = None) -> None:
+        if not message:
+            return
+        file = file or sys.stderr
+        if file is not sys.stdout:
+            super()._print_message(message, file)  # stderr: nowhere to say that it failed
+            return
+        with printing():
+            file.write(message)
 
 
 class Terminated(BaseException):

@@ -6,10 +6,12 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
-from conftest import virbot
+from conftest import REPOSITORY, virbot
 from test_cli import CLEAN, WITH_ERRORS
 from test_cli_output_paths import device_node
 
@@ -62,6 +64,36 @@ def test_a_closed_stderr_keeps_the_messages_out_of_the_samples(files: Path) -> N
     assert result.returncode == 0
     expected = virbot("run", "clean.toml", cwd=files).stdout
     assert result.stdout == expected and expected.startswith(b"sample,line,")
+
+
+@pytest.mark.parametrize("stderr", ["a full device", "a pipe whose reader left"])
+def test_a_stderr_that_refuses_the_messages_keeps_the_exit_codes(files: Path, stderr: str) -> None:
+    # the messages are dropped, as with stderr closed; the exit code is still the one the command says
+    full = device_node(files, "full-stderr", 7) if stderr == "a full device" else None
+    for arguments, code in (
+        (["check", "clean.toml"], 0),
+        (["check", "errors.toml"], 1),
+        (["check", "missing.toml"], 2),
+        (["run", "clean.toml", "--out", "refused-stderr.csv"], 0),
+    ):
+        if full is not None:
+            descriptor = os.open(full, os.O_WRONLY)
+        else:
+            reader, descriptor = os.pipe()
+            os.close(reader)
+        try:
+            result = subprocess.run(
+                [sys.executable, "-m", "virbot_tui", *arguments],
+                cwd=files,
+                stdout=subprocess.DEVNULL,
+                stderr=descriptor,
+                env={**os.environ, "PYTHONPATH": str(REPOSITORY)},
+                timeout=120,
+            )
+        finally:
+            os.close(descriptor)
+        assert result.returncode == code, arguments
+    assert (files / "refused-stderr.csv").read_bytes().startswith(b"sample,line,")
 
 
 def test_a_dash_for_the_workspace_says_how_to_read_stdin(files: Path) -> None:

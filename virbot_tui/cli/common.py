@@ -205,6 +205,42 @@ def guarded(command: Callable[[], int], args: Sequence[str]) -> int:
     running out of memory, or a bug (with its traceback only when VIRBOT_TRACEBACK is set)."""
     if sys.stderr is None:  # closed (2>&-): print would send the messages to stdout, among the data
         sys.stderr = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the process
+    given = sys.stderr
+    sys.stderr = _Dropping(given)  # a stderr that refuses the messages must not change the exit code
+    try:
+        return _guarded(command, args)
+    finally:
+        if sys.stderr is not None and isinstance(sys.stderr, _Dropping):
+            sys.stderr = given
+
+
+class _Dropping:
+    """Stderr, whose messages are dropped from the first it refuses (a full device, a reader that left), as
+    they are when it is closed: the command goes on and exits with its own code."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream: TextIO | None = stream
+
+    def write(self, text: str) -> int:
+        if self._stream is not None:
+            try:
+                self._stream.write(text)
+            except OSError:
+                self._stream = None
+        return len(text)
+
+    def flush(self) -> None:
+        if self._stream is not None:
+            try:
+                self._stream.flush()
+            except OSError:
+                self._stream = None
+
+    def __getattr__(self, name: str) -> object:  # isatty, fileno, encoding … of the stream given
+        return getattr(self._stream if self._stream is not None else sys.__stderr__, name)
+
+
+def _guarded(command: Callable[[], int], args: Sequence[str]) -> int:
     try:
         return command()
     except CommandFailed as failure:

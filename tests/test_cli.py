@@ -129,6 +129,15 @@ def test_check_json_gives_every_field_of_every_diagnostic(files: Path) -> None:
         assert 1 <= diagnostic["column"] < diagnostic["end_column"] and diagnostic["line"] >= 1
 
 
+def test_check_json_gives_an_unreadable_file_every_field_of_a_report(files: Path) -> None:
+    result = virbot("check", "--format", "json", "missing.toml", "clean.toml", cwd=files)
+    assert result.returncode == 2
+    unreadable, clean = json.loads(result.stdout)
+    assert set(unreadable) == set(clean) | {"error"}  # a script reads duration_s of every report
+    assert unreadable["duration_s"] is None and unreadable["errors"] == 1 and unreadable["diagnostics"] == []
+    assert unreadable["error"] == "missing.toml: no such file"
+
+
 # A point behind the base, below the table top, that the arm cannot reach: the line to it fails on its way too.
 CASCADE = (
     'version = 1\nprogram = """\nGP UP P1;\nGP UP behind;\nHOME;\n"""\n[points]\n'

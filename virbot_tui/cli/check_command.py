@@ -43,7 +43,9 @@ def check_files(options: argparse.Namespace) -> int:
             result = check_file(name)
         except WorkspaceError as error:
             say(str(error))
-            reports.append({"file": name, "error": str(error), "errors": 1, "warnings": 0, "diagnostics": []})
+            # every field of a report (a script reads duration_s of each), and why it could not be read
+            unread = {"file": name, "error": str(error), "errors": 1, "warnings": 0, "duration_s": None}
+            reports.append({**unread, "diagnostics": []})
             unreadable += 1
             continue
         if options.format == "text":

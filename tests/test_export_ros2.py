@@ -282,3 +282,14 @@ def test_the_points_writer_writes_tiny_huge_and_negative_zero_floats_as_pyyaml_d
     assert text == pyyaml_text(document)
     monkeypatch.setattr(ros2_yaml, "POINTS_PER_WRITE", 1)
     assert len(list(_points(goal))) == 2 and "".join(_points(goal)) == text.split("points:\n")[1]
+
+
+@pytest.mark.parametrize("program", ["HOME;", "OPEN;\nCLOSE;"])
+def test_a_program_where_nothing_moves_says_there_is_no_goal_not_goal_1_of_0(tmp_path, capsys, program):
+    path = workspace(tmp_path, program)
+    code, stdout, _ = export(capsys, path, "--to", "ros2")
+    assert code == 0
+    assert stdout.startswith(f"# {path}: nothing moves, so there is no control_msgs/action/FollowJointTrajectory ")
+    assert "goal 1 of 0" not in stdout and "After it" not in stdout  # there is no goal for it to come after
+    if "OPEN" in program:
+        assert "# OPEN at line 4 and CLOSE at line 5 move the gripper alone: operate it by hand" in stdout

@@ -96,12 +96,20 @@ class TrajectoryGoalsYaml(ExportWriter):
     def _header(self, found: TrajectoryGoals, number: int, file_name: str) -> str:
         """The comment lines above goal ``number`` (of one file, or of the program's only goal)."""
         source, count = self.source, len(found.goals)
+        if count == 0:
+            lines = [
+                f"# {visible(source.name)}: nothing moves, so there is no {ACTION_TYPE} goal to send to {ROS2_ACTION}."
+            ]
+            if found.trailing:
+                done = " and ".join(source.named(index) for index in found.trailing)
+                lines.append(
+                    f"# {done} move the gripper alone: operate it by hand (scorbot_ros2 has no gripper controller)."
+                )
+            return "\n".join(lines) + "\n"
         lines = [
             f"# {visible(source.name)}: {ACTION_TYPE} goal {number} of {count} for {ROS2_ACTION} "
             f"(scorbot_ros2), the TCP within {self.options.tolerance:g} mm of the planned path."
         ]
-        if count == 0:
-            return "\n".join([*lines, "# Nothing moves: there is no goal to send.", *self._trailing(found)]) + "\n"
         goal = found.goals[number - 1]
         start = ", ".join(f"{value:.6f}" for value in np.radians(goal.joints[0]).tolist())
         if goal.after:

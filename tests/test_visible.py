@@ -1,5 +1,7 @@
 """Text from a workspace is spelt out before it reaches a terminal or a generated file."""
 
+import os
+
 import pytest
 
 from virbot_tui.core.visible import ShownLines, visible, visible_lines
@@ -33,3 +35,9 @@ def test_visible_lines_keeps_new_lines_and_tabs():
 def test_shown_lines_break_between_their_lines_only():
     shown = ShownLines.of(["2 points cannot be reached:", "Q\nR\x1b[31m is out of reach", "P2 is out of reach"])
     assert shown.split("\n") == ["2 points cannot be reached:", "Q\\nR\\x1b[31m is out of reach", "P2 is out of reach"]
+
+
+def test_a_file_name_s_byte_that_is_not_utf8_is_spelt_as_the_byte_it_is():
+    # os.fsdecode keeps the byte 0xff as the surrogate U+DCFF: the user gave \xff, not \udcff
+    assert visible(os.fsdecode(b"caf\xe9 \xff.toml")) == "caf\\xe9 \\xff.toml"
+    assert visible("\udcff\ud800") == "\\xff\\ud800"  # a surrogate of no byte is spelt as it is

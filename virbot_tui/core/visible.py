@@ -25,6 +25,8 @@ def _spelled(character: str) -> str:
     if character in _SHORT_ESCAPES:
         return _SHORT_ESCAPES[character]
     code = ord(character)
+    if 0xDC80 <= code <= 0xDCFF:  # a byte of a file name that is not UTF-8 (os.fsdecode): spelt as that byte
+        code -= 0xDC00
     if code < 0x100:
         return f"\\x{code:02x}"
     if code < 0x10000:

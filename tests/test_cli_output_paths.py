@@ -11,6 +11,7 @@ import signal
 import stat
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -84,6 +85,46 @@ def test_an_npz_goes_through_a_device_node_as_the_text_formats_do(files: Path) -
     assert result.returncode == 0, text(result, "stderr")
     assert "-> null" in text(result, "stderr")
     assert stat.S_ISCHR(null.lstat().st_mode) and null.lstat().st_rdev == os.makedev(1, 3)
+
+
+def test_an_npz_named_to_a_terminal_is_refused_as_on_stdout_and_the_terminal_gets_nothing(files: Path) -> None:
+    # a real pseudo-terminal, as /dev/tty or /dev/stdout is in an interactive shell: binary would garble it
+    leader, follower = os.openpty()
+    try:
+        terminal = os.ttyname(follower)
+        result = virbot("run", "clean.toml", "--format", "npz", "--out", terminal, cwd=files)
+        assert result.returncode == 2, text(result, "stderr")
+        assert text(result, "stderr") == (
+            f"virbot: cannot write {terminal}: it is a terminal, and npz is binary: give --out a file\n"
+        )
+        os.set_blocking(leader, False)
+        with pytest.raises(BlockingIOError):
+            os.read(leader, 1024)  # nothing was written to it
+        # the text formats are for reading there (read as they come: a terminal holds a few KB)
+        os.set_blocking(leader, True)
+        shown = bytearray()
+        reader = threading.Thread(target=_read_until_closed, args=(leader, shown), daemon=True)
+        reader.start()
+        assert virbot("run", "clean.toml", "--out", terminal, cwd=files).returncode == 0
+        os.close(follower)
+        follower = -1
+        reader.join(30)
+        assert bytes(shown).startswith(b"sample,line,")
+    finally:
+        os.close(leader)
+        if follower >= 0:
+            os.close(follower)
+
+
+def _read_until_closed(descriptor: int, into: bytearray) -> None:
+    while True:
+        try:
+            chunk = os.read(descriptor, 65536)
+        except OSError:  # the terminal's other end closed (EIO)
+            return
+        if not chunk:
+            return
+        into += chunk
 
 
 def test_proc_self_fd_writes_to_the_descriptor(files: Path, expected: bytes) -> None:

@@ -4,6 +4,8 @@ streamed chunk by chunk (``--strategy fused``)."""
 from __future__ import annotations
 
 import argparse
+import os
+import stat
 import sys
 import time
 from typing import TYPE_CHECKING
@@ -88,8 +90,12 @@ def run_program(options: argparse.Namespace) -> int:
     started = time.perf_counter()
     writer_class = SAMPLE_FORMATS[options.format or sample_format_for(options.out)]
     to_stdout = options.out in (None, STDOUT)
-    if writer_class.binary and to_stdout and sys.stdout is not None and sys.stdout.isatty():
-        say(f"{writer_class.suffix.lstrip('.')} is binary: give --out PATH, or redirect stdout to a file")
+    binary = writer_class.suffix.lstrip(".") if writer_class.binary else None  # it would garble a terminal
+    if binary and to_stdout and sys.stdout is not None and sys.stdout.isatty():
+        say(f"{binary} is binary: give --out PATH, or redirect stdout to a file")
+        return EXIT_USAGE
+    if binary and not to_stdout and _names_a_terminal(options.out):  # /dev/tty, /dev/stdout on a terminal
+        say(f"cannot write {output_name(options.out)}: it is a terminal, and {binary} is binary: give --out a file")
         return EXIT_USAGE
     workspace, diagnostics = load(options.file)
     overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
@@ -143,6 +149,22 @@ def run_program(options: argparse.Namespace) -> int:
         f"{time.perf_counter() - started:.2f} s -> {output.destination.name}",
     )
     return EXIT_OK
+
+
+def _names_a_terminal(path: str) -> bool:
+    """Whether ``path`` leads to a terminal (a character device that is one: opened without becoming the
+    process's controlling terminal, and closed; nothing else is opened here, not a FIFO, whose reader would
+    see the close as the end)."""
+    try:
+        if not stat.S_ISCHR(os.stat(path).st_mode):
+            return False
+        descriptor = os.open(path, os.O_WRONLY | os.O_NOCTTY | os.O_NONBLOCK)
+    except OSError:  # missing, say, or not to be opened: the writing says why
+        return False
+    try:
+        return os.isatty(descriptor)
+    finally:
+        os.close(descriptor)
 
 
 def _plan_two_pass(

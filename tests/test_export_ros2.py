@@ -93,6 +93,17 @@ def test_the_goal_files_keep_the_kinds_and_modes_of_the_files_they_replace(tmp_p
     assert not [name for name in os.listdir(tmp_path) if name.endswith(".tmp")]
 
 
+def test_the_goal_files_made_beside_a_private_file_are_as_private(tmp_path, capsys):
+    out = tmp_path / "secret.yaml"
+    out.write_text("mine\n")
+    out.chmod(0o600)
+    assert export(capsys, PICK_PLACE, "--to", "ros2", "--out", out)[0] == 0
+    made = sorted(set(os.listdir(tmp_path)) - {"secret.yaml"})
+    assert "secret.1.yaml" in made and "secret.sh" in made
+    assert {name: (tmp_path / name).stat().st_mode & 0o777 for name in made} == dict.fromkeys(made, 0o600)
+    assert out.read_text() == "mine\n" and out.stat().st_mode & 0o777 == 0o600
+
+
 def test_a_goal_file_that_cannot_be_written_is_named_and_leaves_every_file_as_it_was(tmp_path, capsys):
     out = tmp_path / "goals.yaml"
     (tmp_path / "goals.1.yaml").write_text("old\n")

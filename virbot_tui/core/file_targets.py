@@ -81,7 +81,7 @@ class Target:
                 self.handle.close()
 
 
-def open_target(path: str | os.PathLike[str], *, through: Through = "any") -> Target:
+def open_target(path: str | os.PathLike[str], *, through: Through = "any", new_mode: int | None = None) -> Target:
     """Open ``path`` for writing as this module's docstring says, or raise OSError whose ``strerror`` says
     why in a few words (see ``reason``): an empty name, a name ending in '/', a folder, a missing folder, a
     read-only file, or what the system refused (permission denied, ...).
@@ -89,6 +89,9 @@ def open_target(path: str | os.PathLike[str], *, through: Through = "any") -> Ta
     ``through``: what may be written through. "any" (the command line's outputs); "devices", not a FIFO or
     a socket, whose opening and writes wait for a reader (the app's exports: its screen must not freeze);
     "nothing", a regular file only (a workspace: saved into a device, it would be gone).
+
+    ``new_mode``: the permission bits of a file that does not exist yet (the umask's default otherwise); a file
+    that exists keeps its own.
     """
     text = os.fspath(path)
     if text == "":
@@ -108,7 +111,7 @@ def open_target(path: str | os.PathLike[str], *, through: Through = "any") -> Ta
     if info is None:
         if not real.parent.is_dir():
             raise FileNotFoundError(errno.ENOENT, f"the folder {folder} does not exist")
-        mode, owner = 0o666 & ~_current_umask(), None
+        mode, owner = (0o666 & ~_current_umask()) if new_mode is None else new_mode, None
     else:
         if not _same_file(real, info):  # /proc/self/fd/N of a deleted file, say: only the descriptor leads there
             return _written_through(text, info, through)

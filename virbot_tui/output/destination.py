@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import os
+import stat
 import sys
 from collections.abc import Callable
 from typing import BinaryIO
@@ -23,6 +24,8 @@ class Destination:
 
     A format that writes several files (one per ROS 2 goal) opens them with ``beside``: they are committed
     and discarded with the destination, and ``instead()`` then leaves the destination's own file as it was.
+    A file made beside takes the permissions of the destination's file where that is a file already (a 0600
+    ``goal.yaml`` keeps its goals as private), the umask's default otherwise.
     ``keep``: a file that none of them may replace (the workspace exported: ``goal.1.yaml`` may be it)."""
 
     def __init__(
@@ -36,6 +39,7 @@ class Destination:
         self._through = through
         self._keep = keep
         self._file: Target | None = None if self.to_stdout else open_target(out, through=through)
+        self._new_mode = None if self._file is None or not self._file.atomic else _permissions(self._file.path)
         self.handle: BinaryIO = _buffered_stdout() if self._file is None else self._file.handle
         self._beside: list[Target] = []
         self._replaced = True
@@ -58,7 +62,7 @@ class Destination:
             said = f"{visible(path)}, written beside it: it is the workspace itself: export under another name"
             raise FileExistsError(errno.EEXIST, said)
         try:
-            target = open_target(path, through=self._through)
+            target = open_target(path, through=self._through, new_mode=self._new_mode)
         except OSError as error:
             said = f"{visible(path)}, written beside it: {reason(error)}"
             raise type(error)(error.errno, said) from error
@@ -124,6 +128,14 @@ class Output:
                 self.destination.commit()
         finally:
             self.destination.discard()
+
+
+def _permissions(path: str) -> int | None:
+    """The permission bits of the file at ``path``, None where there is none yet."""
+    try:
+        return stat.S_IMODE(os.stat(path).st_mode) & 0o777
+    except FileNotFoundError:
+        return None
 
 
 def _same_file(path: str | os.PathLike[str], other: str | os.PathLike[str]) -> bool:

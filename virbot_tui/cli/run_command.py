@@ -90,12 +90,12 @@ def run_program(options: argparse.Namespace) -> int:
     started = time.perf_counter()
     writer_class = SAMPLE_FORMATS[options.format or sample_format_for(options.out)]
     to_stdout = options.out in (None, STDOUT)
-    binary = writer_class.suffix.lstrip(".") if writer_class.binary else None  # it would garble a terminal
-    if binary and to_stdout and sys.stdout is not None and sys.stdout.isatty():
-        say(f"{binary} is binary: give --out PATH, or redirect stdout to a file")
-        return EXIT_USAGE
-    if binary and not to_stdout and _names_a_terminal(options.out):  # /dev/tty, /dev/stdout on a terminal
-        say(f"cannot write {output_name(options.out)}: it is a terminal, and {binary} is binary: give --out a file")
+    if writer_class.binary and _on_a_terminal(None if to_stdout else options.out):  # it would garble the screen
+        binary = writer_class.suffix.lstrip(".")
+        if to_stdout:
+            say(f"{binary} is binary: give --out PATH, or redirect stdout to a file")
+        else:
+            say(f"cannot write {output_name(options.out)}: it is a terminal, and {binary} is binary: give --out a file")
         return EXIT_USAGE
     workspace, diagnostics = load(options.file)
     overrides = {name: getattr(options, name) for name in RUN_PARAMETERS}
@@ -151,10 +151,12 @@ def run_program(options: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _names_a_terminal(path: str) -> bool:
-    """Whether ``path`` leads to a terminal (a character device that is one: opened without becoming the
-    process's controlling terminal, and closed; nothing else is opened here, not a FIFO, whose reader would
-    see the close as the end)."""
+def _on_a_terminal(path: str | None) -> bool:
+    """Whether stdout (``path`` None) or ``path`` is a terminal (/dev/tty, /dev/stdout in a shell): a character
+    device that is one, opened without becoming the process's controlling terminal, and closed; nothing else is
+    opened here, not a FIFO, whose reader would see the close as the end."""
+    if path is None:
+        return sys.stdout is not None and sys.stdout.isatty()
     try:
         if not stat.S_ISCHR(os.stat(path).st_mode):
             return False

@@ -38,10 +38,18 @@ class Target:
     Made by ``open_target``. As a context manager it discards on leaving unless committed.
     """
 
-    def __init__(self, path: str, handle: BinaryIO, real: Path | None = None, temporary: Path | None = None):
+    def __init__(
+        self,
+        path: str,
+        handle: BinaryIO,
+        real: Path | None = None,
+        temporary: Path | None = None,
+        kept_mode: int | None = None,
+    ):
         self.path = path  # as given, for messages
         self.handle = handle
         self.real = real  # the regular file replaced on commit; None when written through
+        self.kept_mode = kept_mode  # the permissions of the file replaced and kept; None for a new file
         self._temporary = temporary
 
     @property
@@ -133,7 +141,7 @@ def open_target(path: str | os.PathLike[str], *, through: Through = "any", new_m
         os.close(descriptor)
         os.unlink(temporary)
         raise
-    return Target(text, handle, real, Path(temporary))
+    return Target(text, handle, real, Path(temporary), kept_mode=None if info is None else mode)
 
 
 def write_atomically(path: str | os.PathLike[str], data: bytes, *, through: Through = "any") -> None:

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import errno
 import os
-import stat
 import sys
 from collections.abc import Callable
 from typing import BinaryIO
@@ -39,7 +38,6 @@ class Destination:
         self._through = through
         self._keep = keep
         self._file: Target | None = None if self.to_stdout else open_target(out, through=through)
-        self._new_mode = None if self._file is None or not self._file.atomic else _permissions(self._file.path)
         self.handle: BinaryIO = _buffered_stdout() if self._file is None else self._file.handle
         self._beside: list[Target] = []
         self._replaced = True
@@ -62,7 +60,8 @@ class Destination:
             said = f"{visible(path)}, written beside it: it is the workspace itself: export under another name"
             raise FileExistsError(errno.EEXIST, said)
         try:
-            target = open_target(path, through=self._through, new_mode=self._new_mode)
+            kept = None if self._file is None or self._file.kept_mode is None else self._file.kept_mode & 0o777
+            target = open_target(path, through=self._through, new_mode=kept)
         except OSError as error:
             said = f"{visible(path)}, written beside it: {reason(error)}"
             raise type(error)(error.errno, said) from error
@@ -128,14 +127,6 @@ class Output:
                 self.destination.commit()
         finally:
             self.destination.discard()
-
-
-def _permissions(path: str) -> int | None:
-    """The permission bits of the file at ``path``, None where there is none yet."""
-    try:
-        return stat.S_IMODE(os.stat(path).st_mode) & 0o777
-    except FileNotFoundError:
-        return None
 
 
 def _same_file(path: str | os.PathLike[str], other: str | os.PathLike[str]) -> bool:

@@ -99,11 +99,11 @@ def time_whole_moves(
         t[turns] = np.maximum(arrived, r[turns], out=arrived)
     path_moves = np.flatnonzero((moves.kind[first:stop] == PATH) & (counts > 0))
     limited_rows, limited_speeds, limited_kinds = [], [], []
+    scratch = thread_scratch()
     for same, count in _path_move_groups(path_moves, counts[path_moves]):
         own = counts[same]
         rows = begin[same][:, None] + np.arange(count)
         law = moves.speed[first + same][:, None], moves.acceleration[first + same][:, None]
-        scratch = thread_scratch()
         if (own < count).any():  # moves of a few lengths, padded to the longest
             real = np.arange(count) < own[:, None]
             rows_of = scratch.take("padded steps", (STEPS, len(same), count))
